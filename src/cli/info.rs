@@ -1,0 +1,115 @@
+//! `blastlab info FILE [--json]`
+
+use super::{print_json, PathArg};
+use crate::record::text::Shortest;
+use crate::record::{read_record, Loaded};
+use serde_json::json;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The record (CSV, HDF5, MCAP or a DAQ program's text export).
+    file: PathArg,
+    /// Answer in JSON (SI units).
+    #[arg(long)]
+    json: bool,
+}
+
+/// The JSON description of a loaded record (keys of the contract, plus `import` for
+/// foreign exports).
+pub fn describe(loaded: &Loaded) -> serde_json::Value {
+    let r = &loaded.record;
+    let channels: Vec<serde_json::Value> = r
+        .channels
+        .iter()
+        .map(|c| {
+            let s = c.stats();
+            let mut o = json!({"name": c.name, "kind": c.kind.as_str(), "unit": c.unit});
+            if let Some(sens) = c.sensitivity_pa_per_v {
+                o["sensitivity_pa_per_v"] = json!(sens);
+            }
+            o["min"] = json!(s.min);
+            o["max"] = json!(s.max);
+            o["mean"] = json!(s.mean);
+            o
+        })
+        .collect();
+    let mut v = json!({
+        "layout": loaded.layout.as_str(),
+        "shot_id": r.shot_id(),
+        "kind": r.kind(),
+        "sample_rate_hz": r.sample_rate_hz(),
+        "n_samples": r.n_samples(),
+        "duration_s": r.duration_s(),
+        "meta": r.meta.to_json(),
+        "channels": channels,
+    });
+    if let Some(rep) = &loaded.import {
+        v["import"] = serde_json::to_value(rep).unwrap_or(serde_json::Value::Null);
+    }
+    v
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let loaded = read_record(&a.file)?;
+    if a.json {
+        return print_json(&describe(&loaded));
+    }
+    let r = &loaded.record;
+    let fs = r.sample_rate_hz();
+    println!("{} ({})", a.file.display(), loaded.layout.as_str());
+    println!("shot      {}   kind {}", r.shot_id(), r.kind());
+    println!(
+        "samples   {} at {} kHz = {} ms, trigger at sample {} (t = 0)",
+        r.n_samples(),
+        Shortest(fs / 1e3),
+        Shortest((r.duration_s() * 1e6).round() / 1e3),
+        r.trigger_sample()
+    );
+    if let Some(rep) = &loaded.import {
+        println!(
+            "import    delimiter {:?}, decimal mark {:?}, data from line {} ({} rows)",
+            rep.delimiter, rep.decimal_mark, rep.data_start_line, rep.n_rows
+        );
+        println!("          sample rate from {}", rep.sample_rate_source);
+        println!("          trigger from {}", rep.trigger_source);
+        if let Some(t) = &rep.time_column {
+            println!("          time in {t}");
+        }
+        for c in &rep.columns {
+            println!(
+                "          column {} {:?} -> channel {} ({})",
+                c.column, c.label, c.name, c.unit
+            );
+        }
+        for n in &rep.notes {
+            println!("          note: {n}");
+        }
+    }
+    println!("meta");
+    for (k, v) in r.meta.iter() {
+        println!("  {k}: {v}");
+    }
+    println!("channels");
+    println!(
+        "  {:<8} {:<9} {:<5} {:>14} {:>12} {:>12} {:>12}",
+        "name", "kind", "unit", "Pa/V", "min", "max", "mean"
+    );
+    for c in &r.channels {
+        let s = c.stats();
+        let sens = c
+            .sensitivity_pa_per_v
+            .map(|x| format!("{x:.4e}"))
+            .unwrap_or_else(|| "-".into());
+        println!(
+            "  {:<8} {:<9} {:<5} {:>14} {:>12.5} {:>12.5} {:>12.5}",
+            c.name,
+            c.kind.as_str(),
+            c.unit,
+            sens,
+            s.min,
+            s.max,
+            s.mean
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,116 @@
+//! The `blastlab` command line: a thin clap front end over the library. Every command answers
+//! a person (a short table with units) or a script (`--json`, SI units, stable keys).
+//! Exit codes: 0 ok, 1 failure, 2 bad input.
+
+mod convert;
+mod import;
+mod info;
+
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+
+/// An error in what the user asked for (exit code 2), raised by the command line itself.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+#[derive(Parser)]
+#[command(
+    name = "blastlab",
+    version,
+    about = "Shock-tube blast experiments on protective foams: records, reduction, models",
+    after_help = "Exit codes: 0 ok, 1 failure, 2 bad input. Every command takes --json."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Describe a shot record in any layout (CSV, HDF5, MCAP, foreign text export).
+    #[command(after_help = "Example:\n  blastlab info fixtures/foundation/S001.h5 --json")]
+    Info(info::Args),
+    /// Convert a record to the layout OUT's extension names (.csv, .h5, .mcap), losslessly.
+    #[command(
+        after_help = "Example:\n  blastlab convert fixtures/foundation/S001.csv /tmp/S001.mcap"
+    )]
+    Convert(convert::Args),
+    /// Import another program's text export as a blastlab record.
+    #[command(
+        after_help = "Example:\n  blastlab import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt cama.h5 \\\n      --rename A1=SG1,A2=SG2 --set kind=other --set rod_id=SHPB-incident"
+    )]
+    Import(import::Args),
+}
+
+/// Parse the arguments and run the command.
+pub fn run() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Info(a) => info::run(a),
+        Command::Convert(a) => convert::run(a),
+        Command::Import(a) => import::run(a),
+    }
+}
+
+/// Exit code for an error: 2 for bad input (the user's files or arguments), 1 otherwise.
+pub fn exit_code(err: &anyhow::Error) -> u8 {
+    for cause in err.chain() {
+        if let Some(r) = cause.downcast_ref::<crate::record::RecordError>() {
+            return if r.is_bad_input() { 2 } else { 1 };
+        }
+        if cause.downcast_ref::<crate::units::UnitError>().is_some()
+            || cause.downcast_ref::<BadInput>().is_some()
+        {
+            return 2;
+        }
+    }
+    1
+}
+
+/// Refuse to write over an input: raw records are never modified.
+fn refuse_overwrite(input: &Path, output: &Path) -> anyhow::Result<()> {
+    if let (Ok(a), Ok(b)) = (input.canonicalize(), output.canonicalize()) {
+        if a == b {
+            return Err(BadInput(format!(
+                "{}: the output is the input; raw records are never modified, write elsewhere",
+                output.display()
+            ))
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// Print JSON (pretty, with a final newline) to stdout.
+fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
+}
+
+/// Set the provenance keys of a derived record.
+fn stamp_provenance(
+    record: &mut crate::record::Record,
+    input: &Path,
+    action: &str,
+) -> anyhow::Result<()> {
+    let hash = crate::provenance::sha256_file(input).map_err(|source| {
+        crate::record::RecordError::Read {
+            path: input.to_path_buf(),
+            source,
+        }
+    })?;
+    let name = input
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    record.meta.set("provenance.action", action);
+    record.meta.set("provenance.source", name);
+    record.meta.set("provenance.source_sha256", hash);
+    record
+        .meta
+        .set("provenance.blastlab_version", crate::VERSION);
+    Ok(())
+}
+
+type PathArg = PathBuf;

@@ -1,0 +1,13 @@
+//! blastlab: shock-tube blast experiments on protective foams.
+//!
+//! Layers, each knowing only those before it (see `ARCHITECTURE.md`):
+//! records -> dsp -> calibration -> analysis -> compare -> report, with pure physics beside.
+//! This crate holds the library; the `blastlab` binary is a thin front end over it.
+
+pub mod cli;
+pub mod provenance;
+pub mod record;
+pub mod units;
+
+/// The blastlab version written into every output's provenance.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,40 @@
+//! The `blastlab` binary: the library's command line. Errors are printed with their causes;
+//! the exit code is 2 for bad input, 1 for other failures.
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    // Behave like other Unix tools when the reader of our output goes away (`| head`).
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+    let result = blastlab::cli::run();
+    report_peak_memory();
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(blastlab::cli::exit_code(&e))
+        }
+    }
+}
+
+/// With `BLASTLAB_REPORT_PEAK_RSS` set, print the process's peak resident memory to stderr
+/// (used by the streaming-memory tests; Linux only).
+fn report_peak_memory() {
+    if std::env::var_os("BLASTLAB_REPORT_PEAK_RSS").is_none() {
+        return;
+    }
+    if let Ok(status) = std::fs::read_to_string("/proc/self/status") {
+        if let Some(line) = status.lines().find(|l| l.starts_with("VmHWM:")) {
+            eprintln!(
+                "peak_rss_kib: {}",
+                line.trim_start_matches("VmHWM:")
+                    .trim()
+                    .trim_end_matches("kB")
+                    .trim()
+            );
+        }
+    }
+}

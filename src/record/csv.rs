@@ -1,0 +1,478 @@
+//! The blastlab CSV layout of `RECORDS.md`: `# key: value` metadata lines (with
+//! `channel.NAME.ATTR` for channel attributes), a header whose optional first column `t_s` is
+//! time from the trigger in seconds, then one row per sample, comma-delimited, decimal point.
+//!
+//! Reading streams: rows go straight into per-channel f32 vectors sized from the file length,
+//! so memory stays near the f32 size of the samples, not the size of the text.
+
+use super::error::{RecordError, Result};
+use super::model::{Channel, Meta, MetaValue, Record};
+use super::text::{Shortest, ShortestF32};
+use super::timebase::{rate_value, trigger_from_first_time, TimeColumn};
+use std::fs::File;
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+
+/// Parse one `# key: value` line (without the `#`).
+fn parse_comment(body: &str) -> Option<(&str, &str)> {
+    let (k, v) = body.split_once(':')?;
+    let k = k.trim();
+    if k.is_empty() {
+        return None;
+    }
+    Some((k, v.trim()))
+}
+
+/// Does this file start like a blastlab CSV? (`#` metadata lines then a comma header, or a
+/// header starting with `t_s,`.)
+pub fn sniff(head: &[u8]) -> bool {
+    let text = String::from_utf8_lossy(head);
+    for line in text.lines() {
+        let line = line.trim_end_matches('\r');
+        if line.trim().is_empty() {
+            continue;
+        }
+        if let Some(body) = line.strip_prefix('#') {
+            if body.trim().is_empty() || parse_comment(body).is_some() {
+                continue;
+            }
+            return false;
+        }
+        // the header line: comma-delimited names, no semicolons or tabs
+        return !line.contains(';') && !line.contains('\t') && line.contains(',')
+            || line.trim() == "t_s";
+    }
+    false
+}
+
+struct PendingAttr {
+    channel: String,
+    attr: String,
+    value: MetaValue,
+    line: u64,
+}
+
+/// Read a blastlab CSV record.
+pub fn read(path: &Path) -> Result<Record> {
+    let file = File::open(path).map_err(|source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let file_len = file.metadata().map(|m| m.len()).unwrap_or(0);
+    read_from(path, BufReader::with_capacity(1 << 18, file), file_len)
+}
+
+fn csv_err(
+    path: &Path,
+    line: u64,
+    column: impl Into<String>,
+    expected: impl Into<String>,
+    found: impl Into<String>,
+) -> RecordError {
+    RecordError::Csv {
+        path: path.to_path_buf(),
+        line,
+        column: column.into(),
+        expected: expected.into(),
+        found: found.into(),
+    }
+}
+
+fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Record> {
+    let mut meta = Meta::new();
+    let mut pending: Vec<PendingAttr> = Vec::new();
+    let mut line_no: u64 = 0;
+    let mut consumed: u64 = 0;
+    let mut buf = Vec::new();
+    let read_err = |source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    // metadata lines and the header
+    let header: Vec<String> = loop {
+        buf.clear();
+        let n = reader.read_until(b'\n', &mut buf).map_err(read_err)?;
+        if n == 0 {
+            return Err(csv_err(
+                path,
+                line_no + 1,
+                "1",
+                "a header line (t_s,P1,...)",
+                "end of file",
+            ));
+        }
+        consumed += n as u64;
+        line_no += 1;
+        let line = std::str::from_utf8(&buf)
+            .map_err(|_| csv_err(path, line_no, "1", "UTF-8 text", "bytes that are not UTF-8"))?
+            .trim_end_matches(['\n', '\r']);
+        if line.trim().is_empty() {
+            continue;
+        }
+        if let Some(body) = line.strip_prefix('#') {
+            if body.trim().is_empty() {
+                continue;
+            }
+            let (k, v) = parse_comment(body).ok_or_else(|| {
+                csv_err(path, line_no, "1", "a metadata line `# key: value`", line)
+            })?;
+            let value = MetaValue::from_text(v);
+            if let Some(rest) = k.strip_prefix("channel.") {
+                let (ch, attr) = rest.rsplit_once('.').ok_or_else(|| {
+                    csv_err(
+                        path,
+                        line_no,
+                        "1",
+                        "a channel attribute `# channel.NAME.ATTR: value`",
+                        k,
+                    )
+                })?;
+                pending.push(PendingAttr {
+                    channel: ch.to_string(),
+                    attr: attr.to_string(),
+                    value,
+                    line: line_no,
+                });
+            } else {
+                if meta.contains(k) {
+                    return Err(csv_err(
+                        path,
+                        line_no,
+                        "1",
+                        "each metadata key once",
+                        format!("a second {k:?}"),
+                    ));
+                }
+                meta.set(k, value);
+            }
+            continue;
+        }
+        break line.split(',').map(|s| s.trim().to_string()).collect();
+    };
+    let header_line = line_no;
+    let has_time = header[0] == "t_s";
+    let names: Vec<String> = header[usize::from(has_time)..].to_vec();
+    if names.is_empty() {
+        return Err(csv_err(
+            path,
+            header_line,
+            "1",
+            "at least one channel column after t_s",
+            header.join(","),
+        ));
+    }
+    for (i, n) in names.iter().enumerate() {
+        let col = i + 1 + usize::from(has_time);
+        if n.is_empty() {
+            return Err(csv_err(
+                path,
+                header_line,
+                col.to_string(),
+                "a channel name",
+                "an empty header cell",
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(csv_err(
+                path,
+                header_line,
+                format!("{col} ({n})"),
+                "unique channel names",
+                format!("{n:?} a second time"),
+            ));
+        }
+    }
+    let fs_meta = meta.get("sample_rate_hz").and_then(MetaValue::as_f64);
+    if !has_time && fs_meta.is_none() {
+        return Err(csv_err(
+            path,
+            header_line,
+            "1",
+            "a first column t_s, or a `# sample_rate_hz:` line",
+            header[0].clone(),
+        ));
+    }
+
+    let ncols = header.len();
+    let mut columns: Vec<Vec<f32>> = vec![Vec::new(); names.len()];
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(None)
+        .from_reader(reader);
+    let mut rec = csv::ByteRecord::new();
+    let mut times = TimeColumn::new(fs_meta.map(|f| 1.0 / f));
+    let mut n: usize = 0;
+    loop {
+        let more = rdr.read_byte_record(&mut rec).map_err(|e| {
+            let line = e.position().map_or(line_no, |p| header_line + p.line());
+            csv_err(path, line, "?", "well-formed CSV", e.to_string())
+        })?;
+        if !more {
+            break;
+        }
+        let line = header_line + rec.position().map_or(n as u64 + 1, |p| p.line());
+        if rec.len() != ncols {
+            if rec.len() == 1 && rec[0].is_empty() {
+                continue;
+            }
+            return Err(csv_err(
+                path,
+                line,
+                "-",
+                format!("{ncols} fields as in the header"),
+                format!("{} fields", rec.len()),
+            ));
+        }
+        if n == 0 {
+            // Size the columns from the length of the first row: one allocation, no doubling.
+            if let Some(p) = rec.position() {
+                let row_bytes = rdr.position().byte().saturating_sub(p.byte()).max(1);
+                let left = file_len.saturating_sub(consumed + p.byte());
+                let est = (left / row_bytes) as usize;
+                let est = est + est / 32 + 16;
+                for c in &mut columns {
+                    c.reserve_exact(est);
+                }
+            }
+        }
+        let mut fields = rec.iter();
+        if has_time {
+            let f = fields.next().unwrap_or_default();
+            let t = parse_f64(f).ok_or_else(|| {
+                csv_err(
+                    path,
+                    line,
+                    "1 (t_s)",
+                    "a time in seconds",
+                    String::from_utf8_lossy(f),
+                )
+            })?;
+            times.push(t).map_err(|b| {
+                csv_err(
+                    path,
+                    line,
+                    "1 (t_s)",
+                    format!(
+                        "times increasing by one sample interval ({} s)",
+                        Shortest(b.expected_s)
+                    ),
+                    format!("{} s after the previous row", Shortest(b.found_s)),
+                )
+            })?;
+        }
+        for (j, f) in fields.enumerate() {
+            let v = parse_f32(f).ok_or_else(|| {
+                let col = j + 1 + usize::from(has_time);
+                csv_err(
+                    path,
+                    line,
+                    format!("{col} ({})", names[j]),
+                    "a finite number (volts)",
+                    String::from_utf8_lossy(f),
+                )
+            })?;
+            columns[j].push(v);
+        }
+        n += 1;
+    }
+    if n == 0 {
+        return Err(csv_err(
+            path,
+            header_line + 1,
+            "1",
+            "at least one data row",
+            "end of file",
+        ));
+    }
+
+    // Reconcile the t_s column with the metadata.
+    if let (true, Some(fs_t)) = (has_time, times.rate_hz()) {
+        match fs_meta {
+            Some(fs) => {
+                if ((fs_t - fs) / fs).abs() > 1e-3 {
+                    return Err(RecordError::invalid(
+                        path,
+                        "column t_s",
+                        format!(
+                            "the times imply {} Hz but sample_rate_hz is {}",
+                            Shortest(fs_t),
+                            Shortest(fs)
+                        ),
+                    ));
+                }
+            }
+            None => meta.set("sample_rate_hz", rate_value(fs_t, 1e-6)),
+        }
+    }
+    if has_time {
+        if let Some(fs) = meta.get("sample_rate_hz").and_then(MetaValue::as_f64) {
+            let trig_t = trigger_from_first_time(times.first(), fs);
+            match meta.get("trigger_sample").and_then(MetaValue::as_i64) {
+                Some(trig) if (trig as f64 - trig_t).abs() > 0.5 => {
+                    return Err(RecordError::invalid(
+                        path,
+                        "column t_s",
+                        format!(
+                            "the first time {} s puts the trigger at sample {}, but trigger_sample is {trig}",
+                            Shortest(times.first()),
+                            Shortest(trig_t)
+                        ),
+                    ));
+                }
+                None if trig_t.round() != 0.0 => meta.set("trigger_sample", trig_t.round() as i64),
+                _ => {}
+            }
+        }
+    }
+
+    let mut channels: Vec<Channel> = names
+        .into_iter()
+        .zip(columns)
+        .map(|(name, samples)| Channel::new(name, samples))
+        .collect();
+    for p in pending {
+        let place = format!("line {}", p.line);
+        let ch = channels
+            .iter_mut()
+            .find(|c| c.name == p.channel)
+            .ok_or_else(|| {
+                csv_err(
+                    path,
+                    p.line,
+                    "1",
+                    "an attribute of a channel in the header",
+                    format!("channel {:?}", p.channel),
+                )
+            })?;
+        ch.set_attr(&p.attr, p.value, path, &place)?;
+    }
+    Ok(Record { meta, channels })
+}
+
+#[inline]
+fn parse_f32(f: &[u8]) -> Option<f32> {
+    let s = std::str::from_utf8(f).ok()?;
+    let v: f32 = s.parse().ok()?;
+    v.is_finite().then_some(v)
+}
+
+#[inline]
+fn parse_f64(f: &[u8]) -> Option<f64> {
+    let s = std::str::from_utf8(f).ok()?;
+    let v: f64 = s.parse().ok()?;
+    v.is_finite().then_some(v)
+}
+
+/// Write `record` in the blastlab CSV layout.
+pub fn write<W: Write>(record: &Record, out: W) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::with_capacity(1 << 18, out);
+    for (k, v) in record.meta.iter() {
+        writeln!(w, "# {k}: {v}")?;
+    }
+    for c in &record.channels {
+        for (a, v) in c.attrs() {
+            writeln!(w, "# channel.{}.{a}: {v}", c.name)?;
+        }
+    }
+    write!(w, "t_s")?;
+    for c in &record.channels {
+        write!(w, ",{}", c.name)?;
+    }
+    writeln!(w)?;
+    let n = record.n_samples();
+    let fs = record.sample_rate_hz();
+    let trig = record.trigger_sample() as f64;
+    for i in 0..n {
+        write!(w, "{}", Shortest((i as f64 - trig) / fs))?;
+        for c in &record.channels {
+            write!(w, ",{}", ShortestF32(c.samples[i]))?;
+        }
+        w.write_all(b"\n")?;
+    }
+    w.flush()
+}
+
+/// Read all of `r` into a record (for tests and in-memory use).
+pub fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Record> {
+    read_from(path, BufReader::new(bytes), bytes.len() as u64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "# shot_id: S042\n# kind: foam\n# sample_rate_hz: 625000\n# trigger_sample: 2\n# specimen.length_mm: 184\n# channel.P1.kind: pressure\n# channel.P1.unit: V\n# channel.P1.sensitivity_pa_per_v: 1.0e5\nt_s,P1,SG1\n-0.0000032,0.0012,-0.0003\n-0.0000016,0.5,1\n0,1.5,2\n0.0000016,2.5,3\n";
+
+    fn p() -> &'static Path {
+        Path::new("shot.csv")
+    }
+
+    #[test]
+    fn reads_the_contract_example() {
+        let r = read_bytes(p(), GOOD.as_bytes()).unwrap();
+        assert_eq!(r.shot_id(), "S042");
+        assert_eq!(r.sample_rate_hz(), 625000.0);
+        assert_eq!(r.trigger_sample(), 2);
+        assert_eq!(r.meta.get("specimen.length_mm"), Some(&MetaValue::Int(184)));
+        assert_eq!(r.channels[0].sensitivity_pa_per_v, Some(1e5));
+        assert_eq!(r.channels[0].samples, vec![0.0012, 0.5, 1.5, 2.5]);
+        assert_eq!(r.channels[1].samples, vec![-0.0003, 1.0, 2.0, 3.0]);
+        r.validate(p()).unwrap();
+    }
+
+    #[test]
+    fn round_trip_is_bit_exact() {
+        let r = read_bytes(p(), GOOD.as_bytes()).unwrap();
+        let mut out = Vec::new();
+        write(&r, &mut out).unwrap();
+        let back = read_bytes(p(), &out).unwrap();
+        assert_eq!(back, r);
+    }
+
+    #[test]
+    fn time_column_supplies_rate_and_trigger() {
+        let text = "# shot_id: a\n# kind: other\nt_s,SG1\n-0.000002,1\n0,2\n0.000002,3\n";
+        let r = read_bytes(p(), text.as_bytes()).unwrap();
+        assert_eq!(r.meta.get("sample_rate_hz"), Some(&MetaValue::Int(500000)));
+        assert_eq!(r.trigger_sample(), 1);
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        let bad = GOOD.replace("0,1.5,2", "0,1.5,abc");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(
+            e.contains("line 12") && e.contains("column 3 (SG1)") && e.contains("\"abc\""),
+            "{e}"
+        );
+        let bad = GOOD.replace("0,1.5,2", "0,NaN,2");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("line 12") && e.contains("column 2 (P1)"), "{e}");
+        let bad = GOOD.replace("0,1.5,2", "0,1.5");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("line 12") && e.contains("3 fields"), "{e}");
+        let bad = GOOD.replace("t_s,P1,SG1", "t_s,P1,P1");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("line 9") && e.contains("unique"), "{e}");
+        let bad = GOOD.replace("0.0000016,2.5", "0.0000048,2.5");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("line 13") && e.contains("t_s"), "{e}");
+        let bad = GOOD.replace("# trigger_sample: 2", "# trigger_sample: 7");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("trigger_sample is 7"), "{e}");
+        let bad = GOOD.replace("channel.P1.kind", "channel.P9.kind");
+        let e = read_bytes(p(), bad.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("line 6") && e.contains("P9"), "{e}");
+        let e = read_bytes(p(), b"# shot_id: x\n").unwrap_err().to_string();
+        assert!(e.contains("header"), "{e}");
+    }
+
+    #[test]
+    fn sniffing() {
+        assert!(sniff(GOOD.as_bytes()));
+        assert!(!sniff(b"Samplerate;1250000 Hz\nChannel;A1\n"));
+        assert!(!sniff(b"\x89HDF\r\n\x1a\n"));
+    }
+}

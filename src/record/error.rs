@@ -1,0 +1,82 @@
+//! Errors of the record layer. Every variant names the file and the place in it.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// What went wrong reading, checking or writing a shot record.
+#[derive(Debug, Error)]
+pub enum RecordError {
+    /// The file could not be opened or read (missing, permissions, I/O failure).
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The output could not be written (directory missing, disk full, permissions).
+    #[error("{path}: cannot write: {problem}")]
+    Write { path: PathBuf, problem: String },
+    /// The content matches none of the layouts (CSV, HDF5, MCAP, foreign text export).
+    #[error("{path}: not a shot record: {found}; expected a blastlab CSV, an HDF5 file, an MCAP file or a text export of a DAQ program")]
+    UnknownLayout { path: PathBuf, found: String },
+    /// The output's extension does not name a layout.
+    #[error("{path}: cannot tell the layout to write from the extension {ext:?}; expected .csv, .h5 (or .hdf5) or .mcap")]
+    UnknownExtension { path: PathBuf, ext: String },
+    /// A cell or line of a CSV or text export is not what the layout requires.
+    #[error("{path}: line {line}, column {column}: expected {expected}, found {found:?}")]
+    Csv {
+        path: PathBuf,
+        line: u64,
+        column: String,
+        expected: String,
+        found: String,
+    },
+    /// Something in an HDF5 file is not what the contract requires.
+    #[error("{path}: HDF5 {object}: {problem}")]
+    Hdf5 {
+        path: PathBuf,
+        object: String,
+        problem: String,
+    },
+    /// Something in an MCAP file is not what the contract requires, or the file is corrupt.
+    #[error("{path}: MCAP {place}: {problem}")]
+    Mcap {
+        path: PathBuf,
+        place: String,
+        problem: String,
+    },
+    /// The record parsed but breaks the model: a required key missing, channels of unequal
+    /// length, duplicate names, a sample that is NaN or infinite, a bad metadata value.
+    #[error("{path}: {place}: {problem}")]
+    Invalid {
+        path: PathBuf,
+        place: String,
+        problem: String,
+    },
+    /// A request about the record cannot be honoured (a rename of an absent channel, a
+    /// `--set` without `=`, writing over the input).
+    #[error("{path}: {problem}")]
+    Request { path: PathBuf, problem: String },
+}
+
+impl RecordError {
+    /// True when the error is the user's input (exit code 2), false for failures of the
+    /// machine (a write that failed: exit code 1).
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, RecordError::Write { .. })
+    }
+
+    pub(crate) fn invalid(
+        path: impl Into<PathBuf>,
+        place: impl Into<String>,
+        problem: impl Into<String>,
+    ) -> Self {
+        RecordError::Invalid {
+            path: path.into(),
+            place: place.into(),
+            problem: problem.into(),
+        }
+    }
+}
+
+pub type Result<T> = std::result::Result<T, RecordError>;

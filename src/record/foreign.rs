@@ -1,0 +1,749 @@
+//! Import of other programs' text exports (oscilloscope and DAQ software): semicolon, tab,
+//! comma or space delimiters, decimal points or commas, a localised header block
+//! (`Samplerate;1250000 Hz`, `TriggerSample;-4340`, `Kanal;A1 (0.A1);...`), a units row.
+//!
+//! Nothing is guessed silently: what was detected (delimiter, decimal mark, where the data
+//! start, the sample rate and where it came from, the trigger, each column's label and unit)
+//! is returned in an [`ImportReport`] that `blastlab info` prints. Where two sources disagree
+//! (the header's sample rate and the time column's spacing), the import stops with both.
+//!
+//! Conventions taken for such exports:
+//! - the trigger sample is the index of time 0 counted from the first data row (so
+//!   `TriggerSample;-4340` means the trigger came 4340 samples before the first row, whose
+//!   time is then +4340/fs);
+//! - a column is time if its unit is a time unit or its label is `Time`/`Zeit`/`t`;
+//! - a channel's name is its label up to the first space or parenthesis (`A1 (0.A1)` -> `A1`),
+//!   the full label kept as the channel attribute `label`;
+//! - samples in mV or uV are scaled to volts; other units are kept as they are, with a note.
+
+use super::error::{RecordError, Result};
+use super::model::{Channel, Meta, MetaValue, Record};
+use super::text::Shortest;
+use super::timebase::{rate_value, trigger_from_first_time, TimeColumn};
+use crate::units::{parse_quantity, FREQUENCY, TIME};
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+
+/// What the importer found in a foreign export.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ImportReport {
+    pub delimiter: String,
+    pub decimal_mark: String,
+    /// 1-based line of the first data row.
+    pub data_start_line: u64,
+    pub n_rows: usize,
+    pub sample_rate_hz: f64,
+    pub sample_rate_source: String,
+    pub trigger_sample: i64,
+    pub trigger_source: String,
+    pub time_column: Option<String>,
+    pub columns: Vec<ImportColumn>,
+    /// Key/value pairs of the header block, as found.
+    pub header: Vec<(String, String)>,
+    pub notes: Vec<String>,
+}
+
+/// One imported channel column.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ImportColumn {
+    pub column: usize,
+    pub label: String,
+    pub name: String,
+    pub unit: String,
+    /// Factor applied to reach the stored unit (1e-3 for mV -> V).
+    pub scale: f64,
+}
+
+/// Values the user supplies that take precedence over what the file says.
+#[derive(Debug, Clone, Default)]
+pub struct ImportHints {
+    pub sample_rate_hz: Option<f64>,
+    pub trigger_sample: Option<i64>,
+}
+
+const HEAD_LIMIT: usize = 10_000;
+const DATA_RUN: usize = 20;
+
+fn norm_key(k: &str) -> String {
+    k.chars()
+        .filter(|c| c.is_alphanumeric())
+        .flat_map(char::to_lowercase)
+        .collect()
+}
+
+const RATE_KEYS: &[&str] = &[
+    "samplerate",
+    "samplingrate",
+    "samplingfrequency",
+    "samplefrequency",
+    "abtastrate",
+    "abtastfrequenz",
+    "fs",
+    "rate",
+];
+const INTERVAL_KEYS: &[&str] = &[
+    "sampleinterval",
+    "samplinginterval",
+    "abtastintervall",
+    "dt",
+    "xincrement",
+];
+const TRIGGER_KEYS: &[&str] = &[
+    "triggersample",
+    "triggerpoint",
+    "triggerindex",
+    "triggerpunkt",
+];
+const TIME_LABELS: &[&str] = &["time", "zeit", "t", "ts", "temps", "tiempo"];
+const NAME_ROW_LABELS: &[&str] = &[
+    "channel",
+    "kanal",
+    "name",
+    "channelname",
+    "kanalname",
+    "canal",
+];
+
+fn split_line(line: &str, delim: char) -> Vec<&str> {
+    let mut f: Vec<&str> = if delim == ' ' {
+        line.split_whitespace().collect()
+    } else {
+        line.split(delim).map(str::trim).collect()
+    };
+    while f.len() > 1 && f.last().is_some_and(|s| s.is_empty()) {
+        f.pop();
+    }
+    f
+}
+
+fn parse_num(s: &str, decimal_comma: bool) -> Option<f64> {
+    let v: f64 = if decimal_comma {
+        let mut b = [0u8; 64];
+        if s.len() > 64 {
+            return None;
+        }
+        for (i, c) in s.bytes().enumerate() {
+            b[i] = if c == b',' { b'.' } else { c };
+        }
+        std::str::from_utf8(&b[..s.len()]).ok()?.parse().ok()?
+    } else {
+        s.parse().ok()?
+    };
+    v.is_finite().then_some(v)
+}
+
+fn is_numeric_row(fields: &[&str], decimal_comma: bool) -> bool {
+    !fields.is_empty() && fields.iter().all(|f| parse_num(f, decimal_comma).is_some())
+}
+
+/// Does this look like text (no NUL bytes, mostly printable)?
+pub fn sniff(head: &[u8]) -> bool {
+    !head.is_empty() && !head.contains(&0) && {
+        let text = String::from_utf8_lossy(head);
+        text.lines().any(|l| !l.trim().is_empty())
+    }
+}
+
+fn volts_scale(unit: &str) -> Option<f64> {
+    match unit {
+        "V" | "v" | "Volt" | "volt" => Some(1.0),
+        "mV" => Some(1e-3),
+        "uV" | "µV" | "μV" => Some(1e-6),
+        "kV" => Some(1e3),
+        _ => None,
+    }
+}
+
+fn is_unit_token(s: &str) -> bool {
+    volts_scale(s).is_some()
+        || parse_quantity(&format!("1{s}"), TIME).is_ok() && !s.is_empty()
+        || matches!(
+            s,
+            "Pa" | "kPa"
+                | "MPa"
+                | "bar"
+                | "mbar"
+                | "psi"
+                | "%"
+                | "A"
+                | "mA"
+                | "g"
+                | "N"
+                | "kN"
+                | "m"
+                | "mm"
+                | "-"
+        )
+}
+
+/// Read a foreign export.
+pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> {
+    let file = File::open(path).map_err(|source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut reader = BufReader::with_capacity(1 << 18, file);
+    let cerr = |line: u64, column: String, expected: String, found: String| RecordError::Csv {
+        path: path.to_path_buf(),
+        line,
+        column,
+        expected,
+        found,
+    };
+    let read_line = |reader: &mut BufReader<File>, buf: &mut Vec<u8>| -> Result<Option<String>> {
+        buf.clear();
+        let n = reader
+            .read_until(b'\n', buf)
+            .map_err(|source| RecordError::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        if n == 0 {
+            return Ok(None);
+        }
+        let s = String::from_utf8_lossy(buf);
+        Ok(Some(
+            s.trim_start_matches('\u{feff}')
+                .trim_end_matches(['\n', '\r'])
+                .to_string(),
+        ))
+    };
+
+    // 1. The head: lines until a run of numeric-looking rows (or the end).
+    let mut buf = Vec::new();
+    let mut head: Vec<String> = Vec::new();
+    while head.len() < HEAD_LIMIT {
+        match read_line(&mut reader, &mut buf)? {
+            Some(l) => head.push(l),
+            None => break,
+        }
+        let tail_numeric = head.len() >= DATA_RUN
+            && head[head.len() - DATA_RUN..].iter().all(|l| {
+                l.bytes()
+                    .next()
+                    .is_some_and(|b| b.is_ascii_digit() || b == b'-' || b == b'+' || b == b'.')
+            });
+        if tail_numeric {
+            break;
+        }
+    }
+    let candidates: Vec<&String> = head.iter().filter(|l| !l.trim().is_empty()).collect();
+    let probe: Vec<&String> = candidates
+        .iter()
+        .rev()
+        .take(DATA_RUN)
+        .rev()
+        .copied()
+        .collect();
+    if probe.is_empty() {
+        return Err(cerr(
+            1,
+            "1".into(),
+            "a text export with data rows".into(),
+            "an empty file".into(),
+        ));
+    }
+    // 2. Delimiter: the first candidate that splits the last lines into equal counts > 1.
+    let delim = [';', '\t', ',', ' ']
+        .into_iter()
+        .find(|&d| {
+            let counts: Vec<usize> = probe.iter().map(|l| split_line(l, d).len()).collect();
+            counts[0] > 1 && counts.iter().all(|&c| c == counts[0])
+        })
+        .ok_or_else(|| {
+            cerr(
+                1,
+                "-".into(),
+                "rows split by ';', tab, ',' or spaces into equal numbers of fields".into(),
+                probe[0].chars().take(80).collect(),
+            )
+        })?;
+    // 3. Decimal mark.
+    let rows_ok = |dc: bool| {
+        probe
+            .iter()
+            .all(|l| is_numeric_row(&split_line(l, delim), dc))
+    };
+    let decimal_comma = if rows_ok(false) {
+        false
+    } else if delim != ',' && rows_ok(true) {
+        true
+    } else {
+        let bad = probe
+            .iter()
+            .find(|l| !is_numeric_row(&split_line(l, delim), delim != ','))
+            .copied();
+        let line = head
+            .iter()
+            .position(|l| Some(l) == bad)
+            .map_or(1, |i| i as u64 + 1);
+        return Err(cerr(
+            line,
+            "-".into(),
+            "data rows of numbers (decimal point or comma)".into(),
+            bad.map(|s| s.chars().take(80).collect())
+                .unwrap_or_default(),
+        ));
+    };
+    // 4. Where the data start: after the last non-numeric line of the head.
+    let last_text = head.iter().rposition(|l| {
+        !l.trim().is_empty() && !is_numeric_row(&split_line(l, delim), decimal_comma)
+    });
+    let data_start = last_text.map_or(0, |i| i + 1);
+    let first_data = head[data_start..]
+        .iter()
+        .position(|l| !l.trim().is_empty())
+        .map(|i| i + data_start);
+    let Some(first_data) = first_data else {
+        return Err(cerr(
+            head.len() as u64 + 1,
+            "1".into(),
+            "data rows after the header block".into(),
+            "end of file".into(),
+        ));
+    };
+    let ncols = split_line(&head[first_data], delim).len();
+
+    // 5. The header block: key/value lines and table rows with a cell per column.
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    let mut pair_lines: Vec<u64> = Vec::new();
+    let mut table: Vec<(usize, Vec<String>)> = Vec::new();
+    for (i, l) in head[..data_start].iter().enumerate() {
+        let f = split_line(l, delim);
+        if f.len() >= ncols && ncols > 2 {
+            table.push((i, f.iter().map(|s| s.to_string()).collect()));
+        } else if f.len() >= 2 && !f[0].is_empty() {
+            pair_lines.push(i as u64 + 1);
+            pairs.push((
+                f[0].to_string(),
+                f[1..].join(&delim.to_string()).trim().to_string(),
+            ));
+        } else if f.len() == 1 && !f[0].is_empty() {
+            if let Some((k, v)) = f[0].split_once([':', '=']) {
+                pair_lines.push(i as u64 + 1);
+                pairs.push((k.trim().to_string(), v.trim().to_string()));
+            }
+        }
+    }
+    let mut notes = Vec::new();
+    let units_row = table
+        .iter()
+        .position(|(_, r)| r[..ncols].iter().all(|c| c.is_empty() || is_unit_token(c)));
+    let names_row = table
+        .iter()
+        .position(|(_, r)| NAME_ROW_LABELS.contains(&norm_key(&r[0]).as_str()))
+        .or_else(|| (0..table.len()).find(|&i| Some(i) != units_row));
+    let cell = |row: Option<usize>, j: usize| -> String {
+        row.and_then(|r| table.get(r))
+            .map(|(_, r)| r[j].clone())
+            .unwrap_or_default()
+    };
+    // 6. Time column.
+    let time_col = (0..ncols).find(|&j| {
+        let unit = cell(units_row, j);
+        let is_time_unit = !unit.is_empty() && parse_quantity(&format!("1{unit}"), TIME).is_ok();
+        is_time_unit
+            || table
+                .iter()
+                .any(|(_, r)| TIME_LABELS.contains(&norm_key(&r[j]).as_str()))
+    });
+    let time_scale = time_col.map(|j| {
+        let unit = cell(units_row, j);
+        if unit.is_empty() {
+            1.0
+        } else {
+            parse_quantity(&format!("1{unit}"), TIME).unwrap_or(1.0)
+        }
+    });
+    // 7. Channel columns.
+    let mut columns: Vec<ImportColumn> = Vec::new();
+    for j in (0..ncols).filter(|&j| Some(j) != time_col) {
+        let label = cell(names_row, j);
+        let short: String = label
+            .split([' ', '(', '\t'])
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_string();
+        let mut name = if short.is_empty() {
+            format!("CH{}", j + 1)
+        } else {
+            short
+        };
+        if columns.iter().any(|c| c.name == name) {
+            name = if label.is_empty() {
+                format!("CH{}", j + 1)
+            } else {
+                label.clone()
+            };
+        }
+        let unit_text = cell(units_row, j);
+        let (unit, scale) = match volts_scale(&unit_text) {
+            Some(s) => ("V".to_string(), s),
+            None if unit_text.is_empty() => {
+                notes.push(format!(
+                    "column {} ({name}) has no unit; taken as volts",
+                    j + 1
+                ));
+                ("V".to_string(), 1.0)
+            }
+            None => {
+                notes.push(format!(
+                    "column {} ({name}) is in {unit_text:?}, not volts; kept in its unit",
+                    j + 1
+                ));
+                (unit_text.clone(), 1.0)
+            }
+        };
+        columns.push(ImportColumn {
+            column: j + 1,
+            label,
+            name,
+            unit,
+            scale,
+        });
+    }
+    if columns.is_empty() {
+        return Err(cerr(
+            first_data as u64 + 1,
+            "-".into(),
+            "at least one channel column besides time".into(),
+            format!("{ncols} column(s)"),
+        ));
+    }
+
+    // 8. Stream the data rows.
+    let mut samples: Vec<Vec<f32>> = vec![Vec::new(); columns.len()];
+    let mut times = TimeColumn::new(None);
+    let mut line_no = first_data as u64;
+    let mut parse_row = |line: &str, line_no: u64, samples: &mut Vec<Vec<f32>>| -> Result<()> {
+        if line.trim().is_empty() {
+            return Ok(());
+        }
+        let f = split_line(line, delim);
+        if f.len() != ncols {
+            return Err(cerr(
+                line_no,
+                "-".into(),
+                format!("{ncols} fields as in the first data row"),
+                format!("{} fields", f.len()),
+            ));
+        }
+        if let (Some(tc), Some(ts)) = (time_col, time_scale) {
+            let t = parse_num(f[tc], decimal_comma).ok_or_else(|| {
+                cerr(
+                    line_no,
+                    format!("{} (time)", tc + 1),
+                    "a time".into(),
+                    f[tc].to_string(),
+                )
+            })? * ts;
+            times.push(t).map_err(|b| {
+                cerr(
+                    line_no,
+                    format!("{} (time)", tc + 1),
+                    format!(
+                        "times increasing by one sample interval ({} s)",
+                        Shortest(b.expected_s)
+                    ),
+                    format!("{} s after the previous row", Shortest(b.found_s)),
+                )
+            })?;
+        }
+        for (k, c) in columns.iter().enumerate() {
+            let v = parse_num(f[c.column - 1], decimal_comma).ok_or_else(|| {
+                cerr(
+                    line_no,
+                    format!("{} ({})", c.column, c.name),
+                    "a finite number".into(),
+                    f[c.column - 1].to_string(),
+                )
+            })?;
+            samples[k].push((v * c.scale) as f32);
+        }
+        Ok(())
+    };
+    for l in &head[first_data..] {
+        line_no += 1;
+        parse_row(l, line_no, &mut samples)?;
+    }
+    while let Some(l) = read_line(&mut reader, &mut buf)? {
+        line_no += 1;
+        parse_row(&l, line_no, &mut samples)?;
+    }
+    let n_rows = samples[0].len();
+
+    // 9. Sample rate and trigger, from the header, the time column and the user's hints.
+    let header_value = |keys: &[&str]| -> Option<(usize, &(String, String))> {
+        pairs
+            .iter()
+            .enumerate()
+            .find(|(_, (k, _))| keys.contains(&norm_key(k).as_str()))
+    };
+    let fix = |v: &str| {
+        if decimal_comma {
+            v.replace(',', ".")
+        } else {
+            v.to_string()
+        }
+    };
+    let fs_header = if let Some((at, (k, v))) = header_value(RATE_KEYS) {
+        let fs = parse_quantity(&fix(v), FREQUENCY).map_err(|e| {
+            cerr(
+                pair_lines[at],
+                format!("2 ({k})"),
+                "a sample rate (e.g. 1250000 Hz)".into(),
+                e.to_string(),
+            )
+        })?;
+        Some((fs, format!("header {k:?} = {v:?}")))
+    } else if let Some((at, (k, v))) = header_value(INTERVAL_KEYS) {
+        let dt = parse_quantity(&fix(v), TIME).map_err(|e| {
+            cerr(
+                pair_lines[at],
+                format!("2 ({k})"),
+                "a sample interval".into(),
+                e.to_string(),
+            )
+        })?;
+        Some((1.0 / dt, format!("header {k:?} = {v:?}")))
+    } else {
+        None
+    };
+    let fs_time = time_col.and(times.rate_hz());
+    let (fs, fs_source) = match (hints.sample_rate_hz, &fs_header, fs_time) {
+        (Some(fs), _, _) => (fs, "given by the user".to_string()),
+        (None, Some((fh, src)), Some(ft)) => {
+            if ((ft - fh) / fh).abs() > 1e-3 {
+                return Err(RecordError::invalid(
+                    path,
+                    "sample rate",
+                    format!("the header says {} Hz ({src}) but the time column's spacing gives {} Hz", Shortest(*fh), Shortest(ft)),
+                ));
+            }
+            (*fh, format!("{src}, agreeing with the time column"))
+        }
+        (None, Some((fh, src)), None) => (*fh, src.clone()),
+        (None, None, Some(ft)) => (
+            rate_value(ft, 1e-6).as_f64().unwrap_or(ft),
+            "spacing of the time column".to_string(),
+        ),
+        (None, None, None) => {
+            return Err(RecordError::invalid(
+                path,
+                "sample rate",
+                "no header line such as `Samplerate;1250000 Hz` and no time column; give it with --set sample_rate_hz=...",
+            ))
+        }
+    };
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(RecordError::invalid(
+            path,
+            "sample rate",
+            format!("{} Hz is not a positive rate", Shortest(fs)),
+        ));
+    }
+    let trig_time = time_col.map(|_| trigger_from_first_time(times.first(), fs));
+    let trig_header = match header_value(TRIGGER_KEYS) {
+        Some((at, (k, v))) => Some((
+            v.trim().parse::<i64>().map_err(|_| {
+                cerr(
+                    pair_lines[at],
+                    format!("2 ({k})"),
+                    "an integer trigger sample".into(),
+                    v.clone(),
+                )
+            })?,
+            format!("header {k:?} = {v:?}"),
+        )),
+        None => None,
+    };
+    let (trigger, trig_source) = match (hints.trigger_sample, trig_header, trig_time) {
+        (Some(t), _, _) => (t, "given by the user".to_string()),
+        (None, Some((th, src)), Some(tt)) => {
+            if (th as f64 - tt).abs() > 1.0 {
+                return Err(RecordError::invalid(
+                    path,
+                    "trigger",
+                    format!("the header puts the trigger at sample {th} ({src}) but the time column puts t = 0 at sample {}", Shortest(tt)),
+                ));
+            }
+            (th, format!("{src}, agreeing with the time column"))
+        }
+        (None, Some((th, src)), None) => (th, src),
+        (None, None, Some(tt)) => (tt.round() as i64, "time column (t = 0)".to_string()),
+        (None, None, None) => {
+            notes.push("no trigger information; time 0 is the first sample".to_string());
+            (0, "none (first sample)".to_string())
+        }
+    };
+
+    // 10. The record.
+    let mut meta = Meta::new();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    meta.set("shot_id", stem);
+    meta.set("kind", "other");
+    meta.set("sample_rate_hz", rate_value(fs, 1e-12));
+    meta.set("trigger_sample", trigger);
+    if let Some(date) = pairs.iter().find_map(|(k, v)| {
+        matches!(
+            norm_key(k).as_str(),
+            "starttime" | "startzeit" | "date" | "datum"
+        )
+        .then(|| parse_date(v))
+        .flatten()
+    }) {
+        meta.set("date", date);
+    }
+    meta.set(
+        "import.source",
+        path.file_name()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default(),
+    );
+    for (k, v) in &pairs {
+        let key: String = k
+            .chars()
+            .map(|c| {
+                if c.is_alphanumeric() || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        meta.set(format!("import.{key}"), MetaValue::from_text(v));
+    }
+    let channels = columns
+        .iter()
+        .zip(samples)
+        .map(|(c, s)| {
+            let mut ch = Channel::new(c.name.clone(), s);
+            ch.unit = c.unit.clone();
+            if !c.label.is_empty() {
+                ch.extra.set("label", c.label.clone());
+            }
+            ch
+        })
+        .collect();
+    let report = ImportReport {
+        delimiter: match delim {
+            '\t' => "tab".into(),
+            ' ' => "space".into(),
+            d => d.to_string(),
+        },
+        decimal_mark: if decimal_comma {
+            ",".into()
+        } else {
+            ".".into()
+        },
+        data_start_line: first_data as u64 + 1,
+        n_rows,
+        sample_rate_hz: fs,
+        sample_rate_source: fs_source,
+        trigger_sample: trigger,
+        trigger_source: trig_source,
+        time_column: time_col.map(|j| {
+            // label from the row that says "Time"/"Zeit" for this column, if any
+            let l = table
+                .iter()
+                .map(|(_, r)| r[j].clone())
+                .find(|c| TIME_LABELS.contains(&norm_key(c).as_str()))
+                .unwrap_or_else(|| "time".into());
+            let u = cell(units_row, j);
+            format!(
+                "column {} ({l}{})",
+                j + 1,
+                if u.is_empty() {
+                    String::new()
+                } else {
+                    format!(", {u}")
+                }
+            )
+        }),
+        columns,
+        header: pairs,
+        notes,
+    };
+    Ok((Record { meta, channels }, report))
+}
+
+/// RFC 3339 from the two unambiguous spellings DAQ programs use: `06.03.2019 14:39:34`
+/// (day.month.year, German) and `7/8/2020 11:23:00 AM` (month/day/year with AM/PM, US).
+/// Anything else is left alone (kept as `import.*` text only).
+fn parse_date(v: &str) -> Option<String> {
+    let mut parts = v.split_whitespace();
+    let date = parts.next()?;
+    let time = parts.next()?;
+    let ampm = parts.next();
+    let (d, m, y) = if date.contains('.') && ampm.is_none() {
+        let p: Vec<&str> = date.split('.').collect();
+        (
+            p.first()?.parse::<u32>().ok()?,
+            p.get(1)?.parse::<u32>().ok()?,
+            p.get(2)?.parse::<u32>().ok()?,
+        )
+    } else if date.contains('/') && ampm.is_some() {
+        let p: Vec<&str> = date.split('/').collect();
+        (
+            p.get(1)?.parse::<u32>().ok()?,
+            p.first()?.parse::<u32>().ok()?,
+            p.get(2)?.parse::<u32>().ok()?,
+        )
+    } else {
+        return None;
+    };
+    let t: Vec<u32> = time
+        .split(':')
+        .map(|s| s.parse().ok())
+        .collect::<Option<_>>()?;
+    let (mut hh, mm, ss) = (*t.first()?, *t.get(1)?, t.get(2).copied().unwrap_or(0));
+    match ampm.map(|s| s.to_ascii_uppercase()) {
+        Some(a) if a == "PM" && hh < 12 => hh += 12,
+        Some(a) if a == "AM" && hh == 12 => hh = 0,
+        Some(a) if a != "AM" && a != "PM" => return None,
+        _ => {}
+    }
+    if !(1..=12).contains(&m) || !(1..=31).contains(&d) || hh > 23 || mm > 59 || ss > 60 || y < 1900
+    {
+        return None;
+    }
+    // RFC 3339 section 4.3: "-00:00" marks a local time whose offset is unknown.
+    Some(format!(
+        "{y:04}-{m:02}-{d:02}T{hh:02}:{mm:02}:{ss:02}-00:00"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates() {
+        assert_eq!(
+            parse_date("06.03.2019 14:39:34").as_deref(),
+            Some("2019-03-06T14:39:34-00:00")
+        );
+        assert_eq!(
+            parse_date("7/8/2020 11:23:00 AM").as_deref(),
+            Some("2020-07-08T11:23:00-00:00")
+        );
+        assert_eq!(
+            parse_date("7/1/2020 1:27:54 PM").as_deref(),
+            Some("2020-07-01T13:27:54-00:00")
+        );
+        assert_eq!(parse_date("7/8/2020 11:23:00"), None);
+    }
+
+    #[test]
+    fn numbers_with_decimal_commas() {
+        assert_eq!(parse_num("-4,48936160e00", true), Some(-4.4893616));
+        assert_eq!(parse_num("1,00000e-02", true), Some(0.01));
+        assert_eq!(parse_num("1,0", false), None);
+        assert_eq!(parse_num("nan", false), None);
+    }
+}

@@ -1,0 +1,410 @@
+//! The HDF5 layout of `RECORDS.md`: root attributes hold the metadata (strings as
+//! variable-length UTF-8, numbers as f64/i64), optional `channel_order`; group `/channels`
+//! holds one 1-D dataset per channel (f32, f64, i16 or i32; integers with `scale` and
+//! `offset`: V = offset + scale * count) with attributes `unit`, `kind`,
+//! `sensitivity_pa_per_v`.
+//!
+//! blastlab also writes a root attribute `meta_order` (comma-separated keys) so the order of
+//! the metadata survives a round trip; files without it are read in attribute-name order.
+//! Files are written without object timestamps, so the same record gives the same bytes.
+
+use super::error::{RecordError, Result};
+use super::model::{Channel, Meta, MetaValue, Record};
+use hdf5::types::{FixedAscii, FixedUnicode, TypeDescriptor, VarLenAscii, VarLenUnicode};
+use std::path::Path;
+
+/// Root attributes that describe the layout itself rather than the shot.
+const LAYOUT_ATTRS: &[&str] = &["channel_order", "meta_order"];
+/// Elements per chunk when writing (256 KiB of f32).
+const CHUNK: usize = 1 << 16;
+/// Deflate level when writing: level 4 packs noisy f32 nearly as well as 9, much faster.
+const DEFLATE_LEVEL: u8 = 4;
+
+/// The HDF5 signature (at offset 0, or 512, 1024, ... after a user block).
+pub const SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
+
+fn h5err(path: &Path, object: impl Into<String>, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Hdf5 {
+        path: path.to_path_buf(),
+        object: object.into(),
+        problem: e.to_string(),
+    }
+}
+
+/// Read one attribute as a metadata value; arrays become comma lists.
+fn read_attr(path: &Path, obj: &str, attr: &hdf5::Attribute) -> Result<MetaValue> {
+    let name = attr.name();
+    let place = || {
+        format!(
+            "{obj} attribute {:?}",
+            name.rsplit('/').next().unwrap_or(&name)
+        )
+    };
+    let td = attr
+        .dtype()
+        .and_then(|d| d.to_descriptor())
+        .map_err(|e| h5err(path, place(), e))?;
+    let scalar = attr.ndim() == 0 || attr.size() == 1;
+    let value = match td {
+        TypeDescriptor::VarLenUnicode if scalar => MetaValue::Text(
+            attr.read_scalar::<VarLenUnicode>()
+                .map_err(|e| h5err(path, place(), e))?
+                .as_str()
+                .to_string(),
+        ),
+        TypeDescriptor::VarLenAscii if scalar => MetaValue::Text(
+            attr.read_scalar::<VarLenAscii>()
+                .map_err(|e| h5err(path, place(), e))?
+                .as_str()
+                .to_string(),
+        ),
+        TypeDescriptor::FixedAscii(_) if scalar => MetaValue::Text(
+            attr.read_scalar::<FixedAscii<4096>>()
+                .map_err(|e| h5err(path, place(), e))?
+                .as_str()
+                .to_string(),
+        ),
+        TypeDescriptor::FixedUnicode(_) if scalar => MetaValue::Text(
+            attr.read_scalar::<FixedUnicode<4096>>()
+                .map_err(|e| h5err(path, place(), e))?
+                .as_str()
+                .to_string(),
+        ),
+        TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) | TypeDescriptor::Boolean
+            if scalar =>
+        {
+            MetaValue::Int(
+                attr.read_raw::<i64>()
+                    .map_err(|e| h5err(path, place(), e))?[0],
+            )
+        }
+        TypeDescriptor::Float(_) if scalar => MetaValue::Float(
+            attr.read_raw::<f64>()
+                .map_err(|e| h5err(path, place(), e))?[0],
+        ),
+        TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) | TypeDescriptor::Float(_) => {
+            let v = attr
+                .read_raw::<f64>()
+                .map_err(|e| h5err(path, place(), e))?;
+            MetaValue::Text(
+                v.iter()
+                    .map(|x| super::text::Shortest(*x).to_string())
+                    .collect::<Vec<_>>()
+                    .join(","),
+            )
+        }
+        other => {
+            return Err(h5err(
+                path,
+                place(),
+                format!("attribute type {other} is not supported; expected a string or a number"),
+            ))
+        }
+    };
+    Ok(value)
+}
+
+fn attr_names(path: &Path, obj: &str, loc: &hdf5::Location) -> Result<Vec<String>> {
+    loc.attr_names().map_err(|e| h5err(path, obj, e))
+}
+
+/// Read an HDF5 shot record.
+pub fn read(path: &Path) -> Result<Record> {
+    let file =
+        hdf5::File::open(path).map_err(|e| h5err(path, "file", format!("cannot open: {e}")))?;
+    let mut meta = Meta::new();
+    let mut channel_order: Option<Vec<String>> = None;
+    let mut meta_order: Option<Vec<String>> = None;
+    for name in attr_names(path, "root", &file)? {
+        let attr = file
+            .attr(&name)
+            .map_err(|e| h5err(path, format!("root attribute {name:?}"), e))?;
+        let value = read_attr(path, "root", &attr)?;
+        let list = || {
+            value
+                .to_string()
+                .split(',')
+                .map(|s| s.trim().to_string())
+                .filter(|s| !s.is_empty())
+                .collect::<Vec<_>>()
+        };
+        match name.as_str() {
+            "channel_order" => channel_order = Some(list()),
+            "meta_order" => meta_order = Some(list()),
+            _ => meta.set(name, value),
+        }
+    }
+    if let Some(order) = &meta_order {
+        meta.reorder(&order.iter().map(String::as_str).collect::<Vec<_>>());
+    }
+    let group = file.group("channels").map_err(|_| {
+        h5err(
+            path,
+            "/channels",
+            "group is missing; expected one dataset per channel in /channels",
+        )
+    })?;
+    let mut names = group
+        .member_names()
+        .map_err(|e| h5err(path, "/channels", e))?;
+    if let Some(order) = channel_order {
+        for n in &order {
+            if !names.contains(n) {
+                return Err(h5err(
+                    path,
+                    "root attribute \"channel_order\"",
+                    format!("names channel {n:?}, which is not a dataset in /channels"),
+                ));
+            }
+        }
+        let rest: Vec<String> = names.into_iter().filter(|n| !order.contains(n)).collect();
+        names = order;
+        names.extend(rest);
+    }
+    let mut channels = Vec::with_capacity(names.len());
+    for name in names {
+        let obj = format!("/channels/{name}");
+        let ds = group.dataset(&name).map_err(|_| {
+            h5err(
+                path,
+                &obj,
+                "is not a dataset; expected a 1-D dataset of samples",
+            )
+        })?;
+        if ds.ndim() != 1 {
+            return Err(h5err(
+                path,
+                &obj,
+                format!(
+                    "dataset has rank {} (shape {:?}); expected a 1-D dataset",
+                    ds.ndim(),
+                    ds.shape()
+                ),
+            ));
+        }
+        let mut ch = Channel::new(name.clone(), Vec::new());
+        let mut scale = None;
+        let mut offset = None;
+        for an in attr_names(path, &obj, &ds)? {
+            let attr = ds
+                .attr(&an)
+                .map_err(|e| h5err(path, format!("{obj} attribute {an:?}"), e))?;
+            let v = read_attr(path, &obj, &attr)?;
+            match an.as_str() {
+                "scale" => scale = v.as_f64(),
+                "offset" => offset = v.as_f64(),
+                _ => ch.set_attr(&an, v, path, &format!("HDF5 {obj} attribute {an:?}"))?,
+            }
+        }
+        let td = ds
+            .dtype()
+            .and_then(|d| d.to_descriptor())
+            .map_err(|e| h5err(path, &obj, e))?;
+        ch.samples = match td {
+            TypeDescriptor::Float(_) => match fast_f32_chunks(path, &ds)? {
+                Some(v) => v,
+                None => ds.read_raw::<f32>().map_err(|e| h5err(path, &obj, e))?,
+            },
+            TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => {
+                let counts = ds.read_raw::<f64>().map_err(|e| h5err(path, &obj, e))?;
+                let (s, o) = (scale.unwrap_or(1.0), offset.unwrap_or(0.0));
+                counts.iter().map(|&c| (o + s * c) as f32).collect()
+            }
+            other => {
+                return Err(h5err(
+                    path,
+                    &obj,
+                    format!("dataset type {other} is not supported; expected f32, f64, i16 or i32"),
+                ))
+            }
+        };
+        channels.push(ch);
+    }
+    Ok(Record { meta, channels })
+}
+
+/// The fast path for datasets as blastlab writes them: native f32, chunked, filters exactly
+/// shuffle then deflate, no chunk skipping a filter. The compressed chunks are read straight
+/// from the file and inflated and unshuffled in parallel (libhdf5 does it on one core,
+/// which makes inflate the bottleneck). Returns `None` for any other dataset, which then
+/// goes through libhdf5's own read; the two paths are compared in the tests.
+fn fast_f32_chunks(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> {
+    use hdf5::filters::Filter;
+    use rayon::prelude::*;
+    let obj = ds.name();
+    if !ds.dtype().is_ok_and(|d| d.is::<f32>()) || !ds.is_chunked() {
+        return Ok(None);
+    }
+    if !matches!(
+        ds.filters().as_slice(),
+        [Filter::Shuffle, Filter::Deflate(_)]
+    ) {
+        return Ok(None);
+    }
+    let Some([chunk_len]) = ds
+        .chunk()
+        .as_deref()
+        .and_then(|c| <[usize; 1]>::try_from(c).ok())
+    else {
+        return Ok(None);
+    };
+    let n = ds.size();
+    let n_chunks = ds.num_chunks().unwrap_or(0);
+    if chunk_len == 0 || n_chunks != n.div_ceil(chunk_len) {
+        return Ok(None); // unallocated chunks (fill values): let libhdf5 handle them
+    }
+    let mut infos = Vec::with_capacity(n_chunks);
+    for i in 0..n_chunks {
+        let Some(info) = ds.chunk_info(i) else {
+            return Ok(None);
+        };
+        if info.filter_mask != 0 {
+            return Ok(None);
+        }
+        infos.push(info);
+    }
+    infos.sort_by_key(|c| c.offset[0]);
+    if infos
+        .iter()
+        .enumerate()
+        .any(|(k, c)| c.offset[0] as usize != k * chunk_len)
+    {
+        return Ok(None);
+    }
+    let file = std::fs::File::open(path).map_err(|source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut out = vec![0f32; n];
+    out.par_chunks_mut(chunk_len)
+        .zip(infos.par_iter())
+        .try_for_each_init(
+            || (Vec::new(), vec![0u8; chunk_len * 4]),
+            |(raw, plain), (dst, info)| -> Result<()> {
+                use std::os::unix::fs::FileExt;
+                let place = || format!("{obj}, chunk at element {}", info.offset[0]);
+                raw.resize(info.size as usize, 0);
+                file.read_exact_at(raw, info.addr)
+                    .map_err(|e| h5err(path, place(), format!("truncated file: {e}")))?;
+                let mut z = flate2::Decompress::new(true);
+                let status = z
+                    .decompress(raw, plain, flate2::FlushDecompress::Finish)
+                    .map_err(|e| h5err(path, place(), format!("corrupt compressed chunk: {e}")))?;
+                if status != flate2::Status::StreamEnd || z.total_out() as usize != plain.len() {
+                    return Err(h5err(
+                        path,
+                        place(),
+                        "compressed chunk does not inflate to its size",
+                    ));
+                }
+                // unshuffle: byte k of element i is at plain[k * chunk_len + i]
+                let (b0, rest) = plain.split_at(chunk_len);
+                let (b1, rest) = rest.split_at(chunk_len);
+                let (b2, b3) = rest.split_at(chunk_len);
+                for (i, d) in dst.iter_mut().enumerate() {
+                    *d = f32::from_le_bytes([b0[i], b1[i], b2[i], b3[i]]);
+                }
+                Ok(())
+            },
+        )?;
+    Ok(Some(out))
+}
+
+/// The samples through libhdf5's own read, bypassing the fast path (for tests).
+pub fn read_channel_plain(path: &Path, name: &str) -> Result<Vec<f32>> {
+    let obj = format!("/channels/{name}");
+    let file = hdf5::File::open(path).map_err(|e| h5err(path, "file", e))?;
+    let ds = file.dataset(&obj).map_err(|e| h5err(path, &obj, e))?;
+    ds.read_raw::<f32>().map_err(|e| h5err(path, &obj, e))
+}
+
+fn write_attr(path: &Path, loc: &hdf5::Location, name: &str, value: &MetaValue) -> Result<()> {
+    let err = |e: hdf5::Error| RecordError::Write {
+        path: path.to_path_buf(),
+        problem: format!("attribute {name:?}: {e}"),
+    };
+    match value {
+        MetaValue::Text(t) => {
+            let v: VarLenUnicode = t.parse().map_err(|e| RecordError::Write {
+                path: path.to_path_buf(),
+                problem: format!("attribute {name:?}: {e}"),
+            })?;
+            loc.new_attr::<VarLenUnicode>()
+                .create(name)
+                .map_err(err)?
+                .write_scalar(&v)
+                .map_err(err)?;
+        }
+        MetaValue::Int(i) => {
+            loc.new_attr::<i64>()
+                .create(name)
+                .map_err(err)?
+                .write_scalar(i)
+                .map_err(err)?;
+        }
+        MetaValue::Float(f) => {
+            loc.new_attr::<f64>()
+                .create(name)
+                .map_err(err)?
+                .write_scalar(f)
+                .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+/// Write `record` as HDF5 at `path` (created or truncated). Callers wanting atomicity write
+/// to a temporary path and rename (see `record::write_record`).
+pub fn write(record: &Record, path: &Path) -> Result<()> {
+    let werr = |e: hdf5::Error| RecordError::Write {
+        path: path.to_path_buf(),
+        problem: e.to_string(),
+    };
+    let file = hdf5::File::with_options()
+        .with_fcpl(|p| p.obj_track_times(false))
+        .create(path)
+        .map_err(werr)?;
+    for (k, v) in record.meta.iter() {
+        if LAYOUT_ATTRS.contains(&k) {
+            return Err(RecordError::Request {
+                path: path.to_path_buf(),
+                problem: format!("metadata key {k:?} is reserved by the HDF5 layout"),
+            });
+        }
+        write_attr(path, &file, k, v)?;
+    }
+    let keys: Vec<&str> = record.meta.iter().map(|(k, _)| k).collect();
+    write_attr(path, &file, "meta_order", &MetaValue::Text(keys.join(",")))?;
+    let names: Vec<&str> = record.channels.iter().map(|c| c.name.as_str()).collect();
+    write_attr(
+        path,
+        &file,
+        "channel_order",
+        &MetaValue::Text(names.join(",")),
+    )?;
+    let group = file
+        .create_group_builder()
+        .obj_track_times(false)
+        .create("channels")
+        .map_err(werr)?;
+    let compress = hdf5::filters::deflate_available();
+    for c in &record.channels {
+        let n = c.samples.len();
+        let mut b = group
+            .new_dataset_builder()
+            .obj_track_times(false)
+            .chunk(CHUNK.min(n.max(1)));
+        if compress {
+            b = b.shuffle().deflate(DEFLATE_LEVEL);
+        }
+        let ds = b
+            .with_data(&c.samples[..])
+            .create(c.name.as_str())
+            .map_err(werr)?;
+        for (a, v) in c.attrs() {
+            write_attr(path, &ds, &a, &v)?;
+        }
+    }
+    file.close().map_err(werr)?;
+    Ok(())
+}

@@ -1,0 +1,214 @@
+//! Shot records: the model, its three on-disk layouts (CSV, HDF5, MCAP) and the import of
+//! other programs' text exports. See `RECORDS.md` in the design folder.
+//!
+//! [`read_record`] recognises the layout from the file's content (HDF5 and MCAP by their
+//! signatures, blastlab CSV by its `#` metadata and comma header, anything else textual as a
+//! foreign export), never from the name alone. [`write_record`] picks the layout from the
+//! extension and writes atomically: to a temporary file beside the target, renamed into place
+//! only once complete, so a failure leaves no partial output.
+
+pub mod csv;
+pub mod error;
+pub mod foreign;
+pub mod hdf5;
+pub mod mcap;
+pub mod model;
+pub mod synthetic;
+pub mod text;
+pub mod timebase;
+
+pub use error::{RecordError, Result};
+pub use foreign::{ImportHints, ImportReport};
+pub use model::{Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record};
+
+use std::io::Read;
+use std::path::Path;
+
+/// The on-disk layouts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    Csv,
+    Hdf5,
+    Mcap,
+    Foreign,
+}
+
+impl Layout {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Layout::Csv => "csv",
+            Layout::Hdf5 => "hdf5",
+            Layout::Mcap => "mcap",
+            Layout::Foreign => "foreign",
+        }
+    }
+
+    /// The layout to write, from the output's extension.
+    pub fn for_output(path: &Path) -> Result<Layout> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "csv" => Ok(Layout::Csv),
+            "h5" | "hdf5" | "he5" => Ok(Layout::Hdf5),
+            "mcap" => Ok(Layout::Mcap),
+            _ => Err(RecordError::UnknownExtension {
+                path: path.to_path_buf(),
+                ext,
+            }),
+        }
+    }
+}
+
+/// A record as read, with the layout it was in and, for foreign exports, what the importer
+/// detected.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    pub record: Record,
+    pub layout: Layout,
+    pub import: Option<ImportReport>,
+}
+
+/// Recognise the layout of `path` from its first bytes.
+pub fn detect_layout(path: &Path) -> Result<Layout> {
+    let mut f = std::fs::File::open(path).map_err(|source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut head = vec![0u8; 1 << 16];
+    let mut got = 0;
+    while got < head.len() {
+        let n = f
+            .read(&mut head[got..])
+            .map_err(|source| RecordError::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        if n == 0 {
+            break;
+        }
+        got += n;
+    }
+    head.truncate(got);
+    if head.starts_with(hdf5::SIGNATURE) {
+        return Ok(Layout::Hdf5);
+    }
+    if head.starts_with(mcap::MAGIC) {
+        return Ok(Layout::Mcap);
+    }
+    // an HDF5 user block puts the signature at 512, 1024, 2048, ...
+    let mut off = 512;
+    while off + 8 <= head.len() {
+        if &head[off..off + 8] == hdf5::SIGNATURE {
+            return Ok(Layout::Hdf5);
+        }
+        off *= 2;
+    }
+    if head.is_empty() {
+        return Err(RecordError::UnknownLayout {
+            path: path.to_path_buf(),
+            found: "an empty file".into(),
+        });
+    }
+    if head.starts_with(b"\x89HDF") || head.starts_with(b"\x89MCAP") {
+        return Err(RecordError::UnknownLayout {
+            path: path.to_path_buf(),
+            found: "a damaged HDF5 or MCAP signature".into(),
+        });
+    }
+    if csv::sniff(&head) {
+        return Ok(Layout::Csv);
+    }
+    if foreign::sniff(&head) {
+        return Ok(Layout::Foreign);
+    }
+    Err(RecordError::UnknownLayout {
+        path: path.to_path_buf(),
+        found: format!("binary data starting {:02x?}", &head[..head.len().min(8)]),
+    })
+}
+
+/// Read and check a record in any layout.
+pub fn read_record(path: &Path) -> Result<Loaded> {
+    read_record_with(path, &ImportHints::default())
+}
+
+/// As [`read_record`], with hints that take precedence over what a foreign export says.
+pub fn read_record_with(path: &Path, hints: &ImportHints) -> Result<Loaded> {
+    let layout = detect_layout(path)?;
+    let (record, import) = match layout {
+        Layout::Csv => (csv::read(path)?, None),
+        Layout::Hdf5 => (hdf5::read(path)?, None),
+        Layout::Mcap => (mcap::read(path)?, None),
+        Layout::Foreign => {
+            let (r, rep) = foreign::read(path, hints)?;
+            (r, Some(rep))
+        }
+    };
+    record.validate(path)?;
+    Ok(Loaded {
+        record,
+        layout,
+        import,
+    })
+}
+
+/// Write `record` to `path` in the layout its extension names, atomically.
+pub fn write_record(record: &Record, path: &Path) -> Result<()> {
+    let layout = Layout::for_output(path)?;
+    record.validate(path)?;
+    let werr = |problem: String| RecordError::Write {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let tmp = tempfile::Builder::new()
+        .prefix(".blastlab-partial-")
+        .suffix(&ext)
+        .tempfile_in(dir)
+        .map_err(|e| {
+            werr(format!(
+                "cannot create a temporary file in {}: {e}",
+                dir.display()
+            ))
+        })?;
+    match layout {
+        Layout::Csv => {
+            csv::write(record, tmp.as_file()).map_err(|e| werr(e.to_string()))?;
+        }
+        Layout::Mcap => {
+            let w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file());
+            mcap::write(record, w, path)?;
+        }
+        Layout::Hdf5 => {
+            hdf5::write(record, tmp.path()).map_err(|e| match e {
+                RecordError::Write { problem, .. } => werr(problem),
+                other => other,
+            })?;
+        }
+        Layout::Foreign => {
+            return Err(RecordError::UnknownExtension {
+                path: path.to_path_buf(),
+                ext,
+            })
+        }
+    }
+    tmp.as_file().sync_all().map_err(|e| werr(e.to_string()))?;
+    #[cfg(unix)]
+    {
+        // tempfile creates 0600; a record is an ordinary file for the lab to share
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
+            .map_err(|e| werr(e.to_string()))?;
+    }
+    tmp.persist(path).map_err(|e| werr(e.error.to_string()))?;
+    Ok(())
+}

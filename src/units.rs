@@ -1,0 +1,380 @@
+//! Quantities with unit suffixes, as typed on the command line: `184mm`, `0.184m`, `1.3MPa`,
+//! `64us`, `3.3kPa.s`, `625kHz`, `293K`, `384kg/m3`, or a plain SI number.
+//!
+//! A unit is a product of factors joined by `.` or `*` (or a space), with `/` dividing by
+//! what follows it; each factor is an SI-prefixed base unit with an optional integer
+//! exponent (`m3`, `m^3`, `s-1`). The parser works out the dimension of the unit (mass,
+//! length, time, temperature) and refuses one that does not fit what the caller asked for,
+//! so `184MPa` given as a length is an error, not 184e6 metres.
+//!
+//! Temperatures: `K` is absolute; `degC`/`°C` (offset 273.15) is accepted only alone, as a
+//! temperature.
+
+use thiserror::Error;
+
+/// Physical dimension as exponents of (mass, length, time, temperature).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dim {
+    pub mass: i8,
+    pub length: i8,
+    pub time: i8,
+    pub temperature: i8,
+}
+
+impl Dim {
+    const fn new(mass: i8, length: i8, time: i8, temperature: i8) -> Self {
+        Dim {
+            mass,
+            length,
+            time,
+            temperature,
+        }
+    }
+    fn mul(self, o: Dim, power: i32) -> Dim {
+        let p = power as i8;
+        Dim::new(
+            self.mass + o.mass * p,
+            self.length + o.length * p,
+            self.time + o.time * p,
+            self.temperature + o.temperature * p,
+        )
+    }
+    /// A short human name of the dimension, for error messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            d if d == DIMENSIONLESS => "a plain number",
+            d if d == LENGTH => "a length (e.g. 184mm, 0.184m)",
+            d if d == TIME => "a time (e.g. 64us, 2ms)",
+            d if d == PRESSURE => "a pressure or stress (e.g. 1.3MPa, 350kPa)",
+            d if d == IMPULSE => "an impulse per area (e.g. 3.3kPa.s)",
+            d if d == FREQUENCY => "a frequency (e.g. 625kHz)",
+            d if d == TEMPERATURE => "a temperature (e.g. 293K)",
+            d if d == DENSITY => "a density (e.g. 384kg/m3)",
+            d if d == VELOCITY => "a velocity (e.g. 52.6m/s)",
+            d if d == MASS_PER_AREA => "a mass per area (e.g. 20kg/m2)",
+            d if d == MASS => "a mass (e.g. 1.46kg)",
+            _ => "a quantity of another dimension",
+        }
+    }
+}
+
+pub const DIMENSIONLESS: Dim = Dim::new(0, 0, 0, 0);
+pub const LENGTH: Dim = Dim::new(0, 1, 0, 0);
+pub const TIME: Dim = Dim::new(0, 0, 1, 0);
+pub const MASS: Dim = Dim::new(1, 0, 0, 0);
+pub const TEMPERATURE: Dim = Dim::new(0, 0, 0, 1);
+pub const PRESSURE: Dim = Dim::new(1, -1, -2, 0);
+pub const IMPULSE: Dim = Dim::new(1, -1, -1, 0);
+pub const FREQUENCY: Dim = Dim::new(0, 0, -1, 0);
+pub const DENSITY: Dim = Dim::new(1, -3, 0, 0);
+pub const VELOCITY: Dim = Dim::new(0, 1, -1, 0);
+pub const MASS_PER_AREA: Dim = Dim::new(1, -2, 0, 0);
+
+/// Why a quantity did not parse.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum UnitError {
+    /// The text does not start with a number.
+    #[error("{text:?}: expected a number with an optional unit suffix, e.g. {example}")]
+    NotANumber { text: String, example: &'static str },
+    /// The number is NaN or infinite.
+    #[error("{text:?}: the number is not finite")]
+    NotFinite { text: String },
+    /// A factor of the unit is not a known unit.
+    #[error("{text:?}: unknown unit {unit:?}; expected {expected}")]
+    UnknownUnit {
+        text: String,
+        unit: String,
+        expected: &'static str,
+    },
+    /// The unit is known but measures something else.
+    #[error("{text:?}: the unit {unit:?} is not {expected}")]
+    WrongDimension {
+        text: String,
+        unit: String,
+        expected: &'static str,
+    },
+}
+
+/// Base units: symbol, scale to SI, dimension. Longest symbols are tried first by the
+/// prefix split, so `Pa` is never read as peta-annum and `min` never as milli-inch.
+const BASE_UNITS: &[(&str, f64, Dim)] = &[
+    ("m", 1.0, LENGTH),
+    ("s", 1.0, TIME),
+    ("g", 1e-3, MASS),
+    ("K", 1.0, TEMPERATURE),
+    ("Pa", 1.0, PRESSURE),
+    ("bar", 1e5, PRESSURE),
+    ("psi", 6_894.757_293_168_361, PRESSURE),
+    ("atm", 101_325.0, PRESSURE),
+    ("Hz", 1.0, FREQUENCY),
+    ("N", 1.0, Dim::new(1, 1, -2, 0)),
+    ("J", 1.0, Dim::new(1, 2, -2, 0)),
+    ("W", 1.0, Dim::new(1, 2, -3, 0)),
+    ("min", 60.0, TIME),
+    ("h", 3600.0, TIME),
+    ("in", 0.0254, LENGTH),
+    ("ft", 0.3048, LENGTH),
+    ("t", 1000.0, MASS),
+];
+
+/// Units that take no prefix (a prefixed `min`, `in`, `ft`, `h`, `t`, `psi`, `atm` would be
+/// misread far more often than meant).
+const UNPREFIXED: &[&str] = &["min", "h", "in", "ft", "t", "psi", "atm"];
+
+const PREFIXES: &[(&str, f64)] = &[
+    ("G", 1e9),
+    ("M", 1e6),
+    ("k", 1e3),
+    ("h", 1e2),
+    ("c", 1e-2),
+    ("m", 1e-3),
+    ("u", 1e-6),
+    ("µ", 1e-6),
+    ("μ", 1e-6),
+    ("n", 1e-9),
+    ("p", 1e-12),
+];
+
+fn example_for(dim: Dim) -> &'static str {
+    match dim {
+        d if d == LENGTH => "184mm",
+        d if d == TIME => "64us",
+        d if d == PRESSURE => "1.3MPa",
+        d if d == IMPULSE => "3.3kPa.s",
+        d if d == FREQUENCY => "625kHz",
+        d if d == TEMPERATURE => "293K",
+        d if d == DENSITY => "384kg/m3",
+        d if d == VELOCITY => "52.6m/s",
+        d if d == MASS_PER_AREA => "20kg/m2",
+        _ => "1.5",
+    }
+}
+
+/// One factor (`kPa`, `m3`, `s^-1`) -> (scale, dimension), or None if unknown.
+fn parse_factor(factor: &str) -> Option<(f64, Dim)> {
+    let (sym, power) = split_power(factor)?;
+    let (scale, dim) = parse_symbol(sym)?;
+    Some((scale.powi(power), DIMENSIONLESS.mul(dim, power)))
+}
+
+fn split_power(factor: &str) -> Option<(&str, i32)> {
+    let body = factor.trim_end_matches(|c: char| c.is_ascii_digit() || c == '-' || c == '^');
+    let tail = &factor[body.len()..];
+    if body.is_empty() {
+        return None;
+    }
+    let tail = tail.strip_prefix('^').unwrap_or(tail);
+    let power = if tail.is_empty() {
+        1
+    } else {
+        tail.parse::<i32>().ok()?
+    };
+    if power == 0 || power.abs() > 4 {
+        return None;
+    }
+    Some((body, power))
+}
+
+fn parse_symbol(sym: &str) -> Option<(f64, Dim)> {
+    if let Some(&(_, s, d)) = BASE_UNITS.iter().find(|(b, _, _)| *b == sym) {
+        return Some((s, d));
+    }
+    for (p, ps) in PREFIXES {
+        if let Some(rest) = sym.strip_prefix(p) {
+            if UNPREFIXED.contains(&rest) {
+                continue;
+            }
+            if let Some(&(_, s, d)) = BASE_UNITS.iter().find(|(b, _, _)| *b == rest) {
+                return Some((ps * s, d));
+            }
+        }
+    }
+    None
+}
+
+/// Split `text` into the leading number and the unit text after it.
+fn split_number(text: &str) -> (&str, &str) {
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    if i < bytes.len() && (bytes[i] == b'+' || bytes[i] == b'-') {
+        i += 1;
+    }
+    while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
+        i += 1;
+    }
+    // exponent: only when followed by a digit (so `1e` stays a number 1 with unit `e`)
+    if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
+        let mut j = i + 1;
+        if j < bytes.len() && (bytes[j] == b'+' || bytes[j] == b'-') {
+            j += 1;
+        }
+        if j < bytes.len() && bytes[j].is_ascii_digit() {
+            while j < bytes.len() && bytes[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    (&text[..i], &text[i..])
+}
+
+/// Parse the unit part alone: returns (scale to SI, dimension, offset for temperatures).
+fn parse_unit(unit: &str) -> Option<(f64, Dim, f64)> {
+    match unit {
+        "" => return Some((1.0, DIMENSIONLESS, 0.0)),
+        "degC" | "°C" | "C" => return Some((1.0, TEMPERATURE, 273.15)),
+        "%" => return Some((0.01, DIMENSIONLESS, 0.0)),
+        _ => {}
+    }
+    let mut scale = 1.0;
+    let mut dim = DIMENSIONLESS;
+    // "a/b.c" means a / (b c): everything after the first '/' divides.
+    let (num, den) = match unit.split_once('/') {
+        Some((n, d)) => (n, Some(d)),
+        None => (unit, None),
+    };
+    let factors = |s: &'_ str| -> Vec<String> {
+        s.split(['.', '*', ' ', '·'])
+            .filter(|f| !f.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let nf = factors(num);
+    if nf.is_empty() && num != "1" && !num.is_empty() {
+        return None;
+    }
+    for f in nf {
+        if f == "1" {
+            continue;
+        }
+        let (s, d) = parse_factor(&f)?;
+        scale *= s;
+        dim = dim.mul(d, 1);
+    }
+    if let Some(den) = den {
+        let df = factors(den);
+        if df.is_empty() || den.contains('/') {
+            return None;
+        }
+        for f in df {
+            let (s, d) = parse_factor(&f)?;
+            scale /= s;
+            dim = dim.mul(d, -1);
+        }
+    }
+    Some((scale, dim, 0.0))
+}
+
+/// Parse `text` as a quantity of dimension `expected`, returning its SI value.
+///
+/// ```
+/// use blastlab::units::{parse_quantity, LENGTH, PRESSURE, IMPULSE, DENSITY};
+/// assert!((parse_quantity("184mm", LENGTH).unwrap() - 0.184).abs() < 1e-15);
+/// assert_eq!(parse_quantity("1.3MPa", PRESSURE).unwrap(), 1.3e6);
+/// assert!((parse_quantity("3.3kPa.s", IMPULSE).unwrap() - 3300.0).abs() < 1e-9);
+/// assert_eq!(parse_quantity("384kg/m3", DENSITY).unwrap(), 384.0);
+/// assert!(parse_quantity("184MPa", LENGTH).is_err());
+/// ```
+pub fn parse_quantity(text: &str, expected: Dim) -> Result<f64, UnitError> {
+    let t = text.trim();
+    let (num, unit) = split_number(t);
+    let example = example_for(expected);
+    let value: f64 = num.parse().map_err(|_| UnitError::NotANumber {
+        text: text.to_string(),
+        example,
+    })?;
+    if !value.is_finite() {
+        return Err(UnitError::NotFinite {
+            text: text.to_string(),
+        });
+    }
+    let unit = unit.trim();
+    let Some((scale, dim, offset)) = parse_unit(unit) else {
+        return Err(UnitError::UnknownUnit {
+            text: text.to_string(),
+            unit: unit.to_string(),
+            expected: expected.describe(),
+        });
+    };
+    // A plain number is taken as SI in whatever dimension was asked for.
+    if unit.is_empty() {
+        return Ok(value);
+    }
+    if dim != expected {
+        return Err(UnitError::WrongDimension {
+            text: text.to_string(),
+            unit: unit.to_string(),
+            expected: expected.describe(),
+        });
+    }
+    let si = value * scale + offset;
+    if !si.is_finite() {
+        return Err(UnitError::NotFinite {
+            text: text.to_string(),
+        });
+    }
+    Ok(si)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn issue_examples() {
+        assert_relative_eq!(parse_quantity("184mm", LENGTH).unwrap(), 0.184);
+        assert_relative_eq!(parse_quantity("0.184m", LENGTH).unwrap(), 0.184);
+        assert_relative_eq!(parse_quantity("1.3MPa", PRESSURE).unwrap(), 1.3e6);
+        assert_relative_eq!(parse_quantity("64us", TIME).unwrap(), 64e-6);
+        assert_relative_eq!(parse_quantity("3.3kPa.s", IMPULSE).unwrap(), 3300.0);
+        assert_relative_eq!(parse_quantity("625kHz", FREQUENCY).unwrap(), 625e3);
+        assert_relative_eq!(parse_quantity("293K", TEMPERATURE).unwrap(), 293.0);
+        assert_relative_eq!(parse_quantity("384kg/m3", DENSITY).unwrap(), 384.0);
+        assert_relative_eq!(parse_quantity("0.25", LENGTH).unwrap(), 0.25);
+        assert_relative_eq!(parse_quantity("-2.5e-3", PRESSURE).unwrap(), -2.5e-3);
+    }
+
+    #[test]
+    fn other_spellings() {
+        assert_relative_eq!(parse_quantity("64 µs", TIME).unwrap(), 64e-6);
+        assert_relative_eq!(parse_quantity("3.3 kPa*s", IMPULSE).unwrap(), 3300.0);
+        assert_relative_eq!(parse_quantity("3.3kPa.ms", IMPULSE).unwrap(), 3.3);
+        assert_relative_eq!(parse_quantity("0.384g/cm3", DENSITY).unwrap(), 384.0);
+        assert_relative_eq!(parse_quantity("2bar", PRESSURE).unwrap(), 2e5);
+        assert_relative_eq!(parse_quantity("1250000 Hz", FREQUENCY).unwrap(), 1.25e6);
+        assert_relative_eq!(parse_quantity("20degC", TEMPERATURE).unwrap(), 293.15);
+        assert_relative_eq!(parse_quantity("52.6m/s", VELOCITY).unwrap(), 52.6);
+        assert_relative_eq!(parse_quantity("20kg/m2", MASS_PER_AREA).unwrap(), 20.0);
+        assert_relative_eq!(parse_quantity("1e3m", LENGTH).unwrap(), 1000.0);
+        assert_relative_eq!(parse_quantity("2min", TIME).unwrap(), 120.0);
+        assert_relative_eq!(parse_quantity("5kg.m^-3", DENSITY).unwrap(), 5.0);
+    }
+
+    #[test]
+    fn refusals() {
+        assert!(matches!(
+            parse_quantity("184MPa", LENGTH),
+            Err(UnitError::WrongDimension { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("12 furlongs", LENGTH),
+            Err(UnitError::UnknownUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("mm", LENGTH),
+            Err(UnitError::NotANumber { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("inf", LENGTH),
+            Err(UnitError::NotANumber { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("1e400", LENGTH),
+            Err(UnitError::NotFinite { .. })
+        ));
+        assert!(parse_quantity("3kPa/s/m", IMPULSE).is_err());
+        let msg = parse_quantity("3zz", PRESSURE).unwrap_err().to_string();
+        assert!(msg.contains("\"zz\"") && msg.contains("pressure"), "{msg}");
+    }
+}
