@@ -7,7 +7,7 @@
 
 use super::error::{RecordError, Result};
 use super::model::{Channel, Meta, MetaValue, Record};
-use super::text::{Shortest, ShortestF32};
+use super::text::{Brief, Shortest, ShortestF32};
 use super::timebase::{rate_value, trigger_from_first_time, TimeColumn};
 use std::fs::File;
 use std::io::{BufRead, BufReader, Write};
@@ -217,10 +217,14 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
             if rec.len() == 1 && rec[0].is_empty() {
                 continue;
             }
+            let column = match header.get(rec.len()) {
+                Some(name) => format!("{} ({name})", rec.len() + 1),
+                None => format!("{}", ncols + 1),
+            };
             return Err(csv_err(
                 path,
                 line,
-                "-",
+                column,
                 format!("{ncols} fields as in the header"),
                 format!("{} fields", rec.len()),
             ));
@@ -256,9 +260,9 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
                     "1 (t_s)",
                     format!(
                         "times increasing by one sample interval ({} s)",
-                        Shortest(b.expected_s)
+                        Brief(b.expected_s)
                     ),
-                    format!("{} s after the previous row", Shortest(b.found_s)),
+                    format!("{} s after the previous row", Brief(b.found_s)),
                 )
             })?;
         }

@@ -18,7 +18,7 @@
 
 use super::error::{RecordError, Result};
 use super::model::{Channel, Meta, MetaValue, Record};
-use super::text::Shortest;
+use super::text::{Brief, Shortest};
 use super::timebase::{rate_value, trigger_from_first_time, TimeColumn};
 use crate::units::{parse_quantity, FREQUENCY, TIME};
 use std::fs::File;
@@ -117,8 +117,10 @@ fn split_line(line: &str, delim: char) -> Vec<&str> {
     f
 }
 
-fn parse_num(s: &str, decimal_comma: bool) -> Option<f64> {
-    let v: f64 = if decimal_comma {
+/// Parse a number written with a decimal point or, with `decimal_comma`, a decimal comma,
+/// straight into `T` (f32 samples are rounded once, from the decimal text).
+fn parse_num<T: std::str::FromStr + Into<f64> + Copy>(s: &str, decimal_comma: bool) -> Option<T> {
+    let v: T = if decimal_comma {
         let mut b = [0u8; 64];
         if s.len() > 64 {
             return None;
@@ -130,11 +132,20 @@ fn parse_num(s: &str, decimal_comma: bool) -> Option<f64> {
     } else {
         s.parse().ok()?
     };
-    v.is_finite().then_some(v)
+    v.into().is_finite().then_some(v)
+}
+
+/// Is this label a time axis? (`Time`, `Zeit`, `t`, `t_s`, `Time (s)`, ...)
+fn is_time_label(label: &str) -> bool {
+    let k = norm_key(label);
+    TIME_LABELS.contains(&k.as_str()) || k.starts_with("time") || k.starts_with("zeit")
 }
 
 fn is_numeric_row(fields: &[&str], decimal_comma: bool) -> bool {
-    !fields.is_empty() && fields.iter().all(|f| parse_num(f, decimal_comma).is_some())
+    !fields.is_empty()
+        && fields
+            .iter()
+            .all(|f| parse_num::<f64>(f, decimal_comma).is_some())
 }
 
 /// Does this look like text (no NUL bytes, mostly printable)?
@@ -259,37 +270,46 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
                 probe[0].chars().take(80).collect(),
             )
         })?;
-    // 3. Decimal mark.
-    let rows_ok = |dc: bool| {
+    // 3. Decimal mark: the one under which more of the last lines are rows of numbers.
+    let count_ok = |dc: bool| {
         probe
             .iter()
-            .all(|l| is_numeric_row(&split_line(l, delim), dc))
+            .filter(|l| is_numeric_row(&split_line(l, delim), dc))
+            .count()
     };
-    let decimal_comma = if rows_ok(false) {
-        false
-    } else if delim != ',' && rows_ok(true) {
-        true
-    } else {
-        let bad = probe
-            .iter()
-            .find(|l| !is_numeric_row(&split_line(l, delim), delim != ','))
-            .copied();
+    let (with_point, with_comma) = (
+        count_ok(false),
+        if delim != ',' { count_ok(true) } else { 0 },
+    );
+    let decimal_comma = with_comma > with_point;
+    if with_point.max(with_comma) * 2 < probe.len() {
         let line = head
             .iter()
-            .position(|l| Some(l) == bad)
+            .position(|l| l == probe[0])
             .map_or(1, |i| i as u64 + 1);
         return Err(cerr(
             line,
             "-".into(),
             "data rows of numbers (decimal point or comma)".into(),
-            bad.map(|s| s.chars().take(80).collect())
-                .unwrap_or_default(),
+            probe[0].chars().take(80).collect(),
         ));
+    }
+    let ncols = split_line(probe[probe.len() - 1], delim).len();
+    // 4. Where the data start: after the last line of the head that is not a data row. A
+    // data row has the data's field count and at least half its cells numbers, so a damaged
+    // cell in the first rows is reported as a cell (step 8), not taken for header text.
+    let is_data_row = |l: &str| {
+        let f = split_line(l, delim);
+        f.len() == ncols
+            && 2 * f
+                .iter()
+                .filter(|c| parse_num::<f64>(c, decimal_comma).is_some())
+                .count()
+                >= f.len()
     };
-    // 4. Where the data start: after the last non-numeric line of the head.
-    let last_text = head.iter().rposition(|l| {
-        !l.trim().is_empty() && !is_numeric_row(&split_line(l, delim), decimal_comma)
-    });
+    let last_text = head
+        .iter()
+        .rposition(|l| !l.trim().is_empty() && !is_data_row(l));
     let data_start = last_text.map_or(0, |i| i + 1);
     let first_data = head[data_start..]
         .iter()
@@ -303,7 +323,6 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             "end of file".into(),
         ));
     };
-    let ncols = split_line(&head[first_data], delim).len();
 
     // 5. The header block: key/value lines and table rows with a cell per column.
     let mut pairs: Vec<(String, String)> = Vec::new();
@@ -343,10 +362,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
     let time_col = (0..ncols).find(|&j| {
         let unit = cell(units_row, j);
         let is_time_unit = !unit.is_empty() && parse_quantity(&format!("1{unit}"), TIME).is_ok();
-        is_time_unit
-            || table
-                .iter()
-                .any(|(_, r)| TIME_LABELS.contains(&norm_key(&r[j]).as_str()))
+        is_time_unit || table.iter().any(|(_, r)| is_time_label(&r[j]))
     });
     let time_scale = time_col.map(|j| {
         let unit = cell(units_row, j);
@@ -431,7 +447,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             ));
         }
         if let (Some(tc), Some(ts)) = (time_col, time_scale) {
-            let t = parse_num(f[tc], decimal_comma).ok_or_else(|| {
+            let t = parse_num::<f64>(f[tc], decimal_comma).ok_or_else(|| {
                 cerr(
                     line_no,
                     format!("{} (time)", tc + 1),
@@ -445,22 +461,28 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
                     format!("{} (time)", tc + 1),
                     format!(
                         "times increasing by one sample interval ({} s)",
-                        Shortest(b.expected_s)
+                        Brief(b.expected_s)
                     ),
-                    format!("{} s after the previous row", Shortest(b.found_s)),
+                    format!("{} s after the previous row", Brief(b.found_s)),
                 )
             })?;
         }
         for (k, c) in columns.iter().enumerate() {
-            let v = parse_num(f[c.column - 1], decimal_comma).ok_or_else(|| {
+            let text = f[c.column - 1];
+            let v = if c.scale == 1.0 {
+                parse_num::<f32>(text, decimal_comma)
+            } else {
+                parse_num::<f64>(text, decimal_comma).map(|v| (v * c.scale) as f32)
+            };
+            let v = v.filter(|v| v.is_finite()).ok_or_else(|| {
                 cerr(
                     line_no,
                     format!("{} ({})", c.column, c.name),
                     "a finite number".into(),
-                    f[c.column - 1].to_string(),
+                    text.to_string(),
                 )
             })?;
-            samples[k].push((v * c.scale) as f32);
+            samples[k].push(v);
         }
         Ok(())
     };
@@ -652,7 +674,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             let l = table
                 .iter()
                 .map(|(_, r)| r[j].clone())
-                .find(|c| TIME_LABELS.contains(&norm_key(c).as_str()))
+                .find(|c| is_time_label(c))
                 .unwrap_or_else(|| "time".into());
             let u = cell(units_row, j);
             format!(
@@ -741,9 +763,9 @@ mod tests {
 
     #[test]
     fn numbers_with_decimal_commas() {
-        assert_eq!(parse_num("-4,48936160e00", true), Some(-4.4893616));
-        assert_eq!(parse_num("1,00000e-02", true), Some(0.01));
-        assert_eq!(parse_num("1,0", false), None);
-        assert_eq!(parse_num("nan", false), None);
+        assert_eq!(parse_num::<f64>("-4,48936160e00", true), Some(-4.4893616));
+        assert_eq!(parse_num::<f32>("1,00000e-02", true), Some(0.01f32));
+        assert_eq!(parse_num::<f64>("1,0", false), None);
+        assert_eq!(parse_num::<f32>("nan", false), None);
     }
 }

@@ -18,7 +18,7 @@ use super::model::{Channel, Meta, MetaValue, Record};
 use super::text::Shortest;
 use super::timebase::{rate_value, trigger_from_first_time};
 use mcap::records::{MessageHeader, Metadata, Record as McapRecord};
-use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader};
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use std::collections::{BTreeMap, HashMap};
 use std::io::{Read, Seek, Write};
 use std::path::Path;
@@ -32,6 +32,8 @@ const TOPIC_PREFIX: &str = "/daq/";
 const SAMPLES_PER_MESSAGE: usize = 4096;
 /// Header of a SampleChunk message: t0_s, dt_s, count.
 const MSG_HEADER: usize = 8 + 8 + 4;
+/// Largest record (outside chunks) the reader accepts: 256 MiB.
+const RECORD_LENGTH_LIMIT: usize = 256 << 20;
 
 fn merr(path: &Path, place: impl Into<String>, problem: impl Into<String>) -> RecordError {
     RecordError::Mcap {
@@ -58,7 +60,15 @@ pub fn read(path: &Path) -> Result<Record> {
 }
 
 fn read_from<R: Read>(path: &Path, input: &mut R) -> Result<Record> {
-    let mut reader = LinearReader::new();
+    // CRCs checked so corruption is reported, not read as samples; a record-length cap so a
+    // damaged length field cannot ask for an absurd allocation.
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_validate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_validate_summary_section_crc(true)
+            .with_record_length_limit(RECORD_LENGTH_LIMIT),
+    );
     let mut schemas: HashMap<u16, (String, String)> = HashMap::new();
     let mut chans: Vec<ChanState> = Vec::new();
     let mut by_id: HashMap<u16, Option<usize>> = HashMap::new();
@@ -69,7 +79,7 @@ fn read_from<R: Read>(path: &Path, input: &mut R) -> Result<Record> {
         let event = event.map_err(|e| {
             merr(
                 path,
-                format!("near byte {offset}"),
+                format!("within the first {offset} bytes"),
                 format!("corrupt or truncated file: {e}"),
             )
         })?;
@@ -88,7 +98,7 @@ fn read_from<R: Read>(path: &Path, input: &mut R) -> Result<Record> {
                 let rec = mcap::parse_record(opcode, data).map_err(|e| {
                     merr(
                         path,
-                        format!("record near byte {offset}"),
+                        format!("record within the first {offset} bytes"),
                         format!("cannot parse: {e}"),
                     )
                 })?;
@@ -152,7 +162,7 @@ fn read_from<R: Read>(path: &Path, input: &mut R) -> Result<Record> {
                             None => {
                                 return Err(merr(
                                     path,
-                                    format!("message near byte {offset}"),
+                                    format!("message within the first {offset} bytes"),
                                     format!(
                                         "refers to channel id {} before its channel record",
                                         header.channel_id

@@ -111,7 +111,10 @@ pub fn detect_layout(path: &Path) -> Result<Layout> {
             found: "an empty file".into(),
         });
     }
-    if head.starts_with(b"\x89HDF") || head.starts_with(b"\x89MCAP") {
+    let near = |sig: &[u8]| {
+        head.len() >= sig.len() && head.iter().zip(sig).filter(|(a, b)| a != b).count() <= 2
+    };
+    if near(hdf5::SIGNATURE) || near(mcap::MAGIC) {
         return Err(RecordError::UnknownLayout {
             path: path.to_path_buf(),
             found: "a damaged HDF5 or MCAP signature".into(),

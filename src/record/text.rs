@@ -33,6 +33,21 @@ impl fmt::Display for ShortestF32 {
     }
 }
 
+/// Displays an f64 to about 7 significant digits, for messages (`8e-7`, not
+/// `8.000000000000194e-7`).
+pub struct Brief(pub f64);
+
+impl fmt::Display for Brief {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x.abs() < f32::MAX as f64 {
+            write!(f, "{}", ShortestF32(x as f32))
+        } else {
+            write!(f, "{x}")
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -61,5 +76,7 @@ mod tests {
         assert_eq!(Shortest(1.6e-6).to_string(), "1.6e-6");
         assert_eq!(ShortestF32(0.0012).to_string(), "0.0012");
         assert_eq!(ShortestF32(-3.0e-7).to_string(), "-3e-7");
+        assert_eq!(Brief(8.000000000000194e-7).to_string(), "8e-7");
+        assert_eq!(Brief(1.5999999999996052e-6).to_string(), "1.6e-6");
     }
 }

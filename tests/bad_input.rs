@@ -1,0 +1,401 @@
+//! Bad input of every kind: an error that names the file, the place and the problem; exit
+//! code 2; no output written (not even a partial one); the input untouched.
+
+mod common;
+use blastlab::record::{synthetic::lab_like_record, write_record};
+use common::*;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+struct Case {
+    dir: tempfile::TempDir,
+    bad: PathBuf,
+}
+
+fn case(name: &str, bytes: &[u8]) -> Case {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join(name);
+    std::fs::write(&bad, bytes).unwrap();
+    Case { dir, bad }
+}
+
+/// `info` and `convert` both refuse the file with exit 2, naming it and each of `needles`;
+/// `convert` leaves nothing behind and the input unchanged.
+fn refused(c: &Case, needles: &[&str]) -> String {
+    let before = std::fs::read(&c.bad).unwrap();
+    let bad = c.bad.to_str().unwrap();
+    let (code, out, err) = blastlab(&["info", bad]);
+    assert_eq!(code, 2, "info exit code; stdout {out}; stderr {err}");
+    assert!(err.contains(bad), "error does not name the file: {err}");
+    for n in needles {
+        assert!(err.contains(n), "error lacks {n:?}: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    for ext in ["csv", "h5", "mcap"] {
+        let out_path = c.dir.path().join(format!("out.{ext}"));
+        let listing_before = listing(c.dir.path());
+        let (code, _, err) = blastlab(&["convert", bad, out_path.to_str().unwrap()]);
+        assert_eq!(code, 2, "convert to {ext}: {err}");
+        assert_eq!(
+            listing(c.dir.path()),
+            listing_before,
+            "convert to {ext} left files behind"
+        );
+    }
+    assert_eq!(
+        std::fs::read(&c.bad).unwrap(),
+        before,
+        "the input was modified"
+    );
+    err
+}
+
+fn good_bytes(ext: &str, n: usize) -> Vec<u8> {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join(format!("g.{ext}"));
+    write_record(&lab_like_record("G1", n, 5), &p).unwrap();
+    std::fs::read(p).unwrap()
+}
+
+const CSV: &str = "# shot_id: B1\n# kind: direct\n# sample_rate_hz: 625000\nt_s,P1,SG1\n0,0.1,0.2\n0.0000016,0.3,0.4\n0.0000032,0.5,0.6\n";
+
+#[test]
+fn non_numeric_csv_cell_names_row_and_column() {
+    let c = case("cell.csv", CSV.replace("0.3,0.4", "0.3,zero").as_bytes());
+    refused(&c, &["line 6", "column 3 (SG1)", "\"zero\""]);
+}
+
+#[test]
+fn nan_and_infinite_csv_samples() {
+    let c = case("nan.csv", CSV.replace("0.3,0.4", "NaN,0.4").as_bytes());
+    refused(&c, &["line 6", "column 2 (P1)", "finite"]);
+    let c = case("inf.csv", CSV.replace("0.5,0.6", "0.5,-inf").as_bytes());
+    refused(&c, &["line 7", "column 3 (SG1)"]);
+    let c = case("big.csv", CSV.replace("0.5,0.6", "0.5,1e60").as_bytes());
+    refused(&c, &["line 7", "column 3 (SG1)"]);
+}
+
+#[test]
+fn truncated_csv() {
+    let text = good_bytes("csv", 500);
+    let cut = text.len() - 20;
+    let cut = cut
+        - text[..cut]
+            .iter()
+            .rev()
+            .position(|&b| b == b',')
+            .unwrap_or(0);
+    let c = case("trunc.csv", &text[..cut]);
+    refused(&c, &["line 522", "column 7 (SG4)", "7 fields"]);
+}
+
+#[test]
+fn missing_required_metadata() {
+    let c = case("nokind.csv", CSV.replace("# kind: direct\n", "").as_bytes());
+    refused(&c, &["\"kind\"", "missing"]);
+    let c = case("noid.csv", CSV.replace("# shot_id: B1\n", "").as_bytes());
+    refused(&c, &["\"shot_id\""]);
+    let c = case(
+        "norate.csv",
+        CSV.replace("# sample_rate_hz: 625000\n", "")
+            .replace("t_s,", "")
+            .replace("0,0.1", "0.1")
+            .replace("0.0000016,", "")
+            .replace("0.0000032,", "")
+            .as_bytes(),
+    );
+    refused(&c, &["sample_rate_hz"]);
+    let c = case(
+        "badkind.csv",
+        CSV.replace("kind: direct", "kind: explosive").as_bytes(),
+    );
+    refused(&c, &["\"explosive\""]);
+}
+
+#[test]
+fn duplicate_channel_names() {
+    let c = case(
+        "dup.csv",
+        CSV.replace("t_s,P1,SG1", "t_s,SG1,SG1").as_bytes(),
+    );
+    refused(&c, &["line 4", "unique"]);
+}
+
+#[test]
+fn ragged_csv_rows_and_time_gaps() {
+    let c = case("ragged.csv", CSV.replace("0.3,0.4", "0.3").as_bytes());
+    refused(&c, &["line 6", "3 fields"]);
+    let c = case(
+        "gap.csv",
+        CSV.replace("0.0000032,", "0.0000048,").as_bytes(),
+    );
+    refused(&c, &["line 7", "t_s"]);
+}
+
+#[test]
+fn wrong_magic_and_unknown_binary() {
+    let mut h5 = good_bytes("h5", 300);
+    h5[5] ^= 0x55;
+    let c = case("magic.h5", &h5);
+    refused(&c, &["damaged", "signature"]);
+    let mut mc = good_bytes("mcap", 300);
+    mc[3] = b'X';
+    let c = case("magic.mcap", &mc);
+    refused(&c, &["damaged"]);
+    let c = case("blob.bin", &[0u8, 1, 2, 3, 0, 0, 0, 9, 200, 100]);
+    refused(&c, &["not a shot record", "binary"]);
+    let c = case("empty.csv", b"");
+    refused(&c, &["empty"]);
+}
+
+#[test]
+fn truncated_and_corrupt_hdf5() {
+    let h5 = good_bytes("h5", 200_000);
+    let c = case("trunc.h5", &h5[..h5.len() / 2]);
+    refused(&c, &["HDF5"]);
+    // damage inside a compressed chunk (the data sit in the middle of the file)
+    let mut bad = h5.clone();
+    let mid = bad.len() / 2;
+    for b in &mut bad[mid..mid + 64] {
+        *b ^= 0xA5;
+    }
+    let c = case("corrupt.h5", &bad);
+    refused(&c, &["HDF5", "/channels/"]);
+}
+
+#[test]
+fn truncated_and_corrupt_mcap() {
+    let mc = good_bytes("mcap", 200_000);
+    let c = case("trunc.mcap", &mc[..mc.len() * 2 / 3]);
+    refused(&c, &["MCAP", "bytes", "truncated"]);
+    let mut bad = mc.clone();
+    let mid = bad.len() / 2;
+    for b in &mut bad[mid..mid + 16] {
+        *b ^= 0x5A;
+    }
+    let c = case("corrupt.mcap", &bad);
+    refused(&c, &["MCAP"]);
+}
+
+fn h5_with(path: &Path, build: impl FnOnce(&hdf5::Group)) {
+    let f = hdf5::File::create(path).unwrap();
+    for (k, v) in [("shot_id", "H1"), ("kind", "direct")] {
+        let s: hdf5::types::VarLenUnicode = v.parse().unwrap();
+        f.new_attr::<hdf5::types::VarLenUnicode>()
+            .create(k)
+            .unwrap()
+            .write_scalar(&s)
+            .unwrap();
+    }
+    f.new_attr::<i64>()
+        .create("sample_rate_hz")
+        .unwrap()
+        .write_scalar(&625000i64)
+        .unwrap();
+    let g = f.create_group("channels").unwrap();
+    build(&g);
+}
+
+#[test]
+fn hdf5_rank2_unequal_lengths_and_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("rank2.h5");
+    h5_with(&p, |g| {
+        let a = ndarray::Array2::<f32>::zeros((4, 3));
+        g.new_dataset_builder().with_data(&a).create("SG1").unwrap();
+    });
+    let c = Case { dir, bad: p };
+    refused(&c, &["/channels/SG1", "rank 2", "1-D"]);
+
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("unequal.h5");
+    h5_with(&p, |g| {
+        g.new_dataset_builder()
+            .with_data(&[1.0f32, 2.0, 3.0][..])
+            .create("P1")
+            .unwrap();
+        g.new_dataset_builder()
+            .with_data(&[1.0f32, 2.0][..])
+            .create("SG1")
+            .unwrap();
+    });
+    let c = Case { dir, bad: p };
+    refused(&c, &["\"SG1\"", "same length"]);
+
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("nan.h5");
+    h5_with(&p, |g| {
+        g.new_dataset_builder()
+            .with_data(&[1.0f32, 2.0, f32::NAN][..])
+            .create("P1")
+            .unwrap();
+    });
+    let c = Case { dir, bad: p };
+    refused(&c, &["\"P1\", sample 2", "NaN"]);
+
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("nochannels.h5");
+    {
+        let f = hdf5::File::create(&p).unwrap();
+        f.new_attr::<i64>()
+            .create("sample_rate_hz")
+            .unwrap()
+            .write_scalar(&1i64)
+            .unwrap();
+    }
+    let c = Case { dir, bad: p };
+    refused(&c, &["/channels", "missing"]);
+}
+
+/// An MCAP file written with the mcap crate, with `samples` per message and a `count` field
+/// that may lie.
+fn mcap_with(path: &Path, count: u32, samples: usize, topic_dup: bool) {
+    let f = std::fs::File::create(path).unwrap();
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(f)).unwrap();
+    let sid = w
+        .add_schema(
+            "blastlab/SampleChunk",
+            "ros1msg",
+            b"float64 t0_s\nfloat64 dt_s\nfloat32[] samples\n",
+        )
+        .unwrap();
+    let md = BTreeMap::from([("kind".to_string(), "strain".to_string())]);
+    let ch = w.add_channel(sid, "/daq/SG1", "ros1", &md).unwrap();
+    let md2 = BTreeMap::from([("kind".to_string(), "pressure".to_string())]);
+    let ch2 = w
+        .add_channel(
+            sid,
+            if topic_dup { "/daq/SG1" } else { "/daq/P1" },
+            "ros1",
+            &md2,
+        )
+        .unwrap();
+    w.write_metadata(&mcap::records::Metadata {
+        name: "shot".into(),
+        metadata: BTreeMap::from([
+            ("shot_id".to_string(), "M1".to_string()),
+            ("kind".to_string(), "direct".to_string()),
+            ("sample_rate_hz".to_string(), "625000".to_string()),
+        ]),
+    })
+    .unwrap();
+    for (m, id) in [(0u32, ch), (1, ch), (0, ch2), (1, ch2)] {
+        let mut data = Vec::new();
+        data.extend_from_slice(&(m as f64 * samples as f64 / 625000.0).to_le_bytes());
+        data.extend_from_slice(&(1.0f64 / 625000.0).to_le_bytes());
+        let cnt = if m == 1 && id == ch {
+            count
+        } else {
+            samples as u32
+        };
+        data.extend_from_slice(&cnt.to_le_bytes());
+        for i in 0..samples {
+            data.extend_from_slice(&(i as f32).to_le_bytes());
+        }
+        let t = (m as u64) * samples as u64 * 1600;
+        w.write_to_known_channel(
+            &mcap::records::MessageHeader {
+                channel_id: id,
+                sequence: m,
+                log_time: t,
+                publish_time: t,
+            },
+            &data,
+        )
+        .unwrap();
+    }
+    w.finish().unwrap();
+}
+
+#[test]
+fn mcap_count_disagreeing_with_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let ok = dir.path().join("ok.mcap");
+    mcap_with(&ok, 100, 100, false);
+    let (code, _, err) = blastlab(&["info", ok.to_str().unwrap()]);
+    assert_eq!(code, 0, "the well-formed control must read: {err}");
+    let p = dir.path().join("count.mcap");
+    mcap_with(&p, 101, 100, false);
+    let c = Case { dir, bad: p };
+    refused(
+        &c,
+        &[
+            "\"/daq/SG1\", message 1",
+            "count says 101 samples (404 bytes) but 400 bytes follow",
+        ],
+    );
+}
+
+#[test]
+fn mcap_duplicate_topics() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("dup.mcap");
+    mcap_with(&p, 100, 100, true);
+    let c = Case { dir, bad: p };
+    refused(&c, &["duplicate channel name"]);
+}
+
+#[test]
+fn unknown_unit_suffix_and_bad_requests() {
+    let ext = fixture("external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o.h5");
+    let (code, _, err) = blastlab(&[
+        "import",
+        ext.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--set",
+        "sample_rate_hz=1.25MHzz",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("unknown unit \"MHzz\""), "{err}");
+    let (code, _, err) = blastlab(&[
+        "import",
+        ext.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--set",
+        "sample_rate_hz=1.25MPa",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a frequency"), "{err}");
+    let (code, _, err) = blastlab(&[
+        "import",
+        ext.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--rename",
+        "A9=SG1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no channel \"A9\""), "{err}");
+    let (code, _, err) = blastlab(&[
+        "import",
+        ext.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--set",
+        "novalue",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("KEY=VALUE"), "{err}");
+    let (code, _, err) = blastlab(&[
+        "convert",
+        fixture("foundation/S001.csv").to_str().unwrap(),
+        dir.path().join("o.txt").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains(".csv, .h5"), "{err}");
+    let (code, _, err) = blastlab(&["info", dir.path().join("absent.h5").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("absent.h5"), "{err}");
+    assert!(listing(dir.path()).is_empty(), "{:?}", listing(dir.path()));
+}
+
+#[test]
+fn convert_refuses_to_overwrite_its_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("raw.csv");
+    std::fs::write(&p, CSV).unwrap();
+    let (code, _, err) = blastlab(&["convert", p.to_str().unwrap(), p.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("never modified"), "{err}");
+    assert_eq!(std::fs::read_to_string(&p).unwrap(), CSV);
+}
