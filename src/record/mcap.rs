@@ -10,8 +10,8 @@
 //!
 //! blastlab writes zstd chunks and one more metadata record, `blastlab/meta_order`, whose key
 //! `keys` lists the metadata keys in order (MCAP maps are sorted). Topics outside `/daq/` are
-//! ignored when reading. The reader streams the file through mcap's sans-io reader, so a
-//! large record is never held twice.
+//! ignored when reading. The reader streams the file through mcap's sans-io reader and decodes
+//! chunks in parallel batches, so a large record is never held twice.
 
 use super::error::{RecordError, Result};
 use super::model::{Channel, Meta, MetaValue, Record};
@@ -50,30 +50,355 @@ struct ChanState {
     starts: Vec<(usize, f64, f64)>,
 }
 
+/// One record of interest, decoded (message samples already turned into f32).
+enum Item {
+    Schema { id: u16, name: String },
+    Channel(mcap::records::Channel),
+    Message { channel_id: u16, body: SampleChunk },
+    Metadata(Metadata),
+}
+
+/// A decoded `blastlab/SampleChunk` message, or what is wrong with it.
+enum SampleChunk {
+    Ok { t0: f64, dt: f64, samples: Vec<f32> },
+    TooShort { len: usize },
+    CountMismatch { count: usize, bytes: usize },
+}
+
+fn decode_sample_chunk(data: &[u8]) -> SampleChunk {
+    if data.len() < MSG_HEADER {
+        return SampleChunk::TooShort { len: data.len() };
+    }
+    let f64_at = |i: usize| {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(&data[i..i + 8]);
+        f64::from_le_bytes(b)
+    };
+    let mut c = [0u8; 4];
+    c.copy_from_slice(&data[16..20]);
+    let count = u32::from_le_bytes(c) as usize;
+    let body = &data[MSG_HEADER..];
+    if body.len() != count * 4 {
+        return SampleChunk::CountMismatch {
+            count,
+            bytes: body.len(),
+        };
+    }
+    SampleChunk::Ok {
+        t0: f64_at(0),
+        dt: f64_at(8),
+        samples: body
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect(),
+    }
+}
+
+/// A parsed record as an [`Item`], if it is one we use.
+fn to_item(rec: McapRecord<'_>) -> Option<Item> {
+    match rec {
+        McapRecord::Schema { header, .. } => Some(Item::Schema {
+            id: header.id,
+            name: header.name,
+        }),
+        McapRecord::Channel(ch) => Some(Item::Channel(ch)),
+        McapRecord::Message { header, data } => Some(Item::Message {
+            channel_id: header.channel_id,
+            body: decode_sample_chunk(&data),
+        }),
+        McapRecord::Metadata(m) => Some(Item::Metadata(m)),
+        _ => None,
+    }
+}
+
+/// Decompress a chunk, check its CRC and decode the records inside (run in parallel).
+fn decode_chunk(
+    header: &mcap::records::ChunkHeader,
+    compressed: &[u8],
+) -> std::result::Result<Vec<Item>, String> {
+    let size = header.uncompressed_size as usize;
+    let plain: std::borrow::Cow<[u8]> = match header.compression.as_str() {
+        "" => std::borrow::Cow::Borrowed(compressed),
+        "zstd" => std::borrow::Cow::Owned(
+            zstd::bulk::decompress(compressed, size)
+                .map_err(|e| format!("zstd chunk does not decompress: {e}"))?,
+        ),
+        "lz4" => {
+            let mut out = Vec::with_capacity(size);
+            lz4::Decoder::new(compressed)
+                .and_then(|mut d| d.read_to_end(&mut out))
+                .map_err(|e| format!("lz4 chunk does not decompress: {e}"))?;
+            std::borrow::Cow::Owned(out)
+        }
+        other => {
+            return Err(format!(
+                "chunk compression {other:?} is not supported; expected zstd, lz4 or none"
+            ))
+        }
+    };
+    if plain.len() != size {
+        return Err(format!(
+            "chunk decompresses to {} bytes, its header says {size}",
+            plain.len()
+        ));
+    }
+    if header.uncompressed_crc != 0 {
+        let crc = crc32fast::hash(&plain);
+        if crc != header.uncompressed_crc {
+            return Err(format!(
+                "chunk CRC {crc:08x} does not match the stored {:08x}: the chunk is corrupt",
+                header.uncompressed_crc
+            ));
+        }
+    }
+    let mut items = Vec::new();
+    let mut pos = 0usize;
+    while pos < plain.len() {
+        if plain.len() - pos < 9 {
+            return Err("chunk ends inside a record header".into());
+        }
+        let opcode = plain[pos];
+        let mut l = [0u8; 8];
+        l.copy_from_slice(&plain[pos + 1..pos + 9]);
+        let len = u64::from_le_bytes(l) as usize;
+        let start = pos + 9;
+        let end = start
+            .checked_add(len)
+            .filter(|&e| e <= plain.len())
+            .ok_or("a record runs past the end of its chunk")?;
+        let rec = mcap::parse_record(opcode, &plain[start..end])
+            .map_err(|e| format!("record in chunk does not parse: {e}"))?;
+        if let Some(item) = to_item(rec) {
+            items.push(item);
+        }
+        pos = end;
+    }
+    Ok(items)
+}
+
+/// Chunks decoded together: enough to keep both cores busy, few enough to bound memory.
+const CHUNK_BATCH: usize = 8;
+
+/// What the reader has learned so far, updated item by item in file order.
+#[derive(Default)]
+struct State {
+    schemas: HashMap<u16, String>,
+    chans: Vec<ChanState>,
+    by_id: HashMap<u16, Option<usize>>,
+    shot: Option<BTreeMap<String, String>>,
+    order: Option<Vec<String>>,
+    /// Messages per channel id, from the summary when there is one.
+    counts: HashMap<u16, u64>,
+}
+
+impl State {
+    fn apply(&mut self, path: &Path, item: Item, offset: u64) -> Result<()> {
+        match item {
+            Item::Schema { id, name } => {
+                self.schemas.insert(id, name);
+            }
+            Item::Channel(ch) => {
+                let Some(name) = ch.topic.strip_prefix(TOPIC_PREFIX) else {
+                    self.by_id.insert(ch.id, None);
+                    return Ok(());
+                };
+                if self.by_id.contains_key(&ch.id) {
+                    return Ok(()); // repeated channel record (summary section)
+                }
+                let place = format!("channel {:?}", ch.topic);
+                match self.schemas.get(&ch.schema_id) {
+                    Some(n) if n == SCHEMA_NAME => {}
+                    other => {
+                        return Err(merr(
+                            path,
+                            place,
+                            format!(
+                                "schema {:?}; expected {SCHEMA_NAME}",
+                                other.map(String::as_str).unwrap_or("(none)")
+                            ),
+                        ))
+                    }
+                }
+                if ch.message_encoding != "ros1" {
+                    return Err(merr(
+                        path,
+                        place,
+                        format!("message encoding {:?}; expected ros1", ch.message_encoding),
+                    ));
+                }
+                let mut c = Channel::new(name, Vec::new());
+                for (k, v) in &ch.metadata {
+                    c.set_attr(
+                        k,
+                        MetaValue::from_text(v),
+                        path,
+                        &format!("MCAP {place} metadata {k:?}"),
+                    )?;
+                }
+                self.by_id.insert(ch.id, Some(self.chans.len()));
+                self.chans.push(ChanState {
+                    name: ch.topic.clone(),
+                    channel: c,
+                    starts: Vec::new(),
+                });
+            }
+            Item::Message { channel_id, body } => {
+                let idx = match self.by_id.get(&channel_id) {
+                    Some(Some(i)) => *i,
+                    Some(None) => return Ok(()),
+                    None => {
+                        return Err(merr(
+                            path,
+                            format!("message within the first {offset} bytes"),
+                            format!("refers to channel id {channel_id} before its channel record"),
+                        ))
+                    }
+                };
+                let st = &mut self.chans[idx];
+                let place = format!("channel {:?}, message {}", st.name, st.starts.len());
+                match body {
+                    SampleChunk::Ok { t0, dt, samples } => {
+                        if st.starts.is_empty() {
+                            // size for all messages of this channel (equal-sized, as a DAQ
+                            // writes them); the last one is usually shorter
+                            let n = self.counts.get(&channel_id).copied().unwrap_or(0) as usize;
+                            st.channel
+                                .samples
+                                .reserve(n.saturating_mul(samples.len()).min(1 << 30));
+                        }
+                        st.starts.push((st.channel.samples.len(), t0, dt));
+                        st.channel.samples.extend_from_slice(&samples);
+                    }
+                    SampleChunk::TooShort { len } => {
+                        return Err(merr(
+                            path,
+                            place,
+                            format!("{len} bytes; a SampleChunk has at least {MSG_HEADER}"),
+                        ))
+                    }
+                    SampleChunk::CountMismatch { count, bytes } => {
+                        return Err(merr(
+                            path,
+                            place,
+                            format!(
+                                "count says {count} samples ({} bytes) but {bytes} bytes follow",
+                                count * 4
+                            ),
+                        ))
+                    }
+                }
+            }
+            Item::Metadata(Metadata { name, metadata }) => {
+                if name == "shot" {
+                    self.shot = Some(metadata);
+                } else if name == ORDER_RECORD {
+                    self.order = metadata
+                        .get("keys")
+                        .map(|k| k.split(',').map(|s| s.to_string()).collect());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Decode a batch of chunks in parallel, then apply their items in file order.
+    fn flush(
+        &mut self,
+        path: &Path,
+        batch: &mut Vec<(mcap::records::ChunkHeader, Vec<u8>, u64)>,
+    ) -> Result<()> {
+        use rayon::prelude::*;
+        let decoded: Vec<_> = batch
+            .par_iter()
+            .map(|(h, data, _)| decode_chunk(h, data))
+            .collect();
+        for (items, (_, _, offset)) in decoded.into_iter().zip(batch.iter()) {
+            let items = items
+                .map_err(|e| merr(path, format!("chunk within the first {offset} bytes"), e))?;
+            for item in items {
+                self.apply(path, item, *offset)?;
+            }
+        }
+        batch.clear();
+        Ok(())
+    }
+}
+
 /// Read an MCAP shot record.
 pub fn read(path: &Path) -> Result<Record> {
     let mut file = std::fs::File::open(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    read_from(path, &mut file)
+    let counts = message_counts(&mut file).unwrap_or_default();
+    use std::io::SeekFrom;
+    file.seek(SeekFrom::Start(0))
+        .map_err(|source| RecordError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    read_from(path, &mut file, counts)
 }
 
-fn read_from<R: Read>(path: &Path, input: &mut R) -> Result<Record> {
-    // CRCs checked so corruption is reported, not read as samples; a record-length cap so a
-    // damaged length field cannot ask for an absurd allocation.
+/// Messages per channel from the summary's Statistics record, read through the footer; used
+/// only to size the sample vectors (a file without a summary reads just as well).
+fn message_counts(file: &mut std::fs::File) -> Option<HashMap<u16, u64>> {
+    use std::io::SeekFrom;
+    const FOOTER_LEN: usize = 1 + 8 + 8 + 8 + 4;
+    let len = file.seek(SeekFrom::End(0)).ok()?;
+    let tail = (FOOTER_LEN + MAGIC.len()) as u64;
+    if len < tail + MAGIC.len() as u64 {
+        return None;
+    }
+    file.seek(SeekFrom::Start(len - tail)).ok()?;
+    let mut foot = [0u8; FOOTER_LEN];
+    file.read_exact(&mut foot).ok()?;
+    if foot[0] != mcap::records::op::FOOTER {
+        return None;
+    }
+    let summary_start = u64::from_le_bytes(foot[9..17].try_into().ok()?);
+    let footer_at = len - tail;
+    if summary_start == 0
+        || summary_start >= footer_at
+        || footer_at - summary_start > RECORD_LENGTH_LIMIT as u64
+    {
+        return None;
+    }
+    file.seek(SeekFrom::Start(summary_start)).ok()?;
+    let mut summary = vec![0u8; (footer_at - summary_start) as usize];
+    file.read_exact(&mut summary).ok()?;
+    let mut pos = 0;
+    while pos + 9 <= summary.len() {
+        let op = summary[pos];
+        let n = u64::from_le_bytes(summary[pos + 1..pos + 9].try_into().ok()?) as usize;
+        let body = summary.get(pos + 9..pos + 9 + n)?;
+        if op == mcap::records::op::STATISTICS {
+            if let Ok(McapRecord::Statistics(st)) = mcap::parse_record(op, body) {
+                return Some(st.channel_message_counts.into_iter().collect());
+            }
+        }
+        pos += 9 + n;
+    }
+    None
+}
+
+fn read_from<R: Read>(path: &Path, input: &mut R, counts: HashMap<u16, u64>) -> Result<Record> {
+    // The linear reader hands over whole chunk records (decoded here in parallel batches);
+    // the data-section CRC is checked as the file streams, chunk CRCs in `decode_chunk`; a
+    // record-length cap keeps a damaged length field from asking for an absurd allocation.
     let mut reader = LinearReader::new_with_options(
         LinearReaderOptions::default()
-            .with_validate_chunk_crcs(true)
+            .with_emit_chunks(true)
             .with_validate_data_section_crc(true)
             .with_validate_summary_section_crc(true)
             .with_record_length_limit(RECORD_LENGTH_LIMIT),
     );
-    let mut schemas: HashMap<u16, (String, String)> = HashMap::new();
-    let mut chans: Vec<ChanState> = Vec::new();
-    let mut by_id: HashMap<u16, Option<usize>> = HashMap::new();
-    let mut shot: Option<BTreeMap<String, String>> = None;
-    let mut order: Option<Vec<String>> = None;
+    let mut state = State {
+        counts,
+        ..State::default()
+    };
+    let mut batch: Vec<(mcap::records::ChunkHeader, Vec<u8>, u64)> =
+        Vec::with_capacity(CHUNK_BATCH);
     let mut offset: u64 = 0;
     while let Some(event) = reader.next_event() {
         let event = event.map_err(|e| {
@@ -102,124 +427,22 @@ fn read_from<R: Read>(path: &Path, input: &mut R) -> Result<Record> {
                         format!("cannot parse: {e}"),
                     )
                 })?;
-                match rec {
-                    McapRecord::Schema { header, data } => {
-                        let _ = data;
-                        schemas.insert(header.id, (header.name.clone(), header.encoding.clone()));
+                if let McapRecord::Chunk { header, data } = rec {
+                    batch.push((header, data.into_owned(), offset));
+                    if batch.len() == CHUNK_BATCH {
+                        state.flush(path, &mut batch)?;
                     }
-                    McapRecord::Channel(ch) => {
-                        let Some(name) = ch.topic.strip_prefix(TOPIC_PREFIX) else {
-                            by_id.insert(ch.id, None);
-                            continue;
-                        };
-                        if by_id.contains_key(&ch.id) {
-                            continue; // repeated channel record (summary section)
-                        }
-                        let place = format!("channel {:?}", ch.topic);
-                        match schemas.get(&ch.schema_id) {
-                            Some((n, _)) if n == SCHEMA_NAME => {}
-                            other => {
-                                return Err(merr(
-                                    path,
-                                    place,
-                                    format!(
-                                        "schema {:?}; expected {SCHEMA_NAME}",
-                                        other.map(|s| s.0.as_str()).unwrap_or("(none)")
-                                    ),
-                                ))
-                            }
-                        }
-                        if ch.message_encoding != "ros1" {
-                            return Err(merr(
-                                path,
-                                place,
-                                format!(
-                                    "message encoding {:?}; expected ros1",
-                                    ch.message_encoding
-                                ),
-                            ));
-                        }
-                        let mut c = Channel::new(name, Vec::new());
-                        for (k, v) in &ch.metadata {
-                            c.set_attr(
-                                k,
-                                MetaValue::from_text(v),
-                                path,
-                                &format!("MCAP {place} metadata {k:?}"),
-                            )?;
-                        }
-                        by_id.insert(ch.id, Some(chans.len()));
-                        chans.push(ChanState {
-                            name: ch.topic.clone(),
-                            channel: c,
-                            starts: Vec::new(),
-                        });
-                    }
-                    McapRecord::Message { header, data } => {
-                        let idx = match by_id.get(&header.channel_id) {
-                            Some(Some(i)) => *i,
-                            Some(None) => continue,
-                            None => {
-                                return Err(merr(
-                                    path,
-                                    format!("message within the first {offset} bytes"),
-                                    format!(
-                                        "refers to channel id {} before its channel record",
-                                        header.channel_id
-                                    ),
-                                ))
-                            }
-                        };
-                        let st = &mut chans[idx];
-                        let msg_index = st.starts.len();
-                        let place = || format!("channel {:?}, message {msg_index}", st.name);
-                        if data.len() < MSG_HEADER {
-                            return Err(merr(
-                                path,
-                                place(),
-                                format!(
-                                    "{} bytes; a SampleChunk has at least {MSG_HEADER}",
-                                    data.len()
-                                ),
-                            ));
-                        }
-                        let t0 = f64::from_le_bytes(data[0..8].try_into().unwrap_or_default());
-                        let dt = f64::from_le_bytes(data[8..16].try_into().unwrap_or_default());
-                        let count = u32::from_le_bytes(data[16..20].try_into().unwrap_or_default())
-                            as usize;
-                        let body = &data[MSG_HEADER..];
-                        if body.len() != count * 4 {
-                            return Err(merr(
-                                path,
-                                place(),
-                                format!(
-                                    "count says {count} samples ({} bytes) but {} bytes follow",
-                                    count * 4,
-                                    body.len()
-                                ),
-                            ));
-                        }
-                        let start = st.channel.samples.len();
-                        st.starts.push((start, t0, dt));
-                        st.channel.samples.extend(
-                            body.chunks_exact(4)
-                                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-                        );
-                    }
-                    McapRecord::Metadata(Metadata { name, metadata }) => {
-                        if name == "shot" {
-                            shot = Some(metadata);
-                        } else if name == ORDER_RECORD {
-                            order = metadata
-                                .get("keys")
-                                .map(|k| k.split(',').map(|s| s.to_string()).collect());
-                        }
-                    }
-                    _ => {}
+                } else if let Some(item) = to_item(rec) {
+                    state.flush(path, &mut batch)?;
+                    state.apply(path, item, offset)?;
                 }
             }
         }
     }
+    state.flush(path, &mut batch)?;
+    let State {
+        chans, shot, order, ..
+    } = state;
     let shot = shot.ok_or_else(|| {
         merr(
             path,
@@ -387,5 +610,5 @@ pub fn write<W: Write + Seek>(record: &Record, out: W, path: &Path) -> Result<()
 
 /// Read from bytes (tests).
 pub fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Record> {
-    read_from(path, &mut std::io::Cursor::new(bytes))
+    read_from(path, &mut std::io::Cursor::new(bytes), HashMap::new())
 }

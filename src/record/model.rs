@@ -451,7 +451,12 @@ impl Record {
                     ),
                 ));
             }
-            if let Some(j) = c.samples.iter().position(|s| !s.is_finite()) {
+            // branch-free pass first (vectorises); find the sample only when one is bad
+            let all_finite = c.samples.iter().fold(true, |ok, s| ok & s.is_finite());
+            if let Some(j) = (!all_finite)
+                .then(|| c.samples.iter().position(|s| !s.is_finite()))
+                .flatten()
+            {
                 return Err(RecordError::invalid(
                     path,
                     format!("channel {:?}, sample {j}", c.name),
