@@ -177,25 +177,6 @@ fn truncated_and_corrupt_mcap() {
     refused(&c, &["MCAP"]);
 }
 
-fn h5_with(path: &Path, build: impl FnOnce(&hdf5::Group)) {
-    let f = hdf5::File::create(path).unwrap();
-    for (k, v) in [("shot_id", "H1"), ("kind", "direct")] {
-        let s: hdf5::types::VarLenUnicode = v.parse().unwrap();
-        f.new_attr::<hdf5::types::VarLenUnicode>()
-            .create(k)
-            .unwrap()
-            .write_scalar(&s)
-            .unwrap();
-    }
-    f.new_attr::<i64>()
-        .create("sample_rate_hz")
-        .unwrap()
-        .write_scalar(&625000i64)
-        .unwrap();
-    let g = f.create_group("channels").unwrap();
-    build(&g);
-}
-
 #[test]
 fn hdf5_rank2_unequal_lengths_and_nan() {
     let dir = tempfile::tempdir().unwrap();

@@ -236,22 +236,7 @@ fn info_json_reports_the_contract_keys_and_statistics() {
 fn integer_hdf5_datasets_are_scaled_to_volts() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("ints.h5");
-    {
-        let f = hdf5::File::create(&p).unwrap();
-        for (k, v) in [("shot_id", "I1"), ("kind", "direct")] {
-            let s: hdf5::types::VarLenUnicode = v.parse().unwrap();
-            f.new_attr::<hdf5::types::VarLenUnicode>()
-                .create(k)
-                .unwrap()
-                .write_scalar(&s)
-                .unwrap();
-        }
-        f.new_attr::<f64>()
-            .create("sample_rate_hz")
-            .unwrap()
-            .write_scalar(&625000.0)
-            .unwrap();
-        let g = f.create_group("channels").unwrap();
+    h5_with(&p, |g| {
         let counts: Vec<i16> = vec![-32768, -1, 0, 1, 32767];
         let ds = g
             .new_dataset_builder()
@@ -278,7 +263,7 @@ fn integer_hdf5_datasets_are_scaled_to_volts() {
             .with_data(&f64s[..])
             .create("P1")
             .unwrap();
-    }
+    });
     let r = read_record(&p).unwrap().record;
     let sg1 = &r.channel("SG1").unwrap().samples;
     for (i, c) in [-32768.0f64, -1.0, 0.0, 1.0, 32767.0].iter().enumerate() {

@@ -49,3 +49,24 @@ pub fn listing(dir: &Path) -> Vec<String> {
 pub fn same_bits(a: &[f32], b: &[f32]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
+
+/// A minimal HDF5 shot file written by hand (not by blastlab): the required root
+/// attributes, then whatever `build` puts in `/channels`.
+pub fn h5_with(path: &Path, build: impl FnOnce(&hdf5::Group)) {
+    let f = hdf5::File::create(path).unwrap();
+    for (k, v) in [("shot_id", "H1"), ("kind", "direct")] {
+        let s: hdf5::types::VarLenUnicode = v.parse().unwrap();
+        f.new_attr::<hdf5::types::VarLenUnicode>()
+            .create(k)
+            .unwrap()
+            .write_scalar(&s)
+            .unwrap();
+    }
+    f.new_attr::<i64>()
+        .create("sample_rate_hz")
+        .unwrap()
+        .write_scalar(&625000i64)
+        .unwrap();
+    let g = f.create_group("channels").unwrap();
+    build(&g);
+}
