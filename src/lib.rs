@@ -5,6 +5,7 @@
 //! This crate holds the library; the `blastlab` binary is a thin front end over it.
 
 pub mod cli;
+pub mod dsp;
 pub mod provenance;
 pub mod record;
 pub mod units;

@@ -1,0 +1,199 @@
+//! The Friedlander form of a blast pressure history after its arrival,
+//! `p(tau) = P (1 - tau/Td) exp(-b tau/Td)`, `0 <= tau <= Td` (the form of seed Eq 3.12
+//! without the atmospheric term), and its least-squares fit to a measured history.
+//!
+//! The fit: for given (Td, b) the best P is linear (closed form), so the search is over two
+//! parameters, by a coarse grid then Nelder-Mead in (ln Td, ln b). Fitting the whole
+//! positive phase makes the estimate insensitive to the transducer's 240 kHz ringing, which
+//! averages out over the phase, where reading the peak off the trace would take the
+//! ringing's first overshoot.
+
+/// Friedlander parameters.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Friedlander {
+    /// Peak pressure P (Pa).
+    pub peak_pa: f64,
+    /// Positive duration Td (s).
+    pub duration_s: f64,
+    /// Decay coefficient b (dimensionless).
+    pub decay: f64,
+}
+
+impl Friedlander {
+    /// Pressure at `tau` seconds after arrival (zero before it).
+    pub fn at(&self, tau: f64) -> f64 {
+        if tau < 0.0 {
+            return 0.0;
+        }
+        let x = tau / self.duration_s;
+        self.peak_pa * (1.0 - x) * (-self.decay * x).exp()
+    }
+
+    /// Impulse of the positive phase, P Td (1/b - (1 - e^-b)/b^2); P Td / 2 as b -> 0.
+    pub fn impulse_pa_s(&self) -> f64 {
+        let b = self.decay;
+        let shape = if b.abs() < 1e-6 {
+            0.5 - b / 6.0
+        } else {
+            1.0 / b - (1.0 - (-b).exp()) / (b * b)
+        };
+        self.peak_pa * self.duration_s * shape
+    }
+}
+
+/// Sum of squared residuals and the best P for (Td, b) over samples (tau, p).
+fn sse(tau: &[f64], p: &[f64], td: f64, b: f64) -> (f64, f64) {
+    let (mut sgg, mut sgp, mut spp) = (0.0, 0.0, 0.0);
+    for (&t, &y) in tau.iter().zip(p) {
+        let x = t / td;
+        let g = (1.0 - x) * (-b * x).exp();
+        sgg += g * g;
+        sgp += g * y;
+        spp += y * y;
+    }
+    if sgg <= 0.0 {
+        return (f64::INFINITY, 0.0);
+    }
+    let pk = sgp / sgg;
+    (spp - pk * sgp, pk)
+}
+
+/// Fit to samples `p` at times `tau` after arrival (s). `td_range` bounds the duration
+/// searched. None with fewer than 8 samples.
+pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> {
+    if tau.len() < 8 || tau.len() != p.len() {
+        return None;
+    }
+    let (tlo, thi) = (td_range.0.max(1e-9), td_range.1.max(td_range.0 * 1.01));
+    // coarse grid in (ln Td, ln b)
+    let mut best = (f64::INFINITY, tlo, 1.0);
+    for i in 0..=24 {
+        let td = tlo * (thi / tlo).powf(i as f64 / 24.0);
+        for j in 0..=20 {
+            let b = 0.02 * (400.0f64).powf(j as f64 / 20.0); // 0.02 .. 8
+            let (s, _) = sse(tau, p, td, b);
+            if s < best.0 {
+                best = (s, td, b);
+            }
+        }
+    }
+    // Nelder-Mead on (ln Td, ln b)
+    let f = |v: [f64; 2]| sse(tau, p, v[0].exp(), v[1].exp()).0;
+    let mut simplex = [
+        [best.1.ln(), best.2.ln()],
+        [best.1.ln() + 0.05, best.2.ln()],
+        [best.1.ln(), best.2.ln() + 0.1],
+    ];
+    let mut vals = simplex.map(f);
+    for _ in 0..400 {
+        let mut idx = [0, 1, 2];
+        idx.sort_by(|&a, &b| vals[a].total_cmp(&vals[b]));
+        simplex = idx.map(|i| simplex[i]);
+        vals = idx.map(|i| vals[i]);
+        let spread = (vals[2] - vals[0]).abs();
+        if spread <= 1e-13 * vals[0].abs().max(1e-300) {
+            break;
+        }
+        let c = [
+            (simplex[0][0] + simplex[1][0]) / 2.0,
+            (simplex[0][1] + simplex[1][1]) / 2.0,
+        ];
+        let pt = |t: f64| {
+            [
+                c[0] + t * (simplex[2][0] - c[0]),
+                c[1] + t * (simplex[2][1] - c[1]),
+            ]
+        };
+        let r = pt(-1.0);
+        let fr = f(r);
+        if fr < vals[0] {
+            let e = pt(-2.0);
+            let fe = f(e);
+            if fe < fr {
+                simplex[2] = e;
+                vals[2] = fe;
+            } else {
+                simplex[2] = r;
+                vals[2] = fr;
+            }
+        } else if fr < vals[1] {
+            simplex[2] = r;
+            vals[2] = fr;
+        } else {
+            let k = pt(0.5);
+            let fk = f(k);
+            if fk < vals[2] {
+                simplex[2] = k;
+                vals[2] = fk;
+            } else {
+                for s in 1..3 {
+                    simplex[s] = [
+                        (simplex[0][0] + simplex[s][0]) / 2.0,
+                        (simplex[0][1] + simplex[s][1]) / 2.0,
+                    ];
+                    vals[s] = f(simplex[s]);
+                }
+            }
+        }
+    }
+    let i = (0..3).min_by(|&a, &b| vals[a].total_cmp(&vals[b]))?;
+    let (td, b) = (simplex[i][0].exp(), simplex[i][1].exp());
+    let (_, pk) = sse(tau, p, td, b);
+    Some(Friedlander {
+        peak_pa: pk,
+        duration_s: td,
+        decay: b,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::synthetic::SplitMix64;
+
+    #[test]
+    fn impulse_closed_form_against_quadrature() {
+        for &b in &[1e-8, 0.3, 1.0, 2.5, 6.0] {
+            let f = Friedlander {
+                peak_pa: 1.2e6,
+                duration_s: 4e-3,
+                decay: b,
+            };
+            let n = 200_000;
+            let h = f.duration_s / n as f64;
+            let q: f64 = (0..n).map(|i| f.at((i as f64 + 0.5) * h)).sum::<f64>() * h;
+            assert!((f.impulse_pa_s() / q - 1.0).abs() < 1e-8, "b {b}");
+        }
+    }
+
+    #[test]
+    fn recovers_parameters_through_ringing_and_noise() {
+        let truth = Friedlander {
+            peak_pa: 1.1e6,
+            duration_s: 3.5e-3,
+            decay: 1.3,
+        };
+        let fs = 625e3;
+        let mut rng = SplitMix64::new(2);
+        let n = (truth.duration_s * fs) as usize;
+        let tau: Vec<f64> = (0..n).map(|i| i as f64 / fs).collect();
+        let p: Vec<f64> = tau
+            .iter()
+            .map(|&t| {
+                truth.at(t)
+                    + 0.25
+                        * truth.peak_pa
+                        * (-t / 10e-6).exp()
+                        * (std::f64::consts::TAU * 240e3 * t).sin()
+                    + 0.01 * truth.peak_pa * rng.normal()
+            })
+            .collect();
+        let f = fit(&tau, &p, (0.5e-3, 20e-3)).unwrap();
+        assert!((f.peak_pa / truth.peak_pa - 1.0).abs() < 0.01, "{f:?}");
+        assert!(
+            (f.duration_s / truth.duration_s - 1.0).abs() < 0.02,
+            "{f:?}"
+        );
+        assert!((f.impulse_pa_s() / truth.impulse_pa_s() - 1.0).abs() < 0.01);
+    }
+}
