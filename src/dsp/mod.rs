@@ -4,6 +4,9 @@
 //! Pure functions over sample slices: no I/O.
 
 pub mod arrival;
+pub mod baseline;
+pub mod condition;
 pub mod friedlander;
+pub mod gauges;
 pub mod moving_average;
 pub mod ring_period;

@@ -212,10 +212,10 @@ mod tests {
             .map(|i| 2.0 + 0.001 * i as f64 + (std::f64::consts::TAU * i as f64 / len).sin())
             .collect();
         let y = moving_average(&x, len);
-        for i in 100..n - 100 {
+        for (i, v) in y.iter().enumerate().take(n - 100).skip(100) {
             let trend = 2.0 + 0.001 * i as f64;
             // the fractional end weights make the boxcar only nearly exact: residue < 1%
-            assert!((y[i] - trend).abs() < 0.01, "i {i}: {}", y[i]);
+            assert!((v - trend).abs() < 0.01, "i {i}: {v}");
         }
         // a linear trend passes unchanged everywhere, ends included
         let t: Vec<f64> = (0..500).map(|i| 3.0 - 0.25 * i as f64).collect();

@@ -30,7 +30,7 @@ pub const DEFAULT_BAND_HZ: (f64, f64) = (10e3, 100e3);
 /// too short (< 64 samples) or the band holds no bin.
 pub fn ring_period(x: &[f64], fs: f64, band_hz: (f64, f64)) -> Option<RingEstimate> {
     let n = x.len();
-    if n < 64 || !(fs > 0.0) {
+    if n < 64 || fs.is_nan() || fs <= 0.0 {
         return None;
     }
     let d: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();

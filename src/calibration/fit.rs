@@ -1,0 +1,243 @@
+//! The short rod's calibration factor from direct-blast shots (seed Sec 5.3.3): the factor
+//! (Pa per volt of the filtered gauge mean) that makes the filtered gauge signal match the
+//! applied pressure measured by P2, 45 mm upstream of the rod face.
+//!
+//! P2 sees the reflected shock some tens of microseconds after the face does (the reflected
+//! shock travels back over the 45 mm), and the gauges at mid-rod see the face's stress a few
+//! microseconds after the face: the lag between the two records is estimated from the data,
+//! never assumed. It is the time from the rod's front to P2's reflected front, both located
+//! to a fraction of a sample ([`crate::dsp::arrival`]); before its reflected front P2 shows
+//! the incident pressure, which the face never sees, so a correlation across the fronts
+//! would be biased. When P2 shows no reflected front, the lag is the maximum of the
+//! normalised cross-correlation over the window after the rod's front (parabolic sub-sample
+//! refinement). The reference is filtered by the same moving
+//! average as the gauges, so both carry the same smoothing of the front. The factor is then
+//! the least-squares fit through the origin, `F = sum(p g) / sum(g^2)`, over the loading
+//! window after the filtered rise, with the reference interpolated at the fitted lag.
+
+use crate::dsp::condition::Conditioned;
+use crate::dsp::moving_average::moving_average;
+
+/// Why a shot cannot calibrate the rod.
+#[derive(Debug, thiserror::Error)]
+pub enum CalibrationError {
+    #[error("no reference pressure channel {0:?}")]
+    NoReference(String),
+    #[error("no strain channels: nothing to calibrate")]
+    NoGauges,
+    #[error("no transmitted front found on the rod: is this a blast shot?")]
+    NoRodFront,
+    #[error("the loading window is too short ({0} samples) for a fit")]
+    ShortWindow(usize),
+}
+
+/// The longest lag searched: 1 ms.
+pub const MAX_LAG_S: f64 = 1e-3;
+/// The loading window's length after the front: up to 5 ms, or the applied pulse's fitted
+/// positive duration, whichever is shorter, and at most the record.
+pub const MAX_WINDOW_S: f64 = 5e-3;
+
+/// One shot's calibration.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ShotFactor {
+    pub factor_pa_per_v: f64,
+    /// P2's record lags the gauges' by this much: F g(t) matches p2(t + lag).
+    pub lag_s: f64,
+    /// ||F g - p|| / ||p|| over the fit window.
+    pub residual_rel: f64,
+    /// The fit window, seconds from the trigger.
+    pub window_s: (f64, f64),
+}
+
+fn interp(x: &[f64], at: f64) -> f64 {
+    let i = at.floor();
+    let k = i as isize;
+    if k < 0 || k as usize + 1 >= x.len() {
+        return f64::NAN;
+    }
+    let f = at - i;
+    x[k as usize] * (1.0 - f) + x[k as usize + 1] * f
+}
+
+/// Fit one conditioned direct shot against its `reference` pressure channel.
+pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, CalibrationError> {
+    let p = c
+        .pressure(reference)
+        .ok_or_else(|| CalibrationError::NoReference(reference.to_string()))?;
+    if c.gauge_filtered_v.is_empty() {
+        return Err(CalibrationError::NoGauges);
+    }
+    let front = c.rod_arrival.ok_or(CalibrationError::NoRodFront)?;
+    let wlen = c.window_samples();
+    let g = &c.gauge_filtered_v;
+    let pf = moving_average(&p.pa, wlen);
+    let n = g.len() as f64;
+    let duration = c
+        .applied
+        .map(|a| a.params.duration_s)
+        .unwrap_or(MAX_WINDOW_S)
+        .min(MAX_WINDOW_S);
+    // both windows start one filter window after the front (past the filtered rise)
+    let fit_lo = front.index + wlen;
+    let lag_lo = fit_lo;
+    let hi = (front.index + duration * c.fs).min(n - 1.0);
+    let max_lag = (MAX_LAG_S * c.fs) as isize;
+    let lo_i = lag_lo.ceil() as usize;
+    let hi_i = hi.floor() as usize;
+    if hi_i <= fit_lo.ceil() as usize + 16 {
+        return Err(CalibrationError::ShortWindow(
+            hi_i.saturating_sub(fit_lo.ceil() as usize),
+        ));
+    }
+    let corr = |lag: isize| -> f64 {
+        let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
+        for (i, &a) in g.iter().enumerate().take(hi_i + 1).skip(lo_i) {
+            let j = i as isize + lag;
+            if j < 0 || j as usize >= pf.len() {
+                return f64::NEG_INFINITY;
+            }
+            let b = pf[j as usize];
+            sgp += a * b;
+            sgg += a * a;
+            spp += b * b;
+        }
+        if sgg > 0.0 && spp > 0.0 {
+            sgp / (sgg * spp).sqrt()
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let scores: Vec<(isize, f64)> = if p.reflected.is_some() {
+        Vec::new()
+    } else {
+        (-max_lag..=max_lag).map(|l| (l, corr(l))).collect()
+    };
+    let (best, _) = scores
+        .iter()
+        .copied()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, 0.0));
+    let at = |l: isize| scores.iter().find(|s| s.0 == l).map(|s| s.1);
+    let delta = match (at(best - 1), at(best), at(best + 1)) {
+        (Some(a), Some(b), Some(cc))
+            if a.is_finite() && cc.is_finite() && a - 2.0 * b + cc < 0.0 =>
+        {
+            (0.5 * (a - cc) / (a - 2.0 * b + cc)).clamp(-0.5, 0.5)
+        }
+        _ => 0.0,
+    };
+    let lag = match p.reflected {
+        Some(r) => r.index - front.index,
+        None => best as f64 + delta,
+    };
+    let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
+    let mut pairs = Vec::new();
+    let fit_start = fit_lo.ceil() as usize;
+    for (i, &gi) in g.iter().enumerate().take(hi_i + 1).skip(fit_start) {
+        let pv = interp(&pf, i as f64 + lag);
+        if pv.is_nan() {
+            continue;
+        }
+        sgp += gi * pv;
+        sgg += gi * gi;
+        spp += pv * pv;
+        pairs.push((gi, pv));
+    }
+    if pairs.len() < 16 || sgg <= 0.0 {
+        return Err(CalibrationError::ShortWindow(pairs.len()));
+    }
+    let factor = sgp / sgg;
+    let res: f64 = pairs.iter().map(|(a, b)| (factor * a - b).powi(2)).sum();
+    Ok(ShotFactor {
+        factor_pa_per_v: factor,
+        lag_s: lag / c.fs,
+        residual_rel: (res / spp).sqrt(),
+        window_s: (c.time(fit_lo), c.time(hi)),
+    })
+}
+
+/// Several shots' factors combined.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Combined {
+    pub factor_pa_per_v: f64,
+    /// The shots' spread: sample standard deviation over the mean; for a single shot, its
+    /// fit residual (there is no spread to take).
+    pub uncertainty_rel: f64,
+    /// Each shot agrees with the mean of the others (see [`combine`]).
+    pub agrees: Vec<bool>,
+}
+
+/// A shot agrees with the others when its factor lies within three of their relative
+/// standard deviations of their mean, and never closer than this floor demands (2%, the
+/// spread the seed's Fig 5.12 shows between blast levels).
+pub const AGREEMENT_FLOOR: f64 = 0.02;
+
+/// Combine per-shot factors: the mean, the spread as the uncertainty, and each shot checked
+/// against the mean of the others (leave-one-out, as Fig 5.12 applies one shot's factor to
+/// the others).
+pub fn combine(shots: &[ShotFactor]) -> Option<Combined> {
+    let k = shots.len();
+    if k == 0 {
+        return None;
+    }
+    let f: Vec<f64> = shots.iter().map(|s| s.factor_pa_per_v).collect();
+    let mean = f.iter().sum::<f64>() / k as f64;
+    let rel_sd = |v: &[f64]| -> f64 {
+        if v.len() < 2 {
+            return 0.0;
+        }
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt() / m.abs()
+    };
+    let uncertainty_rel = if k == 1 {
+        shots[0].residual_rel
+    } else {
+        rel_sd(&f)
+    };
+    let agrees = (0..k)
+        .map(|i| {
+            if k == 1 {
+                return true;
+            }
+            let others: Vec<f64> = f
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, v)| *v)
+                .collect();
+            let m = others.iter().sum::<f64>() / others.len() as f64;
+            let tol = (3.0 * rel_sd(&others)).max(AGREEMENT_FLOOR);
+            ((f[i] - m) / m).abs() <= tol
+        })
+        .collect();
+    Some(Combined {
+        factor_pa_per_v: mean,
+        uncertainty_rel,
+        agrees,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sf(f: f64) -> ShotFactor {
+        ShotFactor {
+            factor_pa_per_v: f,
+            lag_s: 0.0,
+            residual_rel: 0.01,
+            window_s: (0.0, 1.0),
+        }
+    }
+
+    #[test]
+    fn combination_and_the_odd_shot_out() {
+        let c = combine(&[sf(100.0), sf(101.0), sf(99.0), sf(100.5)]).unwrap();
+        assert!((c.factor_pa_per_v - 100.125).abs() < 1e-12);
+        assert!(c.agrees.iter().all(|a| *a));
+        let c = combine(&[sf(100.0), sf(101.0), sf(99.0), sf(110.0)]).unwrap();
+        assert_eq!(c.agrees, vec![true, true, true, false]);
+        let c = combine(&[sf(100.0)]).unwrap();
+        assert_eq!(c.uncertainty_rel, 0.01);
+    }
+}

@@ -1,0 +1,360 @@
+//! The conditioning of one shot record (seed Sec 5.3): every step of `dsp` in order.
+//!
+//! 1. Each channel to f64, its pre-trigger mean removed; AC-coupling droop undone if asked.
+//! 2. Pressure channels to pascals by their sensitivity.
+//! 3. The gauges' mean and, on ring-filtered bending components, the bending indicator.
+//! 4. The transmitted front on the rod; the ring period from the spectrum of the gauge mean
+//!    from that front on; the moving-average window = the ring period (or as given).
+//! 5. The filtered gauge mean, and with a calibration factor the transmitted stress.
+//! 6. Arrivals on the pressure channels (P2: incident and reflected shock).
+//! 7. The Friedlander fit of the applied pressure (P1, else P2 after its reflected shock).
+
+use super::arrival::{first_front, largest_jump, mean_std, Front};
+use super::baseline::{pretrigger_mean, undo_ac_coupling, AC_COUPLING_TAU_S};
+use super::friedlander::{self, Friedlander};
+use super::gauges::{self, BENDING_FLAG};
+use super::moving_average::moving_average;
+use super::ring_period::{ring_period, RingEstimate, DEFAULT_BAND_HZ};
+use crate::record::{ChannelKind, Record};
+use rayon::prelude::*;
+
+/// Why a record cannot be conditioned.
+#[derive(Debug, thiserror::Error)]
+pub enum DspError {
+    /// A pressure channel lacks the sensitivity that turns its volts into pascals.
+    #[error("channel {channel:?} is a pressure channel without sensitivity_pa_per_v; set it (blastlab import --set channel.{channel}.sensitivity_pa_per_v=...)")]
+    NoSensitivity { channel: String },
+    /// A channel named in the options is not in the record.
+    #[error("no channel {channel:?} in the record (channels: {available})")]
+    MissingChannel { channel: String, available: String },
+    /// The requested filter window is not a positive duration.
+    #[error("filter window {window_s} s is not positive")]
+    BadWindow { window_s: f64 },
+}
+
+/// How the moving-average window is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindowChoice {
+    /// The ring period found in the gauge signal (64 us if none stands out).
+    Auto,
+    /// A given window in seconds.
+    Seconds(f64),
+}
+
+/// The window used when the spectrum shows no ring: the seed's measured 64 us.
+pub const FALLBACK_WINDOW_S: f64 = 64e-6;
+/// A ring must stand this far above the band's median power to set the window.
+pub const MIN_PROMINENCE: f64 = 10.0;
+/// Samples of gauge signal analysed for the ring (26 ms at 625 kHz).
+pub const RING_SAMPLES: usize = 16384;
+
+#[derive(Debug, Clone)]
+pub struct ConditionOptions {
+    pub window: WindowChoice,
+    pub factor_pa_per_v: Option<f64>,
+    pub undo_ac_coupling: bool,
+    pub band_hz: (f64, f64),
+    pub bending_flag: f64,
+    /// The reference pressure for calibration (P2 by default).
+    pub reference: String,
+}
+
+impl Default for ConditionOptions {
+    fn default() -> Self {
+        ConditionOptions {
+            window: WindowChoice::Auto,
+            factor_pa_per_v: None,
+            undo_ac_coupling: false,
+            band_hz: DEFAULT_BAND_HZ,
+            bending_flag: BENDING_FLAG,
+            reference: "P2".into(),
+        }
+    }
+}
+
+/// One converted pressure channel.
+#[derive(Debug, Clone)]
+pub struct PressureTrace {
+    pub name: String,
+    pub pa: Vec<f64>,
+    /// The first shock (for P2 the incident one).
+    pub arrival: Option<Front>,
+    /// The reflected shock, looked for on the reference channel.
+    pub reflected: Option<Front>,
+}
+
+/// The Friedlander fit of the applied pressure.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct AppliedFit {
+    pub arrival_index: f64,
+    pub params: Friedlander,
+    pub impulse_pa_s: f64,
+}
+
+/// A conditioned record.
+#[derive(Debug, Clone)]
+pub struct Conditioned {
+    pub fs: f64,
+    pub trigger: i64,
+    pub n: usize,
+    pub pressures: Vec<PressureTrace>,
+    pub gauge_names: Vec<String>,
+    pub gauge_mean_v: Vec<f64>,
+    pub gauge_filtered_v: Vec<f64>,
+    pub transmitted_pa: Option<Vec<f64>>,
+    pub rod_arrival: Option<Front>,
+    pub ring: Option<RingEstimate>,
+    pub window_s: f64,
+    pub window_source: &'static str,
+    pub bending_ratio: f64,
+    pub bending_flagged: bool,
+    pub applied: Option<AppliedFit>,
+    pub notes: Vec<String>,
+}
+
+impl Conditioned {
+    /// Time of a (fractional) sample index from the trigger.
+    pub fn time(&self, index: f64) -> f64 {
+        (index - self.trigger as f64) / self.fs
+    }
+    pub fn window_samples(&self) -> f64 {
+        self.window_s * self.fs
+    }
+    pub fn pressure(&self, name: &str) -> Option<&PressureTrace> {
+        self.pressures.iter().find(|p| p.name == name)
+    }
+}
+
+/// Condition `record` (see the module doc).
+pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned, DspError> {
+    let fs = record.sample_rate_hz();
+    let trigger = record.trigger_sample();
+    let n = record.n_samples();
+    let mut notes = Vec::new();
+    if let WindowChoice::Seconds(w) = opts.window {
+        if !(w > 0.0 && w.is_finite()) {
+            return Err(DspError::BadWindow { window_s: w });
+        }
+    }
+    for c in &record.channels {
+        if c.kind == ChannelKind::Pressure && c.unit == "V" && c.sensitivity_pa_per_v.is_none() {
+            return Err(DspError::NoSensitivity {
+                channel: c.name.clone(),
+            });
+        }
+    }
+    // 1-2: levels and units, channel by channel in parallel
+    let prepared: Vec<(Vec<f64>, bool)> = record
+        .channels
+        .par_iter()
+        .map(|c| {
+            let mut x: Vec<f64> = c.samples.iter().map(|&s| s as f64).collect();
+            let base = pretrigger_mean(&x, trigger);
+            if let Some(b) = base {
+                x.iter_mut().for_each(|v| *v -= b);
+            }
+            if opts.undo_ac_coupling {
+                undo_ac_coupling(&mut x, fs, AC_COUPLING_TAU_S);
+            }
+            if c.kind == ChannelKind::Pressure && c.unit == "V" {
+                let s = c.sensitivity_pa_per_v.unwrap_or(1.0);
+                x.iter_mut().for_each(|v| *v *= s);
+            }
+            (x, base.is_some())
+        })
+        .collect();
+    if prepared.iter().any(|(_, based)| !based) {
+        notes.push(format!(
+            "fewer than {} samples before the trigger: baselines not removed",
+            super::baseline::MIN_PRETRIGGER
+        ));
+    }
+    let pre = usize::try_from(trigger).unwrap_or(0).min(n);
+    let start = pre;
+
+    // 3: gauges
+    let gauge_idx: Vec<usize> = (0..record.channels.len())
+        .filter(|&i| record.channels[i].kind == ChannelKind::Strain)
+        .collect();
+    let gauge_names: Vec<String> = gauge_idx
+        .iter()
+        .map(|&i| record.channels[i].name.clone())
+        .collect();
+    let gauge_refs: Vec<&[f64]> = gauge_idx
+        .iter()
+        .map(|&i| prepared[i].0.as_slice())
+        .collect();
+    let gauge_mean_v = if gauge_refs.is_empty() {
+        notes.push("no strain channels: no transmitted stress".into());
+        Vec::new()
+    } else {
+        gauges::mean(&gauge_refs)
+    };
+
+    // 4: rod front, ring, window
+    let noise = |x: &[f64]| {
+        if pre >= super::baseline::MIN_PRETRIGGER {
+            mean_std(&x[..pre])
+        } else {
+            (0.0, 0.0)
+        }
+    };
+    let rod_arrival = if gauge_mean_v.is_empty() {
+        None
+    } else {
+        let (b, s) = noise(&gauge_mean_v);
+        first_front(&gauge_mean_v, start, b, s)
+    };
+    let ring = rod_arrival.and_then(|f| {
+        let a = f.index.floor().max(0.0) as usize;
+        let end = (a + RING_SAMPLES).min(n);
+        ring_period(&gauge_mean_v[a..end], fs, opts.band_hz)
+    });
+    let (window_s, window_source) = match opts.window {
+        WindowChoice::Seconds(w) => (w, "given"),
+        WindowChoice::Auto => match ring {
+            Some(r) if r.prominence >= MIN_PROMINENCE => {
+                (r.period_s, "ring period from the spectrum")
+            }
+            _ => {
+                if !gauge_mean_v.is_empty() {
+                    notes.push(format!(
+                        "no ring stands out in the gauge spectrum: window {} us (the seed's measured period)",
+                        FALLBACK_WINDOW_S * 1e6
+                    ));
+                }
+                (FALLBACK_WINDOW_S, "fallback 64 us")
+            }
+        },
+    };
+    let wlen = window_s * fs;
+
+    // 5: filtered mean, transmitted stress, bending on filtered components
+    let gauge_filtered_v = moving_average(&gauge_mean_v, wlen);
+    let transmitted_pa = opts
+        .factor_pa_per_v
+        .filter(|_| !gauge_filtered_v.is_empty())
+        .map(|f| gauge_filtered_v.iter().map(|v| v * f).collect::<Vec<f64>>());
+    let (bending_ratio, bending_flagged) = match (&rod_arrival, gauge_refs.len()) {
+        (Some(f), k) if k >= 2 => {
+            let (b1, b2): (Vec<f64>, Vec<f64>) = if k == 4 {
+                (0..n)
+                    .map(|i| {
+                        (
+                            0.5 * (gauge_refs[0][i] - gauge_refs[2][i]),
+                            0.5 * (gauge_refs[1][i] - gauge_refs[3][i]),
+                        )
+                    })
+                    .unzip()
+            } else {
+                let b = gauges::bending(&gauge_refs);
+                (b, vec![0.0; n])
+            };
+            let (f1, f2) = rayon::join(|| moving_average(&b1, wlen), || moving_average(&b2, wlen));
+            let amp: Vec<f64> = f1
+                .iter()
+                .zip(&f2)
+                .map(|(a, b)| (a * a + b * b).sqrt())
+                .collect();
+            let lo = (f.index + wlen).ceil() as usize;
+            let hi = lo + (5e-3 * fs) as usize;
+            let r = gauges::bending_ratio(&gauge_filtered_v, &amp, lo, hi);
+            if r > opts.bending_flag {
+                notes.push(format!(
+                    "bending {:.1}% of the axial signal exceeds {:.0}%: check the specimen's seating and alignment",
+                    100.0 * r,
+                    100.0 * opts.bending_flag
+                ));
+            }
+            (r, r > opts.bending_flag)
+        }
+        _ => (0.0, false),
+    };
+
+    // 6: pressure arrivals
+    let mut pressures: Vec<PressureTrace> = Vec::new();
+    for (i, c) in record.channels.iter().enumerate() {
+        if c.kind != ChannelKind::Pressure {
+            continue;
+        }
+        let pa = &prepared[i].0;
+        let (b, s) = noise(pa);
+        let arrival = first_front(pa, start, b, s);
+        let reflected = if c.name == opts.reference {
+            arrival.and_then(|f| {
+                let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
+                largest_jump(pa, lo, lo + (2e-3 * fs) as usize, 1.0)
+            })
+        } else {
+            None
+        };
+        pressures.push(PressureTrace {
+            name: c.name.clone(),
+            pa: pa.clone(),
+            arrival,
+            reflected,
+        });
+    }
+
+    // 7: Friedlander fit of the applied pressure
+    let applied_src = pressures
+        .iter()
+        .find(|p| p.name == "P1")
+        .and_then(|p| p.arrival.map(|a| (p, a)))
+        .or_else(|| {
+            pressures
+                .iter()
+                .find(|p| p.name == opts.reference)
+                .and_then(|p| p.reflected.map(|a| (p, a)))
+        });
+    let applied = applied_src.and_then(|(p, a)| fit_applied(&p.pa, a.index, fs, wlen));
+
+    Ok(Conditioned {
+        fs,
+        trigger,
+        n,
+        pressures,
+        gauge_names,
+        gauge_mean_v,
+        gauge_filtered_v,
+        transmitted_pa,
+        rod_arrival,
+        ring,
+        window_s,
+        window_source,
+        bending_ratio,
+        bending_flagged,
+        applied,
+        notes,
+    })
+}
+
+/// Fit the positive phase of `pa` after the front at `arrival` (fractional index). The
+/// phase ends where the ring-filtered trace first falls to zero after its peak (or at the
+/// record's end); the first two samples after the front (amplifier rise) are skipped.
+pub fn fit_applied(pa: &[f64], arrival: f64, fs: f64, wlen: f64) -> Option<AppliedFit> {
+    let a0 = arrival.ceil() as usize + 2;
+    if a0 >= pa.len() {
+        return None;
+    }
+    let smooth = moving_average(&pa[a0..], wlen);
+    let peak_at = smooth
+        .iter()
+        .take((2e-3 * fs) as usize)
+        .enumerate()
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .map_or(0, |(i, _)| i);
+    let end = smooth[peak_at..]
+        .iter()
+        .position(|v| *v <= 0.0)
+        .map_or(smooth.len(), |k| k + peak_at);
+    let tau: Vec<f64> = (a0..a0 + end).map(|i| (i as f64 - arrival) / fs).collect();
+    let data = &pa[a0..a0 + end];
+    let span = end as f64 / fs;
+    let params = friedlander::fit(&tau, data, (0.5 * span, 20.0 * span.max(1e-4)))?;
+    Some(AppliedFit {
+        arrival_index: arrival,
+        params,
+        impulse_pa_s: params.impulse_pa_s(),
+    })
+}

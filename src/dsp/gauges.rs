@@ -1,0 +1,86 @@
+//! The rod's gauges: their mean (what the seed records, Sec 5.2.2: "the average of the four
+//! strain gages was recorded" to reduce bending, misalignment and unsymmetric loading) and a
+//! bending indicator from their spread.
+//!
+//! With four gauges 90 degrees apart, axial strain is their mean and bending about the two
+//! axes is `(g1 - g3)/2` and `(g2 - g4)/2`; the indicator is the peak of the bending
+//! amplitude `sqrt(b1^2 + b2^2)` over the peak of the mean, both taken on ring-filtered
+//! signals over the loading window. With other counts, half the range between gauges stands
+//! in for the bending amplitude. Above [`BENDING_FLAG`] the shot is flagged: the lab's
+//! experience is that a well-seated specimen keeps it to a few percent.
+
+/// Bending over axial peak above which a shot is flagged.
+pub const BENDING_FLAG: f64 = 0.10;
+
+/// Sample-wise mean of the gauges.
+pub fn mean(gauges: &[&[f64]]) -> Vec<f64> {
+    let n = gauges.first().map_or(0, |g| g.len());
+    let k = gauges.len() as f64;
+    (0..n)
+        .map(|i| gauges.iter().map(|g| g[i]).sum::<f64>() / k)
+        .collect()
+}
+
+/// Bending amplitude at each sample (see the module doc).
+pub fn bending(gauges: &[&[f64]]) -> Vec<f64> {
+    let n = gauges.first().map_or(0, |g| g.len());
+    (0..n)
+        .map(|i| {
+            if gauges.len() == 4 {
+                let b1 = 0.5 * (gauges[0][i] - gauges[2][i]);
+                let b2 = 0.5 * (gauges[1][i] - gauges[3][i]);
+                (b1 * b1 + b2 * b2).sqrt()
+            } else {
+                let (lo, hi) = gauges
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), g| {
+                        (l.min(g[i]), h.max(g[i]))
+                    });
+                0.5 * (hi - lo)
+            }
+        })
+        .collect()
+}
+
+/// Peak bending over peak |mean| within `[lo, hi)`.
+pub fn bending_ratio(mean: &[f64], bending: &[f64], lo: usize, hi: usize) -> f64 {
+    let hi = hi.min(mean.len());
+    if lo >= hi {
+        return 0.0;
+    }
+    let peak = mean[lo..hi].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let bend = bending[lo..hi].iter().fold(0.0f64, |m, v| m.max(*v));
+    if peak > 0.0 {
+        bend / peak
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bending_cancels_in_the_mean_and_shows_in_the_indicator() {
+        // axial a(t), bending amplitude 0.2 a about an axis at 30 degrees
+        let n = 100;
+        let a: Vec<f64> = (0..n).map(|i| i as f64 / 10.0).collect();
+        let phi = 30f64.to_radians();
+        let g: Vec<Vec<f64>> = (0..4)
+            .map(|k| {
+                let th = k as f64 * std::f64::consts::FRAC_PI_2;
+                a.iter()
+                    .map(|v| v * (1.0 + 0.2 * (th - phi).cos()))
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[f64]> = g.iter().map(|v| v.as_slice()).collect();
+        let m = mean(&refs);
+        for (x, y) in m.iter().zip(&a) {
+            assert!((x - y).abs() < 1e-12);
+        }
+        let b = bending(&refs);
+        assert!((bending_ratio(&m, &b, 0, n) - 0.2).abs() < 1e-12);
+    }
+}

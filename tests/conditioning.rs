@@ -1,0 +1,117 @@
+//! Signal conditioning against records with known truth (ringing rod, noisy gauges with
+//! bending and gain spread, ringing transducers, amplifier roll-off, AC coupling, 16-bit
+//! ADC): ring period within 2%, arrival times within 2 samples, Friedlander peak within 3%,
+//! calibration factor within 1%.
+
+use blastlab::dsp::condition::{condition, ConditionOptions};
+use blastlab::record::synthetic::{shot, ShotSpec};
+
+#[test]
+fn recovers_the_truth_of_synthetic_direct_shots() {
+    for (k, peak) in [0.6e6, 1.0e6, 1.5e6].iter().enumerate() {
+        let mut spec = ShotSpec::direct(&format!("D{k}"), *peak, 100 + k as u64);
+        spec.ring_period_s = [54.2e-6, 64e-6, 66.6e-6][k];
+        let (rec, truth) = shot(&spec);
+        let c = condition(&rec, &ConditionOptions::default()).unwrap();
+        let fs = c.fs;
+        let ring = c.ring.unwrap();
+        assert!(
+            (ring.period_s / truth.ring_period_s - 1.0).abs() < 0.02,
+            "ring {} vs {}",
+            ring.period_s,
+            truth.ring_period_s
+        );
+        assert_eq!(c.window_source, "ring period from the spectrum");
+        let samples = |t: f64, idx: f64| (c.time(idx) - t).abs() * fs;
+        let p1 = c.pressure("P1").unwrap().arrival.unwrap();
+        assert!(
+            samples(truth.p1_arrival_s, p1.index) < 2.0,
+            "P1 {}",
+            samples(truth.p1_arrival_s, p1.index)
+        );
+        let p2 = c.pressure("P2").unwrap();
+        assert!(samples(truth.p2_incident_s, p2.arrival.unwrap().index) < 2.0);
+        assert!(
+            samples(truth.p2_reflected_s, p2.reflected.unwrap().index) < 2.0,
+            "P2 reflected {}",
+            samples(truth.p2_reflected_s, p2.reflected.unwrap().index)
+        );
+        let rod = c.rod_arrival.unwrap();
+        assert!(
+            samples(truth.rod_arrival_s, rod.index) < 2.0,
+            "rod {}",
+            samples(truth.rod_arrival_s, rod.index)
+        );
+        let f = c.applied.unwrap();
+        assert!(
+            (f.params.peak_pa / truth.peak_pa - 1.0).abs() < 0.03,
+            "peak {} vs {}",
+            f.params.peak_pa,
+            truth.peak_pa
+        );
+        assert!(
+            (f.impulse_pa_s / truth.impulse_pa_s - 1.0).abs() < 0.03,
+            "impulse {} vs {}",
+            f.impulse_pa_s,
+            truth.impulse_pa_s
+        );
+        eprintln!(
+            "shot {k}: ring {:+.2}%, arrivals P1 {:.2} P2 {:.2}/{:.2} rod {:.2} samples, peak {:+.2}%, impulse {:+.2}%, bending {:.3}",
+            100.0 * (ring.period_s / truth.ring_period_s - 1.0),
+            samples(truth.p1_arrival_s, p1.index),
+            samples(truth.p2_incident_s, p2.arrival.unwrap().index),
+            samples(truth.p2_reflected_s, p2.reflected.unwrap().index),
+            samples(truth.rod_arrival_s, rod.index),
+            100.0 * (f.params.peak_pa / truth.peak_pa - 1.0),
+            100.0 * (f.impulse_pa_s / truth.impulse_pa_s - 1.0),
+            c.bending_ratio
+        );
+        assert!(!c.bending_flagged, "bending {}", c.bending_ratio);
+        assert!(
+            (c.bending_ratio - spec.bending).abs() < 0.03,
+            "bending {}",
+            c.bending_ratio
+        );
+    }
+}
+
+#[test]
+fn flags_bending_above_the_threshold() {
+    let mut spec = ShotSpec::direct("B", 1.0e6, 7);
+    spec.bending = 0.25;
+    let (rec, _) = shot(&spec);
+    let c = condition(&rec, &ConditionOptions::default()).unwrap();
+    assert!(
+        c.bending_flagged && (c.bending_ratio - 0.25).abs() < 0.04,
+        "{}",
+        c.bending_ratio
+    );
+}
+
+#[test]
+fn calibration_recovers_the_factor_and_the_lag() {
+    use blastlab::calibration::fit::{combine, fit_shot};
+    let mut fits = Vec::new();
+    let mut truth_f = 0.0;
+    for (k, peak) in [0.7e6, 1.1e6, 1.4e6].iter().enumerate() {
+        let (rec, truth) = shot(&ShotSpec::direct(&format!("C{k}"), *peak, 40 + k as u64));
+        let c = condition(&rec, &ConditionOptions::default()).unwrap();
+        let f = fit_shot(&c, "P2").unwrap();
+        eprintln!(
+            "shot {k}: factor {:+.3}%, lag {:.2} us (truth {:.2}), residual {:.4}",
+            100.0 * (f.factor_pa_per_v / truth.factor_pa_per_v - 1.0),
+            f.lag_s * 1e6,
+            truth.lag_s * 1e6,
+            f.residual_rel
+        );
+        assert!((f.factor_pa_per_v / truth.factor_pa_per_v - 1.0).abs() < 0.01);
+        assert!((f.lag_s - truth.lag_s).abs() * c.fs < 2.0);
+        assert!(f.residual_rel < 0.05);
+        truth_f = truth.factor_pa_per_v;
+        fits.push(f);
+    }
+    let all = combine(&fits).unwrap();
+    assert!((all.factor_pa_per_v / truth_f - 1.0).abs() < 0.01);
+    assert!(all.agrees.iter().all(|a| *a));
+    assert!(all.uncertainty_rel < 0.01);
+}
