@@ -2,7 +2,9 @@
 //! a person (a short table with units) or a script (`--json`, SI units, stable keys).
 //! Exit codes: 0 ok, 1 failure, 2 bad input.
 
+mod calibrate;
 mod convert;
+mod filter;
 mod import;
 mod info;
 
@@ -41,6 +43,21 @@ enum Command {
         after_help = "Example:\n  blastlab import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt cama.h5 \\\n      --rename A1=SG1,A2=SG2 --set kind=other --set rod_id=SHPB-incident"
     )]
     Import(import::Args),
+    /// Convert, filter and calibrate a shot: pressures in Pa, the ring-filtered gauge mean,
+    /// the transmitted stress; arrivals, Friedlander fit and bending in the metadata.
+    #[command(
+        after_help = "Examples:\n  blastlab filter shot.h5 shot-filtered.h5 --window auto\n  blastlab filter shot.h5 out.csv --window 64us --factor 2.4e6 --json"
+    )]
+    Filter(filter::Args),
+    /// Calibrate the short rod on direct-blast shots against the reference pressure.
+    #[command(after_help = "Example:\n  blastlab calibrate D1.h5 D2.h5 D3.h5 --rod R1 --save")]
+    Calibrate(calibrate::Args),
+    /// The stored calibrations: list, show.
+    #[command(
+        subcommand,
+        after_help = "Examples:\n  blastlab calibration list\n  blastlab calibration show R1 --json"
+    )]
+    Calibration(calibrate::CalibrationCommand),
 }
 
 /// Parse the arguments and run the command.
@@ -50,6 +67,9 @@ pub fn run() -> anyhow::Result<()> {
         Command::Info(a) => info::run(a),
         Command::Convert(a) => convert::run(a),
         Command::Import(a) => import::run(a),
+        Command::Filter(a) => filter::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
+        Command::Calibration(c) => calibrate::run_store(c),
     }
 }
 
@@ -58,6 +78,9 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
     for cause in err.chain() {
         if let Some(r) = cause.downcast_ref::<crate::record::RecordError>() {
             return if r.is_bad_input() { 2 } else { 1 };
+        }
+        if let Some(s) = cause.downcast_ref::<crate::calibration::store::StoreError>() {
+            return if s.is_bad_input() { 2 } else { 1 };
         }
         if cause.downcast_ref::<crate::units::UnitError>().is_some()
             || cause.downcast_ref::<BadInput>().is_some()

@@ -45,6 +45,8 @@ pub enum WindowChoice {
 pub const FALLBACK_WINDOW_S: f64 = 64e-6;
 /// A ring must stand this far above the band's median power to set the window.
 pub const MIN_PROMINENCE: f64 = 10.0;
+/// Samples taken as quiet when the record has no pre-trigger window.
+pub const QUIET_FALLBACK: usize = 64;
 /// Samples of gauge signal analysed for the ring (26 ms at 625 kHz).
 pub const RING_SAMPLES: usize = 16384;
 
@@ -57,6 +59,8 @@ pub struct ConditionOptions {
     pub bending_flag: f64,
     /// The reference pressure for calibration (P2 by default).
     pub reference: String,
+    /// The channels to average as the rod's gauges; None: every strain channel.
+    pub gauges: Option<Vec<String>>,
 }
 
 impl Default for ConditionOptions {
@@ -68,6 +72,7 @@ impl Default for ConditionOptions {
             band_hz: DEFAULT_BAND_HZ,
             bending_flag: BENDING_FLAG,
             reference: "P2".into(),
+            gauges: None,
         }
     }
 }
@@ -169,13 +174,47 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             super::baseline::MIN_PRETRIGGER
         ));
     }
+    // The pre-trigger window gives the quiet level and noise, and fronts are searched after
+    // it. Exports whose trigger lies outside the record (before its start, or after its end)
+    // have none: then the first QUIET_FALLBACK samples stand in for the noise and fronts are
+    // searched from the record's start.
     let pre = usize::try_from(trigger).unwrap_or(0).min(n);
-    let start = pre;
+    let has_pre = pre >= super::baseline::MIN_PRETRIGGER && pre < n;
+    let (quiet, start) = if has_pre {
+        (pre, pre)
+    } else {
+        (QUIET_FALLBACK.min(n), 0)
+    };
+    if !has_pre {
+        notes.push(format!(
+            "no pre-trigger window inside the record: noise taken from the first {quiet} samples, fronts searched from the start"
+        ));
+    }
 
     // 3: gauges
-    let gauge_idx: Vec<usize> = (0..record.channels.len())
-        .filter(|&i| record.channels[i].kind == ChannelKind::Strain)
-        .collect();
+    let gauge_idx: Vec<usize> = match &opts.gauges {
+        Some(names) => names
+            .iter()
+            .map(|g| {
+                record
+                    .channels
+                    .iter()
+                    .position(|c| &c.name == g)
+                    .ok_or_else(|| DspError::MissingChannel {
+                        channel: g.clone(),
+                        available: record
+                            .channels
+                            .iter()
+                            .map(|c| c.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+        None => (0..record.channels.len())
+            .filter(|&i| record.channels[i].kind == ChannelKind::Strain)
+            .collect(),
+    };
     let gauge_names: Vec<String> = gauge_idx
         .iter()
         .map(|&i| record.channels[i].name.clone())
@@ -205,11 +244,14 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         let (b, s) = noise(&gauge_mean_v);
         first_front(&gauge_mean_v, start, b, s)
     };
-    let ring = rod_arrival.and_then(|f| {
-        let a = f.index.floor().max(0.0) as usize;
+    let ring = if gauge_mean_v.is_empty() {
+        None
+    } else {
+        // under load: from the front when there is one, else the whole signal
+        let a = rod_arrival.map_or(0, |f| f.index.floor().max(0.0) as usize);
         let end = (a + RING_SAMPLES).min(n);
         ring_period(&gauge_mean_v[a..end], fs, opts.band_hz)
-    });
+    };
     let (window_s, window_source) = match opts.window {
         WindowChoice::Seconds(w) => (w, "given"),
         WindowChoice::Auto => match ring {

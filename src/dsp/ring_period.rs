@@ -5,7 +5,8 @@
 //! Method: first difference (pre-whitening: the load itself is a huge low-frequency
 //! component whose leakage would bury the ring), Hann window, zero padding to at least 4x,
 //! power spectrum divided by the differencer's response |2 sin(pi f / fs)|^2 (so the
-//! pre-whitening does not bias the peak), the strongest bin in the search band, and Gaussian
+//! pre-whitening does not bias the peak), the strongest local maximum inside the search
+//! band (never a band edge), and Gaussian
 //! (log-parabolic) interpolation between its neighbours, which is exact for a Gaussian peak
 //! and within a few percent of a bin for a Hann-windowed sinusoid.
 
@@ -64,11 +65,12 @@ pub fn ring_period(x: &[f64], fs: f64, band_hz: (f64, f64)) -> Option<RingEstima
     if lo + 2 > hi {
         return None;
     }
-    let (k, &pk) = power[lo..=hi]
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(i, p)| (i + lo, p))?;
+    // a ring is a peak: the strongest local maximum inside the band, not a band edge where
+    // the load's low-frequency content (or the noise floor) happens to be highest
+    let (k, pk) = (lo.max(1)..=hi)
+        .filter(|&k| power[k] > power[k - 1] && power[k] >= power[k + 1])
+        .map(|k| (k, power[k]))
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
     let (a, b, c) = (
         power[k - 1].max(1e-300).ln(),
         pk.max(1e-300).ln(),

@@ -1,0 +1,287 @@
+//! `blastlab calibrate FILES... --rod ID [--reference P2] [--save] [--json]` and
+//! `blastlab calibration list|show`.
+
+use super::filter::window_choice;
+use super::{print_json, BadInput, PathArg};
+use crate::calibration::fit::{combine, fit_shot};
+use crate::calibration::store::{self, Calibration, SourceShot};
+use crate::dsp::condition::{condition, ConditionOptions};
+use crate::record::read_record;
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Direct-blast shot records (kind = direct).
+    #[arg(required = true)]
+    files: Vec<PathArg>,
+    /// The rod being calibrated (must match each shot's rod_id when it has one).
+    #[arg(long)]
+    rod: String,
+    /// The reference pressure channel.
+    #[arg(long, default_value = "P2")]
+    reference: String,
+    /// Moving-average window: `auto` (each shot's ring period) or a duration.
+    #[arg(long, default_value = "auto")]
+    window: String,
+    /// Write calibration/ROD/DATE.toml (DATE: the newest shot's date, or --date).
+    #[arg(long)]
+    save: bool,
+    /// The calibration's date (YYYY-MM-DD) when the shots carry none.
+    #[arg(long)]
+    date: Option<String>,
+    /// The folder of calibrations.
+    #[arg(long, default_value = "calibration")]
+    calibration_dir: PathBuf,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let window = window_choice(&a.window)?;
+    let mut per_shot = Vec::new();
+    let mut sources = Vec::new();
+    let (mut rings, mut windows, mut dates) = (Vec::new(), Vec::new(), Vec::new());
+    for path in &a.files {
+        let record = read_record(path)?.record;
+        let bad = |m: String| BadInput(format!("{}: {m}", path.display()));
+        if record.kind() != "direct" {
+            return Err(bad(format!(
+                "shot {} is kind {:?}; the rod is calibrated on direct shots (kind = direct)",
+                record.shot_id(),
+                record.kind()
+            ))
+            .into());
+        }
+        if let Some(r) = record.meta.get("rod_id").map(|v| v.to_string()) {
+            if r != a.rod {
+                return Err(bad(format!(
+                    "shot {} is on rod {r:?}, not {:?}",
+                    record.shot_id(),
+                    a.rod
+                ))
+                .into());
+            }
+        }
+        let opts = ConditionOptions {
+            window,
+            reference: a.reference.clone(),
+            ..ConditionOptions::default()
+        };
+        let c = condition(&record, &opts).map_err(|e| bad(e.to_string()))?;
+        let f = fit_shot(&c, &a.reference).map_err(|e| bad(e.to_string()))?;
+        if let Some(r) = c.ring {
+            rings.push(r.period_s);
+        }
+        windows.push(c.window_s);
+        if let Some(d) = record.meta.get("date").map(|v| v.to_string()) {
+            dates.push(d.get(..10).unwrap_or(&d).to_string());
+        }
+        let sha = crate::provenance::sha256_file(path).map_err(|source| {
+            crate::record::RecordError::Read {
+                path: path.clone(),
+                source,
+            }
+        })?;
+        sources.push((record.shot_id(), path.display().to_string(), sha));
+        per_shot.push(f);
+    }
+    let all = combine(&per_shot).ok_or_else(|| BadInput("no shots".into()))?;
+    let mean = |v: &[f64]| {
+        if v.is_empty() {
+            None
+        } else {
+            Some(v.iter().sum::<f64>() / v.len() as f64)
+        }
+    };
+    let ring = mean(&rings);
+    let win = mean(&windows).unwrap_or(0.0);
+    let consistent = all.agrees.iter().all(|x| *x);
+    let shots_json: Vec<_> = per_shot
+        .iter()
+        .zip(&sources)
+        .zip(&all.agrees)
+        .map(|((f, (id, _, _)), ok)| json!({"shot_id": id, "factor_pa_per_v": f.factor_pa_per_v, "lag_s": f.lag_s, "residual_rel": f.residual_rel, "agrees": ok}))
+        .collect();
+    let mut out = json!({
+        "rod_id": a.rod,
+        "factor_pa_per_v": all.factor_pa_per_v,
+        "uncertainty_rel": all.uncertainty_rel,
+        "ring_period_s": ring,
+        "filter_window_s": win,
+        "per_shot": shots_json,
+        "consistent": consistent,
+    });
+    if a.save {
+        let date =
+            match (&a.date, dates.iter().max()) {
+                (Some(d), _) => d.clone(),
+                (None, Some(d)) => d.clone(),
+                (None, None) => return Err(BadInput(
+                    "the shots carry no date: give the calibration's date with --date YYYY-MM-DD"
+                        .into(),
+                )
+                .into()),
+            };
+        let valid = date.len() == 10
+            && date.as_bytes()[4] == b'-'
+            && date.as_bytes()[7] == b'-'
+            && date
+                .bytes()
+                .enumerate()
+                .all(|(i, b)| i == 4 || i == 7 || b.is_ascii_digit());
+        if !valid {
+            return Err(BadInput(format!("--date {date}: expected YYYY-MM-DD")).into());
+        }
+        let cal = Calibration {
+            rod_id: a.rod.clone(),
+            date,
+            factor_pa_per_v: all.factor_pa_per_v,
+            uncertainty_rel: all.uncertainty_rel,
+            ring_period_s: ring.unwrap_or(0.0),
+            filter_window_s: win,
+            reference: a.reference.clone(),
+            consistent,
+            blastlab_version: crate::VERSION.into(),
+            shots: per_shot
+                .iter()
+                .zip(&sources)
+                .zip(&all.agrees)
+                .map(|((f, (id, file, sha)), ok)| SourceShot {
+                    shot_id: id.clone(),
+                    file: file.clone(),
+                    sha256: sha.clone(),
+                    factor_pa_per_v: f.factor_pa_per_v,
+                    lag_s: f.lag_s,
+                    residual_rel: f.residual_rel,
+                    agrees: *ok,
+                })
+                .collect(),
+        };
+        let path = store::save(&a.calibration_dir, &cal)?;
+        out["saved"] = json!(path);
+    }
+    if a.json {
+        return print_json(&out);
+    }
+    println!(
+        "rod {}: {:.5e} Pa/V +- {:.2}% from {} shot(s){}",
+        a.rod,
+        all.factor_pa_per_v,
+        100.0 * all.uncertainty_rel,
+        per_shot.len(),
+        if consistent { "" } else { "  INCONSISTENT" }
+    );
+    if let Some(r) = ring {
+        println!(
+            "ring period {:.2} us, filter window {:.2} us",
+            r * 1e6,
+            win * 1e6
+        );
+    }
+    println!(
+        "  {:<16} {:>14} {:>10} {:>10}  agrees",
+        "shot", "Pa/V", "lag (us)", "residual"
+    );
+    for (s, ok) in per_shot
+        .iter()
+        .zip(&sources)
+        .zip(&all.agrees)
+        .map(|((f, src), ok)| ((f, &src.0), ok))
+    {
+        let ((f, id), ok) = (s, ok);
+        println!(
+            "  {:<16} {:>14.5e} {:>10.2} {:>9.2}%  {}",
+            id,
+            f.factor_pa_per_v,
+            f.lag_s * 1e6,
+            100.0 * f.residual_rel,
+            if *ok { "yes" } else { "NO" }
+        );
+    }
+    if let Some(p) = out.get("saved") {
+        println!("saved {}", p.as_str().unwrap_or_default());
+    }
+    Ok(())
+}
+
+#[derive(clap::Subcommand)]
+pub enum CalibrationCommand {
+    /// List the calibrations (of one rod, or all), oldest first.
+    List {
+        #[arg(long)]
+        rod: Option<String>,
+        #[arg(long, default_value = "calibration")]
+        calibration_dir: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Show one calibration: ROD and its DATE (default: the newest).
+    Show {
+        rod: String,
+        date: Option<String>,
+        #[arg(long, default_value = "calibration")]
+        calibration_dir: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn run_store(cmd: CalibrationCommand) -> anyhow::Result<()> {
+    match cmd {
+        CalibrationCommand::List {
+            rod,
+            calibration_dir,
+            json,
+        } => {
+            let entries = store::list(&calibration_dir, rod.as_deref())?;
+            if json {
+                let v: Vec<_> = entries
+                    .iter()
+                    .map(|e| json!({"rod_id": e.calibration.rod_id, "date": e.calibration.date, "file": e.path, "factor_pa_per_v": e.calibration.factor_pa_per_v, "uncertainty_rel": e.calibration.uncertainty_rel, "consistent": e.calibration.consistent}))
+                    .collect();
+                return print_json(&json!({ "calibrations": v }));
+            }
+            if entries.is_empty() {
+                println!("no calibrations in {}", calibration_dir.display());
+            }
+            for e in entries {
+                println!(
+                    "{:<10} {:<14} {:>13.5e} Pa/V +- {:.2}%  {}",
+                    e.calibration.rod_id,
+                    e.stem,
+                    e.calibration.factor_pa_per_v,
+                    100.0 * e.calibration.uncertainty_rel,
+                    e.path.display()
+                );
+            }
+            Ok(())
+        }
+        CalibrationCommand::Show {
+            rod,
+            date,
+            calibration_dir,
+            json,
+        } => {
+            let entries = store::list(&calibration_dir, Some(&rod))?;
+            let e = match &date {
+                Some(d) => entries.into_iter().find(|e| &e.stem == d),
+                None => entries.into_iter().next_back(),
+            }
+            .ok_or_else(|| {
+                BadInput(format!(
+                    "no calibration {rod}/{} in {}",
+                    date.as_deref().unwrap_or("(any)"),
+                    calibration_dir.display()
+                ))
+            })?;
+            if json {
+                return print_json(&serde_json::to_value(&e.calibration)?);
+            }
+            println!("# {}", e.path.display());
+            print!("{}", toml::to_string_pretty(&e.calibration)?);
+            Ok(())
+        }
+    }
+}

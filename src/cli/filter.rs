@@ -1,0 +1,264 @@
+//! `blastlab filter FILE OUT [--window auto|64us] [--calibration C | --factor F] [--json]`
+
+use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
+use crate::calibration::store;
+use crate::dsp::condition::{condition, ConditionOptions, Conditioned, WindowChoice};
+use crate::record::{
+    read_record, write_record, Channel, ChannelKind, Layout, Meta, MetaValue, Record,
+};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The shot record (any layout).
+    input: PathArg,
+    /// Where to write the conditioned traces (.csv, .h5, .mcap).
+    output: PathArg,
+    /// Moving-average window: `auto` (the ring period found in the gauge signal) or a
+    /// duration such as `64us`.
+    #[arg(long, default_value = "auto")]
+    window: String,
+    /// A calibration file, or ROD/DATE under the calibration folder. Default: the newest
+    /// calibration of the shot's rod dated on or before the shot, if there is one.
+    #[arg(long, conflicts_with = "factor")]
+    calibration: Option<String>,
+    /// A calibration factor in Pa per volt of the filtered gauge mean.
+    #[arg(long)]
+    factor: Option<f64>,
+    /// The channels to average as the rod's gauges (default: every strain channel).
+    #[arg(long, value_delimiter = ',')]
+    gauges: Vec<String>,
+    /// Undo the amplifiers' AC coupling (10 s time constant).
+    #[arg(long)]
+    ac_coupling: bool,
+    /// The folder of calibrations.
+    #[arg(long, default_value = "calibration")]
+    calibration_dir: PathBuf,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Parse `auto` or a duration.
+pub fn window_choice(text: &str) -> anyhow::Result<WindowChoice> {
+    if text == "auto" {
+        return Ok(WindowChoice::Auto);
+    }
+    let s = crate::units::parse_quantity(text, crate::units::TIME)?;
+    if s <= 0.0 {
+        return Err(BadInput(format!(
+            "--window {text}: the window must be a positive duration"
+        ))
+        .into());
+    }
+    Ok(WindowChoice::Seconds(s))
+}
+
+/// Resolve the calibration to use: (factor, where it came from).
+fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<(f64, String)>> {
+    if let Some(f) = a.factor {
+        if !(f.is_finite() && f != 0.0) {
+            return Err(BadInput(format!(
+                "--factor {f}: expected a non-zero number of Pa per volt"
+            ))
+            .into());
+        }
+        return Ok(Some((f, "given with --factor".into())));
+    }
+    if let Some(c) = &a.calibration {
+        let p = Path::new(c);
+        let path = if p.exists() {
+            p.to_path_buf()
+        } else {
+            a.calibration_dir.join(format!("{c}.toml"))
+        };
+        let cal = store::load(&path)?;
+        return Ok(Some((cal.factor_pa_per_v, path.display().to_string())));
+    }
+    let rod = record.meta.get("rod_id").map(|v| v.to_string());
+    let date = record.meta.get("date").map(|v| v.to_string());
+    match (rod, date) {
+        (Some(rod), Some(date)) => match store::newest_for(&a.calibration_dir, &rod, &date) {
+            Ok(e) => Ok(Some((
+                e.calibration.factor_pa_per_v,
+                e.path.display().to_string(),
+            ))),
+            Err(store::StoreError::NoneFor { .. }) => Ok(None),
+            Err(e) => Err(e.into()),
+        },
+        _ => Ok(None),
+    }
+}
+
+/// The JSON summary of a conditioning.
+pub fn summary(c: &Conditioned) -> serde_json::Value {
+    let t = |f: Option<crate::dsp::arrival::Front>| f.map(|f| c.time(f.index));
+    let p1 = c.pressure("P1").and_then(|p| p.arrival);
+    let p2 = c.pressure("P2");
+    json!({
+        "window_s": c.window_s,
+        "window_source": c.window_source,
+        "ring_period_s": c.ring.map(|r| r.period_s),
+        "ring_frequency_hz": c.ring.map(|r| r.frequency_hz),
+        "ring_prominence": c.ring.map(|r| r.prominence),
+        "bending_ratio": c.bending_ratio,
+        "bending_flagged": c.bending_flagged,
+        "arrivals_s": {
+            "P1": t(p1),
+            "P2_incident": t(p2.and_then(|p| p.arrival)),
+            "P2_reflected": t(p2.and_then(|p| p.reflected)),
+            "rod": t(c.rod_arrival),
+        },
+        "friedlander": c.applied.map(|a| json!({
+            "arrival_s": c.time(a.arrival_index),
+            "peak_pa": a.params.peak_pa,
+            "duration_s": a.params.duration_s,
+            "decay": a.params.decay,
+            "impulse_pa_s": a.impulse_pa_s,
+        })),
+        "notes": c.notes,
+    })
+}
+
+/// The conditioned traces as a record: pressures in Pa, the filtered gauge mean in V, the
+/// transmitted stress in Pa when calibrated; the reduction's figures in `filter.*` keys.
+fn traces(record: &Record, c: &Conditioned, cal: &Option<(f64, String)>) -> Record {
+    let mut meta = Meta::new();
+    for (k, v) in record.meta.iter() {
+        if !k.starts_with("provenance.") {
+            meta.set(k, v.clone());
+        }
+    }
+    meta.set("filter.window_s", c.window_s);
+    meta.set("filter.window_source", c.window_source);
+    if let Some(r) = c.ring {
+        meta.set("filter.ring_period_s", r.period_s);
+    }
+    meta.set("filter.bending_ratio", c.bending_ratio);
+    meta.set(
+        "filter.bending_flagged",
+        if c.bending_flagged { "yes" } else { "no" },
+    );
+    if let Some((f, src)) = cal {
+        meta.set("calibration.factor_pa_per_v", *f);
+        meta.set("calibration.source", src.as_str());
+    }
+    if let Some(a) = c.applied {
+        meta.set("filter.applied.arrival_s", c.time(a.arrival_index));
+        meta.set("filter.applied.peak_pa", a.params.peak_pa);
+        meta.set("filter.applied.duration_s", a.params.duration_s);
+        meta.set("filter.applied.decay", a.params.decay);
+        meta.set("filter.applied.impulse_pa_s", a.impulse_pa_s);
+    }
+    if let Some(f) = c.rod_arrival {
+        meta.set("filter.rod_arrival_s", c.time(f.index));
+    }
+    let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+    let mut channels = Vec::new();
+    for p in &c.pressures {
+        let mut ch = Channel::new(p.name.clone(), f32s(&p.pa));
+        ch.kind = ChannelKind::Pressure;
+        ch.unit = "Pa".into();
+        channels.push(ch);
+    }
+    if !c.gauge_filtered_v.is_empty() {
+        let mut ch = Channel::new("SG_mean", f32s(&c.gauge_filtered_v));
+        ch.kind = ChannelKind::Strain;
+        ch.extra.set(
+            "filtered",
+            MetaValue::from("moving average over filter.window_s"),
+        );
+        ch.extra
+            .set("gauges", MetaValue::from(c.gauge_names.join(",")));
+        channels.push(ch);
+    }
+    if let Some(s) = &c.transmitted_pa {
+        let mut ch = Channel::new("sigma_t", f32s(s));
+        ch.kind = ChannelKind::Pressure;
+        ch.unit = "Pa".into();
+        ch.extra.set(
+            "quantity",
+            MetaValue::from("transmitted stress at the rod face"),
+        );
+        channels.push(ch);
+    }
+    Record { meta, channels }
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    Layout::for_output(&a.output)?;
+    refuse_overwrite(&a.input, &a.output)?;
+    let window = window_choice(&a.window)?;
+    let loaded = read_record(&a.input)?;
+    let record = loaded.record;
+    let cal = resolve(&a, &record)?;
+    let opts = ConditionOptions {
+        window,
+        factor_pa_per_v: cal.as_ref().map(|c| c.0),
+        undo_ac_coupling: a.ac_coupling,
+        gauges: (!a.gauges.is_empty()).then(|| a.gauges.clone()),
+        ..ConditionOptions::default()
+    };
+    let c =
+        condition(&record, &opts).map_err(|e| BadInput(format!("{}: {e}", a.input.display())))?;
+    let mut out = traces(&record, &c, &cal);
+    if out.channels.is_empty() {
+        return Err(BadInput(format!(
+            "{}: no pressure or strain channels to condition",
+            a.input.display()
+        ))
+        .into());
+    }
+    stamp_provenance(&mut out, &a.input, "filter")?;
+    write_record(&out, &a.output)?;
+    let mut s = summary(&c);
+    s["input"] = json!(a.input);
+    s["output"] = json!(a.output);
+    s["factor_pa_per_v"] = json!(cal.as_ref().map(|c| c.0));
+    s["calibration_source"] = json!(cal.as_ref().map(|c| c.1.clone()));
+    if a.json {
+        return print_json(&s);
+    }
+    println!("{} -> {}", a.input.display(), a.output.display());
+    println!(
+        "  window      {:.2} us ({})",
+        c.window_s * 1e6,
+        c.window_source
+    );
+    if let Some(r) = c.ring {
+        println!(
+            "  ring        {:.2} us = {:.3} kHz (prominence {:.0}{})",
+            r.period_s * 1e6,
+            r.frequency_hz / 1e3,
+            r.prominence,
+            if r.prominence < crate::dsp::condition::MIN_PROMINENCE {
+                ", too weak to set the window"
+            } else {
+                ""
+            }
+        );
+    }
+    match &cal {
+        Some((f, src)) => println!("  calibration {f:.5e} Pa/V ({src})"),
+        None => println!("  calibration none: the gauge mean stays in volts (no sigma_t)"),
+    }
+    if let Some(ap) = c.applied {
+        println!(
+            "  applied     peak {:.4} MPa, duration {:.3} ms, decay {:.3}, impulse {:.4} kPa.s (Friedlander fit)",
+            ap.params.peak_pa / 1e6,
+            ap.params.duration_s * 1e3,
+            ap.params.decay,
+            ap.impulse_pa_s / 1e3
+        );
+    }
+    println!(
+        "  bending     {:.1}%{}",
+        100.0 * c.bending_ratio,
+        if c.bending_flagged { " FLAGGED" } else { "" }
+    );
+    for n in &c.notes {
+        println!("  note: {n}");
+    }
+    Ok(())
+}
