@@ -109,10 +109,10 @@ fn calibrate_save_list_and_filter_with_the_stored_factor() {
         decay: truth.decay,
     };
     let mut worst: f64 = 0.0;
-    for i in 0..r.n_samples() {
+    for (i, s) in sigma.iter().enumerate() {
         let t = r.time_of(i) - t_face;
         if t > 2.0 * 64e-6 && t < 0.6 * truth.duration_s {
-            worst = worst.max(((sigma[i] as f64) - pulse.at(t)).abs() / truth.peak_pa);
+            worst = worst.max(((*s as f64) - pulse.at(t)).abs() / truth.peak_pa);
         }
     }
     assert!(

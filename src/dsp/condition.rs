@@ -10,7 +10,7 @@
 //! 7. The Friedlander fit of the applied pressure (P1, else P2 after its reflected shock).
 
 use super::arrival::{first_front, largest_jump, mean_std, Front};
-use super::baseline::{pretrigger_mean, undo_ac_coupling, AC_COUPLING_TAU_S};
+use super::baseline::{undo_ac_coupling, AC_COUPLING_TAU_S};
 use super::friedlander::{self, Friedlander};
 use super::gauges::{self, BENDING_FLAG};
 use super::moving_average::moving_average;
@@ -45,6 +45,8 @@ pub enum WindowChoice {
 pub const FALLBACK_WINDOW_S: f64 = 64e-6;
 /// A ring must stand this far above the band's median power to set the window.
 pub const MIN_PROMINENCE: f64 = 10.0;
+/// The longest positive phase looked for (s).
+pub const MAX_PHASE_S: f64 = 50e-3;
 /// Samples taken as quiet when the record has no pre-trigger window.
 pub const QUIET_FALLBACK: usize = 64;
 /// Samples of gauge signal analysed for the ring (26 ms at 625 kHz).
@@ -148,50 +150,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             });
         }
     }
-    // 1-2: levels and units, channel by channel in parallel
-    let prepared: Vec<(Vec<f64>, bool)> = record
-        .channels
-        .par_iter()
-        .map(|c| {
-            let mut x: Vec<f64> = c.samples.iter().map(|&s| s as f64).collect();
-            let base = pretrigger_mean(&x, trigger);
-            if let Some(b) = base {
-                x.iter_mut().for_each(|v| *v -= b);
-            }
-            if opts.undo_ac_coupling {
-                undo_ac_coupling(&mut x, fs, AC_COUPLING_TAU_S);
-            }
-            if c.kind == ChannelKind::Pressure && c.unit == "V" {
-                let s = c.sensitivity_pa_per_v.unwrap_or(1.0);
-                x.iter_mut().for_each(|v| *v *= s);
-            }
-            (x, base.is_some())
-        })
-        .collect();
-    if prepared.iter().any(|(_, based)| !based) {
-        notes.push(format!(
-            "fewer than {} samples before the trigger: baselines not removed",
-            super::baseline::MIN_PRETRIGGER
-        ));
-    }
-    // The pre-trigger window gives the quiet level and noise, and fronts are searched after
-    // it. Exports whose trigger lies outside the record (before its start, or after its end)
-    // have none: then the first QUIET_FALLBACK samples stand in for the noise and fronts are
-    // searched from the record's start.
-    let pre = usize::try_from(trigger).unwrap_or(0).min(n);
-    let has_pre = pre >= super::baseline::MIN_PRETRIGGER && pre < n;
-    let (quiet, start) = if has_pre {
-        (pre, pre)
-    } else {
-        (QUIET_FALLBACK.min(n), 0)
-    };
-    if !has_pre {
-        notes.push(format!(
-            "no pre-trigger window inside the record: noise taken from the first {quiet} samples, fronts searched from the start"
-        ));
-    }
-
-    // 3: gauges
+    // 3 (first, as it decides what else is needed): which channels are the gauges
     let gauge_idx: Vec<usize> = match &opts.gauges {
         Some(names) => names
             .iter()
@@ -219,16 +178,86 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .iter()
         .map(|&i| record.channels[i].name.clone())
         .collect();
-    let gauge_refs: Vec<&[f64]> = gauge_idx
-        .iter()
-        .map(|&i| prepared[i].0.as_slice())
+    let baseline_of = |c: &crate::record::Channel| {
+        usize::try_from(trigger)
+            .ok()
+            .map(|t| t.min(c.samples.len()))
+            .filter(|&t| t >= super::baseline::MIN_PRETRIGGER)
+            .map(|t| c.samples[..t].iter().map(|&v| v as f64).sum::<f64>() / t as f64)
+    };
+    // 1-2: pressure channels to f64 pascals, baseline removed, in parallel
+    let pressure_idx: Vec<usize> = (0..record.channels.len())
+        .filter(|&i| record.channels[i].kind == ChannelKind::Pressure && !gauge_idx.contains(&i))
         .collect();
-    let gauge_mean_v = if gauge_refs.is_empty() {
+    let prepared: Vec<(Vec<f64>, bool)> = pressure_idx
+        .par_iter()
+        .map(|&i| {
+            let c = &record.channels[i];
+            let base = baseline_of(c);
+            let scale = if c.unit == "V" {
+                c.sensitivity_pa_per_v.unwrap_or(1.0)
+            } else {
+                1.0
+            };
+            let b = base.unwrap_or(0.0);
+            let mut x: Vec<f64> = c.samples.iter().map(|&v| (v as f64 - b) * scale).collect();
+            if opts.undo_ac_coupling {
+                undo_ac_coupling(&mut x, fs, AC_COUPLING_TAU_S);
+            }
+            (x, base.is_some())
+        })
+        .collect();
+    // the gauges: baselines, then their mean in one pass over the f32 samples (the inverse
+    // of AC coupling is linear, so it is applied to the mean)
+    let gauge_base: Vec<Option<f64>> = gauge_idx
+        .iter()
+        .map(|&i| baseline_of(&record.channels[i]))
+        .collect();
+    if prepared.iter().any(|(_, based)| !based) || gauge_base.iter().any(Option::is_none) {
+        notes.push(format!(
+            "fewer than {} samples before the trigger: baselines not removed",
+            super::baseline::MIN_PRETRIGGER
+        ));
+    }
+    let gsrc: Vec<(&[f32], f64)> = gauge_idx
+        .iter()
+        .zip(&gauge_base)
+        .map(|(&i, b)| (record.channels[i].samples.as_slice(), b.unwrap_or(0.0)))
+        .collect();
+    let gauge_mean_v = if gsrc.is_empty() {
         notes.push("no strain channels: no transmitted stress".into());
         Vec::new()
     } else {
-        gauges::mean(&gauge_refs)
+        let k = gsrc.len() as f64;
+        let mut m = vec![0.0f64; n];
+        m.par_chunks_mut(1 << 15).enumerate().for_each(|(ci, out)| {
+            let off = ci << 15;
+            for (j, v) in out.iter_mut().enumerate() {
+                let i = off + j;
+                *v = gsrc.iter().map(|(s, b)| s[i] as f64 - b).sum::<f64>() / k;
+            }
+        });
+        if opts.undo_ac_coupling {
+            undo_ac_coupling(&mut m, fs, AC_COUPLING_TAU_S);
+        }
+        m
     };
+    // The pre-trigger window gives the quiet level and noise, and fronts are searched after
+    // it. Exports whose trigger lies outside the record (before its start, or after its end)
+    // have none: then the first QUIET_FALLBACK samples stand in for the noise and fronts are
+    // searched from the record's start.
+    let pre = usize::try_from(trigger).unwrap_or(0).min(n);
+    let has_pre = pre >= super::baseline::MIN_PRETRIGGER && pre < n;
+    let (quiet, start) = if has_pre {
+        (pre, pre)
+    } else {
+        (QUIET_FALLBACK.min(n), 0)
+    };
+    if !has_pre {
+        notes.push(format!(
+            "no pre-trigger window inside the record: noise taken from the first {quiet} samples, fronts searched from the start"
+        ));
+    }
 
     // 4: rod front, ring, window
     let noise = |x: &[f64]| {
@@ -277,30 +306,40 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .factor_pa_per_v
         .filter(|_| !gauge_filtered_v.is_empty())
         .map(|f| gauge_filtered_v.iter().map(|v| v * f).collect::<Vec<f64>>());
-    let (bending_ratio, bending_flagged) = match (&rod_arrival, gauge_refs.len()) {
+    let (bending_ratio, bending_flagged) = match (&rod_arrival, gsrc.len()) {
         (Some(f), k) if k >= 2 => {
+            // only the loading window matters: filter the bending components over it (plus
+            // a window either side so the filter is whole inside it)
+            let lo = ((f.index + wlen).ceil() as usize).min(n);
+            let hi = (lo + (5e-3 * fs) as usize).min(n);
+            let reach = wlen.ceil() as usize + 1;
+            let (a, b) = (lo.saturating_sub(reach), (hi + reach).min(n));
+            let owned: Vec<Vec<f64>> = gsrc
+                .iter()
+                .map(|(smp, base)| smp[a..b].iter().map(|&v| v as f64 - base).collect())
+                .collect();
+            let part: Vec<&[f64]> = owned.iter().map(|v| v.as_slice()).collect();
             let (b1, b2): (Vec<f64>, Vec<f64>) = if k == 4 {
-                (0..n)
+                (0..b - a)
                     .map(|i| {
                         (
-                            0.5 * (gauge_refs[0][i] - gauge_refs[2][i]),
-                            0.5 * (gauge_refs[1][i] - gauge_refs[3][i]),
+                            0.5 * (part[0][i] - part[2][i]),
+                            0.5 * (part[1][i] - part[3][i]),
                         )
                     })
                     .unzip()
             } else {
-                let b = gauges::bending(&gauge_refs);
-                (b, vec![0.0; n])
+                (gauges::bending(&part), vec![0.0; b - a])
             };
-            let (f1, f2) = rayon::join(|| moving_average(&b1, wlen), || moving_average(&b2, wlen));
+            let (f1, f2) = (moving_average(&b1, wlen), moving_average(&b2, wlen));
             let amp: Vec<f64> = f1
                 .iter()
                 .zip(&f2)
-                .map(|(a, b)| (a * a + b * b).sqrt())
+                .map(|(x, y)| (x * x + y * y).sqrt())
                 .collect();
-            let lo = (f.index + wlen).ceil() as usize;
-            let hi = lo + (5e-3 * fs) as usize;
-            let r = gauges::bending_ratio(&gauge_filtered_v, &amp, lo, hi);
+            let (lo, hi) = (lo - a, hi - a);
+            let gauge_filtered_v = &gauge_filtered_v[a..b];
+            let r = gauges::bending_ratio(gauge_filtered_v, &amp, lo, hi);
             if r > opts.bending_flag {
                 notes.push(format!(
                     "bending {:.1}% of the axial signal exceeds {:.0}%: check the specimen's seating and alignment",
@@ -315,24 +354,21 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
 
     // 6: pressure arrivals
     let mut pressures: Vec<PressureTrace> = Vec::new();
-    for (i, c) in record.channels.iter().enumerate() {
-        if c.kind != ChannelKind::Pressure {
-            continue;
-        }
-        let pa = &prepared[i].0;
-        let (b, s) = noise(pa);
-        let arrival = first_front(pa, start, b, s);
+    for (&i, (pa, _)) in pressure_idx.iter().zip(prepared) {
+        let c = &record.channels[i];
+        let (b, s) = noise(&pa);
+        let arrival = first_front(&pa, start, b, s);
         let reflected = if c.name == opts.reference {
             arrival.and_then(|f| {
                 let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
-                largest_jump(pa, lo, lo + (2e-3 * fs) as usize, 1.0)
+                largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
             })
         } else {
             None
         };
         pressures.push(PressureTrace {
             name: c.name.clone(),
-            pa: pa.clone(),
+            pa,
             arrival,
             reflected,
         });
@@ -379,7 +415,10 @@ pub fn fit_applied(pa: &[f64], arrival: f64, fs: f64, wlen: f64) -> Option<Appli
     if a0 >= pa.len() {
         return None;
     }
-    let smooth = moving_average(&pa[a0..], wlen);
+    // the positive phase of a shock-tube blast lasts milliseconds: look no further than
+    // MAX_PHASE_S for its end
+    let span_end = (a0 + (MAX_PHASE_S * fs) as usize).min(pa.len());
+    let smooth = moving_average(&pa[a0..span_end], wlen);
     let peak_at = smooth
         .iter()
         .take((2e-3 * fs) as usize)

@@ -65,13 +65,17 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
         return None;
     }
     let (tlo, thi) = (td_range.0.max(1e-9), td_range.1.max(td_range.0 * 1.01));
-    // coarse grid in (ln Td, ln b)
+    // coarse grid in (ln Td, ln b), on at most ~512 of the samples (it only has to land
+    // in the right basin; the refinement uses them all)
+    let stride = (tau.len() / 512).max(1);
+    let tau_c: Vec<f64> = tau.iter().step_by(stride).copied().collect();
+    let p_c: Vec<f64> = p.iter().step_by(stride).copied().collect();
     let mut best = (f64::INFINITY, tlo, 1.0);
     for i in 0..=24 {
         let td = tlo * (thi / tlo).powf(i as f64 / 24.0);
         for j in 0..=20 {
             let b = 0.02 * (400.0f64).powf(j as f64 / 20.0); // 0.02 .. 8
-            let (s, _) = sse(tau, p, td, b);
+            let (s, _) = sse(&tau_c, &p_c, td, b);
             if s < best.0 {
                 best = (s, td, b);
             }
@@ -91,7 +95,7 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
         simplex = idx.map(|i| simplex[i]);
         vals = idx.map(|i| vals[i]);
         let spread = (vals[2] - vals[0]).abs();
-        if spread <= 1e-13 * vals[0].abs().max(1e-300) {
+        if spread <= 1e-12 * vals[0].abs().max(1e-300) {
             break;
         }
         let c = [

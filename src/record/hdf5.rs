@@ -360,8 +360,13 @@ pub fn write(record: &Record, path: &Path) -> Result<()> {
         path: path.to_path_buf(),
         problem: e.to_string(),
     };
+    // No file locking: blastlab writes to a private temporary file renamed into place once
+    // complete, so nobody else opens it meanwhile; and a lock would outlive the write in
+    // any child process that inherited libhdf5's descriptor (it is not close-on-exec),
+    // locking readers out of the finished file.
     let file = hdf5::File::with_options()
         .with_fcpl(|p| p.obj_track_times(false))
+        .with_fapl(|p| p.file_locking(false))
         .create(path)
         .map_err(werr)?;
     for (k, v) in record.meta.iter() {
