@@ -60,31 +60,43 @@ where
     let r = w.reach();
     let inv = 1.0 / w.len;
     let (m, e) = (w.m, w.e);
+    let edge = |i: usize| -> f64 {
+        // near an end: the largest symmetric whole-sample boxcar that fits
+        let h = i.min(n - 1 - i).min(m);
+        x[i - h..=i + h].iter().map(|&v| v.into()).sum::<f64>() / (2 * h + 1) as f64
+    };
     out.par_chunks_mut(BLOCK)
         .enumerate()
         .for_each(|(b, chunk)| {
             let start = b * BLOCK;
-            let mut s: Option<f64> = None; // running sum of x[i-m ..= i+m] while interior
-            for (j, y) in chunk.iter_mut().enumerate() {
-                let i = start + j;
-                if i < r || i + r >= n {
-                    // near an end: the largest symmetric whole-sample boxcar that fits
-                    let h = i.min(n - 1 - i).min(m);
-                    let sum: f64 = x[i - h..=i + h].iter().map(|&v| v.into()).sum();
-                    *y = sum / (2 * h + 1) as f64;
-                    s = None;
-                    continue;
+            let end = start + chunk.len();
+            // interior: where the whole window fits
+            let lo = start.max(r).min(end);
+            let hi = end.min(n.saturating_sub(r)).max(lo);
+            for i in (start..lo).chain(hi..end) {
+                chunk[i - start] = edge(i);
+            }
+            if lo == hi {
+                return;
+            }
+            // running sum of x[i-m ..= i+m], exact at the block's first interior sample
+            let mut sum: f64 = x[lo - m..=lo + m].iter().map(|&v| v.into()).sum();
+            let out = &mut chunk[lo - start..hi - start];
+            if e > 0.0 {
+                out[0] = (sum + e * (x[lo - m - 1].into() + x[lo + m + 1].into())) * inv;
+                for (j, y) in out.iter_mut().enumerate().skip(1) {
+                    let i = lo + j;
+                    let (old, new) = (x[i - m - 1].into(), x[i + m].into());
+                    sum += new - old;
+                    *y = (sum + e * (old + x[i + m + 1].into())) * inv;
                 }
-                let sum = match s {
-                    Some(prev) => prev + x[i + m].into() - x[i - m - 1].into(),
-                    None => x[i - m..=i + m].iter().map(|&v| v.into()).sum(),
-                };
-                s = Some(sum);
-                *y = if e > 0.0 {
-                    (sum + e * (x[i - m - 1].into() + x[i + m + 1].into())) * inv
-                } else {
-                    sum * inv
-                };
+            } else {
+                out[0] = sum * inv;
+                for (j, y) in out.iter_mut().enumerate().skip(1) {
+                    let i = lo + j;
+                    sum += x[i + m].into() - x[i - m - 1].into();
+                    *y = sum * inv;
+                }
             }
         });
 }
