@@ -115,3 +115,26 @@ fn calibration_recovers_the_factor_and_the_lag() {
     assert!(all.agrees.iter().all(|a| *a));
     assert!(all.uncertainty_rel < 0.01);
 }
+
+#[test]
+fn calibration_lag_by_correlation_when_p2_shows_no_reflected_front() {
+    // With the reflected front hidden the lag comes from the cross-correlation over the
+    // loading window alone: a smooth decay constrains it less sharply than a front, so the
+    // tolerance is looser (5 samples), and the factor must still be within 1%.
+    use blastlab::calibration::fit::fit_shot;
+    let (rec, truth) = shot(&ShotSpec::direct("X", 1.2e6, 77));
+    let mut c = condition(&rec, &ConditionOptions::default()).unwrap();
+    let with_front = fit_shot(&c, "P2").unwrap();
+    for p in &mut c.pressures {
+        p.reflected = None;
+    }
+    let f = fit_shot(&c, "P2").unwrap();
+    eprintln!(
+        "lag by correlation {:.2} us vs truth {:.2} us (from fronts {:.2} us)",
+        f.lag_s * 1e6,
+        truth.lag_s * 1e6,
+        with_front.lag_s * 1e6
+    );
+    assert!((f.lag_s - truth.lag_s).abs() * c.fs < 5.0);
+    assert!((f.factor_pa_per_v / truth.factor_pa_per_v - 1.0).abs() < 0.01);
+}
