@@ -12,10 +12,11 @@ pub const MIN_PRETRIGGER: usize = 16;
 /// The 10 s AC-coupling time constant of the lab's amplifiers.
 pub const AC_COUPLING_TAU_S: f64 = 10.0;
 
-/// Mean of the samples before the trigger, if there are at least [`MIN_PRETRIGGER`].
-pub fn pretrigger_mean(x: &[f64], trigger: i64) -> Option<f64> {
+/// Mean of the samples before the trigger (in f64), if there are at least
+/// [`MIN_PRETRIGGER`].
+pub fn pretrigger_mean<T: Copy + Into<f64>>(x: &[T], trigger: i64) -> Option<f64> {
     let end = usize::try_from(trigger).ok()?.min(x.len());
-    (end >= MIN_PRETRIGGER).then(|| x[..end].iter().sum::<f64>() / end as f64)
+    (end >= MIN_PRETRIGGER).then(|| x[..end].iter().map(|&v| v.into()).sum::<f64>() / end as f64)
 }
 
 /// Undo a first-order AC coupling of time constant `tau_s` in place (`x` already has its
@@ -74,5 +75,7 @@ mod tests {
         assert_eq!(pretrigger_mean(&x, 40), Some(0.5));
         assert_eq!(pretrigger_mean(&x, 10), None);
         assert_eq!(pretrigger_mean(&x, -5), None);
+        let y: Vec<f32> = vec![0.25; 20];
+        assert_eq!(pretrigger_mean(&y, 20), Some(0.25));
     }
 }

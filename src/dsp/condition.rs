@@ -10,7 +10,7 @@
 //! 7. The Friedlander fit of the applied pressure (P1, else P2 after its reflected shock).
 
 use super::arrival::{first_front, largest_jump, mean_std, Front};
-use super::baseline::{undo_ac_coupling, AC_COUPLING_TAU_S};
+use super::baseline::{pretrigger_mean, undo_ac_coupling, AC_COUPLING_TAU_S};
 use super::friedlander::{self, Friedlander};
 use super::gauges::{self, BENDING_FLAG};
 use super::moving_average::moving_average;
@@ -178,13 +178,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .iter()
         .map(|&i| record.channels[i].name.clone())
         .collect();
-    let baseline_of = |c: &crate::record::Channel| {
-        usize::try_from(trigger)
-            .ok()
-            .map(|t| t.min(c.samples.len()))
-            .filter(|&t| t >= super::baseline::MIN_PRETRIGGER)
-            .map(|t| c.samples[..t].iter().map(|&v| v as f64).sum::<f64>() / t as f64)
-    };
+    let baseline_of = |c: &crate::record::Channel| pretrigger_mean(&c.samples, trigger);
     // 1-2: pressure channels to f64 pascals, baseline removed, in parallel
     let pressure_idx: Vec<usize> = (0..record.channels.len())
         .filter(|&i| record.channels[i].kind == ChannelKind::Pressure && !gauge_idx.contains(&i))
@@ -228,15 +222,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         notes.push("no strain channels: no transmitted stress".into());
         Vec::new()
     } else {
-        let k = gsrc.len() as f64;
-        let mut m = vec![0.0f64; n];
-        m.par_chunks_mut(1 << 15).enumerate().for_each(|(ci, out)| {
-            let off = ci << 15;
-            for (j, v) in out.iter_mut().enumerate() {
-                let i = off + j;
-                *v = gsrc.iter().map(|(s, b)| s[i] as f64 - b).sum::<f64>() / k;
-            }
-        });
+        let mut m = gauges::mean(&gsrc);
         if opts.undo_ac_coupling {
             undo_ac_coupling(&mut m, fs, AC_COUPLING_TAU_S);
         }

@@ -12,13 +12,24 @@
 /// Bending over axial peak above which a shot is flagged.
 pub const BENDING_FLAG: f64 = 0.10;
 
-/// Sample-wise mean of the gauges.
-pub fn mean(gauges: &[&[f64]]) -> Vec<f64> {
-    let n = gauges.first().map_or(0, |g| g.len());
+/// Sample-wise mean of the gauges, each given as raw samples and the baseline to remove:
+/// one pass over the samples (f64 arithmetic), in parallel blocks.
+pub fn mean<T: Copy + Into<f64> + Sync>(gauges: &[(&[T], f64)]) -> Vec<f64> {
+    use rayon::prelude::*;
+    let n = gauges.first().map_or(0, |g| g.0.len());
     let k = gauges.len() as f64;
-    (0..n)
-        .map(|i| gauges.iter().map(|g| g[i]).sum::<f64>() / k)
-        .collect()
+    let mut m = vec![0.0f64; n];
+    m.par_chunks_mut(1 << 15).enumerate().for_each(|(ci, out)| {
+        let off = ci << 15;
+        for (j, v) in out.iter_mut().enumerate() {
+            *v = gauges
+                .iter()
+                .map(|(s, b)| s[off + j].into() - b)
+                .sum::<f64>()
+                / k;
+        }
+    });
+    m
 }
 
 /// Bending amplitude at each sample (see the module doc).
@@ -76,7 +87,8 @@ mod tests {
             })
             .collect();
         let refs: Vec<&[f64]> = g.iter().map(|v| v.as_slice()).collect();
-        let m = mean(&refs);
+        let with_base: Vec<(&[f64], f64)> = refs.iter().map(|r| (*r, 0.0)).collect();
+        let m = mean(&with_base);
         for (x, y) in m.iter().zip(&a) {
             assert!((x - y).abs() < 1e-12);
         }
