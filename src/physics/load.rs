@@ -1,0 +1,272 @@
+//! Pressure histories applied at the loaded end, with their first and second time integrals
+//! in closed form (exact for the sampled, piecewise-linear case too), which the RPPL model
+//! needs for the momentum M(t) (Eq 3.9) and the displacement u_f (Eq 3.7).
+//!
+//! - `Step`: p for t >= 0;
+//! - `Steps`: piecewise constant, p_k from t_k on (p = 0 before the first);
+//! - `Triangle`: P0 (1 - t/T0) up to T0, then 0 (Eq 6.4);
+//! - `Exponential`: P0 exp(-t/T0) (Eq 3.12 without the atmospheric term);
+//! - `Friedlander`: P (1 - t/Td) exp(-b t/Td) over the positive phase, 0 after Td (the
+//!   negative phase is left out: a foam face does not pull);
+//! - `Sampled`: linear between samples (t_k, p_k), 0 before the first and after the last.
+//!
+//! Time 0 is the arrival. Pure numerics: the spec parser that reads files lives outside
+//! `physics`.
+
+/// A pressure history (Pa against s).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Load {
+    Step { p: f64 },
+    Steps { t: Vec<f64>, p: Vec<f64> },
+    Triangle { p0: f64, t0: f64 },
+    Exponential { p0: f64, t0: f64 },
+    Friedlander { p: f64, td: f64, b: f64 },
+    Sampled { t: Vec<f64>, p: Vec<f64> },
+}
+
+impl Load {
+    /// p(t).
+    pub fn at(&self, t: f64) -> f64 {
+        if t < 0.0 {
+            return 0.0;
+        }
+        match self {
+            Load::Step { p } => *p,
+            Load::Steps { t: ts, p } => match ts.iter().rposition(|&tk| tk <= t) {
+                Some(k) => p[k],
+                None => 0.0,
+            },
+            Load::Triangle { p0, t0 } => {
+                if t <= *t0 {
+                    p0 * (1.0 - t / t0)
+                } else {
+                    0.0
+                }
+            }
+            Load::Exponential { p0, t0 } => p0 * (-t / t0).exp(),
+            Load::Friedlander { p, td, b } => {
+                if t <= *td {
+                    let x = t / td;
+                    p * (1.0 - x) * (-b * x).exp()
+                } else {
+                    0.0
+                }
+            }
+            Load::Sampled { t: ts, p } => {
+                if ts.is_empty() || t < ts[0] || t > ts[ts.len() - 1] {
+                    return 0.0;
+                }
+                let k = ts
+                    .partition_point(|&tk| tk <= t)
+                    .saturating_sub(1)
+                    .min(ts.len() - 2);
+                let (ta, tb) = (ts[k], ts[k + 1]);
+                let f = if tb > ta { (t - ta) / (tb - ta) } else { 0.0 };
+                p[k] + f * (p[k + 1] - p[k])
+            }
+        }
+    }
+
+    /// The impulse so far, I1(t) = integral_0^t p.
+    pub fn impulse(&self, t: f64) -> f64 {
+        self.integrals(t).0
+    }
+
+    /// (I1, I2): integral_0^t p and integral_0^t integral_0^s p, exactly.
+    pub fn integrals(&self, t: f64) -> (f64, f64) {
+        if t <= 0.0 {
+            return (0.0, 0.0);
+        }
+        match self {
+            Load::Step { p } => (p * t, 0.5 * p * t * t),
+            Load::Steps { t: ts, p } => {
+                // piecewise constant: sum over pieces
+                let (mut i1, mut i2) = (0.0, 0.0);
+                for k in 0..ts.len() {
+                    let a = ts[k].max(0.0);
+                    if a >= t {
+                        break;
+                    }
+                    let b = ts.get(k + 1).copied().unwrap_or(f64::INFINITY).min(t);
+                    let h = b - a;
+                    i2 += i1 * h + 0.5 * p[k] * h * h;
+                    i1 += p[k] * h;
+                }
+                (i1, i2)
+            }
+            Load::Triangle { p0, t0 } => {
+                let s = t.min(*t0);
+                let i1 = p0 * (s - s * s / (2.0 * t0));
+                let i2 = p0 * (s * s / 2.0 - s * s * s / (6.0 * t0));
+                if t <= *t0 {
+                    (i1, i2)
+                } else {
+                    (i1, i2 + i1 * (t - t0))
+                }
+            }
+            Load::Exponential { p0, t0 } => {
+                let e = (-t / t0).exp();
+                (p0 * t0 * (1.0 - e), p0 * t0 * (t - t0 * (1.0 - e)))
+            }
+            Load::Friedlander { p, td, b } => {
+                let s = t.min(*td);
+                let (i1, i2) = friedlander_integrals(*p, *td, *b, s);
+                if t <= *td {
+                    (i1, i2)
+                } else {
+                    (i1, i2 + i1 * (t - td))
+                }
+            }
+            Load::Sampled { t: ts, p } => {
+                let (mut i1, mut i2) = (0.0, 0.0);
+                for k in 0..ts.len().saturating_sub(1) {
+                    let (a, b) = (ts[k], ts[k + 1]);
+                    if a >= t {
+                        break;
+                    }
+                    let e = b.min(t);
+                    let h = e - a;
+                    let pe = if b > a {
+                        p[k] + (p[k + 1] - p[k]) * h / (b - a)
+                    } else {
+                        p[k]
+                    };
+                    // linear piece from p[k] to pe over h: exact first and second integrals
+                    i2 += i1 * h + h * h * (2.0 * p[k] + pe) / 6.0;
+                    i1 += 0.5 * (p[k] + pe) * h;
+                }
+                let last = ts.last().copied().unwrap_or(0.0);
+                if t > last {
+                    i2 += i1 * (t - last.max(0.0));
+                }
+                (i1, i2)
+            }
+        }
+    }
+
+    /// Times where p or its slope jumps (quadrature panels end there).
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match self {
+            Load::Step { .. } | Load::Exponential { .. } => vec![0.0],
+            Load::Steps { t, .. } | Load::Sampled { t, .. } => t.clone(),
+            Load::Triangle { t0, .. } => vec![0.0, *t0],
+            Load::Friedlander { td, .. } => vec![0.0, *td],
+        }
+    }
+
+    /// The time after which p stays zero, if there is one.
+    pub fn end(&self) -> Option<f64> {
+        match self {
+            Load::Step { .. } | Load::Exponential { .. } => None,
+            Load::Steps { p, .. } => (p.last() == Some(&0.0))
+                .then(|| self.breakpoints().last().copied())
+                .flatten(),
+            Load::Triangle { t0, .. } => Some(*t0),
+            Load::Friedlander { td, .. } => Some(*td),
+            Load::Sampled { t, .. } => t.last().copied(),
+        }
+    }
+}
+
+/// First and second integrals of P (1 - t/Td) exp(-b t/Td) from 0 to s (s <= Td).
+fn friedlander_integrals(p: f64, td: f64, b: f64, s: f64) -> (f64, f64) {
+    if b.abs() < 1e-8 {
+        return (
+            p * (s - s * s / (2.0 * td)),
+            p * (s * s / 2.0 - s * s * s / (6.0 * td)),
+        );
+    }
+    let k = b / td;
+    let e = (-k * s).exp();
+    // integral_0^s (1 - x/td) e^{-k x} dx
+    let j0 = (1.0 - e) / k; // integral e^{-kx}
+    let j1 = (1.0 - e * (1.0 + k * s)) / (k * k); // integral x e^{-kx}
+    let i1 = p * (j0 - j1 / td);
+    // second integral: integral_0^s (s - x) f(x) dx = s I1 - integral x f(x)
+    let j2 = (2.0 - e * (k * k * s * s + 2.0 * k * s + 2.0)) / (k * k * k); // integral x^2 e^{-kx}
+    let xf = p * (j1 - j2 / td);
+    (i1, s * i1 - xf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Composite Gauss-Legendre (5 points, many panels) for the independent check.
+    pub fn quad(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+        let x = [
+            0.0,
+            -0.538_469_310_105_683_1,
+            0.538_469_310_105_683_1,
+            -0.906_179_845_938_664,
+            0.906_179_845_938_664,
+        ];
+        let w = [
+            0.568_888_888_888_888_9,
+            0.478_628_670_499_366_5,
+            0.478_628_670_499_366_5,
+            0.236_926_885_056_189_1,
+            0.236_926_885_056_189_1,
+        ];
+        let h = (b - a) / panels as f64;
+        let mut s = 0.0;
+        for k in 0..panels {
+            let c = a + (k as f64 + 0.5) * h;
+            for j in 0..5 {
+                s += w[j] * f(c + 0.5 * h * x[j]);
+            }
+        }
+        s * 0.5 * h
+    }
+
+    #[test]
+    fn integrals_against_quadrature() {
+        let loads = [
+            Load::Step { p: 2e6 },
+            Load::Steps {
+                t: vec![0.0, 1e-3, 2.5e-3],
+                p: vec![3e6, 1e6, 0.0],
+            },
+            Load::Triangle {
+                p0: 6e6,
+                t0: 1.1e-3,
+            },
+            Load::Exponential {
+                p0: 4e6,
+                t0: 0.32e-3,
+            },
+            Load::Friedlander {
+                p: 1.2e6,
+                td: 4e-3,
+                b: 1.3,
+            },
+            Load::Sampled {
+                t: vec![0.0, 0.5e-3, 1.7e-3, 3e-3],
+                p: vec![2e6, 1.5e6, 0.4e6, 0.0],
+            },
+        ];
+        for l in &loads {
+            for &t in &[0.3e-3, 1.0e-3, 2.0e-3, 5e-3] {
+                let mut bps = l.breakpoints();
+                bps.push(t);
+                bps.retain(|&b| b >= 0.0 && b <= t);
+                bps.sort_by(f64::total_cmp);
+                let mut i1 = 0.0;
+                let mut i2 = 0.0;
+                for w in bps.windows(2) {
+                    i1 += quad(|x| l.at(x), w[0], w[1], 200);
+                    i2 += quad(|x| (t - x) * l.at(x), w[0], w[1], 200);
+                }
+                let (a, b) = l.integrals(t);
+                assert!(
+                    (a - i1).abs() <= 1e-9 * i1.abs().max(1.0),
+                    "{l:?} t {t}: I1 {a} vs {i1}"
+                );
+                assert!(
+                    (b - i2).abs() <= 1e-9 * i2.abs().max(1e-6),
+                    "{l:?} t {t}: I2 {b} vs {i2}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,5 @@
+//! Pure numerics of the models: no file I/O, no CLI types.
+
+pub mod design;
+pub mod load;
+pub mod rppl;
