@@ -7,6 +7,7 @@
 pub mod calibration;
 pub mod cli;
 pub mod dsp;
+pub mod loadspec;
 pub mod physics;
 pub mod provenance;
 pub mod record;

@@ -4,9 +4,11 @@
 
 mod calibrate;
 mod convert;
+mod design;
 mod filter;
 mod import;
 mod info;
+mod model;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -58,6 +60,14 @@ enum Command {
         after_help = "Examples:\n  blastlab calibration list\n  blastlab calibration show R1 --json"
     )]
     Calibration(calibrate::CalibrationCommand),
+    /// Models of a foam specimen: the RPPL shock model.
+    #[command(subcommand)]
+    Model(model::ModelCommand),
+    /// Size a foam cladding for a set of threats (seed Ch. 6), or list iso-damage points.
+    #[command(
+        after_help = "Examples:\n  blastlab design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s\n  blastlab design pi --pulse rectangular --tau 0.5,1,2,4 --json"
+    )]
+    Design(design::Args),
 }
 
 /// Parse the arguments and run the command.
@@ -70,6 +80,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Filter(a) => filter::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Calibration(c) => calibrate::run_store(c),
+        Command::Model(c) => model::run(c),
+        Command::Design(a) => design::run(a),
     }
 }
 

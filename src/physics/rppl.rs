@@ -129,11 +129,62 @@ impl Rppl {
         (u, v)
     }
 
+    /// T_c and integral_0^T_c M for a sampled load in one pass over its samples: prefix
+    /// integrals at the knots, the first knot where M <= 0, then bisection inside that
+    /// piece with O(1) evaluations (exact: the piece is linear).
+    fn sampled_end(&self, t: &[f64], p: &[f64]) -> Result<(f64, f64), RpplError> {
+        let s0 = self.sigma0;
+        if p.first().copied().unwrap_or(0.0) <= s0 || t.first().copied().unwrap_or(0.0) > 0.0 {
+            return Ok((0.0, 0.0));
+        }
+        let (mut i1, mut i2) = (0.0, 0.0);
+        for k in 0..t.len().saturating_sub(1) {
+            let (a, b) = (t[k], t[k + 1]);
+            let h = b - a;
+            // M and its integral at a piece-local time x in [0, h]
+            let (pa, slope) = (p[k], if h > 0.0 { (p[k + 1] - p[k]) / h } else { 0.0 });
+            let m_at = |x: f64| i1 + pa * x + 0.5 * slope * x * x - s0 * (a + x);
+            let im_at = |x: f64| {
+                i2 + i1 * x + 0.5 * pa * x * x + slope * x * x * x / 6.0
+                    - 0.5 * s0 * (a + x) * (a + x)
+            };
+            if h > 0.0 && m_at(h) <= 0.0 {
+                let (mut lo, mut hi) = (0.0, h);
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
+                        break;
+                    }
+                    if m_at(mid) > 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let x = 0.5 * (lo + hi);
+                return Ok((a + x, im_at(x)));
+            }
+            i2 += i1 * h + h * h * (2.0 * p[k] + p[k + 1]) / 6.0;
+            i1 += 0.5 * (p[k] + p[k + 1]) * h;
+        }
+        // past the last sample p = 0: M falls at -sigma0 from its last value
+        let last = t.last().copied().unwrap_or(0.0);
+        let m_last = i1 - s0 * last;
+        let x = m_last / s0;
+        let tc = last + x;
+        Ok((tc, i2 + i1 * x - 0.5 * s0 * (tc * tc - 0.0)))
+    }
+
     /// T_c, u_fc, L_cr, v0 for `load`.
     pub fn compaction(&self, load: &Load) -> Result<Compaction, RpplError> {
         self.check()?;
-        let t_c = self.critical_time(load)?;
-        let (_, im) = self.momentum(load, t_c);
+        let (t_c, im) = match load {
+            Load::Sampled { t, p } => self.sampled_end(t, p)?,
+            _ => {
+                let t_c = self.critical_time(load)?;
+                (t_c, self.momentum(load, t_c).1)
+            }
+        };
         let u_fc = (2.0 * self.eps_d / self.rho * im.max(0.0)).sqrt();
         let p0 = load.at(0.0);
         Ok(Compaction {
@@ -345,6 +396,35 @@ mod tests {
                 assert!(balance < 1e-6, "{load:?} t {t}: {balance:e}");
                 assert!(e.dissipated_quasistatic < e.dissipated_chord);
             }
+        }
+    }
+
+    #[test]
+    fn sampled_fast_path_agrees_with_the_general_path() {
+        let f = foam();
+        // a Friedlander sampled at 625 kHz, ending before and after T_c
+        for &n in &[800usize, 5000] {
+            let t: Vec<f64> = (0..n).map(|i| i as f64 / 625e3).collect();
+            let fr = Load::Friedlander {
+                p: 9e6,
+                td: 4e-3,
+                b: 1.1,
+            };
+            let p: Vec<f64> = t.iter().map(|&x| fr.at(x)).collect();
+            let load = Load::Sampled { t, p };
+            let fast = f.compaction(&load).unwrap();
+            let tc = f.critical_time(&load).unwrap();
+            let slow = (2.0 * f.eps_d / f.rho * f.momentum(&load, tc).1).sqrt() / f.eps_d;
+            assert!(
+                (fast.t_c_s / tc - 1.0).abs() < 1e-9,
+                "{n}: {} vs {tc}",
+                fast.t_c_s
+            );
+            assert!(
+                (fast.l_cr_m / slow - 1.0).abs() < 1e-9,
+                "{n}: {} vs {slow}",
+                fast.l_cr_m
+            );
         }
     }
 

@@ -1,0 +1,198 @@
+//! `blastlab design --foam ... --structure ... --blast P0:I0 ...` and
+//! `blastlab design pi --pulse SHAPE --tau LIST`.
+
+use super::{print_json, BadInput};
+use crate::physics::design::{assess, iso_damage, Pulse, Structure};
+use crate::physics::rppl::Rppl;
+use crate::units::{
+    parse_quantity, Dim, DENSITY, DIMENSIONLESS, IMPULSE, LENGTH, MASS_PER_AREA, PRESSURE,
+};
+use serde_json::json;
+
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Args {
+    #[command(subcommand)]
+    sub: Option<DesignSub>,
+    /// The foam: sigma0=S,eps_d=E,rho=R (e.g. sigma0=3.27MPa,eps_d=0.5,rho=60kg/m3).
+    #[arg(long)]
+    foam: Option<String>,
+    /// The structure's SDOF model: k=K,m=M,yc=Y[,sigma_as=S] (k in N/m per m2, m in kg/m2).
+    #[arg(long)]
+    structure: Option<String>,
+    /// k_sigma of Eq 6.1.
+    #[arg(long, default_value_t = 1.0)]
+    k_sigma: f64,
+    /// A threat: peak pressure and impulse, P0:I0 (e.g. 6MPa:3.3kPa.s); repeatable.
+    #[arg(long)]
+    blast: Vec<String>,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Subcommand)]
+enum DesignSub {
+    /// Points of the elastic iso-damage curve (y_max = y_c), normalised as Eqs 6.14-6.15.
+    #[command(
+        after_help = "Example:\n  blastlab design pi --pulse triangular --tau 0.1,1,10 --json"
+    )]
+    Pi {
+        /// rectangular, triangular, exponential or friedlander.
+        #[arg(long)]
+        pulse: String,
+        /// omega times the pulse duration (times the decay time for the exponential).
+        #[arg(long, value_delimiter = ',', required = true)]
+        tau: Vec<f64>,
+        /// The Friedlander decay coefficient b.
+        #[arg(long, default_value_t = 1.0)]
+        decay: f64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// `k=v,k=v` with each value a quantity of the given dimension.
+fn pairs(text: &str, flag: &str, keys: &[(&str, Dim)]) -> anyhow::Result<Vec<(String, f64)>> {
+    let mut out = Vec::new();
+    for item in text.split(',') {
+        let (k, v) = item
+            .split_once('=')
+            .ok_or_else(|| BadInput(format!("--{flag} {item:?}: expected key=value")))?;
+        let (_, dim) = keys
+            .iter()
+            .find(|(name, _)| *name == k.trim())
+            .ok_or_else(|| {
+                BadInput(format!(
+                    "--{flag}: unknown key {k:?}; expected {}",
+                    keys.iter().map(|x| x.0).collect::<Vec<_>>().join(", ")
+                ))
+            })?;
+        out.push((k.trim().to_string(), parse_quantity(v, *dim)?));
+    }
+    Ok(out)
+}
+
+fn get(v: &[(String, f64)], key: &str, flag: &str) -> anyhow::Result<f64> {
+    v.iter()
+        .find(|(k, _)| k == key)
+        .map(|x| x.1)
+        .filter(|x| *x > 0.0)
+        .ok_or_else(|| BadInput(format!("--{flag}: {key} is required and must be positive")).into())
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    if let Some(DesignSub::Pi {
+        pulse,
+        tau,
+        decay,
+        json,
+    }) = a.sub
+    {
+        let shape =
+            match pulse.as_str() {
+                "rectangular" => Pulse::Rectangular,
+                "triangular" => Pulse::Triangular,
+                "exponential" => Pulse::Exponential,
+                "friedlander" => Pulse::Friedlander { b: decay },
+                other => return Err(BadInput(format!(
+                    "--pulse {other}: expected rectangular, triangular, exponential or friedlander"
+                ))
+                .into()),
+            };
+        if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
+            return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
+        }
+        let points: Vec<_> = tau.iter().map(|&t| iso_damage(shape, t)).collect();
+        if json {
+            return print_json(&json!({ "points": points }));
+        }
+        println!("{:>12} {:>12} {:>12}", "tau", "p", "i");
+        for p in points {
+            println!("{:>12.5} {:>12.6} {:>12.6}", p.tau, p.p, p.i);
+        }
+        return Ok(());
+    }
+    let foam_text = a
+        .foam
+        .ok_or_else(|| BadInput("--foam sigma0=...,eps_d=...,rho=... is required".into()))?;
+    let st_text = a
+        .structure
+        .ok_or_else(|| BadInput("--structure k=...,m=...,yc=... is required".into()))?;
+    let f = pairs(
+        &foam_text,
+        "foam",
+        &[
+            ("sigma0", PRESSURE),
+            ("eps_d", DIMENSIONLESS),
+            ("rho", DENSITY),
+        ],
+    )?;
+    let foam = Rppl {
+        sigma0: get(&f, "sigma0", "foam")?,
+        eps_d: get(&f, "eps_d", "foam")?,
+        rho: get(&f, "rho", "foam")?,
+    };
+    foam.check().map_err(|e| BadInput(e.to_string()))?;
+    // stiffness per unit area: N/m per m2 = Pa/m
+    const STIFFNESS: Dim = Dim {
+        mass: 1,
+        length: -2,
+        time: -2,
+        temperature: 0,
+    };
+    let s = pairs(
+        &st_text,
+        "structure",
+        &[
+            ("k", STIFFNESS),
+            ("m", MASS_PER_AREA),
+            ("yc", LENGTH),
+            ("sigma_as", PRESSURE),
+        ],
+    )?;
+    let structure = Structure {
+        k: get(&s, "k", "structure")?,
+        m: get(&s, "m", "structure")?,
+        yc: get(&s, "yc", "structure")?,
+        sigma_as: s.iter().find(|x| x.0 == "sigma_as").map(|x| x.1),
+    };
+    if a.blast.is_empty() {
+        return Err(BadInput("at least one --blast P0:I0 is required".into()).into());
+    }
+    let mut rows = Vec::new();
+    for b in &a.blast {
+        let (p, i) = b
+            .split_once(':')
+            .ok_or_else(|| BadInput(format!("--blast {b}: expected P0:I0, e.g. 6MPa:3.3kPa.s")))?;
+        let (p0, i0) = (parse_quantity(p, PRESSURE)?, parse_quantity(i, IMPULSE)?);
+        if !(p0 > 0.0 && i0 > 0.0) {
+            return Err(BadInput(format!("--blast {b}: peak and impulse must be positive")).into());
+        }
+        rows.push(assess(&foam, &structure, a.k_sigma, p0, i0));
+    }
+    let required = rows.iter().map(|r| r.l_cr_m).fold(0.0, f64::max);
+    if a.json {
+        return print_json(&json!({ "blasts": rows, "required_length_m": required }));
+    }
+    println!(
+        "{:>3} {:>8} {:>9} {:>9} {:>8} {:>8} {:>8}  stress  deflection",
+        "#", "p_sigma", "i_L (m)", "L_cr (m)", "p", "i", "p_iso"
+    );
+    for (k, r) in rows.iter().enumerate() {
+        println!(
+            "{:>3} {:>8.3} {:>9.4} {:>9.4} {:>8.4} {:>8.4} {:>8.4}  {:<6}  {}",
+            k + 1,
+            r.p_sigma,
+            r.i_l_m,
+            r.l_cr_m,
+            r.p,
+            r.i,
+            r.p_iso,
+            if r.stress_ok { "ok" } else { "FAILS" },
+            if r.deflection_ok { "ok" } else { "FAILS" }
+        );
+    }
+    println!("required foam length: {:.4} m", required);
+    Ok(())
+}

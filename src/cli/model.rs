@@ -1,0 +1,152 @@
+//! `blastlab model rppl (--rho R --sigma0 S --eps-d E) [--length L] --load SPEC [--json]`
+
+use super::{print_json, BadInput};
+use crate::physics::rppl::Rppl;
+use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, LENGTH, PRESSURE};
+use serde_json::json;
+
+#[derive(clap::Subcommand)]
+pub enum ModelCommand {
+    /// The RPPL shock model (seed Sec 3.2): critical time and length, transmitted stress,
+    /// energies.
+    #[command(
+        after_help = "Example:\n  blastlab model rppl --rho 60 --sigma0 3.27MPa --eps-d 0.5 --length 0.25m --load triangle:6MPa:1.1ms --json"
+    )]
+    Rppl(RpplArgs),
+}
+
+#[derive(clap::Args)]
+pub struct RpplArgs {
+    /// A material of the library (arrives with the material law of the finite-volume work).
+    #[arg(long, conflicts_with_all = ["rho", "sigma0", "eps_d"])]
+    material: Option<String>,
+    /// Foam density (e.g. 384kg/m3).
+    #[arg(long)]
+    rho: Option<String>,
+    /// Plateau stress sigma_0 (e.g. 1MPa).
+    #[arg(long)]
+    sigma0: Option<String>,
+    /// Densification strain eps_D.
+    #[arg(long)]
+    eps_d: Option<String>,
+    /// Specimen length (e.g. 184mm); without it only L_cr is reported.
+    #[arg(long)]
+    length: Option<String>,
+    /// The load: step:P, steps:..., triangle:P0:T0, exponential:P0:T0, friedlander:P:Td:b,
+    /// record:FILE:CHANNEL, csv:FILE.
+    #[arg(long)]
+    load: String,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(cmd: ModelCommand) -> anyhow::Result<()> {
+    match cmd {
+        ModelCommand::Rppl(a) => rppl(a),
+    }
+}
+
+fn rppl(a: RpplArgs) -> anyhow::Result<()> {
+    if let Some(m) = &a.material {
+        return Err(BadInput(format!(
+            "--material {m}: the material library is not in this build yet; give the RPPL parameters with --rho, --sigma0 and --eps-d"
+        ))
+        .into());
+    }
+    let need = |v: &Option<String>, flag: &str| {
+        v.clone()
+            .ok_or_else(|| BadInput(format!("--{flag} is required (or --material)")))
+    };
+    let foam = Rppl {
+        rho: parse_quantity(&need(&a.rho, "rho")?, DENSITY)?,
+        sigma0: parse_quantity(&need(&a.sigma0, "sigma0")?, PRESSURE)?,
+        eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
+    };
+    let load = crate::loadspec::parse(&a.load).map_err(|e| BadInput(e.to_string()))?;
+    let length = a
+        .length
+        .as_deref()
+        .map(|l| parse_quantity(l, LENGTH))
+        .transpose()?;
+    let c = foam
+        .compaction(&load)
+        .map_err(|e| BadInput(e.to_string()))?;
+    let applies = length.is_none_or(|l| l >= c.l_cr_m);
+    // for L < L_cr: when the front reaches the substrate (X_f = L), and how fast the
+    // compacted foam then moves (the 'projectile' of Sec 5.6.2)
+    let arrival = match length {
+        Some(l) if !applies => {
+            let target = foam.eps_d * l;
+            let (mut lo, mut hi) = (0.0, c.t_c_s);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if foam.motion(&load, mid, c.t_c_s).0 < target {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let t = 0.5 * (lo + hi);
+            Some((t, foam.motion(&load, t, c.t_c_s).1))
+        }
+        _ => None,
+    };
+    let t_stop = arrival.map_or(c.t_c_s, |x| x.0);
+    let t_end = match arrival {
+        Some((t, _)) => t,
+        None => load
+            .end()
+            .unwrap_or(2.0 * c.t_c_s)
+            .max(1.5 * c.t_c_s)
+            .max(1e-6),
+    };
+    let n = 400;
+    let mut ts: Vec<f64> = (0..=n).map(|k| t_end * k as f64 / n as f64).collect();
+    if c.t_c_s > 0.0 && c.t_c_s < t_end {
+        ts.push(c.t_c_s);
+        ts.sort_by(f64::total_cmp);
+    }
+    let pa: Vec<f64> = ts
+        .iter()
+        .map(|&t| foam.transmitted(&load, t, c.t_c_s))
+        .collect();
+    let e = foam.energies(&load, t_stop, c.t_c_s);
+    let mut out = json!({
+        "t_c_s": c.t_c_s, "u_fc_m": c.u_fc_m, "l_cr_m": c.l_cr_m, "v0_m_s": c.v0_m_s,
+        "applies": applies,
+        "transmitted": {"t_s": ts, "pa": pa},
+        "energy_j_m2": {"work": e.work, "kinetic": e.kinetic, "dissipated_chord": e.dissipated_chord, "dissipated_quasistatic": e.dissipated_quasistatic},
+    });
+    if let Some((t, v)) = arrival {
+        out["substrate_arrival_s"] = json!(t);
+        out["substrate_velocity_m_s"] = json!(v);
+        out["note"] = json!("L < L_cr: the RPPL model cannot predict the stress enhancement; the compacted foam reaches the substrate at substrate_velocity_m_s (the reflected stress of Eq 5.7 needs the foam's envelope, from the finite-volume work's material law)");
+    }
+    if a.json {
+        return print_json(&out);
+    }
+    println!(
+        "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {}",
+        foam.rho,
+        foam.sigma0 / 1e6,
+        foam.eps_d
+    );
+    println!(
+        "  T_c {:.4} ms, u_fc {:.3} mm, L_cr {:.3} mm, v0 {:.2} m/s",
+        c.t_c_s * 1e3,
+        c.u_fc_m * 1e3,
+        c.l_cr_m * 1e3,
+        c.v0_m_s
+    );
+    match (length, arrival) {
+        (Some(l), Some((t, v))) => println!("  L = {:.1} mm < L_cr: the front reaches the substrate at {:.4} ms moving at {v:.2} m/s; enhancement not predicted by RPPL", l * 1e3, t * 1e3),
+        (Some(l), None) => println!("  L = {:.1} mm >= L_cr: rectangular transmitted pulse of {:.4} MPa for {:.4} ms", l * 1e3, foam.sigma0 / 1e6, c.t_c_s * 1e3),
+        _ => {}
+    }
+    println!(
+        "  energy (J/m2) at {:.4} ms: work {:.2}, kinetic {:.2}, under the shock chord {:.2}, quasi-static area {:.2}",
+        t_stop * 1e3, e.work, e.kinetic, e.dissipated_chord, e.dissipated_quasistatic
+    );
+    Ok(())
+}

@@ -1,0 +1,212 @@
+//! Load specifications on the command line, shared by the model commands:
+//! `step:P`, `steps:P1@t1,P2@t2,...`, `triangle:P0:T0`, `exponential:P0:T0`,
+//! `friedlander:P:Td:b`, `record:FILE:CHANNEL` (a pressure channel of a shot record, in Pa
+//! after its sensitivity and pre-trigger baseline, from the trigger on), `csv:FILE` (two
+//! columns t, p in SI; a header line is allowed). Quantities take unit suffixes
+//! (`triangle:6MPa:1.1ms`).
+
+use crate::physics::load::Load;
+use crate::units::{parse_quantity, PRESSURE, TIME};
+use std::path::Path;
+
+/// Why a load spec was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadSpecError {
+    #[error("--load {spec:?}: {problem}; expected step:P, steps:P1@t1,..., triangle:P0:T0, exponential:P0:T0, friedlander:P:Td:b, record:FILE:CHANNEL or csv:FILE")]
+    Spec { spec: String, problem: String },
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
+}
+
+fn bad(spec: &str, problem: impl Into<String>) -> LoadSpecError {
+    LoadSpecError::Spec {
+        spec: spec.to_string(),
+        problem: problem.into(),
+    }
+}
+
+/// Parse a load spec.
+pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
+    let (kind, rest) = spec.split_once(':').ok_or_else(|| bad(spec, "no kind"))?;
+    let q = |text: &str, dim| parse_quantity(text, dim).map_err(|e| bad(spec, e.to_string()));
+    let parts: Vec<&str> = rest.split(':').collect();
+    let need = |n: usize| {
+        if parts.len() == n {
+            Ok(())
+        } else {
+            Err(bad(
+                spec,
+                format!("{kind} takes {n} value(s), found {}", parts.len()),
+            ))
+        }
+    };
+    let positive = |v: f64, what: &str| {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(bad(spec, format!("{what} must be positive")))
+        }
+    };
+    Ok(match kind {
+        "step" => {
+            need(1)?;
+            Load::Step {
+                p: q(parts[0], PRESSURE)?,
+            }
+        }
+        "steps" => {
+            let mut t = Vec::new();
+            let mut p = Vec::new();
+            for item in rest.split(',') {
+                let (pv, tv) = item
+                    .split_once('@')
+                    .ok_or_else(|| bad(spec, format!("{item:?} is not P@t")))?;
+                let tv = q(tv, TIME)?;
+                if t.last().is_some_and(|&l| tv <= l) {
+                    return Err(bad(spec, "times must increase"));
+                }
+                t.push(tv);
+                p.push(q(pv, PRESSURE)?);
+            }
+            Load::Steps { t, p }
+        }
+        "triangle" => {
+            need(2)?;
+            Load::Triangle {
+                p0: q(parts[0], PRESSURE)?,
+                t0: positive(q(parts[1], TIME)?, "T0")?,
+            }
+        }
+        "exponential" => {
+            need(2)?;
+            Load::Exponential {
+                p0: q(parts[0], PRESSURE)?,
+                t0: positive(q(parts[1], TIME)?, "T0")?,
+            }
+        }
+        "friedlander" => {
+            need(3)?;
+            let b: f64 = parts[2]
+                .parse()
+                .map_err(|_| bad(spec, "b must be a number"))?;
+            Load::Friedlander {
+                p: q(parts[0], PRESSURE)?,
+                td: positive(q(parts[1], TIME)?, "Td")?,
+                b,
+            }
+        }
+        "record" => {
+            let (file, channel) = rest
+                .rsplit_once(':')
+                .ok_or_else(|| bad(spec, "record takes FILE:CHANNEL"))?;
+            let rec = crate::record::read_record(Path::new(file))?.record;
+            let c = rec
+                .channel(channel)
+                .ok_or_else(|| bad(spec, format!("{file} has no channel {channel:?}")))?;
+            let scale = if c.unit == "V" {
+                c.sensitivity_pa_per_v.ok_or_else(|| {
+                    bad(
+                        spec,
+                        format!("channel {channel} is in volts without sensitivity_pa_per_v"),
+                    )
+                })?
+            } else {
+                1.0
+            };
+            let trig = rec.trigger_sample();
+            let base = crate::dsp::baseline::pretrigger_mean(&c.samples, trig).unwrap_or(0.0);
+            let start = usize::try_from(trig).unwrap_or(0).min(c.samples.len());
+            let fs = rec.sample_rate_hz();
+            let t = (0..c.samples.len() - start)
+                .map(|i| i as f64 / fs)
+                .collect();
+            let p = c.samples[start..]
+                .iter()
+                .map(|&v| (v as f64 - base) * scale)
+                .collect();
+            Load::Sampled { t, p }
+        }
+        "csv" => {
+            let text = std::fs::read_to_string(rest)
+                .map_err(|e| bad(spec, format!("cannot read {rest}: {e}")))?;
+            let (mut t, mut p) = (Vec::new(), Vec::new());
+            for (k, line) in text.lines().enumerate() {
+                let line = line.trim();
+                if line.is_empty() || line.starts_with('#') {
+                    continue;
+                }
+                let cells: Vec<&str> = line.split([',', ';', '\t']).map(str::trim).collect();
+                let nums =
+                    (cells.len() >= 2).then(|| (cells[0].parse::<f64>(), cells[1].parse::<f64>()));
+                match nums {
+                    Some((Ok(a), Ok(b))) if a.is_finite() && b.is_finite() => {
+                        if t.last().is_some_and(|&l| a <= l) {
+                            return Err(bad(
+                                spec,
+                                format!("{rest} line {}: times must increase", k + 1),
+                            ));
+                        }
+                        t.push(a);
+                        p.push(b);
+                    }
+                    _ if t.is_empty() => continue, // a header
+                    _ => {
+                        return Err(bad(
+                            spec,
+                            format!(
+                                "{rest} line {}: expected two numbers t, p, found {line:?}",
+                                k + 1
+                            ),
+                        ))
+                    }
+                }
+            }
+            if t.len() < 2 {
+                return Err(bad(spec, format!("{rest}: fewer than two samples")));
+            }
+            Load::Sampled { t, p }
+        }
+        other => return Err(bad(spec, format!("unknown kind {other:?}"))),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specs() {
+        assert_eq!(
+            parse("triangle:6MPa:1.1ms").unwrap(),
+            Load::Triangle {
+                p0: 6e6,
+                t0: 1.1e-3
+            }
+        );
+        assert_eq!(parse("step:1.3MPa").unwrap(), Load::Step { p: 1.3e6 });
+        assert_eq!(
+            parse("friedlander:1.2MPa:4ms:1.3").unwrap(),
+            Load::Friedlander {
+                p: 1.2e6,
+                td: 4e-3,
+                b: 1.3
+            }
+        );
+        assert_eq!(
+            parse("steps:2MPa@0,1MPa@1ms").unwrap(),
+            Load::Steps {
+                t: vec![0.0, 1e-3],
+                p: vec![2e6, 1e6]
+            }
+        );
+        for bad in [
+            "triangle:6MPa",
+            "triangle:6m:1ms",
+            "pulse:1",
+            "steps:1MPa@2ms,1MPa@1ms",
+            "exponential:1MPa:-1ms",
+        ] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,220 @@
+//! `blastlab design`, `design pi` and `model rppl` answer as specified (keys, SI values),
+//! reproduce the seed's worked example, and refuse bad input with exit 2.
+
+mod common;
+use common::*;
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = blastlab(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+#[test]
+fn design_reproduces_the_worked_example() {
+    let v = json(&[
+        "design",
+        "--foam",
+        "sigma0=3.27MPa,eps_d=0.5,rho=60kg/m3",
+        "--structure",
+        "k=5.38e8,m=193.53kg/m2,yc=10mm,sigma_as=3.27MPa",
+        "--blast",
+        "6MPa:3.3kPa.s",
+        "--blast",
+        "7.7MPa:3kPa.s",
+        "--blast",
+        "5MPa:2.8kPa.s",
+        "--blast",
+        "10MPa:2.5kPa.s",
+        "--blast",
+        "9MPa:2kPa.s",
+        "--json",
+    ]);
+    let b = v["blasts"].as_array().unwrap();
+    assert_eq!(b.len(), 5);
+    for key in [
+        "p_sigma",
+        "i_l_m",
+        "l_cr_m",
+        "p",
+        "i",
+        "p_iso",
+        "stress_ok",
+        "deflection_ok",
+    ] {
+        assert!(b[0].get(key).is_some(), "missing {key}");
+    }
+    assert!((b[0]["p_sigma"].as_f64().unwrap() - 1.835).abs() < 5e-4);
+    assert!((b[0]["i"].as_f64().unwrap() - 1.0227).abs() < 5e-5);
+    assert!(b
+        .iter()
+        .all(|x| x["deflection_ok"] == true && x["stress_ok"] == true));
+    let req = v["required_length_m"].as_f64().unwrap();
+    assert!((req - 0.2).abs() < 0.005, "{req}");
+    // a weaker structure fails the deflection check; a stronger foam fails the stress check
+    let v = json(&[
+        "design",
+        "--foam",
+        "sigma0=3.27MPa,eps_d=0.5,rho=60",
+        "--structure",
+        "k=5.38e7,m=193.53,yc=10mm",
+        "--blast",
+        "6MPa:3.3kPa.s",
+        "--json",
+    ]);
+    assert_eq!(v["blasts"][0]["deflection_ok"], false);
+    let v = json(&[
+        "design",
+        "--foam",
+        "sigma0=5MPa,eps_d=0.5,rho=60",
+        "--structure",
+        "k=5.38e8,m=193.53,yc=10mm,sigma_as=3.27MPa",
+        "--blast",
+        "6MPa:3.3kPa.s",
+        "--json",
+    ]);
+    assert_eq!(v["blasts"][0]["stress_ok"], false);
+}
+
+#[test]
+fn design_pi_points() {
+    let v = json(&[
+        "design",
+        "pi",
+        "--pulse",
+        "rectangular",
+        "--tau",
+        "0.5,1,3.2,100",
+        "--json",
+    ]);
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 4);
+    let p = |k: usize| pts[k]["p"].as_f64().unwrap();
+    assert!((p(0) - 1.0 / (2.0 * (0.25f64).sin())).abs() < 1e-12);
+    assert_eq!(p(2), 0.5);
+    assert!((pts[3]["i"].as_f64().unwrap() - 50.0).abs() < 1e-9);
+    for shape in ["triangular", "exponential", "friedlander"] {
+        let v = json(&[
+            "design",
+            "pi",
+            "--pulse",
+            shape,
+            "--tau",
+            "0.01,1,100",
+            "--json",
+        ]);
+        let pts = v["points"].as_array().unwrap();
+        assert!(
+            (pts[0]["i"].as_f64().unwrap() - 1.0).abs() < 1e-3,
+            "{shape}"
+        );
+    }
+    let (code, _, err) = blastlab(&["design", "pi", "--pulse", "sawtooth", "--tau", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("sawtooth"), "{err}");
+}
+
+#[test]
+fn model_rppl_answers_as_specified() {
+    let v = json(&[
+        "model",
+        "rppl",
+        "--rho",
+        "60kg/m3",
+        "--sigma0",
+        "3.27MPa",
+        "--eps-d",
+        "0.5",
+        "--length",
+        "250mm",
+        "--load",
+        "triangle:7.7MPa:0.779ms",
+        "--json",
+    ]);
+    for key in [
+        "t_c_s",
+        "u_fc_m",
+        "l_cr_m",
+        "v0_m_s",
+        "applies",
+        "transmitted",
+        "energy_j_m2",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["applies"], true);
+    // Eq 6.5 for sigma0/P0 = 0.4247 <= 1/2: T_c = T0 P0 / (2 sigma0)
+    let tc = 0.779e-3 * 7.7 / (2.0 * 3.27);
+    assert!((v["t_c_s"].as_f64().unwrap() / tc - 1.0).abs() < 1e-9);
+    let e = &v["energy_j_m2"];
+    let (w, k, d) = (
+        e["work"].as_f64().unwrap(),
+        e["kinetic"].as_f64().unwrap(),
+        e["dissipated_chord"].as_f64().unwrap(),
+    );
+    assert!(((k + d) / w - 1.0).abs() < 1e-6);
+    assert!(e["dissipated_quasistatic"].as_f64().unwrap() < d);
+    let ts = v["transmitted"]["t_s"].as_array().unwrap();
+    let pa = v["transmitted"]["pa"].as_array().unwrap();
+    assert_eq!(ts.len(), pa.len());
+    assert_eq!(pa[1].as_f64().unwrap(), 3.27e6);
+    let short = json(&[
+        "model",
+        "rppl",
+        "--rho",
+        "60",
+        "--sigma0",
+        "3.27MPa",
+        "--eps-d",
+        "0.5",
+        "--length",
+        "100mm",
+        "--load",
+        "triangle:7.7MPa:0.779ms",
+        "--json",
+    ]);
+    assert_eq!(short["applies"], false);
+    assert!(short["substrate_velocity_m_s"].as_f64().unwrap() > 0.0);
+    let (code, _, err) = blastlab(&[
+        "model",
+        "rppl",
+        "--rho",
+        "60",
+        "--sigma0",
+        "3.27MPa",
+        "--eps-d",
+        "1.5",
+        "--load",
+        "step:1MPa",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = blastlab(&[
+        "model",
+        "rppl",
+        "--rho",
+        "60",
+        "--sigma0",
+        "3.27MPa",
+        "--eps-d",
+        "0.5",
+        "--load",
+        "triangle:7.7MPa",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("triangle takes 2"), "{err}");
+    // a sampled history from a CSV file gives the analytic answer
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("p.csv");
+    let mut text = String::from("t_s,p_pa\n");
+    for k in 0..=1000 {
+        let t = 0.779e-3 * k as f64 / 1000.0;
+        text += &format!("{t},{}\n", 7.7e6 * (1.0 - t / 0.779e-3));
+    }
+    std::fs::write(&csv, text).unwrap();
+    let spec = format!("csv:{}", csv.display());
+    let s = json(&[
+        "model", "rppl", "--rho", "60", "--sigma0", "3.27MPa", "--eps-d", "0.5", "--load", &spec,
+        "--json",
+    ]);
+    assert!((s["l_cr_m"].as_f64().unwrap() / v["l_cr_m"].as_f64().unwrap() - 1.0).abs() < 1e-6);
+}
