@@ -11,6 +11,7 @@ pub mod loadspec;
 pub mod physics;
 pub mod provenance;
 pub mod record;
+pub mod report;
 pub mod units;
 
 /// The blastlab version written into every output's provenance.

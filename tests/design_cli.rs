@@ -218,3 +218,62 @@ fn model_rppl_answers_as_specified() {
     ]);
     assert!((s["l_cr_m"].as_f64().unwrap() / v["l_cr_m"].as_f64().unwrap() - 1.0).abs() < 1e-6);
 }
+
+#[test]
+fn design_writes_the_three_charts() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("charts");
+    let v = json(&[
+        "design",
+        "--foam",
+        "sigma0=3.27MPa,eps_d=0.5,rho=60",
+        "--structure",
+        "k=5.38e8,m=193.53,yc=10mm",
+        "--blast",
+        "6MPa:3.3kPa.s",
+        "--blast",
+        "7.7MPa:3kPa.s",
+        "--svg",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["svg"].as_array().unwrap().len(), 3);
+    for (file, words) in [
+        (
+            "p_sigma_i_l.svg",
+            ["Fig 6.7", "p_sigma = P0 / sigma0", "threats", "(required)"],
+        ),
+        (
+            "p_i_transmitted.svg",
+            [
+                "Fig 6.8",
+                "p = sigma / (y_c k)",
+                "transmitted pulses",
+                "iso-damage",
+            ],
+        ),
+        (
+            "p_i_combined.svg",
+            [
+                "Fig 6.9",
+                "impulse (kPa.s)",
+                "peak pressure (MPa)",
+                "allowable stress",
+            ],
+        ),
+    ] {
+        let text = std::fs::read_to_string(out.join(file)).unwrap();
+        assert!(
+            text.starts_with("<svg") && text.contains("</svg>"),
+            "{file}"
+        );
+        for w in words {
+            assert!(text.contains(w), "{file} lacks {w:?}");
+        }
+        assert!(
+            text.matches("<polyline").count() + text.matches("<path").count() >= 2,
+            "{file} has no curves"
+        );
+    }
+    assert_eq!(listing(&out).len(), 3, "no partial files left");
+}

@@ -26,6 +26,9 @@ pub struct Args {
     /// A threat: peak pressure and impulse, P0:I0 (e.g. 6MPa:3.3kPa.s); repeatable.
     #[arg(long)]
     blast: Vec<String>,
+    /// Write the charts (Figs 6.7, 6.8, 6.9) as SVG into this folder.
+    #[arg(long)]
+    svg: Option<std::path::PathBuf>,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
@@ -89,17 +92,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         json,
     }) = a.sub
     {
-        let shape =
-            match pulse.as_str() {
-                "rectangular" => Pulse::Rectangular,
-                "triangular" => Pulse::Triangular,
-                "exponential" => Pulse::Exponential,
-                "friedlander" => Pulse::Friedlander { b: decay },
-                other => return Err(BadInput(format!(
+        let shape = match pulse.as_str() {
+            "rectangular" => Pulse::Rectangular,
+            "triangular" => Pulse::Triangular,
+            "exponential" => Pulse::Exponential,
+            "friedlander" => Pulse::Friedlander { b: decay },
+            other => {
+                return Err(BadInput(format!(
                     "--pulse {other}: expected rectangular, triangular, exponential or friedlander"
                 ))
-                .into()),
-            };
+                .into())
+            }
+        };
         if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
             return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
         }
@@ -161,6 +165,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         return Err(BadInput("at least one --blast P0:I0 is required".into()).into());
     }
     let mut rows = Vec::new();
+    let mut threats = Vec::new();
     for b in &a.blast {
         let (p, i) = b
             .split_once(':')
@@ -170,10 +175,28 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             return Err(BadInput(format!("--blast {b}: peak and impulse must be positive")).into());
         }
         rows.push(assess(&foam, &structure, a.k_sigma, p0, i0));
+        threats.push((p0, i0));
     }
     let required = rows.iter().map(|r| r.l_cr_m).fold(0.0, f64::max);
+    let mut written = Vec::new();
+    if let Some(dir) = &a.svg {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
+        for (name, text) in crate::report::design_charts::design_charts(
+            &foam, &structure, &threats, &rows, required,
+        )? {
+            let path = dir.join(name);
+            crate::report::write_atomic(&path, &text)
+                .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+            written.push(path);
+        }
+    }
     if a.json {
-        return print_json(&json!({ "blasts": rows, "required_length_m": required }));
+        let mut v = json!({ "blasts": rows, "required_length_m": required });
+        if !written.is_empty() {
+            v["svg"] = json!(written);
+        }
+        return print_json(&v);
     }
     println!(
         "{:>3} {:>8} {:>9} {:>9} {:>8} {:>8} {:>8}  stress  deflection",
@@ -194,5 +217,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         );
     }
     println!("required foam length: {:.4} m", required);
+    for p in written {
+        println!("wrote {}", p.display());
+    }
     Ok(())
 }
