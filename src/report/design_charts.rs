@@ -27,6 +27,11 @@ fn logspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
 
 const COLORS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
 
+/// A named curve: label, points, colour, dashed.
+type Curve = (String, Vec<(f64, f64)>, RGBColor, bool);
+/// Named points: label, points, colour.
+type Points = (String, Vec<(f64, f64)>, RGBColor);
+
 /// One log-log chart with curves and points.
 struct Chart<'a> {
     title: &'a str,
@@ -34,8 +39,8 @@ struct Chart<'a> {
     y_label: &'a str,
     x: (f64, f64),
     y: (f64, f64),
-    curves: Vec<(String, Vec<(f64, f64)>, RGBColor, bool)>,
-    points: Vec<(String, Vec<(f64, f64)>, RGBColor)>,
+    curves: Vec<Curve>,
+    points: Vec<Points>,
 }
 
 impl Chart<'_> {
