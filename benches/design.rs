@@ -1,9 +1,10 @@
 //! RPPL and design speed (`cargo bench --bench design`): L_cr of a 100 k-sample measured
 //! history, and a 200 x 200 p_sigma-i_L design chart.
 
-use blastlab::physics::design::chart;
+use blastlab::physics::design::{assess, chart, Structure};
 use blastlab::physics::load::Load;
 use blastlab::physics::rppl::Rppl;
+use blastlab::report::design_charts::design_charts;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
@@ -30,6 +31,33 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("design_chart_200x200", |b| {
         b.iter(|| chart((1.01, 100.0), (0.01, 2.0), 200, 200))
+    });
+    // the three SVG charts of `blastlab design --svg` for the seed's five threats
+    let foam = Rppl {
+        rho: 60.0,
+        sigma0: 3.27e6,
+        eps_d: 0.5,
+    };
+    let st = Structure {
+        k: 5.38e8,
+        m: 193.53,
+        yc: 0.01,
+        sigma_as: Some(3.27e6),
+    };
+    let blasts = [
+        (6e6, 3.3e3),
+        (7.7e6, 3.0e3),
+        (5e6, 2.8e3),
+        (10e6, 2.5e3),
+        (9e6, 2.0e3),
+    ];
+    let rows: Vec<_> = blasts
+        .iter()
+        .map(|&(p, i)| assess(&foam, &st, 1.0, p, i))
+        .collect();
+    let req = rows.iter().map(|r| r.l_cr_m).fold(0.0, f64::max);
+    c.bench_function("design_svg_charts", |b| {
+        b.iter(|| design_charts(&foam, &st, &blasts, &rows, req).expect("charts"))
     });
 }
 
