@@ -8,6 +8,7 @@ pub mod calibration;
 pub mod cli;
 pub mod dsp;
 pub mod loadspec;
+pub mod materials;
 pub mod physics;
 pub mod provenance;
 pub mod record;

@@ -277,3 +277,81 @@ fn design_writes_the_three_charts() {
     }
     assert_eq!(listing(&out).len(), 3, "no partial files left");
 }
+
+#[test]
+fn model_rppl_with_library_materials() {
+    // cement-384: sigma0 = sigma_p0 = 0.384 MPa, eps_D = 0.70 from Eqs 3.37 and 5.2
+    let long = json(&[
+        "model",
+        "rppl",
+        "--material",
+        "cement-384",
+        "--length",
+        "500mm",
+        "--load",
+        "friedlander:1.2MPa:10ms:1.0",
+        "--json",
+    ]);
+    assert_eq!(long["applies"], true);
+    assert_eq!(long["material"], "cement-384");
+    let manual = json(&[
+        "model",
+        "rppl",
+        "--rho",
+        "384",
+        "--sigma0",
+        "0.384MPa",
+        "--eps-d",
+        "0.7008516129032258",
+        "--load",
+        "friedlander:1.2MPa:10ms:1.0",
+        "--json",
+    ]);
+    assert!(
+        (long["l_cr_m"].as_f64().unwrap() / manual["l_cr_m"].as_f64().unwrap() - 1.0).abs() < 1e-9
+    );
+    // shorter than L_cr: the compacted foam strikes the substrate; the reflected stress
+    // (Eq 5.7 on the envelope) exceeds sigma0 and grows as the specimen shortens
+    let mut last = 0.0;
+    for l in ["250mm", "150mm", "80mm"] {
+        let v = json(&[
+            "model",
+            "rppl",
+            "--material",
+            "cement-384",
+            "--length",
+            l,
+            "--load",
+            "friedlander:1.2MPa:10ms:1.0",
+            "--json",
+        ]);
+        assert_eq!(v["applies"], false);
+        let r = v["reflected_stress_pa"].as_f64().unwrap();
+        assert!(r > 0.384e6 && r > last, "{l}: {r}");
+        last = r;
+    }
+    // no envelope: no reflected stress, said plainly
+    let v = json(&[
+        "model",
+        "rppl",
+        "--material",
+        "al-foam-150",
+        "--length",
+        "10mm",
+        "--load",
+        "exponential:10MPa:0.32ms",
+        "--json",
+    ]);
+    assert!(v["reflected_stress_pa"].is_null());
+    assert!(v["note"].as_str().unwrap().contains("envelope"));
+    let (code, _, err) = blastlab(&[
+        "model",
+        "rppl",
+        "--material",
+        "unobtainium",
+        "--load",
+        "step:1MPa",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cement-384"), "{err}");
+}

@@ -17,7 +17,8 @@ pub enum ModelCommand {
 
 #[derive(clap::Args)]
 pub struct RpplArgs {
-    /// A material of the library (arrives with the material law of the finite-volume work).
+    /// A material of the library (al-foam-351, duocel-258, cement-384, cement-480,
+    /// al-foam-150, al-foam-350) or a material TOML file.
     #[arg(long, conflicts_with_all = ["rho", "sigma0", "eps_d"])]
     material: Option<String>,
     /// Foam density (e.g. 384kg/m3).
@@ -48,20 +49,23 @@ pub fn run(cmd: ModelCommand) -> anyhow::Result<()> {
 }
 
 fn rppl(a: RpplArgs) -> anyhow::Result<()> {
-    if let Some(m) = &a.material {
-        return Err(BadInput(format!(
-            "--material {m}: the material library is not in this build yet; give the RPPL parameters with --rho, --sigma0 and --eps-d"
-        ))
-        .into());
-    }
     let need = |v: &Option<String>, flag: &str| {
         v.clone()
             .ok_or_else(|| BadInput(format!("--{flag} is required (or --material)")))
     };
-    let foam = Rppl {
-        rho: parse_quantity(&need(&a.rho, "rho")?, DENSITY)?,
-        sigma0: parse_quantity(&need(&a.sigma0, "sigma0")?, PRESSURE)?,
-        eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
+    let material = a
+        .material
+        .as_deref()
+        .map(crate::materials::resolve)
+        .transpose()
+        .map_err(|e| BadInput(e.to_string()))?;
+    let foam = match &material {
+        Some(m) => m.rppl,
+        None => Rppl {
+            rho: parse_quantity(&need(&a.rho, "rho")?, DENSITY)?,
+            sigma0: parse_quantity(&need(&a.sigma0, "sigma0")?, PRESSURE)?,
+            eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
+        },
     };
     let load = crate::loadspec::parse(&a.load).map_err(|e| BadInput(e.to_string()))?;
     let length = a
@@ -118,10 +122,30 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
         "transmitted": {"t_s": ts, "pa": pa},
         "energy_j_m2": {"work": e.work, "kinetic": e.kinetic, "dissipated_chord": e.dissipated_chord, "dissipated_quasistatic": e.dissipated_quasistatic},
     });
+    // L < L_cr: the compacted foam strikes the substrate at velocity v. Its state behind the
+    // front is taken on the envelope at the RPPL stress behind the front, sigma_D of
+    // Eq 3.39 (as Sec 5.6.2 takes it from the envelope: 1.0 MPa at strain 0.55); the RPPL's
+    // own strain eps_D is not on the envelope. Eq 5.7 then gives the reflected stress.
+    let reflected = arrival.and_then(|(_, v)| {
+        let env = material.as_ref()?.envelope?;
+        let sigma_d = foam.sigma0 + foam.rho * v * v / foam.eps_d;
+        Some(
+            env.reflect_at_wall(sigma_d, env.strain(sigma_d), v, foam.rho)
+                .0,
+        )
+    });
     if let Some((t, v)) = arrival {
         out["substrate_arrival_s"] = json!(t);
         out["substrate_velocity_m_s"] = json!(v);
-        out["note"] = json!("L < L_cr: the RPPL model cannot predict the stress enhancement; the compacted foam reaches the substrate at substrate_velocity_m_s (the reflected stress of Eq 5.7 needs the foam's envelope, from the finite-volume work's material law)");
+        out["reflected_stress_pa"] = json!(reflected);
+        out["note"] = json!(if reflected.is_some() {
+            "L < L_cr: the RPPL model does not apply; the compacted foam strikes the substrate at substrate_velocity_m_s and reflected_stress_pa is Eq 5.7 on the foam's envelope from the RPPL state behind the front (an estimate: the finite-volume model resolves the enhancement)"
+        } else {
+            "L < L_cr: the RPPL model does not apply; the compacted foam strikes the substrate at substrate_velocity_m_s (the reflected stress of Eq 5.7 needs the foam's envelope: use --material)"
+        });
+    }
+    if let Some(m) = &material {
+        out["material"] = json!(m.name);
     }
     if a.json {
         return print_json(&out);
@@ -140,8 +164,21 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
         c.v0_m_s
     );
     match (length, arrival) {
-        (Some(l), Some((t, v))) => println!("  L = {:.1} mm < L_cr: the front reaches the substrate at {:.4} ms moving at {v:.2} m/s; enhancement not predicted by RPPL", l * 1e3, t * 1e3),
-        (Some(l), None) => println!("  L = {:.1} mm >= L_cr: rectangular transmitted pulse of {:.4} MPa for {:.4} ms", l * 1e3, foam.sigma0 / 1e6, c.t_c_s * 1e3),
+        (Some(l), Some((t, v))) => {
+            println!("  L = {:.1} mm < L_cr: the front reaches the substrate at {:.4} ms moving at {v:.2} m/s; the RPPL model does not apply", l * 1e3, t * 1e3);
+            if let Some(r) = reflected {
+                println!(
+                    "  reflected stress at the substrate (Eq 5.7 on the envelope): {:.4} MPa",
+                    r / 1e6
+                );
+            }
+        }
+        (Some(l), None) => println!(
+            "  L = {:.1} mm >= L_cr: rectangular transmitted pulse of {:.4} MPa for {:.4} ms",
+            l * 1e3,
+            foam.sigma0 / 1e6,
+            c.t_c_s * 1e3
+        ),
         _ => {}
     }
     println!(

@@ -2,4 +2,5 @@
 
 pub mod design;
 pub mod load;
+pub mod material;
 pub mod rppl;

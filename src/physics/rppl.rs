@@ -175,6 +175,12 @@ impl Rppl {
         Ok((tc, i2 + i1 * x - 0.5 * s0 * (tc * tc - 0.0)))
     }
 
+    /// Position of the compaction front at t, in the original configuration (Eq 3.1:
+    /// X_f = u_f / eps_D), frozen at L_cr after T_c.
+    pub fn front_position(&self, load: &Load, t: f64, t_c: f64) -> f64 {
+        self.motion(load, t, t_c).0 / self.eps_d
+    }
+
     /// T_c, u_fc, L_cr, v0 for `load`.
     pub fn compaction(&self, load: &Load) -> Result<Compaction, RpplError> {
         self.check()?;
@@ -345,6 +351,8 @@ mod tests {
             let t0 = 1.1e-3;
             let tri = Load::Triangle { p0, t0 };
             let c = f.compaction(&tri).unwrap();
+            let front = f.front_position(&tri, 2.0 * c.t_c_s, c.t_c_s);
+            assert!((front - c.l_cr_m).abs() < 1e-12 * c.l_cr_m.max(1.0));
             let tc = triangle_t_c(p0, t0, f.sigma0);
             let i_l = 0.5 * p0 * t0 / (f.rho * f.eps_d * f.sigma0).sqrt();
             let l = triangle_l_cr(ps, i_l);
@@ -358,6 +366,32 @@ mod tests {
             worst = worst
                 .max((c.t_c_s / tc - 1.0).abs())
                 .max((c.u_fc_m / u2.sqrt() - 1.0).abs());
+            // and against plain quadrature of the definition, u_fc^2 = (2 eps_D / rho)
+            // integral_0^Tc (Tc - tau)(p - sigma0) dtau, with no closed form involved
+            let tri = Load::Triangle { p0, t0 };
+            for (load, tc) in [(tri, triangle_t_c(p0, t0, f.sigma0)), (ex, tc)] {
+                let mut edges = vec![0.0, tc];
+                if let Some(e) = load.end().filter(|&e| e < tc) {
+                    edges.insert(1, e);
+                }
+                let mut i2 = 0.0;
+                for w in edges.windows(2) {
+                    let h = (w[1] - w[0]) / 400.0;
+                    for k in 0..400 {
+                        let c0 = w[0] + (k as f64 + 0.5) * h;
+                        for (x, wt) in GL5 {
+                            let tau = c0 + 0.5 * h * x;
+                            i2 += wt * 0.5 * h * (tc - tau) * (load.at(tau) - f.sigma0);
+                        }
+                    }
+                }
+                let u_quad = (2.0 * f.eps_d / f.rho * i2).sqrt();
+                let closed = match load {
+                    Load::Triangle { .. } => triangle_l_cr(ps, i_l) * f.eps_d,
+                    _ => exponential_u_f2(&f, p0, 0.32e-3, tc).sqrt(),
+                };
+                worst = worst.max((closed / u_quad - 1.0).abs());
+            }
         }
         assert!(worst < 1e-6, "worst relative difference {worst:e}");
     }

@@ -1,0 +1,274 @@
+//! The foam's load envelope and its idealisations (seed Eq 4.1, Sec 4.2; Eqs 3.37, 5.2,
+//! 5.4-5.7).
+//!
+//! Envelope (Eq 4.1, 1-D strain, compression positive):
+//! `sigma = E eps` up to the initial critical strain eps_p0 (sigma_p0 = E eps_p0), then
+//! `sigma = sigma_p0 - A E (1 - eps_p0)^-alpha + A E (1 - eps)^-alpha` (the seed's Eq 5.1
+//! drops the first minus sign of the exponent; Eq 4.1 has it, and only it is continuous at
+//! eps_p0). The current critical point (eps_p, sigma_p) is the furthest point reached on the
+//! envelope; unloading and reloading below it run parallel to the elastic line,
+//! `sigma = sigma_p + E (eps - eps_p)`, back onto the envelope at the critical point.
+//!
+//! RPPL idealisation: sigma_0 = sigma_p0 unless given; eps_D given, or from the Ashby-Gibson
+//! estimate eps_D = 1 - 1.4 rho_f / rho_s (Eq 3.37), with the solid density of a cement
+//! paste from its water-cement ratio (Eq 5.2) when the solid is cement paste.
+
+use super::rppl::Rppl;
+
+/// The load envelope of Eq 4.1.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Envelope {
+    /// Elastic modulus in 1-D strain (Pa).
+    pub e_pa: f64,
+    pub a: f64,
+    pub alpha: f64,
+    pub eps_p0: f64,
+}
+
+/// A current critical point (eps_p, sigma_p).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CriticalPoint {
+    pub eps: f64,
+    pub sigma: f64,
+}
+
+impl Envelope {
+    pub fn sigma_p0(&self) -> f64 {
+        self.e_pa * self.eps_p0
+    }
+    fn offset(&self) -> f64 {
+        self.sigma_p0() - self.a * self.e_pa * (1.0 - self.eps_p0).powf(-self.alpha)
+    }
+    /// Stress on the envelope at strain eps (< 1).
+    pub fn stress(&self, eps: f64) -> f64 {
+        if eps <= self.eps_p0 {
+            self.e_pa * eps
+        } else {
+            self.offset() + self.a * self.e_pa * (1.0 - eps).powf(-self.alpha)
+        }
+    }
+    /// Slope of the envelope at eps (Eq 5.5 at eps_p0).
+    pub fn tangent(&self, eps: f64) -> f64 {
+        if eps <= self.eps_p0 {
+            self.e_pa
+        } else {
+            self.a * self.e_pa * self.alpha * (1.0 - eps).powf(-self.alpha - 1.0)
+        }
+    }
+    /// Strain on the envelope at stress sigma (the inverse; sigma >= 0 gives eps in [0, 1)).
+    pub fn strain(&self, sigma: f64) -> f64 {
+        if sigma <= self.sigma_p0() {
+            sigma / self.e_pa
+        } else {
+            let x = (sigma - self.offset()) / (self.a * self.e_pa);
+            1.0 - x.powf(-1.0 / self.alpha)
+        }
+    }
+    /// The initial critical point.
+    pub fn initial_point(&self) -> CriticalPoint {
+        CriticalPoint {
+            eps: self.eps_p0,
+            sigma: self.sigma_p0(),
+        }
+    }
+    /// Stress at eps given the current critical point: on the unloading-reloading line below
+    /// it, on the envelope beyond it.
+    pub fn stress_with(&self, cp: CriticalPoint, eps: f64) -> f64 {
+        if eps > cp.eps {
+            self.stress(eps)
+        } else {
+            cp.sigma + self.e_pa * (eps - cp.eps)
+        }
+    }
+    /// The critical point after reaching eps.
+    pub fn advance(&self, cp: CriticalPoint, eps: f64) -> CriticalPoint {
+        if eps > cp.eps {
+            CriticalPoint {
+                eps,
+                sigma: self.stress(eps),
+            }
+        } else {
+            cp
+        }
+    }
+
+    /// The state behind a wave reflecting at a rigid wall (Eqs 5.4 and 5.7): from the
+    /// pre-wave state (sigma2, eps2) moving at v2 toward the wall, the post-wave state on
+    /// the envelope with (sigma3 - sigma2)(eps3 - eps2) = rho0 v2^2 and v3 = 0. The first
+    /// root above eps2, bracketed and bisected to round-off.
+    pub fn reflect_at_wall(&self, sigma2: f64, eps2: f64, v2: f64, rho0: f64) -> (f64, f64) {
+        let target = rho0 * v2 * v2;
+        let g = |e: f64| (self.stress(e) - sigma2) * (e - eps2) - target;
+        let mut lo = eps2;
+        let mut hi = eps2;
+        // march toward eps = 1 (g -> +inf there) to bracket the first root
+        let mut step = ((1.0 - eps2) * 1e-3).max(1e-12);
+        while g(hi) <= 0.0 {
+            lo = hi;
+            hi = (hi + step).min(1.0 - 1e-15);
+            step *= 1.5;
+            if hi >= 1.0 - 1e-15 {
+                break;
+            }
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if g(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let e3 = 0.5 * (lo + hi);
+        (self.stress(e3), e3)
+    }
+
+    /// The plateau transmitted for L > L_cr: the elastic precursor (sigma_p0, moving at
+    /// sigma_p0 / (a_E rho0), Eq 5.3) reflected at the wall, Eq 5.4 solved exactly.
+    pub fn reflected_precursor(&self) -> f64 {
+        // rho0 v2^2 = sigma_p0^2 / E whatever the density (a_E^2 = E / rho0)
+        let s = self.sigma_p0();
+        self.reflect_at_wall(s, self.eps_p0, s / self.e_pa.sqrt(), 1.0)
+            .0
+    }
+
+    /// Eq 5.6: the tangent approximation of the same plateau.
+    pub fn reflected_precursor_tangent(&self) -> f64 {
+        let s = self.sigma_p0();
+        s + (self.a * self.alpha / (1.0 - self.eps_p0).powf(self.alpha + 1.0)).sqrt() * s
+    }
+}
+
+/// How the densification strain is known.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum DensificationSource {
+    Given,
+    AshbyGibson { solid_density_kg_m3: f64 },
+}
+
+/// The Ashby-Gibson estimate of the densification strain (Eq 3.37).
+pub fn ashby_gibson_eps_d(rho_f: f64, rho_s: f64) -> f64 {
+    1.0 - 1.4 * rho_f / rho_s
+}
+
+/// The density of a cement paste from its water-cement ratio and the cement's specific
+/// gravity (Eq 5.2), in kg/m^3.
+pub fn cement_paste_density(w_c: f64, cement_specific_gravity: f64) -> f64 {
+    1000.0 * (1.0 + w_c) / (1.0 / cement_specific_gravity + w_c)
+}
+
+/// A foam: density, envelope (when measured), RPPL idealisation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Material {
+    pub name: String,
+    pub rho_kg_m3: f64,
+    pub envelope: Option<Envelope>,
+    pub rppl: Rppl,
+    pub eps_d_source: DensificationSource,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fig41() -> Envelope {
+        Envelope {
+            e_pa: 9e7,
+            a: 0.0294,
+            alpha: 1.5,
+            eps_p0: 0.024,
+        }
+    }
+
+    #[test]
+    fn envelope_is_continuous_and_invertible() {
+        let env = fig41();
+        assert!((env.sigma_p0() - 2.16e6).abs() < 1e-6);
+        assert!((env.stress(env.eps_p0 + 1e-12) - env.sigma_p0()).abs() < 1e-3);
+        for &e in &[0.001, 0.024, 0.1, 0.5, 0.9, 0.999] {
+            let s = env.stress(e);
+            assert!((env.strain(s) - e).abs() < 1e-12 * (1.0 + e), "{e}");
+            let h = 1e-7 * (1.0 - e);
+            let num = (env.stress(e + h) - env.stress(e - h)) / (2.0 * h);
+            if e != env.eps_p0 {
+                assert!((num / env.tangent(e) - 1.0).abs() < 1e-5, "{e}");
+            }
+        }
+    }
+
+    #[test]
+    fn unloading_and_reloading_parallel_to_the_elastic_line() {
+        let env = fig41();
+        let cp = env.advance(env.initial_point(), 0.3);
+        assert_eq!(cp.sigma, env.stress(0.3));
+        // unload by 0.01 of strain: stress drops by E * 0.01
+        assert!((env.stress_with(cp, 0.29) - (cp.sigma - 9e7 * 0.01)).abs() < 1e-6);
+        // reloading past the critical point rejoins the envelope
+        assert_eq!(env.stress_with(cp, 0.31), env.stress(0.31));
+        assert_eq!(env.advance(cp, 0.2), cp);
+    }
+
+    #[test]
+    fn reflected_plateaus_of_the_cement_foams() {
+        // Table 5.1; Eq 5.6 gives 0.420 and 0.699 MPa (Sec 5.6.1)
+        let c384 = Envelope {
+            e_pa: 24e6,
+            a: 1.0 / 350.0,
+            alpha: 2.9,
+            eps_p0: 0.016,
+        };
+        let c480 = Envelope {
+            e_pa: 35e6,
+            a: 1.0 / 250.0,
+            alpha: 2.8,
+            eps_p0: 0.018,
+        };
+        assert!((c384.reflected_precursor_tangent() / 1e6 - 0.420).abs() < 0.5e-3);
+        assert!((c480.reflected_precursor_tangent() / 1e6 - 0.699).abs() < 0.5e-3);
+        // solved exactly, Eq 5.4 gives the plateau the seed's finite-volume runs found,
+        // 0.425 and 0.71 MPa (Sec 5.6.1), above the tangent estimate (the secant is steeper)
+        for (env, fv) in [(c384, 0.425e6), (c480, 0.71e6)] {
+            let (s3, e3) = env.reflect_at_wall(
+                env.sigma_p0(),
+                env.eps_p0,
+                env.sigma_p0() / env.e_pa.sqrt(),
+                1.0,
+            );
+            // both wave relations hold at the solution
+            let lhs = (s3 - env.sigma_p0()) * (e3 - env.eps_p0);
+            assert!((lhs / (env.sigma_p0().powi(2) / env.e_pa) - 1.0).abs() < 1e-10);
+            assert!((s3 - env.stress(e3)).abs() < 1e-6);
+            assert!((s3 / fv - 1.0).abs() < 0.01, "exact {s3} vs FV {fv}");
+            assert!(s3 > env.reflected_precursor_tangent());
+            assert_eq!(env.reflected_precursor(), s3);
+        }
+    }
+
+    #[test]
+    fn the_projectile_of_sec_5_6_2() {
+        // sigma2 = 1.0 MPa, eps2 = 0.55, v2 = 23.5 m/s in cement-384: sigma3 = 2.46 MPa
+        let c384 = Envelope {
+            e_pa: 24e6,
+            a: 1.0 / 350.0,
+            alpha: 2.9,
+            eps_p0: 0.016,
+        };
+        let (s3, _) = c384.reflect_at_wall(1.0e6, 0.55, 23.5, 384.0);
+        assert!((s3 / 1e6 - 2.46).abs() < 0.005, "{s3}");
+    }
+
+    #[test]
+    fn densification_estimates() {
+        // Sec 5.5: rho_s = 1800 kg/m3 for w/c = 0.55 and cement 3.2; eps_D 0.70 and 0.63
+        let rs = cement_paste_density(0.55, 3.2);
+        assert!((rs - 1800.0).abs() < 5.0, "{rs}");
+        assert!((ashby_gibson_eps_d(384.0, rs) - 0.70).abs() < 0.005);
+        assert!((ashby_gibson_eps_d(480.0, rs) - 0.63).abs() < 0.005);
+        // Sec 3.6 aluminium foams on rho_s = 2700: 0.922 and 0.819
+        assert!((ashby_gibson_eps_d(150.0, 2700.0) - 0.922).abs() < 0.0005);
+        assert!((ashby_gibson_eps_d(350.0, 2700.0) - 0.819).abs() < 0.0005);
+    }
+}
