@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job on the bundled fixtures, end to end as far as blastlab reaches today:
 # describe every fixture record, convert each into the other layouts, import the foreign
-# DAQ exports and filter them (ring period of the bar found from the spectrum). Results go to OUT_DIR (default demo-out/).
+# DAQ exports and filter them (ring period of the bar found from the spectrum), run the
+# RPPL model on cement-foam specimens and the cladding design of the seed's example.
+# Results go to OUT_DIR (default demo-out/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-demo-out}"
@@ -24,6 +26,14 @@ for f in fixtures/external-daq/*.txt; do
   echo "== blastlab filter $out/$name.h5 (incident-bar gauges)"
   "$bl" filter "$out/$name.h5" "$out/$name-filtered.h5" --gauges SG1,SG2
 done
+echo "== blastlab model rppl: cement-384 specimens under a 1.2 MPa, 10 ms blast"
+for L in 110mm 200mm 400mm; do
+  "$bl" model rppl --material cement-384 --length "$L" --load friedlander:1.2MPa:10ms:1.0
+done
+echo "== blastlab design: the seed's worked example (Sec 6.3)"
+"$bl" design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm,sigma_as=3.27MPa \
+  --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s --blast 5MPa:2.8kPa.s --blast 10MPa:2.5kPa.s --blast 9MPa:2kPa.s \
+  --svg "$out/design"
 echo
 echo "demo results in $out/:"
 ls -1 "$out"

@@ -102,7 +102,6 @@ fn calibrate_save_list_and_filter_with_the_stored_factor() {
     assert_eq!(r.channel("P1").unwrap().unit, "Pa");
     // the calibrated transmitted stress follows the applied pulse after the filtered rise
     let t_face = truth.rod_arrival_s;
-    let fs = r.sample_rate_hz();
     let pulse = blastlab::dsp::friedlander::Friedlander {
         peak_pa: truth.peak_pa,
         duration_s: truth.duration_s,
@@ -123,7 +122,6 @@ fn calibrate_save_list_and_filter_with_the_stored_factor() {
     assert!(
         r.meta.get("filter.window_s").is_some() && r.meta.get("provenance.source_sha256").is_some()
     );
-    let _ = fs;
 
     // a shot before any calibration of the rod: no sigma_t, said plainly
     let mut spec = ShotSpec::direct("EARLY", 1.0e6, 98);
