@@ -151,7 +151,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
         return print_json(&out);
     }
     println!(
-        "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {}",
+        "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",
         foam.rho,
         foam.sigma0 / 1e6,
         foam.eps_d
