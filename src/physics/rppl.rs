@@ -186,6 +186,15 @@ impl Rppl {
         self.check()?;
         let (t_c, im) = match load {
             Load::Sampled { t, p } => self.sampled_end(t, p)?,
+            // the closed forms for the analytic blasts (Eqs 6.5 and 3.14)
+            Load::Triangle { p0, t0 } => {
+                let t_c = triangle_t_c(*p0, *t0, self.sigma0);
+                (t_c, self.momentum(load, t_c).1)
+            }
+            Load::Exponential { p0, t0 } => {
+                let t_c = exponential_t_c(*p0, *t0, self.sigma0);
+                (t_c, self.momentum(load, t_c).1)
+            }
             _ => {
                 let t_c = self.critical_time(load)?;
                 (t_c, self.momentum(load, t_c).1)
@@ -351,6 +360,7 @@ mod tests {
             let t0 = 1.1e-3;
             let tri = Load::Triangle { p0, t0 };
             let c = f.compaction(&tri).unwrap();
+            assert!((f.critical_time(&tri).unwrap() / c.t_c_s - 1.0).abs() < 1e-9);
             let front = f.front_position(&tri, 2.0 * c.t_c_s, c.t_c_s);
             assert!((front - c.l_cr_m).abs() < 1e-12 * c.l_cr_m.max(1.0));
             let tc = triangle_t_c(p0, t0, f.sigma0);
