@@ -192,32 +192,7 @@ fn friedlander_integrals(p: f64, td: f64, b: f64, s: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    /// Composite Gauss-Legendre (5 points, many panels) for the independent check.
-    pub fn quad(f: impl Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
-        let x = [
-            0.0,
-            -0.538_469_310_105_683_1,
-            0.538_469_310_105_683_1,
-            -0.906_179_845_938_664,
-            0.906_179_845_938_664,
-        ];
-        let w = [
-            0.568_888_888_888_888_9,
-            0.478_628_670_499_366_5,
-            0.478_628_670_499_366_5,
-            0.236_926_885_056_189_1,
-            0.236_926_885_056_189_1,
-        ];
-        let h = (b - a) / panels as f64;
-        let mut s = 0.0;
-        for k in 0..panels {
-            let c = a + (k as f64 + 0.5) * h;
-            for j in 0..5 {
-                s += w[j] * f(c + 0.5 * h * x[j]);
-            }
-        }
-        s * 0.5 * h
-    }
+    use crate::physics::quadrature::integrate as quad;
 
     #[test]
     fn integrals_against_quadrature() {

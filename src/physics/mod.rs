@@ -3,4 +3,5 @@
 pub mod design;
 pub mod load;
 pub mod material;
+pub mod quadrature;
 pub mod rppl;

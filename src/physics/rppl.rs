@@ -18,6 +18,7 @@
 //! history the load can describe (sampled ones included); only T_c needs a root finder.
 
 use super::load::Load;
+use super::quadrature::GL5;
 
 /// RPPL foam parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -277,14 +278,6 @@ pub struct Energies {
     pub dissipated_chord: f64,
     pub dissipated_quasistatic: f64,
 }
-
-const GL5: [(f64, f64); 5] = [
-    (0.0, 0.568_888_888_888_888_9),
-    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
-    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
-    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
-];
 
 /// Triangular load (Eq 6.4): T_c in closed form (Eq 6.5).
 pub fn triangle_t_c(p0: f64, t0: f64, sigma0: f64) -> f64 {
