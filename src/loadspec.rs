@@ -127,47 +127,49 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
             Load::Sampled { t, p }
         }
         "csv" => {
-            let text = std::fs::read_to_string(rest)
-                .map_err(|e| bad(spec, format!("cannot read {rest}: {e}")))?;
-            let (mut t, mut p) = (Vec::new(), Vec::new());
-            for (k, line) in text.lines().enumerate() {
-                let line = line.trim();
-                if line.is_empty() || line.starts_with('#') {
-                    continue;
-                }
-                let cells: Vec<&str> = line.split([',', ';', '\t']).map(str::trim).collect();
-                let nums =
-                    (cells.len() >= 2).then(|| (cells[0].parse::<f64>(), cells[1].parse::<f64>()));
-                match nums {
-                    Some((Ok(a), Ok(b))) if a.is_finite() && b.is_finite() => {
-                        if t.last().is_some_and(|&l| a <= l) {
-                            return Err(bad(
-                                spec,
-                                format!("{rest} line {}: times must increase", k + 1),
-                            ));
-                        }
-                        t.push(a);
-                        p.push(b);
-                    }
-                    _ if t.is_empty() => continue, // a header
-                    _ => {
-                        return Err(bad(
-                            spec,
-                            format!(
-                                "{rest} line {}: expected two numbers t, p, found {line:?}",
-                                k + 1
-                            ),
-                        ))
-                    }
-                }
-            }
-            if t.len() < 2 {
-                return Err(bad(spec, format!("{rest}: fewer than two samples")));
-            }
+            let (t, p) = two_columns(rest, true).map_err(|m| bad(spec, m))?;
             Load::Sampled { t, p }
         }
         other => return Err(bad(spec, format!("unknown kind {other:?}"))),
     })
+}
+
+/// Two numeric columns of a text file (comma, semicolon or tab; `#` comments and a header
+/// line allowed); with `increasing`, the first column must increase strictly.
+pub fn two_columns(path: &str, increasing: bool) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for (k, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = line.split([',', ';', '\t']).map(str::trim).collect();
+        let nums = (cells.len() >= 2).then(|| (cells[0].parse::<f64>(), cells[1].parse::<f64>()));
+        match nums {
+            Some((Ok(a), Ok(b))) if a.is_finite() && b.is_finite() => {
+                if increasing && x.last().is_some_and(|&l| a <= l) {
+                    return Err(format!(
+                        "{path} line {}: the first column must increase",
+                        k + 1
+                    ));
+                }
+                x.push(a);
+                y.push(b);
+            }
+            _ if x.is_empty() => continue, // a header
+            _ => {
+                return Err(format!(
+                    "{path} line {}: expected two numbers, found {line:?}",
+                    k + 1
+                ))
+            }
+        }
+    }
+    if x.len() < 2 {
+        return Err(format!("{path}: fewer than two rows of numbers"));
+    }
+    Ok((x, y))
 }
 
 #[cfg(test)]

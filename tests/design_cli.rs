@@ -355,3 +355,40 @@ fn model_rppl_with_library_materials() {
     assert_eq!(code, 2);
     assert!(err.contains("cement-384"), "{err}");
 }
+
+#[test]
+fn material_fit_recovers_table_5_1_parameters() {
+    use blastlab::physics::material::Envelope;
+    // cement-480 of Table 5.1 sampled as a quasi-static test would be
+    let truth = Envelope {
+        e_pa: 35e6,
+        a: 1.0 / 250.0,
+        alpha: 2.8,
+        eps_p0: 0.018,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("curve.csv");
+    let mut text = String::from("strain,stress_pa\n");
+    for k in 0..300 {
+        let e = 0.7 * k as f64 / 299.0;
+        text += &format!("{e},{}\n", truth.stress(e));
+    }
+    std::fs::write(&p, text).unwrap();
+    let v = json(&["material", "fit", p.to_str().unwrap(), "--json"]);
+    for (key, want) in [
+        ("e_pa", 35e6),
+        ("a", 0.004),
+        ("alpha", 2.8),
+        ("eps_p0", 0.018),
+        ("sigma_p0_pa", 0.63e6),
+    ] {
+        let got = v[key].as_f64().unwrap();
+        assert!((got / want - 1.0).abs() < 1e-3, "{key}: {got} vs {want}");
+    }
+    assert!(v["residual_rel"].as_f64().unwrap() < 1e-6);
+    assert_eq!(v["curve"]["strain"].as_array().unwrap().len(), 300);
+    std::fs::write(&p, "strain,stress\n0.1,1\n0.5,2\n1.2,3\n").unwrap();
+    let (code, _, err) = blastlab(&["material", "fit", p.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("strain 1.2"), "{err}");
+}

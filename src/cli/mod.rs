@@ -8,6 +8,7 @@ mod design;
 mod filter;
 mod import;
 mod info;
+mod material;
 mod model;
 
 use clap::{Parser, Subcommand};
@@ -60,6 +61,9 @@ enum Command {
         after_help = "Examples:\n  blastlab calibration list\n  blastlab calibration show R1 --json"
     )]
     Calibration(calibrate::CalibrationCommand),
+    /// Foam materials: fit an envelope to a quasi-static curve, list the library.
+    #[command(subcommand)]
+    Material(material::MaterialCommand),
     /// Models of a foam specimen: the RPPL shock model.
     #[command(subcommand)]
     Model(model::ModelCommand),
@@ -81,6 +85,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Calibrate(a) => calibrate::run(a),
         Command::Calibration(c) => calibrate::run_store(c),
         Command::Model(c) => model::run(c),
+        Command::Material(c) => material::run(c),
         Command::Design(a) => design::run(a),
     }
 }

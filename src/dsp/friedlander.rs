@@ -3,7 +3,7 @@
 //! without the atmospheric term), and its least-squares fit to a measured history.
 //!
 //! The fit: for given (Td, b) the best P is linear (closed form), so the search is over two
-//! parameters, by a coarse grid then Nelder-Mead in (ln Td, ln b). Fitting the whole
+//! parameters, by a coarse grid then Nelder-Mead (`physics::optimize`) in (ln Td, ln b). Fitting the whole
 //! positive phase makes the estimate insensitive to the transducer's 240 kHz ringing, which
 //! averages out over the phase, where reading the peak off the trace would take the
 //! ringing's first overshoot.
@@ -81,67 +81,15 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
             }
         }
     }
-    // Nelder-Mead on (ln Td, ln b)
-    let f = |v: [f64; 2]| sse(tau, p, v[0].exp(), v[1].exp()).0;
-    let mut simplex = [
+    // refinement on (ln Td, ln b)
+    let (v, _) = crate::physics::optimize::nelder_mead_2d(
+        |v| sse(tau, p, v[0].exp(), v[1].exp()).0,
         [best.1.ln(), best.2.ln()],
-        [best.1.ln() + 0.05, best.2.ln()],
-        [best.1.ln(), best.2.ln() + 0.1],
-    ];
-    let mut vals = simplex.map(f);
-    for _ in 0..400 {
-        let mut idx = [0, 1, 2];
-        idx.sort_by(|&a, &b| vals[a].total_cmp(&vals[b]));
-        simplex = idx.map(|i| simplex[i]);
-        vals = idx.map(|i| vals[i]);
-        let spread = (vals[2] - vals[0]).abs();
-        if spread <= 1e-12 * vals[0].abs().max(1e-300) {
-            break;
-        }
-        let c = [
-            (simplex[0][0] + simplex[1][0]) / 2.0,
-            (simplex[0][1] + simplex[1][1]) / 2.0,
-        ];
-        let pt = |t: f64| {
-            [
-                c[0] + t * (simplex[2][0] - c[0]),
-                c[1] + t * (simplex[2][1] - c[1]),
-            ]
-        };
-        let r = pt(-1.0);
-        let fr = f(r);
-        if fr < vals[0] {
-            let e = pt(-2.0);
-            let fe = f(e);
-            if fe < fr {
-                simplex[2] = e;
-                vals[2] = fe;
-            } else {
-                simplex[2] = r;
-                vals[2] = fr;
-            }
-        } else if fr < vals[1] {
-            simplex[2] = r;
-            vals[2] = fr;
-        } else {
-            let k = pt(0.5);
-            let fk = f(k);
-            if fk < vals[2] {
-                simplex[2] = k;
-                vals[2] = fk;
-            } else {
-                for s in 1..3 {
-                    simplex[s] = [
-                        (simplex[0][0] + simplex[s][0]) / 2.0,
-                        (simplex[0][1] + simplex[s][1]) / 2.0,
-                    ];
-                    vals[s] = f(simplex[s]);
-                }
-            }
-        }
-    }
-    let i = (0..3).min_by(|&a, &b| vals[a].total_cmp(&vals[b]))?;
-    let (td, b) = (simplex[i][0].exp(), simplex[i][1].exp());
+        [0.05, 0.1],
+        1e-12,
+        400,
+    );
+    let (td, b) = (v[0].exp(), v[1].exp());
     let (_, pk) = sse(tau, p, td, b);
     Some(Friedlander {
         peak_pa: pk,

@@ -142,6 +142,102 @@ impl Envelope {
     }
 }
 
+/// A least-squares fit of the envelope to a quasi-static curve.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct EnvelopeFit {
+    pub envelope: Envelope,
+    /// Root-mean-square residual (Pa).
+    pub rms_pa: f64,
+    /// ||residual|| / ||stress||.
+    pub residual_rel: f64,
+}
+
+/// Fit E, A, alpha and eps_p0 of Eq 4.1 to (strain, stress) points, compression positive,
+/// strains in [0, 1). For fixed (eps_p0, alpha) the envelope is linear in E and A E
+/// (sigma = E min(eps, eps_p0) + A E [(1 - eps)^-alpha - (1 - eps_p0)^-alpha]^+), solved in
+/// closed form; (eps_p0, alpha) come from a grid then Nelder-Mead. This is how Table 5.1
+/// was made. None with fewer than 6 points or no point beyond the elastic part.
+pub fn fit_envelope(strain: &[f64], stress: &[f64]) -> Option<EnvelopeFit> {
+    let n = strain.len();
+    if n < 6 || stress.len() != n || strain.iter().any(|&e| !(0.0..1.0).contains(&e)) {
+        return None;
+    }
+    let emax = strain.iter().copied().fold(0.0, f64::max);
+    let linear = |eps_p0: f64, alpha: f64| -> (f64, f64, f64) {
+        // normal equations for (E, B = A E)
+        let (mut s11, mut s12, mut s22, mut r1, mut r2, mut ss) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let base = (1.0 - eps_p0).powf(-alpha);
+        for (&e, &y) in strain.iter().zip(stress) {
+            let g1 = e.min(eps_p0);
+            let g2 = if e > eps_p0 {
+                (1.0 - e).powf(-alpha) - base
+            } else {
+                0.0
+            };
+            s11 += g1 * g1;
+            s12 += g1 * g2;
+            s22 += g2 * g2;
+            r1 += g1 * y;
+            r2 += g2 * y;
+            ss += y * y;
+        }
+        let det = s11 * s22 - s12 * s12;
+        if det.abs() <= 1e-300 * s11.max(1.0) * s22.max(1.0) {
+            return (0.0, 0.0, f64::INFINITY);
+        }
+        let e = (r1 * s22 - r2 * s12) / det;
+        let b = (s11 * r2 - s12 * r1) / det;
+        let sse = ss - e * r1 - b * r2;
+        (e, b, sse.max(0.0))
+    };
+    let mut best = (f64::INFINITY, 0.0, 0.0);
+    for i in 1..=30 {
+        let eps_p0 = emax * 0.4 * (i as f64 / 30.0).powi(2);
+        for j in 0..=20 {
+            let alpha = 0.2 * (30.0f64).powf(j as f64 / 20.0); // 0.2 .. 6
+            let (e, b, sse) = linear(eps_p0, alpha);
+            if e > 0.0 && b > 0.0 && sse < best.0 {
+                best = (sse, eps_p0, alpha);
+            }
+        }
+    }
+    if !best.0.is_finite() {
+        return None;
+    }
+    let objective = |v: [f64; 2]| {
+        let (eps_p0, alpha) = (v[0], v[1].exp());
+        if !(eps_p0 > 0.0 && eps_p0 < emax) {
+            return f64::INFINITY;
+        }
+        let (e, b, sse) = linear(eps_p0, alpha);
+        if e > 0.0 && b > 0.0 {
+            sse
+        } else {
+            f64::INFINITY
+        }
+    };
+    let (v, sse) = super::optimize::nelder_mead_2d(
+        objective,
+        [best.1, best.2.ln()],
+        [0.1 * best.1, 0.05],
+        1e-14,
+        2000,
+    );
+    let (eps_p0, alpha) = (v[0], v[1].exp());
+    let (e, b, _) = linear(eps_p0, alpha);
+    let ss: f64 = stress.iter().map(|y| y * y).sum();
+    Some(EnvelopeFit {
+        envelope: Envelope {
+            e_pa: e,
+            a: b / e,
+            alpha,
+            eps_p0,
+        },
+        rms_pa: (sse / n as f64).sqrt(),
+        residual_rel: (sse / ss).sqrt(),
+    })
+}
+
 /// How the densification strain is known.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub enum DensificationSource {
@@ -258,6 +354,36 @@ mod tests {
         };
         let (s3, _) = c384.reflect_at_wall(1.0e6, 0.55, 23.5, 384.0);
         assert!((s3 / 1e6 - 2.46).abs() < 0.005, "{s3}");
+    }
+
+    #[test]
+    fn fit_recovers_a_known_envelope() {
+        use crate::record::synthetic::SplitMix64;
+        let truth = Envelope {
+            e_pa: 24e6,
+            a: 1.0 / 350.0,
+            alpha: 2.9,
+            eps_p0: 0.016,
+        };
+        // a quasi-static test sampled to 75% strain, 0.5% noise on the stress
+        let mut rng = SplitMix64::new(4);
+        let strain: Vec<f64> = (0..400).map(|k| 0.75 * k as f64 / 399.0).collect();
+        let stress: Vec<f64> = strain
+            .iter()
+            .map(|&e| truth.stress(e) * (1.0 + 0.005 * rng.normal()))
+            .collect();
+        let f = fit_envelope(&strain, &stress).unwrap();
+        let env = f.envelope;
+        assert!((env.e_pa / truth.e_pa - 1.0).abs() < 0.03, "{env:?}");
+        assert!((env.eps_p0 / truth.eps_p0 - 1.0).abs() < 0.03, "{env:?}");
+        assert!((env.alpha / truth.alpha - 1.0).abs() < 0.03, "{env:?}");
+        assert!((env.a / truth.a - 1.0).abs() < 0.10, "{env:?}");
+        assert!(f.residual_rel < 0.01, "{}", f.residual_rel);
+        // noise-free data are fitted to round-off
+        let exact: Vec<f64> = strain.iter().map(|&e| truth.stress(e)).collect();
+        let g = fit_envelope(&strain, &exact).unwrap();
+        assert!(g.residual_rel < 1e-6, "{}", g.residual_rel);
+        assert!(fit_envelope(&strain[..4], &exact[..4]).is_none());
     }
 
     #[test]

@@ -3,5 +3,6 @@
 pub mod design;
 pub mod load;
 pub mod material;
+pub mod optimize;
 pub mod quadrature;
 pub mod rppl;

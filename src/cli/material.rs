@@ -1,0 +1,87 @@
+//! `blastlab material fit CURVE.csv [--json]` and `blastlab material list`.
+
+use super::{print_json, BadInput, PathArg};
+use crate::physics::material::fit_envelope;
+use serde_json::json;
+
+#[derive(clap::Subcommand)]
+pub enum MaterialCommand {
+    /// Fit E, A, alpha, eps_p0 of Eq 4.1 to a quasi-static stress-strain curve (columns:
+    /// strain, stress in Pa; compression positive), as Table 5.1 was made.
+    #[command(after_help = "Example:\n  blastlab material fit curve.csv --json")]
+    Fit {
+        curve: PathArg,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The materials of the library with their RPPL idealisation.
+    List {
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
+    match cmd {
+        MaterialCommand::Fit { curve, json } => {
+            let path = curve.display().to_string();
+            let (strain, stress) = crate::loadspec::two_columns(&path, true).map_err(BadInput)?;
+            if let Some(e) = strain.iter().find(|e| !(0.0..1.0).contains(*e)) {
+                return Err(BadInput(format!("{path}: strain {e} is outside [0, 1)")).into());
+            }
+            let f = fit_envelope(&strain, &stress).ok_or_else(|| {
+                BadInput(format!("{path}: cannot fit Eq 4.1: need at least 6 points and a concave part beyond the elastic line"))
+            })?;
+            let env = f.envelope;
+            let fitted: Vec<f64> = strain.iter().map(|&e| env.stress(e)).collect();
+            if json {
+                return print_json(&json!({
+                    "e_pa": env.e_pa, "a": env.a, "alpha": env.alpha, "eps_p0": env.eps_p0,
+                    "sigma_p0_pa": env.sigma_p0(), "rms_pa": f.rms_pa, "residual_rel": f.residual_rel,
+                    "curve": {"strain": strain, "stress_pa": fitted},
+                }));
+            }
+            println!("Eq 4.1 fitted to {} points of {path}:", strain.len());
+            println!(
+                "  E {:.4e} Pa, A {:.5}, alpha {:.4}, eps_p0 {:.5} (sigma_p0 {:.4} MPa)",
+                env.e_pa,
+                env.a,
+                env.alpha,
+                env.eps_p0,
+                env.sigma_p0() / 1e6
+            );
+            println!(
+                "  residual {:.3e} Pa rms ({:.2}% of the curve)",
+                f.rms_pa,
+                100.0 * f.residual_rel
+            );
+            println!("for pipelines/materials.toml:");
+            println!(
+                "envelope = {{ e_pa = {:e}, a = {}, alpha = {}, eps_p0 = {} }}",
+                env.e_pa, env.a, env.alpha, env.eps_p0
+            );
+            Ok(())
+        }
+        MaterialCommand::List { json } => {
+            let lib = crate::materials::library().map_err(|e| BadInput(e.to_string()))?;
+            if json {
+                return print_json(&serde_json::to_value(lib.values().collect::<Vec<_>>())?);
+            }
+            for m in lib.values() {
+                println!(
+                    "{:<12} rho {:>5} kg/m3  sigma0 {:.3} MPa  eps_D {:.3}  {}",
+                    m.name,
+                    m.rho_kg_m3,
+                    m.rppl.sigma0 / 1e6,
+                    m.rppl.eps_d,
+                    if m.envelope.is_some() {
+                        "envelope"
+                    } else {
+                        "RPPL only"
+                    }
+                );
+            }
+            Ok(())
+        }
+    }
+}
