@@ -25,7 +25,7 @@ fn bench(c: &mut Criterion) {
         .iter()
         .map(|&x| fr.at(x) * (1.0 + 0.01 * (x * 2e5).sin()))
         .collect();
-    let load = Load::Sampled { t, p };
+    let load = Load::sampled(t, p);
     c.bench_function("rppl_l_cr_100k_samples", |b| {
         b.iter(|| foam.compaction(&load).expect("rppl"))
     });

@@ -124,11 +124,11 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
                 .iter()
                 .map(|&v| (v as f64 - base) * scale)
                 .collect();
-            Load::Sampled { t, p }
+            Load::sampled(t, p)
         }
         "csv" => {
             let (t, p) = two_columns(rest, true).map_err(|m| bad(spec, m))?;
-            Load::Sampled { t, p }
+            Load::sampled(t, p)
         }
         other => return Err(bad(spec, format!("unknown kind {other:?}"))),
     })

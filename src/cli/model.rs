@@ -81,17 +81,8 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     // compacted foam then moves (the 'projectile' of Sec 5.6.2)
     let arrival = match length {
         Some(l) if !applies => {
-            let target = foam.eps_d * l;
-            let (mut lo, mut hi) = (0.0, c.t_c_s);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if foam.motion(&load, mid, c.t_c_s).0 < target {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let t = 0.5 * (lo + hi);
+            let reached = |t: f64| l - foam.front_position(&load, t, c.t_c_s);
+            let t = crate::physics::optimize::bisect(reached, 0.0, c.t_c_s);
             Some((t, foam.motion(&load, t, c.t_c_s).1))
         }
         _ => None,

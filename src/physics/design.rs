@@ -175,16 +175,7 @@ fn peak_response(knots: &[(f64, f64)]) -> f64 {
             let zb = z0 + (z1 - z0) * k as f64 / steps as f64;
             let db_ = dy_at(zb);
             if da_ > 0.0 && db_ <= 0.0 {
-                let (mut lo, mut hi) = (za, zb);
-                for _ in 0..80 {
-                    let mid = 0.5 * (lo + hi);
-                    if dy_at(mid) > 0.0 {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                best = best.max(y_at(0.5 * (lo + hi)));
+                best = best.max(y_at(super::optimize::bisect(dy_at, za, zb)));
             }
             best = best.max(y_at(zb));
             za = zb;

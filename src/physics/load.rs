@@ -8,7 +8,9 @@
 //! - `Exponential`: P0 exp(-t/T0) (Eq 3.12 without the atmospheric term);
 //! - `Friedlander`: P (1 - t/Td) exp(-b t/Td) over the positive phase, 0 after Td (the
 //!   negative phase is left out: a foam face does not pull);
-//! - `Sampled`: linear between samples (t_k, p_k), 0 before the first and after the last.
+//! - `Sampled`: linear between samples (t_k, p_k), 0 before the first and after the last;
+//!   built with [`Load::sampled`], which caches the integrals at the samples so any
+//!   integral costs one binary search, however long the record.
 //!
 //! Time 0 is the arrival. Pure numerics: the spec parser that reads files lives outside
 //! `physics`.
@@ -16,15 +18,56 @@
 /// A pressure history (Pa against s).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Load {
-    Step { p: f64 },
-    Steps { t: Vec<f64>, p: Vec<f64> },
-    Triangle { p0: f64, t0: f64 },
-    Exponential { p0: f64, t0: f64 },
-    Friedlander { p: f64, td: f64, b: f64 },
-    Sampled { t: Vec<f64>, p: Vec<f64> },
+    Step {
+        p: f64,
+    },
+    Steps {
+        t: Vec<f64>,
+        p: Vec<f64>,
+    },
+    Triangle {
+        p0: f64,
+        t0: f64,
+    },
+    Exponential {
+        p0: f64,
+        t0: f64,
+    },
+    Friedlander {
+        p: f64,
+        td: f64,
+        b: f64,
+    },
+    /// Build with [`Load::sampled`]: `cum[k]` holds (I1, I2) at `t[k]`.
+    Sampled {
+        t: Vec<f64>,
+        p: Vec<f64>,
+        cum: Vec<(f64, f64)>,
+    },
+}
+
+/// (I1, I2) over a linear piece of length h from p0 to p1, given (I1, I2) at its start.
+fn piece_integrals((i1, i2): (f64, f64), p0: f64, p1: f64, h: f64) -> (f64, f64) {
+    (
+        i1 + 0.5 * (p0 + p1) * h,
+        i2 + i1 * h + h * h * (2.0 * p0 + p1) / 6.0,
+    )
 }
 
 impl Load {
+    /// A sampled history (times increasing), with its integrals at the samples cached.
+    pub fn sampled(t: Vec<f64>, p: Vec<f64>) -> Load {
+        let mut cum = Vec::with_capacity(t.len());
+        let mut acc = (0.0, 0.0);
+        for k in 0..t.len() {
+            if k > 0 {
+                acc = piece_integrals(acc, p[k - 1], p[k], t[k] - t[k - 1]);
+            }
+            cum.push(acc);
+        }
+        Load::Sampled { t, p, cum }
+    }
+
     /// p(t).
     pub fn at(&self, t: f64) -> f64 {
         if t < 0.0 {
@@ -52,7 +95,7 @@ impl Load {
                     0.0
                 }
             }
-            Load::Sampled { t: ts, p } => {
+            Load::Sampled { t: ts, p, .. } => {
                 if ts.is_empty() || t < ts[0] || t > ts[ts.len() - 1] {
                     return 0.0;
                 }
@@ -117,29 +160,20 @@ impl Load {
                     (i1, i2 + i1 * (t - td))
                 }
             }
-            Load::Sampled { t: ts, p } => {
-                let (mut i1, mut i2) = (0.0, 0.0);
-                for k in 0..ts.len().saturating_sub(1) {
-                    let (a, b) = (ts[k], ts[k + 1]);
-                    if a >= t {
-                        break;
-                    }
-                    let e = b.min(t);
-                    let h = e - a;
-                    let pe = if b > a {
-                        p[k] + (p[k + 1] - p[k]) * h / (b - a)
-                    } else {
-                        p[k]
-                    };
-                    // linear piece from p[k] to pe over h: exact first and second integrals
-                    i2 += i1 * h + h * h * (2.0 * p[k] + pe) / 6.0;
-                    i1 += 0.5 * (p[k] + pe) * h;
+            Load::Sampled { t: ts, p, cum } => {
+                // knots at or before t; p = 0 before the first and after the last
+                let k = ts.partition_point(|&tk| tk <= t);
+                if k == 0 {
+                    (0.0, 0.0)
+                } else if k == ts.len() {
+                    let (i1, i2) = cum[k - 1];
+                    (i1, i2 + i1 * (t - ts[k - 1]))
+                } else {
+                    let (a, b) = (ts[k - 1], ts[k]);
+                    let h = t - a;
+                    let pe = p[k - 1] + (p[k] - p[k - 1]) * h / (b - a);
+                    piece_integrals(cum[k - 1], p[k - 1], pe, h)
                 }
-                let last = ts.last().copied().unwrap_or(0.0);
-                if t > last {
-                    i2 += i1 * (t - last.max(0.0));
-                }
-                (i1, i2)
             }
         }
     }
@@ -215,10 +249,10 @@ mod tests {
                 td: 4e-3,
                 b: 1.3,
             },
-            Load::Sampled {
-                t: vec![0.0, 0.5e-3, 1.7e-3, 3e-3],
-                p: vec![2e6, 1.5e6, 0.4e6, 0.0],
-            },
+            Load::sampled(
+                vec![0.0, 0.5e-3, 1.7e-3, 3e-3],
+                vec![2e6, 1.5e6, 0.4e6, 0.0],
+            ),
         ];
         for l in &loads {
             for &t in &[0.3e-3, 1.0e-3, 2.0e-3, 5e-3] {

@@ -111,18 +111,7 @@ impl Envelope {
                 break;
             }
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if g(mid) > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        let e3 = 0.5 * (lo + hi);
+        let e3 = super::optimize::bisect(|e| -g(e), lo, hi);
         (self.stress(e3), e3)
     }
 

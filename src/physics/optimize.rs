@@ -1,4 +1,4 @@
-//! Minimisation in two parameters by Nelder-Mead (reflection 1, expansion 2, contraction
+//! Root bracketing by bisection, and minimisation in two parameters by Nelder-Mead (reflection 1, expansion 2, contraction
 //! 1/2, shrink 1/2), for the small least-squares fits (Friedlander pulses, foam envelopes)
 //! whose remaining parameters are linear and solved in closed form inside the objective.
 
@@ -65,8 +65,31 @@ pub fn nelder_mead_2d(
     (simplex[i], vals[i])
 }
 
+/// The point where `f` changes from positive (at `lo`) to non-positive (at `hi`), bisected to
+/// round-off (at most 200 halvings). Callers bracket the root first.
+pub fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if f(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn bisects_to_round_off() {
+        let r = super::bisect(|x| 2.0 - x * x, 0.0, 2.0);
+        assert!((r - 2f64.sqrt()).abs() < 4e-16);
+    }
+
     #[test]
     fn finds_the_rosenbrock_minimum() {
         let f = |v: [f64; 2]| (1.0 - v[0]).powi(2) + 100.0 * (v[1] - v[0] * v[0]).powi(2);

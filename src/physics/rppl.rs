@@ -18,6 +18,7 @@
 //! history the load can describe (sampled ones included); only T_c needs a root finder.
 
 use super::load::Load;
+use super::optimize::bisect;
 use super::quadrature::GL5;
 
 /// RPPL foam parameters.
@@ -99,19 +100,8 @@ impl Rppl {
                 return Err(RpplError::NoEnd);
             }
         }
-        // bisection to round-off (M is continuous)
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if m(mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        Ok(0.5 * (lo + hi))
+        // M is continuous: bisect the bracket to round-off
+        Ok(bisect(m, lo, hi))
     }
 
     /// Loaded-end displacement and velocity at t (Eqs 3.7, 3.10), frozen after T_c.
@@ -130,50 +120,23 @@ impl Rppl {
         (u, v)
     }
 
-    /// T_c and integral_0^T_c M for a sampled load in one pass over its samples: prefix
-    /// integrals at the knots, the first knot where M <= 0, then bisection inside that
-    /// piece with O(1) evaluations (exact: the piece is linear).
-    fn sampled_end(&self, t: &[f64], p: &[f64]) -> Result<(f64, f64), RpplError> {
+    /// T_c and integral_0^T_c M for a sampled load: M at the samples straight from the
+    /// load's cached integrals (one pass), the first sample where M <= 0, then bisection
+    /// inside that piece; past the last sample p = 0 and M falls at -sigma0.
+    fn sampled_end(&self, load: &Load, t: &[f64], p: &[f64], cum: &[(f64, f64)]) -> (f64, f64) {
         let s0 = self.sigma0;
         if p.first().copied().unwrap_or(0.0) <= s0 || t.first().copied().unwrap_or(0.0) > 0.0 {
-            return Ok((0.0, 0.0));
+            return (0.0, 0.0);
         }
-        let (mut i1, mut i2) = (0.0, 0.0);
-        for k in 0..t.len().saturating_sub(1) {
-            let (a, b) = (t[k], t[k + 1]);
-            let h = b - a;
-            // M and its integral at a piece-local time x in [0, h]
-            let (pa, slope) = (p[k], if h > 0.0 { (p[k + 1] - p[k]) / h } else { 0.0 });
-            let m_at = |x: f64| i1 + pa * x + 0.5 * slope * x * x - s0 * (a + x);
-            let im_at = |x: f64| {
-                i2 + i1 * x + 0.5 * pa * x * x + slope * x * x * x / 6.0
-                    - 0.5 * s0 * (a + x) * (a + x)
-            };
-            if h > 0.0 && m_at(h) <= 0.0 {
-                let (mut lo, mut hi) = (0.0, h);
-                for _ in 0..200 {
-                    let mid = 0.5 * (lo + hi);
-                    if mid <= lo || mid >= hi {
-                        break;
-                    }
-                    if m_at(mid) > 0.0 {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                let x = 0.5 * (lo + hi);
-                return Ok((a + x, im_at(x)));
+        let m = |x: f64| self.momentum(load, x).0;
+        let t_c = match (1..t.len()).find(|&k| cum[k].0 - s0 * t[k] <= 0.0) {
+            Some(k) => bisect(m, t[k - 1], t[k]),
+            None => {
+                let last = t.last().copied().unwrap_or(0.0);
+                last + m(last) / s0
             }
-            i2 += i1 * h + h * h * (2.0 * p[k] + p[k + 1]) / 6.0;
-            i1 += 0.5 * (p[k] + p[k + 1]) * h;
-        }
-        // past the last sample p = 0: M falls at -sigma0 from its last value
-        let last = t.last().copied().unwrap_or(0.0);
-        let m_last = i1 - s0 * last;
-        let x = m_last / s0;
-        let tc = last + x;
-        Ok((tc, i2 + i1 * x - 0.5 * s0 * (tc * tc - 0.0)))
+        };
+        (t_c, self.momentum(load, t_c).1)
     }
 
     /// Position of the compaction front at t, in the original configuration (Eq 3.1:
@@ -186,7 +149,7 @@ impl Rppl {
     pub fn compaction(&self, load: &Load) -> Result<Compaction, RpplError> {
         self.check()?;
         let (t_c, im) = match load {
-            Load::Sampled { t, p } => self.sampled_end(t, p)?,
+            Load::Sampled { t, p, cum } => self.sampled_end(load, t, p, cum),
             // the closed forms for the analytic blasts (Eqs 6.5 and 3.14)
             Load::Triangle { p0, t0 } => {
                 let t_c = triangle_t_c(*p0, *t0, self.sigma0);
@@ -243,12 +206,15 @@ impl Rppl {
         edges.push(end);
         edges.sort_by(f64::total_cmp);
         let (mut work, mut diss) = (0.0, 0.0);
+        // panels in proportion to a piece's share of [0, end], at most 64: a few-piece
+        // load gets 64 on each, a long sampled record one 5-point panel on each short piece
+        // (the rates are smooth there) and 64 on the long tail after its last sample
         for w in edges.windows(2) {
             let (a, b) = (w[0], w[1]);
             if b <= a {
                 continue;
             }
-            let panels = 64;
+            let panels = ((4096.0 * (b - a) / end).ceil() as usize).clamp(1, 64);
             let h = (b - a) / panels as f64;
             for k in 0..panels {
                 let c = a + (k as f64 + 0.5) * h;
@@ -420,10 +386,7 @@ mod tests {
                 td: 2e-3,
                 b: 1.5,
             },
-            Load::Sampled {
-                t: vec![0.0, 0.2e-3, 0.9e-3, 2e-3],
-                p: vec![5e6, 3e6, 1.2e6, 0.0],
-            },
+            Load::sampled(vec![0.0, 0.2e-3, 0.9e-3, 2e-3], vec![5e6, 3e6, 1.2e6, 0.0]),
         ] {
             let c = f.compaction(&load).unwrap();
             for k in 1..=10 {
@@ -448,7 +411,7 @@ mod tests {
                 b: 1.1,
             };
             let p: Vec<f64> = t.iter().map(|&x| fr.at(x)).collect();
-            let load = Load::Sampled { t, p };
+            let load = Load::sampled(t, p);
             let fast = f.compaction(&load).unwrap();
             let tc = f.critical_time(&load).unwrap();
             let slow = (2.0 * f.eps_d / f.rho * f.momentum(&load, tc).1).sqrt() / f.eps_d;
