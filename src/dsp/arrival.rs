@@ -97,7 +97,7 @@ pub fn largest_jump(x: &[f64], lo: usize, hi: usize, sign: f64) -> Option<Front>
     if lo >= hi {
         return None;
     }
-    // running sums for the two windows
+    // the difference of the windowed means either side (direct sums: w is 8)
     let mut best = (f64::NEG_INFINITY, lo);
     for i in lo..hi {
         let before: f64 = x[i - w..i].iter().sum::<f64>() / w as f64;
@@ -108,7 +108,8 @@ pub fn largest_jump(x: &[f64], lo: usize, hi: usize, sign: f64) -> Option<Front>
         }
     }
     let i = best.1;
-    let before = median(&x[i - w..i.saturating_sub(1).max(i - w + 1)]);
+    // the level before leaves out the last sample, which may already be on the rise
+    let before = median(&x[i - w..i - 1]);
     let after = median(&x[(i + 2).min(x.len())..(i + 2 + w).min(x.len())]);
     let index = crossing(x, i - w / 2, i + w, before, after)?;
     Some(Front {

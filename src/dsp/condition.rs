@@ -305,18 +305,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .map(|(smp, base)| smp[a..b].iter().map(|&v| v as f64 - base).collect())
                 .collect();
             let part: Vec<&[f64]> = owned.iter().map(|v| v.as_slice()).collect();
-            let (b1, b2): (Vec<f64>, Vec<f64>) = if k == 4 {
-                (0..b - a)
-                    .map(|i| {
-                        (
-                            0.5 * (part[0][i] - part[2][i]),
-                            0.5 * (part[1][i] - part[3][i]),
-                        )
-                    })
-                    .unzip()
-            } else {
-                (gauges::bending(&part), vec![0.0; b - a])
-            };
+            let (b1, b2) = gauges::bending_components(&part);
             let (f1, f2) = (moving_average(&b1, wlen), moving_average(&b2, wlen));
             let amp: Vec<f64> = f1
                 .iter()

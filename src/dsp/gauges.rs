@@ -32,24 +32,36 @@ pub fn mean<T: Copy + Into<f64> + Sync>(gauges: &[(&[T], f64)]) -> Vec<f64> {
     m
 }
 
-/// Bending amplitude at each sample (see the module doc).
-pub fn bending(gauges: &[&[f64]]) -> Vec<f64> {
+/// The bending components, to be filtered before taking the amplitude: `(g1 - g3)/2` and
+/// `(g2 - g4)/2` for four gauges 90 degrees apart; otherwise half the range between gauges
+/// and zero.
+pub fn bending_components(gauges: &[&[f64]]) -> (Vec<f64>, Vec<f64>) {
     let n = gauges.first().map_or(0, |g| g.len());
     (0..n)
         .map(|i| {
             if gauges.len() == 4 {
-                let b1 = 0.5 * (gauges[0][i] - gauges[2][i]);
-                let b2 = 0.5 * (gauges[1][i] - gauges[3][i]);
-                (b1 * b1 + b2 * b2).sqrt()
+                (
+                    0.5 * (gauges[0][i] - gauges[2][i]),
+                    0.5 * (gauges[1][i] - gauges[3][i]),
+                )
             } else {
                 let (lo, hi) = gauges
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), g| {
                         (l.min(g[i]), h.max(g[i]))
                     });
-                0.5 * (hi - lo)
+                (0.5 * (hi - lo), 0.0)
             }
         })
+        .unzip()
+}
+
+/// Bending amplitude at each sample (see the module doc).
+pub fn bending(gauges: &[&[f64]]) -> Vec<f64> {
+    let (b1, b2) = bending_components(gauges);
+    b1.iter()
+        .zip(&b2)
+        .map(|(a, b)| (a * a + b * b).sqrt())
         .collect()
 }
 
