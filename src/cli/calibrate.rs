@@ -98,11 +98,24 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let ring = mean(&rings);
     let win = mean(&windows).unwrap_or(0.0);
     let consistent = all.agrees.iter().all(|x| *x);
-    let shots_json: Vec<_> = per_shot
+    // one row per shot; the JSON, the saved calibration and the table all come from it
+    let shots: Vec<SourceShot> = per_shot
         .iter()
-        .zip(&sources)
+        .zip(sources)
         .zip(&all.agrees)
-        .map(|((f, (id, _, _)), ok)| json!({"shot_id": id, "factor_pa_per_v": f.factor_pa_per_v, "lag_s": f.lag_s, "residual_rel": f.residual_rel, "agrees": ok}))
+        .map(|((f, (shot_id, file, sha256)), ok)| SourceShot {
+            shot_id,
+            file,
+            sha256,
+            factor_pa_per_v: f.factor_pa_per_v,
+            lag_s: f.lag_s,
+            residual_rel: f.residual_rel,
+            agrees: *ok,
+        })
+        .collect();
+    let shots_json: Vec<_> = shots
+        .iter()
+        .map(|s| json!({"shot_id": s.shot_id, "factor_pa_per_v": s.factor_pa_per_v, "lag_s": s.lag_s, "residual_rel": s.residual_rel, "agrees": s.agrees}))
         .collect();
     let mut out = json!({
         "rod_id": a.rod,
@@ -144,20 +157,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             reference: a.reference.clone(),
             consistent,
             blastlab_version: crate::VERSION.into(),
-            shots: per_shot
-                .iter()
-                .zip(&sources)
-                .zip(&all.agrees)
-                .map(|((f, (id, file, sha)), ok)| SourceShot {
-                    shot_id: id.clone(),
-                    file: file.clone(),
-                    sha256: sha.clone(),
-                    factor_pa_per_v: f.factor_pa_per_v,
-                    lag_s: f.lag_s,
-                    residual_rel: f.residual_rel,
-                    agrees: *ok,
-                })
-                .collect(),
+            shots: shots.clone(),
         };
         let path = store::save(&a.calibration_dir, &cal)?;
         out["saved"] = json!(path);
@@ -184,20 +184,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "  {:<16} {:>14} {:>10} {:>10}  agrees",
         "shot", "Pa/V", "lag (us)", "residual"
     );
-    for (s, ok) in per_shot
-        .iter()
-        .zip(&sources)
-        .zip(&all.agrees)
-        .map(|((f, src), ok)| ((f, &src.0), ok))
-    {
-        let ((f, id), ok) = (s, ok);
+    for sh in &shots {
         println!(
             "  {:<16} {:>14.5e} {:>10.2} {:>9.2}%  {}",
-            id,
-            f.factor_pa_per_v,
-            f.lag_s * 1e6,
-            100.0 * f.residual_rel,
-            if *ok { "yes" } else { "NO" }
+            sh.shot_id,
+            sh.factor_pa_per_v,
+            sh.lag_s * 1e6,
+            100.0 * sh.residual_rel,
+            if sh.agrees { "yes" } else { "NO" }
         );
     }
     if let Some(p) = out.get("saved") {

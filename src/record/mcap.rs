@@ -607,8 +607,3 @@ pub fn write<W: Write + Seek>(record: &Record, out: W, path: &Path) -> Result<()
     w.finish().map_err(werr)?;
     Ok(())
 }
-
-/// Read from bytes (tests).
-pub fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Record> {
-    read_from(path, &mut std::io::Cursor::new(bytes), HashMap::new())
-}
