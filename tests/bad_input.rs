@@ -217,7 +217,7 @@ fn hdf5_rank2_unequal_lengths_and_nan() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("nochannels.h5");
     {
-        let f = hdf5::File::create(&p).unwrap();
+        let f = create_h5(&p);
         f.new_attr::<i64>()
             .create("sample_rate_hz")
             .unwrap()

@@ -53,7 +53,7 @@ pub fn same_bits(a: &[f32], b: &[f32]) -> bool {
 /// A minimal HDF5 shot file written by hand (not by blastlab): the required root
 /// attributes, then whatever `build` puts in `/channels`.
 pub fn h5_with(path: &Path, build: impl FnOnce(&hdf5::Group)) {
-    let f = hdf5::File::create(path).unwrap();
+    let f = create_h5(path);
     for (k, v) in [("shot_id", "H1"), ("kind", "direct")] {
         let s: hdf5::types::VarLenUnicode = v.parse().unwrap();
         f.new_attr::<hdf5::types::VarLenUnicode>()
@@ -69,4 +69,14 @@ pub fn h5_with(path: &Path, build: impl FnOnce(&hdf5::Group)) {
         .unwrap();
     let g = f.create_group("channels").unwrap();
     build(&g);
+}
+
+/// Create an HDF5 file the way blastlab's writer does, without a file lock: test threads
+/// spawn `blastlab` children while others write, the children inherit libhdf5's descriptor
+/// (it is not close-on-exec), and an inherited lock would lock them out of the file.
+pub fn create_h5(path: &Path) -> hdf5::File {
+    hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .create(path)
+        .unwrap()
 }
