@@ -13,6 +13,12 @@ pub enum ModelCommand {
         after_help = "Example:\n  blastlab model rppl --rho 60 --sigma0 3.27MPa --eps-d 0.5 --length 0.25m --load triangle:6MPa:1.1ms --json"
     )]
     Rppl(RpplArgs),
+    /// The finite-volume foam bar with the exact Riemann solution (seed Ch. 4): transmitted
+    /// stress, profiles, permanent strain, energy and impulse budgets.
+    #[command(
+        after_help = "Example:\n  blastlab model fv --material al-foam-351 --length 0.2m --cells 200 --load step:3.5MPa --t-end 0.3543ms --profiles 0.1173ms,0.2358ms --json"
+    )]
+    Fv(super::model_fv::FvArgs),
 }
 
 #[derive(clap::Args)]
@@ -45,6 +51,7 @@ pub struct RpplArgs {
 pub fn run(cmd: ModelCommand) -> anyhow::Result<()> {
     match cmd {
         ModelCommand::Rppl(a) => rppl(a),
+        ModelCommand::Fv(a) => super::model_fv::run(a),
     }
 }
 

@@ -9,6 +9,14 @@
 //! envelope; unloading and reloading below it run parallel to the elastic line,
 //! `sigma = sigma_p + E (eps - eps_p)`, back onto the envelope at the critical point.
 //!
+//! Beyond the seed, near densification: once the envelope at the critical point is stiffer
+//! than the elastic line (tangent > E; for the foams of the library only past eps ~ 0.7),
+//! unloading follows that tangent instead, [`Envelope::unloading_modulus`]. A densified foam
+//! unloads at least as stiffly as it was last loaded (its cell walls are in contact), and the
+//! seed's line of slope E from stresses hundreds of times sigma_p0 would give back strains of
+//! order one, or more, for a small fraction of the stress. Below that point, which covers
+//! every case of the seed, the rule is the seed's exactly.
+//!
 //! RPPL idealisation: sigma_0 = sigma_p0 unless given; eps_D given, or from the Ashby-Gibson
 //! estimate eps_D = 1 - 1.4 rho_f / rho_s (Eq 3.37), with the solid density of a cement
 //! paste from its water-cement ratio (Eq 5.2) when the solid is cement paste.
@@ -77,7 +85,16 @@ impl Envelope {
         if eps > cp.eps {
             self.stress(eps)
         } else {
-            cp.sigma + self.e_pa * (eps - cp.eps)
+            cp.sigma + self.unloading_modulus(cp) * (eps - cp.eps)
+        }
+    }
+    /// Slope of the unloading-reloading line from the critical point: E (Eq 4.1), or the
+    /// envelope's tangent there when that is stiffer (see the module notes).
+    pub fn unloading_modulus(&self, cp: CriticalPoint) -> f64 {
+        if cp.eps <= self.eps_p0 {
+            self.e_pa
+        } else {
+            self.e_pa.max(self.tangent(cp.eps))
         }
     }
     /// The critical point after reaching eps.

@@ -1,0 +1,51 @@
+//! Finite-volume speed (`cargo bench --bench fv`): cement-384, 100 cells, a 10 ms blast, on
+//! one core; cell updates per second are the figure (BENCHMARKS.md).
+
+use blastlab::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
+use blastlab::physics::load::Load;
+use blastlab::physics::material::Envelope;
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+
+fn cement_blast(scheme: Scheme) -> Problem {
+    let env = Envelope {
+        e_pa: 24e6,
+        a: 1.0 / 350.0,
+        alpha: 2.9,
+        eps_p0: 0.016,
+    };
+    Problem {
+        foam: Foam::new(env, 384.0).expect("cement-384"),
+        length_m: 0.1,
+        cells: 100,
+        cfl: 0.6,
+        scheme,
+        // a shock-tube blast of the seed's range (Sec 5.4): 2 MPa, 6 ms positive phase
+        drive: Drive::Pressure(Load::Friedlander {
+            p: 2e6,
+            td: 6e-3,
+            b: 1.5,
+        }),
+        distal: Distal::Fixed,
+        initial_stress: 0.0,
+        t_end: 10e-3,
+        profile_times: vec![],
+        xt_rows: 0,
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fv_cement384_100cells_10ms");
+    for (name, scheme) in [
+        ("waf_vanleer", Scheme::Waf(Limiter::VanLeer)),
+        ("godunov", Scheme::Godunov),
+    ] {
+        let p = cement_blast(scheme);
+        let updates = fv::run(&p).expect("run").stats.cell_updates;
+        g.throughput(Throughput::Elements(updates));
+        g.bench_function(name, |b| b.iter(|| fv::run(&p).expect("run")));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

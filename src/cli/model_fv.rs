@@ -1,0 +1,188 @@
+//! `blastlab model fv`: the finite-volume foam bar (seed Ch. 4).
+
+use super::{print_json, BadInput};
+use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::units::{parse_quantity, DENSITY, LENGTH, MASS_PER_AREA, PRESSURE, TIME, VELOCITY};
+use serde_json::json;
+
+#[derive(clap::Args)]
+pub struct FvArgs {
+    /// A material of the library with a load envelope (al-foam-351, duocel-258, cement-384,
+    /// cement-480) or a material TOML file.
+    #[arg(long)]
+    material: String,
+    /// Specimen length (e.g. 200mm).
+    #[arg(long)]
+    length: String,
+    /// Number of cells.
+    #[arg(long)]
+    cells: usize,
+    /// Courant number, (0, 1].
+    #[arg(long, default_value_t = 0.6)]
+    cfl: f64,
+    /// waf (second order, Eq 4.15) or godunov (first order).
+    #[arg(long, default_value = "waf")]
+    scheme: String,
+    /// WAF limiter: vanleer (Eq 4.19) or superbee.
+    #[arg(long, default_value = "vanleer")]
+    limiter: String,
+    /// The load at X = 0: step:P, steps:P1@t1,P2@t2,..., triangle:P0:T0,
+    /// exponential:P0:T0, friedlander:P:Td:b, record:FILE:CHANNEL, csv:FILE.
+    #[arg(long)]
+    load: Option<String>,
+    /// The distal end: fixed, free, or elastic:RHO:C (a semi-infinite substrate, e.g.
+    /// elastic:2700kg/m3:5100m/s for the aluminium rod).
+    #[arg(long, default_value = "fixed")]
+    boundary: String,
+    /// A rigid impactor at X = 0 instead of a load: M_PER_AREA:V (e.g. 320kg/m2:52.6m/s).
+    #[arg(long)]
+    impactor: Option<String>,
+    /// The bar starts at rest uniformly stressed to this (on its elastic line or envelope).
+    #[arg(long, default_value = "0")]
+    initial_stress: String,
+    /// End of the window (e.g. 10ms).
+    #[arg(long)]
+    t_end: String,
+    /// Times of the profiles, comma separated (e.g. 0.1ms,0.2ms).
+    #[arg(long)]
+    profiles: Option<String>,
+    /// Rows of an x-t field of stress and velocity (decimated to at most 500 columns).
+    #[arg(long, default_value_t = 0)]
+    xt: usize,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn bad(m: impl Into<String>) -> anyhow::Error {
+    BadInput(m.into()).into()
+}
+
+fn distal(text: &str) -> anyhow::Result<Distal> {
+    match text {
+        "fixed" => Ok(Distal::Fixed),
+        "free" => Ok(Distal::Free),
+        _ => {
+            let parts: Vec<&str> = text.split(':').collect();
+            if parts.len() == 3 && parts[0] == "elastic" {
+                Ok(Distal::Elastic {
+                    rho: parse_quantity(parts[1], DENSITY)?,
+                    c: parse_quantity(parts[2], VELOCITY)?,
+                })
+            } else {
+                Err(bad(format!(
+                    "--boundary {text:?}: expected fixed, free or elastic:RHO:C"
+                )))
+            }
+        }
+    }
+}
+
+fn problem(a: &FvArgs) -> anyhow::Result<Problem> {
+    let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
+    let env = m.envelope.ok_or_else(|| {
+        bad(format!(
+            "material {}: no load envelope (Eq 4.1: e_pa, a, alpha, eps_p0); the finite-volume model needs one (`blastlab material fit` makes it from a quasi-static curve)",
+            m.name
+        ))
+    })?;
+    let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| bad(format!("material {}: {e}", m.name)))?;
+    let scheme = match (a.scheme.as_str(), a.limiter.as_str()) {
+        ("godunov", _) => Scheme::Godunov,
+        ("waf", "vanleer") => Scheme::Waf(Limiter::VanLeer),
+        ("waf", "superbee") => Scheme::Waf(Limiter::Superbee),
+        ("waf", l) => {
+            return Err(bad(format!(
+                "--limiter {l:?}: expected vanleer or superbee"
+            )))
+        }
+        (s, _) => return Err(bad(format!("--scheme {s:?}: expected waf or godunov"))),
+    };
+    let drive = match (&a.load, &a.impactor) {
+        (Some(_), Some(_)) => return Err(bad("give --load or --impactor, not both")),
+        (None, None) => return Err(bad("--load (or --impactor) is required")),
+        (Some(l), None) => {
+            Drive::Pressure(crate::loadspec::parse(l).map_err(|e| bad(e.to_string()))?)
+        }
+        (None, Some(i)) => {
+            let (m, v) = i
+                .split_once(':')
+                .ok_or_else(|| bad(format!("--impactor {i:?}: expected M_PER_AREA:V")))?;
+            Drive::Impactor {
+                mass_per_area: parse_quantity(m, MASS_PER_AREA)?,
+                speed: parse_quantity(v, VELOCITY)?,
+            }
+        }
+    };
+    let profile_times = match &a.profiles {
+        None => Vec::new(),
+        Some(list) => list
+            .split(',')
+            .map(|t| parse_quantity(t.trim(), TIME))
+            .collect::<Result<_, _>>()?,
+    };
+    Ok(Problem {
+        foam,
+        length_m: parse_quantity(&a.length, LENGTH)?,
+        cells: a.cells,
+        cfl: a.cfl,
+        scheme,
+        drive,
+        distal: distal(&a.boundary)?,
+        initial_stress: parse_quantity(&a.initial_stress, PRESSURE)?,
+        t_end: parse_quantity(&a.t_end, TIME)?,
+        profile_times,
+        xt_rows: a.xt,
+    })
+}
+
+pub fn run(a: FvArgs) -> anyhow::Result<()> {
+    let p = problem(&a)?;
+    // both kinds are the request's: outside the model, or beyond what a run may spend
+    let sol = fv::run(&p).map_err(|e| bad(e.to_string()))?;
+    let e = sol.energy;
+    let i = sol.impulse;
+    let peak = sol.transmitted_pa.iter().cloned().fold(f64::MIN, f64::max);
+    if !a.json {
+        println!(
+            "finite-volume bar: {} m in {} cells, {} steps, {} cell updates ({:.3} s)",
+            p.length_m, p.cells, sol.stats.steps, sol.stats.cell_updates, sol.stats.wall_s
+        );
+        println!(
+            "  transmitted: peak {:.4} MPa; impulse applied {:.4} Pa s, transmitted {:.4}, in the bar {:.4}",
+            peak / 1e6,
+            i.applied,
+            i.transmitted,
+            i.momentum_in_bar
+        );
+        println!(
+            "  energy (J/m2): work {:.3}, kinetic {:.3}, elastic {:.3}, dissipated {:.3}, into the substrate {:.3}",
+            e.work, e.kinetic, e.elastic, e.dissipated, e.transmitted
+        );
+        let pmax = sol.permanent_strain.iter().cloned().fold(0.0, f64::max);
+        println!("  permanent strain: up to {pmax:.4}");
+        return Ok(());
+    }
+    let prof = |pr: &fv::solver::Profile| json!({"t_s": pr.t_s, "x_m": sol.x_m, "v_m_s": pr.v_m_s, "sigma_pa": pr.sigma_pa, "eps": pr.eps});
+    let mut out = json!({
+        "material": a.material,
+        "t_s": sol.t_s,
+        "transmitted_pa": sol.transmitted_pa,
+        "face_pa": sol.face_pa,
+        "face_v_m_s": sol.face_v_m_s,
+        "profiles": sol.profiles.iter().map(prof).collect::<Vec<_>>(),
+        "permanent_strain": {"x_m": sol.x_m, "eps": sol.permanent_strain},
+        "energy_j_m2": e,
+        "impulse_pa_s": i,
+        "stats": sol.stats,
+    });
+    if let Some(imp) = sol.impactor {
+        out["impactor"] = json!(imp);
+    }
+    if let Some(xt) = &sol.xt {
+        let rows =
+            |a: &ndarray::Array2<f64>| a.outer_iter().map(|r| r.to_vec()).collect::<Vec<_>>();
+        out["xt"] = json!({"t_s": xt.t_s, "x_m": xt.x_m, "sigma_pa": rows(&xt.sigma_pa), "v_m_s": rows(&xt.v_m_s)});
+    }
+    print_json(&out)
+}

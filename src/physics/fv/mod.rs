@@ -1,0 +1,78 @@
+//! The second-order Lagrangian finite-volume model of the foam bar (seed Ch. 4): the exact
+//! local Riemann solution ([`riemann`], Eqs 4.4-4.13), the TVD WAF flux with single
+//! fictitious waves (Eqs 4.15-4.19, 4.23; [`limiter`]), first-order Godunov for comparison,
+//! the boundaries (Eqs 4.20-4.22 and beyond the seed: free end, elastic substrate, rigid
+//! impactor) and the time loop ([`solver`]). [`exact`] holds the closed-form step-load
+//! solutions of Sec 4.5 the solver is checked against.
+
+pub mod exact;
+pub mod limiter;
+pub mod riemann;
+pub mod solver;
+
+pub use limiter::Limiter;
+pub use riemann::{Foam, FoamError, Side, Star};
+pub use solver::{run, Solution};
+
+use crate::physics::load::Load;
+
+/// The numerical flux.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Scheme {
+    /// TVD WAF (Eq 4.15) with the given limiter: second order.
+    Waf(Limiter),
+    /// The Godunov flux of the exact Riemann solution: first order.
+    Godunov,
+}
+
+/// What drives the loaded end (X = 0).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drive {
+    /// A pressure history (Eq 4.22), Pa against s.
+    Pressure(Load),
+    /// A rigid impactor of mass per unit area m (kg/m^2) arriving at speed v (m/s) at t = 0
+    /// (Sec 4.7.1). It separates when the contact would pull, and moves on freely.
+    Impactor { mass_per_area: f64, speed: f64 },
+}
+
+/// The distal end (X = L).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Distal {
+    /// A rigid wall, v = 0 (Eq 4.20 with v_RB = 0): the seed's case.
+    Fixed,
+    /// A free end, sigma = 0.
+    Free,
+    /// A semi-infinite elastic substrate of density rho and wave speed c, in equilibrium
+    /// with the bar at the start: sigma - sigma_initial = rho c v at the interface. The
+    /// short aluminium rod of the tests is about 2700 kg/m^3 and 5100 m/s.
+    Elastic { rho: f64, c: f64 },
+}
+
+/// A finite-volume run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub foam: Foam,
+    pub length_m: f64,
+    pub cells: usize,
+    pub cfl: f64,
+    pub scheme: Scheme,
+    pub drive: Drive,
+    pub distal: Distal,
+    /// The bar starts at rest, uniformly stressed to this on its elastic line or envelope
+    /// (Sec 4.5.2), Pa.
+    pub initial_stress: f64,
+    pub t_end: f64,
+    /// Times of the profiles; the run steps onto each exactly.
+    pub profile_times: Vec<f64>,
+    /// Rows of the x-t field (0: none); at most 500 columns (cells decimated evenly).
+    pub xt_rows: usize,
+}
+
+/// Why a run cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FvError {
+    #[error("{0}")]
+    Problem(String),
+    #[error("the run cannot go on at t = {t_s:e} s: {why}")]
+    Stalled { t_s: f64, why: String },
+}

@@ -1,0 +1,567 @@
+//! The exact local Riemann problem of the foam (seed Sec 4.3, Eqs 4.4-4.13).
+//!
+//! A state is the particle velocity v, the stress sigma, the strain eps and the current
+//! critical point (eps_p, sigma_p) of Eq 4.1 (compression positive, Lagrangian coordinate X).
+//! Across the waves on one side the velocity changes by a *jump function* phi of the star
+//! stress: v* = v_R + phi_R(sigma*) (right-running, Eqs 4.4, 4.6, 4.8) and
+//! v* = v_L - phi_L(sigma*) (left-running, Eqs 4.9-4.11), so sigma* solves
+//! `phi_L(s) + phi_R(s) = v_L - v_R` (Eq 4.13). Each phi is continuous and strictly
+//! increasing, so the root is unique and is bracketed and found by safeguarded Newton.
+//!
+//! The jump function of a side with state (sigma_s, eps_s, eps_p, sigma_p):
+//! - sigma* <= sigma_p: one linear wave at a_E = sqrt(E / rho0) (Eq 4.4): (s - sigma_s) / Z,
+//!   Z = rho0 a_E. This covers unloading and tension (linear: the envelope of Eq 4.1 says
+//!   nothing about tensile failure, so none is modelled). E is the side's unloading modulus
+//!   ([`Envelope::unloading_modulus`]: the seed's E except near densification), so its a_E
+//!   and Z belong to the side.
+//! - sigma* > sigma_p: the precursor to the critical point P and the compaction front from
+//!   P to the envelope at sigma* (Eqs 4.6-4.8): (sigma_p - sigma_s) / Z +
+//!   sqrt((s - sigma_p)(eps* - eps_p) / rho0).
+//! - Beyond the seed, near densification: when the chord from P to the star state is steeper
+//!   than the elastic line the front would outrun its own precursor; the admissible wave is
+//!   then one shock straight from the side state (its chord lies above the envelope, the
+//!   Oleinik condition), sqrt((s - sigma_s)(eps* - eps_s) / rho0). Both forms agree where
+//!   the chord slope equals E, so phi stays continuous and increasing.
+
+use crate::physics::material::{CriticalPoint, Envelope};
+
+/// The foam as the solver needs it: the envelope of Eq 4.1 and the density, with the
+/// constants of the wave relations computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Foam {
+    pub env: Envelope,
+    pub rho0: f64,
+    /// E in 1-D strain.
+    pub e: f64,
+    /// Elastic impedance rho0 a_E.
+    pub z: f64,
+    /// Linear wave speed a_E (Eq 4.5).
+    pub a_e: f64,
+    offset: f64,
+    ae: f64,
+    inv_alpha: f64,
+}
+
+/// Why a foam cannot be modelled.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FoamError {
+    #[error("the envelope needs E > 0, A > 0, alpha > 0 and 0 < eps_p0 < 1 (got E = {e} Pa, A = {a}, alpha = {alpha}, eps_p0 = {eps_p0})")]
+    Envelope {
+        e: f64,
+        a: f64,
+        alpha: f64,
+        eps_p0: f64,
+    },
+    #[error("the density must be positive (got {0} kg/m^3)")]
+    Density(f64),
+}
+
+/// One side of a Riemann problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Side {
+    pub v: f64,
+    pub sigma: f64,
+    pub eps: f64,
+    /// Current critical point.
+    pub eps_p: f64,
+    pub sigma_p: f64,
+    /// Unloading modulus at the critical point and its impedance sqrt(E_u rho0)
+    /// ([`Foam::unloading`]).
+    pub e_u: f64,
+    pub z_u: f64,
+}
+
+/// The solution of a Riemann problem: the star state and the speeds of the single
+/// fictitious wave on each side (Eq 4.23; `s_left` <= 0 <= `s_right`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Star {
+    pub v: f64,
+    pub sigma: f64,
+    /// Strain in the star region left and right of the contact (they differ when the two
+    /// sides have different histories).
+    pub eps_left: f64,
+    pub eps_right: f64,
+    pub s_left: f64,
+    pub s_right: f64,
+}
+
+impl Foam {
+    pub fn new(env: Envelope, rho0: f64) -> Result<Foam, FoamError> {
+        let ok = env.e_pa.is_finite()
+            && env.e_pa > 0.0
+            && env.a.is_finite()
+            && env.a > 0.0
+            && env.alpha.is_finite()
+            && env.alpha > 0.0
+            && env.eps_p0 > 0.0
+            && env.eps_p0 < 1.0;
+        if !ok {
+            return Err(FoamError::Envelope {
+                e: env.e_pa,
+                a: env.a,
+                alpha: env.alpha,
+                eps_p0: env.eps_p0,
+            });
+        }
+        if !(rho0.is_finite() && rho0 > 0.0) {
+            return Err(FoamError::Density(rho0));
+        }
+        let ae = env.a * env.e_pa;
+        Ok(Foam {
+            env,
+            rho0,
+            e: env.e_pa,
+            z: (env.e_pa * rho0).sqrt(),
+            a_e: (env.e_pa / rho0).sqrt(),
+            offset: env.sigma_p0() - ae * (1.0 - env.eps_p0).powf(-env.alpha),
+            ae,
+            inv_alpha: 1.0 / env.alpha,
+        })
+    }
+
+    pub fn sigma_p0(&self) -> f64 {
+        self.env.sigma_p0()
+    }
+
+    /// Strain on the concave branch of the envelope at stress sigma > sigma_p0 (the inverse
+    /// of Eq 4.1); always below 1.
+    #[inline]
+    pub fn envelope_strain(&self, sigma: f64) -> f64 {
+        let x = (sigma - self.offset) / self.ae;
+        let e = 1.0 - x.powf(-self.inv_alpha);
+        // round-off may give exactly 1 for absurd stresses; stay inside the model
+        e.min(1.0 - f64::EPSILON)
+    }
+
+    /// Tangent of the envelope at (eps, sigma) on the concave branch: alpha (sigma -
+    /// offset) / (1 - eps), with no power evaluated.
+    #[inline]
+    fn envelope_tangent(&self, eps: f64, sigma: f64) -> f64 {
+        self.env.alpha * (sigma - self.offset) / (1.0 - eps)
+    }
+
+    /// Stress on the envelope at eps beyond eps_p0.
+    #[inline]
+    fn envelope_stress(&self, eps: f64) -> f64 {
+        self.offset + self.ae * (1.0 - eps).powf(-self.env.alpha)
+    }
+
+    /// The unloading modulus at a critical point and its impedance: E, or the envelope's
+    /// tangent when stiffer ([`Envelope::unloading_modulus`], computed here from the stress
+    /// without a power).
+    #[inline]
+    pub fn unloading(&self, cp: CriticalPoint) -> (f64, f64) {
+        if cp.eps <= self.env.eps_p0 {
+            return (self.e, self.z);
+        }
+        let t = self.envelope_tangent(cp.eps, cp.sigma);
+        if t > self.e {
+            (t, (t * self.rho0).sqrt())
+        } else {
+            (self.e, self.z)
+        }
+    }
+
+    /// The stress and critical point of a cell after its strain becomes eps (Eq 4.1 with
+    /// unloading and reloading along the unloading line), given the unloading modulus `e_u`
+    /// of the current critical point.
+    #[inline]
+    pub fn constitute(&self, cp: CriticalPoint, e_u: f64, eps: f64) -> (f64, CriticalPoint) {
+        if eps > cp.eps {
+            let s = self.envelope_stress(eps);
+            (s, CriticalPoint { eps, sigma: s })
+        } else {
+            (cp.sigma + e_u * (eps - cp.eps), cp)
+        }
+    }
+
+    /// A side from its velocity, strain, stress and critical point.
+    #[inline]
+    pub fn side(&self, v: f64, sigma: f64, eps: f64, cp: CriticalPoint) -> Side {
+        let (e_u, z_u) = self.unloading(cp);
+        Side {
+            v,
+            sigma,
+            eps,
+            eps_p: cp.eps,
+            sigma_p: cp.sigma,
+            e_u,
+            z_u,
+        }
+    }
+
+    /// A state at rest stressed to sigma on its elastic line or the envelope.
+    pub fn state_at(&self, sigma: f64) -> Side {
+        let p0 = self.env.initial_point();
+        if sigma <= p0.sigma {
+            self.side(0.0, sigma, sigma / self.e, p0)
+        } else {
+            let eps = self.envelope_strain(sigma);
+            let s = self.envelope_stress(eps);
+            self.side(0.0, s, eps, CriticalPoint { eps, sigma: s })
+        }
+    }
+
+    /// The jump function phi of a side and its derivative at stress s; `e_env` is the
+    /// envelope strain at s, needed only when s > sigma_p.
+    #[inline]
+    fn jump(&self, side: &Side, s: f64, e_env: f64) -> (f64, f64) {
+        if s <= side.sigma_p {
+            return ((s - side.sigma) / side.z_u, 1.0 / side.z_u);
+        }
+        let tangent = self.envelope_tangent(e_env, s);
+        // chords of the convex branch are no steeper than its tangent at s: de >= ds / T
+        // holds exactly, and is enforced where round-off in the strain would break it
+        let ds = s - side.sigma_p;
+        let de = (e_env - side.eps_p).max(ds / tangent);
+        let (base, ds, de) = if ds <= side.e_u * de {
+            // precursor then compaction front (Eqs 4.6-4.8)
+            ((side.sigma_p - side.sigma) / side.z_u, ds, de)
+        } else {
+            // one shock from the side state (beyond the seed, see the module notes)
+            let ds = s - side.sigma;
+            (0.0, ds, (e_env - side.eps).max(ds / tangent))
+        };
+        let root = (ds * de / self.rho0).sqrt();
+        let d = if root > 0.0 {
+            (de + ds / tangent) / (2.0 * self.rho0 * root)
+        } else {
+            1.0 / (self.rho0 * (tangent / self.rho0).sqrt())
+        };
+        (base + root, d)
+    }
+
+    /// Strain on a side behind its waves at star stress s, and the speed of the single
+    /// fictitious wave that replaces them (Eq 4.23, magnitude).
+    #[inline]
+    fn behind(&self, side: &Side, s: f64, e_env: f64) -> (f64, f64) {
+        if s <= side.sigma_p {
+            (side.eps + (s - side.sigma) / side.e_u, side.z_u / self.rho0)
+        } else {
+            let ds = s - side.sigma;
+            let de = (e_env - side.eps).max(ds / self.envelope_tangent(e_env, s));
+            let speed = if de > 0.0 {
+                (ds / (de * self.rho0)).sqrt()
+            } else {
+                side.z_u / self.rho0
+            };
+            (e_env.max(side.eps_p), speed)
+        }
+    }
+
+    /// v on the right-running wave curve of `side` at stress s (Eqs 4.4, 4.6, 4.8).
+    pub fn right_curve(&self, side: &Side, s: f64) -> f64 {
+        side.v + self.jump(side, s, self.env_strain_if(side, s)).0
+    }
+
+    /// v on the left-running wave curve of `side` at stress s (Eqs 4.9-4.11).
+    pub fn left_curve(&self, side: &Side, s: f64) -> f64 {
+        side.v - self.jump(side, s, self.env_strain_if(side, s)).0
+    }
+
+    #[inline]
+    fn env_strain_if(&self, side: &Side, s: f64) -> f64 {
+        if s > side.sigma_p {
+            self.envelope_strain(s)
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The Riemann problem RP(W_L, W_R) solved exactly (Eq 4.13). `guess` (e.g. the star
+    /// stress of the last step at this interface) only speeds up the iteration.
+    pub fn solve(&self, l: &Side, r: &Side, guess: f64) -> Star {
+        if l == r {
+            return Star {
+                v: l.v,
+                sigma: l.sigma,
+                eps_left: l.eps,
+                eps_right: r.eps,
+                s_left: -l.z_u / self.rho0,
+                s_right: r.z_u / self.rho0,
+            };
+        }
+        let dv = l.v - r.v;
+        let knee = l.sigma_p.min(r.sigma_p);
+        // both sides linear: the acoustic solution, exact when it stays below both knees
+        let acoustic = if l.z_u == r.z_u {
+            0.5 * (l.sigma + r.sigma + l.z_u * dv)
+        } else {
+            (r.z_u * l.sigma + l.z_u * r.sigma + l.z_u * r.z_u * dv) / (l.z_u + r.z_u)
+        };
+        let s = if acoustic <= knee {
+            acoustic
+        } else {
+            let g = |s: f64| {
+                let e_env = if s > knee {
+                    self.envelope_strain(s)
+                } else {
+                    f64::NAN
+                };
+                let (pl, dl) = self.jump(l, s, e_env);
+                let (pr, dr) = self.jump(r, s, e_env);
+                (pl + pr - dv, dl + dr)
+            };
+            solve_increasing(g, knee, acoustic, guess, self.sigma_p0())
+        };
+        let e_env = if s > knee {
+            self.envelope_strain(s)
+        } else {
+            f64::NAN
+        };
+        let (pl, _) = self.jump(l, s, e_env);
+        let (pr, _) = self.jump(r, s, e_env);
+        let (eps_left, sl) = self.behind(l, s, e_env);
+        let (eps_right, sr) = self.behind(r, s, e_env);
+        Star {
+            // the mean of the two wave relations: exactly mirror-symmetric
+            v: 0.5 * ((l.v - pl) + (r.v + pr)),
+            sigma: s,
+            eps_left,
+            eps_right,
+            s_left: -sl,
+            s_right: sr,
+        }
+    }
+
+    /// One-sided problem at a boundary: the stress s with `phi(s) + k s = target` for the
+    /// waves of `side` (k >= 0: 0 for a prescribed velocity, 1/Z_s for an elastic
+    /// substrate, dt/2m for an impactor). Returns (s, strain behind, wave speed).
+    pub fn solve_boundary(&self, side: &Side, k: f64, target: f64, guess: f64) -> (f64, f64, f64) {
+        let knee = side.sigma_p;
+        // linear: (s - sigma_s)/Z + k s = target
+        let linear = (target + side.sigma / side.z_u) / (1.0 / side.z_u + k);
+        let s = if linear <= knee {
+            linear
+        } else {
+            let g = |s: f64| {
+                let e_env = if s > knee {
+                    self.envelope_strain(s)
+                } else {
+                    f64::NAN
+                };
+                let (p, d) = self.jump(side, s, e_env);
+                (p + k * s - target, d + k)
+            };
+            solve_increasing(
+                g,
+                knee,
+                f64::INFINITY,
+                guess,
+                self.sigma_p0().max(knee.abs()),
+            )
+        };
+        let (eps, speed) = self.behind(side, s, self.env_strain_if(side, s));
+        (s, eps, speed)
+    }
+
+    /// The wave behind a prescribed stress s at a boundary: (v jump phi(s), strain behind,
+    /// wave speed). For the pressure boundary of Eq 4.22, v_LB = v_1 + phi(p).
+    pub fn prescribed_stress(&self, side: &Side, s: f64) -> (f64, f64, f64) {
+        let e_env = self.env_strain_if(side, s);
+        let (p, _) = self.jump(side, s, e_env);
+        let (eps, speed) = self.behind(side, s, e_env);
+        (p, eps, speed)
+    }
+}
+
+/// The root of an increasing function g (value, derivative) with g(lo) < 0; `hi` is an upper
+/// bracket when g(hi) >= 0 (checked; +inf when none is known). Safeguarded Newton: a Newton
+/// step when it stays inside the bracket, else bisection, or expansion while no upper
+/// bracket is known. Converges for any continuous increasing g, near densification too
+/// (where g flattens in sigma), to a relative step of 1e-13.
+fn solve_increasing(
+    g: impl Fn(f64) -> (f64, f64),
+    mut lo: f64,
+    hi_hint: f64,
+    guess: f64,
+    scale: f64,
+) -> f64 {
+    let mut hi = f64::INFINITY;
+    let mut x = if hi_hint.is_finite() && hi_hint > lo {
+        let (gh, _) = g(hi_hint);
+        if gh >= 0.0 {
+            hi = hi_hint;
+        } else {
+            lo = hi_hint;
+        }
+        if guess > lo && guess < hi {
+            guess
+        } else if hi.is_finite() {
+            0.5 * (lo + hi)
+        } else {
+            lo + scale.abs().max(lo.abs()).max(1.0)
+        }
+    } else if guess > lo {
+        guess
+    } else {
+        lo + scale.abs().max(lo.abs()).max(1.0)
+    };
+    let mut step = f64::INFINITY;
+    for _ in 0..300 {
+        let (gx, dg) = g(x);
+        if gx == 0.0 {
+            return x;
+        }
+        if gx < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let newton = x - gx / dg;
+        let next = if newton > lo && newton < hi && newton.is_finite() {
+            newton
+        } else if hi.is_finite() {
+            0.5 * (lo + hi)
+        } else {
+            // no upper bracket yet: move up geometrically
+            x + 2.0 * (x - lo).abs().max(scale.abs()).max(1.0)
+        };
+        let last = step;
+        step = (next - x).abs();
+        x = next;
+        let tol = 1e-13 * x.abs().max(scale.abs());
+        if step <= tol || (hi.is_finite() && hi - lo <= tol) {
+            return x;
+        }
+        // a Newton step that does not halve the last one: bisect instead next time round
+        if hi.is_finite() && step > 0.5 * last && last.is_finite() {
+            x = 0.5 * (lo + hi);
+            step = f64::INFINITY;
+        }
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn fig41() -> Foam {
+        Foam::new(
+            Envelope {
+                e_pa: 9e7,
+                a: 0.0294,
+                alpha: 1.5,
+                eps_p0: 0.024,
+            },
+            351.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn acoustic_case_is_exact() {
+        let f = fig41();
+        let rest = f.state_at(0.0);
+        let mut moving = rest;
+        moving.v = 5.0;
+        let st = f.solve(&moving, &rest, 0.0);
+        // two linear waves: sigma* = Z (vL - vR) / 2, v* = 2.5
+        assert!((st.sigma - f.z * 2.5).abs() < 1e-6);
+        assert!((st.v - 2.5).abs() < 1e-12);
+        assert_eq!(st.s_right, f.a_e);
+        assert_eq!(st.s_left, -f.a_e);
+    }
+
+    #[test]
+    fn pressure_boundary_states_of_sec_4_5() {
+        // Sec 4.5.1-4.5.3: v1 = 11.253 (2 MPa, linear), 54.58 (5 MPa on sigma_p0),
+        // 41.60 (3.5 MPa from rest; s_R = 129.62 m/s)
+        let f = fig41();
+        assert!((f.a_e - 506.37).abs() < 0.01);
+        let rest = f.state_at(0.0);
+        let (p, _, _) = f.prescribed_stress(&rest, 2e6);
+        assert!((p - 11.253).abs() < 0.001, "{p}");
+        let pre = f.state_at(f.sigma_p0());
+        let (p, e, s) = f.prescribed_stress(&pre, 5e6);
+        assert!((p - 54.58).abs() < 0.01, "{p}");
+        // the seed prints 0.3921; Eq 4.1 gives 0.39221
+        assert!((e - 0.3922).abs() < 1e-4, "{e}");
+        assert!((s - 148.25).abs() < 0.02, "{s}");
+        let (p, e, _) = f.prescribed_stress(&rest, 3.5e6);
+        assert!((p - 41.60).abs() < 0.01, "{p}");
+        assert!((e - 0.251).abs() < 5e-4, "{e}");
+    }
+}
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A state of a foam with the given history: critical strain `ep` on the envelope
+    /// (>= eps_p0), unloaded from it by `unload` of stress (0: on the envelope), moving at v.
+    fn state(f: &Foam, ep: f64, unload: f64, v: f64) -> Side {
+        let cp = f.env.advance(f.env.initial_point(), ep.max(f.env.eps_p0));
+        let e_u = f.env.unloading_modulus(cp);
+        f.side(v, cp.sigma - unload, cp.eps - unload / e_u, cp)
+    }
+
+    fn foam(e: f64, a: f64, alpha: f64, eps_p0: f64, rho: f64) -> Foam {
+        Foam::new(
+            Envelope {
+                e_pa: e,
+                a,
+                alpha,
+                eps_p0,
+            },
+            rho,
+        )
+        .unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        #[test]
+        fn star_state_satisfies_both_wave_relations(
+            e in 1e6f64..1e9, a in 1e-4f64..0.1, alpha in 1.0f64..6.0, eps_p0 in 0.005f64..0.1,
+            rho in 50.0f64..1000.0,
+            epl in 0.0f64..0.95, epr in 0.0f64..0.95,
+            ul in 0.0f64..1.5, ur in 0.0f64..1.5,
+            vl in -200.0f64..400.0, vr in -200.0f64..200.0,
+        ) {
+            let f = foam(e, a, alpha, eps_p0, rho);
+            let sp0 = f.sigma_p0();
+            let l = state(&f, epl, ul * sp0, vl);
+            let r = state(&f, epr, ur * sp0, vr);
+            let st = f.solve(&l, &r, 0.0);
+            let scale = vl.abs() + vr.abs() + st.v.abs() + sp0 / f.z;
+            let fl = f.left_curve(&l, st.sigma);
+            let fr = f.right_curve(&r, st.sigma);
+            prop_assert!(((fl - st.v) / scale).abs() < 1e-10, "left {fl} vs {}", st.v);
+            prop_assert!(((fr - st.v) / scale).abs() < 1e-10, "right {fr} vs {}", st.v);
+            prop_assert!(st.eps_left < 1.0 && st.eps_right < 1.0);
+            prop_assert!(st.s_left < 0.0 && st.s_right > 0.0);
+            // mirror symmetry: swap the sides and reverse the velocities
+            let mut lm = r; lm.v = -r.v;
+            let mut rm = l; rm.v = -l.v;
+            let sm = f.solve(&lm, &rm, 0.0);
+            prop_assert_eq!(sm.sigma, st.sigma);
+            prop_assert_eq!(sm.v, -st.v);
+            prop_assert_eq!(sm.s_left, -st.s_right);
+        }
+    }
+
+    #[test]
+    fn near_densification_and_single_shock() {
+        let f = foam(9e7, 0.0294, 1.5, 0.024, 351.0);
+        let rest = f.state_at(0.0);
+        // two bars colliding at 40 km/s: strain within 1e-3 of 1, shock faster than a_E
+        let mut fast = rest;
+        fast.v = 40000.0;
+        let st = f.solve(&fast, &rest, 0.0);
+        assert!(
+            st.eps_right > 0.999 && st.eps_right < 1.0,
+            "{}",
+            st.eps_right
+        );
+        assert!(st.s_right > f.a_e, "{}", st.s_right);
+        assert!((f.right_curve(&rest, st.sigma) - st.v).abs() < 1e-10 * 40000.0);
+        assert!((st.v - 20000.0).abs() < 1e-7);
+        // the single shock's Rankine-Hugoniot relations from the state at rest
+        let s = st.s_right;
+        assert!((st.sigma / (351.0 * s * st.v) - 1.0).abs() < 1e-10);
+        assert!((st.eps_right / (st.v / s) - 1.0).abs() < 1e-10);
+    }
+}

@@ -1,0 +1,745 @@
+//! The time loop of the finite-volume model: Eq 4.14 with the fluxes of the exact Riemann
+//! solution, per step:
+//!
+//! 1. the Riemann problem at every interior interface (Eq 4.13), and the one-sided problems
+//!    at the two ends (Eqs 4.20-4.22: the mirror ghost cells of Eqs 4.20-4.21 make the
+//!    boundary Riemann problem's star state exactly (v_B, sigma_B), so it is solved
+//!    directly: v_LB = f_R(p) for a pressure, Eq 4.22);
+//! 2. the step from the fastest wave, dt = CFL dX / S_max (S_max >= a_E; faster only when a
+//!    shock near densification outruns the precursor);
+//! 3. the TVD WAF flux (Eq 4.15) with one fictitious wave per side (speeds Eq 4.23) and the
+//!    limiter of Eq 4.19 on q = sigma (Eq 4.18), or the Godunov flux; at the two boundary
+//!    interfaces the flux is the boundary's own star state, so the impulse passed in is
+//!    exactly the applied one;
+//! 4. the update (Eq 4.14) and the constitutive law of Eq 4.1 (critical point advanced).
+//!
+//! The pressure of a step is its mean over the step, (I(t + dt) - I(t)) / dt with the load's
+//! exact integral: second-order in time, and the applied impulse is the load's to round-off.
+//! A step whose second-order update would leave the model (eps >= 1 near densification) is
+//! redone first order (the Godunov update averages exact solutions, all with eps < 1), with
+//! halved steps if needed; such steps are counted.
+//! Cells still at rest ahead of the first disturbance are not visited.
+
+use super::{Distal, Drive, FvError, Problem, Scheme, Side};
+use crate::physics::load::Load;
+use crate::physics::material::CriticalPoint;
+use ndarray::Array2;
+use std::time::Instant;
+
+/// The bar at one time.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Profile {
+    /// The time the profile was taken.
+    pub t_s: f64,
+    pub v_m_s: Vec<f64>,
+    pub sigma_pa: Vec<f64>,
+    pub eps: Vec<f64>,
+}
+
+/// The energy budget per unit area (J/m^2).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Energy {
+    /// Work done on the bar at the loaded end.
+    pub work: f64,
+    /// Kinetic energy of the bar.
+    pub kinetic: f64,
+    /// Recoverable elastic energy, sigma^2 / 2 E_u per unit volume (E_u: the cell's
+    /// unloading modulus).
+    pub elastic: f64,
+    /// work + initial_elastic - kinetic - elastic - transmitted: what the foam absorbed
+    /// (compaction along the envelope, the jump across the fronts, Eq 3.41).
+    pub dissipated: f64,
+    /// Energy passed into the substrate (zero at a rigid wall or free end).
+    pub transmitted: f64,
+    /// Elastic energy of the initial stress.
+    pub initial_elastic: f64,
+}
+
+/// The impulse budget per unit area (Pa s): applied = transmitted + momentum_in_bar.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Impulse {
+    pub applied: f64,
+    pub transmitted: f64,
+    pub momentum_in_bar: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Stats {
+    pub steps: u64,
+    pub cell_updates: u64,
+    /// Steps redone first order to stay inside the model (see the module notes).
+    pub first_order_steps: u64,
+    pub wall_s: f64,
+}
+
+/// Snapshots of the bar, decimated in X to at most 500 columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct XtField {
+    pub t_s: Vec<f64>,
+    pub x_m: Vec<f64>,
+    /// rows: times, columns: positions.
+    pub sigma_pa: Array2<f64>,
+    pub v_m_s: Array2<f64>,
+}
+
+/// The impactor at the end of the run.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ImpactorEnd {
+    pub speed_m_s: f64,
+    pub kinetic_j_m2: f64,
+    pub in_contact: bool,
+}
+
+/// What a run gives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Cell centres in the undeformed coordinate.
+    pub x_m: Vec<f64>,
+    /// Middle of each step.
+    pub t_s: Vec<f64>,
+    /// Stress on the distal face over each step.
+    pub transmitted_pa: Vec<f64>,
+    /// Stress and velocity of the loaded face over each step.
+    pub face_pa: Vec<f64>,
+    pub face_v_m_s: Vec<f64>,
+    pub profiles: Vec<Profile>,
+    pub final_state: Profile,
+    /// The strain left after unloading to zero stress: eps_p - sigma_p / E_u.
+    pub permanent_strain: Vec<f64>,
+    pub energy: Energy,
+    pub impulse: Impulse,
+    pub stats: Stats,
+    pub xt: Option<XtField>,
+    pub impactor: Option<ImpactorEnd>,
+}
+
+/// The loaded end during the run.
+#[derive(Debug, Clone)]
+enum Left {
+    Pressure { load: Load, impulse_t: f64 },
+    Impactor { m: f64, v: f64, gap: f64 },
+}
+
+/// The bar and its interface data; no allocation once built.
+struct Bar {
+    foam: super::Foam,
+    n: usize,
+    dx: f64,
+    cfl: f64,
+    scheme: Scheme,
+    distal: Distal,
+    init: Side,
+    v: Vec<f64>,
+    sig: Vec<f64>,
+    eps: Vec<f64>,
+    cpe: Vec<f64>,
+    cps: Vec<f64>,
+    /// Unloading modulus and impedance of each cell's critical point.
+    eu: Vec<f64>,
+    zu: Vec<f64>,
+    // per interface j (between cells j-1 and j), j = 0..=n
+    vst: Vec<f64>,
+    sst: Vec<f64>,
+    sl: Vec<f64>,
+    sr: Vec<f64>,
+    dq1: Vec<f64>,
+    dq2: Vec<f64>,
+    /// Star strains: in cell j-1 (left of interface j) and in cell j (right of it).
+    el: Vec<f64>,
+    er: Vec<f64>,
+    fv: Vec<f64>,
+    fs: Vec<f64>,
+    /// Cells at and beyond `quiet` are still in the initial state.
+    quiet: usize,
+    /// Cells whose second-order update left the model (reused, no allocation).
+    offending: Vec<usize>,
+    /// 1.05^(-1 / alpha): the gap 1 - eps at which the envelope's stress is 5% higher.
+    gap_factor: f64,
+    t: f64,
+    left: Left,
+    // budgets
+    work: f64,
+    out: f64,
+    applied: f64,
+    transmitted: f64,
+    steps: u64,
+    cell_updates: u64,
+    first_order_steps: u64,
+}
+
+/// The outcome of one step.
+struct Step {
+    dt: f64,
+    face_sigma: f64,
+    face_v: f64,
+    distal_sigma: f64,
+}
+
+impl Bar {
+    #[inline]
+    fn side(&self, i: usize) -> Side {
+        Side {
+            v: self.v[i],
+            sigma: self.sig[i],
+            eps: self.eps[i],
+            eps_p: self.cpe[i],
+            sigma_p: self.cps[i],
+            e_u: self.eu[i],
+            z_u: self.zu[i],
+        }
+    }
+
+    /// The right boundary's star state (sigma, v, fictitious wave speed, strain behind).
+    fn distal_star(&self) -> (f64, f64, f64, f64) {
+        let f = &self.foam;
+        let side = self.side(self.n - 1);
+        match self.distal {
+            Distal::Fixed => {
+                let (s, e, spd) = f.solve_boundary(&side, 0.0, side.v, self.sst[self.n]);
+                (s, 0.0, spd, e)
+            }
+            Distal::Free => {
+                let (phi, e, spd) = f.prescribed_stress(&side, 0.0);
+                (0.0, side.v - phi, spd, e)
+            }
+            Distal::Elastic { rho, c } => {
+                let k = 1.0 / (rho * c);
+                let s0 = self.init.sigma;
+                let (s, e, spd) = f.solve_boundary(&side, k, side.v + s0 * k, self.sst[self.n]);
+                (s, (s - s0) * k, spd, e)
+            }
+        }
+    }
+
+    /// The loaded face's star state for a step dt: (sigma, v, wave speed, strain behind).
+    fn face_star(&self, dt: f64) -> (f64, f64, f64, f64) {
+        let f = &self.foam;
+        let side = self.side(0);
+        match &self.left {
+            Left::Pressure { load, impulse_t } => {
+                let p = (load.impulse(self.t + dt) - impulse_t) / dt;
+                let (phi, e, spd) = f.prescribed_stress(&side, p);
+                (p, side.v + phi, spd, e)
+            }
+            Left::Impactor { m, v, gap } => {
+                if *gap <= 0.0 {
+                    // contact: V - sigma dt / 2m = v_1 + phi(sigma), the impactor's mean speed
+                    let k = dt / (2.0 * m);
+                    let (s, e, spd) = f.solve_boundary(&side, k, v - side.v, self.sst[0]);
+                    if s >= 0.0 {
+                        return (s, v - s * k, spd, e);
+                    }
+                }
+                let (phi, e, spd) = f.prescribed_stress(&side, 0.0);
+                (0.0, side.v + phi, spd, e)
+            }
+        }
+    }
+
+    fn step(&mut self, dt_max: f64) -> Result<Step, FvError> {
+        let n = self.n;
+        let f = self.foam;
+        let upd = (self.quiet + 1).min(n);
+        let interior_end = if upd == n { n } else { upd };
+        let mut smax = f.a_e;
+        for j in 1..interior_end {
+            let l = self.side(j - 1);
+            let r = self.side(j);
+            let st = f.solve(&l, &r, self.sst[j]);
+            self.vst[j] = st.v;
+            self.sst[j] = st.sigma;
+            self.sl[j] = st.s_left;
+            self.sr[j] = st.s_right;
+            self.dq1[j] = st.sigma - l.sigma;
+            self.dq2[j] = r.sigma - st.sigma;
+            self.el[j] = st.eps_left;
+            self.er[j] = st.eps_right;
+            smax = smax.max(st.s_right).max(-st.s_left);
+        }
+        let (distal_sigma, distal_v) = if upd == n {
+            let (s, v, spd, e) = self.distal_star();
+            self.sst[n] = s;
+            self.vst[n] = v;
+            self.sl[n] = -spd;
+            self.el[n] = e;
+            self.dq1[n] = s - self.sig[n - 1];
+            smax = smax.max(spd);
+            (s, v)
+        } else {
+            (self.init.sigma, 0.0)
+        };
+        let limit = self.cfl * self.dx;
+        let mut dt = (limit / smax).min(dt_max);
+        let mut godunov = self.scheme == Scheme::Godunov;
+        let mut attempts = 0;
+        let (face_sigma, face_v) = loop {
+            attempts += 1;
+            let (mut fs0, mut fv0, mut spd, mut e0) = self.face_star(dt);
+            for _ in 0..8 {
+                if spd * dt <= limit * (1.0 + 1e-9) {
+                    break;
+                }
+                dt = (limit / spd).min(dt_max);
+                (fs0, fv0, spd, e0) = self.face_star(dt);
+            }
+            self.sst[0] = fs0;
+            self.vst[0] = fv0;
+            self.sr[0] = spd;
+            self.er[0] = e0;
+            self.dq2[0] = self.sig[0] - fs0;
+            self.fluxes(upd, dt, godunov);
+            // where the second-order update leaves the model, first order there (the
+            // fluxes either side of the cell), then everywhere, then halved steps
+            let mut ok = self.admissible(upd, dt);
+            for _ in 0..4 {
+                if ok || godunov {
+                    break;
+                }
+                for k in 0..self.offending.len() {
+                    let i = self.offending[k];
+                    for j in [i, i + 1] {
+                        self.fv[j] = self.vst[j];
+                        self.fs[j] = self.sst[j];
+                    }
+                }
+                ok = self.admissible(upd, dt);
+            }
+            if ok {
+                break (fs0, fv0);
+            }
+            if !godunov {
+                godunov = true;
+            } else {
+                dt *= 0.5;
+            }
+            if attempts > 60 || dt < 1e-300 {
+                return Err(FvError::Stalled {
+                    t_s: self.t,
+                    why: "the update leaves the model (eps >= 1) however small the step"
+                        .to_string(),
+                });
+            }
+        };
+        if attempts > 1 {
+            self.first_order_steps += 1;
+        }
+        // Eq 4.14 and Eq 4.1
+        let lam = dt / self.dx;
+        let lr = lam / f.rho0;
+        for i in 0..upd {
+            let eps = self.eps[i] + lam * (self.fv[i] - self.fv[i + 1]);
+            self.v[i] += lr * (self.fs[i] - self.fs[i + 1]);
+            let (s, cp) = f.constitute(
+                CriticalPoint {
+                    eps: self.cpe[i],
+                    sigma: self.cps[i],
+                },
+                self.eu[i],
+                eps,
+            );
+            self.eps[i] = eps;
+            self.sig[i] = s;
+            if cp.eps != self.cpe[i] {
+                self.cpe[i] = cp.eps;
+                self.cps[i] = cp.sigma;
+                (self.eu[i], self.zu[i]) = f.unloading(cp);
+            }
+        }
+        if upd < n || self.quiet < n {
+            let q = self.quiet;
+            if q < n && self.side(q) != self.init {
+                self.quiet += 1;
+            }
+        }
+        // boundaries and budgets
+        if let Left::Impactor { m, v, gap } = &mut self.left {
+            let v_mean = *v - face_sigma * dt / (2.0 * *m);
+            *gap += (face_v - v_mean) * dt;
+            *v -= face_sigma * dt / *m;
+        }
+        if let Left::Pressure { load, impulse_t } = &mut self.left {
+            *impulse_t = load.impulse(self.t + dt);
+        }
+        self.work += face_sigma * face_v * dt;
+        self.out += distal_sigma * distal_v * dt;
+        self.applied += face_sigma * dt;
+        self.transmitted += distal_sigma * dt;
+        self.steps += 1;
+        self.cell_updates += upd as u64;
+        self.t += dt;
+        Ok(Step {
+            dt,
+            face_sigma,
+            face_v,
+            distal_sigma,
+        })
+    }
+
+    /// The numerical fluxes at interfaces 0..=upd for a step dt.
+    fn fluxes(&mut self, upd: usize, dt: f64, godunov: bool) {
+        let n = self.n;
+        let lam = dt / self.dx;
+        self.fv[0] = self.vst[0];
+        self.fs[0] = self.sst[0];
+        let interior_end = if upd == n { n } else { upd };
+        match (godunov, self.scheme) {
+            (false, Scheme::Waf(lim)) => {
+                for j in 1..interior_end {
+                    let (vl, vr) = (self.v[j - 1], self.v[j]);
+                    let (sl, sr) = (self.sig[j - 1], self.sig[j]);
+                    let (vs, ss) = (self.vst[j], self.sst[j]);
+                    let r1 = ratio(self.dq1[j + 1], self.dq1[j]);
+                    let r2 = ratio(self.dq2[j - 1], self.dq2[j]);
+                    let p1 = lim.phi(r1, -lam * self.sl[j]);
+                    let p2 = lim.phi(r2, lam * self.sr[j]);
+                    self.fv[j] = 0.5 * ((vl + vr) + p1 * (vs - vl) - p2 * (vr - vs));
+                    self.fs[j] = 0.5 * ((sl + sr) + p1 * (ss - sl) - p2 * (sr - ss));
+                }
+            }
+            _ => {
+                for j in 1..interior_end {
+                    self.fv[j] = self.vst[j];
+                    self.fs[j] = self.sst[j];
+                }
+            }
+        }
+        if upd == n {
+            self.fv[n] = self.vst[n];
+            self.fs[n] = self.sst[n];
+        }
+    }
+
+    /// Every updated cell stays inside the model: a finite strain whose distance to
+    /// densification, 1 - eps, is at least `gap_factor` of the smallest among the states the
+    /// cell's Riemann problems bring (its own and the two star strains on its side): a
+    /// second-order update may not take a cell further toward eps = 1 than 5% more envelope
+    /// stress than those states hold (where the envelope's stress runs away, an overshoot
+    /// would stiffen the cell's unloading and its wave speed by orders of magnitude). The
+    /// Godunov update, an average of those states for CFL <= 1/2, always passes. The cells
+    /// that fail are left in `offending`.
+    fn admissible(&mut self, upd: usize, dt: f64) -> bool {
+        let lam = dt / self.dx;
+        self.offending.clear();
+        for i in 0..upd {
+            let e = self.eps[i] + lam * (self.fv[i] - self.fv[i + 1]);
+            let local = self.eps[i].max(self.er[i]).max(self.el[i + 1]);
+            let fine = e.is_finite()
+                && self.fs[i].is_finite()
+                && self.fs[i + 1].is_finite()
+                && 1.0 - e >= self.gap_factor * (1.0 - local);
+            if !fine {
+                self.offending.push(i);
+            }
+        }
+        self.offending.is_empty()
+    }
+
+    fn profile(&self) -> Profile {
+        Profile {
+            t_s: self.t,
+            v_m_s: self.v.clone(),
+            sigma_pa: self.sig.clone(),
+            eps: self.eps.clone(),
+        }
+    }
+}
+
+/// r of Eq 4.18: the upwind jump over the local one (0 when the local jump vanishes: the
+/// wave carries nothing and the limiter does not matter).
+#[inline]
+fn ratio(up: f64, local: f64) -> f64 {
+    if local == 0.0 {
+        0.0
+    } else {
+        up / local
+    }
+}
+
+/// The most cell updates a run may take (minutes of one core).
+pub const MAX_CELL_UPDATES: f64 = 1e10;
+
+fn check(p: &Problem) -> Result<(), FvError> {
+    let bad = |m: String| Err(FvError::Problem(m));
+    if !(p.length_m.is_finite() && p.length_m > 0.0) {
+        return bad(format!(
+            "the length must be positive (got {} m)",
+            p.length_m
+        ));
+    }
+    if p.cells < 2 {
+        return bad(format!("at least 2 cells are needed (got {})", p.cells));
+    }
+    if !(p.cfl > 0.0 && p.cfl <= 1.0) {
+        return bad(format!("the CFL number must be in (0, 1] (got {})", p.cfl));
+    }
+    if !(p.t_end.is_finite() && p.t_end > 0.0) {
+        return bad(format!("the end time must be positive (got {} s)", p.t_end));
+    }
+    if !p.initial_stress.is_finite() {
+        return bad("the initial stress must be finite".to_string());
+    }
+    for &t in &p.profile_times {
+        if !(t >= 0.0 && t <= p.t_end) {
+            return bad(format!(
+                "a profile time must lie in [0, t_end = {} s] (got {t} s)",
+                p.t_end
+            ));
+        }
+    }
+    match p.distal {
+        Distal::Free if p.initial_stress != 0.0 => {
+            return bad(format!(
+                "a free end cannot hold the initial stress of {} Pa; use a fixed or elastic end",
+                p.initial_stress
+            ))
+        }
+        Distal::Elastic { rho, c } if !(rho > 0.0 && c > 0.0 && (rho * c).is_finite()) => {
+            return bad(format!(
+                "an elastic substrate needs a positive density and wave speed (got {rho} kg/m^3, {c} m/s)"
+            ))
+        }
+        _ => {}
+    }
+    if let Drive::Impactor {
+        mass_per_area,
+        speed,
+    } = p.drive
+    {
+        if !(mass_per_area > 0.0 && mass_per_area.is_finite() && speed.is_finite()) {
+            return bad(format!(
+                "an impactor needs a positive mass per area and a finite speed (got {mass_per_area} kg/m^2, {speed} m/s)"
+            ));
+        }
+    }
+    // a run the machine cannot finish is refused up front (cell updates at the elastic
+    // wave's step; faster shocks only add)
+    let dx = p.length_m / p.cells as f64;
+    let steps = p.t_end * p.foam.a_e / (p.cfl * dx);
+    let updates = steps * p.cells as f64;
+    if updates > MAX_CELL_UPDATES {
+        return bad(format!(
+            "{} cells over {} s need about {updates:.1e} cell updates (limit {MAX_CELL_UPDATES:e}): use fewer cells or a shorter window",
+            p.cells, p.t_end
+        ));
+    }
+    Ok(())
+}
+
+/// Run the finite-volume model.
+pub fn run(p: &Problem) -> Result<Solution, FvError> {
+    check(p)?;
+    let clock = Instant::now();
+    let n = p.cells;
+    let f = p.foam;
+    let init = f.state_at(p.initial_stress);
+    let left = match &p.drive {
+        Drive::Pressure(load) => Left::Pressure {
+            load: load.clone(),
+            impulse_t: 0.0,
+        },
+        Drive::Impactor {
+            mass_per_area,
+            speed,
+        } => Left::Impactor {
+            m: *mass_per_area,
+            v: *speed,
+            gap: 0.0,
+        },
+    };
+    let filled = |x: f64| vec![x; n];
+    let mut bar = Bar {
+        foam: f,
+        n,
+        dx: p.length_m / n as f64,
+        cfl: p.cfl,
+        scheme: p.scheme,
+        distal: p.distal,
+        init,
+        v: filled(0.0),
+        sig: filled(init.sigma),
+        eps: filled(init.eps),
+        cpe: filled(init.eps_p),
+        cps: filled(init.sigma_p),
+        eu: filled(init.e_u),
+        zu: filled(init.z_u),
+        vst: vec![0.0; n + 1],
+        sst: vec![init.sigma; n + 1],
+        sl: vec![-f.a_e; n + 1],
+        sr: vec![f.a_e; n + 1],
+        dq1: vec![0.0; n + 1],
+        dq2: vec![0.0; n + 1],
+        el: vec![init.eps; n + 1],
+        er: vec![init.eps; n + 1],
+        fv: vec![0.0; n + 1],
+        fs: vec![init.sigma; n + 1],
+        quiet: 0,
+        offending: Vec::with_capacity(n),
+        gap_factor: 1.05f64.powf(-1.0 / f.env.alpha),
+        t: 0.0,
+        left,
+        work: 0.0,
+        out: 0.0,
+        applied: 0.0,
+        transmitted: 0.0,
+        steps: 0,
+        cell_updates: 0,
+        first_order_steps: 0,
+    };
+    let dx = bar.dx;
+    let x_m: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dx).collect();
+
+    // output times: profiles and x-t rows, each stepped onto exactly
+    let stride = n.div_ceil(500);
+    let xt_cols: Vec<usize> = (0..n).step_by(stride).collect();
+    let xt_times: Vec<f64> = match p.xt_rows {
+        0 => Vec::new(),
+        1 => vec![p.t_end],
+        r => (0..r)
+            .map(|k| p.t_end * k as f64 / (r - 1) as f64)
+            .collect(),
+    };
+    let mut stops: Vec<f64> = p
+        .profile_times
+        .iter()
+        .chain(&xt_times)
+        .copied()
+        .chain([p.t_end])
+        .collect();
+    stops.sort_by(f64::total_cmp);
+    stops.dedup();
+
+    let est = (p.t_end * f.a_e / (p.cfl * dx)).ceil() as usize + stops.len() + 16;
+    let cap = est.min(50_000_000);
+    let mut t_s = Vec::with_capacity(cap);
+    let mut transmitted = Vec::with_capacity(cap);
+    let mut face_pa = Vec::with_capacity(cap);
+    let mut face_v = Vec::with_capacity(cap);
+    let mut profiles: Vec<Profile> = Vec::with_capacity(p.profile_times.len());
+    let mut xt_sigma = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
+    let mut xt_v = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
+    let mut xt_row = 0;
+    let take = |bar: &Bar,
+                profiles: &mut Vec<Profile>,
+                xt_row: &mut usize,
+                xt_sigma: &mut Array2<f64>,
+                xt_v: &mut Array2<f64>,
+                stop: f64| {
+        for &pt in &p.profile_times {
+            if pt == stop {
+                profiles.push(bar.profile());
+            }
+        }
+        while *xt_row < xt_times.len() && xt_times[*xt_row] == stop {
+            for (c, &i) in xt_cols.iter().enumerate() {
+                xt_sigma[[*xt_row, c]] = bar.sig[i];
+                xt_v[[*xt_row, c]] = bar.v[i];
+            }
+            *xt_row += 1;
+        }
+    };
+    for &stop in &stops {
+        while bar.t < stop {
+            let remaining = stop - bar.t;
+            if remaining <= 1e-13 * p.t_end {
+                bar.t = stop;
+                break;
+            }
+            if bar.cell_updates as f64 > MAX_CELL_UPDATES {
+                return Err(FvError::Stalled {
+                    t_s: bar.t,
+                    why: format!(
+                        "{MAX_CELL_UPDATES:e} cell updates spent: near densification the envelope's stiffness makes the step tiny; use fewer cells or a shorter window"
+                    ),
+                });
+            }
+            let st = bar.step(remaining)?;
+            if st.dt < remaining && st.dt < 1e-12 * p.t_end {
+                return Err(FvError::Stalled {
+                    t_s: bar.t,
+                    why: format!("the step fell to {:e} s, below 1e-12 of the window", st.dt),
+                });
+            }
+            if st.dt == remaining {
+                bar.t = stop;
+            }
+            t_s.push(bar.t - 0.5 * st.dt);
+            transmitted.push(st.distal_sigma);
+            face_pa.push(st.face_sigma);
+            face_v.push(st.face_v);
+        }
+        take(
+            &bar,
+            &mut profiles,
+            &mut xt_row,
+            &mut xt_sigma,
+            &mut xt_v,
+            stop,
+        );
+    }
+    // profiles in the order asked
+    let mut ordered = Vec::with_capacity(p.profile_times.len());
+    for &pt in &p.profile_times {
+        if let Some(pr) = profiles.iter().find(|pr| {
+            let k = stops.iter().position(|&s| s == pt);
+            k.is_some() && pr.t_s == stops[k.unwrap_or(0)]
+        }) {
+            ordered.push(pr.clone());
+        }
+    }
+
+    let rho0 = f.rho0;
+    let kinetic: f64 = bar.v.iter().map(|v| 0.5 * rho0 * v * v * dx).sum();
+    let elastic: f64 = (0..n)
+        .map(|i| bar.sig[i] * bar.sig[i] / (2.0 * bar.eu[i]) * dx)
+        .sum();
+    let initial_elastic = n as f64 * dx * init.sigma * init.sigma / (2.0 * f.e);
+    let momentum: f64 = bar.v.iter().map(|v| rho0 * v * dx).sum();
+    let energy = Energy {
+        work: bar.work,
+        kinetic,
+        elastic,
+        dissipated: bar.work + initial_elastic - kinetic - elastic - bar.out,
+        transmitted: bar.out,
+        initial_elastic,
+    };
+    let permanent_strain = (0..n)
+        .map(|i| (bar.cpe[i] - bar.cps[i] / bar.eu[i]).max(0.0))
+        .collect();
+    let impactor = match bar.left {
+        Left::Impactor { m, v, gap } => Some(ImpactorEnd {
+            speed_m_s: v,
+            kinetic_j_m2: 0.5 * m * v * v,
+            in_contact: gap <= 0.0,
+        }),
+        _ => None,
+    };
+    Ok(Solution {
+        x_m,
+        t_s,
+        transmitted_pa: transmitted,
+        face_pa,
+        face_v_m_s: face_v,
+        profiles: ordered,
+        final_state: bar.profile(),
+        permanent_strain,
+        energy,
+        impulse: Impulse {
+            applied: bar.applied,
+            transmitted: bar.transmitted,
+            momentum_in_bar: momentum,
+        },
+        stats: Stats {
+            steps: bar.steps,
+            cell_updates: bar.cell_updates,
+            first_order_steps: bar.first_order_steps,
+            wall_s: clock.elapsed().as_secs_f64(),
+        },
+        xt: (!xt_times.is_empty()).then(|| XtField {
+            t_s: xt_times.clone(),
+            x_m: xt_cols.iter().map(|&i| (i as f64 + 0.5) * dx).collect(),
+            sigma_pa: xt_sigma,
+            v_m_s: xt_v,
+        }),
+        impactor,
+    })
+}
