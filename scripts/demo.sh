@@ -30,6 +30,13 @@ echo "== blastlab model rppl: cement-384 specimens under a 1.2 MPa, 10 ms blast"
 for L in 110mm 200mm 400mm; do
   "$bl" model rppl --material cement-384 --length "$L" --load friedlander:1.2MPa:10ms:1.0
 done
+echo "== blastlab model fv: the same specimens, finite volumes on the aluminium rod (JSON in $out)"
+for L in 110mm 200mm 400mm; do
+  "$bl" model fv --material cement-384 --length "$L" --cells 200 --load friedlander:1.2MPa:10ms:1.0 \
+    --boundary elastic:2700kg/m3:5100m/s --t-end 12ms
+  "$bl" model fv --material cement-384 --length "$L" --cells 200 --load friedlander:1.2MPa:10ms:1.0 \
+    --boundary elastic:2700kg/m3:5100m/s --t-end 12ms --json > "$out/fv-cement-384-$L.json"
+done
 echo "== blastlab design: the seed's worked example (Sec 6.3)"
 "$bl" design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm,sigma_as=3.27MPa \
   --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s --blast 5MPa:2.8kPa.s --blast 10MPa:2.5kPa.s --blast 9MPa:2kPa.s \
