@@ -10,6 +10,7 @@ mod import;
 mod info;
 mod material;
 mod model;
+mod model_euler;
 mod model_fv;
 
 use clap::{Parser, Subcommand};

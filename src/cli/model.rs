@@ -19,6 +19,12 @@ pub enum ModelCommand {
         after_help = "Example:\n  blastlab model fv --material al-foam-351 --length 0.2m --cells 200 --load step:3.5MPa --t-end 0.3543ms --profiles 0.1173ms,0.2358ms --json"
     )]
     Fv(super::model_fv::FvArgs),
+    /// A Riemann problem of the Euler equations by finite volumes against its exact solution
+    /// (seed Sec 3.5; Toro's tests): star state, profiles, L1 errors.
+    #[command(
+        after_help = "Example:\n  blastlab model euler --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t-end 0.25 --cells 400 --json"
+    )]
+    Euler(super::model_euler::EulerArgs),
 }
 
 #[derive(clap::Args)]
@@ -52,6 +58,7 @@ pub fn run(cmd: ModelCommand) -> anyhow::Result<()> {
     match cmd {
         ModelCommand::Rppl(a) => rppl(a),
         ModelCommand::Fv(a) => super::model_fv::run(a),
+        ModelCommand::Euler(a) => super::model_euler::run(a),
     }
 }
 

@@ -2,6 +2,7 @@
 
 pub mod design;
 pub mod fv;
+pub mod gas;
 pub mod load;
 pub mod material;
 pub mod optimize;

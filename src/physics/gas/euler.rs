@@ -1,0 +1,382 @@
+//! 1-D Euler equations for an ideal gas by finite volumes on a fixed grid (seed Sec 3.5,
+//! Eqs 3.18-3.24 without the grid motion): Godunov's flux from the exact Riemann solution,
+//! Roe's flux (Harten's entropy fix), and the TVD WAF flux on the HLLC wave structure with
+//! wave speeds from the exact star pressure (Toro 1999, Eqs 10.59-10.60, Ch. 14) and the
+//! SUPERBEE limiter on density jumps. Transmissive ends. Density and pressure are kept
+//! positive: a cell whose update would lose either is redone with Godunov fluxes on its two
+//! faces (the exact solution's average is positive at CFL <= 1/2, halved steps otherwise).
+
+use super::riemann::{sample, sample_vacuum, star, GasError, Prim};
+use crate::physics::fv::Limiter;
+
+/// The numerical flux.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GasScheme {
+    Waf,
+    Godunov,
+    Roe,
+}
+
+/// Conserved variables (rho, rho u, E).
+type Cons = [f64; 3];
+
+fn cons(w: &Prim) -> Cons {
+    [
+        w.rho,
+        w.rho * w.u,
+        w.p / (w.gamma - 1.0) + 0.5 * w.rho * w.u * w.u,
+    ]
+}
+
+fn prim(u: &Cons, gamma: f64) -> Prim {
+    let v = u[1] / u[0];
+    Prim {
+        rho: u[0],
+        u: v,
+        p: (gamma - 1.0) * (u[2] - 0.5 * u[0] * v * v),
+        gamma,
+    }
+}
+
+fn flux(w: &Prim) -> Cons {
+    let e = w.p / (w.gamma - 1.0) + 0.5 * w.rho * w.u * w.u;
+    [w.rho * w.u, w.rho * w.u * w.u + w.p, w.u * (e + w.p)]
+}
+
+/// Godunov's flux: the exact solution at x/t = 0 (a vacuum between the cells too).
+fn godunov(l: &Prim, r: &Prim) -> Result<Cons, GasError> {
+    match star(l, r) {
+        Ok(st) => Ok(flux(&sample(l, r, &st, 0.0))),
+        Err(GasError::Vacuum { .. }) => Ok(flux(&sample_vacuum(l, r, 0.0))),
+        Err(e) => Err(e),
+    }
+}
+
+/// Roe's flux with Harten's entropy fix (|lambda| smoothed below 0.1 (|u~| + c~)).
+fn roe(l: &Prim, r: &Prim) -> Cons {
+    let g = l.gamma;
+    let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
+    let hl = (cons(l)[2] + l.p) / l.rho;
+    let hr = (cons(r)[2] + r.p) / r.rho;
+    let u = (sl * l.u + sr * r.u) / (sl + sr);
+    let h = (sl * hl + sr * hr) / (sl + sr);
+    let c = ((g - 1.0) * (h - 0.5 * u * u)).max(1e-300).sqrt();
+    let (d_rho, d_u, d_p) = (r.rho - l.rho, r.u - l.u, r.p - l.p);
+    let rho = sl * sr;
+    let a1 = (d_p - rho * c * d_u) / (2.0 * c * c);
+    let a2 = d_rho - d_p / (c * c);
+    let a3 = (d_p + rho * c * d_u) / (2.0 * c * c);
+    let delta = 0.1 * (u.abs() + c);
+    let fix = |lam: f64| {
+        if lam.abs() < delta {
+            (lam * lam + delta * delta) / (2.0 * delta)
+        } else {
+            lam.abs()
+        }
+    };
+    let k1 = [1.0, u - c, h - u * c];
+    let k2 = [1.0, u, 0.5 * u * u];
+    let k3 = [1.0, u + c, h + u * c];
+    let (fl, fr) = (flux(l), flux(r));
+    let mut f = [0.0; 3];
+    for i in 0..3 {
+        f[i] = 0.5 * (fl[i] + fr[i])
+            - 0.5 * (a1 * fix(u - c) * k1[i] + a2 * fix(u) * k2[i] + a3 * fix(u + c) * k3[i]);
+    }
+    f
+}
+
+/// The HLLC wave structure of an interface: speeds (S_L, S*, S_R), fluxes F_L, F*L, F*R,
+/// F_R, and the density in each region (for the limiter).
+struct Waves {
+    s: [f64; 3],
+    f: [Cons; 4],
+    rho: [f64; 4],
+}
+
+fn hllc_waves(l: &Prim, r: &Prim) -> Result<Waves, GasError> {
+    let st = star(l, r)?;
+    let q = |k: &Prim| {
+        if st.p > k.p {
+            (1.0 + (k.gamma + 1.0) / (2.0 * k.gamma) * (st.p / k.p - 1.0)).sqrt()
+        } else {
+            1.0
+        }
+    };
+    let sl = l.u - l.c() * q(l);
+    let sr = r.u + r.c() * q(r);
+    let ss = (r.p - l.p + l.rho * l.u * (sl - l.u) - r.rho * r.u * (sr - r.u))
+        / (l.rho * (sl - l.u) - r.rho * (sr - r.u));
+    let star_cons = |k: &Prim, sk: f64| {
+        let uk = cons(k);
+        let m = k.rho * (sk - k.u) / (sk - ss);
+        [
+            m,
+            m * ss,
+            m * (uk[2] / k.rho + (ss - k.u) * (ss + k.p / (k.rho * (sk - k.u)))),
+        ]
+    };
+    let (ul, ur) = (cons(l), cons(r));
+    let (usl, usr) = (star_cons(l, sl), star_cons(r, sr));
+    let (fl, fr) = (flux(l), flux(r));
+    let mut fsl = [0.0; 3];
+    let mut fsr = [0.0; 3];
+    for i in 0..3 {
+        fsl[i] = fl[i] + sl * (usl[i] - ul[i]);
+        fsr[i] = fr[i] + sr * (usr[i] - ur[i]);
+    }
+    Ok(Waves {
+        s: [sl, ss, sr],
+        f: [fl, fsl, fsr, fr],
+        rho: [l.rho, usl[0], usr[0], r.rho],
+    })
+}
+
+/// A run of the Euler equations on [0, L] from a piecewise-constant start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shock1d {
+    pub left: Prim,
+    pub right: Prim,
+    pub x0: f64,
+    pub length: f64,
+    pub cells: usize,
+    pub cfl: f64,
+    pub t_end: f64,
+    pub scheme: GasScheme,
+}
+
+/// The cells at the end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GasSolution {
+    pub x_m: Vec<f64>,
+    pub w: Vec<Prim>,
+    pub steps: u64,
+    /// Cells redone with Godunov fluxes to keep density and pressure positive.
+    pub positivity_fixes: u64,
+}
+
+/// Why a run cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EulerError {
+    #[error("{0}")]
+    Problem(String),
+    #[error(transparent)]
+    Gas(#[from] GasError),
+}
+
+/// Run the shock-tube problem to `t_end`.
+pub fn run(p: &Shock1d) -> Result<GasSolution, EulerError> {
+    let bad = |m: String| Err(EulerError::Problem(m));
+    if p.cells < 2 {
+        return bad(format!("at least 2 cells are needed (got {})", p.cells));
+    }
+    if !(p.length > 0.0 && p.length.is_finite()) {
+        return bad(format!("the length must be positive (got {} m)", p.length));
+    }
+    if !(p.x0 > 0.0 && p.x0 < p.length) {
+        return bad(format!(
+            "x0 must lie inside (0, {}) (got {})",
+            p.length, p.x0
+        ));
+    }
+    if !(p.cfl > 0.0 && p.cfl <= 1.0) {
+        return bad(format!("the CFL number must be in (0, 1] (got {})", p.cfl));
+    }
+    if !(p.t_end > 0.0 && p.t_end.is_finite()) {
+        return bad(format!("the end time must be positive (got {} s)", p.t_end));
+    }
+    if p.left.gamma != p.right.gamma {
+        return bad("the finite-volume run takes one gamma for both states".to_string());
+    }
+    star(&p.left, &p.right)?;
+    let n = p.cells;
+    let g = p.left.gamma;
+    let dx = p.length / n as f64;
+    let x_m: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dx).collect();
+    let mut u: Vec<Cons> = x_m
+        .iter()
+        .map(|&x| cons(if x < p.x0 { &p.left } else { &p.right }))
+        .collect();
+    let mut fl = vec![[0.0; 3]; n + 1];
+    let mut new = u.clone();
+    let mut w = vec![p.left; n + 2];
+    let mut waves: Vec<Option<Waves>> = (0..=n).map(|_| None).collect();
+    let (mut t, mut steps, mut fixes) = (0.0, 0u64, 0u64);
+    while t < p.t_end {
+        // primitive states with transmissive ghosts
+        for i in 0..n {
+            w[i + 1] = prim(&u[i], g);
+        }
+        w[0] = w[1];
+        w[n + 1] = w[n];
+        let smax = w.iter().map(|s| s.u.abs() + s.c()).fold(0.0, f64::max);
+        let mut dt = (p.cfl * dx / smax).min(p.t_end - t);
+        loop {
+            let lam = dt / dx;
+            match p.scheme {
+                GasScheme::Godunov => {
+                    for j in 0..=n {
+                        fl[j] = godunov(&w[j], &w[j + 1])?;
+                    }
+                }
+                GasScheme::Roe => {
+                    for j in 0..=n {
+                        fl[j] = roe(&w[j], &w[j + 1]);
+                    }
+                }
+                GasScheme::Waf => {
+                    for j in 0..=n {
+                        waves[j] = match hllc_waves(&w[j], &w[j + 1]) {
+                            Ok(x) => Some(x),
+                            // cells separating into vacuum: Godunov's flux there
+                            Err(GasError::Vacuum { .. }) => None,
+                            Err(e) => return Err(e.into()),
+                        };
+                    }
+                    for j in 0..=n {
+                        let Some(wv) = waves[j].as_ref() else {
+                            fl[j] = godunov(&w[j], &w[j + 1])?;
+                            continue;
+                        };
+                        let mut f: Cons = std::array::from_fn(|i| 0.5 * (wv.f[0][i] + wv.f[3][i]));
+                        for k in 0..3 {
+                            let c = lam * wv.s[k];
+                            let dq = wv.rho[k + 1] - wv.rho[k];
+                            // the upwind interface's jump across the same wave
+                            let up = if c > 0.0 {
+                                j.checked_sub(1).and_then(|m| waves[m].as_ref())
+                            } else {
+                                waves.get(j + 1).and_then(|x| x.as_ref())
+                            };
+                            let r = match up {
+                                Some(u) if dq != 0.0 => (u.rho[k + 1] - u.rho[k]) / dq,
+                                _ => 1.0,
+                            };
+                            let phi = Limiter::Superbee.phi(r, c.abs());
+                            for (i, fi) in f.iter_mut().enumerate() {
+                                *fi -= 0.5 * c.signum() * phi * (wv.f[k + 1][i] - wv.f[k][i]);
+                            }
+                        }
+                        fl[j] = f;
+                    }
+                }
+            }
+            // update, then first order where positivity would be lost
+            let mut ok = true;
+            for pass in 0..2 {
+                ok = true;
+                for i in 0..n {
+                    for k in 0..3 {
+                        new[i][k] = u[i][k] - lam * (fl[i + 1][k] - fl[i][k]);
+                    }
+                    let s = prim(&new[i], g);
+                    if !(s.rho > 0.0 && s.p > 0.0 && s.p.is_finite()) {
+                        ok = false;
+                        if pass == 0 {
+                            fixes += 1;
+                            fl[i] = godunov(&w[i], &w[i + 1])?;
+                            fl[i + 1] = godunov(&w[i + 1], &w[i + 2])?;
+                        }
+                    }
+                }
+                if ok {
+                    break;
+                }
+            }
+            if ok {
+                break;
+            }
+            dt *= 0.5;
+            if dt < 1e-14 * p.t_end {
+                return bad(format!("positivity could not be kept at t = {t:e} s"));
+            }
+        }
+        std::mem::swap(&mut u, &mut new);
+        t = if p.t_end - t <= dt { p.t_end } else { t + dt };
+        steps += 1;
+    }
+    Ok(GasSolution {
+        x_m,
+        w: u.iter().map(|c| prim(c, g)).collect(),
+        steps,
+        positivity_fixes: fixes,
+    })
+}
+
+/// L1 errors of (rho, u, p) per unit length against the exact solution at the cell centres.
+pub fn l1_error(p: &Shock1d, sol: &GasSolution) -> Result<[f64; 3], GasError> {
+    let st = star(&p.left, &p.right)?;
+    let dx = p.length / p.cells as f64;
+    let mut e = [0.0; 3];
+    for (x, w) in sol.x_m.iter().zip(&sol.w) {
+        let ex = sample(&p.left, &p.right, &st, (x - p.x0) / p.t_end);
+        e[0] += (w.rho - ex.rho).abs() * dx;
+        e[1] += (w.u - ex.u).abs() * dx;
+        e[2] += (w.p - ex.p).abs() * dx;
+    }
+    Ok(e.map(|v| v / p.length))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Toro's five tests (his Table 6.2: x0, t_end) at 100 and 400 cells: the L1 error falls
+    /// for every scheme, WAF beats Godunov, and density and pressure stay positive.
+    #[test]
+    fn toros_tests_converge_and_stay_positive() {
+        let p = Prim::air;
+        let tests = [
+            (p(1.0, 0.75, 1.0), p(0.125, 0.0, 0.1), 0.3, 0.2),
+            (p(1.0, -2.0, 0.4), p(1.0, 2.0, 0.4), 0.5, 0.15),
+            (p(1.0, 0.0, 1000.0), p(1.0, 0.0, 0.01), 0.5, 0.012),
+            (
+                p(5.99924, 19.5975, 460.894),
+                p(5.99242, -6.19633, 46.0950),
+                0.4,
+                0.035,
+            ),
+            (
+                p(1.0, -19.59745, 1000.0),
+                p(1.0, -19.59745, 0.01),
+                0.8,
+                0.012,
+            ),
+        ];
+        for (k, (l, r, x0, t)) in tests.into_iter().enumerate() {
+            let mut errs = Vec::new();
+            for scheme in [GasScheme::Waf, GasScheme::Godunov, GasScheme::Roe] {
+                let mut row = Vec::new();
+                for cells in [100, 400] {
+                    let prob = Shock1d {
+                        left: l,
+                        right: r,
+                        x0,
+                        length: 1.0,
+                        cells,
+                        cfl: 0.9,
+                        t_end: t,
+                        scheme,
+                    };
+                    let sol = run(&prob).unwrap();
+                    assert!(sol.w.iter().all(|s| s.rho > 0.0 && s.p > 0.0), "test {k}");
+                    row.push(l1_error(&prob, &sol).unwrap());
+                }
+                // Roe's flux alone has no answer for the 123 problem's near-vacuum; it is
+                // kept positive by the Godunov fallback and still converges
+                for q in 0..3 {
+                    assert!(row[1][q] < row[0][q], "test {k} {scheme:?}: {row:?}");
+                }
+                errs.push(row);
+            }
+            // WAF's pressure error below Godunov's at 400 cells; its density error too, but
+            // for test 5 where the contact barely moves and the second-order flux leaves
+            // small oscillations behind it (Toro, Sec 14.6)
+            assert!(errs[0][1][2] < errs[1][1][2], "test {k}: {errs:?}");
+            if k < 4 {
+                assert!(errs[0][1][0] < errs[1][1][0], "test {k}: {errs:?}");
+            }
+        }
+    }
+}
