@@ -2,4 +2,5 @@
 //! Euler equations for ideal gases ([`riemann`]). The finite-volume tube builds on it.
 
 pub mod euler;
+pub mod ideal_tube;
 pub mod riemann;

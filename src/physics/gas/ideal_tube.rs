@@ -1,0 +1,152 @@
+//! Ideal shock-tube theory, the fast first answer of a shot plan (seed Sec 5.2: the lab's
+//! blast predictor; the classical relations, e.g. Anderson, Modern Compressible Flow, Ch. 7):
+//! a driver gas 4 at p4, T4 released into a driven gas 1 at p1, T1, both at rest, in a tube
+//! of constant section. The incident shock's pressure ratio p2/p1 solves the shock-tube
+//! equation
+//!
+//! p4/p1 = p2/p1 [1 - (g4 - 1)(a1/a4)(p2/p1 - 1) / sqrt(2 g1 (2 g1 + (g1 + 1)(p2/p1 - 1)))]^(-2 g4/(g4 - 1)),
+//!
+//! then Ms, u2, T2 from the normal-shock relations, and the pressure p5 behind the shock
+//! reflected at the closed target end.
+
+/// An ideal gas: ratio of specific heats and specific gas constant (J/kg/K).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Gas {
+    pub name: &'static str,
+    pub gamma: f64,
+    pub r: f64,
+}
+
+/// The gases of the tube.
+pub const GASES: [Gas; 4] = [
+    Gas {
+        name: "air",
+        gamma: 1.4,
+        r: 287.05,
+    },
+    Gas {
+        name: "helium",
+        gamma: 5.0 / 3.0,
+        r: 2077.1,
+    },
+    Gas {
+        name: "nitrogen",
+        gamma: 1.4,
+        r: 296.8,
+    },
+    Gas {
+        name: "argon",
+        gamma: 5.0 / 3.0,
+        r: 208.13,
+    },
+];
+
+/// A gas by name.
+pub fn gas(name: &str) -> Option<Gas> {
+    GASES.iter().copied().find(|g| g.name == name)
+}
+
+/// The ideal answer.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct IdealTube {
+    pub shock_mach: f64,
+    pub p2_pa: f64,
+    pub u2_m_s: f64,
+    pub t2_k: f64,
+    pub p5_pa: f64,
+}
+
+/// The incident and reflected shock of an ideal tube; `None` when p4 <= p1 (no shock).
+pub fn ideal(driver: Gas, p4: f64, t4: f64, driven: Gas, p1: f64, t1: f64) -> Option<IdealTube> {
+    if !(p4 > p1 && p1 > 0.0 && t1 > 0.0 && t4 > 0.0) {
+        return None;
+    }
+    let (g1, g4) = (driven.gamma, driver.gamma);
+    let a1 = (g1 * driven.r * t1).sqrt();
+    let a4 = (g4 * driver.r * t4).sqrt();
+    // p4/p1 as a function of y = p2/p1 increases from 1; bisect on y in (1, p4/p1)
+    let rhs = |y: f64| {
+        let base = 1.0
+            - (g4 - 1.0) * (a1 / a4) * (y - 1.0)
+                / (2.0 * g1 * (2.0 * g1 + (g1 + 1.0) * (y - 1.0))).sqrt();
+        if base <= 0.0 {
+            f64::INFINITY
+        } else {
+            y * base.powf(-2.0 * g4 / (g4 - 1.0))
+        }
+    };
+    let target = p4 / p1;
+    let y = crate::physics::optimize::bisect(|y| target - rhs(y), 1.0, target);
+    let ms = (1.0 + (g1 + 1.0) / (2.0 * g1) * (y - 1.0)).sqrt();
+    let density_ratio = (1.0 + (g1 + 1.0) / (g1 - 1.0) * y) / ((g1 + 1.0) / (g1 - 1.0) + y);
+    let t2 = t1 * y / density_ratio;
+    let u2 = a1 / g1 * (y - 1.0) * ((2.0 * g1 / (g1 + 1.0)) / (y + (g1 - 1.0) / (g1 + 1.0))).sqrt();
+    // reflected shock at the closed end (gas 2 brought to rest)
+    let k = (g1 + 1.0) / (g1 - 1.0);
+    let p5_over_p2 = (k + 2.0 - 1.0 / y) / (1.0 + k / y);
+    Some(IdealTube {
+        shock_mach: ms,
+        p2_pa: y * p1,
+        u2_m_s: u2,
+        t2_k: t2,
+        p5_pa: p5_over_p2 * y * p1,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::gas::riemann::{star, Prim};
+
+    fn at_rest(g: Gas, p: f64, t: f64) -> Prim {
+        Prim {
+            rho: p / (g.r * t),
+            u: 0.0,
+            p,
+            gamma: g.gamma,
+        }
+    }
+
+    /// The diaphragm's Riemann problem, solved exactly with a gamma per side, gives p2 and
+    /// u2 independently; the reflection at the end wall is the Riemann problem of gas 2
+    /// against its mirror image, whose star pressure is p5.
+    #[test]
+    fn ideal_theory_agrees_with_the_exact_riemann_solutions() {
+        let air = gas("air").unwrap();
+        let he = gas("helium").unwrap();
+        for (driver, p4) in [
+            (air, 10e5),
+            (air, 50e5),
+            (he, 10e5),
+            (he, 100e5),
+            (gas("argon").unwrap(), 20e5),
+        ] {
+            let (p1, t) = (1e5, 293.15);
+            let id = ideal(driver, p4, t, air, p1, t).unwrap();
+            let st = star(&at_rest(driver, p4, t), &at_rest(air, p1, t)).unwrap();
+            assert!((id.p2_pa / st.p - 1.0).abs() < 1e-9, "{id:?} {st:?}");
+            assert!((id.u2_m_s / st.u - 1.0).abs() < 1e-9, "{id:?} {st:?}");
+            // T2 from the shocked density of the exact solution
+            assert!((id.t2_k / (st.p / (st.rho_r * air.r)) - 1.0).abs() < 1e-9);
+            let g2 = Prim {
+                rho: st.rho_r,
+                u: st.u,
+                p: st.p,
+                gamma: air.gamma,
+            };
+            let mirror = Prim { u: -st.u, ..g2 };
+            let refl = star(&g2, &mirror).unwrap();
+            assert!((id.p5_pa / refl.p - 1.0).abs() < 1e-9, "{id:?} {refl:?}");
+            assert!(refl.u.abs() < 1e-9 * st.u);
+        }
+        // air into air at p4/p1 = 10: p2/p1 = 2.85 and, by the normal-shock relation
+        // p2/p1 = 1 + 2 g / (g + 1) (Ms^2 - 1), Ms = 1.61
+        let id = ideal(air, 10e5, 300.0, air, 1e5, 300.0).unwrap();
+        assert!((id.p2_pa / 1e5 - 2.85).abs() < 0.005, "{id:?}");
+        assert!((id.shock_mach - 1.6075).abs() < 5e-4, "{id:?}");
+        // helium drives a stronger shock at the same pressure ratio
+        let he_id = ideal(he, 10e5, 300.0, air, 1e5, 300.0).unwrap();
+        assert!(he_id.shock_mach > id.shock_mach);
+        assert!(ideal(air, 1e5, 300.0, air, 1e5, 300.0).is_none());
+    }
+}
