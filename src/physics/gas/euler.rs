@@ -19,9 +19,9 @@ pub enum GasScheme {
 }
 
 /// Conserved variables (rho, rho u, E).
-type Cons = [f64; 3];
+pub(crate) type Cons = [f64; 3];
 
-fn cons(w: &Prim) -> Cons {
+pub(crate) fn cons(w: &Prim) -> Cons {
     [
         w.rho,
         w.rho * w.u,
@@ -29,7 +29,7 @@ fn cons(w: &Prim) -> Cons {
     ]
 }
 
-fn prim(u: &Cons, gamma: f64) -> Prim {
+pub(crate) fn prim(u: &Cons, gamma: f64) -> Prim {
     let v = u[1] / u[0];
     Prim {
         rho: u[0],
@@ -39,18 +39,26 @@ fn prim(u: &Cons, gamma: f64) -> Prim {
     }
 }
 
-fn flux(w: &Prim) -> Cons {
+pub(crate) fn flux(w: &Prim) -> Cons {
     let e = w.p / (w.gamma - 1.0) + 0.5 * w.rho * w.u * w.u;
     [w.rho * w.u, w.rho * w.u * w.u + w.p, w.u * (e + w.p)]
 }
 
 /// Godunov's flux: the exact solution at x/t = 0 (a vacuum between the cells too).
 fn godunov(l: &Prim, r: &Prim) -> Result<Cons, GasError> {
-    match star(l, r) {
-        Ok(st) => Ok(flux(&sample(l, r, &st, 0.0))),
-        Err(GasError::Vacuum { .. }) => Ok(flux(&sample_vacuum(l, r, 0.0))),
-        Err(e) => Err(e),
-    }
+    godunov_moving(l, r, 0.0)
+}
+
+/// Godunov's flux through a face moving at w: F(W(w)) - w U(W(w)), with W(w) the exact
+/// solution sampled at x/t = w.
+pub(crate) fn godunov_moving(l: &Prim, r: &Prim, w: f64) -> Result<Cons, GasError> {
+    let s = match star(l, r) {
+        Ok(st) => sample(l, r, &st, w),
+        Err(GasError::Vacuum { .. }) => sample_vacuum(l, r, w),
+        Err(e) => return Err(e),
+    };
+    let (f, u) = (flux(&s), cons(&s));
+    Ok(std::array::from_fn(|k| f[k] - w * u[k]))
 }
 
 /// Roe's flux with Harten's entropy fix (|lambda| smoothed below 0.1 (|u~| + c~)).
