@@ -1,9 +1,11 @@
 //! Gas dynamics of the shock tube (seed Ch. 3, Sec 3.5): the exact Riemann solver of the
 //! Euler equations for ideal gases ([`riemann`]), the fixed-grid Euler solver with Godunov,
 //! Roe and TVD WAF fluxes ([`euler`]), the moving-grid (ALE) tube between walls or a piston
-//! ([`ale`]), and ideal shock-tube theory ([`ideal_tube`]).
+//! ([`ale`]), the closed tube on a Lagrangian grid with a gas per cell ([`lagrangian`]), and
+//! ideal shock-tube theory ([`ideal_tube`]).
 
 pub mod ale;
 pub mod euler;
 pub mod ideal_tube;
+pub mod lagrangian;
 pub mod riemann;
