@@ -12,6 +12,7 @@ mod material;
 mod model;
 mod model_euler;
 mod model_fv;
+mod tube;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -66,7 +67,8 @@ enum Command {
     /// Foam materials: fit an envelope to a quasi-static curve, list the library.
     #[command(subcommand)]
     Material(material::MaterialCommand),
-    /// Models of a foam specimen: the RPPL shock model.
+    /// Models of a specimen: the RPPL shock model, the finite-volume foam bar, and the Euler
+    /// equations of the gas.
     #[command(subcommand)]
     Model(model::ModelCommand),
     /// Size a foam cladding for a set of threats (seed Ch. 6), or list iso-damage points.
@@ -74,6 +76,12 @@ enum Command {
         after_help = "Examples:\n  blastlab design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s\n  blastlab design pi --pulse rectangular --tau 0.5,1,2,4 --json"
     )]
     Design(design::Args),
+    /// Plan a shot: ideal shock-tube theory and the numerical tube, with pressure histories
+    /// at gauges (seed Sec 5.2, Ch. 3).
+    #[command(
+        after_help = "Example:\n  blastlab tube --driver helium:10bar:2m --driven air:1bar:1.5m --gauge P1:0mm --gauge P2:45mm --json"
+    )]
+    Tube(tube::TubeArgs),
 }
 
 /// Parse the arguments and run the command.
@@ -89,6 +97,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Model(c) => model::run(c),
         Command::Material(c) => material::run(c),
         Command::Design(a) => design::run(a),
+        Command::Tube(a) => tube::run(a),
     }
 }
 

@@ -80,3 +80,12 @@ pub fn create_h5(path: &Path) -> hdf5::File {
         .create(path)
         .unwrap()
 }
+
+/// A JSON array of numbers.
+pub fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}

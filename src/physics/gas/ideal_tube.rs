@@ -41,6 +41,18 @@ pub const GASES: [Gas; 4] = [
     },
 ];
 
+impl Gas {
+    /// The gas at rest at pressure p and temperature t.
+    pub fn at_rest(&self, p: f64, t: f64) -> super::riemann::Prim {
+        super::riemann::Prim {
+            rho: p / (self.r * t),
+            u: 0.0,
+            p,
+            gamma: self.gamma,
+        }
+    }
+}
+
 /// A gas by name.
 pub fn gas(name: &str) -> Option<Gas> {
     GASES.iter().copied().find(|g| g.name == name)
@@ -98,15 +110,6 @@ mod tests {
     use super::*;
     use crate::physics::gas::riemann::{star, Prim};
 
-    fn at_rest(g: Gas, p: f64, t: f64) -> Prim {
-        Prim {
-            rho: p / (g.r * t),
-            u: 0.0,
-            p,
-            gamma: g.gamma,
-        }
-    }
-
     /// The diaphragm's Riemann problem, solved exactly with a gamma per side, gives p2 and
     /// u2 independently; the reflection at the end wall is the Riemann problem of gas 2
     /// against its mirror image, whose star pressure is p5.
@@ -123,7 +126,7 @@ mod tests {
         ] {
             let (p1, t) = (1e5, 293.15);
             let id = ideal(driver, p4, t, air, p1, t).unwrap();
-            let st = star(&at_rest(driver, p4, t), &at_rest(air, p1, t)).unwrap();
+            let st = star(&driver.at_rest(p4, t), &air.at_rest(p1, t)).unwrap();
             assert!((id.p2_pa / st.p - 1.0).abs() < 1e-9, "{id:?} {st:?}");
             assert!((id.u2_m_s / st.u - 1.0).abs() < 1e-9, "{id:?} {st:?}");
             // T2 from the shocked density of the exact solution

@@ -40,10 +40,23 @@ pub struct TubeRun {
     /// Face positions at the end (n + 1).
     pub faces_m: Vec<f64>,
     pub steps: u64,
+    /// Pressure at each gauge position (fixed in space) after each step.
+    pub gauge_pa: Vec<Vec<f64>>,
 }
 
 /// March the column to t_end.
-pub fn run(mut col: Column, t_end: f64, cfl: f64) -> Result<TubeRun, GasError> {
+pub fn run(col: Column, t_end: f64, cfl: f64) -> Result<TubeRun, GasError> {
+    run_with_gauges(col, t_end, cfl, &[])
+}
+
+/// March the column to t_end, recording the pressure of the cell over each gauge position
+/// (metres from the left end of the tube, fixed in space).
+pub fn run_with_gauges(
+    mut col: Column,
+    t_end: f64,
+    cfl: f64,
+    gauges: &[f64],
+) -> Result<TubeRun, GasError> {
     let n = col.cells.len();
     let mut faces = vec![0.0; n + 1];
     for i in 0..n {
@@ -61,6 +74,7 @@ pub fn run(mut col: Column, t_end: f64, cfl: f64) -> Result<TubeRun, GasError> {
     let (mut t, mut steps) = (0.0, 0u64);
     let mut t_s = Vec::new();
     let mut end_pa = Vec::new();
+    let mut gauge_pa = vec![Vec::new(); gauges.len()];
     while t < t_end {
         let mut dt = t_end - t;
         for i in 0..n {
@@ -121,6 +135,10 @@ pub fn run(mut col: Column, t_end: f64, cfl: f64) -> Result<TubeRun, GasError> {
         steps += 1;
         t_s.push(t);
         end_pa.push(col.cells[n - 1].p);
+        for (g, &x) in gauges.iter().enumerate() {
+            let k = faces.partition_point(|&f| f <= x).clamp(1, n) - 1;
+            gauge_pa[g].push(col.cells[k].p);
+        }
     }
     Ok(TubeRun {
         t_s,
@@ -128,6 +146,7 @@ pub fn run(mut col: Column, t_end: f64, cfl: f64) -> Result<TubeRun, GasError> {
         column: col,
         faces_m: faces,
         steps,
+        gauge_pa,
     })
 }
 
@@ -143,15 +162,12 @@ mod tests {
     fn helium_driving_air_against_ideal_theory() {
         let (he, air) = (gas("helium").unwrap(), gas("air").unwrap());
         let t = 293.15;
-        let at = |g: crate::physics::gas::ideal_tube::Gas, p: f64| Prim {
-            rho: p / (g.r * t),
-            u: 0.0,
-            p,
-            gamma: g.gamma,
-        };
         let (p4, p1) = (10e5, 1e5);
         let id = ideal(he, p4, t, air, p1, t).unwrap();
-        let col = Column::sections(&[(at(he, p4), 2.0, 400), (at(air, p1), 1.5, 600)]);
+        let col = Column::sections(&[
+            (he.at_rest(p4, t), 2.0, 400),
+            (air.at_rest(p1, t), 1.5, 600),
+        ]);
         let mass =
             |c: &Column| -> f64 { c.cells.iter().zip(&c.widths).map(|(s, w)| s.rho * w).sum() };
         let mass0 = mass(&col);
