@@ -3,18 +3,13 @@
 
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use blastlab::physics::load::Load;
-use blastlab::physics::material::Envelope;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn cement_blast(scheme: Scheme) -> Problem {
-    let env = Envelope {
-        e_pa: 24e6,
-        a: 1.0 / 350.0,
-        alpha: 2.9,
-        eps_p0: 0.016,
-    };
+    let m = blastlab::materials::resolve("cement-384").expect("library");
+    let env = m.envelope.expect("cement-384 has an envelope");
     Problem {
-        foam: Foam::new(env, 384.0).expect("cement-384"),
+        foam: Foam::new(env, m.rho_kg_m3).expect("cement-384"),
         length_m: 0.1,
         cells: 100,
         cfl: 0.6,

@@ -5,16 +5,11 @@
 use blastlab::physics::fv::exact::step_response;
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use blastlab::physics::load::Load;
-use blastlab::physics::material::Envelope;
+use blastlab::physics::material::FIG_4_1;
 use std::time::Instant;
 
 fn main() {
-    let env = Envelope {
-        e_pa: 9e7,
-        a: 0.0294,
-        alpha: 1.5,
-        eps_p0: 0.024,
-    };
+    let env = FIG_4_1;
     let t = 3.543e-4;
     let ex = step_response(&env, 351.0, 0.0, 3.5e6);
     println!("| N | scheme | steps | cell updates | run time (ms, best of 5) | L1 v (m/s) | L1 sigma (Pa) |");

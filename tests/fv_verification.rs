@@ -8,12 +8,7 @@ use blastlab::physics::load::Load;
 use blastlab::physics::material::Envelope;
 
 fn fig41() -> Envelope {
-    Envelope {
-        e_pa: 9e7,
-        a: 0.0294,
-        alpha: 1.5,
-        eps_p0: 0.024,
-    }
+    blastlab::physics::material::FIG_4_1
 }
 
 fn cement(e_pa: f64, a: f64, alpha: f64, eps_p0: f64) -> Envelope {

@@ -33,6 +33,15 @@ pub struct Envelope {
     pub eps_p0: f64,
 }
 
+/// The envelope of the seed's Fig 4.1 (aluminium foam, 351 kg/m^3): the material of the
+/// Sec 4.5 test cases (the library's `al-foam-351`).
+pub const FIG_4_1: Envelope = Envelope {
+    e_pa: 9e7,
+    a: 0.0294,
+    alpha: 1.5,
+    eps_p0: 0.024,
+};
+
 /// A current critical point (eps_p, sigma_p).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CriticalPoint {
@@ -277,12 +286,7 @@ mod tests {
     use super::*;
 
     fn fig41() -> Envelope {
-        Envelope {
-            e_pa: 9e7,
-            a: 0.0294,
-            alpha: 1.5,
-            eps_p0: 0.024,
-        }
+        FIG_4_1
     }
 
     #[test]

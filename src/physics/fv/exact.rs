@@ -146,12 +146,7 @@ mod tests {
     use super::*;
 
     fn fig41() -> Envelope {
-        Envelope {
-            e_pa: 9e7,
-            a: 0.0294,
-            alpha: 1.5,
-            eps_p0: 0.024,
-        }
+        crate::physics::material::FIG_4_1
     }
 
     #[test]

@@ -261,7 +261,13 @@ impl Foam {
 
     #[inline]
     fn env_strain_if(&self, side: &Side, s: f64) -> f64 {
-        if s > side.sigma_p {
+        self.envelope_strain_above(side.sigma_p, s)
+    }
+
+    /// The envelope strain at s when s is above `knee` (needed only there), else NaN.
+    #[inline]
+    fn envelope_strain_above(&self, knee: f64, s: f64) -> f64 {
+        if s > knee {
             self.envelope_strain(s)
         } else {
             f64::NAN
@@ -293,22 +299,14 @@ impl Foam {
             acoustic
         } else {
             let g = |s: f64| {
-                let e_env = if s > knee {
-                    self.envelope_strain(s)
-                } else {
-                    f64::NAN
-                };
+                let e_env = self.envelope_strain_above(knee, s);
                 let (pl, dl) = self.jump(l, s, e_env);
                 let (pr, dr) = self.jump(r, s, e_env);
                 (pl + pr - dv, dl + dr)
             };
             solve_increasing(g, knee, acoustic, guess, self.sigma_p0())
         };
-        let e_env = if s > knee {
-            self.envelope_strain(s)
-        } else {
-            f64::NAN
-        };
+        let e_env = self.envelope_strain_above(knee, s);
         let (pl, _) = self.jump(l, s, e_env);
         let (pr, _) = self.jump(r, s, e_env);
         let (eps_left, sl) = self.behind(l, s, e_env);
@@ -335,11 +333,7 @@ impl Foam {
             linear
         } else {
             let g = |s: f64| {
-                let e_env = if s > knee {
-                    self.envelope_strain(s)
-                } else {
-                    f64::NAN
-                };
+                let e_env = self.envelope_strain_above(knee, s);
                 let (p, d) = self.jump(side, s, e_env);
                 (p + k * s - target, d + k)
             };
@@ -438,16 +432,7 @@ mod tests {
     use super::*;
 
     pub(crate) fn fig41() -> Foam {
-        Foam::new(
-            Envelope {
-                e_pa: 9e7,
-                a: 0.0294,
-                alpha: 1.5,
-                eps_p0: 0.024,
-            },
-            351.0,
-        )
-        .unwrap()
+        Foam::new(crate::physics::material::FIG_4_1, 351.0).unwrap()
     }
 
     #[test]

@@ -345,11 +345,8 @@ impl Bar {
                 (self.eu[i], self.zu[i]) = f.unloading(cp);
             }
         }
-        if upd < n || self.quiet < n {
-            let q = self.quiet;
-            if q < n && self.side(q) != self.init {
-                self.quiet += 1;
-            }
+        if self.quiet < n && self.side(self.quiet) != self.init {
+            self.quiet += 1;
         }
         // boundaries and budgets
         if let Left::Impactor { m, v, gap } = &mut self.left {
@@ -677,15 +674,12 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
         );
     }
     // profiles in the order asked
-    let mut ordered = Vec::with_capacity(p.profile_times.len());
-    for &pt in &p.profile_times {
-        if let Some(pr) = profiles.iter().find(|pr| {
-            let k = stops.iter().position(|&s| s == pt);
-            k.is_some() && pr.t_s == stops[k.unwrap_or(0)]
-        }) {
-            ordered.push(pr.clone());
-        }
-    }
+    // (each was taken with the bar's clock set to its stop, so t_s is the time asked)
+    let ordered: Vec<Profile> = p
+        .profile_times
+        .iter()
+        .filter_map(|&pt| profiles.iter().find(|pr| pr.t_s == pt).cloned())
+        .collect();
 
     let rho0 = f.rho0;
     let kinetic: f64 = bar.v.iter().map(|v| 0.5 * rho0 * v * v * dx).sum();
