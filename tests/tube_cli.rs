@@ -74,9 +74,20 @@ fn bad_plans_exit_2() {
                 "--driven",
                 "air:1bar:1m",
                 "--nozzle",
-                "89mm:45mm:200mm",
+                "89mm:45mm",
             ],
-            "not modelled",
+            "D1:D2:LEN",
+        ),
+        (
+            vec![
+                "--driver",
+                "air:10bar:2m",
+                "--driven",
+                "air:1bar:1m",
+                "--scheme",
+                "muscl",
+            ],
+            "waf or godunov",
         ),
         (
             vec![
@@ -97,4 +108,88 @@ fn bad_plans_exit_2() {
         assert!(out.is_empty());
         assert!(err.contains(word), "{a:?}: {err}");
     }
+}
+
+/// The reflected plateau p5 at the end lasts until the rarefaction reflected from the
+/// driver's back wall arrives: ideal theory (its head through the fan, region 3, the contact,
+/// region 2 and the reflected shock) against the numerical tube.
+#[test]
+fn reflected_rarefaction_ends_the_plateau_when_ideal_theory_says() {
+    let (code, out, err) = blastlab(&[
+        "tube",
+        "--driver",
+        "helium:10bar:1m",
+        "--driven",
+        "air:1bar:2.5m",
+        "--cells",
+        "4000",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let id = &v["ideal"];
+    let p5 = id["p5_pa"].as_f64().unwrap();
+    let t_shock = id["shock_arrival_s"].as_f64().unwrap();
+    let t_rare = id["rarefaction_arrival_s"].as_f64().unwrap();
+    let plateau = t_rare - t_shock;
+    assert!(plateau > 5e-4, "{t_shock} {t_rare}");
+    let g1 = floats(&v["gauges"]["P1"]["pa"]);
+    let t = floats(&v["gauges"]["P1"]["t_s"]);
+    let k0 = g1.iter().position(|&p| p > 0.5 * (1e5 + p5)).unwrap();
+    assert!(
+        (t[k0] - t_shock).abs() < 0.02 * plateau,
+        "shock at {} vs {t_shock}",
+        t[k0]
+    );
+    // the first sample, 20 us after the shock, 2% of the overpressure below p5
+    let k1 = (k0..g1.len())
+        .find(|&k| t[k] > t[k0] + 2e-5 && g1[k] < p5 - 0.02 * (p5 - 1e5))
+        .unwrap();
+    assert!(
+        (t[k1] - t_rare).abs() < 0.05 * plateau,
+        "plateau ends at {} vs ideal {t_rare} (plateau {plateau})",
+        t[k1]
+    );
+}
+
+/// The seed's nozzle (8.9 cm to 4.5 cm over 20 cm) strengthens the shock in the driven
+/// section over a tube of constant section with the same gases and pressures, and the
+/// quasi-1-D tube still brings P1 to the reflected pressure of its own incident shock.
+#[test]
+fn nozzle_strengthens_the_shock() {
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "tube",
+            "--driver",
+            "helium:10bar:1.3m",
+            "--driven",
+            "air:1bar:2m",
+            "--t-end",
+            "4ms",
+            "--json",
+        ];
+        a.extend_from_slice(extra);
+        let (code, out, err) = blastlab(&a);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let flat = run(&[]);
+    let noz = run(&["--nozzle", "8.9cm:4.5cm:20cm"]);
+    let p2 = flat["ideal"]["p2_pa"].as_f64().unwrap();
+    let plateau = |v: &serde_json::Value, g: &str, level: f64| {
+        after_rise(&floats(&v["gauges"][g]["pa"]), level, 5, 10)
+    };
+    let flat2 = plateau(&flat, "P2", 0.5 * (1e5 + p2));
+    let noz2 = plateau(&noz, "P2", 0.5 * (1e5 + p2));
+    assert!((flat2 / p2 - 1.0).abs() < 0.01, "{flat2} vs {p2}");
+    assert!(
+        noz2 > 1.05 * flat2,
+        "nozzle {noz2} vs constant section {flat2}"
+    );
+    // P1: the reflection of the nozzle's own incident shock (normal-shock relations, air)
+    let y = noz2 / 1e5;
+    let k = 6.0;
+    let p5 = noz2 * (k + 2.0 - 1.0 / y) / (1.0 + k / y);
+    let noz1 = plateau(&noz, "P1", 0.5 * (1e5 + p5));
+    assert!((noz1 / p5 - 1.0).abs() < 0.02, "{noz1} vs {p5}");
 }

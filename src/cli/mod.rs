@@ -97,7 +97,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Model(c) => model::run(c),
         Command::Material(c) => material::run(c),
         Command::Design(a) => design::run(a),
-        Command::Tube(a) => tube::run(a),
+        Command::Tube(a) => tube::run_cli(a),
     }
 }
 

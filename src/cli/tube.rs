@@ -1,38 +1,61 @@
 //! `blastlab tube`: the shot plan. Ideal shock-tube theory and the numerical tube (closed at
-//! both ends, constant section, Lagrangian finite volumes with a gas per cell) with pressure
-//! histories at gauges given by their distance from the target end.
+//! both ends, Lagrangian finite volumes with a gas per cell, the driver-to-driven nozzle as a
+//! quasi-1-D contraction) with pressure histories at gauges given by their distance from the
+//! target end.
 
 use super::{print_json, BadInput};
-use crate::physics::gas::ideal_tube::{gas, ideal, Gas, GASES};
-use crate::physics::gas::lagrangian::{run_with_gauges, Column};
-use crate::units::{parse_quantity, LENGTH, PRESSURE, TEMPERATURE, TIME};
+use crate::physics::gas::ideal_tube::{gas, ideal, rarefaction_arrival, Gas, IdealTube, GASES};
+use crate::physics::gas::lagrangian::{run, Area, Column, Tube, TubeScheme};
+use crate::units::{parse_quantity, FREQUENCY, LENGTH, PRESSURE, TEMPERATURE, TIME};
 use serde_json::json;
 
-#[derive(clap::Args)]
-pub struct TubeArgs {
+/// The tube: what `blastlab tube` and `blastlab fsi --tube` share.
+#[derive(clap::Args, Debug, Clone)]
+pub struct TubeSpec {
     /// Driver section GAS:P:LENGTH[:T] (gas: air, helium, nitrogen, argon; T default
     /// 293.15 K), e.g. helium:10bar:2m.
     #[arg(long)]
-    driver: String,
+    pub driver: String,
     /// Driven section GAS:P:LENGTH[:T], e.g. air:1bar:1.5m.
     #[arg(long)]
-    driven: String,
-    /// The driver-to-driven nozzle D1:D2:LEN (not modelled yet: refused).
+    pub driven: String,
+    /// The driver-to-driven nozzle D1:D2:LEN (driver and driven inner diameters, length),
+    /// e.g. 8.9cm:4.5cm:20cm (the seed's tube). It sits between the diaphragm and the
+    /// driven section and holds driven gas; pressures are per area of the driven section.
     #[arg(long)]
-    nozzle: Option<String>,
-    /// A gauge NAME:DIST, DIST from the target end (repeatable; default P1:0mm and P2:45mm).
-    #[arg(long)]
-    gauge: Vec<String>,
-    /// End of the window (default: 1.5 times the incident shock's transit of the driven
-    /// section).
-    #[arg(long)]
-    t_end: Option<String>,
+    pub nozzle: Option<String>,
     /// Cells over the whole tube.
     #[arg(long, default_value_t = 2000)]
-    cells: usize,
-    /// Answer in JSON.
-    #[arg(long)]
-    json: bool,
+    pub cells: usize,
+    /// The flux: waf (TVD WAF with SUPERBEE, second order) or godunov (first order).
+    #[arg(long, default_value = "waf")]
+    pub scheme: String,
+}
+
+/// A tube ready to run, with what the reports need.
+pub struct BuiltTube {
+    pub tube: Tube,
+    pub ideal: IdealTube,
+    /// Driver, nozzle and driven lengths.
+    pub l4: f64,
+    pub ln: f64,
+    pub l1: f64,
+    pub driven: Gas,
+    pub p1: f64,
+    pub t1: f64,
+    pub rarefaction_arrival_s: Option<f64>,
+}
+
+impl BuiltTube {
+    /// Position of the target end from the driver's back wall.
+    pub fn end_m(&self) -> f64 {
+        self.l4 + self.ln + self.l1
+    }
+    /// The incident shock's transit time of the nozzle and driven section (ideal speed).
+    pub fn arrival_s(&self) -> f64 {
+        let a1 = (self.driven.gamma * self.driven.r * self.t1).sqrt();
+        (self.ln + self.l1) / (self.ideal.shock_mach * a1)
+    }
 }
 
 fn bad(m: String) -> anyhow::Error {
@@ -58,7 +81,7 @@ fn section(text: &str, flag: &str) -> anyhow::Result<(Gas, f64, f64, f64)> {
         Some(t) => parse_quantity(t, TEMPERATURE)?,
         None => 293.15,
     };
-    if !(p > 0.0 && len > 0.0 && t > 0.0) {
+    if !(p > 0.0 && len > 0.0 && t > 0.0 && p.is_finite() && len.is_finite() && t.is_finite()) {
         return Err(bad(format!(
             "--{flag} {text:?}: pressure, length and temperature must be positive"
         )));
@@ -66,64 +89,144 @@ fn section(text: &str, flag: &str) -> anyhow::Result<(Gas, f64, f64, f64)> {
     Ok((g, p, len, t))
 }
 
-pub fn run(a: TubeArgs) -> anyhow::Result<()> {
-    if let Some(n) = &a.nozzle {
-        return Err(bad(format!(
-            "--nozzle {n:?}: the area change is not modelled yet; the tube is of constant section"
-        )));
-    }
-    let (g4, p4, l4, t4) = section(&a.driver, "driver")?;
-    let (g1, p1, l1, t1) = section(&a.driven, "driven")?;
-    let id = ideal(g4, p4, t4, g1, p1, t1).ok_or_else(|| {
-        bad(format!(
-            "the driver pressure ({p4} Pa) must exceed the driven one ({p1} Pa)"
-        ))
-    })?;
-    let gauges: Vec<(String, f64)> = if a.gauge.is_empty() {
-        vec![("P1".into(), 0.0), ("P2".into(), 0.045)]
-    } else {
-        a.gauge
-            .iter()
-            .map(|g| {
-                let (name, d) = g
-                    .split_once(':')
-                    .ok_or_else(|| bad(format!("--gauge {g:?}: expected NAME:DIST")))?;
-                let d = parse_quantity(d, LENGTH)?;
-                if !(0.0..=l1).contains(&d) {
+impl TubeSpec {
+    pub fn build(&self) -> anyhow::Result<BuiltTube> {
+        let (g4, p4, l4, t4) = section(&self.driver, "driver")?;
+        let (g1, p1, l1, t1) = section(&self.driven, "driven")?;
+        let id = ideal(g4, p4, t4, g1, p1, t1).ok_or_else(|| {
+            bad(format!(
+                "the driver pressure ({p4} Pa) must exceed the driven one ({p1} Pa)"
+            ))
+        })?;
+        let scheme = match self.scheme.as_str() {
+            "waf" => TubeScheme::Waf,
+            "godunov" => TubeScheme::Godunov,
+            s => return Err(bad(format!("--scheme {s:?}: expected waf or godunov"))),
+        };
+        if self.cells < 30 || self.cells > 1_000_000 {
+            return Err(bad(format!("--cells {}: 30 to 1000000", self.cells)));
+        }
+        let (area, ln) = match &self.nozzle {
+            None => (Area::Uniform, 0.0),
+            Some(text) => {
+                let parts: Vec<&str> = text.split(':').collect();
+                if parts.len() != 3 {
+                    return Err(bad(format!("--nozzle {text:?}: expected D1:D2:LEN")));
+                }
+                let d1 = parse_quantity(parts[0], LENGTH)?;
+                let d2 = parse_quantity(parts[1], LENGTH)?;
+                let ln = parse_quantity(parts[2], LENGTH)?;
+                if !(d1 > 0.0 && d2 > 0.0 && ln > 0.0 && (d1 / d2).is_finite() && ln.is_finite()) {
                     return Err(bad(format!(
-                        "--gauge {g:?}: must lie in the driven section (0 to {l1} m from the end)"
+                        "--nozzle {text:?}: diameters and length must be positive"
                     )));
                 }
-                Ok((name.to_string(), d))
-            })
-            .collect::<anyhow::Result<_>>()?
-    };
-    if a.cells < 20 {
-        return Err(bad(format!("--cells {}: at least 20", a.cells)));
+                (
+                    Area::Nozzle {
+                        start_m: l4,
+                        length_m: ln,
+                        ratio: d1 / d2,
+                    },
+                    ln,
+                )
+            }
+        };
+        let total = l4 + ln + l1;
+        let share = |l: f64| ((self.cells as f64 * l / total).round() as usize).max(10);
+        let (n4, nn) = (share(l4), if ln > 0.0 { share(ln) } else { 0 });
+        let n1 = self.cells.saturating_sub(n4 + nn).max(10);
+        let driven = g1.at_rest(p1, t1);
+        let mut parts = vec![(g4.at_rest(p4, t4), l4, n4)];
+        if nn > 0 {
+            parts.push((driven, ln, nn));
+        }
+        parts.push((driven, l1, n1));
+        Ok(BuiltTube {
+            tube: Tube {
+                column: Column::sections(&parts),
+                area,
+                scheme,
+                cfl: 0.9,
+            },
+            ideal: id,
+            l4,
+            ln,
+            l1,
+            driven: g1,
+            p1,
+            t1,
+            rarefaction_arrival_s: rarefaction_arrival(g4, p4, t4, l4, g1, p1, t1, ln + l1),
+        })
     }
-    let a1 = (g1.gamma * g1.r * t1).sqrt();
-    let arrival = l1 / (id.shock_mach * a1);
-    let t_end = match &a.t_end {
-        Some(t) => parse_quantity(t, TIME)?,
-        None => 1.5 * arrival,
-    };
-    if t_end.is_nan() || t_end <= 0.0 {
-        return Err(bad("--t-end must be positive".to_string()));
+}
+
+#[derive(clap::Args)]
+pub struct TubeArgs {
+    #[command(flatten)]
+    tube: TubeSpec,
+    /// A gauge NAME:DIST, DIST from the target end (repeatable; default P1:0mm and P2:45mm).
+    #[arg(long)]
+    gauge: Vec<String>,
+    /// End of the window (default: 1.5 times the incident shock's transit of the driven
+    /// section).
+    #[arg(long)]
+    t_end: Option<String>,
+    /// Sampling rate of the reported gauge histories: each sample is the mean pressure over
+    /// its interval, as a DAQ's anti-aliased record would hold it (the seed's 625 kHz).
+    #[arg(long, default_value = "625kHz")]
+    rate: String,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Means over the intervals [k, k + 1) / rate of a history held constant over each step
+/// (`t_ends[i]` ends step i, which started at the step before's end or 0): the times (the
+/// intervals' ends, up to t_end) and the means.
+pub fn sampled(t_ends: &[f64], values: &[f64], rate: f64, t_end: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = (t_end * rate).floor() as usize;
+    let mut out = Vec::with_capacity(n);
+    let (mut i, mut t0) = (0, 0.0f64);
+    for k in 0..n {
+        let (a, b) = (k as f64 / rate, (k + 1) as f64 / rate);
+        let mut acc = 0.0;
+        while i < t_ends.len() {
+            let lo = t0.max(a);
+            let hi = t_ends[i].min(b);
+            if hi > lo {
+                acc += values[i] * (hi - lo);
+            }
+            if t_ends[i] > b {
+                break;
+            }
+            t0 = t_ends[i];
+            i += 1;
+        }
+        out.push(acc * rate);
     }
-    let n4 = ((a.cells as f64 * l4 / (l4 + l1)).round() as usize).clamp(10, a.cells - 10);
-    let col = Column::sections(&[
-        (g4.at_rest(p4, t4), l4, n4),
-        (g1.at_rest(p1, t1), l1, a.cells - n4),
-    ]);
-    let positions: Vec<f64> = gauges.iter().map(|(_, d)| l4 + l1 - d).collect();
-    let r = run_with_gauges(col, t_end, 0.9, &positions).map_err(|e| bad(e.to_string()))?;
-    // at the target end: peak, positive phase (above p1 from the first rise) and its impulse
+    ((1..=n).map(|k| k as f64 / rate).collect(), out)
+}
+
+/// The positive phase of a pressure history against ambient p1 (the peak is that of the
+/// sampled record: the Lagrangian reflection's start-up spike, a cell wide and a microsecond
+/// long, is averaged as a DAQ would): the peak, when it starts (the first rise above 1% of
+/// `scale`), how long it lasts (None when it never starts; `complete` false when still
+/// positive at the end) and its impulse (rectangle rule over the samples, each standing for
+/// the interval that ended at it).
+pub struct PositivePhase {
+    pub peak: f64,
+    pub duration: Option<f64>,
+    pub complete: bool,
+    pub impulse: f64,
+}
+
+pub fn positive_phase(t_s: &[f64], pa: &[f64], p1: f64, scale: f64, t_end: f64) -> PositivePhase {
     let mut t_prev = 0.0;
     let (mut peak, mut start, mut stop, mut impulse) = (p1, None, None, 0.0);
-    for (&t, &p) in r.t_s.iter().zip(&r.end_pa) {
+    for (&t, &p) in t_s.iter().zip(pa) {
         let over = p - p1;
-        if start.is_none() && over > 0.01 * (id.p5_pa - p1) {
-            start = Some(t);
+        if start.is_none() && over > 0.01 * scale {
+            start = Some(t_prev);
         }
         if start.is_some() && stop.is_none() {
             if over <= 0.0 {
@@ -135,43 +238,99 @@ pub fn run(a: TubeArgs) -> anyhow::Result<()> {
         peak = peak.max(p);
         t_prev = t;
     }
-    let duration = start.map(|s| stop.unwrap_or(t_end) - s);
+    PositivePhase {
+        peak,
+        duration: start.map(|s| stop.unwrap_or(t_end) - s),
+        complete: stop.is_some(),
+        impulse,
+    }
+}
+
+pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
+    let b = a.tube.build()?;
+    let id = b.ideal;
+    let gauges: Vec<(String, f64)> = if a.gauge.is_empty() {
+        vec![("P1".into(), 0.0), ("P2".into(), 0.045)]
+    } else {
+        a.gauge
+            .iter()
+            .map(|g| {
+                let (name, d) = g
+                    .split_once(':')
+                    .ok_or_else(|| bad(format!("--gauge {g:?}: expected NAME:DIST")))?;
+                let d = parse_quantity(d, LENGTH)?;
+                if !(0.0..=b.l1).contains(&d) {
+                    return Err(bad(format!(
+                        "--gauge {g:?}: must lie in the driven section (0 to {} m from the end)",
+                        b.l1
+                    )));
+                }
+                Ok((name.to_string(), d))
+            })
+            .collect::<anyhow::Result<_>>()?
+    };
+    let t_end = match &a.t_end {
+        Some(t) => parse_quantity(t, TIME)?,
+        None => 1.5 * b.arrival_s(),
+    };
+    if !(t_end > 0.0 && t_end.is_finite()) {
+        return Err(bad("--t-end must be positive".to_string()));
+    }
+    let positions: Vec<f64> = gauges.iter().map(|(_, d)| b.end_m() - d).collect();
+    let rate = parse_quantity(&a.rate, FREQUENCY)?;
+    if !(rate > 0.0 && rate.is_finite() && t_end * rate >= 10.0 && t_end * rate <= 1e8) {
+        return Err(bad(format!(
+            "--rate {}: the window must hold 10 to 1e8 samples",
+            a.rate
+        )));
+    }
+    let r = run(&b.tube, t_end, &positions).map_err(|e| bad(e.to_string()))?;
+    let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
+    let ph = positive_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
     let mut gj = serde_json::Map::new();
     for (k, (name, _)) in gauges.iter().enumerate() {
-        gj.insert(name.clone(), json!({"t_s": r.t_s, "pa": r.gauge_pa[k]}));
+        let (_, pa) = sampled(&r.t_s, &r.gauge_pa[k], rate, t_end);
+        gj.insert(name.clone(), json!({"t_s": ts, "pa": pa}));
     }
     let out = json!({
-        "ideal": {"shock_mach": id.shock_mach, "p2_pa": id.p2_pa, "u2_m_s": id.u2_m_s, "t2_k": id.t2_k, "p5_pa": id.p5_pa},
+        "ideal": {"shock_mach": id.shock_mach, "p2_pa": id.p2_pa, "u2_m_s": id.u2_m_s, "t2_k": id.t2_k, "p5_pa": id.p5_pa,
+                  "shock_arrival_s": b.arrival_s(), "rarefaction_arrival_s": b.rarefaction_arrival_s},
         "gauges": gj,
-        "peak_reflected_pa": peak,
-        "positive_duration_s": duration,
-        "positive_phase_complete": stop.is_some(),
-        "impulse_pa_s": impulse,
-        "stats": {"cells": a.cells, "steps": r.steps, "t_end_s": t_end},
+        "peak_reflected_pa": ph.peak,
+        "positive_duration_s": ph.duration,
+        "positive_phase_complete": ph.complete,
+        "impulse_pa_s": ph.impulse,
+        "stats": {"cells": b.tube.column.cells.len(), "steps": r.steps, "t_end_s": t_end,
+                  "scheme": b.tube.scheme, "positivity_fixes": r.positivity_fixes},
     });
     if a.json {
         return print_json(&out);
     }
     println!(
-        "ideal: Ms {:.4}, p2 {:.4} MPa, u2 {:.1} m/s, T2 {:.1} K, p5 {:.4} MPa",
+        "ideal (constant section): Ms {:.4}, p2 {:.4} MPa, u2 {:.1} m/s, T2 {:.1} K, p5 {:.4} MPa, shock at the end {:.3} ms, reflected rarefaction {}",
         id.shock_mach,
         id.p2_pa / 1e6,
         id.u2_m_s,
         id.t2_k,
-        id.p5_pa / 1e6
+        id.p5_pa / 1e6,
+        b.arrival_s() * 1e3,
+        match b.rarefaction_arrival_s {
+            Some(t) => format!("at {:.3} ms", t * 1e3),
+            None => "beyond ideal theory (the reflected shock meets the contact first)".into(),
+        }
     );
     println!(
         "numerical ({} cells, {} steps, to {:.3} ms): peak reflected {:.4} MPa, positive phase {}, impulse {:.2} Pa s",
-        a.cells,
+        b.tube.column.cells.len(),
         r.steps,
         t_end * 1e3,
-        peak / 1e6,
-        match (duration, stop) {
-            (Some(d), Some(_)) => format!("{:.3} ms", d * 1e3),
-            (Some(d), None) => format!("> {:.3} ms (still positive at the window's end)", d * 1e3),
+        ph.peak / 1e6,
+        match (ph.duration, ph.complete) {
+            (Some(d), true) => format!("{:.3} ms", d * 1e3),
+            (Some(d), false) => format!("> {:.3} ms (still positive at the window's end)", d * 1e3),
             _ => "none in the window".to_string(),
         },
-        impulse
+        ph.impulse
     );
     Ok(())
 }

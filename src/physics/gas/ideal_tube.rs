@@ -105,6 +105,70 @@ pub fn ideal(driver: Gas, p4: f64, t4: f64, driven: Gas, p1: f64, t1: f64) -> Op
     })
 }
 
+/// When the rarefaction reflected from the driver's back wall reaches the target end (s
+/// after the diaphragm opens), the end of the reflected plateau p5 there, by following its
+/// head: from the back wall (reached at L4 / a4) through the incident fan (the C+
+/// characteristic of a centred simple wave, closed form), across region 3 at u3 + a3, the
+/// contact, region 2 at u2 + a2, through the reflected shock, and region 5 (at rest) at a5.
+/// Ideal theory in the same sense as [`ideal`]: waves cross the contact and each other
+/// without reflections. Returns the incident shock's arrival at the end when the head
+/// overtakes the incident shock first (the blast is already decaying when it arrives), and
+/// `None` when the reflected shock reaches the contact before the head does (the head then
+/// runs through the shock-processed driver gas, outside this theory).
+#[allow(clippy::too_many_arguments)]
+pub fn rarefaction_arrival(
+    driver: Gas,
+    p4: f64,
+    t4: f64,
+    l4: f64,
+    driven: Gas,
+    p1: f64,
+    t1: f64,
+    l1: f64,
+) -> Option<f64> {
+    let id = ideal(driver, p4, t4, driven, p1, t1)?;
+    let (g4, g1) = (driver.gamma, driven.gamma);
+    let a4 = (g4 * driver.r * t4).sqrt();
+    let a1 = (g1 * driven.r * t1).sqrt();
+    let u2 = id.u2_m_s;
+    let a3 = a4 * (id.p2_pa / p4).powf((g4 - 1.0) / (2.0 * g4));
+    let a2 = (g1 * driven.r * id.t2_k).sqrt();
+    let w = id.shock_mach * a1;
+    let t_arrive = l1 / w;
+    // head at the back wall, then through the fan: xi = (x - l4) / t obeys
+    // 4 a4 - 2 (g4 - 1) xi = K t^(-2 (g4 - 1) / (g4 + 1))
+    let t_wall = l4 / a4;
+    let e = 2.0 * (g4 - 1.0) / (g4 + 1.0);
+    let k = 2.0 * a4 * (g4 + 1.0) * t_wall.powf(e);
+    let xi_tail = u2 - a3;
+    let t_fan = (k / (4.0 * a4 - 2.0 * (g4 - 1.0) * xi_tail)).powf(1.0 / e);
+    let x_fan = l4 + xi_tail * t_fan;
+    // region 3 to the contact (x = l4 + u2 t)
+    let t_c = (l4 - x_fan + (u2 + a3) * t_fan) / a3;
+    let x_c = l4 + u2 * t_c;
+    // region 2: does the head catch the incident shock before it reaches the end?
+    let t_catch = (x_c - l4 - (u2 + a2) * t_c) / (w - u2 - a2);
+    if u2 + a2 > w && t_catch <= t_arrive {
+        return Some(t_arrive);
+    }
+    // the reflected shock: speed -rho2 u2 / (rho5 - rho2) from the end at t_arrive
+    let kk = (g1 + 1.0) / (g1 - 1.0);
+    let y5 = id.p5_pa / id.p2_pa;
+    let rho_ratio = (1.0 + kk * y5) / (kk + y5);
+    let s_r = -u2 / (rho_ratio - 1.0);
+    let x_end = l4 + l1;
+    // when the reflected shock meets the contact
+    let t_rc = (x_end - l4 - s_r * t_arrive) / (u2 - s_r);
+    // the head meets the reflected shock at t_m
+    let t_m = (x_end - s_r * t_arrive - x_c + (u2 + a2) * t_c) / (u2 + a2 - s_r);
+    if t_c >= t_rc || t_m < t_c {
+        return None;
+    }
+    let x_m = x_c + (u2 + a2) * (t_m - t_c);
+    let a5 = a2 * (y5 / rho_ratio).sqrt();
+    Some(t_m + (x_end - x_m) / a5)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

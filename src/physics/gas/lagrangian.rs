@@ -1,13 +1,106 @@
-//! The closed shock tube on a Lagrangian grid (the ALE grid of seed Eqs 3.18-3.21 with every
-//! face moving with the gas): each cell keeps its mass and its gas, so a helium driver and an
-//! air driven section stay apart with a sharp contact. Godunov's flux through a face moving
-//! at the Riemann solution's u* is (0, p*, p* u*), from the exact solver with each side's own
-//! gamma; the end walls are mirror ghosts (Eq 3.26) at rest. Positions, widths and velocities
-//! are in metres and m/s.
+//! The closed shock tube on a Lagrangian grid: the ALE grid of seed Eqs 3.18-3.21 with every
+//! face moving with the gas (V_c = v in Eq 3.20, so no mass crosses a face). Each cell keeps
+//! its mass and its gas, so a helium driver and an air driven section stay apart with a
+//! sharp contact. Through a face moving at u* the flux is (0, p, p u) (Eq 3.19 with V = 0).
+//!
+//! Fluxes, per step:
+//! - the exact Riemann solution at every face (Toro; each side its own gamma), Newton
+//!   warm-started from the face's star pressure of the step before;
+//! - Godunov: the star state; TVD WAF (Eqs 3.22-3.24): in mass coordinates the Riemann fan
+//!   has two acoustic waves (the contact does not move), each taken as one wave whose mass
+//!   speed is its chord C_K = (p* - p_K) / (u_K - u*) (the exact mass flux for a shock),
+//!   Courant number dt C_K / m_K, and the SUPERBEE limiter on the pressure jumps (Eq 3.24;
+//!   the same phi as the foam solver's, [`crate::physics::fv::limiter`]). A cell whose
+//!   second-order update loses positive density or pressure is redone with the Godunov flux
+//!   on its two faces (locally first order).
+//! - the ends: the target end is a wall (mirror ghost, Eq 3.26) or a moving boundary whose
+//!   star state (p, u) the caller supplies (the air-foam interface, Eq 3.35); the driver's
+//!   back end is a wall. Boundary faces carry their star state.
+//!
+//! Quasi-1-D: the cross-section A(x) may vary (the driver-to-driven nozzle). Cell volumes
+//! are exact integrals of A between the faces, the momentum gets the wall force p_i (A_r -
+//! A_l), which keeps gas at rest at rest in the nozzle; the energy has no source (the walls
+//! do not move). Masses, momenta and energies are per unit area of the driven section;
+//! positions and widths in metres.
 
-use super::riemann::{star, GasError, Prim};
+use super::riemann::{star_pu, star_pu_adaptive_c, GasError, Prim};
+use crate::physics::fv::limiter::Limiter;
 
-/// The gas column between the two closed ends.
+/// The numerical flux of the tube.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TubeScheme {
+    /// TVD WAF with SUPERBEE: second order.
+    Waf,
+    /// The Godunov flux of the exact solution: first order.
+    Godunov,
+}
+
+/// The cross-section along the tube, relative to the driven section's.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Area {
+    Uniform,
+    /// A nozzle from diameter `ratio` (relative to the driven diameter) down to 1 between
+    /// `start_m` and `start_m + length_m`, the diameter following half a cosine (a smooth
+    /// contraction: the seed's "decreased smoothly", Sec 5.2.1); the tube is `ratio` wide
+    /// before it and 1 after.
+    Nozzle {
+        start_m: f64,
+        length_m: f64,
+        ratio: f64,
+    },
+}
+
+impl Area {
+    /// A(x) / A_driven.
+    pub fn at(&self, x: f64) -> f64 {
+        match *self {
+            Area::Uniform => 1.0,
+            Area::Nozzle {
+                start_m,
+                length_m,
+                ratio,
+            } => {
+                let s = ((x - start_m) / length_m).clamp(0.0, 1.0);
+                let d =
+                    0.5 * (ratio + 1.0) + 0.5 * (ratio - 1.0) * (std::f64::consts::PI * s).cos();
+                d * d
+            }
+        }
+    }
+
+    /// The volume per driven area from x = 0 to x: the integral of A(x) / A_driven, exact.
+    pub fn volume(&self, x: f64) -> f64 {
+        match *self {
+            Area::Uniform => x,
+            Area::Nozzle {
+                start_m,
+                length_m,
+                ratio,
+            } => {
+                let (al, be) = (0.5 * (ratio + 1.0), 0.5 * (ratio - 1.0));
+                let pi = std::f64::consts::PI;
+                // integral over the nozzle of (al + be cos(pi s / L))^2 ds from 0 to s
+                let inside = |s: f64| {
+                    let th = pi * s / length_m;
+                    (al * al + 0.5 * be * be) * s
+                        + 2.0 * al * be * length_m / pi * th.sin()
+                        + 0.25 * be * be * length_m / pi * (2.0 * th).sin()
+                };
+                let before = ratio * ratio * x.min(start_m);
+                if x <= start_m {
+                    before
+                } else if x <= start_m + length_m {
+                    before + inside(x - start_m)
+                } else {
+                    before + inside(length_m) + (x - start_m - length_m)
+                }
+            }
+        }
+    }
+}
+
+/// The gas column, left (driver back wall) to right (target end).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
     /// Cell states (gamma per cell).
@@ -31,10 +124,344 @@ impl Column {
     }
 }
 
-/// The run: the pressure at the last cell (the target end) over time, and the end state.
+/// A tube to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tube {
+    pub column: Column,
+    pub area: Area,
+    pub scheme: TubeScheme,
+    pub cfl: f64,
+}
+
+/// The target end's face for a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RightFace {
+    /// A wall at rest.
+    Wall,
+    /// A moving boundary with this star pressure and velocity over the step.
+    Moving { p: f64, u: f64 },
+}
+
+/// The gas column in time: the state and the per-face work arrays (no allocation per step).
+#[derive(Debug, Clone)]
+pub struct Lagrangian {
+    /// Cell states.
+    pub cells: Vec<Prim>,
+    /// Face positions (n + 1).
+    pub faces: Vec<f64>,
+    mass: Vec<f64>,
+    mom: Vec<f64>,
+    energy: Vec<f64>,
+    area: Area,
+    scheme: TubeScheme,
+    cfl: f64,
+    // per face: star state, chord mass speeds of the two waves, pressure jumps, fluxes
+    ps: Vec<f64>,
+    us: Vec<f64>,
+    cl: Vec<f64>,
+    cr: Vec<f64>,
+    dq1: Vec<f64>,
+    dq2: Vec<f64>,
+    fp: Vec<f64>,
+    fu: Vec<f64>,
+    fpu: Vec<f64>,
+    first_order: Vec<bool>,
+    /// Sound speed of each cell at the step's start.
+    c: Vec<f64>,
+    // the candidate update
+    new_faces: Vec<f64>,
+    new_cells: Vec<Prim>,
+    new_mom: Vec<f64>,
+    new_energy: Vec<f64>,
+    /// Time and steps taken.
+    pub t: f64,
+    pub steps: u64,
+    /// Steps in which some cell was redone first order to stay positive.
+    pub positivity_fixes: u64,
+}
+
+impl Lagrangian {
+    pub fn new(tube: &Tube) -> Lagrangian {
+        let col = &tube.column;
+        let n = col.cells.len();
+        let mut faces = vec![0.0; n + 1];
+        for i in 0..n {
+            faces[i + 1] = faces[i] + col.widths[i];
+        }
+        let vol: Vec<f64> = (0..n)
+            .map(|i| tube.area.volume(faces[i + 1]) - tube.area.volume(faces[i]))
+            .collect();
+        let mass: Vec<f64> = (0..n).map(|i| col.cells[i].rho * vol[i]).collect();
+        let mom = (0..n).map(|i| mass[i] * col.cells[i].u).collect();
+        let energy = (0..n)
+            .map(|i| {
+                let w = &col.cells[i];
+                vol[i] * (w.p / (w.gamma - 1.0) + 0.5 * w.rho * w.u * w.u)
+            })
+            .collect();
+        let z = |x: f64| vec![x; n + 1];
+        Lagrangian {
+            cells: col.cells.clone(),
+            c: vec![0.0; n],
+            new_cells: col.cells.clone(),
+            new_mom: vec![0.0; n],
+            new_energy: vec![0.0; n],
+            new_faces: faces.clone(),
+            faces,
+            mass,
+            mom,
+            energy,
+            area: tube.area,
+            scheme: tube.scheme,
+            cfl: tube.cfl,
+            ps: z(0.0),
+            us: z(0.0),
+            cl: z(0.0),
+            cr: z(0.0),
+            dq1: z(0.0),
+            dq2: z(0.0),
+            fp: z(0.0),
+            fu: z(0.0),
+            fpu: z(0.0),
+            first_order: vec![false; n + 1],
+            t: 0.0,
+            steps: 0,
+            positivity_fixes: 0,
+        }
+    }
+
+    /// The cell at the target end (the gas state of the air-foam interface problem).
+    pub fn last(&self) -> Prim {
+        self.cells[self.cells.len() - 1]
+    }
+
+    /// The target end's position.
+    pub fn end_position(&self) -> f64 {
+        self.faces[self.cells.len()]
+    }
+
+    /// The pressure of the cell over position x (clamped to the tube).
+    pub fn pressure_at(&self, x: f64) -> f64 {
+        let n = self.cells.len();
+        let k = self.faces.partition_point(|&f| f <= x).clamp(1, n) - 1;
+        self.cells[k].p
+    }
+
+    /// Total mass and energy per unit driven area.
+    pub fn totals(&self) -> (f64, f64) {
+        (self.mass.iter().sum(), self.energy.iter().sum())
+    }
+
+    /// Solve the interior faces' and the back wall's Riemann problems and return the
+    /// largest stable step: CFL times the smallest cell width over the fastest wave
+    /// entering it (its sound speed, or a shock's speed relative to the gas).
+    pub fn prepare(&mut self) -> Result<f64, GasError> {
+        let n = self.cells.len();
+        for i in 0..n {
+            self.c[i] = self.cells[i].c();
+        }
+        for j in 0..n {
+            let (l, r, cl, cr) = if j == 0 {
+                let c = self.cells[0];
+                (Prim { u: -c.u, ..c }, c, self.c[0], self.c[0])
+            } else {
+                (self.cells[j - 1], self.cells[j], self.c[j - 1], self.c[j])
+            };
+            let guess = (self.ps[j] > 0.0).then_some(self.ps[j]);
+            let (p, u) = star_pu_adaptive_c(&l, &r, cl, cr, guess)?;
+            self.ps[j] = p;
+            self.us[j] = if j == 0 { 0.0 } else { u };
+            self.cl[j] = chord(&l, cl, p, l.u - u);
+            self.cr[j] = chord(&r, cr, p, u - r.u);
+            self.dq1[j] = p - l.p;
+            self.dq2[j] = r.p - p;
+        }
+        let mut dt = f64::INFINITY;
+        for i in 0..n {
+            let w = &self.cells[i];
+            let width = self.faces[i + 1] - self.faces[i];
+            // mass speeds into cell i: the right wave of face i, the left wave of face i + 1
+            let c_mass = (w.rho * self.c[i]).max(self.cr[i]).max(if i + 1 < n {
+                self.cl[i + 1]
+            } else {
+                0.0
+            });
+            dt = dt.min(self.cfl * width * w.rho / c_mass);
+        }
+        Ok(dt)
+    }
+
+    /// Advance by dt (at most what [`Lagrangian::prepare`] returned) with the target end's
+    /// face as given.
+    pub fn advance(&mut self, dt: f64, right: RightFace) -> Result<(), GasError> {
+        let n = self.cells.len();
+        let (pn, un) = match right {
+            RightFace::Wall => {
+                let c = self.cells[n - 1];
+                let guess = (self.ps[n] > 0.0).then_some(self.ps[n]);
+                let (p, _) = star_pu(&c, &Prim { u: -c.u, ..c }, guess)?;
+                (p, 0.0)
+            }
+            RightFace::Moving { p, u } => (p, u),
+        };
+        self.ps[n] = pn;
+        self.us[n] = un;
+        self.first_order.iter_mut().for_each(|f| *f = false);
+        for attempt in 0..2 {
+            self.fluxes(dt);
+            match self.update(dt) {
+                Ok(()) => break,
+                Err(bad) if attempt == 0 && self.scheme == TubeScheme::Waf => {
+                    self.positivity_fixes += 1;
+                    for i in bad {
+                        self.first_order[i] = true;
+                        self.first_order[i + 1] = true;
+                    }
+                }
+                Err(bad) => {
+                    return Err(GasError::State(self.new_cells[bad[0]]));
+                }
+            }
+        }
+        self.t += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn fluxes(&mut self, dt: f64) {
+        let n = self.cells.len();
+        for j in [0, n] {
+            self.fp[j] = self.ps[j];
+            self.fu[j] = self.us[j];
+            self.fpu[j] = self.ps[j] * self.us[j];
+        }
+        for j in 1..n {
+            let (l, r) = (&self.cells[j - 1], &self.cells[j]);
+            let (p, u) = (self.ps[j], self.us[j]);
+            if self.scheme == TubeScheme::Godunov || self.first_order[j] {
+                self.fp[j] = p;
+                self.fu[j] = u;
+                self.fpu[j] = p * u;
+                continue;
+            }
+            let lim = Limiter::Superbee;
+            let nu1 = (dt * self.cl[j] / self.mass[j - 1]).min(1.0);
+            let nu2 = (dt * self.cr[j] / self.mass[j]).min(1.0);
+            let r1 = ratio(self.dq1[(j + 1).min(n)], self.dq1[j]);
+            let r2 = ratio(self.dq2[j - 1], self.dq2[j]);
+            let p1 = lim.phi(r1, nu1);
+            let p2 = lim.phi(r2, nu2);
+            let waf =
+                |ql: f64, qs: f64, qr: f64| 0.5 * ((ql + qr) + p1 * (qs - ql) - p2 * (qr - qs));
+            self.fp[j] = waf(l.p, p, r.p);
+            self.fu[j] = waf(l.u, u, r.u);
+            self.fpu[j] = waf(l.p * l.u, p * u, r.p * r.u);
+        }
+    }
+
+    /// The state cell i would take with the current fluxes: (state, momentum, energy).
+    #[inline]
+    fn candidate(&self, i: usize, dt: f64, vol: f64) -> (Prim, f64, f64) {
+        let (al, ar) = self.face_areas(i, dt);
+        let w = &self.cells[i];
+        let m = self.mass[i];
+        let mom = self.mom[i] - dt * ((ar * self.fp[i + 1] - al * self.fp[i]) - w.p * (ar - al));
+        let e = self.energy[i] - dt * (ar * self.fpu[i + 1] - al * self.fpu[i]);
+        let rho = m / vol;
+        let u = mom / m;
+        let p = (w.gamma - 1.0) * (e / vol - 0.5 * rho * u * u);
+        (
+            Prim {
+                rho,
+                u,
+                p,
+                gamma: w.gamma,
+            },
+            mom,
+            e,
+        )
+    }
+
+    /// The volume between the candidate faces of cell i.
+    #[inline]
+    fn new_volume(&self, i: usize) -> f64 {
+        let (xl, xr) = (self.new_faces[i], self.new_faces[i + 1]);
+        match self.area {
+            Area::Uniform => xr - xl,
+            a => a.volume(xr) - a.volume(xl),
+        }
+    }
+
+    /// The areas of cell i's faces at mid-step.
+    #[inline]
+    fn face_areas(&self, i: usize, dt: f64) -> (f64, f64) {
+        match self.area {
+            Area::Uniform => (1.0, 1.0),
+            a => (
+                a.at(self.faces[i] + 0.5 * dt * self.fu[i]),
+                a.at(self.faces[i + 1] + 0.5 * dt * self.fu[i + 1]),
+            ),
+        }
+    }
+
+    /// Update every cell; on failure nothing is changed and the cells that left the
+    /// admissible states are returned.
+    fn update(&mut self, dt: f64) -> Result<(), Vec<usize>> {
+        let n = self.cells.len();
+        for j in 0..=n {
+            self.new_faces[j] = self.faces[j] + dt * self.fu[j];
+        }
+        let mut bad = Vec::new();
+        for i in 0..n {
+            let vol = self.new_volume(i);
+            let (c, mom, e) = self.candidate(i, dt, vol);
+            if !(vol > 0.0 && c.rho > 0.0 && c.p > 0.0 && c.p.is_finite() && c.u.is_finite()) {
+                bad.push(i);
+            }
+            self.new_cells[i] = c;
+            self.new_mom[i] = mom;
+            self.new_energy[i] = e;
+        }
+        if !bad.is_empty() {
+            return Err(bad);
+        }
+        std::mem::swap(&mut self.cells, &mut self.new_cells);
+        std::mem::swap(&mut self.mom, &mut self.new_mom);
+        std::mem::swap(&mut self.energy, &mut self.new_energy);
+        std::mem::swap(&mut self.faces, &mut self.new_faces);
+        Ok(())
+    }
+}
+
+/// The mass speed of the wave that takes state k to pressure p with velocity change du
+/// (|du| = |f_K(p)|): the chord |p - p_K| / |du|, the exact mass flux of a shock; the
+/// acoustic impedance rho c for a vanishing wave.
+#[inline]
+fn chord(k: &Prim, c: f64, p: f64, du: f64) -> f64 {
+    let z = k.rho * c;
+    let dp = p - k.p;
+    if dp.abs() <= 1e-9 * k.p || du == 0.0 {
+        z
+    } else {
+        (dp / du).abs().max(1e-3 * z)
+    }
+}
+
+#[inline]
+fn ratio(up: f64, local: f64) -> f64 {
+    if local == 0.0 {
+        0.0
+    } else {
+        up / local
+    }
+}
+
+/// The run: the pressure at the target end over time, and the end state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TubeRun {
+    /// Time at the end of each step.
     pub t_s: Vec<f64>,
+    /// Pressure of the cell at the target end after each step.
     pub end_pa: Vec<f64>,
     pub column: Column,
     /// Face positions at the end (n + 1).
@@ -42,111 +469,41 @@ pub struct TubeRun {
     pub steps: u64,
     /// Pressure at each gauge position (fixed in space) after each step.
     pub gauge_pa: Vec<Vec<f64>>,
+    pub positivity_fixes: u64,
 }
 
-/// March the column to t_end.
-pub fn run(col: Column, t_end: f64, cfl: f64) -> Result<TubeRun, GasError> {
-    run_with_gauges(col, t_end, cfl, &[])
-}
-
-/// March the column to t_end, recording the pressure of the cell over each gauge position
-/// (metres from the left end of the tube, fixed in space).
-pub fn run_with_gauges(
-    mut col: Column,
-    t_end: f64,
-    cfl: f64,
-    gauges: &[f64],
-) -> Result<TubeRun, GasError> {
-    let n = col.cells.len();
-    let mut faces = vec![0.0; n + 1];
-    for i in 0..n {
-        faces[i + 1] = faces[i] + col.widths[i];
-    }
-    let mass: Vec<f64> = (0..n).map(|i| col.cells[i].rho * col.widths[i]).collect();
-    let mut mom: Vec<f64> = (0..n).map(|i| mass[i] * col.cells[i].u).collect();
-    let mut energy: Vec<f64> = (0..n)
-        .map(|i| {
-            let w = &col.cells[i];
-            col.widths[i] * (w.p / (w.gamma - 1.0) + 0.5 * w.rho * w.u * w.u)
-        })
-        .collect();
-    let (mut ps, mut us) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-    let (mut t, mut steps) = (0.0, 0u64);
+/// March the closed tube to t_end, recording the pressure of the cell over each gauge
+/// position (metres from the back end of the driver, fixed in space).
+pub fn run(tube: &Tube, t_end: f64, gauges: &[f64]) -> Result<TubeRun, GasError> {
+    let mut g = Lagrangian::new(tube);
     let mut t_s = Vec::new();
     let mut end_pa = Vec::new();
     let mut gauge_pa = vec![Vec::new(); gauges.len()];
-    while t < t_end {
-        let mut dt = t_end - t;
-        for i in 0..n {
-            dt = dt.min(cfl * col.widths[i] / col.cells[i].c());
+    while g.t < t_end {
+        let dt = g.prepare()?.min(t_end - g.t);
+        g.advance(dt, RightFace::Wall)?;
+        if t_end - g.t <= 1e-12 * t_end {
+            g.t = t_end;
         }
-        for j in 0..=n {
-            let (l, r) = match j {
-                0 => (
-                    Prim {
-                        u: -col.cells[0].u,
-                        ..col.cells[0]
-                    },
-                    col.cells[0],
-                ),
-                j if j == n => (
-                    col.cells[n - 1],
-                    Prim {
-                        u: -col.cells[n - 1].u,
-                        ..col.cells[n - 1]
-                    },
-                ),
-                j => (col.cells[j - 1], col.cells[j]),
-            };
-            let st = star(&l, &r)?;
-            ps[j] = st.p;
-            us[j] = if j == 0 || j == n { 0.0 } else { st.u };
-        }
-        for i in 0..n {
-            mom[i] -= dt * (ps[i + 1] - ps[i]);
-            energy[i] -= dt * (ps[i + 1] * us[i + 1] - ps[i] * us[i]);
-        }
-        for j in 0..=n {
-            faces[j] += dt * us[j];
-        }
-        for i in 0..n {
-            let width = faces[i + 1] - faces[i];
-            let rho = mass[i] / width;
-            let u = mom[i] / mass[i];
-            let g = col.cells[i].gamma;
-            let p = (g - 1.0) * (energy[i] / width - 0.5 * rho * u * u);
-            if !(rho > 0.0 && p > 0.0 && width > 0.0) {
-                return Err(GasError::State(Prim {
-                    rho,
-                    u,
-                    p,
-                    gamma: g,
-                }));
-            }
-            col.widths[i] = width;
-            col.cells[i] = Prim {
-                rho,
-                u,
-                p,
-                gamma: g,
-            };
-        }
-        t = if t_end - t <= dt { t_end } else { t + dt };
-        steps += 1;
-        t_s.push(t);
-        end_pa.push(col.cells[n - 1].p);
-        for (g, &x) in gauges.iter().enumerate() {
-            let k = faces.partition_point(|&f| f <= x).clamp(1, n) - 1;
-            gauge_pa[g].push(col.cells[k].p);
+        t_s.push(g.t);
+        end_pa.push(g.last().p);
+        for (k, &x) in gauges.iter().enumerate() {
+            gauge_pa[k].push(g.pressure_at(x));
         }
     }
+    let n = g.cells.len();
+    let widths = (0..n).map(|i| g.faces[i + 1] - g.faces[i]).collect();
     Ok(TubeRun {
         t_s,
         end_pa,
-        column: col,
-        faces_m: faces,
-        steps,
+        faces_m: g.faces.clone(),
+        column: Column {
+            cells: g.cells,
+            widths,
+        },
+        steps: g.steps,
         gauge_pa,
+        positivity_fixes: g.positivity_fixes,
     })
 }
 
@@ -155,63 +512,184 @@ mod tests {
     use super::*;
     use crate::physics::gas::ideal_tube::{gas, ideal};
 
+    fn mass(c: &Column) -> f64 {
+        c.cells.iter().zip(&c.widths).map(|(s, w)| s.rho * w).sum()
+    }
+
     /// Helium at 10 bar driving air at 1 bar (2 m of driver, 1.5 m driven): the numerical
     /// tube's shocked air and the reflected pressure at the closed end against ideal
-    /// shock-tube theory.
+    /// shock-tube theory, for both fluxes.
     #[test]
     fn helium_driving_air_against_ideal_theory() {
         let (he, air) = (gas("helium").unwrap(), gas("air").unwrap());
         let t = 293.15;
         let (p4, p1) = (10e5, 1e5);
         let id = ideal(he, p4, t, air, p1, t).unwrap();
-        let col = Column::sections(&[
-            (he.at_rest(p4, t), 2.0, 400),
-            (air.at_rest(p1, t), 1.5, 600),
-        ]);
-        let mass =
-            |c: &Column| -> f64 { c.cells.iter().zip(&c.widths).map(|(s, w)| s.rho * w).sum() };
-        let mass0 = mass(&col);
-        let a1 = (air.gamma * air.r * t).sqrt();
-        let arrival = 1.5 / (id.shock_mach * a1);
-        // before the shock arrives: the shocked air between the contact and the shock
-        let before = run(col.clone(), 0.9 * arrival, 0.9).unwrap();
-        assert!((mass(&before.column) / mass0 - 1.0).abs() < 1e-14);
-        let contact = before.faces_m[400];
-        let shock = 2.0 + 0.9 * arrival * id.shock_mach * a1;
-        let mid = before
-            .faces_m
-            .iter()
-            .position(|&x| x > 0.5 * (contact + shock))
-            .unwrap();
-        let c = before.column.cells[mid];
+        for scheme in [TubeScheme::Godunov, TubeScheme::Waf] {
+            let tube = Tube {
+                column: Column::sections(&[
+                    (he.at_rest(p4, t), 2.0, 400),
+                    (air.at_rest(p1, t), 1.5, 600),
+                ]),
+                area: Area::Uniform,
+                scheme,
+                cfl: 0.9,
+            };
+            let mass0 = mass(&tube.column);
+            let a1 = (air.gamma * air.r * t).sqrt();
+            let arrival = 1.5 / (id.shock_mach * a1);
+            // before the shock arrives: the shocked air between the contact and the shock
+            let before = run(&tube, 0.9 * arrival, &[]).unwrap();
+            assert!((mass(&before.column) / mass0 - 1.0).abs() < 1e-13);
+            let contact = before.faces_m[400];
+            let shock = 2.0 + 0.9 * arrival * id.shock_mach * a1;
+            let mid = before
+                .faces_m
+                .iter()
+                .position(|&x| x > 0.5 * (contact + shock))
+                .unwrap();
+            let c = before.column.cells[mid];
+            let tol = 0.005;
+            assert!(
+                (c.p / id.p2_pa - 1.0).abs() < tol,
+                "{scheme:?} {} vs p2 {}",
+                c.p,
+                id.p2_pa
+            );
+            assert!(
+                (c.u / id.u2_m_s - 1.0).abs() < tol,
+                "{scheme:?} {} vs u2 {}",
+                c.u,
+                id.u2_m_s
+            );
+            let t2 = c.p / (c.rho * air.r);
+            assert!((t2 / id.t2_k - 1.0).abs() < 0.01, "{t2} vs T2 {}", id.t2_k);
+            // the contact moves with u2 and stays a face: helium on one side, air on the other
+            assert!(
+                (contact - 2.0 - id.u2_m_s * 0.9 * arrival).abs() < 0.01,
+                "{contact}"
+            );
+            assert_eq!(before.column.cells[399].gamma, he.gamma);
+            assert_eq!(before.column.cells[400].gamma, air.gamma);
+            // the shock's width (10-90% of the jump) in cells: WAF keeps it sharper
+            let ps: Vec<f64> = before.column.cells.iter().map(|c| c.p).collect();
+            let lo = ps
+                .iter()
+                .filter(|&&p| p < p1 + 0.1 * (id.p2_pa - p1))
+                .count();
+            let hi = ps
+                .iter()
+                .filter(|&&p| p < p1 + 0.9 * (id.p2_pa - p1))
+                .count();
+            let width = hi - lo;
+            match scheme {
+                TubeScheme::Waf => assert!(width <= 3, "WAF shock over {width} cells"),
+                TubeScheme::Godunov => assert!(width <= 8, "Godunov shock over {width} cells"),
+            }
+            // after the reflection at the closed end: p5
+            let after = run(&tube, 1.1 * arrival, &[]).unwrap();
+            let p_end = *after.end_pa.last().unwrap();
+            assert!(
+                (p_end / id.p5_pa - 1.0).abs() < 0.005,
+                "{p_end} vs p5 {}",
+                id.p5_pa
+            );
+        }
+    }
+
+    /// The nozzle's volume is the integral of its area (checked by Simpson's rule), and gas at
+    /// rest stays at rest in it (the wall force balances the pressure on the faces).
+    #[test]
+    fn nozzle_volume_and_rest_state() {
+        let a = Area::Nozzle {
+            start_m: 1.0,
+            length_m: 0.2,
+            ratio: 8.9 / 4.5,
+        };
+        assert!((a.at(0.5) - (8.9f64 / 4.5).powi(2)).abs() < 1e-12);
+        assert!((a.at(1.3) - 1.0).abs() < 1e-12);
+        let n = 20_000;
+        let (x0, x1) = (0.3, 1.7);
+        let h = (x1 - x0) / n as f64;
+        let mut simpson = a.at(x0) + a.at(x1);
+        for k in 1..n {
+            simpson += if k % 2 == 1 { 4.0 } else { 2.0 } * a.at(x0 + k as f64 * h);
+        }
+        simpson *= h / 3.0;
         assert!(
-            (c.p / id.p2_pa - 1.0).abs() < 0.005,
-            "{} vs p2 {}",
-            c.p,
-            id.p2_pa
+            (a.volume(x1) - a.volume(x0) - simpson).abs() < 1e-9,
+            "{simpson}"
         );
+        let air = gas("air").unwrap();
+        let tube = Tube {
+            column: Column::sections(&[(air.at_rest(1e5, 293.15), 2.0, 200)]),
+            area: a,
+            scheme: TubeScheme::Waf,
+            cfl: 0.9,
+        };
+        let r = run(&tube, 2e-3, &[]).unwrap();
+        for c in &r.column.cells {
+            assert!(c.u.abs() < 1e-6 && (c.p / 1e5 - 1.0).abs() < 1e-9, "{c:?}");
+        }
+    }
+
+    /// A steady subsonic flow through a contraction: the quasi-1-D tube reproduces the
+    /// isentropic area-Mach relation. A weak shock tube with a long nozzle: the flow behind
+    /// the shock accelerates through the contraction; mass flux rho u A is constant across
+    /// the nozzle where the flow has settled, and the Mach number rises as the area-Mach
+    /// relation says.
+    #[test]
+    fn flow_through_the_nozzle_keeps_mass_flux_and_the_area_mach_relation() {
+        let air = gas("air").unwrap();
+        let t = 293.15;
+        let ratio: f64 = 1.4;
+        // the contraction 1 m into the driven gas, which the weak shock leaves nearly
+        // homentropic; the driver long enough that its rarefaction has not come back
+        let area = Area::Nozzle {
+            start_m: 4.0,
+            length_m: 0.5,
+            ratio,
+        };
+        let tube = Tube {
+            column: Column::sections(&[
+                (air.at_rest(1.5e5, t), 3.0, 1500),
+                (air.at_rest(1e5, t), 4.5, 2250),
+            ]),
+            area,
+            scheme: TubeScheme::Waf,
+            cfl: 0.8,
+        };
+        let t_end = 6e-3;
+        let r = run(&tube, t_end, &[]).unwrap();
+        // states a little upstream of the nozzle (wide part) and a little downstream
+        let pick = |x: f64| {
+            let k = r.faces_m.partition_point(|&f| f <= x) - 1;
+            r.column.cells[k]
+        };
+        let (w1, w2) = (pick(3.9), pick(4.6));
+        let flux1 = w1.rho * w1.u * area.at(3.9);
+        let flux2 = w2.rho * w2.u * area.at(4.6);
+        assert!(w1.u > 10.0 && w2.u > w1.u, "{w1:?} {w2:?}");
         assert!(
-            (c.u / id.u2_m_s - 1.0).abs() < 0.005,
-            "{} vs u2 {}",
-            c.u,
-            id.u2_m_s
+            (flux1 / flux2 - 1.0).abs() < 0.02,
+            "mass flux {flux1} vs {flux2}"
         );
-        let t2 = c.p / (c.rho * air.r);
-        assert!((t2 / id.t2_k - 1.0).abs() < 0.01, "{t2} vs T2 {}", id.t2_k);
-        // the contact moves with u2 and stays a face: helium on one side, air on the other
+        // area-Mach relation, A/A* = (1/M) [(2/(g+1)) (1 + (g-1)/2 M^2)]^((g+1)/(2(g-1)))
+        let g = 1.4;
+        let am = |m: f64| {
+            (1.0 / m)
+                * ((2.0 / (g + 1.0)) * (1.0 + 0.5 * (g - 1.0) * m * m))
+                    .powf((g + 1.0) / (2.0 * (g - 1.0)))
+        };
+        let (m1, m2) = (w1.u / w1.c(), w2.u / w2.c());
+        let predicted = am(m1) / am(m2);
         assert!(
-            (contact - 2.0 - id.u2_m_s * 0.9 * arrival).abs() < 0.01,
-            "{contact}"
+            (predicted / (ratio * ratio) - 1.0).abs() < 0.03,
+            "A1/A2 from the Mach numbers {predicted} vs {}",
+            ratio * ratio
         );
-        assert_eq!(before.column.cells[399].gamma, he.gamma);
-        assert_eq!(before.column.cells[400].gamma, air.gamma);
-        // after the reflection at the closed end: p5
-        let after = run(col, 1.1 * arrival, 0.9).unwrap();
-        let p_end = *after.end_pa.last().unwrap();
-        assert!(
-            (p_end / id.p5_pa - 1.0).abs() < 0.005,
-            "{p_end} vs p5 {}",
-            id.p5_pa
-        );
+        // stagnation enthalpy is the same on both sides (steady, adiabatic)
+        let h0 = |w: &Prim| g / (g - 1.0) * w.p / w.rho + 0.5 * w.u * w.u;
+        assert!((h0(&w1) / h0(&w2) - 1.0).abs() < 0.005);
     }
 }

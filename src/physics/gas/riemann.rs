@@ -44,8 +44,10 @@ pub enum GasError {
     Vacuum { du: f64, critical: f64 },
 }
 
-/// Toro's pressure function f_K and its derivative (Eqs 4.6-4.7 of Toro).
-fn pressure_function(p: f64, s: &Prim) -> (f64, f64) {
+/// Toro's pressure function f_K and its derivative (Eqs 4.6-4.7 of Toro; seed Eq 3.27):
+/// the velocity change across the wave that brings state s to pressure p, a shock for
+/// p > p_K, a rarefaction otherwise.
+pub(crate) fn pressure_function(p: f64, s: &Prim) -> (f64, f64) {
     let g = s.gamma;
     if p > s.p {
         let a = 2.0 / ((g + 1.0) * s.rho);
@@ -55,11 +57,9 @@ fn pressure_function(p: f64, s: &Prim) -> (f64, f64) {
     } else {
         let c = s.c();
         let r = p / s.p;
-        let e = (g - 1.0) / (2.0 * g);
-        (
-            2.0 * c / (g - 1.0) * (r.powf(e) - 1.0),
-            1.0 / (s.rho * c) * r.powf(-(g + 1.0) / (2.0 * g)),
-        )
+        // r^(-(g + 1) / 2g) = r^e / r: one power per call
+        let re = r.powf((g - 1.0) / (2.0 * g));
+        (2.0 * c / (g - 1.0) * (re - 1.0), re / (r * s.rho * c))
     }
 }
 
@@ -73,9 +73,78 @@ fn valid(s: &Prim) -> bool {
 }
 
 /// The star state, by Newton on f(p) = f_L(p) + f_R(p) + u_R - u_L from the two-rarefaction
-/// guess (f is increasing and concave: Newton from below converges monotonically), to a
-/// relative change of 1e-14.
+/// guess (f is increasing and concave: Newton from below converges monotonically), until a
+/// Newton step changes p by less than 1e-8 (relative; the error left is of its square).
 pub fn star(l: &Prim, r: &Prim) -> Result<StarRegion, GasError> {
+    star_from(l, r, None)
+}
+
+/// [`star`] with Newton started from `guess` (a time loop's star pressure of the step
+/// before, which is usually within round-off of the answer); the bracket keeps the
+/// iteration safe from any guess.
+pub fn star_from(l: &Prim, r: &Prim, guess: Option<f64>) -> Result<StarRegion, GasError> {
+    let (p, u) = star_pu(l, r, guess)?;
+    let side_rho = |s: &Prim| {
+        let g = s.gamma;
+        let ratio = p / s.p;
+        if p > s.p {
+            let k = (g - 1.0) / (g + 1.0);
+            s.rho * (ratio + k) / (k * ratio + 1.0)
+        } else {
+            s.rho * ratio.powf(1.0 / g)
+        }
+    };
+    Ok(StarRegion {
+        p,
+        u,
+        rho_l: side_rho(l),
+        rho_r: side_rho(r),
+    })
+}
+
+/// The largest relative jump (|dp| / p and |du| / c) the acoustic star state is used for in
+/// [`star_pu_adaptive_c`].
+pub(crate) const ACOUSTIC_JUMP: f64 = 2e-3;
+
+/// The star pressure and velocity of a weak Riemann problem without iterating: the
+/// acoustic solution with each wave's mass speed C_K corrected to second order, C_K = rho_K
+/// c_K (1 + (gamma_K + 1) / (4 gamma_K) (p - p_K) / p_K) at the first acoustic estimate p
+/// (shock and isentrope share these two terms), so p* and u* are in error by O(delta^3) of
+/// the jump delta: below 1e-8 (relative) for delta < [`ACOUSTIC_JUMP`]. Elsewhere the exact
+/// solver (Toro's adaptive strategy, Sec 9.5, with a strict switch).
+/// The sound speeds cl and cr of the two states are passed in (a time loop has them).
+#[inline]
+pub(crate) fn star_pu_adaptive_c(
+    l: &Prim,
+    r: &Prim,
+    cl: f64,
+    cr: f64,
+    guess: Option<f64>,
+) -> Result<(f64, f64), GasError> {
+    let pm = l.p.min(r.p);
+    let small = (l.p - r.p).abs() < ACOUSTIC_JUMP * pm
+        && (l.u - r.u).abs() < ACOUSTIC_JUMP * cl.min(cr)
+        && valid(l)
+        && valid(r);
+    if !small {
+        return star_pu(l, r, guess);
+    }
+    let acoustic = |zl: f64, zr: f64| {
+        let p = (zr * l.p + zl * r.p + zl * zr * (l.u - r.u)) / (zl + zr);
+        let u = (zl * l.u + zr * r.u + l.p - r.p) / (zl + zr);
+        (p, u)
+    };
+    let (zl, zr) = (l.rho * cl, r.rho * cr);
+    let (p0, _) = acoustic(zl, zr);
+    let k = |s: &Prim| (s.gamma + 1.0) / (4.0 * s.gamma) * (p0 - s.p) / s.p;
+    Ok(acoustic(zl * (1.0 + k(l)), zr * (1.0 + k(r))))
+}
+
+/// The star pressure and velocity only (what a Lagrangian flux needs).
+pub(crate) fn star_pu(l: &Prim, r: &Prim, guess: Option<f64>) -> Result<(f64, f64), GasError> {
+    if l == r {
+        return Ok((l.p, l.u));
+    }
     for s in [l, r] {
         if !valid(s) {
             return Err(GasError::State(*s));
@@ -93,11 +162,16 @@ pub fn star(l: &Prim, r: &Prim) -> Result<StarRegion, GasError> {
     };
     // two-rarefaction approximation (Toro Eq 4.46), a lower bound of the root for equal
     // gammas and a good start otherwise
-    let g = 0.5 * (l.gamma + r.gamma);
-    let z = (g - 1.0) / (2.0 * g);
-    let num = l.c() + r.c() - 0.5 * (g - 1.0) * du;
-    let den = l.c() / l.p.powf(z) + r.c() / r.p.powf(z);
-    let mut p = (num / den).powf(1.0 / z).max(1e-12 * l.p.min(r.p));
+    let mut p = match guess {
+        Some(g) if g > 0.0 && g.is_finite() => g,
+        _ => {
+            let g = 0.5 * (l.gamma + r.gamma);
+            let z = (g - 1.0) / (2.0 * g);
+            let num = l.c() + r.c() - 0.5 * (g - 1.0) * du;
+            let den = l.c() / l.p.powf(z) + r.c() / r.p.powf(z);
+            (num / den).powf(1.0 / z).max(1e-12 * l.p.min(r.p))
+        }
+    };
     // bracket: f(lo) < 0 at a tiny pressure, f(hi) >= 0 found by doubling
     let mut lo = 0.0;
     let mut hi = f64::INFINITY;
@@ -112,7 +186,8 @@ pub fn star(l: &Prim, r: &Prim) -> Result<StarRegion, GasError> {
             hi = p;
         }
         let mut next = p - v / d;
-        if !(next > lo && next < hi && next.is_finite()) {
+        let newton = next > lo && next < hi && next.is_finite();
+        if !newton {
             next = if hi.is_finite() {
                 0.5 * (lo + hi)
             } else {
@@ -121,29 +196,15 @@ pub fn star(l: &Prim, r: &Prim) -> Result<StarRegion, GasError> {
         }
         let change = (next - p).abs() / (0.5 * (next + p));
         p = next;
-        if change < 1e-14 {
+        // Newton converges quadratically: a step of 1e-8 leaves an error of order 1e-16
+        if (newton && change < 1e-8) || change < 1e-15 {
             break;
         }
     }
     let (fl, _) = pressure_function(p, l);
     let (fr, _) = pressure_function(p, r);
     let u = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
-    let side_rho = |s: &Prim| {
-        let g = s.gamma;
-        let ratio = p / s.p;
-        if p > s.p {
-            let k = (g - 1.0) / (g + 1.0);
-            s.rho * (ratio + k) / (k * ratio + 1.0)
-        } else {
-            s.rho * ratio.powf(1.0 / g)
-        }
-    };
-    Ok(StarRegion {
-        p,
-        u,
-        rho_l: side_rho(l),
-        rho_r: side_rho(r),
-    })
+    Ok((p, u))
 }
 
 /// The solution at speed x/t = s (Toro's sampling, Sec 4.5).
@@ -276,6 +337,42 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn weak_jumps_acoustic_star_against_the_exact_one() {
+        // a deterministic spread of weak problems, gammas 1.4 and 5/3, up to the switch
+        let mut worst: f64 = 0.0;
+        for k in 0..4000u32 {
+            let h = |m: u32| {
+                ((k.wrapping_mul(2_654_435_761).wrapping_add(m * 97_531)) % 10_000) as f64
+                    / 10_000.0
+            };
+            let d = ACOUSTIC_JUMP * 0.999;
+            let gl = if k % 2 == 0 { 1.4 } else { 5.0 / 3.0 };
+            let gr = if k % 3 == 0 { 1.4 } else { 5.0 / 3.0 };
+            let l = Prim {
+                rho: 0.5 + 5.0 * h(1),
+                u: 300.0 * (h(2) - 0.5),
+                p: 1e5 * (1.0 + 20.0 * h(3)),
+                gamma: gl,
+            };
+            let p_r = l.p * (1.0 + d * (2.0 * h(4) - 1.0));
+            let mut r = Prim {
+                rho: 0.5 + 5.0 * h(5),
+                u: 0.0,
+                p: p_r,
+                gamma: gr,
+            };
+            r.u = l.u + d * l.c().min(r.c()) * (2.0 * h(6) - 1.0);
+            let (pa, ua) = star_pu_adaptive_c(&l, &r, l.c(), r.c(), None).unwrap();
+            let ex = star(&l, &r).unwrap();
+            let c = l.c().min(r.c());
+            worst = worst
+                .max((pa / ex.p - 1.0).abs())
+                .max((ua - ex.u).abs() / c);
+        }
+        assert!(worst < 1e-8, "worst relative error {worst:e}");
     }
 
     #[test]
