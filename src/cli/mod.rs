@@ -6,6 +6,7 @@ mod calibrate;
 mod convert;
 mod design;
 mod filter;
+mod fsi;
 mod import;
 mod info;
 mod material;
@@ -82,6 +83,12 @@ enum Command {
         after_help = "Example:\n  blastlab tube --driver helium:10bar:2m --driven air:1bar:1.5m --gauge P1:0mm --gauge P2:45mm --json"
     )]
     Tube(tube::TubeArgs),
+    /// The foam specimen at the end of the shock tube, coupled to the gas (seed Sec 3.5.2)
+    /// and uncoupled: face histories, compacted length, L_cr, energy terms (Eq 3.44).
+    #[command(
+        after_help = "Example:\n  blastlab fsi --material al-foam-150 --length 0.5m --tube \"--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m\" --plot out --json"
+    )]
+    Fsi(fsi::FsiArgs),
 }
 
 /// Parse the arguments and run the command.
@@ -98,6 +105,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Material(c) => material::run(c),
         Command::Design(a) => design::run(a),
         Command::Tube(a) => tube::run_cli(a),
+        Command::Fsi(a) => fsi::run(a),
     }
 }
 

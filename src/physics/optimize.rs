@@ -65,6 +65,83 @@ pub fn nelder_mead_2d(
     (simplex[i], vals[i])
 }
 
+/// The root of a decreasing function on (floor, infinity) (the velocity mismatch of an
+/// interface, seed Eq 3.35), by the secant method of Sec 3.5.2 from `x0` and the scale
+/// `x1` (two starting points), kept inside a bracket: the bracket is grown upwards from the
+/// starting points by doubling until f < 0, the floor is the lower end, and a secant step
+/// that leaves the bracket is replaced by bisection. Converges to a relative change of
+/// 1e-13 of the bracket's scale. A function positive everywhere returns the largest point
+/// tried (1e15 above the start), one non-positive at the floor returns the floor.
+pub fn interface_root(f: impl Fn(f64) -> f64, floor: f64, x1: f64, x0: f64) -> f64 {
+    let scale = x1.abs().max(x0.abs()).max(floor.abs()).max(1e-300);
+    let (mut lo, mut flo) = (floor, f64::NAN);
+    let mut hi = f64::NAN;
+    // start inside (floor, inf)
+    let start = |x: f64| if x > floor { x } else { floor + 0.5 * scale };
+    let (mut a, mut b) = (start(x0), start(x1));
+    if a == b {
+        b = a + 1e-6 * scale;
+    }
+    let (mut fa, mut fb) = (f(a), f(b));
+    for (x, fx) in [(a, fa), (b, fb)] {
+        if fx > 0.0 {
+            if x > lo {
+                lo = x;
+                flo = fx;
+            }
+        } else if hi.is_nan() || x < hi {
+            hi = x;
+        }
+    }
+    let mut step = scale;
+    let mut grow = 0;
+    while hi.is_nan() {
+        let x = lo.max(a).max(b) + step;
+        let fx = f(x);
+        if fx > 0.0 {
+            lo = x;
+            flo = fx;
+            step *= 2.0;
+        } else {
+            hi = x;
+        }
+        grow += 1;
+        if grow > 60 {
+            return x;
+        }
+    }
+    if flo.is_nan() {
+        let f_floor = f(floor + 1e-12 * scale);
+        if f_floor <= 0.0 {
+            return floor;
+        }
+    }
+    for _ in 0..200 {
+        let mut x = if fb != fa {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            f64::NAN
+        };
+        if !(x > lo && x < hi) {
+            x = 0.5 * (lo + hi);
+        }
+        let fx = f(x);
+        if fx > 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        (a, fa, b, fb) = (b, fb, x, fx);
+        if (b - a).abs() <= 1e-13 * scale.max(x.abs())
+            || hi - lo <= 1e-13 * scale.max(x.abs())
+            || fx == 0.0
+        {
+            return x;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// The point where `f` changes from positive (at `lo`) to non-positive (at `hi`), bisected to
 /// round-off (at most 200 halvings). Callers bracket the root first.
 pub fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
@@ -84,6 +161,21 @@ pub fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn interface_root_finds_decreasing_roots() {
+        // a gas-like mismatch: steep near the floor, linear far above it
+        for root in [1e3f64, 2e5, 7.5e6, 3e8] {
+            let f = |p: f64| (root.sqrt() - p.sqrt()) * 1e-3;
+            for (x0, x1) in [(1e5, 1e5), (1.0, 1e9), (root, root * 1.01)] {
+                let r = super::interface_root(f, 0.0, x1, x0);
+                assert!((r / root - 1.0).abs() < 1e-10, "{r} vs {root}");
+            }
+        }
+        // a floor below zero (tension allowed) and a root there
+        let r = super::interface_root(|s: f64| -0.3e5 - s, -1e5, 0.0, 0.0);
+        assert!((r + 0.3e5).abs() < 1e-6, "{r}");
+    }
+
     #[test]
     fn bisects_to_round_off() {
         let r = super::bisect(|x| 2.0 - x * x, 0.0, 2.0);

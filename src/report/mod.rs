@@ -2,6 +2,7 @@
 //! into place).
 
 pub mod design_charts;
+pub mod line_chart;
 
 /// Write `text` to `path` atomically.
 pub fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {

@@ -21,8 +21,10 @@
 //! Cells still at rest ahead of the first disturbance are not visited.
 
 use super::{Distal, Drive, FvError, Problem, Scheme, Side};
+use crate::physics::gas::riemann::{pressure_function, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::CriticalPoint;
+use crate::physics::optimize::interface_root;
 use ndarray::Array2;
 use std::time::Instant;
 
@@ -116,8 +118,21 @@ pub struct Solution {
 /// The loaded end during the run.
 #[derive(Debug, Clone)]
 enum Left {
-    Pressure { load: Load, impulse_t: f64 },
-    Impactor { m: f64, v: f64, gap: f64 },
+    Pressure {
+        load: Load,
+        impulse_t: f64,
+    },
+    Impactor {
+        m: f64,
+        v: f64,
+        gap: f64,
+    },
+    /// A gas against the face (the air-foam interface): its state next to the face and the
+    /// ambient pressure the foam's zero stress stands for.
+    Gas {
+        gas: Prim,
+        p_ambient: f64,
+    },
 }
 
 /// The bar and its interface data; no allocation once built.
@@ -232,6 +247,18 @@ impl Bar {
                 }
                 let (phi, e, spd) = f.prescribed_stress(&side, 0.0);
                 (0.0, side.v + phi, spd, e)
+            }
+            Left::Gas { gas, p_ambient } => {
+                // the gas-solid Riemann problem: the gas's wave u_g - f_g(p) (Eq 3.27) meets
+                // the foam's v_1 + phi(sigma) at sigma = p - p_ambient (the secant of Eq 3.35)
+                let (gas, pa) = (*gas, *p_ambient);
+                let mismatch = |s: f64| {
+                    let (fg, _) = pressure_function(s + pa, &gas);
+                    gas.u - fg - side.v - f.prescribed_stress(&side, s).0
+                };
+                let s = interface_root(mismatch, -pa, gas.p - pa, self.sst[0]);
+                let (phi, e, spd) = f.prescribed_stress(&side, s);
+                (s, side.v + phi, spd, e)
             }
         }
     }
@@ -522,10 +549,8 @@ fn check(p: &Problem) -> Result<(), FvError> {
     Ok(())
 }
 
-/// Run the finite-volume model.
-pub fn run(p: &Problem) -> Result<Solution, FvError> {
-    check(p)?;
-    let clock = Instant::now();
+/// The bar of a problem, at rest in its initial state.
+fn build(p: &Problem) -> Bar {
     let n = p.cells;
     let f = p.foam;
     let init = f.state_at(p.initial_stress);
@@ -544,7 +569,7 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
         },
     };
     let filled = |x: f64| vec![x; n];
-    let mut bar = Bar {
+    Bar {
         foam: f,
         n,
         dx: p.length_m / n as f64,
@@ -581,7 +606,124 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
         steps: 0,
         cell_updates: 0,
         first_order_steps: 0,
-    };
+    }
+}
+
+impl Bar {
+    /// The energy budget now.
+    fn energy(&self) -> Energy {
+        let (n, dx, rho0) = (self.n, self.dx, self.foam.rho0);
+        let kinetic: f64 = self.v.iter().map(|v| 0.5 * rho0 * v * v * dx).sum();
+        let elastic: f64 = (0..n)
+            .map(|i| self.sig[i] * self.sig[i] / (2.0 * self.eu[i]) * dx)
+            .sum();
+        let initial_elastic =
+            n as f64 * dx * self.init.sigma * self.init.sigma / (2.0 * self.foam.e);
+        Energy {
+            work: self.work,
+            kinetic,
+            elastic,
+            dissipated: self.work + initial_elastic - kinetic - elastic - self.out,
+            transmitted: self.out,
+            initial_elastic,
+        }
+    }
+
+    /// The strain left after unloading to zero stress: eps_p - sigma_p / E_u.
+    fn permanent_strain(&self) -> Vec<f64> {
+        (0..self.n)
+            .map(|i| (self.cpe[i] - self.cps[i] / self.eu[i]).max(0.0))
+            .collect()
+    }
+}
+
+/// The finite-volume foam as the moving boundary of a gas (the air-foam interface of seed
+/// Sec 3.5.2 with the foam of Ch. 4): each step the face solves the gas-solid Riemann
+/// problem against the gas state next to it (its stress is the gas pressure over ambient).
+pub struct GasLoadedBar {
+    bar: Bar,
+}
+
+/// One coupled step: its length, the face's stress (over ambient) and velocity, and the
+/// stress on the distal face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoupledStep {
+    pub dt: f64,
+    pub face_sigma: f64,
+    pub face_v: f64,
+    pub distal_sigma: f64,
+}
+
+impl GasLoadedBar {
+    /// The bar of `p` (its drive is ignored) under a gas at ambient pressure p_ambient.
+    pub fn new(p: &Problem, p_ambient: f64) -> Result<GasLoadedBar, FvError> {
+        check(p)?;
+        if !(p_ambient > 0.0 && p_ambient.is_finite()) {
+            return Err(FvError::Problem(format!(
+                "the ambient pressure must be positive (got {p_ambient})"
+            )));
+        }
+        let mut bar = build(p);
+        bar.left = Left::Gas {
+            gas: Prim {
+                rho: 1.0,
+                u: 0.0,
+                p: p_ambient,
+                gamma: 1.4,
+            },
+            p_ambient,
+        };
+        Ok(GasLoadedBar { bar })
+    }
+
+    /// A step of at most dt_max against the gas state next to the face.
+    pub fn step(&mut self, gas: Prim, dt_max: f64) -> Result<CoupledStep, FvError> {
+        if let Left::Gas { gas: g, .. } = &mut self.bar.left {
+            *g = gas;
+        }
+        if self.bar.cell_updates as f64 > MAX_CELL_UPDATES {
+            return Err(FvError::Stalled {
+                t_s: self.bar.t,
+                why: format!("{MAX_CELL_UPDATES:e} cell updates spent"),
+            });
+        }
+        let st = self.bar.step(dt_max)?;
+        Ok(CoupledStep {
+            dt: st.dt,
+            face_sigma: st.face_sigma,
+            face_v: st.face_v,
+            distal_sigma: st.distal_sigma,
+        })
+    }
+
+    pub fn energy(&self) -> Energy {
+        self.bar.energy()
+    }
+    pub fn permanent_strain(&self) -> Vec<f64> {
+        self.bar.permanent_strain()
+    }
+    /// Cell centres in the undeformed coordinate.
+    pub fn x_m(&self) -> Vec<f64> {
+        (0..self.bar.n)
+            .map(|i| (i as f64 + 0.5) * self.bar.dx)
+            .collect()
+    }
+    /// Velocities of the cells now.
+    pub fn velocities(&self) -> &[f64] {
+        &self.bar.v
+    }
+    pub fn stats(&self) -> (u64, u64) {
+        (self.bar.steps, self.bar.cell_updates)
+    }
+}
+
+/// Run the finite-volume model.
+pub fn run(p: &Problem) -> Result<Solution, FvError> {
+    check(p)?;
+    let clock = Instant::now();
+    let n = p.cells;
+    let f = p.foam;
+    let mut bar = build(p);
     let dx = bar.dx;
     let x_m: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dx).collect();
 
@@ -681,24 +823,9 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
         .filter_map(|&pt| profiles.iter().find(|pr| pr.t_s == pt).cloned())
         .collect();
 
-    let rho0 = f.rho0;
-    let kinetic: f64 = bar.v.iter().map(|v| 0.5 * rho0 * v * v * dx).sum();
-    let elastic: f64 = (0..n)
-        .map(|i| bar.sig[i] * bar.sig[i] / (2.0 * bar.eu[i]) * dx)
-        .sum();
-    let initial_elastic = n as f64 * dx * init.sigma * init.sigma / (2.0 * f.e);
-    let momentum: f64 = bar.v.iter().map(|v| rho0 * v * dx).sum();
-    let energy = Energy {
-        work: bar.work,
-        kinetic,
-        elastic,
-        dissipated: bar.work + initial_elastic - kinetic - elastic - bar.out,
-        transmitted: bar.out,
-        initial_elastic,
-    };
-    let permanent_strain = (0..n)
-        .map(|i| (bar.cpe[i] - bar.cps[i] / bar.eu[i]).max(0.0))
-        .collect();
+    let momentum: f64 = bar.v.iter().map(|v| f.rho0 * v * dx).sum();
+    let energy = bar.energy();
+    let permanent_strain = bar.permanent_strain();
     let impactor = match bar.left {
         Left::Impactor { m, v, gap } => Some(ImpactorEnd {
             speed_m_s: v,

@@ -235,6 +235,11 @@ impl Lagrangian {
         self.cells[self.cells.len() - 1]
     }
 
+    /// The star pressure on the target end's face in the last step.
+    pub fn wall_pressure(&self) -> f64 {
+        self.ps[self.cells.len()]
+    }
+
     /// The target end's position.
     pub fn end_position(&self) -> f64 {
         self.faces[self.cells.len()]

@@ -1,0 +1,320 @@
+//! `blastlab fsi`: the foam specimen at the end of the shock tube, coupled to the gas (seed
+//! Sec 3.5.2) beside the uncoupled analysis (the rigid-wall reflected overpressure applied to
+//! the foam, Sec 3.6): face pressure, displacement and velocity histories, compacted length,
+//! L_cr, the energy terms of Eq 3.44, and SVG plots like Figs 3.7 and 3.11 on request.
+
+use super::tube::TubeSpec;
+use super::{print_json, BadInput};
+use crate::physics::fsi::{self, compacted_extent, FoamModel, Fsi};
+use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::physics::load::Load;
+use crate::report::line_chart::{decimate, render, Line, Panel};
+use crate::report::write_atomic;
+use crate::units::{parse_quantity, LENGTH, TIME};
+use clap::Parser;
+use serde_json::json;
+
+#[derive(clap::Args)]
+pub struct FsiArgs {
+    /// A material of the library (al-foam-150, al-foam-350, cement-384, ...) or a material
+    /// TOML file. The FV foam needs a load envelope.
+    #[arg(long)]
+    material: String,
+    /// Specimen length (e.g. 0.5m).
+    #[arg(long)]
+    length: String,
+    /// The tube, as `blastlab tube` takes it, in one argument: e.g.
+    /// "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m".
+    #[arg(long, allow_hyphen_values = true)]
+    tube: String,
+    /// The foam: rppl (the seed's) or fv (the finite-volume foam of Ch. 4).
+    #[arg(long, default_value = "rppl")]
+    foam_model: String,
+    /// Cells of the FV foam.
+    #[arg(long, default_value_t = 100)]
+    foam_cells: usize,
+    /// Longest window; the run stops 0.5 ms after the compaction ends (default 30 ms).
+    #[arg(long, default_value = "30ms")]
+    t_end: String,
+    /// Write fsi_face.svg (pressure, displacement, velocity: coupled and uncoupled, like Fig
+    /// 3.7) and fsi_energy.svg (the terms of Eq 3.44, like Fig 3.11) into this directory.
+    #[arg(long)]
+    plot: Option<std::path::PathBuf>,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `--tube` parsed as `blastlab tube`'s own flags.
+#[derive(Parser)]
+#[command(name = "--tube", no_binary_name = true)]
+struct TubeLine {
+    #[command(flatten)]
+    spec: TubeSpec,
+}
+
+fn bad(m: impl Into<String>) -> anyhow::Error {
+    BadInput(m.into()).into()
+}
+
+pub fn run(a: FsiArgs) -> anyhow::Result<()> {
+    let line = TubeLine::try_parse_from(a.tube.split_whitespace()).map_err(|e| {
+        bad(format!(
+            "--tube {:?}: {}",
+            a.tube,
+            e.to_string().lines().next().unwrap_or("")
+        ))
+    })?;
+    let b = line.spec.build()?;
+    let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
+    let length = parse_quantity(&a.length, LENGTH)?;
+    let t_end = parse_quantity(&a.t_end, TIME)?;
+    if !(length > 0.0 && length.is_finite() && t_end > 0.0 && t_end <= 1.0) {
+        return Err(bad(
+            "--length must be positive and --t-end in (0, 1 s]".to_string()
+        ));
+    }
+    let pa = b.p1;
+    let rppl = m.rppl;
+    let foam = match a.foam_model.as_str() {
+        "rppl" => FoamModel::Rppl {
+            foam: rppl,
+            length_m: length,
+        },
+        "fv" => {
+            let env = m.envelope.ok_or_else(|| {
+                bad(format!(
+                    "material {}: no load envelope; --foam-model fv needs one (rppl does not)",
+                    m.name
+                ))
+            })?;
+            let f = Foam::new(env, m.rho_kg_m3)
+                .map_err(|e| bad(format!("material {}: {e}", m.name)))?;
+            FoamModel::Fv(Box::new(Problem {
+                foam: f,
+                length_m: length,
+                cells: a.foam_cells,
+                cfl: 0.6,
+                scheme: Scheme::Waf(Limiter::VanLeer),
+                drive: Drive::Pressure(Load::Step { p: 0.0 }),
+                distal: Distal::Fixed,
+                initial_stress: 0.0,
+                t_end,
+                profile_times: Vec::new(),
+                xt_rows: 0,
+            }))
+        }
+        s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
+    };
+    let coupled = fsi::run(&Fsi {
+        tube: b.tube.clone(),
+        p_ambient: pa,
+        foam: foam.clone(),
+        t_end,
+        settle_s: 5e-4,
+    })
+    .map_err(|e| bad(e.to_string()))?;
+    // the uncoupled analysis over the coupled window and half as long again
+    let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
+    let (tw, pw) = fsi::rigid_wall_history(&b.tube, pa, window).map_err(|e| bad(e.to_string()))?;
+    // the arrival: the middle of the (two or three steps wide) numerical rise
+    let top = pw.iter().fold(0.0f64, |a, &b| a.max(b));
+    let k0 = pw
+        .iter()
+        .position(|&p| top > 0.0 && p > 0.5 * top)
+        .ok_or_else(|| bad("the shock does not reach the target end within the window"))?;
+    let arrival = tw[k0 - 1];
+    // the load from the shock's arrival: each step's value held to its end
+    let load = Load::sampled(
+        tw[k0 - 1..].iter().map(|t| t - arrival).collect(),
+        std::iter::once(pw[k0])
+            .chain(pw[k0..].iter().copied())
+            .collect(),
+    );
+    let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {
+        FoamModel::Rppl { foam: f, .. } => {
+            let c = f.compaction(&load).map_err(|e| bad(e.to_string()))?;
+            let (mut d, mut v) = (Vec::new(), Vec::new());
+            for &t in &coupled.t_s {
+                let (u, uv) = f.motion(&load, (t - arrival).max(0.0), c.t_c_s);
+                d.push(u.min(f.eps_d * length));
+                v.push(uv);
+            }
+            let e = f.energies(&load, c.t_c_s, c.t_c_s);
+            (d, v, c.l_cr_m, Some(c.t_c_s + arrival), json!(e))
+        }
+        FoamModel::Fv(p) => {
+            let mut p = (**p).clone();
+            p.drive = Drive::Pressure(load.clone());
+            p.t_end = window - arrival;
+            let sol = fv::run(&p).map_err(|e| bad(e.to_string()))?;
+            let mut disp = 0.0;
+            let mut d = Vec::new();
+            let mut t_prev = 0.0;
+            for (&t, &v) in sol.t_s.iter().zip(&sol.face_v_m_s) {
+                let dt = 2.0 * (t - t_prev);
+                disp += v * dt;
+                t_prev += dt;
+                d.push(disp);
+            }
+            // onto the coupled run's clock
+            let pick = |xs: &[f64]| -> Vec<f64> {
+                coupled
+                    .t_s
+                    .iter()
+                    .map(|&t| {
+                        let k = sol.t_s.partition_point(|&s| s + arrival <= t);
+                        if k == 0 {
+                            0.0
+                        } else {
+                            xs[k - 1]
+                        }
+                    })
+                    .collect()
+            };
+            let ext = compacted_extent(&sol.x_m, &sol.permanent_strain);
+            (
+                pick(&d),
+                pick(&sol.face_v_m_s),
+                ext,
+                None,
+                json!(sol.energy),
+            )
+        }
+    };
+    let e = coupled.final_energy();
+    let coupled_l_cr = if coupled.fully_compacted_s.is_some() {
+        None
+    } else {
+        Some(coupled.compacted_m)
+    };
+    if let Some(dir) = &a.plot {
+        std::fs::create_dir_all(dir).map_err(|e| bad(format!("--plot {}: {e}", dir.display())))?;
+        let ms = |t: &[f64]| t.iter().map(|x| x * 1e3).collect::<Vec<_>>();
+        let tc = ms(&coupled.t_s);
+        let tw_ms = ms(&tw);
+        let line = |label: &str, x: &[f64], y: Vec<f64>, color: usize, dashed: bool| Line {
+            label: label.into(),
+            points: decimate(x, &y, 2000),
+            color,
+            dashed,
+        };
+        let mpa = |v: &[f64]| v.iter().map(|p| p / 1e6).collect::<Vec<_>>();
+        let face = render(&[
+            Panel {
+                title: format!("{}: overpressure at the face", m.name),
+                x_label: "t (ms)".into(),
+                y_label: "p (MPa)".into(),
+                lines: vec![
+                    line("coupled", &tc, mpa(&coupled.face_pa), 0, false),
+                    line("rigid wall (uncoupled)", &tw_ms, mpa(&pw), 1, true),
+                ],
+            },
+            Panel {
+                title: "displacement of the loaded face".into(),
+                x_label: "t (ms)".into(),
+                y_label: "u (mm)".into(),
+                lines: vec![
+                    line(
+                        "coupled",
+                        &tc,
+                        coupled.face_disp_m.iter().map(|u| u * 1e3).collect(),
+                        0,
+                        false,
+                    ),
+                    line(
+                        "uncoupled",
+                        &tc,
+                        un_disp.iter().map(|u| u * 1e3).collect(),
+                        1,
+                        true,
+                    ),
+                ],
+            },
+            Panel {
+                title: "velocity of the loaded face".into(),
+                x_label: "t (ms)".into(),
+                y_label: "v (m/s)".into(),
+                lines: vec![
+                    line("coupled", &tc, coupled.face_v_m_s.clone(), 0, false),
+                    line("uncoupled", &tc, un_v.clone(), 1, true),
+                ],
+            },
+        ])
+        .map_err(|e| bad(e.to_string()))?;
+        let get = |f: fn(&fsi::FsiEnergy) -> f64| coupled.energy.iter().map(f).collect::<Vec<_>>();
+        let total: Vec<f64> = coupled
+            .energy
+            .iter()
+            .map(|e| e.dissipated + e.kinetic + e.elastic + e.transmitted)
+            .collect();
+        let energy = render(&[Panel {
+            title: format!("{}: energy per unit area (Eq 3.44)", m.name),
+            x_label: "t (ms)".into(),
+            y_label: "J/m2".into(),
+            lines: vec![
+                line("I work by the blast", &tc, get(|e| e.work), 0, false),
+                line("II kinetic", &tc, get(|e| e.kinetic), 1, false),
+                line(
+                    "III dissipated (shock chord)",
+                    &tc,
+                    get(|e| e.dissipated),
+                    2,
+                    false,
+                ),
+                line("IV total (II + III)", &tc, total, 3, true),
+                line("V quasi-static area", &tc, get(|e| e.quasi_static), 5, true),
+            ],
+        }])
+        .map_err(|e| bad(e.to_string()))?;
+        for (name, svg) in [("fsi_face.svg", face), ("fsi_energy.svg", energy)] {
+            let path = dir.join(name);
+            write_atomic(&path, &svg).map_err(|e| bad(format!("{}: {e}", path.display())))?;
+        }
+    }
+    let out = json!({
+        "material": m.name,
+        "foam_model": a.foam_model,
+        "length_m": length,
+        "coupled": {
+            "t_s": coupled.t_s, "face_pa": coupled.face_pa, "face_disp_m": coupled.face_disp_m,
+            "face_v_m_s": coupled.face_v_m_s, "transmitted_pa": coupled.transmitted_pa,
+            "compacted_m": coupled.compacted_m, "l_cr_m": coupled_l_cr,
+            "compaction_end_s": coupled.compaction_end_s, "fully_compacted_s": coupled.fully_compacted_s,
+            "energy_j_m2": e,
+            "energy_history_j_m2": {
+                "work": coupled.energy.iter().map(|e| e.work).collect::<Vec<_>>(),
+                "dissipated": coupled.energy.iter().map(|e| e.dissipated).collect::<Vec<_>>(),
+                "kinetic": coupled.energy.iter().map(|e| e.kinetic).collect::<Vec<_>>(),
+                "elastic": coupled.energy.iter().map(|e| e.elastic).collect::<Vec<_>>(),
+            },
+        },
+        "uncoupled": {
+            "wall": {"t_s": tw, "pa": pw}, "face_disp_m": un_disp, "face_v_m_s": un_v,
+            "l_cr_m": un_len, "compaction_end_s": un_end, "energy_j_m2": un_energy,
+        },
+        "gas": {"energy_lost_j_m2": coupled.gas_energy_lost, "work_absolute_j_m2": coupled.work_absolute},
+        "stats": {"steps": coupled.steps, "tube_cells": b.tube.column.cells.len()},
+    });
+    if a.json {
+        return print_json(&out);
+    }
+    println!(
+        "{} ({}), {} m: coupled compacted {:.4} m{}, uncoupled L_cr {:.4} m",
+        m.name,
+        a.foam_model,
+        length,
+        coupled.compacted_m,
+        match (coupled.fully_compacted_s, coupled.compaction_end_s) {
+            (Some(t), _) => format!(" (fully compacted at {:.3} ms: L < L_cr)", t * 1e3),
+            (None, Some(t)) => format!(" = L_cr (compaction ended at {:.3} ms)", t * 1e3),
+            _ => " (still compacting at the window's end)".into(),
+        },
+        un_len
+    );
+    println!(
+        "  energy (J/m2): work {:.1} = dissipated {:.1} + kinetic {:.1} + elastic {:.1} + transmitted {:.1}; quasi-static area {:.1}",
+        e.work, e.dissipated, e.kinetic, e.elastic, e.transmitted, e.quasi_static
+    );
+    Ok(())
+}

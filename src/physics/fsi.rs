@@ -1,0 +1,450 @@
+//! The air-foam coupling of seed Sec 3.5.2: the foam's loaded face is the gas's moving right
+//! boundary. Each step (Fig 3.6):
+//!
+//! 1. the interface pressure p* and velocity v* from the congruence conditions (Eqs 3.33-3.34)
+//!    by the secant method on F(p*) = v*L(p*) - v*R(p*) = 0 (Eq 3.35), kept in a bracket
+//!    ([`crate::physics::optimize::interface_root`]); v*L is the gas's wave relation (Eq 3.27,
+//!    the exact shock or rarefaction from the gas cell next to the face);
+//! 2. the gas advanced with the face moving at v* ([`crate::physics::gas::lagrangian`]);
+//! 3. the foam advanced under p*.
+//!
+//! The foam is either the RPPL foam of the seed (Eqs 3.7-3.10) or, beyond the seed, the
+//! finite-volume foam of Ch. 4, whose face then solves a gas-solid Riemann problem
+//! ([`crate::physics::fv::solver::GasLoadedBar`]).
+//!
+//! RPPL within a step under constant p*: the compacted foam's momentum per area is M (Eq
+//! 3.9, m v = M with m = rho_f u_f / eps_D), so M' = M + (p* - sigma_0) dt and, from Eq
+//! 3.8, u_f'^2 = u_f^2 + (eps_D / rho_f) [2 M dt + (p* - sigma_0) dt^2] (Eq 3.29 is this
+//! increment of u_f^2). The face's mean velocity over the step is v*R = (u_f' - u_f) / dt.
+//! The seed's Eq 3.31 writes sqrt of the bracket over dt^2, which is this only while u_f = 0
+//! (the first step); later it would grow without bound as dt -> 0, so the general form is
+//! used. Compaction stops within the step when M reaches zero (Eq 3.11); a stopped face is
+//! a wall until the pressure exceeds sigma_0 again. A foam shorter than its compaction is
+//! fully compacted when u_f = eps_D L; the face is then a wall (the RPPL cannot say what the
+//! impact on the support does, Sec 3.7).
+//!
+//! The foam's stress is the gas pressure over the ambient pressure of the driven gas (the
+//! ambient acts on every side of the specimen and its cells: only the overpressure loads
+//! the skeleton).
+//!
+//! Energy per unit area (Eq 3.44): the work of the overpressure W = sum p* v* dt; for the
+//! RPPL, the energy dissipated under the shock chord (Eq 3.41 at the front speed D_f =
+//! u_f'/eps_D: rate (sigma_0 + rho_f u_f'^2 / (2 eps_D)) u_f', integrated over each step's
+//! exact motion by 5-point Gauss-Legendre) and the kinetic energy rho_f X_f u_f'^2 / 2; the
+//! quasi-static area sigma_0 u_f beside them. For the FV foam, the bar's own budget.
+
+use crate::physics::fv::solver::GasLoadedBar;
+use crate::physics::fv::{FvError, Problem};
+use crate::physics::gas::lagrangian::{Lagrangian, RightFace, Tube};
+use crate::physics::gas::riemann::{pressure_function, GasError, Prim};
+use crate::physics::optimize::interface_root;
+use crate::physics::quadrature::GL5;
+use crate::physics::rppl::Rppl;
+
+/// Why a coupled run cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FsiError {
+    #[error("gas: {0}")]
+    Gas(#[from] GasError),
+    #[error("foam: {0}")]
+    Foam(#[from] FvError),
+    #[error("{0}")]
+    Problem(String),
+}
+
+/// The foam at the target end.
+#[derive(Debug, Clone)]
+pub enum FoamModel {
+    /// RPPL foam of this length.
+    Rppl { foam: Rppl, length_m: f64 },
+    /// The finite-volume foam (its drive ignored: the gas drives it).
+    Fv(Box<Problem>),
+}
+
+/// The RPPL foam's state: loaded-end displacement, momentum of the compacted foam.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RpplState {
+    u: f64,
+    m: f64,
+}
+
+/// The RPPL foam's motion over one step of length dt under overpressure p (constant):
+/// the new state and the dissipation under the chord over the step.
+fn rppl_step(f: &Rppl, length: f64, s: RpplState, p: f64, dt: f64) -> (RpplState, f64) {
+    let k = f.eps_d / f.rho;
+    let net = p - f.sigma0;
+    let u_max = f.eps_d * length;
+    if s.u >= u_max {
+        return (s, 0.0);
+    }
+    // how long it moves in this step: to M = 0, if it decelerates that far
+    let m_end = s.m + net * dt;
+    let tau = if m_end >= 0.0 {
+        dt
+    } else if s.m > 0.0 {
+        s.m / (-net)
+    } else {
+        0.0
+    };
+    let u2 = |t: f64| s.u * s.u + k * (2.0 * s.m * t + net * t * t);
+    let mut u_new = u2(tau).max(0.0).sqrt().max(s.u);
+    let mut m_new = if m_end >= 0.0 { m_end } else { 0.0 };
+    let mut moving = tau;
+    if u_new >= u_max {
+        // fully compacted within the step: when u_f reaches eps_D L
+        let a = k * net;
+        let b = 2.0 * k * s.m;
+        let c = s.u * s.u - u_max * u_max;
+        let t_full = if a.abs() < 1e-300 {
+            -c / b
+        } else {
+            (-b + (b * b - 4.0 * a * c).max(0.0).sqrt()) / (2.0 * a)
+        };
+        moving = t_full.clamp(0.0, tau);
+        u_new = u_max;
+        m_new = 0.0;
+    }
+    // dissipation under the chord over the moving part
+    let mut diss = 0.0;
+    if moving > 0.0 {
+        for (x, w) in GL5 {
+            let t = 0.5 * moving * (1.0 + x);
+            let uu = u2(t).max(1e-300).sqrt();
+            let v = k * (s.m + net * t) / uu;
+            diss += 0.5 * moving * w * (f.sigma0 + 0.5 * f.rho * v * v / f.eps_d) * v;
+        }
+    }
+    (RpplState { u: u_new, m: m_new }, diss)
+}
+
+/// The velocity of the compacted RPPL foam (Eq 3.10).
+fn rppl_velocity(f: &Rppl, s: RpplState) -> f64 {
+    if s.u > 0.0 {
+        f.eps_d / f.rho * s.m / s.u
+    } else {
+        0.0
+    }
+}
+
+/// A coupled run.
+#[derive(Debug, Clone)]
+pub struct Fsi {
+    pub tube: Tube,
+    /// Ambient pressure: the foam's zero stress.
+    pub p_ambient: f64,
+    pub foam: FoamModel,
+    pub t_end: f64,
+    /// Stop early once the foam's compaction has ended (RPPL: momentum back to zero after it
+    /// started; FV: every cell at rest within 1e-3 of the peak face speed) and stayed so for
+    /// this long.
+    pub settle_s: f64,
+}
+
+/// Energy terms per unit area (J/m^2), Eq 3.44.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FsiEnergy {
+    /// Work of the overpressure on the face.
+    pub work: f64,
+    /// Dissipated: under the shock chord (RPPL, Eq 3.41) or the FV bar's absorbed energy.
+    pub dissipated: f64,
+    /// Kinetic energy of the foam.
+    pub kinetic: f64,
+    /// FV only: recoverable elastic energy and energy passed to the support.
+    pub elastic: f64,
+    pub transmitted: f64,
+    /// sigma_0 u_f: the area under the quasi-static curve (RPPL).
+    pub quasi_static: f64,
+}
+
+/// What a coupled run gives, per step (times at the step's end).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FsiRun {
+    pub t_s: Vec<f64>,
+    /// Interface overpressure p* - p_ambient over each step.
+    pub face_pa: Vec<f64>,
+    /// Face displacement and velocity (RPPL: of the compacted foam, Eq 3.10; FV: the face's)
+    /// at each step's end.
+    pub face_disp_m: Vec<f64>,
+    pub face_v_m_s: Vec<f64>,
+    /// Stress on the support over each step (FV only; empty for the RPPL).
+    pub transmitted_pa: Vec<f64>,
+    /// The energy terms after each step.
+    pub energy: Vec<FsiEnergy>,
+    /// Compacted length (original configuration) at the end: u_f / eps_D for the RPPL, the
+    /// extent of the cells whose permanent strain exceeds half the largest for the FV foam.
+    pub compacted_m: f64,
+    /// When the compaction ended (None: not within the window, or fully compacted first).
+    pub compaction_end_s: Option<f64>,
+    /// When the foam was fully compacted (RPPL, u_f = eps_D L).
+    pub fully_compacted_s: Option<f64>,
+    /// Gas energy lost (the work of the absolute pressure on the face, from the gas side).
+    pub gas_energy_lost: f64,
+    pub work_absolute: f64,
+    pub steps: u64,
+}
+
+impl FsiRun {
+    /// The energy terms at the end.
+    pub fn final_energy(&self) -> FsiEnergy {
+        self.energy.last().copied().unwrap_or(FsiEnergy {
+            work: 0.0,
+            dissipated: 0.0,
+            kinetic: 0.0,
+            elastic: 0.0,
+            transmitted: 0.0,
+            quasi_static: 0.0,
+        })
+    }
+}
+
+/// The gas's velocity at the face for interface pressure p (Eq 3.27).
+fn gas_velocity(gas: &Prim, p: f64) -> f64 {
+    gas.u - pressure_function(p, gas).0
+}
+
+/// Run the coupled problem.
+pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
+    if !(c.t_end > 0.0 && c.t_end.is_finite() && c.p_ambient > 0.0) {
+        return Err(FsiError::Problem(
+            "the window and the ambient pressure must be positive".into(),
+        ));
+    }
+    let mut gas = Lagrangian::new(&c.tube);
+    let (_, e0) = gas.totals();
+    let pa = c.p_ambient;
+    let mut out = FsiRun {
+        t_s: Vec::new(),
+        face_pa: Vec::new(),
+        face_disp_m: Vec::new(),
+        face_v_m_s: Vec::new(),
+        transmitted_pa: Vec::new(),
+        energy: Vec::new(),
+        compacted_m: 0.0,
+        compaction_end_s: None,
+        fully_compacted_s: None,
+        gas_energy_lost: 0.0,
+        work_absolute: 0.0,
+        steps: 0,
+    };
+    let mut fv = match &c.foam {
+        FoamModel::Fv(p) => Some(GasLoadedBar::new(p, pa)?),
+        FoamModel::Rppl { foam, length_m } => {
+            foam.check().map_err(|e| FsiError::Problem(e.to_string()))?;
+            if !(*length_m > 0.0 && length_m.is_finite()) {
+                return Err(FsiError::Problem("the foam length must be positive".into()));
+            }
+            None
+        }
+    };
+    let mut rs = RpplState { u: 0.0, m: 0.0 };
+    let (mut work, mut work_abs, mut diss) = (0.0, 0.0, 0.0);
+    let mut disp = 0.0;
+    let mut started = false;
+    let mut ended_at: Option<f64> = None;
+    let mut peak_v: f64 = 0.0;
+    let mut p_guess = gas.last().p;
+    while gas.t < c.t_end {
+        let dt_gas = gas.prepare()?.min(c.t_end - gas.t);
+        let last = gas.last();
+        let (dt, p_star, v_star, transmitted) = match (&c.foam, fv.as_mut()) {
+            (FoamModel::Rppl { foam, length_m }, _) => {
+                let dt = dt_gas;
+                let full = rs.u >= foam.eps_d * length_m;
+                let mismatch = |p: f64| {
+                    let vr = if full {
+                        0.0
+                    } else {
+                        (rppl_step(foam, *length_m, rs, p - pa, dt).0.u - rs.u) / dt
+                    };
+                    gas_velocity(&last, p) - vr
+                };
+                let p = interface_root(mismatch, 0.0, last.p, p_guess);
+                let (next, d) = if full {
+                    (rs, 0.0)
+                } else {
+                    rppl_step(foam, *length_m, rs, p - pa, dt)
+                };
+                let v = (next.u - rs.u) / dt;
+                if next.u >= foam.eps_d * length_m && out.fully_compacted_s.is_none() {
+                    out.fully_compacted_s = Some(gas.t + dt);
+                }
+                diss += d;
+                rs = next;
+                (dt, p, v, None)
+            }
+            (FoamModel::Fv(_), Some(bar)) => {
+                let st = bar.step(last, dt_gas)?;
+                (st.dt, st.face_sigma + pa, st.face_v, Some(st.distal_sigma))
+            }
+            _ => unreachable!("the FV foam is built with the model"),
+        };
+        gas.advance(
+            dt,
+            RightFace::Moving {
+                p: p_star,
+                u: v_star,
+            },
+        )?;
+        p_guess = p_star;
+        work += (p_star - pa) * v_star * dt;
+        work_abs += p_star * v_star * dt;
+        disp += v_star * dt;
+        let t = gas.t;
+        let (v_now, e) = match (&c.foam, fv.as_ref()) {
+            (FoamModel::Rppl { foam, .. }, _) => {
+                let v = rppl_velocity(foam, rs);
+                let kinetic = 0.5 * foam.rho * (rs.u / foam.eps_d) * v * v;
+                (
+                    v,
+                    FsiEnergy {
+                        work,
+                        dissipated: diss,
+                        kinetic,
+                        elastic: 0.0,
+                        transmitted: 0.0,
+                        quasi_static: foam.sigma0 * rs.u,
+                    },
+                )
+            }
+            (_, Some(bar)) => {
+                let en = bar.energy();
+                (
+                    v_star,
+                    FsiEnergy {
+                        work: en.work,
+                        dissipated: en.dissipated,
+                        kinetic: en.kinetic,
+                        elastic: en.elastic,
+                        transmitted: en.transmitted,
+                        quasi_static: 0.0,
+                    },
+                )
+            }
+            _ => unreachable!(),
+        };
+        out.t_s.push(t);
+        out.face_pa.push(p_star - pa);
+        out.face_disp_m.push(disp);
+        out.face_v_m_s.push(v_now);
+        if let Some(s) = transmitted {
+            out.transmitted_pa.push(s);
+        }
+        out.energy.push(e);
+        out.steps += 1;
+        // the end of compaction
+        let moving = match (&c.foam, fv.as_ref()) {
+            (FoamModel::Rppl { .. }, _) => rs.m > 0.0,
+            (_, Some(bar)) => {
+                let vmax = bar.velocities().iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                peak_v = peak_v.max(vmax);
+                vmax > 1e-3 * peak_v
+            }
+            _ => unreachable!(),
+        };
+        if moving {
+            started = true;
+            ended_at = None;
+        } else if started && ended_at.is_none() && out.fully_compacted_s.is_none() {
+            ended_at = Some(t);
+        }
+        if let Some(te) = ended_at {
+            if t - te >= c.settle_s {
+                break;
+            }
+        }
+        if out.fully_compacted_s.is_some_and(|tf| t - tf >= c.settle_s) {
+            break;
+        }
+    }
+    out.compaction_end_s = ended_at;
+    out.compacted_m = match (&c.foam, fv.as_ref()) {
+        (FoamModel::Rppl { foam, .. }, _) => rs.u / foam.eps_d,
+        (_, Some(bar)) => compacted_extent(&bar.x_m(), &bar.permanent_strain()),
+        _ => unreachable!(),
+    };
+    let (_, e1) = gas.totals();
+    out.gas_energy_lost = e0 - e1;
+    out.work_absolute = work_abs;
+    Ok(out)
+}
+
+/// The compacted length of a finite-volume bar: the far edge of the cells whose permanent
+/// strain exceeds half the largest (the compaction front is sharp, 2-3 cells).
+pub fn compacted_extent(x_m: &[f64], permanent_strain: &[f64]) -> f64 {
+    let top = permanent_strain.iter().fold(0.0f64, |a, &b| a.max(b));
+    let dx = if x_m.len() > 1 { x_m[1] - x_m[0] } else { 0.0 };
+    permanent_strain
+        .iter()
+        .rposition(|&e| top > 0.0 && e > 0.5 * top)
+        .map_or(0.0, |k| x_m[k] + 0.5 * dx)
+}
+
+/// The uncoupled analysis: the pressure history on a rigid wall at the foam's place (the
+/// same tube, closed there), as overpressure: (times at each step's end, overpressure over
+/// each step).
+pub fn rigid_wall_history(
+    tube: &Tube,
+    p_ambient: f64,
+    t_end: f64,
+) -> Result<(Vec<f64>, Vec<f64>), GasError> {
+    let mut g = Lagrangian::new(tube);
+    let (mut t, mut p) = (vec![0.0], vec![0.0]);
+    while g.t < t_end {
+        let dt = g.prepare()?.min(t_end - g.t);
+        g.advance(dt, RightFace::Wall)?;
+        t.push(g.t);
+        p.push(g.wall_pressure() - p_ambient);
+    }
+    Ok((t, p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The RPPL step is Eqs 3.7-3.10 exactly under a constant pressure: from rest,
+    /// u_f = sqrt(eps_D (p - sigma_0) / rho_f) t, and over many steps it follows
+    /// u_f^2 = (eps_D / rho_f) (p - sigma_0) t^2 whatever the step sizes; the chord's
+    /// dissipation plus the kinetic energy is the work.
+    #[test]
+    fn rppl_steps_follow_the_closed_form() {
+        let f = Rppl {
+            rho: 150.0,
+            sigma0: 1e6,
+            eps_d: 0.922,
+        };
+        let p = 4e6;
+        let mut s = RpplState { u: 0.0, m: 0.0 };
+        let (mut t, mut diss, mut work) = (0.0, 0.0, 0.0);
+        for k in 0..300 {
+            let dt = 1e-6 * (1.0 + (k % 7) as f64);
+            let (n, d) = rppl_step(&f, 10.0, s, p, dt);
+            work += p * (n.u - s.u);
+            diss += d;
+            s = n;
+            t += dt;
+        }
+        let v0 = (f.eps_d * (p - f.sigma0) / f.rho).sqrt();
+        assert!(
+            (s.u / (v0 * t) - 1.0).abs() < 1e-12,
+            "{} vs {}",
+            s.u,
+            v0 * t
+        );
+        assert!((rppl_velocity(&f, s) / v0 - 1.0).abs() < 1e-12);
+        let kinetic = 0.5 * f.rho * s.u / f.eps_d * v0 * v0;
+        assert!(
+            ((diss + kinetic) / work - 1.0).abs() < 1e-9,
+            "{diss} {kinetic} {work}"
+        );
+        // a pressure below sigma_0 decelerates it to rest, where it stays
+        let (stopped, _) = rppl_step(&f, 10.0, s, 0.0, 1.0);
+        assert_eq!(stopped.m, 0.0);
+        let m0 = s.m;
+        let expected = (s.u * s.u + f.eps_d / f.rho * m0 * m0 / f.sigma0).sqrt();
+        assert!((stopped.u / expected - 1.0).abs() < 1e-12);
+        // a short foam locks at eps_D L
+        let (full, _) = rppl_step(&f, 0.001, RpplState { u: 0.0, m: 0.0 }, p, 1.0);
+        assert_eq!(full.u, f.eps_d * 0.001);
+    }
+}
