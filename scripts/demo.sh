@@ -37,6 +37,15 @@ for L in 110mm 200mm 400mm; do
   "$bl" model fv --material cement-384 --length "$L" --cells 200 --load friedlander:1.2MPa:10ms:1.0 \
     --boundary elastic:2700kg/m3:5100m/s --t-end 12ms --json > "$out/fv-cement-384-$L.json"
 done
+echo "== blastlab tube: the seed's tube (helium driver, 8.9 cm to 4.5 cm nozzle) at P1 and P2 (JSON in $out)"
+"$bl" tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --nozzle 8.9cm:4.5cm:20cm --t-end 10ms
+"$bl" tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --nozzle 8.9cm:4.5cm:20cm --t-end 10ms \
+  --json > "$out/tube-helium-10bar.json"
+echo "== blastlab fsi: Ch. 3's aluminium foams at the end of the tube, coupled and uncoupled (plots in $out/fsi-*)"
+for m in al-foam-150 al-foam-350; do
+  "$bl" fsi --material "$m" --length 1m --tube "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m --cells 1000" \
+    --plot "$out/fsi-$m"
+done
 echo "== blastlab design: the seed's worked example (Sec 6.3)"
 "$bl" design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm,sigma_as=3.27MPa \
   --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s --blast 5MPa:2.8kPa.s --blast 10MPa:2.5kPa.s --blast 9MPa:2kPa.s \
