@@ -13,6 +13,22 @@ fn fsi(args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&out).unwrap()
 }
 
+/// The gas loses exactly the work its pressure does on the moving face (to 1e-9).
+fn assert_gas_gives_the_face_work(v: &serde_json::Value) {
+    let lost = v["gas"]["energy_lost_j_m2"].as_f64().unwrap();
+    let work_abs = v["gas"]["work_absolute_j_m2"].as_f64().unwrap();
+    assert!((lost / work_abs - 1.0).abs() < 1e-9, "{lost} vs {work_abs}");
+}
+
+/// The peaks of the coupled face's overpressure and of the rigid wall's.
+fn face_and_wall_peaks(v: &serde_json::Value) -> (f64, f64) {
+    let peak = |x: &serde_json::Value| floats(x).iter().cloned().fold(0.0, f64::max);
+    (
+        peak(&v["coupled"]["face_pa"]),
+        peak(&v["uncoupled"]["wall"]["pa"]),
+    )
+}
+
 /// A blast like Sec 3.6's: a short, hot, high-pressure driver (the seed heats its driver with
 /// an energy source) decaying in a few tenths of a millisecond.
 const TUBE: &str = "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m --cells 600";
@@ -53,14 +69,9 @@ fn chapter_3_foams_coupled_against_uncoupled() {
             "{m}: {e:?}"
         );
         assert!(e["quasi_static"].as_f64().unwrap() < dissipated);
-        let lost = v["gas"]["energy_lost_j_m2"].as_f64().unwrap();
-        let work_abs = v["gas"]["work_absolute_j_m2"].as_f64().unwrap();
-        assert!((lost / work_abs - 1.0).abs() < 1e-9, "{lost} vs {work_abs}");
+        assert_gas_gives_the_face_work(&v);
         // the face yields: its reflected overpressure peaks below the rigid wall's
-        let face = floats(&c["face_pa"]);
-        let wall = floats(&v["uncoupled"]["wall"]["pa"]);
-        let fmax = face.iter().cloned().fold(0.0, f64::max);
-        let wmax = wall.iter().cloned().fold(0.0, f64::max);
+        let (fmax, wmax) = face_and_wall_peaks(&v);
         assert!(fmax < wmax, "{m}: face {fmax} vs wall {wmax}");
     }
 }
@@ -135,13 +146,8 @@ fn finite_volume_foam_against_the_gas() {
         "--t-end",
         "5ms",
     ]);
-    let lost = v["gas"]["energy_lost_j_m2"].as_f64().unwrap();
-    let work_abs = v["gas"]["work_absolute_j_m2"].as_f64().unwrap();
-    assert!((lost / work_abs - 1.0).abs() < 1e-9, "{lost} vs {work_abs}");
-    let face = floats(&v["coupled"]["face_pa"]);
-    let wall = floats(&v["uncoupled"]["wall"]["pa"]);
-    let fmax = face.iter().cloned().fold(0.0, f64::max);
-    let wmax = wall.iter().cloned().fold(0.0, f64::max);
+    assert_gas_gives_the_face_work(&v);
+    let (fmax, wmax) = face_and_wall_peaks(&v);
     // the incident overpressure from ideal theory for helium 6 bar into air 1 bar
     let (code, out, _) = blastlab(&[
         "tube",
@@ -165,72 +171,38 @@ fn finite_volume_foam_against_the_gas() {
 
 #[test]
 fn bad_fsi_requests_exit_2() {
+    let with = |material: &'static str,
+                length: &'static str,
+                tube: &'static str,
+                extra: &[&'static str]| {
+        let mut a = vec![
+            "fsi",
+            "--material",
+            material,
+            "--length",
+            length,
+            "--tube",
+            tube,
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
     for (args, word) in [
         (
-            vec![
-                "--material",
-                "al-foam-150",
-                "--length",
-                "1m",
-                "--tube",
-                "--driver air:10bar:1m",
-            ],
+            with("al-foam-150", "1m", "--driver air:10bar:1m", &[]),
             "--tube",
         ),
         (
-            vec![
-                "--material",
-                "al-foam-150",
-                "--length",
-                "1m",
-                "--tube",
-                TUBE,
-                "--foam-model",
-                "fv",
-            ],
+            with("al-foam-150", "1m", TUBE, &["--foam-model", "fv"]),
             "envelope",
         ),
+        (with("al-foam-150", "-1m", TUBE, &[]), "--length"),
         (
-            vec![
-                "--material",
-                "al-foam-150",
-                "--length",
-                "-1m",
-                "--tube",
-                TUBE,
-            ],
-            "--length",
-        ),
-        (
-            vec![
-                "--material",
-                "al-foam-150",
-                "--length",
-                "1m",
-                "--tube",
-                TUBE,
-                "--foam-model",
-                "sph",
-            ],
+            with("al-foam-150", "1m", TUBE, &["--foam-model", "sph"]),
             "rppl or fv",
         ),
-        (
-            vec![
-                "--material",
-                "no-such-foam",
-                "--length",
-                "1m",
-                "--tube",
-                TUBE,
-            ],
-            "no-such-foam",
-        ),
+        (with("no-such-foam", "1m", TUBE, &[]), "no-such-foam"),
     ] {
-        let mut a = vec!["fsi"];
-        a.extend(args);
-        let (code, out, err) = blastlab(&a);
-        assert_eq!(code, 2, "{a:?}: {err}");
-        assert!(out.is_empty());
-        assert!(err.contains(word), "{a:?}: {err}");
+        assert_refused(&args, word);
     }
 }

@@ -153,10 +153,7 @@ fn bad_requests_exit_2_with_a_reason() {
     for (extra, word) in cases {
         let mut args = base.to_vec();
         args.extend_from_slice(extra);
-        let (code, out, err) = blastlab(&args);
-        assert_eq!(code, 2, "{extra:?}: {err}");
-        assert!(out.is_empty());
-        assert!(err.contains(word), "{extra:?}: {err}");
+        assert_refused(&args, word);
     }
     // a material without an envelope
     let (code, _, err) = blastlab(&[

@@ -103,10 +103,7 @@ fn bad_plans_exit_2() {
     ] {
         let mut a = vec!["tube"];
         a.extend(args);
-        let (code, out, err) = blastlab(&a);
-        assert_eq!(code, 2, "{a:?}: {err}");
-        assert!(out.is_empty());
-        assert!(err.contains(word), "{a:?}: {err}");
+        assert_refused(&a, word);
     }
 }
 

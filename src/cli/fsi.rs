@@ -75,10 +75,9 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         ));
     }
     let pa = b.p1;
-    let rppl = m.rppl;
     let foam = match a.foam_model.as_str() {
         "rppl" => FoamModel::Rppl {
-            foam: rppl,
+            foam: m.rppl,
             length_m: length,
         },
         "fv" => {
@@ -116,31 +115,19 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     .map_err(|e| bad(e.to_string()))?;
     // the uncoupled analysis over the coupled window and half as long again
     let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
-    let (tw, pw) = fsi::rigid_wall_history(&b.tube, pa, window).map_err(|e| bad(e.to_string()))?;
-    // the arrival: the middle of the (two or three steps wide) numerical rise
-    let top = pw.iter().fold(0.0f64, |a, &b| a.max(b));
-    let k0 = pw
-        .iter()
-        .position(|&p| top > 0.0 && p > 0.5 * top)
-        .ok_or_else(|| bad("the shock does not reach the target end within the window"))?;
-    let arrival = tw[k0 - 1];
-    // the load from the shock's arrival: each step's value held to its end
-    let load = Load::sampled(
-        tw[k0 - 1..].iter().map(|t| t - arrival).collect(),
-        std::iter::once(pw[k0])
-            .chain(pw[k0..].iter().copied())
-            .collect(),
-    );
+    let wall = fsi::rigid_wall_load(&b.tube, pa, window).map_err(|e| bad(e.to_string()))?;
+    let (load, arrival) = (&wall.load, wall.arrival_s);
+    let (tw, pw) = (&wall.t_s, &wall.pa);
     let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {
         FoamModel::Rppl { foam: f, .. } => {
-            let c = f.compaction(&load).map_err(|e| bad(e.to_string()))?;
+            let c = f.compaction(load).map_err(|e| bad(e.to_string()))?;
             let (mut d, mut v) = (Vec::new(), Vec::new());
             for &t in &coupled.t_s {
-                let (u, uv) = f.motion(&load, (t - arrival).max(0.0), c.t_c_s);
+                let (u, uv) = f.motion(load, (t - arrival).max(0.0), c.t_c_s);
                 d.push(u.min(f.eps_d * length));
                 v.push(uv);
             }
-            let e = f.energies(&load, c.t_c_s, c.t_c_s);
+            let e = f.energies(load, c.t_c_s, c.t_c_s);
             (d, v, c.l_cr_m, Some(c.t_c_s + arrival), json!(e))
         }
         FoamModel::Fv(p) => {
@@ -148,13 +135,14 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             p.drive = Drive::Pressure(load.clone());
             p.t_end = window - arrival;
             let sol = fv::run(&p).map_err(|e| bad(e.to_string()))?;
-            let mut disp = 0.0;
-            let mut d = Vec::new();
-            let mut t_prev = 0.0;
-            for (&t, &v) in sol.t_s.iter().zip(&sol.face_v_m_s) {
-                let dt = 2.0 * (t - t_prev);
+            // the face's displacement: sol.t_s are the steps' middles, so each step is
+            // twice as long as from the previous step's end to its middle
+            let (mut disp, mut end) = (0.0, 0.0);
+            let mut d = Vec::with_capacity(sol.t_s.len());
+            for (&mid, &v) in sol.t_s.iter().zip(&sol.face_v_m_s) {
+                let dt = 2.0 * (mid - end);
                 disp += v * dt;
-                t_prev += dt;
+                end += dt;
                 d.push(disp);
             }
             // onto the coupled run's clock
@@ -192,7 +180,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         std::fs::create_dir_all(dir).map_err(|e| bad(format!("--plot {}: {e}", dir.display())))?;
         let ms = |t: &[f64]| t.iter().map(|x| x * 1e3).collect::<Vec<_>>();
         let tc = ms(&coupled.t_s);
-        let tw_ms = ms(&tw);
+        let tw_ms = ms(tw);
         let line = |label: &str, x: &[f64], y: Vec<f64>, color: usize, dashed: bool| Line {
             label: label.into(),
             points: decimate(x, &y, 2000),
@@ -207,7 +195,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
                 y_label: "p (MPa)".into(),
                 lines: vec![
                     line("coupled", &tc, mpa(&coupled.face_pa), 0, false),
-                    line("rigid wall (uncoupled)", &tw_ms, mpa(&pw), 1, true),
+                    line("rigid wall (uncoupled)", &tw_ms, mpa(pw), 1, true),
                 ],
             },
             Panel {

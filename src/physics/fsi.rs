@@ -35,8 +35,9 @@
 
 use crate::physics::fv::solver::GasLoadedBar;
 use crate::physics::fv::{FvError, Problem};
-use crate::physics::gas::lagrangian::{Lagrangian, RightFace, Tube};
-use crate::physics::gas::riemann::{pressure_function, GasError, Prim};
+use crate::physics::gas::lagrangian::{self, Lagrangian, RightFace, Tube};
+use crate::physics::gas::riemann::{gas_velocity, GasError, Prim};
+use crate::physics::load::Load;
 use crate::physics::optimize::interface_root;
 use crate::physics::quadrature::GL5;
 use crate::physics::rppl::Rppl;
@@ -68,9 +69,10 @@ struct RpplState {
     m: f64,
 }
 
-/// The RPPL foam's motion over one step of length dt under overpressure p (constant):
-/// the new state and the dissipation under the chord over the step.
-fn rppl_step(f: &Rppl, length: f64, s: RpplState, p: f64, dt: f64) -> (RpplState, f64) {
+/// The RPPL foam's motion over one step of length dt under overpressure p (constant): the
+/// new state and how long within the step it moved (it stops when M reaches zero or when it
+/// is fully compacted).
+fn rppl_motion(f: &Rppl, length: f64, s: RpplState, p: f64, dt: f64) -> (RpplState, f64) {
     let k = f.eps_d / f.rho;
     let net = p - f.sigma0;
     let u_max = f.eps_d * length;
@@ -86,35 +88,49 @@ fn rppl_step(f: &Rppl, length: f64, s: RpplState, p: f64, dt: f64) -> (RpplState
     } else {
         0.0
     };
-    let u2 = |t: f64| s.u * s.u + k * (2.0 * s.m * t + net * t * t);
-    let mut u_new = u2(tau).max(0.0).sqrt().max(s.u);
-    let mut m_new = if m_end >= 0.0 { m_end } else { 0.0 };
-    let mut moving = tau;
-    if u_new >= u_max {
-        // fully compacted within the step: when u_f reaches eps_D L
-        let a = k * net;
-        let b = 2.0 * k * s.m;
-        let c = s.u * s.u - u_max * u_max;
-        let t_full = if a.abs() < 1e-300 {
-            -c / b
-        } else {
-            (-b + (b * b - 4.0 * a * c).max(0.0).sqrt()) / (2.0 * a)
-        };
-        moving = t_full.clamp(0.0, tau);
-        u_new = u_max;
-        m_new = 0.0;
+    let u_new = (s.u * s.u + k * (2.0 * s.m * tau + net * tau * tau))
+        .max(0.0)
+        .sqrt()
+        .max(s.u);
+    if u_new < u_max {
+        let m_new = if m_end >= 0.0 { m_end } else { 0.0 };
+        return (RpplState { u: u_new, m: m_new }, tau);
     }
-    // dissipation under the chord over the moving part
+    // fully compacted within the step: when u_f reaches eps_D L
+    let a = k * net;
+    let b = 2.0 * k * s.m;
+    let c = s.u * s.u - u_max * u_max;
+    let t_full = if a.abs() < 1e-300 {
+        -c / b
+    } else {
+        (-b + (b * b - 4.0 * a * c).max(0.0).sqrt()) / (2.0 * a)
+    };
+    (RpplState { u: u_max, m: 0.0 }, t_full.clamp(0.0, tau))
+}
+
+/// The energy dissipated under the shock chord while the RPPL foam moves for `moving` from
+/// state s under overpressure p (Eq 3.41 at D_f = u_f'/eps_D, 5-point Gauss-Legendre over
+/// the exact motion).
+fn rppl_dissipation(f: &Rppl, s: RpplState, p: f64, moving: f64) -> f64 {
+    let (k, net) = (f.eps_d / f.rho, p - f.sigma0);
     let mut diss = 0.0;
     if moving > 0.0 {
         for (x, w) in GL5 {
             let t = 0.5 * moving * (1.0 + x);
-            let uu = u2(t).max(1e-300).sqrt();
+            let uu = (s.u * s.u + k * (2.0 * s.m * t + net * t * t))
+                .max(1e-300)
+                .sqrt();
             let v = k * (s.m + net * t) / uu;
             diss += 0.5 * moving * w * (f.sigma0 + 0.5 * f.rho * v * v / f.eps_d) * v;
         }
     }
-    (RpplState { u: u_new, m: m_new }, diss)
+    diss
+}
+
+/// One RPPL step: the new state and the dissipation over it.
+fn rppl_step(f: &Rppl, length: f64, s: RpplState, p: f64, dt: f64) -> (RpplState, f64) {
+    let (next, moving) = rppl_motion(f, length, s, p, dt);
+    (next, rppl_dissipation(f, s, p, moving))
 }
 
 /// The velocity of the compacted RPPL foam (Eq 3.10).
@@ -197,9 +213,164 @@ impl FsiRun {
     }
 }
 
-/// The gas's velocity at the face for interface pressure p (Eq 3.27).
-fn gas_velocity(gas: &Prim, p: f64) -> f64 {
-    gas.u - pressure_function(p, gas).0
+/// The foam face during a run.
+enum Face {
+    Rppl {
+        foam: Rppl,
+        length: f64,
+        state: RpplState,
+        dissipated: f64,
+    },
+    Fv {
+        bar: Box<GasLoadedBar>,
+        peak_v: f64,
+    },
+}
+
+/// What a face step gives: its length, the interface pressure (absolute) and velocity, the
+/// stress on the support (FV), and whether the foam is now fully compacted (RPPL).
+struct FaceStep {
+    dt: f64,
+    p: f64,
+    v: f64,
+    transmitted: Option<f64>,
+    full: bool,
+}
+
+impl Face {
+    fn new(model: &FoamModel, p_ambient: f64) -> Result<Face, FsiError> {
+        match model {
+            FoamModel::Fv(p) => Ok(Face::Fv {
+                bar: Box::new(GasLoadedBar::new(p, p_ambient)?),
+                peak_v: 0.0,
+            }),
+            FoamModel::Rppl { foam, length_m } => {
+                foam.check().map_err(|e| FsiError::Problem(e.to_string()))?;
+                if !(*length_m > 0.0 && length_m.is_finite()) {
+                    return Err(FsiError::Problem("the foam length must be positive".into()));
+                }
+                Ok(Face::Rppl {
+                    foam: *foam,
+                    length: *length_m,
+                    state: RpplState { u: 0.0, m: 0.0 },
+                    dissipated: 0.0,
+                })
+            }
+        }
+    }
+
+    /// Solve the interface against the gas cell next to it and advance the foam by a step of
+    /// at most dt_max.
+    fn step(
+        &mut self,
+        gas: Prim,
+        pa: f64,
+        dt_max: f64,
+        p_guess: f64,
+    ) -> Result<FaceStep, FsiError> {
+        match self {
+            Face::Rppl {
+                foam,
+                length,
+                state,
+                dissipated,
+            } => {
+                let (f, len, s, dt) = (*foam, *length, *state, dt_max);
+                let full = s.u >= f.eps_d * len;
+                let mismatch = |p: f64| {
+                    let vr = if full {
+                        0.0
+                    } else {
+                        (rppl_motion(&f, len, s, p - pa, dt).0.u - s.u) / dt
+                    };
+                    gas_velocity(&gas, p) - vr
+                };
+                let p = interface_root(mismatch, 0.0, gas.p, p_guess);
+                let (next, d) = if full {
+                    (s, 0.0)
+                } else {
+                    rppl_step(&f, len, s, p - pa, dt)
+                };
+                *dissipated += d;
+                *state = next;
+                Ok(FaceStep {
+                    dt,
+                    p,
+                    v: (next.u - s.u) / dt,
+                    transmitted: None,
+                    full: next.u >= f.eps_d * len,
+                })
+            }
+            Face::Fv { bar, .. } => {
+                let st = bar.step(gas, dt_max)?;
+                Ok(FaceStep {
+                    dt: st.dt,
+                    p: st.face_sigma + pa,
+                    v: st.face_v,
+                    transmitted: Some(st.distal_sigma),
+                    full: false,
+                })
+            }
+        }
+    }
+
+    /// The face's velocity now (RPPL: of the compacted foam, Eq 3.10; FV: the step's) and
+    /// the energy terms given the work done so far.
+    fn report(&self, v_step: f64, work: f64) -> (f64, FsiEnergy) {
+        match self {
+            Face::Rppl {
+                foam,
+                state,
+                dissipated,
+                ..
+            } => {
+                let v = rppl_velocity(foam, *state);
+                let kinetic = 0.5 * foam.rho * (state.u / foam.eps_d) * v * v;
+                let e = FsiEnergy {
+                    work,
+                    dissipated: *dissipated,
+                    kinetic,
+                    elastic: 0.0,
+                    transmitted: 0.0,
+                    quasi_static: foam.sigma0 * state.u,
+                };
+                (v, e)
+            }
+            Face::Fv { bar, .. } => {
+                let en = bar.energy();
+                let e = FsiEnergy {
+                    work: en.work,
+                    dissipated: en.dissipated,
+                    kinetic: en.kinetic,
+                    elastic: en.elastic,
+                    transmitted: en.transmitted,
+                    quasi_static: 0.0,
+                };
+                (v_step, e)
+            }
+        }
+    }
+
+    /// Whether the foam is still compacting (RPPL: momentum left; FV: some cell moving
+    /// faster than 1e-3 of the fastest seen).
+    fn moving(&mut self) -> bool {
+        match self {
+            Face::Rppl { state, .. } => state.m > 0.0,
+            Face::Fv { bar, peak_v } => {
+                let vmax = bar.velocities().iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                *peak_v = peak_v.max(vmax);
+                vmax > 1e-3 * *peak_v
+            }
+        }
+    }
+
+    /// The compacted length now (see [`FsiRun::compacted_m`]).
+    fn compacted(&self) -> f64 {
+        match self {
+            Face::Rppl { foam, state, .. } => state.u / foam.eps_d,
+            Face::Fv { bar, .. } => compacted_extent(&bar.x_m(), &bar.permanent_strain()),
+        }
+    }
 }
 
 /// Run the coupled problem.
@@ -210,7 +381,7 @@ pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
         ));
     }
     let mut gas = Lagrangian::new(&c.tube);
-    let (_, e0) = gas.totals();
+    let e0 = gas.total_energy();
     let pa = c.p_ambient;
     let mut out = FsiRun {
         t_s: Vec::new(),
@@ -226,122 +397,35 @@ pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
         work_absolute: 0.0,
         steps: 0,
     };
-    let mut fv = match &c.foam {
-        FoamModel::Fv(p) => Some(GasLoadedBar::new(p, pa)?),
-        FoamModel::Rppl { foam, length_m } => {
-            foam.check().map_err(|e| FsiError::Problem(e.to_string()))?;
-            if !(*length_m > 0.0 && length_m.is_finite()) {
-                return Err(FsiError::Problem("the foam length must be positive".into()));
-            }
-            None
-        }
-    };
-    let mut rs = RpplState { u: 0.0, m: 0.0 };
-    let (mut work, mut work_abs, mut diss) = (0.0, 0.0, 0.0);
-    let mut disp = 0.0;
+    let mut face = Face::new(&c.foam, pa)?;
+    let (mut work, mut work_abs, mut disp) = (0.0, 0.0, 0.0);
     let mut started = false;
     let mut ended_at: Option<f64> = None;
-    let mut peak_v: f64 = 0.0;
     let mut p_guess = gas.last().p;
     while gas.t < c.t_end {
         let dt_gas = gas.prepare()?.min(c.t_end - gas.t);
-        let last = gas.last();
-        let (dt, p_star, v_star, transmitted) = match (&c.foam, fv.as_mut()) {
-            (FoamModel::Rppl { foam, length_m }, _) => {
-                let dt = dt_gas;
-                let full = rs.u >= foam.eps_d * length_m;
-                let mismatch = |p: f64| {
-                    let vr = if full {
-                        0.0
-                    } else {
-                        (rppl_step(foam, *length_m, rs, p - pa, dt).0.u - rs.u) / dt
-                    };
-                    gas_velocity(&last, p) - vr
-                };
-                let p = interface_root(mismatch, 0.0, last.p, p_guess);
-                let (next, d) = if full {
-                    (rs, 0.0)
-                } else {
-                    rppl_step(foam, *length_m, rs, p - pa, dt)
-                };
-                let v = (next.u - rs.u) / dt;
-                if next.u >= foam.eps_d * length_m && out.fully_compacted_s.is_none() {
-                    out.fully_compacted_s = Some(gas.t + dt);
-                }
-                diss += d;
-                rs = next;
-                (dt, p, v, None)
-            }
-            (FoamModel::Fv(_), Some(bar)) => {
-                let st = bar.step(last, dt_gas)?;
-                (st.dt, st.face_sigma + pa, st.face_v, Some(st.distal_sigma))
-            }
-            _ => unreachable!("the FV foam is built with the model"),
-        };
-        gas.advance(
-            dt,
-            RightFace::Moving {
-                p: p_star,
-                u: v_star,
-            },
-        )?;
-        p_guess = p_star;
-        work += (p_star - pa) * v_star * dt;
-        work_abs += p_star * v_star * dt;
-        disp += v_star * dt;
+        let st = face.step(gas.last(), pa, dt_gas, p_guess)?;
+        if st.full && out.fully_compacted_s.is_none() {
+            out.fully_compacted_s = Some(gas.t + st.dt);
+        }
+        gas.advance(st.dt, RightFace::Moving { p: st.p, u: st.v })?;
+        p_guess = st.p;
+        work += (st.p - pa) * st.v * st.dt;
+        work_abs += st.p * st.v * st.dt;
+        disp += st.v * st.dt;
         let t = gas.t;
-        let (v_now, e) = match (&c.foam, fv.as_ref()) {
-            (FoamModel::Rppl { foam, .. }, _) => {
-                let v = rppl_velocity(foam, rs);
-                let kinetic = 0.5 * foam.rho * (rs.u / foam.eps_d) * v * v;
-                (
-                    v,
-                    FsiEnergy {
-                        work,
-                        dissipated: diss,
-                        kinetic,
-                        elastic: 0.0,
-                        transmitted: 0.0,
-                        quasi_static: foam.sigma0 * rs.u,
-                    },
-                )
-            }
-            (_, Some(bar)) => {
-                let en = bar.energy();
-                (
-                    v_star,
-                    FsiEnergy {
-                        work: en.work,
-                        dissipated: en.dissipated,
-                        kinetic: en.kinetic,
-                        elastic: en.elastic,
-                        transmitted: en.transmitted,
-                        quasi_static: 0.0,
-                    },
-                )
-            }
-            _ => unreachable!(),
-        };
+        let (v_now, e) = face.report(st.v, work);
         out.t_s.push(t);
-        out.face_pa.push(p_star - pa);
+        out.face_pa.push(st.p - pa);
         out.face_disp_m.push(disp);
         out.face_v_m_s.push(v_now);
-        if let Some(s) = transmitted {
+        if let Some(s) = st.transmitted {
             out.transmitted_pa.push(s);
         }
         out.energy.push(e);
         out.steps += 1;
         // the end of compaction
-        let moving = match (&c.foam, fv.as_ref()) {
-            (FoamModel::Rppl { .. }, _) => rs.m > 0.0,
-            (_, Some(bar)) => {
-                let vmax = bar.velocities().iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                peak_v = peak_v.max(vmax);
-                vmax > 1e-3 * peak_v
-            }
-            _ => unreachable!(),
-        };
-        if moving {
+        if face.moving() {
             started = true;
             ended_at = None;
         } else if started && ended_at.is_none() && out.fully_compacted_s.is_none() {
@@ -357,13 +441,8 @@ pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
         }
     }
     out.compaction_end_s = ended_at;
-    out.compacted_m = match (&c.foam, fv.as_ref()) {
-        (FoamModel::Rppl { foam, .. }, _) => rs.u / foam.eps_d,
-        (_, Some(bar)) => compacted_extent(&bar.x_m(), &bar.permanent_strain()),
-        _ => unreachable!(),
-    };
-    let (_, e1) = gas.totals();
-    out.gas_energy_lost = e0 - e1;
+    out.compacted_m = face.compacted();
+    out.gas_energy_lost = e0 - gas.total_energy();
     out.work_absolute = work_abs;
     Ok(out)
 }
@@ -379,23 +458,49 @@ pub fn compacted_extent(x_m: &[f64], permanent_strain: &[f64]) -> f64 {
         .map_or(0.0, |k| x_m[k] + 0.5 * dx)
 }
 
-/// The uncoupled analysis: the pressure history on a rigid wall at the foam's place (the
-/// same tube, closed there), as overpressure: (times at each step's end, overpressure over
-/// each step).
-pub fn rigid_wall_history(
-    tube: &Tube,
-    p_ambient: f64,
-    t_end: f64,
-) -> Result<(Vec<f64>, Vec<f64>), GasError> {
-    let mut g = Lagrangian::new(tube);
-    let (mut t, mut p) = (vec![0.0], vec![0.0]);
-    while g.t < t_end {
-        let dt = g.prepare()?.min(t_end - g.t);
-        g.advance(dt, RightFace::Wall)?;
-        t.push(g.t);
-        p.push(g.wall_pressure() - p_ambient);
-    }
-    Ok((t, p))
+/// The uncoupled analysis's load: the overpressure on a rigid wall at the foam's place (the
+/// same tube, closed there).
+#[derive(Debug, Clone)]
+pub struct WallLoad {
+    /// Times at each step's end (from the diaphragm's opening, starting with 0) and the
+    /// overpressure over each step (0 for the start).
+    pub t_s: Vec<f64>,
+    pub pa: Vec<f64>,
+    /// The shock's arrival: the start of the step in which the wall's overpressure first
+    /// passes half its peak (the middle of the two or three steps wide numerical rise).
+    pub arrival_s: f64,
+    /// The history from the arrival on (t = 0 there), each step's value held to its end:
+    /// the load for the RPPL or FV foam.
+    pub load: Load,
+}
+
+/// The rigid-wall history and its load, over t_end.
+pub fn rigid_wall_load(tube: &Tube, p_ambient: f64, t_end: f64) -> Result<WallLoad, FsiError> {
+    let r = lagrangian::run(tube, t_end, &[])?;
+    let t_s: Vec<f64> = std::iter::once(0.0).chain(r.t_s).collect();
+    let pa: Vec<f64> = std::iter::once(0.0)
+        .chain(r.wall_pa.iter().map(|p| p - p_ambient))
+        .collect();
+    let top = pa.iter().fold(0.0f64, |a, &b| a.max(b));
+    let k0 = pa
+        .iter()
+        .position(|&p| top > 0.0 && p > 0.5 * top)
+        .ok_or_else(|| {
+            FsiError::Problem("the shock does not reach the target end within the window".into())
+        })?;
+    let arrival_s = t_s[k0 - 1];
+    let load = Load::sampled(
+        t_s[k0 - 1..].iter().map(|t| t - arrival_s).collect(),
+        std::iter::once(pa[k0])
+            .chain(pa[k0..].iter().copied())
+            .collect(),
+    );
+    Ok(WallLoad {
+        t_s,
+        pa,
+        arrival_s,
+        load,
+    })
 }
 
 #[cfg(test)]

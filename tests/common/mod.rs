@@ -81,6 +81,14 @@ pub fn create_h5(path: &Path) -> hdf5::File {
         .unwrap()
 }
 
+/// A request the binary must refuse: exit code 2, nothing on stdout, `word` in the message.
+pub fn assert_refused(args: &[&str], word: &str) {
+    let (code, out, err) = blastlab(args);
+    assert_eq!(code, 2, "{args:?}: {err}");
+    assert!(out.is_empty(), "{args:?}: {out}");
+    assert!(err.contains(word), "{args:?}: {err}");
+}
+
 /// A JSON array of numbers.
 pub fn floats(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()

@@ -12,6 +12,17 @@ pub enum Limiter {
     Superbee,
 }
 
+/// r of Eq 4.18 (and of Toro's WAF, Sec 14.3): the upwind jump over the local one (0 when
+/// the local jump vanishes: the wave carries nothing and the limiter does not matter).
+#[inline]
+pub fn ratio(up: f64, local: f64) -> f64 {
+    if local == 0.0 {
+        0.0
+    } else {
+        up / local
+    }
+}
+
 impl Limiter {
     /// phi(r, |c|) of Eq 4.19 (Van Leer) or its SUPERBEE counterpart.
     #[inline]

@@ -20,8 +20,9 @@
 //! halved steps if needed; such steps are counted.
 //! Cells still at rest ahead of the first disturbance are not visited.
 
+use super::limiter::ratio;
 use super::{Distal, Drive, FvError, Problem, Scheme, Side};
-use crate::physics::gas::riemann::{pressure_function, Prim};
+use crate::physics::gas::riemann::{gas_velocity, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::CriticalPoint;
 use crate::physics::optimize::interface_root;
@@ -252,10 +253,8 @@ impl Bar {
                 // the gas-solid Riemann problem: the gas's wave u_g - f_g(p) (Eq 3.27) meets
                 // the foam's v_1 + phi(sigma) at sigma = p - p_ambient (the secant of Eq 3.35)
                 let (gas, pa) = (*gas, *p_ambient);
-                let mismatch = |s: f64| {
-                    let (fg, _) = pressure_function(s + pa, &gas);
-                    gas.u - fg - side.v - f.prescribed_stress(&side, s).0
-                };
+                let mismatch =
+                    |s: f64| gas_velocity(&gas, s + pa) - side.v - f.prescribed_stress(&side, s).0;
                 let s = interface_root(mismatch, -pa, gas.p - pa, self.sst[0]);
                 let (phi, e, spd) = f.prescribed_stress(&side, s);
                 (s, side.v + phi, spd, e)
@@ -468,17 +467,6 @@ impl Bar {
     }
 }
 
-/// r of Eq 4.18: the upwind jump over the local one (0 when the local jump vanishes: the
-/// wave carries nothing and the limiter does not matter).
-#[inline]
-fn ratio(up: f64, local: f64) -> f64 {
-    if local == 0.0 {
-        0.0
-    } else {
-        up / local
-    }
-}
-
 /// The most cell updates a run may take (minutes of one core).
 pub const MAX_CELL_UPDATES: f64 = 1e10;
 
@@ -610,6 +598,19 @@ fn build(p: &Problem) -> Bar {
 }
 
 impl Bar {
+    /// Refuse to go on once [`MAX_CELL_UPDATES`] are spent.
+    fn within_budget(&self) -> Result<(), FvError> {
+        if self.cell_updates as f64 > MAX_CELL_UPDATES {
+            return Err(FvError::Stalled {
+                t_s: self.t,
+                why: format!(
+                    "{MAX_CELL_UPDATES:e} cell updates spent: near densification the envelope's stiffness makes the step tiny; use fewer cells or a shorter window"
+                ),
+            });
+        }
+        Ok(())
+    }
+
     /// The energy budget now.
     fn energy(&self) -> Energy {
         let (n, dx, rho0) = (self.n, self.dx, self.foam.rho0);
@@ -681,12 +682,7 @@ impl GasLoadedBar {
         if let Left::Gas { gas: g, .. } = &mut self.bar.left {
             *g = gas;
         }
-        if self.bar.cell_updates as f64 > MAX_CELL_UPDATES {
-            return Err(FvError::Stalled {
-                t_s: self.bar.t,
-                why: format!("{MAX_CELL_UPDATES:e} cell updates spent"),
-            });
-        }
+        self.bar.within_budget()?;
         let st = self.bar.step(dt_max)?;
         Ok(CoupledStep {
             dt: st.dt,
@@ -711,9 +707,6 @@ impl GasLoadedBar {
     /// Velocities of the cells now.
     pub fn velocities(&self) -> &[f64] {
         &self.bar.v
-    }
-    pub fn stats(&self) -> (u64, u64) {
-        (self.bar.steps, self.bar.cell_updates)
     }
 }
 
@@ -783,14 +776,7 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
                 bar.t = stop;
                 break;
             }
-            if bar.cell_updates as f64 > MAX_CELL_UPDATES {
-                return Err(FvError::Stalled {
-                    t_s: bar.t,
-                    why: format!(
-                        "{MAX_CELL_UPDATES:e} cell updates spent: near densification the envelope's stiffness makes the step tiny; use fewer cells or a shorter window"
-                    ),
-                });
-            }
+            bar.within_budget()?;
             let st = bar.step(remaining)?;
             if st.dt < remaining && st.dt < 1e-12 * p.t_end {
                 return Err(FvError::Stalled {

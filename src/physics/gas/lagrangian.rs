@@ -24,7 +24,7 @@
 //! positions and widths in metres.
 
 use super::riemann::{star_pu, star_pu_adaptive_c, GasError, Prim};
-use crate::physics::fv::limiter::Limiter;
+use crate::physics::fv::limiter::{ratio, Limiter};
 
 /// The numerical flux of the tube.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -240,11 +240,6 @@ impl Lagrangian {
         self.ps[self.cells.len()]
     }
 
-    /// The target end's position.
-    pub fn end_position(&self) -> f64 {
-        self.faces[self.cells.len()]
-    }
-
     /// The pressure of the cell over position x (clamped to the tube).
     pub fn pressure_at(&self, x: f64) -> f64 {
         let n = self.cells.len();
@@ -252,9 +247,9 @@ impl Lagrangian {
         self.cells[k].p
     }
 
-    /// Total mass and energy per unit driven area.
-    pub fn totals(&self) -> (f64, f64) {
-        (self.mass.iter().sum(), self.energy.iter().sum())
+    /// Total energy of the gas per unit driven area.
+    pub fn total_energy(&self) -> f64 {
+        self.energy.iter().sum()
     }
 
     /// Solve the interior faces' and the back wall's Riemann problems and return the
@@ -452,15 +447,6 @@ fn chord(k: &Prim, c: f64, p: f64, du: f64) -> f64 {
     }
 }
 
-#[inline]
-fn ratio(up: f64, local: f64) -> f64 {
-    if local == 0.0 {
-        0.0
-    } else {
-        up / local
-    }
-}
-
 /// The run: the pressure at the target end over time, and the end state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TubeRun {
@@ -474,6 +460,8 @@ pub struct TubeRun {
     pub steps: u64,
     /// Pressure at each gauge position (fixed in space) after each step.
     pub gauge_pa: Vec<Vec<f64>>,
+    /// Star pressure on the target end's wall over each step.
+    pub wall_pa: Vec<f64>,
     pub positivity_fixes: u64,
 }
 
@@ -484,6 +472,7 @@ pub fn run(tube: &Tube, t_end: f64, gauges: &[f64]) -> Result<TubeRun, GasError>
     let mut t_s = Vec::new();
     let mut end_pa = Vec::new();
     let mut gauge_pa = vec![Vec::new(); gauges.len()];
+    let mut wall_pa = Vec::new();
     while g.t < t_end {
         let dt = g.prepare()?.min(t_end - g.t);
         g.advance(dt, RightFace::Wall)?;
@@ -492,6 +481,7 @@ pub fn run(tube: &Tube, t_end: f64, gauges: &[f64]) -> Result<TubeRun, GasError>
         }
         t_s.push(g.t);
         end_pa.push(g.last().p);
+        wall_pa.push(g.wall_pressure());
         for (k, &x) in gauges.iter().enumerate() {
             gauge_pa[k].push(g.pressure_at(x));
         }
@@ -508,6 +498,7 @@ pub fn run(tube: &Tube, t_end: f64, gauges: &[f64]) -> Result<TubeRun, GasError>
         },
         steps: g.steps,
         gauge_pa,
+        wall_pa,
         positivity_fixes: g.positivity_fixes,
     })
 }

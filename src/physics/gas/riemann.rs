@@ -63,6 +63,12 @@ pub(crate) fn pressure_function(p: f64, s: &Prim) -> (f64, f64) {
     }
 }
 
+/// The velocity a gas on the left of an interface takes when the interface pressure is p
+/// (seed Eq 3.27): u_L - f_L(p), across a shock or a rarefaction.
+pub(crate) fn gas_velocity(left: &Prim, p: f64) -> f64 {
+    left.u - pressure_function(p, left).0
+}
+
 fn valid(s: &Prim) -> bool {
     s.rho > 0.0
         && s.p > 0.0
@@ -76,14 +82,7 @@ fn valid(s: &Prim) -> bool {
 /// guess (f is increasing and concave: Newton from below converges monotonically), until a
 /// Newton step changes p by less than 1e-8 (relative; the error left is of its square).
 pub fn star(l: &Prim, r: &Prim) -> Result<StarRegion, GasError> {
-    star_from(l, r, None)
-}
-
-/// [`star`] with Newton started from `guess` (a time loop's star pressure of the step
-/// before, which is usually within round-off of the answer); the bracket keeps the
-/// iteration safe from any guess.
-pub fn star_from(l: &Prim, r: &Prim, guess: Option<f64>) -> Result<StarRegion, GasError> {
-    let (p, u) = star_pu(l, r, guess)?;
+    let (p, u) = star_pu(l, r, None)?;
     let side_rho = |s: &Prim| {
         let g = s.gamma;
         let ratio = p / s.p;
@@ -140,7 +139,9 @@ pub(crate) fn star_pu_adaptive_c(
     Ok(acoustic(zl * (1.0 + k(l)), zr * (1.0 + k(r))))
 }
 
-/// The star pressure and velocity only (what a Lagrangian flux needs).
+/// The star pressure and velocity only (what a Lagrangian flux needs), Newton started from
+/// `guess` when given (a time loop's star pressure of the step before, usually within
+/// round-off of the answer; the bracket keeps the iteration safe from any guess).
 pub(crate) fn star_pu(l: &Prim, r: &Prim, guess: Option<f64>) -> Result<(f64, f64), GasError> {
     if l == r {
         return Ok((l.p, l.u));
