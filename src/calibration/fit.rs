@@ -5,7 +5,8 @@
 //! P2 sees the reflected shock some tens of microseconds after the face does (the reflected
 //! shock travels back over the 45 mm), and the gauges at mid-rod see the face's stress a few
 //! microseconds after the face: the lag between the two records is estimated from the data,
-//! never assumed. It is the time from the rod's front to P2's reflected front, both located
+//! never assumed. It is the time from the rod's front to P2's reflected front (or, with P1
+//! as the reference, P1's own front: P1 sits at the loaded face), both located
 //! to a fraction of a sample ([`crate::dsp::arrival`]); before its reflected front P2 shows
 //! the incident pressure, which the face never sees, so a correlation across the fronts
 //! would be biased. When P2 shows no reflected front, the lag is the maximum of the
@@ -15,7 +16,7 @@
 //! the least-squares fit through the origin, `F = sum(p g) / sum(g^2)`, over the loading
 //! window after the filtered rise, with the reference interpolated at the fitted lag.
 
-use crate::dsp::condition::Conditioned;
+use crate::dsp::condition::{Conditioned, FACE_CHANNEL};
 use crate::dsp::moving_average::moving_average;
 
 /// Why a shot cannot calibrate the rod.
@@ -107,7 +108,14 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
             f64::NEG_INFINITY
         }
     };
-    let scores: Vec<(isize, f64)> = if p.reflected.is_some() {
+    // the reference's front that marks the face's load: P2's reflected shock, or the first
+    // front of the transducer at the face itself
+    let face_front = p.reflected.or(if p.name == FACE_CHANNEL {
+        p.arrival
+    } else {
+        None
+    });
+    let scores: Vec<(isize, f64)> = if face_front.is_some() {
         Vec::new()
     } else {
         (-max_lag..=max_lag).map(|l| (l, corr(l))).collect()
@@ -126,7 +134,7 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
         }
         _ => 0.0,
     };
-    let lag = match p.reflected {
+    let lag = match face_front {
         Some(r) => r.index - front.index,
         None => best as f64 + delta,
     };

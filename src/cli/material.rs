@@ -7,7 +7,9 @@ use serde_json::json;
 #[derive(clap::Subcommand)]
 pub enum MaterialCommand {
     /// Fit E, A, alpha, eps_p0 of Eq 4.1 to a quasi-static stress-strain curve (columns:
-    /// strain, stress in Pa; compression positive), as Table 5.1 was made.
+    /// strain, stress in Pa; compression positive), as Table 5.1 was made; or to a record of
+    /// kind quasistatic (LOAD and DISP channels with their sensitivities, the specimen's
+    /// length and diameter in the metadata).
     #[command(after_help = "Example:\n  blastlab material fit curve.csv --json")]
     Fit {
         curve: PathArg,
@@ -25,7 +27,10 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
     match cmd {
         MaterialCommand::Fit { curve, json } => {
             let path = curve.display().to_string();
-            let (strain, stress) = crate::loadspec::two_columns(&path, true).map_err(BadInput)?;
+            let (strain, stress) = match quasistatic_curve(&curve)? {
+                Some(c) => c,
+                None => crate::loadspec::two_columns(&path, true).map_err(BadInput)?,
+            };
             if let Some(e) = strain.iter().find(|e| !(0.0..1.0).contains(*e)) {
                 return Err(BadInput(format!("{path}: strain {e} is outside [0, 1)")).into());
             }
@@ -84,4 +89,61 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
             Ok(())
         }
     }
+}
+
+/// The (strain, stress) of a record of kind `quasistatic`: `LOAD` (N per volt in the
+/// channel's `sensitivity_n_per_v`) over the specimen's area, `DISP` (`sensitivity_m_per_v`)
+/// over its length, both from their first sample (the test starts unloaded), up to the
+/// largest strain. None when the file is not such a record.
+fn quasistatic_curve(path: &std::path::Path) -> anyhow::Result<Option<(Vec<f64>, Vec<f64>)>> {
+    let Ok(loaded) = crate::record::read_record(path) else {
+        return Ok(None);
+    };
+    let r = loaded.record;
+    if r.meta.get("kind") != Some(&crate::record::MetaValue::Text("quasistatic".into())) {
+        return Ok(None);
+    }
+    let name = path.display();
+    let num = |key: &str| {
+        r.meta
+            .get(key)
+            .and_then(|v| v.as_f64())
+            .filter(|v| *v > 0.0)
+            .ok_or_else(|| {
+                BadInput(format!(
+                    "{name}: a quasistatic record needs a positive {key}"
+                ))
+            })
+    };
+    let length = num("specimen.length_mm")? * 1e-3;
+    let diameter = num("specimen.diameter_mm")? * 1e-3;
+    let area = 0.25 * std::f64::consts::PI * diameter * diameter;
+    let channel = |ch: &str, key: &str| -> anyhow::Result<Vec<f64>> {
+        let c = r.channels.iter().find(|c| c.name == ch).ok_or_else(|| {
+            BadInput(format!("{name}: a quasistatic record needs a {ch} channel"))
+        })?;
+        let s = c
+            .extra
+            .get(key)
+            .and_then(|v| v.as_f64())
+            .filter(|v| *v > 0.0)
+            .ok_or_else(|| BadInput(format!("{name}: channel {ch} needs a positive {key}")))?;
+        let zero = c.samples.first().copied().unwrap_or(0.0) as f64;
+        Ok(c.samples.iter().map(|&v| (v as f64 - zero) * s).collect())
+    };
+    let force = channel("LOAD", "sensitivity_n_per_v")?;
+    let disp = channel("DISP", "sensitivity_m_per_v")?;
+    let mut strain = Vec::new();
+    let mut stress = Vec::new();
+    let mut last = f64::NEG_INFINITY;
+    for (f, d) in force.iter().zip(&disp) {
+        let e = d / length;
+        // a monotonic loading branch: keep the points that advance the strain
+        if e > last && (0.0..1.0).contains(&e) {
+            strain.push(e);
+            stress.push(f / area);
+            last = e;
+        }
+    }
+    Ok(Some((strain, stress)))
 }

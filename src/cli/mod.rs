@@ -14,6 +14,7 @@ mod model;
 mod model_euler;
 mod model_fv;
 mod tube;
+mod twin;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -89,6 +90,10 @@ enum Command {
         after_help = "Example:\n  blastlab fsi --material al-foam-150 --length 0.5m --tube \"--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m\" --plot out --json"
     )]
     Fsi(fsi::FsiArgs),
+    /// The digital twin: shot records computed from the physics (tube or pulse, foam by
+    /// finite volumes, rod, transducers, amplifiers, ADC) with truth files.
+    #[command(after_help = "Example:\n  blastlab twin fixtures/twin/campaign.toml fixtures/twin")]
+    Twin(twin::Args),
 }
 
 /// Parse the arguments and run the command.
@@ -106,6 +111,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Design(a) => design::run(a),
         Command::Tube(a) => tube::run_cli(a),
         Command::Fsi(a) => fsi::run(a),
+        Command::Twin(a) => twin::run(a),
     }
 }
 

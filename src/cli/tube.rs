@@ -10,7 +10,8 @@ use crate::units::{parse_quantity, FREQUENCY, LENGTH, PRESSURE, TEMPERATURE, TIM
 use serde_json::json;
 
 /// The tube: what `blastlab tube` and `blastlab fsi --tube` share.
-#[derive(clap::Args, Debug, Clone)]
+#[derive(clap::Args, Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TubeSpec {
     /// Driver section GAS:P:LENGTH[:T] (gas: air, helium, nitrogen, argon; T default
     /// 293.15 K), e.g. helium:10bar:2m.
@@ -26,10 +27,20 @@ pub struct TubeSpec {
     pub nozzle: Option<String>,
     /// Cells over the whole tube.
     #[arg(long, default_value_t = 2000)]
+    #[serde(default = "default_cells")]
     pub cells: usize,
     /// The flux: waf (TVD WAF with SUPERBEE, second order) or godunov (first order).
     #[arg(long, default_value = "waf")]
+    #[serde(default = "default_scheme")]
     pub scheme: String,
+}
+
+fn default_cells() -> usize {
+    2000
+}
+
+fn default_scheme() -> String {
+    "waf".into()
 }
 
 /// A tube ready to run, with what the reports need.

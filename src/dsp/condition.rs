@@ -41,6 +41,9 @@ pub enum WindowChoice {
     Seconds(f64),
 }
 
+/// The pressure channel at the loaded face (RECORDS.md).
+pub const FACE_CHANNEL: &str = "P1";
+
 /// The window used when the spectrum shows no ring: the seed's measured 64 us.
 pub const FALLBACK_WINDOW_S: f64 = 64e-6;
 /// A ring must stand this far above the band's median power to set the window.
@@ -333,7 +336,9 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         let c = &record.channels[i];
         let (b, s) = noise(&pa);
         let arrival = first_front(&pa, start, b, s);
-        let reflected = if c.name == opts.reference {
+        // P1 sits at the loaded face: its first front is the face's load, there is no
+        // reflected shock to look for on it
+        let reflected = if c.name == opts.reference && c.name != FACE_CHANNEL {
             arrival.and_then(|f| {
                 let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
                 largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)

@@ -9,3 +9,4 @@ pub mod material;
 pub mod optimize;
 pub mod quadrature;
 pub mod rppl;
+pub mod twin;

@@ -89,20 +89,57 @@ pub fn ideal(driver: Gas, p4: f64, t4: f64, driven: Gas, p1: f64, t1: f64) -> Op
     };
     let target = p4 / p1;
     let y = crate::physics::optimize::bisect(|y| target - rhs(y), 1.0, target);
+    Some(incident_shock(driven, p1, t1, y))
+}
+
+/// The incident shock of pressure ratio `y = p2 / p1` into gas at `p1`, `t1` and its
+/// normal reflection at a closed end (Rankine-Hugoniot; the reflected shock brings gas 2 to
+/// rest).
+pub fn incident_shock(driven: Gas, p1: f64, t1: f64, y: f64) -> IdealTube {
+    let g1 = driven.gamma;
+    let a1 = (g1 * driven.r * t1).sqrt();
     let ms = (1.0 + (g1 + 1.0) / (2.0 * g1) * (y - 1.0)).sqrt();
     let density_ratio = (1.0 + (g1 + 1.0) / (g1 - 1.0) * y) / ((g1 + 1.0) / (g1 - 1.0) + y);
     let t2 = t1 * y / density_ratio;
     let u2 = a1 / g1 * (y - 1.0) * ((2.0 * g1 / (g1 + 1.0)) / (y + (g1 - 1.0) / (g1 + 1.0))).sqrt();
-    // reflected shock at the closed end (gas 2 brought to rest)
     let k = (g1 + 1.0) / (g1 - 1.0);
     let p5_over_p2 = (k + 2.0 - 1.0 / y) / (1.0 + k / y);
-    Some(IdealTube {
+    IdealTube {
         shock_mach: ms,
         p2_pa: y * p1,
         u2_m_s: u2,
         t2_k: t2,
         p5_pa: p5_over_p2 * y * p1,
-    })
+    }
+}
+
+impl IdealTube {
+    /// The reflected shock's speed in the tube (away from the end): mass through it,
+    /// `rho2 (u2 + W) = rho5 W`, with `rho5 / rho2` from its own pressure ratio.
+    pub fn reflected_speed_m_s(&self, driven: Gas) -> f64 {
+        let g = driven.gamma;
+        let k = (g + 1.0) / (g - 1.0);
+        let r = self.p5_pa / self.p2_pa;
+        let rho_ratio = (1.0 + k * r) / (k + r);
+        self.u2_m_s / (rho_ratio - 1.0)
+    }
+}
+
+/// The incident shock whose normal reflection has overpressure `p_reflected_over` over `p1`
+/// (bisection on p2 / p1; the reflected overpressure grows monotonically with it).
+pub fn shock_for_reflected(
+    driven: Gas,
+    p1: f64,
+    t1: f64,
+    p_reflected_over: f64,
+) -> Option<IdealTube> {
+    if !(p_reflected_over > 0.0 && p1 > 0.0 && p_reflected_over.is_finite()) {
+        return None;
+    }
+    let f = |y: f64| p1 + p_reflected_over - incident_shock(driven, p1, t1, y).p5_pa;
+    // the reflected ratio exceeds the incident one: y lies below 1 + p_r / p1
+    let y = crate::physics::optimize::bisect(f, 1.0, 1.0 + p_reflected_over / p1);
+    Some(incident_shock(driven, p1, t1, y))
 }
 
 /// When the rarefaction reflected from the driver's back wall reaches the target end (s
@@ -172,6 +209,24 @@ pub fn rarefaction_arrival(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Normal reflection of a Mach 2 shock in air (gamma 1.4): p2/p1 = 4.5, p5/p1 = 15, and
+    /// the reflected shock (Mach sqrt(3) into gas 2, from the independent relation
+    /// M_R/(M_R^2-1) = M_s/(M_s^2-1) sqrt(1 + 2(g-1)/(g+1)^2 (M_s^2-1)(g + 1/M_s^2))) moves
+    /// back at exactly a1; the inverse from the reflected overpressure finds the shock again.
+    #[test]
+    fn mach_two_reflection() {
+        let air = gas("air").unwrap();
+        let (p1, t1) = (1e5, 293.15);
+        let a1 = (air.gamma * air.r * t1).sqrt();
+        let s = incident_shock(air, p1, t1, 4.5);
+        assert!((s.shock_mach - 2.0).abs() < 1e-12);
+        assert!((s.p5_pa / p1 - 15.0).abs() < 1e-9);
+        assert!((s.reflected_speed_m_s(air) / a1 - 1.0).abs() < 1e-9);
+        let back = shock_for_reflected(air, p1, t1, 14.0 * p1).unwrap();
+        assert!((back.shock_mach - 2.0).abs() < 1e-9, "{}", back.shock_mach);
+        assert!(shock_for_reflected(air, p1, t1, -1.0).is_none());
+    }
     use crate::physics::gas::riemann::{star, Prim};
 
     /// The diaphragm's Riemann problem, solved exactly with a gamma per side, gives p2 and

@@ -1,0 +1,317 @@
+//! The digital twin and its bundled campaign (`fixtures/twin/`): regeneration, and what a
+//! reduction of the records recovers against the truth the twin wrote.
+
+mod common;
+use blastlab::dsp::condition::{condition, ConditionOptions};
+use blastlab::record::read_record;
+use common::*;
+use serde_json::Value;
+use std::path::Path;
+
+fn truth(id: &str) -> Value {
+    let p = fixture(&format!("twin/{id}.truth.json"));
+    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+fn records() -> Vec<(String, String, String)> {
+    let idx: Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture("twin/index.json")).unwrap())
+            .unwrap();
+    idx["records"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["id"].as_str().unwrap().to_string(),
+                r["kind"].as_str().unwrap().to_string(),
+                r["file"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+/// The checked-in campaign is exactly what `blastlab twin` writes from its scenario, and it
+/// stays small.
+#[test]
+fn campaign_regenerates_byte_identically() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("twin");
+    let scenario = fixture("twin/campaign.toml");
+    let (code, _, err) = blastlab(&["twin", scenario.to_str().unwrap(), out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let mut kept = listing(&fixture("twin"));
+    kept.retain(|n| n != "campaign.toml");
+    assert_eq!(listing(&out), kept);
+    let mut total = 0;
+    for name in &kept {
+        let a = std::fs::read(out.join(name)).unwrap();
+        let b = std::fs::read(fixture(&format!("twin/{name}"))).unwrap();
+        assert!(a == b, "{name} differs from its regeneration");
+        total += b.len();
+    }
+    assert!(total < 10_000_000, "the campaign is {total} bytes");
+    // the three layouts, direct, foam and quasi-static shots
+    let recs = records();
+    for ext in ["csv", "h5", "mcap"] {
+        assert!(recs.iter().any(|r| r.2.ends_with(ext)), "no {ext} record");
+    }
+    for kind in ["direct", "foam", "quasistatic"] {
+        assert!(recs.iter().any(|r| r.1 == kind), "no {kind} record");
+    }
+}
+
+/// Calibrating the rod on the direct shots (against P1, at the rod's face) recovers the
+/// factor the twin's instruments imply within 1% and its ring period within 2%.
+#[test]
+fn calibration_recovers_the_twins_rod() {
+    let direct: Vec<String> = records()
+        .into_iter()
+        .filter(|r| r.1 == "direct")
+        .map(|r| fixture(&format!("twin/{}", r.2)).display().to_string())
+        .collect();
+    assert_eq!(direct.len(), 3);
+    let mut args = vec!["calibrate"];
+    args.extend(direct.iter().map(|s| s.as_str()));
+    args.extend(["--rod", "R1", "--reference", "P1", "--json"]);
+    let (code, out, err) = blastlab(&args);
+    assert_eq!(code, 0, "{err}");
+    let cal: Value = serde_json::from_str(&out).unwrap();
+    let t = truth("D01");
+    let want = t["rod"]["factor_pa_per_v"].as_f64().unwrap();
+    let got = cal["factor_pa_per_v"].as_f64().unwrap();
+    assert!((got / want - 1.0).abs() < 0.01, "factor {got} vs {want}");
+    let ring = t["rod"]["ring_period_s"].as_f64().unwrap();
+    let found = cal["ring_period_s"].as_f64().unwrap();
+    assert!((found / ring - 1.0).abs() < 0.02, "ring {found} vs {ring}");
+    for s in cal["per_shot"].as_array().unwrap() {
+        let f = s["factor_pa_per_v"].as_f64().unwrap();
+        assert!((f / want - 1.0).abs() < 0.01, "{s}");
+    }
+}
+
+/// The transmitted stress of every foam shot, filtered and calibrated with the factor the
+/// direct shots give, follows the finite-volume history the twin put on the rod's face
+/// within 3% of the plateau over the plateau (less half a filter window at its start and
+/// one at its end, where the moving average spreads the plateau's edges).
+#[test]
+fn reduced_transmitted_stress_matches_the_fv_history() {
+    let factor = {
+        let mut args = vec!["calibrate".to_string()];
+        for r in records().into_iter().filter(|r| r.1 == "direct") {
+            args.push(fixture(&format!("twin/{}", r.2)).display().to_string());
+        }
+        args.extend(["--rod", "R1", "--reference", "P1", "--json"].map(String::from));
+        let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let (code, out, err) = blastlab(&a);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        v["factor_pa_per_v"].as_f64().unwrap()
+    };
+    let mut checked = 0;
+    for (id, kind, file) in records() {
+        if kind != "foam" {
+            continue;
+        }
+        let t = truth(&id);
+        let tr = &t["transmitted"];
+        let rec = read_record(&fixture(&format!("twin/{file}")))
+            .unwrap()
+            .record;
+        let opts = ConditionOptions {
+            factor_pa_per_v: Some(factor),
+            ..Default::default()
+        };
+        let c = condition(&rec, &opts).unwrap();
+        let sigma = c.transmitted_pa.as_ref().unwrap();
+        let plateau = tr["plateau_pa"].as_f64().unwrap();
+        let win = floats(&tr["plateau_window_s"]);
+        let h = &tr["history"];
+        let (t0, dt) = (h["t0_s"].as_f64().unwrap(), h["dt_s"].as_f64().unwrap());
+        let fv = floats(&h["pa"]);
+        let w = c.window_s;
+        let (lo, hi) = (win[0] + 0.5 * w, win[1] - w);
+        assert!(hi - lo > 5.0 * w, "{id}: plateau too short to check");
+        let mut worst = 0.0f64;
+        let mut t_s = lo;
+        while t_s < hi {
+            let k = ((t_s - t0) / dt).round() as usize;
+            let i = (c.trigger as f64 + t_s * c.fs).round() as usize;
+            let want = fv[k];
+            worst = worst.max((sigma[i] - want).abs() / plateau);
+            t_s += dt;
+        }
+        assert!(
+            worst < 0.03,
+            "{id}: off by {:.2}% of the plateau",
+            100.0 * worst
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 10);
+}
+
+/// Sec 5.4.1: under one blast the long specimens transmit a rectangular pulse a little above
+/// the crushing stress, the short ones enhance the stress beyond the applied peak, and the
+/// twin's critical length lies between them; Sec 5.4.3: long specimens under three levels
+/// transmit rectangular pulses of the same plateau whatever the level.
+#[test]
+fn long_specimens_transmit_rectangles_short_ones_enhance() {
+    for (foam, long, mid, short, levels) in [
+        (
+            "384",
+            "F384-L300",
+            "F384-L200",
+            "F384-L102",
+            ["F384-L300", "F384-L230-mid", "F384-L165-low"],
+        ),
+        (
+            "480",
+            "F480-L178",
+            "F480-L115",
+            "F480-L76",
+            ["F480-L178", "F480-L152-mid", "F480-L115-low"],
+        ),
+    ] {
+        let (l, m, s) = (truth(long), truth(mid), truth(short));
+        let tr = |v: &Value, k: &str| v["transmitted"][k].as_f64().unwrap();
+        let regime = |v: &Value| v["transmitted"]["regime"].as_str().unwrap().to_string();
+        assert_eq!(regime(&l), "rectangular", "{foam}");
+        assert!(tr(&l, "peak_over_plateau") < 1.15, "{foam}");
+        assert_eq!(regime(&m), "rising", "{foam}");
+        assert!(tr(&m, "peak_over_plateau") > 1.15, "{foam}");
+        assert_eq!(regime(&s), "enhanced", "{foam}");
+        assert!(
+            tr(&s, "peak_pa") > s["applied"]["peak_pa"].as_f64().unwrap(),
+            "{foam}"
+        );
+        let sigma_p0 = l["specimen"]["sigma_p0_pa"].as_f64().unwrap();
+        for v in [&l, &m, &s] {
+            let ratio = tr(v, "plateau_pa") / sigma_p0;
+            assert!(
+                (1.0..1.2).contains(&ratio),
+                "{foam}: plateau {ratio} sigma_p0"
+            );
+        }
+        // the same blast for the three lengths
+        assert_eq!(l["applied"], s["applied"]);
+        // the RPPL's critical length is below the long specimen
+        let lcr = l["rppl"]["l_cr_m"].as_f64().unwrap();
+        assert!(lcr < l["specimen"]["length_m"].as_f64().unwrap(), "{foam}");
+        let plateaus: Vec<f64> = levels
+            .iter()
+            .map(|id| {
+                let v = truth(id);
+                assert_eq!(regime(&v), "rectangular", "{id}");
+                tr(&v, "plateau_pa")
+            })
+            .collect();
+        let peaks: Vec<f64> = levels
+            .iter()
+            .map(|id| truth(id)["applied"]["peak_pa"].as_f64().unwrap())
+            .collect();
+        assert!(peaks[0] > peaks[1] && peaks[1] > peaks[2], "{peaks:?}");
+        for p in &plateaus {
+            assert!((p / plateaus[0] - 1.0).abs() < 0.03, "{foam}: {plateaus:?}");
+        }
+    }
+}
+
+/// `blastlab material fit` on the quasi-static records gives back the envelope the twin
+/// loaded them with (Eq 4.1, Table 5.1).
+#[test]
+fn quasi_static_records_give_back_their_envelope() {
+    for id in ["QS384", "QS480"] {
+        let t = truth(id);
+        let p = fixture(&format!("twin/{id}.csv"));
+        let (code, out, err) = blastlab(&["material", "fit", p.to_str().unwrap(), "--json"]);
+        assert_eq!(code, 0, "{err}");
+        let f: Value = serde_json::from_str(&out).unwrap();
+        for (key, tol) in [
+            ("e_pa", 0.02),
+            ("a", 0.02),
+            ("alpha", 0.005),
+            ("eps_p0", 0.02),
+            ("sigma_p0_pa", 0.005),
+        ] {
+            let (got, want) = (
+                f[key].as_f64().unwrap(),
+                t["envelope"][key].as_f64().unwrap(),
+            );
+            assert!(
+                (got / want - 1.0).abs() < tol,
+                "{id} {key}: {got} vs {want}"
+            );
+        }
+    }
+}
+
+fn scenario(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// An analytic pulse: P2 sees the incident shock whose normal reflection has the pulse's
+/// peak (Rankine-Hugoniot), then the reflected shock 45 mm / W_r after the face.
+#[test]
+fn analytic_pulse_has_the_incident_shock_of_its_reflection() {
+    use blastlab::physics::gas::ideal_tube::{gas, shock_for_reflected};
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scenario(
+        dir.path(),
+        "pulse.toml",
+        "[blasts.p]\npulse = \"friedlander:1.2MPa:6ms:1.0\"\n\
+         [[shot]]\nid = \"P\"\nkind = \"direct\"\nblast = \"p\"\nseed = 5\nduration = \"8ms\"\n",
+    );
+    let out = dir.path().join("out");
+    let (code, _, err) = blastlab(&["twin", &sc, out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let rec = read_record(&out.join("P.h5")).unwrap().record;
+    let c = condition(&rec, &ConditionOptions::default()).unwrap();
+    let air = gas("air").unwrap();
+    let s = shock_for_reflected(air, 1e5, 293.15, 1.2e6).unwrap();
+    let p2 = c.pressure("P2").unwrap();
+    let inc = p2.arrival.unwrap().index;
+    let refl = p2.reflected.unwrap().index;
+    // the incident level, once the transducer's ring has died (40 us after the shock)
+    let mid = (inc + 0.6 * (refl - inc)) as usize;
+    let level = p2.pa[mid];
+    // decaying with the pulse's Friedlander shape from the incident shock on
+    let x = (mid as f64 - inc) / c.fs / 6e-3;
+    let want = (s.p2_pa - 1e5) * (1.0 - x) * (-x).exp();
+    assert!((level / want - 1.0).abs() < 0.03, "{level} vs {want}");
+    // the reflected shock reaches P2 45 mm / W_r after the face
+    let p1 = c.pressure("P1").unwrap().arrival.unwrap().index;
+    let delay = (refl - p1) / c.fs;
+    let w = 0.045 / s.reflected_speed_m_s(air);
+    assert!((delay / w - 1.0).abs() < 0.03, "{delay} vs {w}");
+}
+
+/// Bad scenarios exit 2 naming the file and what is wrong, and write nothing.
+#[test]
+fn bad_scenarios_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap().to_string();
+    let cases = [
+        ("unknown.toml", "[blasts.a]\npulse = \"step:1MPa\"\nfoo = 1\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=1\n", "foo"),
+        ("noblast.toml", "[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"b\"\nseed=1\n", "no [blasts.b]"),
+        ("layout.toml", "[blasts.a]\npulse = \"step:1MPa\"\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=1\nlayout=\"xls\"\n", "layout"),
+        ("nomat.toml", "[blasts.a]\npulse = \"step:1MPa\"\n[[shot]]\nid=\"X\"\nkind=\"foam\"\nblast=\"a\"\nseed=1\nlength=\"100mm\"\n", "material"),
+        ("both.toml", "[blasts.a]\npulse = \"step:1MPa\"\ntube = { driver = \"helium:10bar:0.3m\", driven = \"air:1bar:3m\" }\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=1\n", "either"),
+        ("twice.toml", "[blasts.a]\npulse = \"step:1MPa\"\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=1\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=2\n", "twice"),
+        ("empty.toml", "", "nothing to make"),
+        ("units.toml", "[blasts.a]\npulse = \"step:1MPa\"\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=1\nduration=\"16kg\"\n", "16kg"),
+        // the second shot fails after the first is made: nothing may be written
+        ("late.toml", "[blasts.a]\npulse = \"step:1MPa\"\n[[shot]]\nid=\"X\"\nkind=\"direct\"\nblast=\"a\"\nseed=1\n[[shot]]\nid=\"Y\"\nkind=\"foam\"\nblast=\"a\"\nseed=2\nmaterial=\"al-foam-150\"\nlength=\"100mm\"\n", "envelope"),
+    ];
+    for (name, text, word) in cases {
+        let sc = scenario(dir.path(), name, text);
+        assert_refused(&["twin", &sc, &o], word);
+        let (_, _, err) = blastlab(&["twin", &sc, &o]);
+        assert!(err.contains(name), "{name}: {err}");
+        assert!(!out.exists(), "{name}: output written");
+    }
+    assert_refused(&["twin", "/nonexistent/s.toml", &o], "cannot read");
+}
