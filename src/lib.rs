@@ -4,6 +4,7 @@
 //! records -> dsp -> calibration -> analysis -> compare -> report, with pure physics beside.
 //! This crate holds the library; the `blastlab` binary is a thin front end over it.
 
+pub mod analysis;
 pub mod calibration;
 pub mod cli;
 pub mod dsp;

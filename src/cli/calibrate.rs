@@ -38,12 +38,45 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
-    let window = window_choice(&a.window)?;
+/// Direct shots fitted and combined: what `calibrate` reports and saves.
+pub(super) struct Fitted {
+    pub combined: crate::calibration::fit::Combined,
+    pub shots: Vec<SourceShot>,
+    pub ring: Option<f64>,
+    pub window_s: f64,
+    pub dates: Vec<String>,
+    pub consistent: bool,
+}
+
+impl Fitted {
+    /// The calibration to store, dated `date` (YYYY-MM-DD).
+    pub fn calibration(&self, rod: &str, date: String, reference: &str) -> Calibration {
+        Calibration {
+            rod_id: rod.to_string(),
+            date,
+            factor_pa_per_v: self.combined.factor_pa_per_v,
+            uncertainty_rel: self.combined.uncertainty_rel,
+            ring_period_s: self.ring.unwrap_or(0.0),
+            filter_window_s: self.window_s,
+            reference: reference.to_string(),
+            consistent: self.consistent,
+            blastlab_version: crate::VERSION.into(),
+            shots: self.shots.clone(),
+        }
+    }
+}
+
+/// Condition and fit each direct shot on `rod` against `reference`, and combine them.
+pub(super) fn fit_files(
+    files: &[PathArg],
+    rod: &str,
+    reference: &str,
+    window: crate::dsp::condition::WindowChoice,
+) -> anyhow::Result<Fitted> {
     let mut per_shot = Vec::new();
     let mut sources = Vec::new();
     let (mut rings, mut windows, mut dates) = (Vec::new(), Vec::new(), Vec::new());
-    for path in &a.files {
+    for path in files {
         let record = read_record(path)?.record;
         let bad = |m: String| BadInput(format!("{}: {m}", path.display()));
         if record.kind() != "direct" {
@@ -55,22 +88,21 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .into());
         }
         if let Some(r) = record.meta.get("rod_id").map(|v| v.to_string()) {
-            if r != a.rod {
+            if r != rod {
                 return Err(bad(format!(
-                    "shot {} is on rod {r:?}, not {:?}",
+                    "shot {} is on rod {r:?}, not {rod:?}",
                     record.shot_id(),
-                    a.rod
                 ))
                 .into());
             }
         }
         let opts = ConditionOptions {
             window,
-            reference: a.reference.clone(),
+            reference: reference.to_string(),
             ..ConditionOptions::default()
         };
         let c = condition(&record, &opts).map_err(|e| bad(e.to_string()))?;
-        let f = fit_shot(&c, &a.reference).map_err(|e| bad(e.to_string()))?;
+        let f = fit_shot(&c, reference).map_err(|e| bad(e.to_string()))?;
         if let Some(r) = c.ring {
             rings.push(r.period_s);
         }
@@ -95,8 +127,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             Some(v.iter().sum::<f64>() / v.len() as f64)
         }
     };
-    let ring = mean(&rings);
-    let win = mean(&windows).unwrap_or(0.0);
     let consistent = all.agrees.iter().all(|x| *x);
     // one row per shot; the JSON, the saved calibration and the table all come from it
     let shots: Vec<SourceShot> = per_shot
@@ -113,6 +143,27 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             agrees: *ok,
         })
         .collect();
+    Ok(Fitted {
+        ring: mean(&rings),
+        window_s: mean(&windows).unwrap_or(0.0),
+        combined: all,
+        shots,
+        dates,
+        consistent,
+    })
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let window = window_choice(&a.window)?;
+    let fitted = fit_files(&a.files, &a.rod, &a.reference, window)?;
+    let (all, shots, ring, win, consistent) = (
+        &fitted.combined,
+        &fitted.shots,
+        fitted.ring,
+        fitted.window_s,
+        fitted.consistent,
+    );
+    let dates = &fitted.dates;
     let shots_json: Vec<_> = shots
         .iter()
         .map(|s| json!({"shot_id": s.shot_id, "factor_pa_per_v": s.factor_pa_per_v, "lag_s": s.lag_s, "residual_rel": s.residual_rel, "agrees": s.agrees}))
@@ -147,18 +198,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         if !valid {
             return Err(BadInput(format!("--date {date}: expected YYYY-MM-DD")).into());
         }
-        let cal = Calibration {
-            rod_id: a.rod.clone(),
-            date,
-            factor_pa_per_v: all.factor_pa_per_v,
-            uncertainty_rel: all.uncertainty_rel,
-            ring_period_s: ring.unwrap_or(0.0),
-            filter_window_s: win,
-            reference: a.reference.clone(),
-            consistent,
-            blastlab_version: crate::VERSION.into(),
-            shots: shots.clone(),
-        };
+        let cal = fitted.calibration(&a.rod, date, &a.reference);
         let path = store::save(&a.calibration_dir, &cal)?;
         out["saved"] = json!(path);
     }
@@ -170,7 +210,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         a.rod,
         all.factor_pa_per_v,
         100.0 * all.uncertainty_rel,
-        per_shot.len(),
+        shots.len(),
         if consistent { "" } else { "  INCONSISTENT" }
     );
     if let Some(r) = ring {
@@ -184,7 +224,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "  {:<16} {:>14} {:>10} {:>10}  agrees",
         "shot", "Pa/V", "lag (us)", "residual"
     );
-    for sh in &shots {
+    for sh in shots {
         println!(
             "  {:<16} {:>14.5e} {:>10.2} {:>9.2}%  {}",
             sh.shot_id,

@@ -123,7 +123,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
 
 /// The conditioned traces as a record: pressures in Pa, the filtered gauge mean in V, the
 /// transmitted stress in Pa when calibrated; the reduction's figures in `filter.*` keys.
-fn traces(record: &Record, c: &Conditioned, cal: &Option<(f64, String)>) -> Record {
+pub(super) fn traces(record: &Record, c: &Conditioned, cal: &Option<(f64, String)>) -> Record {
     let mut meta = Meta::new();
     for (k, v) in record.meta.iter() {
         if !k.starts_with("provenance.") {

@@ -4,6 +4,7 @@
 
 mod calibrate;
 mod convert;
+mod demo;
 mod design;
 mod filter;
 mod fsi;
@@ -94,6 +95,11 @@ enum Command {
     /// finite volumes, rod, transducers, amplifiers, ADC) with truth files.
     #[command(after_help = "Example:\n  blastlab twin fixtures/twin/campaign.toml fixtures/twin")]
     Twin(twin::Args),
+    /// The main job on a campaign (default: the bundled fixtures/twin): calibrate the rod,
+    /// filter and calibrate every foam shot, the RPPL and finite-volume models, traces,
+    /// plots and a summary.
+    #[command(after_help = "Example:\n  blastlab demo demo-out")]
+    Demo(demo::Args),
 }
 
 /// Parse the arguments and run the command.
@@ -112,6 +118,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Tube(a) => tube::run_cli(a),
         Command::Fsi(a) => fsi::run(a),
         Command::Twin(a) => twin::run(a),
+        Command::Demo(a) => demo::run(a),
     }
 }
 

@@ -16,15 +16,15 @@
 //! - the analytic pulse is the reflected overpressure at the face; the incident shock that P2
 //!   sees before the reflected one is the shock whose normal reflection gives the pulse's
 //!   peak (Rankine-Hugoniot), decaying with the pulse's shape;
-//! - the transmitted plateau is the rod-face stress two ring periods after the transmitted
-//!   front; the plateau lasts while the stress stays within 10% of that (the rectangular part
-//!   of Figs 5.14 and 5.19).
+//! - the transmitted plateau and the pulse's regime (rectangular, rising, enhanced) are those
+//!   of [`crate::analysis::pulse`], on the stress the twin puts on the rod's face.
 //!
 //! Same scenario, same bytes: the noise is seeded per shot and channel, no clock or path
 //! enters a file.
 
 use super::tube::TubeSpec;
 use super::BadInput;
+use crate::analysis::pulse::{plateau, positive_phase, regime, rise_top, RISE_S};
 use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
 use crate::physics::gas::ideal_tube::{gas, shock_for_reflected};
 use crate::physics::gas::lagrangian::run as run_tube;
@@ -376,40 +376,6 @@ fn run_blast(name: &str, spec: &BlastSpec, window: f64, file: &str) -> anyhow::R
     }
 }
 
-/// The positive phase of a history from its first rise above 10% of its peak: (arrival
-/// index, peak, impulse over the positive phase, positive duration), samples every `dt`.
-fn positive_phase(x: &[f64], dt: f64) -> Option<(usize, f64, f64, f64)> {
-    let peak = x.iter().copied().fold(0.0, f64::max);
-    if peak <= 0.0 {
-        return None;
-    }
-    let a = x.iter().position(|&v| v >= 0.1 * peak)?;
-    let end = x[a..]
-        .iter()
-        .position(|&v| v <= 0.0)
-        .map_or(x.len(), |k| a + k);
-    let impulse = x[a..end].iter().sum::<f64>() * dt;
-    Some((a, peak, impulse, (end - a) as f64 * dt))
-}
-
-/// The transmitted plateau (see the module doc): level and window indices.
-fn plateau(x: &[f64], front: usize, ring: usize) -> Option<(f64, usize, usize)> {
-    let at = front + 2 * ring;
-    let level = *x.get(at)?;
-    if level <= 0.0 {
-        return None;
-    }
-    let lo = front + ring;
-    let end = x[at..]
-        .iter()
-        .position(|&v| (v / level - 1.0).abs() > 0.10)
-        .map_or(x.len(), |k| at + k);
-    (end > at).then_some((level, lo, end))
-}
-
-/// A transmitted pulse whose peak stays within this of its plateau is rectangular.
-const RECTANGULAR: f64 = 1.15;
-
 fn round_to(v: f64, step: f64) -> f64 {
     (v / step).round() * step
 }
@@ -459,8 +425,9 @@ fn make_shot(
     let (p1, p2, face) = blast.sample(t0, h, n * os);
     let rod = &inst.rod;
     let face_daq: Vec<f64> = face.iter().step_by(os).copied().collect();
-    let (arr, peak, impulse, pos_dur) = positive_phase(&face_daq, 1.0 / fs)
+    let applied = positive_phase(&face_daq, 1.0 / fs)
         .ok_or_else(|| bad(format!("{place}: the blast never loads the face")))?;
+    let (arr, peak) = (applied.arrival, applied.peak);
     let t_rel = |k: usize| (k as f64 - pre_n as f64) / fs;
     let mut meta = Meta::new();
     meta.set("shot_id", s.id.as_str());
@@ -484,7 +451,7 @@ fn make_shot(
             "e_pa": rod.e_pa, "rho_kg_m3": rod.rho_kg_m3, "gauge_x_m": rod.gauge_x_m,
         },
         "trigger": {"level_pa": level, "blast_time_s": t_trig},
-        "applied": {"arrival_s": t_rel(arr), "peak_pa": peak, "impulse_pa_s": impulse, "positive_duration_s": pos_dur},
+        "applied": {"arrival_s": t_rel(arr), "peak_pa": peak, "impulse_pa_s": applied.impulse, "positive_duration_s": applied.duration},
     });
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
@@ -555,22 +522,14 @@ fn make_shot(
                 out.push(v);
             }
             let tr_daq: Vec<f64> = out.iter().step_by(os).copied().collect();
-            let (t_arr, t_peak, t_imp, _) =
-                positive_phase(&tr_daq, 1.0 / fs).unwrap_or((0, 0.0, 0.0, 0.0));
+            let tp = positive_phase(&tr_daq, 1.0 / fs).ok_or_else(|| {
+                bad(format!("{place}: no stress reaches the rod in the record"))
+            })?;
             let ring = (rod.ring_period_s() * fs).round() as usize;
-            let peak_at = tr_daq
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .map_or(0, |(i, _)| i);
-            let plat = plateau(&tr_daq, t_arr, ring);
+            let plat = plateau(&tr_daq, tp.arrival, ring);
             // the RPPL's critical length for this load (from the face's arrival)
-            // (from the top of the reflected shock's rise, the largest value in the 0.2 ms
-            // after the front: the RPPL's load starts with its jump)
-            let rise_end = (arr + (2e-4 * fs) as usize).min(n);
-            let jump = (arr..rise_end)
-                .max_by(|&a, &b| face_daq[a].total_cmp(&face_daq[b]))
-                .unwrap_or(arr);
+            // (from the top of the reflected shock's rise: the RPPL's load starts with its jump)
+            let jump = rise_top(&face_daq, arr, (RISE_S * fs) as usize);
             let from_jump: Vec<f64> = (jump..n).map(|k| (k - jump) as f64 / fs).collect();
             let rppl_load = Load::sampled(from_jump, face_daq[jump..].to_vec());
             let comp = m.rppl.compaction(&rppl_load).ok();
@@ -582,22 +541,18 @@ fn make_shot(
                 "sigma_p0_pa": env.sigma_p0(),
             });
             truth["transmitted"] = json!({
-                "arrival_s": t_rel(t_arr),
-                "peak_pa": t_peak,
-                "peak_time_s": t_rel(peak_at),
-                "plateau_pa": plat.map(|p| p.0),
-                "plateau_window_s": plat.map(|p| [t_rel(p.1), t_rel(p.2)]),
-                "peak_over_plateau": plat.map(|p| t_peak / p.0),
-                "enhancement": t_peak / peak,
-                "regime": match plat {
-                    _ if t_peak > peak => "enhanced",
-                    Some(p) if t_peak / p.0 <= RECTANGULAR => "rectangular",
-                    _ => "rising",
-                },
-                "stress_enhanced": t_peak > peak,
+                "arrival_s": t_rel(tp.arrival),
+                "peak_pa": tp.peak,
+                "peak_time_s": t_rel(tp.peak_index),
+                "plateau_pa": plat.map(|p| p.level),
+                "plateau_window_s": plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
+                "peak_over_plateau": plat.map(|p| tp.peak / p.level),
+                "enhancement": tp.peak / peak,
+                "stress_enhanced": tp.peak > peak,
+                "regime": regime(tp.peak, plat.map(|p| p.level), peak).as_str(),
                 "impulse_pa_s": tr_daq.iter().sum::<f64>() / fs,
                 "applied_impulse_pa_s": applied_impulse_record,
-                "positive_impulse_pa_s": t_imp,
+                "positive_impulse_pa_s": tp.impulse,
                 // the stress the twin put on the rod face, every 4th sample (6.4 us) to 0.1 Pa
                 "history": {
                     "t0_s": t_rel(0),
