@@ -35,7 +35,9 @@ fn campaign(c: &mut Criterion) {
             }
         })
         .collect();
-    g.bench_function("rod_16ms", |b| b.iter(|| inst.rod.respond(&face, h).unwrap()));
+    g.bench_function("rod_16ms", |b| {
+        b.iter(|| inst.rod.respond(&face, h).unwrap())
+    });
     let hist = Histories {
         p1_pa: face.clone(),
         p2_pa: face.clone(),

@@ -41,7 +41,12 @@ fn calibrate_save_list_and_filter_with_the_stored_factor() {
     assert_eq!(v["consistent"], true);
     assert_eq!(v["per_shot"].as_array().unwrap().len(), 3);
     for s in v["per_shot"].as_array().unwrap() {
-        assert!(s["lag_s"].as_f64().unwrap() > 50e-6 && s["residual_rel"].as_f64().unwrap() < 0.05);
+        // P2 reads the face at the same time, the gauges a few microseconds later
+        let lag = s["lag_s"].as_f64().unwrap();
+        assert!(
+            (-20e-6..0.0).contains(&lag) && s["residual_rel"].as_f64().unwrap() < 0.05,
+            "{s}"
+        );
     }
     let saved = cal_dir.join("R1/2026-11-20.toml");
     assert!(saved.exists(), "{}", v["saved"]);

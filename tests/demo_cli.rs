@@ -40,7 +40,10 @@ fn demo_recovers_the_campaign() {
     for r in shots {
         let id = r["id"].as_str().unwrap();
         let t = truth(id);
-        assert_eq!(r["transmitted"]["regime"], t["transmitted"]["regime"], "{id}");
+        assert_eq!(
+            r["transmitted"]["regime"], t["transmitted"]["regime"],
+            "{id}"
+        );
         let (p, tp) = (
             r["transmitted"]["plateau_pa"].as_f64().unwrap(),
             t["transmitted"]["plateau_pa"].as_f64().unwrap(),
@@ -56,7 +59,10 @@ fn demo_recovers_the_campaign() {
             assert!(path.is_file(), "{id}: no {f}");
         }
         let svg = std::fs::read_to_string(out.join(r["plot"].as_str().unwrap())).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("finite volumes"), "{id}");
+        assert!(
+            svg.starts_with("<svg") && svg.contains("finite volumes"),
+            "{id}"
+        );
     }
     let brackets = s["critical_length"].as_array().unwrap();
     let find = |m: &str| {
@@ -68,17 +74,38 @@ fn demo_recovers_the_campaign() {
     for (m, lo, hi) in [("cement-384", 0.200, 0.300), ("cement-480", 0.115, 0.178)] {
         let b = find(m);
         assert_eq!(b["consistent"], true, "{m}");
-        assert!((b["above_m"].as_f64().unwrap() - lo).abs() < 1e-6, "{m}: {b}");
-        assert!((b["below_m"].as_f64().unwrap() - hi).abs() < 1e-6, "{m}: {b}");
+        assert!(
+            (b["above_m"].as_f64().unwrap() - lo).abs() < 1e-6,
+            "{m}: {b}"
+        );
+        assert!(
+            (b["below_m"].as_f64().unwrap() - hi).abs() < 1e-6,
+            "{m}: {b}"
+        );
     }
-    for f in ["summary.md", "summary.json", "calibration.toml", "plots/D01.svg"] {
+    for f in [
+        "summary.md",
+        "summary.json",
+        "calibration.toml",
+        "plots/D01.svg",
+    ] {
         assert!(out.join(f).is_file(), "no {f}");
     }
     // the same campaign, the same bytes
     let again = dir.path().join("b");
     demo(&again);
-    for f in ["summary.json", "summary.md", "calibration.toml", "traces/F384-L102.csv", "plots/F480-L76.svg", "filtered/F384-L300.h5"] {
-        let (x, y) = (std::fs::read(out.join(f)).unwrap(), std::fs::read(again.join(f)).unwrap());
+    for f in [
+        "summary.json",
+        "summary.md",
+        "calibration.toml",
+        "traces/F384-L102.csv",
+        "plots/F480-L76.svg",
+        "filtered/F384-L300.h5",
+    ] {
+        let (x, y) = (
+            std::fs::read(out.join(f)).unwrap(),
+            std::fs::read(again.join(f)).unwrap(),
+        );
         assert!(x == y, "{f} differs between runs");
     }
 }
@@ -88,12 +115,26 @@ fn demo_refuses_a_folder_without_a_campaign() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     assert_refused(
-        &["demo", out.to_str().unwrap(), "--fixtures", dir.path().to_str().unwrap()],
+        &[
+            "demo",
+            out.to_str().unwrap(),
+            "--fixtures",
+            dir.path().to_str().unwrap(),
+        ],
         "index.json",
     );
-    std::fs::write(dir.path().join("index.json"), "{\"records\": [{\"id\": \"X\"}]}").unwrap();
+    std::fs::write(
+        dir.path().join("index.json"),
+        "{\"records\": [{\"id\": \"X\"}]}",
+    )
+    .unwrap();
     assert_refused(
-        &["demo", out.to_str().unwrap(), "--fixtures", dir.path().to_str().unwrap()],
+        &[
+            "demo",
+            out.to_str().unwrap(),
+            "--fixtures",
+            dir.path().to_str().unwrap(),
+        ],
         "records[0]",
     );
     assert!(!out.exists());

@@ -2,7 +2,7 @@
 //! reduction of the records recovers against the truth the twin wrote.
 
 mod common;
-use blastlab::dsp::condition::{condition, ConditionOptions};
+use blastlab::dsp::condition::{condition, ConditionOptions, WindowChoice};
 use blastlab::record::read_record;
 use common::*;
 use serde_json::Value;
@@ -61,10 +61,17 @@ fn campaign_regenerates_byte_identically() {
     }
 }
 
-/// Calibrating the rod on the direct shots (against P1, at the rod's face) recovers the
-/// factor the twin's instruments imply within 1% and its ring period within 2%.
+/// Calibrating the rod on the direct shots (against P2 as the seed does, and against P1 at
+/// the rod's face) recovers the factor the twin's instruments imply within 1% and its ring
+/// period within 2%.
 #[test]
 fn calibration_recovers_the_twins_rod() {
+    for reference in ["P2", "P1"] {
+        calibration_against(reference);
+    }
+}
+
+fn calibration_against(reference: &str) {
     let direct: Vec<String> = records()
         .into_iter()
         .filter(|r| r.1 == "direct")
@@ -73,40 +80,46 @@ fn calibration_recovers_the_twins_rod() {
     assert_eq!(direct.len(), 3);
     let mut args = vec!["calibrate"];
     args.extend(direct.iter().map(|s| s.as_str()));
-    args.extend(["--rod", "R1", "--reference", "P1", "--json"]);
+    args.extend(["--rod", "R1", "--reference", reference, "--json"]);
     let (code, out, err) = blastlab(&args);
     assert_eq!(code, 0, "{err}");
     let cal: Value = serde_json::from_str(&out).unwrap();
     let t = truth("D01");
     let want = t["rod"]["factor_pa_per_v"].as_f64().unwrap();
     let got = cal["factor_pa_per_v"].as_f64().unwrap();
-    assert!((got / want - 1.0).abs() < 0.01, "factor {got} vs {want}");
+    assert!(
+        (got / want - 1.0).abs() < 0.01,
+        "{reference}: factor {got} vs {want}"
+    );
     let ring = t["rod"]["ring_period_s"].as_f64().unwrap();
     let found = cal["ring_period_s"].as_f64().unwrap();
     assert!((found / ring - 1.0).abs() < 0.02, "ring {found} vs {ring}");
     for s in cal["per_shot"].as_array().unwrap() {
         let f = s["factor_pa_per_v"].as_f64().unwrap();
-        assert!((f / want - 1.0).abs() < 0.01, "{s}");
+        assert!((f / want - 1.0).abs() < 0.01, "{reference}: {s}");
     }
 }
 
-/// The transmitted stress of every foam shot, filtered and calibrated with the factor the
-/// direct shots give, follows the finite-volume history the twin put on the rod's face
+/// The transmitted stress of every foam shot, filtered over the rod's ring period and
+/// calibrated with the factor the direct shots give against P2, follows the finite-volume history the twin put on the rod's face
 /// within 3% of the plateau over the plateau (less half a filter window at its start and
 /// one at its end, where the moving average spreads the plateau's edges).
 #[test]
 fn reduced_transmitted_stress_matches_the_fv_history() {
-    let factor = {
+    let (factor, window) = {
         let mut args = vec!["calibrate".to_string()];
         for r in records().into_iter().filter(|r| r.1 == "direct") {
             args.push(fixture(&format!("twin/{}", r.2)).display().to_string());
         }
-        args.extend(["--rod", "R1", "--reference", "P1", "--json"].map(String::from));
+        args.extend(["--rod", "R1", "--json"].map(String::from));
         let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
         let (code, out, err) = blastlab(&a);
         assert_eq!(code, 0, "{err}");
         let v: Value = serde_json::from_str(&out).unwrap();
-        v["factor_pa_per_v"].as_f64().unwrap()
+        (
+            v["factor_pa_per_v"].as_f64().unwrap(),
+            v["filter_window_s"].as_f64().unwrap(),
+        )
     };
     let mut checked = 0;
     for (id, kind, file) in records() {
@@ -118,8 +131,10 @@ fn reduced_transmitted_stress_matches_the_fv_history() {
         let rec = read_record(&fixture(&format!("twin/{file}")))
             .unwrap()
             .record;
+        // filtered over the rod's ring period as the calibration measured it
         let opts = ConditionOptions {
             factor_pa_per_v: Some(factor),
+            window: WindowChoice::Seconds(window),
             ..Default::default()
         };
         let c = condition(&rec, &opts).unwrap();
@@ -132,15 +147,28 @@ fn reduced_transmitted_stress_matches_the_fv_history() {
         let w = c.window_s;
         let (lo, hi) = (win[0] + 0.5 * w, win[1] - w);
         assert!(hi - lo > 5.0 * w, "{id}: plateau too short to check");
-        let mut worst = 0.0f64;
+        let (mut worst, mut at, mut bias, mut count) = (0.0f64, 0.0, 0.0, 0.0);
         let mut t_s = lo;
         while t_s < hi {
             let k = ((t_s - t0) / dt).round() as usize;
             let i = (c.trigger as f64 + t_s * c.fs).round() as usize;
-            let want = fv[k];
-            worst = worst.max((sigma[i] - want).abs() / plateau);
+            let off = (sigma[i] - fv[k]) / plateau;
+            if off.abs() > worst {
+                (worst, at) = (off.abs(), t_s);
+            }
+            bias += off;
+            count += 1.0;
             t_s += dt;
         }
+        eprintln!(
+            "{id}: worst {:.2}% at {:.3} ms, mean {:+.2}%, window {:.2} us, plateau {:.3}..{:.3} ms",
+            100.0 * worst,
+            at * 1e3,
+            100.0 * bias / count,
+            w * 1e6,
+            lo * 1e3,
+            hi * 1e3
+        );
         assert!(
             worst < 0.03,
             "{id}: off by {:.2}% of the plateau",

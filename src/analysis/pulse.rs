@@ -31,7 +31,7 @@ pub fn positive_phase(x: &[f64], dt: f64) -> Option<PositivePhase> {
         .copied()
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
-    if !(peak > 0.0) {
+    if peak.is_nan() || peak <= 0.0 {
         return None;
     }
     let arrival = x.iter().position(|&v| v >= 0.1 * peak)?;
@@ -73,7 +73,7 @@ pub struct Plateau {
 pub fn plateau(x: &[f64], front: usize, ring: usize) -> Option<Plateau> {
     let at = front + 2 * ring;
     let level = *x.get(at)?;
-    if !(level > 0.0) {
+    if level.is_nan() || level <= 0.0 {
         return None;
     }
     let hi = x[at..]
@@ -183,10 +183,10 @@ mod tests {
     fn plateau_regime_and_bracket() {
         let mut x = vec![0.0; 100];
         x.extend(vec![4e5; 400]);
-        x.extend((0..100).map(|i| 4e5 + 1e4 * i as f64));
+        x.extend((0..100).map(|i| 4e5 + 1.5e4 * i as f64));
         let p = plateau(&x, 100, 20).unwrap();
         assert_eq!(p.level, 4e5);
-        assert_eq!((p.lo, p.hi), (120, 505));
+        assert_eq!((p.lo, p.hi), (120, 503));
         assert_eq!(regime(4.2e5, Some(4e5), 1.2e6), Regime::Rectangular);
         assert_eq!(regime(9e5, Some(4e5), 1.2e6), Regime::Rising);
         assert_eq!(regime(1.5e6, Some(4e5), 1.2e6), Regime::Enhanced);
@@ -195,7 +195,10 @@ mod tests {
             (0.2, Regime::Rising),
             (0.1, Regime::Enhanced),
         ]);
-        assert_eq!((b.lower_m, b.upper_m, b.consistent), (Some(0.2), Some(0.3), true));
+        assert_eq!(
+            (b.lower_m, b.upper_m, b.consistent),
+            (Some(0.2), Some(0.3), true)
+        );
         let b = bracket(&[(0.1, Regime::Rectangular), (0.2, Regime::Rising)]);
         assert!(!b.consistent);
     }

@@ -5,11 +5,17 @@
 //! P2 sees the reflected shock some tens of microseconds after the face does (the reflected
 //! shock travels back over the 45 mm), and the gauges at mid-rod see the face's stress a few
 //! microseconds after the face: the lag between the two records is estimated from the data,
-//! never assumed. It is the time from the rod's front to P2's reflected front (or, with P1
-//! as the reference, P1's own front: P1 sits at the loaded face), both located
-//! to a fraction of a sample ([`crate::dsp::arrival`]); before its reflected front P2 shows
-//! the incident pressure, which the face never sees, so a correlation across the fronts
-//! would be biased. When P2 shows no reflected front, the lag is the maximum of the
+//! never assumed. Once P2's reflected shock has passed it, P2 reads the wall's pressure at
+//! the same time, not delayed: between the wall and the reflected shock the gas is at rest,
+//! and a pressure history at a rigid wall in linear acoustics is `p(d, t) = f(t + d/a) +
+//! f(t - d/a) = p_wall(t) + O((d/a)^2 p'')`, for 45 mm and a ~450 m/s sound speed a
+//! correction below 0.1% over a blast's decay. Only the reflected front itself arrives
+//! late (by 45 mm over the reflected shock's speed), so the fit keeps to P2's samples after
+//! it; the gauges lag the face by the wave's transit to them, taken from P1's front when the
+//! record has one (P1 sits at the face) and neglected otherwise. Against P1 the lag is from
+//! P1's front to the rod's, both located
+//! to a fraction of a sample ([`crate::dsp::arrival`]). When the reference shows no such
+//! front, the lag is the maximum of the
 //! normalised cross-correlation over the window after the rod's front (parabolic sub-sample
 //! refinement). The reference is filtered by the same moving
 //! average as the gauges, so both carry the same smoothing of the front. The factor is then
@@ -31,6 +37,10 @@ pub enum CalibrationError {
     #[error("the loading window is too short ({0} samples) for a fit")]
     ShortWindow(usize),
 }
+
+/// The reflected shock reaches P2 within this after the face: 45 mm at more than the
+/// ~300 m/s of the weakest reflected shock in air.
+pub const REFLECTED_GUARD_S: f64 = 2.5e-4;
 
 /// The longest lag searched: 1 ms.
 pub const MAX_LAG_S: f64 = 1e-3;
@@ -78,8 +88,11 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
         .map(|a| a.params.duration_s)
         .unwrap_or(MAX_WINDOW_S)
         .min(MAX_WINDOW_S);
-    // both windows start one filter window after the front (past the filtered rise)
-    let fit_lo = front.index + wlen;
+    // both windows start one filter window after the front (past the filtered rise); a P2
+    // whose reflected front was not found may still show its incident wave for up to
+    // REFLECTED_GUARD_S after the face, so then both start that much later
+    let blind = p.name != FACE_CHANNEL && p.reflected.is_none();
+    let fit_lo = front.index + wlen + if blind { REFLECTED_GUARD_S * c.fs } else { 0.0 };
     let lag_lo = fit_lo;
     let hi = (front.index + duration * c.fs).min(n - 1.0);
     let max_lag = (MAX_LAG_S * c.fs) as isize;
@@ -108,13 +121,19 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
             f64::NEG_INFINITY
         }
     };
-    // the reference's front that marks the face's load: P2's reflected shock, or the first
-    // front of the transducer at the face itself
-    let face_front = p.reflected.or(if p.name == FACE_CHANNEL {
+    // where the face's load lies on the reference's clock. P1 sits at the face: its own
+    // front. P2, once its reflected shock has passed, reads the wall's pressure at the same
+    // time (see the module doc), so the face's load time is P1's front when the record has
+    // one, else the rod's own front (the few microseconds the wave takes to the gauges are
+    // then neglected); the fit keeps to P2's samples after its reflected front.
+    let p1_front = c.pressure(FACE_CHANNEL).and_then(|q| q.arrival);
+    let face_front = if p.name == FACE_CHANNEL {
         p.arrival
+    } else if p.reflected.is_some() {
+        Some(p1_front.unwrap_or(front))
     } else {
         None
-    });
+    };
     let scores: Vec<(isize, f64)> = if face_front.is_some() {
         Vec::new()
     } else {
@@ -140,7 +159,9 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
     };
     let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
     let mut pairs = Vec::new();
-    let fit_start = fit_lo.ceil() as usize;
+    // P2 before its filtered reflected front still shows the incident wave
+    let after_reflected = p.reflected.map_or(0.0, |r| r.index + wlen - lag);
+    let fit_start = fit_lo.max(after_reflected).ceil() as usize;
     for (i, &gi) in g.iter().enumerate().take(hi_i + 1).skip(fit_start) {
         let pv = interp(&pf, i as f64 + lag);
         if pv.is_nan() {

@@ -1,9 +1,11 @@
 //! `blastlab demo [OUT_DIR]`: the main job on a campaign (by default the bundled
 //! `fixtures/twin/`), end to end as far as blastlab reaches:
 //!
-//! 1. calibrate the rod on the direct shots (against P1, the transducer at the rod's face;
-//!    the seed's P2 reference is fitted too and reported beside it);
-//! 2. filter and calibrate every foam shot (`OUT/filtered/ID.h5`, as `blastlab filter` writes);
+//! 1. calibrate the rod on the direct shots against P2 (Sec 5.3.3; P1, at the rod's face, is
+//!    fitted too and reported beside it);
+//! 2. filter and calibrate every foam shot (`OUT/filtered/ID.h5`, as `blastlab filter` writes)
+//!    over the rod's ring period as the calibration measured it (a property of the rod, best
+//!    seen in the strong ring of a direct blast);
 //! 3. the figures of each shot (applied peak and impulse, transmitted plateau, peak,
 //!    enhancement, regime: [`crate::analysis::pulse`]) and the critical length bracketed by
 //!    each length series under one blast;
@@ -78,7 +80,12 @@ fn read_truth(dir: &Path, id: &str) -> Option<Value> {
 }
 
 /// The time the RPPL's compaction front reaches `length` (None if it stops short).
-fn full_compaction(f: &crate::physics::rppl::Rppl, load: &Load, t_c: f64, length: f64) -> Option<f64> {
+fn full_compaction(
+    f: &crate::physics::rppl::Rppl,
+    load: &Load,
+    t_c: f64,
+    length: f64,
+) -> Option<f64> {
     if f.front_position(load, t_c, t_c) < length {
         return None;
     }
@@ -93,7 +100,7 @@ fn full_compaction(f: &crate::physics::rppl::Rppl, load: &Load, t_c: f64, length
 fn foam_shot(
     id: &str,
     file: &Path,
-    factor: f64,
+    (factor, window_s): (f64, f64),
     fixtures: &Path,
     out: &Path,
     rod: &Rod,
@@ -102,10 +109,14 @@ fn foam_shot(
     let record = read_record(file)?.record;
     let opts = ConditionOptions {
         factor_pa_per_v: Some(factor),
+        window: WindowChoice::Seconds(window_s),
         ..ConditionOptions::default()
     };
     let c = condition(&record, &opts).map_err(|e| bad(format!("{place}: {e}")))?;
-    let cal = Some((factor, "blastlab demo: calibrated on the campaign's direct shots".to_string()));
+    let cal = Some((
+        factor,
+        "blastlab demo: calibrated on the campaign's direct shots".to_string(),
+    ));
     let mut filtered = traces(&record, &c, &cal);
     super::stamp_provenance(&mut filtered, file, "filter")?;
     write_record(&filtered, &out.join("filtered").join(format!("{id}.h5")))?;
@@ -116,15 +127,24 @@ fn foam_shot(
     let p1 = c
         .pressure("P1")
         .ok_or_else(|| bad(format!("{place}: no P1 channel (the applied pressure)")))?;
-    let sigma = c
-        .transmitted_pa
-        .as_ref()
-        .ok_or_else(|| bad(format!("{place}: no strain channels: no transmitted stress")))?;
+    let sigma = c.transmitted_pa.as_ref().ok_or_else(|| {
+        bad(format!(
+            "{place}: no strain channels: no transmitted stress"
+        ))
+    })?;
     // the measurement: positive phases after the trigger, the plateau two periods in
-    let after = |x: &[f64]| x.iter().enumerate().map(|(i, v)| if i >= trig { *v } else { 0.0 }).collect::<Vec<f64>>();
+    let after = |x: &[f64]| {
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| if i >= trig { *v } else { 0.0 })
+            .collect::<Vec<f64>>()
+    };
     let p1_pa = after(&p1.pa);
-    let applied = positive_phase(&p1_pa, dt)
-        .ok_or_else(|| bad(format!("{place}: P1 shows no applied pressure after the trigger")))?;
+    let applied = positive_phase(&p1_pa, dt).ok_or_else(|| {
+        bad(format!(
+            "{place}: P1 shows no applied pressure after the trigger"
+        ))
+    })?;
     let tr = positive_phase(&after(sigma), dt)
         .ok_or_else(|| bad(format!("{place}: no transmitted stress after the trigger")))?;
     let ring = (c.window_s * fs).round() as usize;
@@ -150,7 +170,9 @@ fn foam_shot(
     let load = Load::sampled(load_t, load_p.clone());
     // RPPL
     let f = m.rppl;
-    let comp = f.compaction(&load).map_err(|e| bad(format!("{place}: RPPL: {e}")))?;
+    let comp = f
+        .compaction(&load)
+        .map_err(|e| bad(format!("{place}: RPPL: {e}")))?;
     let env = m.envelope;
     let c0 = env.map_or(f64::INFINITY, |e| (e.e_pa / m.rho_kg_m3).sqrt());
     let shift = length_m / c0;
@@ -262,7 +284,8 @@ fn foam_shot(
             p1.pa[i],
             sigma[i],
             rppl[i],
-            fv.as_ref().map_or(String::new(), |x| format!("{:.1}", x[i]))
+            fv.as_ref()
+                .map_or(String::new(), |x| format!("{:.1}", x[i]))
         );
     }
     write_text(&out.join("traces").join(format!("{id}.csv")), &csv)?;
@@ -275,19 +298,32 @@ fn foam_shot(
         color,
         dashed,
     };
-    let mut models = vec![line("transmitted (measured)", sigma, 1, false), line("RPPL", &rppl, 2, true)];
+    let mut models = vec![
+        line("transmitted (measured)", sigma, 1, false),
+        line("RPPL", &rppl, 2, true),
+    ];
     if let Some(x) = &fv {
         models.push(line("finite volumes", x, 3, true));
     }
     let svg = render(&[
         Panel {
-            title: format!("{id}: {} L = {:.0} mm, applied and transmitted", m.name, length_m * 1e3),
+            title: format!(
+                "{id}: {} L = {:.0} mm, applied and transmitted",
+                m.name,
+                length_m * 1e3
+            ),
             x_label: "time from trigger (ms)".into(),
             y_label: "stress (MPa)".into(),
-            lines: vec![line("applied (P1)", &p1.pa, 0, false), line("transmitted (rod)", sigma, 1, false)],
+            lines: vec![
+                line("applied (P1)", &p1.pa, 0, false),
+                line("transmitted (rod)", sigma, 1, false),
+            ],
         },
         Panel {
-            title: format!("{id}: transmitted stress against the models ({})", reg.as_str()),
+            title: format!(
+                "{id}: transmitted stress against the models ({})",
+                reg.as_str()
+            ),
             x_label: "time from trigger (ms)".into(),
             y_label: "stress (MPa)".into(),
             lines: models,
@@ -318,15 +354,33 @@ fn direct_plot(file: &Path, factor: f64, out: &Path, id: &str) -> anyhow::Result
     let mpa = |x: &[f64]| x.iter().map(|v| v / 1e6).collect::<Vec<f64>>();
     let mut lines = Vec::new();
     if let Some(p) = c.pressure("P1") {
-        lines.push(Line { label: "P1 (rod face)".into(), points: decimate(&t_ms, &mpa(&p.pa), 2000), color: 0, dashed: false });
+        lines.push(Line {
+            label: "P1 (rod face)".into(),
+            points: decimate(&t_ms, &mpa(&p.pa), 2000),
+            color: 0,
+            dashed: false,
+        });
     }
     let raw: Vec<f64> = c.gauge_mean_v.iter().map(|v| v * factor).collect();
-    lines.push(Line { label: "gauges, unfiltered x factor".into(), points: decimate(&t_ms, &mpa(&raw), 2000), color: 5, dashed: false });
+    lines.push(Line {
+        label: "gauges, unfiltered x factor".into(),
+        points: decimate(&t_ms, &mpa(&raw), 2000),
+        color: 5,
+        dashed: false,
+    });
     if let Some(s) = &c.transmitted_pa {
-        lines.push(Line { label: "gauges, filtered x factor".into(), points: decimate(&t_ms, &mpa(s), 2000), color: 1, dashed: false });
+        lines.push(Line {
+            label: "gauges, filtered x factor".into(),
+            points: decimate(&t_ms, &mpa(s), 2000),
+            color: 1,
+            dashed: false,
+        });
     }
     let svg = render(&[Panel {
-        title: format!("{id}: direct blast on the rod (Fig 5.11), window {:.1} us", c.window_s * 1e6),
+        title: format!(
+            "{id}: direct blast on the rod (Fig 5.11), window {:.1} us",
+            c.window_s * 1e6
+        ),
         x_label: "time from trigger (ms)".into(),
         y_label: "stress (MPa)".into(),
         lines,
@@ -346,12 +400,17 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let index: Value = serde_json::from_str(&text)
         .map_err(|e| bad(format!("{}: not JSON: {e}", index_path.display())))?;
     let recs = index["records"].as_array().ok_or_else(|| {
-        bad(format!("{}: expected a \"records\" list", index_path.display()))
+        bad(format!(
+            "{}: expected a \"records\" list",
+            index_path.display()
+        ))
     })?;
     let mut direct = Vec::new();
     let mut foam = Vec::new();
     for (k, r) in recs.iter().enumerate() {
-        let (Some(id), Some(kind), Some(file)) = (r["id"].as_str(), r["kind"].as_str(), r["file"].as_str()) else {
+        let (Some(id), Some(kind), Some(file)) =
+            (r["id"].as_str(), r["kind"].as_str(), r["file"].as_str())
+        else {
             return Err(bad(format!(
                 "{}: records[{k}] needs id, kind and file",
                 index_path.display()
@@ -383,52 +442,71 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .get("rod_id")
         .map(|v| v.to_string())
         .unwrap_or_else(|| "R1".into());
-    let fitted = fit_files(&files, &rod_id, "P1", WindowChoice::Auto)?;
-    let against_p2 = fit_files(&files, &rod_id, "P2", WindowChoice::Auto).ok();
+    let fitted = fit_files(&files, &rod_id, "P2", WindowChoice::Auto)?;
+    let against_p1 = fit_files(&files, &rod_id, "P1", WindowChoice::Auto).ok();
     let factor = fitted.combined.factor_pa_per_v;
-    let date = fitted.dates.iter().max().cloned().unwrap_or_else(|| "1970-01-01".into());
-    let cal = fitted.calibration(&rod_id, date, "P1");
-    write_text(&out.join("calibration.toml"), &toml::to_string_pretty(&cal)?)?;
+    let date = fitted
+        .dates
+        .iter()
+        .max()
+        .cloned()
+        .unwrap_or_else(|| "1970-01-01".into());
+    let cal = fitted.calibration(&rod_id, date, "P2");
+    write_text(
+        &out.join("calibration.toml"),
+        &toml::to_string_pretty(&cal)?,
+    )?;
     for (id, path) in &direct {
         direct_plot(path, factor, out, id)?;
     }
-    let truth_factor = read_truth(&a.fixtures, &direct[0].0)
-        .and_then(|t| t["rod"]["factor_pa_per_v"].as_f64());
-    let truth_ring = read_truth(&a.fixtures, &direct[0].0)
-        .and_then(|t| t["rod"]["ring_period_s"].as_f64());
+    let truth_factor =
+        read_truth(&a.fixtures, &direct[0].0).and_then(|t| t["rod"]["factor_pa_per_v"].as_f64());
+    let truth_ring =
+        read_truth(&a.fixtures, &direct[0].0).and_then(|t| t["rod"]["ring_period_s"].as_f64());
     // 2-5: the foam shots
     let rod = Rod::seed();
     let mut results: Vec<FoamResult> = foam
         .par_iter()
-        .map(|(id, path)| foam_shot(id, path, factor, &a.fixtures, out, &rod))
+        .map(|(id, path)| foam_shot(id, path, (factor, fitted.window_s), &a.fixtures, out, &rod))
         .collect::<anyhow::Result<_>>()?;
-    results.sort_by(|x, y| x.material.cmp(&y.material).then(y.length_m.total_cmp(&x.length_m)));
+    results.sort_by(|x, y| {
+        x.material
+            .cmp(&y.material)
+            .then(y.length_m.total_cmp(&x.length_m))
+    });
     // length series: shots of one material whose applied peaks agree within 5%
     let mut brackets: Vec<(String, f64, Vec<String>, Bracket)> = Vec::new();
     for r in &results {
         let group: Vec<&FoamResult> = results
             .iter()
-            .filter(|s| s.material == r.material && (s.applied_peak / r.applied_peak - 1.0).abs() < 0.05)
+            .filter(|s| {
+                s.material == r.material && (s.applied_peak / r.applied_peak - 1.0).abs() < 0.05
+            })
             .collect();
         if group.len() < 2 || brackets.iter().any(|b| b.2.contains(&r.id)) {
             continue;
         }
         let series: Vec<(f64, Regime)> = group.iter().map(|s| (s.length_m, s.regime)).collect();
         let peak = group.iter().map(|s| s.applied_peak).sum::<f64>() / group.len() as f64;
-        brackets.push((r.material.clone(), peak, group.iter().map(|s| s.id.clone()).collect(), bracket(&series)));
+        brackets.push((
+            r.material.clone(),
+            peak,
+            group.iter().map(|s| s.id.clone()).collect(),
+            bracket(&series),
+        ));
     }
     let summary = json!({
         "campaign": a.fixtures,
         "blastlab_version": crate::VERSION,
         "calibration": {
             "rod_id": rod_id,
-            "reference": "P1",
+            "reference": "P2",
             "factor_pa_per_v": factor,
             "uncertainty_rel": fitted.combined.uncertainty_rel,
             "ring_period_s": fitted.ring,
             "consistent": fitted.consistent,
             "shots": fitted.shots.iter().map(|s| json!({"shot_id": s.shot_id, "factor_pa_per_v": s.factor_pa_per_v, "lag_s": s.lag_s, "residual_rel": s.residual_rel})).collect::<Vec<_>>(),
-            "against_p2_factor_pa_per_v": against_p2.as_ref().map(|f| f.combined.factor_pa_per_v),
+            "against_p1_factor_pa_per_v": against_p1.as_ref().map(|f| f.combined.factor_pa_per_v),
             "twin_truth": {"factor_pa_per_v": truth_factor, "ring_period_s": truth_ring},
             "file": "calibration.toml",
         },
@@ -438,7 +516,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "above_m": b.3.lower_m, "below_m": b.3.upper_m, "consistent": b.3.consistent,
         })).collect::<Vec<_>>(),
     });
-    write_text(&out.join("summary.json"), &(serde_json::to_string_pretty(&summary)? + "\n"))?;
+    write_text(
+        &out.join("summary.json"),
+        &(serde_json::to_string_pretty(&summary)? + "\n"),
+    )?;
     write_text(&out.join("summary.md"), &markdown(&summary))?;
     if a.json {
         return super::print_json(&summary);
@@ -457,24 +538,45 @@ fn mpa(v: &Value) -> String {
 fn markdown(s: &Value) -> String {
     let mut m = String::new();
     let c = &s["calibration"];
-    let _ = writeln!(m, "# blastlab demo: {}\n", s["campaign"].as_str().unwrap_or(""));
     let _ = writeln!(
         m,
-        "Rod {}: {:.5e} Pa/V +- {:.2}% against P1 (ring period {:.2} us){}",
+        "# blastlab demo: {}\n",
+        s["campaign"].as_str().unwrap_or("")
+    );
+    let _ = writeln!(
+        m,
+        "Rod {}: {:.5e} Pa/V +- {:.2}% against P2 (ring period {:.2} us){}",
         c["rod_id"].as_str().unwrap_or(""),
         c["factor_pa_per_v"].as_f64().unwrap_or(0.0),
         100.0 * c["uncertainty_rel"].as_f64().unwrap_or(0.0),
         c["ring_period_s"].as_f64().unwrap_or(0.0) * 1e6,
-        if c["consistent"].as_bool() == Some(true) { "" } else { ", INCONSISTENT" }
+        if c["consistent"].as_bool() == Some(true) {
+            ""
+        } else {
+            ", INCONSISTENT"
+        }
     );
     if let Some(p2) = c["against_p2_factor_pa_per_v"].as_f64() {
         let f = c["factor_pa_per_v"].as_f64().unwrap_or(1.0);
-        let _ = writeln!(m, "(against P2, 45 mm upstream, the seed's reference: {p2:.5e} Pa/V, {:+.1}%)", 100.0 * (p2 / f - 1.0));
+        let _ = writeln!(
+            m,
+            "(against P2, 45 mm upstream, the seed's reference: {p2:.5e} Pa/V, {:+.1}%)",
+            100.0 * (p2 / f - 1.0)
+        );
     }
-    if let (Some(tf), Some(tr)) = (c["twin_truth"]["factor_pa_per_v"].as_f64(), c["twin_truth"]["ring_period_s"].as_f64()) {
+    if let (Some(tf), Some(tr)) = (
+        c["twin_truth"]["factor_pa_per_v"].as_f64(),
+        c["twin_truth"]["ring_period_s"].as_f64(),
+    ) {
         let f = c["factor_pa_per_v"].as_f64().unwrap_or(0.0);
         let r = c["ring_period_s"].as_f64().unwrap_or(0.0);
-        let _ = writeln!(m, "The twin's rod: {tf:.5e} Pa/V (recovered {:+.2}%), ring {:.2} us ({:+.2}%)", 100.0 * (f / tf - 1.0), tr * 1e6, 100.0 * (r / tr - 1.0));
+        let _ = writeln!(
+            m,
+            "The twin's rod: {tf:.5e} Pa/V (recovered {:+.2}%), ring {:.2} us ({:+.2}%)",
+            100.0 * (f / tf - 1.0),
+            tr * 1e6,
+            100.0 * (r / tr - 1.0)
+        );
     }
     let _ = writeln!(m, "\n| shot | foam | L (mm) | applied peak (MPa) | impulse (Pa s) | plateau (MPa) | transmitted peak (MPa) | enhancement | regime | RPPL L_cr (mm) | RPPL plateau / peak | FV plateau / peak | twin plateau |");
     let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
@@ -511,7 +613,11 @@ fn markdown(s: &Value) -> String {
             b["shots"].as_array().map_or(0, |v| v.len()),
             mm(&b["above_m"]),
             mm(&b["below_m"]),
-            if b["consistent"].as_bool() == Some(true) { "" } else { " (inconsistent series)" }
+            if b["consistent"].as_bool() == Some(true) {
+                ""
+            } else {
+                " (inconsistent series)"
+            }
         );
     }
     m

@@ -15,7 +15,8 @@
 //!   the direct shots' rod face sits;
 //! - the analytic pulse is the reflected overpressure at the face; the incident shock that P2
 //!   sees before the reflected one is the shock whose normal reflection gives the pulse's
-//!   peak (Rankine-Hugoniot), decaying with the pulse's shape;
+//!   peak (Rankine-Hugoniot), decaying with the pulse's shape; behind its reflected front P2
+//!   reads the face's pressure at the same time (the gas there is at rest);
 //! - the transmitted plateau and the pulse's regime (rectangular, rising, enhanced) are those
 //!   of [`crate::analysis::pulse`], on the stress the twin puts on the rod's face.
 //!
@@ -221,8 +222,10 @@ impl Blast {
                     } else {
                         0.0
                     };
+                    // behind its reflected front P2 reads the face's pressure at the same
+                    // time (the gas there is at rest; see calibration::fit)
                     let p2 = if t >= *t_ref {
-                        load.at(t - t_ref)
+                        f
                     } else if t >= *t_inc {
                         incident_ratio * load.at(t - t_inc)
                     } else {

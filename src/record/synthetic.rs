@@ -100,8 +100,9 @@ mod tests {
 /// The chain, each part simple but of the right shape (the digital twin models the physics):
 /// - the face pressure is a Friedlander pulse arriving at `t_face_s`; P1 sits at the face;
 ///   P2, `p2_distance_m` upstream, sees the incident pulse (`incident_ratio` of the
-///   reflected peak) `p2_distance_m / incident_speed` earlier and the reflected history
-///   `p2_distance_m / reflected_speed` later;
+///   reflected peak) `p2_distance_m / incident_speed` earlier, its reflected front
+///   `p2_distance_m / reflected_speed` later and after it the face's pressure at the same
+///   time (the gas behind the reflected shock is at rest: see [`crate::calibration::fit`]);
 /// - the transducers ring at 240 kHz after each jump;
 /// - the rod: the gauge stress is the face stress delayed by `gauge_delay_s` plus a ring of
 ///   period `ring_period_s` excited by every change of the stress, `sum dS cos(w t) e^(-t/T)`,
@@ -201,7 +202,9 @@ pub struct ShotTruth {
     pub duration_s: f64,
     pub decay: f64,
     pub impulse_pa_s: f64,
-    /// The time by which P2's reflected history lags the stress at the gauge.
+    /// The time by which P2's reflected history lags the stress at the gauge: after its
+    /// reflected front P2 reads the face's pressure at the same time, the gauge `gauge_delay_s`
+    /// later, so the lag is `-gauge_delay_s`.
     pub lag_s: f64,
 }
 
@@ -222,7 +225,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let t_ref = spec.t_face_s + spec.p2_distance_m / spec.reflected_speed_m_s;
     let p2 = |t: f64| {
         if t >= t_ref {
-            face(t - (t_ref - spec.t_face_s))
+            face(t)
         } else {
             spec.incident_ratio * fr.at(t - t_inc)
         }
@@ -377,7 +380,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
         duration_s: spec.duration_s,
         decay: spec.decay,
         impulse_pa_s: fr.impulse_pa_s(),
-        lag_s: (t_ref - spec.t_face_s) - spec.gauge_delay_s,
+        lag_s: -spec.gauge_delay_s,
     };
     (Record { meta, channels }, truth)
 }
