@@ -31,9 +31,10 @@ use crate::analysis::pulse::{
 };
 use crate::dsp::condition::{condition, ConditionOptions, WindowChoice};
 use crate::dsp::moving_average::moving_average;
-use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::physics::fv::Foam;
 use crate::physics::load::Load;
 use crate::physics::twin::rod::Rod;
+use crate::physics::twin::specimen_on_rod;
 use crate::record::{read_record, write_record};
 use crate::report::line_chart::{decimate, render, Line, Panel};
 use crate::report::write_atomic;
@@ -196,39 +197,11 @@ fn foam_shot(
         Some(env) => {
             let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| bad(format!("{place}: {e}")))?;
             let t_end = (n - a) as f64 * dt;
-            let problem = Problem {
-                foam,
-                length_m,
-                cells: ((length_m * 1e3).round() as usize).max(60),
-                cfl: 0.6,
-                scheme: Scheme::Waf(Limiter::VanLeer),
-                drive: Drive::Pressure(load.clone()),
-                distal: Distal::Elastic {
-                    rho: rod.rho_kg_m3,
-                    c: rod.wave_speed(),
-                },
-                initial_stress: 0.0,
-                t_end,
-                profile_times: Vec::new(),
-                xt_rows: 0,
-            };
+            let problem = specimen_on_rod(foam, length_m, None, load.clone(), rod, t_end);
             let sol = crate::physics::fv::run(&problem)
                 .map_err(|e| bad(format!("{place}: finite volumes: {e}")))?;
-            let mut out = vec![0.0; n];
-            let mut k = 0;
-            for (i, o) in out.iter_mut().enumerate().skip(a) {
-                let t = (i - a) as f64 * dt;
-                while k + 1 < sol.t_s.len() && sol.t_s[k + 1] < t {
-                    k += 1;
-                }
-                *o = match sol.t_s.get(k + 1) {
-                    Some(&t1) if t > sol.t_s[k] => {
-                        let w = (t - sol.t_s[k]) / (t1 - sol.t_s[k]);
-                        sol.transmitted_pa[k] * (1.0 - w) + sol.transmitted_pa[k + 1] * w
-                    }
-                    _ => sol.transmitted_pa.get(k).copied().unwrap_or(0.0),
-                };
-            }
+            let mut out = vec![0.0; a];
+            out.extend(sol.transmitted_at(0.0, dt, n - a));
             Some(moving_average(&out, c.window_s * fs))
         }
     };

@@ -26,13 +26,13 @@
 use super::tube::TubeSpec;
 use super::BadInput;
 use crate::analysis::pulse::{plateau, positive_phase, regime, rise_top, RISE_S};
-use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::physics::fv::Foam;
 use crate::physics::gas::ideal_tube::{gas, shock_for_reflected};
 use crate::physics::gas::lagrangian::run as run_tube;
 use crate::physics::load::Load;
 use crate::physics::twin::chain::{Adc, Resonator};
 use crate::physics::twin::rng::SplitMix64;
-use crate::physics::twin::{acquire, Histories, Instruments};
+use crate::physics::twin::{acquire, specimen_cells, specimen_on_rod, Histories, Instruments};
 use crate::record::{write_record, Channel, ChannelKind, Meta, Record};
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, PRESSURE, TEMPERATURE, TIME};
 use rayon::prelude::*;
@@ -480,50 +480,24 @@ fn make_shot(
                     "{place}: length {length} m and diameter {diameter} m must be positive (length under 2 m)"
                 )));
             }
-            let cells = s
-                .cells
-                .unwrap_or(((length * 1e3).round() as usize).max(60));
+            let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
             if !(10..=20000).contains(&cells) {
                 return Err(bad(format!("{place}: cells {cells}: 10 to 20000")));
             }
             let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| bad(format!("{place}: {e}")))?;
             let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
-            let problem = Problem {
+            let problem = specimen_on_rod(
                 foam,
-                length_m: length,
-                cells,
-                cfl: 0.6,
-                scheme: Scheme::Waf(Limiter::VanLeer),
-                drive: Drive::Pressure(Load::sampled(times, face_daq.clone())),
-                distal: Distal::Elastic {
-                    rho: rod.rho_kg_m3,
-                    c: rod.wave_speed(),
-                },
-                initial_stress: 0.0,
-                t_end: n as f64 / fs,
-                profile_times: Vec::new(),
-                xt_rows: 0,
-            };
+                length,
+                Some(cells),
+                Load::sampled(times, face_daq.clone()),
+                rod,
+                n as f64 / fs,
+            );
             let sol = crate::physics::fv::run(&problem)
                 .map_err(|e| bad(format!("{place}: the finite-volume run failed: {e}")))?;
-            // the transmitted stress on the analog grid (linear between step midpoints)
-            let mut out = Vec::with_capacity(n * os);
-            let mut k = 0;
-            for i in 0..n * os {
-                let t = i as f64 * h;
-                while k + 1 < sol.t_s.len() && sol.t_s[k + 1] < t {
-                    k += 1;
-                }
-                let v = if sol.t_s.is_empty() || t <= sol.t_s[0] {
-                    0.0
-                } else if k + 1 >= sol.t_s.len() {
-                    sol.transmitted_pa[k]
-                } else {
-                    let f = (t - sol.t_s[k]) / (sol.t_s[k + 1] - sol.t_s[k]);
-                    sol.transmitted_pa[k] * (1.0 - f) + sol.transmitted_pa[k + 1] * f
-                };
-                out.push(v);
-            }
+            // the transmitted stress on the analog grid
+            let out = sol.transmitted_at(0.0, h, n * os);
             let tr_daq: Vec<f64> = out.iter().step_by(os).copied().collect();
             let tp = positive_phase(&tr_daq, 1.0 / fs).ok_or_else(|| {
                 bad(format!("{place}: no stress reaches the rod in the record"))

@@ -4,6 +4,7 @@
 
 use super::model::{Channel, ChannelKind, Meta, Record};
 
+use crate::physics::twin::chain::{digitise, Adc, Amplifier};
 pub use crate::physics::twin::rng::SplitMix64;
 
 /// A lab-like record: `P1`, `P2` (pressure, with sensitivities) and `SG1`..`SG4` (strain),
@@ -317,22 +318,19 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
         })
         .collect();
     let mean_scale = gauge_scale.iter().sum::<f64>() / 4.0;
-    // the front end: roll-off, AC coupling, noise, ADC
-    let alpha = 1.0 - (-std::f64::consts::TAU * spec.amp_cutoff_hz * dt).exp();
-    let hp = 1.0 / (crate::dsp::baseline::AC_COUPLING_TAU_S * fs);
-    let lsb = 2.0 * spec.adc_range_v / 65536.0;
+    // the front end: roll-off, AC coupling, noise, ADC (the twin's instrument chain)
+    let amp = Amplifier {
+        gain: 1.0,
+        cutoff_hz: spec.amp_cutoff_hz,
+        ac_tau_s: crate::dsp::baseline::AC_COUPLING_TAU_S,
+    };
+    let adc = Adc {
+        range_v: spec.adc_range_v,
+    };
     let mut front_end = |volts: &mut dyn Iterator<Item = f64>, noise: f64| -> Vec<f32> {
-        let (mut lp, mut ac_prev_in, mut ac_out) = (0.0f64, 0.0f64, 0.0f64);
-        volts
-            .map(|v| {
-                lp += alpha * (v - lp);
-                ac_out = ac_out * (1.0 - hp) + (lp - ac_prev_in);
-                ac_prev_in = lp;
-                let x = ac_out + noise * rng.normal();
-                let q = (x / lsb).round().clamp(-32768.0, 32767.0) * lsb;
-                q as f32
-            })
-            .collect()
+        let mut x: Vec<f64> = volts.collect();
+        amp.apply(&mut x, dt);
+        digitise(&x, 1, noise, 0.0, adc, &mut rng).0
     };
     let mut channels = Vec::new();
     let mut p1c = Channel::new(

@@ -116,6 +116,31 @@ pub struct Solution {
     pub impactor: Option<ImpactorEnd>,
 }
 
+impl Solution {
+    /// The stress on the distal face at the `n` times `t0 + k dt`: linear between the steps'
+    /// midpoints, zero before the first, the last step's after the run.
+    pub fn transmitted_at(&self, t0: f64, dt: f64, n: usize) -> Vec<f64> {
+        let (ts, v) = (&self.t_s, &self.transmitted_pa);
+        let mut out = Vec::with_capacity(n);
+        let mut k = 0;
+        for i in 0..n {
+            let t = t0 + i as f64 * dt;
+            while k + 1 < ts.len() && ts[k + 1] < t {
+                k += 1;
+            }
+            out.push(if ts.is_empty() || t <= ts[0] {
+                0.0
+            } else if k + 1 >= ts.len() {
+                v[k]
+            } else {
+                let f = (t - ts[k]) / (ts[k + 1] - ts[k]);
+                v[k] * (1.0 - f) + v[k + 1] * f
+            });
+        }
+        out
+    }
+}
+
 /// The loaded end during the run.
 #[derive(Debug, Clone)]
 enum Left {

@@ -14,6 +14,8 @@ pub mod chain;
 pub mod rng;
 pub mod rod;
 
+use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::physics::load::Load;
 use chain::{Adc, Amplifier, Resonator};
 use rng::SplitMix64;
 use rod::{Rod, RodError};
@@ -118,6 +120,42 @@ impl Instruments {
     pub fn factor_pa_per_v(&self) -> f64 {
         let mean_scale = (0..4).map(|k| self.gauge_scale(k)).sum::<f64>() / 4.0;
         self.rod.e_pa / (self.rod.static_gain() * mean_scale * self.gauges.amplifier_gain)
+    }
+}
+
+/// The default cells of a specimen: one per millimetre, at least 60.
+pub fn specimen_cells(length_m: f64) -> usize {
+    ((length_m * 1e3).round() as usize).max(60)
+}
+
+/// A foam specimen of `length_m` glued to the rod's face (Sec 5.3) as the finite-volume bar
+/// of Ch. 4: WAF with the Van Leer limiter at Courant 0.6, `cells` (default a cell per
+/// millimetre, at least 60), under `load`, its distal end the rod's elastic impedance
+/// (`rho c` of the aluminium: the foam's waves see the rod as an elastic half-space; the
+/// rod's own ringing is the twin's [`Rod`]).
+pub fn specimen_on_rod(
+    foam: Foam,
+    length_m: f64,
+    cells: Option<usize>,
+    load: Load,
+    rod: &Rod,
+    t_end: f64,
+) -> Problem {
+    Problem {
+        foam,
+        length_m,
+        cells: cells.unwrap_or_else(|| specimen_cells(length_m)),
+        cfl: 0.6,
+        scheme: Scheme::Waf(Limiter::VanLeer),
+        drive: Drive::Pressure(load),
+        distal: Distal::Elastic {
+            rho: rod.rho_kg_m3,
+            c: rod.wave_speed(),
+        },
+        initial_stress: 0.0,
+        t_end,
+        profile_times: Vec::new(),
+        xt_rows: 0,
     }
 }
 
