@@ -316,6 +316,31 @@ fn analytic_pulse_has_the_incident_shock_of_its_reflection() {
     assert!((delay / w - 1.0).abs() < 0.03, "{delay} vs {w}");
 }
 
+/// A converter range too small for the gauges clips them, and the truth says how often.
+#[test]
+fn clipping_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scenario(
+        dir.path(),
+        "clip.toml",
+        "[instruments]\nadc_range_v = 1.0\n[blasts.p]\npulse = \"friedlander:1.2MPa:6ms:1.0\"\n\
+         [[shot]]\nid = \"C\"\nkind = \"direct\"\nblast = \"p\"\nseed = 5\nduration = \"8ms\"\n",
+    );
+    let out = dir.path().join("out");
+    let (code, _, err) = blastlab(&["twin", &sc, out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let t: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("C.truth.json")).unwrap()).unwrap();
+    let rec = read_record(&out.join("C.h5")).unwrap().record;
+    for ch in &rec.channels {
+        let clipped = t["clipped_samples"][&ch.name].as_u64().unwrap();
+        let top = ch.samples.iter().filter(|v| v.abs() >= 0.9999).count() as u64;
+        // the 1.2 MPa face drives the gauges to ~2 V and the transducers to ~3 V
+        assert!(clipped > 100, "{}: {clipped}", ch.name);
+        assert_eq!(clipped, top, "{}", ch.name);
+    }
+}
+
 /// Bad scenarios exit 2 naming the file and what is wrong, and write nothing.
 #[test]
 fn bad_scenarios_are_refused() {

@@ -97,7 +97,6 @@ fn full_compaction(
     ))
 }
 
-#[allow(clippy::too_many_arguments)]
 fn foam_shot(
     id: &str,
     file: &Path,

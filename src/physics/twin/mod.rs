@@ -262,7 +262,7 @@ mod tests {
     /// narrow section) and 2 ms. The gauge stress oscillates about the applied history with
     /// the ring period, its first rise reaches about twice the applied stress, the moving
     /// average over one period recovers the applied history and rises in about half a
-    /// period; doubling the load doubles the response. In 1-D the first peak is 2.18 times
+    /// period; doubling the load doubles the response. In 1-D the first peak is 2.20 times
     /// the applied stress: the step's higher modes add to the fundamental's overshoot of 2;
     /// in the seed's 3-D model dispersion spreads them ("double").
     #[test]
@@ -330,6 +330,14 @@ mod tests {
         assert!(
             (0.3 * period..0.75 * period).contains(&rise),
             "rise {rise:.3e} s, period {period:.3e} s"
+        );
+        eprintln!(
+            "triangle: first peak {:.3} x applied, ring {:.2} us (modes {:.2} us), filtered within {:.2}% of 7.46 MPa, rise {:.1} us",
+            first / 7.46e6,
+            ring.period_s * 1e6,
+            period * 1e6,
+            100.0 * worst / 7.46e6,
+            rise * 1e6
         );
         // linear in the load
         let g2 = rod

@@ -1,0 +1,314 @@
+//! `blastlab twin SCENARIO.toml OUT_DIR`: records of shots that were never fired, computed
+//! from the physics, each with a truth file of what a reduction should recover.
+//!
+//! A scenario names blasts (a shock-tube setting run through the numerical tube of
+//! `blastlab tube`, or an analytic pulse at the loaded face), shots (direct on the rod, or a
+//! foam specimen whose transmitted stress the finite-volume solver computes with the rod as
+//! its elastic support), quasi-static curves, and optional changes to the instruments of
+//! [`Instruments::seed`]. Blasts shared by several shots run once.
+//!
+//! Choices a careful experimentalist would make where the seed is silent, stated here:
+//! - the DAQ triggers when P2 (the first transducer the shock reaches) exceeds
+//!   `trigger_level` (default 20 kPa) over ambient; the record keeps `pretrigger` before it;
+//! - a specimen's face is loaded by the pressure the rigid end wall of the tube would see
+//!   (the uncoupled load of Sec 3.6, what P1 measures in the lab), and the specimen sits where
+//!   the direct shots' rod face sits;
+//! - the analytic pulse is the reflected overpressure at the face; the incident shock that P2
+//!   sees before the reflected one is the shock whose normal reflection gives the pulse's
+//!   peak (Rankine-Hugoniot), decaying with the pulse's shape; behind its reflected front P2
+//!   reads the face's pressure at the same time (the gas there is at rest);
+//! - the transmitted plateau and the pulse's regime (rectangular, rising, enhanced) are those
+//!   of [`crate::analysis::pulse`], on the stress the twin puts on the rod's face.
+//!
+//! Same scenario, same bytes: the noise is seeded per shot and channel, no clock or path
+//! enters a file.
+
+mod blast;
+mod shot;
+
+use super::tube::TubeSpec;
+use super::BadInput;
+use crate::physics::twin::chain::Resonator;
+use crate::physics::twin::Instruments;
+use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
+use blast::{run_blast, Blast};
+use rayon::prelude::*;
+use serde::Deserialize;
+use serde_json::json;
+use shot::{make_quasistatic, make_shot, Made};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The scenario (TOML): [blasts.NAME], [[shot]], [[quasistatic]], [instruments].
+    scenario: PathBuf,
+    /// Where the records and truth files go (created if missing).
+    out_dir: PathBuf,
+    /// Answer in JSON (the index of what was written).
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Scenario {
+    #[serde(default)]
+    instruments: InstrumentSpec,
+    #[serde(default)]
+    blasts: BTreeMap<String, BlastSpec>,
+    #[serde(default)]
+    shot: Vec<ShotSpec>,
+    #[serde(default)]
+    quasistatic: Vec<QsSpec>,
+}
+
+/// Changes to [`Instruments::seed`].
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InstrumentSpec {
+    head_length: Option<String>,
+    damping_ratio: Option<f64>,
+    cutoff: Option<String>,
+    resonance: Option<String>,
+    adc_range_v: Option<f64>,
+    gauge_noise_v: Option<f64>,
+    pressure_noise_v: Option<f64>,
+    bending_ratio: Option<f64>,
+    gauge_gain: Option<f64>,
+    sensitivity_pa_per_v: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BlastSpec {
+    tube: Option<TubeSpec>,
+    /// A load at the face (`blastlab model --load` syntax, e.g. friedlander:1.2MPa:6ms:1).
+    pulse: Option<String>,
+    /// Pulse only: the driven gas's pressure and temperature (default 1 bar, 293.15 K) and
+    /// when the reflected shock reaches the face.
+    ambient: Option<String>,
+    temperature: Option<String>,
+    arrival: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShotSpec {
+    id: String,
+    kind: String,
+    blast: String,
+    #[serde(default = "default_layout")]
+    layout: String,
+    seed: u64,
+    date: Option<String>,
+    rod_id: Option<String>,
+    material: Option<String>,
+    length: Option<String>,
+    diameter: Option<String>,
+    cells: Option<usize>,
+    duration: Option<String>,
+    pretrigger: Option<String>,
+    trigger_level: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct QsSpec {
+    id: String,
+    material: String,
+    length: String,
+    diameter: Option<String>,
+    seed: u64,
+    #[serde(default = "default_qs_layout")]
+    layout: String,
+    date: Option<String>,
+    max_strain: Option<f64>,
+    duration: Option<String>,
+    rate: Option<String>,
+}
+
+fn default_layout() -> String {
+    "h5".into()
+}
+fn default_qs_layout() -> String {
+    "csv".into()
+}
+
+fn bad(m: String) -> anyhow::Error {
+    BadInput(m).into()
+}
+
+/// A quantity of the scenario at `place` (its default when absent); a bad one names the file,
+/// the table and the key.
+fn quantity(
+    text: &Option<String>,
+    default: f64,
+    dim: crate::units::Dim,
+    place: &str,
+    key: &str,
+) -> anyhow::Result<f64> {
+    match text {
+        Some(t) => parse_quantity(t, dim).map_err(|e| bad(format!("{place}: {key}: {e}"))),
+        None => Ok(default),
+    }
+}
+
+fn instruments(spec: &InstrumentSpec, file: &str) -> anyhow::Result<Instruments> {
+    let place = format!("{file}: [instruments]");
+    let mut inst = Instruments::seed();
+    if spec.head_length.is_some() {
+        let h = quantity(&spec.head_length, 0.0, LENGTH, &place, "head_length")?;
+        let total = inst.rod.length_m();
+        if !(h > 0.0 && h < total) {
+            return Err(bad(format!(
+                "{file}: [instruments] head_length {h} m must lie inside the {total} m rod"
+            )));
+        }
+        inst.rod.segments[0].length_m = h;
+        inst.rod.segments[1].length_m = total - h;
+    }
+    if let Some(z) = spec.damping_ratio {
+        inst.rod.damping_ratio = z;
+    }
+    inst.cutoff_hz = quantity(&spec.cutoff, inst.cutoff_hz, FREQUENCY, &place, "cutoff")?;
+    if let Some(r) = &spec.resonance {
+        inst.transducers.resonator = Resonator {
+            natural_hz: quantity(&Some(r.clone()), 0.0, FREQUENCY, &place, "resonance")?,
+            ..inst.transducers.resonator
+        };
+    }
+    let set = |v: Option<f64>, into: &mut f64| {
+        if let Some(v) = v {
+            *into = v;
+        }
+    };
+    set(spec.adc_range_v, &mut inst.adc_range_v);
+    set(spec.gauge_noise_v, &mut inst.gauges.noise_v);
+    set(spec.pressure_noise_v, &mut inst.transducers.noise_v);
+    set(spec.bending_ratio, &mut inst.gauges.bending_ratio);
+    set(spec.gauge_gain, &mut inst.gauges.amplifier_gain);
+    if let Some(s) = spec.sensitivity_pa_per_v {
+        inst.transducers.sensitivity_pa_per_v = [s, s];
+    }
+    let positive = [
+        ("cutoff", inst.cutoff_hz),
+        ("resonance", inst.transducers.resonator.natural_hz),
+        ("adc_range_v", inst.adc_range_v),
+        ("gauge_gain", inst.gauges.amplifier_gain),
+        (
+            "sensitivity_pa_per_v",
+            inst.transducers.sensitivity_pa_per_v[0],
+        ),
+    ];
+    for (name, v) in positive {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(bad(format!(
+                "{file}: [instruments] {name} must be positive, got {v}"
+            )));
+        }
+    }
+    for (name, v) in [
+        ("gauge_noise_v", inst.gauges.noise_v),
+        ("pressure_noise_v", inst.transducers.noise_v),
+        ("bending_ratio", inst.gauges.bending_ratio),
+    ] {
+        if !(0.0..1.0).contains(&v) {
+            return Err(bad(format!(
+                "{file}: [instruments] {name} must be in [0, 1), got {v}"
+            )));
+        }
+    }
+    inst.rod
+        .check()
+        .map_err(|e| bad(format!("{file}: [instruments] {e}")))?;
+    Ok(inst)
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let file = a.scenario.display().to_string();
+    let text = std::fs::read_to_string(&a.scenario)
+        .map_err(|e| bad(format!("{file}: cannot read: {e}")))?;
+    let sc: Scenario = toml::from_str(&text).map_err(|e| bad(format!("{file}: {e}")))?;
+    if sc.shot.is_empty() && sc.quasistatic.is_empty() {
+        return Err(bad(format!(
+            "{file}: no [[shot]] or [[quasistatic]] tables: nothing to make"
+        )));
+    }
+    let mut ids = std::collections::BTreeSet::new();
+    for id in sc
+        .shot
+        .iter()
+        .map(|s| &s.id)
+        .chain(sc.quasistatic.iter().map(|q| &q.id))
+    {
+        if !ids.insert(id) {
+            return Err(bad(format!("{file}: id {id:?} is used twice")));
+        }
+    }
+    for s in &sc.shot {
+        if !sc.blasts.contains_key(&s.blast) {
+            return Err(bad(format!(
+                "{file}: [[shot]] {}: no [blasts.{}] (known: {})",
+                s.id,
+                s.blast,
+                sc.blasts.keys().cloned().collect::<Vec<_>>().join(", ")
+            )));
+        }
+    }
+    let inst = instruments(&sc.instruments, &file)?;
+    let scenario_name = a
+        .scenario
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    // each blast used runs once, long enough for its longest record
+    let mut window: BTreeMap<&str, f64> = BTreeMap::new();
+    for s in &sc.shot {
+        let place = format!("{file}: [[shot]] {}", s.id);
+        let d = quantity(&s.duration, 16e-3, TIME, &place, "duration")?;
+        let e = window.entry(s.blast.as_str()).or_insert(0.0);
+        *e = e.max(d);
+    }
+    let blasts: BTreeMap<&str, Blast> = window
+        .par_iter()
+        .map(|(name, w)| run_blast(name, &sc.blasts[*name], *w + 1e-3, &file).map(|b| (*name, b)))
+        .collect::<anyhow::Result<_>>()?;
+    // everything is made before anything is written: a bad shot leaves no partial campaign
+    let made: Vec<Made> = sc
+        .shot
+        .par_iter()
+        .map(|s| make_shot(s, &blasts[s.blast.as_str()], &inst, &file, &scenario_name))
+        .chain(
+            sc.quasistatic
+                .par_iter()
+                .map(|q| make_quasistatic(q, &file, &scenario_name)),
+        )
+        .collect::<anyhow::Result<_>>()?;
+    std::fs::create_dir_all(&a.out_dir)
+        .map_err(|e| bad(format!("{}: cannot create: {e}", a.out_dir.display())))?;
+    let entries: Vec<serde_json::Value> = made
+        .par_iter()
+        .map(|m| m.write(&a.out_dir))
+        .collect::<anyhow::Result<_>>()?;
+    let index = json!({
+        "scenario": scenario_name,
+        "blastlab_version": crate::VERSION,
+        "records": entries,
+    });
+    let index_path = a.out_dir.join("index.json");
+    crate::report::write_atomic(&index_path, &(serde_json::to_string_pretty(&index)? + "\n"))
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", index_path.display()))?;
+    if a.json {
+        return super::print_json(&index);
+    }
+    for e in &entries {
+        println!(
+            "wrote {} and {}",
+            a.out_dir.join(e["file"].as_str().unwrap_or("")).display(),
+            e["truth"].as_str().unwrap_or("")
+        );
+    }
+    println!("index: {}", index_path.display());
+    Ok(())
+}

@@ -1,0 +1,351 @@
+//! One shot or quasi-static test of a scenario, made in memory with its truth.
+
+use super::blast::Blast;
+use super::{bad, quantity, QsSpec, ShotSpec};
+use crate::analysis::pulse::{plateau, positive_phase, regime, rise_top, RISE_S};
+use crate::physics::fv::Foam;
+use crate::physics::load::Load;
+use crate::physics::twin::chain::Adc;
+use crate::physics::twin::rng::SplitMix64;
+use crate::physics::twin::{acquire, specimen_cells, specimen_on_rod, Histories, Instruments};
+use crate::record::{write_record, Channel, ChannelKind, Meta, Record};
+use crate::units::{FREQUENCY, LENGTH, PRESSURE, TIME};
+use serde_json::json;
+use std::path::Path;
+
+fn round_to(v: f64, step: f64) -> f64 {
+    (v / step).round() * step
+}
+
+/// A record and its truth, made and checked, not yet written.
+pub(super) struct Made {
+    record: Record,
+    truth: serde_json::Value,
+    id: String,
+    layout: String,
+}
+
+pub(super) fn make_shot(
+    s: &ShotSpec,
+    blast: &Blast,
+    inst: &Instruments,
+    file: &str,
+    scenario_name: &str,
+) -> anyhow::Result<Made> {
+    let place = format!("{file}: [[shot]] {}", s.id);
+    check_name(&s.id, &s.layout, &place)?;
+    let fs = inst.sample_rate_hz;
+    let os = inst.oversample;
+    let h = inst.h();
+    let duration = quantity(&s.duration, 16e-3, TIME, &place, "duration")?;
+    let pre = quantity(&s.pretrigger, 2e-3, TIME, &place, "pretrigger")?;
+    let level = quantity(&s.trigger_level, 20e3, PRESSURE, &place, "trigger_level")?;
+    if !(duration > 0.0 && pre >= 0.0 && pre < duration && duration <= 1.0) {
+        return Err(bad(format!(
+            "{place}: need 0 <= pretrigger < duration <= 1 s (got {pre} s, {duration} s)"
+        )));
+    }
+    let n = (duration * fs).round() as usize;
+    let pre_n = (pre * fs).round() as usize;
+    let t_trig = blast.trigger(level).ok_or_else(|| {
+        bad(format!(
+            "{place}: the blast never raises P2 above the trigger level {level} Pa"
+        ))
+    })?;
+    let t0 = t_trig - pre_n as f64 / fs;
+    if t0 + n as f64 / fs > blast.end() + 1e-12 {
+        return Err(bad(format!(
+            "{place}: the record runs past the blast's computed window"
+        )));
+    }
+    let (p1, p2, face) = blast.sample(t0, h, n * os);
+    let rod = &inst.rod;
+    let face_daq: Vec<f64> = face.iter().step_by(os).copied().collect();
+    let applied = positive_phase(&face_daq, 1.0 / fs)
+        .ok_or_else(|| bad(format!("{place}: the blast never loads the face")))?;
+    let (arr, peak) = (applied.arrival, applied.peak);
+    let t_rel = |k: usize| (k as f64 - pre_n as f64) / fs;
+    let mut meta = Meta::new();
+    meta.set("shot_id", s.id.as_str());
+    meta.set("kind", s.kind.as_str());
+    meta.set("sample_rate_hz", fs);
+    meta.set("trigger_sample", pre_n as i64);
+    meta.set(
+        "date",
+        s.date.as_deref().unwrap_or("2026-11-20T09:00:00+00:00"),
+    );
+    meta.set("rod_id", s.rod_id.as_deref().unwrap_or("R1"));
+    let mut truth = json!({
+        "shot_id": s.id, "kind": s.kind,
+        "generator": {"blastlab_version": crate::VERSION, "scenario": scenario_name, "seed": s.seed, "blast": s.blast},
+        "rod": {
+            "factor_pa_per_v": inst.factor_pa_per_v(),
+            "ring_period_s": rod.ring_period_s(),
+            "gauge_delay_s": rod.gauge_delay_s(),
+            "static_gain": rod.static_gain(),
+            "segments": rod.segments, "damping_ratio": rod.damping_ratio,
+            "e_pa": rod.e_pa, "rho_kg_m3": rod.rho_kg_m3, "gauge_x_m": rod.gauge_x_m,
+        },
+        "trigger": {"level_pa": level, "blast_time_s": t_trig},
+        "applied": {"arrival_s": t_rel(arr), "peak_pa": peak, "impulse_pa_s": applied.impulse, "positive_duration_s": applied.duration},
+    });
+    let face_stress: Vec<f64> = match s.kind.as_str() {
+        "direct" => face,
+        "foam" => {
+            let mname = s
+                .material
+                .as_deref()
+                .ok_or_else(|| bad(format!("{place}: a foam shot needs material")))?;
+            let m = crate::materials::resolve(mname).map_err(|e| bad(format!("{place}: {e}")))?;
+            let env = m.envelope.ok_or_else(|| {
+                bad(format!(
+                    "{place}: material {} has no load envelope for the finite-volume solver",
+                    m.name
+                ))
+            })?;
+            let length = quantity(&s.length, f64::NAN, LENGTH, &place, "length")?;
+            if s.length.is_none() {
+                return Err(bad(format!("{place}: a foam shot needs length")));
+            }
+            let diameter = quantity(&s.diameter, 44e-3, LENGTH, &place, "diameter")?;
+            if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
+                return Err(bad(format!(
+                    "{place}: length {length} m and diameter {diameter} m must be positive (length under 2 m)"
+                )));
+            }
+            let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
+            if !(10..=20000).contains(&cells) {
+                return Err(bad(format!("{place}: cells {cells}: 10 to 20000")));
+            }
+            let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| bad(format!("{place}: {e}")))?;
+            let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
+            let problem = specimen_on_rod(
+                foam,
+                length,
+                Some(cells),
+                Load::sampled(times, face_daq.clone()),
+                rod,
+                n as f64 / fs,
+            );
+            let sol = crate::physics::fv::run(&problem)
+                .map_err(|e| bad(format!("{place}: the finite-volume run failed: {e}")))?;
+            // the transmitted stress on the analog grid
+            let out = sol.transmitted_at(0.0, h, n * os);
+            let tr_daq: Vec<f64> = out.iter().step_by(os).copied().collect();
+            let tp = positive_phase(&tr_daq, 1.0 / fs).ok_or_else(|| {
+                bad(format!("{place}: no stress reaches the rod in the record"))
+            })?;
+            let ring = (rod.ring_period_s() * fs).round() as usize;
+            let plat = plateau(&tr_daq, tp.arrival, ring);
+            // the RPPL's critical length for this load (from the face's arrival)
+            // (from the top of the reflected shock's rise: the RPPL's load starts with its jump)
+            let jump = rise_top(&face_daq, arr, (RISE_S * fs) as usize);
+            let from_jump: Vec<f64> = (jump..n).map(|k| (k - jump) as f64 / fs).collect();
+            let rppl_load = Load::sampled(from_jump, face_daq[jump..].to_vec());
+            let comp = m.rppl.compaction(&rppl_load).ok();
+            let applied_impulse_record = face_daq.iter().sum::<f64>() / fs;
+            let decim = 4;
+            truth["specimen"] = json!({
+                "material": m.name, "density_kg_m3": m.rho_kg_m3, "length_m": length,
+                "diameter_m": diameter, "cells": cells,
+                "sigma_p0_pa": env.sigma_p0(),
+            });
+            truth["transmitted"] = json!({
+                "arrival_s": t_rel(tp.arrival),
+                "peak_pa": tp.peak,
+                "peak_time_s": t_rel(tp.peak_index),
+                "plateau_pa": plat.map(|p| p.level),
+                "plateau_window_s": plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
+                "peak_over_plateau": plat.map(|p| tp.peak / p.level),
+                "enhancement": tp.peak / peak,
+                "stress_enhanced": tp.peak > peak,
+                "regime": regime(tp.peak, plat.map(|p| p.level), peak).as_str(),
+                "impulse_pa_s": tr_daq.iter().sum::<f64>() / fs,
+                "applied_impulse_pa_s": applied_impulse_record,
+                "positive_impulse_pa_s": tp.impulse,
+                // the stress the twin put on the rod face, every 4th sample (6.4 us) to 0.1 Pa
+                "history": {
+                    "t0_s": t_rel(0),
+                    "dt_s": decim as f64 / fs,
+                    "pa": tr_daq.iter().step_by(decim).map(|v| round_to(*v, 0.1)).collect::<Vec<f64>>(),
+                },
+            });
+            truth["rppl"] = json!({
+                "sigma0_pa": m.rppl.sigma0, "eps_d": m.rppl.eps_d,
+                "t_c_s": comp.as_ref().map(|c| c.t_c_s),
+                "l_cr_m": comp.as_ref().map(|c| c.l_cr_m),
+                "length_over_l_cr": comp.as_ref().map(|c| length / c.l_cr_m),
+            });
+            meta.set("specimen.material", m.name.as_str());
+            meta.set("specimen.density_kg_m3", m.rho_kg_m3);
+            meta.set("specimen.length_mm", round_to(length * 1e3, 1e-6));
+            meta.set("specimen.diameter_mm", round_to(diameter * 1e3, 1e-6));
+            out
+        }
+        k => {
+            return Err(bad(format!(
+                "{place}: kind {k:?}: expected direct or foam (quasi-static curves are [[quasistatic]])"
+            )))
+        }
+    };
+    meta.set("twin.seed", s.seed as i64);
+    meta.set("twin.scenario", scenario_name);
+    meta.set("twin.blast", s.blast.as_str());
+    meta.set(
+        "note",
+        "computed by blastlab twin (digital twin of the lab), not a measurement",
+    );
+    let hist = Histories {
+        p1_pa: p1,
+        p2_pa: p2,
+        face_pa: face_stress,
+    };
+    let acq = acquire(inst, &hist, s.seed).map_err(|e| bad(format!("{place}: {e}")))?;
+    let mut channels = Vec::new();
+    let mut clipped = serde_json::Map::new();
+    for ((name, samples), c) in acq.channels.into_iter().zip(acq.clipped) {
+        clipped.insert(name.clone(), json!(c));
+        let mut ch = Channel::new(name.as_str(), samples);
+        if let Some(k) = ["P1", "P2"].iter().position(|p| *p == name) {
+            ch.sensitivity_pa_per_v = Some(inst.transducers.sensitivity_pa_per_v[k]);
+        }
+        channels.push(ch);
+    }
+    truth["clipped_samples"] = serde_json::Value::Object(clipped);
+    Ok(Made {
+        record: Record { meta, channels },
+        truth,
+        id: s.id.clone(),
+        layout: s.layout.clone(),
+    })
+}
+
+fn check_name(id: &str, layout: &str, place: &str) -> anyhow::Result<()> {
+    if !["csv", "h5", "mcap"].contains(&layout) {
+        return Err(bad(format!(
+            "{place}: layout {layout:?}: expected csv, h5 or mcap"
+        )));
+    }
+    if id.is_empty() || id.contains(['/', '\\']) || id.starts_with('.') {
+        return Err(bad(format!("{place}: id {id:?} must be a plain file name")));
+    }
+    Ok(())
+}
+
+impl Made {
+    /// Write the record and its truth (each to a temporary, then renamed); the index entry.
+    pub(super) fn write(&self, out_dir: &Path) -> anyhow::Result<serde_json::Value> {
+        let (id, layout) = (&self.id, &self.layout);
+        let file = format!("{id}.{layout}");
+        let truth_path = out_dir.join(format!("{id}.truth.json"));
+        let mut truth = self.truth.clone();
+        truth["file"] = json!(file);
+        write_record(&self.record, &out_dir.join(&file))?;
+        crate::report::write_atomic(&truth_path, &(serde_json::to_string_pretty(&truth)? + "\n"))
+            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", truth_path.display()))?;
+        Ok(json!({
+            "id": id,
+            "kind": self.record.meta.get("kind").map(|v| v.to_json()),
+            "file": file,
+            "truth": format!("{id}.truth.json"),
+        }))
+    }
+}
+
+/// A quasi-static test in 1-D strain (Sec 5.3.1): a crosshead at constant speed to
+/// `max_strain` (default 0.6), the load cell and displacement transducer in volts; the
+/// foam follows its load envelope (Eq 4.1).
+pub(super) fn make_quasistatic(
+    q: &QsSpec,
+    file: &str,
+    scenario_name: &str,
+) -> anyhow::Result<Made> {
+    let place = format!("{file}: [[quasistatic]] {}", q.id);
+    check_name(&q.id, &q.layout, &place)?;
+    let m = crate::materials::resolve(&q.material).map_err(|e| bad(format!("{place}: {e}")))?;
+    let env = m
+        .envelope
+        .ok_or_else(|| bad(format!("{place}: material {} has no load envelope", m.name)))?;
+    let length = quantity(&Some(q.length.clone()), 0.0, LENGTH, &place, "length")?;
+    let diameter = quantity(&q.diameter, 44e-3, LENGTH, &place, "diameter")?;
+    let duration = quantity(&q.duration, 300.0, TIME, &place, "duration")?;
+    let rate = quantity(&q.rate, 10.0, FREQUENCY, &place, "rate")?;
+    let max_strain = q.max_strain.unwrap_or(0.6);
+    if !(length > 0.0 && diameter > 0.0 && duration > 0.0 && rate > 0.0) {
+        return Err(bad(format!(
+            "{place}: length, diameter, duration and rate must be positive"
+        )));
+    }
+    if !(max_strain > env.eps_p0 && max_strain < 0.9) {
+        return Err(bad(format!(
+            "{place}: max_strain {max_strain} must lie between eps_p0 ({}) and 0.9",
+            env.eps_p0
+        )));
+    }
+    let n = (duration * rate).round() as usize + 1;
+    if n > 1_000_000 {
+        return Err(bad(format!("{place}: {n} samples is too many")));
+    }
+    let area = 0.25 * std::f64::consts::PI * diameter * diameter;
+    let strain = |k: usize| max_strain * k as f64 / (n - 1) as f64;
+    let peak_force = env.stress(max_strain) * area;
+    // the load cell's range a little above the test's peak, 5 V full scale on both
+    let n_per_v = (peak_force / 5.0 * 1.25).max(1.0);
+    let m_per_v = max_strain * length / 5.0 * 1.25;
+    let adc = Adc { range_v: 10.0 };
+    let mut rng = SplitMix64::new(q.seed);
+    let volts = |x: f64, rng: &mut SplitMix64| {
+        let (c, _) = adc.count(x + 0.5e-3 * rng.normal());
+        (c as f64 * adc.lsb()) as f32
+    };
+    let mut load = Vec::with_capacity(n);
+    let mut disp = Vec::with_capacity(n);
+    for k in 0..n {
+        let e = strain(k);
+        load.push(volts(env.stress(e) * area / n_per_v, &mut rng));
+        disp.push(volts(e * length / m_per_v, &mut rng));
+    }
+    let mut meta = Meta::new();
+    meta.set("shot_id", q.id.as_str());
+    meta.set("kind", "quasistatic");
+    meta.set("sample_rate_hz", rate);
+    meta.set(
+        "date",
+        q.date.as_deref().unwrap_or("2026-11-18T14:00:00+00:00"),
+    );
+    meta.set("specimen.material", m.name.as_str());
+    meta.set("specimen.density_kg_m3", m.rho_kg_m3);
+    meta.set("specimen.length_mm", round_to(length * 1e3, 1e-6));
+    meta.set("specimen.diameter_mm", round_to(diameter * 1e3, 1e-6));
+    meta.set("twin.seed", q.seed as i64);
+    meta.set("twin.scenario", scenario_name);
+    meta.set(
+        "note",
+        "computed by blastlab twin (digital twin of the lab), not a measurement",
+    );
+    let mut lc = Channel::new("LOAD", load);
+    lc.kind = ChannelKind::Other;
+    lc.extra.set("sensitivity_n_per_v", n_per_v);
+    lc.extra.set("label", "load cell");
+    let mut dc = Channel::new("DISP", disp);
+    dc.kind = ChannelKind::Other;
+    dc.extra.set("sensitivity_m_per_v", m_per_v);
+    dc.extra.set("label", "crosshead displacement");
+    let truth = json!({
+        "shot_id": q.id, "kind": "quasistatic",
+        "generator": {"blastlab_version": crate::VERSION, "scenario": scenario_name, "seed": q.seed},
+        "specimen": {"material": m.name, "length_m": length, "diameter_m": diameter, "area_m2": area},
+        "envelope": {"e_pa": env.e_pa, "a": env.a, "alpha": env.alpha, "eps_p0": env.eps_p0, "sigma_p0_pa": env.sigma_p0()},
+        "max_strain": max_strain,
+        "sensitivity_n_per_v": n_per_v, "sensitivity_m_per_v": m_per_v,
+    });
+    Ok(Made {
+        record: Record {
+            meta,
+            channels: vec![lc, dc],
+        },
+        truth,
+        id: q.id.clone(),
+        layout: q.layout.clone(),
+    })
+}
