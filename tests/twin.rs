@@ -368,3 +368,61 @@ fn bad_scenarios_are_refused() {
     }
     assert_refused(&["twin", "/nonexistent/s.toml", &o], "cannot read");
 }
+
+/// `blastlab filter --window calibration` filters a foam shot over the window stored with the
+/// rod's calibration (saved from the campaign's direct shots); without a calibration it is
+/// refused.
+#[test]
+fn filter_takes_the_calibrations_window() {
+    let dir = tempfile::tempdir().unwrap();
+    let cdir = dir.path().join("cal");
+    let mut args: Vec<String> = vec!["calibrate".into()];
+    for r in records().into_iter().filter(|r| r.1 == "direct") {
+        args.push(fixture(&format!("twin/{}", r.2)).display().to_string());
+    }
+    args.extend(
+        [
+            "--rod",
+            "R1",
+            "--save",
+            "--json",
+            "--calibration-dir",
+            cdir.to_str().unwrap(),
+        ]
+        .map(String::from),
+    );
+    let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+    let (code, out, err) = blastlab(&a);
+    assert_eq!(code, 0, "{err}");
+    let cal: Value = serde_json::from_str(&out).unwrap();
+    let window = cal["filter_window_s"].as_f64().unwrap();
+    let shot = fixture("twin/F480-L76.h5");
+    let dest = dir.path().join("f.h5");
+    let (code, out, err) = blastlab(&[
+        "filter",
+        shot.to_str().unwrap(),
+        dest.to_str().unwrap(),
+        "--window",
+        "calibration",
+        "--calibration-dir",
+        cdir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["window_s"].as_f64().unwrap(), window);
+    assert!(v["calibration_source"].as_str().unwrap().contains("R1"));
+    let empty = dir.path().join("none");
+    assert_refused(
+        &[
+            "filter",
+            shot.to_str().unwrap(),
+            dir.path().join("g.h5").to_str().unwrap(),
+            "--window",
+            "calibration",
+            "--calibration-dir",
+            empty.to_str().unwrap(),
+        ],
+        "--window calibration",
+    );
+}

@@ -15,8 +15,9 @@ pub struct Args {
     input: PathArg,
     /// Where to write the conditioned traces (.csv, .h5, .mcap).
     output: PathArg,
-    /// Moving-average window: `auto` (the ring period found in the gauge signal) or a
-    /// duration such as `64us`.
+    /// Moving-average window: `auto` (the ring period found in the gauge signal),
+    /// `calibration` (the window stored with the calibration used: the rod's ring period as
+    /// its direct shots showed it) or a duration such as `64us`.
     #[arg(long, default_value = "auto")]
     window: String,
     /// A calibration file, or ROD/DATE under the calibration folder. Default: the newest
@@ -56,7 +57,10 @@ pub fn window_choice(text: &str) -> anyhow::Result<WindowChoice> {
 }
 
 /// Resolve the calibration to use: (factor, where it came from).
-fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<(f64, String)>> {
+/// The calibration to apply: (factor, where it came from, its filter window if stored).
+type Resolved = (f64, String, Option<f64>);
+
+fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
     if let Some(f) = a.factor {
         if !(f.is_finite() && f != 0.0) {
             return Err(BadInput(format!(
@@ -64,7 +68,7 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<(f64, String)>> {
             ))
             .into());
         }
-        return Ok(Some((f, "given with --factor".into())));
+        return Ok(Some((f, "given with --factor".into(), None)));
     }
     if let Some(c) = &a.calibration {
         let p = Path::new(c);
@@ -74,7 +78,11 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<(f64, String)>> {
             a.calibration_dir.join(format!("{c}.toml"))
         };
         let cal = store::load(&path)?;
-        return Ok(Some((cal.factor_pa_per_v, path.display().to_string())));
+        return Ok(Some((
+            cal.factor_pa_per_v,
+            path.display().to_string(),
+            Some(cal.filter_window_s),
+        )));
     }
     let rod = record.meta.get("rod_id").map(|v| v.to_string());
     let date = record.meta.get("date").map(|v| v.to_string());
@@ -83,6 +91,7 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<(f64, String)>> {
             Ok(e) => Ok(Some((
                 e.calibration.factor_pa_per_v,
                 e.path.display().to_string(),
+                Some(e.calibration.filter_window_s),
             ))),
             Err(store::StoreError::NoneFor { .. }) => Ok(None),
             Err(e) => Err(e.into()),
@@ -189,10 +198,24 @@ pub(super) fn traces(record: &Record, c: &Conditioned, cal: &Option<(f64, String
 pub fn run(a: Args) -> anyhow::Result<()> {
     Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
-    let window = window_choice(&a.window)?;
     let loaded = read_record(&a.input)?;
     let record = loaded.record;
-    let cal = resolve(&a, &record)?;
+    let resolved = resolve(&a, &record)?;
+    let window = if a.window == "calibration" {
+        match resolved.as_ref().and_then(|c| c.2) {
+            Some(w) if w > 0.0 && w.is_finite() => WindowChoice::Seconds(w),
+            _ => {
+                return Err(BadInput(format!(
+                    "--window calibration: {} has no calibration with a filter window (give --calibration, or save one for the shot's rod)",
+                    a.input.display()
+                ))
+                .into())
+            }
+        }
+    } else {
+        window_choice(&a.window)?
+    };
+    let cal = resolved.map(|(f, src, _)| (f, src));
     let opts = ConditionOptions {
         window,
         factor_pa_per_v: cal.as_ref().map(|c| c.0),
