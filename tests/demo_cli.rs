@@ -35,6 +35,9 @@ fn demo_recovers_the_campaign() {
     let want = truth("D01")["rod"]["factor_pa_per_v"].as_f64().unwrap();
     let got = cal["factor_pa_per_v"].as_f64().unwrap();
     assert!((got / want - 1.0).abs() < 0.01, "{got} vs {want}");
+    assert_eq!(cal["reference"], "P2");
+    let p1 = cal["against_p1_factor_pa_per_v"].as_f64().unwrap();
+    assert!((p1 / want - 1.0).abs() < 0.01, "P1: {p1} vs {want}");
     let shots = s["foam_shots"].as_array().unwrap();
     assert_eq!(shots.len(), 10);
     for r in shots {
@@ -83,6 +86,8 @@ fn demo_recovers_the_campaign() {
             "{m}: {b}"
         );
     }
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(md.contains("against P2") && md.contains("against P1") && md.contains("L_cr <"));
     for f in [
         "summary.md",
         "summary.json",

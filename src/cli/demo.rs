@@ -528,12 +528,12 @@ fn markdown(s: &Value) -> String {
             ", INCONSISTENT"
         }
     );
-    if let Some(p2) = c["against_p2_factor_pa_per_v"].as_f64() {
+    if let Some(p1) = c["against_p1_factor_pa_per_v"].as_f64() {
         let f = c["factor_pa_per_v"].as_f64().unwrap_or(1.0);
         let _ = writeln!(
             m,
-            "(against P2, 45 mm upstream, the seed's reference: {p2:.5e} Pa/V, {:+.1}%)",
-            100.0 * (p2 / f - 1.0)
+            "(against P1, at the rod's face: {p1:.5e} Pa/V, {:+.2}%)",
+            100.0 * (p1 / f - 1.0)
         );
     }
     if let (Some(tf), Some(tr)) = (
