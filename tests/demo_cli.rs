@@ -5,22 +5,15 @@ mod common;
 use common::*;
 use serde_json::Value;
 
-fn truth(id: &str) -> Value {
-    let p = fixture(&format!("twin/{id}.truth.json"));
-    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
-}
-
 fn demo(out: &std::path::Path) -> Value {
     let fx = fixture("twin");
-    let (code, stdout, err) = blastlab(&[
+    blastlab_json(&[
         "demo",
         out.to_str().unwrap(),
         "--fixtures",
         fx.to_str().unwrap(),
         "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    serde_json::from_str(&stdout).unwrap()
+    ])
 }
 
 /// The demo recovers the twin's rod, the plateaus and regimes of every foam shot, brackets
@@ -32,7 +25,9 @@ fn demo_recovers_the_campaign() {
     let out = dir.path().join("a");
     let s = demo(&out);
     let cal = &s["calibration"];
-    let want = truth("D01")["rod"]["factor_pa_per_v"].as_f64().unwrap();
+    let want = twin_truth("D01")["rod"]["factor_pa_per_v"]
+        .as_f64()
+        .unwrap();
     let got = cal["factor_pa_per_v"].as_f64().unwrap();
     assert!((got / want - 1.0).abs() < 0.01, "{got} vs {want}");
     assert_eq!(cal["reference"], "P2");
@@ -42,7 +37,7 @@ fn demo_recovers_the_campaign() {
     assert_eq!(shots.len(), 10);
     for r in shots {
         let id = r["id"].as_str().unwrap();
-        let t = truth(id);
+        let t = twin_truth(id);
         assert_eq!(
             r["transmitted"]["regime"], t["transmitted"]["regime"],
             "{id}"

@@ -4,15 +4,9 @@
 mod common;
 use common::*;
 
-fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = blastlab(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    serde_json::from_str(&out).unwrap()
-}
-
 #[test]
 fn design_reproduces_the_worked_example() {
-    let v = json(&[
+    let v = blastlab_json(&[
         "design",
         "--foam",
         "sigma0=3.27MPa,eps_d=0.5,rho=60kg/m3",
@@ -52,7 +46,7 @@ fn design_reproduces_the_worked_example() {
     let req = v["required_length_m"].as_f64().unwrap();
     assert!((req - 0.2).abs() < 0.005, "{req}");
     // a weaker structure fails the deflection check; a stronger foam fails the stress check
-    let v = json(&[
+    let v = blastlab_json(&[
         "design",
         "--foam",
         "sigma0=3.27MPa,eps_d=0.5,rho=60",
@@ -63,7 +57,7 @@ fn design_reproduces_the_worked_example() {
         "--json",
     ]);
     assert_eq!(v["blasts"][0]["deflection_ok"], false);
-    let v = json(&[
+    let v = blastlab_json(&[
         "design",
         "--foam",
         "sigma0=5MPa,eps_d=0.5,rho=60",
@@ -78,7 +72,7 @@ fn design_reproduces_the_worked_example() {
 
 #[test]
 fn design_pi_points() {
-    let v = json(&[
+    let v = blastlab_json(&[
         "design",
         "pi",
         "--pulse",
@@ -94,7 +88,7 @@ fn design_pi_points() {
     assert_eq!(p(2), 0.5);
     assert!((pts[3]["i"].as_f64().unwrap() - 50.0).abs() < 1e-9);
     for shape in ["triangular", "exponential", "friedlander"] {
-        let v = json(&[
+        let v = blastlab_json(&[
             "design",
             "pi",
             "--pulse",
@@ -116,7 +110,7 @@ fn design_pi_points() {
 
 #[test]
 fn model_rppl_answers_as_specified() {
-    let v = json(&[
+    let v = blastlab_json(&[
         "model",
         "rppl",
         "--rho",
@@ -158,7 +152,7 @@ fn model_rppl_answers_as_specified() {
     let pa = v["transmitted"]["pa"].as_array().unwrap();
     assert_eq!(ts.len(), pa.len());
     assert_eq!(pa[1].as_f64().unwrap(), 3.27e6);
-    let short = json(&[
+    let short = blastlab_json(&[
         "model",
         "rppl",
         "--rho",
@@ -212,7 +206,7 @@ fn model_rppl_answers_as_specified() {
     }
     std::fs::write(&csv, text).unwrap();
     let spec = format!("csv:{}", csv.display());
-    let s = json(&[
+    let s = blastlab_json(&[
         "model", "rppl", "--rho", "60", "--sigma0", "3.27MPa", "--eps-d", "0.5", "--load", &spec,
         "--json",
     ]);
@@ -223,7 +217,7 @@ fn model_rppl_answers_as_specified() {
 fn design_writes_the_three_charts() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("charts");
-    let v = json(&[
+    let v = blastlab_json(&[
         "design",
         "--foam",
         "sigma0=3.27MPa,eps_d=0.5,rho=60",
@@ -281,7 +275,7 @@ fn design_writes_the_three_charts() {
 #[test]
 fn model_rppl_with_library_materials() {
     // cement-384: sigma0 = sigma_p0 = 0.384 MPa, eps_D = 0.70 from Eqs 3.37 and 5.2
-    let long = json(&[
+    let long = blastlab_json(&[
         "model",
         "rppl",
         "--material",
@@ -294,7 +288,7 @@ fn model_rppl_with_library_materials() {
     ]);
     assert_eq!(long["applies"], true);
     assert_eq!(long["material"], "cement-384");
-    let manual = json(&[
+    let manual = blastlab_json(&[
         "model",
         "rppl",
         "--rho",
@@ -314,7 +308,7 @@ fn model_rppl_with_library_materials() {
     // (Eq 5.7 on the envelope) exceeds sigma0 and grows as the specimen shortens
     let mut last = 0.0;
     for l in ["250mm", "150mm", "80mm"] {
-        let v = json(&[
+        let v = blastlab_json(&[
             "model",
             "rppl",
             "--material",
@@ -331,7 +325,7 @@ fn model_rppl_with_library_materials() {
         last = r;
     }
     // no envelope: no reflected stress, said plainly
-    let v = json(&[
+    let v = blastlab_json(&[
         "model",
         "rppl",
         "--material",
@@ -374,7 +368,7 @@ fn material_fit_recovers_table_5_1_parameters() {
         text += &format!("{e},{}\n", truth.stress(e));
     }
     std::fs::write(&p, text).unwrap();
-    let v = json(&["material", "fit", p.to_str().unwrap(), "--json"]);
+    let v = blastlab_json(&["material", "fit", p.to_str().unwrap(), "--json"]);
     for (key, want) in [
         ("e_pa", 35e6),
         ("a", 0.004),

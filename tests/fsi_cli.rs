@@ -8,9 +8,7 @@ fn fsi(args: &[&str]) -> serde_json::Value {
     let mut a = vec!["fsi"];
     a.extend_from_slice(args);
     a.push("--json");
-    let (code, out, err) = blastlab(&a);
-    assert_eq!(code, 0, "{a:?}: {err}");
-    serde_json::from_str(&out).unwrap()
+    blastlab_json(&a)
 }
 
 /// The gas loses exactly the work its pressure does on the moving face (to 1e-9).

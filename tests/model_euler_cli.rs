@@ -4,16 +4,10 @@
 mod common;
 use common::*;
 
-fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = blastlab(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    serde_json::from_str(&out).unwrap()
-}
-
 #[test]
 fn sod_as_json() {
     let run = |cells: &str| {
-        json(&[
+        blastlab_json(&[
             "model",
             "euler",
             "--left",

@@ -4,15 +4,9 @@
 mod common;
 use common::*;
 
-fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = blastlab(args);
-    assert_eq!(code, 0, "{args:?}: {err}");
-    serde_json::from_str(&out).unwrap()
-}
-
 #[test]
 fn the_seeds_precursor_and_front_case_as_json() {
-    let v = json(&[
+    let v = blastlab_json(&[
         "model",
         "fv",
         "--material",
@@ -77,7 +71,7 @@ fn the_seeds_precursor_and_front_case_as_json() {
 
 #[test]
 fn impactor_and_elastic_substrate() {
-    let v = json(&[
+    let v = blastlab_json(&[
         "model",
         "fv",
         "--material",

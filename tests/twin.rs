@@ -8,11 +8,6 @@ use common::*;
 use serde_json::Value;
 use std::path::Path;
 
-fn truth(id: &str) -> Value {
-    let p = fixture(&format!("twin/{id}.truth.json"));
-    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap()
-}
-
 fn records() -> Vec<(String, String, String)> {
     let idx: Value =
         serde_json::from_str(&std::fs::read_to_string(fixture("twin/index.json")).unwrap())
@@ -71,7 +66,8 @@ fn calibration_recovers_the_twins_rod() {
     }
 }
 
-fn calibration_against(reference: &str) {
+/// `blastlab calibrate` on the campaign's direct shots, with `extra` arguments, as JSON.
+fn calibrate_direct(extra: &[&str]) -> Value {
     let direct: Vec<String> = records()
         .into_iter()
         .filter(|r| r.1 == "direct")
@@ -80,11 +76,14 @@ fn calibration_against(reference: &str) {
     assert_eq!(direct.len(), 3);
     let mut args = vec!["calibrate"];
     args.extend(direct.iter().map(|s| s.as_str()));
-    args.extend(["--rod", "R1", "--reference", reference, "--json"]);
-    let (code, out, err) = blastlab(&args);
-    assert_eq!(code, 0, "{err}");
-    let cal: Value = serde_json::from_str(&out).unwrap();
-    let t = truth("D01");
+    args.extend(["--rod", "R1", "--json"]);
+    args.extend_from_slice(extra);
+    blastlab_json(&args)
+}
+
+fn calibration_against(reference: &str) {
+    let cal = calibrate_direct(&["--reference", reference]);
+    let t = twin_truth("D01");
     let want = t["rod"]["factor_pa_per_v"].as_f64().unwrap();
     let got = cal["factor_pa_per_v"].as_f64().unwrap();
     assert!(
@@ -106,27 +105,17 @@ fn calibration_against(reference: &str) {
 /// one at its end, where the moving average spreads the plateau's edges).
 #[test]
 fn reduced_transmitted_stress_matches_the_fv_history() {
-    let (factor, window) = {
-        let mut args = vec!["calibrate".to_string()];
-        for r in records().into_iter().filter(|r| r.1 == "direct") {
-            args.push(fixture(&format!("twin/{}", r.2)).display().to_string());
-        }
-        args.extend(["--rod", "R1", "--json"].map(String::from));
-        let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
-        let (code, out, err) = blastlab(&a);
-        assert_eq!(code, 0, "{err}");
-        let v: Value = serde_json::from_str(&out).unwrap();
-        (
-            v["factor_pa_per_v"].as_f64().unwrap(),
-            v["filter_window_s"].as_f64().unwrap(),
-        )
-    };
+    let cal = calibrate_direct(&[]);
+    let (factor, window) = (
+        cal["factor_pa_per_v"].as_f64().unwrap(),
+        cal["filter_window_s"].as_f64().unwrap(),
+    );
     let mut checked = 0;
     for (id, kind, file) in records() {
         if kind != "foam" {
             continue;
         }
-        let t = truth(&id);
+        let t = twin_truth(&id);
         let tr = &t["transmitted"];
         let rec = read_record(&fixture(&format!("twin/{file}")))
             .unwrap()
@@ -201,7 +190,7 @@ fn long_specimens_transmit_rectangles_short_ones_enhance() {
             ["F480-L178", "F480-L152-mid", "F480-L115-low"],
         ),
     ] {
-        let (l, m, s) = (truth(long), truth(mid), truth(short));
+        let (l, m, s) = (twin_truth(long), twin_truth(mid), twin_truth(short));
         let tr = |v: &Value, k: &str| v["transmitted"][k].as_f64().unwrap();
         let regime = |v: &Value| v["transmitted"]["regime"].as_str().unwrap().to_string();
         assert_eq!(regime(&l), "rectangular", "{foam}");
@@ -229,14 +218,14 @@ fn long_specimens_transmit_rectangles_short_ones_enhance() {
         let plateaus: Vec<f64> = levels
             .iter()
             .map(|id| {
-                let v = truth(id);
+                let v = twin_truth(id);
                 assert_eq!(regime(&v), "rectangular", "{id}");
                 tr(&v, "plateau_pa")
             })
             .collect();
         let peaks: Vec<f64> = levels
             .iter()
-            .map(|id| truth(id)["applied"]["peak_pa"].as_f64().unwrap())
+            .map(|id| twin_truth(id)["applied"]["peak_pa"].as_f64().unwrap())
             .collect();
         assert!(peaks[0] > peaks[1] && peaks[1] > peaks[2], "{peaks:?}");
         for p in &plateaus {
@@ -250,11 +239,9 @@ fn long_specimens_transmit_rectangles_short_ones_enhance() {
 #[test]
 fn quasi_static_records_give_back_their_envelope() {
     for id in ["QS384", "QS480"] {
-        let t = truth(id);
+        let t = twin_truth(id);
         let p = fixture(&format!("twin/{id}.csv"));
-        let (code, out, err) = blastlab(&["material", "fit", p.to_str().unwrap(), "--json"]);
-        assert_eq!(code, 0, "{err}");
-        let f: Value = serde_json::from_str(&out).unwrap();
+        let f = blastlab_json(&["material", "fit", p.to_str().unwrap(), "--json"]);
         for (key, tol) in [
             ("e_pa", 0.02),
             ("a", 0.02),
@@ -376,29 +363,11 @@ fn bad_scenarios_are_refused() {
 fn filter_takes_the_calibrations_window() {
     let dir = tempfile::tempdir().unwrap();
     let cdir = dir.path().join("cal");
-    let mut args: Vec<String> = vec!["calibrate".into()];
-    for r in records().into_iter().filter(|r| r.1 == "direct") {
-        args.push(fixture(&format!("twin/{}", r.2)).display().to_string());
-    }
-    args.extend(
-        [
-            "--rod",
-            "R1",
-            "--save",
-            "--json",
-            "--calibration-dir",
-            cdir.to_str().unwrap(),
-        ]
-        .map(String::from),
-    );
-    let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
-    let (code, out, err) = blastlab(&a);
-    assert_eq!(code, 0, "{err}");
-    let cal: Value = serde_json::from_str(&out).unwrap();
+    let cal = calibrate_direct(&["--save", "--calibration-dir", cdir.to_str().unwrap()]);
     let window = cal["filter_window_s"].as_f64().unwrap();
     let shot = fixture("twin/F480-L76.h5");
     let dest = dir.path().join("f.h5");
-    let (code, out, err) = blastlab(&[
+    let v = blastlab_json(&[
         "filter",
         shot.to_str().unwrap(),
         dest.to_str().unwrap(),
@@ -408,8 +377,6 @@ fn filter_takes_the_calibrations_window() {
         cdir.to_str().unwrap(),
         "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["window_s"].as_f64().unwrap(), window);
     assert!(v["calibration_source"].as_str().unwrap().contains("R1"));
     let empty = dir.path().join("none");

@@ -9,6 +9,8 @@
 //!   (L > L_cr, Sec 5.4.1), *enhanced* when the transmitted peak exceeds the applied one,
 //!   *rising* in between (the stress climbs after the plateau: L < L_cr).
 
+use crate::physics::load::Load;
+
 /// A transmitted pulse whose peak stays within this factor of its plateau is rectangular.
 pub const RECTANGULAR: f64 = 1.15;
 /// The plateau lasts while the stress stays within this fraction of its level.
@@ -59,6 +61,16 @@ pub fn rise_top(x: &[f64], arrival: usize, span: usize) -> usize {
     (arrival..end)
         .max_by(|&a, &b| x[a].total_cmp(&x[b]))
         .unwrap_or(arrival)
+}
+
+/// The applied pressure `x` (sampled every `dt`) as a model's load: from the top of its
+/// shock's rise after `arrival` on (its index returned), negative values dropped (the gas
+/// cannot pull on the specimen).
+pub fn load_after_rise(x: &[f64], arrival: usize, dt: f64) -> (usize, Load) {
+    let a = rise_top(x, arrival, (RISE_S / dt).round() as usize);
+    let t = (a..x.len()).map(|i| (i - a) as f64 * dt).collect();
+    let p = x[a..].iter().map(|p| p.max(0.0)).collect();
+    (a, Load::sampled(t, p))
 }
 
 /// The plateau of a transmitted history after its `front`, with `ring` samples per ring
@@ -127,16 +139,14 @@ pub struct Bracket {
 }
 
 pub fn bracket(series: &[(f64, Regime)]) -> Bracket {
-    let below = series
-        .iter()
-        .filter(|s| s.1 != Regime::Rectangular)
-        .map(|s| s.0)
-        .fold(None, |m: Option<f64>, l| Some(m.map_or(l, |m| m.max(l))));
-    let above = series
-        .iter()
-        .filter(|s| s.1 == Regime::Rectangular)
-        .map(|s| s.0)
-        .fold(None, |m: Option<f64>, l| Some(m.map_or(l, |m| m.min(l))));
+    let lengths = |rect: bool| {
+        series
+            .iter()
+            .filter(move |s| (s.1 == Regime::Rectangular) == rect)
+            .map(|s| s.0)
+    };
+    let below = lengths(false).reduce(f64::max);
+    let above = lengths(true).reduce(f64::min);
     Bracket {
         lower_m: below,
         upper_m: above,

@@ -27,7 +27,7 @@ use super::calibrate::fit_files;
 use super::filter::traces;
 use super::BadInput;
 use crate::analysis::pulse::{
-    bracket, plateau, positive_phase, regime, rise_top, Bracket, Regime, RISE_S,
+    bracket, load_after_rise, plateau, positive_phase, regime, Bracket, Regime,
 };
 use crate::dsp::condition::{condition, ConditionOptions, WindowChoice};
 use crate::dsp::moving_average::moving_average;
@@ -163,11 +163,8 @@ fn foam_shot(
         * 1e-3;
     let m = crate::materials::resolve(&mname).map_err(|e| bad(format!("{place}: {e}")))?;
     // the load from the top of P1's rise on
-    let a = rise_top(&p1_pa, applied.arrival, (RISE_S * fs) as usize);
+    let (a, load) = load_after_rise(&p1_pa, applied.arrival, dt);
     let n = sigma.len();
-    let load_t: Vec<f64> = (a..n).map(|i| (i - a) as f64 * dt).collect();
-    let load_p: Vec<f64> = p1_pa[a..].iter().map(|p| p.max(0.0)).collect();
-    let load = Load::sampled(load_t, load_p.clone());
     // RPPL
     let f = m.rppl;
     let comp = f
@@ -431,10 +428,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     for (id, path) in &direct {
         direct_plot(path, factor, out, id)?;
     }
-    let truth_factor =
-        read_truth(&a.fixtures, &direct[0].0).and_then(|t| t["rod"]["factor_pa_per_v"].as_f64());
-    let truth_ring =
-        read_truth(&a.fixtures, &direct[0].0).and_then(|t| t["rod"]["ring_period_s"].as_f64());
+    let rod_truth = read_truth(&a.fixtures, &direct[0].0).map(|t| t["rod"].clone());
+    let truth_factor = rod_truth
+        .as_ref()
+        .and_then(|r| r["factor_pa_per_v"].as_f64());
+    let truth_ring = rod_truth.as_ref().and_then(|r| r["ring_period_s"].as_f64());
     // 2-5: the foam shots
     let rod = Rod::seed();
     let mut results: Vec<FoamResult> = foam

@@ -327,8 +327,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let adc = Adc {
         range_v: spec.adc_range_v,
     };
-    let mut front_end = |volts: &mut dyn Iterator<Item = f64>, noise: f64| -> Vec<f32> {
-        let mut x: Vec<f64> = volts.collect();
+    let mut front_end = |mut x: Vec<f64>, noise: f64| -> Vec<f32> {
         amp.apply(&mut x, dt);
         digitise(&x, 1, noise, 0.0, adc, &mut rng).0
     };
@@ -336,7 +335,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let mut p1c = Channel::new(
         "P1",
         front_end(
-            &mut p1_pa.iter().map(|p| p / spec.sensitivity_p1),
+            p1_pa.iter().map(|p| p / spec.sensitivity_p1).collect(),
             spec.pressure_noise_v,
         ),
     );
@@ -344,7 +343,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let mut p2c = Channel::new(
         "P2",
         front_end(
-            &mut p2_pa.iter().map(|p| p / spec.sensitivity_p2),
+            p2_pa.iter().map(|p| p / spec.sensitivity_p2).collect(),
             spec.pressure_noise_v,
         ),
     );
@@ -353,9 +352,10 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     channels.push(p2c);
     for (k, scale) in gauge_scale.iter().enumerate() {
         let samples = front_end(
-            &mut gauge_stress
+            gauge_stress
                 .iter()
-                .map(|s| s / spec.factor_pa_per_v * scale),
+                .map(|s| s / spec.factor_pa_per_v * scale)
+                .collect(),
             spec.gauge_noise_v,
         );
         channels.push(Channel::new(format!("SG{}", k + 1), samples));

@@ -81,6 +81,19 @@ pub fn create_h5(path: &Path) -> hdf5::File {
         .unwrap()
 }
 
+/// The truth file of a record of the twin's bundled campaign.
+pub fn twin_truth(id: &str) -> serde_json::Value {
+    let p = fixture(&format!("twin/{id}.truth.json"));
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// Run the binary on a request that must succeed and answer in JSON; the parsed answer.
+pub fn blastlab_json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = blastlab(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
 /// A request the binary must refuse: exit code 2, nothing on stdout, `word` in the message.
 pub fn assert_refused(args: &[&str], word: &str) {
     let (code, out, err) = blastlab(args);

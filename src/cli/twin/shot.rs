@@ -2,7 +2,7 @@
 
 use super::blast::Blast;
 use super::{bad, quantity, QsSpec, ShotSpec};
-use crate::analysis::pulse::{plateau, positive_phase, regime, rise_top, RISE_S};
+use crate::analysis::pulse::{load_after_rise, plateau, positive_phase, regime};
 use crate::physics::fv::Foam;
 use crate::physics::load::Load;
 use crate::physics::twin::chain::Adc;
@@ -60,6 +60,7 @@ pub(super) fn make_shot(
     }
     let (p1, p2, face) = blast.sample(t0, h, n * os);
     let rod = &inst.rod;
+    let ring_period = rod.ring_period_s();
     let face_daq: Vec<f64> = face.iter().step_by(os).copied().collect();
     let applied = positive_phase(&face_daq, 1.0 / fs)
         .ok_or_else(|| bad(format!("{place}: the blast never loads the face")))?;
@@ -80,7 +81,7 @@ pub(super) fn make_shot(
         "generator": {"blastlab_version": crate::VERSION, "scenario": scenario_name, "seed": s.seed, "blast": s.blast},
         "rod": {
             "factor_pa_per_v": inst.factor_pa_per_v(),
-            "ring_period_s": rod.ring_period_s(),
+            "ring_period_s": ring_period,
             "gauge_delay_s": rod.gauge_delay_s(),
             "static_gain": rod.static_gain(),
             "segments": rod.segments, "damping_ratio": rod.damping_ratio,
@@ -103,10 +104,10 @@ pub(super) fn make_shot(
                     m.name
                 ))
             })?;
-            let length = quantity(&s.length, f64::NAN, LENGTH, &place, "length")?;
             if s.length.is_none() {
                 return Err(bad(format!("{place}: a foam shot needs length")));
             }
+            let length = quantity(&s.length, 0.0, LENGTH, &place, "length")?;
             let diameter = quantity(&s.diameter, 44e-3, LENGTH, &place, "diameter")?;
             if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
                 return Err(bad(format!(
@@ -135,13 +136,11 @@ pub(super) fn make_shot(
             let tp = positive_phase(&tr_daq, 1.0 / fs).ok_or_else(|| {
                 bad(format!("{place}: no stress reaches the rod in the record"))
             })?;
-            let ring = (rod.ring_period_s() * fs).round() as usize;
+            let ring = (ring_period * fs).round() as usize;
             let plat = plateau(&tr_daq, tp.arrival, ring);
-            // the RPPL's critical length for this load (from the face's arrival)
-            // (from the top of the reflected shock's rise: the RPPL's load starts with its jump)
-            let jump = rise_top(&face_daq, arr, (RISE_S * fs) as usize);
-            let from_jump: Vec<f64> = (jump..n).map(|k| (k - jump) as f64 / fs).collect();
-            let rppl_load = Load::sampled(from_jump, face_daq[jump..].to_vec());
+            // the RPPL's critical length for this load, from the top of the reflected shock's
+            // rise (the RPPL's load starts with its jump)
+            let (_, rppl_load) = load_after_rise(&face_daq, arr, 1.0 / fs);
             let comp = m.rppl.compaction(&rppl_load).ok();
             let applied_impulse_record = face_daq.iter().sum::<f64>() / fs;
             let decim = 4;

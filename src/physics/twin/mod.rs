@@ -22,7 +22,7 @@ use rod::{Rod, RodError};
 
 /// The four semiconductor gauges at mid-rod, 90 degrees apart (Sec 5.2.2-5.2.3), each
 /// powered by a constant current: `V = I R_g GF eps`, then amplified.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Gauges {
     /// Excitation current per gauge (0.6 mA, Sec 5.2.3).
     pub excitation_a: f64,
@@ -42,9 +42,8 @@ pub struct Gauges {
 }
 
 /// The two Kulite transducers and their amplifiers.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Transducers {
-    #[serde(skip)]
     pub resonator: Resonator,
     /// Transducer plus amplifier, Pa per volt, for P1 and P2.
     pub sensitivity_pa_per_v: [f64; 2],
@@ -53,7 +52,7 @@ pub struct Transducers {
 }
 
 /// The whole chain.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Instruments {
     pub rod: Rod,
     pub gauges: Gauges,
@@ -214,10 +213,9 @@ pub fn acquire(inst: &Instruments, hist: &Histories, seed: u64) -> Result<Acquir
         range_v: inst.adc_range_v,
     };
     let tr = &inst.transducers;
-    let work: Vec<usize> = (0..6).collect();
-    let out: Vec<(String, Vec<f32>, usize)> = work
-        .par_iter()
-        .map(|&ch| {
+    let out: Vec<(String, Vec<f32>, usize)> = (0..6usize)
+        .into_par_iter()
+        .map(|ch| {
             let mut rng =
                 SplitMix64::new(seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(ch as u64 + 1)));
             let (name, mut x, gain, noise, offset) = if ch < 2 {

@@ -21,14 +21,14 @@
 //! gauge reads the stress interpolated between the cell centres either side of it.
 
 /// One section of constant diameter.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Segment {
     pub length_m: f64,
     pub diameter_m: f64,
 }
 
 /// The stepped rod, loaded face first.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Rod {
     pub segments: Vec<Segment>,
     pub e_pa: f64,
