@@ -6,14 +6,20 @@
 
 pub mod analysis;
 pub mod calibration;
+pub mod campaign;
 pub mod cli;
+pub mod compare;
 pub mod dsp;
 pub mod loadspec;
 pub mod materials;
 pub mod physics;
 pub mod provenance;
 pub mod record;
+pub mod reduce;
 pub mod report;
+pub mod rods;
+pub mod tubespec;
+pub mod twin;
 pub mod units;
 
 /// The blastlab version written into every output's provenance.

@@ -195,9 +195,10 @@ fn long_specimens_transmit_rectangles_short_ones_enhance() {
         let regime = |v: &Value| v["transmitted"]["regime"].as_str().unwrap().to_string();
         assert_eq!(regime(&l), "rectangular", "{foam}");
         assert!(tr(&l, "peak_over_plateau") < 1.15, "{foam}");
-        assert_eq!(regime(&m), "rising", "{foam}");
+        assert_eq!(regime(&m), "enhanced", "{foam}");
+        assert_eq!(m["transmitted"]["enhanced"], true, "{foam}");
         assert!(tr(&m, "peak_over_plateau") > 1.15, "{foam}");
-        assert_eq!(regime(&s), "enhanced", "{foam}");
+        assert_eq!(regime(&s), "above_applied", "{foam}");
         assert!(
             tr(&s, "peak_pa") > s["applied"]["peak_pa"].as_f64().unwrap(),
             "{foam}"

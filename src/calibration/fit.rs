@@ -36,6 +36,37 @@ pub enum CalibrationError {
     NoRodFront,
     #[error("the loading window is too short ({0} samples) for a fit")]
     ShortWindow(usize),
+    /// A record that is not a direct shot was given to calibrate on.
+    #[error("{file}: shot {shot} is kind {kind:?}; the rod is calibrated on direct shots (kind = direct)")]
+    NotDirect {
+        file: String,
+        shot: String,
+        kind: String,
+    },
+    /// A shot on another rod.
+    #[error("{file}: shot {shot} is on rod {found:?}, not {rod:?}")]
+    WrongRod {
+        file: String,
+        shot: String,
+        found: String,
+        rod: String,
+    },
+    /// One shot's conditioning failed.
+    #[error("{file}: {source}")]
+    Condition {
+        file: String,
+        #[source]
+        source: crate::dsp::condition::DspError,
+    },
+    /// One shot's fit failed.
+    #[error("{file}: {source}")]
+    Shot {
+        file: String,
+        #[source]
+        source: Box<CalibrationError>,
+    },
+    #[error("no direct shots to calibrate the rod on")]
+    NoShots,
 }
 
 /// The reflected shock reaches P2 within this after the face: 45 mm at more than the
@@ -269,4 +300,146 @@ mod tests {
         let c = combine(&[sf(100.0)]).unwrap();
         assert_eq!(c.uncertainty_rel, 0.01);
     }
+}
+
+/// A direct shot handed to [`fit_rod`]: the record and where it came from.
+#[derive(Debug, Clone, Copy)]
+pub struct DirectShot<'a> {
+    pub record: &'a crate::record::Record,
+    /// The file, as it should be named in messages and in the calibration.
+    pub file: &'a str,
+    /// The file's SHA-256 (provenance).
+    pub sha256: &'a str,
+}
+
+/// Direct shots fitted and combined: what `calibrate` reports and saves, and what a
+/// campaign calibrates its foam shots with.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RodFit {
+    pub rod_id: String,
+    pub reference: String,
+    pub combined: Combined,
+    pub shots: Vec<super::store::SourceShot>,
+    /// The mean ring period the shots' spectra show (None when none showed one).
+    pub ring_period_s: Option<f64>,
+    /// The mean filter window used.
+    pub filter_window_s: f64,
+    /// The shots' dates (YYYY-MM-DD), in the order given.
+    pub dates: Vec<String>,
+    pub consistent: bool,
+}
+
+impl RodFit {
+    /// The calibration to store, dated `date` (YYYY-MM-DD).
+    pub fn calibration(&self, date: String) -> super::store::Calibration {
+        super::store::Calibration {
+            rod_id: self.rod_id.clone(),
+            date,
+            factor_pa_per_v: self.combined.factor_pa_per_v,
+            uncertainty_rel: self.combined.uncertainty_rel,
+            ring_period_s: self.ring_period_s.unwrap_or(0.0),
+            filter_window_s: self.filter_window_s,
+            reference: self.reference.clone(),
+            consistent: self.consistent,
+            blastlab_version: crate::VERSION.into(),
+            shots: self.shots.clone(),
+            rod: None,
+        }
+    }
+
+    /// The newest shot's date.
+    pub fn newest_date(&self) -> Option<String> {
+        self.dates.iter().max().cloned()
+    }
+}
+
+/// Condition and fit each direct shot on `rod` against `reference` (Sec 5.3.3), and combine
+/// them ([`combine`]). Shots are conditioned in parallel; the result keeps their order.
+pub fn fit_rod(
+    shots: &[DirectShot],
+    rod: &str,
+    reference: &str,
+    window: crate::dsp::condition::WindowChoice,
+) -> Result<RodFit, CalibrationError> {
+    use rayon::prelude::*;
+    if shots.is_empty() {
+        return Err(CalibrationError::NoShots);
+    }
+    for s in shots {
+        let r = s.record;
+        if r.kind() != "direct" {
+            return Err(CalibrationError::NotDirect {
+                file: s.file.to_string(),
+                shot: r.shot_id(),
+                kind: r.kind(),
+            });
+        }
+        if let Some(found) = r.meta.get("rod_id").map(|v| v.to_string()) {
+            if found != rod {
+                return Err(CalibrationError::WrongRod {
+                    file: s.file.to_string(),
+                    shot: r.shot_id(),
+                    found,
+                    rod: rod.to_string(),
+                });
+            }
+        }
+    }
+    type One = (ShotFactor, Option<f64>, f64);
+    let fitted: Vec<One> = shots
+        .par_iter()
+        .map(|s| {
+            let opts = crate::dsp::condition::ConditionOptions {
+                window,
+                reference: reference.to_string(),
+                ..Default::default()
+            };
+            let c = crate::dsp::condition::condition(s.record, &opts).map_err(|source| {
+                CalibrationError::Condition {
+                    file: s.file.to_string(),
+                    source,
+                }
+            })?;
+            let f = fit_shot(&c, reference).map_err(|e| CalibrationError::Shot {
+                file: s.file.to_string(),
+                source: Box::new(e),
+            })?;
+            Ok((f, c.ring.map(|r| r.period_s), c.window_s))
+        })
+        .collect::<Result<_, CalibrationError>>()?;
+    let per_shot: Vec<ShotFactor> = fitted.iter().map(|f| f.0.clone()).collect();
+    let all = combine(&per_shot).ok_or(CalibrationError::NoShots)?;
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let rings: Vec<f64> = fitted.iter().filter_map(|f| f.1).collect();
+    let windows: Vec<f64> = fitted.iter().map(|f| f.2).collect();
+    let dates = shots
+        .iter()
+        .filter_map(|s| s.record.meta.get("date").map(|v| v.to_string()))
+        .map(|d| d.get(..10).unwrap_or(&d).to_string())
+        .collect();
+    let consistent = all.agrees.iter().all(|x| *x);
+    let rows = per_shot
+        .iter()
+        .zip(shots)
+        .zip(&all.agrees)
+        .map(|((f, s), ok)| super::store::SourceShot {
+            shot_id: s.record.shot_id(),
+            file: s.file.to_string(),
+            sha256: s.sha256.to_string(),
+            factor_pa_per_v: f.factor_pa_per_v,
+            lag_s: f.lag_s,
+            residual_rel: f.residual_rel,
+            agrees: *ok,
+        })
+        .collect();
+    Ok(RodFit {
+        rod_id: rod.to_string(),
+        reference: reference.to_string(),
+        ring_period_s: mean(&rings),
+        filter_window_s: mean(&windows).unwrap_or(0.0),
+        combined: all,
+        shots: rows,
+        dates,
+        consistent,
+    })
 }

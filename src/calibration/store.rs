@@ -19,6 +19,10 @@ pub struct Calibration {
     pub consistent: bool,
     pub blastlab_version: String,
     pub shots: Vec<SourceShot>,
+    /// The rod's description, when the calibration carries it (else `data/rods/ROD.toml`
+    /// or the built-in one is used).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rod: Option<crate::rods::RodDescription>,
 }
 
 /// A direct shot a calibration was made from.
@@ -212,6 +216,7 @@ mod tests {
             consistent: true,
             blastlab_version: "test".into(),
             shots: vec![],
+            rod: None,
         }
     }
 

@@ -3,9 +3,8 @@
 
 use super::filter::window_choice;
 use super::{print_json, BadInput, PathArg};
-use crate::calibration::fit::{combine, fit_shot};
-use crate::calibration::store::{self, Calibration, SourceShot};
-use crate::dsp::condition::{condition, ConditionOptions};
+use crate::calibration::fit::{fit_rod, DirectShot, RodFit};
+use crate::calibration::store;
 use crate::record::read_record;
 use serde_json::json;
 use std::path::PathBuf;
@@ -38,119 +37,33 @@ pub struct Args {
     json: bool,
 }
 
-/// Direct shots fitted and combined: what `calibrate` reports and saves.
-pub(super) struct Fitted {
-    pub combined: crate::calibration::fit::Combined,
-    pub shots: Vec<SourceShot>,
-    pub ring: Option<f64>,
-    pub window_s: f64,
-    pub dates: Vec<String>,
-    pub consistent: bool,
-}
-
-impl Fitted {
-    /// The calibration to store, dated `date` (YYYY-MM-DD).
-    pub fn calibration(&self, rod: &str, date: String, reference: &str) -> Calibration {
-        Calibration {
-            rod_id: rod.to_string(),
-            date,
-            factor_pa_per_v: self.combined.factor_pa_per_v,
-            uncertainty_rel: self.combined.uncertainty_rel,
-            ring_period_s: self.ring.unwrap_or(0.0),
-            filter_window_s: self.window_s,
-            reference: reference.to_string(),
-            consistent: self.consistent,
-            blastlab_version: crate::VERSION.into(),
-            shots: self.shots.clone(),
-        }
-    }
-}
-
-/// Condition and fit each direct shot on `rod` against `reference`, and combine them.
+/// Read the direct shots and fit the rod on them ([`crate::calibration::fit::fit_rod`]).
 pub(super) fn fit_files(
     files: &[PathArg],
     rod: &str,
     reference: &str,
     window: crate::dsp::condition::WindowChoice,
-) -> anyhow::Result<Fitted> {
-    let mut per_shot = Vec::new();
-    let mut sources = Vec::new();
-    let (mut rings, mut windows, mut dates) = (Vec::new(), Vec::new(), Vec::new());
+) -> anyhow::Result<RodFit> {
+    let mut recs = Vec::new();
     for path in files {
         let record = read_record(path)?.record;
-        let bad = |m: String| BadInput(format!("{}: {m}", path.display()));
-        if record.kind() != "direct" {
-            return Err(bad(format!(
-                "shot {} is kind {:?}; the rod is calibrated on direct shots (kind = direct)",
-                record.shot_id(),
-                record.kind()
-            ))
-            .into());
-        }
-        if let Some(r) = record.meta.get("rod_id").map(|v| v.to_string()) {
-            if r != rod {
-                return Err(bad(format!(
-                    "shot {} is on rod {r:?}, not {rod:?}",
-                    record.shot_id(),
-                ))
-                .into());
-            }
-        }
-        let opts = ConditionOptions {
-            window,
-            reference: reference.to_string(),
-            ..ConditionOptions::default()
-        };
-        let c = condition(&record, &opts).map_err(|e| bad(e.to_string()))?;
-        let f = fit_shot(&c, reference).map_err(|e| bad(e.to_string()))?;
-        if let Some(r) = c.ring {
-            rings.push(r.period_s);
-        }
-        windows.push(c.window_s);
-        if let Some(d) = record.meta.get("date").map(|v| v.to_string()) {
-            dates.push(d.get(..10).unwrap_or(&d).to_string());
-        }
         let sha = crate::provenance::sha256_file(path).map_err(|source| {
             crate::record::RecordError::Read {
                 path: path.clone(),
                 source,
             }
         })?;
-        sources.push((record.shot_id(), path.display().to_string(), sha));
-        per_shot.push(f);
+        recs.push((record, path.display().to_string(), sha));
     }
-    let all = combine(&per_shot).ok_or_else(|| BadInput("no shots".into()))?;
-    let mean = |v: &[f64]| {
-        if v.is_empty() {
-            None
-        } else {
-            Some(v.iter().sum::<f64>() / v.len() as f64)
-        }
-    };
-    let consistent = all.agrees.iter().all(|x| *x);
-    // one row per shot; the JSON, the saved calibration and the table all come from it
-    let shots: Vec<SourceShot> = per_shot
+    let shots: Vec<DirectShot> = recs
         .iter()
-        .zip(sources)
-        .zip(&all.agrees)
-        .map(|((f, (shot_id, file, sha256)), ok)| SourceShot {
-            shot_id,
-            file,
-            sha256,
-            factor_pa_per_v: f.factor_pa_per_v,
-            lag_s: f.lag_s,
-            residual_rel: f.residual_rel,
-            agrees: *ok,
+        .map(|(r, f, s)| DirectShot {
+            record: r,
+            file: f,
+            sha256: s,
         })
         .collect();
-    Ok(Fitted {
-        ring: mean(&rings),
-        window_s: mean(&windows).unwrap_or(0.0),
-        combined: all,
-        shots,
-        dates,
-        consistent,
-    })
+    Ok(fit_rod(&shots, rod, reference, window)?)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -159,8 +72,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let (all, shots, ring, win, consistent) = (
         &fitted.combined,
         &fitted.shots,
-        fitted.ring,
-        fitted.window_s,
+        fitted.ring_period_s,
+        fitted.filter_window_s,
         fitted.consistent,
     );
     let dates = &fitted.dates;
@@ -198,7 +111,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         if !valid {
             return Err(BadInput(format!("--date {date}: expected YYYY-MM-DD")).into());
         }
-        let cal = fitted.calibration(&a.rod, date, &a.reference);
+        let cal = fitted.calibration(date);
         let path = store::save(&a.calibration_dir, &cal)?;
         out["saved"] = json!(path);
     }

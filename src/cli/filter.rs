@@ -3,9 +3,7 @@
 use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
 use crate::calibration::store;
 use crate::dsp::condition::{condition, ConditionOptions, Conditioned, WindowChoice};
-use crate::record::{
-    read_record, write_record, Channel, ChannelKind, Layout, Meta, MetaValue, Record,
-};
+use crate::record::{read_record, write_record, Layout, Record};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -130,71 +128,6 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
     })
 }
 
-/// The conditioned traces as a record: pressures in Pa, the filtered gauge mean in V, the
-/// transmitted stress in Pa when calibrated; the reduction's figures in `filter.*` keys.
-pub(super) fn traces(record: &Record, c: &Conditioned, cal: &Option<(f64, String)>) -> Record {
-    let mut meta = Meta::new();
-    for (k, v) in record.meta.iter() {
-        if !k.starts_with("provenance.") {
-            meta.set(k, v.clone());
-        }
-    }
-    meta.set("filter.window_s", c.window_s);
-    meta.set("filter.window_source", c.window_source);
-    if let Some(r) = c.ring {
-        meta.set("filter.ring_period_s", r.period_s);
-    }
-    meta.set("filter.bending_ratio", c.bending_ratio);
-    meta.set(
-        "filter.bending_flagged",
-        if c.bending_flagged { "yes" } else { "no" },
-    );
-    if let Some((f, src)) = cal {
-        meta.set("calibration.factor_pa_per_v", *f);
-        meta.set("calibration.source", src.as_str());
-    }
-    if let Some(a) = c.applied {
-        meta.set("filter.applied.arrival_s", c.time(a.arrival_index));
-        meta.set("filter.applied.peak_pa", a.params.peak_pa);
-        meta.set("filter.applied.duration_s", a.params.duration_s);
-        meta.set("filter.applied.decay", a.params.decay);
-        meta.set("filter.applied.impulse_pa_s", a.impulse_pa_s);
-    }
-    if let Some(f) = c.rod_arrival {
-        meta.set("filter.rod_arrival_s", c.time(f.index));
-    }
-    let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
-    let mut channels = Vec::new();
-    for p in &c.pressures {
-        let mut ch = Channel::new(p.name.clone(), f32s(&p.pa));
-        ch.kind = ChannelKind::Pressure;
-        ch.unit = "Pa".into();
-        channels.push(ch);
-    }
-    if !c.gauge_filtered_v.is_empty() {
-        let mut ch = Channel::new("SG_mean", f32s(&c.gauge_filtered_v));
-        ch.kind = ChannelKind::Strain;
-        ch.extra.set(
-            "filtered",
-            MetaValue::from("moving average over filter.window_s"),
-        );
-        ch.extra
-            .set("gauges", MetaValue::from(c.gauge_names.join(",")));
-        channels.push(ch);
-    }
-    if let Some(s) = &c.transmitted_pa {
-        let mut ch = Channel::new("sigma_t", f32s(s));
-        ch.kind = ChannelKind::Pressure;
-        ch.unit = "Pa".into();
-        ch.extra.set(
-            "quantity",
-            MetaValue::from("transmitted stress at the rod face"),
-        );
-        channels.push(ch);
-    }
-    Record { meta, channels }
-}
-
 pub fn run(a: Args) -> anyhow::Result<()> {
     Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
@@ -225,7 +158,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     };
     let c =
         condition(&record, &opts).map_err(|e| BadInput(format!("{}: {e}", a.input.display())))?;
-    let mut out = traces(&record, &c, &cal);
+    let mut out =
+        crate::reduce::filtered_record(&record, &c, cal.as_ref().map(|(f, s)| (*f, s.as_str())));
     if out.channels.is_empty() {
         return Err(BadInput(format!(
             "{}: no pressure or strain channels to condition",

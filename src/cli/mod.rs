@@ -3,6 +3,7 @@
 //! Exit codes: 0 ok, 1 failure, 2 bad input.
 
 mod calibrate;
+mod campaign;
 mod convert;
 mod demo;
 mod design;
@@ -14,6 +15,7 @@ mod material;
 mod model;
 mod model_euler;
 mod model_fv;
+mod reduce;
 mod tube;
 mod twin;
 
@@ -95,9 +97,19 @@ enum Command {
     /// finite volumes, rod, transducers, amplifiers, ADC) with truth files.
     #[command(after_help = "Example:\n  blastlab twin fixtures/twin/campaign.toml fixtures/twin")]
     Twin(twin::Args),
-    /// The main job on a campaign (default: the bundled fixtures/twin): calibrate the rod,
-    /// filter and calibrate every foam shot, the RPPL and finite-volume models, traces,
-    /// plots and a summary.
+    /// Reduce shots: applied peak and impulse, transmitted plateau, peak, impulse and
+    /// enhancement, the RPPL and finite-volume models; a direct shot's drift check.
+    #[command(
+        after_help = "Examples:\n  blastlab reduce F384-L200.mcap\n  blastlab reduce shot.h5 --factor 6.1e5 --models none --json\n  blastlab reduce shot.h5 --calibration R1/2026-11-16 --out reduced"
+    )]
+    Reduce(reduce::Args),
+    /// A folder of shots: calibrate the rod on its direct shots, reduce every foam shot,
+    /// group by material and blast, bracket L_cr and L_th beside the models' L_cr.
+    #[command(
+        after_help = "Examples:\n  blastlab campaign fixtures/twin --out campaign-out\n  blastlab campaign shots/ --factor 6.1e5 --json"
+    )]
+    Campaign(campaign::Args),
+    /// The main job on the bundled campaign (fixtures/twin), as `campaign --out OUT_DIR`.
     #[command(after_help = "Example:\n  blastlab demo demo-out")]
     Demo(demo::Args),
 }
@@ -118,24 +130,57 @@ pub fn run() -> anyhow::Result<()> {
         Command::Tube(a) => tube::run_cli(a),
         Command::Fsi(a) => fsi::run(a),
         Command::Twin(a) => twin::run(a),
+        Command::Reduce(a) => reduce::run(a),
+        Command::Campaign(a) => campaign::run(a),
         Command::Demo(a) => demo::run(a),
     }
 }
 
 /// Exit code for an error: 2 for bad input (the user's files or arguments), 1 otherwise.
+/// Each layer's error says whether it is bad input; the first one found in the chain of
+/// causes decides.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
+    fn code(bad: bool) -> u8 {
+        if bad {
+            2
+        } else {
+            1
+        }
+    }
+    macro_rules! layered {
+        ($cause:expr, $($t:ty),*) => {
+            $(if let Some(e) = $cause.downcast_ref::<$t>() {
+                return code(e.is_bad_input());
+            })*
+        };
+    }
+    macro_rules! always_bad {
+        ($cause:expr, $($t:ty),*) => {
+            $(if $cause.downcast_ref::<$t>().is_some() {
+                return 2;
+            })*
+        };
+    }
     for cause in err.chain() {
-        if let Some(r) = cause.downcast_ref::<crate::record::RecordError>() {
-            return if r.is_bad_input() { 2 } else { 1 };
-        }
-        if let Some(s) = cause.downcast_ref::<crate::calibration::store::StoreError>() {
-            return if s.is_bad_input() { 2 } else { 1 };
-        }
-        if cause.downcast_ref::<crate::units::UnitError>().is_some()
-            || cause.downcast_ref::<BadInput>().is_some()
-        {
-            return 2;
-        }
+        layered!(
+            cause,
+            crate::record::RecordError,
+            crate::calibration::store::StoreError,
+            crate::calibration::choose::ChooseError,
+            crate::reduce::ReduceError,
+            crate::campaign::CampaignError,
+            crate::report::output::OutputError,
+            crate::twin::ScenarioError,
+            crate::rods::RodError,
+            crate::tubespec::TubeSpecError
+        );
+        always_bad!(
+            cause,
+            crate::calibration::fit::CalibrationError,
+            crate::materials::MaterialError,
+            crate::units::UnitError,
+            BadInput
+        );
     }
     1
 }

@@ -82,14 +82,22 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
         }
     }
     // refinement on (ln Td, ln b)
+    // refinement on (ln Td, ln b), Td held inside the given range and b inside the grid's
+    // (outside them the simplex is sent back: a free Td lets a pulse that is not
+    // Friedlander-shaped run off to durations of thousands of seconds)
+    let clamp = |v: [f64; 2]| (v[0].exp().clamp(tlo, thi), v[1].exp().clamp(0.02, 8.0));
     let (v, _) = crate::physics::optimize::nelder_mead_2d(
-        |v| sse(tau, p, v[0].exp(), v[1].exp()).0,
+        |v| {
+            let (td, b) = clamp(v);
+            let out = (v[0].exp() - td).abs() / td + (v[1].exp() - b).abs() / b;
+            sse(tau, p, td, b).0 * (1.0 + out)
+        },
         [best.1.ln(), best.2.ln()],
         [0.05, 0.1],
         1e-12,
         400,
     );
-    let (td, b) = (v[0].exp(), v[1].exp());
+    let (td, b) = clamp(v);
     let (_, pk) = sse(tau, p, td, b);
     Some(Friedlander {
         peak_pa: pk,

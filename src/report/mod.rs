@@ -1,8 +1,11 @@
-//! Reports: SVG charts, written atomically (rendered in memory, then a temporary file renamed
-//! into place).
+//! Reports: SVG charts, the files of a reduced shot and of a campaign, written atomically
+//! (rendered in memory, then a temporary file or staging folder renamed into place).
 
+pub mod campaign;
 pub mod design_charts;
 pub mod line_chart;
+pub mod output;
+pub mod shot;
 
 /// Write `text` to `path` atomically.
 pub fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {

@@ -1,8 +1,8 @@
 //! One shot or quasi-static test of a scenario, made in memory with its truth.
 
 use super::blast::Blast;
-use super::{bad, quantity, QsSpec, ShotSpec};
-use crate::analysis::pulse::{load_after_rise, plateau, positive_phase, regime};
+use super::{input, quantity, QsSpec, ScenarioError, ShotSpec};
+use crate::analysis::pulse::{load_after_rise, positive_phase, transmitted_pulse};
 use crate::physics::fv::Foam;
 use crate::physics::load::Load;
 use crate::physics::twin::chain::Adc;
@@ -31,7 +31,7 @@ pub(super) fn make_shot(
     inst: &Instruments,
     file: &str,
     scenario_name: &str,
-) -> anyhow::Result<Made> {
+) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[shot]] {}", s.id);
     check_name(&s.id, &s.layout, &place)?;
     let fs = inst.sample_rate_hz;
@@ -41,29 +41,32 @@ pub(super) fn make_shot(
     let pre = quantity(&s.pretrigger, 2e-3, TIME, &place, "pretrigger")?;
     let level = quantity(&s.trigger_level, 20e3, PRESSURE, &place, "trigger_level")?;
     if !(duration > 0.0 && pre >= 0.0 && pre < duration && duration <= 1.0) {
-        return Err(bad(format!(
-            "{place}: need 0 <= pretrigger < duration <= 1 s (got {pre} s, {duration} s)"
-        )));
+        return Err(input(
+            &place,
+            format!("need 0 <= pretrigger < duration <= 1 s (got {pre} s, {duration} s)"),
+        ));
     }
     let n = (duration * fs).round() as usize;
     let pre_n = (pre * fs).round() as usize;
     let t_trig = blast.trigger(level).ok_or_else(|| {
-        bad(format!(
-            "{place}: the blast never raises P2 above the trigger level {level} Pa"
-        ))
+        input(
+            &place,
+            format!("the blast never raises P2 above the trigger level {level} Pa"),
+        )
     })?;
     let t0 = t_trig - pre_n as f64 / fs;
     if t0 + n as f64 / fs > blast.end() + 1e-12 {
-        return Err(bad(format!(
-            "{place}: the record runs past the blast's computed window"
-        )));
+        return Err(input(
+            &place,
+            "the record runs past the blast's computed window",
+        ));
     }
     let (p1, p2, face) = blast.sample(t0, h, n * os);
     let rod = &inst.rod;
     let ring_period = rod.ring_period_s();
     let face_daq: Vec<f64> = face.iter().step_by(os).copied().collect();
     let applied = positive_phase(&face_daq, 1.0 / fs)
-        .ok_or_else(|| bad(format!("{place}: the blast never loads the face")))?;
+        .ok_or_else(|| input(&place, "the blast never loads the face"))?;
     let (arr, peak) = (applied.arrival, applied.peak);
     let t_rel = |k: usize| (k as f64 - pre_n as f64) / fs;
     let mut meta = Meta::new();
@@ -96,29 +99,34 @@ pub(super) fn make_shot(
             let mname = s
                 .material
                 .as_deref()
-                .ok_or_else(|| bad(format!("{place}: a foam shot needs material")))?;
-            let m = crate::materials::resolve(mname).map_err(|e| bad(format!("{place}: {e}")))?;
+                .ok_or_else(|| input(&place, "a foam shot needs material"))?;
+            let m = crate::materials::resolve(mname).map_err(|source| ScenarioError::Material {
+                place: place.clone(),
+                source,
+            })?;
             let env = m.envelope.ok_or_else(|| {
-                bad(format!(
-                    "{place}: material {} has no load envelope for the finite-volume solver",
-                    m.name
-                ))
+                input(
+                    &place,
+                    format!(
+                        "material {} has no load envelope for the finite-volume solver",
+                        m.name
+                    ),
+                )
             })?;
             if s.length.is_none() {
-                return Err(bad(format!("{place}: a foam shot needs length")));
+                return Err(input(&place, "a foam shot needs length"));
             }
             let length = quantity(&s.length, 0.0, LENGTH, &place, "length")?;
             let diameter = quantity(&s.diameter, 44e-3, LENGTH, &place, "diameter")?;
             if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
-                return Err(bad(format!(
-                    "{place}: length {length} m and diameter {diameter} m must be positive (length under 2 m)"
+                return Err(input(&place, format!("length {length} m and diameter {diameter} m must be positive (length under 2 m)"
                 )));
             }
             let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
             if !(10..=20000).contains(&cells) {
-                return Err(bad(format!("{place}: cells {cells}: 10 to 20000")));
+                return Err(input(&place, format!("cells {cells}: 10 to 20000")));
             }
-            let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| bad(format!("{place}: {e}")))?;
+            let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| input(&place, e.to_string()))?;
             let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
             let problem = specimen_on_rod(
                 foam,
@@ -128,16 +136,18 @@ pub(super) fn make_shot(
                 rod,
                 n as f64 / fs,
             );
-            let sol = crate::physics::fv::run(&problem)
-                .map_err(|e| bad(format!("{place}: the finite-volume run failed: {e}")))?;
+            let sol = crate::physics::fv::run(&problem).map_err(|source| ScenarioError::Fv {
+                place: place.clone(),
+                source,
+            })?;
             // the transmitted stress on the analog grid
             let out = sol.transmitted_at(0.0, h, n * os);
             let tr_daq: Vec<f64> = out.iter().step_by(os).copied().collect();
-            let tp = positive_phase(&tr_daq, 1.0 / fs).ok_or_else(|| {
-                bad(format!("{place}: no stress reaches the rod in the record"))
-            })?;
             let ring = (ring_period * fs).round() as usize;
-            let plat = plateau(&tr_daq, tp.arrival, ring);
+            let pulse = transmitted_pulse(&tr_daq, 0, 1.0 / fs, ring, peak)
+                .ok_or_else(|| input(&place, "no stress reaches the rod in the record"))?;
+            let tp = pulse.phase;
+            let plat = pulse.plateau.ok();
             // the RPPL's critical length for this load, from the top of the reflected shock's
             // rise (the RPPL's load starts with its jump)
             let (_, rppl_load) = load_after_rise(&face_daq, arr, 1.0 / fs);
@@ -155,10 +165,14 @@ pub(super) fn make_shot(
                 "peak_time_s": t_rel(tp.peak_index),
                 "plateau_pa": plat.map(|p| p.level),
                 "plateau_window_s": plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
+                "plateau_start_s": plat.map(|p| t_rel(p.start)),
+                "plateau_duration_s": plat.map(|p| (p.hi - p.start) as f64 / fs),
                 "peak_over_plateau": plat.map(|p| tp.peak / p.level),
-                "enhancement": tp.peak / peak,
-                "stress_enhanced": tp.peak > peak,
-                "regime": regime(tp.peak, plat.map(|p| p.level), peak).as_str(),
+                "enhancement_ratio": pulse.enhancement_ratio,
+                "enhanced": pulse.enhanced,
+                "above_applied": tp.peak > peak,
+                "peak_over_applied": tp.peak / peak,
+                "regime": pulse.regime.as_str(),
                 "impulse_pa_s": tr_daq.iter().sum::<f64>() / fs,
                 "applied_impulse_pa_s": applied_impulse_record,
                 "positive_impulse_pa_s": tp.impulse,
@@ -182,9 +196,12 @@ pub(super) fn make_shot(
             out
         }
         k => {
-            return Err(bad(format!(
-                "{place}: kind {k:?}: expected direct or foam (quasi-static curves are [[quasistatic]])"
-            )))
+            return Err(input(
+                &place,
+                format!(
+                    "kind {k:?}: expected direct or foam (quasi-static curves are [[quasistatic]])"
+                ),
+            ))
         }
     };
     meta.set("twin.seed", s.seed as i64);
@@ -199,7 +216,10 @@ pub(super) fn make_shot(
         p2_pa: p2,
         face_pa: face_stress,
     };
-    let acq = acquire(inst, &hist, s.seed).map_err(|e| bad(format!("{place}: {e}")))?;
+    let acq = acquire(inst, &hist, s.seed).map_err(|source| ScenarioError::Instruments {
+        place: place.clone(),
+        source,
+    })?;
     let mut channels = Vec::new();
     let mut clipped = serde_json::Map::new();
     for ((name, samples), c) in acq.channels.into_iter().zip(acq.clipped) {
@@ -219,29 +239,34 @@ pub(super) fn make_shot(
     })
 }
 
-fn check_name(id: &str, layout: &str, place: &str) -> anyhow::Result<()> {
+fn check_name(id: &str, layout: &str, place: &str) -> Result<(), ScenarioError> {
     if !["csv", "h5", "mcap"].contains(&layout) {
-        return Err(bad(format!(
-            "{place}: layout {layout:?}: expected csv, h5 or mcap"
-        )));
+        return Err(input(
+            place,
+            format!("layout {layout:?}: expected csv, h5 or mcap"),
+        ));
     }
     if id.is_empty() || id.contains(['/', '\\']) || id.starts_with('.') {
-        return Err(bad(format!("{place}: id {id:?} must be a plain file name")));
+        return Err(input(place, format!("id {id:?} must be a plain file name")));
     }
     Ok(())
 }
 
 impl Made {
     /// Write the record and its truth (each to a temporary, then renamed); the index entry.
-    pub(super) fn write(&self, out_dir: &Path) -> anyhow::Result<serde_json::Value> {
+    pub(super) fn write(&self, out_dir: &Path) -> Result<serde_json::Value, ScenarioError> {
         let (id, layout) = (&self.id, &self.layout);
         let file = format!("{id}.{layout}");
         let truth_path = out_dir.join(format!("{id}.truth.json"));
         let mut truth = self.truth.clone();
         truth["file"] = json!(file);
         write_record(&self.record, &out_dir.join(&file))?;
-        crate::report::write_atomic(&truth_path, &(serde_json::to_string_pretty(&truth)? + "\n"))
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", truth_path.display()))?;
+        let werr = |e: String| ScenarioError::Write {
+            path: truth_path.clone(),
+            problem: e,
+        };
+        let text = serde_json::to_string_pretty(&truth).map_err(|e| werr(e.to_string()))? + "\n";
+        crate::report::write_atomic(&truth_path, &text).map_err(|e| werr(e.to_string()))?;
         Ok(json!({
             "id": id,
             "kind": self.record.meta.get("kind").map(|v| v.to_json()),
@@ -258,32 +283,39 @@ pub(super) fn make_quasistatic(
     q: &QsSpec,
     file: &str,
     scenario_name: &str,
-) -> anyhow::Result<Made> {
+) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[quasistatic]] {}", q.id);
     check_name(&q.id, &q.layout, &place)?;
-    let m = crate::materials::resolve(&q.material).map_err(|e| bad(format!("{place}: {e}")))?;
+    let m = crate::materials::resolve(&q.material).map_err(|source| ScenarioError::Material {
+        place: place.clone(),
+        source,
+    })?;
     let env = m
         .envelope
-        .ok_or_else(|| bad(format!("{place}: material {} has no load envelope", m.name)))?;
+        .ok_or_else(|| input(&place, format!("material {} has no load envelope", m.name)))?;
     let length = quantity(&Some(q.length.clone()), 0.0, LENGTH, &place, "length")?;
     let diameter = quantity(&q.diameter, 44e-3, LENGTH, &place, "diameter")?;
     let duration = quantity(&q.duration, 300.0, TIME, &place, "duration")?;
     let rate = quantity(&q.rate, 10.0, FREQUENCY, &place, "rate")?;
     let max_strain = q.max_strain.unwrap_or(0.6);
     if !(length > 0.0 && diameter > 0.0 && duration > 0.0 && rate > 0.0) {
-        return Err(bad(format!(
-            "{place}: length, diameter, duration and rate must be positive"
-        )));
+        return Err(input(
+            &place,
+            "length, diameter, duration and rate must be positive",
+        ));
     }
     if !(max_strain > env.eps_p0 && max_strain < 0.9) {
-        return Err(bad(format!(
-            "{place}: max_strain {max_strain} must lie between eps_p0 ({}) and 0.9",
-            env.eps_p0
-        )));
+        return Err(input(
+            &place,
+            format!(
+                "max_strain {max_strain} must lie between eps_p0 ({}) and 0.9",
+                env.eps_p0
+            ),
+        ));
     }
     let n = (duration * rate).round() as usize + 1;
     if n > 1_000_000 {
-        return Err(bad(format!("{place}: {n} samples is too many")));
+        return Err(input(&place, format!("{n} samples is too many")));
     }
     let area = 0.25 * std::f64::consts::PI * diameter * diameter;
     let strain = |k: usize| max_strain * k as f64 / (n - 1) as f64;

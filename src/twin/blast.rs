@@ -1,6 +1,6 @@
 //! The blasts of a scenario: the numerical tube or an analytic pulse at the face.
 
-use super::{bad, quantity, BlastSpec};
+use super::{input, quantity, BlastSpec, ScenarioError};
 use crate::physics::gas::ideal_tube::{gas, shock_for_reflected};
 use crate::physics::gas::lagrangian::run as run_tube;
 use crate::physics::load::Load;
@@ -112,15 +112,18 @@ pub(super) fn run_blast(
     spec: &BlastSpec,
     window: f64,
     file: &str,
-) -> anyhow::Result<Blast> {
+) -> Result<Blast, ScenarioError> {
     let place = format!("{file}: [blasts.{name}]");
     match (&spec.tube, &spec.pulse) {
         (Some(t), None) => {
-            let built = t.build().map_err(|e| bad(format!("{place} tube: {e}")))?;
+            let built = t.build().map_err(|source| ScenarioError::Tube {
+                place: format!("{place} tube"),
+                source,
+            })?;
             let end = built.end_m();
             let t_run = 1.25 * built.arrival_s() + window;
             let r = run_tube(&built.tube, t_run, &[end, end - 0.045])
-                .map_err(|e| bad(format!("{place}: the tube cannot be run: {e}")))?;
+                .map_err(|e| input(&place, format!("the tube cannot be run: {e}")))?;
             let amb = built.p1;
             let over = |v: &[f64]| v.iter().map(|p| p - amb).collect::<Vec<f64>>();
             Ok(Blast::Tube {
@@ -131,7 +134,8 @@ pub(super) fn run_blast(
             })
         }
         (None, Some(p)) => {
-            let load = crate::loadspec::parse(p).map_err(|e| bad(format!("{place} pulse: {e}")))?;
+            let load = crate::loadspec::parse(p)
+                .map_err(|e| input(&format!("{place} pulse"), e.to_string()))?;
             let p1 = quantity(&spec.ambient, 1e5, PRESSURE, &place, "ambient")?;
             let t1 = quantity(
                 &spec.temperature,
@@ -141,12 +145,13 @@ pub(super) fn run_blast(
                 "temperature",
             )?;
             let t_face = quantity(&spec.arrival, 1e-3, TIME, &place, "arrival")?;
-            let air = gas("air").ok_or_else(|| bad("no air in the gas table".into()))?;
+            let air = gas("air").ok_or_else(|| input(&place, "no air in the gas table"))?;
             let peak = load.at(0.0);
             let shock = shock_for_reflected(air, p1, t1, peak).ok_or_else(|| {
-                bad(format!(
-                    "{place}: the pulse must start with a positive overpressure (got {peak} Pa)"
-                ))
+                input(
+                    &place,
+                    format!("the pulse must start with a positive overpressure (got {peak} Pa)"),
+                )
             })?;
             let a1 = (air.gamma * air.r * t1).sqrt();
             Ok(Blast::Pulse {
@@ -157,8 +162,6 @@ pub(super) fn run_blast(
                 t_face,
             })
         }
-        _ => Err(bad(format!(
-            "{place}: give either tube = {{...}} or pulse = \"...\""
-        ))),
+        _ => Err(input(&place, "give either tube = {...} or pulse = \"...\"")),
     }
 }

@@ -1,4 +1,4 @@
-//! `blastlab twin SCENARIO.toml OUT_DIR`: records of shots that were never fired, computed
+//! The digital twin's scenarios (`blastlab twin SCENARIO.toml OUT_DIR`): records of shots that were never fired, computed
 //! from the physics, each with a truth file of what a reduction should recover.
 //!
 //! A scenario names blasts (a shock-tube setting run through the numerical tube of
@@ -26,10 +26,9 @@
 mod blast;
 mod shot;
 
-use super::tube::TubeSpec;
-use super::BadInput;
 use crate::physics::twin::chain::Resonator;
 use crate::physics::twin::Instruments;
+use crate::tubespec::TubeSpec;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
 use blast::{run_blast, Blast};
 use rayon::prelude::*;
@@ -37,17 +36,66 @@ use serde::Deserialize;
 use serde_json::json;
 use shot::{make_quasistatic, make_shot, Made};
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-#[derive(clap::Args)]
-pub struct Args {
-    /// The scenario (TOML): [blasts.NAME], [[shot]], [[quasistatic]], [instruments].
-    scenario: PathBuf,
-    /// Where the records and truth files go (created if missing).
-    out_dir: PathBuf,
-    /// Answer in JSON (the index of what was written).
-    #[arg(long)]
-    json: bool,
+/// Why a scenario cannot be made. Every variant names the place in the scenario (file,
+/// table, key) or the path.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("{place}: {problem}")]
+    Input { place: String, problem: String },
+    #[error("{place}: {source}")]
+    Unit {
+        place: String,
+        #[source]
+        source: crate::units::UnitError,
+    },
+    #[error("{place}: {source}")]
+    Material {
+        place: String,
+        #[source]
+        source: crate::materials::MaterialError,
+    },
+    #[error("{place}: {source}")]
+    Tube {
+        place: String,
+        #[source]
+        source: crate::tubespec::TubeSpecError,
+    },
+    #[error("{place}: the finite-volume run failed: {source}")]
+    Fv {
+        place: String,
+        #[source]
+        source: crate::physics::fv::FvError,
+    },
+    #[error("{place}: {source}")]
+    Instruments {
+        place: String,
+        #[source]
+        source: crate::physics::twin::TwinError,
+    },
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
+    #[error("{path}: cannot write: {problem}")]
+    Write { path: PathBuf, problem: String },
+}
+
+impl ScenarioError {
+    /// Bad input (exit 2) unless the machine failed to write or a run failed.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            ScenarioError::Write { .. } | ScenarioError::Fv { .. } => false,
+            ScenarioError::Record(r) => r.is_bad_input(),
+            _ => true,
+        }
+    }
+}
+
+pub(crate) fn input(place: &str, problem: impl Into<String>) -> ScenarioError {
+    ScenarioError::Input {
+        place: place.to_string(),
+        problem: problem.into(),
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -135,10 +183,6 @@ fn default_qs_layout() -> String {
     "csv".into()
 }
 
-fn bad(m: String) -> anyhow::Error {
-    BadInput(m).into()
-}
-
 /// A quantity of the scenario at `place` (its default when absent); a bad one names the file,
 /// the table and the key.
 fn quantity(
@@ -147,23 +191,27 @@ fn quantity(
     dim: crate::units::Dim,
     place: &str,
     key: &str,
-) -> anyhow::Result<f64> {
+) -> Result<f64, ScenarioError> {
     match text {
-        Some(t) => parse_quantity(t, dim).map_err(|e| bad(format!("{place}: {key}: {e}"))),
+        Some(t) => parse_quantity(t, dim).map_err(|source| ScenarioError::Unit {
+            place: format!("{place}: {key}"),
+            source,
+        }),
         None => Ok(default),
     }
 }
 
-fn instruments(spec: &InstrumentSpec, file: &str) -> anyhow::Result<Instruments> {
+fn instruments(spec: &InstrumentSpec, file: &str) -> Result<Instruments, ScenarioError> {
     let place = format!("{file}: [instruments]");
     let mut inst = Instruments::seed();
     if spec.head_length.is_some() {
         let h = quantity(&spec.head_length, 0.0, LENGTH, &place, "head_length")?;
         let total = inst.rod.length_m();
         if !(h > 0.0 && h < total) {
-            return Err(bad(format!(
-                "{file}: [instruments] head_length {h} m must lie inside the {total} m rod"
-            )));
+            return Err(input(
+                file,
+                format!("[instruments] head_length {h} m must lie inside the {total} m rod"),
+            ));
         }
         inst.rod.segments[0].length_m = h;
         inst.rod.segments[1].length_m = total - h;
@@ -203,9 +251,10 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> anyhow::Result<Instruments>
     ];
     for (name, v) in positive {
         if !(v > 0.0 && v.is_finite()) {
-            return Err(bad(format!(
-                "{file}: [instruments] {name} must be positive, got {v}"
-            )));
+            return Err(input(
+                file,
+                format!("[instruments] {name} must be positive, got {v}"),
+            ));
         }
     }
     for (name, v) in [
@@ -214,26 +263,30 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> anyhow::Result<Instruments>
         ("bending_ratio", inst.gauges.bending_ratio),
     ] {
         if !(0.0..1.0).contains(&v) {
-            return Err(bad(format!(
-                "{file}: [instruments] {name} must be in [0, 1), got {v}"
-            )));
+            return Err(input(
+                file,
+                format!("[instruments] {name} must be in [0, 1), got {v}"),
+            ));
         }
     }
     inst.rod
         .check()
-        .map_err(|e| bad(format!("{file}: [instruments] {e}")))?;
+        .map_err(|e| input(file, format!("[instruments] {e}")))?;
     Ok(inst)
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
-    let file = a.scenario.display().to_string();
-    let text = std::fs::read_to_string(&a.scenario)
-        .map_err(|e| bad(format!("{file}: cannot read: {e}")))?;
-    let sc: Scenario = toml::from_str(&text).map_err(|e| bad(format!("{file}: {e}")))?;
+/// Make every record of the scenario at `scenario` into `out_dir` (module doc); returns the
+/// index written beside them (`index.json`). Nothing is written unless every shot was made.
+pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, ScenarioError> {
+    let file = &scenario.display().to_string();
+    let text =
+        std::fs::read_to_string(scenario).map_err(|e| input(file, format!("cannot read: {e}")))?;
+    let sc: Scenario = toml::from_str(&text).map_err(|e| input(file, format!("{e}")))?;
     if sc.shot.is_empty() && sc.quasistatic.is_empty() {
-        return Err(bad(format!(
-            "{file}: no [[shot]] or [[quasistatic]] tables: nothing to make"
-        )));
+        return Err(input(
+            file,
+            "no [[shot]] or [[quasistatic]] tables: nothing to make",
+        ));
     }
     let mut ids = std::collections::BTreeSet::new();
     for id in sc
@@ -243,22 +296,24 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .chain(sc.quasistatic.iter().map(|q| &q.id))
     {
         if !ids.insert(id) {
-            return Err(bad(format!("{file}: id {id:?} is used twice")));
+            return Err(input(file, format!("id {id:?} is used twice")));
         }
     }
     for s in &sc.shot {
         if !sc.blasts.contains_key(&s.blast) {
-            return Err(bad(format!(
-                "{file}: [[shot]] {}: no [blasts.{}] (known: {})",
-                s.id,
-                s.blast,
-                sc.blasts.keys().cloned().collect::<Vec<_>>().join(", ")
-            )));
+            return Err(input(
+                file,
+                format!(
+                    "[[shot]] {}: no [blasts.{}] (known: {})",
+                    s.id,
+                    s.blast,
+                    sc.blasts.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            ));
         }
     }
-    let inst = instruments(&sc.instruments, &file)?;
-    let scenario_name = a
-        .scenario
+    let inst = instruments(&sc.instruments, file)?;
+    let scenario_name = scenario
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
@@ -272,43 +327,40 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let blasts: BTreeMap<&str, Blast> = window
         .par_iter()
-        .map(|(name, w)| run_blast(name, &sc.blasts[*name], *w + 1e-3, &file).map(|b| (*name, b)))
-        .collect::<anyhow::Result<_>>()?;
+        .map(|(name, w)| run_blast(name, &sc.blasts[*name], *w + 1e-3, file).map(|b| (*name, b)))
+        .collect::<Result<_, ScenarioError>>()?;
     // everything is made before anything is written: a bad shot leaves no partial campaign
     let made: Vec<Made> = sc
         .shot
         .par_iter()
-        .map(|s| make_shot(s, &blasts[s.blast.as_str()], &inst, &file, &scenario_name))
+        .map(|s| make_shot(s, &blasts[s.blast.as_str()], &inst, file, &scenario_name))
         .chain(
             sc.quasistatic
                 .par_iter()
-                .map(|q| make_quasistatic(q, &file, &scenario_name)),
+                .map(|q| make_quasistatic(q, file, &scenario_name)),
         )
-        .collect::<anyhow::Result<_>>()?;
-    std::fs::create_dir_all(&a.out_dir)
-        .map_err(|e| bad(format!("{}: cannot create: {e}", a.out_dir.display())))?;
+        .collect::<Result<_, ScenarioError>>()?;
+    std::fs::create_dir_all(out_dir).map_err(|e| ScenarioError::Write {
+        path: out_dir.to_path_buf(),
+        problem: e.to_string(),
+    })?;
     let entries: Vec<serde_json::Value> = made
         .par_iter()
-        .map(|m| m.write(&a.out_dir))
-        .collect::<anyhow::Result<_>>()?;
+        .map(|m| m.write(out_dir))
+        .collect::<Result<_, ScenarioError>>()?;
     let index = json!({
         "scenario": scenario_name,
         "blastlab_version": crate::VERSION,
         "records": entries,
     });
-    let index_path = a.out_dir.join("index.json");
-    crate::report::write_atomic(&index_path, &(serde_json::to_string_pretty(&index)? + "\n"))
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", index_path.display()))?;
-    if a.json {
-        return super::print_json(&index);
-    }
-    for e in &entries {
-        println!(
-            "wrote {} and {}",
-            a.out_dir.join(e["file"].as_str().unwrap_or("")).display(),
-            e["truth"].as_str().unwrap_or("")
-        );
-    }
-    println!("index: {}", index_path.display());
-    Ok(())
+    let index_path = out_dir.join("index.json");
+    let text = serde_json::to_string_pretty(&index).map_err(|e| ScenarioError::Write {
+        path: index_path.clone(),
+        problem: e.to_string(),
+    })? + "\n";
+    crate::report::write_atomic(&index_path, &text).map_err(|e| ScenarioError::Write {
+        path: index_path.clone(),
+        problem: e.to_string(),
+    })?;
+    Ok(index)
 }

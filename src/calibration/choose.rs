@@ -1,0 +1,156 @@
+//! Which calibration a reduction uses: a factor given by hand, a named calibration file,
+//! or the newest stored calibration of the record's `rod_id` dated on or before its `date`
+//! (Sec 5.3.3: the rod is recalibrated from time to time; a shot is reduced with the
+//! calibration in force when it was fired).
+
+use super::store::{self, StoreError};
+use crate::record::Record;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// How to find the calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CalibrationChoice {
+    /// A factor in Pa per volt of the filtered gauge mean, given by hand.
+    Factor(f64),
+    /// A calibration file, or `ROD/DATE` under the store folder.
+    Named { name: String, dir: PathBuf },
+    /// The newest of the record's rod dated on or before the record (the default).
+    Store(PathBuf),
+    /// A calibration already made (a campaign's own direct shots), with its description.
+    Made {
+        calibration: Box<store::Calibration>,
+        source: String,
+    },
+}
+
+/// The store folder: `dir`, else `$BLASTLAB_CALIBRATION_DIR`, else `./calibration`.
+pub fn store_dir(dir: Option<&Path>) -> PathBuf {
+    match dir {
+        Some(d) => d.to_path_buf(),
+        None => std::env::var_os("BLASTLAB_CALIBRATION_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("calibration")),
+    }
+}
+
+/// The calibration a reduction used.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UsedCalibration {
+    pub factor_pa_per_v: f64,
+    /// Relative standard uncertainty of the factor (None for a factor given by hand).
+    pub uncertainty_rel: Option<f64>,
+    /// Where it came from, for a person: the file, or "given with --factor".
+    pub source: String,
+    pub file: Option<PathBuf>,
+    pub rod_id: Option<String>,
+    pub date: Option<String>,
+    /// The filter window stored with it (the rod's ring period from its direct shots).
+    pub filter_window_s: Option<f64>,
+    pub ring_period_s: Option<f64>,
+    #[serde(skip)]
+    pub rod: Option<crate::rods::RodDescription>,
+}
+
+/// Why no calibration could be had.
+#[derive(Debug, thiserror::Error)]
+pub enum ChooseError {
+    #[error("calibration factor {0}: expected a positive, finite number of Pa per volt")]
+    BadFactor(f64),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("{shot}: no rod_id in the record's metadata: give --calibration or --factor (or set rod_id)")]
+    NoRod { shot: String },
+    #[error(
+        "{shot}: no date in the record's metadata: give --calibration or --factor (or set date)"
+    )]
+    NoDate { shot: String },
+    #[error("{file}: the stored factor {factor} is not a positive, finite number")]
+    BadStored { file: String, factor: f64 },
+}
+
+impl ChooseError {
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            ChooseError::Store(s) => s.is_bad_input(),
+            _ => true,
+        }
+    }
+}
+
+fn used(
+    cal: &store::Calibration,
+    source: String,
+    file: Option<PathBuf>,
+) -> Result<UsedCalibration, ChooseError> {
+    let f = cal.factor_pa_per_v;
+    if !(f.is_finite() && f > 0.0) {
+        return Err(ChooseError::BadStored {
+            file: source,
+            factor: f,
+        });
+    }
+    let positive = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
+    Ok(UsedCalibration {
+        factor_pa_per_v: f,
+        uncertainty_rel: Some(cal.uncertainty_rel),
+        source,
+        file,
+        rod_id: Some(cal.rod_id.clone()),
+        date: Some(cal.date.clone()),
+        filter_window_s: positive(cal.filter_window_s),
+        ring_period_s: positive(cal.ring_period_s),
+        rod: cal.rod.clone(),
+    })
+}
+
+/// The calibration `choice` gives for `record`.
+pub fn choose(choice: &CalibrationChoice, record: &Record) -> Result<UsedCalibration, ChooseError> {
+    match choice {
+        CalibrationChoice::Factor(f) => {
+            if !(f.is_finite() && *f > 0.0) {
+                return Err(ChooseError::BadFactor(*f));
+            }
+            Ok(UsedCalibration {
+                factor_pa_per_v: *f,
+                uncertainty_rel: None,
+                source: "given with --factor".into(),
+                file: None,
+                rod_id: record.meta.get("rod_id").map(|v| v.to_string()),
+                date: None,
+                filter_window_s: None,
+                ring_period_s: None,
+                rod: None,
+            })
+        }
+        CalibrationChoice::Named { name, dir } => {
+            let p = Path::new(name);
+            let path = if p.is_file() {
+                p.to_path_buf()
+            } else {
+                dir.join(format!("{name}.toml"))
+            };
+            let cal = store::load(&path)?;
+            used(&cal, path.display().to_string(), Some(path))
+        }
+        CalibrationChoice::Store(dir) => {
+            let shot = record.shot_id();
+            let rod = record
+                .meta
+                .get("rod_id")
+                .map(|v| v.to_string())
+                .ok_or_else(|| ChooseError::NoRod { shot: shot.clone() })?;
+            let date = record
+                .meta
+                .get("date")
+                .map(|v| v.to_string())
+                .ok_or(ChooseError::NoDate { shot })?;
+            let e = store::newest_for(dir, &rod, &date)?;
+            used(&e.calibration, e.path.display().to_string(), Some(e.path))
+        }
+        CalibrationChoice::Made {
+            calibration,
+            source,
+        } => used(calibration, source.clone(), None),
+    }
+}

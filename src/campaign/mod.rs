@@ -1,0 +1,763 @@
+//! A folder of shots (seed Sec 5.4): records found by their content, the rod calibrated on
+//! the campaign's direct shots (or the store, or a given factor), every foam shot reduced
+//! ([`crate::reduce`]), the foam shots grouped by material and blast and ordered by length,
+//! and the critical length L_cr and the threshold length L_th bracketed by each group,
+//! beside the models' L_cr.
+//!
+//! Choices, stated:
+//! - every file of the folder is looked at except known non-records (`.json`, `.toml`,
+//!   `.md`, `.svg`, `.html`, `.png`, hidden files); a file no layout recognises is listed as
+//!   skipped, a file recognised but broken is an error (bad data must not vanish quietly);
+//! - an optional `manifest.toml` adds files (inside the folder only) and overrides
+//!   metadata: `[[record]] file = "F1.h5"` with `meta = { "specimen.length_mm" = 200 }`;
+//!   the records on disk are never modified;
+//! - direct shots calibrate their rod against P2 ([`crate::calibration::fit::fit_rod`]);
+//!   a campaign without direct shots takes each shot's calibration from the store;
+//!   `--factor` or `--calibration` override both;
+//! - a group holds the foam shots of one material whose applied peaks lie within
+//!   `blast_tolerance` (15%) of the group's lowest; L_cr lies between the longest enhanced
+//!   specimen and the shortest that is not (Sec 5.4.1), L_th between the longest whose
+//!   transmitted peak exceeds the applied peak and the shortest that does not;
+//! - the models' L_cr for a group are computed on the blast of its shot with the median
+//!   applied peak: the RPPL's in closed form (Eq 3.11, 6.3), the finite volumes' by
+//!   bisection on length between an enhanced and a not enhanced length (to 2%), with the
+//!   seed's 100 cells (Sec 5.5.1).
+
+use crate::analysis::pulse::{bracket, load_after_rise, transmitted_pulse, Bracket};
+use crate::calibration::choose::CalibrationChoice;
+use crate::calibration::fit::{fit_rod, CalibrationError, DirectShot, RodFit};
+use crate::compare::ModelSettings;
+use crate::physics::fv::Foam;
+use crate::physics::load::Load;
+use crate::record::{read_record, Layout, MetaValue, Record, RecordError};
+use crate::reduce::{ReduceError, ReduceSettings, ShotReduction, Window};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// Extensions of files that are never records.
+pub const NOT_RECORDS: &[&str] = &["json", "toml", "md", "svg", "html", "png", "csv.tmp"];
+/// The manifest's file name.
+pub const MANIFEST: &str = "manifest.toml";
+
+/// Why a campaign cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    #[error("{path}: cannot read the folder: {source}")]
+    Folder {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    #[error("{path}: {problem}")]
+    Manifest { path: PathBuf, problem: String },
+    #[error("calibrating rod {rod}: {source}")]
+    Calibration {
+        rod: String,
+        #[source]
+        source: CalibrationError,
+    },
+    #[error("{file}: {source}")]
+    Shot {
+        file: String,
+        #[source]
+        source: ReduceError,
+    },
+    #[error("{0}: no shot records found (blastlab CSV, HDF5, MCAP or a DAQ text export)")]
+    Empty(String),
+    #[error("the same shot {shot} is in {a} and {b}")]
+    Duplicate { shot: String, a: String, b: String },
+    #[error("{path}: cannot hash: {source}")]
+    Hash {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("finite volumes for {material}: {problem}")]
+    Model { material: String, problem: String },
+}
+
+impl CampaignError {
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            CampaignError::Record(r) => r.is_bad_input(),
+            CampaignError::Shot { source, .. } => source.is_bad_input(),
+            CampaignError::Model { .. } => false,
+            _ => true,
+        }
+    }
+}
+
+/// The records of a campaign: files, each with its metadata overrides.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CampaignInput {
+    /// The folder (for messages and the manifest), when one was given.
+    pub folder: Option<PathBuf>,
+    pub files: Vec<(PathBuf, Vec<(String, MetaValue)>)>,
+    /// Files of the folder that are not records, and why.
+    pub skipped: Vec<(PathBuf, String)>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Manifest {
+    #[serde(default)]
+    record: Vec<ManifestEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ManifestEntry {
+    file: String,
+    #[serde(default)]
+    meta: toml::Table,
+}
+
+fn meta_value(v: &toml::Value) -> Option<MetaValue> {
+    Some(match v {
+        toml::Value::String(s) => MetaValue::from(s.as_str()),
+        toml::Value::Integer(i) => MetaValue::from(*i),
+        toml::Value::Float(f) => MetaValue::from(*f),
+        toml::Value::Boolean(b) => MetaValue::from(if *b { "yes" } else { "no" }),
+        toml::Value::Datetime(d) => MetaValue::from(d.to_string().as_str()),
+        _ => return None,
+    })
+}
+
+impl CampaignInput {
+    /// Files given one by one.
+    pub fn files(paths: &[PathBuf]) -> CampaignInput {
+        CampaignInput {
+            folder: None,
+            files: paths.iter().map(|p| (p.clone(), Vec::new())).collect(),
+            skipped: Vec::new(),
+        }
+    }
+
+    /// Every record in `dir` (by content) and its manifest, if any.
+    pub fn discover(dir: &Path) -> Result<CampaignInput, CampaignError> {
+        let folder_err = |source| CampaignError::Folder {
+            path: dir.to_path_buf(),
+            source,
+        };
+        let mut names: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map_err(folder_err)?
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_file())
+            .collect();
+        names.sort();
+        let mut input = CampaignInput {
+            folder: Some(dir.to_path_buf()),
+            ..Default::default()
+        };
+        for p in names {
+            let name = p
+                .file_name()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_default();
+            let ext = p
+                .extension()
+                .map(|e| e.to_string_lossy().to_lowercase())
+                .unwrap_or_default();
+            if name.starts_with('.') || NOT_RECORDS.contains(&ext.as_str()) {
+                continue;
+            }
+            match crate::record::detect_layout(&p) {
+                Ok(_) => input.files.push((p, Vec::new())),
+                Err(RecordError::UnknownLayout { found, .. }) => input
+                    .skipped
+                    .push((p, format!("not a shot record: {found}"))),
+                Err(e) => return Err(e.into()),
+            }
+        }
+        let mpath = dir.join(MANIFEST);
+        if mpath.is_file() {
+            input.apply_manifest(&mpath, dir)?;
+        }
+        Ok(input)
+    }
+
+    fn apply_manifest(&mut self, path: &Path, dir: &Path) -> Result<(), CampaignError> {
+        let bad = |problem: String| CampaignError::Manifest {
+            path: path.to_path_buf(),
+            problem,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
+        let m: Manifest = toml::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        let root = dir
+            .canonicalize()
+            .map_err(|e| bad(format!("{}: {e}", dir.display())))?;
+        let mut seen = BTreeSet::new();
+        for (k, e) in m.record.iter().enumerate() {
+            let p = dir.join(&e.file);
+            let canon = p
+                .canonicalize()
+                .map_err(|err| bad(format!("record[{k}] file {:?}: {err}", e.file)))?;
+            if !canon.starts_with(&root) {
+                return Err(bad(format!(
+                    "record[{k}] file {:?} lies outside the campaign folder",
+                    e.file
+                )));
+            }
+            if !seen.insert(canon.clone()) {
+                return Err(bad(format!(
+                    "record[{k}] file {:?} is listed twice",
+                    e.file
+                )));
+            }
+            let mut sets = Vec::new();
+            for (key, v) in &e.meta {
+                let mv = meta_value(v).ok_or_else(|| {
+                    bad(format!(
+                        "record[{k}] meta {key}: expected a string, number or date"
+                    ))
+                })?;
+                sets.push((key.clone(), mv));
+            }
+            match self
+                .files
+                .iter_mut()
+                .find(|(f, _)| f.canonicalize().ok().as_ref() == Some(&canon))
+            {
+                Some(entry) => entry.1 = sets,
+                None => self.files.push((p, sets)),
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How the campaign calibrates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CampaignCalibration {
+    /// On the campaign's direct shots; without any, from the store folder.
+    Auto { store: PathBuf },
+    /// One choice for every shot (`--factor`, `--calibration`).
+    Given(CalibrationChoice),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignSettings {
+    pub calibration: CampaignCalibration,
+    /// The reference of the rod's calibration (P2, Sec 5.3.3).
+    pub reference: String,
+    pub window: Window,
+    pub models: ModelSettings,
+    /// Applied peaks within this fraction of a group's lowest are "a similar blast".
+    pub blast_tolerance: f64,
+    /// The finite volumes' L_cr by bisection for each group.
+    pub fv_bisection: bool,
+    pub rods_dir: Option<PathBuf>,
+    /// Keep traces and filtered records (for writing the outputs).
+    pub keep_traces: bool,
+}
+
+impl Default for CampaignSettings {
+    fn default() -> Self {
+        CampaignSettings {
+            calibration: CampaignCalibration::Auto {
+                store: crate::calibration::choose::store_dir(None),
+            },
+            reference: "P2".into(),
+            window: Window::Calibration,
+            models: ModelSettings::default(),
+            blast_tolerance: 0.15,
+            fv_bisection: true,
+            rods_dir: None,
+            keep_traces: false,
+        }
+    }
+}
+
+/// A record of the campaign.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InputFile {
+    pub file: String,
+    pub sha256: String,
+    pub layout: &'static str,
+    pub shot_id: String,
+    pub kind: String,
+    /// Metadata keys the manifest set.
+    pub overridden: Vec<String>,
+}
+
+/// The rod calibrations the campaign made.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RodCalibration {
+    pub rod_id: String,
+    pub fit: RodFit,
+    /// The same shots against P1 (at the rod's face), beside the reference.
+    pub against_p1_factor_pa_per_v: Option<f64>,
+    /// The calibration as it would be stored.
+    pub calibration: crate::calibration::store::Calibration,
+}
+
+/// The models' critical lengths of a group.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelLcr {
+    pub rppl: Option<f64>,
+    pub fv: Option<f64>,
+    /// Why the finite volumes' L_cr is missing, when it is.
+    pub fv_note: Option<String>,
+    /// The shot whose blast the models were run on.
+    pub blast_shot: String,
+}
+
+/// Foam shots of one material under a similar blast, ordered by length.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Group {
+    pub material: String,
+    pub applied_peak_pa: f64,
+    pub shots: Vec<String>,
+    pub lengths_m: Vec<f64>,
+    pub enhanced: Vec<bool>,
+    pub above_applied: Vec<bool>,
+    pub l_cr_bracket_m: Option<[f64; 2]>,
+    pub l_th_bracket_m: Option<[f64; 2]>,
+    pub l_cr: Bracket,
+    pub l_th: Bracket,
+    pub model_l_cr_m: ModelLcr,
+}
+
+/// What a campaign found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CampaignReport {
+    pub blastlab_version: &'static str,
+    pub folder: Option<String>,
+    pub inputs: Vec<InputFile>,
+    pub skipped: Vec<(String, String)>,
+    /// Rods calibrated on the campaign's direct shots.
+    pub rods: Vec<RodCalibration>,
+    /// Every direct and foam shot, in input order.
+    pub shots: Vec<ShotReduction>,
+    pub groups: Vec<Group>,
+    pub warnings: Vec<String>,
+}
+
+fn load_input(
+    path: &Path,
+    sets: &[(String, MetaValue)],
+) -> Result<(Record, InputFile), CampaignError> {
+    let loaded = read_record(path)?;
+    let mut record = loaded.record;
+    for (k, v) in sets {
+        record.meta.set(k.clone(), v.clone());
+    }
+    let sha256 = crate::provenance::sha256_file(path).map_err(|source| CampaignError::Hash {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let info = InputFile {
+        file: path.display().to_string(),
+        sha256,
+        layout: match loaded.layout {
+            Layout::Csv => "csv",
+            Layout::Hdf5 => "h5",
+            Layout::Mcap => "mcap",
+            Layout::Foreign => "foreign",
+        },
+        shot_id: record.shot_id(),
+        kind: record.kind(),
+        overridden: sets.iter().map(|s| s.0.clone()).collect(),
+    };
+    Ok((record, info))
+}
+
+/// Run the campaign (module doc).
+pub fn run(
+    input: &CampaignInput,
+    settings: &CampaignSettings,
+) -> Result<CampaignReport, CampaignError> {
+    let place = input
+        .folder
+        .as_ref()
+        .map_or("the files given".to_string(), |f| f.display().to_string());
+    let loaded: Vec<(Record, InputFile)> = input
+        .files
+        .par_iter()
+        .map(|(p, sets)| load_input(p, sets))
+        .collect::<Result<_, _>>()?;
+    if loaded.is_empty() {
+        return Err(CampaignError::Empty(place));
+    }
+    for (i, (_, a)) in loaded.iter().enumerate() {
+        if let Some((_, b)) = loaded[..i]
+            .iter()
+            .find(|(_, b)| b.shot_id == a.shot_id && !a.shot_id.is_empty())
+        {
+            return Err(CampaignError::Duplicate {
+                shot: a.shot_id.clone(),
+                a: b.file.clone(),
+                b: a.file.clone(),
+            });
+        }
+    }
+    let mut warnings = Vec::new();
+    let mut skipped: Vec<(String, String)> = input
+        .skipped
+        .iter()
+        .map(|(p, w)| (p.display().to_string(), w.clone()))
+        .collect();
+    for (r, info) in &loaded {
+        if r.kind() != "direct" && r.kind() != "foam" {
+            skipped.push((
+                info.file.clone(),
+                format!("kind {:?}: not a blast shot", r.kind()),
+            ));
+        }
+    }
+    // the rods, calibrated on the direct shots
+    let mut rods = Vec::new();
+    let mut choice_of_rod: Vec<(String, CalibrationChoice)> = Vec::new();
+    if let CampaignCalibration::Auto { .. } = &settings.calibration {
+        let rod_ids: BTreeSet<String> = loaded
+            .iter()
+            .filter(|(r, _)| r.kind() == "direct")
+            .map(|(r, _)| r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string()))
+            .collect();
+        for rod in rod_ids {
+            let shots: Vec<DirectShot> = loaded
+                .iter()
+                .filter(|(r, _)| {
+                    r.kind() == "direct"
+                        && r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string()) == rod
+                })
+                .map(|(r, i)| DirectShot {
+                    record: r,
+                    file: &i.file,
+                    sha256: &i.sha256,
+                })
+                .collect();
+            let window = crate::dsp::condition::WindowChoice::Auto;
+            let fit = fit_rod(&shots, &rod, &settings.reference, window).map_err(|source| {
+                CampaignError::Calibration {
+                    rod: rod.clone(),
+                    source,
+                }
+            })?;
+            let against_p1 = fit_rod(&shots, &rod, "P1", window)
+                .ok()
+                .map(|f| f.combined.factor_pa_per_v);
+            if !fit.consistent {
+                warnings.push(format!(
+                    "rod {rod}: the direct shots' factors disagree (see the per-shot factors)"
+                ));
+            }
+            let mut cal = fit.calibration(fit.newest_date().unwrap_or_else(|| "1970-01-01".into()));
+            cal.rod = crate::rods::resolve(&rod, settings.rods_dir.as_deref()).ok();
+            choice_of_rod.push((
+                rod.clone(),
+                CalibrationChoice::Made {
+                    calibration: Box::new(cal.clone()),
+                    source: format!(
+                        "the campaign's {} direct shot(s) on rod {rod}, against {}",
+                        fit.shots.len(),
+                        settings.reference
+                    ),
+                },
+            ));
+            rods.push(RodCalibration {
+                rod_id: rod,
+                fit,
+                against_p1_factor_pa_per_v: against_p1,
+                calibration: cal,
+            });
+        }
+    }
+    let choice_for = |r: &Record| -> CalibrationChoice {
+        match &settings.calibration {
+            CampaignCalibration::Given(c) => c.clone(),
+            CampaignCalibration::Auto { store } => {
+                let rod = r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string());
+                choice_of_rod
+                    .iter()
+                    .find(|(id, _)| *id == rod)
+                    .map_or(CalibrationChoice::Store(store.clone()), |c| c.1.clone())
+            }
+        }
+    };
+    // every blast shot reduced, in parallel, in input order
+    let shots: Vec<ShotReduction> = loaded
+        .par_iter()
+        .filter(|(r, _)| r.kind() == "direct" || r.kind() == "foam")
+        .map(|(r, info)| {
+            let s = ReduceSettings {
+                calibration: choice_for(r),
+                window: settings.window,
+                models: if r.kind() == "foam" {
+                    settings.models.clone()
+                } else {
+                    ModelSettings::none()
+                },
+                rods_dir: settings.rods_dir.clone(),
+                reference: settings.reference.clone(),
+                keep_traces: true,
+            };
+            crate::reduce::shot(r, &s)
+                .map(|x| x.with_source(&info.file, &info.sha256))
+                .map_err(|source| CampaignError::Shot {
+                    file: info.file.clone(),
+                    source,
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    let groups = group(&shots, settings)?;
+    let mut shots = shots;
+    if !settings.keep_traces {
+        for s in &mut shots {
+            s.traces = None;
+            s.filtered = None;
+        }
+    }
+    for s in &shots {
+        for w in &s.warnings {
+            warnings.push(format!("{}: {w}", s.shot_id));
+        }
+    }
+    Ok(CampaignReport {
+        blastlab_version: crate::VERSION,
+        folder: input.folder.as_ref().map(|f| f.display().to_string()),
+        inputs: loaded.into_iter().map(|(_, i)| i).collect(),
+        skipped,
+        rods,
+        shots,
+        groups,
+        warnings,
+    })
+}
+
+/// The foam shots grouped, ordered by length, bracketed, with the models' L_cr.
+fn group(
+    shots: &[ShotReduction],
+    settings: &CampaignSettings,
+) -> Result<Vec<Group>, CampaignError> {
+    let mut foam: Vec<&ShotReduction> = shots
+        .iter()
+        .filter(|s| s.kind == "foam" && s.applied.is_some() && s.specimen.is_some())
+        .collect();
+    let key = |s: &ShotReduction| {
+        (
+            s.specimen
+                .as_ref()
+                .map(|x| x.material.clone())
+                .unwrap_or_default(),
+            s.applied.as_ref().map_or(0.0, |a| a.peak_pa),
+        )
+    };
+    foam.sort_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    });
+    let mut sets: Vec<Vec<&ShotReduction>> = Vec::new();
+    for s in foam {
+        let (m, p) = key(s);
+        match sets.last_mut() {
+            Some(g) if key(g[0]).0 == m && p <= key(g[0]).1 * (1.0 + settings.blast_tolerance) => {
+                g.push(s)
+            }
+            _ => sets.push(vec![s]),
+        }
+    }
+    sets.par_iter_mut()
+        .map(|g| {
+            g.sort_by(|a, b| {
+                let l = |s: &ShotReduction| s.specimen.as_ref().map_or(0.0, |x| x.length_m);
+                l(a).total_cmp(&l(b))
+            });
+            let lengths: Vec<f64> = g
+                .iter()
+                .map(|s| s.specimen.as_ref().map_or(0.0, |x| x.length_m))
+                .collect();
+            let tr = |s: &ShotReduction| s.transmitted.clone();
+            let enhanced: Vec<bool> = g
+                .iter()
+                .map(|s| tr(s).is_some_and(|t| t.enhanced))
+                .collect();
+            let above: Vec<bool> = g
+                .iter()
+                .map(|s| tr(s).is_some_and(|t| t.regime == "above_applied"))
+                .collect();
+            let series = |flags: &[bool]| -> Vec<(f64, bool)> {
+                lengths.iter().copied().zip(flags.iter().copied()).collect()
+            };
+            let l_cr = bracket(&series(&enhanced));
+            let l_th = bracket(&series(&above));
+            let peaks: Vec<f64> = g
+                .iter()
+                .map(|s| s.applied.as_ref().map_or(0.0, |a| a.peak_pa))
+                .collect();
+            let mut order: Vec<usize> = (0..g.len()).collect();
+            order.sort_by(|&a, &b| peaks[a].total_cmp(&peaks[b]));
+            let rep = g[order[order.len() / 2]];
+            let model = model_l_cr(rep, &lengths, &l_cr, settings)?;
+            Ok(Group {
+                material: key(g[0]).0,
+                applied_peak_pa: peaks.iter().sum::<f64>() / peaks.len() as f64,
+                shots: g.iter().map(|s| s.shot_id.clone()).collect(),
+                lengths_m: lengths.clone(),
+                enhanced,
+                above_applied: above,
+                l_cr_bracket_m: l_cr.pair(),
+                l_th_bracket_m: l_th.pair(),
+                l_cr,
+                l_th,
+                model_l_cr_m: model,
+            })
+        })
+        .collect()
+}
+
+/// The blast of a reduced shot as a model's load: (load, its start sample, the record's
+/// sample interval, the filter window and ring in samples, the samples after the start).
+struct Blast {
+    load: Load,
+    start: usize,
+    dt: f64,
+    trigger: usize,
+    window: f64,
+    ring: usize,
+    n: usize,
+    applied_peak: f64,
+    phase_end: usize,
+}
+
+fn blast_of(s: &ShotReduction) -> Option<Blast> {
+    let tr = s.traces.as_ref()?;
+    let a = s.applied.as_ref()?;
+    let dt = tr.t_s.get(1)? - tr.t_s[0];
+    let trigger = (-tr.t_s[0] / dt).round().max(0.0) as usize;
+    let arrival = (trigger as f64 + a.arrival_s / dt).floor().max(0.0) as usize;
+    let (start, load) = load_after_rise(&tr.applied_pa, arrival, dt);
+    let phase_end = (arrival as f64 + a.positive_duration_s / dt).round() as usize;
+    Some(Blast {
+        load,
+        start,
+        dt,
+        trigger,
+        window: s.filter_window_s / dt,
+        ring: (s.filter_window_s / dt).round().max(1.0) as usize,
+        n: tr.t_s.len(),
+        applied_peak: a.peak_pa,
+        phase_end,
+    })
+}
+
+/// Whether the finite-volume model of `length` under `b` shows a stress enhancement.
+fn fv_enhanced(
+    b: &Blast,
+    foam: Foam,
+    length: f64,
+    rod: &crate::physics::twin::rod::Rod,
+) -> Result<bool, String> {
+    // the window: the applied phase and 2 ms more, within the record
+    let end = (b.phase_end + (2e-3 / b.dt) as usize).min(b.n);
+    let steps = end.saturating_sub(b.start).max(1);
+    let p = crate::physics::twin::specimen_on_rod(
+        foam,
+        length,
+        Some(100),
+        b.load.clone(),
+        rod,
+        steps as f64 * b.dt,
+    );
+    let sol = crate::physics::fv::run(&p).map_err(|e| e.to_string())?;
+    let mut x = vec![0.0; b.start];
+    x.extend(sol.transmitted_at(0.0, b.dt, steps));
+    let x = crate::dsp::moving_average::moving_average(&x, b.window);
+    Ok(
+        transmitted_pulse(&x, b.trigger.min(b.start), b.dt, b.ring, b.applied_peak)
+            .is_some_and(|t| t.enhanced),
+    )
+}
+
+/// The RPPL's and (by bisection) the finite volumes' L_cr on the blast of `rep`.
+fn model_l_cr(
+    rep: &ShotReduction,
+    lengths: &[f64],
+    measured: &Bracket,
+    settings: &CampaignSettings,
+) -> Result<ModelLcr, CampaignError> {
+    let spec = rep
+        .specimen
+        .as_ref()
+        .expect("grouped shots have a specimen");
+    let mut out = ModelLcr {
+        rppl: None,
+        fv: None,
+        fv_note: None,
+        blast_shot: rep.shot_id.clone(),
+    };
+    let Some(b) = blast_of(rep) else {
+        out.fv_note = Some("the shot's traces were not kept".into());
+        return Ok(out);
+    };
+    let Ok(m) = crate::materials::resolve(&spec.material) else {
+        return Ok(out);
+    };
+    out.rppl = m.rppl.compaction(&b.load).ok().map(|c| c.l_cr_m);
+    if !settings.fv_bisection || !settings.models.fv {
+        out.fv_note = Some("not asked for".into());
+        return Ok(out);
+    }
+    let Some(env) = m.envelope else {
+        out.fv_note = Some("the material has no load envelope".into());
+        return Ok(out);
+    };
+    let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| CampaignError::Model {
+        material: m.name.clone(),
+        problem: e.to_string(),
+    })?;
+    let rod = crate::rods::resolve(
+        rep.rod_id.as_deref().unwrap_or("R1"),
+        settings.rods_dir.as_deref(),
+    )
+    .map(|d| d.rod())
+    .unwrap_or_else(|_| crate::physics::twin::rod::Rod::seed());
+    let enhanced = |l: f64| {
+        fv_enhanced(&b, foam, l, &rod).map_err(|problem| CampaignError::Model {
+            material: m.name.clone(),
+            problem,
+        })
+    };
+    // a bracket: start from the measured one (or the group's lengths), widen by 1.5x
+    let lmin = lengths.iter().copied().fold(f64::INFINITY, f64::min);
+    let lmax = lengths.iter().copied().fold(0.0, f64::max);
+    let (mut lo, mut hi) = (
+        measured.lower_m.unwrap_or(lmin),
+        measured.upper_m.unwrap_or(lmax),
+    );
+    if hi <= lo {
+        hi = lo * 1.5;
+    }
+    let mut tries = 0;
+    while !enhanced(lo)? {
+        hi = lo;
+        lo /= 1.5;
+        tries += 1;
+        if tries > 5 {
+            out.fv_note = Some(format!("not enhanced down to {:.0} mm", lo * 1e3));
+            return Ok(out);
+        }
+    }
+    while enhanced(hi)? {
+        lo = hi;
+        hi *= 1.5;
+        tries += 1;
+        if tries > 8 {
+            out.fv_note = Some(format!("still enhanced at {:.0} mm", hi * 1e3));
+            return Ok(out);
+        }
+    }
+    while hi / lo - 1.0 > 0.02 {
+        let mid = 0.5 * (lo + hi);
+        if enhanced(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    out.fv = Some(0.5 * (lo + hi));
+    Ok(out)
+}

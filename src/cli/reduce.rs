@@ -1,0 +1,310 @@
+//! `blastlab reduce FILE... [--calibration C | --factor F] [--models rppl,fv|none] [--out DIR]
+//! [--json]`: one call of [`crate::reduce::shot`] per file.
+
+use super::{print_json, BadInput, PathArg};
+use crate::calibration::choose::{store_dir, CalibrationChoice};
+use crate::compare::ModelSettings;
+use crate::reduce::{ReduceSettings, ShotReduction, Window};
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Shot records (any layout), foam or direct.
+    #[arg(required = true)]
+    files: Vec<PathArg>,
+    /// A calibration file, or ROD/DATE under the calibration folder. Default: the newest
+    /// calibration of each record's rod dated on or before the record.
+    #[arg(long, conflicts_with = "factor")]
+    calibration: Option<String>,
+    /// A calibration factor in Pa per volt of the filtered gauge mean.
+    #[arg(long)]
+    factor: Option<f64>,
+    /// The folder of calibrations (else $BLASTLAB_CALIBRATION_DIR, else ./calibration).
+    #[arg(long)]
+    calibration_dir: Option<PathBuf>,
+    /// The folder of rod descriptions (else $BLASTLAB_RODS_DIR, else ./data/rods; R1 is built in).
+    #[arg(long)]
+    rods_dir: Option<PathBuf>,
+    /// The models to compare with: rppl, fv, both (rppl,fv) or none.
+    #[arg(long, default_value = "rppl,fv")]
+    models: String,
+    /// Skip the finite-volume runs at 0.8, 0.9, 1.1 and 1.2 times the length.
+    #[arg(long)]
+    no_sweep: bool,
+    /// Moving-average window: `calibration` (the one stored with the calibration, else
+    /// auto), `auto` (this shot's ring period) or a duration such as `64us`.
+    #[arg(long, default_value = "calibration")]
+    window: String,
+    /// Write DIR/ID/: the filtered record, the traces, the plot and the reduction (JSON).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Parse `--models`.
+pub fn model_settings(text: &str, sweep: bool) -> anyhow::Result<ModelSettings> {
+    let mut m = ModelSettings::none();
+    for part in text.split(',').map(str::trim) {
+        match part {
+            "none" => {}
+            "rppl" => m.rppl = true,
+            "fv" => m.fv = true,
+            other => {
+                return Err(BadInput(format!(
+                    "--models {text}: unknown model {other:?}; expected rppl, fv, rppl,fv or none"
+                ))
+                .into())
+            }
+        }
+    }
+    if m.fv && sweep {
+        m.sweep = crate::compare::SWEEP.to_vec();
+    }
+    Ok(m)
+}
+
+/// Parse `--window`.
+pub fn window(text: &str) -> anyhow::Result<Window> {
+    Ok(match text {
+        "calibration" => Window::Calibration,
+        "auto" => Window::Auto,
+        _ => match super::filter::window_choice(text)? {
+            crate::dsp::condition::WindowChoice::Seconds(s) => Window::Seconds(s),
+            crate::dsp::condition::WindowChoice::Auto => Window::Auto,
+        },
+    })
+}
+
+/// Parse `--calibration`/`--factor` into a choice.
+pub fn calibration_choice(
+    calibration: &Option<String>,
+    factor: Option<f64>,
+    dir: &Option<PathBuf>,
+) -> anyhow::Result<Option<CalibrationChoice>> {
+    let dir = store_dir(dir.as_deref());
+    Ok(match (calibration, factor) {
+        (_, Some(f)) => {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(BadInput(format!(
+                    "--factor {f}: expected a positive number of Pa per volt"
+                ))
+                .into());
+            }
+            Some(CalibrationChoice::Factor(f))
+        }
+        (Some(c), None) => Some(CalibrationChoice::Named {
+            name: c.clone(),
+            dir,
+        }),
+        (None, None) => None,
+    })
+}
+
+fn mpa(v: Option<f64>) -> String {
+    v.map_or("-".into(), |x| format!("{:.4} MPa", x / 1e6))
+}
+
+/// The text a person reads.
+pub fn print_text(r: &ShotReduction) {
+    println!("{} ({})", r.shot_id, r.kind);
+    println!(
+        "  calibration  {:.5e} Pa/V{} ({})",
+        r.calibration.factor_pa_per_v,
+        r.calibration
+            .uncertainty_rel
+            .map_or(String::new(), |u| format!(" +- {:.2}%", 100.0 * u)),
+        r.calibration.source
+    );
+    println!(
+        "  window       {:.2} us ({}); ring {}",
+        r.filter_window_s * 1e6,
+        r.window_source,
+        r.ring_period_s
+            .map_or("-".into(), |p| format!("{:.2} us", p * 1e6))
+    );
+    if let Some(s) = &r.specimen {
+        println!(
+            "  specimen     {} ({:.0} kg/m3), L = {:.1} mm",
+            s.material,
+            s.density_kg_m3,
+            s.length_m * 1e3
+        );
+    }
+    if let Some(a) = &r.applied {
+        println!(
+            "  applied      arrival {:.3} ms, peak {} (raw max {}), impulse {:.1} Pa.s over {:.3} ms",
+            a.arrival_s * 1e3,
+            mpa(Some(a.peak_pa)),
+            mpa(Some(a.raw_max_pa)),
+            a.impulse_pa_s,
+            a.positive_duration_s * 1e3
+        );
+        if let Some(f) = &a.friedlander {
+            println!(
+                "  Friedlander  peak {}, Td {:.3} ms, b {:.3}, impulse {:.1} Pa.s, residual {:.1}%",
+                mpa(Some(f.peak_pa)),
+                f.duration_s * 1e3,
+                f.decay,
+                f.impulse_pa_s,
+                100.0 * f.residual_rel
+            );
+        }
+    }
+    if let Some(t) = &r.transmitted {
+        let u = t.uncertainty_rel.map_or(String::new(), |u| {
+            format!(" (+- {:.2}% from the calibration)", 100.0 * u)
+        });
+        println!(
+            "  transmitted  arrival {:.3} ms, plateau {}{} from {} for {}{}",
+            t.arrival_s * 1e3,
+            mpa(t.plateau_pa),
+            u,
+            t.plateau_start_s
+                .map_or("-".into(), |s| format!("{:.3} ms", s * 1e3)),
+            t.plateau_duration_s
+                .map_or("-".into(), |s| format!("{:.3} ms", s * 1e3)),
+            t.no_plateau
+                .map_or(String::new(), |w| format!(" (no plateau: {w})"))
+        );
+        println!(
+            "               peak {} at {:.3} ms, impulse {:.1} Pa.s, peak after plateau / plateau {}, {} -> {}",
+            mpa(Some(t.peak_pa)),
+            t.peak_time_s * 1e3,
+            t.impulse_pa_s,
+            t.enhancement_ratio.map_or("-".into(), |r| format!("{r:.2}")),
+            if t.enhanced { "enhanced" } else { "not enhanced" },
+            t.regime
+        );
+    }
+    if let Some(i) = r.impulse_ratio {
+        println!("  impulse ratio {i:.3} (transmitted / applied)");
+    }
+    if let Some(m) = &r.models.rppl {
+        println!(
+            "  RPPL         sigma0 {}, eps_D {:.2}: T_c {:.3} ms, L_cr {:.1} mm; plateau error {}, duration error {}, nrmse {:.3}",
+            mpa(Some(m.sigma0_pa)),
+            m.eps_d,
+            m.t_c_s * 1e3,
+            m.l_cr_m * 1e3,
+            pct(m.errors.plateau_rel),
+            pct(m.errors.plateau_duration_rel),
+            m.errors.nrmse
+        );
+        if let Some(i) = &m.implied {
+            println!(
+                "  implied RPPL sigma0 {}{}, eps_D {} ({})",
+                mpa(Some(i.sigma0_pa)),
+                i.sigma0_from_duration_pa.map_or(String::new(), |s| format!(
+                    " (from the duration: {})",
+                    mpa(Some(s))
+                )),
+                match (i.eps_d, i.eps_d_min) {
+                    (Some(e), _) => format!("{e:.3}"),
+                    (None, Some(e)) => format!("> {e:.3}"),
+                    _ => "-".into(),
+                },
+                i.basis
+            );
+        }
+    }
+    if let Some(f) = &r.models.fv {
+        let n = &f.nominal;
+        println!(
+            "  FV ({} cells) plateau {}, peak {}, {}; errors: plateau {}, peak {}, arrival {}, nrmse {:.3}",
+            n.cells,
+            mpa(n.figures.plateau_pa),
+            mpa(n.figures.peak_pa),
+            n.figures.regime.unwrap_or("-"),
+            pct(n.errors.plateau_rel),
+            pct(n.errors.peak_rel),
+            n.errors.arrival_s.map_or("-".into(), |a| format!("{:+.3} ms", a * 1e3)),
+            n.errors.nrmse
+        );
+        for s in &f.sweep {
+            println!(
+                "    x{:.1} L = {:.0} mm: plateau {}, peak {}, {}, nrmse {:.3}",
+                s.length_factor,
+                s.length_m * 1e3,
+                mpa(s.figures.plateau_pa),
+                mpa(s.figures.peak_pa),
+                s.figures.regime.unwrap_or("-"),
+                s.errors.nrmse
+            );
+        }
+    }
+    if let Some(d) = &r.direct {
+        println!("  rod peak     {}", mpa(Some(d.rod_peak_pa)));
+        for i in [&d.against_reference, &d.against_p1].into_iter().flatten() {
+            println!(
+                "  against {:<4} {:.5e} Pa/V ({:+.2}% from the calibration used), residual {:.1}%",
+                i.reference,
+                i.factor_pa_per_v,
+                100.0 * i.drift_rel,
+                100.0 * i.residual_rel
+            );
+        }
+    }
+    for w in &r.warnings {
+        println!("  warning: {w}");
+    }
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or("-".into(), |x| format!("{:+.1}%", 100.0 * x))
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let settings = ReduceSettings {
+        calibration: calibration_choice(&a.calibration, a.factor, &a.calibration_dir)?
+            .unwrap_or_else(|| CalibrationChoice::Store(store_dir(a.calibration_dir.as_deref()))),
+        window: window(&a.window)?,
+        models: model_settings(&a.models, !a.no_sweep)?,
+        rods_dir: a.rods_dir.clone(),
+        reference: "P2".into(),
+        keep_traces: a.out.is_some(),
+    };
+    let stage = match &a.out {
+        Some(out) => Some(crate::report::output::Staged::new(out)?),
+        None => None,
+    };
+    let mut all = Vec::new();
+    for f in &a.files {
+        let record = crate::record::read_record(f)?.record;
+        let sha = crate::provenance::sha256_file(f).map_err(|source| {
+            crate::record::RecordError::Read {
+                path: f.clone(),
+                source,
+            }
+        })?;
+        let file = f.display().to_string();
+        let r = crate::reduce::shot(&record, &settings)
+            .map_err(|e| anyhow::Error::new(e).context(file.clone()))?
+            .with_source(&file, &sha);
+        if let Some(s) = &stage {
+            crate::report::shot::write_into(s, &format!("{}/", r.shot_id), &r)?;
+        }
+        all.push(r);
+    }
+    let written = match stage {
+        Some(s) => Some(s.commit()?),
+        None => None,
+    };
+    if a.json {
+        let v = if all.len() == 1 {
+            serde_json::to_value(&all[0])?
+        } else {
+            json!({ "shots": all })
+        };
+        return print_json(&v);
+    }
+    for r in &all {
+        print_text(r);
+    }
+    if let Some(w) = written {
+        println!("written to {}/ (one folder per shot)", w.display());
+    }
+    Ok(())
+}

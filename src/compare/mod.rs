@@ -1,0 +1,463 @@
+//! One foam shot against the two models of the seed (Sec 5.5): the RPPL shock model
+//! (Sec 5.5.2, Ch. 3) and the finite-volume foam bar with the exact Riemann solution
+//! (Sec 5.5.1, Ch. 4), both driven by the measured applied pressure.
+//!
+//! Choices, stated (the seed drives its models "with the blast pressure history obtained
+//! from the experiment" and says no more):
+//! - the load is P1 from the top of its reflected shock's rise on, negative values dropped
+//!   (the gas cannot pull on the foam): [`crate::analysis::pulse::load_after_rise`];
+//! - the distal boundary is the rod's elastic impedance `rho c` (from the rod's
+//!   description), not the seed's rigid wall: the rod is aluminium, ~40 times stiffer than
+//!   the foam's elastic impedance, so the two differ by a few percent;
+//! - the RPPL's rigid precursor is shifted by the elastic transit `L / sqrt(E / rho)` to be
+//!   compared at the rod; a foam shorter than its L_cr is taken as rigid once the compaction
+//!   front reaches the rod (the load passes through it: the RPPL cannot give the spike);
+//! - the finite-volume history is filtered with the same moving average as the measurement
+//!   (so both carry the same smoothing of fronts) and runs only as long as the measured
+//!   transmitted pulse lasts (plus two ring periods): a run stops when the window ends;
+//! - every figure of a model's history is the one [`crate::analysis::pulse`] gives the
+//!   measurement; the errors are (model - measured) / measured, the arrival error in
+//!   seconds, and the NRMSE the root-mean-square difference over the measured pulse
+//!   divided by the measured peak;
+//! - finite volumes also at 0.8, 0.9, 1.1 and 1.2 times the nominal length (Sec 5.5.1 ran
+//!   "slightly longer" lengths by hand to account for the spread of the envelope);
+//! - the RPPL parameters the shot implies: sigma_0 is the measured plateau; for a rectangular
+//!   pulse (L > L_cr) the plateau duration is T_c, so Eq 3.11 gives sigma_0 = I(T_c) / T_c as
+//!   a second estimate and L > L_cr bounds eps_D from below, eps_D > 2 int_0^T_c M / (rho L^2)
+//!   (Eqs 3.7, 3.8); for an enhanced pulse the plateau ends when the compaction front reaches
+//!   the rod, X_f(t_f) = L, so eps_D = 2 int_0^t_f M dt / (rho L^2) (Eqs 3.1, 3.7, 3.9),
+//!   the routine form of the seed's eps_D = 0.7 against 0.4 discussion (Sec 5.5.2).
+
+use crate::analysis::pulse::{load_after_rise, transmitted_pulse, TransmittedPulse};
+use crate::dsp::moving_average::moving_average;
+use crate::physics::fv::{Foam, FvError};
+use crate::physics::load::Load;
+use crate::physics::material::Material;
+use crate::physics::rppl::{Rppl, RpplError};
+use crate::physics::twin::rod::Rod;
+use crate::physics::twin::specimen_on_rod;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The length factors of the finite-volume sweep around the nominal length.
+pub const SWEEP: [f64; 4] = [0.8, 0.9, 1.1, 1.2];
+
+/// Why a comparison cannot be made.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    #[error("the RPPL model: {0}")]
+    Rppl(#[from] RpplError),
+    #[error("the finite-volume model at L = {length_m} m: {source}")]
+    Fv {
+        length_m: f64,
+        #[source]
+        source: FvError,
+    },
+    #[error("material {material}: {problem}")]
+    Material { material: String, problem: String },
+    #[error("the applied pressure starts after the record's end")]
+    NoLoad,
+}
+
+/// Which models, with what numerics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelSettings {
+    pub rppl: bool,
+    pub fv: bool,
+    /// Cells of the finite-volume bar (None: one per millimetre, at least 60).
+    pub fv_cells: Option<usize>,
+    /// Length factors of the finite-volume sweep (empty: none).
+    pub sweep: Vec<f64>,
+}
+
+impl Default for ModelSettings {
+    fn default() -> Self {
+        ModelSettings {
+            rppl: true,
+            fv: true,
+            fv_cells: None,
+            sweep: SWEEP.to_vec(),
+        }
+    }
+}
+
+impl ModelSettings {
+    pub fn none() -> Self {
+        ModelSettings {
+            rppl: false,
+            fv: false,
+            fv_cells: None,
+            sweep: Vec::new(),
+        }
+    }
+    pub fn any(&self) -> bool {
+        self.rppl || self.fv
+    }
+}
+
+/// The measurement a model is compared with: histories on the record's samples.
+#[derive(Debug, Clone, Copy)]
+pub struct Measured<'a> {
+    /// Sample interval (s).
+    pub dt: f64,
+    /// The trigger's sample (time 0).
+    pub trigger: usize,
+    /// The applied pressure (P1, Pa over ambient).
+    pub applied_pa: &'a [f64],
+    /// The sample of the applied pressure's (reflected) arrival.
+    pub applied_arrival: usize,
+    pub applied_peak_pa: f64,
+    /// The filtered, calibrated transmitted stress.
+    pub transmitted_pa: &'a [f64],
+    pub transmitted: &'a TransmittedPulse,
+    /// The moving-average window (samples, fractional) and the ring period (samples).
+    pub window_samples: f64,
+    pub ring_samples: usize,
+}
+
+/// The figures of a model's transmitted history, by the measurement's definitions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelFigures {
+    pub arrival_s: Option<f64>,
+    pub plateau_pa: Option<f64>,
+    pub plateau_duration_s: Option<f64>,
+    /// Why there is no plateau, when there is none.
+    pub no_plateau: Option<&'static str>,
+    pub peak_pa: Option<f64>,
+    pub peak_time_s: Option<f64>,
+    pub impulse_pa_s: Option<f64>,
+    pub enhanced: Option<bool>,
+    pub enhancement_ratio: Option<f64>,
+    pub regime: Option<&'static str>,
+}
+
+/// Model minus measurement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelErrors {
+    pub plateau_rel: Option<f64>,
+    pub plateau_duration_rel: Option<f64>,
+    pub peak_rel: Option<f64>,
+    pub arrival_s: Option<f64>,
+    /// RMS of (model - measured) over the measured pulse, over the measured peak.
+    pub nrmse: f64,
+}
+
+/// The RPPL parameters a shot implies (module doc).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImpliedRppl {
+    /// The measured plateau.
+    pub sigma0_pa: f64,
+    /// Eq 3.11 with the plateau duration as T_c (rectangular pulses only).
+    pub sigma0_from_duration_pa: Option<f64>,
+    /// From the front's arrival at the rod (enhanced pulses).
+    pub eps_d: Option<f64>,
+    /// The lower bound L > L_cr sets (rectangular pulses).
+    pub eps_d_min: Option<f64>,
+    pub library_sigma0_pa: f64,
+    pub library_eps_d: f64,
+    pub basis: &'static str,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RpplComparison {
+    pub sigma0_pa: f64,
+    pub eps_d: f64,
+    pub t_c_s: f64,
+    pub l_cr_m: f64,
+    /// When the front reaches the rod (L < L_cr), from the trigger.
+    pub fully_compacted_s: Option<f64>,
+    pub figures: ModelFigures,
+    pub errors: ModelErrors,
+    pub implied: Option<ImpliedRppl>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FvRun {
+    pub length_m: f64,
+    pub length_factor: f64,
+    pub cells: usize,
+    pub figures: ModelFigures,
+    pub errors: ModelErrors,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FvComparison {
+    #[serde(flatten)]
+    pub nominal: FvRun,
+    pub sweep: Vec<FvRun>,
+}
+
+/// The models of one shot.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Comparison {
+    pub rppl: Option<RpplComparison>,
+    pub fv: Option<FvComparison>,
+    /// The models' histories on the record's samples (for traces and plots).
+    #[serde(skip)]
+    pub rppl_pa: Option<Vec<f64>>,
+    #[serde(skip)]
+    pub fv_pa: Option<Vec<f64>>,
+}
+
+fn time(m: &Measured, i: usize) -> f64 {
+    (i as f64 - m.trigger as f64) * m.dt
+}
+
+/// The figures of `x` (on the record's samples) by the measurement's definitions.
+pub fn figures(m: &Measured, x: &[f64]) -> (ModelFigures, Option<TransmittedPulse>) {
+    let p = transmitted_pulse(x, m.trigger, m.dt, m.ring_samples, m.applied_peak_pa);
+    let f = ModelFigures {
+        arrival_s: p.map(|p| time(m, p.phase.arrival)),
+        plateau_pa: p.and_then(|p| p.plateau.ok()).map(|q| q.level),
+        plateau_duration_s: p
+            .and_then(|p| p.plateau.ok())
+            .map(|q| (q.hi - q.start) as f64 * m.dt),
+        no_plateau: p.and_then(|p| p.plateau.err()).map(|e| e.reason()),
+        peak_pa: p.map(|p| p.phase.peak),
+        peak_time_s: p.map(|p| time(m, p.phase.peak_index)),
+        impulse_pa_s: p.map(|p| p.phase.impulse),
+        enhanced: p.map(|p| p.enhanced),
+        enhancement_ratio: p.and_then(|p| p.enhancement_ratio),
+        regime: p.map(|p| p.regime.as_str()),
+    };
+    (f, p)
+}
+
+fn rel(model: Option<f64>, measured: Option<f64>) -> Option<f64> {
+    match (model, measured) {
+        (Some(a), Some(b)) if b != 0.0 => Some(a / b - 1.0),
+        _ => None,
+    }
+}
+
+/// The errors of a model's history `x` and its figures against the measurement.
+pub fn errors(m: &Measured, x: &[f64], f: &ModelFigures) -> ModelErrors {
+    let t = m.transmitted;
+    let plat = t.plateau.ok();
+    let (lo, hi) = (m.applied_arrival.min(t.phase.arrival), t.phase.end);
+    let n = hi.saturating_sub(lo).max(1) as f64;
+    let ss: f64 = (lo..hi)
+        .map(|i| (x.get(i).copied().unwrap_or(0.0) - m.transmitted_pa[i]).powi(2))
+        .sum();
+    ModelErrors {
+        plateau_rel: rel(f.plateau_pa, plat.map(|p| p.level)),
+        plateau_duration_rel: rel(
+            f.plateau_duration_s,
+            plat.map(|p| (p.hi - p.start) as f64 * m.dt),
+        ),
+        peak_rel: rel(f.peak_pa, Some(t.phase.peak)),
+        arrival_s: f.arrival_s.map(|a| a - time(m, t.phase.arrival)),
+        nrmse: (ss / n).sqrt() / t.phase.peak,
+    }
+}
+
+/// The time the RPPL's compaction front reaches `length` (None if it stops short).
+fn full_compaction(f: &Rppl, load: &Load, t_c: f64, length: f64) -> Option<f64> {
+    if f.front_position(load, t_c, t_c) < length {
+        return None;
+    }
+    Some(crate::physics::optimize::bisect(
+        |t| length - f.front_position(load, t, t_c),
+        0.0,
+        t_c,
+    ))
+}
+
+/// The RPPL parameters the measured plateau and its duration imply (module doc).
+fn implied(
+    m: &Measured,
+    load_start: usize,
+    load: &Load,
+    material: &Material,
+    length_m: f64,
+) -> Option<ImpliedRppl> {
+    let t = m.transmitted;
+    let p = t.plateau.ok()?;
+    let lib = material.rppl;
+    let trial = Rppl {
+        sigma0: p.level,
+        ..lib
+    };
+    let rho = material.rho_kg_m3;
+    if t.enhanced {
+        // the front reaches the rod where the plateau ends
+        let t_f = (p.hi as f64 - load_start as f64) * m.dt;
+        let (_, im) = trial.momentum(load, t_f);
+        Some(ImpliedRppl {
+            sigma0_pa: p.level,
+            sigma0_from_duration_pa: None,
+            eps_d: (im > 0.0).then(|| 2.0 * im / (rho * length_m * length_m)),
+            eps_d_min: None,
+            library_sigma0_pa: lib.sigma0,
+            library_eps_d: lib.eps_d,
+            basis: "enhanced: the plateau ends when the compaction front reaches the rod (Eqs 3.1, 3.7)",
+        })
+    } else {
+        let t_c = (p.hi - p.start) as f64 * m.dt;
+        let (i1, _) = load.integrals(t_c);
+        let s_dur = i1 / t_c;
+        let (_, im) = Rppl {
+            sigma0: s_dur,
+            ..lib
+        }
+        .momentum(load, t_c);
+        Some(ImpliedRppl {
+            sigma0_pa: p.level,
+            sigma0_from_duration_pa: Some(s_dur),
+            eps_d: None,
+            eps_d_min: (im > 0.0).then(|| 2.0 * im / (rho * length_m * length_m)),
+            library_sigma0_pa: lib.sigma0,
+            library_eps_d: lib.eps_d,
+            basis: "rectangular: the plateau lasts T_c (Eq 3.11) and L > L_cr bounds eps_D",
+        })
+    }
+}
+
+/// The RPPL model of the shot.
+fn rppl(
+    m: &Measured,
+    a: usize,
+    load: &Load,
+    material: &Material,
+    length_m: f64,
+) -> Result<(RpplComparison, Vec<f64>), CompareError> {
+    let f = material.rppl;
+    let comp = f.compaction(load)?;
+    let n = m.transmitted_pa.len();
+    let c0 = material
+        .envelope
+        .map_or(f64::INFINITY, |e| (e.e_pa / material.rho_kg_m3).sqrt());
+    let shift = length_m / c0;
+    let t_full = if comp.l_cr_m > length_m {
+        full_compaction(&f, load, comp.t_c_s, length_m)
+    } else {
+        None
+    };
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = (i as f64 - a as f64) * m.dt - shift;
+            match t_full {
+                Some(tf) if t >= tf => load.at(t),
+                _ => f.transmitted(load, t, comp.t_c_s),
+            }
+        })
+        .collect();
+    let (mut fig, _) = figures(m, &x);
+    // the RPPL's plateau lasts T_c, or until the front reaches the rod
+    fig.plateau_pa = Some(f.sigma0);
+    fig.plateau_duration_s = Some(t_full.unwrap_or(comp.t_c_s));
+    fig.no_plateau = None;
+    let err = errors(m, &x, &fig);
+    Ok((
+        RpplComparison {
+            sigma0_pa: f.sigma0,
+            eps_d: f.eps_d,
+            t_c_s: comp.t_c_s,
+            l_cr_m: comp.l_cr_m,
+            fully_compacted_s: t_full.map(|t| t + time(m, a) + shift),
+            figures: fig,
+            errors: err,
+            implied: implied(m, a, load, material, length_m),
+        },
+        x,
+    ))
+}
+
+/// The finite-volume transmitted history of the specimen at `length_m`, on the record's
+/// samples, filtered as the measurement is.
+pub fn fv_history(
+    m: &Measured,
+    a: usize,
+    load: &Load,
+    foam: Foam,
+    length_m: f64,
+    cells: Option<usize>,
+    rod: &Rod,
+) -> Result<(Vec<f64>, usize), CompareError> {
+    let n = m.transmitted_pa.len();
+    let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
+    let steps = end.saturating_sub(a).max(1);
+    let problem = specimen_on_rod(
+        foam,
+        length_m,
+        cells,
+        load.clone(),
+        rod,
+        steps as f64 * m.dt,
+    );
+    let cells = problem.cells;
+    let sol = crate::physics::fv::run(&problem)
+        .map_err(|source| CompareError::Fv { length_m, source })?;
+    let mut out = vec![0.0; a];
+    out.extend(sol.transmitted_at(0.0, m.dt, steps));
+    out.resize(n, 0.0);
+    Ok((moving_average(&out, m.window_samples), cells))
+}
+
+/// Compare the shot with the models `settings` asks for; `material` and `length_m` are the
+/// specimen's, `rod` the rod it sat on.
+pub fn compare(
+    m: &Measured,
+    material: &Material,
+    length_m: f64,
+    rod: &Rod,
+    settings: &ModelSettings,
+) -> Result<Comparison, CompareError> {
+    let mut out = Comparison::default();
+    if !settings.any() {
+        return Ok(out);
+    }
+    if m.applied_arrival >= m.applied_pa.len() {
+        return Err(CompareError::NoLoad);
+    }
+    let (a, load) = load_after_rise(m.applied_pa, m.applied_arrival, m.dt);
+    if settings.rppl {
+        let (r, x) = rppl(m, a, &load, material, length_m)?;
+        out.rppl = Some(r);
+        out.rppl_pa = Some(x);
+    }
+    if settings.fv {
+        let env = material.envelope.ok_or_else(|| CompareError::Material {
+            material: material.name.clone(),
+            problem: "no load envelope (Eq 4.1) for the finite-volume model".into(),
+        })?;
+        let foam = Foam::new(env, material.rho_kg_m3).map_err(|e| CompareError::Material {
+            material: material.name.clone(),
+            problem: e.to_string(),
+        })?;
+        let mut factors = vec![1.0];
+        factors.extend(settings.sweep.iter().copied());
+        let runs: Vec<(f64, Vec<f64>, usize)> = factors
+            .par_iter()
+            .map(|&k| {
+                let cells = settings
+                    .fv_cells
+                    .map(|c| ((c as f64 * k).round() as usize).max(10));
+                fv_history(m, a, &load, foam, k * length_m, cells, rod).map(|(x, c)| (k, x, c))
+            })
+            .collect::<Result<_, _>>()?;
+        let mut made: Vec<FvRun> = Vec::new();
+        let mut nominal_x = None;
+        for (k, x, cells) in runs {
+            let (fig, _) = figures(m, &x);
+            let err = errors(m, &x, &fig);
+            made.push(FvRun {
+                length_m: k * length_m,
+                length_factor: k,
+                cells,
+                figures: fig,
+                errors: err,
+            });
+            if k == 1.0 {
+                nominal_x = Some(x);
+            }
+        }
+        let nominal = made.remove(0);
+        out.fv = Some(FvComparison {
+            nominal,
+            sweep: made,
+        });
+        out.fv_pa = nominal_x;
+    }
+    Ok(out)
+}

@@ -1,0 +1,690 @@
+//! One shot reduced (seed Sec 5.3-5.5): condition -> calibrate -> analyse -> compare, into a
+//! typed, serialisable [`ShotReduction`]. The lab's daily job after every shot; `blastlab
+//! reduce` prints it, `blastlab campaign` runs it over a folder.
+//!
+//! Definitions (the same everywhere: `docs/REDUCTION.md`):
+//! - the *applied* pressure is P1's, from its reflected arrival on: when P1 shows the
+//!   incident shock first (a transducer a little upstream of the face), the incident first
+//!   rise is excluded (Sec 5.4.3); [`face_arrival`] says how it is told apart;
+//! - the applied *peak* is the largest value of P1 under a moving average over
+//!   [`TRANSDUCER_SMOOTH_S`] (4.8 us: three samples at 625 kHz, which takes the Kulite's
+//!   240 kHz ringing down to 16% while a blast decaying over milliseconds loses < 0.1%);
+//!   the raw maximum is reported as `raw_max_pa`;
+//! - the applied *impulse* is P1's integral from the reflected arrival over its positive
+//!   phase (until it first falls to zero), and `positive_duration_s` that phase's length;
+//! - the Friedlander fit is made over that phase with its duration held within the last 20% of the
+//!   positive duration (the form is zero at Td, so Td is the phase's end; left free, a
+//!   shock-tube pulse that is not Friedlander-shaped drives Td to thousands of seconds),
+//!   and reports its residual; a residual over [`FIT_WARNING`] is a warning;
+//! - the transmitted figures are those of [`crate::analysis::pulse`] on the filtered,
+//!   calibrated gauge mean, and carry the calibration's relative uncertainty;
+//! - `impulse_ratio` is the transmitted impulse over the applied one (Sec 5.4.3: the foam
+//!   does not change the impulse).
+
+use crate::analysis::pulse::{positive_phase_from, transmitted_pulse, TransmittedPulse};
+use crate::calibration::choose::{choose, CalibrationChoice, ChooseError, UsedCalibration};
+use crate::compare::{compare, CompareError, Comparison, Measured, ModelSettings};
+use crate::dsp::arrival::{largest_jump, Front, LEVEL_SAMPLES};
+use crate::dsp::condition::{condition, ConditionOptions, Conditioned, DspError, WindowChoice};
+use crate::dsp::friedlander;
+use crate::dsp::moving_average::moving_average;
+use crate::record::{Channel, ChannelKind, Meta, MetaValue, Record};
+use serde::Serialize;
+use std::path::PathBuf;
+
+pub mod direct;
+
+/// The applied peak is read under a moving average this long (module doc).
+pub const TRANSDUCER_SMOOTH_S: f64 = 4.8e-6;
+/// A Friedlander fit whose relative residual exceeds this is a warning.
+pub const FIT_WARNING: f64 = 0.15;
+/// The reflected shock reaches a transducer near the face within this of the incident one.
+pub const REFLECTED_WITHIN_S: f64 = 2.5e-4;
+/// A second jump at least this fraction of the first is the reflected shock (the reflected
+/// jump of a shock in air is at least the incident one: p5 - p2 >= p2 - p1).
+pub const REFLECTED_JUMP: f64 = 0.7;
+
+/// Which moving-average window.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Window {
+    /// The window stored with the calibration (the rod's ring period as its direct shots
+    /// showed it), else the ring period in this shot's spectrum.
+    Calibration,
+    /// The ring period in this shot's spectrum.
+    Auto,
+    /// Given, seconds.
+    Seconds(f64),
+}
+
+/// How to reduce a shot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReduceSettings {
+    pub calibration: CalibrationChoice,
+    pub window: Window,
+    pub models: ModelSettings,
+    /// Where rod descriptions are looked for (None: `$BLASTLAB_RODS_DIR` or `data/rods`).
+    pub rods_dir: Option<PathBuf>,
+    /// The reference of a direct shot's drift check beside P1 (P2, Sec 5.3.3).
+    pub reference: String,
+    /// Keep the filtered record and the traces in the result (for `--out`).
+    pub keep_traces: bool,
+}
+
+impl Default for ReduceSettings {
+    fn default() -> Self {
+        ReduceSettings {
+            calibration: CalibrationChoice::Store(crate::calibration::choose::store_dir(None)),
+            window: Window::Calibration,
+            models: ModelSettings::default(),
+            rods_dir: None,
+            reference: "P2".into(),
+            keep_traces: false,
+        }
+    }
+}
+
+/// Why a shot cannot be reduced.
+#[derive(Debug, thiserror::Error)]
+pub enum ReduceError {
+    #[error("{shot}: {source}")]
+    Calibration {
+        shot: String,
+        #[source]
+        source: ChooseError,
+    },
+    #[error("{shot}: {source}")]
+    Condition {
+        shot: String,
+        #[source]
+        source: DspError,
+    },
+    #[error("{shot}: no {channel} channel ({what})")]
+    NoChannel {
+        shot: String,
+        channel: &'static str,
+        what: &'static str,
+    },
+    #[error("{shot}: {what}")]
+    NoSignal { shot: String, what: String },
+    #[error("{shot}: metadata {key}: {problem}")]
+    Metadata {
+        shot: String,
+        key: &'static str,
+        problem: String,
+    },
+    #[error("{shot}: {source}")]
+    Material {
+        shot: String,
+        #[source]
+        source: crate::materials::MaterialError,
+    },
+    #[error("{shot}: {source}")]
+    Rod {
+        shot: String,
+        #[source]
+        source: crate::rods::RodError,
+    },
+    #[error("{shot}: {source}")]
+    Compare {
+        shot: String,
+        #[source]
+        source: CompareError,
+    },
+    #[error("{shot}: the filter window {window_s} s is not a positive duration")]
+    BadWindow { shot: String, window_s: f64 },
+    #[error("{shot}: kind {kind:?}: reduce takes foam and direct shots")]
+    Kind { shot: String, kind: String },
+}
+
+impl ReduceError {
+    /// Bad input (exit 2): the record, its metadata or the settings. A model that fails on
+    /// sound input is not.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            ReduceError::Calibration { source, .. } => source.is_bad_input(),
+            ReduceError::Compare { source, .. } => !matches!(source, CompareError::Fv { .. }),
+            _ => true,
+        }
+    }
+}
+
+/// The Friedlander fit of the applied pressure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FriedlanderFit {
+    pub peak_pa: f64,
+    pub duration_s: f64,
+    pub decay: f64,
+    pub impulse_pa_s: f64,
+    /// ||fit - P1|| / ||P1|| over the fitted phase.
+    pub residual_rel: f64,
+}
+
+/// The applied pressure's figures (module doc).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Applied {
+    pub channel: String,
+    pub arrival_s: f64,
+    /// The incident shock's arrival when P1 showed it before the reflected one.
+    pub incident_arrival_s: Option<f64>,
+    pub peak_pa: f64,
+    pub raw_max_pa: f64,
+    pub impulse_pa_s: f64,
+    pub positive_duration_s: f64,
+    pub friedlander: Option<FriedlanderFit>,
+}
+
+/// The transmitted stress's figures ([`crate::analysis::pulse`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Transmitted {
+    pub arrival_s: f64,
+    pub plateau_pa: Option<f64>,
+    pub plateau_start_s: Option<f64>,
+    pub plateau_duration_s: Option<f64>,
+    /// Why there is no plateau, when there is none.
+    pub no_plateau: Option<&'static str>,
+    pub peak_pa: f64,
+    pub peak_time_s: f64,
+    pub impulse_pa_s: f64,
+    pub enhanced: bool,
+    pub enhancement_ratio: Option<f64>,
+    pub regime: &'static str,
+    /// The calibration's relative uncertainty, carried by every stress and impulse here.
+    pub uncertainty_rel: Option<f64>,
+    pub plateau_uncertainty_pa: Option<f64>,
+    pub peak_uncertainty_pa: Option<f64>,
+}
+
+/// The specimen as the metadata describes it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Specimen {
+    pub material: String,
+    pub length_m: f64,
+    pub diameter_m: Option<f64>,
+    pub density_kg_m3: f64,
+}
+
+/// The histories behind the figures, on the record's samples (not serialised).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Traces {
+    pub t_s: Vec<f64>,
+    pub applied_pa: Vec<f64>,
+    /// The filtered, calibrated gauge mean (foam: the transmitted stress).
+    pub transmitted_pa: Vec<f64>,
+    /// The unfiltered gauge mean times the factor (direct shots' plot).
+    pub raw_gauges_pa: Vec<f64>,
+    pub reference_pa: Option<Vec<f64>>,
+}
+
+/// The file a reduction came from (provenance).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Source {
+    pub file: String,
+    pub sha256: String,
+    pub blastlab_version: &'static str,
+}
+
+/// One shot reduced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShotReduction {
+    pub shot_id: String,
+    /// Set by [`ShotReduction::with_source`] when the record came from a file.
+    pub source: Option<Source>,
+    pub kind: String,
+    pub rod_id: Option<String>,
+    pub date: Option<String>,
+    pub calibration: UsedCalibration,
+    pub ring_period_s: Option<f64>,
+    pub filter_window_s: f64,
+    pub window_source: String,
+    pub bending_ratio: f64,
+    pub specimen: Option<Specimen>,
+    pub applied: Option<Applied>,
+    pub transmitted: Option<Transmitted>,
+    pub impulse_ratio: Option<f64>,
+    pub models: Comparison,
+    pub direct: Option<direct::DirectCheck>,
+    pub warnings: Vec<String>,
+    #[serde(skip)]
+    pub traces: Option<Traces>,
+    #[serde(skip)]
+    pub filtered: Option<Record>,
+}
+
+impl ShotReduction {
+    /// Name the file the record came from: in the result and in the filtered record's
+    /// provenance keys.
+    pub fn with_source(mut self, file: &str, sha256: &str) -> Self {
+        if let Some(f) = &mut self.filtered {
+            let name = std::path::Path::new(file)
+                .file_name()
+                .map_or(file.to_string(), |s| s.to_string_lossy().to_string());
+            f.meta.set("provenance.action", "reduce");
+            f.meta.set("provenance.source", name);
+            f.meta.set("provenance.source_sha256", sha256);
+            f.meta.set("provenance.blastlab_version", crate::VERSION);
+        }
+        self.source = Some(Source {
+            file: file.to_string(),
+            sha256: sha256.to_string(),
+            blastlab_version: crate::VERSION,
+        });
+        self
+    }
+}
+
+/// Where the load reaches the face on P1, after its first front `first`: the reflected
+/// shock when P1 shows the incident one first (a second jump within
+/// [`REFLECTED_WITHIN_S`] at least [`REFLECTED_JUMP`] times the first), else the first
+/// front itself (P1 at the face sees the reflected pressure at once). Returns (the face's
+/// front, the incident one when told apart).
+pub fn face_arrival(p1: &[f64], first: Front, fs: f64) -> (Front, Option<Front>) {
+    let lo = first.index.ceil() as usize + 2 * LEVEL_SAMPLES;
+    let hi = first.index as usize + (REFLECTED_WITHIN_S * fs) as usize;
+    let jump = first.level_after - first.level_before;
+    match largest_jump(p1, lo, hi, 1.0) {
+        Some(r) if jump > 0.0 && r.level_after - r.level_before >= REFLECTED_JUMP * jump => {
+            (r, Some(first))
+        }
+        _ => (first, None),
+    }
+}
+
+/// The applied pressure's figures from the conditioned P1 (module doc).
+pub fn applied(c: &Conditioned, warnings: &mut Vec<String>) -> Option<(Applied, usize, Vec<f64>)> {
+    let p1 = c.pressure(crate::dsp::condition::FACE_CHANNEL)?;
+    let first = p1.arrival?;
+    let (face, incident) = face_arrival(&p1.pa, first, c.fs);
+    let dt = 1.0 / c.fs;
+    let trig = c.trigger.max(0) as usize;
+    let a = (face.index.floor().max(0.0) as usize).max(trig);
+    // from the sample at the front's halfway crossing on: the phase's impulse counts the
+    // rise from there (the half sample before it is the integration's first-order error)
+    let phase = positive_phase_from(&p1.pa, a, dt)?;
+    let smooth_len = (TRANSDUCER_SMOOTH_S * c.fs).round().max(1.0);
+    let seg = &p1.pa[a..phase.end];
+    let peak = moving_average(seg, smooth_len)
+        .into_iter()
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Friedlander over the phase, Td in [0.8, 1] of its duration, the first two samples
+    // after the front (the amplifier's rise) skipped
+    let a0 = (face.index.ceil() as usize + 2).min(phase.end);
+    let tau: Vec<f64> = (a0..phase.end)
+        .map(|i| (i as f64 - face.index) * dt)
+        .collect();
+    let data = &p1.pa[a0..phase.end];
+    let d = phase.duration;
+    let fit = friedlander::fit(&tau, data, (0.8 * d, d)).map(|f| {
+        let (mut ss, mut sp) = (0.0, 0.0);
+        for (t, y) in tau.iter().zip(data) {
+            ss += (f.at(*t) - y).powi(2);
+            sp += y * y;
+        }
+        FriedlanderFit {
+            peak_pa: f.peak_pa,
+            duration_s: f.duration_s,
+            decay: f.decay,
+            impulse_pa_s: f.impulse_pa_s(),
+            residual_rel: if sp > 0.0 { (ss / sp).sqrt() } else { f64::NAN },
+        }
+    });
+    match &fit {
+        Some(f) if f.residual_rel.is_nan() || f.residual_rel > FIT_WARNING => warnings.push(format!(
+            "the applied pressure is not Friedlander-shaped: the fit misses it by {:.0}% (rms over the positive phase); use the measured peak and impulse",
+            100.0 * f.residual_rel
+        )),
+        None => warnings.push("no Friedlander fit of the applied pressure (too few samples)".into()),
+        _ => {}
+    }
+    if phase.end == p1.pa.len() {
+        warnings.push("the applied pressure is still positive at the record's end: impulse and duration are lower bounds".into());
+    }
+    Some((
+        Applied {
+            channel: p1.name.clone(),
+            arrival_s: c.time(face.index),
+            incident_arrival_s: incident.map(|f| c.time(f.index)),
+            peak_pa: peak,
+            raw_max_pa: seg.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            impulse_pa_s: phase.impulse,
+            positive_duration_s: phase.duration,
+            friedlander: fit,
+        },
+        a,
+        p1.pa.clone(),
+    ))
+}
+
+fn transmitted(c: &Conditioned, t: &TransmittedPulse, unc: Option<f64>) -> Transmitted {
+    let dt = 1.0 / c.fs;
+    let plat = t.plateau.ok();
+    let u = |v: f64| unc.map(|r| r * v);
+    Transmitted {
+        arrival_s: c.time(t.phase.arrival as f64),
+        plateau_pa: plat.map(|p| p.level),
+        plateau_start_s: plat.map(|p| c.time(p.start as f64)),
+        plateau_duration_s: plat.map(|p| (p.hi - p.start) as f64 * dt),
+        no_plateau: t.plateau.err().map(|e| e.reason()),
+        peak_pa: t.phase.peak,
+        peak_time_s: c.time(t.phase.peak_index as f64),
+        impulse_pa_s: t.phase.impulse,
+        enhanced: t.enhanced,
+        enhancement_ratio: t.enhancement_ratio,
+        regime: t.regime.as_str(),
+        uncertainty_rel: unc,
+        plateau_uncertainty_pa: plat.and_then(|p| u(p.level)),
+        peak_uncertainty_pa: u(t.phase.peak),
+    }
+}
+
+/// The specimen from the metadata: `specimen.material` (a library name or a TOML file),
+/// `specimen.length_mm`, optionally `specimen.diameter_mm`.
+pub fn specimen(
+    record: &Record,
+) -> Result<(Specimen, crate::physics::material::Material), ReduceError> {
+    let shot = record.shot_id();
+    let name = record
+        .meta
+        .get("specimen.material")
+        .map(|v| v.to_string())
+        .ok_or_else(|| ReduceError::Metadata {
+            shot: shot.clone(),
+            key: "specimen.material",
+            problem: "missing: a foam shot names its foam (a library name such as cement-384, or a TOML file)".into(),
+        })?;
+    let length_mm = record
+        .meta
+        .get("specimen.length_mm")
+        .and_then(|v| v.as_f64())
+        .ok_or_else(|| ReduceError::Metadata {
+            shot: shot.clone(),
+            key: "specimen.length_mm",
+            problem: "missing or not a number: the specimen's length in millimetres".into(),
+        })?;
+    if !(length_mm.is_finite() && length_mm > 0.0 && length_mm < 5000.0) {
+        return Err(ReduceError::Metadata {
+            shot,
+            key: "specimen.length_mm",
+            problem: format!("{length_mm} mm: expected a length between 0 and 5000 mm"),
+        });
+    }
+    let m = crate::materials::resolve(&name).map_err(|source| ReduceError::Material {
+        shot: shot.clone(),
+        source,
+    })?;
+    let diameter_m = record
+        .meta
+        .get("specimen.diameter_mm")
+        .and_then(|v| v.as_f64())
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .map(|d| d * 1e-3);
+    Ok((
+        Specimen {
+            material: m.name.clone(),
+            length_m: length_mm * 1e-3,
+            diameter_m,
+            density_kg_m3: m.rho_kg_m3,
+        },
+        m,
+    ))
+}
+
+/// The conditioned traces as a record: pressures in Pa, the filtered gauge mean in V, the
+/// transmitted stress in Pa when calibrated; the conditioning's figures in `filter.*` keys.
+pub fn filtered_record(record: &Record, c: &Conditioned, cal: Option<(f64, &str)>) -> Record {
+    let mut meta = Meta::new();
+    for (k, v) in record.meta.iter() {
+        if !k.starts_with("provenance.") {
+            meta.set(k, v.clone());
+        }
+    }
+    meta.set("filter.window_s", c.window_s);
+    meta.set("filter.window_source", c.window_source);
+    if let Some(r) = c.ring {
+        meta.set("filter.ring_period_s", r.period_s);
+    }
+    meta.set("filter.bending_ratio", c.bending_ratio);
+    meta.set(
+        "filter.bending_flagged",
+        if c.bending_flagged { "yes" } else { "no" },
+    );
+    if let Some((f, src)) = cal {
+        meta.set("calibration.factor_pa_per_v", f);
+        meta.set("calibration.source", src);
+    }
+    if let Some(a) = c.applied {
+        meta.set("filter.applied.arrival_s", c.time(a.arrival_index));
+        meta.set("filter.applied.peak_pa", a.params.peak_pa);
+        meta.set("filter.applied.duration_s", a.params.duration_s);
+        meta.set("filter.applied.decay", a.params.decay);
+        meta.set("filter.applied.impulse_pa_s", a.impulse_pa_s);
+    }
+    if let Some(f) = c.rod_arrival {
+        meta.set("filter.rod_arrival_s", c.time(f.index));
+    }
+    let f32s = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+    let mut channels = Vec::new();
+    for p in &c.pressures {
+        let mut ch = Channel::new(p.name.clone(), f32s(&p.pa));
+        ch.kind = ChannelKind::Pressure;
+        ch.unit = "Pa".into();
+        channels.push(ch);
+    }
+    if !c.gauge_filtered_v.is_empty() {
+        let mut ch = Channel::new("SG_mean", f32s(&c.gauge_filtered_v));
+        ch.kind = ChannelKind::Strain;
+        ch.extra.set(
+            "filtered",
+            MetaValue::from("moving average over filter.window_s"),
+        );
+        ch.extra
+            .set("gauges", MetaValue::from(c.gauge_names.join(",")));
+        channels.push(ch);
+    }
+    if let Some(s) = &c.transmitted_pa {
+        let mut ch = Channel::new("sigma_t", f32s(s));
+        ch.kind = ChannelKind::Pressure;
+        ch.unit = "Pa".into();
+        ch.extra.set(
+            "quantity",
+            MetaValue::from("transmitted stress at the rod face"),
+        );
+        channels.push(ch);
+    }
+    Record { meta, channels }
+}
+
+/// The rod of a shot: the calibration's description, else `rods_dir/ROD.toml`, else the
+/// built-in one (R1 when the record names none).
+pub fn rod_of(
+    record: &Record,
+    cal: &UsedCalibration,
+    rods_dir: Option<&std::path::Path>,
+) -> Result<crate::rods::RodDescription, ReduceError> {
+    if let Some(r) = &cal.rod {
+        return Ok(r.clone());
+    }
+    let id = record
+        .meta
+        .get("rod_id")
+        .map(|v| v.to_string())
+        .unwrap_or_else(|| "R1".into());
+    crate::rods::resolve(&id, rods_dir).map_err(|source| ReduceError::Rod {
+        shot: record.shot_id(),
+        source,
+    })
+}
+
+/// Condition a record with a calibration and the window the settings ask for.
+pub fn condition_with(
+    record: &Record,
+    cal: &UsedCalibration,
+    window: Window,
+    reference: &str,
+) -> Result<Conditioned, ReduceError> {
+    let shot = record.shot_id();
+    let window = match window {
+        Window::Auto => WindowChoice::Auto,
+        Window::Calibration => cal
+            .filter_window_s
+            .map_or(WindowChoice::Auto, WindowChoice::Seconds),
+        Window::Seconds(w) => {
+            if !(w.is_finite() && w > 0.0) {
+                return Err(ReduceError::BadWindow { shot, window_s: w });
+            }
+            WindowChoice::Seconds(w)
+        }
+    };
+    let opts = ConditionOptions {
+        window,
+        factor_pa_per_v: Some(cal.factor_pa_per_v),
+        reference: reference.to_string(),
+        ..ConditionOptions::default()
+    };
+    condition(record, &opts).map_err(|source| ReduceError::Condition { shot, source })
+}
+
+/// Reduce one shot (module doc): a foam shot's applied and transmitted figures and its
+/// models, or a direct shot's drift check of the calibration.
+pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction, ReduceError> {
+    let shot_id = record.shot_id();
+    let kind = record.kind();
+    if kind != "foam" && kind != "direct" {
+        return Err(ReduceError::Kind {
+            shot: shot_id,
+            kind,
+        });
+    }
+    let cal = choose(&settings.calibration, record).map_err(|source| ReduceError::Calibration {
+        shot: shot_id.clone(),
+        source,
+    })?;
+    let c = condition_with(record, &cal, settings.window, &settings.reference)?;
+    let mut warnings: Vec<String> = c.notes.clone();
+    if let (Some(w), true) = (cal.filter_window_s, settings.window == Window::Calibration) {
+        if let Some(r) = c
+            .ring
+            .filter(|r| r.prominence >= crate::dsp::condition::MIN_PROMINENCE)
+        {
+            if (r.period_s / w - 1.0).abs() > 0.05 {
+                warnings.push(format!(
+                    "the shot rings at {:.1} us, the calibration's window is {:.1} us: check the rod and its calibration",
+                    r.period_s * 1e6,
+                    w * 1e6
+                ));
+            }
+        }
+    }
+    let gauges = c
+        .transmitted_pa
+        .clone()
+        .ok_or_else(|| ReduceError::NoChannel {
+            shot: shot_id.clone(),
+            channel: "strain",
+            what: "the rod's gauges give the transmitted stress",
+        })?;
+    let dt = 1.0 / c.fs;
+    let trig = c.trigger.max(0) as usize;
+    let filtered = settings
+        .keep_traces
+        .then(|| filtered_record(record, &c, Some((cal.factor_pa_per_v, cal.source.as_str()))));
+    let mut out = ShotReduction {
+        shot_id: shot_id.clone(),
+        source: None,
+        kind: kind.clone(),
+        rod_id: record.meta.get("rod_id").map(|v| v.to_string()),
+        date: record.meta.get("date").map(|v| v.to_string()),
+        calibration: cal.clone(),
+        ring_period_s: c.ring.map(|r| r.period_s),
+        filter_window_s: c.window_s,
+        window_source: c.window_source.to_string(),
+        bending_ratio: c.bending_ratio,
+        specimen: None,
+        applied: None,
+        transmitted: None,
+        impulse_ratio: None,
+        models: Comparison::default(),
+        direct: None,
+        warnings: Vec::new(),
+        traces: None,
+        filtered,
+    };
+    let applied_fig = applied(&c, &mut warnings);
+    if kind == "direct" {
+        out.direct = Some(direct::check(&c, &cal, &settings.reference, &mut warnings));
+        if let Some((a, _, _)) = &applied_fig {
+            out.applied = Some(a.clone());
+        }
+        if settings.keep_traces {
+            out.traces = Some(Traces {
+                t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
+                applied_pa: c.pressure("P1").map(|p| p.pa.clone()).unwrap_or_default(),
+                transmitted_pa: gauges,
+                raw_gauges_pa: c
+                    .gauge_mean_v
+                    .iter()
+                    .map(|v| v * cal.factor_pa_per_v)
+                    .collect(),
+                reference_pa: c.pressure(&settings.reference).map(|p| p.pa.clone()),
+            });
+        }
+        out.warnings = warnings;
+        return Ok(out);
+    }
+    // a foam shot
+    let (app, a_idx, p1_pa) = applied_fig.ok_or_else(|| ReduceError::NoSignal {
+        shot: shot_id.clone(),
+        what: "P1 shows no applied pressure after the trigger (no P1 channel, or no front on it)"
+            .into(),
+    })?;
+    let ring = (c.window_s * c.fs).round().max(1.0) as usize;
+    let tp = transmitted_pulse(&gauges, trig, dt, ring, app.peak_pa).ok_or_else(|| {
+        ReduceError::NoSignal {
+            shot: shot_id.clone(),
+            what: "no transmitted stress after the trigger".into(),
+        }
+    })?;
+    if let Err(e) = tp.plateau {
+        warnings.push(format!("no transmitted plateau: {}", e.reason()));
+    }
+    let (spec, material) = specimen(record)?;
+    let rod = rod_of(record, &cal, settings.rods_dir.as_deref())?;
+    let measured = Measured {
+        dt,
+        trigger: trig,
+        applied_pa: &p1_pa,
+        applied_arrival: a_idx,
+        applied_peak_pa: app.peak_pa,
+        transmitted_pa: &gauges,
+        transmitted: &tp,
+        window_samples: c.window_s * c.fs,
+        ring_samples: ring,
+    };
+    out.models = compare(
+        &measured,
+        &material,
+        spec.length_m,
+        &rod.rod(),
+        &settings.models,
+    )
+    .map_err(|source| ReduceError::Compare {
+        shot: shot_id.clone(),
+        source,
+    })?;
+    let tr = transmitted(&c, &tp, cal.uncertainty_rel);
+    out.impulse_ratio = Some(tr.impulse_pa_s / app.impulse_pa_s);
+    out.applied = Some(app);
+    out.transmitted = Some(tr);
+    out.specimen = Some(spec);
+    if settings.keep_traces {
+        out.traces = Some(Traces {
+            t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
+            applied_pa: p1_pa,
+            transmitted_pa: gauges,
+            raw_gauges_pa: Vec::new(),
+            reference_pa: None,
+        });
+    }
+    out.warnings = warnings;
+    Ok(out)
+}

@@ -1,0 +1,176 @@
+//! The files of a campaign: `summary.md` (a person's table), `summary.json` (the
+//! [`CampaignReport`]), `calibration/ROD.toml` (each rod calibrated on the campaign's direct
+//! shots, as `blastlab calibrate --save` would store it) and each shot's folder
+//! ([`super::shot`]). Renders what [`crate::campaign`] computed.
+
+use super::output::{OutputError, Staged};
+use crate::campaign::CampaignReport;
+use crate::reduce::ShotReduction;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+fn mpa(v: Option<f64>) -> String {
+    v.map_or("-".into(), |x| format!("{:.3}", x / 1e6))
+}
+fn mm(v: Option<f64>) -> String {
+    v.map_or("?".into(), |x| format!("{:.0}", x * 1e3))
+}
+
+/// One line of the shot table.
+fn shot_row(s: &ShotReduction) -> Option<String> {
+    let a = s.applied.as_ref()?;
+    let t = s.transmitted.as_ref()?;
+    let sp = s.specimen.as_ref()?;
+    let m = &s.models;
+    let fv = m.fv.as_ref().map(|f| &f.nominal.figures);
+    Some(format!(
+        "| {} | {} | {:.0} | {} | {:.0} | {} | {} | {:.0} | {} | {} | {} / {} | {} / {} |",
+        s.shot_id,
+        sp.material,
+        sp.length_m * 1e3,
+        mpa(Some(a.peak_pa)),
+        a.impulse_pa_s,
+        mpa(t.plateau_pa),
+        mpa(Some(t.peak_pa)),
+        t.impulse_pa_s,
+        t.enhancement_ratio
+            .map_or("-".into(), |r| format!("{r:.2}")),
+        t.regime,
+        mpa(m.rppl.as_ref().map(|r| r.sigma0_pa)),
+        mm(m.rppl.as_ref().map(|r| r.l_cr_m)),
+        mpa(fv.and_then(|f| f.plateau_pa)),
+        mpa(fv.and_then(|f| f.peak_pa)),
+    ))
+}
+
+/// The campaign as Markdown.
+pub fn markdown(r: &CampaignReport) -> String {
+    let mut m = String::new();
+    let _ = writeln!(
+        m,
+        "# blastlab campaign: {}\n",
+        r.folder.as_deref().unwrap_or("(files)")
+    );
+    for rod in &r.rods {
+        let f = &rod.fit;
+        let _ = writeln!(
+            m,
+            "Rod {}: {:.5e} Pa/V +- {:.2}% against {} from {} direct shot(s) (ring period {}){}",
+            rod.rod_id,
+            f.combined.factor_pa_per_v,
+            100.0 * f.combined.uncertainty_rel,
+            f.reference,
+            f.shots.len(),
+            f.ring_period_s
+                .map_or("-".into(), |p| format!("{:.2} us", p * 1e6)),
+            if f.consistent { "" } else { ", INCONSISTENT" }
+        );
+        if let Some(p1) = rod.against_p1_factor_pa_per_v {
+            let _ = writeln!(
+                m,
+                "(against P1, at the rod's face: {p1:.5e} Pa/V, {:+.2}%)",
+                100.0 * (p1 / f.combined.factor_pa_per_v - 1.0)
+            );
+        }
+    }
+    if r.rods.is_empty() {
+        let used: Vec<String> = r
+            .shots
+            .iter()
+            .map(|s| s.calibration.source.clone())
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let _ = writeln!(m, "Calibration: {}", used.join("; "));
+    }
+    let _ = writeln!(m, "\n| shot | foam | L (mm) | applied peak (MPa) | applied impulse (Pa s) | plateau (MPa) | transmitted peak (MPa) | transmitted impulse (Pa s) | peak after plateau / plateau | regime | RPPL sigma0 (MPa) / L_cr (mm) | FV plateau / peak (MPa) |");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for s in &r.shots {
+        if let Some(row) = shot_row(s) {
+            let _ = writeln!(m, "{row}");
+        }
+    }
+    let direct: Vec<&ShotReduction> = r.shots.iter().filter(|s| s.kind == "direct").collect();
+    if !direct.is_empty() {
+        let _ = writeln!(
+            m,
+            "\nDirect shots (drift check against the calibration used):\n"
+        );
+        for s in direct {
+            let d = s.direct.as_ref();
+            let _ = writeln!(
+                m,
+                "- {}: rod peak {} MPa; implied factor {}",
+                s.shot_id,
+                mpa(d.map(|d| d.rod_peak_pa)),
+                d.and_then(|d| d.against_reference.as_ref())
+                    .map_or("-".into(), |i| format!(
+                        "{:.5e} Pa/V against {} ({:+.2}%)",
+                        i.factor_pa_per_v,
+                        i.reference,
+                        100.0 * i.drift_rel
+                    ))
+            );
+        }
+    }
+    let _ = writeln!(
+        m,
+        "\nCritical length L_cr (longest enhanced < L_cr < shortest not) and threshold length L_th (longest above the applied peak < L_th < shortest not), by group:\n"
+    );
+    for g in &r.groups {
+        let _ = writeln!(
+            m,
+            "- {} at {} MPa ({} shot(s): {}): {} mm < L_cr < {} mm{}; {} mm < L_th < {} mm; models: RPPL L_cr {} mm, FV L_cr {} mm{}",
+            g.material,
+            mpa(Some(g.applied_peak_pa)),
+            g.shots.len(),
+            g.shots.join(", "),
+            mm(g.l_cr.lower_m),
+            mm(g.l_cr.upper_m),
+            if g.l_cr.consistent { "" } else { " (inconsistent series)" },
+            mm(g.l_th.lower_m),
+            mm(g.l_th.upper_m),
+            mm(g.model_l_cr_m.rppl),
+            mm(g.model_l_cr_m.fv),
+            g.model_l_cr_m
+                .fv_note
+                .as_ref()
+                .map_or(String::new(), |n| format!(" ({n})"))
+        );
+    }
+    if !r.warnings.is_empty() {
+        let _ = writeln!(m, "\nWarnings:\n");
+        for w in &r.warnings {
+            let _ = writeln!(m, "- {w}");
+        }
+    }
+    if !r.skipped.is_empty() {
+        let _ = writeln!(m, "\nNot reduced:\n");
+        for (f, why) in &r.skipped {
+            let _ = writeln!(m, "- {f}: {why}");
+        }
+    }
+    m
+}
+
+/// Write the campaign's files into `out`, whole or not at all.
+pub fn write(r: &CampaignReport, out: &Path) -> Result<PathBuf, OutputError> {
+    let stage = Staged::new(out)?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Render {
+        path: out.join("summary.json"),
+        problem: e.to_string(),
+    })?;
+    stage.write("summary.json", &(json + "\n"))?;
+    stage.write("summary.md", &markdown(r))?;
+    for rod in &r.rods {
+        let text = toml::to_string_pretty(&rod.calibration).map_err(|e| OutputError::Render {
+            path: out.join("calibration"),
+            problem: e.to_string(),
+        })?;
+        stage.write(&format!("calibration/{}.toml", rod.rod_id), &text)?;
+    }
+    for s in &r.shots {
+        super::shot::write_into(&stage, &format!("{}/", s.shot_id), s)?;
+    }
+    stage.commit()
+}

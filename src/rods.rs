@@ -1,0 +1,204 @@
+//! Rod descriptions (`data/rods/ROD.toml`): the instrumented short rod's geometry, material
+//! and gauge station, which a reduction needs for the models' distal boundary (the rod's
+//! impedance `rho c`) and for the ring period its geometry implies (Sec 5.3.2). The seed's
+//! rod `R1` is built in; a lab adds its own rods as TOML files of the same keys in a folder
+//! (`--rods-dir`, else `$BLASTLAB_RODS_DIR`, else `./data/rods`), looked up by `rod_id`.
+
+use crate::physics::twin::rod::{Rod, Segment};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The built-in rod R1 (the seed's).
+pub const R1: &str = include_str!("../data/rods/R1.toml");
+
+/// A rod as described in its TOML file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RodDescription {
+    pub rod_id: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    pub e_pa: f64,
+    pub rho_kg_m3: f64,
+    /// Distance of the gauge station from the loaded face (m).
+    pub gauge_x_m: f64,
+    /// Damping ratio of the fundamental (only the twin uses it).
+    #[serde(default = "default_damping")]
+    pub damping_ratio: f64,
+    /// Sections of constant diameter, loaded face first.
+    pub segments: Vec<SegmentSpec>,
+    /// Where the description was read from (not in the file).
+    #[serde(skip)]
+    pub source: String,
+}
+
+fn default_damping() -> f64 {
+    0.015
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
+    pub length_m: f64,
+    pub diameter_m: f64,
+}
+
+/// Why a rod description cannot be had.
+#[derive(Debug, thiserror::Error)]
+pub enum RodError {
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{place}: not a rod description: {problem}")]
+    Parse { place: String, problem: String },
+    #[error("{place}: {problem}")]
+    Invalid { place: String, problem: String },
+    #[error(
+        "no rod {rod:?}: not built in (known: R1) and no {path} (write one like data/rods/R1.toml)"
+    )]
+    Unknown { rod: String, path: PathBuf },
+    #[error("{0:?} is not a rod id: use letters, digits, '-', '_' and '.'")]
+    BadId(String),
+}
+
+impl RodError {
+    /// Every rod error is the user's input.
+    pub fn is_bad_input(&self) -> bool {
+        true
+    }
+}
+
+impl RodDescription {
+    /// The rod for the physics (the twin's wave model, the impedance for the models).
+    pub fn rod(&self) -> Rod {
+        Rod {
+            segments: self
+                .segments
+                .iter()
+                .map(|s| Segment {
+                    length_m: s.length_m,
+                    diameter_m: s.diameter_m,
+                })
+                .collect(),
+            e_pa: self.e_pa,
+            rho_kg_m3: self.rho_kg_m3,
+            damping_ratio: self.damping_ratio,
+            gauge_x_m: self.gauge_x_m,
+        }
+    }
+
+    /// The description of a physics rod.
+    pub fn of(rod_id: &str, rod: &Rod) -> RodDescription {
+        RodDescription {
+            rod_id: rod_id.to_string(),
+            description: None,
+            e_pa: rod.e_pa,
+            rho_kg_m3: rod.rho_kg_m3,
+            gauge_x_m: rod.gauge_x_m,
+            damping_ratio: rod.damping_ratio,
+            segments: rod
+                .segments
+                .iter()
+                .map(|s| SegmentSpec {
+                    length_m: s.length_m,
+                    diameter_m: s.diameter_m,
+                })
+                .collect(),
+            source: "built from the rod's geometry".into(),
+        }
+    }
+
+    /// Parse and check a description; `place` names it in errors.
+    pub fn parse(text: &str, place: &str) -> Result<RodDescription, RodError> {
+        let mut d: RodDescription = toml::from_str(text).map_err(|e| RodError::Parse {
+            place: place.to_string(),
+            problem: e.to_string(),
+        })?;
+        d.rod().check().map_err(|e| RodError::Invalid {
+            place: place.to_string(),
+            problem: e.to_string(),
+        })?;
+        d.source = place.to_string();
+        Ok(d)
+    }
+}
+
+fn check_id(rod: &str) -> Result<(), RodError> {
+    let ok = !rod.is_empty()
+        && rod != "."
+        && rod != ".."
+        && rod
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if ok {
+        Ok(())
+    } else {
+        Err(RodError::BadId(rod.to_string()))
+    }
+}
+
+/// The folder of rod descriptions: `dir`, else `$BLASTLAB_RODS_DIR`, else `data/rods`.
+pub fn rods_dir(dir: Option<&Path>) -> PathBuf {
+    match dir {
+        Some(d) => d.to_path_buf(),
+        None => std::env::var_os("BLASTLAB_RODS_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("data/rods")),
+    }
+}
+
+/// The description of `rod_id`: `DIR/ROD.toml` when it exists, else the built-in one.
+pub fn resolve(rod_id: &str, dir: Option<&Path>) -> Result<RodDescription, RodError> {
+    check_id(rod_id)?;
+    let path = rods_dir(dir).join(format!("{rod_id}.toml"));
+    if path.is_file() {
+        let text = std::fs::read_to_string(&path).map_err(|source| RodError::Read {
+            path: path.clone(),
+            source,
+        })?;
+        let d = RodDescription::parse(&text, &path.display().to_string())?;
+        if d.rod_id != rod_id {
+            return Err(RodError::Invalid {
+                place: path.display().to_string(),
+                problem: format!(
+                    "rod_id {:?} differs from the file's name {rod_id:?}",
+                    d.rod_id
+                ),
+            });
+        }
+        return Ok(d);
+    }
+    if rod_id == "R1" {
+        return RodDescription::parse(R1, "built-in rod R1 (data/rods/R1.toml)");
+    }
+    Err(RodError::Unknown {
+        rod: rod_id.to_string(),
+        path,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The built-in R1 is the twin's seed rod, and its fundamental is the 64.2 us of
+    /// Sec 5.3.2's 1-D model.
+    #[test]
+    fn r1_is_the_seed_rod() {
+        let d = resolve("R1", Some(Path::new("/nonexistent"))).unwrap();
+        assert_eq!(d.rod(), Rod::seed());
+        assert!((d.rod().ring_period_s() * 1e6 - 64.2).abs() < 0.1);
+        assert!(matches!(
+            resolve("R9", Some(Path::new("/nonexistent"))),
+            Err(RodError::Unknown { .. })
+        ));
+        assert!(matches!(resolve("../x", None), Err(RodError::BadId(_))));
+        let bad = R1.replace("gauge_x_m = 0.03425", "gauge_x_m = 0.5");
+        assert!(matches!(
+            RodDescription::parse(&bad, "x"),
+            Err(RodError::Invalid { .. })
+        ));
+    }
+}
