@@ -107,22 +107,27 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    let dir = tempfile::tempdir().expect("tempdir");
-    let sc = dir.path().join("bench.toml");
-    std::fs::write(&sc, scenario(20)).expect("write scenario");
-    let recs = dir.path().join("shots");
-    blastlab::twin::run(&sc, &recs).expect("twin");
-    let input = CampaignInput::discover(&recs).expect("discover");
-    let settings = CampaignSettings {
-        calibration: CampaignCalibration::Auto {
-            store: dir.path().join("none"),
-        },
-        ..CampaignSettings::default()
-    };
+    // the campaign is made only when its bench is asked for
+    let made = std::cell::OnceCell::new();
     let mut g = c.benchmark_group("campaign");
     g.sample_size(10);
     g.bench_function("20_shots_fv_bisection", |b| {
-        b.iter(|| campaign::run(&input, &settings).expect("campaign"))
+        let (_dir, input, settings) = made.get_or_init(|| {
+            let dir = tempfile::tempdir().expect("tempdir");
+            let sc = dir.path().join("bench.toml");
+            std::fs::write(&sc, scenario(20)).expect("write scenario");
+            let recs = dir.path().join("shots");
+            blastlab::twin::run(&sc, &recs).expect("twin");
+            let input = CampaignInput::discover(&recs).expect("discover");
+            let settings = CampaignSettings {
+                calibration: CampaignCalibration::Auto {
+                    store: dir.path().join("none"),
+                },
+                ..CampaignSettings::default()
+            };
+            (dir, input, settings)
+        });
+        b.iter(|| campaign::run(input, settings).expect("campaign"))
     });
     g.finish();
 }

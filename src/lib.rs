@@ -10,6 +10,7 @@ pub mod campaign;
 pub mod cli;
 pub mod compare;
 pub mod dsp;
+pub mod io;
 pub mod loadspec;
 pub mod materials;
 pub mod physics;

@@ -125,14 +125,18 @@ impl RodDescription {
     }
 }
 
-fn check_id(rod: &str) -> Result<(), RodError> {
-    let ok = !rod.is_empty()
+/// A rod id names a file and a folder: letters, digits, '-', '_' and '.', not `.` or `..`.
+pub fn is_rod_id(rod: &str) -> bool {
+    !rod.is_empty()
         && rod != "."
         && rod != ".."
         && rod
             .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
-    if ok {
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
+fn check_id(rod: &str) -> Result<(), RodError> {
+    if is_rod_id(rod) {
         Ok(())
     } else {
         Err(RodError::BadId(rod.to_string()))

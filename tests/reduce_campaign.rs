@@ -337,12 +337,9 @@ fn a_closed_form_shot_gives_its_closed_form_figures() {
     );
 }
 
-/// One shot reduced with a stored calibration (chosen by its rod and date) and with the same
-/// factor by hand gives the same figures; a campaign with no direct shot takes the store.
-#[test]
-fn stored_calibration_and_factor_agree_and_a_campaign_without_direct_shots_uses_the_store() {
-    let store_dir = tempfile::tempdir().unwrap();
-    let cal = |date: &str, f: f64| Calibration {
+/// A stored calibration of rod R1 on `date` with factor `f`.
+fn stored(date: &str, f: f64) -> Calibration {
+    Calibration {
         rod_id: "R1".into(),
         date: date.into(),
         factor_pa_per_v: f,
@@ -354,7 +351,15 @@ fn stored_calibration_and_factor_agree_and_a_campaign_without_direct_shots_uses_
         blastlab_version: "test".into(),
         shots: vec![],
         rod: None,
-    };
+    }
+}
+
+/// One shot reduced with a stored calibration (chosen by its rod and date) and with the same
+/// factor by hand gives the same figures; a campaign with no direct shot takes the store.
+#[test]
+fn stored_calibration_and_factor_agree_and_a_campaign_without_direct_shots_uses_the_store() {
+    let store_dir = tempfile::tempdir().unwrap();
+    let cal = stored;
     store::save(store_dir.path(), &cal("2026-10-01", 5.0e5)).unwrap();
     let chosen = store::save(store_dir.path(), &cal("2026-11-16", 6.1e5)).unwrap();
     store::save(store_dir.path(), &cal("2027-01-01", 7.0e5)).unwrap();
@@ -458,19 +463,7 @@ fn the_reflected_compaction_front_of_sec_5_6_2() {
 fn reduce_on_the_command_line() {
     let dir = tempfile::tempdir().unwrap();
     let store_dir = dir.path().join("cal");
-    let cal = Calibration {
-        rod_id: "R1".into(),
-        date: "2026-11-16".into(),
-        factor_pa_per_v: 6.11e5,
-        uncertainty_rel: 0.003,
-        ring_period_s: 64.16e-6,
-        filter_window_s: 64.16e-6,
-        reference: "P2".into(),
-        consistent: true,
-        blastlab_version: "test".into(),
-        shots: vec![],
-        rod: None,
-    };
+    let cal = stored("2026-11-16", 6.11e5);
     let saved = store::save(&store_dir, &cal).unwrap();
     let f = fixture("twin/F480-L115.mcap");
     let out = dir.path().join("out");
@@ -651,4 +644,164 @@ fn campaign_on_the_command_line_with_a_manifest() {
         "manifest.toml",
     );
     assert!(!out2.exists());
+}
+
+/// The README's "Reduce your own shot", step by step: a DAQ program's text export (no
+/// metadata, channels A1..A6) imported with the metadata a lab fills in, the rod calibrated
+/// and saved from the direct shots, the shot reduced with the stored calibration: the same
+/// figures as the record the export was made from.
+#[test]
+fn a_daq_export_to_its_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = read_record(&fixture("twin/F384-L200.mcap")).unwrap().record;
+    let n = src.n_samples();
+    let trig = src.trigger_sample();
+    let mut text = String::from(
+        "Starttime;11/17/2026 10:15:00 AM\nTriggerSample;1250\nSamplerate;625000 Hz\n",
+    );
+    text += &format!("Blocklength;{n}\n\nChannel;");
+    for k in 1..=src.channels.len() {
+        text += &format!("A{k} (0.A{k});");
+    }
+    text += "\nTime;";
+    text += &"Signal;".repeat(src.channels.len());
+    text += "\ns;";
+    text += &"V;".repeat(src.channels.len());
+    text += "\n\n\n";
+    for i in 0..n {
+        text += &format!("{:e}", (i as f64 - trig as f64) / 625e3);
+        for c in &src.channels {
+            text += &format!(";{:e}", c.samples[i]);
+        }
+        text += "\n";
+    }
+    let export = dir.path().join("shot_017.txt");
+    std::fs::write(&export, text).unwrap();
+    let names: Vec<String> = src.channels.iter().map(|c| c.name.clone()).collect();
+    assert_eq!(names, ["P1", "P2", "SG1", "SG2", "SG3", "SG4"]);
+    let shot = dir.path().join("F384-L200.h5");
+    let (code, _, err) = blastlab(&[
+        "import",
+        export.to_str().unwrap(),
+        shot.to_str().unwrap(),
+        "--rename",
+        "A1=P1,A2=P2,A3=SG1,A4=SG2,A5=SG3,A6=SG4",
+        "--set",
+        "shot_id=F384-L200",
+        "--set",
+        "kind=foam",
+        "--set",
+        "rod_id=R1",
+        "--set",
+        "date=2026-11-17",
+        "--set",
+        "specimen.material=cement-384",
+        "--set",
+        "specimen.length_mm=200",
+        "--set",
+        "channel.P1.sensitivity_pa_per_v=4e5",
+        "--set",
+        "channel.P2.sensitivity_pa_per_v=4e5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let cal_dir = dir.path().join("calibration");
+    let (code, _, err) = blastlab(&[
+        "calibrate",
+        fixture("twin/D01.csv").to_str().unwrap(),
+        fixture("twin/D02.h5").to_str().unwrap(),
+        fixture("twin/D03.mcap").to_str().unwrap(),
+        "--rod",
+        "R1",
+        "--save",
+        "--calibration-dir",
+        cal_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let reduce = |f: &Path| {
+        blastlab_json(&[
+            "reduce",
+            f.to_str().unwrap(),
+            "--calibration-dir",
+            cal_dir.to_str().unwrap(),
+            "--models",
+            "none",
+            "--json",
+        ])
+    };
+    let (a, b) = (reduce(&shot), reduce(&fixture("twin/F384-L200.mcap")));
+    assert!(
+        a["calibration"]["source"]
+            .as_str()
+            .unwrap()
+            .ends_with("R1/2026-11-16.toml"),
+        "{}",
+        a["calibration"]
+    );
+    assert_eq!(a["transmitted"], b["transmitted"]);
+    assert_eq!(a["applied"], b["applied"]);
+}
+
+/// Sec 5.6.2 with the finite volumes: the seed's 110 mm cement-384 bar, fixed at the target
+/// end, 100 cells at CFL 0.6 (Sec 5.5.1), under a 1 MPa, 10 ms Friedlander blast (b = 1):
+/// just before the compaction front reaches the end, the state behind it is the seed's
+/// (sigma_2 = 1.0 MPa, eps_2 = 0.55, v_2 = 23.5 m/s, read from its Fig 5.29 c: within 5%),
+/// and the stress enhancement the reflection makes is within 10% of Eq 5.7's 2.46 MPa; Eq 5.7
+/// from the bar's own state predicts it within 5%.
+#[test]
+fn the_finite_volumes_reproduce_the_enhancement_of_sec_5_6_2() {
+    use blastlab::physics::fv::{run, Distal, Drive, Foam, Limiter, Problem, Scheme};
+    use blastlab::physics::load::Load;
+    let m = blastlab::materials::resolve("cement-384").unwrap();
+    let env = m.envelope.unwrap();
+    let times: Vec<f64> = (0..120).map(|k| 0.5e-3 + 2e-5 * k as f64).collect();
+    let p = Problem {
+        foam: Foam::new(env, 384.0).unwrap(),
+        length_m: 0.110,
+        cells: 100,
+        cfl: 0.6,
+        scheme: Scheme::Waf(Limiter::VanLeer),
+        drive: Drive::Pressure(Load::Friedlander {
+            p: 1.0e6,
+            td: 10e-3,
+            b: 1.0,
+        }),
+        distal: Distal::Fixed,
+        initial_stress: 0.0,
+        t_end: 3e-3,
+        profile_times: times,
+        xt_rows: 0,
+    };
+    let sol = run(&p).unwrap();
+    // the last profile before the front (strain above 0.3) reaches the end cell
+    let before = sol
+        .profiles
+        .iter()
+        .take_while(|q| *q.eps.last().unwrap() < 0.3)
+        .last()
+        .unwrap();
+    let k = (0..before.eps.len() - 1)
+        .max_by(|&a, &b| before.eps[a].total_cmp(&before.eps[b]))
+        .unwrap();
+    let (s2, e2, v2) = (before.sigma_pa[k], before.eps[k], before.v_m_s[k]);
+    assert!((s2 / 1.0e6 - 1.0).abs() < 0.05, "sigma_2 {s2}");
+    assert!((e2 - 0.55).abs() < 0.02, "eps_2 {e2}");
+    assert!((v2 / 23.5 - 1.0).abs() < 0.05, "v_2 {v2}");
+    let peak = sol.transmitted_pa.iter().copied().fold(0.0, f64::max);
+    assert!(
+        (peak / 2.46e6 - 1.0).abs() < 0.10,
+        "FV enhancement {peak} vs 2.46 MPa"
+    );
+    let (s3, _) = env.reflect_at_wall(s2, e2, v2, 384.0);
+    assert!(
+        (peak / s3 - 1.0).abs() < 0.05,
+        "FV {peak} vs Eq 5.7 from its own state {s3}"
+    );
+    eprintln!(
+        "Sec 5.6.2: state before reflection {:.3} MPa, eps {:.3}, {:.1} m/s; FV peak {:.3} MPa; Eq 5.7: {:.3} MPa (own state), 2.461 MPa (seed's)",
+        s2 / 1e6,
+        e2,
+        v2,
+        peak / 1e6,
+        s3 / 1e6
+    );
 }

@@ -76,13 +76,7 @@ pub struct Entry {
 }
 
 fn check_rod(rod: &str) -> Result<(), StoreError> {
-    let ok = !rod.is_empty()
-        && rod != "."
-        && rod != ".."
-        && rod
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
-    if ok {
+    if crate::rods::is_rod_id(rod) {
         Ok(())
     } else {
         Err(StoreError::BadRod(rod.to_string()))

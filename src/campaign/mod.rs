@@ -333,7 +333,114 @@ pub struct CampaignReport {
     /// Every direct and foam shot, in input order.
     pub shots: Vec<ShotReduction>,
     pub groups: Vec<Group>,
+    /// The twin's truth beside the recovered figures, for records that carry a truth file.
+    pub truth: Vec<TruthShot>,
     pub warnings: Vec<String>,
+}
+
+/// A shot's recovered figures against the digital twin's truth (`ID.truth.json` beside a
+/// record the twin made): used only when the file is there.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TruthShot {
+    pub shot_id: String,
+    pub figures: Vec<TruthCheck>,
+    /// (true, recovered) regime of a foam shot.
+    pub regime: Option<(String, String)>,
+}
+
+/// One recovered figure against the truth.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TruthCheck {
+    pub figure: &'static str,
+    pub truth: f64,
+    pub recovered: f64,
+    pub rel: f64,
+}
+
+/// The truth checks of the shots whose records have a truth file beside them.
+fn truth_checks(
+    inputs: &[InputFile],
+    shots: &[ShotReduction],
+    rods: &[RodCalibration],
+) -> Vec<TruthShot> {
+    let mut all = Vec::new();
+    let mut rods_done = BTreeSet::new();
+    for s in shots {
+        let Some(info) = inputs.iter().find(|i| i.shot_id == s.shot_id) else {
+            continue;
+        };
+        let p = Path::new(&info.file);
+        let Some(stem) = p.file_stem() else { continue };
+        let tp = p.with_file_name(format!("{}.truth.json", stem.to_string_lossy()));
+        let Ok(text) = std::fs::read_to_string(&tp) else {
+            continue;
+        };
+        let Ok(t) = serde_json::from_str::<serde_json::Value>(&text) else {
+            continue;
+        };
+        let mut out = Vec::new();
+        let mut add = |figure: &'static str, truth: Option<f64>, recovered: Option<f64>| {
+            if let (Some(a), Some(b)) = (truth, recovered) {
+                if a != 0.0 {
+                    out.push(TruthCheck {
+                        figure,
+                        truth: a,
+                        recovered: b,
+                        rel: b / a - 1.0,
+                    });
+                }
+            }
+        };
+        if let Some(rod) = s.rod_id.clone().or(Some("R1".into())) {
+            if let Some(rc) = rods.iter().find(|r| r.rod_id == rod) {
+                if rods_done.insert(rod) {
+                    add(
+                        "rod factor (Pa/V)",
+                        t["rod"]["factor_pa_per_v"].as_f64(),
+                        Some(rc.fit.combined.factor_pa_per_v),
+                    );
+                    add(
+                        "ring period (s)",
+                        t["rod"]["ring_period_s"].as_f64(),
+                        rc.fit.ring_period_s,
+                    );
+                }
+            }
+        }
+        if let Some(tr) = &s.transmitted {
+            add(
+                "plateau (Pa)",
+                t["transmitted"]["plateau_pa"].as_f64(),
+                tr.plateau_pa,
+            );
+            add(
+                "transmitted impulse (Pa s)",
+                t["transmitted"]["positive_impulse_pa_s"].as_f64(),
+                Some(tr.impulse_pa_s),
+            );
+        }
+        if let Some(a) = &s.applied {
+            if s.kind == "foam" {
+                add(
+                    "applied impulse (Pa s)",
+                    t["applied"]["impulse_pa_s"].as_f64(),
+                    Some(a.impulse_pa_s),
+                );
+            }
+        }
+        let regime = match (&s.transmitted, t["transmitted"]["regime"].as_str()) {
+            (Some(tr), Some(want)) => Some((want.to_string(), tr.regime.to_string())),
+            _ => None,
+        };
+        if !out.is_empty() || regime.is_some() {
+            all.push(TruthShot {
+                shot_id: s.shot_id.clone(),
+                figures: out,
+                regime,
+            });
+        }
+    }
+    all
 }
 
 fn load_input(
@@ -516,7 +623,13 @@ pub fn run(
             warnings.push(format!("{}: {w}", s.shot_id));
         }
     }
+    let truth = truth_checks(
+        &loaded.iter().map(|l| l.1.clone()).collect::<Vec<_>>(),
+        &shots,
+        &rods,
+    );
     Ok(CampaignReport {
+        truth,
         blastlab_version: crate::VERSION,
         folder: input.folder.as_ref().map(|f| f.display().to_string()),
         inputs: loaded.into_iter().map(|(_, i)| i).collect(),
@@ -737,7 +850,10 @@ fn model_l_cr(
         lo /= 1.5;
         tries += 1;
         if tries > 5 {
-            out.fv_note = Some(format!("not enhanced down to {:.0} mm", lo * 1e3));
+            out.fv_note = Some(format!(
+                "no length down to {:.0} mm enhances: the blast hardly exceeds the plateau",
+                lo * 1e3
+            ));
             return Ok(out);
         }
     }

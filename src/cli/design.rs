@@ -186,7 +186,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             &foam, &structure, &threats, &rows, required,
         )? {
             let path = dir.join(name);
-            crate::report::write_atomic(&path, &text)
+            crate::io::write_atomic(&path, &text)
                 .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
             written.push(path);
         }

@@ -5,7 +5,7 @@ use crate::calibration::store;
 use crate::dsp::condition::{condition, ConditionOptions, Conditioned, WindowChoice};
 use crate::record::{read_record, write_record, Layout, Record};
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -59,7 +59,9 @@ pub fn window_choice(text: &str) -> anyhow::Result<WindowChoice> {
 type Resolved = (f64, String, Option<f64>);
 
 fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
+    use crate::calibration::choose::{choose, CalibrationChoice, ChooseError};
     if let Some(f) = a.factor {
+        // filter takes a negative factor too (gauges wired the other way round)
         if !(f.is_finite() && f != 0.0) {
             return Err(BadInput(format!(
                 "--factor {f}: expected a non-zero number of Pa per volt"
@@ -68,33 +70,23 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
         }
         return Ok(Some((f, "given with --factor".into(), None)));
     }
-    if let Some(c) = &a.calibration {
-        let p = Path::new(c);
-        let path = if p.exists() {
-            p.to_path_buf()
-        } else {
-            a.calibration_dir.join(format!("{c}.toml"))
-        };
-        let cal = store::load(&path)?;
-        return Ok(Some((
-            cal.factor_pa_per_v,
-            path.display().to_string(),
-            Some(cal.filter_window_s),
-        )));
-    }
-    let rod = record.meta.get("rod_id").map(|v| v.to_string());
-    let date = record.meta.get("date").map(|v| v.to_string());
-    match (rod, date) {
-        (Some(rod), Some(date)) => match store::newest_for(&a.calibration_dir, &rod, &date) {
-            Ok(e) => Ok(Some((
-                e.calibration.factor_pa_per_v,
-                e.path.display().to_string(),
-                Some(e.calibration.filter_window_s),
-            ))),
-            Err(store::StoreError::NoneFor { .. }) => Ok(None),
-            Err(e) => Err(e.into()),
+    let dir = a.calibration_dir.clone();
+    let choice = match &a.calibration {
+        Some(c) => CalibrationChoice::Named {
+            name: c.clone(),
+            dir,
         },
-        _ => Ok(None),
+        None => CalibrationChoice::Store(dir),
+    };
+    match choose(&choice, record) {
+        Ok(u) => Ok(Some((u.factor_pa_per_v, u.source, u.filter_window_s))),
+        // without a named calibration, a shot with none stays in volts
+        Err(
+            ChooseError::NoRod { .. }
+            | ChooseError::NoDate { .. }
+            | ChooseError::Store(store::StoreError::NoneFor { .. }),
+        ) if a.calibration.is_none() => Ok(None),
+        Err(e) => Err(e.into()),
     }
 }
 

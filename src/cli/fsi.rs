@@ -5,11 +5,11 @@
 
 use super::tube::TubeSpec;
 use super::{print_json, BadInput};
+use crate::io::write_atomic;
 use crate::physics::fsi::{self, compacted_extent, FoamModel, Fsi};
 use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use crate::physics::load::Load;
 use crate::report::line_chart::{decimate, render, Line, Panel};
-use crate::report::write_atomic;
 use crate::units::{parse_quantity, LENGTH, TIME};
 use clap::Parser;
 use serde_json::json;

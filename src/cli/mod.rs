@@ -169,7 +169,7 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
             crate::calibration::choose::ChooseError,
             crate::reduce::ReduceError,
             crate::campaign::CampaignError,
-            crate::report::output::OutputError,
+            crate::io::OutputError,
             crate::twin::ScenarioError,
             crate::rods::RodError,
             crate::tubespec::TubeSpecError

@@ -8,34 +8,43 @@ use crate::reduce::{ReduceSettings, ShotReduction, Window};
 use serde_json::json;
 use std::path::PathBuf;
 
+/// The flags `reduce` and `campaign` share: the calibration, the rods, the models, the
+/// filter window.
+#[derive(clap::Args)]
+pub struct ReductionFlags {
+    /// A calibration file, or ROD/DATE under the calibration folder, for every shot.
+    /// Default: the newest calibration of each record's rod dated on or before the record
+    /// (a campaign calibrates on its own direct shots first).
+    #[arg(long, conflicts_with = "factor")]
+    pub calibration: Option<String>,
+    /// A calibration factor in Pa per volt of the filtered gauge mean, for every shot.
+    #[arg(long)]
+    pub factor: Option<f64>,
+    /// The folder of calibrations (else $BLASTLAB_CALIBRATION_DIR, else ./calibration).
+    #[arg(long)]
+    pub calibration_dir: Option<PathBuf>,
+    /// The folder of rod descriptions (else $BLASTLAB_RODS_DIR, else ./data/rods; R1 is built in).
+    #[arg(long)]
+    pub rods_dir: Option<PathBuf>,
+    /// The models to compare with: rppl, fv, both (rppl,fv) or none.
+    #[arg(long, default_value = "rppl,fv")]
+    pub models: String,
+    /// Skip the finite-volume runs at 0.8, 0.9, 1.1 and 1.2 times the length.
+    #[arg(long)]
+    pub no_sweep: bool,
+    /// Moving-average window: `calibration` (the one stored with the calibration, else
+    /// auto), `auto` (this shot's ring period) or a duration such as `64us`.
+    #[arg(long, default_value = "calibration")]
+    pub window: String,
+}
+
 #[derive(clap::Args)]
 pub struct Args {
     /// Shot records (any layout), foam or direct.
     #[arg(required = true)]
     files: Vec<PathArg>,
-    /// A calibration file, or ROD/DATE under the calibration folder. Default: the newest
-    /// calibration of each record's rod dated on or before the record.
-    #[arg(long, conflicts_with = "factor")]
-    calibration: Option<String>,
-    /// A calibration factor in Pa per volt of the filtered gauge mean.
-    #[arg(long)]
-    factor: Option<f64>,
-    /// The folder of calibrations (else $BLASTLAB_CALIBRATION_DIR, else ./calibration).
-    #[arg(long)]
-    calibration_dir: Option<PathBuf>,
-    /// The folder of rod descriptions (else $BLASTLAB_RODS_DIR, else ./data/rods; R1 is built in).
-    #[arg(long)]
-    rods_dir: Option<PathBuf>,
-    /// The models to compare with: rppl, fv, both (rppl,fv) or none.
-    #[arg(long, default_value = "rppl,fv")]
-    models: String,
-    /// Skip the finite-volume runs at 0.8, 0.9, 1.1 and 1.2 times the length.
-    #[arg(long)]
-    no_sweep: bool,
-    /// Moving-average window: `calibration` (the one stored with the calibration, else
-    /// auto), `auto` (this shot's ring period) or a duration such as `64us`.
-    #[arg(long, default_value = "calibration")]
-    window: String,
+    #[command(flatten)]
+    flags: ReductionFlags,
     /// Write DIR/ID/: the filtered record, the traces, the plot and the reduction (JSON).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -257,17 +266,18 @@ fn pct(v: Option<f64>) -> String {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    let f = &a.flags;
     let settings = ReduceSettings {
-        calibration: calibration_choice(&a.calibration, a.factor, &a.calibration_dir)?
-            .unwrap_or_else(|| CalibrationChoice::Store(store_dir(a.calibration_dir.as_deref()))),
-        window: window(&a.window)?,
-        models: model_settings(&a.models, !a.no_sweep)?,
-        rods_dir: a.rods_dir.clone(),
+        calibration: calibration_choice(&f.calibration, f.factor, &f.calibration_dir)?
+            .unwrap_or_else(|| CalibrationChoice::Store(store_dir(f.calibration_dir.as_deref()))),
+        window: window(&f.window)?,
+        models: model_settings(&f.models, !f.no_sweep)?,
+        rods_dir: f.rods_dir.clone(),
         reference: "P2".into(),
         keep_traces: a.out.is_some(),
     };
     let stage = match &a.out {
-        Some(out) => Some(crate::report::output::Staged::new(out)?),
+        Some(out) => Some(crate::io::Staged::new(out)?),
         None => None,
     };
     let mut all = Vec::new();

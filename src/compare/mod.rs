@@ -12,6 +12,7 @@
 //! - the RPPL's rigid precursor is shifted by the elastic transit `L / sqrt(E / rho)` to be
 //!   compared at the rod; a foam shorter than its L_cr is taken as rigid once the compaction
 //!   front reaches the rod (the load passes through it: the RPPL cannot give the spike);
+//! - finite volumes with the seed's 100 cells and CFL 0.6 (Sec 5.5.1) at every length;
 //! - the finite-volume history is filtered with the same moving average as the measurement
 //!   (so both carry the same smoothing of fronts) and runs only as long as the measured
 //!   transmitted pulse lasts (plus two ring periods): a run stops when the window ends;
@@ -41,6 +42,9 @@ use serde::Serialize;
 
 /// The length factors of the finite-volume sweep around the nominal length.
 pub const SWEEP: [f64; 4] = [0.8, 0.9, 1.1, 1.2];
+/// The finite-volume bar's cells unless set: the seed's "100 cells and CFL = 0.6 were
+/// typically used in all the numerical simulations" (Sec 5.5.1).
+pub const SEED_CELLS: usize = 100;
 
 /// Why a comparison cannot be made.
 #[derive(Debug, thiserror::Error)]
@@ -64,7 +68,7 @@ pub enum CompareError {
 pub struct ModelSettings {
     pub rppl: bool,
     pub fv: bool,
-    /// Cells of the finite-volume bar (None: one per millimetre, at least 60).
+    /// Cells of the finite-volume bar (None: [`SEED_CELLS`], at every length of the sweep).
     pub fv_cells: Option<usize>,
     /// Length factors of the finite-volume sweep (empty: none).
     pub sweep: Vec<f64>,
@@ -430,9 +434,7 @@ pub fn compare(
         let runs: Vec<(f64, Vec<f64>, usize)> = factors
             .par_iter()
             .map(|&k| {
-                let cells = settings
-                    .fv_cells
-                    .map(|c| ((c as f64 * k).round() as usize).max(10));
+                let cells = Some(settings.fv_cells.unwrap_or(SEED_CELLS));
                 fv_history(m, a, &load, foam, k * length_m, cells, rod).map(|(x, c)| (k, x, c))
             })
             .collect::<Result<_, _>>()?;

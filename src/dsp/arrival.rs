@@ -66,11 +66,29 @@ pub struct Front {
     pub level_after: f64,
 }
 
+/// The largest |x - baseline| (eight running maxima, so the loop vectorises; NaN samples
+/// are skipped).
+fn max_excursion(x: &[f64], baseline: f64) -> f64 {
+    let mut m = [0.0f64; 8];
+    let mut chunks = x.chunks_exact(8);
+    for c in &mut chunks {
+        for k in 0..8 {
+            let a = (c[k] - baseline).abs();
+            m[k] = if a > m[k] { a } else { m[k] };
+        }
+    }
+    for &v in chunks.remainder() {
+        let a = (v - baseline).abs();
+        m[0] = if a > m[0] { a } else { m[0] };
+    }
+    m.iter().copied().fold(0.0, f64::max)
+}
+
 /// The first front at or after `from`, for a signal whose quiet level and noise are
 /// `(baseline, sigma)`. Rises and falls both count (the sign of the larger excursion).
 pub fn first_front(x: &[f64], from: usize, baseline: f64, sigma: f64) -> Option<Front> {
     let tail = x.get(from..)?;
-    let peak = tail.iter().fold(0.0f64, |m, v| m.max((v - baseline).abs()));
+    let peak = max_excursion(tail, baseline);
     let thr = (THRESHOLD_SIGMAS * sigma).max(0.05 * peak);
     if peak <= thr || peak == 0.0 {
         return None;

@@ -66,6 +66,12 @@ pub struct ConditionOptions {
     pub reference: String,
     /// The channels to average as the rod's gauges; None: every strain channel.
     pub gauges: Option<Vec<String>>,
+    /// Fit the Friedlander form to the applied pressure (step 7); a caller that makes its
+    /// own fit (the reduction) or needs none turns it off.
+    pub fit_applied: bool,
+    /// The pressure channels to convert (None: every one). A foam shot's reduction needs
+    /// only P1; skipping the others skips their conversion and arrivals.
+    pub pressures: Option<Vec<String>>,
 }
 
 impl Default for ConditionOptions {
@@ -78,6 +84,8 @@ impl Default for ConditionOptions {
             bending_flag: BENDING_FLAG,
             reference: "P2".into(),
             gauges: None,
+            fit_applied: true,
+            pressures: None,
         }
     }
 }
@@ -185,6 +193,11 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     // 1-2: pressure channels to f64 pascals, baseline removed, in parallel
     let pressure_idx: Vec<usize> = (0..record.channels.len())
         .filter(|&i| record.channels[i].kind == ChannelKind::Pressure && !gauge_idx.contains(&i))
+        .filter(|&i| {
+            opts.pressures
+                .as_ref()
+                .is_none_or(|w| w.iter().any(|n| *n == record.channels[i].name))
+        })
         .collect();
     let prepared: Vec<(Vec<f64>, bool)> = pressure_idx
         .par_iter()
@@ -294,7 +307,12 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let transmitted_pa = opts
         .factor_pa_per_v
         .filter(|_| !gauge_filtered_v.is_empty())
-        .map(|f| gauge_filtered_v.iter().map(|v| v * f).collect::<Vec<f64>>());
+        .map(|f| {
+            gauge_filtered_v
+                .par_iter()
+                .map(|v| v * f)
+                .collect::<Vec<f64>>()
+        });
     let (bending_ratio, bending_flagged) = match (&rod_arrival, gsrc.len()) {
         (Some(f), k) if k >= 2 => {
             // only the loading window matters: filter the bending components over it (plus
@@ -330,29 +348,32 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         _ => (0.0, false),
     };
 
-    // 6: pressure arrivals
-    let mut pressures: Vec<PressureTrace> = Vec::new();
-    for (&i, (pa, _)) in pressure_idx.iter().zip(prepared) {
-        let c = &record.channels[i];
-        let (b, s) = noise(&pa);
-        let arrival = first_front(&pa, start, b, s);
-        // P1 sits at the loaded face: its first front is the face's load, there is no
-        // reflected shock to look for on it
-        let reflected = if c.name == opts.reference && c.name != FACE_CHANNEL {
-            arrival.and_then(|f| {
-                let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
-                largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
-            })
-        } else {
-            None
-        };
-        pressures.push(PressureTrace {
-            name: c.name.clone(),
-            pa,
-            arrival,
-            reflected,
-        });
-    }
+    // 6: pressure arrivals, the channels in parallel
+    let pressures: Vec<PressureTrace> = pressure_idx
+        .par_iter()
+        .zip(prepared)
+        .map(|(&i, (pa, _))| {
+            let c = &record.channels[i];
+            let (b, s) = noise(&pa);
+            let arrival = first_front(&pa, start, b, s);
+            // P1 sits at the loaded face: its first front is the face's load, there is no
+            // reflected shock to look for on it
+            let reflected = if c.name == opts.reference && c.name != FACE_CHANNEL {
+                arrival.and_then(|f| {
+                    let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
+                    largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
+                })
+            } else {
+                None
+            };
+            PressureTrace {
+                name: c.name.clone(),
+                pa,
+                arrival,
+                reflected,
+            }
+        })
+        .collect();
 
     // 7: Friedlander fit of the applied pressure
     let applied_src = pressures
@@ -365,7 +386,9 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .find(|p| p.name == opts.reference)
                 .and_then(|p| p.reflected.map(|a| (p, a)))
         });
-    let applied = applied_src.and_then(|(p, a)| fit_applied(&p.pa, a.index, fs, wlen));
+    let applied = applied_src
+        .filter(|_| opts.fit_applied)
+        .and_then(|(p, a)| fit_applied(&p.pa, a.index, fs, wlen));
 
     Ok(Conditioned {
         fs,

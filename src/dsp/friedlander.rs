@@ -41,15 +41,63 @@ impl Friedlander {
     }
 }
 
+/// The sample times of a fit: uniformly spaced ones (what a DAQ gives) let the
+/// exponential run by recurrence, `e^(-b x_(i+1)) = e^(-b x_i) e^(-b h / Td)`, restarted
+/// exactly every [`RESTART`] samples (so the rounding cannot grow beyond ~1e-13).
+#[derive(Clone, Copy)]
+enum Times<'a> {
+    Uniform { t0: f64, h: f64, n: usize },
+    Given(&'a [f64]),
+}
+
+const RESTART: usize = 512;
+
+impl<'a> Times<'a> {
+    fn of(tau: &'a [f64]) -> Times<'a> {
+        let n = tau.len();
+        if n >= 2 {
+            let h = (tau[n - 1] - tau[0]) / (n - 1) as f64;
+            let uniform = h > 0.0
+                && tau
+                    .iter()
+                    .enumerate()
+                    .all(|(i, &t)| (t - (tau[0] + i as f64 * h)).abs() <= 1e-9 * h);
+            if uniform {
+                return Times::Uniform { t0: tau[0], h, n };
+            }
+        }
+        Times::Given(tau)
+    }
+}
+
 /// Sum of squared residuals and the best P for (Td, b) over samples (tau, p).
-fn sse(tau: &[f64], p: &[f64], td: f64, b: f64) -> (f64, f64) {
+fn sse(tau: Times, p: &[f64], td: f64, b: f64) -> (f64, f64) {
     let (mut sgg, mut sgp, mut spp) = (0.0, 0.0, 0.0);
-    for (&t, &y) in tau.iter().zip(p) {
-        let x = t / td;
-        let g = (1.0 - x) * (-b * x).exp();
+    let mut add = |x: f64, e: f64, y: f64| {
+        let g = (1.0 - x) * e;
         sgg += g * g;
         sgp += g * y;
         spp += y * y;
+    };
+    match tau {
+        Times::Given(tau) => {
+            for (&t, &y) in tau.iter().zip(p) {
+                let x = t / td;
+                add(x, (-b * x).exp(), y);
+            }
+        }
+        Times::Uniform { t0, h, n } => {
+            let q = (-b * h / td).exp();
+            let mut e = 1.0;
+            for (i, &y) in p.iter().enumerate().take(n) {
+                let x = (t0 + i as f64 * h) / td;
+                if i % RESTART == 0 {
+                    e = (-b * x).exp();
+                }
+                add(x, e, y);
+                e *= q;
+            }
+        }
     }
     if sgg <= 0.0 {
         return (f64::INFINITY, 0.0);
@@ -70,12 +118,13 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
     let stride = (tau.len() / 512).max(1);
     let tau_c: Vec<f64> = tau.iter().step_by(stride).copied().collect();
     let p_c: Vec<f64> = p.iter().step_by(stride).copied().collect();
+    let (times_c, times) = (Times::of(&tau_c), Times::of(tau));
     let mut best = (f64::INFINITY, tlo, 1.0);
     for i in 0..=24 {
         let td = tlo * (thi / tlo).powf(i as f64 / 24.0);
         for j in 0..=20 {
             let b = 0.02 * (400.0f64).powf(j as f64 / 20.0); // 0.02 .. 8
-            let (s, _) = sse(&tau_c, &p_c, td, b);
+            let (s, _) = sse(times_c, &p_c, td, b);
             if s < best.0 {
                 best = (s, td, b);
             }
@@ -86,11 +135,17 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
     // (outside them the simplex is sent back: a free Td lets a pulse that is not
     // Friedlander-shaped run off to durations of thousands of seconds)
     let clamp = |v: [f64; 2]| (v[0].exp().clamp(tlo, thi), v[1].exp().clamp(0.02, 8.0));
+    // on at most ~2048 of the samples: the form is smooth, its optimum does not move with
+    // the stride beyond the noise; the peak is then taken over every sample
+    let stride_r = (tau.len() / 2048).max(1);
+    let tau_r: Vec<f64> = tau.iter().step_by(stride_r).copied().collect();
+    let p_r: Vec<f64> = p.iter().step_by(stride_r).copied().collect();
+    let times_r = Times::of(&tau_r);
     let (v, _) = crate::physics::optimize::nelder_mead_2d(
         |v| {
             let (td, b) = clamp(v);
             let out = (v[0].exp() - td).abs() / td + (v[1].exp() - b).abs() / b;
-            sse(tau, p, td, b).0 * (1.0 + out)
+            sse(times_r, &p_r, td, b).0 * (1.0 + out)
         },
         [best.1.ln(), best.2.ln()],
         [0.05, 0.1],
@@ -98,7 +153,7 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
         400,
     );
     let (td, b) = clamp(v);
-    let (_, pk) = sse(tau, p, td, b);
+    let (_, pk) = sse(times, p, td, b);
     Some(Friedlander {
         peak_pa: pk,
         duration_s: td,
@@ -124,6 +179,23 @@ mod tests {
             let q: f64 = (0..n).map(|i| f.at((i as f64 + 0.5) * h)).sum::<f64>() * h;
             assert!((f.impulse_pa_s() / q - 1.0).abs() < 1e-8, "b {b}");
         }
+    }
+
+    /// The recurrence of uniformly spaced times gives the sums of the direct exponentials.
+    #[test]
+    fn uniform_times_match_the_direct_sums() {
+        let tau: Vec<f64> = (0..5000).map(|i| 3e-6 + i as f64 / 625e3).collect();
+        let p: Vec<f64> = tau.iter().map(|t| 1e6 * (-t / 3e-3).exp()).collect();
+        assert!(matches!(Times::of(&tau), Times::Uniform { .. }));
+        for (td, b) in [(8e-3, 0.02), (8e-3, 1.0), (2e-3, 7.9)] {
+            let (a, pa) = sse(Times::of(&tau), &p, td, b);
+            let (c, pc) = sse(Times::Given(&tau), &p, td, b);
+            assert!((a - c).abs() <= 1e-10 * c.abs().max(1.0), "{a} {c}");
+            assert!((pa / pc - 1.0).abs() < 1e-12);
+        }
+        let mut uneven = tau.clone();
+        uneven[10] += 1e-7;
+        assert!(matches!(Times::of(&uneven), Times::Given(_)));
     }
 
     #[test]

@@ -13,20 +13,24 @@
 pub const BENDING_FLAG: f64 = 0.10;
 
 /// Sample-wise mean of the gauges, each given as raw samples and the baseline to remove:
-/// one pass over the samples (f64 arithmetic), in parallel blocks.
+/// one pass over each block of samples (f64 arithmetic), gauge by gauge so the inner loop
+/// is a plain sum the compiler vectorises, blocks in parallel. The sum runs in the gauges'
+/// order, so the result does not depend on the blocking.
 pub fn mean<T: Copy + Into<f64> + Sync>(gauges: &[(&[T], f64)]) -> Vec<f64> {
     use rayon::prelude::*;
     let n = gauges.first().map_or(0, |g| g.0.len());
-    let k = gauges.len() as f64;
+    let inv = 1.0 / gauges.len() as f64;
+    let base: f64 = gauges.iter().map(|g| g.1).sum();
     let mut m = vec![0.0f64; n];
     m.par_chunks_mut(1 << 15).enumerate().for_each(|(ci, out)| {
-        let off = ci << 15;
-        for (j, v) in out.iter_mut().enumerate() {
-            *v = gauges
-                .iter()
-                .map(|(s, b)| s[off + j].into() - b)
-                .sum::<f64>()
-                / k;
+        let (off, len) = (ci << 15, out.len());
+        for (s, _) in gauges {
+            for (o, &v) in out.iter_mut().zip(&s[off..off + len]) {
+                *o += v.into();
+            }
+        }
+        for o in out.iter_mut() {
+            *o = (*o - base) * inv;
         }
     });
     m

@@ -291,7 +291,10 @@ pub fn face_arrival(p1: &[f64], first: Front, fs: f64) -> (Front, Option<Front>)
 }
 
 /// The applied pressure's figures from the conditioned P1 (module doc).
-pub fn applied(c: &Conditioned, warnings: &mut Vec<String>) -> Option<(Applied, usize, Vec<f64>)> {
+pub fn applied<'c>(
+    c: &'c Conditioned,
+    warnings: &mut Vec<String>,
+) -> Option<(Applied, usize, &'c [f64])> {
     let p1 = c.pressure(crate::dsp::condition::FACE_CHANNEL)?;
     let first = p1.arrival?;
     let (face, incident) = face_arrival(&p1.pa, first, c.fs);
@@ -351,7 +354,7 @@ pub fn applied(c: &Conditioned, warnings: &mut Vec<String>) -> Option<(Applied, 
             friedlander: fit,
         },
         a,
-        p1.pa.clone(),
+        p1.pa.as_slice(),
     ))
 }
 
@@ -521,6 +524,7 @@ pub fn condition_with(
     cal: &UsedCalibration,
     window: Window,
     reference: &str,
+    fit_applied: bool,
 ) -> Result<Conditioned, ReduceError> {
     let shot = record.shot_id();
     let window = match window {
@@ -539,6 +543,9 @@ pub fn condition_with(
         window,
         factor_pa_per_v: Some(cal.factor_pa_per_v),
         reference: reference.to_string(),
+        fit_applied,
+        // a foam shot needs only the applied pressure; a direct shot its reference too
+        pressures: (!fit_applied).then(|| vec![crate::dsp::condition::FACE_CHANNEL.to_string()]),
         ..ConditionOptions::default()
     };
     condition(record, &opts).map_err(|source| ReduceError::Condition { shot, source })
@@ -559,7 +566,15 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         shot: shot_id.clone(),
         source,
     })?;
-    let c = condition_with(record, &cal, settings.window, &settings.reference)?;
+    // a foam shot's applied pressure is fitted below, bounded by its positive phase; a
+    // direct shot's calibration window is the conditioning's fit, as `calibrate` has it
+    let c = condition_with(
+        record,
+        &cal,
+        settings.window,
+        &settings.reference,
+        kind == "direct",
+    )?;
     let mut warnings: Vec<String> = c.notes.clone();
     if let (Some(w), true) = (cal.filter_window_s, settings.window == Window::Calibration) {
         if let Some(r) = c
@@ -575,9 +590,9 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
             }
         }
     }
-    let gauges = c
+    let gauges: &[f64] = c
         .transmitted_pa
-        .clone()
+        .as_deref()
         .ok_or_else(|| ReduceError::NoChannel {
             shot: shot_id.clone(),
             channel: "strain",
@@ -597,7 +612,12 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         calibration: cal.clone(),
         ring_period_s: c.ring.map(|r| r.period_s),
         filter_window_s: c.window_s,
-        window_source: c.window_source.to_string(),
+        window_source: match (settings.window, cal.filter_window_s) {
+            (Window::Calibration, Some(_)) => {
+                "the calibration's (the rod's ring period on its direct shots)".to_string()
+            }
+            _ => c.window_source.to_string(),
+        },
         bending_ratio: c.bending_ratio,
         specimen: None,
         applied: None,
@@ -619,7 +639,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
             out.traces = Some(Traces {
                 t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
                 applied_pa: c.pressure("P1").map(|p| p.pa.clone()).unwrap_or_default(),
-                transmitted_pa: gauges,
+                transmitted_pa: gauges.to_vec(),
                 raw_gauges_pa: c
                     .gauge_mean_v
                     .iter()
@@ -638,7 +658,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
             .into(),
     })?;
     let ring = (c.window_s * c.fs).round().max(1.0) as usize;
-    let tp = transmitted_pulse(&gauges, trig, dt, ring, app.peak_pa).ok_or_else(|| {
+    let tp = transmitted_pulse(gauges, trig, dt, ring, app.peak_pa).ok_or_else(|| {
         ReduceError::NoSignal {
             shot: shot_id.clone(),
             what: "no transmitted stress after the trigger".into(),
@@ -652,10 +672,10 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
     let measured = Measured {
         dt,
         trigger: trig,
-        applied_pa: &p1_pa,
+        applied_pa: p1_pa,
         applied_arrival: a_idx,
         applied_peak_pa: app.peak_pa,
-        transmitted_pa: &gauges,
+        transmitted_pa: gauges,
         transmitted: &tp,
         window_samples: c.window_s * c.fs,
         ring_samples: ring,
@@ -672,6 +692,22 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         source,
     })?;
     let tr = transmitted(&c, &tp, cal.uncertainty_rel);
+    if let Some(f) = &mut out.filtered {
+        f.meta.set("reduce.applied.arrival_s", app.arrival_s);
+        f.meta.set("reduce.applied.peak_pa", app.peak_pa);
+        f.meta.set("reduce.applied.impulse_pa_s", app.impulse_pa_s);
+        f.meta.set(
+            "reduce.applied.positive_duration_s",
+            app.positive_duration_s,
+        );
+        if let Some(p) = tr.plateau_pa {
+            f.meta.set("reduce.transmitted.plateau_pa", p);
+        }
+        f.meta.set("reduce.transmitted.peak_pa", tr.peak_pa);
+        f.meta
+            .set("reduce.transmitted.impulse_pa_s", tr.impulse_pa_s);
+        f.meta.set("reduce.transmitted.regime", tr.regime);
+    }
     out.impulse_ratio = Some(tr.impulse_pa_s / app.impulse_pa_s);
     out.applied = Some(app);
     out.transmitted = Some(tr);
@@ -679,8 +715,8 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
     if settings.keep_traces {
         out.traces = Some(Traces {
             t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
-            applied_pa: p1_pa,
-            transmitted_pa: gauges,
+            applied_pa: p1_pa.to_vec(),
+            transmitted_pa: gauges.to_vec(),
             raw_gauges_pa: Vec::new(),
             reference_pa: None,
         });

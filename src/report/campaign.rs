@@ -3,8 +3,8 @@
 //! shots, as `blastlab calibrate --save` would store it) and each shot's folder
 //! ([`super::shot`]). Renders what [`crate::campaign`] computed.
 
-use super::output::{OutputError, Staged};
 use crate::campaign::CampaignReport;
+use crate::io::{OutputError, Staged};
 use crate::reduce::ShotReduction;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -13,7 +13,23 @@ fn mpa(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:.3}", x / 1e6))
 }
 fn mm(v: Option<f64>) -> String {
-    v.map_or("?".into(), |x| format!("{:.0}", x * 1e3))
+    v.map_or("-".into(), |x| format!("{:.0}", x * 1e3))
+}
+
+/// A bracket as a person reads it: `200 mm < L_cr < 300 mm`, or the one side known.
+fn bracket_text(b: &crate::analysis::pulse::Bracket, name: &str) -> String {
+    let side = |v: f64| format!("{:.0} mm", v * 1e3);
+    let text = match (b.lower_m, b.upper_m) {
+        (Some(lo), Some(hi)) => format!("{} < {name} < {}", side(lo), side(hi)),
+        (None, Some(hi)) => format!("{name} < {} (no shorter specimen)", side(hi)),
+        (Some(lo), None) => format!("{name} > {} (no longer specimen)", side(lo)),
+        (None, None) => format!("{name} not bracketed"),
+    };
+    if b.consistent {
+        text
+    } else {
+        format!("{text} (inconsistent series)")
+    }
 }
 
 /// One line of the shot table.
@@ -120,16 +136,13 @@ pub fn markdown(r: &CampaignReport) -> String {
     for g in &r.groups {
         let _ = writeln!(
             m,
-            "- {} at {} MPa ({} shot(s): {}): {} mm < L_cr < {} mm{}; {} mm < L_th < {} mm; models: RPPL L_cr {} mm, FV L_cr {} mm{}",
+            "- {} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm, FV L_cr {} mm{}",
             g.material,
             mpa(Some(g.applied_peak_pa)),
             g.shots.len(),
             g.shots.join(", "),
-            mm(g.l_cr.lower_m),
-            mm(g.l_cr.upper_m),
-            if g.l_cr.consistent { "" } else { " (inconsistent series)" },
-            mm(g.l_th.lower_m),
-            mm(g.l_th.upper_m),
+            bracket_text(&g.l_cr, "L_cr"),
+            bracket_text(&g.l_th, "L_th"),
             mm(g.model_l_cr_m.rppl),
             mm(g.model_l_cr_m.fv),
             g.model_l_cr_m
@@ -137,6 +150,34 @@ pub fn markdown(r: &CampaignReport) -> String {
                 .as_ref()
                 .map_or(String::new(), |n| format!(" ({n})"))
         );
+    }
+    if !r.truth.is_empty() {
+        let _ = writeln!(
+            m,
+            "\nAgainst the digital twin's truth (the campaign was computed, not fired): recovered / true - 1\n"
+        );
+        let _ = writeln!(m, "| shot | figures | regime (true -> recovered) |");
+        let _ = writeln!(m, "|---|---|---|");
+        for t in &r.truth {
+            let figs: Vec<String> = t
+                .figures
+                .iter()
+                .map(|f| format!("{} {:+.2}%", f.figure, 100.0 * f.rel))
+                .collect();
+            let _ = writeln!(
+                m,
+                "| {} | {} | {} |",
+                t.shot_id,
+                figs.join("; "),
+                t.regime.as_ref().map_or("-".into(), |(a, b)| {
+                    if a == b {
+                        a.clone()
+                    } else {
+                        format!("{a} -> {b} DIFFERS")
+                    }
+                })
+            );
+        }
     }
     if !r.warnings.is_empty() {
         let _ = writeln!(m, "\nWarnings:\n");

@@ -3,7 +3,7 @@
 //! the reduction itself (`ID/reduction.json`). Renders what [`crate::reduce`] computed.
 
 use super::line_chart::{decimate, render, Line, Panel};
-use super::output::{OutputError, Staged};
+use crate::io::{OutputError, Staged};
 use crate::reduce::ShotReduction;
 use std::fmt::Write as _;
 

@@ -358,7 +358,7 @@ pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, Scenari
         path: index_path.clone(),
         problem: e.to_string(),
     })? + "\n";
-    crate::report::write_atomic(&index_path, &text).map_err(|e| ScenarioError::Write {
+    crate::io::write_atomic(&index_path, &text).map_err(|e| ScenarioError::Write {
         path: index_path.clone(),
         problem: e.to_string(),
     })?;

@@ -266,7 +266,7 @@ impl Made {
             problem: e,
         };
         let text = serde_json::to_string_pretty(&truth).map_err(|e| werr(e.to_string()))? + "\n";
-        crate::report::write_atomic(&truth_path, &text).map_err(|e| werr(e.to_string()))?;
+        crate::io::write_atomic(&truth_path, &text).map_err(|e| werr(e.to_string()))?;
         Ok(json!({
             "id": id,
             "kind": self.record.meta.get("kind").map(|v| v.to_json()),

@@ -1,7 +1,10 @@
-//! Output folders written whole or not at all: everything goes into a staging folder beside
-//! the target, which is then renamed into place (a previous output of blastlab's is
-//! replaced whole, so a rerun leaves no stale files; a folder blastlab did not write is
-//! never replaced).
+//! Outputs written whole or not at all (the ground floor: every layer that writes uses it).
+//!
+//! - [`write_atomic`]: one file, rendered in memory, written to a temporary beside it and
+//!   renamed into place;
+//! - [`Staged`]: an output folder: everything goes into a staging folder beside the target,
+//!   which is then renamed into place (a previous output of blastlab's is replaced whole, so
+//!   a rerun leaves no stale files; a folder blastlab did not write is never replaced).
 
 use std::path::{Path, PathBuf};
 
@@ -129,4 +132,23 @@ impl Staged {
         }
         Ok(target)
     }
+}
+
+/// Write `text` to `path` atomically.
+pub fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => std::path::Path::new("."),
+    };
+    let tmp = tempfile::Builder::new()
+        .prefix(".blastlab-partial-")
+        .tempfile_in(dir)?;
+    std::fs::write(tmp.path(), text)?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))?;
+    }
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
