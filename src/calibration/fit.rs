@@ -67,6 +67,8 @@ pub enum CalibrationError {
     },
     #[error("no direct shots to calibrate the rod on")]
     NoShots,
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
 }
 
 /// The reflected shock reaches P2 within this after the face: 45 mm at more than the
@@ -442,4 +444,34 @@ pub fn fit_rod(
         dates,
         consistent,
     })
+}
+
+/// [`fit_rod`] on record files: each read (any layout) and hashed for the calibration's
+/// provenance.
+pub fn fit_rod_files(
+    files: &[std::path::PathBuf],
+    rod: &str,
+    reference: &str,
+    window: crate::dsp::condition::WindowChoice,
+) -> Result<RodFit, CalibrationError> {
+    let mut recs = Vec::new();
+    for path in files {
+        let record = crate::record::read_record(path)?.record;
+        let sha = crate::provenance::sha256_file(path).map_err(|source| {
+            crate::record::RecordError::Read {
+                path: path.clone(),
+                source,
+            }
+        })?;
+        recs.push((record, path.display().to_string(), sha));
+    }
+    let shots: Vec<DirectShot> = recs
+        .iter()
+        .map(|(r, f, s)| DirectShot {
+            record: r,
+            file: f,
+            sha256: s,
+        })
+        .collect();
+    fit_rod(&shots, rod, reference, window)
 }

@@ -3,9 +3,8 @@
 
 use super::filter::window_choice;
 use super::{print_json, BadInput, PathArg};
-use crate::calibration::fit::{fit_rod, DirectShot, RodFit};
+use crate::calibration::fit::fit_rod_files;
 use crate::calibration::store;
-use crate::record::read_record;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -37,38 +36,9 @@ pub struct Args {
     json: bool,
 }
 
-/// Read the direct shots and fit the rod on them ([`crate::calibration::fit::fit_rod`]).
-pub(super) fn fit_files(
-    files: &[PathArg],
-    rod: &str,
-    reference: &str,
-    window: crate::dsp::condition::WindowChoice,
-) -> anyhow::Result<RodFit> {
-    let mut recs = Vec::new();
-    for path in files {
-        let record = read_record(path)?.record;
-        let sha = crate::provenance::sha256_file(path).map_err(|source| {
-            crate::record::RecordError::Read {
-                path: path.clone(),
-                source,
-            }
-        })?;
-        recs.push((record, path.display().to_string(), sha));
-    }
-    let shots: Vec<DirectShot> = recs
-        .iter()
-        .map(|(r, f, s)| DirectShot {
-            record: r,
-            file: f,
-            sha256: s,
-        })
-        .collect();
-    Ok(fit_rod(&shots, rod, reference, window)?)
-}
-
 pub fn run(a: Args) -> anyhow::Result<()> {
     let window = window_choice(&a.window)?;
-    let fitted = fit_files(&a.files, &a.rod, &a.reference, window)?;
+    let fitted = fit_rod_files(&a.files, &a.rod, &a.reference, window)?;
     let (all, shots, ring, win, consistent) = (
         &fitted.combined,
         &fitted.shots,

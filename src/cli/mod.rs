@@ -174,6 +174,9 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
             crate::rods::RodError,
             crate::tubespec::TubeSpecError
         );
+        if let Some(crate::calibration::fit::CalibrationError::Record(r)) = cause.downcast_ref() {
+            return code(r.is_bad_input());
+        }
         always_bad!(
             cause,
             crate::calibration::fit::CalibrationError,
