@@ -4,7 +4,9 @@
 #     (chosen over the crate's static build: a 30 s package install instead of compiling
 #     HDF5 from source with a newer cmake on every clean CI run, and the same library that
 #     h5py users have);
-#   - with --python: the venv for the cross-reader tests (h5py, mcap) at .venv-xtest.
+#   - with --python (the test suite's set-up): the venv for the cross-reader tests (h5py,
+#     mcap) at .venv-xtest, and Debian's chromium, which renders the HTML reports in the
+#     report tests (headless screenshots).
 # Idempotent: whatever is already there is left alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,8 +14,10 @@ cd "$(dirname "$0")/.."
 want_python=0
 [ "${1:-}" = "--python" ] && want_python=1
 
+pkgs=(libhdf5-dev pkg-config)
+[ "$want_python" = 1 ] && pkgs+=(chromium)
 need=()
-for pkg in libhdf5-dev pkg-config; do
+for pkg in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then

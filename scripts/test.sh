@@ -8,5 +8,6 @@ cargo fmt --all -- --check
 cargo clippy --all-targets --locked -- -D warnings
 export BLASTLAB_PYTHON="$PWD/.venv-xtest/bin/python"
 export BLASTLAB_REQUIRE_PYTHON=1
+export BLASTLAB_REQUIRE_CHROMIUM=1
 cargo test --locked --all-targets
 cargo test --locked --doc

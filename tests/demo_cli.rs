@@ -93,9 +93,12 @@ fn demo_recovers_the_campaign() {
         "summary.json",
         "calibration/R1.toml",
         "D01/plot.svg",
+        "report/index.html",
+        "report/F384-L200.html",
     ] {
         assert!(out.join(f).is_file(), "no {f}");
     }
+    assert!(md.contains("[report/index.html](report/index.html)"));
     // the same campaign, the same bytes; a rerun onto the same folder leaves no stale file
     let again = dir.path().join("b");
     demo(&again);
@@ -106,6 +109,8 @@ fn demo_recovers_the_campaign() {
         "F384-L102/trace.csv",
         "F480-L76/plot.svg",
         "F384-L300/filtered.h5",
+        "report/index.html",
+        "report/F480-L76.html",
     ] {
         let (x, y) = (
             std::fs::read(out.join(f)).unwrap(),

@@ -265,7 +265,7 @@ fn design_writes_the_three_charts() {
             assert!(text.contains(w), "{file} lacks {w:?}");
         }
         assert!(
-            text.matches("<polyline").count() + text.matches("<path").count() >= 2,
+            text.matches("class=\"series\"").count() >= 2,
             "{file} has no curves"
         );
     }

@@ -57,7 +57,7 @@ pub enum CampaignError {
     Calibration {
         rod: String,
         #[source]
-        source: CalibrationError,
+        source: Box<CalibrationError>,
     },
     #[error("{file}: {source}")]
     Shot {
@@ -541,7 +541,7 @@ pub fn run(
             let fit = fit_rod(&shots, &rod, &settings.reference, window).map_err(|source| {
                 CampaignError::Calibration {
                     rod: rod.clone(),
-                    source,
+                    source: Box::new(source),
                 }
             })?;
             let against_p1 = fit_rod(&shots, &rod, "P1", window)

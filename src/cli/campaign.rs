@@ -1,7 +1,7 @@
 //! `blastlab campaign DIR|FILES... [--calibration C | --factor F] [--out DIR] [--json]`: one
 //! call of [`crate::campaign::run`], then its files ([`crate::report::campaign::write`]).
 
-use super::reduce::{calibration_choice, model_settings, window, ReductionFlags};
+use super::reduce::{calibration_choice, model_settings, window, ReductionFlags, ReportFlags};
 use super::{print_json, PathArg};
 use crate::calibration::choose::store_dir;
 use crate::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
@@ -20,9 +20,12 @@ pub struct Args {
     /// Applied peaks within this fraction of a group's lowest are one blast.
     #[arg(long, default_value_t = 0.15)]
     blast_tolerance: f64,
-    /// Write summary.md, summary.json, calibration/ROD.toml and a folder per shot.
+    /// Write summary.md, summary.json, calibration/ROD.toml and a folder per shot (and the
+    /// HTML report in report/).
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    report: ReportFlags,
     /// Answer in JSON (the campaign report).
     #[arg(long)]
     json: bool,
@@ -47,20 +50,32 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
     Ok(CampaignSettings {
         calibration,
         window: window(&f.window)?,
-        models: model_settings(&f.models, !f.no_sweep)?,
+        models: {
+            let mut m = model_settings(&f.models, !f.no_sweep)?;
+            if a.out.is_some() || a.report.report.is_some() {
+                m.xt_rows = super::reduce::XT_ROWS;
+            }
+            m
+        },
         blast_tolerance: a.blast_tolerance,
         fv_bisection: !a.no_bisection,
         rods_dir: f.rods_dir.clone(),
-        keep_traces: a.out.is_some(),
+        keep_traces: a.out.is_some() || a.report.report.is_some(),
         ..CampaignSettings::default()
     })
+}
+
+/// Where a campaign's results go.
+pub struct Outputs<'a> {
+    pub out: Option<&'a PathBuf>,
+    pub report: Option<(&'a PathBuf, crate::report::html::Formats)>,
 }
 
 /// Run, write and print.
 pub fn run_with(
     inputs: &[PathBuf],
     settings: &CampaignSettings,
-    out: Option<&PathBuf>,
+    outs: Outputs,
     json: bool,
 ) -> anyhow::Result<()> {
     let input = if inputs.len() == 1 && inputs[0].is_dir() {
@@ -69,17 +84,24 @@ pub fn run_with(
         CampaignInput::files(inputs)
     };
     let report = crate::campaign::run(&input, settings)?;
-    let written = match out {
-        Some(o) => Some(crate::report::campaign::write(&report, o)?),
+    let written = match outs.out {
+        Some(o) => Some(crate::report::campaign::write(&report, o, true)?),
+        None => None,
+    };
+    let reported = match outs.report {
+        Some((dir, formats)) => Some(crate::report::html::write_campaign(&report, dir, formats)?),
         None => None,
     };
     if json {
         return print_json(&serde_json::to_value(&report)?);
     }
+    if let Some(w) = reported {
+        println!("report: {}/index.html", w.display());
+    }
     print!("{}", crate::report::campaign::markdown(&report));
     if let Some(w) = written {
         println!(
-            "\nresults in {}/: summary.md, summary.json, calibration/ (rods calibrated here), one folder per shot (filtered.h5, trace.csv, plot.svg, reduction.json)",
+            "\nresults in {}/: summary.md, summary.json, calibration/ (rods calibrated here), one folder per shot (filtered.h5, trace.csv, plot.svg, reduction.json), report/index.html (the HTML report)",
             w.display()
         );
     }
@@ -88,5 +110,10 @@ pub fn run_with(
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let s = settings(&a)?;
-    run_with(&a.inputs, &s, a.out.as_ref(), a.json)
+    let formats = super::reduce::formats(&a.report.format)?;
+    let outs = Outputs {
+        out: a.out.as_ref(),
+        report: a.report.report.as_ref().map(|r| (r, formats)),
+    };
+    run_with(&a.inputs, &s, outs, a.json)
 }

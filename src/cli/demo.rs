@@ -1,9 +1,10 @@
 //! `blastlab demo [OUT_DIR]`: the main job on the bundled campaign (`fixtures/twin/`), as
 //! `blastlab campaign fixtures/twin --out OUT_DIR` runs it: the rod calibrated on the direct
 //! shots against P2 (P1 beside), every foam shot reduced and compared with the RPPL and
-//! finite-volume models, the critical lengths bracketed beside the models'.
+//! finite-volume models, the critical lengths bracketed beside the models'; the HTML report
+//! in `OUT_DIR/report/index.html`.
 
-use super::campaign::run_with;
+use super::campaign::{run_with, Outputs};
 use crate::campaign::CampaignSettings;
 use std::path::PathBuf;
 
@@ -21,9 +22,14 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let settings = CampaignSettings {
+    let mut settings = CampaignSettings {
         keep_traces: true,
         ..CampaignSettings::default()
     };
-    run_with(&[a.fixtures], &settings, Some(&a.out_dir), a.json)
+    settings.models.xt_rows = super::reduce::XT_ROWS;
+    let outs = Outputs {
+        out: Some(&a.out_dir),
+        report: None,
+    };
+    run_with(&[a.fixtures], &settings, outs, a.json)
 }

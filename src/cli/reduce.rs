@@ -38,6 +38,18 @@ pub struct ReductionFlags {
     pub window: String,
 }
 
+/// The report flags `reduce` and `campaign` share.
+#[derive(clap::Args)]
+pub struct ReportFlags {
+    /// Write the HTML report: DIR/index.html and DIR/ID.html per shot (inline figures,
+    /// opens offline).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+    /// With --report: also write the figures as files, svg, png or svg,png (DIR/figures/).
+    #[arg(long, default_value = "")]
+    pub format: String,
+}
+
 #[derive(clap::Args)]
 pub struct Args {
     /// Shot records (any layout), foam or direct.
@@ -48,9 +60,20 @@ pub struct Args {
     /// Write DIR/ID/: the filtered record, the traces, the plot and the reduction (JSON).
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    report: ReportFlags,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// Rows of the finite volumes' x-t maps in a report.
+pub const XT_ROWS: usize = 80;
+
+/// Parse `--format`.
+pub fn formats(text: &str) -> anyhow::Result<crate::report::html::Formats> {
+    crate::report::html::Formats::parse(text)
+        .ok_or_else(|| BadInput(format!("--format {text}: expected svg, png or svg,png")).into())
 }
 
 /// Parse `--models`.
@@ -274,8 +297,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         models: model_settings(&f.models, !f.no_sweep)?,
         rods_dir: f.rods_dir.clone(),
         reference: "P2".into(),
-        keep_traces: a.out.is_some(),
+        keep_traces: a.out.is_some() || a.report.report.is_some(),
     };
+    let mut settings = settings;
+    if a.report.report.is_some() {
+        settings.models.xt_rows = XT_ROWS;
+    }
+    let formats = formats(&a.report.format)?;
     let stage = match &a.out {
         Some(out) => Some(crate::io::Staged::new(out)?),
         None => None,
@@ -302,6 +330,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         Some(s) => Some(s.commit()?),
         None => None,
     };
+    let reported = match &a.report.report {
+        Some(dir) => Some(crate::report::html::write_shots(&all, dir, formats)?),
+        None => None,
+    };
     if a.json {
         let v = if all.len() == 1 {
             serde_json::to_value(&all[0])?
@@ -315,6 +347,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     if let Some(w) = written {
         println!("written to {}/ (one folder per shot)", w.display());
+    }
+    if let Some(w) = reported {
+        println!("report: {}/index.html", w.display());
     }
     Ok(())
 }

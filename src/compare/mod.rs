@@ -72,6 +72,8 @@ pub struct ModelSettings {
     pub fv_cells: Option<usize>,
     /// Length factors of the finite-volume sweep (empty: none).
     pub sweep: Vec<f64>,
+    /// Rows of the nominal run's x-t field kept for the report (0: none, the default).
+    pub xt_rows: usize,
 }
 
 impl Default for ModelSettings {
@@ -81,6 +83,7 @@ impl Default for ModelSettings {
             fv: true,
             fv_cells: None,
             sweep: SWEEP.to_vec(),
+            xt_rows: 0,
         }
     }
 }
@@ -92,6 +95,7 @@ impl ModelSettings {
             fv: false,
             fv_cells: None,
             sweep: Vec::new(),
+            xt_rows: 0,
         }
     }
     pub fn any(&self) -> bool {
@@ -201,6 +205,22 @@ pub struct Comparison {
     pub rppl_pa: Option<Vec<f64>>,
     #[serde(skip)]
     pub fv_pa: Option<Vec<f64>>,
+    /// The nominal finite-volume run's fields, when asked for ([`ModelSettings::xt_rows`]).
+    #[serde(skip)]
+    pub fv_field: Option<FvField>,
+}
+
+/// What the report draws of the nominal finite-volume run (Figs 5.22-5.24): the x-t fields
+/// of stress and strain (times from the trigger) and the permanent strain along the bar.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FvField {
+    pub t_s: Vec<f64>,
+    pub x_m: Vec<f64>,
+    /// `[time][position]`.
+    pub sigma_pa: Vec<Vec<f64>>,
+    pub eps: Vec<Vec<f64>>,
+    pub cell_x_m: Vec<f64>,
+    pub permanent_strain: Vec<f64>,
 }
 
 fn time(m: &Measured, i: usize) -> f64 {
@@ -367,21 +387,34 @@ fn rppl(
     ))
 }
 
-/// The finite-volume transmitted history of the specimen at `length_m`, on the record's
-/// samples, filtered as the measurement is.
+/// One finite-volume specimen: the foam, its length, its cells and the x-t rows to keep.
+#[derive(Debug, Clone, Copy)]
+pub struct FvSpecimen {
+    pub foam: Foam,
+    pub length_m: f64,
+    pub cells: Option<usize>,
+    pub xt_rows: usize,
+}
+
+/// The finite-volume transmitted history of the specimen, on the record's samples, filtered
+/// as the measurement is; with its cells and, when asked, its fields.
 pub fn fv_history(
     m: &Measured,
     a: usize,
     load: &Load,
-    foam: Foam,
-    length_m: f64,
-    cells: Option<usize>,
+    spec: FvSpecimen,
     rod: &Rod,
-) -> Result<(Vec<f64>, usize), CompareError> {
+) -> Result<(Vec<f64>, usize, Option<FvField>), CompareError> {
+    let FvSpecimen {
+        foam,
+        length_m,
+        cells,
+        xt_rows,
+    } = spec;
     let n = m.transmitted_pa.len();
     let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
     let steps = end.saturating_sub(a).max(1);
-    let problem = specimen_on_rod(
+    let mut problem = specimen_on_rod(
         foam,
         length_m,
         cells,
@@ -389,13 +422,26 @@ pub fn fv_history(
         rod,
         steps as f64 * m.dt,
     );
+    problem.xt_rows = xt_rows;
     let cells = problem.cells;
     let sol = crate::physics::fv::run(&problem)
         .map_err(|source| CompareError::Fv { length_m, source })?;
     let mut out = vec![0.0; a];
     out.extend(sol.transmitted_at(0.0, m.dt, steps));
     out.resize(n, 0.0);
-    Ok((moving_average(&out, m.window_samples), cells))
+    let t0 = time(m, a);
+    let field = sol.xt.as_ref().map(|xt| {
+        let rows = |f: &ndarray::Array2<f64>| f.rows().into_iter().map(|r| r.to_vec()).collect();
+        FvField {
+            t_s: xt.t_s.iter().map(|t| t + t0).collect(),
+            x_m: xt.x_m.clone(),
+            sigma_pa: rows(&xt.sigma_pa),
+            eps: rows(&xt.eps),
+            cell_x_m: sol.x_m.clone(),
+            permanent_strain: sol.permanent_strain.clone(),
+        }
+    });
+    Ok((moving_average(&out, m.window_samples), cells, field))
 }
 
 /// Compare the shot with the models `settings` asks for; `material` and `length_m` are the
@@ -431,16 +477,27 @@ pub fn compare(
         })?;
         let mut factors = vec![1.0];
         factors.extend(settings.sweep.iter().copied());
-        let runs: Vec<(f64, Vec<f64>, usize)> = factors
+        type Run = (f64, Vec<f64>, usize, Option<FvField>);
+        let runs: Vec<Run> = factors
             .par_iter()
             .map(|&k| {
                 let cells = Some(settings.fv_cells.unwrap_or(SEED_CELLS));
-                fv_history(m, a, &load, foam, k * length_m, cells, rod).map(|(x, c)| (k, x, c))
+                let rows = if k == 1.0 { settings.xt_rows } else { 0 };
+                let spec = FvSpecimen {
+                    foam,
+                    length_m: k * length_m,
+                    cells,
+                    xt_rows: rows,
+                };
+                fv_history(m, a, &load, spec, rod).map(|(x, c, f)| (k, x, c, f))
             })
             .collect::<Result<_, _>>()?;
         let mut made: Vec<FvRun> = Vec::new();
         let mut nominal_x = None;
-        for (k, x, cells) in runs {
+        for (k, x, cells, field) in runs {
+            if field.is_some() {
+                out.fv_field = field;
+            }
             let (fig, _) = figures(m, &x);
             let err = errors(m, &x, &fig);
             made.push(FvRun {

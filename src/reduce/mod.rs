@@ -202,6 +202,10 @@ pub struct Specimen {
     pub length_m: f64,
     pub diameter_m: Option<f64>,
     pub density_kg_m3: f64,
+    /// Post-test strains between ruler marks, loaded end first (`specimen.residual_strain`).
+    pub residual_strain: Option<Vec<f64>>,
+    /// The marks' spacing (`specimen.mark_spacing_mm`), m.
+    pub mark_spacing_m: Option<f64>,
 }
 
 /// The histories behind the figures, on the record's samples (not serialised).
@@ -214,6 +218,25 @@ pub struct Traces {
     /// The unfiltered gauge mean times the factor (direct shots' plot).
     pub raw_gauges_pa: Vec<f64>,
     pub reference_pa: Option<Vec<f64>>,
+    /// The running impulses (momentum per area, Fig 5.13 b and 5.19 c, d) of the applied
+    /// pressure from its reflected arrival and of the transmitted stress from the trigger:
+    /// signed integrals, as the momentum is (Pa s).
+    pub applied_impulse_pa_s: Vec<f64>,
+    pub transmitted_impulse_pa_s: Vec<f64>,
+}
+
+/// The running integral of `x` from the sample `from` (zero before).
+pub fn running_impulse(x: &[f64], from: usize, dt: f64) -> Vec<f64> {
+    let mut acc = 0.0;
+    x.iter()
+        .enumerate()
+        .map(|(i, v)| {
+            if i >= from {
+                acc += v * dt;
+            }
+            acc
+        })
+        .collect()
 }
 
 /// The file a reduction came from (provenance).
@@ -421,12 +444,40 @@ pub fn specimen(
         .and_then(|v| v.as_f64())
         .filter(|d| d.is_finite() && *d > 0.0)
         .map(|d| d * 1e-3);
+    let residual_strain = match record.meta.get("specimen.residual_strain") {
+        None => None,
+        Some(v) => {
+            let text = v.to_string();
+            let parsed: Result<Vec<f64>, _> =
+                text.split(',').map(|x| x.trim().parse::<f64>()).collect();
+            match parsed {
+                Ok(e) if !e.is_empty() && e.iter().all(|x| x.is_finite()) => Some(e),
+                _ => {
+                    return Err(ReduceError::Metadata {
+                        shot,
+                        key: "specimen.residual_strain",
+                        problem: format!(
+                            "{text:?}: expected a comma list of strains, loaded end first"
+                        ),
+                    })
+                }
+            }
+        }
+    };
+    let mark_spacing_m = record
+        .meta
+        .get("specimen.mark_spacing_mm")
+        .and_then(|v| v.as_f64())
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .map(|d| d * 1e-3);
     Ok((
         Specimen {
             material: m.name.clone(),
             length_m: length_mm * 1e-3,
             diameter_m,
             density_kg_m3: m.rho_kg_m3,
+            residual_strain,
+            mark_spacing_m,
         },
         m,
     ))
@@ -646,6 +697,8 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
                     .map(|v| v * cal.factor_pa_per_v)
                     .collect(),
                 reference_pa: c.pressure(&settings.reference).map(|p| p.pa.clone()),
+                applied_impulse_pa_s: Vec::new(),
+                transmitted_impulse_pa_s: Vec::new(),
             });
         }
         out.warnings = warnings;
@@ -719,6 +772,8 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
             transmitted_pa: gauges.to_vec(),
             raw_gauges_pa: Vec::new(),
             reference_pa: None,
+            applied_impulse_pa_s: running_impulse(p1_pa, a_idx, dt),
+            transmitted_impulse_pa_s: running_impulse(gauges, trig, dt),
         });
     }
     out.warnings = warnings;

@@ -2,10 +2,9 @@
 //! p-i diagram with the transmitted pulses (Fig 6.8), and both in the original
 //! pressure-impulse coordinates (Fig 6.9).
 
+use super::figure::{render, Axis, Chart as Figure, Series, Style};
 use crate::physics::design::{iso_damage, iso_l_cr, Assessment, Pulse, Structure};
 use crate::physics::rppl::Rppl;
-use plotters::prelude::*;
-
 /// A chart failed to render.
 #[derive(Debug, thiserror::Error)]
 #[error("chart {name}: {problem}")]
@@ -14,23 +13,14 @@ pub struct ChartError {
     pub problem: String,
 }
 
-fn err(name: &str, e: impl std::fmt::Display) -> ChartError {
-    ChartError {
-        name: name.into(),
-        problem: e.to_string(),
-    }
-}
-
 fn logspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |k| a * (b / a).powf(k as f64 / (n - 1) as f64))
 }
 
-const COLORS: [RGBColor; 6] = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
-
-/// A named curve: label, points, colour, dashed.
-type Curve = (String, Vec<(f64, f64)>, RGBColor, bool);
-/// Named points: label, points, colour.
-type Points = (String, Vec<(f64, f64)>, RGBColor);
+/// A named curve: label, points, style index, dashed.
+type Curve = (String, Vec<(f64, f64)>, usize, bool);
+/// Named points: label, points, style index.
+type Points = (String, Vec<(f64, f64)>, usize);
 
 /// One log-log chart with curves and points.
 struct Chart<'a> {
@@ -45,53 +35,22 @@ struct Chart<'a> {
 
 impl Chart<'_> {
     fn render(&self) -> Result<String, ChartError> {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| err(self.title, e))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(self.title, ("sans-serif", 22))
-                .margin(16)
-                .x_label_area_size(50)
-                .y_label_area_size(70)
-                .build_cartesian_2d(
-                    (self.x.0..self.x.1).log_scale(),
-                    (self.y.0..self.y.1).log_scale(),
-                )
-                .map_err(|e| err(self.title, e))?;
-            chart
-                .configure_mesh()
-                .x_desc(self.x_label)
-                .y_desc(self.y_label)
-                .label_style(("sans-serif", 14))
-                .draw()
-                .map_err(|e| err(self.title, e))?;
-            for (name, pts, color, dashed) in &self.curves {
-                let style = color.stroke_width(if *dashed { 1 } else { 2 });
-                chart
-                    .draw_series(LineSeries::new(pts.iter().copied(), style))
-                    .map_err(|e| err(self.title, e))?
-                    .label(name.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            }
-            for (name, pts, color) in &self.points {
-                let c = *color;
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 5, c.filled())))
-                    .map_err(|e| err(self.title, e))?
-                    .label(name.as_str())
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 14))
-                .draw()
-                .map_err(|e| err(self.title, e))?;
-            root.present().map_err(|e| err(self.title, e))?;
+        let mut f = Figure::new(
+            self.title,
+            Axis::log(self.x_label).with_range(self.x.0, self.x.1),
+            Axis::log(self.y_label).with_range(self.y.0, self.y.1),
+        );
+        for (name, pts, k, dashed) in &self.curves {
+            let mut st = Style::nth(*k);
+            st.dash = if *dashed { 1 + k % 4 } else { 0 };
+            st.width = 2.0;
+            f.series.push(Series::new(name.clone(), pts.clone(), st));
         }
-        Ok(svg)
+        for (name, pts, k) in &self.points {
+            f.series
+                .push(Series::new(name.clone(), pts.clone(), Style::points(*k)));
+        }
+        Ok(render(&[f]))
     }
 }
 
@@ -130,7 +89,7 @@ pub fn design_charts(
                     format!("L_cr = {l} m")
                 },
                 iso(l),
-                COLORS[k % COLORS.len()],
+                k,
                 !last,
             )
         })
@@ -140,11 +99,11 @@ pub fn design_charts(
     let fig7 = Chart {
         title: "p_sigma - i_L chart: foam length needed (Fig 6.7)",
         x_label: "i_L = i0 / sqrt(rho eps_D sigma0)  (m)",
-        y_label: "p_sigma = P0 / sigma0",
+        y_label: "p_sigma = P0 / sigma0 (-)",
         x: (il_max / 30.0, il_max * 10.0),
         y: (1.0, 100.0),
         curves,
-        points: vec![("threats".into(), threats, BLACK)],
+        points: vec![("threats".into(), threats, 6)],
     };
     let rect: Vec<(f64, f64)> = logspace(0.02, 200.0, 300)
         .map(|t| iso_damage(Pulse::Rectangular, t))
@@ -153,17 +112,17 @@ pub fn design_charts(
     let pulses: Vec<(f64, f64)> = rows.iter().map(|r| (r.i, r.p)).collect();
     let fig8 = Chart {
         title: "p-i diagram: transmitted rectangular pulses (Fig 6.8)",
-        x_label: "i = i0 / (y_c sqrt(m k))",
-        y_label: "p = sigma / (y_c k)",
+        x_label: "i = i0 / (y_c sqrt(m k)) (-)",
+        y_label: "p = sigma / (y_c k) (-)",
         x: (0.1, 100.0),
         y: (0.1, 100.0),
         curves: vec![(
             "iso-damage, rectangular pulse (y_max = y_c)".into(),
             rect.clone(),
-            BLUE,
+            0,
             false,
         )],
-        points: vec![("transmitted pulses".into(), pulses, RED)],
+        points: vec![("transmitted pulses".into(), pulses, 1)],
     };
     // original coordinates, in MPa and kPa.s
     let ps_scale = foam.sigma0 / 1e6;
@@ -183,13 +142,13 @@ pub fn design_charts(
         (
             "p-i transmitted (rectangular)".to_string(),
             to_orig(&rect, i_scale, p_scale),
-            BLUE,
+            0,
             false,
         ),
         (
             "p-i applied blast (triangular)".to_string(),
             to_orig(&tri, i_scale, p_scale),
-            GREEN,
+            2,
             false,
         ),
     ];
@@ -197,7 +156,7 @@ pub fn design_charts(
         combined.push((
             format!("foam L = {required:.3} m"),
             to_orig(&iso(required), il_scale, ps_scale),
-            RED,
+            1,
             false,
         ));
     }
@@ -217,7 +176,7 @@ pub fn design_charts(
     combined.push((
         "allowable stress".into(),
         vec![(xmin, allow), (xmax, allow)],
-        BLACK,
+        6,
         true,
     ));
     let pmax = threat_pts.iter().map(|p| p.1).fold(allow, f64::max);
@@ -228,7 +187,7 @@ pub fn design_charts(
         x: (xmin, xmax),
         y: (allow.min(p_scale) / 4.0, pmax * 20.0),
         curves: combined,
-        points: vec![("threats".into(), threat_pts, BLACK)],
+        points: vec![("threats".into(), threat_pts, 6)],
     };
     Ok(vec![
         ("p_sigma_i_l.svg".into(), fig7.render()?),

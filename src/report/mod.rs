@@ -3,5 +3,7 @@
 
 pub mod campaign;
 pub mod design_charts;
-pub mod line_chart;
+pub mod figure;
+pub mod html;
+pub mod png;
 pub mod shot;

@@ -2,7 +2,7 @@
 //! (`ID/trace.csv`: time, applied, transmitted, the models), the plot (`ID/plot.svg`) and
 //! the reduction itself (`ID/reduction.json`). Renders what [`crate::reduce`] computed.
 
-use super::line_chart::{decimate, render, Line, Panel};
+use super::figure::{decimate, render, Axis, Band, Chart, Mark, Series, Style};
 use crate::io::{OutputError, Staged};
 use crate::reduce::ShotReduction;
 use std::fmt::Write as _;
@@ -40,82 +40,121 @@ pub fn trace_csv(r: &ShotReduction, step: usize) -> Option<String> {
     Some(csv)
 }
 
-/// The SVG plot of a shot: applied and transmitted, then the models (a foam shot), or the
-/// rod's calibrated stress against P1 (a direct shot, Fig 5.11).
-pub fn plot_svg(r: &ShotReduction) -> Result<Option<String>, OutputError> {
+/// Milliseconds and MPa of a history, decimated to 2000 points (peaks kept).
+fn ms_mpa(t_s: &[f64], y_pa: &[f64]) -> Vec<(f64, f64)> {
+    let t: Vec<f64> = t_s.iter().map(|v| v * 1e3).collect();
+    let y: Vec<f64> = y_pa.iter().map(|v| v / 1e6).collect();
+    decimate(&t, &y, 2000)
+}
+
+/// The charts of a shot: applied and transmitted (Fig 5.13 a), then the measured
+/// transmitted stress against the models with the plateau window and the peak marked
+/// (Figs 5.20, 5.21, 5.26) for a foam shot; the rod's calibrated stress against P1 for a
+/// direct shot (Fig 5.11).
+pub fn charts(r: &ShotReduction) -> Vec<Chart> {
     let Some(t) = r.traces.as_ref() else {
-        return Ok(None);
+        return Vec::new();
     };
     let id = &r.shot_id;
-    let t_ms: Vec<f64> = t.t_s.iter().map(|v| v * 1e3).collect();
-    let mpa = |x: &[f64]| x.iter().map(|v| v / 1e6).collect::<Vec<f64>>();
-    let line = |label: &str, y: &[f64], color: usize, dashed: bool| Line {
-        label: label.to_string(),
-        points: decimate(&t_ms, &mpa(y), 2000),
-        color,
-        dashed,
-    };
-    let panels = if r.kind == "direct" {
-        let mut lines = Vec::new();
-        if !t.applied_pa.is_empty() {
-            lines.push(line("P1 (rod face)", &t.applied_pa, 0, false));
-        }
-        lines.push(line(
-            "gauges, unfiltered x factor",
-            &t.raw_gauges_pa,
-            5,
-            false,
-        ));
-        lines.push(line(
-            "gauges, filtered x factor",
-            &t.transmitted_pa,
-            1,
-            false,
-        ));
-        vec![Panel {
-            title: format!(
+    let time = || Axis::linear("time from trigger (ms)");
+    let stress = || Axis::linear("stress (MPa)");
+    if r.kind == "direct" {
+        let mut c = Chart::new(
+            format!(
                 "{id}: direct blast on the rod (Fig 5.11), window {:.1} us",
                 r.filter_window_s * 1e6
             ),
-            x_label: "time from trigger (ms)".into(),
-            y_label: "stress (MPa)".into(),
-            lines,
-        }]
-    } else {
-        let spec = r.specimen.as_ref();
-        let mut models = vec![line("transmitted (measured)", &t.transmitted_pa, 1, false)];
-        if let Some(x) = &r.models.rppl_pa {
-            models.push(line("RPPL", x, 2, true));
+            time(),
+            stress(),
+        );
+        c.series.push(Series::new(
+            "gauges, filtered x factor",
+            ms_mpa(&t.t_s, &t.transmitted_pa),
+            Style::nth(0),
+        ));
+        if !t.applied_pa.is_empty() {
+            c.series.push(Series::new(
+                "P1 (rod face)",
+                ms_mpa(&t.t_s, &t.applied_pa),
+                Style::nth(1),
+            ));
         }
-        if let Some(x) = &r.models.fv_pa {
-            models.push(line("finite volumes", x, 3, true));
+        let mut raw = Style::nth(5);
+        raw.width = 0.8;
+        c.series.push(Series::new(
+            "gauges, unfiltered x factor",
+            ms_mpa(&t.t_s, &t.raw_gauges_pa),
+            raw,
+        ));
+        return vec![c];
+    }
+    let spec = r.specimen.as_ref();
+    let title = format!(
+        "{id}: {} L = {:.0} mm",
+        spec.map_or("", |s| s.material.as_str()),
+        spec.map_or(0.0, |s| s.length_m * 1e3)
+    );
+    let a = Chart::new(
+        format!("{title}, applied and transmitted (Fig 5.13 a)"),
+        time(),
+        stress(),
+    )
+    .with(Series::new(
+        "transmitted (rod)",
+        ms_mpa(&t.t_s, &t.transmitted_pa),
+        Style::nth(0),
+    ))
+    .with(Series::new(
+        "applied (P1)",
+        ms_mpa(&t.t_s, &t.applied_pa),
+        Style::nth(1),
+    ));
+    let mut b = Chart::new(
+        format!(
+            "{title}: transmitted stress against the models ({})",
+            r.transmitted.as_ref().map_or("", |x| x.regime)
+        ),
+        time(),
+        stress(),
+    )
+    .with(Series::new(
+        "transmitted (measured)",
+        ms_mpa(&t.t_s, &t.transmitted_pa),
+        Style::nth(0),
+    ));
+    if let Some(x) = &r.models.fv_pa {
+        b.series.push(Series::new(
+            "finite volumes",
+            ms_mpa(&t.t_s, x),
+            Style::nth(2),
+        ));
+    }
+    if let Some(x) = &r.models.rppl_pa {
+        b.series
+            .push(Series::new("RPPL", ms_mpa(&t.t_s, x), Style::nth(3)));
+    }
+    if let Some(tr) = &r.transmitted {
+        if let (Some(s), Some(d)) = (tr.plateau_start_s, tr.plateau_duration_s) {
+            b.bands.push(Band {
+                x0: s * 1e3,
+                x1: (s + d) * 1e3,
+                label: "plateau".into(),
+                color: 2,
+            });
         }
-        vec![
-            Panel {
-                title: format!(
-                    "{id}: {} L = {:.0} mm, applied and transmitted",
-                    spec.map_or("", |s| s.material.as_str()),
-                    spec.map_or(0.0, |s| s.length_m * 1e3)
-                ),
-                x_label: "time from trigger (ms)".into(),
-                y_label: "stress (MPa)".into(),
-                lines: vec![
-                    line("applied (P1)", &t.applied_pa, 0, false),
-                    line("transmitted (rod)", &t.transmitted_pa, 1, false),
-                ],
-            },
-            Panel {
-                title: format!(
-                    "{id}: transmitted stress against the models ({})",
-                    r.transmitted.as_ref().map_or("", |x| x.regime)
-                ),
-                x_label: "time from trigger (ms)".into(),
-                y_label: "stress (MPa)".into(),
-                lines: models,
-            },
-        ]
-    };
-    render(&panels).map(Some).map_err(|e| render_err(id, e))
+        b.marks.push(Mark {
+            x: tr.peak_time_s * 1e3,
+            y: tr.peak_pa / 1e6,
+            label: format!("peak {:.3} MPa", tr.peak_pa / 1e6),
+        });
+    }
+    vec![a, b]
+}
+
+/// The SVG plot of a shot ([`charts`]).
+pub fn plot_svg(r: &ShotReduction) -> Result<Option<String>, OutputError> {
+    let c = charts(r);
+    Ok((!c.is_empty()).then(|| render(&c)))
 }
 
 /// Write the shot's files under `rel` (e.g. `F1/`) of a staged output.

@@ -83,6 +83,8 @@ pub struct XtField {
     /// rows: times, columns: positions.
     pub sigma_pa: Array2<f64>,
     pub v_m_s: Array2<f64>,
+    /// Strain (compression positive).
+    pub eps: Array2<f64>,
 }
 
 /// The impactor at the end of the run.
@@ -774,26 +776,28 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
     let mut profiles: Vec<Profile> = Vec::with_capacity(p.profile_times.len());
     let mut xt_sigma = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
     let mut xt_v = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
+    let mut xt_eps = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
     let mut xt_row = 0;
-    let take = |bar: &Bar,
-                profiles: &mut Vec<Profile>,
-                xt_row: &mut usize,
-                xt_sigma: &mut Array2<f64>,
-                xt_v: &mut Array2<f64>,
-                stop: f64| {
-        for &pt in &p.profile_times {
-            if pt == stop {
-                profiles.push(bar.profile());
+    let take =
+        |bar: &Bar,
+         profiles: &mut Vec<Profile>,
+         xt_row: &mut usize,
+         (xt_sigma, xt_v, xt_eps): (&mut Array2<f64>, &mut Array2<f64>, &mut Array2<f64>),
+         stop: f64| {
+            for &pt in &p.profile_times {
+                if pt == stop {
+                    profiles.push(bar.profile());
+                }
             }
-        }
-        while *xt_row < xt_times.len() && xt_times[*xt_row] == stop {
-            for (c, &i) in xt_cols.iter().enumerate() {
-                xt_sigma[[*xt_row, c]] = bar.sig[i];
-                xt_v[[*xt_row, c]] = bar.v[i];
+            while *xt_row < xt_times.len() && xt_times[*xt_row] == stop {
+                for (c, &i) in xt_cols.iter().enumerate() {
+                    xt_sigma[[*xt_row, c]] = bar.sig[i];
+                    xt_v[[*xt_row, c]] = bar.v[i];
+                    xt_eps[[*xt_row, c]] = bar.eps[i];
+                }
+                *xt_row += 1;
             }
-            *xt_row += 1;
-        }
-    };
+        };
     for &stop in &stops {
         while bar.t < stop {
             let remaining = stop - bar.t;
@@ -821,8 +825,7 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
             &bar,
             &mut profiles,
             &mut xt_row,
-            &mut xt_sigma,
-            &mut xt_v,
+            (&mut xt_sigma, &mut xt_v, &mut xt_eps),
             stop,
         );
     }
@@ -871,6 +874,7 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
             x_m: xt_cols.iter().map(|&i| (i as f64 + 0.5) * dx).collect(),
             sigma_pa: xt_sigma,
             v_m_s: xt_v,
+            eps: xt_eps,
         }),
         impactor,
     })
