@@ -9,6 +9,22 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    // a reader that cannot take the output (a full disk, /dev/full) is a failure with a
+    // message, not a panic with a backtrace
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.starts_with("failed printing to stdout") {
+            eprintln!("error: cannot write the output: {msg}");
+            std::process::exit(1);
+        }
+        default_hook(info);
+    }));
     let result = blastlab::cli::run();
     report_peak_memory();
     match result {

@@ -380,3 +380,78 @@ fn convert_refuses_to_overwrite_its_input() {
     assert!(err.contains("never modified"), "{err}");
     assert_eq!(std::fs::read_to_string(&p).unwrap(), CSV);
 }
+
+/// Issue 14 (first items): a zero-sample HDF5 record is refused by every reader, convert
+/// does not replace an existing file without --force, an impossible calibration date is
+/// refused before anything is saved, and a full stdout is an error (exit 1), not a panic.
+#[test]
+fn zero_samples_existing_outputs_bad_dates_and_a_full_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("empty.h5");
+    h5_with(&p, |g| {
+        let none: Vec<f32> = Vec::new();
+        g.new_dataset_builder()
+            .with_data(&none[..])
+            .create("P1")
+            .unwrap();
+    });
+    for cmd in ["info", "filter"] {
+        let mut args = vec![cmd, p.to_str().unwrap()];
+        let out = dir.path().join("out.csv");
+        if cmd == "filter" {
+            args.push(out.to_str().unwrap());
+        }
+        let (code, _, err) = blastlab(&args);
+        assert_eq!(code, 2, "{cmd}: {err}");
+        assert!(
+            err.contains("empty.h5") && err.contains("no samples"),
+            "{cmd}: {err}"
+        );
+        assert!(!out.exists());
+    }
+    // convert onto an existing file
+    let src = fixture("foundation/S001.h5");
+    let dst = dir.path().join("S001.csv");
+    std::fs::write(&dst, "keep me").unwrap();
+    let (code, _, err) = blastlab(&["convert", src.to_str().unwrap(), dst.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--force"), "{err}");
+    assert_eq!(std::fs::read_to_string(&dst).unwrap(), "keep me");
+    let (code, _, err) = blastlab(&[
+        "convert",
+        src.to_str().unwrap(),
+        dst.to_str().unwrap(),
+        "--force",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&dst).unwrap().starts_with('#'));
+    // an impossible date
+    let cal = dir.path().join("cal");
+    let (code, _, err) = blastlab(&[
+        "calibrate",
+        fixture("twin/D01.csv").to_str().unwrap(),
+        "--rod",
+        "R1",
+        "--save",
+        "--date",
+        "2026-13-45",
+        "--calibration-dir",
+        cal.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("2026-13-45"), "{err}");
+    assert!(!cal.exists(), "a calibration was written");
+    // a full stdout
+    let full = std::fs::File::create("/dev/full").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_blastlab"))
+        .args(["info", src.to_str().unwrap()])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot write the output") && !err.contains("panicked"),
+        "{err}"
+    );
+}

@@ -83,6 +83,35 @@ fn check_rod(rod: &str) -> Result<(), StoreError> {
     }
 }
 
+/// A calendar date `YYYY-MM-DD` (the month 1-12, the day within the month, leap years
+/// counted): what a calibration file is named by.
+pub fn is_date(d: &str) -> bool {
+    let b = d.as_bytes();
+    if b.len() != 10 || b[4] != b'-' || b[7] != b'-' {
+        return false;
+    }
+    let num = |r: std::ops::Range<usize>| d.get(r).and_then(|x| x.parse::<u32>().ok());
+    let (Some(y), Some(m), Some(day)) = (num(0..4), num(5..7), num(8..10)) else {
+        return false;
+    };
+    if !d
+        .bytes()
+        .enumerate()
+        .all(|(i, c)| i == 4 || i == 7 || c.is_ascii_digit())
+    {
+        return false;
+    }
+    let leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    let days = match m {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        2 if leap => 29,
+        2 => 28,
+        _ => return false,
+    };
+    (1..=days).contains(&day)
+}
+
 /// Ordering key of a file stem: (date, sequence).
 fn stem_key(stem: &str) -> (String, u32) {
     match stem.get(10..).and_then(|s| s.strip_prefix('-')) {
@@ -211,6 +240,25 @@ mod tests {
             blastlab_version: "test".into(),
             shots: vec![],
             rod: None,
+        }
+    }
+
+    #[test]
+    fn calendar_dates() {
+        for d in ["2026-11-16", "2024-02-29", "2000-02-29", "1999-12-31"] {
+            assert!(is_date(d), "{d}");
+        }
+        for d in [
+            "2026-13-45",
+            "2026-02-29",
+            "1900-02-29",
+            "2026-04-31",
+            "2026-1-01",
+            "2026-00-10",
+            "yesterday",
+            "2026-11-16T09:00",
+        ] {
+            assert!(!is_date(d), "{d}");
         }
     }
 

@@ -71,15 +71,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 )
                 .into()),
             };
-        let valid = date.len() == 10
-            && date.as_bytes()[4] == b'-'
-            && date.as_bytes()[7] == b'-'
-            && date
-                .bytes()
-                .enumerate()
-                .all(|(i, b)| i == 4 || i == 7 || b.is_ascii_digit());
-        if !valid {
-            return Err(BadInput(format!("--date {date}: expected YYYY-MM-DD")).into());
+        if !crate::calibration::store::is_date(&date) {
+            return Err(BadInput(format!(
+                "--date {date}: expected a calendar date YYYY-MM-DD"
+            ))
+            .into());
         }
         let cal = fitted.calibration(date);
         let path = store::save(&a.calibration_dir, &cal)?;

@@ -10,6 +10,9 @@ pub struct Args {
     input: PathArg,
     /// Where to write; the extension names the layout (.csv, .h5, .mcap).
     output: PathArg,
+    /// Replace OUT if it exists (otherwise an existing file is refused).
+    #[arg(long)]
+    force: bool,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
@@ -18,6 +21,13 @@ pub struct Args {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let out_layout = Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
+    if a.output.exists() && !a.force {
+        return Err(super::BadInput(format!(
+            "{}: exists; give --force to replace it",
+            a.output.display()
+        ))
+        .into());
+    }
     let loaded = read_record(&a.input)?;
     let mut record = loaded.record;
     stamp_provenance(&mut record, &a.input, "convert")?;

@@ -422,6 +422,13 @@ impl Record {
             ));
         }
         let n = self.n_samples();
+        if n == 0 {
+            return Err(RecordError::invalid(
+                path,
+                "channels",
+                "the channels hold no samples: a shot record needs at least one",
+            ));
+        }
         for (i, c) in self.channels.iter().enumerate() {
             if c.name.is_empty() || c.name.contains([',', '/', '\n']) || c.name.trim() != c.name {
                 return Err(RecordError::invalid(
