@@ -455,3 +455,99 @@ fn zero_samples_existing_outputs_bad_dates_and_a_full_stdout() {
         "{err}"
     );
 }
+
+/// Issue 14: `import --set date=yesterday` or `--set shot_id=../../x` is refused (the shot
+/// id names output folders), nothing written.
+#[test]
+fn import_refuses_a_bad_date_or_a_shot_id_that_is_a_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = fixture("external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt");
+    for (set, word) in [
+        ("date=yesterday", "date"),
+        ("shot_id=../../x", "shot_id"),
+        ("date=2026-02-30", "date"),
+    ] {
+        let out = dir.path().join("out.h5");
+        let (code, _, err) = blastlab(&[
+            "import",
+            src.to_str().unwrap(),
+            out.to_str().unwrap(),
+            "--set",
+            set,
+        ]);
+        assert_eq!(code, 2, "{set}: {err}");
+        assert!(err.contains(word), "{set}: {err}");
+        assert!(!out.exists(), "{set}");
+    }
+    let out = dir.path().join("ok.h5");
+    let (code, _, err) = blastlab(&[
+        "import",
+        src.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--set",
+        "date=2026-11-17T10:15:00+00:00",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Issue 14: `model rppl` refuses a length of zero, a negative one and a bare 200 (200 m,
+/// with the hint), and a load that is never positive; a load that never exceeds sigma_0 is
+/// reported as such, not as T_c = L_cr = 0 of a "rectangular pulse".
+#[test]
+fn model_rppl_refuses_impossible_lengths_and_loads() {
+    for (len, word) in [
+        ("--length=0", "outside"),
+        ("--length=-100mm", "outside"),
+        ("--length=200", "did you mean 200mm?"),
+    ] {
+        assert_refused(
+            &[
+                "model",
+                "rppl",
+                "--material",
+                "cement-384",
+                len,
+                "--load",
+                "triangle:2MPa:1ms",
+            ],
+            word,
+        );
+    }
+    assert_refused(
+        &[
+            "model",
+            "rppl",
+            "--material",
+            "cement-384",
+            "--load",
+            "triangle:-2MPa:1ms",
+        ],
+        "never positive",
+    );
+    let v = blastlab_json(&[
+        "model",
+        "rppl",
+        "--material",
+        "cement-384",
+        "--length",
+        "200mm",
+        "--load",
+        "triangle:0.1MPa:1ms",
+        "--json",
+    ]);
+    assert_eq!(v["compacts"], false, "{v}");
+    assert!(v["note"].as_str().unwrap().contains("never exceeds"));
+    let v = blastlab_json(&[
+        "model",
+        "rppl",
+        "--material",
+        "cement-384",
+        "--length",
+        "200mm",
+        "--load",
+        "triangle:2MPa:1ms",
+        "--json",
+    ]);
+    assert_eq!(v["compacts"], true);
+    assert!(v["t_c_s"].as_f64().unwrap() > 0.0);
+}

@@ -83,34 +83,7 @@ fn check_rod(rod: &str) -> Result<(), StoreError> {
     }
 }
 
-/// A calendar date `YYYY-MM-DD` (the month 1-12, the day within the month, leap years
-/// counted): what a calibration file is named by.
-pub fn is_date(d: &str) -> bool {
-    let b = d.as_bytes();
-    if b.len() != 10 || b[4] != b'-' || b[7] != b'-' {
-        return false;
-    }
-    let num = |r: std::ops::Range<usize>| d.get(r).and_then(|x| x.parse::<u32>().ok());
-    let (Some(y), Some(m), Some(day)) = (num(0..4), num(5..7), num(8..10)) else {
-        return false;
-    };
-    if !d
-        .bytes()
-        .enumerate()
-        .all(|(i, c)| i == 4 || i == 7 || c.is_ascii_digit())
-    {
-        return false;
-    }
-    let leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-    let days = match m {
-        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
-        4 | 6 | 9 | 11 => 30,
-        2 if leap => 29,
-        2 => 28,
-        _ => return false,
-    };
-    (1..=days).contains(&day)
-}
+pub use crate::units::is_date;
 
 /// Ordering key of a file stem: (date, sequence).
 fn stem_key(stem: &str) -> (String, u32) {
@@ -120,16 +93,60 @@ fn stem_key(stem: &str) -> (String, u32) {
     }
 }
 
-/// Read one calibration file.
+/// Read one calibration file and check it: a positive, finite factor and uncertainty, a
+/// calendar date, and the rod of the folder it is in.
 pub fn load(path: &Path) -> Result<Calibration, StoreError> {
     let text = std::fs::read_to_string(path).map_err(|source| StoreError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    toml::from_str(&text).map_err(|e| StoreError::Parse {
+    let cal: Calibration = toml::from_str(&text).map_err(|e| StoreError::Parse {
         path: path.to_path_buf(),
         problem: e.to_string(),
-    })
+    })?;
+    let bad = |problem: String| StoreError::Parse {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let f = cal.factor_pa_per_v;
+    if !(f.is_finite() && f > 0.0) {
+        return Err(bad(format!(
+            "factor_pa_per_v = {f}: expected a positive, finite number of Pa per volt"
+        )));
+    }
+    if !(cal.uncertainty_rel.is_finite() && cal.uncertainty_rel >= 0.0) {
+        return Err(bad(format!(
+            "uncertainty_rel = {}: expected a finite fraction >= 0",
+            cal.uncertainty_rel
+        )));
+    }
+    if !is_date(&cal.date) {
+        return Err(bad(format!(
+            "date = {:?}: expected a calendar date YYYY-MM-DD",
+            cal.date
+        )));
+    }
+    let folder = path
+        .parent()
+        .and_then(|p| p.file_name())
+        .map(|n| n.to_string_lossy().to_string());
+    if let Some(folder) = folder {
+        if folder != cal.rod_id && is_rod_folder_layout(path) {
+            return Err(bad(format!(
+                "rod_id = {:?} but the file is in the folder of rod {folder:?}",
+                cal.rod_id
+            )));
+        }
+    }
+    Ok(cal)
+}
+
+/// Whether `path` sits where the store keeps calibrations (`DIR/ROD/DATE[-N].toml`), so its
+/// folder names its rod; a file named by hand elsewhere is not held to that.
+fn is_rod_folder_layout(path: &Path) -> bool {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .is_some_and(|stem| stem.get(..10).is_some_and(is_date))
 }
 
 /// All calibrations of `rod` (or of every rod), oldest first.
@@ -178,16 +195,38 @@ pub fn list(dir: &Path, rod: Option<&str>) -> Result<Vec<Entry>, StoreError> {
 }
 
 /// The newest calibration of `rod` dated on or before `date` (YYYY-MM-DD; RFC 3339 accepted).
+/// The files are ordered by their names (`DATE[-N].toml`) and only the chosen one is read,
+/// so a malformed older or newer file fails only when it would be the one used.
 pub fn newest_for(dir: &Path, rod: &str, date: &str) -> Result<Entry, StoreError> {
+    check_rod(rod)?;
     let day = date.get(..10).unwrap_or(date);
-    list(dir, Some(rod))?
-        .into_iter()
-        .rfind(|e| e.calibration.date.as_str() <= day)
-        .ok_or_else(|| StoreError::NoneFor {
-            rod: rod.to_string(),
-            dir: dir.to_path_buf(),
-            date: day.to_string(),
+    let none = || StoreError::NoneFor {
+        rod: rod.to_string(),
+        dir: dir.to_path_buf(),
+        date: day.to_string(),
+    };
+    let rd = match std::fs::read_dir(dir.join(rod)) {
+        Ok(rd) => rd,
+        Err(_) => return Err(none()),
+    };
+    let mut stems: Vec<(String, PathBuf)> = rd
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter_map(|p| {
+            let stem = p.file_stem()?.to_string_lossy().to_string();
+            let d = stem.get(..10)?;
+            (is_date(d) && d <= day).then_some((stem, p))
         })
+        .collect();
+    stems.sort_by_key(|s| stem_key(&s.0));
+    let (stem, path) = stems.pop().ok_or_else(none)?;
+    let calibration = load(&path)?;
+    Ok(Entry {
+        path,
+        stem,
+        calibration,
+    })
 }
 
 /// Save `cal` as `dir/ROD/DATE.toml` (or `DATE-N.toml` when the day has one), atomically;
@@ -240,6 +279,62 @@ mod tests {
             blastlab_version: "test".into(),
             shots: vec![],
             rod: None,
+        }
+    }
+
+    /// Stored factors that are zero, negative or NaN, a rod_id other than its folder's, an
+    /// impossible date: refused; a malformed file fails only when it is the one chosen.
+    #[test]
+    fn bad_files_are_refused_when_chosen() {
+        let dir = tempfile::tempdir().unwrap();
+        save(dir.path(), &cal("R1", "2026-01-10", 1.0)).unwrap();
+        save(dir.path(), &cal("R1", "2026-03-01", 2.0)).unwrap();
+        let r1 = dir.path().join("R1");
+        std::fs::write(r1.join("2026-02-01.toml"), "this is not toml [").unwrap();
+        // the malformed file is not the newest for March or for January
+        assert_eq!(
+            newest_for(dir.path(), "R1", "2026-03-05")
+                .unwrap()
+                .calibration
+                .factor_pa_per_v,
+            2.0
+        );
+        assert_eq!(
+            newest_for(dir.path(), "R1", "2026-01-20")
+                .unwrap()
+                .calibration
+                .factor_pa_per_v,
+            1.0
+        );
+        // ... but it is for February
+        assert!(matches!(
+            newest_for(dir.path(), "R1", "2026-02-10"),
+            Err(StoreError::Parse { .. })
+        ));
+        let text = |f: &str, rod: &str, date: &str| {
+            toml::to_string_pretty(&Calibration {
+                factor_pa_per_v: f.parse().unwrap(),
+                ..cal(rod, date, 1.0)
+            })
+            .unwrap()
+        };
+        for (name, body, word) in [
+            ("2026-04-01.toml", text("0.0", "R1", "2026-04-01"), "factor"),
+            (
+                "2026-04-02.toml",
+                text("-5.0", "R1", "2026-04-02"),
+                "factor",
+            ),
+            ("2026-04-03.toml", text("NaN", "R1", "2026-04-03"), "factor"),
+            ("2026-04-04.toml", text("7.0", "R2", "2026-04-04"), "folder"),
+            ("2026-04-05.toml", text("7.0", "R1", "2026-13-45"), "date"),
+        ] {
+            std::fs::write(r1.join(name), body).unwrap();
+            let e = newest_for(dir.path(), "R1", &name[..10])
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(word) && e.contains(name), "{name}: {e}");
+            std::fs::remove_file(r1.join(name)).unwrap();
         }
     }
 

@@ -188,6 +188,25 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
     1
 }
 
+/// A length flag in metres, refused outside `[lo, hi]` with a hint when the number was given
+/// without a unit (bare numbers are SI: `--length 200` is 200 m).
+fn length_flag(text: &str, flag: &str, (lo, hi): (f64, f64)) -> anyhow::Result<f64> {
+    let v = crate::units::parse_quantity(text, crate::units::LENGTH)?;
+    if v >= lo && v <= hi {
+        return Ok(v);
+    }
+    let bare = text.trim().parse::<f64>().is_ok();
+    let hint = if bare && v > hi && v * 1e-3 >= lo && v * 1e-3 <= hi {
+        format!("; did you mean {}mm?", text.trim())
+    } else {
+        String::new()
+    };
+    Err(BadInput(format!(
+        "--{flag} {text}: {v} m lies outside {lo} to {hi} m{hint} (bare numbers are metres)"
+    ))
+    .into())
+}
+
 /// Refuse to write over an input: raw records are never modified.
 fn refuse_overwrite(input: &Path, output: &Path) -> anyhow::Result<()> {
     if let (Ok(a), Ok(b)) = (input.canonicalize(), output.canonicalize()) {

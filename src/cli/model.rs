@@ -2,7 +2,7 @@
 
 use super::{print_json, BadInput};
 use crate::physics::rppl::Rppl;
-use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, LENGTH, PRESSURE};
+use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, PRESSURE};
 use serde_json::json;
 
 #[derive(clap::Subcommand)]
@@ -81,12 +81,44 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
             eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
         },
     };
+    foam.check().map_err(|e| BadInput(e.to_string()))?;
     let load = crate::loadspec::parse(&a.load).map_err(|e| BadInput(e.to_string()))?;
+    let peak = load.peak();
+    if peak.is_nan() || peak <= 0.0 || !peak.is_finite() {
+        return Err(BadInput(format!(
+            "--load {}: the pressure is never positive: nothing loads the foam",
+            a.load
+        ))
+        .into());
+    }
     let length = a
         .length
         .as_deref()
-        .map(|l| parse_quantity(l, LENGTH))
+        .map(|l| super::length_flag(l, "length", (1e-4, 10.0)))
         .transpose()?;
+    if peak <= foam.sigma0 {
+        // nothing compacts: the rigid foam passes the load on as it is (Eq 3.9: M never
+        // grows)
+        let note = format!(
+            "the load's peak {:.4} MPa never exceeds the crushing strength sigma0 {:.4} MPa: nothing compacts, the foam passes the load on unchanged",
+            peak / 1e6,
+            foam.sigma0 / 1e6
+        );
+        if a.json {
+            return print_json(&json!({
+                "compacts": false, "peak_pa": peak, "sigma0_pa": foam.sigma0,
+                "t_c_s": 0.0, "l_cr_m": 0.0, "note": note,
+            }));
+        }
+        println!(
+            "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",
+            foam.rho,
+            foam.sigma0 / 1e6,
+            foam.eps_d
+        );
+        println!("  {note}");
+        return Ok(());
+    }
     let c = foam
         .compaction(&load)
         .map_err(|e| BadInput(e.to_string()))?;
@@ -123,7 +155,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     let e = foam.energies(&load, t_stop, c.t_c_s);
     let mut out = json!({
         "t_c_s": c.t_c_s, "u_fc_m": c.u_fc_m, "l_cr_m": c.l_cr_m, "v0_m_s": c.v0_m_s,
-        "applies": applies,
+        "applies": applies, "compacts": true, "peak_pa": peak,
         "transmitted": {"t_s": ts, "pa": pa},
         "energy_j_m2": {"work": e.work, "kinetic": e.kinetic, "dissipated_chord": e.dissipated_chord, "dissipated_quasistatic": e.dissipated_quasistatic},
     });

@@ -188,6 +188,21 @@ impl Load {
         }
     }
 
+    /// The largest pressure of the history (at its breakpoints: every form here peaks at
+    /// one, or is monotonic between them).
+    pub fn peak(&self) -> f64 {
+        match self {
+            Load::Steps { p, .. } | Load::Sampled { p, .. } => {
+                p.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            }
+            _ => self
+                .breakpoints()
+                .into_iter()
+                .map(|t| self.at(t))
+                .fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
     /// The time after which p stays zero, if there is one.
     pub fn end(&self) -> Option<f64> {
         match self {

@@ -384,12 +384,34 @@ impl Record {
                 format!("{kind:?} is not one of {}", SHOT_KINDS.join(", ")),
             ));
         }
-        if self.shot_id().trim().is_empty() {
+        let id = self.shot_id();
+        if id.trim().is_empty() {
             return Err(RecordError::invalid(
                 path,
                 "metadata key \"shot_id\"",
                 "the shot id is empty",
             ));
+        }
+        // the shot id names folders and files of the outputs: a plain name only
+        if id.contains(['/', '\\']) || id.starts_with('.') || id.chars().any(char::is_control) {
+            return Err(RecordError::invalid(
+                path,
+                "metadata key \"shot_id\"",
+                format!(
+                    "{id:?} must be a plain name: no '/', '\\', control characters or leading '.'"
+                ),
+            ));
+        }
+        if let Some(d) = self.meta.get("date").map(|v| v.to_string()) {
+            let day_ok = d.get(..10).is_some_and(crate::units::is_date);
+            let rest_ok = d.len() == 10 || matches!(d.as_bytes().get(10), Some(b'T' | b' '));
+            if !(day_ok && rest_ok) {
+                return Err(RecordError::invalid(
+                    path,
+                    "metadata key \"date\"",
+                    format!("{d:?}: expected a calendar date, YYYY-MM-DD or RFC 3339 (2026-11-17T10:15:00+00:00)"),
+                ));
+            }
         }
         let fs = self.meta.get("sample_rate_hz").and_then(MetaValue::as_f64);
         if !fs.is_some_and(|f| f.is_finite() && f > 0.0) {
