@@ -1,7 +1,10 @@
 //! Load specifications on the command line, shared by the model commands:
 //! `step:P`, `steps:P1@t1,P2@t2,...`, `triangle:P0:T0`, `exponential:P0:T0`,
-//! `friedlander:P:Td:b`, `record:FILE:CHANNEL` (a pressure channel of a shot record, in Pa
-//! after its sensitivity and pre-trigger baseline, from the trigger on), `csv:FILE` (two
+//! `friedlander:P:Td:b`, `record:FILE:CHANNEL[@T0]` (a pressure channel of a shot record, in
+//! Pa after its sensitivity and pre-trigger baseline; from the top of the shock's rise on,
+//! the first front after the trigger found as the conditioning finds it, or from `T0` after
+//! the trigger when given; negative values dropped, as the models take a measured load),
+//! `csv:FILE` (two
 //! columns t, p in SI; a header line is allowed). Quantities take unit suffixes
 //! (`triangle:6MPa:1.1ms`).
 
@@ -12,7 +15,7 @@ use std::path::Path;
 /// Why a load spec was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadSpecError {
-    #[error("--load {spec:?}: {problem}; expected step:P, steps:P1@t1,..., triangle:P0:T0, exponential:P0:T0, friedlander:P:Td:b, record:FILE:CHANNEL or csv:FILE")]
+    #[error("--load {spec:?}: {problem}; expected step:P, steps:P1@t1,..., triangle:P0:T0, exponential:P0:T0, friedlander:P:Td:b, record:FILE:CHANNEL or csv:FILE (record: FILE:CHANNEL[@T0])")]
     Spec { spec: String, problem: String },
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),
@@ -96,9 +99,13 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
             }
         }
         "record" => {
-            let (file, channel) = rest
+            let (file, chan) = rest
                 .rsplit_once(':')
-                .ok_or_else(|| bad(spec, "record takes FILE:CHANNEL"))?;
+                .ok_or_else(|| bad(spec, "record takes FILE:CHANNEL[@T0]"))?;
+            let (channel, t0) = match chan.split_once('@') {
+                Some((c, t)) => (c, Some(q(t, TIME)?)),
+                None => (chan, None),
+            };
             let rec = crate::record::read_record(Path::new(file))?.record;
             let c = rec
                 .channel(channel)
@@ -115,15 +122,44 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
             };
             let trig = rec.trigger_sample();
             let base = crate::dsp::baseline::pretrigger_mean(&c.samples, trig).unwrap_or(0.0);
-            let start = usize::try_from(trig).unwrap_or(0).min(c.samples.len());
             let fs = rec.sample_rate_hz();
-            let t = (0..c.samples.len() - start)
-                .map(|i| i as f64 / fs)
-                .collect();
-            let p = c.samples[start..]
+            let pa: Vec<f64> = c
+                .samples
                 .iter()
                 .map(|&v| (v as f64 - base) * scale)
                 .collect();
+            let from = usize::try_from(trig).unwrap_or(0).min(pa.len());
+            let start = match t0 {
+                Some(t) => {
+                    let k = trig as f64 + t * fs;
+                    if !(k >= 0.0 && k < pa.len() as f64) {
+                        return Err(bad(spec, format!("@{t} s lies outside the record")));
+                    }
+                    k.round() as usize
+                }
+                None => {
+                    let quiet = if from >= 16 {
+                        crate::dsp::arrival::mean_std(&pa[..from])
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let front = crate::dsp::arrival::first_front(&pa, from, quiet.0, quiet.1)
+                        .ok_or_else(|| {
+                            bad(
+                                spec,
+                                format!("no shock front on {channel} after the trigger; give the start with @T0"),
+                            )
+                        })?;
+                    let a = front.index.floor().max(0.0) as usize;
+                    crate::analysis::pulse::rise_top(
+                        &pa,
+                        a,
+                        (crate::analysis::pulse::RISE_S * fs).round() as usize,
+                    )
+                }
+            };
+            let t = (0..pa.len() - start).map(|i| i as f64 / fs).collect();
+            let p = pa[start..].iter().map(|v| v.max(0.0)).collect();
             Load::sampled(t, p)
         }
         "csv" => {

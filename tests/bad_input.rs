@@ -551,3 +551,53 @@ fn model_rppl_refuses_impossible_lengths_and_loads() {
     assert_eq!(v["compacts"], true);
     assert!(v["t_c_s"].as_f64().unwrap() > 0.0);
 }
+
+/// Issue 14: `model rppl --load record:FILE:P1` starts at the shock's arrival (it started at
+/// the trigger and answered T_c = 0): the same critical time and length as the reduction's
+/// RPPL model of the shot; `@T0` outside the record is refused.
+#[test]
+fn a_recorded_load_starts_at_the_shocks_arrival() {
+    let f = fixture("twin/F384-L200.mcap");
+    let spec = format!("record:{}:P1", f.display());
+    let m = blastlab_json(&[
+        "model",
+        "rppl",
+        "--material",
+        "cement-384",
+        "--length",
+        "200mm",
+        "--load",
+        &spec,
+        "--json",
+    ]);
+    let r = blastlab_json(&[
+        "reduce",
+        f.to_str().unwrap(),
+        "--factor",
+        "6.11e5",
+        "--models",
+        "rppl",
+        "--json",
+    ]);
+    let (a, b) = (
+        m["l_cr_m"].as_f64().unwrap(),
+        r["models"]["rppl"]["l_cr_m"].as_f64().unwrap(),
+    );
+    assert!(a > 0.1 && (a / b - 1.0).abs() < 1e-9, "{a} vs {b}");
+    let (a, b) = (
+        m["t_c_s"].as_f64().unwrap(),
+        r["models"]["rppl"]["t_c_s"].as_f64().unwrap(),
+    );
+    assert!((a / b - 1.0).abs() < 1e-9, "{a} vs {b}");
+    assert_refused(
+        &[
+            "model",
+            "rppl",
+            "--material",
+            "cement-384",
+            "--load",
+            &format!("{spec}@1s"),
+        ],
+        "outside the record",
+    );
+}
