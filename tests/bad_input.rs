@@ -601,3 +601,40 @@ fn a_recorded_load_starts_at_the_shocks_arrival() {
         "outside the record",
     );
 }
+
+/// Issue 14: the Friedlander fit of `filter` is bounded by the record: on every twin foam
+/// shot its duration lies within the applied pulse's positive phase (the free fit answered
+/// durations of 900-3300 s), and the reduction reports the fit's residual.
+#[test]
+fn the_friedlander_fit_stays_inside_the_positive_phase() {
+    let dir = tempfile::tempdir().unwrap();
+    for id in ["F384-L200.mcap", "F480-L76.h5", "F384-L102.csv"] {
+        let out = dir.path().join("f.h5");
+        let _ = std::fs::remove_file(&out);
+        let v = blastlab_json(&[
+            "filter",
+            fixture(&format!("twin/{id}")).to_str().unwrap(),
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        let td = v["friedlander"]["duration_s"].as_f64().unwrap();
+        let r = blastlab_json(&[
+            "reduce",
+            fixture(&format!("twin/{id}")).to_str().unwrap(),
+            "--factor",
+            "6.11e5",
+            "--models",
+            "none",
+            "--json",
+        ]);
+        let phase = r["applied"]["positive_duration_s"].as_f64().unwrap();
+        assert!(
+            td > 0.5 * phase && td <= 1.05 * phase,
+            "{id}: Td {td} s, phase {phase} s"
+        );
+        let res = r["applied"]["friedlander"]["residual_rel"]
+            .as_f64()
+            .unwrap();
+        assert!(res > 0.0 && res < 0.15, "{id}: residual {res}");
+    }
+}

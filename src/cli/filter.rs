@@ -194,7 +194,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     if let Some(ap) = c.applied {
         println!(
-            "  applied     peak {:.4} MPa, duration {:.3} ms, decay {:.3}, impulse {:.4} kPa.s (Friedlander fit)",
+            "  Friedlander P {:.4} MPa, Td {:.3} ms, b {:.3}, impulse {:.4} kPa.s (the form fitted to the applied pressure; its measured peak and impulse: blastlab reduce)",
             ap.params.peak_pa / 1e6,
             ap.params.duration_s * 1e3,
             ap.params.decay,

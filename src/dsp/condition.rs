@@ -435,7 +435,9 @@ pub fn fit_applied(pa: &[f64], arrival: f64, fs: f64, wlen: f64) -> Option<Appli
     let tau: Vec<f64> = (a0..a0 + end).map(|i| (i as f64 - arrival) / fs).collect();
     let data = &pa[a0..a0 + end];
     let span = end as f64 / fs;
-    let params = friedlander::fit(&tau, data, (0.5 * span, 20.0 * span.max(1e-4)))?;
+    // the form is zero at Td: Td is the phase's end, within its last 20% (a free Td lets a
+    // pulse that is not Friedlander-shaped run off to thousands of seconds)
+    let params = friedlander::fit(&tau, data, (0.8 * span, span.max(1e-6)))?;
     Some(AppliedFit {
         arrival_index: arrival,
         params,
