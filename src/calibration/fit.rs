@@ -71,6 +71,16 @@ pub enum CalibrationError {
     Record(#[from] crate::record::RecordError),
 }
 
+impl CalibrationError {
+    /// Bad input (exit 2) unless a record could not be read for another cause.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            CalibrationError::Record(r) => r.is_bad_input(),
+            _ => true,
+        }
+    }
+}
+
 /// The reflected shock reaches P2 within this after the face: 45 mm at more than the
 /// ~300 m/s of the weakest reflected shock in air.
 pub const REFLECTED_GUARD_S: f64 = 2.5e-4;

@@ -135,6 +135,14 @@ impl CampaignInput {
         }
     }
 
+    /// What a command line names: one folder (discovered), or record files.
+    pub fn from_paths(paths: &[PathBuf]) -> Result<CampaignInput, CampaignError> {
+        match paths {
+            [dir] if dir.is_dir() => CampaignInput::discover(dir),
+            _ => Ok(CampaignInput::files(paths)),
+        }
+    }
+
     /// Every record in `dir` (by content) and its manifest, if any.
     pub fn discover(dir: &Path) -> Result<CampaignInput, CampaignError> {
         let folder_err = |source| CampaignError::Folder {
@@ -722,8 +730,8 @@ fn group(
         .collect()
 }
 
-/// The blast of a reduced shot as a model's load: (load, its start sample, the record's
-/// sample interval, the filter window and ring in samples, the samples after the start).
+/// The blast of a reduced shot as the models' load, on the shot's samples: the load from the
+/// top of the applied shock's rise, where it starts, and the windows the figures need.
 struct Blast {
     load: Load,
     start: usize,
@@ -739,46 +747,44 @@ struct Blast {
 fn blast_of(s: &ShotReduction) -> Option<Blast> {
     let tr = s.traces.as_ref()?;
     let a = s.applied.as_ref()?;
-    let dt = tr.t_s.get(1)? - tr.t_s[0];
-    let trigger = (-tr.t_s[0] / dt).round().max(0.0) as usize;
-    let arrival = (trigger as f64 + a.arrival_s / dt).floor().max(0.0) as usize;
+    let (dt, arrival) = (tr.dt_s, tr.applied_arrival?);
     let (start, load) = load_after_rise(&tr.applied_pa, arrival, dt);
-    let phase_end = (arrival as f64 + a.positive_duration_s / dt).round() as usize;
     Some(Blast {
         load,
         start,
         dt,
-        trigger,
+        trigger: tr.trigger,
         window: s.filter_window_s / dt,
         ring: (s.filter_window_s / dt).round().max(1.0) as usize,
         n: tr.t_s.len(),
         applied_peak: a.peak_pa,
-        phase_end,
+        phase_end: (arrival as f64 + a.positive_duration_s / dt).round() as usize,
     })
 }
 
-/// Whether the finite-volume model of `length` under `b` shows a stress enhancement.
+/// Whether the finite-volume model of `length` under `b` shows a stress enhancement, over
+/// the applied phase and 2 ms more (within the record).
 fn fv_enhanced(
     b: &Blast,
     foam: Foam,
     length: f64,
     rod: &crate::physics::twin::rod::Rod,
-) -> Result<bool, String> {
-    // the window: the applied phase and 2 ms more, within the record
+) -> Result<bool, crate::compare::CompareError> {
     let end = (b.phase_end + (2e-3 / b.dt) as usize).min(b.n);
-    let steps = end.saturating_sub(b.start).max(1);
-    let p = crate::physics::twin::specimen_on_rod(
+    let spec = crate::compare::FvSpecimen {
         foam,
-        length,
-        Some(100),
-        b.load.clone(),
+        length_m: length,
+        cells: Some(crate::compare::SEED_CELLS),
+        xt_rows: 0,
+    };
+    let (x, _, _) = crate::compare::fv_on_record(
+        &b.load,
+        (b.start, end.saturating_sub(b.start), b.n),
+        b.dt,
+        b.window,
+        spec,
         rod,
-        steps as f64 * b.dt,
-    );
-    let sol = crate::physics::fv::run(&p).map_err(|e| e.to_string())?;
-    let mut x = vec![0.0; b.start];
-    x.extend(sol.transmitted_at(0.0, b.dt, steps));
-    let x = crate::dsp::moving_average::moving_average(&x, b.window);
+    )?;
     Ok(
         transmitted_pulse(&x, b.trigger.min(b.start), b.dt, b.ring, b.applied_peak)
             .is_some_and(|t| t.enhanced),
@@ -822,16 +828,15 @@ fn model_l_cr(
         material: m.name.clone(),
         problem: e.to_string(),
     })?;
-    let rod = crate::rods::resolve(
-        rep.rod_id.as_deref().unwrap_or("R1"),
-        settings.rods_dir.as_deref(),
-    )
-    .map(|d| d.rod())
-    .unwrap_or_else(|_| crate::physics::twin::rod::Rod::seed());
+    // the rod the shot's own models stood on
+    let Some(rod) = rep.rod.as_ref().map(|d| d.rod()) else {
+        out.fv_note = Some("the shot's rod is not known".into());
+        return Ok(out);
+    };
     let enhanced = |l: f64| {
-        fv_enhanced(&b, foam, l, &rod).map_err(|problem| CampaignError::Model {
+        fv_enhanced(&b, foam, l, &rod).map_err(|e| CampaignError::Model {
             material: m.name.clone(),
-            problem,
+            problem: e.to_string(),
         })
     };
     // a bracket: start from the measured one (or the group's lengths), widen by 1.5x

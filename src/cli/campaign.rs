@@ -78,14 +78,10 @@ pub fn run_with(
     outs: Outputs,
     json: bool,
 ) -> anyhow::Result<()> {
-    let input = if inputs.len() == 1 && inputs[0].is_dir() {
-        CampaignInput::discover(&inputs[0])?
-    } else {
-        CampaignInput::files(inputs)
-    };
+    let input = CampaignInput::from_paths(inputs)?;
     let report = crate::campaign::run(&input, settings)?;
     let written = match outs.out {
-        Some(o) => Some(crate::report::campaign::write(&report, o, true)?),
+        Some(o) => Some(crate::report::campaign::write(&report, o)?),
         None => None,
     };
     let reported = match outs.report {

@@ -172,14 +172,11 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
             crate::io::OutputError,
             crate::twin::ScenarioError,
             crate::rods::RodError,
-            crate::tubespec::TubeSpecError
+            crate::tubespec::TubeSpecError,
+            crate::calibration::fit::CalibrationError
         );
-        if let Some(crate::calibration::fit::CalibrationError::Record(r)) = cause.downcast_ref() {
-            return code(r.is_bad_input());
-        }
         always_bad!(
             cause,
-            crate::calibration::fit::CalibrationError,
             crate::materials::MaterialError,
             crate::units::UnitError,
             BadInput

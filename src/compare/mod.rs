@@ -396,8 +396,41 @@ pub struct FvSpecimen {
     pub xt_rows: usize,
 }
 
+/// The finite-volume run of `spec` under `load` on a record's samples: the load starts at
+/// the sample `start`, the run lasts `steps` samples of `dt`, the transmitted history (zero
+/// before the start, `n` samples in all) is filtered over `window` samples as the
+/// measurement is. Returns the history, the cells, and the solution (its fields).
+pub fn fv_on_record(
+    load: &Load,
+    (start, steps, n): (usize, usize, usize),
+    dt: f64,
+    window: f64,
+    spec: FvSpecimen,
+    rod: &Rod,
+) -> Result<(Vec<f64>, usize, crate::physics::fv::Solution), CompareError> {
+    let mut problem = specimen_on_rod(
+        spec.foam,
+        spec.length_m,
+        spec.cells,
+        load.clone(),
+        rod,
+        steps.max(1) as f64 * dt,
+    );
+    problem.xt_rows = spec.xt_rows;
+    let cells = problem.cells;
+    let sol = crate::physics::fv::run(&problem).map_err(|source| CompareError::Fv {
+        length_m: spec.length_m,
+        source,
+    })?;
+    let mut out = vec![0.0; start];
+    out.extend(sol.transmitted_at(0.0, dt, steps.max(1)));
+    out.resize(n.max(out.len()), 0.0);
+    Ok((moving_average(&out, window), cells, sol))
+}
+
 /// The finite-volume transmitted history of the specimen, on the record's samples, filtered
-/// as the measurement is; with its cells and, when asked, its fields.
+/// as the measurement is, as long as the measured pulse lasts plus two ring periods; with
+/// its cells and, when asked, its fields.
 pub fn fv_history(
     m: &Measured,
     a: usize,
@@ -405,30 +438,10 @@ pub fn fv_history(
     spec: FvSpecimen,
     rod: &Rod,
 ) -> Result<(Vec<f64>, usize, Option<FvField>), CompareError> {
-    let FvSpecimen {
-        foam,
-        length_m,
-        cells,
-        xt_rows,
-    } = spec;
     let n = m.transmitted_pa.len();
     let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
-    let steps = end.saturating_sub(a).max(1);
-    let mut problem = specimen_on_rod(
-        foam,
-        length_m,
-        cells,
-        load.clone(),
-        rod,
-        steps as f64 * m.dt,
-    );
-    problem.xt_rows = xt_rows;
-    let cells = problem.cells;
-    let sol = crate::physics::fv::run(&problem)
-        .map_err(|source| CompareError::Fv { length_m, source })?;
-    let mut out = vec![0.0; a];
-    out.extend(sol.transmitted_at(0.0, m.dt, steps));
-    out.resize(n, 0.0);
+    let steps = end.saturating_sub(a);
+    let (x, cells, sol) = fv_on_record(load, (a, steps, n), m.dt, m.window_samples, spec, rod)?;
     let t0 = time(m, a);
     let field = sol.xt.as_ref().map(|xt| {
         let rows = |f: &ndarray::Array2<f64>| f.rows().into_iter().map(|r| r.to_vec()).collect();
@@ -441,7 +454,7 @@ pub fn fv_history(
             permanent_strain: sol.permanent_strain.clone(),
         }
     });
-    Ok((moving_average(&out, m.window_samples), cells, field))
+    Ok((x, cells, field))
 }
 
 /// Compare the shot with the models `settings` asks for; `material` and `length_m` are the

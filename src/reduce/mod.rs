@@ -212,12 +212,16 @@ pub struct Specimen {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Traces {
     pub t_s: Vec<f64>,
+    /// The sample interval and the trigger's sample (time 0).
+    pub dt_s: f64,
+    pub trigger: usize,
+    /// The sample of the applied pressure's (reflected) arrival, the models' load start.
+    pub applied_arrival: Option<usize>,
     pub applied_pa: Vec<f64>,
     /// The filtered, calibrated gauge mean (foam: the transmitted stress).
     pub transmitted_pa: Vec<f64>,
     /// The unfiltered gauge mean times the factor (direct shots' plot).
     pub raw_gauges_pa: Vec<f64>,
-    pub reference_pa: Option<Vec<f64>>,
     /// The running impulses (momentum per area, Fig 5.13 b and 5.19 c, d) of the applied
     /// pressure from its reflected arrival and of the transmitted stress from the trigger:
     /// signed integrals, as the momentum is (Pa s).
@@ -272,6 +276,9 @@ pub struct ShotReduction {
     pub traces: Option<Traces>,
     #[serde(skip)]
     pub filtered: Option<Record>,
+    /// The rod a foam shot's models took as their support (its description's source).
+    #[serde(skip)]
+    pub rod: Option<crate::rods::RodDescription>,
 }
 
 impl ShotReduction {
@@ -679,6 +686,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         warnings: Vec::new(),
         traces: None,
         filtered,
+        rod: None,
     };
     let applied_fig = applied(&c, &mut warnings);
     if kind == "direct" {
@@ -689,6 +697,9 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         if settings.keep_traces {
             out.traces = Some(Traces {
                 t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
+                dt_s: dt,
+                trigger: trig,
+                applied_arrival: applied_fig.as_ref().map(|f| f.1),
                 applied_pa: c.pressure("P1").map(|p| p.pa.clone()).unwrap_or_default(),
                 transmitted_pa: gauges.to_vec(),
                 raw_gauges_pa: c
@@ -696,7 +707,6 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
                     .iter()
                     .map(|v| v * cal.factor_pa_per_v)
                     .collect(),
-                reference_pa: c.pressure(&settings.reference).map(|p| p.pa.clone()),
                 applied_impulse_pa_s: Vec::new(),
                 transmitted_impulse_pa_s: Vec::new(),
             });
@@ -765,13 +775,16 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
     out.applied = Some(app);
     out.transmitted = Some(tr);
     out.specimen = Some(spec);
+    out.rod = Some(rod);
     if settings.keep_traces {
         out.traces = Some(Traces {
             t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
+            dt_s: dt,
+            trigger: trig,
+            applied_arrival: Some(a_idx),
             applied_pa: p1_pa.to_vec(),
             transmitted_pa: gauges.to_vec(),
             raw_gauges_pa: Vec::new(),
-            reference_pa: None,
             applied_impulse_pa_s: running_impulse(p1_pa, a_idx, dt),
             transmitted_impulse_pa_s: running_impulse(gauges, trig, dt),
         });

@@ -195,44 +195,37 @@ pub fn markdown(r: &CampaignReport) -> String {
 }
 
 /// The links of the written files (the end of `summary.md`).
-fn links(r: &CampaignReport, report: bool) -> String {
+fn links(r: &CampaignReport) -> String {
     let mut m = String::from("\n## Files\n\n");
-    if report {
-        let _ = writeln!(m, "- the report: [report/index.html](report/index.html)");
-    }
+    let _ = writeln!(m, "- the report: [report/index.html](report/index.html)");
     for s in &r.shots {
         let id = &s.shot_id;
         let _ = write!(
             m,
             "- {id}: [reduction]({id}/reduction.json), [filtered record]({id}/filtered.h5), [traces]({id}/trace.csv), [plot]({id}/plot.svg)"
         );
-        if report {
-            let _ = write!(m, ", [page](report/{})", super::html::shot_file(id));
-        }
-        m.push('\n');
+        let _ = writeln!(m, ", [page](report/{})", super::html::shot_file(id));
     }
     m
 }
 
-/// Write the campaign's files into `out`, whole or not at all; with `report`, the HTML
-/// report too (`out/report/index.html` and a page per shot).
-pub fn write(r: &CampaignReport, out: &Path, report: bool) -> Result<PathBuf, OutputError> {
+/// Write the campaign's files into `out`, whole or not at all, the HTML report with them
+/// (`out/report/index.html` and a page per shot).
+pub fn write(r: &CampaignReport, out: &Path) -> Result<PathBuf, OutputError> {
     let stage = Staged::new(out)?;
-    if report {
-        stage.write("report/index.html", &super::html::campaign_page(r))?;
-        for s in &r.shots {
-            stage.write(
-                &format!("report/{}", super::html::shot_file(&s.shot_id)),
-                &super::html::shot_page(s, Some("index.html")),
-            )?;
-        }
+    stage.write("report/index.html", &super::html::campaign_page(r))?;
+    for s in &r.shots {
+        stage.write(
+            &format!("report/{}", super::html::shot_file(&s.shot_id)),
+            &super::html::shot_page(s, Some("index.html")),
+        )?;
     }
     let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Render {
         path: out.join("summary.json"),
         problem: e.to_string(),
     })?;
     stage.write("summary.json", &(json + "\n"))?;
-    stage.write("summary.md", &(markdown(r) + &links(r, report)))?;
+    stage.write("summary.md", &(markdown(r) + &links(r)))?;
     for rod in &r.rods {
         let text = toml::to_string_pretty(&rod.calibration).map_err(|e| OutputError::Render {
             path: out.join("calibration"),

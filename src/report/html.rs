@@ -403,19 +403,15 @@ fn length_chart(r: &CampaignReport) -> Option<Chart> {
                 .collect()
         };
         let name = format!("{} at {} MPa", g.material, mpa(Some(g.applied_peak_pa)));
-        let mut peak = Style::nth(2 * k);
-        peak.markers = false;
         c.series.push(Series::new(
             format!("{name}: peak"),
             pts(&|s| s.transmitted.as_ref().map(|t| t.peak_pa)),
-            peak,
+            Style::nth(2 * k),
         ));
-        let mut plat = Style::nth(2 * k + 1);
-        plat.markers = false;
         c.series.push(Series::new(
             format!("{name}: plateau"),
             pts(&|s| s.transmitted.as_ref().and_then(|t| t.plateau_pa)),
-            plat,
+            Style::nth(2 * k + 1),
         ));
         if let Some([lo, hi]) = g.l_cr_bracket_m {
             c.bands.push(Band {
