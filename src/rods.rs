@@ -89,27 +89,6 @@ impl RodDescription {
         }
     }
 
-    /// The description of a physics rod.
-    pub fn of(rod_id: &str, rod: &Rod) -> RodDescription {
-        RodDescription {
-            rod_id: rod_id.to_string(),
-            description: None,
-            e_pa: rod.e_pa,
-            rho_kg_m3: rod.rho_kg_m3,
-            gauge_x_m: rod.gauge_x_m,
-            damping_ratio: rod.damping_ratio,
-            segments: rod
-                .segments
-                .iter()
-                .map(|s| SegmentSpec {
-                    length_m: s.length_m,
-                    diameter_m: s.diameter_m,
-                })
-                .collect(),
-            source: "built from the rod's geometry".into(),
-        }
-    }
-
     /// Parse and check a description; `place` names it in errors.
     pub fn parse(text: &str, place: &str) -> Result<RodDescription, RodError> {
         let mut d: RodDescription = toml::from_str(text).map_err(|e| RodError::Parse {

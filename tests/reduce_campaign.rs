@@ -80,6 +80,7 @@ fn the_second_twin_campaign_is_recovered() {
     assert_eq!(r.rods.len(), 1);
     let got = r.rods[0].fit.combined.factor_pa_per_v;
     assert!((got / want - 1.0).abs() < 0.01, "factor {got} vs {want}");
+    eprintln!("factor {:+.2}% of the twin's", 100.0 * (got / want - 1.0));
     let ring = r.rods[0].fit.ring_period_s.unwrap();
     let want_ring = t_rod["ring_period_s"].as_f64().unwrap();
     assert!(
@@ -95,6 +96,10 @@ fn the_second_twin_campaign_is_recovered() {
         let (tr, tt) = (s.transmitted.as_ref().unwrap(), &t["transmitted"]);
         let close = |got: f64, want: &Value, tol: f64, what: &str| {
             let want = want.as_f64().unwrap();
+            eprintln!(
+                "{id} {what}: {:+.2}% of the truth",
+                100.0 * (got / want - 1.0)
+            );
             assert!(
                 (got / want - 1.0).abs() < tol,
                 "{id} {what}: {got} vs {want} ({:+.2}%)",
@@ -102,6 +107,23 @@ fn the_second_twin_campaign_is_recovered() {
             );
         };
         close(tr.plateau_pa.unwrap(), &tt["plateau_pa"], 0.03, "plateau");
+        // and against a closed form that shares no code with the twin's solver: the elastic
+        // precursor reflected at a rigid end, Eq 5.4 solved on the envelope (Sec 5.6.1; the
+        // rod is ~40 times stiffer than the foam, so its end is nearly rigid)
+        let env = blastlab::materials::resolve(&s.specimen.as_ref().unwrap().material)
+            .unwrap()
+            .envelope
+            .unwrap();
+        let eq54 = env.reflected_precursor();
+        let p = tr.plateau_pa.unwrap();
+        eprintln!(
+            "{id} plateau against Eq 5.4: {:+.2}%",
+            100.0 * (p / eq54 - 1.0)
+        );
+        assert!(
+            (p / eq54 - 1.0).abs() < 0.03,
+            "{id}: plateau {p} vs Eq 5.4 {eq54}"
+        );
         close(
             s.applied.as_ref().unwrap().impulse_pa_s,
             &t["applied"]["impulse_pa_s"],

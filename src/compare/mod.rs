@@ -228,9 +228,9 @@ fn time(m: &Measured, i: usize) -> f64 {
 }
 
 /// The figures of `x` (on the record's samples) by the measurement's definitions.
-pub fn figures(m: &Measured, x: &[f64]) -> (ModelFigures, Option<TransmittedPulse>) {
+pub fn figures(m: &Measured, x: &[f64]) -> ModelFigures {
     let p = transmitted_pulse(x, m.trigger, m.dt, m.ring_samples, m.applied_peak_pa);
-    let f = ModelFigures {
+    ModelFigures {
         arrival_s: p.map(|p| time(m, p.phase.arrival)),
         plateau_pa: p.and_then(|p| p.plateau.ok()).map(|q| q.level),
         plateau_duration_s: p
@@ -243,8 +243,7 @@ pub fn figures(m: &Measured, x: &[f64]) -> (ModelFigures, Option<TransmittedPuls
         enhanced: p.map(|p| p.enhanced),
         enhancement_ratio: p.and_then(|p| p.enhancement_ratio),
         regime: p.map(|p| p.regime.as_str()),
-    };
-    (f, p)
+    }
 }
 
 fn rel(model: Option<f64>, measured: Option<f64>) -> Option<f64> {
@@ -366,7 +365,7 @@ fn rppl(
             }
         })
         .collect();
-    let (mut fig, _) = figures(m, &x);
+    let mut fig = figures(m, &x);
     // the RPPL's plateau lasts T_c, or until the front reaches the rod
     fig.plateau_pa = Some(f.sigma0);
     fig.plateau_duration_s = Some(t_full.unwrap_or(comp.t_c_s));
@@ -511,7 +510,7 @@ pub fn compare(
             if field.is_some() {
                 out.fv_field = field;
             }
-            let (fig, _) = figures(m, &x);
+            let fig = figures(m, &x);
             let err = errors(m, &x, &fig);
             made.push(FvRun {
                 length_m: k * length_m,

@@ -151,10 +151,10 @@ pub fn charts(r: &ShotReduction) -> Vec<Chart> {
     vec![a, b]
 }
 
-/// The SVG plot of a shot ([`charts`]).
-pub fn plot_svg(r: &ShotReduction) -> Result<Option<String>, OutputError> {
+/// The SVG plot of a shot ([`charts`]); None without traces.
+pub fn plot_svg(r: &ShotReduction) -> Option<String> {
     let c = charts(r);
-    Ok((!c.is_empty()).then(|| render(&c)))
+    (!c.is_empty()).then(|| render(&c))
 }
 
 /// Write the shot's files under `rel` (e.g. `F1/`) of a staged output.
@@ -174,7 +174,7 @@ pub fn write_into(stage: &Staged, rel: &str, r: &ShotReduction) -> Result<(), Ou
     if let Some(csv) = trace_csv(r, 4) {
         stage.write(&format!("{rel}trace.csv"), &csv)?;
     }
-    if let Some(svg) = plot_svg(r)? {
+    if let Some(svg) = plot_svg(r) {
         stage.write(&format!("{rel}plot.svg"), &svg)?;
     }
     Ok(())
