@@ -101,6 +101,9 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
         "ring_period_s": c.ring.map(|r| r.period_s),
         "ring_frequency_hz": c.ring.map(|r| r.frequency_hz),
         "ring_prominence": c.ring.map(|r| r.prominence),
+        "ring_uncertainty_s": c.ring.map(|r| r.uncertainty_s),
+        "ring_strongest_hz": c.ring.map(|r| r.strongest_hz),
+        "ring_confidence": c.ring.map(|r| r.confidence(crate::dsp::condition::MIN_PROMINENCE)),
         "bending_ratio": c.bending_ratio,
         "bending_flagged": c.bending_flagged,
         "arrivals_s": {
@@ -177,10 +180,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     );
     if let Some(r) = c.ring {
         println!(
-            "  ring        {:.2} us = {:.3} kHz (prominence {:.0}{})",
+            "  ring        {:.2} +- {:.2} us = {:.3} kHz (prominence {:.0}; {}{})",
             r.period_s * 1e6,
+            r.uncertainty_s * 1e6,
             r.frequency_hz / 1e3,
             r.prominence,
+            r.confidence(crate::dsp::condition::MIN_PROMINENCE),
             if r.prominence < crate::dsp::condition::MIN_PROMINENCE {
                 ", too weak to set the window"
             } else {

@@ -14,7 +14,7 @@ use super::baseline::{pretrigger_mean, undo_ac_coupling, AC_COUPLING_TAU_S};
 use super::friedlander::{self, Friedlander};
 use super::gauges::{self, BENDING_FLAG};
 use super::moving_average::moving_average;
-use super::ring_period::{ring_period, RingEstimate, DEFAULT_BAND_HZ};
+use super::ring_period::{ring_period_under_load, RingEstimate, DEFAULT_BAND_HZ};
 use crate::record::{ChannelKind, Record};
 use rayon::prelude::*;
 
@@ -281,7 +281,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         // under load: from the front when there is one, else the whole signal
         let a = rod_arrival.map_or(0, |f| f.index.floor().max(0.0) as usize);
         let end = (a + RING_SAMPLES).min(n);
-        ring_period(&gauge_mean_v[a..end], fs, opts.band_hz)
+        ring_period_under_load(&gauge_mean_v[a..end], fs, opts.band_hz)
     };
     let (window_s, window_source) = match opts.window {
         WindowChoice::Seconds(w) => (w, "given"),

@@ -503,6 +503,7 @@ pub fn filtered_record(record: &Record, c: &Conditioned, cal: Option<(f64, &str)
     meta.set("filter.window_source", c.window_source);
     if let Some(r) = c.ring {
         meta.set("filter.ring_period_s", r.period_s);
+        meta.set("filter.ring_uncertainty_s", r.uncertainty_s);
     }
     meta.set("filter.bending_ratio", c.bending_ratio);
     meta.set(
@@ -599,6 +600,15 @@ pub fn condition_with(
     };
     let opts = ConditionOptions {
         window,
+        // a calibrated window is the rod's ring period: its ring is looked for around it
+        // (which rules out its harmonics; a shot ringing elsewhere is warned about)
+        band_hz: cal
+            .filter_window_s
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .map_or(
+                crate::dsp::ring_period::DEFAULT_BAND_HZ,
+                crate::dsp::ring_period::band_around,
+            ),
         factor_pa_per_v: Some(cal.factor_pa_per_v),
         reference: reference.to_string(),
         fit_applied,
