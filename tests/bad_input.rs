@@ -638,3 +638,322 @@ fn the_friedlander_fit_stays_inside_the_positive_phase() {
         assert!(res > 0.0 && res < 0.15, "{id}: residual {res}");
     }
 }
+
+/// Issue 14: runaway work is estimated and refused up front, with the estimate in the
+/// message and the flag that raises the limit; each refusal takes no time (a hang here is
+/// the bug coming back).
+#[test]
+fn runaway_work_is_estimated_and_refused_up_front() {
+    let fv = |extra: &[&str]| {
+        let mut a = vec![
+            "model",
+            "fv",
+            "--material",
+            "cement-384",
+            "--length",
+            "200mm",
+            "--cells",
+            "100",
+            "--load",
+            "step:1MPa",
+        ];
+        if !extra.contains(&"--t-end") {
+            a.extend_from_slice(&["--t-end", "1ms"]);
+        }
+        a.extend_from_slice(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let refused_with = |args: Vec<String>, needles: &[&str]| {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let started = std::time::Instant::now();
+        let (code, out, err) = blastlab(&a);
+        assert_eq!(code, 2, "{a:?}: stdout {out} stderr {err}");
+        for n in needles {
+            assert!(err.contains(n), "{a:?}: lacks {n:?}: {err}");
+        }
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(out.is_empty(), "{a:?} printed {out}");
+        // refused, not run: far below the seconds the work would take
+        assert!(started.elapsed().as_secs_f64() < 20.0, "{a:?} ran");
+    };
+    // 1e9 x-t rows: 4.7 GB held; 1e20 Pa initial stress: the envelope's stiffness makes the
+    // step tiny (the old guard used the elastic speed and was bypassed); 100 s of window
+    refused_with(fv(&["--xt", "1000000000"]), &["MiB", "--max-memory"]);
+    refused_with(
+        fv(&["--initial-stress", "1e20"]),
+        &["cell updates", "--max-work"],
+    );
+    refused_with(
+        fv(&["--t-end", "100s"]),
+        &["cell updates", "past the limit"],
+    );
+    // the limit is the user's: a tiny one refuses an ordinary run, the default admits it
+    refused_with(fv(&["--max-work", "1e3"]), &["past the limit of 1.0e3"]);
+    let a = fv(&[]);
+    let (code, _, err) = blastlab(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    let euler = |cells: &str, t_end: &str| {
+        [
+            "model",
+            "euler",
+            "--left",
+            "1.2,0,1e5",
+            "--right",
+            "0.12,0,1e4",
+            "--length",
+            "1m",
+            "--cells",
+            cells,
+            "--t-end",
+            t_end,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>()
+    };
+    refused_with(euler("1000000000", "1ms"), &["Euler run", "cell updates"]);
+    refused_with(euler("100", "1e9"), &["Euler run", "years"]);
+    let tube = |extra: &[&str]| {
+        let mut a = vec![
+            "tube",
+            "--driver",
+            "helium:10bar:2m",
+            "--driven",
+            "air:1bar:1.5m",
+        ];
+        a.extend_from_slice(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    refused_with(
+        tube(&["--t-end", "100s"]),
+        &["shock-tube run", "cell updates"],
+    );
+    refused_with(
+        tube(&["--cells", "1000000"]),
+        &["shock-tube run", "1000000 cells"],
+    );
+    // a twin scenario whose tube has 10^6 cells: refused before any record is made
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(fixture("twin/campaign.toml"))
+        .unwrap()
+        .replace("cells = 1000 }", "cells = 1000000 }");
+    let sc = dir.path().join("big.toml");
+    std::fs::write(&sc, text).unwrap();
+    let out = dir.path().join("out");
+    refused_with(
+        vec![
+            "twin".into(),
+            sc.display().to_string(),
+            out.display().to_string(),
+        ],
+        &["shock-tube run", "big.toml"],
+    );
+    assert!(!out.exists(), "the refused twin left {out:?}");
+    // a p-i point's scan grows with tau
+    refused_with(
+        ["design", "pi", "--pulse", "triangular", "--tau", "1e300"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        &["--tau 1e300", "asymptote"],
+    );
+}
+
+/// Issue 14: NaN and infinite values in numeric flags are refused (clap's own f64 parser
+/// takes "nan" and "inf").
+#[test]
+fn nan_and_infinite_numeric_flags_are_refused() {
+    let rec = fixture("twin/D01.csv");
+    let rec = rec.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("o.h5");
+    let o = o.to_str().unwrap();
+    for args in [
+        vec![
+            "design",
+            "pi",
+            "--pulse",
+            "friedlander",
+            "--tau",
+            "1",
+            "--decay",
+            "nan",
+        ],
+        vec![
+            "design",
+            "pi",
+            "--pulse",
+            "friedlander",
+            "--tau",
+            "1",
+            "--decay=-1",
+        ],
+        vec![
+            "model",
+            "euler",
+            "--left",
+            "1.2,0,1e5",
+            "--right",
+            "0.12,0,1e4",
+            "--length",
+            "1m",
+            "--cells",
+            "100",
+            "--t-end",
+            "1ms",
+            "--gamma",
+            "nan",
+        ],
+        vec![
+            "model",
+            "fv",
+            "--material",
+            "cement-384",
+            "--length",
+            "200mm",
+            "--cells",
+            "100",
+            "--load",
+            "step:1MPa",
+            "--t-end",
+            "1ms",
+            "--cfl",
+            "inf",
+        ],
+        vec!["filter", rec, o, "--factor", "nan"],
+        vec!["filter", rec, o, "--factor", "0"],
+        vec!["reduce", rec, "--factor=-inf"],
+        vec!["campaign", "fixtures/twin", "--blast-tolerance", "nan"],
+        vec![
+            "model",
+            "fv",
+            "--material",
+            "cement-384",
+            "--length",
+            "200mm",
+            "--cells",
+            "100",
+            "--load",
+            "step:1MPa",
+            "--t-end",
+            "1ms",
+            "--max-work",
+            "nan",
+        ],
+    ] {
+        let (code, out, err) = blastlab(&args);
+        assert_eq!(code, 2, "{args:?}: {out} {err}");
+        assert!(
+            err.contains("not a finite number")
+                || err.contains("not above zero")
+                || err.contains("negative")
+                || err.contains("outside (0, 1]"),
+            "{args:?}: {err}"
+        );
+        assert!(!std::path::Path::new(o).exists());
+    }
+}
+
+/// Issue 14: a CSV header rate of 0, negative or NaN is refused naming the header's line
+/// (it used to blame `t_s`, or NaN was silently replaced by the time column's rate).
+#[test]
+fn csv_header_rate_must_be_positive_and_finite() {
+    let text = std::fs::read_to_string(fixture("twin/D01.csv")).unwrap();
+    for bad in ["0", "-5", "NaN", "inf"] {
+        let body = text.replace(
+            "# sample_rate_hz: 625000",
+            &format!("# sample_rate_hz: {bad}"),
+        );
+        let c = case("rate.csv", body.as_bytes());
+        let err = refused(&c, &["line 3", "sample_rate_hz", bad]);
+        assert!(!err.contains("t_s"), "{err}");
+    }
+}
+
+/// Issue 14: `filter --gauges` refuses a pressure channel and a gauge named twice.
+#[test]
+fn filter_gauges_must_be_distinct_gauges() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("o.h5");
+    let rec = fixture("twin/D01.csv");
+    for (g, word) in [
+        ("P1", "is a pressure channel"),
+        ("SG1,SG2,SG1", "named twice"),
+    ] {
+        let (code, out, err) = blastlab(&[
+            "filter",
+            rec.to_str().unwrap(),
+            o.to_str().unwrap(),
+            "--gauges",
+            g,
+        ]);
+        assert_eq!(code, 2, "{g}: {out} {err}");
+        assert!(err.contains(word) && err.contains("D01.csv"), "{g}: {err}");
+        assert!(!o.exists());
+    }
+}
+
+/// Issue 14: a shot record whose trigger lies beyond its end is refused (in every layout);
+/// an unimported export (kind other) keeps the index its DAQ wrote.
+#[test]
+fn trigger_beyond_the_record_is_refused_for_shots() {
+    // (the check is the record model's, shared by every layout's reader)
+    for ext in ["h5", "csv"] {
+        let mut r = lab_like_record("TRIG", 400, 5);
+        r.meta.set("trigger_sample", 400i64);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(format!("t.{ext}"));
+        // written by hand where the writer refuses: the HDF5 layout through h5py-like attrs
+        if write_record(&r, &p).is_ok() {
+            let c = Case {
+                bad: p.clone(),
+                dir,
+            };
+            refused(&c, &["trigger_sample", "beyond the record's 400 samples"]);
+        } else {
+            let mut ok = r.clone();
+            ok.meta.set("trigger_sample", 10i64);
+            write_record(&ok, &p).unwrap();
+            patch_trigger(&p, ext, 400);
+            let c = Case {
+                bad: p.clone(),
+                dir,
+            };
+            // a CSV's t_s column contradicts the patched index first
+            let why = if ext == "csv" {
+                "trigger_sample is 400"
+            } else {
+                "beyond the record's 400 samples"
+            };
+            refused(&c, &["trigger_sample", why]);
+        }
+    }
+    let mut r = lab_like_record("TRIG", 400, 5);
+    r.meta.set("kind", "other");
+    r.meta.set("trigger_sample", 5_611_702i64);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("t.h5");
+    write_record(&r, &p).unwrap();
+    let (code, _, err) = blastlab(&["info", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Set the trigger of a written record file in place (the writer validates what it writes).
+fn patch_trigger(p: &Path, ext: &str, trig: i64) {
+    match ext {
+        "h5" => {
+            let f = hdf5::File::open_rw(p).unwrap();
+            let a = f.attr("trigger_sample").unwrap();
+            a.write_scalar(&trig).unwrap();
+        }
+        "csv" => {
+            let t = std::fs::read_to_string(p).unwrap();
+            std::fs::write(
+                p,
+                t.replace("# trigger_sample: 10", &format!("# trigger_sample: {trig}")),
+            )
+            .unwrap();
+        }
+        _ => panic!("cannot patch {ext}"),
+    }
+}

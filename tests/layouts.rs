@@ -299,3 +299,74 @@ fn fixtures_open_in_every_layout() {
     assert_same(&a, &b, "fixture csv vs h5");
     assert_same(&a, &c, "fixture csv vs mcap");
 }
+
+/// Issue 14: a valid blastlab CSV stays one (its metadata and kind kept) when it starts with
+/// a UTF-8 byte-order mark, has a line longer than the 64 KiB sniffed, or a `#` line without
+/// a colon (a free comment); a file read as a foreign export says why in `info`.
+#[test]
+fn blastlab_csv_is_recognised_through_bom_long_lines_and_free_comments() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = rich_record(500);
+    let p = dir.path().join("x.csv");
+    write_record(&r, &p).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
+    let long_note = format!("# lab.remark: {}\n", "long ".repeat(20_000));
+    let (meta_lines, rest) = text.split_at(text.find("\nt_s").unwrap() + 1);
+    let variants = [
+        ("bom", format!("\u{feff}{text}")),
+        ("long-meta", format!("{long_note}{text}")),
+        (
+            "free-comment",
+            format!("# exported by the lab's DAQ script\n{text}"),
+        ),
+        (
+            "comment-before-header",
+            format!("{meta_lines}# the columns follow\n{rest}"),
+        ),
+    ];
+    for (name, body) in variants {
+        let q = dir.path().join(format!("{name}.csv"));
+        std::fs::write(&q, &body).unwrap();
+        assert_eq!(record::detect_layout(&q).unwrap(), Layout::Csv, "{name}");
+        let back = read_record(&q).unwrap();
+        assert_eq!(back.layout, Layout::Csv, "{name}");
+        assert_eq!(back.record.kind(), r.kind(), "{name}");
+        assert_eq!(back.record.shot_id(), r.shot_id(), "{name}");
+        for (c, d) in r.channels.iter().zip(&back.record.channels) {
+            assert!(same_bits(&c.samples, &d.samples), "{name}: {}", c.name);
+        }
+    }
+    // a header line past 64 KiB: 600 channels with long names
+    let mut wide = lab_like_record("WIDE", 50, 3);
+    let base = wide.channels[0].clone();
+    for k in 0..1200 {
+        let mut c = base.clone();
+        c.name = format!("SG_with_a_long_descriptive_name_{k:04}_of_the_rod_gauge_array");
+        wide.channels.push(c);
+    }
+    let w = dir.path().join("wide.csv");
+    write_record(&wide, &w).unwrap();
+    let header_len = std::fs::read_to_string(&w)
+        .unwrap()
+        .lines()
+        .find(|l| l.starts_with("t_s"))
+        .unwrap()
+        .len();
+    assert!(header_len > 1 << 16, "{header_len}");
+    assert_eq!(record::detect_layout(&w).unwrap(), Layout::Csv);
+    assert_eq!(read_record(&w).unwrap().record.channels.len(), 1206);
+    // a semicolon export is foreign, and info says why
+    let f = dir.path().join("daq.txt");
+    std::fs::write(
+        &f,
+        "Samplerate;625000 Hz\ntime;P1\n0;0.1\n1.6e-6;0.2\n3.2e-6;0.1\n",
+    )
+    .unwrap();
+    let (code, out, err) = blastlab(&["info", f.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("read as a foreign export, not the blastlab CSV layout")
+            && out.contains("semicolons"),
+        "{out}"
+    );
+}

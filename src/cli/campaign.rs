@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long)]
     no_bisection: bool,
     /// Applied peaks within this fraction of a group's lowest are one blast.
-    #[arg(long, default_value_t = 0.15)]
+    #[arg(long, default_value_t = 0.15, value_parser = super::unit_fraction)]
     blast_tolerance: f64,
     /// Write summary.md, summary.json, calibration/ROD.toml and a folder per shot (and the
     /// HTML report in report/).

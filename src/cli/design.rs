@@ -21,7 +21,7 @@ pub struct Args {
     #[arg(long)]
     structure: Option<String>,
     /// k_sigma of Eq 6.1.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = super::positive_number)]
     k_sigma: f64,
     /// A threat: peak pressure and impulse, P0:I0 (e.g. 6MPa:3.3kPa.s); repeatable.
     #[arg(long)]
@@ -48,7 +48,7 @@ enum DesignSub {
         #[arg(long, value_delimiter = ',', required = true)]
         tau: Vec<f64>,
         /// The Friedlander decay coefficient b.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, value_parser = super::non_negative_number)]
         decay: f64,
         #[arg(long)]
         json: bool,
@@ -106,6 +106,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         };
         if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
             return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
+        }
+        if let Some(bad) = tau.iter().find(|t| **t > crate::physics::design::MAX_TAU) {
+            return Err(BadInput(format!(
+                "--tau {bad:e}: past {:e} the p-i point sits on its pressure asymptote (the scan's work grows with tau); use tau <= {:e}",
+                crate::physics::design::MAX_TAU,
+                crate::physics::design::MAX_TAU
+            ))
+            .into());
         }
         let points: Vec<_> = tau.iter().map(|&t| iso_damage(shape, t)).collect();
         if json {

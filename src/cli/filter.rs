@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, conflicts_with = "factor")]
     calibration: Option<String>,
     /// A calibration factor in Pa per volt of the filtered gauge mean.
-    #[arg(long)]
+    #[arg(long, value_parser = super::positive_number)]
     factor: Option<f64>,
     /// The channels to average as the rod's gauges (default: every strain channel).
     #[arg(long, value_delimiter = ',')]

@@ -43,6 +43,8 @@ pub struct FsiArgs {
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    work: super::WorkFlags,
 }
 
 /// `--tube` parsed as `blastlab tube`'s own flags.
@@ -134,7 +136,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             let mut p = (**p).clone();
             p.drive = Drive::Pressure(load.clone());
             p.t_end = window - arrival;
-            let sol = fv::run(&p).map_err(|e| bad(e.to_string()))?;
+            let sol = fv::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
             // the face's displacement: sol.t_s are the steps' middles, so each step is
             // twice as long as from the previous step's end to its middle
             let (mut disp, mut end) = (0.0, 0.0);

@@ -179,10 +179,93 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
             cause,
             crate::materials::MaterialError,
             crate::units::UnitError,
+            crate::physics::work::TooMuchWork,
             BadInput
         );
     }
     1
+}
+
+/// The limits of a solver's work (`crate::physics::work`), shared by the commands that run
+/// one.
+#[derive(clap::Args, Debug, Clone)]
+pub struct WorkFlags {
+    /// The most cell updates the run may take (it is estimated and refused up front past
+    /// this; the default is about a minute and a half of one core).
+    #[arg(long, default_value = "2e9", value_parser = positive_number)]
+    pub max_work: f64,
+    /// The most memory its output may hold, in bytes with an optional suffix (kB, MB, GB).
+    #[arg(long, default_value = "2GB", value_parser = byte_size)]
+    pub max_memory: f64,
+}
+
+impl WorkFlags {
+    pub fn limits(&self) -> crate::physics::work::Limits {
+        crate::physics::work::Limits {
+            max_cell_updates: self.max_work,
+            max_bytes: self.max_memory,
+        }
+    }
+}
+
+/// A finite number (clap's own f64 parser takes "nan" and "inf").
+pub fn finite_number(text: &str) -> Result<f64, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{text:?} is not a finite number"))
+    }
+}
+
+/// A finite number above zero.
+pub fn positive_number(text: &str) -> Result<f64, String> {
+    let v = finite_number(text)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{text} is not above zero"))
+    }
+}
+
+/// A finite number of zero or more.
+pub fn non_negative_number(text: &str) -> Result<f64, String> {
+    let v = finite_number(text)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{text} is negative"))
+    }
+}
+
+/// A finite number in (0, 1] (a Courant number, a fraction).
+pub fn unit_fraction(text: &str) -> Result<f64, String> {
+    let v = finite_number(text)?;
+    if v > 0.0 && v <= 1.0 {
+        Ok(v)
+    } else {
+        Err(format!("{text} lies outside (0, 1]"))
+    }
+}
+
+/// A byte count: a number with an optional kB/MB/GB (powers of 1024) suffix.
+pub fn byte_size(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let (num, scale) = [
+        ("GB", 1024f64.powi(3)),
+        ("MB", 1024f64.powi(2)),
+        ("kB", 1024.0),
+        ("B", 1.0),
+    ]
+    .iter()
+    .find_map(|(u, k)| t.strip_suffix(u).map(|n| (n, *k)))
+    .unwrap_or((t, 1.0));
+    positive_number(num)
+        .map(|v| v * scale)
+        .map_err(|e| format!("{text:?}: {e}; expected e.g. 2GB"))
 }
 
 /// A length flag in metres, refused outside `[lo, hi]` with a hint when the number was given

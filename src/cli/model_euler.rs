@@ -22,7 +22,7 @@ pub struct EulerArgs {
     #[arg(long, default_value = "1")]
     length: String,
     /// Ratio of specific heats.
-    #[arg(long, default_value_t = 1.4)]
+    #[arg(long, default_value_t = 1.4, value_parser = super::finite_number)]
     gamma: f64,
     /// End time.
     #[arg(long)]
@@ -31,7 +31,7 @@ pub struct EulerArgs {
     #[arg(long)]
     cells: usize,
     /// Courant number.
-    #[arg(long, default_value_t = 0.9)]
+    #[arg(long, default_value_t = 0.9, value_parser = super::unit_fraction)]
     cfl: f64,
     /// waf (SUPERBEE), godunov (exact) or roe.
     #[arg(long, default_value = "waf")]
@@ -39,6 +39,8 @@ pub struct EulerArgs {
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    work: super::WorkFlags,
 }
 
 fn state(text: &str, gamma: f64, flag: &str) -> anyhow::Result<Prim> {
@@ -81,7 +83,7 @@ pub fn run(a: EulerArgs) -> anyhow::Result<()> {
         scheme,
     };
     let st = star(&left, &right).map_err(|e| bad(e.to_string()))?;
-    let sol = euler::run(&p).map_err(|e| bad(e.to_string()))?;
+    let sol = euler::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
     let e = euler::l1_error(&p, &sol).map_err(|e| bad(e.to_string()))?;
     if !a.json {
         println!(

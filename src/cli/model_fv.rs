@@ -18,7 +18,7 @@ pub struct FvArgs {
     #[arg(long)]
     cells: usize,
     /// Courant number, (0, 1].
-    #[arg(long, default_value_t = 0.6)]
+    #[arg(long, default_value_t = 0.6, value_parser = super::unit_fraction)]
     cfl: f64,
     /// waf (second order, Eq 4.15) or godunov (first order).
     #[arg(long, default_value = "waf")]
@@ -52,6 +52,8 @@ pub struct FvArgs {
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    work: super::WorkFlags,
 }
 
 fn bad(m: impl Into<String>) -> anyhow::Error {
@@ -139,7 +141,7 @@ fn problem(a: &FvArgs) -> anyhow::Result<Problem> {
 pub fn run(a: FvArgs) -> anyhow::Result<()> {
     let p = problem(&a)?;
     // both kinds are the request's: outside the model, or beyond what a run may spend
-    let sol = fv::run(&p).map_err(|e| bad(e.to_string()))?;
+    let sol = fv::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
     let e = sol.energy;
     let i = sol.impulse;
     let peak = sol.transmitted_pa.iter().cloned().fold(f64::MIN, f64::max);

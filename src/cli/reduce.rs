@@ -18,7 +18,7 @@ pub struct ReductionFlags {
     #[arg(long, conflicts_with = "factor")]
     pub calibration: Option<String>,
     /// A calibration factor in Pa per volt of the filtered gauge mean, for every shot.
-    #[arg(long)]
+    #[arg(long, value_parser = super::positive_number)]
     pub factor: Option<f64>,
     /// The folder of calibrations (else $BLASTLAB_CALIBRATION_DIR, else ./calibration).
     #[arg(long)]

@@ -8,7 +8,7 @@ use super::{print_json, BadInput};
 fn bad(m: String) -> anyhow::Error {
     BadInput(m).into()
 }
-use crate::physics::gas::lagrangian::run;
+use crate::physics::gas::lagrangian::run_within;
 pub use crate::tubespec::TubeSpec;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
 use serde_json::json;
@@ -31,6 +31,8 @@ pub struct TubeArgs {
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    work: super::WorkFlags,
 }
 
 /// Means over the intervals [k, k + 1) / rate of a history held constant over each step
@@ -137,7 +139,8 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
             a.rate
         )));
     }
-    let r = run(&b.tube, t_end, &positions).map_err(|e| bad(e.to_string()))?;
+    let r =
+        run_within(&b.tube, t_end, &positions, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
     let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let ph = positive_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
     let mut gj = serde_json::Map::new();

@@ -11,10 +11,12 @@ pub struct Args {
     /// Answer in JSON (the index of what was written).
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    work: super::WorkFlags,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let index = crate::twin::run(&a.scenario, &a.out_dir)?;
+    let index = crate::twin::run_within(&a.scenario, &a.out_dir, &a.work.limits())?;
     if a.json {
         return super::print_json(&index);
     }

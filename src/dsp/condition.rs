@@ -27,6 +27,12 @@ pub enum DspError {
     /// A channel named in the options is not in the record.
     #[error("no channel {channel:?} in the record (channels: {available})")]
     MissingChannel { channel: String, available: String },
+    /// A channel named as a gauge is a pressure channel.
+    #[error("channel {channel:?} is a pressure channel, not a strain gauge (the rod's gauges: {gauges})")]
+    NotAGauge { channel: String, gauges: String },
+    /// A gauge is named twice (it would weigh double in the mean).
+    #[error("gauge {channel:?} is named twice; each gauge once")]
+    RepeatedGauge { channel: String },
     /// The requested filter window is not a positive duration.
     #[error("filter window {window_s} s is not positive")]
     BadWindow { window_s: f64 },
@@ -185,6 +191,28 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             .filter(|&i| record.channels[i].kind == ChannelKind::Strain)
             .collect(),
     };
+    for (k, &i) in gauge_idx.iter().enumerate() {
+        let c = &record.channels[i];
+        if gauge_idx[..k].contains(&i) {
+            return Err(DspError::RepeatedGauge {
+                channel: c.name.clone(),
+            });
+        }
+        // a pressure channel is never a gauge; an "other" one may be (an export's A1..A4
+        // named as gauges before their kinds were set)
+        if c.kind == ChannelKind::Pressure {
+            return Err(DspError::NotAGauge {
+                channel: c.name.clone(),
+                gauges: record
+                    .channels
+                    .iter()
+                    .filter(|c| c.kind == ChannelKind::Strain)
+                    .map(|c| c.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+    }
     let gauge_names: Vec<String> = gauge_idx
         .iter()
         .map(|&i| record.channels[i].name.clone())

@@ -197,8 +197,15 @@ pub struct PiPoint {
     pub i: f64,
 }
 
+/// The largest tau a p-i point is computed for. The response is scanned over the pulse in
+/// steps of a thirty-second of a natural period, so the work grows with tau; the point
+/// approaches the curve's pressure asymptote (p = 1/2: a suddenly applied load doubles the
+/// response) as about 1.6/tau, so at 1e4 it sits on it to 2e-4 (tested), a longer pulse
+/// tells nothing new, and a tau of 1e300 would scan forever.
+pub const MAX_TAU: f64 = 1e4;
+
 /// The iso-damage point for `pulse` with shape parameter tau (omega times the duration, or
-/// times the decay time for the exponential).
+/// times the decay time for the exponential); tau in (0, [`MAX_TAU`]].
 pub fn iso_damage(pulse: Pulse, tau: f64) -> PiPoint {
     let p = match pulse {
         // Eq 6.20
@@ -305,6 +312,26 @@ mod tests {
                 (9e6, 2.0e3),
             ],
         )
+    }
+
+    #[test]
+    fn long_pulses_sit_on_the_pressure_asymptote_before_max_tau() {
+        for pulse in [
+            Pulse::Triangular,
+            Pulse::Exponential,
+            Pulse::Friedlander { b: 1.0 },
+        ] {
+            let (a, b) = (iso_damage(pulse, 100.0), iso_damage(pulse, MAX_TAU));
+            // the step's asymptote, 0.5 (a suddenly applied load doubles the response),
+            // approached from above about as 1/tau
+            assert!((b.p - 0.5).abs() < 2e-4, "{pulse:?}: {}", b.p);
+            assert!(
+                a.p - 0.5 > 10.0 * (b.p - 0.5),
+                "{pulse:?}: {} vs {}",
+                a.p,
+                b.p
+            );
+        }
     }
 
     #[test]

@@ -10,3 +10,4 @@ pub mod optimize;
 pub mod quadrature;
 pub mod rppl;
 pub mod twin;
+pub mod work;

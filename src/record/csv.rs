@@ -23,26 +23,58 @@ fn parse_comment(body: &str) -> Option<(&str, &str)> {
     Some((k, v.trim()))
 }
 
-/// Does this file start like a blastlab CSV? (`#` metadata lines then a comma header, or a
-/// header starting with `t_s,`.)
+/// The head's text, a UTF-8 byte-order mark (which spreadsheet programs write) removed.
+fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// Does this file start like a blastlab CSV? (`#` lines then a comma header, or a header
+/// starting with `t_s`.) See [`recognise`].
 pub fn sniff(head: &[u8]) -> bool {
+    recognise(head).is_ok()
+}
+
+/// Why the first bytes `head` of a file are (Ok) or are not (Err, the reason) the blastlab
+/// CSV layout: `#` lines (`key: value` metadata, or free comments without a colon), then a
+/// comma-delimited header without semicolons or tabs. A UTF-8 byte-order mark is ignored, and
+/// so is a last line cut by the end of `head` (a header or metadata line longer than the
+/// bytes sniffed), so long lines do not turn a blastlab CSV into a foreign export.
+pub fn recognise(head: &[u8]) -> std::result::Result<(), String> {
     let text = String::from_utf8_lossy(head);
-    for line in text.lines() {
+    let text = strip_bom(&text);
+    let cut = !text.ends_with('\n');
+    let mut lines = text.split('\n').peekable();
+    let mut n = 0;
+    while let Some(line) = lines.next() {
+        n += 1;
+        let last = lines.peek().is_none();
         let line = line.trim_end_matches('\r');
         if line.trim().is_empty() {
             continue;
         }
-        if let Some(body) = line.strip_prefix('#') {
-            if body.trim().is_empty() || parse_comment(body).is_some() {
-                continue;
-            }
-            return false;
+        if line.starts_with('#') {
+            continue;
         }
-        // the header line: comma-delimited names, no semicolons or tabs
-        return !line.contains(';') && !line.contains('\t') && line.contains(',')
-            || line.trim() == "t_s";
+        // the header line (or its start, when the sniffed bytes end inside it)
+        if line.contains(';') {
+            return Err(format!("line {n} (the header) is delimited by semicolons"));
+        }
+        if line.contains('\t') {
+            return Err(format!("line {n} (the header) is delimited by tabs"));
+        }
+        if line.contains(',') || line.trim() == "t_s" || (last && cut && line.starts_with("t_s")) {
+            return Ok(());
+        }
+        return Err(format!(
+            "line {n} is neither a `#` line nor a comma-delimited header: {:?}",
+            line.chars().take(60).collect::<String>()
+        ));
     }
-    false
+    if cut && n > 0 {
+        // only `#` lines in the bytes sniffed: the header lies beyond them
+        return Ok(());
+    }
+    Err("no header line after the `#` lines".into())
 }
 
 struct PendingAttr {
@@ -106,16 +138,15 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
         let line = std::str::from_utf8(&buf)
             .map_err(|_| csv_err(path, line_no, "1", "UTF-8 text", "bytes that are not UTF-8"))?
             .trim_end_matches(['\n', '\r']);
+        let line = if line_no == 1 { strip_bom(line) } else { line };
         if line.trim().is_empty() {
             continue;
         }
         if let Some(body) = line.strip_prefix('#') {
-            if body.trim().is_empty() {
+            // a `#` line without a colon is a free comment (RECORDS.md)
+            let Some((k, v)) = parse_comment(body) else {
                 continue;
-            }
-            let (k, v) = parse_comment(body).ok_or_else(|| {
-                csv_err(path, line_no, "1", "a metadata line `# key: value`", line)
-            })?;
+            };
             let value = MetaValue::from_text(v);
             if let Some(rest) = k.strip_prefix("channel.") {
                 let (ch, attr) = rest.rsplit_once('.').ok_or_else(|| {
@@ -141,6 +172,19 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
                         "1",
                         "each metadata key once",
                         format!("a second {k:?}"),
+                    ));
+                }
+                // the rate decides every time below: a bad one is the header's fault, not
+                // the t_s column's (and a time column must not silently replace it)
+                if k == "sample_rate_hz"
+                    && !value.as_f64().is_some_and(|f| f.is_finite() && f > 0.0)
+                {
+                    return Err(csv_err(
+                        path,
+                        line_no,
+                        "1",
+                        "`# sample_rate_hz:` a positive, finite number of Hz",
+                        v,
                     ));
                 }
                 meta.set(k, value);

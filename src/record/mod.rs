@@ -70,8 +70,8 @@ pub struct Loaded {
     pub import: Option<ImportReport>,
 }
 
-/// Recognise the layout of `path` from its first bytes.
-pub fn detect_layout(path: &Path) -> Result<Layout> {
+/// The first 64 KiB of `path` (all of it when shorter): what layouts are recognised from.
+fn head_of(path: &Path) -> Result<Vec<u8>> {
     let mut f = std::fs::File::open(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
         source,
@@ -91,6 +91,12 @@ pub fn detect_layout(path: &Path) -> Result<Layout> {
         got += n;
     }
     head.truncate(got);
+    Ok(head)
+}
+
+/// Recognise the layout of `path` from its first bytes.
+pub fn detect_layout(path: &Path) -> Result<Layout> {
+    let head = head_of(path)?;
     if head.starts_with(hdf5::SIGNATURE) {
         return Ok(Layout::Hdf5);
     }
@@ -145,7 +151,14 @@ pub fn read_record_with(path: &Path, hints: &ImportHints) -> Result<Loaded> {
         Layout::Hdf5 => (hdf5::read(path)?, None),
         Layout::Mcap => (mcap::read(path)?, None),
         Layout::Foreign => {
-            let (r, rep) = foreign::read(path, hints)?;
+            let (r, mut rep) = foreign::read(path, hints)?;
+            // say why it is not a blastlab CSV, so a misread file is noticed
+            if let Err(why) = csv::recognise(&head_of(path)?) {
+                rep.notes.insert(
+                    0,
+                    format!("read as a foreign export, not the blastlab CSV layout: {why}"),
+                );
+            }
             (r, Some(rep))
         }
     };

@@ -451,6 +451,19 @@ impl Record {
                 "the channels hold no samples: a shot record needs at least one",
             ));
         }
+        // a shot's record holds its trigger or starts after it (a negative index: exports
+        // without a pre-trigger buffer); one that ends before it holds nothing of the shot.
+        // An unimported export (kind "other") keeps the index its DAQ wrote, as found.
+        let trig = self.trigger_sample();
+        if kind != "other" && trig >= n as i64 {
+            return Err(RecordError::invalid(
+                path,
+                "metadata key \"trigger_sample\"",
+                format!(
+                    "{trig} lies beyond the record's {n} samples: the record ends before its trigger; set the trigger's index (blastlab import --set trigger_sample=N)"
+                ),
+            ));
+        }
         for (i, c) in self.channels.iter().enumerate() {
             if c.name.is_empty() || c.name.contains([',', '/', '\n']) || c.name.trim() != c.name {
                 return Err(RecordError::invalid(

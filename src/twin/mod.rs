@@ -278,6 +278,15 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> Result<Instruments, Scenari
 /// Make every record of the scenario at `scenario` into `out_dir` (module doc); returns the
 /// index written beside them (`index.json`). Nothing is written unless every shot was made.
 pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, ScenarioError> {
+    run_within(scenario, out_dir, &crate::physics::work::Limits::default())
+}
+
+/// [`run`] with the blasts' tube runs held to `limits` (refused up front past them).
+pub fn run_within(
+    scenario: &Path,
+    out_dir: &Path,
+    limits: &crate::physics::work::Limits,
+) -> Result<serde_json::Value, ScenarioError> {
     let file = &scenario.display().to_string();
     let text =
         std::fs::read_to_string(scenario).map_err(|e| input(file, format!("cannot read: {e}")))?;
@@ -327,13 +336,24 @@ pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, Scenari
     }
     let blasts: BTreeMap<&str, Blast> = window
         .par_iter()
-        .map(|(name, w)| run_blast(name, &sc.blasts[*name], *w + 1e-3, file).map(|b| (*name, b)))
+        .map(|(name, w)| {
+            run_blast(name, &sc.blasts[*name], *w + 1e-3, file, limits).map(|b| (*name, b))
+        })
         .collect::<Result<_, ScenarioError>>()?;
     // everything is made before anything is written: a bad shot leaves no partial campaign
     let made: Vec<Made> = sc
         .shot
         .par_iter()
-        .map(|s| make_shot(s, &blasts[s.blast.as_str()], &inst, file, &scenario_name))
+        .map(|s| {
+            make_shot(
+                s,
+                &blasts[s.blast.as_str()],
+                &inst,
+                file,
+                &scenario_name,
+                limits,
+            )
+        })
         .chain(
             sc.quasistatic
                 .par_iter()

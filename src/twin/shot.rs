@@ -31,6 +31,7 @@ pub(super) fn make_shot(
     inst: &Instruments,
     file: &str,
     scenario_name: &str,
+    limits: &crate::physics::work::Limits,
 ) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[shot]] {}", s.id);
     check_name(&s.id, &s.layout, &place)?;
@@ -136,9 +137,11 @@ pub(super) fn make_shot(
                 rod,
                 n as f64 / fs,
             );
-            let sol = crate::physics::fv::run(&problem).map_err(|source| ScenarioError::Fv {
-                place: place.clone(),
-                source,
+            let sol = crate::physics::fv::run_within(&problem, limits).map_err(|source| {
+                ScenarioError::Fv {
+                    place: place.clone(),
+                    source,
+                }
             })?;
             // the transmitted stress on the analog grid
             let out = sol.transmitted_at(0.0, h, n * os);

@@ -12,7 +12,7 @@ pub mod solver;
 
 pub use limiter::Limiter;
 pub use riemann::{Foam, FoamError, Side, Star};
-pub use solver::{run, Solution};
+pub use solver::{estimate, run, run_within, Solution};
 
 use crate::physics::load::Load;
 
@@ -75,4 +75,13 @@ pub enum FvError {
     Problem(String),
     #[error("the run cannot go on at t = {t_s:e} s: {why}")]
     Stalled { t_s: f64, why: String },
+    /// The run was refused up front: its estimate is past the limits.
+    #[error(transparent)]
+    TooMuchWork(Box<crate::physics::work::TooMuchWork>),
+}
+
+impl From<crate::physics::work::TooMuchWork> for FvError {
+    fn from(e: crate::physics::work::TooMuchWork) -> Self {
+        FvError::TooMuchWork(Box::new(e))
+    }
 }

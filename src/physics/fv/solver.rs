@@ -26,6 +26,7 @@ use crate::physics::gas::riemann::{gas_velocity, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::CriticalPoint;
 use crate::physics::optimize::interface_root;
+use crate::physics::work::{admit, Limits};
 use ndarray::Array2;
 use std::time::Instant;
 
@@ -207,6 +208,7 @@ struct Bar {
     transmitted: f64,
     steps: u64,
     cell_updates: u64,
+    max_updates: f64,
     first_order_steps: u64,
 }
 
@@ -494,10 +496,38 @@ impl Bar {
     }
 }
 
-/// The most cell updates a run may take (minutes of one core).
-pub const MAX_CELL_UPDATES: f64 = 1e10;
+/// The fastest wave a run of `p` can carry (m/s): the elastic one, the unloading wave of the
+/// initial state, or the compacted foam's under the load's peak (the envelope stiffens
+/// without bound towards densification, so a large stress makes the step tiny).
+fn fastest_wave(p: &Problem) -> f64 {
+    let f = &p.foam;
+    let init = f.state_at(p.initial_stress);
+    let peak = match &p.drive {
+        Drive::Pressure(load) => load.peak(),
+        // an impactor's stress is the foam's impedance times its speed at most
+        Drive::Impactor { speed, .. } => f.rho0 * f.a_e * speed.abs(),
+    };
+    let loaded = f.state_at(peak.max(p.initial_stress).max(0.0));
+    let speed = |e_u: f64| (e_u / f.rho0).sqrt();
+    f.a_e.max(speed(init.e_u)).max(speed(loaded.e_u))
+}
 
-fn check(p: &Problem) -> Result<(), FvError> {
+/// The work and memory of a run of `p`: cell updates at the fastest wave's step
+/// ([`fastest_wave`]), four f64 per step of history, three per x-t cell and per profile cell.
+pub fn estimate(p: &Problem) -> (f64, f64) {
+    let dx = p.length_m / p.cells as f64;
+    let steps = p.t_end * fastest_wave(p) / (p.cfl * dx);
+    let updates = steps * p.cells as f64;
+    let cols = p.cells.min(500) as f64;
+    let bytes = 8.0
+        * (4.0 * steps
+            + 3.0 * p.xt_rows as f64 * cols
+            + 3.0 * p.profile_times.len() as f64 * p.cells as f64
+            + 40.0 * p.cells as f64);
+    (updates, bytes)
+}
+
+fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
     let bad = |m: String| Err(FvError::Problem(m));
     if !(p.length_m.is_finite() && p.length_m > 0.0) {
         return bad(format!(
@@ -550,22 +580,23 @@ fn check(p: &Problem) -> Result<(), FvError> {
             ));
         }
     }
-    // a run the machine cannot finish is refused up front (cell updates at the elastic
-    // wave's step; faster shocks only add)
-    let dx = p.length_m / p.cells as f64;
-    let steps = p.t_end * p.foam.a_e / (p.cfl * dx);
-    let updates = steps * p.cells as f64;
-    if updates > MAX_CELL_UPDATES {
-        return bad(format!(
-            "{} cells over {} s need about {updates:.1e} cell updates (limit {MAX_CELL_UPDATES:e}): use fewer cells or a shorter window",
+    // a run the machine cannot finish is refused up front
+    let (updates, bytes) = estimate(p);
+    admit(
+        &format!(
+            "a finite-volume run of {} cells over {} s",
             p.cells, p.t_end
-        ));
-    }
+        ),
+        updates,
+        bytes,
+        limits,
+        "use fewer cells, a shorter window, fewer x-t rows or a smaller initial stress",
+    )?;
     Ok(())
 }
 
 /// The bar of a problem, at rest in its initial state.
-fn build(p: &Problem) -> Bar {
+fn build(p: &Problem, limits: &Limits) -> Bar {
     let n = p.cells;
     let f = p.foam;
     let init = f.state_at(p.initial_stress);
@@ -620,18 +651,21 @@ fn build(p: &Problem) -> Bar {
         transmitted: 0.0,
         steps: 0,
         cell_updates: 0,
+        max_updates: limits.max_cell_updates,
         first_order_steps: 0,
     }
 }
 
 impl Bar {
-    /// Refuse to go on once [`MAX_CELL_UPDATES`] are spent.
+    /// Refuse to go on once the limit's cell updates are spent (the estimate was passed, but
+    /// a stress beyond the load's peak, from a reflection, stiffened the foam further).
     fn within_budget(&self) -> Result<(), FvError> {
-        if self.cell_updates as f64 > MAX_CELL_UPDATES {
+        if self.cell_updates as f64 > self.max_updates {
             return Err(FvError::Stalled {
                 t_s: self.t,
                 why: format!(
-                    "{MAX_CELL_UPDATES:e} cell updates spent: near densification the envelope's stiffness makes the step tiny; use fewer cells or a shorter window"
+                    "{:e} cell updates spent (the limit; --max-work raises it): near densification the envelope's stiffness makes the step tiny; use fewer cells or a shorter window",
+                    self.max_updates
                 ),
             });
         }
@@ -685,13 +719,22 @@ pub struct CoupledStep {
 impl GasLoadedBar {
     /// The bar of `p` (its drive is ignored) under a gas at ambient pressure p_ambient.
     pub fn new(p: &Problem, p_ambient: f64) -> Result<GasLoadedBar, FvError> {
-        check(p)?;
+        Self::new_within(p, p_ambient, &Limits::default())
+    }
+
+    /// [`GasLoadedBar::new`] within `limits` (the bar's own cell updates).
+    pub fn new_within(
+        p: &Problem,
+        p_ambient: f64,
+        limits: &Limits,
+    ) -> Result<GasLoadedBar, FvError> {
+        check(p, limits)?;
         if !(p_ambient > 0.0 && p_ambient.is_finite()) {
             return Err(FvError::Problem(format!(
                 "the ambient pressure must be positive (got {p_ambient})"
             )));
         }
-        let mut bar = build(p);
+        let mut bar = build(p, limits);
         bar.left = Left::Gas {
             gas: Prim {
                 rho: 1.0,
@@ -739,11 +782,16 @@ impl GasLoadedBar {
 
 /// Run the finite-volume model.
 pub fn run(p: &Problem) -> Result<Solution, FvError> {
-    check(p)?;
+    run_within(p, &Limits::default())
+}
+
+/// [`run`] within `limits`: refused up front when [`estimate`] exceeds them.
+pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
+    check(p, limits)?;
     let clock = Instant::now();
     let n = p.cells;
     let f = p.foam;
-    let mut bar = build(p);
+    let mut bar = build(p, limits);
     let dx = bar.dx;
     let x_m: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dx).collect();
 

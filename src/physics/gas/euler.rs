@@ -171,10 +171,46 @@ pub enum EulerError {
     Problem(String),
     #[error(transparent)]
     Gas(#[from] GasError),
+    /// Refused up front: the estimate is past the limits.
+    #[error(transparent)]
+    TooMuchWork(Box<crate::physics::work::TooMuchWork>),
+}
+
+/// The work and memory of a run of `p` whose states are valid: the fastest characteristic
+/// speed |u| + c over the four states of the exact solution (the outer states and the two
+/// star states; Lax's condition puts every shock between the characteristics either side)
+/// with a tenth of margin for the scheme's overshoots, and about twenty f64 per cell.
+pub fn estimate(p: &Shock1d) -> (f64, f64) {
+    let mut smax = [p.left, p.right]
+        .iter()
+        .map(|s| s.u.abs() + s.c())
+        .fold(0.0, f64::max);
+    if let Ok(st) = star(&p.left, &p.right) {
+        for rho in [st.rho_l, st.rho_r] {
+            let s = Prim {
+                rho,
+                u: st.u,
+                p: st.p,
+                gamma: p.left.gamma,
+            };
+            smax = smax.max(s.u.abs() + s.c());
+        }
+    }
+    let dx = p.length / p.cells as f64;
+    let steps = p.t_end * 1.1 * smax / (p.cfl * dx);
+    (steps * p.cells as f64, 160.0 * p.cells as f64)
 }
 
 /// Run the shock-tube problem to `t_end`.
 pub fn run(p: &Shock1d) -> Result<GasSolution, EulerError> {
+    run_within(p, &crate::physics::work::Limits::default())
+}
+
+/// [`run`] within `limits`: refused up front when [`estimate`] exceeds them.
+pub fn run_within(
+    p: &Shock1d,
+    limits: &crate::physics::work::Limits,
+) -> Result<GasSolution, EulerError> {
     let bad = |m: String| Err(EulerError::Problem(m));
     if p.cells < 2 {
         return bad(format!("at least 2 cells are needed (got {})", p.cells));
@@ -198,6 +234,14 @@ pub fn run(p: &Shock1d) -> Result<GasSolution, EulerError> {
         return bad("the finite-volume run takes one gamma for both states".to_string());
     }
     star(&p.left, &p.right)?;
+    let (updates, bytes) = estimate(p);
+    crate::physics::work::admit(
+        &format!("an Euler run of {} cells over {} s", p.cells, p.t_end),
+        updates,
+        bytes,
+        limits,
+        "use fewer cells or a shorter window",
+    )?;
     let n = p.cells;
     let g = p.left.gamma;
     let dx = p.length / n as f64;
@@ -324,6 +368,12 @@ pub fn l1_error(p: &Shock1d, sol: &GasSolution) -> Result<[f64; 3], GasError> {
         e[2] += (w.p - ex.p).abs() * dx;
     }
     Ok(e.map(|v| v / p.length))
+}
+
+impl From<crate::physics::work::TooMuchWork> for EulerError {
+    fn from(e: crate::physics::work::TooMuchWork) -> Self {
+        EulerError::TooMuchWork(Box::new(e))
+    }
 }
 
 #[cfg(test)]

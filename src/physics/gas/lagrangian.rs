@@ -468,6 +468,72 @@ pub struct TubeRun {
 /// March the closed tube to t_end, recording the pressure of the cell over each gauge
 /// position (metres from the back end of the driver, fixed in space).
 pub fn run(tube: &Tube, t_end: f64, gauges: &[f64]) -> Result<TubeRun, GasError> {
+    run_within(
+        tube,
+        t_end,
+        gauges,
+        &crate::physics::work::Limits::default(),
+    )
+}
+
+/// The work and memory of a run of `tube` to `t_end` recording `gauges` histories.
+///
+/// The step is CFL times the narrowest cell over the fastest wave. The fastest wave is
+/// bounded by |u| + c over the column's states and the star states of the Riemann problem
+/// between its highest- and lowest-pressure cells (Lax's condition); Lagrangian cells shrink
+/// as the gas is compressed, so the narrowest cell is taken as the narrowest at the start
+/// over the incident shock's density ratio. The estimate errs high, as a guard should
+/// (about 2x the steps of the seed's helium/air tube, measured: 4076 steps to 3.2 ms).
+pub fn estimate(tube: &Tube, t_end: f64, gauges: usize) -> (f64, f64) {
+    let cells = &tube.column.cells;
+    let n = cells.len() as f64;
+    let wmin = tube
+        .column
+        .widths
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let mut smax = cells.iter().map(|s| s.u.abs() + s.c()).fold(0.0, f64::max);
+    let mut compression: f64 = 1.0;
+    let hi = cells.iter().max_by(|a, b| a.p.total_cmp(&b.p));
+    let lo = cells.iter().min_by(|a, b| a.p.total_cmp(&b.p));
+    if let (Some(l), Some(r)) = (hi, lo) {
+        if let Ok(st) = super::riemann::star(l, r) {
+            for (rho, g) in [(st.rho_l, l.gamma), (st.rho_r, r.gamma)] {
+                let s = Prim {
+                    rho,
+                    u: st.u,
+                    p: st.p,
+                    gamma: g,
+                };
+                smax = smax.max(s.u.abs() + s.c());
+            }
+            compression = (st.rho_r / r.rho).max(1.0);
+        }
+    }
+    let steps = t_end * 1.1 * smax * compression / (tube.cfl * wmin);
+    let bytes = 8.0 * (steps * (3.0 + gauges as f64) + 20.0 * n);
+    (steps * n, bytes)
+}
+
+/// [`run`] within `limits`: refused up front when [`estimate`] exceeds them.
+pub fn run_within(
+    tube: &Tube,
+    t_end: f64,
+    gauges: &[f64],
+    limits: &crate::physics::work::Limits,
+) -> Result<TubeRun, GasError> {
+    let (updates, bytes) = estimate(tube, t_end, gauges.len());
+    crate::physics::work::admit(
+        &format!(
+            "a shock-tube run of {} cells over {t_end} s",
+            tube.column.cells.len()
+        ),
+        updates,
+        bytes,
+        limits,
+        "use fewer cells or a shorter window",
+    )?;
     let mut g = Lagrangian::new(tube);
     let mut t_s = Vec::new();
     let mut end_pa = Vec::new();

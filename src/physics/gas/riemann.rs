@@ -42,6 +42,9 @@ pub enum GasError {
     State(Prim),
     #[error("the states separate into vacuum (u_R - u_L = {du} >= {critical}, the pressure-positivity limit)")]
     Vacuum { du: f64, critical: f64 },
+    /// A run refused up front: its estimate is past the limits.
+    #[error(transparent)]
+    TooMuchWork(Box<crate::physics::work::TooMuchWork>),
 }
 
 /// Toro's pressure function f_K and its derivative (Eqs 4.6-4.7 of Toro; seed Eq 3.27):
@@ -287,6 +290,12 @@ fn sample_side(k: &Prim, p_star: f64, u_star: f64, rho_star: f64, s: f64) -> Pri
         } else {
             fan(k, s)
         }
+    }
+}
+
+impl From<crate::physics::work::TooMuchWork> for GasError {
+    fn from(e: crate::physics::work::TooMuchWork) -> Self {
+        GasError::TooMuchWork(Box::new(e))
     }
 }
 

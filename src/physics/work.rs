@@ -1,0 +1,104 @@
+//! What a run will cost, said before it starts: every solver estimates its cell updates (or
+//! integration steps) and the memory it will hold, and refuses past a limit with the
+//! estimate in the message. A limit is a default a user may raise (`--max-work`,
+//! `--max-memory`), never a silent cap.
+//!
+//! The defaults: 2e9 cell updates, about a minute and a half of one core at the foam
+//! solver's 22 M updates/s (BENCHMARKS.md), and 2 GiB of held output. Estimates are made
+//! from the initial state and the load's peak with the fastest wave either can carry, so
+//! they err high; a run that would take hours or exhaust the machine is refused in
+//! microseconds instead of being killed by the user.
+
+/// The most work and memory a run may take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    pub max_cell_updates: f64,
+    pub max_bytes: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_cell_updates: 2e9,
+            max_bytes: 2.0 * 1024.0 * 1024.0 * 1024.0,
+        }
+    }
+}
+
+/// Cell updates per second the estimate's time is quoted at (the foam solver at 2000 cells).
+pub const UPDATES_PER_S: f64 = 2.2e7;
+
+/// A run refused up front.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{what} needs about {updates:.1e} cell updates (~{} at {:.0e}/s) and {mib:.0} MiB: past the limit of {max_updates:.1e} updates and {max_mib:.0} MiB; {hint}, or raise the limit with --max-work / --max-memory", human(updates / UPDATES_PER_S), UPDATES_PER_S)]
+pub struct TooMuchWork {
+    pub what: String,
+    pub updates: f64,
+    pub mib: f64,
+    pub max_updates: f64,
+    pub max_mib: f64,
+    pub hint: String,
+}
+
+fn human(s: f64) -> String {
+    if !s.is_finite() {
+        "forever".into()
+    } else if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else if s < 86400.0 * 365.0 {
+        format!("{:.0} h", s / 3600.0)
+    } else {
+        format!("{:.1e} years", s / (86400.0 * 365.25))
+    }
+}
+
+/// Admit a run of `updates` cell updates holding `bytes`, or refuse it.
+pub fn admit(
+    what: &str,
+    updates: f64,
+    bytes: f64,
+    limits: &Limits,
+    hint: &str,
+) -> Result<(), TooMuchWork> {
+    // NaN estimates (from NaN inputs the checks did not catch) are refused too
+    if updates <= limits.max_cell_updates && bytes <= limits.max_bytes {
+        return Ok(());
+    }
+    Err(TooMuchWork {
+        what: what.to_string(),
+        updates,
+        mib: bytes / (1024.0 * 1024.0),
+        max_updates: limits.max_cell_updates,
+        max_mib: limits.max_bytes / (1024.0 * 1024.0),
+        hint: hint.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_past_either_limit_and_nan() {
+        let l = Limits::default();
+        assert!(admit("a run", 1e9, 1e8, &l, "h").is_ok());
+        let e = admit("a run", 1e12, 1e8, &l, "use fewer cells").unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains("1.0e12 cell updates") && m.contains("13 h"),
+            "{m}"
+        );
+        assert!(
+            m.contains("use fewer cells") && m.contains("--max-work"),
+            "{m}"
+        );
+        assert!(admit("a run", 1e3, 1e12, &l, "h").is_err());
+        assert!(admit("a run", f64::NAN, 0.0, &l, "h").is_err());
+        assert!(admit("a run", f64::INFINITY, 0.0, &l, "h")
+            .unwrap_err()
+            .to_string()
+            .contains("forever"));
+    }
+}
