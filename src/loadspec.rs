@@ -89,9 +89,14 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
         }
         "friedlander" => {
             need(3)?;
+            // the decay coefficient: finite and not negative (b < 0 would be a pulse growing
+            // after its peak; b of 1e308 overflows the form to NaN)
             let b: f64 = parts[2]
+                .trim()
                 .parse()
-                .map_err(|_| bad(spec, "b must be a number"))?;
+                .ok()
+                .filter(|b: &f64| b.is_finite() && (0.0..=1e3).contains(b))
+                .ok_or_else(|| bad(spec, "b must be a number in [0, 1000]"))?;
             Load::Friedlander {
                 p: q(parts[0], PRESSURE)?,
                 td: positive(q(parts[1], TIME)?, "Td")?,
