@@ -404,7 +404,7 @@ fn fuzz_every_reader_and_parser() {
             continue;
         }
         assert!(!t.seeds.is_empty(), "{}: no seeds", t.name);
-        let mut rng = Rng(seed ^ t.name.len() as u64 * 0x1234_5678);
+        let mut rng = Rng(seed ^ (t.name.len() as u64 * 0x1234_5678));
         // the seeds themselves first: they must pass
         for s in &t.seeds {
             if let Err(why) = run_one(&t, s) {
