@@ -3,8 +3,10 @@
 //! ADC): ring period within 2%, arrival times within 2 samples, Friedlander peak within 3%,
 //! calibration factor within 1%.
 
+mod common;
 use blastlab::dsp::condition::{condition, ConditionOptions};
 use blastlab::record::synthetic::{shot, ShotSpec};
+use common::*;
 
 #[test]
 fn recovers_the_truth_of_synthetic_direct_shots() {
@@ -137,4 +139,64 @@ fn calibration_lag_by_correlation_when_p2_shows_no_reflected_front() {
     );
     assert!((f.lag_s - truth.lag_s).abs() * c.fs < 5.0);
     assert!((f.factor_pa_per_v / truth.factor_pa_per_v - 1.0).abs() < 0.01);
+}
+
+/// Issue 14: a saturated channel is detected and reported by `info`, `filter` and `reduce`
+/// (a twin shot whose P1 and one gauge are clipped at 80% of their extremes, as a converter
+/// set to too small a range writes them), and the unclipped shot reports nothing.
+#[test]
+fn clipped_channels_are_reported_by_info_filter_and_reduce() {
+    use blastlab::record::{read_record, write_record};
+    let dir = tempfile::tempdir().unwrap();
+    let src = fixture("twin/F384-L300.h5");
+    let mut r = read_record(&src).unwrap().record;
+    for name in ["P1", "SG2"] {
+        let c = r.channels.iter_mut().find(|c| c.name == name).unwrap();
+        let top = c.samples.iter().copied().fold(f32::MIN, f32::max);
+        let level = 0.8 * top;
+        for v in &mut c.samples {
+            *v = v.min(level);
+        }
+    }
+    let clipped = dir.path().join("clipped.h5");
+    write_record(&r, &clipped).unwrap();
+    let c = clipped.to_str().unwrap();
+    let info = blastlab_json(&["info", c, "--json"]);
+    let chans = info["channels"].as_array().unwrap();
+    for ch in chans {
+        let name = ch["name"].as_str().unwrap();
+        let expect = name == "P1" || name == "SG2";
+        assert_eq!(
+            !ch["clipped"].is_null(),
+            expect,
+            "{name}: {}",
+            ch["clipped"]
+        );
+        if expect {
+            assert!(ch["clipped"]["high"]["samples"].as_u64().unwrap() > 10);
+        }
+    }
+    let (code, out, _) = blastlab(&["info", c]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("warning: channel P1 clipped at") && out.contains("SG2"),
+        "{out}"
+    );
+    let out_h5 = dir.path().join("f.h5");
+    let (code, out, err) = blastlab(&["filter", c, out_h5.to_str().unwrap(), "--factor", "6e5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("channel P1 is clipped at"), "{out}");
+    let red = blastlab_json(&["reduce", c, "--factor", "6e5", "--models", "none", "--json"]);
+    let warnings = red["warnings"].to_string();
+    assert!(
+        warnings.contains("channel P1 is clipped") && warnings.contains("channel SG2 is clipped"),
+        "{warnings}"
+    );
+    // the original reports nothing
+    let info = blastlab_json(&["info", src.to_str().unwrap(), "--json"]);
+    assert!(info["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|ch| ch["clipped"].is_null()));
 }

@@ -119,6 +119,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
             "decay": a.params.decay,
             "impulse_pa_s": a.impulse_pa_s,
         })),
+        "clipped": c.clipped.iter().map(|(n, k)| json!({"channel": n, "high": k.high, "low": k.low})).collect::<Vec<_>>(),
         "notes": c.notes,
     })
 }

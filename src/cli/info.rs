@@ -30,6 +30,8 @@ pub fn describe(loaded: &Loaded) -> serde_json::Value {
             o["min"] = json!(s.min);
             o["max"] = json!(s.max);
             o["mean"] = json!(s.mean);
+            let clip = crate::dsp::clipping::clipping(&c.samples);
+            o["clipped"] = if clip.any() { json!(clip) } else { json!(null) };
             o
         })
         .collect();
@@ -110,6 +112,17 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             s.max,
             s.mean
         );
+    }
+    for c in &r.channels {
+        let clip = crate::dsp::clipping::clipping(&c.samples);
+        if clip.any() {
+            println!(
+                "warning: channel {} {} ({}): saturated, its extreme is not measured",
+                c.name,
+                clip.describe(),
+                c.unit
+            );
+        }
     }
     Ok(())
 }

@@ -133,6 +133,8 @@ pub struct Conditioned {
     pub bending_ratio: f64,
     pub bending_flagged: bool,
     pub applied: Option<AppliedFit>,
+    /// Channels found saturated ([`super::clipping`]), with their clipped sides.
+    pub clipped: Vec<(String, super::clipping::Clipping)>,
     pub notes: Vec<String>,
 }
 
@@ -212,6 +214,20 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                     .join(", "),
             });
         }
+    }
+    // saturated channels: their extremes are not measured (a clipped P1 understates the
+    // applied peak, a clipped gauge the transmitted stress)
+    let clipped: Vec<(String, super::clipping::Clipping)> = record
+        .channels
+        .par_iter()
+        .map(|c| (c.name.clone(), super::clipping::clipping(&c.samples)))
+        .filter(|(_, k)| k.any())
+        .collect();
+    for (name, k) in &clipped {
+        notes.push(format!(
+            "channel {name} is {}: its extreme is not measured",
+            k.describe()
+        ));
     }
     let gauge_names: Vec<String> = gauge_idx
         .iter()
@@ -434,6 +450,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         bending_ratio,
         bending_flagged,
         applied,
+        clipped,
         notes,
     })
 }

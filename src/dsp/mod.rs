@@ -5,6 +5,7 @@
 
 pub mod arrival;
 pub mod baseline;
+pub mod clipping;
 pub mod condition;
 pub mod friedlander;
 pub mod gauges;
