@@ -681,7 +681,7 @@ fn runaway_work_is_estimated_and_refused_up_front() {
     refused_with(fv(&["--xt", "1000000000"]), &["MiB", "--max-memory"]);
     refused_with(
         fv(&["--initial-stress", "1e20"]),
-        &["cell updates", "--max-work"],
+        &["outside the plausible"],
     );
     refused_with(
         fv(&["--t-end", "100s"]),
@@ -956,4 +956,97 @@ fn patch_trigger(p: &Path, ext: &str, trig: i64) {
         }
         _ => panic!("cannot patch {ext}"),
     }
+}
+
+/// Issue 14: bare numbers are SI, so every parsed quantity is echoed in the text output and a
+/// value outside the flag's plausible range is refused with the prefixed unit it probably
+/// meant.
+#[test]
+fn quantities_are_echoed_and_implausible_ones_refused_with_a_hint() {
+    for (args, hint) in [
+        (
+            vec![
+                "model",
+                "fv",
+                "--material",
+                "cement-384",
+                "--length",
+                "200",
+                "--cells",
+                "100",
+                "--load",
+                "step:1MPa",
+                "--t-end",
+                "1ms",
+            ],
+            "did you mean 200mm?",
+        ),
+        (
+            vec![
+                "model",
+                "rppl",
+                "--rho",
+                "384",
+                "--sigma0",
+                "0.38",
+                "--eps-d",
+                "0.7",
+                "--load",
+                "step:1MPa",
+            ],
+            "did you mean 0.38MPa?",
+        ),
+        (
+            vec![
+                "tube",
+                "--driver",
+                "helium:10bar:2m",
+                "--driven",
+                "air:1bar:1.5m",
+                "--rate",
+                "625",
+            ],
+            "did you mean 625kHz?",
+        ),
+        (
+            vec![
+                "fsi",
+                "--tube",
+                "--driver helium:10bar:2m --driven air:1bar:1.5m",
+                "--material",
+                "cement-384",
+                "--length",
+                "150",
+                "--t-end",
+                "5ms",
+            ],
+            "did you mean 150mm?",
+        ),
+    ] {
+        let (code, out, err) = blastlab(&args);
+        assert_eq!(code, 2, "{args:?}: {out} {err}");
+        assert!(
+            err.contains(hint) && err.contains("bare numbers are SI"),
+            "{args:?}: {err}"
+        );
+    }
+    let (code, out, err) = blastlab(&[
+        "model",
+        "euler",
+        "--left",
+        "1.2,0,1e5",
+        "--right",
+        "0.12,0,1e4",
+        "--length",
+        "1",
+        "--cells",
+        "100",
+        "--t-end",
+        "0.5ms",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.starts_with("given   --length 1 = 1 m (a bare number is SI); --t-end 0.5ms = 0.0005 s"),
+        "{out}"
+    );
 }

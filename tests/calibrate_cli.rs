@@ -235,3 +235,63 @@ fn the_real_exports_filter_and_report_the_bar_ring() {
     let b = ring("SaLi_SHPB_010_Ti25_50b_Al12b_0_001.txt", "A3,A4");
     assert!((a / b - 1.0).abs() < 0.01, "{a} vs {b}");
 }
+
+/// Issue 14: the factor's stated uncertainty covers what the shots' spread cannot see. On the
+/// twin's three direct shots the spread is ~0.03% while the factors against P1 and P2 differ
+/// by 0.6%: each reference's factor must lie within its stated uncertainty of the twin's
+/// rod factor (an input of the twin, not an output of the estimator), and a P2 whose stated
+/// sensitivity is 3% high moves the P2 factor by 3% and its uncertainty past 1%.
+#[test]
+fn the_factors_uncertainty_covers_the_references_disagreement() {
+    let files: Vec<String> = ["twin/D01.csv", "twin/D02.h5", "twin/D03.mcap"]
+        .iter()
+        .map(|f| fixture(f).to_str().unwrap().to_string())
+        .collect();
+    let truth = twin_truth("D01")["rod"]["factor_pa_per_v"]
+        .as_f64()
+        .unwrap();
+    let cal = |files: &[String], reference: &str| {
+        let mut args = vec!["calibrate"];
+        args.extend(files.iter().map(|s| s.as_str()));
+        args.extend(["--rod", "R1", "--reference", reference, "--json"]);
+        blastlab_json(&args)
+    };
+    let mut factors = Vec::new();
+    for reference in ["P2", "P1"] {
+        let v = cal(&files, reference);
+        let f = v["factor_pa_per_v"].as_f64().unwrap();
+        let u = v["uncertainty_rel"].as_f64().unwrap();
+        let spread = v["uncertainty"]["spread_rel"].as_f64().unwrap();
+        assert!(u > 3.0 * spread, "{reference}: {u} vs spread {spread}");
+        assert!(
+            (f / truth - 1.0).abs() <= u,
+            "{reference}: {f} vs {truth} +- {u}"
+        );
+        assert!(u < 0.01, "{reference}: {u}");
+        factors.push(f);
+        let other = v["other_reference"]["factor_pa_per_v"].as_f64().unwrap();
+        let half = v["uncertainty"]["references_rel"].as_f64().unwrap();
+        assert!((half - 0.5 * (other / f - 1.0).abs()).abs() < 1e-12);
+    }
+    // each reference's factor is the other's "other reference"
+    assert!((factors[0] / factors[1] - 1.0).abs() > 1e-4);
+    // a P2 stated 3% too sensitive: pascals 3% high, the factor against it 3% high
+    let dir = tempfile::tempdir().unwrap();
+    let mut skewed = Vec::new();
+    for f in &files {
+        let mut r = read_record(std::path::Path::new(f)).unwrap().record;
+        let c = r.channels.iter_mut().find(|c| c.name == "P2").unwrap();
+        c.sensitivity_pa_per_v = c.sensitivity_pa_per_v.map(|s| 1.03 * s);
+        let p = dir.path().join(format!("{}.h5", r.shot_id()));
+        write_record(&r, &p).unwrap();
+        skewed.push(p.to_str().unwrap().to_string());
+    }
+    let v = cal(&skewed, "P2");
+    let f = v["factor_pa_per_v"].as_f64().unwrap();
+    assert!(
+        (f / factors[0] - 1.03).abs() < 1e-3,
+        "{f} vs {}",
+        factors[0]
+    );
+    assert!(v["uncertainty_rel"].as_f64().unwrap() > 0.011, "{v}");
+}

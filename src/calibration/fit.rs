@@ -101,6 +101,9 @@ pub struct ShotFactor {
     pub residual_rel: f64,
     /// The fit window, seconds from the trigger.
     pub window_s: (f64, f64),
+    /// How far the fit's own choices move the factor (relative, root sum of squares): the
+    /// window's start one filter window later, its end at 80%, the lag one sample either way.
+    pub systematic_rel: f64,
 }
 
 fn interp(x: &[f64], at: f64) -> f64 {
@@ -200,31 +203,53 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
         Some(r) => r.index - front.index,
         None => best as f64 + delta,
     };
-    let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
-    let mut pairs = Vec::new();
     // P2 before its filtered reflected front still shows the incident wave
     let after_reflected = p.reflected.map_or(0.0, |r| r.index + wlen - lag);
     let fit_start = fit_lo.max(after_reflected).ceil() as usize;
-    for (i, &gi) in g.iter().enumerate().take(hi_i + 1).skip(fit_start) {
-        let pv = interp(&pf, i as f64 + lag);
-        if pv.is_nan() {
-            continue;
+    // the least-squares factor through the origin over [start, end] at a lag
+    let fit_at = |lag: f64, start: usize, end: usize| -> Option<(f64, f64, usize)> {
+        let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
+        let mut pairs = Vec::new();
+        for (i, &gi) in g.iter().enumerate().take(end + 1).skip(start) {
+            let pv = interp(&pf, i as f64 + lag);
+            if pv.is_nan() {
+                continue;
+            }
+            sgp += gi * pv;
+            sgg += gi * gi;
+            spp += pv * pv;
+            pairs.push((gi, pv));
         }
-        sgp += gi * pv;
-        sgg += gi * gi;
-        spp += pv * pv;
-        pairs.push((gi, pv));
-    }
-    if pairs.len() < 16 || sgg <= 0.0 {
-        return Err(CalibrationError::ShortWindow(pairs.len()));
-    }
-    let factor = sgp / sgg;
-    let res: f64 = pairs.iter().map(|(a, b)| (factor * a - b).powi(2)).sum();
+        if pairs.len() < 16 || sgg <= 0.0 {
+            return None;
+        }
+        let factor = sgp / sgg;
+        let res: f64 = pairs.iter().map(|(a, b)| (factor * a - b).powi(2)).sum();
+        Some((factor, (res / spp).sqrt(), pairs.len()))
+    };
+    let (factor, residual_rel, n_fit) =
+        fit_at(lag, fit_start, hi_i).ok_or(CalibrationError::ShortWindow(0))?;
+    let _ = n_fit;
+    // what the fit's own choices move the factor by (the spread over shots cannot see a
+    // choice every shot shares): the window started one filter window later, ended at 80%
+    // of its span, and the lag one sample either way
+    let rel = |alt: Option<(f64, f64, usize)>| alt.map_or(0.0, |a| (a.0 / factor - 1.0).abs());
+    let span = hi_i.saturating_sub(fit_start);
+    let later = rel(fit_at(lag, fit_start + wlen.ceil() as usize, hi_i));
+    let shorter = rel(fit_at(
+        lag,
+        fit_start,
+        fit_start + (0.8 * span as f64) as usize,
+    ));
+    let lagged =
+        rel(fit_at(lag - 1.0, fit_start, hi_i)).max(rel(fit_at(lag + 1.0, fit_start, hi_i)));
+    let systematic_rel = (later * later + shorter * shorter + lagged * lagged).sqrt();
     Ok(ShotFactor {
         factor_pa_per_v: factor,
         lag_s: lag / c.fs,
-        residual_rel: (res / spp).sqrt(),
+        residual_rel,
         window_s: (c.time(fit_lo), c.time(hi)),
+        systematic_rel,
     })
 }
 
@@ -232,9 +257,22 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Combined {
     pub factor_pa_per_v: f64,
+    /// The whole relative uncertainty: the spread, the fit's systematic share and the
+    /// references' disagreement in quadrature.
+    pub uncertainty_rel: f64,
     /// The shots' spread: sample standard deviation over the mean; for a single shot, its
     /// fit residual (there is no spread to take).
-    pub uncertainty_rel: f64,
+    pub spread_rel: f64,
+    /// The mean of the shots' [`ShotFactor::systematic_rel`]: shared by every shot, so not
+    /// reduced by averaging them.
+    pub systematic_rel: f64,
+    /// Half the relative difference between the factors against P1 and against P2 when a
+    /// record has both (the references' own systematic: position, ring, sensitivity); 0
+    /// with one reference.
+    pub references_rel: f64,
+    /// The factor against the other pressure channel (P1 when the reference is P2, and so
+    /// on), when the shots have it.
+    pub other_reference: Option<(String, f64)>,
     /// Each shot agrees with the mean of the others (see [`combine`]).
     pub agrees: Vec<bool>,
 }
@@ -261,11 +299,12 @@ pub fn combine(shots: &[ShotFactor]) -> Option<Combined> {
         let m = v.iter().sum::<f64>() / v.len() as f64;
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt() / m.abs()
     };
-    let uncertainty_rel = if k == 1 {
+    let spread_rel = if k == 1 {
         shots[0].residual_rel
     } else {
         rel_sd(&f)
     };
+    let systematic_rel = shots.iter().map(|s| s.systematic_rel).sum::<f64>() / k as f64;
     let agrees = (0..k)
         .map(|i| {
             if k == 1 {
@@ -284,9 +323,27 @@ pub fn combine(shots: &[ShotFactor]) -> Option<Combined> {
         .collect();
     Some(Combined {
         factor_pa_per_v: mean,
-        uncertainty_rel,
+        uncertainty_rel: spread_rel.hypot(systematic_rel),
+        spread_rel,
+        systematic_rel,
+        references_rel: 0.0,
+        other_reference: None,
         agrees,
     })
+}
+
+impl Combined {
+    /// Add the factor the same shots give against another reference: half the relative
+    /// difference joins the uncertainty.
+    pub fn with_other_reference(mut self, name: &str, factor: f64) -> Combined {
+        self.references_rel = 0.5 * (factor / self.factor_pa_per_v - 1.0).abs();
+        self.uncertainty_rel = self
+            .spread_rel
+            .hypot(self.systematic_rel)
+            .hypot(self.references_rel);
+        self.other_reference = Some((name.to_string(), factor));
+        self
+    }
 }
 
 #[cfg(test)]
@@ -299,6 +356,7 @@ mod tests {
             lag_s: 0.0,
             residual_rel: 0.01,
             window_s: (0.0, 1.0),
+            systematic_rel: 0.0,
         }
     }
 
@@ -397,7 +455,7 @@ pub fn fit_rod(
             }
         }
     }
-    type One = (ShotFactor, Option<f64>, f64);
+    type One = (ShotFactor, Option<f64>, f64, Option<(&'static str, f64)>);
     let fitted: Vec<One> = shots
         .par_iter()
         .map(|s| {
@@ -416,11 +474,25 @@ pub fn fit_rod(
                 file: s.file.to_string(),
                 source: Box::new(e),
             })?;
-            Ok((f, c.ring.map(|r| r.period_s), c.window_s))
+            // the other pressure channel beside (P1 for P2, P2 for P1), when the shot has it
+            let other = [FACE_CHANNEL, "P2"]
+                .into_iter()
+                .find(|o| *o != reference && c.pressure(o).is_some())
+                .and_then(|o| fit_shot(&c, o).ok().map(|f| (o, f.factor_pa_per_v)));
+            Ok((f, c.ring.map(|r| r.period_s), c.window_s, other))
         })
         .collect::<Result<_, CalibrationError>>()?;
     let per_shot: Vec<ShotFactor> = fitted.iter().map(|f| f.0.clone()).collect();
-    let all = combine(&per_shot).ok_or(CalibrationError::NoShots)?;
+    let mut all = combine(&per_shot).ok_or(CalibrationError::NoShots)?;
+    // every shot fitted against the other reference too: their mean beside
+    let others: Vec<(&str, f64)> = fitted.iter().filter_map(|f| f.3).collect();
+    if others.len() == fitted.len() {
+        let name = others[0].0;
+        if others.iter().all(|o| o.0 == name) {
+            let m = others.iter().map(|o| o.1).sum::<f64>() / others.len() as f64;
+            all = all.with_other_reference(name, m);
+        }
+    }
     let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let rings: Vec<f64> = fitted.iter().filter_map(|f| f.1).collect();
     let windows: Vec<f64> = fitted.iter().map(|f| f.2).collect();

@@ -552,9 +552,13 @@ pub fn run(
                     source: Box::new(source),
                 }
             })?;
-            let against_p1 = fit_rod(&shots, &rod, "P1", window)
-                .ok()
-                .map(|f| f.combined.factor_pa_per_v);
+            // the fit made the other reference's factor beside its own
+            let against_p1 = fit
+                .combined
+                .other_reference
+                .as_ref()
+                .filter(|(n, _)| n == crate::dsp::condition::FACE_CHANNEL)
+                .map(|(_, f)| *f);
             if !fit.consistent {
                 warnings.push(format!(
                     "rod {rod}: the direct shots' factors disagree (see the per-shot factors)"

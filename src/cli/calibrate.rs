@@ -55,6 +55,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "rod_id": a.rod,
         "factor_pa_per_v": all.factor_pa_per_v,
         "uncertainty_rel": all.uncertainty_rel,
+        "uncertainty": {
+            "spread_rel": all.spread_rel,
+            "fit_choices_rel": all.systematic_rel,
+            "references_rel": all.references_rel,
+        },
+        "other_reference": all.other_reference.as_ref().map(|(n, f)| json!({"channel": n, "factor_pa_per_v": f})),
         "ring_period_s": ring,
         "filter_window_s": win,
         "per_shot": shots_json,
@@ -92,6 +98,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         shots.len(),
         if consistent { "" } else { "  INCONSISTENT" }
     );
+    println!(
+        "  uncertainty: shots' spread {:.2}%, the fit's choices {:.2}%, the references {:.2}%",
+        100.0 * all.spread_rel,
+        100.0 * all.systematic_rel,
+        100.0 * all.references_rel
+    );
+    if let Some((n, f)) = &all.other_reference {
+        println!(
+            "  against {n}: {f:.5e} Pa/V ({:+.2}%)",
+            100.0 * (f / all.factor_pa_per_v - 1.0)
+        );
+    }
     if let Some(r) = ring {
         println!(
             "ring period {:.2} us, filter window {:.2} us",

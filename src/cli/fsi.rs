@@ -10,7 +10,7 @@ use crate::physics::fsi::{self, compacted_extent, FoamModel, Fsi};
 use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use crate::physics::load::Load;
 use crate::report::figure::{decimate, render, Axis, Chart, Series, Style};
-use crate::units::{parse_quantity, LENGTH, TIME};
+use crate::units::{LENGTH, TIME};
 use clap::Parser;
 use serde_json::json;
 
@@ -69,8 +69,9 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     })?;
     let b = line.spec.build()?;
     let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
-    let length = parse_quantity(&a.length, LENGTH)?;
-    let t_end = parse_quantity(&a.t_end, TIME)?;
+    let mut given = super::Given::default();
+    let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
+    let t_end = given.quantity("t-end", &a.t_end, TIME, (1e-6, 1.0))?;
     if !(length > 0.0 && length.is_finite() && t_end > 0.0 && t_end <= 1.0) {
         return Err(bad(
             "--length must be positive and --t-end in (0, 1 s]".to_string()
@@ -278,6 +279,9 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     });
     if a.json {
         return print_json(&out);
+    }
+    if let Some(g) = given.line() {
+        println!("{g}");
     }
     println!(
         "{} ({}), {} m: coupled compacted {:.4} m{}, uncoupled L_cr {:.4} m",

@@ -268,21 +268,93 @@ pub fn byte_size(text: &str) -> Result<f64, String> {
         .map_err(|e| format!("{text:?}: {e}; expected e.g. 2GB"))
 }
 
-/// A length flag in metres, refused outside `[lo, hi]` with a hint when the number was given
-/// without a unit (bare numbers are SI: `--length 200` is 200 m).
-fn length_flag(text: &str, flag: &str, (lo, hi): (f64, f64)) -> anyhow::Result<f64> {
-    let v = crate::units::parse_quantity(text, crate::units::LENGTH)?;
+/// The quantities a command parsed from its flags, echoed in its text output so a bare
+/// number read as SI is seen for what it is (`--length 200` is 200 m).
+#[derive(Debug, Default)]
+pub struct Given(Vec<String>);
+
+impl Given {
+    /// Parse `text` for `--flag` as a quantity of `dim`, refused outside `[lo, hi]` (SI) with a
+    /// hint when a bare number would be plausible in a prefixed unit; remembered for
+    /// [`Given::line`].
+    pub fn quantity(
+        &mut self,
+        flag: &str,
+        text: &str,
+        dim: crate::units::Dim,
+        (lo, hi): (f64, f64),
+    ) -> anyhow::Result<f64> {
+        let v = quantity_flag(text, flag, dim, (lo, hi))?;
+        let unit = si_symbol(dim);
+        self.0
+            .push(if text.trim().parse::<f64>().is_ok_and(|x| x != 0.0) {
+                format!(
+                    "--{flag} {} = {v} {unit} (a bare number is SI)",
+                    text.trim()
+                )
+            } else {
+                format!("--{flag} {} = {v} {unit}", text.trim())
+            });
+        Ok(v)
+    }
+
+    /// "given   --length 200mm = 0.2 m; --t-end 10ms = 0.01 s" (None when nothing was given).
+    pub fn line(&self) -> Option<String> {
+        (!self.0.is_empty()).then(|| format!("given   {}", self.0.join("; ")))
+    }
+}
+
+fn si_symbol(dim: crate::units::Dim) -> &'static str {
+    use crate::units::*;
+    match dim {
+        d if d == LENGTH => "m",
+        d if d == TIME => "s",
+        d if d == PRESSURE => "Pa",
+        d if d == FREQUENCY => "Hz",
+        d if d == DENSITY => "kg/m3",
+        d if d == VELOCITY => "m/s",
+        d if d == IMPULSE => "Pa s",
+        d if d == MASS_PER_AREA => "kg/m2",
+        _ => "",
+    }
+}
+
+/// A quantity flag in SI, refused outside `[lo, hi]`; when the number was given without a
+/// unit and a prefixed unit would put it inside the range, the message suggests it (`200 m:
+/// did you mean 200mm?`).
+fn quantity_flag(
+    text: &str,
+    flag: &str,
+    dim: crate::units::Dim,
+    (lo, hi): (f64, f64),
+) -> anyhow::Result<f64> {
+    let v = crate::units::parse_quantity(text, dim)?;
     if v >= lo && v <= hi {
         return Ok(v);
     }
+    let unit = si_symbol(dim);
     let bare = text.trim().parse::<f64>().is_ok();
-    let hint = if bare && v > hi && v * 1e-3 >= lo && v * 1e-3 <= hi {
-        format!("; did you mean {}mm?", text.trim())
+    let prefixes: &[(&str, f64)] = match unit {
+        "m" => &[("mm", 1e-3), ("cm", 1e-2), ("um", 1e-6)],
+        "s" => &[("ms", 1e-3), ("us", 1e-6)],
+        "Pa" => &[("MPa", 1e6), ("kPa", 1e3), ("bar", 1e5)],
+        "Hz" => &[("kHz", 1e3), ("MHz", 1e6)],
+        _ => &[],
+    };
+    let hint = prefixes
+        .iter()
+        .find(|(_, k)| bare && v * k >= lo && v * k <= hi)
+        .map_or(String::new(), |(u, _)| {
+            format!("; did you mean {}{u}?", text.trim())
+        });
+    let shown = if v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:e}")
     } else {
-        String::new()
+        v.to_string()
     };
     Err(BadInput(format!(
-        "--{flag} {text}: {v} m lies outside {lo} to {hi} m{hint} (bare numbers are metres)"
+        "--{flag} {text}: {shown} {unit} lies outside the plausible {lo:e} to {hi:e} {unit}{hint}{}",
+        if bare { " (bare numbers are SI)" } else { "" }
     ))
     .into())
 }

@@ -73,11 +73,12 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
         .map(crate::materials::resolve)
         .transpose()
         .map_err(|e| BadInput(e.to_string()))?;
+    let mut given = super::Given::default();
     let foam = match &material {
         Some(m) => m.rppl,
         None => Rppl {
-            rho: parse_quantity(&need(&a.rho, "rho")?, DENSITY)?,
-            sigma0: parse_quantity(&need(&a.sigma0, "sigma0")?, PRESSURE)?,
+            rho: given.quantity("rho", &need(&a.rho, "rho")?, DENSITY, (1.0, 2e4))?,
+            sigma0: given.quantity("sigma0", &need(&a.sigma0, "sigma0")?, PRESSURE, (1e3, 1e9))?,
             eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
         },
     };
@@ -94,7 +95,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     let length = a
         .length
         .as_deref()
-        .map(|l| super::length_flag(l, "length", (1e-4, 10.0)))
+        .map(|l| given.quantity("length", l, crate::units::LENGTH, (1e-4, 10.0)))
         .transpose()?;
     if peak <= foam.sigma0 {
         // nothing compacts: the rigid foam passes the load on as it is (Eq 3.9: M never
@@ -109,6 +110,9 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
                 "compacts": false, "peak_pa": peak, "sigma0_pa": foam.sigma0,
                 "t_c_s": 0.0, "l_cr_m": 0.0, "note": note,
             }));
+        }
+        if let Some(g) = given.line() {
+            println!("{g}");
         }
         println!(
             "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",
@@ -186,6 +190,9 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     }
     if a.json {
         return print_json(&out);
+    }
+    if let Some(g) = given.line() {
+        println!("{g}");
     }
     println!(
         "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",

@@ -61,7 +61,8 @@ pub fn run(a: EulerArgs) -> anyhow::Result<()> {
     let gamma = parse_quantity(&a.gamma.to_string(), DIMENSIONLESS)?;
     let left = state(&a.left, gamma, "left")?;
     let right = state(&a.right, gamma, "right")?;
-    let length = parse_quantity(&a.length, LENGTH)?;
+    let mut given = super::Given::default();
+    let length = given.quantity("length", &a.length, LENGTH, (1e-6, 1e4))?;
     let x0 = match &a.x0 {
         Some(x) => parse_quantity(x, LENGTH)?,
         None => 0.5 * length,
@@ -79,13 +80,16 @@ pub fn run(a: EulerArgs) -> anyhow::Result<()> {
         length,
         cells: a.cells,
         cfl: a.cfl,
-        t_end: parse_quantity(&a.t_end, TIME)?,
+        t_end: given.quantity("t-end", &a.t_end, TIME, (1e-12, 1e3))?,
         scheme,
     };
     let st = star(&left, &right).map_err(|e| bad(e.to_string()))?;
     let sol = euler::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
     let e = euler::l1_error(&p, &sol).map_err(|e| bad(e.to_string()))?;
     if !a.json {
+        if let Some(g) = given.line() {
+            println!("{g}");
+        }
         println!(
             "exact star state: p* {:.6e} Pa, u* {:.6} m/s, rho*L {:.6}, rho*R {:.6} kg/m3",
             st.p, st.u, st.rho_l, st.rho_r

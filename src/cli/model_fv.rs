@@ -80,7 +80,7 @@ fn distal(text: &str) -> anyhow::Result<Distal> {
     }
 }
 
-fn problem(a: &FvArgs) -> anyhow::Result<Problem> {
+fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
     let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
     let env = m.envelope.ok_or_else(|| {
         bad(format!(
@@ -125,27 +125,36 @@ fn problem(a: &FvArgs) -> anyhow::Result<Problem> {
     };
     Ok(Problem {
         foam,
-        length_m: parse_quantity(&a.length, LENGTH)?,
+        length_m: given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?,
         cells: a.cells,
         cfl: a.cfl,
         scheme,
         drive,
         distal: distal(&a.boundary)?,
-        initial_stress: parse_quantity(&a.initial_stress, PRESSURE)?,
-        t_end: parse_quantity(&a.t_end, TIME)?,
+        initial_stress: given.quantity(
+            "initial-stress",
+            &a.initial_stress,
+            PRESSURE,
+            (-1e9, 1e9),
+        )?,
+        t_end: given.quantity("t-end", &a.t_end, TIME, (1e-9, 10.0))?,
         profile_times,
         xt_rows: a.xt,
     })
 }
 
 pub fn run(a: FvArgs) -> anyhow::Result<()> {
-    let p = problem(&a)?;
+    let mut given = super::Given::default();
+    let p = problem(&a, &mut given)?;
     // both kinds are the request's: outside the model, or beyond what a run may spend
     let sol = fv::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
     let e = sol.energy;
     let i = sol.impulse;
     let peak = sol.transmitted_pa.iter().cloned().fold(f64::MIN, f64::max);
     if !a.json {
+        if let Some(g) = given.line() {
+            println!("{g}");
+        }
         println!(
             "finite-volume bar: {} m in {} cells, {} steps, {} cell updates ({:.3} s)",
             p.length_m, p.cells, sol.stats.steps, sol.stats.cell_updates, sol.stats.wall_s

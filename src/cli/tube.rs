@@ -124,15 +124,16 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
             })
             .collect::<anyhow::Result<_>>()?
     };
+    let mut given = super::Given::default();
     let t_end = match &a.t_end {
-        Some(t) => parse_quantity(t, TIME)?,
+        Some(t) => given.quantity("t-end", t, TIME, (1e-7, 10.0))?,
         None => 1.5 * b.arrival_s(),
     };
     if !(t_end > 0.0 && t_end.is_finite()) {
         return Err(bad("--t-end must be positive".to_string()));
     }
     let positions: Vec<f64> = gauges.iter().map(|(_, d)| b.end_m() - d).collect();
-    let rate = parse_quantity(&a.rate, FREQUENCY)?;
+    let rate = given.quantity("rate", &a.rate, FREQUENCY, (1e3, 1e9))?;
     if !(rate > 0.0 && rate.is_finite() && t_end * rate >= 10.0 && t_end * rate <= 1e8) {
         return Err(bad(format!(
             "--rate {}: the window must hold 10 to 1e8 samples",
@@ -161,6 +162,9 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
     });
     if a.json {
         return print_json(&out);
+    }
+    if let Some(g) = given.line() {
+        println!("{g}");
     }
     println!(
         "ideal (constant section): Ms {:.4}, p2 {:.4} MPa, u2 {:.1} m/s, T2 {:.1} K, p5 {:.4} MPa, shock at the end {:.3} ms, reflected rarefaction {}",

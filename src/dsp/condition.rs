@@ -103,7 +103,7 @@ pub struct PressureTrace {
     pub pa: Vec<f64>,
     /// The first shock (for P2 the incident one).
     pub arrival: Option<Front>,
-    /// The reflected shock, looked for on the reference channel.
+    /// The reflected shock, looked for on every channel but the face's.
     pub reflected: Option<Front>,
 }
 
@@ -402,7 +402,9 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             let arrival = first_front(&pa, start, b, s);
             // P1 sits at the loaded face: its first front is the face's load, there is no
             // reflected shock to look for on it
-            let reflected = if c.name == opts.reference && c.name != FACE_CHANNEL {
+            // upstream of it (P2) the reflected shock follows the incident one: looked for on
+            // every upstream channel, so any of them can serve as the reference
+            let reflected = if c.name != FACE_CHANNEL {
                 arrival.and_then(|f| {
                     let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
                     largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
