@@ -652,13 +652,14 @@ fn runaway_work_is_estimated_and_refused_up_front() {
             "cement-384",
             "--length",
             "200mm",
-            "--cells",
-            "100",
             "--load",
             "step:1MPa",
         ];
         if !extra.contains(&"--t-end") {
             a.extend_from_slice(&["--t-end", "1ms"]);
+        }
+        if !extra.contains(&"--cells") {
+            a.extend_from_slice(&["--cells", "100"]);
         }
         a.extend_from_slice(extra);
         a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
@@ -683,8 +684,10 @@ fn runaway_work_is_estimated_and_refused_up_front() {
         fv(&["--initial-stress", "1e20"]),
         &["outside the plausible"],
     );
+    refused_with(fv(&["--t-end", "100s"]), &["outside the plausible"]);
+    // a plausible window on many cells: past the work limit (the old guard admitted ~15 min)
     refused_with(
-        fv(&["--t-end", "100s"]),
+        fv(&["--t-end", "100ms", "--cells", "20000"]),
         &["cell updates", "past the limit"],
     );
     // the limit is the user's: a tiny one refuses an ordinary run, the default admits it
