@@ -715,7 +715,8 @@ fn runaway_work_is_estimated_and_refused_up_front() {
         .collect::<Vec<_>>()
     };
     refused_with(euler("1000000000", "1ms"), &["Euler run", "cell updates"]);
-    refused_with(euler("100", "1e9"), &["Euler run", "years"]);
+    refused_with(euler("100", "1e9"), &["outside the plausible"]);
+    refused_with(euler("1000", "900s"), &["Euler run", "cell updates"]);
     let tube = |extra: &[&str]| {
         let mut a = vec![
             "tube",
@@ -727,8 +728,9 @@ fn runaway_work_is_estimated_and_refused_up_front() {
         a.extend_from_slice(extra);
         a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
     };
+    refused_with(tube(&["--t-end", "100s"]), &["outside the plausible"]);
     refused_with(
-        tube(&["--t-end", "100s"]),
+        tube(&["--t-end", "5s"]),
         &["shock-tube run", "cell updates"],
     );
     refused_with(
