@@ -118,6 +118,8 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
             "duration_s": a.params.duration_s,
             "decay": a.params.decay,
             "impulse_pa_s": a.impulse_pa_s,
+            "residual_rel": a.residual_rel,
+            "poor_fit": !(a.residual_rel <= crate::reduce::FIT_WARNING),
         })),
         "clipped": c.clipped.iter().map(|(n, k)| json!({"channel": n, "high": k.high, "low": k.low})).collect::<Vec<_>>(),
         "notes": c.notes,
@@ -200,12 +202,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     if let Some(ap) = c.applied {
         println!(
-            "  Friedlander P {:.4} MPa, Td {:.3} ms, b {:.3}, impulse {:.4} kPa.s (the form fitted to the applied pressure; its measured peak and impulse: blastlab reduce)",
+            "  Friedlander P {:.4} MPa, Td {:.3} ms, b {:.3}, impulse {:.4} kPa.s, residual {:.1}% (the form fitted to the applied pressure; its measured peak and impulse: blastlab reduce)",
             ap.params.peak_pa / 1e6,
             ap.params.duration_s * 1e3,
             ap.params.decay,
-            ap.impulse_pa_s / 1e3
+            ap.impulse_pa_s / 1e3,
+            100.0 * ap.residual_rel
         );
+        if !(ap.residual_rel <= crate::reduce::FIT_WARNING) {
+            println!(
+                "  warning: the applied pressure is not Friedlander-shaped (the fit misses it by {:.0}%): use the measured peak and impulse",
+                100.0 * ap.residual_rel
+            );
+        }
     }
     println!(
         "  bending     {:.1}%{}",

@@ -113,6 +113,8 @@ pub struct AppliedFit {
     pub arrival_index: f64,
     pub params: Friedlander,
     pub impulse_pa_s: f64,
+    /// ||form - data|| / ||data|| over the fitted positive phase.
+    pub residual_rel: f64,
 }
 
 /// A conditioned record.
@@ -489,5 +491,6 @@ pub fn fit_applied(pa: &[f64], arrival: f64, fs: f64, wlen: f64) -> Option<Appli
         arrival_index: arrival,
         params,
         impulse_pa_s: params.impulse_pa_s(),
+        residual_rel: params.residual_rel(&tau, data),
     })
 }

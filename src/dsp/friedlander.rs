@@ -20,6 +20,21 @@ pub struct Friedlander {
 }
 
 impl Friedlander {
+    /// The fit's quality: ||form - data|| / ||data|| over the samples (`tau`, `data`), NaN
+    /// when the data are all zero.
+    pub fn residual_rel(&self, tau: &[f64], data: &[f64]) -> f64 {
+        let (mut ss, mut sp) = (0.0, 0.0);
+        for (t, y) in tau.iter().zip(data) {
+            ss += (self.at(*t) - y).powi(2);
+            sp += y * y;
+        }
+        if sp > 0.0 {
+            (ss / sp).sqrt()
+        } else {
+            f64::NAN
+        }
+    }
+
     /// Pressure at `tau` seconds after arrival (zero before it).
     pub fn at(&self, tau: f64) -> f64 {
         if tau < 0.0 {

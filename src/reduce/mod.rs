@@ -347,19 +347,12 @@ pub fn applied<'c>(
         .collect();
     let data = &p1.pa[a0..phase.end];
     let d = phase.duration;
-    let fit = friedlander::fit(&tau, data, (0.8 * d, d)).map(|f| {
-        let (mut ss, mut sp) = (0.0, 0.0);
-        for (t, y) in tau.iter().zip(data) {
-            ss += (f.at(*t) - y).powi(2);
-            sp += y * y;
-        }
-        FriedlanderFit {
-            peak_pa: f.peak_pa,
-            duration_s: f.duration_s,
-            decay: f.decay,
-            impulse_pa_s: f.impulse_pa_s(),
-            residual_rel: if sp > 0.0 { (ss / sp).sqrt() } else { f64::NAN },
-        }
+    let fit = friedlander::fit(&tau, data, (0.8 * d, d)).map(|f| FriedlanderFit {
+        peak_pa: f.peak_pa,
+        duration_s: f.duration_s,
+        decay: f.decay,
+        impulse_pa_s: f.impulse_pa_s(),
+        residual_rel: f.residual_rel(&tau, data),
     });
     match &fit {
         Some(f) if f.residual_rel.is_nan() || f.residual_rel > FIT_WARNING => warnings.push(format!(
