@@ -119,7 +119,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
             "decay": a.params.decay,
             "impulse_pa_s": a.impulse_pa_s,
             "residual_rel": a.residual_rel,
-            "poor_fit": !(a.residual_rel <= crate::reduce::FIT_WARNING),
+            "poor_fit": a.residual_rel.is_nan() || a.residual_rel > crate::reduce::FIT_WARNING,
         })),
         "clipped": c.clipped.iter().map(|(n, k)| json!({"channel": n, "high": k.high, "low": k.low})).collect::<Vec<_>>(),
         "notes": c.notes,
@@ -209,7 +209,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             ap.impulse_pa_s / 1e3,
             100.0 * ap.residual_rel
         );
-        if !(ap.residual_rel <= crate::reduce::FIT_WARNING) {
+        if ap.residual_rel.is_nan() || ap.residual_rel > crate::reduce::FIT_WARNING {
             println!(
                 "  warning: the applied pressure is not Friedlander-shaped (the fit misses it by {:.0}%): use the measured peak and impulse",
                 100.0 * ap.residual_rel
