@@ -25,6 +25,7 @@ fn main() -> ExitCode {
         }
         default_hook(info);
     }));
+    install_hdf5_guard();
     let result = blastlab::cli::run();
     report_peak_memory();
     match result {
@@ -68,4 +69,48 @@ fn report_peak_memory() {
             );
         }
     }
+}
+
+/// Turn a crash or a hang inside libhdf5 while it reads a damaged file into a clear refusal
+/// (`blastlab::record::hdf5::guard`): a SIGSEGV/SIGBUS handler that prints the prepared
+/// message and exits 2 when a read is in progress (else the signal's default action), and a
+/// watchdog thread that does the same when the read outlives its limit.
+fn install_hdf5_guard() {
+    #[cfg(unix)]
+    {
+        extern "C" fn on_fault(sig: libc::c_int) {
+            use blastlab::record::hdf5::guard;
+            let mut buf = [0u8; guard::MESSAGE_CAP];
+            let n = guard::message_into(&mut buf);
+            if n > 0 {
+                // only async-signal-safe calls: write(2) and _exit(2)
+                unsafe {
+                    libc::write(2, buf.as_ptr().cast(), n);
+                    libc::_exit(2);
+                }
+            }
+            unsafe {
+                libc::signal(sig, libc::SIG_DFL);
+                libc::raise(sig);
+            }
+        }
+        let handler = on_fault as extern "C" fn(libc::c_int) as libc::sighandler_t;
+        unsafe {
+            libc::signal(libc::SIGSEGV, handler);
+            libc::signal(libc::SIGBUS, handler);
+        }
+    }
+    std::thread::spawn(|| loop {
+        std::thread::sleep(std::time::Duration::from_millis(250));
+        if blastlab::record::hdf5::guard::overdue_s().is_some() {
+            let mut buf = [0u8; blastlab::record::hdf5::guard::MESSAGE_CAP];
+            let n = blastlab::record::hdf5::guard::message_into(&mut buf);
+            let text = String::from_utf8_lossy(&buf[..n]).replace(
+                "crashed reading this file",
+                "did not finish reading this file in time",
+            );
+            eprint!("{text}");
+            std::process::exit(2);
+        }
+    });
 }

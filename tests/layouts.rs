@@ -370,3 +370,47 @@ fn blastlab_csv_is_recognised_through_bom_long_lines_and_free_comments() {
         "{out}"
     );
 }
+
+/// Issue 14: every zstd chunk of an MCAP blastlab writes carries zstd's content checksum,
+/// so a flipped byte is caught by a decoder that skips MCAP's CRCs; blastlab's reader
+/// refuses the damaged file.
+#[test]
+fn mcap_chunks_carry_the_zstd_content_checksum() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("x.mcap");
+    write_record(&rich_record(20000), &p).unwrap();
+    let bytes = std::fs::read(&p).unwrap();
+    // walk the records after the magic to the chunks
+    let mut at = 8;
+    let mut frames = Vec::new();
+    while at + 9 <= bytes.len() {
+        let op = bytes[at];
+        let len = u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()) as usize;
+        let body = &bytes[at + 9..at + 9 + len];
+        if op == 0x06 {
+            let clen = u32::from_le_bytes(body[28..32].try_into().unwrap()) as usize;
+            assert_eq!(&body[32..32 + clen], b"zstd");
+            let rec_at = 32 + clen + 8;
+            frames.push((at + 9 + rec_at, len - rec_at));
+        }
+        if op == 0x0F {
+            break;
+        }
+        at += 9 + len;
+    }
+    assert!(!frames.is_empty());
+    for &(start, len) in &frames {
+        let f = &bytes[start..start + len];
+        assert_eq!(&f[..4], &[0x28, 0xB5, 0x2F, 0xFD], "zstd frame magic");
+        assert_ne!(f[4] & 0b100, 0, "the frame's content checksum flag is off");
+        assert!(zstd::stream::decode_all(f).is_ok());
+    }
+    // a flipped byte in the middle of the first frame: zstd alone catches it
+    let (start, len) = frames[0];
+    let mut bad = bytes.clone();
+    bad[start + len / 2] ^= 0x10;
+    assert!(zstd::stream::decode_all(&bad[start..start + len]).is_err());
+    let q = dir.path().join("bad.mcap");
+    std::fs::write(&q, &bad).unwrap();
+    assert!(read_record(&q).is_err());
+}

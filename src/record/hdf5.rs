@@ -45,31 +45,33 @@ fn read_attr(path: &Path, obj: &str, attr: &hdf5::Attribute) -> Result<MetaValue
         .and_then(|d| d.to_descriptor())
         .map_err(|e| h5err(path, place(), e))?;
     let scalar = attr.ndim() == 0 || attr.size() == 1;
+    // libhdf5 hands strings over as bytes it has not checked: a damaged file's are not UTF-8
+    let text = |b: &[u8]| -> Result<String> {
+        std::str::from_utf8(b)
+            .map(str::to_string)
+            .map_err(|_| h5err(path, place(), "the string is not UTF-8 (a damaged file?)"))
+    };
     let value = match td {
-        TypeDescriptor::VarLenUnicode if scalar => MetaValue::Text(
+        TypeDescriptor::VarLenUnicode if scalar => MetaValue::Text(text(
             attr.read_scalar::<VarLenUnicode>()
                 .map_err(|e| h5err(path, place(), e))?
-                .as_str()
-                .to_string(),
-        ),
-        TypeDescriptor::VarLenAscii if scalar => MetaValue::Text(
+                .as_bytes(),
+        )?),
+        TypeDescriptor::VarLenAscii if scalar => MetaValue::Text(text(
             attr.read_scalar::<VarLenAscii>()
                 .map_err(|e| h5err(path, place(), e))?
-                .as_str()
-                .to_string(),
-        ),
-        TypeDescriptor::FixedAscii(_) if scalar => MetaValue::Text(
+                .as_bytes(),
+        )?),
+        TypeDescriptor::FixedAscii(_) if scalar => MetaValue::Text(text(
             attr.read_scalar::<FixedAscii<4096>>()
                 .map_err(|e| h5err(path, place(), e))?
-                .as_str()
-                .to_string(),
-        ),
-        TypeDescriptor::FixedUnicode(_) if scalar => MetaValue::Text(
+                .as_bytes(),
+        )?),
+        TypeDescriptor::FixedUnicode(_) if scalar => MetaValue::Text(text(
             attr.read_scalar::<FixedUnicode<4096>>()
                 .map_err(|e| h5err(path, place(), e))?
-                .as_str()
-                .to_string(),
-        ),
+                .as_bytes(),
+        )?),
         TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) | TypeDescriptor::Boolean
             if scalar =>
         {
@@ -110,6 +112,8 @@ fn attr_names(path: &Path, obj: &str, loc: &hdf5::Location) -> Result<Vec<String
 
 /// Read an HDF5 shot record.
 pub fn read(path: &Path) -> Result<Record> {
+    let file_len = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    let _inside = guard::Reading::begin(path, file_len);
     let file =
         hdf5::File::open(path).map_err(|e| h5err(path, "file", format!("cannot open: {e}")))?;
     let mut meta = Meta::new();
@@ -200,6 +204,19 @@ pub fn read(path: &Path) -> Result<Record> {
             .dtype()
             .and_then(|d| d.to_descriptor())
             .map_err(|e| h5err(path, &obj, e))?;
+        // a damaged dataspace can claim more samples than the file could hold even
+        // compressed (1024:1 is more than deflate reaches): refused before allocating them
+        let claimed = ds.size() as u128 * 8;
+        if claimed > file_len as u128 * 1024 + (64u128 << 20) {
+            return Err(h5err(
+                path,
+                &obj,
+                format!(
+                    "the dataset claims {} samples, more than a file of {file_len} bytes can hold (a damaged file?)",
+                    ds.size()
+                ),
+            ));
+        }
         ch.samples = match td {
             TypeDescriptor::Float(_) => match fast_f32_chunks(path, &ds)? {
                 Some(v) => v,
@@ -412,4 +429,88 @@ pub fn write(record: &Record, path: &Path) -> Result<()> {
     }
     file.close().map_err(werr)?;
     Ok(())
+}
+
+/// What the binary needs to turn a crash or a hang inside libhdf5 into a clear refusal.
+///
+/// libhdf5 (C) is not hardened against damaged files: the fuzzer found structurally
+/// corrupted files on which Debian's libhdf5 segfaults or loops forever inside `H5Fopen` or
+/// an attribute read, before blastlab sees any data. blastlab cannot fix the library, so
+/// while [`read`] is inside it, the file's name and a prepared message sit here: the
+/// binary's SIGSEGV/SIGBUS handler prints the message and exits 2 (bad input), and its
+/// watchdog does the same when the read outlives [`limit_s`]. Outside a read the state is
+/// empty and a crash is a crash. Library callers keep libhdf5's own behaviour.
+pub mod guard {
+    use std::sync::atomic::{AtomicU64, AtomicU8, AtomicUsize, Ordering};
+
+    const CAP: usize = 2048;
+    static MSG: [AtomicU8; CAP] = [const { AtomicU8::new(0) }; CAP];
+    static LEN: AtomicUsize = AtomicUsize::new(0);
+    /// Microseconds since the Unix epoch when the read began (0: no read) and its limit.
+    static SINCE_US: AtomicU64 = AtomicU64::new(0);
+    static LIMIT_US: AtomicU64 = AtomicU64::new(0);
+
+    fn now_us() -> u64 {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_micros() as u64)
+    }
+
+    /// How long a read of a file of `len` bytes may take inside libhdf5: 5 s and 50 ms per
+    /// MB (blastlab reads its 30 MB records in under 0.1 s).
+    pub fn limit_s(len: u64) -> f64 {
+        5.0 + 0.05 * len as f64 / 1e6
+    }
+
+    /// Inside libhdf5 reading `path` (of `len` bytes) until the value is dropped.
+    pub struct Reading(());
+
+    impl Reading {
+        pub fn begin(path: &std::path::Path, len: u64) -> Reading {
+            let msg = format!(
+                "error: {}: the HDF5 library crashed reading this file: it is damaged (or not an HDF5 file the library can read); nothing was written\n",
+                path.display()
+            );
+            let b = msg.as_bytes();
+            let n = b.len().min(CAP);
+            for (slot, byte) in MSG.iter().zip(&b[..n]) {
+                slot.store(*byte, Ordering::Relaxed);
+            }
+            LIMIT_US.store((limit_s(len) * 1e6) as u64, Ordering::Relaxed);
+            SINCE_US.store(now_us(), Ordering::Relaxed);
+            LEN.store(n, Ordering::Release);
+            Reading(())
+        }
+    }
+
+    impl Drop for Reading {
+        fn drop(&mut self) {
+            LEN.store(0, Ordering::Release);
+            SINCE_US.store(0, Ordering::Relaxed);
+        }
+    }
+
+    /// The prepared message when a read is in progress (for the signal handler: no
+    /// allocation, no locks), copied into `buf`; its length.
+    pub fn message_into(buf: &mut [u8; CAP]) -> usize {
+        let n = LEN.load(Ordering::Acquire);
+        for (b, slot) in buf.iter_mut().zip(MSG.iter()).take(n) {
+            *b = slot.load(Ordering::Relaxed);
+        }
+        n
+    }
+
+    /// The buffer size [`message_into`] needs.
+    pub const MESSAGE_CAP: usize = CAP;
+
+    /// Seconds the current read has run past its limit (None: no read, or within it).
+    pub fn overdue_s() -> Option<f64> {
+        let since = SINCE_US.load(Ordering::Relaxed);
+        if since == 0 || LEN.load(Ordering::Acquire) == 0 {
+            return None;
+        }
+        let ran = now_us().saturating_sub(since);
+        let limit = LIMIT_US.load(Ordering::Relaxed);
+        (ran > limit).then(|| (ran - limit) as f64 / 1e6)
+    }
 }

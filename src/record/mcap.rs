@@ -8,7 +8,8 @@
 //!   chunk's first sample from the trigger), f64 LE `dt_s`, u32 LE count, count x f32 LE;
 //!   `log_time` = `publish_time` = nanoseconds from the record's first sample.
 //!
-//! blastlab writes zstd chunks and one more metadata record, `blastlab/meta_order`, whose key
+//! blastlab writes zstd chunks (with zstd's content checksum, [`super::mcap_write`]) and one
+//! more metadata record, `blastlab/meta_order`, whose key
 //! `keys` lists the metadata keys in order (MCAP maps are sorted). Topics outside `/daq/` are
 //! ignored when reading. The reader streams the file through mcap's sans-io reader and decodes
 //! chunks in parallel batches, so a large record is never held twice.
@@ -17,21 +18,21 @@ use super::error::{RecordError, Result};
 use super::model::{Channel, Meta, MetaValue, Record};
 use super::text::Shortest;
 use super::timebase::{rate_value, trigger_from_first_time};
-use mcap::records::{MessageHeader, Metadata, Record as McapRecord};
+use mcap::records::{Metadata, Record as McapRecord};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use std::collections::{BTreeMap, HashMap};
-use std::io::{Read, Seek, Write};
+use std::io::{Read, Seek};
 use std::path::Path;
 
 pub const SCHEMA_NAME: &str = "blastlab/SampleChunk";
 pub const SCHEMA_TEXT: &str = "float64 t0_s\nfloat64 dt_s\nfloat32[] samples\n";
 pub const MAGIC: &[u8] = b"\x89MCAP0\r\n";
-const ORDER_RECORD: &str = "blastlab/meta_order";
-const TOPIC_PREFIX: &str = "/daq/";
+pub(super) const ORDER_RECORD: &str = "blastlab/meta_order";
+pub(super) const TOPIC_PREFIX: &str = "/daq/";
 /// Samples per message when writing: 4096 (16 KiB, 6.6 ms at 625 kHz).
-const SAMPLES_PER_MESSAGE: usize = 4096;
+pub(super) const SAMPLES_PER_MESSAGE: usize = 4096;
 /// Header of a SampleChunk message: t0_s, dt_s, count.
-const MSG_HEADER: usize = 8 + 8 + 4;
+pub(super) const MSG_HEADER: usize = 8 + 8 + 4;
 /// Largest record (outside chunks) the reader accepts: 256 MiB.
 const RECORD_LENGTH_LIMIT: usize = 256 << 20;
 
@@ -371,13 +372,15 @@ fn message_counts(file: &mut std::fs::File) -> Option<HashMap<u16, u64>> {
     while pos + 9 <= summary.len() {
         let op = summary[pos];
         let n = u64::from_le_bytes(summary[pos + 1..pos + 9].try_into().ok()?) as usize;
-        let body = summary.get(pos + 9..pos + 9 + n)?;
+        // a damaged length must not overflow the offset
+        let end = (pos + 9).checked_add(n)?;
+        let body = summary.get(pos + 9..end)?;
         if op == mcap::records::op::STATISTICS {
             if let Ok(McapRecord::Statistics(st)) = mcap::parse_record(op, body) {
                 return Some(st.channel_message_counts.into_iter().collect());
             }
         }
-        pos += 9 + n;
+        pos = end;
     }
     None
 }
@@ -530,80 +533,4 @@ fn check_timing(path: &Path, meta: &mut Meta, chans: &[ChanState]) -> Result<()>
     Ok(())
 }
 
-/// Write `record` as MCAP with zstd chunks.
-pub fn write<W: Write + Seek>(record: &Record, out: W, path: &Path) -> Result<()> {
-    let werr = |e: mcap::McapError| RecordError::Write {
-        path: path.to_path_buf(),
-        problem: e.to_string(),
-    };
-    let mut w = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_threads(0)
-        .library(format!("blastlab {}", env!("CARGO_PKG_VERSION")))
-        .create(out)
-        .map_err(werr)?;
-    let sid = w
-        .add_schema(SCHEMA_NAME, "ros1msg", SCHEMA_TEXT.as_bytes())
-        .map_err(werr)?;
-    let mut ids = Vec::with_capacity(record.channels.len());
-    for c in &record.channels {
-        let md: BTreeMap<String, String> = c
-            .attrs()
-            .into_iter()
-            .map(|(k, v)| (k, v.to_string()))
-            .collect();
-        ids.push(
-            w.add_channel(sid, &format!("{TOPIC_PREFIX}{}", c.name), "ros1", &md)
-                .map_err(werr)?,
-        );
-    }
-    let shot: BTreeMap<String, String> = record
-        .meta
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    w.write_metadata(&Metadata {
-        name: "shot".to_string(),
-        metadata: shot,
-    })
-    .map_err(werr)?;
-    let keys: Vec<&str> = record.meta.iter().map(|(k, _)| k).collect();
-    w.write_metadata(&Metadata {
-        name: ORDER_RECORD.to_string(),
-        metadata: BTreeMap::from([("keys".to_string(), keys.join(","))]),
-    })
-    .map_err(werr)?;
-    let fs = record.sample_rate_hz();
-    let dt = 1.0 / fs;
-    let trig = record.trigger_sample() as f64;
-    let n = record.n_samples();
-    let mut buf = Vec::with_capacity(MSG_HEADER + 4 * SAMPLES_PER_MESSAGE);
-    let mut seq = 0u32;
-    for start in (0..n).step_by(SAMPLES_PER_MESSAGE) {
-        let end = (start + SAMPLES_PER_MESSAGE).min(n);
-        let t0 = (start as f64 - trig) / fs;
-        let log_time = (start as f64 * 1e9 / fs).round() as u64;
-        for (c, &id) in record.channels.iter().zip(&ids) {
-            buf.clear();
-            buf.extend_from_slice(&t0.to_le_bytes());
-            buf.extend_from_slice(&dt.to_le_bytes());
-            buf.extend_from_slice(&((end - start) as u32).to_le_bytes());
-            for s in &c.samples[start..end] {
-                buf.extend_from_slice(&s.to_le_bytes());
-            }
-            w.write_to_known_channel(
-                &MessageHeader {
-                    channel_id: id,
-                    sequence: seq,
-                    log_time,
-                    publish_time: log_time,
-                },
-                &buf,
-            )
-            .map_err(werr)?;
-        }
-        seq = seq.wrapping_add(1);
-    }
-    w.finish().map_err(werr)?;
-    Ok(())
-}
+pub use super::mcap_write::write;

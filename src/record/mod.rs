@@ -12,6 +12,7 @@ pub mod error;
 pub mod foreign;
 pub mod hdf5;
 pub mod mcap;
+pub mod mcap_write;
 pub mod model;
 pub mod synthetic;
 pub mod text;
