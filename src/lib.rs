@@ -22,6 +22,7 @@ pub mod rods;
 pub mod tubespec;
 pub mod twin;
 pub mod units;
+pub mod verify;
 
 /// The blastlab version written into every output's provenance.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -18,6 +18,7 @@ mod model_fv;
 mod reduce;
 mod tube;
 mod twin;
+mod verify;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -112,6 +113,13 @@ enum Command {
     /// The main job on the bundled campaign (fixtures/twin), as `campaign --out OUT_DIR`.
     #[command(after_help = "Example:\n  blastlab demo demo-out")]
     Demo(demo::Args),
+    /// Does blastlab reproduce the dissertation? The seed's published numbers and the exact
+    /// solutions beside blastlab's, one table a group; exit 1 if any lies outside its
+    /// tolerance.
+    #[command(
+        after_help = "Examples:\n  blastlab verify\n  blastlab verify --only riemann --json\n  blastlab verify --out verify-out"
+    )]
+    Verify(verify::Args),
 }
 
 /// Parse the arguments and run the command.
@@ -133,6 +141,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Reduce(a) => reduce::run(a),
         Command::Campaign(a) => campaign::run(a),
         Command::Demo(a) => demo::run(a),
+        Command::Verify(a) => verify::run(a),
     }
 }
 

@@ -197,6 +197,32 @@ pub struct PiPoint {
     pub i: f64,
 }
 
+/// The worked example of Sec 6.3 (Tables 6.1 and 6.2): the foam (60 kg/m3, sigma_0 3.27
+/// MPa, eps_D 0.5), the structure (k 5.38e8 N/m per m2, m 193.53 kg/m2, y_c 10 mm, allowable
+/// stress 3.27 MPa) and the five blasts (peak pressure, impulse) it is designed against.
+pub fn worked_example() -> (Rppl, Structure, [(f64, f64); 5]) {
+    (
+        Rppl {
+            rho: 60.0,
+            sigma0: 3.27e6,
+            eps_d: 0.5,
+        },
+        Structure {
+            k: 5.38e8,
+            m: 193.53,
+            yc: 0.010,
+            sigma_as: Some(3.27e6),
+        },
+        [
+            (6e6, 3.3e3),
+            (7.7e6, 3.0e3),
+            (5e6, 2.8e3),
+            (10e6, 2.5e3),
+            (9e6, 2.0e3),
+        ],
+    )
+}
+
 /// The largest tau a p-i point is computed for. The response is scanned over the pulse in
 /// steps of a thirty-second of a natural period, so the work grows with tau; the point
 /// approaches the curve's pressure asymptote (p = 1/2: a suddenly applied load doubles the
@@ -292,26 +318,7 @@ mod tests {
     use super::*;
 
     fn example() -> (Rppl, Structure, [(f64, f64); 5]) {
-        (
-            Rppl {
-                rho: 60.0,
-                sigma0: 3.27e6,
-                eps_d: 0.5,
-            },
-            Structure {
-                k: 5.38e8,
-                m: 193.53,
-                yc: 0.010,
-                sigma_as: Some(3.27e6),
-            },
-            [
-                (6e6, 3.3e3),
-                (7.7e6, 3.0e3),
-                (5e6, 2.8e3),
-                (10e6, 2.5e3),
-                (9e6, 2.0e3),
-            ],
-        )
+        worked_example()
     }
 
     #[test]

@@ -1,0 +1,131 @@
+//! `blastlab verify`: one call of [`crate::verify::run`], printed as one table a group.
+
+use crate::verify::{self, Tolerance, GROUPS, SLIPS};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// One group only (riemann, foam-exact, foam-fv, plateau, rod, design).
+    #[arg(long)]
+    only: Option<String>,
+    /// Also write the report as verify.md and verify.html into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Answer in JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn html(cases: &[verify::Case]) -> String {
+    let esc = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
+    let mut s = String::from("<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>blastlab verify</title><style>body{font-family:sans-serif;max-width:78em;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin-bottom:2em}td,th{border:1px solid #bbb;padding:.25em .5em;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums}.no{background:#fdd;font-weight:bold}</style></head><body><h1>blastlab verify: the seed's numbers reproduced</h1>");
+    let failed = cases.iter().filter(|c| !c.pass).count();
+    s.push_str(&format!(
+        "<p>{} cases, {failed} outside their tolerance.</p>",
+        cases.len()
+    ));
+    for g in GROUPS {
+        let rows: Vec<_> = cases.iter().filter(|c| c.group == *g).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        s.push_str(&format!("<h2>{g}</h2><table><tr><th>quantity</th><th>source</th><th>reference</th><th>blastlab</th><th>difference</th><th>tolerance</th><th>unit</th><th>ok</th><th>why</th></tr>"));
+        for c in rows {
+            let tol = match c.tolerance {
+                Tolerance::Abs(t) => format!("&plusmn; {t}"),
+                Tolerance::Rel(t) => format!("&plusmn; {}%", 100.0 * t),
+            };
+            s.push_str(&format!(
+                "<tr{}><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{:.6}</td><td class=n>{:+.2e}</td><td class=n>{tol}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                if c.pass { "" } else { " class=no" },
+                esc(&c.quantity),
+                esc(c.source),
+                c.reference,
+                c.value,
+                c.difference(),
+                c.unit,
+                if c.pass { "yes" } else { "NO" },
+                esc(c.why)
+            ));
+        }
+        s.push_str("</table>");
+    }
+    s.push_str("<h2>The seed's slips</h2><ul>");
+    for (slip, instead) in SLIPS {
+        s.push_str(&format!("<li>{}: {}.</li>", esc(slip), esc(instead)));
+    }
+    s.push_str("</ul></body></html>\n");
+    s
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    if let Some(g) = &a.only {
+        if !GROUPS.contains(&g.as_str()) {
+            return Err(super::BadInput(format!(
+                "--only {g:?}: expected one of {}",
+                GROUPS.join(", ")
+            ))
+            .into());
+        }
+    }
+    let cases = verify::run(a.only.as_deref());
+    if let Some(dir) = &a.out {
+        let staged = crate::io::Staged::new(dir)?;
+        crate::io::write_atomic(&staged.path().join("verify.md"), &verify::markdown(&cases))?;
+        crate::io::write_atomic(&staged.path().join("verify.html"), &html(&cases))?;
+        staged.commit()?;
+    }
+    let failed = cases.iter().filter(|c| !c.pass).count();
+    if a.json {
+        super::print_json(&serde_json::json!({
+            "cases": cases,
+            "failed": failed,
+            "slips": SLIPS.iter().map(|(s, i)| serde_json::json!({"slip": s, "instead": i})).collect::<Vec<_>>(),
+        }))?;
+    } else {
+        for g in GROUPS {
+            let rows: Vec<_> = cases.iter().filter(|c| c.group == *g).collect();
+            if rows.is_empty() {
+                continue;
+            }
+            println!("{g}");
+            println!(
+                "  {:<52} {:>12} {:>14} {:>10} {:>10}  source",
+                "quantity", "reference", "blastlab", "diff", "tol"
+            );
+            for c in rows {
+                let tol = match c.tolerance {
+                    Tolerance::Abs(t) => format!("{t:.1e}"),
+                    Tolerance::Rel(t) => format!("{:.2}%", 100.0 * t),
+                };
+                println!(
+                    "  {:<52} {:>12} {:>14.6} {:>+10.1e} {:>10}  {}{}",
+                    format!(
+                        "{} ({})",
+                        c.quantity,
+                        if c.unit.is_empty() { "-" } else { c.unit }
+                    ),
+                    crate::record::text::Brief(c.reference).to_string(),
+                    c.value,
+                    c.difference(),
+                    tol,
+                    c.source,
+                    if c.pass { "" } else { "  OUTSIDE" }
+                );
+            }
+        }
+        println!("the seed's slips:");
+        for (slip, instead) in SLIPS {
+            println!("  - {slip}: {instead}");
+        }
+        println!("{} cases, {failed} outside their tolerance", cases.len());
+    }
+    if failed > 0 {
+        anyhow::bail!("{failed} case(s) outside their tolerance");
+    }
+    Ok(())
+}
