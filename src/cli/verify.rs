@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// One group only (riemann, foam-exact, foam-fv, plateau, rod, design).
+    /// One group only (riemann, foam-exact, foam-fv, cement, plateau, rod, design).
     #[arg(long)]
     only: Option<String>,
     /// Also write the report as verify.md and verify.html into this folder.

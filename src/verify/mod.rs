@@ -83,6 +83,7 @@ pub const GROUPS: &[&str] = &[
     "riemann",
     "foam-exact",
     "foam-fv",
+    "cement",
     "plateau",
     "rod",
     "design",
@@ -101,6 +102,10 @@ pub const SLIPS: &[(&str, &str)] = &[
     (
         "Table 6.3 prints i_L of blasts 3 and 4 as 0.282 and 0.253; they compute to 0.2827 and 0.2524",
         "held to one unit of the last printed digit for those two; no constants give both roundings",
+    ),
+    (
+        "two equations are numbered 5.1 (the envelope of Sec 5.2 and the densification strain of Sec 5.6.2), and Sec 5.5 calls the 480 kg/m3 foam 485 kg/m3",
+        "the report names the second 'Eq 5.1 (the second one, Ashby-Gibson)'; the foam is cement-480 throughout",
     ),
     (
         "Sec 4.5.4 gives the first step a duration of 10.91 ms, after the 0.3554 ms output time",
@@ -368,6 +373,105 @@ fn foam_fv() -> Vec<Case> {
     out
 }
 
+/// The cement foams of Sec 5.2: Table 5.1's quasi-static fits recovered by the fit
+/// `material fit` runs (Eq 4.1 sampled to 75% strain from the table's parameters, fitted back),
+/// the paste's density (Eq 5.2) and the densification strains (the second Eq 5.1, Ashby and
+/// Gibson's estimate).
+fn cement() -> Vec<Case> {
+    use crate::physics::material::{
+        ashby_gibson_eps_d, cement_paste_density, fit_envelope, Envelope,
+    };
+    let g = "cement";
+    let mut out = Vec::new();
+    let rho_s = cement_paste_density(0.55, 3.2);
+    out.push(case(
+        g,
+        "solid density of the paste, w/c 0.55, cement 3.2",
+        "Sec 5.6.2, Eq 5.2",
+        (1800.0, rho_s),
+        "kg/m3",
+        Tolerance::Abs(50.0),
+        "printed as 1800 (two significant digits)",
+    ));
+    for (rho, eps_d) in [(384.0, 0.70), (480.0, 0.63)] {
+        out.push(case(
+            g,
+            format!("{rho} kg/m3: densification strain eps_D"),
+            "Sec 5.6.2, Eq 5.1 (the second one, Ashby-Gibson)",
+            (eps_d, ashby_gibson_eps_d(rho, rho_s)),
+            "",
+            Tolerance::Abs(5e-3),
+            PRINTED,
+        ));
+    }
+    // Table 5.1: E (MPa), 1/A, eps_p0, sigma_p0 (MPa), alpha, with their printed digits
+    for (rho, e, inv_a, eps_p0, sp0, alpha) in [
+        (384.0, 24.0, 350.0, 0.016, 0.384, 2.9),
+        (480.0, 35.0, 250.0, 0.018, 0.63, 2.8),
+    ] {
+        let truth = Envelope {
+            e_pa: e * 1e6,
+            a: 1.0 / inv_a,
+            alpha,
+            eps_p0,
+        };
+        let strain: Vec<f64> = (0..400).map(|k| 0.75 * k as f64 / 399.0).collect();
+        let stress: Vec<f64> = strain.iter().map(|&x| truth.stress(x)).collect();
+        let Some(f) = fit_envelope(&strain, &stress) else {
+            continue;
+        };
+        let env = f.envelope;
+        let src = "Table 5.1 (refitted from its own curve)";
+        let why = "the fit of a noise-free curve recovers the printed parameters to half a unit of their last digit";
+        out.push(case(
+            g,
+            format!("{rho} kg/m3: E"),
+            src,
+            (e, env.e_pa / 1e6),
+            "MPa",
+            Tolerance::Abs(0.5),
+            why,
+        ));
+        out.push(case(
+            g,
+            format!("{rho} kg/m3: 1/A"),
+            src,
+            (inv_a, 1.0 / env.a),
+            "",
+            Tolerance::Abs(5.0),
+            why,
+        ));
+        out.push(case(
+            g,
+            format!("{rho} kg/m3: eps_p0"),
+            src,
+            (eps_p0, env.eps_p0),
+            "",
+            Tolerance::Abs(5e-4),
+            why,
+        ));
+        out.push(case(
+            g,
+            format!("{rho} kg/m3: alpha"),
+            src,
+            (alpha, env.alpha),
+            "",
+            Tolerance::Abs(0.05),
+            why,
+        ));
+        out.push(case(
+            g,
+            format!("{rho} kg/m3: sigma_p0 = E eps_p0"),
+            "Table 5.1",
+            (sp0, env.sigma_p0() / 1e6),
+            "MPa",
+            Tolerance::Abs(if sp0 == 0.63 { 5e-3 } else { 5e-4 }),
+            PRINTED,
+        ));
+    }
+    out
+}
+
 /// Eqs 5.4 and 5.6 (the plateau from the reflected precursor) and Eq 5.7 (the enhancement
 /// from the reflected compaction front) on the cement foams of Table 5.1.
 fn plateau() -> Vec<Case> {
@@ -534,6 +638,7 @@ pub fn run(only: Option<&str>) -> Vec<Case> {
         ("riemann", riemann as fn() -> Vec<Case>),
         ("foam-exact", foam_exact),
         ("foam-fv", foam_fv),
+        ("cement", cement),
         ("plateau", plateau),
         ("rod", rod),
         ("design", design),
