@@ -167,3 +167,28 @@ fn bad_requests_exit_2_with_a_reason() {
     assert_eq!(code, 2);
     assert!(err.contains("no load envelope"), "{err}");
 }
+
+/// Issue 17: results rerun byte for byte: no wall-clock time inside the JSON.
+#[test]
+fn fv_json_reruns_byte_for_byte() {
+    let args = [
+        "model",
+        "fv",
+        "--material",
+        "cement-384",
+        "--length",
+        "200mm",
+        "--cells",
+        "100",
+        "--load",
+        "step:1MPa",
+        "--t-end",
+        "1ms",
+        "--json",
+    ];
+    let (c1, a, _) = blastlab(&args);
+    let (c2, b, _) = blastlab(&args);
+    assert_eq!((c1, c2), (0, 0));
+    assert_eq!(a, b);
+    assert!(!a.contains("wall_s"));
+}

@@ -73,6 +73,9 @@ pub struct Stats {
     pub cell_updates: u64,
     /// Steps redone first order to stay inside the model (see the module notes).
     pub first_order_steps: u64,
+    /// Wall-clock seconds the run took: for the text output only, never in a result's JSON
+    /// (results rerun byte for byte).
+    #[serde(skip)]
     pub wall_s: f64,
 }
 
