@@ -66,6 +66,21 @@ fn bench(c: &mut Criterion) {
         b.iter(|| record::read_record(csv).expect("read"))
     });
     g.finish();
+    // writing each layout (the filtered record's cost in `filter` and `reduce --out`)
+    let rec = record::read_record(&files.iter().find(|f| f.0 == "mcap").expect("mcap").1)
+        .expect("read")
+        .record;
+    let out = tempfile::tempdir().expect("tempdir");
+    let mut g = c.benchmark_group("write_6ch_1.25M");
+    g.sample_size(10);
+    g.throughput(Throughput::Bytes(sample_bytes));
+    for ext in ["mcap", "h5"] {
+        let p = out.path().join(format!("w.{ext}"));
+        g.bench_function(ext, |b| {
+            b.iter(|| record::write_record(&rec, &p).expect("write"))
+        });
+    }
+    g.finish();
 }
 
 criterion_group!(benches, bench);
