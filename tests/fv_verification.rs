@@ -307,7 +307,7 @@ fn smooth_order(scheme: Scheme) -> Vec<f64> {
         let (_, es) = l1(
             &sol.profiles[0],
             |a, b| {
-                let s = blastlab::physics::quadrature::integrate(|x| pulse(t - x / a_e), a, b, 4)
+                let s = blastlab::numerics::quadrature::integrate(|x| pulse(t - x / a_e), a, b, 4)
                     / (b - a);
                 Uniform {
                     v: s / z,

@@ -132,7 +132,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     let arrival = match length {
         Some(l) if !applies => {
             let reached = |t: f64| l - foam.front_position(&load, t, c.t_c_s);
-            let t = crate::physics::optimize::bisect(reached, 0.0, c.t_c_s);
+            let t = crate::numerics::optimize::bisect(reached, 0.0, c.t_c_s);
             Some((t, foam.motion(&load, t, c.t_c_s).1))
         }
         _ => None,

@@ -279,7 +279,7 @@ fn full_compaction(f: &Rppl, load: &Load, t_c: f64, length: f64) -> Option<f64> 
     if f.front_position(load, t_c, t_c) < length {
         return None;
     }
-    Some(crate::physics::optimize::bisect(
+    Some(crate::numerics::optimize::bisect(
         |t| length - f.front_position(load, t, t_c),
         0.0,
         t_c,

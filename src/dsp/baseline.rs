@@ -9,8 +9,7 @@
 /// Samples of pre-trigger record needed for a baseline.
 pub const MIN_PRETRIGGER: usize = 16;
 
-/// The 10 s AC-coupling time constant of the lab's amplifiers.
-pub const AC_COUPLING_TAU_S: f64 = 10.0;
+pub use crate::lab::AC_COUPLING_TAU_S;
 
 /// Mean of the samples before the trigger (in f64), if there are at least
 /// [`MIN_PRETRIGGER`].

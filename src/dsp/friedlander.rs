@@ -3,7 +3,7 @@
 //! without the atmospheric term), and its least-squares fit to a measured history.
 //!
 //! The fit: for given (Td, b) the best P is linear (closed form), so the search is over two
-//! parameters, by a coarse grid then Nelder-Mead (`physics::optimize`) in (ln Td, ln b). Fitting the whole
+//! parameters, by a coarse grid then Nelder-Mead (`numerics::optimize`) in (ln Td, ln b). Fitting the whole
 //! positive phase makes the estimate insensitive to the transducer's 240 kHz ringing, which
 //! averages out over the phase, where reading the peak off the trace would take the
 //! ringing's first overshoot.
@@ -156,7 +156,7 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
     let tau_r: Vec<f64> = tau.iter().step_by(stride_r).copied().collect();
     let p_r: Vec<f64> = p.iter().step_by(stride_r).copied().collect();
     let times_r = Times::of(&tau_r);
-    let (v, _) = crate::physics::optimize::nelder_mead_2d(
+    let (v, _) = crate::numerics::optimize::nelder_mead_2d(
         |v| {
             let (td, b) = clamp(v);
             let out = (v[0].exp() - td).abs() / td + (v[1].exp() - b).abs() / b;

@@ -175,7 +175,7 @@ fn peak_response(knots: &[(f64, f64)]) -> f64 {
             let zb = z0 + (z1 - z0) * k as f64 / steps as f64;
             let db_ = dy_at(zb);
             if da_ > 0.0 && db_ <= 0.0 {
-                best = best.max(y_at(super::optimize::bisect(dy_at, za, zb)));
+                best = best.max(y_at(crate::numerics::optimize::bisect(dy_at, za, zb)));
             }
             best = best.max(y_at(zb));
             za = zb;

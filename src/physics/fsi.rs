@@ -3,7 +3,7 @@
 //!
 //! 1. the interface pressure p* and velocity v* from the congruence conditions (Eqs 3.33-3.34)
 //!    by the secant method on F(p*) = v*L(p*) - v*R(p*) = 0 (Eq 3.35), kept in a bracket
-//!    ([`crate::physics::optimize::interface_root`]); v*L is the gas's wave relation (Eq 3.27,
+//!    ([`crate::numerics::optimize::interface_root`]); v*L is the gas's wave relation (Eq 3.27,
 //!    the exact shock or rarefaction from the gas cell next to the face);
 //! 2. the gas advanced with the face moving at v* ([`crate::physics::gas::lagrangian`]);
 //! 3. the foam advanced under p*.
@@ -33,13 +33,13 @@
 //! exact motion by 5-point Gauss-Legendre) and the kinetic energy rho_f X_f u_f'^2 / 2; the
 //! quasi-static area sigma_0 u_f beside them. For the FV foam, the bar's own budget.
 
+use crate::numerics::optimize::interface_root;
+use crate::numerics::quadrature::GL5;
 use crate::physics::fv::solver::GasLoadedBar;
 use crate::physics::fv::{FvError, Problem};
 use crate::physics::gas::lagrangian::{self, Lagrangian, RightFace, Tube};
 use crate::physics::gas::riemann::{gas_velocity, GasError, Prim};
 use crate::physics::load::Load;
-use crate::physics::optimize::interface_root;
-use crate::physics::quadrature::GL5;
 use crate::physics::rppl::Rppl;
 
 /// Why a coupled run cannot be made.

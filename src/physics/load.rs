@@ -241,7 +241,7 @@ fn friedlander_integrals(p: f64, td: f64, b: f64, s: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    use crate::physics::quadrature::integrate as quad;
+    use crate::numerics::quadrature::integrate as quad;
 
     #[test]
     fn integrals_against_quadrature() {

@@ -137,7 +137,7 @@ impl Envelope {
                 break;
             }
         }
-        let e3 = super::optimize::bisect(|e| -g(e), lo, hi);
+        let e3 = crate::numerics::optimize::bisect(|e| -g(e), lo, hi);
         (self.stress(e3), e3)
     }
 
@@ -231,7 +231,7 @@ pub fn fit_envelope(strain: &[f64], stress: &[f64]) -> Option<EnvelopeFit> {
             f64::INFINITY
         }
     };
-    let (v, sse) = super::optimize::nelder_mead_2d(
+    let (v, sse) = crate::numerics::optimize::nelder_mead_2d(
         objective,
         [best.1, best.2.ln()],
         [0.1 * best.1, 0.05],

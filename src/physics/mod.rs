@@ -6,8 +6,6 @@ pub mod fv;
 pub mod gas;
 pub mod load;
 pub mod material;
-pub mod optimize;
-pub mod quadrature;
 pub mod rppl;
 pub mod twin;
 pub mod work;

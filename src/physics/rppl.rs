@@ -18,8 +18,8 @@
 //! history the load can describe (sampled ones included); only T_c needs a root finder.
 
 use super::load::Load;
-use super::optimize::bisect;
-use super::quadrature::GL5;
+use crate::numerics::optimize::bisect;
+use crate::numerics::quadrature::GL5;
 
 /// RPPL foam parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

@@ -322,7 +322,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let amp = Amplifier {
         gain: 1.0,
         cutoff_hz: spec.amp_cutoff_hz,
-        ac_tau_s: crate::dsp::baseline::AC_COUPLING_TAU_S,
+        ac_tau_s: crate::lab::AC_COUPLING_TAU_S,
     };
     let adc = Adc {
         range_v: spec.adc_range_v,

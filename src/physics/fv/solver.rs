@@ -22,10 +22,10 @@
 
 use super::limiter::ratio;
 use super::{Distal, Drive, FvError, Problem, Scheme, Side};
+use crate::numerics::optimize::interface_root;
 use crate::physics::gas::riemann::{gas_velocity, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::CriticalPoint;
-use crate::physics::optimize::interface_root;
 use crate::physics::work::{admit, Limits};
 use ndarray::Array2;
 use std::time::Instant;

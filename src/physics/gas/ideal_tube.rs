@@ -88,7 +88,7 @@ pub fn ideal(driver: Gas, p4: f64, t4: f64, driven: Gas, p1: f64, t1: f64) -> Op
         }
     };
     let target = p4 / p1;
-    let y = crate::physics::optimize::bisect(|y| target - rhs(y), 1.0, target);
+    let y = crate::numerics::optimize::bisect(|y| target - rhs(y), 1.0, target);
     Some(incident_shock(driven, p1, t1, y))
 }
 
@@ -138,7 +138,7 @@ pub fn shock_for_reflected(
     }
     let f = |y: f64| p1 + p_reflected_over - incident_shock(driven, p1, t1, y).p5_pa;
     // the reflected ratio exceeds the incident one: y lies below 1 + p_r / p1
-    let y = crate::physics::optimize::bisect(f, 1.0, 1.0 + p_reflected_over / p1);
+    let y = crate::numerics::optimize::bisect(f, 1.0, 1.0 + p_reflected_over / p1);
     Some(incident_shock(driven, p1, t1, y))
 }
 

@@ -170,7 +170,7 @@ impl Rod {
             let b = k_max * i as f64 / steps as f64;
             let fb = end_u(b);
             if fa * fb <= 0.0 {
-                let k = crate::physics::optimize::bisect(end_u, a, b);
+                let k = crate::numerics::optimize::bisect(end_u, a, b);
                 return std::f64::consts::TAU / (k * self.wave_speed());
             }
             a = b;

@@ -1,0 +1,5 @@
+//! The ground floor: numerical methods with no domain words (optimisation, root finding,
+//! quadrature), used by `physics` and `dsp` alike so neither imports the other.
+
+pub mod optimize;
+pub mod quadrature;

@@ -1,0 +1,169 @@
+//! The house (ARCHITECTURE.md): arrows point down. This test reads every `crate::` path in
+//! `src/` (outside `#[cfg(test)]` modules), maps each module to its layer, and checks that
+//! no module uses one of a higher layer. Arrows that still point up are listed in
+//! [`KNOWN_UPWARD`] (issue 17's remaining work); the test fails when a new one appears, and
+//! when a listed one is gone (so the list only shrinks).
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// The layers, bottom first (ARCHITECTURE.md's picture). A module may use its own layer and
+/// any below it.
+const LAYERS: &[&[&str]] = &[
+    &["units", "io", "provenance", "numerics", "lab", "VERSION"],
+    &["physics", "materials", "rods", "tubespec"],
+    &["record"],
+    &["dsp"],
+    &["calibration"],
+    &["analysis"],
+    // the load-spec parser reads a record's pressure channel (record:FILE:CHANNEL) and starts
+    // it at the shock's arrival: it sits with the consumers of analysed records
+    &["compare", "loadspec"],
+    &["reduce"],
+    &["twin"],
+    &["campaign"],
+    &["verify"],
+    &["report"],
+    &["cli"],
+];
+
+/// Upward arrows not yet removed: (from module file, to top-level module).
+const KNOWN_UPWARD: &[(&str, &str)] = &[
+    // the synthetic shot generator (test signals) uses the Friedlander form and the twin's
+    // instrument chain: it belongs with the twin (issue 17)
+    ("src/record/synthetic.rs", "dsp"),
+    ("src/record/synthetic.rs", "physics"),
+];
+
+/// Layers side by side that must not use each other (ARCHITECTURE.md: `record` never imports
+/// `physics`, `physics` never imports `record`).
+const SIBLINGS: &[(&str, &str)] = &[("record", "physics"), ("physics", "record")];
+
+fn layer_of(top: &str) -> Option<usize> {
+    LAYERS.iter().position(|l| l.contains(&top))
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap().filter_map(|e| e.ok()) {
+        let p = e.path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// `text` with every `#[cfg(test)] mod NAME { ... }` block cut out (braces matched).
+fn without_test_modules(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(k) = rest.find("#[cfg(test)]") {
+        let after = rest[k + 12..].trim_start();
+        if !after.starts_with("mod ") {
+            out.push_str(&rest[..k + 12]);
+            rest = &rest[k + 12..];
+            continue;
+        }
+        out.push_str(&rest[..k]);
+        let Some(open) = rest[k..].find('{') else {
+            return out;
+        };
+        let mut depth = 0usize;
+        let mut end = rest.len();
+        for (i, c) in rest[k + open..].char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = k + open + i + 1;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The top-level modules a source text uses through `crate::`, outside its test module.
+fn uses(text: &str) -> BTreeSet<String> {
+    let body = &without_test_modules(text);
+    let mut out = BTreeSet::new();
+    for (i, _) in body.match_indices("crate::") {
+        let rest = &body[i + 7..];
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        // doc comments name modules too: only code lines count
+        let line_start = body[..i].rfind('\n').map_or(0, |k| k + 1);
+        let line = body[line_start..i].trim_start();
+        if line.starts_with("//") {
+            continue;
+        }
+        if !name.is_empty() {
+            out.insert(name);
+        }
+    }
+    out
+}
+
+#[test]
+fn arrows_point_down() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    rust_files(&root.join("src"), &mut files);
+    let mut upward = BTreeSet::new();
+    let mut unknown = Vec::new();
+    for f in &files {
+        let rel = f
+            .strip_prefix(root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        if rel == "src/main.rs" || rel == "src/lib.rs" {
+            continue;
+        }
+        let top = rel
+            .trim_start_matches("src/")
+            .split(['/', '.'])
+            .next()
+            .unwrap()
+            .to_string();
+        let Some(mine) = layer_of(&top) else {
+            unknown.push(rel.clone());
+            continue;
+        };
+        let text = std::fs::read_to_string(f).unwrap();
+        for used in uses(&text) {
+            let sibling = SIBLINGS.iter().any(|(a, b)| *a == top && *b == used);
+            match layer_of(&used) {
+                Some(l) if l > mine || sibling => {
+                    upward.insert((rel.clone(), used));
+                }
+                Some(_) => {}
+                None => unknown.push(format!("{rel} uses crate::{used}")),
+            }
+        }
+    }
+    assert!(
+        unknown.is_empty(),
+        "modules missing from the layer table: {unknown:?}"
+    );
+    let known: BTreeSet<(String, String)> = KNOWN_UPWARD
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+    let new: Vec<_> = upward.difference(&known).collect();
+    assert!(new.is_empty(), "arrows pointing up: {new:?}");
+    let gone: Vec<_> = known.difference(&upward).collect();
+    assert!(
+        gone.is_empty(),
+        "removed upward arrows still listed in KNOWN_UPWARD: {gone:?}"
+    );
+}
