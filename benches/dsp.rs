@@ -4,7 +4,7 @@
 
 use blastlab::dsp::condition::{condition, ConditionOptions};
 use blastlab::dsp::moving_average::{moving_average_into, moving_average_naive};
-use blastlab::record::synthetic::{shot, ShotSpec};
+use blastlab::twin::synthetic::{shot, ShotSpec};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn bench(c: &mut Criterion) {

@@ -2,7 +2,8 @@
 //! in MB/s of f32 samples, beside the raw read of a file of the same f32 samples as the
 //! limit (`cargo bench --bench record_read`).
 
-use blastlab::record::{self, synthetic::lab_like_record};
+use blastlab::record;
+use blastlab::twin::synthetic::lab_like_record;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::path::PathBuf;
 

@@ -6,9 +6,9 @@
 use blastlab::calibration::choose::CalibrationChoice;
 use blastlab::campaign::{self, CampaignCalibration, CampaignInput, CampaignSettings};
 use blastlab::compare::ModelSettings;
-use blastlab::record::synthetic::{shot, ShotSpec};
 use blastlab::record::Record;
 use blastlab::reduce::{self, ReduceSettings, Window};
+use blastlab::twin::synthetic::{shot, ShotSpec};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::fmt::Write as _;
 

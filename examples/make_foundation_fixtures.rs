@@ -2,7 +2,8 @@
 //! layouts. `cargo run --example make_foundation_fixtures [OUT_DIR]`; the output is
 //! byte-identical on every run (checked by `tests/fixtures_regenerate.rs`).
 
-use blastlab::record::{synthetic::lab_like_record, write_record};
+use blastlab::record::write_record;
+use blastlab::twin::synthetic::lab_like_record;
 use std::path::PathBuf;
 
 fn main() -> anyhow::Result<()> {

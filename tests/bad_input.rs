@@ -2,7 +2,8 @@
 //! code 2; no output written (not even a partial one); the input untouched.
 
 mod common;
-use blastlab::record::{synthetic::lab_like_record, write_record};
+use blastlab::record::write_record;
+use blastlab::twin::synthetic::lab_like_record;
 use common::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -3,8 +3,8 @@
 //! calibration gives the applied pressure back, the real exports filter and report a ring.
 
 mod common;
-use blastlab::record::synthetic::{shot, ShotSpec};
 use blastlab::record::{read_record, write_record};
+use blastlab::twin::synthetic::{shot, ShotSpec};
 use common::*;
 
 #[test]

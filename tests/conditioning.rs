@@ -5,7 +5,7 @@
 
 mod common;
 use blastlab::dsp::condition::{condition, ConditionOptions};
-use blastlab::record::synthetic::{shot, ShotSpec};
+use blastlab::twin::synthetic::{shot, ShotSpec};
 use common::*;
 
 #[test]

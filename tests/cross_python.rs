@@ -7,7 +7,8 @@
 //! set (as the test command does) a missing venv fails them.
 
 mod common;
-use blastlab::record::{read_record, synthetic::lab_like_record, write_record, MetaValue};
+use blastlab::record::{read_record, write_record, MetaValue};
+use blastlab::twin::synthetic::lab_like_record;
 use common::*;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -15,7 +15,8 @@
 //! `BLASTLAB_FUZZ_SEED` the random seed (default: fixed, so the smoke run is reproducible).
 
 mod common;
-use blastlab::record::{synthetic::lab_like_record, write_record};
+use blastlab::record::write_record;
+use blastlab::twin::synthetic::lab_like_record;
 use common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

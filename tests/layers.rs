@@ -28,12 +28,7 @@ const LAYERS: &[&[&str]] = &[
 ];
 
 /// Upward arrows not yet removed: (from module file, to top-level module).
-const KNOWN_UPWARD: &[(&str, &str)] = &[
-    // the synthetic shot generator (test signals) uses the Friedlander form and the twin's
-    // instrument chain: it belongs with the twin (issue 17)
-    ("src/record/synthetic.rs", "dsp"),
-    ("src/record/synthetic.rs", "physics"),
-];
+const KNOWN_UPWARD: &[(&str, &str)] = &[];
 
 /// Layers side by side that must not use each other (ARCHITECTURE.md: `record` never imports
 /// `physics`, `physics` never imports `record`).

@@ -4,9 +4,9 @@
 
 mod common;
 use blastlab::record::{
-    self, hdf5 as h5layout, read_record, synthetic::lab_like_record, write_record, Layout,
-    MetaValue, Record,
+    self, hdf5 as h5layout, read_record, write_record, Layout, MetaValue, Record,
 };
+use blastlab::twin::synthetic::lab_like_record;
 use common::*;
 
 /// A record exercising the model: integers, floats, text with spaces and commas, channel

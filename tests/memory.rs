@@ -3,7 +3,8 @@
 //! program's own baseline.
 
 mod common;
-use blastlab::record::{synthetic::lab_like_record, write_record};
+use blastlab::record::write_record;
+use blastlab::twin::synthetic::lab_like_record;
 use common::*;
 
 fn peak_kib(args: &[&str]) -> f64 {

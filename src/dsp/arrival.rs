@@ -140,7 +140,7 @@ pub fn largest_jump(x: &[f64], lo: usize, hi: usize, sign: f64) -> Option<Front>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::synthetic::SplitMix64;
+    use crate::twin::synthetic::SplitMix64;
 
     /// A step at fractional index `t0` through a one-pole low-pass of time constant `tau`
     /// samples, with a 240 kHz ring and noise; the exact halfway time is t0 + tau ln 2.

@@ -114,7 +114,7 @@ pub fn clipping(x: &[f32]) -> Clipping {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::synthetic::SplitMix64;
+    use crate::twin::synthetic::SplitMix64;
 
     /// A 16-bit converter of +-10 V: the code of v, clipped.
     fn adc(v: f64) -> f32 {

@@ -14,7 +14,6 @@ pub mod hdf5;
 pub mod mcap;
 pub mod mcap_write;
 pub mod model;
-pub mod synthetic;
 pub mod text;
 pub mod timebase;
 

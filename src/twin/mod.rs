@@ -25,6 +25,7 @@
 
 mod blast;
 mod shot;
+pub mod synthetic;
 
 use crate::physics::twin::chain::Resonator;
 use crate::physics::twin::Instruments;

@@ -2,7 +2,7 @@
 //! steps), for format tests, benchmarks and the foundation fixtures. It is a signal
 //! generator, not a physical model: the digital twin computes records from the physics.
 
-use super::model::{Channel, ChannelKind, Meta, Record};
+use crate::record::model::{Channel, ChannelKind, Meta, Record};
 
 use crate::physics::twin::chain::{digitise, Adc, Amplifier};
 pub use crate::physics::twin::rng::SplitMix64;
