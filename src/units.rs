@@ -41,20 +41,21 @@ impl Dim {
     }
     /// A short human name of the dimension, for error messages.
     pub fn describe(self) -> &'static str {
-        match self {
-            d if d == DIMENSIONLESS => "a plain number",
-            d if d == LENGTH => "a length (e.g. 184mm, 0.184m)",
-            d if d == TIME => "a time (e.g. 64us, 2ms)",
-            d if d == PRESSURE => "a pressure or stress (e.g. 1.3MPa, 350kPa)",
-            d if d == IMPULSE => "an impulse per area (e.g. 3.3kPa.s)",
-            d if d == FREQUENCY => "a frequency (e.g. 625kHz)",
-            d if d == TEMPERATURE => "a temperature (e.g. 293K)",
-            d if d == DENSITY => "a density (e.g. 384kg/m3)",
-            d if d == VELOCITY => "a velocity (e.g. 52.6m/s)",
-            d if d == MASS_PER_AREA => "a mass per area (e.g. 20kg/m2)",
-            d if d == MASS => "a mass (e.g. 1.46kg)",
-            _ => "a quantity of another dimension",
-        }
+        DIMENSIONS
+            .iter()
+            .find(|d| d.0 == self)
+            .map_or("a quantity of another dimension", |d| d.1)
+    }
+    /// An example value with a unit, for error messages.
+    pub fn example(self) -> &'static str {
+        DIMENSIONS
+            .iter()
+            .find(|d| d.0 == self)
+            .map_or("1.5", |d| d.2)
+    }
+    /// The SI unit the value is held in ("" for a plain number).
+    pub fn si_unit(self) -> &'static str {
+        DIMENSIONS.iter().find(|d| d.0 == self).map_or("", |d| d.3)
     }
 }
 
@@ -69,6 +70,36 @@ pub const FREQUENCY: Dim = Dim::new(0, 0, -1, 0);
 pub const DENSITY: Dim = Dim::new(1, -3, 0, 0);
 pub const VELOCITY: Dim = Dim::new(0, 1, -1, 0);
 pub const MASS_PER_AREA: Dim = Dim::new(1, -2, 0, 0);
+
+/// Each named dimension: its description, an example and its SI unit.
+const DIMENSIONS: &[(Dim, &str, &str, &str)] = &[
+    (DIMENSIONLESS, "a plain number", "1.5", ""),
+    (LENGTH, "a length (e.g. 184mm, 0.184m)", "184mm", "m"),
+    (TIME, "a time (e.g. 64us, 2ms)", "64us", "s"),
+    (
+        PRESSURE,
+        "a pressure or stress (e.g. 1.3MPa, 350kPa)",
+        "1.3MPa",
+        "Pa",
+    ),
+    (
+        IMPULSE,
+        "an impulse per area (e.g. 3.3kPa.s)",
+        "3.3kPa.s",
+        "Pa s",
+    ),
+    (FREQUENCY, "a frequency (e.g. 625kHz)", "625kHz", "Hz"),
+    (TEMPERATURE, "a temperature (e.g. 293K)", "293K", "K"),
+    (DENSITY, "a density (e.g. 384kg/m3)", "384kg/m3", "kg/m3"),
+    (VELOCITY, "a velocity (e.g. 52.6m/s)", "52.6m/s", "m/s"),
+    (
+        MASS_PER_AREA,
+        "a mass per area (e.g. 20kg/m2)",
+        "20kg/m2",
+        "kg/m2",
+    ),
+    (MASS, "a mass (e.g. 1.46kg)", "1.46kg", "kg"),
+];
 
 /// Why a quantity did not parse.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -136,18 +167,7 @@ const PREFIXES: &[(&str, f64)] = &[
 ];
 
 fn example_for(dim: Dim) -> &'static str {
-    match dim {
-        d if d == LENGTH => "184mm",
-        d if d == TIME => "64us",
-        d if d == PRESSURE => "1.3MPa",
-        d if d == IMPULSE => "3.3kPa.s",
-        d if d == FREQUENCY => "625kHz",
-        d if d == TEMPERATURE => "293K",
-        d if d == DENSITY => "384kg/m3",
-        d if d == VELOCITY => "52.6m/s",
-        d if d == MASS_PER_AREA => "20kg/m2",
-        _ => "1.5",
-    }
+    dim.example()
 }
 
 /// One factor (`kPa`, `m3`, `s^-1`) -> (scale, dimension), or None if unknown.

@@ -294,7 +294,7 @@ impl Given {
         (lo, hi): (f64, f64),
     ) -> anyhow::Result<f64> {
         let v = quantity_flag(text, flag, dim, (lo, hi))?;
-        let unit = si_symbol(dim);
+        let unit = dim.si_unit();
         self.0
             .push(if text.trim().parse::<f64>().is_ok_and(|x| x != 0.0) {
                 format!(
@@ -313,21 +313,6 @@ impl Given {
     }
 }
 
-fn si_symbol(dim: crate::units::Dim) -> &'static str {
-    use crate::units::*;
-    match dim {
-        d if d == LENGTH => "m",
-        d if d == TIME => "s",
-        d if d == PRESSURE => "Pa",
-        d if d == FREQUENCY => "Hz",
-        d if d == DENSITY => "kg/m3",
-        d if d == VELOCITY => "m/s",
-        d if d == IMPULSE => "Pa s",
-        d if d == MASS_PER_AREA => "kg/m2",
-        _ => "",
-    }
-}
-
 /// A quantity flag in SI, refused outside `[lo, hi]`; when the number was given without a
 /// unit and a prefixed unit would put it inside the range, the message suggests it (`200 m:
 /// did you mean 200mm?`).
@@ -341,7 +326,7 @@ fn quantity_flag(
     if v >= lo && v <= hi {
         return Ok(v);
     }
-    let unit = si_symbol(dim);
+    let unit = dim.si_unit();
     let bare = text.trim().parse::<f64>().is_ok();
     let prefixes: &[(&str, f64)] = match unit {
         "m" => &[("mm", 1e-3), ("cm", 1e-2), ("um", 1e-6)],

@@ -343,43 +343,17 @@ mod tests {
 
     #[test]
     fn tables_6_3_and_6_4_and_the_required_length() {
+        // the printed tables, row by row, are `blastlab verify`'s design group (one place
+        // for the seed's numbers); here: every row within its tolerance, and each blast's
+        // assessment passes both checks of Sec 6.3
+        let cases = crate::verify::run(Some("design"));
+        assert_eq!(cases.len(), 21);
+        assert!(cases.iter().all(|c| c.pass), "{cases:#?}");
         let (foam, st, blasts) = example();
-        // Table 6.3 (p_sigma, i_L) and Table 6.4 (p, i) as printed
-        let t63 = [
-            (1.835, 0.333),
-            (2.355, 0.303),
-            (1.529, 0.282),
-            (3.058, 0.253),
-            (2.752, 0.202),
-        ];
-        let t64 = [1.0227, 0.9297, 0.8677, 0.7748, 0.6198];
-        let mut required: f64 = 0.0;
         for (k, &(p0, i0)) in blasts.iter().enumerate() {
             let a = assess(&foam, &st, 1.0, p0, i0);
-            assert!(
-                (a.p_sigma - t63[k].0).abs() <= 0.5e-3,
-                "blast {} p_sigma {}",
-                k + 1,
-                a.p_sigma
-            );
-            // i_L of blasts 3 and 4 compute to 0.2827 and 0.2524; the seed prints 0.282 and
-            // 0.253, one in the last digit away from correct rounding (no constants give
-            // both), so those two are held to one unit of the last printed digit
-            let tol = if k == 2 || k == 3 { 1.0e-3 } else { 0.5e-3 };
-            assert!(
-                (a.i_l_m - t63[k].1).abs() <= tol,
-                "blast {} i_L {}",
-                k + 1,
-                a.i_l_m
-            );
-            assert!((a.p - 0.6078).abs() <= 0.5e-4, "blast {} p {}", k + 1, a.p);
-            assert!((a.i - t64[k]).abs() <= 0.5e-4, "blast {} i {}", k + 1, a.i);
             assert!(a.stress_ok && a.deflection_ok, "blast {}: {a:?}", k + 1);
-            required = required.max(a.l_cr_m);
         }
-        // "the minimum length of foam required ... is 0.2 m" (blast 2 governs: 0.1996 m)
-        assert!((required - 0.2).abs() < 0.005, "{required}");
-        assert!((required * 10.0).round() / 10.0 == 0.2);
     }
 
     #[test]
