@@ -90,7 +90,11 @@ fn the_second_twin_campaign_is_recovered() {
     // the R2 head: 66.6 us, not R1's 64.2
     assert!(ring > 65.5e-6, "{ring}");
     let mut foam = 0;
-    for s in r.shots.iter().filter(|s| s.kind == "foam") {
+    for s in r
+        .shots
+        .iter()
+        .filter(|s| s.kind == blastlab::record::ShotKind::Foam)
+    {
         let id = &s.shot_id;
         let t = truth_in(recs, id);
         let (tr, tt) = (s.transmitted.as_ref().unwrap(), &t["transmitted"]);

@@ -437,7 +437,7 @@ pub fn fit_rod(
     }
     for s in shots {
         let r = s.record;
-        if r.kind() != "direct" {
+        if r.shot_kind() != crate::record::ShotKind::Direct {
             return Err(CalibrationError::NotDirect {
                 file: s.file.to_string(),
                 shot: r.shot_id(),

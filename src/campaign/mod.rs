@@ -29,7 +29,7 @@ use crate::calibration::fit::{fit_rod, CalibrationError, DirectShot, RodFit};
 use crate::compare::ModelSettings;
 use crate::physics::fv::Foam;
 use crate::physics::load::Load;
-use crate::record::{read_record, Layout, MetaValue, Record, RecordError};
+use crate::record::{read_record, Layout, MetaValue, Record, RecordError, ShotKind};
 use crate::reduce::{ReduceError, ReduceSettings, ShotReduction, Window};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -428,7 +428,7 @@ fn truth_checks(
             );
         }
         if let Some(a) = &s.applied {
-            if s.kind == "foam" {
+            if s.kind == ShotKind::Foam {
                 add(
                     "applied impulse (Pa s)",
                     t["applied"]["impulse_pa_s"].as_f64(),
@@ -516,7 +516,7 @@ pub fn run(
         .map(|(p, w)| (p.display().to_string(), w.clone()))
         .collect();
     for (r, info) in &loaded {
-        if r.kind() != "direct" && r.kind() != "foam" {
+        if !r.shot_kind().is_blast() {
             skipped.push((
                 info.file.clone(),
                 format!("kind {:?}: not a blast shot", r.kind()),
@@ -529,14 +529,14 @@ pub fn run(
     if let CampaignCalibration::Auto { .. } = &settings.calibration {
         let rod_ids: BTreeSet<String> = loaded
             .iter()
-            .filter(|(r, _)| r.kind() == "direct")
+            .filter(|(r, _)| r.shot_kind() == ShotKind::Direct)
             .map(|(r, _)| r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string()))
             .collect();
         for rod in rod_ids {
             let shots: Vec<DirectShot> = loaded
                 .iter()
                 .filter(|(r, _)| {
-                    r.kind() == "direct"
+                    r.shot_kind() == ShotKind::Direct
                         && r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string()) == rod
                 })
                 .map(|(r, i)| DirectShot {
@@ -600,12 +600,12 @@ pub fn run(
     // every blast shot reduced, in parallel, in input order
     let shots: Vec<ShotReduction> = loaded
         .par_iter()
-        .filter(|(r, _)| r.kind() == "direct" || r.kind() == "foam")
+        .filter(|(r, _)| r.shot_kind().is_blast())
         .map(|(r, info)| {
             let s = ReduceSettings {
                 calibration: choice_for(r),
                 window: settings.window,
-                models: if r.kind() == "foam" {
+                models: if r.shot_kind() == ShotKind::Foam {
                     settings.models.clone()
                 } else {
                     ModelSettings::none()
@@ -660,7 +660,7 @@ fn group(
 ) -> Result<Vec<Group>, CampaignError> {
     let mut foam: Vec<&ShotReduction> = shots
         .iter()
-        .filter(|s| s.kind == "foam" && s.applied.is_some() && s.specimen.is_some())
+        .filter(|s| s.kind == ShotKind::Foam && s.applied.is_some() && s.specimen.is_some())
         .collect();
     let key = |s: &ShotReduction| {
         (

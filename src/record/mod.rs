@@ -19,7 +19,7 @@ pub mod timebase;
 
 pub use error::{RecordError, Result};
 pub use foreign::{ImportHints, ImportReport};
-pub use model::{Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record};
+pub use model::{Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record, ShotKind};
 
 use std::io::Read;
 use std::path::Path;

@@ -309,6 +309,50 @@ pub struct ChannelStats {
 /// The shot kinds of `RECORDS.md`.
 pub const SHOT_KINDS: &[&str] = &["direct", "foam", "quasistatic", "other"];
 
+/// What a shot record is (its `kind` key, [`SHOT_KINDS`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShotKind {
+    /// A direct blast on the rod: calibrates it.
+    Direct,
+    /// A foam specimen on the rod.
+    Foam,
+    /// A quasi-static test of the foam (LOAD and DISP channels).
+    Quasistatic,
+    /// Anything else (an unimported export).
+    Other,
+}
+
+impl ShotKind {
+    pub fn parse(s: &str) -> Option<ShotKind> {
+        match s {
+            "direct" => Some(ShotKind::Direct),
+            "foam" => Some(ShotKind::Foam),
+            "quasistatic" => Some(ShotKind::Quasistatic),
+            "other" => Some(ShotKind::Other),
+            _ => None,
+        }
+    }
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ShotKind::Direct => "direct",
+            ShotKind::Foam => "foam",
+            ShotKind::Quasistatic => "quasistatic",
+            ShotKind::Other => "other",
+        }
+    }
+    /// A shot the reduction takes: direct or foam.
+    pub fn is_blast(self) -> bool {
+        matches!(self, ShotKind::Direct | ShotKind::Foam)
+    }
+}
+
+impl fmt::Display for ShotKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// One shot: metadata and channels.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Record {
@@ -322,6 +366,11 @@ impl Record {
             .get("shot_id")
             .map(|v| v.to_string())
             .unwrap_or_default()
+    }
+    /// The shot's kind, typed ([`ShotKind::Other`] when missing or unknown: `validate`
+    /// refuses those).
+    pub fn shot_kind(&self) -> ShotKind {
+        ShotKind::parse(&self.kind()).unwrap_or(ShotKind::Other)
     }
     pub fn kind(&self) -> String {
         self.meta
@@ -455,7 +504,7 @@ impl Record {
         // without a pre-trigger buffer); one that ends before it holds nothing of the shot.
         // An unimported export (kind "other") keeps the index its DAQ wrote, as found.
         let trig = self.trigger_sample();
-        if kind != "other" && trig >= n as i64 {
+        if self.shot_kind() != ShotKind::Other && trig >= n as i64 {
             return Err(RecordError::invalid(
                 path,
                 "metadata key \"trigger_sample\"",

@@ -28,7 +28,7 @@ use crate::dsp::arrival::{largest_jump, Front, LEVEL_SAMPLES};
 use crate::dsp::condition::{condition, ConditionOptions, Conditioned, DspError, WindowChoice};
 use crate::dsp::friedlander;
 use crate::dsp::moving_average::moving_average;
-use crate::record::{Channel, ChannelKind, Meta, MetaValue, Record};
+use crate::record::{Channel, ChannelKind, Meta, MetaValue, Record, ShotKind};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -257,7 +257,7 @@ pub struct ShotReduction {
     pub shot_id: String,
     /// Set by [`ShotReduction::with_source`] when the record came from a file.
     pub source: Option<Source>,
-    pub kind: String,
+    pub kind: ShotKind,
     pub rod_id: Option<String>,
     pub date: Option<String>,
     pub calibration: UsedCalibration,
@@ -616,11 +616,11 @@ pub fn condition_with(
 /// models, or a direct shot's drift check of the calibration.
 pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction, ReduceError> {
     let shot_id = record.shot_id();
-    let kind = record.kind();
-    if kind != "foam" && kind != "direct" {
+    let kind = record.shot_kind();
+    if !kind.is_blast() {
         return Err(ReduceError::Kind {
             shot: shot_id,
-            kind,
+            kind: record.kind(),
         });
     }
     let cal = choose(&settings.calibration, record).map_err(|source| ReduceError::Calibration {
@@ -634,7 +634,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         &cal,
         settings.window,
         &settings.reference,
-        kind == "direct",
+        kind == ShotKind::Direct,
     )?;
     let mut warnings: Vec<String> = c.notes.clone();
     if let (Some(w), true) = (cal.filter_window_s, settings.window == Window::Calibration) {
@@ -667,7 +667,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
     let mut out = ShotReduction {
         shot_id: shot_id.clone(),
         source: None,
-        kind: kind.clone(),
+        kind,
         rod_id: record.meta.get("rod_id").map(|v| v.to_string()),
         date: record.meta.get("date").map(|v| v.to_string()),
         calibration: cal.clone(),
@@ -692,7 +692,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         rod: None,
     };
     let applied_fig = applied(&c, &mut warnings);
-    if kind == "direct" {
+    if kind == ShotKind::Direct {
         out.direct = Some(direct::check(&c, &cal, &settings.reference, &mut warnings));
         if let Some((a, _, _)) = &applied_fig {
             out.applied = Some(a.clone());

@@ -106,7 +106,11 @@ pub fn markdown(r: &CampaignReport) -> String {
             let _ = writeln!(m, "{row}");
         }
     }
-    let direct: Vec<&ShotReduction> = r.shots.iter().filter(|s| s.kind == "direct").collect();
+    let direct: Vec<&ShotReduction> = r
+        .shots
+        .iter()
+        .filter(|s| s.kind == crate::record::ShotKind::Direct)
+        .collect();
     if !direct.is_empty() {
         let _ = writeln!(
             m,

@@ -282,7 +282,7 @@ pub fn shot_page(r: &ShotReduction, campaign: Option<&str>) -> String {
         b,
         "<h1>Shot {} ({})</h1>\n<p>{}{}</p>",
         esc(&r.shot_id),
-        esc(&r.kind),
+        esc(r.kind.as_str()),
         spec.map_or(String::new(), |s| format!(
             "{} ({:.0} kg/m3), L = {:.1} mm. ",
             esc(&s.material),
@@ -473,7 +473,11 @@ pub fn campaign_page(r: &CampaignReport) -> String {
         b += "<p>No direct shots: each shot's calibration is named on its page.</p>\n";
     }
     b += "<h2>Shots</h2>\n<table><tr><th class=\"l\">shot</th><th class=\"l\">foam</th><th>L (mm)</th><th>applied peak (MPa)</th><th>applied impulse (Pa s)</th><th>plateau (MPa)</th><th>peak (MPa)</th><th>transmitted impulse (Pa s)</th><th class=\"l\">regime</th><th>FV plateau / peak (MPa)</th><th>FV nrmse</th></tr>\n";
-    for s in r.shots.iter().filter(|s| s.kind == "foam") {
+    for s in r
+        .shots
+        .iter()
+        .filter(|s| s.kind == crate::record::ShotKind::Foam)
+    {
         let (Some(a), Some(t), Some(sp)) = (&s.applied, &s.transmitted, &s.specimen) else {
             continue;
         };
@@ -624,7 +628,7 @@ pub fn write_shots(
             "<li><a href=\"{}\">{}</a> ({}{})</li>",
             esc(&shot_file(&s.shot_id)),
             esc(&s.shot_id),
-            esc(&s.kind),
+            esc(s.kind.as_str()),
             s.transmitted
                 .as_ref()
                 .map_or(String::new(), |t| format!(", {}", t.regime))

@@ -58,7 +58,7 @@ pub fn charts(r: &ShotReduction) -> Vec<Chart> {
     let id = &r.shot_id;
     let time = || Axis::linear("time from trigger (ms)");
     let stress = || Axis::linear("stress (MPa)");
-    if r.kind == "direct" {
+    if r.kind == crate::record::ShotKind::Direct {
         let mut c = Chart::new(
             format!(
                 "{id}: direct blast on the rod (Fig 5.11), window {:.1} us",
