@@ -3,6 +3,56 @@
 
 use std::process::ExitCode;
 
+/// The system allocator, except that an allocation that fails while an HDF5 read is in
+/// progress ends the program with the read guard's message and exit 2
+/// (`blastlab::record::hdf5::guard`): a damaged file can make libhdf5 report an attribute
+/// of 2e18 bytes, whose allocation would otherwise abort with a backtrace.
+struct Allocator;
+
+unsafe impl std::alloc::GlobalAlloc for Allocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let p = unsafe { std::alloc::System.alloc(layout) };
+        if p.is_null() {
+            refuse_if_reading();
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+        if p.is_null() {
+            refuse_if_reading();
+        }
+        p
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new: usize) -> *mut u8 {
+        let p = unsafe { std::alloc::System.realloc(ptr, layout, new) };
+        if p.is_null() {
+            refuse_if_reading();
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Allocator = Allocator;
+
+/// During an HDF5 read: print the guard's message and exit 2 (no allocation here).
+fn refuse_if_reading() {
+    use blastlab::record::hdf5::guard;
+    let mut buf = [0u8; guard::MESSAGE_CAP];
+    let n = guard::message_into(&mut buf);
+    if n > 0 {
+        #[cfg(unix)]
+        unsafe {
+            libc::write(2, buf.as_ptr().cast(), n);
+            libc::_exit(2);
+        }
+    }
+}
+
 fn main() -> ExitCode {
     // Behave like other Unix tools when the reader of our output goes away (`| head`).
     #[cfg(unix)]
