@@ -93,7 +93,29 @@ fn distinct_at_least(x: &[f32], limit: usize) -> bool {
 
 /// The clipping of channel samples `x` (module doc).
 pub fn clipping(x: &[f32]) -> Clipping {
-    if x.len() < 16 || !distinct_at_least(x, 8) {
+    if x.len() < 16 {
+        return Clipping::default();
+    }
+    // the common case first, in two branch-free passes: fewer than MIN_CLIPPED samples at
+    // either extreme is no clipping, whatever the levels inside
+    // one pass: each extreme and how often it occurs (a new extreme is rare, so the
+    // branches predict well)
+    let (mut lo, mut hi, mut n_lo, mut n_hi) = (x[0], x[0], 0usize, 0usize);
+    for &v in x {
+        if v > hi {
+            hi = v;
+            n_hi = 1;
+        } else if v == hi {
+            n_hi += 1;
+        }
+        if v < lo {
+            lo = v;
+            n_lo = 1;
+        } else if v == lo {
+            n_lo += 1;
+        }
+    }
+    if (n_lo < MIN_CLIPPED && n_hi < MIN_CLIPPED) || !distinct_at_least(x, 8) {
         return Clipping::default();
     }
     let judge = |high: bool| {
@@ -106,8 +128,16 @@ pub fn clipping(x: &[f32]) -> Clipping {
         })
     };
     Clipping {
-        high: judge(true),
-        low: judge(false),
+        high: if n_hi >= MIN_CLIPPED {
+            judge(true)
+        } else {
+            None
+        },
+        low: if n_lo >= MIN_CLIPPED {
+            judge(false)
+        } else {
+            None
+        },
     }
 }
 
