@@ -227,9 +227,8 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
         let res: f64 = pairs.iter().map(|(a, b)| (factor * a - b).powi(2)).sum();
         Some((factor, (res / spp).sqrt(), pairs.len()))
     };
-    let (factor, residual_rel, n_fit) =
+    let (factor, residual_rel, _) =
         fit_at(lag, fit_start, hi_i).ok_or(CalibrationError::ShortWindow(0))?;
-    let _ = n_fit;
     // what the fit's own choices move the factor by (the spread over shots cannot see a
     // choice every shot shares): the window started one filter window later, ended at 80%
     // of its span, and the lag one sample either way

@@ -62,6 +62,19 @@ pub fn run(cmd: ModelCommand) -> anyhow::Result<()> {
     }
 }
 
+/// The text output's first lines: the parsed quantities and the foam.
+fn print_head(given: &super::Given, foam: &Rppl) {
+    if let Some(g) = given.line() {
+        println!("{g}");
+    }
+    println!(
+        "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",
+        foam.rho,
+        foam.sigma0 / 1e6,
+        foam.eps_d
+    );
+}
+
 fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     let need = |v: &Option<String>, flag: &str| {
         v.clone()
@@ -111,15 +124,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
                 "t_c_s": 0.0, "l_cr_m": 0.0, "note": note,
             }));
         }
-        if let Some(g) = given.line() {
-            println!("{g}");
-        }
-        println!(
-            "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",
-            foam.rho,
-            foam.sigma0 / 1e6,
-            foam.eps_d
-        );
+        print_head(&given, &foam);
         println!("  {note}");
         return Ok(());
     }
@@ -191,15 +196,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&out);
     }
-    if let Some(g) = given.line() {
-        println!("{g}");
-    }
-    println!(
-        "RPPL foam rho {} kg/m3, sigma0 {:.4} MPa, eps_D {:.4}",
-        foam.rho,
-        foam.sigma0 / 1e6,
-        foam.eps_d
-    );
+    print_head(&given, &foam);
     println!(
         "  T_c {:.4} ms, u_fc {:.3} mm, L_cr {:.3} mm, v0 {:.2} m/s",
         c.t_c_s * 1e3,

@@ -16,52 +16,6 @@ pub struct Args {
     json: bool,
 }
 
-fn html(cases: &[verify::Case]) -> String {
-    let esc = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
-    let mut s = String::from("<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>blastlab verify</title><style>body{font-family:sans-serif;max-width:78em;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin-bottom:2em}td,th{border:1px solid #bbb;padding:.25em .5em;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums}.no{background:#fdd;font-weight:bold}</style></head><body><h1>blastlab verify: the seed's numbers reproduced</h1>");
-    let failed = cases.iter().filter(|c| !c.pass).count();
-    s.push_str(&format!(
-        "<p>{} cases, {failed} outside their tolerance.</p>",
-        cases.len()
-    ));
-    for g in GROUPS {
-        let rows: Vec<_> = cases.iter().filter(|c| c.group == *g).collect();
-        if rows.is_empty() {
-            continue;
-        }
-        s.push_str(&format!("<h2>{g}</h2><table><tr><th>quantity</th><th>source</th><th>reference</th><th>blastlab</th><th>difference</th><th>tolerance</th><th>unit</th><th>ok</th><th>why</th></tr>"));
-        for c in rows {
-            let tol = match c.tolerance {
-                Tolerance::Abs(t) => format!("&plusmn; {t}"),
-                Tolerance::Rel(t) => format!("&plusmn; {}%", 100.0 * t),
-            };
-            s.push_str(&format!(
-                "<tr{}><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{:.6}</td><td class=n>{:+.2e}</td><td class=n>{tol}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                if c.pass { "" } else { " class=no" },
-                esc(&c.quantity),
-                esc(c.source),
-                c.reference,
-                c.value,
-                c.difference(),
-                c.unit,
-                if c.pass { "yes" } else { "NO" },
-                esc(c.why)
-            ));
-        }
-        s.push_str("</table>");
-    }
-    s.push_str("<h2>The seed's slips</h2><ul>");
-    for (slip, instead) in SLIPS {
-        s.push_str(&format!("<li>{}: {}.</li>", esc(slip), esc(instead)));
-    }
-    s.push_str("</ul></body></html>\n");
-    s
-}
-
 pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(g) = &a.only {
         if !GROUPS.contains(&g.as_str()) {
@@ -76,7 +30,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(dir) = &a.out {
         let staged = crate::io::Staged::new(dir)?;
         crate::io::write_atomic(&staged.path().join("verify.md"), &verify::markdown(&cases))?;
-        crate::io::write_atomic(&staged.path().join("verify.html"), &html(&cases))?;
+        crate::io::write_atomic(&staged.path().join("verify.html"), &verify::html(&cases))?;
         staged.commit()?;
     }
     let failed = cases.iter().filter(|c| !c.pass).count();

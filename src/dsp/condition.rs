@@ -217,20 +217,6 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             });
         }
     }
-    // saturated channels: their extremes are not measured (a clipped P1 understates the
-    // applied peak, a clipped gauge the transmitted stress)
-    let clipped: Vec<(String, super::clipping::Clipping)> = record
-        .channels
-        .par_iter()
-        .map(|c| (c.name.clone(), super::clipping::clipping(&c.samples)))
-        .filter(|(_, k)| k.any())
-        .collect();
-    for (name, k) in &clipped {
-        notes.push(format!(
-            "channel {name} is {}: its extreme is not measured",
-            k.describe()
-        ));
-    }
     let gauge_names: Vec<String> = gauge_idx
         .iter()
         .map(|&i| record.channels[i].name.clone())
@@ -245,6 +231,22 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .is_none_or(|w| w.iter().any(|n| *n == record.channels[i].name))
         })
         .collect();
+    // saturated channels: their extremes are not measured (a clipped P1 understates the
+    // applied peak, a clipped gauge the transmitted stress)
+    // (only the channels this conditioning uses: `info` checks every channel)
+    let used: Vec<usize> = gauge_idx.iter().chain(&pressure_idx).copied().collect();
+    let clipped: Vec<(String, super::clipping::Clipping)> = used
+        .par_iter()
+        .map(|&i| &record.channels[i])
+        .map(|c| (c.name.clone(), super::clipping::clipping(&c.samples)))
+        .filter(|(_, k)| k.any())
+        .collect();
+    for (name, k) in &clipped {
+        notes.push(format!(
+            "channel {name} is {}: its extreme is not measured",
+            k.describe()
+        ));
+    }
     let prepared: Vec<(Vec<f64>, bool)> = pressure_idx
         .par_iter()
         .map(|&i| {
