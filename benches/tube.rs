@@ -2,7 +2,7 @@
 //! 2000 cells, 10 ms, WAF and Godunov on the Lagrangian grid (target: under 1 s).
 
 use blastlab::physics::gas::ideal_tube::gas;
-use blastlab::physics::gas::lagrangian::{run, Area, Column, Tube, TubeScheme};
+use blastlab::physics::gas::lagrangian::{run, Area, Column, LeftEnd, Tube, TubeScheme};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
 
@@ -16,6 +16,7 @@ fn tube(scheme: TubeScheme) -> Tube {
         area: Area::Uniform,
         scheme,
         cfl: 0.9,
+        left: LeftEnd::Wall,
     }
 }
 

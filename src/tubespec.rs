@@ -4,7 +4,7 @@
 //! `blastlab tube`, `blastlab fsi --tube` and the twin's scenarios.
 
 use crate::physics::gas::ideal_tube::{gas, ideal, rarefaction_arrival, Gas, IdealTube, GASES};
-use crate::physics::gas::lagrangian::{Area, Column, Tube, TubeScheme};
+use crate::physics::gas::lagrangian::{Area, Column, LeftEnd, Tube, TubeScheme};
 use crate::units::{parse_quantity, LENGTH, PRESSURE, TEMPERATURE};
 
 /// The tube: what `blastlab tube` and `blastlab fsi --tube` share.
@@ -182,6 +182,7 @@ impl TubeSpec {
                 area,
                 scheme,
                 cfl: 0.9,
+                left: LeftEnd::Wall,
             },
             ideal: id,
             l4,

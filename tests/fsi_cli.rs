@@ -11,11 +11,16 @@ fn fsi(args: &[&str]) -> serde_json::Value {
     blastlab_json(&a)
 }
 
-/// The gas loses exactly the work its pressure does on the moving face (to 1e-9).
+/// The gas loses exactly the work its pressure does on the moving face and what left
+/// through its back end (to 1e-9).
 fn assert_gas_gives_the_face_work(v: &serde_json::Value) {
     let lost = v["gas"]["energy_lost_j_m2"].as_f64().unwrap();
     let work_abs = v["gas"]["work_absolute_j_m2"].as_f64().unwrap();
-    assert!((lost / work_abs - 1.0).abs() < 1e-9, "{lost} vs {work_abs}");
+    let back = v["gas"]["back_end_out_j_m2"].as_f64().unwrap();
+    assert!(
+        (lost / (work_abs + back) - 1.0).abs() < 1e-9,
+        "{lost} vs {work_abs} + {back}"
+    );
 }
 
 /// The peaks of the coupled face's overpressure and of the rigid wall's.
@@ -31,23 +36,75 @@ fn face_and_wall_peaks(v: &serde_json::Value) -> (f64, f64) {
 /// an energy source) decaying in a few tenths of a millisecond.
 const TUBE: &str = "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m --cells 600";
 
-/// Ch. 3's two aluminium foams (Hanssen et al.): the uncoupled analysis over-predicts the
-/// compacted length (Sec 3.6: 0.331 > 0.306 m and 0.0311 > 0.0259 m there); the coupled run's
-/// energy balances (Eq 3.44: work of the blast = dissipated under the shock chord + kinetic)
-/// within 1% throughout, the quasi-static area falls short of the dissipation (Fig 3.11),
-/// and the gas loses exactly the work its pressure does on the moving face.
+/// The RPPL's L_cr under a load given as steps (each value held over the step up to its
+/// time), integrated here from Eqs 3.7-3.11 without the library: the momentum M = integral
+/// of (p - sigma_0), compaction from the shock's jump (the first step past half the peak:
+/// a model's load starts with its jump, the numerical rise before it dropped) until M is
+/// back to zero, and u_f^2 = (2 eps_D / rho) integral of M dt, exact over each step (M
+/// linear in it).
+fn rppl_l_cr(t: &[f64], p: &[f64], sigma0: f64, rho: f64, eps_d: f64) -> f64 {
+    let top = p.iter().cloned().fold(0.0, f64::max);
+    let (mut m, mut im, mut started) = (0.0f64, 0.0f64, false);
+    for k in 1..t.len() {
+        let (dt, net) = (t[k] - t[k - 1], p[k] - sigma0);
+        if !started && p[k] <= 0.5 * top {
+            continue;
+        }
+        started = true;
+        let m_end = m + net * dt;
+        if m_end <= 0.0 {
+            let tau = m / -net;
+            im += m * tau + 0.5 * net * tau * tau;
+            break;
+        }
+        im += m * dt + 0.5 * net * dt * dt;
+        m = m_end;
+    }
+    (2.0 * eps_d / rho * im).sqrt() / eps_d
+}
+
+/// Ch. 3's two aluminium foams (Hanssen et al.) under the blast of Sec 3.6 built the seed's
+/// way (`--tube sec3.6`: 100 cells; the seed's numbers against it are `blastlab verify
+/// --only fsi`, which explains why they differ by up to 15%): the uncoupled L_cr the command
+/// prints is the RPPL's under the rigid-wall history it prints (integrated here, to 0.5%:
+/// the library integrates the same steps), the coupled one lies below it and by more for the
+/// stronger foam (the seed's conclusion: 0.306/0.331 and 0.0259/0.0311), and within 15% of
+/// the seed's; the coupled run's energy balances (Eq 3.44: work of the blast = dissipated
+/// under the shock chord + kinetic) within 1% throughout, the quasi-static area falls short of
+/// the dissipation (Fig 3.11), and the gas loses exactly the work its pressure does on the
+/// moving face.
 #[test]
 fn chapter_3_foams_coupled_against_uncoupled() {
-    for (m, lo, hi) in [("al-foam-150", 0.15, 0.5), ("al-foam-350", 0.012, 0.05)] {
-        let v = fsi(&["--material", m, "--length", "1m", "--tube", TUBE]);
+    let mut ratios = Vec::new();
+    for (m, seed_coupled, sigma0, rho, eps_d) in [
+        ("al-foam-150", 0.306, 1e6, 150.0, 0.922),
+        ("al-foam-350", 0.0259, 5e6, 350.0, 0.819),
+    ] {
+        let v = fsi(&["--material", m, "--length", "1m", "--tube", "sec3.6"]);
         let c = &v["coupled"];
         let coupled = c["l_cr_m"].as_f64().unwrap_or_else(|| panic!("{m}: {c:?}"));
         let uncoupled = v["uncoupled"]["l_cr_m"].as_f64().unwrap();
-        assert!(coupled > lo && coupled < hi, "{m}: coupled L_cr {coupled}");
+        let wall = &v["uncoupled"]["wall"];
+        let mine = rppl_l_cr(
+            &floats(&wall["t_s"]),
+            &floats(&wall["pa"]),
+            sigma0,
+            rho,
+            eps_d,
+        );
+        assert!(
+            (uncoupled / mine - 1.0).abs() < 5e-3,
+            "{m}: uncoupled {uncoupled} vs {mine} integrated here"
+        );
+        assert!(
+            (coupled / seed_coupled - 1.0).abs() < 0.15,
+            "{m}: coupled L_cr {coupled} vs the seed's {seed_coupled}"
+        );
         assert!(
             uncoupled > 1.1 * coupled,
             "{m}: uncoupled {uncoupled} vs coupled {coupled}"
         );
+        ratios.push(coupled / uncoupled);
         assert!(c["compaction_end_s"].as_f64().is_some());
         // Eq 3.44 along the run (once the work is 1% of its final value)
         let e = &c["energy_j_m2"];
@@ -72,6 +129,7 @@ fn chapter_3_foams_coupled_against_uncoupled() {
         let (fmax, wmax) = face_and_wall_peaks(&v);
         assert!(fmax < wmax, "{m}: face {fmax} vs wall {wmax}");
     }
+    assert!(ratios[1] < ratios[0], "coupled/uncoupled {ratios:?}");
 }
 
 /// The energy terms at every step of the coupled RPPL run: work = dissipated + kinetic

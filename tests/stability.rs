@@ -13,7 +13,9 @@
 //! Each failing case proptest finds is kept in `proptest-regressions/` and rerun first.
 
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Problem, Scheme};
-use blastlab::physics::gas::lagrangian::{run as run_tube, Area, Column, Tube, TubeScheme};
+use blastlab::physics::gas::lagrangian::{
+    run as run_tube, Area, Column, LeftEnd, Tube, TubeScheme,
+};
 use blastlab::physics::gas::riemann::{star, Prim};
 use blastlab::physics::load::Load;
 use blastlab::physics::material::Envelope;
@@ -131,6 +133,7 @@ proptest! {
             area: Area::Uniform,
             scheme: if waf { TubeScheme::Waf } else { TubeScheme::Godunov },
             cfl,
+            left: LeftEnd::Wall,
         };
         let energy = |c: &Column| -> f64 {
             c.cells

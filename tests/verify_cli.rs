@@ -8,14 +8,19 @@ use common::*;
 fn verify_passes_and_writes_its_report() {
     let v = blastlab_json(&["verify", "--json"]);
     assert_eq!(v["failed"], 0, "{v}");
+    // the Sec 3.6 numbers that differ from the seed's by more than 5% carry their evidence
+    assert_eq!(v["explained"], 10, "{v}");
     let cases = v["cases"].as_array().unwrap();
     for g in [
         "riemann",
+        "shock-tube",
         "foam-exact",
         "foam-fv",
         "plateau",
         "rod",
+        "fsi",
         "design",
+        "sdof",
     ] {
         assert!(cases.iter().any(|c| c["group"] == g), "{g}");
     }
@@ -35,11 +40,22 @@ fn verify_passes_and_writes_its_report() {
     let (code, text, err) = blastlab(&["verify", "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        text.contains("outside their tolerance") && text.contains("Toro"),
+        text.contains("within their tolerance") && text.contains("Toro"),
         "{text}"
     );
     let md = std::fs::read_to_string(out.join("verify.md")).unwrap();
     assert!(md.contains("| test 1: p* |") && md.contains("The seed's slips"));
+    // the explained cases carry their evidence under the table
+    assert!(md.contains("explained [1]") && md.contains("[1] the seed's setup as written"));
+    // the report the README links is this version's
+    let committed = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/verify.md"),
+    )
+    .unwrap();
+    assert!(
+        committed == md,
+        "docs/verify.md is not the current report: regenerate it with `blastlab verify --out DIR` and copy DIR/verify.md"
+    );
     assert!(std::fs::read_to_string(out.join("verify.html"))
         .unwrap()
         .contains("<table>"));

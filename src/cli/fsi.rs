@@ -8,6 +8,7 @@ use super::{print_json, BadInput};
 use crate::io::write_atomic;
 use crate::physics::fsi::{self, compacted_extent, FoamModel, Fsi};
 use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::physics::gas::seed_blast;
 use crate::physics::load::Load;
 use crate::report::figure::{decimate, render, Axis, Chart, Series, Style};
 use crate::units::{LENGTH, TIME};
@@ -24,7 +25,9 @@ pub struct FsiArgs {
     #[arg(long)]
     length: String,
     /// The tube, as `blastlab tube` takes it, in one argument: e.g.
-    /// "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m".
+    /// "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m"; or `sec3.6[:CELLS]`, the
+    /// blast of seed Sec 3.6 built the seed's way (1.5 m, 100 cells by default; see
+    /// `blastlab verify --only fsi`).
     #[arg(long, allow_hyphen_values = true)]
     tube: String,
     /// The foam: rppl (the seed's) or fv (the finite-volume foam of Ch. 4).
@@ -60,14 +63,37 @@ fn bad(m: impl Into<String>) -> anyhow::Error {
 }
 
 pub fn run(a: FsiArgs) -> anyhow::Result<()> {
-    let line = TubeLine::try_parse_from(a.tube.split_whitespace()).map_err(|e| {
-        bad(format!(
-            "--tube {:?}: {}",
-            a.tube,
-            e.to_string().lines().next().unwrap_or("")
-        ))
-    })?;
-    let b = line.spec.build()?;
+    let (tube, pa) = match a.tube.trim().strip_prefix("sec3.6") {
+        Some(rest) => {
+            let cells = match rest.strip_prefix(':') {
+                None if rest.is_empty() => seed_blast::SEED_CELLS,
+                Some(n) => n
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| n <= 100_000)
+                    .unwrap_or(0),
+                None => 0,
+            };
+            let t = seed_blast::tube(cells).ok_or_else(|| {
+                bad(format!(
+                    "--tube {:?}: expected sec3.6 or sec3.6:CELLS with CELLS a multiple of 20 from 20 to 100000",
+                    a.tube
+                ))
+            })?;
+            (t, seed_blast::ATM)
+        }
+        None => {
+            let line = TubeLine::try_parse_from(a.tube.split_whitespace()).map_err(|e| {
+                bad(format!(
+                    "--tube {:?}: {}",
+                    a.tube,
+                    e.to_string().lines().next().unwrap_or("")
+                ))
+            })?;
+            let b = line.spec.build()?;
+            (b.tube, b.p1)
+        }
+    };
     let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
     let mut given = super::Given::default();
     let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
@@ -77,7 +103,6 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             "--length must be positive and --t-end in (0, 1 s]".to_string()
         ));
     }
-    let pa = b.p1;
     let foam = match a.foam_model.as_str() {
         "rppl" => FoamModel::Rppl {
             foam: m.rppl,
@@ -108,8 +133,21 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         }
         s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
     };
+    // the gas of the coupled run and of the rigid-wall run, each over the window at most
+    let (updates, bytes) = crate::physics::gas::lagrangian::estimate(&tube, t_end, 8);
+    crate::physics::work::admit(
+        &format!(
+            "the coupled run's gas ({} cells over {t_end} s)",
+            tube.column.cells.len()
+        ),
+        2.0 * updates,
+        bytes,
+        &a.work.limits(),
+        "use fewer cells or a shorter --t-end",
+    )
+    .map_err(|e| bad(e.to_string()))?;
     let coupled = fsi::run(&Fsi {
-        tube: b.tube.clone(),
+        tube: tube.clone(),
         p_ambient: pa,
         foam: foam.clone(),
         t_end,
@@ -118,7 +156,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     .map_err(|e| bad(e.to_string()))?;
     // the uncoupled analysis over the coupled window and half as long again
     let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
-    let wall = fsi::rigid_wall_load(&b.tube, pa, window).map_err(|e| bad(e.to_string()))?;
+    let wall = fsi::rigid_wall_load(&tube, pa, window).map_err(|e| bad(e.to_string()))?;
     let (load, arrival) = (&wall.load, wall.arrival_s);
     let (tw, pw) = (&wall.t_s, &wall.pa);
     let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {
@@ -274,8 +312,8 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             "wall": {"t_s": tw, "pa": pw}, "face_disp_m": un_disp, "face_v_m_s": un_v,
             "l_cr_m": un_len, "compaction_end_s": un_end, "energy_j_m2": un_energy,
         },
-        "gas": {"energy_lost_j_m2": coupled.gas_energy_lost, "work_absolute_j_m2": coupled.work_absolute},
-        "stats": {"steps": coupled.steps, "tube_cells": b.tube.column.cells.len()},
+        "gas": {"energy_lost_j_m2": coupled.gas_energy_lost, "work_absolute_j_m2": coupled.work_absolute, "back_end_out_j_m2": coupled.back_end_out},
+        "stats": {"steps": coupled.steps, "tube_cells": tube.column.cells.len()},
     });
     if a.json {
         return print_json(&out);

@@ -1,6 +1,6 @@
 //! `blastlab verify`: one call of [`crate::verify::run`], printed as one table a group.
 
-use crate::verify::{self, Tolerance, GROUPS, SLIPS};
+use crate::verify::{self, Status, Tolerance, GROUPS, SLIPS};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -33,11 +33,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         crate::io::write_atomic(&staged.path().join("verify.html"), &verify::html(&cases))?;
         staged.commit()?;
     }
-    let failed = cases.iter().filter(|c| !c.pass).count();
+    let failed = verify::failures(&cases);
     if a.json {
         super::print_json(&serde_json::json!({
             "cases": cases,
             "failed": failed,
+            "explained": verify::explained(&cases),
             "slips": SLIPS.iter().map(|(s, i)| serde_json::json!({"slip": s, "instead": i})).collect::<Vec<_>>(),
         }))?;
     } else {
@@ -46,6 +47,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             if rows.is_empty() {
                 continue;
             }
+            let notes = verify::evidence_notes(&rows);
             println!("{g}");
             println!(
                 "  {:<52} {:>12} {:>14} {:>10} {:>10}  source",
@@ -54,6 +56,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             for c in rows {
                 let tol = match c.tolerance {
                     Tolerance::Abs(t) => format!("{t:.1e}"),
+                    Tolerance::Rel(t) if t < 1e-4 => format!("{t:.0e} rel"),
                     Tolerance::Rel(t) => format!("{:.2}%", 100.0 * t),
                 };
                 println!(
@@ -68,15 +71,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     c.difference(),
                     tol,
                     c.source,
-                    if c.pass { "" } else { "  OUTSIDE" }
+                    match (c.status, verify::note_of(c, &notes)) {
+                        (Status::Pass, _) => String::new(),
+                        (Status::Explained, Some(k)) => format!("  EXPLAINED [{k}]"),
+                        _ => "  OUTSIDE".to_string(),
+                    }
                 );
+            }
+            for (k, e) in &notes {
+                println!("  [{k}] {e}");
             }
         }
         println!("the seed's slips:");
         for (slip, instead) in SLIPS {
             println!("  - {slip}: {instead}");
         }
-        println!("{} cases, {failed} outside their tolerance", cases.len());
+        println!("{}", verify::summary(&cases));
     }
     if failed > 0 {
         anyhow::bail!("{failed} case(s) outside their tolerance");

@@ -196,6 +196,8 @@ pub struct FsiRun {
     /// Gas energy lost (the work of the absolute pressure on the face, from the gas side).
     pub gas_energy_lost: f64,
     pub work_absolute: f64,
+    /// Gas energy that left through the back end (a ghost back end, Eq 3.36).
+    pub back_end_out: f64,
     pub steps: u64,
 }
 
@@ -395,6 +397,7 @@ pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
         fully_compacted_s: None,
         gas_energy_lost: 0.0,
         work_absolute: 0.0,
+        back_end_out: 0.0,
         steps: 0,
     };
     let mut face = Face::new(&c.foam, pa)?;
@@ -443,6 +446,7 @@ pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
     out.compaction_end_s = ended_at;
     out.compacted_m = face.compacted();
     out.gas_energy_lost = e0 - gas.total_energy();
+    out.back_end_out = gas.back_end_out;
     out.work_absolute = work_abs;
     Ok(out)
 }
@@ -469,9 +473,40 @@ pub struct WallLoad {
     /// The shock's arrival: the start of the step in which the wall's overpressure first
     /// passes half its peak (the middle of the two or three steps wide numerical rise).
     pub arrival_s: f64,
-    /// The history from the arrival on (t = 0 there), each step's value held to its end:
-    /// the load for the RPPL or FV foam.
+    /// The history from the arrival on (t = 0 there), each step's value at the step's middle
+    /// and linear between: the load for the RPPL or FV foam.
     pub load: Load,
+}
+
+impl WallLoad {
+    /// The peak overpressure and its time.
+    pub fn peak(&self) -> (f64, f64) {
+        self.t_s
+            .iter()
+            .zip(&self.pa)
+            .fold((0.0, 0.0), |a, (&t, &p)| if p > a.1 { (t, p) } else { a })
+    }
+
+    /// The time from the peak until the overpressure first falls below 1/e of it (the decay
+    /// time of an exponential blast; None when it does not within the window).
+    pub fn e_fold_s(&self) -> Option<f64> {
+        let (tp, pk) = self.peak();
+        let k = self.t_s.partition_point(|&t| t < tp);
+        self.pa[k..]
+            .iter()
+            .position(|&p| p < pk / std::f64::consts::E)
+            .map(|j| self.t_s[k + j] - tp)
+    }
+
+    /// The impulse of the positive overpressure over the window (each step's value over
+    /// the step).
+    pub fn impulse(&self) -> f64 {
+        self.t_s
+            .windows(2)
+            .zip(&self.pa[1..])
+            .map(|(w, p)| p.max(0.0) * (w[1] - w[0]))
+            .sum()
+    }
 }
 
 /// The rigid-wall history and its load, over t_end.
@@ -489,8 +524,12 @@ pub fn rigid_wall_load(tube: &Tube, p_ambient: f64, t_end: f64) -> Result<WallLo
             FsiError::Problem("the shock does not reach the target end within the window".into())
         })?;
     let arrival_s = t_s[k0 - 1];
+    // each step's value at the step's middle, linear between (second order in the step; at
+    // the step's end it would lag by half a step), flat over the first half step
     let load = Load::sampled(
-        t_s[k0 - 1..].iter().map(|t| t - arrival_s).collect(),
+        std::iter::once(0.0)
+            .chain((k0..t_s.len()).map(|k| 0.5 * (t_s[k - 1] + t_s[k]) - arrival_s))
+            .collect(),
         std::iter::once(pa[k0])
             .chain(pa[k0..].iter().copied())
             .collect(),

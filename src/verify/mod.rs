@@ -14,6 +14,7 @@ use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use crate::physics::gas::riemann::{star, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::FIG_4_1;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// How far a value may lie from its reference.
@@ -40,6 +41,34 @@ pub struct Case {
     /// Why the tolerance is what it is.
     pub why: &'static str,
     pub pass: bool,
+    /// For a number blastlab cannot reproduce within its tolerance from what the seed states:
+    /// the evidence of why (a case outside its tolerance with evidence is `explained`, not
+    /// failed; which cases are explained is itself tested).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<&'static str>,
+    pub status: Status,
+}
+
+/// A case's verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Within its tolerance.
+    Pass,
+    /// Outside it, with the evidence of why the seed's number cannot be reproduced.
+    Explained,
+    /// Outside it, unexplained: `blastlab verify` exits 1.
+    Fail,
+}
+
+impl Status {
+    pub fn label(self) -> &'static str {
+        match self {
+            Status::Pass => "yes",
+            Status::Explained => "explained",
+            Status::Fail => "NO",
+        }
+    }
 }
 
 impl Case {
@@ -47,6 +76,51 @@ impl Case {
     pub fn difference(&self) -> f64 {
         self.value - self.reference
     }
+
+    /// The same case with the evidence of why it may lie outside its tolerance.
+    fn explained(mut self, evidence: &'static str) -> Case {
+        self.evidence = Some(evidence);
+        if !self.pass && self.value.is_finite() {
+            self.status = Status::Explained;
+        }
+        self
+    }
+}
+
+/// The cases that failed (outside their tolerance, unexplained).
+pub fn failures(cases: &[Case]) -> usize {
+    cases.iter().filter(|c| c.status == Status::Fail).count()
+}
+
+/// The cases outside their tolerance with evidence.
+pub fn explained(cases: &[Case]) -> usize {
+    cases
+        .iter()
+        .filter(|c| c.status == Status::Explained)
+        .count()
+}
+
+/// The evidence texts of `rows`, each once, in order: (number, text).
+pub fn evidence_notes(rows: &[&Case]) -> Vec<(usize, &'static str)> {
+    let mut notes: Vec<&'static str> = Vec::new();
+    for c in rows {
+        if let Some(e) = c.evidence {
+            if !notes.contains(&e) {
+                notes.push(e);
+            }
+        }
+    }
+    notes
+        .into_iter()
+        .enumerate()
+        .map(|(k, e)| (k + 1, e))
+        .collect()
+}
+
+/// The note number of a case's evidence among `notes`.
+pub fn note_of(c: &Case, notes: &[(usize, &'static str)]) -> Option<usize> {
+    let e = c.evidence?;
+    notes.iter().find(|(_, t)| *t == e).map(|(k, _)| *k)
 }
 
 fn case(
@@ -73,6 +147,8 @@ fn case(
         tolerance,
         why,
         pass,
+        evidence: None,
+        status: if pass { Status::Pass } else { Status::Fail },
     }
 }
 
@@ -81,12 +157,15 @@ const PRINTED: &str = "printed to this many digits: half a unit of the last";
 /// The groups, in order.
 pub const GROUPS: &[&str] = &[
     "riemann",
+    "shock-tube",
     "foam-exact",
     "foam-fv",
     "cement",
     "plateau",
     "rod",
+    "fsi",
     "design",
+    "sdof",
 ];
 
 /// The seed's slips found on the way, and what blastlab does instead.
@@ -630,40 +709,305 @@ fn design() -> Vec<Case> {
     out
 }
 
-/// Every case of `only` (a group name) or of every group.
-pub fn run(only: Option<&str>) -> Vec<Case> {
-    let want = |g: &str| only.is_none_or(|o| o == g);
+const BLAST_EVIDENCE: &str = "the seed's setup as written (Sec 3.6: 40 atm and 49 kg/m3 in the first 5 of 100 cells over 1.5 m, the 69.6e6 J source read as J/m3 of the driver cells, Eq 3.36 at the back end until the blast reaches the mass; physics::gas::seed_blast) gives on a rigid wall at the mass 13.6 MPa falling to 1/e of it in 0.19 ms with the seed's 100 cells (12.5 MPa and 0.23 ms converged, 1600 cells), not the 10 MPa and 0.32 ms the seed states; the other readings of the source's unit give drivers of 1.4 GPa (J/kg) or 375 MPa (J/m2 over the driver), or add nothing (a rate over the first microsecond step)";
+
+const STATED_EVIDENCE: &str = "the seed's own uncoupled L_cr are not those of the blast it states: an exponential of 10 MPa and 0.32 ms gives 0.243 and 0.0340 m by Eqs 3.11-3.14 (these rows, the closed form of physics::rppl; the same from a separate integration in Python); both 0.331 and 0.0311 m are those of an exponential of 8.0 MPa and 0.56 ms (4.5 kPa s against the stated 3.2 kPa s): the seed's blast at the mass was longer than it says, so its L_cr cannot be reproduced from its stated blast to 5%";
+
+const LCR_EVIDENCE: &str = "L_cr follows the blast's impulse and shape, and the blast the seed's setup produces is not the one it states (the two notes above): with the seed's 100 cells the coupled L_cr fall 8-15% short and the uncoupled 3-6%; converged (800 cells, within 1% of 1600) the coupled lie at -6% and +11% and the uncoupled at +4% and +14%. What the seed concludes holds in both: the uncoupled analysis over-predicts, the more for the stronger foam (coupled/uncoupled 0.83 and 0.79 here at 100 cells, 0.92 and 0.83 in the seed)";
+
+/// Sec 3.6: the blast built the seed's way and the coupled and uncoupled L_cr of the two
+/// aluminium foams, at the seed's 100 cells and converged (800 cells).
+fn fsi() -> Vec<Case> {
+    use crate::physics::fsi::{self, FoamModel, Fsi};
+    use crate::physics::gas::seed_blast::{self, ATM, SEED_CELLS};
+    let g = "fsi";
+    let why5 = "the issue's 5% on a number the seed read off its own coupled runs";
     let mut out = Vec::new();
-    for (g, f) in [
-        ("riemann", riemann as fn() -> Vec<Case>),
-        ("foam-exact", foam_exact),
-        ("foam-fv", foam_fv),
-        ("cement", cement),
-        ("plateau", plateau),
-        ("rod", rod),
-        ("design", design),
-    ] {
-        if want(g) {
-            out.extend(f());
+    let foams: Vec<_> = [
+        ("al-foam-150", 0.306, 0.331),
+        ("al-foam-350", 0.0259, 0.0311),
+    ]
+    .into_iter()
+    .filter_map(|(n, c, u)| crate::materials::resolve(n).ok().map(|m| (m, c, u)))
+    .collect();
+    let runs: Vec<_> = [SEED_CELLS, 800]
+        .into_par_iter()
+        .map(|cells| {
+            let tube = seed_blast::tube(cells);
+            let wall = tube
+                .as_ref()
+                .and_then(|t| fsi::rigid_wall_load(t, ATM, 30e-3).ok());
+            let per_foam: Vec<(f64, f64)> = foams
+                .par_iter()
+                .map(|(m, _, _)| {
+                    let coupled = tube
+                        .as_ref()
+                        .and_then(|t| {
+                            fsi::run(&Fsi {
+                                tube: t.clone(),
+                                p_ambient: ATM,
+                                foam: FoamModel::Rppl {
+                                    foam: m.rppl,
+                                    length_m: 10.0,
+                                },
+                                t_end: 30e-3,
+                                settle_s: 5e-4,
+                            })
+                            .ok()
+                        })
+                        .map_or(f64::NAN, |r| r.compacted_m);
+                    let uncoupled = wall
+                        .as_ref()
+                        .and_then(|w| m.rppl.compaction(&w.load).ok())
+                        .map_or(f64::NAN, |c| c.l_cr_m);
+                    (coupled, uncoupled)
+                })
+                .collect();
+            (cells, wall, per_foam)
+        })
+        .collect();
+    for (cells, wall, per_foam) in &runs {
+        if *cells == SEED_CELLS {
+            let (pk, fold) = wall
+                .as_ref()
+                .map_or((f64::NAN, None), |w| (w.peak().1, w.e_fold_s()));
+            out.push(
+                case(
+                    g,
+                    "blast, 100 cells: peak on a rigid wall at the mass",
+                    "Sec 3.6",
+                    (10.0, pk / 1e6),
+                    "MPa",
+                    Tolerance::Rel(0.05),
+                    why5,
+                )
+                .explained(BLAST_EVIDENCE),
+            );
+            out.push(
+                case(
+                    g,
+                    "blast, 100 cells: from the peak to 1/e of it",
+                    "Sec 3.6",
+                    (0.32, fold.map_or(f64::NAN, |f| f * 1e3)),
+                    "ms",
+                    Tolerance::Rel(0.05),
+                    why5,
+                )
+                .explained(BLAST_EVIDENCE),
+            );
+        }
+        for ((m, coupled_ref, uncoupled_ref), (coupled, uncoupled)) in foams.iter().zip(per_foam) {
+            let rho = m.rho_kg_m3;
+            out.push(
+                case(
+                    g,
+                    format!("{rho} kg/m3, {cells} cells: coupled L_cr"),
+                    "Sec 3.6",
+                    (*coupled_ref, *coupled),
+                    "m",
+                    Tolerance::Rel(0.05),
+                    why5,
+                )
+                .explained(LCR_EVIDENCE),
+            );
+            out.push(
+                case(
+                    g,
+                    format!("{rho} kg/m3, {cells} cells: uncoupled L_cr"),
+                    "Sec 3.6; Eqs 3.11-3.14 on the rigid-wall load",
+                    (*uncoupled_ref, *uncoupled),
+                    "m",
+                    Tolerance::Rel(0.05),
+                    why5,
+                )
+                .explained(LCR_EVIDENCE),
+            );
+        }
+    }
+    // the blast the seed states, exponential, through the closed form of Eqs 3.11-3.14
+    let stated = Load::Exponential {
+        p0: 10e6,
+        t0: 0.32e-3,
+    };
+    for (m, _, uncoupled_ref) in &foams {
+        let l = m.rppl.compaction(&stated).map_or(f64::NAN, |c| c.l_cr_m);
+        out.push(
+            case(
+                g,
+                format!("{} kg/m3: L_cr of exp(10 MPa, 0.32 ms)", m.rho_kg_m3),
+                "Sec 3.6 (the stated blast), Eqs 3.11-3.14",
+                (*uncoupled_ref, l),
+                "m",
+                Tolerance::Rel(0.05),
+                "the issue's 5%",
+            )
+            .explained(STATED_EVIDENCE),
+        );
+    }
+    out
+}
+
+/// Ideal shock-tube relations at published operating points: the normal-shock table of NACA
+/// Report 1135 (M = 2 and 3 in air) through the incident shock of a pressure ratio, Sod's
+/// problem (1978; the states every shock-tube code prints) through the whole ideal tube, and
+/// the reflected shock against its closed form in the Mach number (written here, not the
+/// library's form in the pressure ratio).
+fn shock_tube() -> Vec<Case> {
+    use crate::physics::gas::ideal_tube::{gas, ideal, incident_shock, Gas};
+    let g = "shock-tube";
+    let mut out = Vec::new();
+    let Some(air) = gas("air") else {
+        return out;
+    };
+    let gm = air.gamma;
+    for (ms, t_ratio) in [(2.0, 1.6875), (3.0, 2.6790)] {
+        // NACA 1135: p2/p1 = 1 + 2 gamma/(gamma + 1) (M^2 - 1), exact for the table's M
+        let y = 1.0 + 2.0 * gm / (gm + 1.0) * (ms * ms - 1.0);
+        let id = incident_shock(air, 1e5, 300.0, y);
+        out.push(case(
+            g,
+            format!("air, p2/p1 = {y:.4}: shock Mach number"),
+            "NACA Report 1135, normal-shock table",
+            (ms, id.shock_mach),
+            "",
+            Tolerance::Abs(1e-9),
+            "exact: the table's M defines p2/p1",
+        ));
+        out.push(case(
+            g,
+            format!("air, M = {ms}: T2/T1"),
+            "NACA Report 1135, normal-shock table",
+            (t_ratio, id.t2_k / 300.0),
+            "",
+            Tolerance::Abs(5e-5),
+            PRINTED,
+        ));
+        let m2 = ms * ms;
+        let p5_p2 = ((3.0 * gm - 1.0) * m2 - 2.0 * (gm - 1.0)) / ((gm - 1.0) * m2 + 2.0);
+        out.push(case(
+            g,
+            format!("air, M = {ms}: reflected p5/p2"),
+            "ideal shock-tube theory, closed form in M",
+            (p5_p2, id.p5_pa / id.p2_pa),
+            "",
+            Tolerance::Rel(1e-12),
+            "exact arithmetic",
+        ));
+    }
+    // Sod: rho, p = (1, 1) | (0.125, 0.1), gamma 1.4; with R = 1, T = p / rho
+    let unit = Gas {
+        name: "sod",
+        gamma: 1.4,
+        r: 1.0,
+    };
+    if let Some(id) = ideal(unit, 1.0, 1.0, unit, 0.1, 0.8) {
+        let a1 = (1.4f64 * 0.8).sqrt();
+        for (q, reference, value) in [
+            ("Sod: p2 behind the shock", 0.30313, id.p2_pa),
+            ("Sod: u2 behind the shock", 0.92745, id.u2_m_s),
+            ("Sod: shock speed", 1.75216, id.shock_mach * a1),
+        ] {
+            out.push(case(
+                g,
+                q,
+                "Sod (1978); Toro Sec 4.3.3",
+                (reference, value),
+                "",
+                Tolerance::Abs(5e-6),
+                PRINTED,
+            ));
         }
     }
     out
 }
 
+/// The SDOF p-i points of the rectangular pulse (seed Eqs 6.10-6.20): the Duhamel
+/// integration the design method uses for every shape, against the closed form of the
+/// undamped oscillator under a suddenly applied constant load for tau (written here: y_max /
+/// y_static = 2 sin(tau / 2) while the pulse ends before the first peak, 2 after), and the
+/// impulsive asymptote i = 1 of a short triangular pulse.
+fn sdof() -> Vec<Case> {
+    use crate::physics::design::{iso_damage_duhamel, Pulse};
+    let g = "sdof";
+    let mut out = Vec::new();
+    for tau in [0.25, 1.0, 2.0, 3.0, 5.0] {
+        let amplification = if tau < std::f64::consts::PI {
+            2.0 * (tau / 2.0).sin()
+        } else {
+            2.0
+        };
+        let pt = iso_damage_duhamel(Pulse::Rectangular, tau);
+        out.push(case(
+            g,
+            format!("rectangular, tau = {tau}: p"),
+            "Eqs 6.14, 6.20",
+            (1.0 / amplification, pt.p),
+            "",
+            Tolerance::Rel(1e-9),
+            "exact: piecewise-linear Duhamel, peak by bisection",
+        ));
+    }
+    let short = iso_damage_duhamel(Pulse::Triangular, 1e-3);
+    out.push(case(
+        g,
+        "triangular, tau = 1e-3: i (impulsive asymptote 1)",
+        "Sec 6.2.2",
+        (1.0, short.i),
+        "",
+        Tolerance::Abs(1e-3),
+        "the asymptote's first correction is of order tau",
+    ));
+    out
+}
+
+/// A group's cases.
+type Group = fn() -> Vec<Case>;
+
+/// Every case of `only` (a group name) or of every group.
+pub fn run(only: Option<&str>) -> Vec<Case> {
+    let want = |g: &str| only.is_none_or(|o| o == g);
+    let groups: [(&str, Group); 10] = [
+        ("riemann", riemann),
+        ("shock-tube", shock_tube),
+        ("foam-exact", foam_exact),
+        ("foam-fv", foam_fv),
+        ("cement", cement),
+        ("plateau", plateau),
+        ("rod", rod),
+        ("fsi", fsi),
+        ("design", design),
+        ("sdof", sdof),
+    ];
+    // the groups in parallel, the cases in the order above
+    groups
+        .into_par_iter()
+        .filter(|(g, _)| want(g))
+        .map(|(_, f)| f())
+        .collect::<Vec<_>>()
+        .concat()
+}
+
+/// "N cases: P within their tolerance, E outside it with the evidence of why, F failed".
+pub fn summary(cases: &[Case]) -> String {
+    format!(
+        "{} cases: {} within their tolerance, {} outside it with the evidence of why (explained), {} failed",
+        cases.len(),
+        cases.iter().filter(|c| c.status == Status::Pass).count(),
+        explained(cases),
+        failures(cases)
+    )
+}
+
 /// The report as Markdown: one table a group, then the slips.
 pub fn markdown(cases: &[Case]) -> String {
     let mut s = String::from("# blastlab verify: the seed's numbers reproduced\n\n");
-    let failed = cases.iter().filter(|c| !c.pass).count();
-    s.push_str(&format!(
-        "{} cases, {} outside their tolerance.\n\n",
-        cases.len(),
-        failed
-    ));
+    s.push_str(&format!("{}.\n\n", summary(cases)));
     for g in GROUPS {
         let rows: Vec<&Case> = cases.iter().filter(|c| c.group == *g).collect();
         if rows.is_empty() {
             continue;
         }
+        let notes = evidence_notes(&rows);
         s.push_str(&format!("## {g}\n\n| quantity | source | reference | blastlab | difference | tolerance | unit | ok | why |\n|---|---|---|---|---|---|---|---|---|\n"));
         for c in rows {
             let tol = match c.tolerance {
@@ -679,11 +1023,18 @@ pub fn markdown(cases: &[Case]) -> String {
                 c.difference(),
                 tol,
                 c.unit,
-                if c.pass { "yes" } else { "**NO**" },
+                match (c.status, note_of(c, &notes)) {
+                    (Status::Fail, _) => "**NO**".to_string(),
+                    (Status::Explained, Some(k)) => format!("explained [{k}]"),
+                    (st, _) => st.label().to_string(),
+                },
                 c.why
             ));
         }
         s.push('\n');
+        for (k, e) in &notes {
+            s.push_str(&format!("[{k}] {e}\n\n"));
+        }
     }
     s.push_str("## The seed's slips\n\n");
     for (slip, instead) in SLIPS {
@@ -699,17 +1050,14 @@ pub fn html(cases: &[Case]) -> String {
             .replace('<', "&lt;")
             .replace('>', "&gt;")
     };
-    let mut s = String::from("<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>blastlab verify</title><style>body{font-family:sans-serif;max-width:78em;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin-bottom:2em}td,th{border:1px solid #bbb;padding:.25em .5em;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums}.no{background:#fdd;font-weight:bold}</style></head><body><h1>blastlab verify: the seed's numbers reproduced</h1>");
-    let failed = cases.iter().filter(|c| !c.pass).count();
-    s.push_str(&format!(
-        "<p>{} cases, {failed} outside their tolerance.</p>",
-        cases.len()
-    ));
+    let mut s = String::from("<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>blastlab verify</title><style>body{font-family:sans-serif;max-width:78em;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin-bottom:2em}td,th{border:1px solid #bbb;padding:.25em .5em;text-align:left}td.n{text-align:right;font-variant-numeric:tabular-nums}.no{background:#fdd;font-weight:bold}.ex{background:#ffe}.note{max-width:70em}</style></head><body><h1>blastlab verify: the seed's numbers reproduced</h1>");
+    s.push_str(&format!("<p>{}.</p>", summary(cases)));
     for g in GROUPS {
         let rows: Vec<_> = cases.iter().filter(|c| c.group == *g).collect();
         if rows.is_empty() {
             continue;
         }
+        let notes = evidence_notes(&rows);
         s.push_str(&format!("<h2>{g}</h2><table><tr><th>quantity</th><th>source</th><th>reference</th><th>blastlab</th><th>difference</th><th>tolerance</th><th>unit</th><th>ok</th><th>why</th></tr>"));
         for c in rows {
             let tol = match c.tolerance {
@@ -718,18 +1066,28 @@ pub fn html(cases: &[Case]) -> String {
             };
             s.push_str(&format!(
                 "<tr{}><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{:.6}</td><td class=n>{:+.2e}</td><td class=n>{tol}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                if c.pass { "" } else { " class=no" },
+                match c.status {
+                    Status::Pass => "",
+                    Status::Explained => " class=ex",
+                    Status::Fail => " class=no",
+                },
                 esc(&c.quantity),
                 esc(c.source),
                 c.reference,
                 c.value,
                 c.difference(),
                 c.unit,
-                if c.pass { "yes" } else { "NO" },
+                match (c.status, note_of(c, &notes)) {
+                    (Status::Explained, Some(k)) => format!("explained [{k}]"),
+                    (st, _) => st.label().to_string(),
+                },
                 esc(c.why)
             ));
         }
         s.push_str("</table>");
+        for (k, e) in &notes {
+            s.push_str(&format!("<p class=note>[{k}] {}</p>", esc(e)));
+        }
     }
     s.push_str("<h2>The seed's slips</h2><ul>");
     for (slip, instead) in SLIPS {
@@ -749,8 +1107,71 @@ mod tests {
         for g in GROUPS {
             assert!(cases.iter().any(|c| c.group == *g), "{g}: no case");
         }
-        let bad: Vec<_> = cases.iter().filter(|c| !c.pass).collect();
+        let bad: Vec<_> = cases.iter().filter(|c| c.status == Status::Fail).collect();
         assert!(bad.is_empty(), "{bad:#?}");
+        // which cases are explained rather than passed is itself held: a case that starts
+        // to pass, or to need an explanation, shows here
+        let explained: Vec<&str> = cases
+            .iter()
+            .filter(|c| c.status == Status::Explained)
+            .map(|c| c.quantity.as_str())
+            .collect();
+        assert_eq!(
+            explained,
+            [
+                "blast, 100 cells: peak on a rigid wall at the mass",
+                "blast, 100 cells: from the peak to 1/e of it",
+                "150 kg/m3, 100 cells: coupled L_cr",
+                "150 kg/m3, 100 cells: uncoupled L_cr",
+                "350 kg/m3, 100 cells: coupled L_cr",
+                "150 kg/m3, 800 cells: coupled L_cr",
+                "350 kg/m3, 800 cells: coupled L_cr",
+                "350 kg/m3, 800 cells: uncoupled L_cr",
+                "150 kg/m3: L_cr of exp(10 MPa, 0.32 ms)",
+                "350 kg/m3: L_cr of exp(10 MPa, 0.32 ms)",
+            ]
+        );
+        // the numbers the evidence states are the ones computed (to their printed digits)
+        let value = |q: &str| cases.iter().find(|c| c.quantity == q).unwrap().value;
+        assert!((value("blast, 100 cells: peak on a rigid wall at the mass") - 13.6).abs() < 0.05);
+        assert!((value("blast, 100 cells: from the peak to 1/e of it") - 0.19).abs() < 0.005);
+        assert!((value("150 kg/m3: L_cr of exp(10 MPa, 0.32 ms)") - 0.243).abs() < 5e-4);
+        assert!((value("350 kg/m3: L_cr of exp(10 MPa, 0.32 ms)") - 0.0340).abs() < 5e-5);
+        let rel = |q: &str, r: f64| value(q) / r - 1.0;
+        for (q, r, lo, hi) in [
+            ("150 kg/m3, 100 cells: coupled L_cr", 0.306, -0.15, -0.08),
+            ("350 kg/m3, 100 cells: coupled L_cr", 0.0259, -0.15, -0.08),
+            (
+                "150 kg/m3, 100 cells: uncoupled L_cr",
+                0.331,
+                -0.065,
+                -0.025,
+            ),
+            (
+                "350 kg/m3, 100 cells: uncoupled L_cr",
+                0.0311,
+                -0.065,
+                -0.025,
+            ),
+            ("150 kg/m3, 800 cells: coupled L_cr", 0.306, -0.065, -0.055),
+            ("350 kg/m3, 800 cells: coupled L_cr", 0.0259, 0.105, 0.115),
+            ("150 kg/m3, 800 cells: uncoupled L_cr", 0.331, 0.035, 0.045),
+            ("350 kg/m3, 800 cells: uncoupled L_cr", 0.0311, 0.135, 0.145),
+        ] {
+            assert!((lo..=hi).contains(&rel(q, r)), "{q}: {:+.3}", rel(q, r));
+        }
+        // an exponential of 8.0 MPa and 0.56 ms gives both of the seed's uncoupled L_cr
+        for (name, l) in [("al-foam-150", 0.331), ("al-foam-350", 0.0311)] {
+            let m = crate::materials::resolve(name).unwrap();
+            let c = m
+                .rppl
+                .compaction(&Load::Exponential {
+                    p0: 8.0e6,
+                    t0: 0.5618e-3,
+                })
+                .unwrap();
+            assert!((c.l_cr_m / l - 1.0).abs() < 0.01, "{name}: {}", c.l_cr_m);
+        }
     }
 
     #[test]

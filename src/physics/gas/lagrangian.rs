@@ -131,6 +131,21 @@ pub struct Tube {
     pub area: Area,
     pub scheme: TubeScheme,
     pub cfl: f64,
+    /// The driver's back end.
+    pub left: LeftEnd,
+}
+
+/// The driver's back end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LeftEnd {
+    /// A wall at rest (mirror ghost, Eq 3.26).
+    Wall,
+    /// A prescribed ghost state outside the back end (seed Eq 3.36: v = 0, rho = 1.225
+    /// kg/m^3, p = 0.1 atm "at the virtual grid points at the left boundary until a blast
+    /// pressure wave formed"): the face solves the Riemann problem between the ghost and the
+    /// first cell and moves with its star velocity (gas leaves the column if the ghost's
+    /// pressure is lower), until `until_s`; a wall at rest after that.
+    Ghost { state: Prim, until_s: f64 },
 }
 
 /// The target end's face for a step.
@@ -155,6 +170,7 @@ pub struct Lagrangian {
     area: Area,
     scheme: TubeScheme,
     cfl: f64,
+    left: LeftEnd,
     // per face: star state, chord mass speeds of the two waves, pressure jumps, fluxes
     ps: Vec<f64>,
     us: Vec<f64>,
@@ -178,6 +194,9 @@ pub struct Lagrangian {
     pub steps: u64,
     /// Steps in which some cell was redone first order to stay positive.
     pub positivity_fixes: u64,
+    /// Energy per unit driven area that left through the back end (the work of the gas on a
+    /// ghost it flows out into; zero for a wall).
+    pub back_end_out: f64,
 }
 
 impl Lagrangian {
@@ -214,6 +233,7 @@ impl Lagrangian {
             area: tube.area,
             scheme: tube.scheme,
             cfl: tube.cfl,
+            left: tube.left,
             ps: z(0.0),
             us: z(0.0),
             cl: z(0.0),
@@ -227,6 +247,7 @@ impl Lagrangian {
             t: 0.0,
             steps: 0,
             positivity_fixes: 0,
+            back_end_out: 0.0,
         }
     }
 
@@ -252,25 +273,33 @@ impl Lagrangian {
         self.energy.iter().sum()
     }
 
-    /// Solve the interior faces' and the back wall's Riemann problems and return the
+    /// Solve the interior faces' and the back end's Riemann problems and return the
     /// largest stable step: CFL times the smallest cell width over the fastest wave
-    /// entering it (its sound speed, or a shock's speed relative to the gas).
+    /// entering it (its sound speed, or a shock's speed relative to the gas), and no later
+    /// than the release of a ghost back end.
     pub fn prepare(&mut self) -> Result<f64, GasError> {
         let n = self.cells.len();
         for i in 0..n {
             self.c[i] = self.cells[i].c();
         }
+        let ghost = match self.left {
+            LeftEnd::Ghost { state, until_s } if self.t < until_s => Some(state),
+            _ => None,
+        };
         for j in 0..n {
             let (l, r, cl, cr) = if j == 0 {
                 let c = self.cells[0];
-                (Prim { u: -c.u, ..c }, c, self.c[0], self.c[0])
+                match ghost {
+                    Some(g) => (g, c, g.c(), self.c[0]),
+                    None => (Prim { u: -c.u, ..c }, c, self.c[0], self.c[0]),
+                }
             } else {
                 (self.cells[j - 1], self.cells[j], self.c[j - 1], self.c[j])
             };
             let guess = (self.ps[j] > 0.0).then_some(self.ps[j]);
             let (p, u) = star_pu_adaptive_c(&l, &r, cl, cr, guess)?;
             self.ps[j] = p;
-            self.us[j] = if j == 0 { 0.0 } else { u };
+            self.us[j] = if j == 0 && ghost.is_none() { 0.0 } else { u };
             self.cl[j] = chord(&l, cl, p, l.u - u);
             self.cr[j] = chord(&r, cr, p, u - r.u);
             self.dq1[j] = p - l.p;
@@ -287,6 +316,12 @@ impl Lagrangian {
                 0.0
             });
             dt = dt.min(self.cfl * width * w.rho / c_mass);
+        }
+        // the ghost is released at its time exactly
+        if let LeftEnd::Ghost { until_s, .. } = self.left {
+            if self.t < until_s {
+                dt = dt.min(until_s - self.t);
+            }
         }
         Ok(dt)
     }
@@ -323,6 +358,7 @@ impl Lagrangian {
                 }
             }
         }
+        self.back_end_out -= dt * self.face_areas(0, dt).0 * self.fpu[0];
         self.t += dt;
         self.steps += 1;
         Ok(())
@@ -574,6 +610,81 @@ mod tests {
     use super::*;
     use crate::physics::gas::ideal_tube::{gas, ideal};
 
+    /// A prescribed ghost of lower pressure at the back end (Eq 3.36's boundary): the gas
+    /// flows out through the back face, which moves with the star velocity of the Riemann
+    /// problem between the ghost and the column, and the cells next to it take the star
+    /// pressure; both against the exact solution written here (Toro's pressure functions
+    /// for ideal gases, a shock into the ghost and a rarefaction into the column, solved by
+    /// bisection). Once the ghost is released the face is a wall and stays where it is.
+    #[test]
+    fn a_ghost_back_end_lets_the_gas_out_as_the_exact_riemann_problem_says() {
+        let g = 1.4;
+        let col = Prim {
+            rho: 1.2,
+            u: 0.0,
+            p: 1e5,
+            gamma: g,
+        };
+        let gh = Prim {
+            rho: 1.2,
+            u: 0.0,
+            p: 1e4,
+            gamma: g,
+        };
+        let f = |s: &Prim, p: f64| {
+            let c = (g * s.p / s.rho).sqrt();
+            if p > s.p {
+                let (a, b) = (2.0 / ((g + 1.0) * s.rho), (g - 1.0) / (g + 1.0) * s.p);
+                (p - s.p) * (a / (p + b)).sqrt()
+            } else {
+                2.0 * c / (g - 1.0) * ((p / s.p).powf((g - 1.0) / (2.0 * g)) - 1.0)
+            }
+        };
+        let (mut lo, mut hi) = (gh.p, col.p);
+        for _ in 0..200 {
+            let m = 0.5 * (lo + hi);
+            if f(&gh, m) + f(&col, m) > 0.0 {
+                hi = m
+            } else {
+                lo = m
+            }
+        }
+        let p_star = 0.5 * (lo + hi);
+        let u_star = 0.5 * (f(&col, p_star) - f(&gh, p_star));
+        assert!(u_star < -100.0, "{u_star}");
+        let until = 4e-4;
+        let tube = Tube {
+            column: Column::sections(&[(col, 1.0, 400)]),
+            area: Area::Uniform,
+            scheme: TubeScheme::Waf,
+            cfl: 0.9,
+            left: LeftEnd::Ghost {
+                state: gh,
+                until_s: until,
+            },
+        };
+        let r = run(&tube, until, &[]).unwrap();
+        let face = r.faces_m[0];
+        assert!(
+            (face / (u_star * until) - 1.0).abs() < 2e-3,
+            "face at {face} m, exact {}",
+            u_star * until
+        );
+        for k in 1..4 {
+            let p = r.column.cells[k].p;
+            assert!(
+                (p / p_star - 1.0).abs() < 0.01,
+                "cell {k}: {p} vs p* {p_star}"
+            );
+        }
+        let later = run(&tube, 2.0 * until, &[]).unwrap();
+        assert!(
+            (later.faces_m[0] - face).abs() < 1e-3 * face.abs(),
+            "{} vs {face}",
+            later.faces_m[0]
+        );
+    }
+
     fn mass(c: &Column) -> f64 {
         c.cells.iter().zip(&c.widths).map(|(s, w)| s.rho * w).sum()
     }
@@ -596,6 +707,7 @@ mod tests {
                 area: Area::Uniform,
                 scheme,
                 cfl: 0.9,
+                left: LeftEnd::Wall,
             };
             let mass0 = mass(&tube.column);
             let a1 = (air.gamma * air.r * t).sqrt();
@@ -688,6 +800,7 @@ mod tests {
             area: a,
             scheme: TubeScheme::Waf,
             cfl: 0.9,
+            left: LeftEnd::Wall,
         };
         let r = run(&tube, 2e-3, &[]).unwrap();
         for c in &r.column.cells {
@@ -720,6 +833,7 @@ mod tests {
             area,
             scheme: TubeScheme::Waf,
             cfl: 0.8,
+            left: LeftEnd::Wall,
         };
         let t_end = 6e-3;
         let r = run(&tube, t_end, &[]).unwrap();

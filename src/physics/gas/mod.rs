@@ -4,10 +4,12 @@
 //! ([`ale`], the seed's evenly spaced grid), the shock tube on a Lagrangian grid with a gas
 //! per cell, WAF or Godunov, the nozzle as a quasi-1-D contraction and the target end a wall
 //! or a moving face ([`lagrangian`]: what `blastlab tube` and `blastlab fsi` run), and ideal
-//! shock-tube theory ([`ideal_tube`]).
+//! shock-tube theory ([`ideal_tube`]); the blast of Sec 3.6 built the seed's way
+//! ([`seed_blast`]).
 
 pub mod ale;
 pub mod euler;
 pub mod ideal_tube;
 pub mod lagrangian;
 pub mod riemann;
+pub mod seed_blast;
