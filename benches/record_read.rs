@@ -27,7 +27,34 @@ fn setup() -> (tempfile::TempDir, Vec<(&'static str, PathBuf)>) {
         record::write_record(&rec, &p).expect("write");
         files.push((ext, p));
     }
+    // the shapes h5py writes (its defaults, and its own chunked gzip), when the test
+    // command's venv is there
+    let py = python();
+    if let (Some(py), Some((_, h5))) = (&py, files.iter().find(|f| f.0 == "h5")) {
+        let ok = std::process::Command::new(py)
+            .arg(script())
+            .args([
+                "write",
+                h5.to_str().unwrap_or(""),
+                dir.path().to_str().unwrap_or(""),
+            ])
+            .status()
+            .is_ok_and(|s| s.success());
+        if ok {
+            files.push(("h5py_contiguous", dir.path().join("h5py_contig.h5")));
+            files.push(("h5py_gzip", dir.path().join("h5py_gzip.h5")));
+        }
+    }
     (dir, files)
+}
+
+fn python() -> Option<PathBuf> {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".venv-xtest/bin/python");
+    p.exists().then_some(p)
+}
+
+fn script() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/python_shapes.py")
 }
 
 fn bench(c: &mut Criterion) {
@@ -40,6 +67,10 @@ fn bench(c: &mut Criterion) {
         eprintln!("{name}: file {:.1} MB", size as f64 / 1e6);
         g.throughput(Throughput::Bytes(sample_bytes));
         if *name == "raw_f32" {
+            // the limit of reading the bytes: one read into a fresh buffer, nothing else
+            g.bench_function("raw_bytes", |b| {
+                b.iter(|| std::fs::read(path).expect("read"))
+            });
             g.bench_function(*name, |b| {
                 b.iter(|| {
                     let bytes = std::fs::read(path).expect("read");
@@ -57,6 +88,19 @@ fn bench(c: &mut Criterion) {
         }
     }
     g.finish();
+    // the Python peer on the same files, in the same run
+    if let Some(py) = python() {
+        let h5py: Vec<_> = files
+            .iter()
+            .filter(|f| f.0.starts_with("h5py") || f.0 == "h5")
+            .map(|f| f.1.clone())
+            .collect();
+        let _ = std::process::Command::new(py)
+            .arg(script())
+            .arg("time")
+            .args(&h5py)
+            .status();
+    }
     // CSV is judged in MB/s of text
     let csv = &files.iter().find(|f| f.0 == "csv").expect("csv").1;
     let text = std::fs::metadata(csv).map(|m| m.len()).unwrap_or(0);

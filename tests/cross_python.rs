@@ -132,6 +132,40 @@ fn blastlab_reads_what_python_tools_write() {
         }
         assert_eq!(r.channel("P1").unwrap().sensitivity_pa_per_v, Some(1.0e6));
     }
+    // h5py's contiguous defaults (little- and big-endian) and its own chunked gzip: the
+    // fast paths and libhdf5's read give the same bits, and numpy's samples
+    let contig = dir.path().join("tools_contig.h5");
+    let r = read_record(&contig)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .record;
+    use blastlab::record::hdf5::fast_path_of;
+    for (name, expected, path) in [
+        ("P1", "P1", Some("contiguous")),
+        ("SG1", "SG1", None), // big-endian: libhdf5 converts
+        ("SG2", "SG1", Some("chunked")),
+    ] {
+        assert_eq!(fast_path_of(&contig, name).unwrap(), path, "{name}");
+        let fast = &r.channel(name).unwrap().samples;
+        let plain = blastlab::record::hdf5::read_channel_plain(&contig, name).unwrap();
+        assert!(
+            same_bits(fast, &plain),
+            "tools_contig.h5: {name} fast vs libhdf5"
+        );
+        assert!(
+            same_bits(fast, &expect(expected)),
+            "tools_contig.h5: {name}"
+        );
+    }
+    let tools = dir.path().join("tools.h5");
+    assert_eq!(fast_path_of(&tools, "P1").unwrap(), Some("chunked"));
+    for name in ["P1", "SG1"] {
+        let fast = read_record(&tools).unwrap().record;
+        let plain = blastlab::record::hdf5::read_channel_plain(&tools, name).unwrap();
+        assert!(
+            same_bits(&fast.channel(name).unwrap().samples, &plain),
+            "tools.h5: {name}"
+        );
+    }
     let r = read_record(&dir.path().join("tools.h5")).unwrap().record;
     assert_eq!(
         r.meta

@@ -218,9 +218,12 @@ pub fn read(path: &Path) -> Result<Record> {
             ));
         }
         ch.samples = match td {
-            TypeDescriptor::Float(_) => match fast_f32_chunks(path, &ds)? {
+            TypeDescriptor::Float(_) => match fast_f32_contiguous(path, &ds)? {
                 Some(v) => v,
-                None => ds.read_raw::<f32>().map_err(|e| h5err(path, &obj, e))?,
+                None => match fast_f32_chunks(path, &ds)? {
+                    Some(v) => v,
+                    None => ds.read_raw::<f32>().map_err(|e| h5err(path, &obj, e))?,
+                },
             },
             TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => {
                 let counts = ds.read_raw::<f64>().map_err(|e| h5err(path, &obj, e))?;
@@ -240,8 +243,76 @@ pub fn read(path: &Path) -> Result<Record> {
     Ok(Record { meta, channels })
 }
 
-/// The fast path for datasets as blastlab writes them: native f32, chunked, filters exactly
-/// shuffle then deflate, no chunk skipping a filter. The compressed chunks are read straight
+/// Elements per block of the contiguous fast path (1 MiB of f32).
+const BLOCK: usize = 1 << 18;
+
+/// The fast path for contiguous datasets (h5py's and most writers' default): little-endian
+/// f32, no filter, its bytes all allocated at one offset in the file. They are read straight
+/// from there in blocks, in parallel, each block converted into the channel as it arrives;
+/// libhdf5 would copy them through its own buffers on one core. Returns `None` for anything
+/// else (compact, external, virtual, partly allocated, another type), which then goes
+/// through libhdf5's own read; the two paths are compared bit for bit in the tests.
+fn fast_f32_contiguous(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> {
+    use rayon::prelude::*;
+    use std::os::unix::fs::FileExt;
+    let le_f32 = ds
+        .dtype()
+        .is_ok_and(|d| d.is::<f32>() && d.byte_order() == hdf5::datatype::ByteOrder::LittleEndian);
+    if !le_f32 || ds.layout() != hdf5::dataset::Layout::Contiguous || !ds.filters().is_empty() {
+        return Ok(None);
+    }
+    let n = ds.size();
+    let Some(offset) = ds.offset() else {
+        return Ok(None); // not allocated: fill values
+    };
+    if ds.storage_size() != 4 * n as u64 {
+        return Ok(None);
+    }
+    let obj = ds.name();
+    let file = std::fs::File::open(path).map_err(|source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let file_len = file.metadata().map(|m| m.len()).unwrap_or(0);
+    if offset
+        .checked_add(4 * n as u64)
+        .is_none_or(|end| end > file_len)
+    {
+        return Err(h5err(
+            path,
+            &obj,
+            format!(
+                "the dataset's {n} samples at byte {offset} run past the end of the file ({file_len} bytes): a truncated file?"
+            ),
+        ));
+    }
+    let mut out = vec![0f32; n];
+    out.par_chunks_mut(BLOCK)
+        .enumerate()
+        .try_for_each(|(k, dst)| -> Result<()> {
+            let at = offset + (k * BLOCK * 4) as u64;
+            // SAFETY: a [f32] block viewed as its bytes: same memory, u8 has no alignment
+            // requirement and every byte pattern is a valid f32, so the file's bytes can be
+            // read straight into the channel (no intermediate buffer, no second copy)
+            let bytes = unsafe {
+                std::slice::from_raw_parts_mut(dst.as_mut_ptr().cast::<u8>(), dst.len() * 4)
+            };
+            file.read_exact_at(bytes, at)
+                .map_err(|e| h5err(path, &obj, format!("cannot read its samples: {e}")))?;
+            // the file's order is little-endian; on a big-endian host, swap in place
+            if cfg!(target_endian = "big") {
+                for d in dst.iter_mut() {
+                    *d = f32::from_bits(u32::from_le(d.to_bits()));
+                }
+            }
+            Ok(())
+        })?;
+    Ok(Some(out))
+}
+
+/// The fast path for datasets as blastlab writes them (native f32, chunked, shuffle then
+/// deflate) and as h5py writes them with `compression="gzip"` (deflate alone), no chunk
+/// skipping a filter. The compressed chunks are read straight
 /// from the file and inflated and unshuffled in parallel (libhdf5 does it on one core,
 /// which makes inflate the bottleneck). Returns `None` for any other dataset, which then
 /// goes through libhdf5's own read; the two paths are compared in the tests.
@@ -252,12 +323,11 @@ fn fast_f32_chunks(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> 
     if !ds.dtype().is_ok_and(|d| d.is::<f32>()) || !ds.is_chunked() {
         return Ok(None);
     }
-    if !matches!(
-        ds.filters().as_slice(),
-        [Filter::Shuffle, Filter::Deflate(_)]
-    ) {
-        return Ok(None);
-    }
+    let shuffled = match ds.filters().as_slice() {
+        [Filter::Shuffle, Filter::Deflate(_)] => true,
+        [Filter::Deflate(_)] => false,
+        _ => return Ok(None),
+    };
     let Some([chunk_len]) = ds
         .chunk()
         .as_deref()
@@ -314,17 +384,38 @@ fn fast_f32_chunks(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> 
                         "compressed chunk does not inflate to its size",
                     ));
                 }
-                // unshuffle: byte k of element i is at plain[k * chunk_len + i]
-                let (b0, rest) = plain.split_at(chunk_len);
-                let (b1, rest) = rest.split_at(chunk_len);
-                let (b2, b3) = rest.split_at(chunk_len);
-                for (i, d) in dst.iter_mut().enumerate() {
-                    *d = f32::from_le_bytes([b0[i], b1[i], b2[i], b3[i]]);
+                if shuffled {
+                    // unshuffle: byte k of element i is at plain[k * chunk_len + i]
+                    let (b0, rest) = plain.split_at(chunk_len);
+                    let (b1, rest) = rest.split_at(chunk_len);
+                    let (b2, b3) = rest.split_at(chunk_len);
+                    for (i, d) in dst.iter_mut().enumerate() {
+                        *d = f32::from_le_bytes([b0[i], b1[i], b2[i], b3[i]]);
+                    }
+                } else {
+                    for (d, b) in dst.iter_mut().zip(plain.chunks_exact(4)) {
+                        *d = f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+                    }
                 }
                 Ok(())
             },
         )?;
     Ok(Some(out))
+}
+
+/// Which fast path reads channel `name` ("contiguous", "chunked"), or None when libhdf5's
+/// own read does (for tests and benchmarks).
+pub fn fast_path_of(path: &Path, name: &str) -> Result<Option<&'static str>> {
+    let obj = format!("/channels/{name}");
+    let file = hdf5::File::open(path).map_err(|e| h5err(path, "file", e))?;
+    let ds = file.dataset(&obj).map_err(|e| h5err(path, &obj, e))?;
+    Ok(if fast_f32_contiguous(path, &ds)?.is_some() {
+        Some("contiguous")
+    } else if fast_f32_chunks(path, &ds)?.is_some() {
+        Some("chunked")
+    } else {
+        None
+    })
 }
 
 /// The samples through libhdf5's own read, bypassing the fast path (for tests).

@@ -543,7 +543,7 @@ impl Record {
                 ));
             }
             // branch-free pass first (vectorises); find the sample only when one is bad
-            let all_finite = c.samples.iter().fold(true, |ok, s| ok & s.is_finite());
+            let all_finite = all_finite(&c.samples);
             if let Some(j) = (!all_finite)
                 .then(|| c.samples.iter().position(|s| !s.is_finite()))
                 .flatten()
@@ -575,6 +575,25 @@ impl Record {
             }
         }
         Ok(())
+    }
+}
+
+/// Whether every sample is finite: the largest magnitude's bits below the exponent's all
+/// ones (inf and NaN have them), a max over u32 that vectorises, over both cores for long
+/// channels.
+fn all_finite(x: &[f32]) -> bool {
+    use rayon::prelude::*;
+    let block = |b: &[f32]| {
+        b.iter()
+            .map(|s| s.to_bits() & 0x7fff_ffff)
+            .max()
+            .unwrap_or(0)
+            < 0x7f80_0000
+    };
+    if x.len() < 1 << 18 {
+        block(x)
+    } else {
+        x.par_chunks(1 << 16).all(block)
     }
 }
 

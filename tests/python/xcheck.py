@@ -116,6 +116,20 @@ def write(out):
         d.attrs["scale"] = scale
         d.attrs["offset"] = offset
 
+    # h5py's defaults (contiguous, no filter) for a little- and a big-endian float32
+    # channel, and the chunked gzip h5py picks by itself (chunks=True)
+    with h5py.File(os.path.join(out, "tools_contig.h5"), "w") as f:
+        for k, v in [("shot_id", "PY-1"), ("kind", "foam"), ("sample_rate_hz", fs),
+                     ("trigger_sample", np.int64(trig)), ("specimen.length_mm", np.int32(184))]:
+            f.attrs[k] = v
+        g = f.create_group("channels")
+        d = g.create_dataset("P1", data=np.asarray(p1, "<f4"))
+        d.attrs["sensitivity_pa_per_v"] = 1.0e6
+        g.create_dataset("SG1", data=np.asarray(sg1, np.float64).astype(">f4"))
+        d = g.create_dataset("SG2", data=np.asarray(sg1, np.float64).astype("<f4"),
+                             chunks=True, compression="gzip")
+        assert g["P1"].chunks is None and g["SG1"].chunks is None
+
     expect = {
         "P1": np.asarray(p1, "<f4"),
         "SG1": np.asarray(sg1, np.float64).astype("<f4"),
