@@ -178,6 +178,43 @@ fn small_record(ext: &str) -> Vec<u8> {
     std::fs::read(p).unwrap()
 }
 
+/// A small record as h5py writes it by default: contiguous f32 datasets, no filter (the
+/// contiguous fast path's input).
+fn contiguous_h5() -> Vec<u8> {
+    use hdf5::types::VarLenUnicode;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("c.h5");
+    let r = lab_like_record("FZ", 600, 4);
+    let f = hdf5::File::create(&p).unwrap();
+    for (k, v) in [("shot_id", "FZ"), ("kind", "foam"), ("date", "2026-11-16")] {
+        let v: VarLenUnicode = v.parse().unwrap();
+        f.new_attr::<VarLenUnicode>()
+            .create(k)
+            .unwrap()
+            .write_scalar(&v)
+            .unwrap();
+    }
+    f.new_attr::<f64>()
+        .create("sample_rate_hz")
+        .unwrap()
+        .write_scalar(&625000.0)
+        .unwrap();
+    let g = f.create_group("channels").unwrap();
+    for c in &r.channels {
+        g.new_dataset_builder()
+            .with_data(&c.samples)
+            .create(c.name.as_str())
+            .unwrap();
+    }
+    drop((g, f));
+    let name = &r.channels[0].name;
+    assert_eq!(
+        blastlab::record::hdf5::fast_path_of(&p, name).unwrap(),
+        Some("contiguous")
+    );
+    std::fs::read(p).unwrap()
+}
+
 fn head_lines(path: &Path, n: usize) -> Vec<u8> {
     let t = String::from_utf8_lossy(&std::fs::read(path).unwrap()).into_owned();
     let mut s: String = t.lines().take(n).collect::<Vec<_>>().join("\n");
@@ -248,7 +285,7 @@ fn targets() -> Vec<Target> {
         },
         Target {
             name: "hdf5",
-            seeds: vec![small_record("h5")],
+            seeds: vec![small_record("h5"), contiguous_h5()],
             runner: Runner::Cli("h5", &["info", "{}", "--json"]),
         },
         Target {
