@@ -43,6 +43,8 @@ fn setup() -> (tempfile::TempDir, Vec<(&'static str, PathBuf)>) {
         if ok {
             files.push(("h5py_contiguous", dir.path().join("h5py_contig.h5")));
             files.push(("h5py_gzip", dir.path().join("h5py_gzip.h5")));
+            files.push(("numpy_csv", dir.path().join("numpy.csv")));
+            files.push(("python_mcap", dir.path().join("python.mcap")));
         }
     }
     (dir, files)
@@ -92,7 +94,12 @@ fn bench(c: &mut Criterion) {
     if let Some(py) = python() {
         let h5py: Vec<_> = files
             .iter()
-            .filter(|f| f.0.starts_with("h5py") || f.0 == "h5")
+            .filter(|f| {
+                f.0.starts_with("h5py")
+                    || f.0 == "h5"
+                    || f.0.ends_with("csv")
+                    || f.0.ends_with("mcap")
+            })
             .map(|f| f.1.clone())
             .collect();
         let _ = std::process::Command::new(py)

@@ -84,14 +84,36 @@ struct PendingAttr {
     line: u64,
 }
 
-/// Read a blastlab CSV record.
+/// Read a blastlab CSV record: the rows on every core ([`super::csv_body`]); a body with
+/// quoted fields through the `csv` crate.
 pub fn read(path: &Path) -> Result<Record> {
-    let file = File::open(path).map_err(|source| RecordError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let file_len = file.metadata().map(|m| m.len()).unwrap_or(0);
-    read_from(path, BufReader::with_capacity(1 << 18, file), file_len)
+    let open = || -> Result<(BufReader<File>, u64)> {
+        let file = File::open(path).map_err(|source| RecordError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let file_len = file.metadata().map(|m| m.len()).unwrap_or(0);
+        Ok((BufReader::with_capacity(1 << 18, file), file_len))
+    };
+    let (reader, file_len) = open()?;
+    match read_from(path, reader, file_len, Body::Fast)? {
+        Some(r) => Ok(r),
+        None => {
+            let (reader, file_len) = open()?;
+            read_from(path, reader, file_len, Body::CsvCrate)?
+                .ok_or_else(|| unreachable_quoted(path))
+        }
+    }
+}
+
+fn unreachable_quoted(path: &Path) -> RecordError {
+    csv_err(
+        path,
+        0,
+        "?",
+        "well-formed CSV",
+        "quoted fields the csv reader did not take",
+    )
 }
 
 fn csv_err(
@@ -110,7 +132,105 @@ fn csv_err(
     }
 }
 
-fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Record> {
+/// How the rows are read.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Body {
+    /// [`super::csv_body`], in parallel; gives up on a quote.
+    Fast,
+    /// The `csv` crate, one row at a time (quoted fields).
+    CsvCrate,
+}
+
+/// The metadata lines and the header.
+struct Head {
+    meta: Meta,
+    pending: Vec<PendingAttr>,
+    header: Vec<String>,
+    header_line: u64,
+    /// Bytes up to the end of the header line.
+    consumed: u64,
+}
+
+impl Head {
+    fn has_time(&self) -> bool {
+        self.header[0] == "t_s"
+    }
+
+    fn names(&self) -> &[String] {
+        &self.header[usize::from(self.has_time())..]
+    }
+}
+
+/// Read the record; `None` when the fast body met a quote (read again with the csv crate).
+fn read_from<R: BufRead + Send>(
+    path: &Path,
+    mut reader: R,
+    file_len: u64,
+    body: Body,
+) -> Result<Option<Record>> {
+    let head = read_head(path, &mut reader)?;
+    let rows = match body {
+        Body::Fast => {
+            let shape = super::csv_body::Shape {
+                fields: head.header.len(),
+                has_time: head.has_time(),
+                delimiter: b',',
+            };
+            match super::csv_body::parse(reader, shape, file_len.saturating_sub(head.consumed)) {
+                Ok(rows) => rows,
+                Err(super::csv_body::BodyError::Quoted) => return Ok(None),
+                Err(e) => return Err(body_error(path, &head, e)),
+            }
+        }
+        Body::CsvCrate => rows_by_csv_crate(path, &head, reader)?,
+    };
+    finish(path, head, rows).map(Some)
+}
+
+/// A body error as the CSV error of its line and column.
+fn body_error(path: &Path, head: &Head, e: super::csv_body::BodyError) -> RecordError {
+    use super::csv_body::BodyError;
+    let ncols = head.header.len();
+    match e {
+        BodyError::Io(source) => RecordError::Read {
+            path: path.to_path_buf(),
+            source,
+        },
+        BodyError::Fields { line, found } => {
+            let column = match head.header.get(found) {
+                Some(name) => format!("{} ({name})", found + 1),
+                None => format!("{}", ncols + 1),
+            };
+            csv_err(
+                path,
+                head.header_line + line,
+                column,
+                format!("{ncols} fields as in the header"),
+                format!("{found} fields"),
+            )
+        }
+        BodyError::Number { line, field, text } => {
+            let line = head.header_line + line;
+            if head.has_time() && field == 0 {
+                csv_err(path, line, "1 (t_s)", "a time in seconds", text)
+            } else {
+                csv_err(
+                    path,
+                    line,
+                    match head.header.get(field) {
+                        Some(name) => format!("{} ({name})", field + 1),
+                        None => format!("{}", field + 1),
+                    },
+                    "a finite number (volts)",
+                    text,
+                )
+            }
+        }
+        BodyError::Quoted => unreachable_quoted(path),
+    }
+}
+
+fn read_head<R: BufRead>(path: &Path, reader: &mut R) -> Result<Head> {
     let mut meta = Meta::new();
     let mut pending: Vec<PendingAttr> = Vec::new();
     let mut line_no: u64 = 0;
@@ -237,8 +357,29 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
         ));
     }
 
+    Ok(Head {
+        meta,
+        pending,
+        header,
+        header_line,
+        consumed,
+    })
+}
+
+/// The rows through the `csv` crate (quoted fields), one at a time.
+fn rows_by_csv_crate<R: BufRead>(
+    path: &Path,
+    head: &Head,
+    reader: R,
+) -> Result<super::csv_body::Rows> {
+    let (header, header_line, has_time) = (&head.header, head.header_line, head.has_time());
+    let names = head.names();
     let ncols = header.len();
-    let mut columns: Vec<Vec<f32>> = vec![Vec::new(); names.len()];
+    let mut rows = super::csv_body::Rows {
+        times: Vec::new(),
+        columns: vec![Vec::new(); names.len()],
+        blanks_before: Vec::new(),
+    };
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
@@ -246,11 +387,10 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
         .comment(None)
         .from_reader(reader);
     let mut rec = csv::ByteRecord::new();
-    let mut times = TimeColumn::new(fs_meta.map(|f| 1.0 / f));
     let mut n: usize = 0;
     loop {
         let more = rdr.read_byte_record(&mut rec).map_err(|e| {
-            let line = e.position().map_or(line_no, |p| header_line + p.line());
+            let line = e.position().map_or(header_line, |p| header_line + p.line());
             csv_err(path, line, "?", "well-formed CSV", e.to_string())
         })?;
         if !more {
@@ -259,72 +399,54 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
         let line = header_line + rec.position().map_or(n as u64 + 1, |p| p.line());
         if rec.len() != ncols {
             if rec.len() == 1 && rec[0].is_empty() {
+                rows.blanks_before.push(n);
                 continue;
             }
-            let column = match header.get(rec.len()) {
-                Some(name) => format!("{} ({name})", rec.len() + 1),
-                None => format!("{}", ncols + 1),
-            };
-            return Err(csv_err(
+            return Err(body_error(
                 path,
-                line,
-                column,
-                format!("{ncols} fields as in the header"),
-                format!("{} fields", rec.len()),
+                head,
+                super::csv_body::BodyError::Fields {
+                    line: line - header_line,
+                    found: rec.len(),
+                },
             ));
         }
-        if n == 0 {
-            // Size the columns from the length of the first row: one allocation, no doubling.
-            if let Some(p) = rec.position() {
-                let row_bytes = rdr.position().byte().saturating_sub(p.byte()).max(1);
-                let left = file_len.saturating_sub(consumed + p.byte());
-                let est = (left / row_bytes) as usize;
-                let est = est + est / 32 + 16;
-                for c in &mut columns {
-                    c.reserve_exact(est);
-                }
+        for (j, f) in rec.iter().enumerate() {
+            let bad = || {
+                body_error(
+                    path,
+                    head,
+                    super::csv_body::BodyError::Number {
+                        line: line - header_line,
+                        field: j,
+                        text: String::from_utf8_lossy(f).into_owned(),
+                    },
+                )
+            };
+            if has_time && j == 0 {
+                rows.times.push(parse_f64(f).ok_or_else(bad)?);
+            } else {
+                rows.columns[j - usize::from(has_time)].push(parse_f32(f).ok_or_else(bad)?);
             }
-        }
-        let mut fields = rec.iter();
-        if has_time {
-            let f = fields.next().unwrap_or_default();
-            let t = parse_f64(f).ok_or_else(|| {
-                csv_err(
-                    path,
-                    line,
-                    "1 (t_s)",
-                    "a time in seconds",
-                    String::from_utf8_lossy(f),
-                )
-            })?;
-            times.push(t).map_err(|b| {
-                csv_err(
-                    path,
-                    line,
-                    "1 (t_s)",
-                    format!(
-                        "times increasing by one sample interval ({} s)",
-                        Brief(b.expected_s)
-                    ),
-                    format!("{} s after the previous row", Brief(b.found_s)),
-                )
-            })?;
-        }
-        for (j, f) in fields.enumerate() {
-            let v = parse_f32(f).ok_or_else(|| {
-                let col = j + 1 + usize::from(has_time);
-                csv_err(
-                    path,
-                    line,
-                    format!("{col} ({})", names[j]),
-                    "a finite number (volts)",
-                    String::from_utf8_lossy(f),
-                )
-            })?;
-            columns[j].push(v);
         }
         n += 1;
     }
+    Ok(rows)
+}
+
+/// The rows and the head as a record: the time column against the rate, the trigger from
+/// the first time, the channel attributes.
+fn finish(path: &Path, head: Head, rows: super::csv_body::Rows) -> Result<Record> {
+    let Head {
+        mut meta,
+        pending,
+        header,
+        header_line,
+        ..
+    } = head;
+    let has_time = header[0] == "t_s";
+    let names: Vec<String> = header[usize::from(has_time)..].to_vec();
+    let n = rows.len();
     if n == 0 {
         return Err(csv_err(
             path,
@@ -334,6 +456,25 @@ fn read_from<R: BufRead>(path: &Path, mut reader: R, file_len: u64) -> Result<Re
             "end of file",
         ));
     }
+    let fs_meta = meta.get("sample_rate_hz").and_then(MetaValue::as_f64);
+    let mut times = TimeColumn::new(fs_meta.map(|f| 1.0 / f));
+    if has_time {
+        for (k, &t) in rows.times.iter().enumerate() {
+            times.push(t).map_err(|b| {
+                csv_err(
+                    path,
+                    header_line + rows.line_of(k),
+                    "1 (t_s)",
+                    format!(
+                        "times increasing by one sample interval ({} s)",
+                        Brief(b.expected_s)
+                    ),
+                    format!("{} s after the previous row", Brief(b.found_s)),
+                )
+            })?;
+        }
+    }
+    let columns = rows.columns;
 
     // Reconcile the t_s column with the metadata.
     if let (true, Some(fs_t)) = (has_time, times.rate_hz()) {
@@ -444,7 +585,12 @@ pub fn write<W: Write>(record: &Record, out: W) -> std::io::Result<()> {
 
 /// Read all of `r` into a record (for tests and in-memory use).
 pub fn read_bytes(path: &Path, bytes: &[u8]) -> Result<Record> {
-    read_from(path, BufReader::new(bytes), bytes.len() as u64)
+    let len = bytes.len() as u64;
+    match read_from(path, BufReader::new(bytes), len, Body::Fast)? {
+        Some(r) => Ok(r),
+        None => read_from(path, BufReader::new(bytes), len, Body::CsvCrate)?
+            .ok_or_else(|| unreachable_quoted(path)),
+    }
 }
 
 #[cfg(test)]
@@ -468,6 +614,32 @@ mod tests {
         assert_eq!(r.channels[0].samples, vec![0.0012, 0.5, 1.5, 2.5]);
         assert_eq!(r.channels[1].samples, vec![-0.0003, 1.0, 2.0, 3.0]);
         r.validate(p()).unwrap();
+    }
+
+    /// The parallel body and the csv crate's give the same record, bit for bit, on a record
+    /// long enough for several windows; a quoted body falls back to the csv crate.
+    #[test]
+    fn the_fast_body_and_the_csv_crate_agree() {
+        let r = crate::twin::synthetic::lab_like_record("T", 150_000, 3);
+        let mut text = Vec::new();
+        write(&r, &mut text).unwrap();
+        let len = text.len() as u64;
+        let fast = read_from(p(), BufReader::new(&text[..]), len, Body::Fast)
+            .unwrap()
+            .unwrap();
+        let slow = read_from(p(), BufReader::new(&text[..]), len, Body::CsvCrate)
+            .unwrap()
+            .unwrap();
+        assert_eq!(fast, slow);
+        assert_eq!(fast, r);
+        let quoted = GOOD.replace("0,1.5,2\n", "0,\"1.5\",2\n");
+        assert!(
+            read_from(p(), BufReader::new(quoted.as_bytes()), 0, Body::Fast)
+                .unwrap()
+                .is_none()
+        );
+        let q = read_bytes(p(), quoted.as_bytes()).unwrap();
+        assert_eq!(q, read_bytes(p(), GOOD.as_bytes()).unwrap());
     }
 
     #[test]

@@ -8,6 +8,7 @@
 //! only once complete, so a failure leaves no partial output.
 
 pub mod csv;
+pub mod csv_body;
 pub mod error;
 pub mod foreign;
 pub mod hdf5;
