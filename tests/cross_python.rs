@@ -111,6 +111,7 @@ fn blastlab_reads_what_python_tools_write() {
         "tools_zstd.mcap",
         "tools_lz4.mcap",
         "tools_none.mcap",
+        "tools_unchunked.mcap",
     ] {
         let l = read_record(&dir.path().join(file)).unwrap_or_else(|e| panic!("{e}"));
         let r = &l.record;

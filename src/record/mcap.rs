@@ -51,7 +51,7 @@ struct ChanState {
     starts: Vec<(usize, f64, f64)>,
 }
 
-/// One record of interest, decoded (message samples already turned into f32).
+/// One record of interest, decoded (a message's samples located in its chunk's bytes).
 enum Item {
     Schema { id: u16, name: String },
     Channel(mcap::records::Channel),
@@ -61,12 +61,25 @@ enum Item {
 
 /// A decoded `blastlab/SampleChunk` message, or what is wrong with it.
 enum SampleChunk {
-    Ok { t0: f64, dt: f64, samples: Vec<f32> },
-    TooShort { len: usize },
-    CountMismatch { count: usize, bytes: usize },
+    /// `count` little-endian f32 samples at byte `at` of the chunk's decompressed bytes
+    /// (copied once, into the channel, when the message is applied).
+    Ok {
+        t0: f64,
+        dt: f64,
+        at: usize,
+        count: usize,
+    },
+    TooShort {
+        len: usize,
+    },
+    CountMismatch {
+        count: usize,
+        bytes: usize,
+    },
 }
 
-fn decode_sample_chunk(data: &[u8]) -> SampleChunk {
+/// The message `data` found at byte `base` of its chunk's bytes.
+fn decode_sample_chunk(data: &[u8], base: usize) -> SampleChunk {
     if data.len() < MSG_HEADER {
         return SampleChunk::TooShort { len: data.len() };
     }
@@ -88,10 +101,33 @@ fn decode_sample_chunk(data: &[u8]) -> SampleChunk {
     SampleChunk::Ok {
         t0: f64_at(0),
         dt: f64_at(8),
-        samples: body
-            .chunks_exact(4)
-            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-            .collect(),
+        at: base + MSG_HEADER,
+        count,
+    }
+}
+
+/// Append little-endian f32 bytes to `v`: one copy of the bytes on a little-endian host.
+fn append_le_f32(v: &mut Vec<f32>, raw: &[u8]) {
+    let count = raw.len() / 4;
+    if cfg!(target_endian = "little") {
+        let len = v.len();
+        v.reserve(count);
+        // SAFETY: `reserve` made room for `count` more elements; exactly 4 * count bytes are
+        // copied into that room (raw holds at least that many), every bit pattern is a valid
+        // f32, and the length is raised over the written elements only
+        unsafe {
+            std::ptr::copy_nonoverlapping(
+                raw.as_ptr(),
+                v.as_mut_ptr().add(len).cast::<u8>(),
+                4 * count,
+            );
+            v.set_len(len + count);
+        }
+    } else {
+        v.extend(
+            raw.chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+        );
     }
 }
 
@@ -103,22 +139,20 @@ fn to_item(rec: McapRecord<'_>) -> Option<Item> {
             name: header.name,
         }),
         McapRecord::Channel(ch) => Some(Item::Channel(ch)),
-        McapRecord::Message { header, data } => Some(Item::Message {
-            channel_id: header.channel_id,
-            body: decode_sample_chunk(&data),
-        }),
+        // messages are located by decode_chunk itself
+        McapRecord::Message { .. } => None,
         McapRecord::Metadata(m) => Some(Item::Metadata(m)),
         _ => None,
     }
 }
 
 /// Decompress a chunk, check its CRC and decode the records inside (run in parallel).
-fn decode_chunk(
+fn decode_chunk<'a>(
     header: &mcap::records::ChunkHeader,
-    compressed: &[u8],
-) -> std::result::Result<Vec<Item>, String> {
+    compressed: &'a [u8],
+) -> std::result::Result<(std::borrow::Cow<'a, [u8]>, Vec<Item>), String> {
     let size = header.uncompressed_size as usize;
-    let plain: std::borrow::Cow<[u8]> = match header.compression.as_str() {
+    let plain: std::borrow::Cow<'a, [u8]> = match header.compression.as_str() {
         "" => std::borrow::Cow::Borrowed(compressed),
         "zstd" => std::borrow::Cow::Owned(
             zstd::bulk::decompress(compressed, size)
@@ -154,6 +188,10 @@ fn decode_chunk(
     }
     let mut items = Vec::new();
     let mut pos = 0usize;
+    // a Message record: channel id (u16), sequence (u32), log and publish time (u64 each),
+    // then the message's bytes
+    const MESSAGE: u8 = 0x05;
+    const MESSAGE_HEAD: usize = 2 + 4 + 8 + 8;
     while pos < plain.len() {
         if plain.len() - pos < 9 {
             return Err("chunk ends inside a record header".into());
@@ -167,6 +205,19 @@ fn decode_chunk(
             .checked_add(len)
             .filter(|&e| e <= plain.len())
             .ok_or("a record runs past the end of its chunk")?;
+        if opcode == MESSAGE {
+            if len < MESSAGE_HEAD {
+                return Err("a message record shorter than its header".into());
+            }
+            let channel_id = u16::from_le_bytes([plain[start], plain[start + 1]]);
+            let at = start + MESSAGE_HEAD;
+            items.push(Item::Message {
+                channel_id,
+                body: decode_sample_chunk(&plain[at..end], at),
+            });
+            pos = end;
+            continue;
+        }
         let rec = mcap::parse_record(opcode, &plain[start..end])
             .map_err(|e| format!("record in chunk does not parse: {e}"))?;
         if let Some(item) = to_item(rec) {
@@ -174,7 +225,7 @@ fn decode_chunk(
         }
         pos = end;
     }
-    Ok(items)
+    Ok((plain, items))
 }
 
 /// Chunks decoded together: enough to keep both cores busy, few enough to bound memory.
@@ -193,7 +244,8 @@ struct State {
 }
 
 impl State {
-    fn apply(&mut self, path: &Path, item: Item, offset: u64) -> Result<()> {
+    /// Apply one item; a message's samples are read from `bytes` (its chunk's).
+    fn apply(&mut self, path: &Path, item: Item, bytes: &[u8], offset: u64) -> Result<()> {
         match item {
             Item::Schema { id, name } => {
                 self.schemas.insert(id, name);
@@ -258,17 +310,17 @@ impl State {
                 let st = &mut self.chans[idx];
                 let place = format!("channel {:?}, message {}", st.name, st.starts.len());
                 match body {
-                    SampleChunk::Ok { t0, dt, samples } => {
+                    SampleChunk::Ok { t0, dt, at, count } => {
                         if st.starts.is_empty() {
                             // size for all messages of this channel (equal-sized, as a DAQ
                             // writes them); the last one is usually shorter
                             let n = self.counts.get(&channel_id).copied().unwrap_or(0) as usize;
                             st.channel
                                 .samples
-                                .reserve(n.saturating_mul(samples.len()).min(1 << 30));
+                                .reserve(n.saturating_mul(count).min(1 << 30));
                         }
                         st.starts.push((st.channel.samples.len(), t0, dt));
-                        st.channel.samples.extend_from_slice(&samples);
+                        append_le_f32(&mut st.channel.samples, &bytes[at..at + 4 * count]);
                     }
                     SampleChunk::TooShort { len } => {
                         return Err(merr(
@@ -302,25 +354,77 @@ impl State {
         Ok(())
     }
 
-    /// Decode a batch of chunks in parallel, then apply their items in file order.
-    fn flush(
-        &mut self,
-        path: &Path,
-        batch: &mut Vec<(mcap::records::ChunkHeader, Vec<u8>, u64)>,
-    ) -> Result<()> {
-        use rayon::prelude::*;
-        let decoded: Vec<_> = batch
-            .par_iter()
-            .map(|(h, data, _)| decode_chunk(h, data))
-            .collect();
-        for (items, (_, _, offset)) in decoded.into_iter().zip(batch.iter()) {
-            let items = items
+    /// Apply decoded chunks' items in file order.
+    fn apply_decoded(&mut self, path: &Path, decoded: Decoded) -> Result<()> {
+        for (chunk, offset) in decoded {
+            let (plain, items) = chunk
                 .map_err(|e| merr(path, format!("chunk within the first {offset} bytes"), e))?;
             for item in items {
-                self.apply(path, item, *offset)?;
+                self.apply(path, item, &plain, offset)?;
             }
         }
-        batch.clear();
+        Ok(())
+    }
+}
+
+/// Chunks as read: header, compressed bytes, the file offset reached.
+type Batch = Vec<(mcap::records::ChunkHeader, Vec<u8>, u64)>;
+/// Chunks decoded: their bytes and items (or what is wrong), with the offset.
+type Decoded = Vec<(std::result::Result<(Vec<u8>, Vec<Item>), String>, u64)>;
+
+/// Decode a batch of chunks in parallel.
+fn decode_batch(batch: Batch) -> Decoded {
+    use rayon::prelude::*;
+    batch
+        .into_par_iter()
+        .map(|(h, data, offset)| {
+            let d = decode_chunk(&h, &data).map(|(plain, items)| (plain.into_owned(), items));
+            (d, offset)
+        })
+        .collect()
+}
+
+/// The chunk pipeline: while one batch's items are applied (in file order, on one core),
+/// the next batch is decompressed and decoded (on the others).
+#[derive(Default)]
+struct Pipeline {
+    batch: Batch,
+    pending: Option<Decoded>,
+}
+
+impl Pipeline {
+    fn push(
+        &mut self,
+        state: &mut State,
+        path: &Path,
+        chunk: (mcap::records::ChunkHeader, Vec<u8>, u64),
+    ) -> Result<()> {
+        self.batch.push(chunk);
+        if self.batch.len() < CHUNK_BATCH {
+            return Ok(());
+        }
+        let batch = std::mem::take(&mut self.batch);
+        match self.pending.take() {
+            Some(p) => {
+                let (decoded, applied) =
+                    rayon::join(|| decode_batch(batch), || state.apply_decoded(path, p));
+                applied?;
+                self.pending = Some(decoded);
+            }
+            None => self.pending = Some(decode_batch(batch)),
+        }
+        Ok(())
+    }
+
+    /// Apply everything read so far.
+    fn drain(&mut self, state: &mut State, path: &Path) -> Result<()> {
+        if let Some(p) = self.pending.take() {
+            state.apply_decoded(path, p)?;
+        }
+        let batch = std::mem::take(&mut self.batch);
+        if !batch.is_empty() {
+            state.apply_decoded(path, decode_batch(batch))?;
+        }
         Ok(())
     }
 }
@@ -400,8 +504,7 @@ fn read_from<R: Read>(path: &Path, input: &mut R, counts: HashMap<u16, u64>) -> 
         counts,
         ..State::default()
     };
-    let mut batch: Vec<(mcap::records::ChunkHeader, Vec<u8>, u64)> =
-        Vec::with_capacity(CHUNK_BATCH);
+    let mut pipeline = Pipeline::default();
     let mut offset: u64 = 0;
     while let Some(event) = reader.next_event() {
         let event = event.map_err(|e| {
@@ -431,18 +534,23 @@ fn read_from<R: Read>(path: &Path, input: &mut R, counts: HashMap<u16, u64>) -> 
                     )
                 })?;
                 if let McapRecord::Chunk { header, data } = rec {
-                    batch.push((header, data.into_owned(), offset));
-                    if batch.len() == CHUNK_BATCH {
-                        state.flush(path, &mut batch)?;
-                    }
+                    pipeline.push(&mut state, path, (header, data.into_owned(), offset))?;
+                } else if let McapRecord::Message { header, data } = rec {
+                    // a message outside any chunk
+                    pipeline.drain(&mut state, path)?;
+                    let item = Item::Message {
+                        channel_id: header.channel_id,
+                        body: decode_sample_chunk(&data, 0),
+                    };
+                    state.apply(path, item, &data, offset)?;
                 } else if let Some(item) = to_item(rec) {
-                    state.flush(path, &mut batch)?;
-                    state.apply(path, item, offset)?;
+                    pipeline.drain(&mut state, path)?;
+                    state.apply(path, item, &[], offset)?;
                 }
             }
         }
     }
-    state.flush(path, &mut batch)?;
+    pipeline.drain(&mut state, path)?;
     let State {
         chans, shot, order, ..
     } = state;

@@ -135,9 +135,10 @@ def write(out):
         "SG1": np.asarray(sg1, np.float64).astype("<f4"),
         "SG2": (offset + scale * counts.astype(np.float64)).astype("<f4"),
     }
-    for label, comp in [("zstd", CompressionType.ZSTD), ("lz4", CompressionType.LZ4), ("none", CompressionType.NONE)]:
+    for label, comp in [("zstd", CompressionType.ZSTD), ("lz4", CompressionType.LZ4), ("none", CompressionType.NONE),
+                        ("unchunked", CompressionType.NONE)]:
         with open(os.path.join(out, f"tools_{label}.mcap"), "wb") as fh:
-            w = Writer(fh, compression=comp, chunk_size=64 * 1024)
+            w = Writer(fh, compression=comp, chunk_size=64 * 1024, use_chunking=label != "unchunked")
             w.start(profile="", library="python-mcap xcheck")
             sid = w.register_schema("blastlab/SampleChunk", "ros1msg", SCHEMA)
             ids = {}
