@@ -113,6 +113,49 @@ fn hdf5_fast_path_matches_libhdf5() {
     }
 }
 
+/// The archive packing's chunks, compressed in parallel and written as they are
+/// (H5Dwrite_chunk), are what libhdf5 decompresses to the samples, and so are the chunked fast
+/// path's; the derived packing writes contiguous datasets (the contiguous fast path) and
+/// level-1 zstd MCAP, both read back bit for bit.
+#[test]
+fn both_packings_read_back_bit_for_bit() {
+    use blastlab::record::{write_record_packed, Packing};
+    let dir = tempfile::tempdir().unwrap();
+    let r = rich_record(200_003);
+    for (packing, path) in [
+        (Packing::Archive, Some("chunked")),
+        (Packing::Derived, Some("contiguous")),
+    ] {
+        let p = dir.path().join(format!("{packing:?}.h5"));
+        write_record_packed(&r, &p, packing).unwrap();
+        let back = read_record(&p).unwrap().record;
+        for c in &r.channels {
+            assert_eq!(
+                h5layout::fast_path_of(&p, &c.name).unwrap(),
+                path,
+                "{packing:?}"
+            );
+            let plain = h5layout::read_channel_plain(&p, &c.name).unwrap();
+            assert!(
+                same_bits(&plain, &c.samples),
+                "{packing:?}: libhdf5 read of {}",
+                c.name
+            );
+            assert!(
+                same_bits(&back.channel(&c.name).unwrap().samples, &c.samples),
+                "{packing:?}: {}",
+                c.name
+            );
+        }
+        let m = dir.path().join(format!("{packing:?}.mcap"));
+        write_record_packed(&r, &m, packing).unwrap();
+        assert_same(&r, &read_record(&m).unwrap().record, "mcap");
+    }
+    // the archive is the smaller
+    let size = |n: &str| std::fs::metadata(dir.path().join(n)).unwrap().len();
+    assert!(size("Archive.h5") < size("Derived.h5"));
+}
+
 #[test]
 fn writes_are_deterministic() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,9 +1,9 @@
 //! `blastlab filter FILE OUT [--window auto|64us] [--calibration C | --factor F] [--json]`
 
-use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
+use super::{print_json, refuse_overwrite, BadInput, PathArg};
 use crate::calibration::store;
 use crate::dsp::condition::{condition, ConditionOptions, Conditioned, WindowChoice};
-use crate::record::{read_record, write_record, Layout, Record};
+use crate::record::{read_record, Layout, Record};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -129,6 +129,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
 pub fn run(a: Args) -> anyhow::Result<()> {
     Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
+    let hash = super::PendingHash::start(&a.input);
     let loaded = read_record(&a.input)?;
     let record = loaded.record;
     let resolved = resolve(&a, &record)?;
@@ -165,8 +166,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         ))
         .into());
     }
-    stamp_provenance(&mut out, &a.input, "filter")?;
-    write_record(&out, &a.output)?;
+    super::stamp_provenance_with(&mut out, &a.input, "filter", hash)?;
+    crate::record::write_record_packed(&out, &a.output, crate::record::Packing::Derived)?;
     let mut s = summary(&c);
     s["input"] = json!(a.input);
     s["output"] = json!(a.output);

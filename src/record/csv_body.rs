@@ -13,9 +13,9 @@ use rayon::prelude::*;
 use std::io::Read;
 
 /// Bytes of text per window.
-const WINDOW: usize = 8 << 20;
+const WINDOW: usize = 4 << 20;
 /// Bytes per piece parsed on one core (a window holds several, so both cores stay busy).
-const PIECE: usize = 2 << 20;
+const PIECE: usize = 1 << 20;
 
 /// The parsed rows: the first column as f64 when it is a time column, the others as f32.
 #[derive(Debug, Default)]

@@ -17,8 +17,10 @@ use std::path::Path;
 const LAYOUT_ATTRS: &[&str] = &["channel_order", "meta_order"];
 /// Elements per chunk when writing (256 KiB of f32).
 const CHUNK: usize = 1 << 16;
-/// Deflate level when writing: level 4 packs noisy f32 nearly as well as 9, much faster.
-const DEFLATE_LEVEL: u8 = 4;
+/// Deflate level of archived records: on a 2 s, 6-channel record of 16-bit samples level 2
+/// makes 7.73 MB against level 4's 7.60 MB (+1.8%) in 12% less time; level 1 (zlib-rs's
+/// fast strategy) makes 11.9 MB (BENCHMARKS.md).
+const DEFLATE_LEVEL: u8 = 2;
 
 /// The HDF5 signature (at offset 0, or 512, 1024, ... after a user block).
 pub const SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
@@ -418,6 +420,74 @@ pub fn fast_path_of(path: &Path, name: &str) -> Result<Option<&'static str>> {
     })
 }
 
+/// The filtered bytes of one chunk as HDF5's shuffle then deflate filters make them: the
+/// chunk's elements (the edge chunk padded with zeros to the full chunk, as HDF5 stores it)
+/// split into byte planes, then zlib-deflated.
+fn shuffle_deflate(samples: &[f32], chunk: usize, level: u32) -> std::io::Result<Vec<u8>> {
+    use std::io::Write;
+    let mut planes = vec![0u8; 4 * chunk];
+    for (i, v) in samples.iter().enumerate() {
+        let b = v.to_le_bytes();
+        for (k, byte) in b.into_iter().enumerate() {
+            planes[k * chunk + i] = byte;
+        }
+    }
+    let mut z = flate2::write::ZlibEncoder::new(
+        Vec::with_capacity(2 * chunk),
+        flate2::Compression::new(level),
+    );
+    z.write_all(&planes)?;
+    z.finish()
+}
+
+/// Write `samples` into the chunked shuffle+deflate dataset `ds`: every chunk compressed in
+/// parallel (libhdf5 would run its filters on one core), then handed to libhdf5 as it is
+/// (`H5Dwrite_chunk`, filter mask 0: every filter applied). The result is the file libhdf5
+/// itself writes, which any HDF5 reader decompresses (tested against h5py and libhdf5).
+fn write_compressed_chunks(
+    path: &Path,
+    ds: &hdf5::Dataset,
+    samples: &[f32],
+    chunk: usize,
+) -> Result<()> {
+    use rayon::prelude::*;
+    let werr = |problem: String| RecordError::Write {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let compressed: Vec<Vec<u8>> = samples
+        .par_chunks(chunk)
+        .map(|c| shuffle_deflate(c, chunk, u32::from(DEFLATE_LEVEL)))
+        .collect::<std::io::Result<_>>()
+        .map_err(|e| werr(format!("{}: compressing a chunk: {e}", ds.name())))?;
+    hdf5::sync::sync(|| {
+        for (k, bytes) in compressed.iter().enumerate() {
+            let offset: [hdf5_sys::h5::hsize_t; 1] = [(k * chunk) as u64];
+            // SAFETY: the dataset id is open (ds is alive); offset holds one coordinate for
+            // the 1-D dataset, on a chunk boundary; bytes is a live buffer of the length
+            // passed; the global HDF5 lock is held (hdf5::sync)
+            let status = unsafe {
+                hdf5_sys::h5d::H5Dwrite_chunk(
+                    ds.id(),
+                    hdf5_sys::h5p::H5P_DEFAULT,
+                    0,
+                    offset.as_ptr(),
+                    bytes.len(),
+                    bytes.as_ptr().cast(),
+                )
+            };
+            if status < 0 {
+                return Err(werr(format!(
+                    "{}: libhdf5 refused the chunk at element {}",
+                    ds.name(),
+                    k * chunk
+                )));
+            }
+        }
+        Ok(())
+    })
+}
+
 /// The samples through libhdf5's own read, bypassing the fast path (for tests).
 pub fn read_channel_plain(path: &Path, name: &str) -> Result<Vec<f32>> {
     let obj = format!("/channels/{name}");
@@ -463,7 +533,7 @@ fn write_attr(path: &Path, loc: &hdf5::Location, name: &str, value: &MetaValue) 
 
 /// Write `record` as HDF5 at `path` (created or truncated). Callers wanting atomicity write
 /// to a temporary path and rename (see `record::write_record`).
-pub fn write(record: &Record, path: &Path) -> Result<()> {
+pub fn write(record: &Record, path: &Path, packing: super::Packing) -> Result<()> {
     let werr = |e: hdf5::Error| RecordError::Write {
         path: path.to_path_buf(),
         problem: e.to_string(),
@@ -500,20 +570,32 @@ pub fn write(record: &Record, path: &Path) -> Result<()> {
         .obj_track_times(false)
         .create("channels")
         .map_err(werr)?;
-    let compress = hdf5::filters::deflate_available();
+    let compress = hdf5::filters::deflate_available() && packing == super::Packing::Archive;
     for c in &record.channels {
         let n = c.samples.len();
-        let mut b = group
-            .new_dataset_builder()
-            .obj_track_times(false)
-            .chunk(CHUNK.min(n.max(1)));
-        if compress {
-            b = b.shuffle().deflate(DEFLATE_LEVEL);
-        }
-        let ds = b
-            .with_data(&c.samples[..])
-            .create(c.name.as_str())
-            .map_err(werr)?;
+        let chunk = CHUNK.min(n.max(1));
+        let ds = if compress && n > 0 {
+            // the chunks shuffled and deflated on every core, written as they are
+            let ds = group
+                .new_dataset::<f32>()
+                .obj_track_times(false)
+                .chunk(chunk)
+                .shuffle()
+                .deflate(DEFLATE_LEVEL)
+                .shape(n)
+                .create(c.name.as_str())
+                .map_err(werr)?;
+            write_compressed_chunks(path, &ds, &c.samples, chunk)?;
+            ds
+        } else {
+            // contiguous, as h5py writes by default (and read back by one copy)
+            group
+                .new_dataset_builder()
+                .obj_track_times(false)
+                .with_data(&c.samples[..])
+                .create(c.name.as_str())
+                .map_err(werr)?
+        };
         for (a, v) in c.attrs() {
             write_attr(path, &ds, &a, &v)?;
         }

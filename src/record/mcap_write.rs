@@ -183,7 +183,16 @@ fn plain_chunk(record: &Record, blocks: std::ops::Range<usize>) -> PlainChunk {
 
 /// Write `record` as MCAP (module doc). Chunks are made and compressed a few at a time (as
 /// many as there are threads, twice), so memory stays near the record's own.
-pub fn write<W: Write>(record: &Record, out: W, path: &Path) -> Result<()> {
+pub fn write<W: Write>(
+    record: &Record,
+    out: W,
+    path: &Path,
+    packing: super::Packing,
+) -> Result<()> {
+    let level = match packing {
+        super::Packing::Archive => ZSTD_LEVEL,
+        super::Packing::Derived => 1,
+    };
     let werr = |e: std::io::Error| RecordError::Write {
         path: path.to_path_buf(),
         problem: e.to_string(),
@@ -251,7 +260,7 @@ pub fn write<W: Write>(record: &Record, out: W, path: &Path) -> Result<()> {
             .par_iter()
             .map(|r| {
                 let c = plain_chunk(record, r.clone());
-                let mut enc = zstd::bulk::Compressor::new(ZSTD_LEVEL)?;
+                let mut enc = zstd::bulk::Compressor::new(level)?;
                 enc.include_checksum(true)?;
                 enc.include_contentsize(true)?;
                 let z = enc.compress(&c.records)?;

@@ -173,6 +173,24 @@ pub fn read_record_with(path: &Path, hints: &ImportHints) -> Result<Loaded> {
 
 /// Write `record` to `path` in the layout its extension names, atomically.
 pub fn write_record(record: &Record, path: &Path) -> Result<()> {
+    write_record_packed(record, path, Packing::Archive)
+}
+
+/// How tightly a written record is compressed (chosen by measurement, BENCHMARKS.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Packing {
+    /// Raw and imported records, kept for years: HDF5 shuffle + deflate level 2 (within 2%
+    /// of level 4's size, 4:1 on 16-bit DAQ samples), MCAP zstd level 3.
+    Archive,
+    /// Products made again from their raw record at will (`filter`, `reduce --out`):
+    /// filtered signals in Pa compress only ~1.4:1, so HDF5 is written uncompressed (h5py's
+    /// own default; half of `filter`'s time saved for 45% more bytes) and MCAP with zstd
+    /// level 1.
+    Derived,
+}
+
+/// [`write_record`] with the packing given.
+pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Result<()> {
     let layout = Layout::for_output(path)?;
     record.validate(path)?;
     let werr = |problem: String| RecordError::Write {
@@ -203,10 +221,10 @@ pub fn write_record(record: &Record, path: &Path) -> Result<()> {
         }
         Layout::Mcap => {
             let w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file());
-            mcap::write(record, w, path)?;
+            mcap::write(record, w, path, packing)?;
         }
         Layout::Hdf5 => {
-            hdf5::write(record, tmp.path()).map_err(|e| match e {
+            hdf5::write(record, tmp.path(), packing).map_err(|e| match e {
                 RecordError::Write { problem, .. } => werr(problem),
                 other => other,
             })?;

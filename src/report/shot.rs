@@ -169,7 +169,8 @@ pub fn write_into(stage: &Staged, rel: &str, r: &ShotReduction) -> Result<(), Ou
                 source,
             })?;
         }
-        crate::record::write_record(f, &p).map_err(|e| render_err(&r.shot_id, e))?;
+        crate::record::write_record_packed(f, &p, crate::record::Packing::Derived)
+            .map_err(|e| render_err(&r.shot_id, e))?;
     }
     if let Some(csv) = trace_csv(r, 4) {
         stage.write(&format!("{rel}trace.csv"), &csv)?;
