@@ -256,7 +256,6 @@ const BLOCK: usize = 1 << 18;
 /// through libhdf5's own read; the two paths are compared bit for bit in the tests.
 fn fast_f32_contiguous(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> {
     use rayon::prelude::*;
-    use std::os::unix::fs::FileExt;
     let le_f32 = ds
         .dtype()
         .is_ok_and(|d| d.is::<f32>() && d.byte_order() == hdf5::datatype::ByteOrder::LittleEndian);
@@ -288,27 +287,59 @@ fn fast_f32_contiguous(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32
             ),
         ));
     }
-    let mut out = vec![0f32; n];
-    out.par_chunks_mut(BLOCK)
-        .enumerate()
-        .try_for_each(|(k, dst)| -> Result<()> {
-            let at = offset + (k * BLOCK * 4) as u64;
-            // SAFETY: a [f32] block viewed as its bytes: same memory, u8 has no alignment
-            // requirement and every byte pattern is a valid f32, so the file's bytes can be
-            // read straight into the channel (no intermediate buffer, no second copy)
-            let bytes = unsafe {
-                std::slice::from_raw_parts_mut(dst.as_mut_ptr().cast::<u8>(), dst.len() * 4)
-            };
-            file.read_exact_at(bytes, at)
-                .map_err(|e| h5err(path, &obj, format!("cannot read its samples: {e}")))?;
-            // the file's order is little-endian; on a big-endian host, swap in place
-            if cfg!(target_endian = "big") {
-                for d in dst.iter_mut() {
-                    *d = f32::from_bits(u32::from_le(d.to_bits()));
+    // read into the channel's uninitialised memory (zeroing 4n bytes first would touch them
+    // twice), each block by pread at its own place, on every core
+    use std::os::fd::AsRawFd;
+    let fd = file.as_raw_fd();
+    let mut out: Vec<f32> = Vec::with_capacity(n);
+    let base = out.as_mut_ptr() as usize;
+    (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .try_for_each(|k| -> Result<()> {
+            let first = k * BLOCK;
+            let bytes = 4 * BLOCK.min(n - first);
+            let mut done = 0usize;
+            while done < bytes {
+                let at = offset + (4 * first + done) as u64;
+                // SAFETY: the destination lies inside the vector's allocation (capacity n
+                // f32, block k covers elements first..first + bytes/4 < n, and no two blocks
+                // overlap); pread writes at most the bytes asked there, through a raw
+                // pointer, so no reference to uninitialised memory is made
+                let r = unsafe {
+                    libc::pread(
+                        fd,
+                        (base + 4 * first + done) as *mut libc::c_void,
+                        bytes - done,
+                        at as libc::off_t,
+                    )
+                };
+                if r < 0 {
+                    let e = std::io::Error::last_os_error();
+                    if e.kind() == std::io::ErrorKind::Interrupted {
+                        continue;
+                    }
+                    return Err(h5err(path, &obj, format!("cannot read its samples: {e}")));
                 }
+                if r == 0 {
+                    return Err(h5err(
+                        path,
+                        &obj,
+                        "the file ends inside the dataset's samples: a truncated file?",
+                    ));
+                }
+                done += r as usize;
             }
             Ok(())
         })?;
+    // SAFETY: every block above was read in full (an error returned before this point), so
+    // all n elements are initialised; any byte pattern is a valid f32
+    unsafe { out.set_len(n) };
+    // the file's order is little-endian; on a big-endian host, swap in place
+    if cfg!(target_endian = "big") {
+        for d in out.iter_mut() {
+            *d = f32::from_bits(u32::from_le(d.to_bits()));
+        }
+    }
     Ok(Some(out))
 }
 
