@@ -387,7 +387,7 @@ impl PendingHash {
     }
 }
 
-/// Set the provenance keys of a derived record.
+/// Set the provenance keys of a derived record ([`crate::record::Record::stamp_provenance`]).
 fn stamp_provenance(
     record: &mut crate::record::Record,
     input: &Path,
@@ -412,16 +412,7 @@ fn stamp_provenance_with(
         .join()
         .map_err(|_| read_err(std::io::Error::other("the hashing thread failed")))?
         .map_err(read_err)?;
-    let name = input
-        .file_name()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
-    record.meta.set("provenance.action", action);
-    record.meta.set("provenance.source", name);
-    record.meta.set("provenance.source_sha256", hash);
-    record
-        .meta
-        .set("provenance.blastlab_version", crate::VERSION);
+    record.stamp_provenance(action, &input.to_string_lossy(), &hash);
     Ok(())
 }
 

@@ -497,16 +497,6 @@ impl WallLoad {
             .position(|&p| p < pk / std::f64::consts::E)
             .map(|j| self.t_s[k + j] - tp)
     }
-
-    /// The impulse of the positive overpressure over the window (each step's value over
-    /// the step).
-    pub fn impulse(&self) -> f64 {
-        self.t_s
-            .windows(2)
-            .zip(&self.pa[1..])
-            .map(|(w, p)| p.max(0.0) * (w[1] - w[0]))
-            .sum()
-    }
 }
 
 /// The rigid-wall history and its load, over t_end.

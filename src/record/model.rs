@@ -367,6 +367,18 @@ impl Record {
             .map(|v| v.to_string())
             .unwrap_or_default()
     }
+    /// Mark a record derived from another: the action that made it, the source file's name
+    /// (its last path component), the source's SHA-256 and the blastlab version.
+    pub fn stamp_provenance(&mut self, action: &str, source: &str, sha256: &str) {
+        let name = std::path::Path::new(source)
+            .file_name()
+            .map_or(source.to_string(), |s| s.to_string_lossy().to_string());
+        self.meta.set("provenance.action", action);
+        self.meta.set("provenance.source", name);
+        self.meta.set("provenance.source_sha256", sha256);
+        self.meta.set("provenance.blastlab_version", crate::VERSION);
+    }
+
     /// The shot's kind, typed ([`ShotKind::Other`] when missing or unknown: `validate`
     /// refuses those).
     pub fn shot_kind(&self) -> ShotKind {

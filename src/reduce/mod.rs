@@ -286,13 +286,7 @@ impl ShotReduction {
     /// provenance keys.
     pub fn with_source(mut self, file: &str, sha256: &str) -> Self {
         if let Some(f) = &mut self.filtered {
-            let name = std::path::Path::new(file)
-                .file_name()
-                .map_or(file.to_string(), |s| s.to_string_lossy().to_string());
-            f.meta.set("provenance.action", "reduce");
-            f.meta.set("provenance.source", name);
-            f.meta.set("provenance.source_sha256", sha256);
-            f.meta.set("provenance.blastlab_version", crate::VERSION);
+            f.stamp_provenance("reduce", file, sha256);
         }
         self.source = Some(Source {
             file: file.to_string(),
