@@ -424,9 +424,11 @@ fn rows_by_csv_crate<R: BufRead>(
                 )
             };
             if has_time && j == 0 {
-                rows.times.push(parse_f64(f).ok_or_else(bad)?);
+                rows.times
+                    .push(super::csv_body::field_f64(f).ok_or_else(bad)?);
             } else {
-                rows.columns[j - usize::from(has_time)].push(parse_f32(f).ok_or_else(bad)?);
+                rows.columns[j - usize::from(has_time)]
+                    .push(super::csv_body::field_f32(f).ok_or_else(bad)?);
             }
         }
         n += 1;
@@ -437,15 +439,14 @@ fn rows_by_csv_crate<R: BufRead>(
 /// The rows and the head as a record: the time column against the rate, the trigger from
 /// the first time, the channel attributes.
 fn finish(path: &Path, head: Head, rows: super::csv_body::Rows) -> Result<Record> {
+    let has_time = head.has_time();
+    let names = head.names().to_vec();
     let Head {
         mut meta,
         pending,
-        header,
         header_line,
         ..
     } = head;
-    let has_time = header[0] == "t_s";
-    let names: Vec<String> = header[usize::from(has_time)..].to_vec();
     let n = rows.len();
     if n == 0 {
         return Err(csv_err(
@@ -538,20 +539,6 @@ fn finish(path: &Path, head: Head, rows: super::csv_body::Rows) -> Result<Record
         ch.set_attr(&p.attr, p.value, path, &place)?;
     }
     Ok(Record { meta, channels })
-}
-
-#[inline]
-fn parse_f32(f: &[u8]) -> Option<f32> {
-    let s = std::str::from_utf8(f).ok()?;
-    let v: f32 = s.parse().ok()?;
-    v.is_finite().then_some(v)
-}
-
-#[inline]
-fn parse_f64(f: &[u8]) -> Option<f64> {
-    let s = std::str::from_utf8(f).ok()?;
-    let v: f64 = s.parse().ok()?;
-    v.is_finite().then_some(v)
 }
 
 /// Write `record` in the blastlab CSV layout.

@@ -437,6 +437,20 @@ fn clinger(m: u64, exp: i32) -> Option<f64> {
     })
 }
 
+/// A whole field as a finite f64 (the parser of the rows, for one field alone).
+pub fn field_f64(f: &[u8]) -> Option<f64> {
+    number_f64(f)
+        .filter(|&(v, used)| used == f.len() && v.is_finite())
+        .map(|(v, _)| v)
+}
+
+/// A whole field as a finite f32, correctly rounded.
+pub fn field_f32(f: &[u8]) -> Option<f32> {
+    number_f32(f)
+        .filter(|&(v, used)| used == f.len() && v.is_finite())
+        .map(|(v, _)| v)
+}
+
 /// A number at the start of `b` as f64, and the bytes it used.
 #[inline]
 fn number_f64(b: &[u8]) -> Option<(f64, usize)> {
