@@ -133,30 +133,22 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         }
         s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
     };
-    // the gas of the coupled run and of the rigid-wall run, each over the window at most
-    let (updates, bytes) = crate::physics::gas::lagrangian::estimate(&tube, t_end, 8);
-    crate::physics::work::admit(
-        &format!(
-            "the coupled run's gas ({} cells over {t_end} s)",
-            tube.column.cells.len()
-        ),
-        2.0 * updates,
-        bytes,
-        &a.work.limits(),
-        "use fewer cells or a shorter --t-end",
+    let limits = a.work.limits();
+    let coupled = fsi::run_within(
+        &Fsi {
+            tube: tube.clone(),
+            p_ambient: pa,
+            foam: foam.clone(),
+            t_end,
+            settle_s: 5e-4,
+        },
+        &limits,
     )
-    .map_err(|e| bad(e.to_string()))?;
-    let coupled = fsi::run(&Fsi {
-        tube: tube.clone(),
-        p_ambient: pa,
-        foam: foam.clone(),
-        t_end,
-        settle_s: 5e-4,
-    })
     .map_err(|e| bad(e.to_string()))?;
     // the uncoupled analysis over the coupled window and half as long again
     let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
-    let wall = fsi::rigid_wall_load(&tube, pa, window).map_err(|e| bad(e.to_string()))?;
+    let wall =
+        fsi::rigid_wall_load_within(&tube, pa, window, &limits).map_err(|e| bad(e.to_string()))?;
     let (load, arrival) = (&wall.load, wall.arrival_s);
     let (tw, pw) = (&wall.t_s, &wall.pa);
     let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {

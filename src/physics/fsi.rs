@@ -377,6 +377,30 @@ impl Face {
 
 /// Run the coupled problem.
 pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
+    run_within(c, &crate::physics::work::Limits::default())
+}
+
+/// [`run`] within `limits`: refused up front when the gas's work ([`lagrangian::estimate`]
+/// over the window, with the run's per-step histories) exceeds them.
+pub fn run_within(c: &Fsi, limits: &crate::physics::work::Limits) -> Result<FsiRun, FsiError> {
+    let (updates, bytes) = lagrangian::estimate(&c.tube, c.t_end, 8);
+    crate::physics::work::admit(
+        &format!(
+            "the coupled run's gas ({} cells over {} s)",
+            c.tube.column.cells.len(),
+            c.t_end
+        ),
+        updates,
+        bytes,
+        limits,
+        "use fewer cells or a shorter window",
+    )
+    .map_err(GasError::from)?;
+    coupled(c)
+}
+
+/// The coupled run itself.
+fn coupled(c: &Fsi) -> Result<FsiRun, FsiError> {
     if !(c.t_end > 0.0 && c.t_end.is_finite() && c.p_ambient > 0.0) {
         return Err(FsiError::Problem(
             "the window and the ambient pressure must be positive".into(),
@@ -501,7 +525,22 @@ impl WallLoad {
 
 /// The rigid-wall history and its load, over t_end.
 pub fn rigid_wall_load(tube: &Tube, p_ambient: f64, t_end: f64) -> Result<WallLoad, FsiError> {
-    let r = lagrangian::run(tube, t_end, &[])?;
+    rigid_wall_load_within(
+        tube,
+        p_ambient,
+        t_end,
+        &crate::physics::work::Limits::default(),
+    )
+}
+
+/// [`rigid_wall_load`] within `limits` (the tube's run refused up front past them).
+pub fn rigid_wall_load_within(
+    tube: &Tube,
+    p_ambient: f64,
+    t_end: f64,
+    limits: &crate::physics::work::Limits,
+) -> Result<WallLoad, FsiError> {
+    let r = lagrangian::run_within(tube, t_end, &[], limits)?;
     let t_s: Vec<f64> = std::iter::once(0.0).chain(r.t_s).collect();
     let pa: Vec<f64> = std::iter::once(0.0)
         .chain(r.wall_pa.iter().map(|p| p - p_ambient))
@@ -535,6 +574,32 @@ pub fn rigid_wall_load(tube: &Tube, p_ambient: f64, t_end: f64) -> Result<WallLo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A coupled run past the work limit is refused before it starts, naming the estimate.
+    #[test]
+    fn a_runaway_coupled_run_is_refused_up_front() {
+        let tube = crate::physics::gas::seed_blast::tube(100_000).unwrap();
+        let c = Fsi {
+            tube,
+            p_ambient: 101_325.0,
+            foam: FoamModel::Rppl {
+                foam: Rppl {
+                    sigma0: 1e6,
+                    rho: 150.0,
+                    eps_d: 0.922,
+                },
+                length_m: 1.0,
+            },
+            t_end: 30e-3,
+            settle_s: 5e-4,
+        };
+        match run_within(&c, &crate::physics::work::Limits::default()) {
+            Err(FsiError::Gas(GasError::TooMuchWork(w))) => {
+                assert!(w.to_string().contains("100000 cells"), "{w}")
+            }
+            other => panic!("{:?}", other.map(|r| r.steps)),
+        }
+    }
 
     /// The RPPL step is Eqs 3.7-3.10 exactly under a constant pressure: from rest,
     /// u_f = sqrt(eps_D (p - sigma_0) / rho_f) t, and over many steps it follows
