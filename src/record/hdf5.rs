@@ -248,6 +248,20 @@ pub fn read(path: &Path) -> Result<Record> {
 /// Elements per block of the contiguous fast path (1 MiB of f32).
 const BLOCK: usize = 1 << 18;
 
+/// Where a contiguous little-endian f32 dataset without filters keeps its samples: (byte
+/// offset, samples), when all of them are allocated there.
+fn contiguous_plan(ds: &hdf5::Dataset) -> Option<(u64, usize)> {
+    let le_f32 = ds
+        .dtype()
+        .is_ok_and(|d| d.is::<f32>() && d.byte_order() == hdf5::datatype::ByteOrder::LittleEndian);
+    if !le_f32 || ds.layout() != hdf5::dataset::Layout::Contiguous || !ds.filters().is_empty() {
+        return None;
+    }
+    let n = ds.size();
+    let offset = ds.offset()?; // None: not allocated (fill values)
+    (ds.storage_size() == 4 * n as u64).then_some((offset, n))
+}
+
 /// The fast path for contiguous datasets (h5py's and most writers' default): little-endian
 /// f32, no filter, its bytes all allocated at one offset in the file. They are read straight
 /// from there in blocks, in parallel, each block converted into the channel as it arrives;
@@ -256,19 +270,9 @@ const BLOCK: usize = 1 << 18;
 /// through libhdf5's own read; the two paths are compared bit for bit in the tests.
 fn fast_f32_contiguous(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> {
     use rayon::prelude::*;
-    let le_f32 = ds
-        .dtype()
-        .is_ok_and(|d| d.is::<f32>() && d.byte_order() == hdf5::datatype::ByteOrder::LittleEndian);
-    if !le_f32 || ds.layout() != hdf5::dataset::Layout::Contiguous || !ds.filters().is_empty() {
+    let Some((offset, n)) = contiguous_plan(ds) else {
         return Ok(None);
-    }
-    let n = ds.size();
-    let Some(offset) = ds.offset() else {
-        return Ok(None); // not allocated: fill values
     };
-    if ds.storage_size() != 4 * n as u64 {
-        return Ok(None);
-    }
     let obj = ds.name();
     let file = std::fs::File::open(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
@@ -343,6 +347,53 @@ fn fast_f32_contiguous(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32
     Ok(Some(out))
 }
 
+/// A chunked f32 dataset the parallel inflate path can read: its chunk length, whether the
+/// chunks are shuffled, and every chunk (filters all applied, in order, none missing).
+struct ChunkPlan {
+    chunk_len: usize,
+    shuffled: bool,
+    infos: Vec<hdf5::dataset::ChunkInfo>,
+}
+
+fn chunk_plan(ds: &hdf5::Dataset) -> Option<ChunkPlan> {
+    use hdf5::filters::Filter;
+    if !ds.dtype().is_ok_and(|d| d.is::<f32>()) || !ds.is_chunked() {
+        return None;
+    }
+    let shuffled = match ds.filters().as_slice() {
+        [Filter::Shuffle, Filter::Deflate(_)] => true,
+        [Filter::Deflate(_)] => false,
+        _ => return None,
+    };
+    let [chunk_len] = ds
+        .chunk()
+        .as_deref()
+        .and_then(|c| <[usize; 1]>::try_from(c).ok())?;
+    let n = ds.size();
+    let n_chunks = ds.num_chunks().unwrap_or(0);
+    if chunk_len == 0 || n_chunks != n.div_ceil(chunk_len) {
+        return None; // unallocated chunks (fill values): let libhdf5 handle them
+    }
+    let mut infos = Vec::with_capacity(n_chunks);
+    for i in 0..n_chunks {
+        let info = ds.chunk_info(i)?;
+        if info.filter_mask != 0 {
+            return None;
+        }
+        infos.push(info);
+    }
+    infos.sort_by_key(|c| c.offset[0]);
+    let in_order = infos
+        .iter()
+        .enumerate()
+        .all(|(k, c)| c.offset[0] as usize == k * chunk_len);
+    in_order.then_some(ChunkPlan {
+        chunk_len,
+        shuffled,
+        infos,
+    })
+}
+
 /// The fast path for datasets as blastlab writes them (native f32, chunked, shuffle then
 /// deflate) and as h5py writes them with `compression="gzip"` (deflate alone), no chunk
 /// skipping a filter. The compressed chunks are read straight
@@ -350,47 +401,17 @@ fn fast_f32_contiguous(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32
 /// which makes inflate the bottleneck). Returns `None` for any other dataset, which then
 /// goes through libhdf5's own read; the two paths are compared in the tests.
 fn fast_f32_chunks(path: &Path, ds: &hdf5::Dataset) -> Result<Option<Vec<f32>>> {
-    use hdf5::filters::Filter;
     use rayon::prelude::*;
     let obj = ds.name();
-    if !ds.dtype().is_ok_and(|d| d.is::<f32>()) || !ds.is_chunked() {
-        return Ok(None);
-    }
-    let shuffled = match ds.filters().as_slice() {
-        [Filter::Shuffle, Filter::Deflate(_)] => true,
-        [Filter::Deflate(_)] => false,
-        _ => return Ok(None),
-    };
-    let Some([chunk_len]) = ds
-        .chunk()
-        .as_deref()
-        .and_then(|c| <[usize; 1]>::try_from(c).ok())
+    let Some(ChunkPlan {
+        chunk_len,
+        shuffled,
+        infos,
+    }) = chunk_plan(ds)
     else {
         return Ok(None);
     };
     let n = ds.size();
-    let n_chunks = ds.num_chunks().unwrap_or(0);
-    if chunk_len == 0 || n_chunks != n.div_ceil(chunk_len) {
-        return Ok(None); // unallocated chunks (fill values): let libhdf5 handle them
-    }
-    let mut infos = Vec::with_capacity(n_chunks);
-    for i in 0..n_chunks {
-        let Some(info) = ds.chunk_info(i) else {
-            return Ok(None);
-        };
-        if info.filter_mask != 0 {
-            return Ok(None);
-        }
-        infos.push(info);
-    }
-    infos.sort_by_key(|c| c.offset[0]);
-    if infos
-        .iter()
-        .enumerate()
-        .any(|(k, c)| c.offset[0] as usize != k * chunk_len)
-    {
-        return Ok(None);
-    }
     let file = std::fs::File::open(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
         source,
@@ -442,9 +463,9 @@ pub fn fast_path_of(path: &Path, name: &str) -> Result<Option<&'static str>> {
     let obj = format!("/channels/{name}");
     let file = hdf5::File::open(path).map_err(|e| h5err(path, "file", e))?;
     let ds = file.dataset(&obj).map_err(|e| h5err(path, &obj, e))?;
-    Ok(if fast_f32_contiguous(path, &ds)?.is_some() {
+    Ok(if contiguous_plan(&ds).is_some() {
         Some("contiguous")
-    } else if fast_f32_chunks(path, &ds)?.is_some() {
+    } else if chunk_plan(&ds).is_some() {
         Some("chunked")
     } else {
         None
