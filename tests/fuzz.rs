@@ -185,7 +185,13 @@ fn contiguous_h5() -> Vec<u8> {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("c.h5");
     let r = lab_like_record("FZ", 600, 4);
-    let f = hdf5::File::create(&p).unwrap();
+    // no file lock: a child process the other fuzz test spawns meanwhile would inherit the
+    // descriptor (libhdf5 does not set close-on-exec) and hold the lock (as record::hdf5's
+    // writer does)
+    let f = hdf5::File::with_options()
+        .with_fapl(|p| p.file_locking(false))
+        .create(&p)
+        .unwrap();
     for (k, v) in [("shot_id", "FZ"), ("kind", "foam"), ("date", "2026-11-16")] {
         let v: VarLenUnicode = v.parse().unwrap();
         f.new_attr::<VarLenUnicode>()
@@ -206,7 +212,8 @@ fn contiguous_h5() -> Vec<u8> {
             .create(c.name.as_str())
             .unwrap();
     }
-    drop((g, f));
+    drop(g);
+    f.close().unwrap();
     let name = &r.channels[0].name;
     assert_eq!(
         blastlab::record::hdf5::fast_path_of(&p, name).unwrap(),
