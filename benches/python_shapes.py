@@ -5,10 +5,12 @@
       contiguous float32, no filter), OUTDIR/h5py_gzip.h5 (chunks=True, gzip level 4) and
       OUTDIR/numpy.csv (numpy.savetxt, "%.9g", the metadata as `# key: value` lines) and
       OUTDIR/python.mcap (the python mcap Writer's defaults: zstd, ~1 MiB chunks; messages of
-      8192 samples, each channel's messages one after another)
+      8192 samples, each channel's messages one after another) and OUTDIR/daq_export.txt (a
+      DAQ's text export as the external-daq files are: `key;value` lines, channel, kind and
+      unit rows, semicolons, CRLF, "%.8e")
   python_shapes.py time FILE ...              ->  best of 5 per file: h5py for .h5,
       pandas.read_csv(comment="#") for .csv (pandas: benches/requirements.txt), the python
-      mcap reader for .mcap
+      mcap reader for .mcap, pandas.read_csv(sep=";", skiprows=11, header=None) for .txt
 """
 import os
 import sys
@@ -30,6 +32,7 @@ def write(src_path, out):
                         ds.attrs[k] = v
     numpy_csv(src_path, out)
     python_mcap(src_path, out)
+    daq_export(src_path, out)
 
 
 def numpy_csv(src_path, out):
@@ -45,6 +48,32 @@ def numpy_csv(src_path, out):
         fh.write("\n".join(head) + "\n")
         np.savetxt(fh, np.column_stack([t] + cols), fmt="%.9g", delimiter=",",
                    header=",".join(["t_s"] + names), comments="")
+
+
+def daq_export(src_path, out):
+    import numpy as np
+    with h5py.File(src_path, "r") as src:
+        names = list(src.attrs["channel_order"].split(","))
+        cols = [src["channels"][n][...].astype(np.float64) for n in names]
+        fs = float(src.attrs["sample_rate_hz"])
+        trig = int(src.attrs.get("trigger_sample", 0))
+    t = (np.arange(len(cols[0])) - trig) / fs
+    head = [
+        "Starttime;7/8/2020 11:23:00 AM",
+        "Triggertime;11:23:00.000000000000000 ",
+        f"TriggerSample;{trig}",
+        f"Samplerate;{fs:.0f} Hz",
+        f"Blocklength;{len(t)}",
+        "",
+        "Channel;" + "".join(f"{n};" for n in names),
+        "Time;" + "Signal;" * len(names),
+        "s;" + "V;" * len(names),
+        "",
+        "",
+    ]
+    with open(os.path.join(out, "daq_export.txt"), "w", newline="") as fh:
+        fh.write("\r\n".join(head) + "\r\n")
+        np.savetxt(fh, np.column_stack([t] + cols), fmt="%.8e", delimiter=";", newline="\r\n")
 
 
 def python_mcap(src_path, out):
@@ -97,9 +126,16 @@ def pandas_csv(path):
     return {c: df[c].to_numpy() for c in df.columns}
 
 
+def pandas_daq(path):
+    import pandas as pd
+    df = pd.read_csv(path, sep=";", skiprows=11, header=None)
+    return {c: df[c].to_numpy() for c in df.columns}
+
+
 def timed(paths):
     for path in paths:
-        fn, who = {".csv": (pandas_csv, "pandas.read_csv"), ".mcap": (mc, "python mcap")}.get(
+        fn, who = {".csv": (pandas_csv, "pandas.read_csv"), ".mcap": (mc, "python mcap"),
+                    ".txt": (pandas_daq, "pandas.read_csv(sep=';')")}.get(
             os.path.splitext(path)[1], (h5, "h5py"))
         best = 1e9
         for _ in range(5):

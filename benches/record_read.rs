@@ -45,6 +45,7 @@ fn setup() -> (tempfile::TempDir, Vec<(&'static str, PathBuf)>) {
             files.push(("h5py_gzip", dir.path().join("h5py_gzip.h5")));
             files.push(("numpy_csv", dir.path().join("numpy.csv")));
             files.push(("python_mcap", dir.path().join("python.mcap")));
+            files.push(("daq_export", dir.path().join("daq_export.txt")));
         }
     }
     (dir, files)
@@ -99,6 +100,7 @@ fn bench(c: &mut Criterion) {
                     || f.0 == "h5"
                     || f.0.ends_with("csv")
                     || f.0.ends_with("mcap")
+                    || f.0 == "daq_export"
             })
             .map(|f| f.1.clone())
             .collect();

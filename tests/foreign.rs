@@ -282,3 +282,90 @@ fn contradictions_and_gaps_stop_the_import() {
     assert_eq!(r.sample_rate_hz(), 1e4);
     assert_eq!(r.channels[1].samples, vec![2.0, 4.0, 6.0]);
 }
+
+/// A DAQ export large enough to be read in several windows and many pieces on both cores
+/// (~13 MB: the body reader's windows are 4 MiB, its pieces 1 MiB), in the German dialect
+/// (semicolons, decimal commas, CRLF), with blank lines deep in the body: every sample is
+/// the f32 the standard library parses from its text (bit for bit), and a bad cell or a
+/// missing row far from the start is named at its own line.
+#[test]
+fn a_large_export_reads_in_parallel_to_the_same_bits_and_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 260_000usize;
+    let fs = 1.25e6;
+    let mut text = String::from(
+        "Samplerate;1250000 Hz\r\nTriggerSample;0\r\n\r\nKanal;A1;A2;A3\r\nZeit;Signal;Signal;Signal\r\ns;V;mV;V\r\n",
+    );
+    let header_lines = 6;
+    let mut want: Vec<Vec<f32>> = vec![Vec::new(); 3];
+    let mut line_of_row = Vec::new();
+    let mut lines = header_lines;
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    for i in 0..n {
+        if i == 70_000 || i == 150_001 {
+            text += "\r\n";
+            lines += 1;
+        }
+        let mut cells = vec![format!("{:.8e}", i as f64 / fs).replace('.', ",")];
+        for (k, w) in want.iter_mut().enumerate() {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(k as i32 - 1);
+            let cell = format!("{v:.7e}");
+            let parsed: f64 = cell.parse().unwrap();
+            w.push(if k == 1 {
+                (parsed * 1e-3) as f32
+            } else {
+                cell.parse::<f32>().unwrap()
+            });
+            cells.push(cell.replace('.', ","));
+        }
+        text += &cells.join(";");
+        text += "\r\n";
+        lines += 1;
+        line_of_row.push(lines);
+    }
+    assert!(text.len() > 12 << 20, "{} bytes", text.len());
+    let p = dir.path().join("big.txt");
+    std::fs::write(&p, &text).unwrap();
+    let l = read_record(&p).unwrap_or_else(|e| panic!("{e}"));
+    let rep = l.import.as_ref().unwrap();
+    assert_eq!(
+        (rep.delimiter.as_str(), rep.decimal_mark.as_str()),
+        (";", ",")
+    );
+    assert_eq!(rep.n_rows, n);
+    for (name, w) in ["A1", "A2", "A3"].iter().zip(&want) {
+        let got = &l.record.channel(name).unwrap().samples;
+        assert!(same_bits(got, w), "{name} differs from the standard parse");
+    }
+
+    // a bad cell in row 180 000 (after both blank lines): its own line and column
+    let row = 180_000;
+    let bad_line = line_of_row[row];
+    let mut bad: Vec<&str> = text.split("\r\n").collect();
+    let cells: Vec<&str> = bad[bad_line - 1].split(';').collect();
+    let broken = format!("{};{};x{};{}", cells[0], cells[1], cells[2], cells[3]);
+    bad[bad_line - 1] = &broken;
+    let p = dir.path().join("bad.txt");
+    std::fs::write(&p, bad.join("\r\n")).unwrap();
+    let (code, _, err) = blastlab(&["info", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&format!("line {bad_line}")) && err.contains("3 (A2)"),
+        "{err}"
+    );
+
+    // a dropped row at 160 000: the time gap at the next row's line
+    let mut cut: Vec<&str> = text.split("\r\n").collect();
+    cut.remove(line_of_row[160_000] - 1);
+    let p = dir.path().join("gap.txt");
+    std::fs::write(&p, cut.join("\r\n")).unwrap();
+    let (code, _, err) = blastlab(&["info", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&format!("line {}", line_of_row[160_000])) && err.contains("time"),
+        "{err}"
+    );
+}

@@ -39,6 +39,23 @@ impl Rows {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Empty rows of `n_values` columns (and times when `has_time`), room for `rows` rows.
+    pub fn with_capacity(n_values: usize, has_time: bool, rows: usize) -> Self {
+        Rows {
+            times: Vec::with_capacity(if has_time { rows } else { 0 }),
+            columns: (0..n_values).map(|_| Vec::with_capacity(rows)).collect(),
+            blanks_before: Vec::new(),
+        }
+    }
+
+    /// Empty rows for one piece of text, sized from the length of its first line.
+    pub fn for_piece(text: &[u8], n_values: usize, has_time: bool) -> Self {
+        let first_len = memchr::memchr(b'\n', text)
+            .map_or(text.len(), |k| k + 1)
+            .max(1);
+        Rows::with_capacity(n_values, has_time, text.len() / first_len + 16)
+    }
 }
 
 /// What stopped the body, with the line counted from the body's first line (1-based).
@@ -72,17 +89,30 @@ pub struct Shape {
 
 /// Read and parse every row of `reader`; `body_bytes` (the text left, if known) sizes the
 /// columns from the first line's length (one allocation; they grow past it if needed).
-pub fn parse<R: Read + Send>(
-    mut reader: R,
-    shape: Shape,
-    body_bytes: u64,
-) -> Result<Rows, BodyError> {
+pub fn parse<R: Read + Send>(reader: R, shape: Shape, body_bytes: u64) -> Result<Rows, BodyError> {
     let n_values = shape.fields - usize::from(shape.has_time);
-    let mut rows = Rows {
-        times: Vec::new(),
-        columns: vec![Vec::new(); n_values],
-        blanks_before: Vec::new(),
-    };
+    parse_lines(reader, n_values, shape.has_time, body_bytes, |piece| {
+        parse_piece(piece, shape)
+    })
+}
+
+/// The windows and pieces of [`parse`] with another row grammar: `piece` parses one piece of
+/// complete lines into rows of `n_values` columns (and times when `has_time`), returning its
+/// line count, or the error with its line within the piece (1-based). The pieces' rows are
+/// appended in file order and an error's line is counted from the body's first line. (The
+/// foreign exports' rows, with their decimal commas and column choice, come through here.)
+pub fn parse_lines<R, P>(
+    mut reader: R,
+    n_values: usize,
+    has_time: bool,
+    body_bytes: u64,
+    piece: P,
+) -> Result<Rows, BodyError>
+where
+    R: Read + Send,
+    P: Fn(&[u8]) -> Result<(Rows, u64), (u64, BodyError)> + Sync,
+{
+    let mut rows = Rows::with_capacity(n_values, has_time, 0);
     let mut sized = false;
     // two buffers, zeroed once: the next window is read while this one is parsed
     let mut cur = vec![0u8; WINDOW];
@@ -112,7 +142,7 @@ pub fn parse<R: Read + Send>(
                 .max(1);
             let est = (body_bytes / first as u64) as usize;
             let est = est + est / 32 + 16;
-            if shape.has_time {
+            if has_time {
                 rows.times.reserve_exact(est);
             }
             for c in &mut rows.columns {
@@ -124,12 +154,12 @@ pub fn parse<R: Read + Send>(
         next[..carry].copy_from_slice(&cur[upto..len]);
         let (parsed, read) = if eof {
             (
-                parse_window(&cur[..upto], shape, lines_before, &mut rows),
+                parse_window(&cur[..upto], lines_before, &mut rows, &piece),
                 Ok((carry, true)),
             )
         } else {
             rayon::join(
-                || parse_window(&cur[..upto], shape, lines_before, &mut rows),
+                || parse_window(&cur[..upto], lines_before, &mut rows, &piece),
                 || fill(&mut reader, &mut next, carry),
             )
         };
@@ -160,16 +190,17 @@ fn fill<R: Read>(
     Ok((len, false))
 }
 
-/// Parse the complete lines of one window into `rows`; returns the lines it held.
-fn parse_window(
+/// Parse the complete lines of one window into `rows`, its pieces on every core; returns
+/// the lines it held.
+fn parse_window<P>(
     text: &[u8],
-    shape: Shape,
     lines_before: u64,
     rows: &mut Rows,
-) -> Result<u64, BodyError> {
-    if memchr::memchr(b'"', text).is_some() {
-        return Err(BodyError::Quoted);
-    }
+    piece: &P,
+) -> Result<u64, BodyError>
+where
+    P: Fn(&[u8]) -> Result<(Rows, u64), (u64, BodyError)> + Sync,
+{
     // pieces of about PIECE bytes, cut after a newline
     let mut cuts = vec![0];
     while let Some(&last) = cuts.last() {
@@ -185,7 +216,7 @@ fn parse_window(
     cuts.push(text.len());
     let pieces: Vec<&[u8]> = cuts.windows(2).map(|w| &text[w[0]..w[1]]).collect();
     let parsed: Vec<Result<(Rows, u64), (u64, BodyError)>> =
-        pieces.par_iter().map(|p| parse_piece(p, shape)).collect();
+        pieces.par_iter().map(|p| piece(p)).collect();
     let mut lines = 0u64;
     for r in parsed {
         match r {
@@ -217,17 +248,11 @@ fn parse_window(
 /// Parse one piece of complete lines: its rows and its line count, or the error with its
 /// line within the piece (1-based).
 fn parse_piece(text: &[u8], shape: Shape) -> Result<(Rows, u64), (u64, BodyError)> {
+    if memchr::memchr(b'"', text).is_some() {
+        return Err((0, BodyError::Quoted));
+    }
     let n_values = shape.fields - usize::from(shape.has_time);
-    // size from the first line
-    let first_len = memchr::memchr(b'\n', text)
-        .map_or(text.len(), |k| k + 1)
-        .max(1);
-    let est = text.len() / first_len + 16;
-    let mut rows = Rows {
-        times: Vec::with_capacity(if shape.has_time { est } else { 0 }),
-        columns: (0..n_values).map(|_| Vec::with_capacity(est)).collect(),
-        blanks_before: Vec::new(),
-    };
+    let mut rows = Rows::for_piece(text, n_values, shape.has_time);
     let mut n_rows = 0usize;
     let mut line_no = 0u64;
     let mut rest = text;

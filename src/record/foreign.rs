@@ -16,13 +16,14 @@
 //!   the full label kept as the channel attribute `label`;
 //! - samples in mV or uV are scaled to volts; other units are kept as they are, with a note.
 
+use super::csv_body::{self, BodyError, Rows};
 use super::error::{RecordError, Result};
 use super::model::{Channel, Meta, MetaValue, Record};
 use super::text::{Brief, Shortest};
 use super::timebase::{rate_value, trigger_from_first_time, TimeColumn};
 use crate::units::{parse_quantity, FREQUENCY, TIME};
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 /// What the importer found in a foreign export.
@@ -117,22 +118,139 @@ fn split_line(line: &str, delim: char) -> Vec<&str> {
     f
 }
 
-/// Parse a number written with a decimal point or, with `decimal_comma`, a decimal comma,
-/// straight into `T` (f32 samples are rounded once, from the decimal text).
-fn parse_num<T: std::str::FromStr + Into<f64> + Copy>(s: &str, decimal_comma: bool) -> Option<T> {
-    let v: T = if decimal_comma {
+/// A field written with a decimal point or, with `decimal_comma`, a decimal comma, as the
+/// finite `T` it spells (f32 samples rounded once, from the decimal text), by the rows' own
+/// number parser ([`csv_body::field_f32`]).
+fn parse_num<T: Num>(s: &str, decimal_comma: bool) -> Option<T> {
+    parse_field(s.trim().as_bytes(), decimal_comma)
+}
+
+/// [`parse_num`] on a field's bytes (already trimmed).
+#[inline]
+fn parse_field<T: Num>(f: &[u8], decimal_comma: bool) -> Option<T> {
+    if decimal_comma && f.contains(&b',') {
         let mut b = [0u8; 64];
-        if s.len() > 64 {
-            return None;
+        let b = b.get_mut(..f.len())?;
+        for (d, &c) in b.iter_mut().zip(f) {
+            *d = if c == b',' { b'.' } else { c };
         }
-        for (i, c) in s.bytes().enumerate() {
-            b[i] = if c == b',' { b'.' } else { c };
-        }
-        std::str::from_utf8(&b[..s.len()]).ok()?.parse().ok()?
+        T::field(b)
     } else {
-        s.parse().ok()?
-    };
-    v.into().is_finite().then_some(v)
+        T::field(f)
+    }
+}
+
+/// The two sample types a field is parsed into.
+trait Num: Copy {
+    fn field(f: &[u8]) -> Option<Self>;
+}
+
+impl Num for f32 {
+    fn field(f: &[u8]) -> Option<f32> {
+        csv_body::field_f32(f)
+    }
+}
+
+impl Num for f64 {
+    fn field(f: &[u8]) -> Option<f64> {
+        csv_body::field_f64(f)
+    }
+}
+
+/// The fields of one data row, as [`split_line`] cuts them, into `out` (no allocation).
+fn split_fields<'a>(line: &'a [u8], delim: u8, out: &mut Vec<&'a [u8]>) {
+    out.clear();
+    if delim == b' ' {
+        out.extend(
+            line.split(u8::is_ascii_whitespace)
+                .filter(|f| !f.is_empty()),
+        );
+        if out.is_empty() {
+            out.push(&line[..0]);
+        }
+    } else {
+        let mut start = 0;
+        for k in memchr::memchr_iter(delim, line) {
+            out.push(line[start..k].trim_ascii());
+            start = k + 1;
+        }
+        out.push(line[start..].trim_ascii());
+    }
+    while out.len() > 1 && out.last().is_some_and(|f| f.is_empty()) {
+        out.pop();
+    }
+}
+
+/// How the data rows are read: their delimiter and decimal mark, the time column and the
+/// channel columns.
+struct RowGrammar<'a> {
+    delim: u8,
+    decimal_comma: bool,
+    ncols: usize,
+    time: Option<(usize, f64)>,
+    columns: &'a [ImportColumn],
+}
+
+/// One piece of complete data lines (the [`csv_body::parse_lines`] contract): times scaled to
+/// seconds, samples to the stored unit; an error names the piece's line (1-based) and the
+/// row's field (0-based).
+fn parse_rows(text: &[u8], g: &RowGrammar) -> std::result::Result<(Rows, u64), (u64, BodyError)> {
+    let mut rows = Rows::for_piece(text, g.columns.len(), g.time.is_some());
+    let mut fields: Vec<&[u8]> = Vec::with_capacity(g.ncols + 1);
+    let mut n_rows = 0usize;
+    let mut line_no = 0u64;
+    let mut rest = text;
+    while !rest.is_empty() {
+        let (line, next) = match memchr::memchr(b'\n', rest) {
+            Some(k) => (&rest[..k], &rest[k + 1..]),
+            None => (rest, &rest[rest.len()..]),
+        };
+        rest = next;
+        line_no += 1;
+        if line.trim_ascii().is_empty() {
+            rows.blanks_before.push(n_rows);
+            continue;
+        }
+        split_fields(line, g.delim, &mut fields);
+        if fields.len() != g.ncols {
+            return Err((
+                line_no,
+                BodyError::Fields {
+                    line: 0,
+                    found: fields.len(),
+                },
+            ));
+        }
+        let bad = |field: usize, text: &[u8]| {
+            (
+                line_no,
+                BodyError::Number {
+                    line: 0,
+                    field,
+                    text: String::from_utf8_lossy(text).into_owned(),
+                },
+            )
+        };
+        if let Some((tc, ts)) = g.time {
+            let t: f64 =
+                parse_field(fields[tc], g.decimal_comma).ok_or_else(|| bad(tc, fields[tc]))?;
+            rows.times.push(t * ts);
+        }
+        for (col, c) in rows.columns.iter_mut().zip(g.columns) {
+            let text = fields[c.column - 1];
+            let v = if c.scale == 1.0 {
+                parse_field::<f32>(text, g.decimal_comma)
+            } else {
+                parse_field::<f64>(text, g.decimal_comma).map(|v| (v * c.scale) as f32)
+            };
+            col.push(
+                v.filter(|v| v.is_finite())
+                    .ok_or_else(|| bad(c.column - 1, text))?,
+            );
+        }
+        n_rows += 1;
+    }
+    Ok((rows, line_no))
 }
 
 /// Is this label a time axis? (`Time`, `Zeit`, `t`, `t_s`, `Time (s)`, ...)
@@ -429,35 +547,56 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         ));
     }
 
-    // 8. Stream the data rows.
-    let mut samples: Vec<Vec<f32>> = vec![Vec::new(); columns.len()];
+    // 8. The data rows, on every core: the head's data lines first, then the rest of the file.
+    let grammar = RowGrammar {
+        delim: delim as u8,
+        decimal_comma,
+        ncols,
+        time: time_col.zip(time_scale),
+        columns: &columns,
+    };
+    let mut first_lines = head[first_data..].join("\n").into_bytes();
+    first_lines.push(b'\n');
+    let body_bytes = std::fs::metadata(path).map_or(0, |m| m.len());
+    let rows = csv_body::parse_lines(
+        std::io::Cursor::new(first_lines).chain(reader),
+        columns.len(),
+        grammar.time.is_some(),
+        body_bytes,
+        |piece| parse_rows(piece, &grammar),
+    )
+    .map_err(|e| match e {
+        BodyError::Io(source) => RecordError::Read {
+            path: path.to_path_buf(),
+            source,
+        },
+        BodyError::Fields { line, found } => cerr(
+            first_data as u64 + line,
+            "-".into(),
+            format!("{ncols} fields as in the first data row"),
+            format!("{found} fields"),
+        ),
+        BodyError::Number { line, field, text } => {
+            let (column, expected) = match columns.iter().find(|c| c.column == field + 1) {
+                Some(c) => (format!("{} ({})", c.column, c.name), "a finite number"),
+                None => (format!("{} (time)", field + 1), "a time"),
+            };
+            cerr(first_data as u64 + line, column, expected.into(), text)
+        }
+        BodyError::Quoted => cerr(
+            first_data as u64 + 1,
+            "-".into(),
+            "unquoted fields".into(),
+            "a quote".into(),
+        ),
+    })?;
+    let n_rows = rows.len();
     let mut times = TimeColumn::new(None);
-    let mut line_no = first_data as u64;
-    let mut parse_row = |line: &str, line_no: u64, samples: &mut Vec<Vec<f32>>| -> Result<()> {
-        if line.trim().is_empty() {
-            return Ok(());
-        }
-        let f = split_line(line, delim);
-        if f.len() != ncols {
-            return Err(cerr(
-                line_no,
-                "-".into(),
-                format!("{ncols} fields as in the first data row"),
-                format!("{} fields", f.len()),
-            ));
-        }
-        if let (Some(tc), Some(ts)) = (time_col, time_scale) {
-            let t = parse_num::<f64>(f[tc], decimal_comma).ok_or_else(|| {
-                cerr(
-                    line_no,
-                    format!("{} (time)", tc + 1),
-                    "a time".into(),
-                    f[tc].to_string(),
-                )
-            })? * ts;
+    if let Some((tc, _)) = grammar.time {
+        for (k, &t) in rows.times.iter().enumerate() {
             times.push(t).map_err(|b| {
                 cerr(
-                    line_no,
+                    first_data as u64 + rows.line_of(k),
                     format!("{} (time)", tc + 1),
                     format!(
                         "times increasing by one sample interval ({} s)",
@@ -467,34 +606,8 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
                 )
             })?;
         }
-        for (k, c) in columns.iter().enumerate() {
-            let text = f[c.column - 1];
-            let v = if c.scale == 1.0 {
-                parse_num::<f32>(text, decimal_comma)
-            } else {
-                parse_num::<f64>(text, decimal_comma).map(|v| (v * c.scale) as f32)
-            };
-            let v = v.filter(|v| v.is_finite()).ok_or_else(|| {
-                cerr(
-                    line_no,
-                    format!("{} ({})", c.column, c.name),
-                    "a finite number".into(),
-                    text.to_string(),
-                )
-            })?;
-            samples[k].push(v);
-        }
-        Ok(())
-    };
-    for l in &head[first_data..] {
-        line_no += 1;
-        parse_row(l, line_no, &mut samples)?;
     }
-    while let Some(l) = read_line(&mut reader, &mut buf)? {
-        line_no += 1;
-        parse_row(&l, line_no, &mut samples)?;
-    }
-    let n_rows = samples[0].len();
+    let samples = rows.columns;
 
     // 9. Sample rate and trigger, from the header, the time column and the user's hints.
     let header_value = |keys: &[&str]| -> Option<(usize, &(String, String))> {
