@@ -403,6 +403,23 @@ fn solve_increasing(
             hi = x;
         }
         let newton = x - gx / dg;
+        let tol = 1e-13 * x.abs().max(scale.abs());
+        // converged: Newton puts the root within the tolerance of x or of a bracket end
+        // (rounding can put it on that end exactly, which must not be taken for a step out
+        // of the bracket: bisecting a wide bracket from there cost ~30 more evaluations)
+        if (newton - x).abs() <= tol {
+            return if newton > lo && newton < hi {
+                newton
+            } else {
+                x
+            };
+        }
+        if (newton - lo).abs() <= tol {
+            return lo;
+        }
+        if (newton - hi).abs() <= tol {
+            return hi;
+        }
         let next = if newton > lo && newton < hi && newton.is_finite() {
             newton
         } else if hi.is_finite() {
@@ -526,6 +543,38 @@ mod properties {
             prop_assert_eq!(sm.v, -st.v);
             prop_assert_eq!(sm.s_left, -st.s_right);
         }
+    }
+
+    /// The root finder on increasing concave and convex functions (the shapes of Eq 4.13's
+    /// sum near and far from densification), from guesses on both sides of the root: the
+    /// root to the stated 1e-13, in a handful of evaluations. A Newton step that rounds onto
+    /// an end of the bracket used to be taken for a step out of it and bisected the whole
+    /// bracket (~35 evaluations on the seed's Sec 4.5.3 case at 100 cells).
+    #[test]
+    fn the_root_finder_converges_in_few_evaluations() {
+        let mut worst = 0;
+        for i in 0..2000 {
+            let r = 1e5 * (1.0 + 99.0 * ((i * 7919) % 2000) as f64 / 2000.0);
+            let guess = r * (0.05 + 2.5 * ((i * 104_729) % 1999) as f64 / 1999.0);
+            for shape in 0..3 {
+                let evals = std::cell::Cell::new(0);
+                let g = |s: f64| {
+                    evals.set(evals.get() + 1);
+                    match shape {
+                        // stiffening: (s/r)^3 - 1
+                        0 => ((s / r).powi(3) - 1.0, 3.0 * (s / r).powi(2) / r),
+                        1 => (s.sqrt() - r.sqrt(), 0.5 / s.sqrt()),
+                        // a root a tenth of an ulp below r: Newton's step from r rounds to
+                        // r itself, an end of the bracket once g(r) > 0 is seen
+                        _ => ((s - r) + r * 1e-17, 1.0),
+                    }
+                };
+                let root = solve_increasing(g, 0.0, 2.0 * r, guess, 1e6);
+                assert!((root - r).abs() <= 2e-13 * r.max(1e6), "{root} vs {r}");
+                worst = worst.max(evals.get());
+            }
+        }
+        assert!(worst <= 12, "{worst} evaluations");
     }
 
     #[test]
