@@ -255,13 +255,7 @@ fn parse_piece(text: &[u8], shape: Shape) -> Result<(Rows, u64), (u64, BodyError
     let mut rows = Rows::for_piece(text, n_values, shape.has_time);
     let mut n_rows = 0usize;
     let mut line_no = 0u64;
-    let mut rest = text;
-    while !rest.is_empty() {
-        let (line, next) = match memchr::memchr(b'\n', rest) {
-            Some(k) => (&rest[..k], &rest[k + 1..]),
-            None => (rest, &rest[rest.len()..]),
-        };
-        rest = next;
+    for line in lines(text) {
         line_no += 1;
         let line = trim(line.strip_suffix(b"\r").unwrap_or(line));
         if line.is_empty() {
@@ -326,6 +320,22 @@ fn parse_piece(text: &[u8], shape: Shape) -> Result<(Rows, u64), (u64, BodyError
         n_rows += 1;
     }
     Ok((rows, line_no))
+}
+
+/// The lines of a piece of text, each without its `\n` (a last line without one included).
+pub fn lines(text: &[u8]) -> impl Iterator<Item = &[u8]> {
+    let mut rest = text;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let (line, next) = match memchr::memchr(b'\n', rest) {
+            Some(k) => (&rest[..k], &rest[k + 1..]),
+            None => (rest, &rest[rest.len()..]),
+        };
+        rest = next;
+        Some(line)
+    })
 }
 
 /// The index of the first byte at or after `at` that is not a space or a tab.

@@ -199,13 +199,7 @@ fn parse_rows(text: &[u8], g: &RowGrammar) -> std::result::Result<(Rows, u64), (
     let mut fields: Vec<&[u8]> = Vec::with_capacity(g.ncols + 1);
     let mut n_rows = 0usize;
     let mut line_no = 0u64;
-    let mut rest = text;
-    while !rest.is_empty() {
-        let (line, next) = match memchr::memchr(b'\n', rest) {
-            Some(k) => (&rest[..k], &rest[k + 1..]),
-            None => (rest, &rest[rest.len()..]),
-        };
-        rest = next;
+    for line in csv_body::lines(text) {
         line_no += 1;
         if line.trim_ascii().is_empty() {
             rows.blanks_before.push(n_rows);
