@@ -19,6 +19,57 @@ pub fn sha256_file(path: &Path) -> std::io::Result<String> {
     Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
+/// A content key: SHA-256 over typed parts, each length-prefixed (so no two different
+/// sequences of parts hash alike), the blastlab version first. Floats go in by their bits:
+/// two inputs share a key only if every number is the same to the last bit.
+pub struct ContentKey(Sha256);
+
+impl ContentKey {
+    /// A key for one kind of result (e.g. "fv_history") of this blastlab version.
+    pub fn new(kind: &str) -> Self {
+        let mut k = ContentKey(Sha256::new());
+        k.text(crate::VERSION).text(kind);
+        k
+    }
+
+    pub fn bytes(&mut self, b: &[u8]) -> &mut Self {
+        self.0.update((b.len() as u64).to_le_bytes());
+        self.0.update(b);
+        self
+    }
+
+    pub fn text(&mut self, s: &str) -> &mut Self {
+        self.bytes(s.as_bytes())
+    }
+
+    pub fn f64(&mut self, x: f64) -> &mut Self {
+        self.0.update(x.to_bits().to_le_bytes());
+        self
+    }
+
+    pub fn f64s(&mut self, x: &[f64]) -> &mut Self {
+        self.0.update((x.len() as u64).to_le_bytes());
+        for v in x {
+            self.0.update(v.to_bits().to_le_bytes());
+        }
+        self
+    }
+
+    pub fn u64(&mut self, x: u64) -> &mut Self {
+        self.0.update(x.to_le_bytes());
+        self
+    }
+
+    /// The key, lowercase hex.
+    pub fn finish(self) -> String {
+        self.0
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -30,5 +81,24 @@ mod tests {
             super::sha256_file(&p).unwrap(),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+    }
+
+    /// Parts are length-prefixed: ("ab", "c") and ("a", "bc") differ; a float's last bit
+    /// changes the key; the same parts give the same key.
+    #[test]
+    fn content_keys_separate_parts_and_bits() {
+        use super::ContentKey;
+        let key = |a: &str, b: &str, x: f64| {
+            let mut k = ContentKey::new("t");
+            k.text(a).text(b).f64(x);
+            k.finish()
+        };
+        assert_ne!(key("ab", "c", 1.0), key("a", "bc", 1.0));
+        assert_ne!(
+            key("a", "b", 1.0),
+            key("a", "b", f64::from_bits(1.0f64.to_bits() + 1))
+        );
+        assert_eq!(key("a", "b", 0.5), key("a", "b", 0.5));
+        assert_eq!(key("a", "b", 0.5).len(), 64);
     }
 }

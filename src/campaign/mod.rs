@@ -260,6 +260,8 @@ pub struct CampaignSettings {
     pub rods_dir: Option<PathBuf>,
     /// Keep traces and filtered records (for writing the outputs).
     pub keep_traces: bool,
+    /// Stop after calibrating the rods: reduce no shot (a calibration pipeline).
+    pub calibration_only: bool,
 }
 
 impl Default for CampaignSettings {
@@ -275,6 +277,7 @@ impl Default for CampaignSettings {
             fv_bisection: true,
             rods_dir: None,
             keep_traces: false,
+            calibration_only: false,
         }
     }
 }
@@ -600,7 +603,7 @@ pub fn run(
     // every blast shot reduced, in parallel, in input order
     let shots: Vec<ShotReduction> = loaded
         .par_iter()
-        .filter(|(r, _)| r.shot_kind().is_blast())
+        .filter(|(r, _)| r.shot_kind().is_blast() && !settings.calibration_only)
         .map(|(r, info)| {
             let s = ReduceSettings {
                 calibration: choice_for(r),
@@ -773,7 +776,9 @@ fn fv_enhanced(
     foam: Foam,
     length: f64,
     rod: &crate::physics::twin::rod::Rod,
+    cache: &crate::compare::RunCacheRef,
 ) -> Result<bool, crate::compare::CompareError> {
+    use crate::compare::run_cache::{key_foam_rod, key_load, Reader, Writer};
     let end = (b.phase_end + (2e-3 / b.dt) as usize).min(b.n);
     let spec = crate::compare::FvSpecimen {
         foam,
@@ -781,18 +786,46 @@ fn fv_enhanced(
         cells: Some(crate::compare::SEED_CELLS),
         xt_rows: 0,
     };
-    let (x, _, _) = crate::compare::fv_on_record(
-        &b.load,
-        (b.start, end.saturating_sub(b.start), b.n),
-        b.dt,
-        b.window,
-        spec,
-        rod,
-    )?;
-    Ok(
-        transmitted_pulse(&x, b.trigger.min(b.start), b.dt, b.ring, b.applied_peak)
-            .is_some_and(|t| t.enhanced),
-    )
+    let key = || {
+        let mut k = crate::provenance::ContentKey::new("fv_enhanced");
+        key_load(&mut k, &b.load);
+        key_foam_rod(&mut k, &foam, rod);
+        k.u64(b.start as u64)
+            .u64(end as u64)
+            .u64(b.n as u64)
+            .u64(b.trigger as u64)
+            .u64(b.ring as u64)
+            .f64(b.dt)
+            .f64(b.window)
+            .f64(b.applied_peak)
+            .f64(length)
+            .u64(crate::compare::SEED_CELLS as u64);
+        k.finish()
+    };
+    let decode = |bytes: &[u8]| {
+        let mut r = Reader(bytes);
+        let v = r.u64().filter(|v| *v <= 1)?;
+        r.done().then_some(v == 1)
+    };
+    let encode = |v: &bool| {
+        let mut w = Writer::default();
+        w.u64(u64::from(*v));
+        w.0
+    };
+    cache.get_or(key, decode, encode, || {
+        let (x, _, _) = crate::compare::fv_on_record(
+            &b.load,
+            (b.start, end.saturating_sub(b.start), b.n),
+            b.dt,
+            b.window,
+            spec,
+            rod,
+        )?;
+        Ok(
+            transmitted_pulse(&x, b.trigger.min(b.start), b.dt, b.ring, b.applied_peak)
+                .is_some_and(|t| t.enhanced),
+        )
+    })
 }
 
 /// The RPPL's and (by bisection) the finite volumes' L_cr on the blast of `rep`.
@@ -838,7 +871,7 @@ fn model_l_cr(
         return Ok(out);
     };
     let enhanced = |l: f64| {
-        fv_enhanced(&b, foam, l, &rod).map_err(|e| CampaignError::Model {
+        fv_enhanced(&b, foam, l, &rod, &settings.models.cache).map_err(|e| CampaignError::Model {
             material: m.name.clone(),
             problem: e.to_string(),
         })

@@ -40,6 +40,9 @@ use crate::physics::twin::specimen_on_rod;
 use rayon::prelude::*;
 use serde::Serialize;
 
+pub mod run_cache;
+pub use run_cache::{RunCache, RunCacheRef};
+
 /// The length factors of the finite-volume sweep around the nominal length.
 pub const SWEEP: [f64; 4] = [0.8, 0.9, 1.1, 1.2];
 /// The finite-volume bar's cells unless set: the seed's "100 cells and CFL = 0.6 were
@@ -74,6 +77,9 @@ pub struct ModelSettings {
     pub sweep: Vec<f64>,
     /// Rows of the nominal run's x-t field kept for the report (0: none, the default).
     pub xt_rows: usize,
+    /// Where finite-volume runs are kept between invocations (none: every run is made).
+    #[serde(skip)]
+    pub cache: RunCacheRef,
 }
 
 impl Default for ModelSettings {
@@ -84,6 +90,7 @@ impl Default for ModelSettings {
             fv_cells: None,
             sweep: SWEEP.to_vec(),
             xt_rows: 0,
+            cache: RunCacheRef::default(),
         }
     }
 }
@@ -96,6 +103,7 @@ impl ModelSettings {
             fv_cells: None,
             sweep: Vec::new(),
             xt_rows: 0,
+            cache: RunCacheRef::default(),
         }
     }
     pub fn any(&self) -> bool {
@@ -456,6 +464,41 @@ pub fn fv_history(
     Ok((x, cells, field))
 }
 
+/// [`fv_history`], taken from `cache` when a run with the same inputs (to the bit) is kept
+/// there.
+pub fn fv_history_cached(
+    m: &Measured,
+    a: usize,
+    load: &Load,
+    spec: FvSpecimen,
+    rod: &Rod,
+    cache: &RunCacheRef,
+) -> Result<run_cache::History, CompareError> {
+    let key = || {
+        let mut k = crate::provenance::ContentKey::new("fv_history");
+        run_cache::key_load(&mut k, load);
+        run_cache::key_foam_rod(&mut k, &spec.foam, rod);
+        let n = m.transmitted_pa.len();
+        let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
+        k.u64(a as u64)
+            .u64(n as u64)
+            .u64(end as u64)
+            .u64(m.trigger as u64)
+            .f64(m.dt)
+            .f64(m.window_samples)
+            .f64(spec.length_m)
+            .u64(spec.cells.map_or(u64::MAX, |c| c as u64))
+            .u64(spec.xt_rows as u64);
+        k.finish()
+    };
+    cache.get_or(
+        key,
+        run_cache::decode_history,
+        run_cache::encode_history,
+        || fv_history(m, a, load, spec, rod),
+    )
+}
+
 /// Compare the shot with the models `settings` asks for; `material` and `length_m` are the
 /// specimen's, `rod` the rod it sat on.
 pub fn compare(
@@ -501,7 +544,8 @@ pub fn compare(
                     cells,
                     xt_rows: rows,
                 };
-                fv_history(m, a, &load, spec, rod).map(|(x, c, f)| (k, x, c, f))
+                fv_history_cached(m, a, &load, spec, rod, &settings.cache)
+                    .map(|(x, c, f)| (k, x, c, f))
             })
             .collect::<Result<_, _>>()?;
         let mut made: Vec<FvRun> = Vec::new();
