@@ -16,6 +16,7 @@ pub mod loadspec;
 pub mod materials;
 pub mod numerics;
 pub mod physics;
+pub mod pipeline;
 pub mod provenance;
 pub mod record;
 pub mod reduce;

@@ -24,6 +24,8 @@ const LAYERS: &[&[&str]] = &[
     &["campaign"],
     &["verify"],
     &["report"],
+    // pipelines run the campaign and write its report's outputs
+    &["pipeline"],
     &["cli"],
 ];
 

@@ -16,6 +16,7 @@ mod model;
 mod model_euler;
 mod model_fv;
 mod reduce;
+mod run;
 mod tube;
 mod twin;
 mod verify;
@@ -113,6 +114,12 @@ enum Command {
     /// The main job on the bundled campaign (fixtures/twin), as `campaign --out OUT_DIR`.
     #[command(after_help = "Example:\n  blastlab demo demo-out")]
     Demo(demo::Args),
+    /// Run a pipeline (pipelines/*.toml): only the stages its outputs need, each finite-volume
+    /// run taken from the cache when its inputs have not changed; --explain prints the plan.
+    #[command(
+        after_help = "Examples:\n  blastlab run pipelines/campaign.toml --explain\n  blastlab run pipelines/campaign.toml --only impulses\n  blastlab run pipelines/shot.toml --set compare.fv=false"
+    )]
+    Run(run::Args),
     /// Does blastlab reproduce the dissertation? The seed's published numbers and the exact
     /// solutions beside blastlab's, one table a group; exit 1 if any lies outside its
     /// tolerance.
@@ -141,6 +148,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Reduce(a) => reduce::run(a),
         Command::Campaign(a) => campaign::run(a),
         Command::Demo(a) => demo::run(a),
+        Command::Run(a) => run::run(a),
         Command::Verify(a) => verify::run(a),
     }
 }
@@ -177,6 +185,7 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
             crate::calibration::store::StoreError,
             crate::calibration::choose::ChooseError,
             crate::reduce::ReduceError,
+            crate::pipeline::PipelineError,
             crate::campaign::CampaignError,
             crate::io::OutputError,
             crate::twin::ScenarioError,

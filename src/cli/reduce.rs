@@ -67,8 +67,7 @@ pub struct Args {
     json: bool,
 }
 
-/// Rows of the finite volumes' x-t maps in a report.
-pub const XT_ROWS: usize = 80;
+pub use crate::report::XT_ROWS;
 
 /// Parse `--format`.
 pub fn formats(text: &str) -> anyhow::Result<crate::report::html::Formats> {

@@ -224,21 +224,68 @@ pub fn write(r: &CampaignReport, out: &Path) -> Result<PathBuf, OutputError> {
             &super::html::shot_page(s, Some("index.html")),
         )?;
     }
+    write_summary(&stage, r)?;
+    write_calibrations(&stage, r)?;
+    write_shots(&stage, r)?;
+    stage.commit()
+}
+
+/// `summary.json` (the report) and `summary.md`.
+pub fn write_summary(stage: &Staged, r: &CampaignReport) -> Result<(), OutputError> {
     let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Render {
-        path: out.join("summary.json"),
+        path: stage.path().join("summary.json"),
         problem: e.to_string(),
     })?;
     stage.write("summary.json", &(json + "\n"))?;
     stage.write("summary.md", &(markdown(r) + &links(r)))?;
+    Ok(())
+}
+
+/// `calibration/ROD.toml` for each rod calibrated on the campaign's direct shots.
+pub fn write_calibrations(stage: &Staged, r: &CampaignReport) -> Result<(), OutputError> {
     for rod in &r.rods {
         let text = toml::to_string_pretty(&rod.calibration).map_err(|e| OutputError::Render {
-            path: out.join("calibration"),
+            path: stage.path().join("calibration"),
             problem: e.to_string(),
         })?;
         stage.write(&format!("calibration/{}.toml", rod.rod_id), &text)?;
     }
+    Ok(())
+}
+
+/// A folder per shot (filtered record, traces, plot, reduction).
+pub fn write_shots(stage: &Staged, r: &CampaignReport) -> Result<(), OutputError> {
     for s in &r.shots {
-        super::shot::write_into(&stage, &format!("{}/", s.shot_id), s)?;
+        super::shot::write_into(stage, &format!("{}/", s.shot_id), s)?;
     }
-    stage.commit()
+    Ok(())
+}
+
+/// Each blast shot's applied and transmitted figures as CSV (SI units; empty where a shot
+/// has none): `shot_id,kind,material,length_m,applied_peak_pa,applied_impulse_pa_s,
+/// transmitted_peak_pa,transmitted_impulse_pa_s,plateau_pa,impulse_ratio`.
+pub fn impulses_csv(r: &CampaignReport) -> String {
+    let f = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:e}"));
+    let mut s = String::from("shot_id,kind,material,length_m,applied_peak_pa,applied_impulse_pa_s,transmitted_peak_pa,transmitted_impulse_pa_s,plateau_pa,impulse_ratio\n");
+    for x in &r.shots {
+        let kind = serde_json::to_value(x.kind)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
+        s += &format!(
+            "{},{kind},{},{},{},{},{},{},{},{}\n",
+            x.shot_id,
+            x.specimen
+                .as_ref()
+                .map_or(String::new(), |p| p.material.clone()),
+            f(x.specimen.as_ref().map(|p| p.length_m)),
+            f(x.applied.as_ref().map(|a| a.peak_pa)),
+            f(x.applied.as_ref().map(|a| a.impulse_pa_s)),
+            f(x.transmitted.as_ref().map(|t| t.peak_pa)),
+            f(x.transmitted.as_ref().map(|t| t.impulse_pa_s)),
+            f(x.transmitted.as_ref().and_then(|t| t.plateau_pa)),
+            f(x.impulse_ratio),
+        );
+    }
+    s
 }

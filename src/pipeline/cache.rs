@@ -1,0 +1,136 @@
+//! The pipeline's cache folder (`.blastlab-cache/` beside the pipeline, or `--cache DIR`):
+//! finite-volume runs under their content keys ([`crate::compare::RunCache`]). (What an
+//! output folder holds is recorded in the folder itself: [`super::OUTPUTS_RECORD`].)
+//!
+//! An entry is `BLCACHE1`, the blastlab version, the key, the payload's length and SHA-256,
+//! then the payload. One that does not match in any of these (another version, a truncated
+//! write, a file copied under another key, bytes changed) is ignored and rebuilt, never
+//! trusted. Entries are written to a temporary name and renamed, so a run killed midway
+//! leaves no half entry under a key.
+
+use crate::compare::RunCache;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+const MAGIC: &[u8] = b"BLCACHE1\n";
+
+/// A cache folder, counting what it served and what it had to store.
+#[derive(Debug)]
+pub struct DirCache {
+    pub dir: PathBuf,
+    pub hits: AtomicUsize,
+    pub stored: AtomicUsize,
+}
+
+impl DirCache {
+    pub fn new(dir: &Path) -> Self {
+        DirCache {
+            dir: dir.to_path_buf(),
+            hits: AtomicUsize::new(0),
+            stored: AtomicUsize::new(0),
+        }
+    }
+
+    fn entry(&self, key: &str) -> Option<PathBuf> {
+        // keys are lowercase hex content keys; anything else is not ours
+        (key.len() == 64 && key.bytes().all(|b| b.is_ascii_hexdigit()))
+            .then(|| self.dir.join("runs").join(&key[..2]).join(key))
+    }
+
+    /// Is there a valid entry under `key` (for the plan)?
+    pub fn holds(&self, key: &str) -> bool {
+        self.read(key).is_some()
+    }
+
+    fn read(&self, key: &str) -> Option<Vec<u8>> {
+        let bytes = std::fs::read(self.entry(key)?).ok()?;
+        unwrap_entry(&bytes, key)
+    }
+}
+
+/// The header and payload of an entry (see the module doc).
+pub fn wrap_entry(key: &str, payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(payload.len() + 200);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(format!("{}\n{key}\n{}\n", crate::VERSION, payload.len()).as_bytes());
+    out.extend_from_slice(&Sha256::digest(payload));
+    out.extend_from_slice(payload);
+    out
+}
+
+/// The payload of an entry, if it is a whole entry of this version under `key`.
+pub fn unwrap_entry(bytes: &[u8], key: &str) -> Option<Vec<u8>> {
+    let rest = bytes.strip_prefix(MAGIC)?;
+    let mut lines = rest.splitn(4, |&b| b == b'\n');
+    let version = lines.next()?;
+    let k = lines.next()?;
+    let len = lines.next()?;
+    let tail = lines.next()?;
+    if version != crate::VERSION.as_bytes() || k != key.as_bytes() {
+        return None;
+    }
+    let len: usize = std::str::from_utf8(len).ok()?.parse().ok()?;
+    let (digest, payload) = tail.split_at_checked(32)?;
+    (payload.len() == len && Sha256::digest(payload).as_slice() == digest).then(|| payload.to_vec())
+}
+
+impl RunCache for DirCache {
+    fn get(&self, key: &str) -> Option<Vec<u8>> {
+        let v = self.read(key);
+        if v.is_some() {
+            self.hits.fetch_add(1, Ordering::Relaxed);
+        }
+        v
+    }
+
+    fn put(&self, key: &str, bytes: &[u8]) {
+        let Some(path) = self.entry(key) else { return };
+        let Some(parent) = path.parent() else { return };
+        if std::fs::create_dir_all(parent).is_err() {
+            return;
+        }
+        let tmp = parent.join(format!(".{key}.{}.tmp", std::process::id()));
+        if std::fs::write(&tmp, wrap_entry(key, bytes)).is_ok()
+            && std::fs::rename(&tmp, &path).is_ok()
+        {
+            self.stored.fetch_add(1, Ordering::Relaxed);
+        } else {
+            let _ = std::fs::remove_file(&tmp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stored run comes back; a changed byte, a truncation, another key or another
+    /// version's header make it absent.
+    #[test]
+    fn entries_are_checked_before_they_are_trusted() {
+        let dir = tempfile::tempdir().unwrap();
+        let c = DirCache::new(dir.path());
+        let key = "ab".repeat(32);
+        c.put(&key, b"payload");
+        assert_eq!(c.get(&key).as_deref(), Some(&b"payload"[..]));
+        let path = c.entry(&key).unwrap();
+        let good = std::fs::read(&path).unwrap();
+        let mut bad = good.clone();
+        *bad.last_mut().unwrap() ^= 1;
+        std::fs::write(&path, &bad).unwrap();
+        assert!(c.get(&key).is_none(), "a changed byte");
+        std::fs::write(&path, &good[..good.len() - 1]).unwrap();
+        assert!(c.get(&key).is_none(), "truncated");
+        let other = "cd".repeat(32);
+        std::fs::write(c.entry(&other).unwrap().parent().unwrap().join("x"), b"").ok();
+        assert!(unwrap_entry(&good, &other).is_none(), "another key");
+        let foreign = String::from_utf8_lossy(&good).replacen(crate::VERSION, "0.0.0-other", 1);
+        assert!(
+            unwrap_entry(foreign.as_bytes(), &key).is_none(),
+            "another version"
+        );
+        assert!(c.get("../../etc/passwd").is_none(), "not a key");
+        assert_eq!(c.hits.load(Ordering::Relaxed), 1);
+    }
+}

@@ -1,0 +1,305 @@
+//! `blastlab run PIPELINE` and `demo` through `pipelines/campaign.toml`: only what the
+//! outputs need runs, a warm rerun does nothing, a finite-volume run is never made twice for
+//! the same inputs, the outputs do not depend on the cache or the threads, and a bad
+//! pipeline file is named at its line.
+
+mod common;
+use common::*;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// The shipped campaign pipeline on a copy of the bundled campaign, writing into `out`.
+fn pipeline(dir: &Path, out: &Path) -> PathBuf {
+    let shots = dir.join("shots");
+    std::fs::create_dir_all(&shots).unwrap();
+    for e in std::fs::read_dir(fixture("twin")).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, shots.join(p.file_name().unwrap())).unwrap();
+    }
+    let text = std::fs::read_to_string(root().join("pipelines/campaign.toml"))
+        .unwrap()
+        .replace("\"../fixtures/twin\"", "\"shots\"")
+        .replace("\"../demo-out\"", &format!("{:?}", out.to_str().unwrap()));
+    let p = dir.join("campaign.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn run(args: &[&str], env: &[(&str, &str)]) -> Value {
+    let (code, out, err) = blastlab_env(args, env);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
+fn bytes(dir: &Path, files: &[&str]) -> Vec<Vec<u8>> {
+    files
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{f}: {e}")))
+        .collect()
+}
+
+const FILES: [&str; 8] = [
+    "summary.json",
+    "summary.md",
+    "impulses.csv",
+    "brackets.json",
+    "calibration/R1.toml",
+    "F480-L76/trace.csv",
+    "report/index.html",
+    "report/F384-L200.html",
+];
+
+#[test]
+fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let p = pipeline(dir.path(), &out);
+    let ps = p.to_str().unwrap();
+    let cold = run(&["run", ps, "--json"], &[]);
+    let made = cold["fv_runs_made"].as_u64().unwrap();
+    // 10 foam shots x 5 lengths, and the bisections
+    assert!(made >= 50, "{cold}");
+    let first = bytes(&out, &FILES);
+    // warm: every output up to date, nothing loaded or run
+    let warm = run(&["run", ps, "--json"], &[]);
+    assert!(
+        warm["plan"]["outputs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|o| o["up_to_date"] == true),
+        "{warm}"
+    );
+    assert_eq!(warm["fv_runs_made"], 0);
+    assert_eq!(bytes(&out, &FILES), first);
+    // a changed report option rewrites the outputs but makes no finite-volume run
+    let r = run(
+        &["run", ps, "--set", "report.formats=[\"svg\"]", "--json"],
+        &[],
+    );
+    assert_eq!(r["fv_runs_made"], 0, "{r}");
+    assert!(r["fv_runs_from_cache"].as_u64().unwrap() >= 50);
+    let report = r["plan"]["outputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|o| o["output"] == "report")
+        .unwrap()
+        .clone();
+    assert!(
+        report["why"].as_str().unwrap().contains("report"),
+        "{report}"
+    );
+    // one shot's length changed: its runs (and its group's bisection) are made again,
+    // every other shot's come from the cache
+    let csv = dir.path().join("shots/F384-L102.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(
+        &csv,
+        text.replace("specimen.length_mm: 102", "specimen.length_mm: 104"),
+    )
+    .unwrap();
+    let r = run(&["run", ps, "--json"], &[]);
+    let (made, cached) = (
+        r["fv_runs_made"].as_u64().unwrap(),
+        r["fv_runs_from_cache"].as_u64().unwrap(),
+    );
+    assert!((5..40).contains(&made), "{made} made");
+    assert!(cached >= 45, "{cached} from the cache");
+    // a stale file in the output folder is not left behind
+    std::fs::write(out.join("stale.txt"), "x").unwrap();
+    let r = run(&["run", ps, "--json"], &[]);
+    assert!(r["plan"]["outputs"][0]["why"]
+        .as_str()
+        .unwrap()
+        .contains("files no output wrote"));
+    assert!(!out.join("stale.txt").exists());
+}
+
+/// The outputs are the same bytes with a cold or warm cache, on one thread or two; a
+/// damaged or foreign cache entry is ignored and made again.
+#[test]
+fn outputs_do_not_depend_on_the_cache_or_the_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let p = pipeline(dir.path(), &a);
+    let ps = p.to_str().unwrap();
+    let c1 = dir.path().join("cache1");
+    let c2 = dir.path().join("cache2");
+    let cold = run(&["run", ps, "--cache", c1.to_str().unwrap(), "--json"], &[]);
+    // damage every kept run: all are made again, to the same bytes
+    let mut damaged = 0;
+    for sub in std::fs::read_dir(c1.join("runs")).unwrap() {
+        for e in std::fs::read_dir(sub.unwrap().path()).unwrap() {
+            let p = e.unwrap().path();
+            let mut v = std::fs::read(&p).unwrap();
+            let k = v.len() - 1;
+            v[k] ^= 0x55;
+            std::fs::write(&p, v).unwrap();
+            damaged += 1;
+        }
+    }
+    assert!(damaged >= 50);
+    let set_out = format!("outputs.dir={:?}", b.to_str().unwrap());
+    let r = run(
+        &[
+            "run",
+            ps,
+            "--cache",
+            c1.to_str().unwrap(),
+            "--set",
+            &set_out,
+            "--json",
+        ],
+        &[("RAYON_NUM_THREADS", "1")],
+    );
+    // every damaged run made again (the cold run made each once and served its repeats)
+    assert_eq!(r["fv_runs_made"], cold["fv_runs_made"], "{r}");
+    assert_eq!(r["fv_runs_from_cache"], cold["fv_runs_from_cache"], "{r}");
+    assert_eq!(
+        bytes(&a, &FILES),
+        bytes(&b, &FILES),
+        "damaged cache, one thread"
+    );
+    // a cache from scratch on two threads: the same bytes again
+    let c = dir.path().join("c");
+    let set_out = format!("outputs.dir={:?}", c.to_str().unwrap());
+    run(
+        &[
+            "run",
+            ps,
+            "--cache",
+            c2.to_str().unwrap(),
+            "--set",
+            &set_out,
+            "--json",
+        ],
+        &[("RAYON_NUM_THREADS", "2")],
+    );
+    assert_eq!(
+        bytes(&a, &FILES),
+        bytes(&c, &FILES),
+        "cold cache, two threads"
+    );
+}
+
+/// `--only impulses` runs no model and no report; the plan says so.
+#[test]
+fn only_what_an_output_needs_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let p = pipeline(dir.path(), &out);
+    let ps = p.to_str().unwrap();
+    let plan = run(
+        &["run", ps, "--only", "impulses", "--explain", "--json"],
+        &[],
+    );
+    let status = |stage: &str| {
+        plan["stages"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["stage"] == stage)
+            .unwrap()["status"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(status("analyse"), "runs");
+    for s in ["compare.rppl", "compare.fv", "bracket", "report"] {
+        assert_eq!(status(s), "not needed", "{s}");
+    }
+    let r = run(&["run", ps, "--only", "impulses", "--json"], &[]);
+    assert_eq!(r["fv_runs_made"], 0);
+    assert!(!out.join("report").exists() && !out.join("summary.json").exists());
+    // 13 blast shots (3 direct, 10 foam) and a header; the quasi-static ones are not blasts
+    let csv = std::fs::read_to_string(out.join("impulses.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 14, "{csv}");
+    // the applied impulse of F480-L76 against the twin's truth
+    let row = csv.lines().find(|l| l.starts_with("F480-L76,")).unwrap();
+    let applied: f64 = row.split(',').nth(5).unwrap().parse().unwrap();
+    let truth = twin_truth("F480-L76")["applied"]["impulse_pa_s"]
+        .as_f64()
+        .unwrap();
+    assert!((applied / truth - 1.0).abs() < 0.02, "{applied} vs {truth}");
+    // a calibration alone reduces no foam shot
+    let r = run(&["run", ps, "--only", "calibration", "--json"], &[]);
+    assert_eq!(r["fv_runs_made"], 0);
+    assert!(out.join("calibration/R1.toml").is_file());
+    assert!(
+        out.join("impulses.csv").is_file(),
+        "the earlier output is carried over"
+    );
+}
+
+#[test]
+fn a_bad_pipeline_is_named_at_its_line_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let p = pipeline(dir.path(), &out);
+    let text = std::fs::read_to_string(&p).unwrap();
+    let bad = |name: &str, from: &str, to: &str, words: &[&str]| {
+        let q = dir.path().join(name);
+        assert!(text.contains(from), "{from}");
+        std::fs::write(&q, text.replacen(from, to, 1)).unwrap();
+        let line = text[..text.find(from).unwrap()].matches('\n').count() + 1;
+        let (code, _, err) = blastlab(&["run", q.to_str().unwrap()]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(
+            err.contains(name) && err.contains(&format!("line {line}")),
+            "{name}: {err}"
+        );
+        for w in words {
+            assert!(err.contains(w), "{name}: {w}: {err}");
+        }
+        assert!(!out.exists(), "{name}: wrote output");
+    };
+    bad(
+        "unknown.toml",
+        "blast_tolerance = 0.15",
+        "blast_tolerence = 0.15",
+        &["blast_tolerence"],
+    );
+    bad("type.toml", "sweep = true", "sweep = \"yes\"", &["bool"]);
+    bad(
+        "missing.toml",
+        "folder = \"shots\"",
+        "folder = \"nowhere\"",
+        &["nowhere", "inputs.folder"],
+    );
+    bad("output.toml", "\"impulses\",", "\"impulse\",", &["impulse"]);
+    let (code, _, err) = blastlab(&["run", p.to_str().unwrap(), "--set", "compare.fv=maybe"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--set") && err.contains("bool"), "{err}");
+}
+
+/// The README's commands: `demo` runs through pipelines/campaign.toml and the plan names
+/// every stage.
+#[test]
+fn demo_runs_through_the_shipped_pipeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d");
+    let cache = dir.path().join("cache");
+    let (code, plan, err) = blastlab(&[
+        "demo",
+        out.to_str().unwrap(),
+        "--cache",
+        cache.to_str().unwrap(),
+        "--explain",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(plan.contains("pipelines/campaign.toml"), "{plan}");
+    for s in [
+        "load",
+        "condition",
+        "calibrate",
+        "analyse",
+        "compare.rppl",
+        "compare.fv",
+        "bracket",
+        "report",
+    ] {
+        assert!(plan.contains(&format!("stage  {s}")), "{s}: {plan}");
+    }
+    assert!(!out.exists(), "--explain wrote nothing");
+}
