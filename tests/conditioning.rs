@@ -200,3 +200,46 @@ fn clipped_channels_are_reported_by_info_filter_and_reduce() {
         .iter()
         .all(|ch| ch["clipped"].is_null()));
 }
+
+/// A product not asked for is not made, and what is made does not depend on it: with the
+/// window given, the traces only (no spectrum, bending or fit) are the same bits as with
+/// every product; an `Auto` window makes the spectrum whatever is asked, since it needs it.
+#[test]
+fn products_not_asked_for_are_not_made_and_change_nothing_else() {
+    use blastlab::dsp::condition::{Products, WindowChoice};
+    let mut spec = ShotSpec::direct("D9", 1.0e6, 9);
+    spec.bending = 0.2;
+    let (rec, _) = shot(&spec);
+    let all = ConditionOptions {
+        window: WindowChoice::Seconds(64e-6),
+        factor_pa_per_v: Some(6.1e5),
+        ..ConditionOptions::default()
+    };
+    let few = ConditionOptions {
+        products: Products::TRACES,
+        ..all.clone()
+    };
+    let (a, b) = (
+        condition(&rec, &all).unwrap(),
+        condition(&rec, &few).unwrap(),
+    );
+    assert!(a.ring.is_some() && a.applied.is_some() && a.bending_ratio > 0.1);
+    assert!(b.ring.is_none() && b.applied.is_none());
+    assert_eq!((b.bending_ratio, b.bending_flagged), (0.0, false));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a.gauge_filtered_v), bits(&b.gauge_filtered_v));
+    assert_eq!(
+        bits(a.transmitted_pa.as_ref().unwrap()),
+        bits(b.transmitted_pa.as_ref().unwrap())
+    );
+    for (x, y) in a.pressures.iter().zip(&b.pressures) {
+        assert_eq!(bits(&x.pa), bits(&y.pa));
+        assert_eq!(x.arrival.map(|f| f.index), y.arrival.map(|f| f.index));
+    }
+    let auto = ConditionOptions {
+        window: WindowChoice::Auto,
+        products: Products::TRACES,
+        ..all.clone()
+    };
+    assert!(condition(&rec, &auto).unwrap().ring.is_some());
+}

@@ -72,9 +72,8 @@ pub struct ConditionOptions {
     pub reference: String,
     /// The channels to average as the rod's gauges; None: every strain channel.
     pub gauges: Option<Vec<String>>,
-    /// Fit the Friedlander form to the applied pressure (step 7); a caller that makes its
-    /// own fit (the reduction) or needs none turns it off.
-    pub fit_applied: bool,
+    /// What the caller wants beyond the converted and filtered traces.
+    pub products: Products,
     /// The pressure channels to convert (None: every one). A foam shot's reduction needs
     /// only P1; skipping the others skips their conversion and arrivals.
     pub pressures: Option<Vec<String>>,
@@ -90,10 +89,39 @@ impl Default for ConditionOptions {
             bending_flag: BENDING_FLAG,
             reference: "P2".into(),
             gauges: None,
-            fit_applied: true,
+            products: Products::ALL,
             pressures: None,
         }
     }
+}
+
+/// The products of the conditioning a caller can do without (each costs: the ring spectrum
+/// three FFTs of up to 16384 samples, the bending two filtered components over the loading
+/// window, the applied fit a Nelder-Mead simplex). A product not asked for is not computed:
+/// `ring` is None, `applied` None, and the bending ratio 0 and not flagged (not measured).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Products {
+    /// The ring period from the gauges' spectrum (also made when the window is `Auto`,
+    /// which needs it).
+    pub spectrum: bool,
+    /// The bending indicator on the ring-filtered bending components (step 5).
+    pub bending: bool,
+    /// The Friedlander fit of the applied pressure (step 7).
+    pub applied_fit: bool,
+}
+
+impl Products {
+    pub const ALL: Products = Products {
+        spectrum: true,
+        bending: true,
+        applied_fit: true,
+    };
+    /// The traces only (the window given or from the calibration).
+    pub const TRACES: Products = Products {
+        spectrum: false,
+        bending: false,
+        applied_fit: false,
+    };
 }
 
 /// One converted pressure channel.
@@ -323,7 +351,8 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         let (b, s) = noise(&gauge_mean_v);
         first_front(&gauge_mean_v, start, b, s)
     };
-    let ring = if gauge_mean_v.is_empty() {
+    let want_ring = opts.products.spectrum || matches!(opts.window, WindowChoice::Auto);
+    let ring = if gauge_mean_v.is_empty() || !want_ring {
         None
     } else {
         // under load: from the front when there is one, else the whole signal
@@ -362,7 +391,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .collect::<Vec<f64>>()
         });
     let (bending_ratio, bending_flagged) = match (&rod_arrival, gsrc.len()) {
-        (Some(f), k) if k >= 2 => {
+        (Some(f), k) if k >= 2 && opts.products.bending => {
             // only the loading window matters: filter the bending components over it (plus
             // a window either side so the filter is whole inside it)
             let lo = ((f.index + wlen).ceil() as usize).min(n);
@@ -437,7 +466,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .and_then(|p| p.reflected.map(|a| (p, a)))
         });
     let applied = applied_src
-        .filter(|_| opts.fit_applied)
+        .filter(|_| opts.products.applied_fit)
         .and_then(|(p, a)| fit_applied(&p.pa, a.index, fs, wlen));
 
     Ok(Conditioned {

@@ -598,7 +598,11 @@ pub fn condition_with(
             ),
         factor_pa_per_v: Some(cal.factor_pa_per_v),
         reference: reference.to_string(),
-        fit_applied,
+        // the reduction reports the ring and the bending; it makes its own fit
+        products: crate::dsp::condition::Products {
+            applied_fit: fit_applied,
+            ..crate::dsp::condition::Products::ALL
+        },
         // a foam shot needs only the applied pressure; a direct shot its reference too
         pressures: (!fit_applied).then(|| vec![crate::dsp::condition::FACE_CHANNEL.to_string()]),
         ..ConditionOptions::default()
