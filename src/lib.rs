@@ -17,6 +17,7 @@ pub mod materials;
 pub mod numerics;
 pub mod physics;
 pub mod pipeline;
+pub mod progress;
 pub mod provenance;
 pub mod record;
 pub mod reduce;

@@ -10,7 +10,15 @@ use std::path::Path;
 /// The layers, bottom first (ARCHITECTURE.md's picture). A module may use its own layer and
 /// any below it.
 const LAYERS: &[&[&str]] = &[
-    &["units", "io", "provenance", "numerics", "lab", "VERSION"],
+    &[
+        "units",
+        "io",
+        "progress",
+        "provenance",
+        "numerics",
+        "lab",
+        "VERSION",
+    ],
     &["physics", "materials", "rods", "tubespec"],
     &["record"],
     &["dsp"],

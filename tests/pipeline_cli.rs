@@ -99,6 +99,10 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
         text.replace("specimen.length_mm: 102", "specimen.length_mm: 104"),
     )
     .unwrap();
+    // the plan names the shot that changed
+    let plan = run(&["run", ps, "--explain", "--json"], &[]);
+    let why = plan["outputs"][1]["why"].as_str().unwrap();
+    assert!(why.contains("inputs (F384-L102.csv changed)"), "{why}");
     let r = run(&["run", ps, "--json"], &[]);
     let (made, cached) = (
         r["fv_runs_made"].as_u64().unwrap(),
@@ -302,4 +306,95 @@ fn demo_runs_through_the_shipped_pipeline() {
         assert!(plan.contains(&format!("stage  {s}")), "{s}: {plan}");
     }
     assert!(!out.exists(), "--explain wrote nothing");
+}
+
+/// `pipelines/design.toml` (the seed's worked example, Sec 6.4) reads no record and gives
+/// Table 6.4's required length (0.2 m) and Table 6.3's first threat (p_sigma = 6/3.27, i =
+/// 1.0227), the charts beside.
+#[test]
+fn the_design_pipeline_runs_no_record_stage() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("design");
+    let text = std::fs::read_to_string(root().join("pipelines/design.toml"))
+        .unwrap()
+        .replace("\"../design-out\"", &format!("{:?}", out.to_str().unwrap()));
+    let p = dir.path().join("design.toml");
+    std::fs::write(&p, text).unwrap();
+    let plan = run(&["run", p.to_str().unwrap(), "--explain", "--json"], &[]);
+    for s in plan["stages"].as_array().unwrap() {
+        let want = if s["stage"] == "design" {
+            "runs"
+        } else {
+            "not needed"
+        };
+        assert_eq!(s["status"], want, "{s}");
+    }
+    run(&["run", p.to_str().unwrap(), "--json"], &[]);
+    let d: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).unwrap()).unwrap();
+    let req = d["required_length_m"].as_f64().unwrap();
+    assert!((req - 0.2).abs() < 0.005, "{req}");
+    let b0 = &d["blasts"][0];
+    assert!((b0["p_sigma"].as_f64().unwrap() - 6.0 / 3.27).abs() < 1e-9);
+    assert!((b0["i"].as_f64().unwrap() - 1.0227).abs() < 5e-5);
+    for f in ["p_sigma_i_l.svg", "p_i_transmitted.svg", "p_i_combined.svg"] {
+        assert!(out.join("design").join(f).is_file(), "{f}");
+    }
+}
+
+/// A run killed midway leaves no output (the first run) and the rerun completes, to the
+/// bytes of an uninterrupted run.
+#[test]
+fn a_killed_run_leaves_no_partial_output_and_the_rerun_completes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let p = pipeline(dir.path(), &out);
+    let cache = dir.path().join("cache");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_blastlab"))
+        .args([
+            "run",
+            p.to_str().unwrap(),
+            "--cache",
+            cache.to_str().unwrap(),
+            "--json",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let _ = child.kill();
+    let status = child.wait().unwrap();
+    if status.success() {
+        // it finished first: then its output is whole
+        assert!(out.join(".blastlab-outputs.json").is_file());
+    } else {
+        assert!(!out.exists(), "a killed run left {:?}", listing(&out));
+    }
+    run(
+        &[
+            "run",
+            p.to_str().unwrap(),
+            "--cache",
+            cache.to_str().unwrap(),
+            "--json",
+        ],
+        &[],
+    );
+    let clean = dir.path().join("clean");
+    let set_out = format!("outputs.dir={:?}", clean.to_str().unwrap());
+    let other = dir.path().join("other-cache");
+    run(
+        &[
+            "run",
+            p.to_str().unwrap(),
+            "--cache",
+            other.to_str().unwrap(),
+            "--set",
+            &set_out,
+            "--json",
+        ],
+        &[],
+    );
+    assert_eq!(bytes(&out, &FILES), bytes(&clean, &FILES));
 }

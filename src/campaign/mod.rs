@@ -262,6 +262,8 @@ pub struct CampaignSettings {
     pub keep_traces: bool,
     /// Stop after calibrating the rods: reduce no shot (a calibration pipeline).
     pub calibration_only: bool,
+    /// Who hears of the phases (load, calibrate, reduce, bracket).
+    pub progress: crate::progress::ProgressRef,
 }
 
 impl Default for CampaignSettings {
@@ -278,6 +280,7 @@ impl Default for CampaignSettings {
             rods_dir: None,
             keep_traces: false,
             calibration_only: false,
+            progress: crate::progress::ProgressRef::default(),
         }
     }
 }
@@ -492,11 +495,18 @@ pub fn run(
         .folder
         .as_ref()
         .map_or("the files given".to_string(), |f| f.display().to_string());
+    let progress = &settings.progress;
+    progress.begin("load", input.files.len() as u64);
     let loaded: Vec<(Record, InputFile)> = input
         .files
         .par_iter()
-        .map(|(p, sets)| load_input(p, sets))
+        .map(|(p, sets)| {
+            let r = load_input(p, sets);
+            progress.advance("load");
+            r
+        })
         .collect::<Result<_, _>>()?;
+    progress.end("load");
     if loaded.is_empty() {
         return Err(CampaignError::Empty(place));
     }
@@ -527,6 +537,7 @@ pub fn run(
         }
     }
     // the rods, calibrated on the direct shots
+    progress.begin("calibrate", 0);
     let mut rods = Vec::new();
     let mut choice_of_rod: Vec<(String, CalibrationChoice)> = Vec::new();
     if let CampaignCalibration::Auto { .. } = &settings.calibration {
@@ -600,7 +611,13 @@ pub fn run(
             }
         }
     };
+    progress.end("calibrate");
     // every blast shot reduced, in parallel, in input order
+    let n_blast = loaded
+        .iter()
+        .filter(|(r, _)| r.shot_kind().is_blast() && !settings.calibration_only)
+        .count();
+    progress.begin("reduce", n_blast as u64);
     let shots: Vec<ShotReduction> = loaded
         .par_iter()
         .filter(|(r, _)| r.shot_kind().is_blast() && !settings.calibration_only)
@@ -617,14 +634,17 @@ pub fn run(
                 reference: settings.reference.clone(),
                 keep_traces: true,
             };
-            crate::reduce::shot(r, &s)
+            let out = crate::reduce::shot(r, &s)
                 .map(|x| x.with_source(&info.file, &info.sha256))
                 .map_err(|source| CampaignError::Shot {
                     file: info.file.clone(),
                     source,
-                })
+                });
+            progress.advance("reduce");
+            out
         })
         .collect::<Result<_, _>>()?;
+    progress.end("reduce");
     let groups = group(&shots, settings)?;
     let mut shots = shots;
     if !settings.keep_traces {
@@ -688,7 +708,9 @@ fn group(
             _ => sets.push(vec![s]),
         }
     }
-    sets.par_iter_mut()
+    settings.progress.begin("bracket", sets.len() as u64);
+    let out = sets
+        .par_iter_mut()
         .map(|g| {
             g.sort_by(|a, b| {
                 let l = |s: &ShotReduction| s.specimen.as_ref().map_or(0.0, |x| x.length_m);
@@ -720,6 +742,7 @@ fn group(
             order.sort_by(|&a, &b| peaks[a].total_cmp(&peaks[b]));
             let rep = g[order[order.len() / 2]];
             let model = model_l_cr(rep, &lengths, &l_cr, settings)?;
+            settings.progress.advance("bracket");
             Ok(Group {
                 material: key(g[0]).0,
                 applied_peak_pa: peaks.iter().sum::<f64>() / peaks.len() as f64,
@@ -734,7 +757,9 @@ fn group(
                 model_l_cr_m: model,
             })
         })
-        .collect()
+        .collect();
+    settings.progress.end("bracket");
+    out
 }
 
 /// The blast of a reduced shot as the models' load, on the shot's samples: the load from the

@@ -61,6 +61,7 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
         fv_bisection: !a.no_bisection,
         rods_dir: f.rods_dir.clone(),
         keep_traces: a.out.is_some() || a.report.report.is_some(),
+        progress: super::progress::listener(a.json),
         ..CampaignSettings::default()
     })
 }

@@ -2,11 +2,8 @@
 //! `blastlab design pi --pulse SHAPE --tau LIST`.
 
 use super::{print_json, BadInput};
-use crate::physics::design::{assess, iso_damage, Pulse, Structure};
-use crate::physics::rppl::Rppl;
-use crate::units::{
-    parse_quantity, Dim, DENSITY, DIMENSIONLESS, IMPULSE, LENGTH, MASS_PER_AREA, PRESSURE,
-};
+use crate::physics::design::{iso_damage, Pulse};
+use crate::pipeline::design;
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -55,33 +52,16 @@ enum DesignSub {
     },
 }
 
-/// `k=v,k=v` with each value a quantity of the given dimension.
-fn pairs(text: &str, flag: &str, keys: &[(&str, Dim)]) -> anyhow::Result<Vec<(String, f64)>> {
-    let mut out = Vec::new();
-    for item in text.split(',') {
-        let (k, v) = item
-            .split_once('=')
-            .ok_or_else(|| BadInput(format!("--{flag} {item:?}: expected key=value")))?;
-        let (_, dim) = keys
-            .iter()
-            .find(|(name, _)| *name == k.trim())
-            .ok_or_else(|| {
-                BadInput(format!(
-                    "--{flag}: unknown key {k:?}; expected {}",
-                    keys.iter().map(|x| x.0).collect::<Vec<_>>().join(", ")
-                ))
-            })?;
-        out.push((k.trim().to_string(), parse_quantity(v, *dim)?));
-    }
-    Ok(out)
-}
-
-fn get(v: &[(String, f64)], key: &str, flag: &str) -> anyhow::Result<f64> {
-    v.iter()
-        .find(|(k, _)| k == key)
-        .map(|x| x.1)
-        .filter(|x| *x > 0.0)
-        .ok_or_else(|| BadInput(format!("--{flag}: {key} is required and must be positive")).into())
+/// `k=v,k=v` as (key, text) pairs.
+fn pairs(text: &str, flag: &str) -> anyhow::Result<Vec<(String, String)>> {
+    text.split(',')
+        .map(|item| {
+            let (k, v) = item
+                .split_once('=')
+                .ok_or_else(|| BadInput(format!("--{flag} {item:?}: expected key=value")))?;
+            Ok((k.trim().to_string(), v.trim().to_string()))
+        })
+        .collect()
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -131,61 +111,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let st_text = a
         .structure
         .ok_or_else(|| BadInput("--structure k=...,m=...,yc=... is required".into()))?;
-    let f = pairs(
-        &foam_text,
-        "foam",
-        &[
-            ("sigma0", PRESSURE),
-            ("eps_d", DIMENSIONLESS),
-            ("rho", DENSITY),
-        ],
-    )?;
-    let foam = Rppl {
-        sigma0: get(&f, "sigma0", "foam")?,
-        eps_d: get(&f, "eps_d", "foam")?,
-        rho: get(&f, "rho", "foam")?,
-    };
-    foam.check().map_err(|e| BadInput(e.to_string()))?;
-    // stiffness per unit area: N/m per m2 = Pa/m
-    const STIFFNESS: Dim = Dim {
-        mass: 1,
-        length: -2,
-        time: -2,
-        temperature: 0,
-    };
-    let s = pairs(
-        &st_text,
-        "structure",
-        &[
-            ("k", STIFFNESS),
-            ("m", MASS_PER_AREA),
-            ("yc", LENGTH),
-            ("sigma_as", PRESSURE),
-        ],
-    )?;
-    let structure = Structure {
-        k: get(&s, "k", "structure")?,
-        m: get(&s, "m", "structure")?,
-        yc: get(&s, "yc", "structure")?,
-        sigma_as: s.iter().find(|x| x.0 == "sigma_as").map(|x| x.1),
-    };
+    let bad = |m: String| anyhow::Error::from(BadInput(m));
+    let foam = design::foam_from(&pairs(&foam_text, "foam")?).map_err(|m| bad(format!("--{m}")))?;
+    let structure = design::structure_from(&pairs(&st_text, "structure")?)
+        .map_err(|m| bad(format!("--{m}")))?;
     if a.blast.is_empty() {
         return Err(BadInput("at least one --blast P0:I0 is required".into()).into());
     }
-    let mut rows = Vec::new();
-    let mut threats = Vec::new();
-    for b in &a.blast {
-        let (p, i) = b
-            .split_once(':')
-            .ok_or_else(|| BadInput(format!("--blast {b}: expected P0:I0, e.g. 6MPa:3.3kPa.s")))?;
-        let (p0, i0) = (parse_quantity(p, PRESSURE)?, parse_quantity(i, IMPULSE)?);
-        if !(p0 > 0.0 && i0 > 0.0) {
-            return Err(BadInput(format!("--blast {b}: peak and impulse must be positive")).into());
-        }
-        rows.push(assess(&foam, &structure, a.k_sigma, p0, i0));
-        threats.push((p0, i0));
-    }
-    let required = rows.iter().map(|r| r.l_cr_m).fold(0.0, f64::max);
+    let threats = a
+        .blast
+        .iter()
+        .map(|b| design::threat(b).map_err(|m| bad(format!("--blast {m}"))))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let d = design::design(foam, structure, a.k_sigma, &threats);
+    let (rows, required) = (d.blasts, d.required_length_m);
     let mut written = Vec::new();
     if let Some(dir) = &a.svg {
         std::fs::create_dir_all(dir)

@@ -134,21 +134,28 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
     };
     let limits = a.work.limits();
-    let coupled = fsi::run_within(
-        &Fsi {
-            tube: tube.clone(),
-            p_ambient: pa,
-            foam: foam.clone(),
-            t_end,
-            settle_s: 5e-4,
-        },
-        &limits,
-    )
-    .map_err(|e| bad(e.to_string()))?;
+    let progress = super::progress::listener(a.json);
+    let coupled = progress
+        .phase("coupled run", || {
+            fsi::run_within(
+                &Fsi {
+                    tube: tube.clone(),
+                    p_ambient: pa,
+                    foam: foam.clone(),
+                    t_end,
+                    settle_s: 5e-4,
+                },
+                &limits,
+            )
+        })
+        .map_err(|e| bad(e.to_string()))?;
     // the uncoupled analysis over the coupled window and half as long again
     let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
-    let wall =
-        fsi::rigid_wall_load_within(&tube, pa, window, &limits).map_err(|e| bad(e.to_string()))?;
+    let wall = progress
+        .phase("rigid wall", || {
+            fsi::rigid_wall_load_within(&tube, pa, window, &limits)
+        })
+        .map_err(|e| bad(e.to_string()))?;
     let (load, arrival) = (&wall.load, wall.arrival_s);
     let (tw, pw) = (&wall.t_s, &wall.pa);
     let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {
@@ -167,7 +174,9 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             let mut p = (**p).clone();
             p.drive = Drive::Pressure(load.clone());
             p.t_end = window - arrival;
-            let sol = fv::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
+            let sol = progress
+                .phase("uncoupled", || fv::run_within(&p, &a.work.limits()))
+                .map_err(|e| bad(e.to_string()))?;
             // the face's displacement: sol.t_s are the steps' middles, so each step is
             // twice as long as from the previous step's end to its middle
             let (mut disp, mut end) = (0.0, 0.0);

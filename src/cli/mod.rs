@@ -15,6 +15,7 @@ mod material;
 mod model;
 mod model_euler;
 mod model_fv;
+mod progress;
 mod reduce;
 mod run;
 mod tube;

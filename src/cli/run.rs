@@ -65,7 +65,12 @@ pub fn execute(
         return Ok(());
     }
     let started = std::time::Instant::now();
-    let s = pipeline::run(p, only, cache)?;
+    let s = pipeline::run(
+        p,
+        only,
+        cache,
+        super::progress::listener(json || summary_json),
+    )?;
     let wall = started.elapsed().as_secs_f64();
     let ran = s.plan.runs();
     if summary_json {

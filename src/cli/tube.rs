@@ -140,8 +140,11 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
             a.rate
         )));
     }
-    let r =
-        run_within(&b.tube, t_end, &positions, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
+    let r = super::progress::listener(a.json)
+        .phase("tube", || {
+            run_within(&b.tube, t_end, &positions, &a.work.limits())
+        })
+        .map_err(|e| bad(e.to_string()))?;
     let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let ph = positive_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
     let mut gj = serde_json::Map::new();

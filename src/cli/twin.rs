@@ -16,7 +16,12 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let index = crate::twin::run_within(&a.scenario, &a.out_dir, &a.work.limits())?;
+    let index = crate::twin::run_within(
+        &a.scenario,
+        &a.out_dir,
+        &a.work.limits(),
+        &super::progress::listener(a.json),
+    )?;
     if a.json {
         return super::print_json(&index);
     }

@@ -23,6 +23,7 @@
 //! outputs, or none, never a mixture.
 
 pub mod cache;
+pub mod design;
 
 use crate::campaign::{CampaignCalibration, CampaignInput, CampaignReport, CampaignSettings};
 use crate::compare::{ModelSettings, RunCacheRef};
@@ -74,6 +75,7 @@ impl PipelineError {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spec {
+    #[serde(default)]
     pub inputs: Inputs,
     #[serde(default)]
     pub condition: ConditionStage,
@@ -85,6 +87,9 @@ pub struct Spec {
     pub compare: CompareStage,
     #[serde(default)]
     pub report: ReportStage,
+    /// A cladding sized for threats (Ch. 6): the `design` output.
+    #[serde(default)]
+    pub design: Option<design::DesignStage>,
     pub outputs: OutputsStage,
 }
 
@@ -248,6 +253,8 @@ pub enum Output {
     Summary,
     /// `report/`: the HTML report.
     Report,
+    /// `design.json` and the design charts (`design/*.svg`) of `[design]`.
+    Design,
 }
 
 /// The stages, in the graph's order.
@@ -261,9 +268,11 @@ pub enum Stage {
     Fv,
     Bracket,
     Report,
+    /// The cladding design of `[design]` (no record).
+    Design,
 }
 
-pub const STAGES: [Stage; 8] = [
+pub const STAGES: [Stage; 9] = [
     Stage::Load,
     Stage::Condition,
     Stage::Calibrate,
@@ -272,6 +281,7 @@ pub const STAGES: [Stage; 8] = [
     Stage::Fv,
     Stage::Bracket,
     Stage::Report,
+    Stage::Design,
 ];
 
 impl Stage {
@@ -285,18 +295,20 @@ impl Stage {
             Stage::Fv => "compare.fv",
             Stage::Bracket => "bracket",
             Stage::Report => "report",
+            Stage::Design => "design",
         }
     }
 }
 
 impl Output {
-    pub const ALL: [Output; 6] = [
+    pub const ALL: [Output; 7] = [
         Output::Calibration,
         Output::Impulses,
         Output::Brackets,
         Output::Shots,
         Output::Summary,
         Output::Report,
+        Output::Design,
     ];
 
     pub fn name(self) -> &'static str {
@@ -307,7 +319,13 @@ impl Output {
             Output::Shots => "shots",
             Output::Summary => "summary",
             Output::Report => "report",
+            Output::Design => "design",
         }
+    }
+
+    /// Does this output come from the shot records?
+    pub fn needs_records(self) -> bool {
+        self != Output::Design
     }
 
     pub fn parse(s: &str) -> Option<Output> {
@@ -317,6 +335,9 @@ impl Output {
     /// The stages this output needs, given the models the pipeline asks for.
     pub fn stages(self, c: &CompareStage) -> BTreeSet<Stage> {
         use Stage::*;
+        if self == Output::Design {
+            return [Design].into();
+        }
         let mut s: BTreeSet<Stage> = [Load, Condition, Calibrate].into();
         let models = |s: &mut BTreeSet<Stage>| {
             if c.rppl {
@@ -340,6 +361,7 @@ impl Output {
                 s.insert(Analyse);
                 models(&mut s);
             }
+            Output::Design => {}
             Output::Summary | Output::Report => {
                 s.extend([Analyse, Bracket]);
                 models(&mut s);
@@ -487,8 +509,22 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
         }
         inputs.push(p);
     }
-    if inputs.is_empty() {
+    let records = spec.outputs.want.iter().any(|o| o.needs_records());
+    if inputs.is_empty() && records {
         return Err(err(0..0, "inputs: give a folder or files".into()));
+    }
+    let wants_design = spec.outputs.want.contains(&Output::Design);
+    match &spec.design {
+        None if wants_design => {
+            return Err(err(
+                spec.outputs.dir.span(),
+                "outputs.want: \"design\" needs a [design] section".into(),
+            ))
+        }
+        Some(d) => {
+            d.run().map_err(|m| err(0..0, m))?;
+        }
+        None => {}
     }
     if spec.inputs.folder.is_some() && !spec.inputs.files.is_empty() {
         return Err(err(0..0, "inputs: a folder or files, not both".into()));
@@ -576,6 +612,8 @@ pub struct Plan {
     pub stages: Vec<PlannedStage>,
     #[serde(skip)]
     parts: Vec<(Output, Vec<(String, String)>)>,
+    #[serde(skip)]
+    input_hashes: Vec<(String, String)>,
 }
 
 impl Plan {
@@ -614,6 +652,10 @@ pub const OUTPUTS_RECORD: &str = ".blastlab-outputs.json";
 struct OutputsRecord {
     blastlab_version: String,
     outputs: std::collections::BTreeMap<String, RecordedOutput>,
+    /// The input records the outputs were made from (path and sets, SHA-256), to name the
+    /// ones that changed.
+    #[serde(default)]
+    inputs: Vec<(String, String)>,
 }
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -653,6 +695,34 @@ fn files_under(dir: &Path) -> Vec<String> {
     out
 }
 
+/// Which inputs changed between two lists of (input, hash): "F1 changed, F2 new, F3 gone".
+fn input_changes(before: &[(String, String)], now: &[(String, String)]) -> String {
+    let short = |f: &str| {
+        let path = f.split(' ').next().unwrap_or(f);
+        Path::new(path)
+            .file_name()
+            .map_or(path.to_string(), |n| n.to_string_lossy().to_string())
+    };
+    let mut out = Vec::new();
+    for (f, h) in now {
+        match before.iter().find(|(g, _)| g == f) {
+            None => out.push(format!("{} new", short(f))),
+            Some((_, k)) if k != h => out.push(format!("{} changed", short(f))),
+            _ => {}
+        }
+    }
+    for (g, _) in before {
+        if !now.iter().any(|(f, _)| f == g) {
+            out.push(format!("{} gone", short(g)));
+        }
+    }
+    if out.is_empty() {
+        "the same records, read from elsewhere".into()
+    } else {
+        out.join(", ")
+    }
+}
+
 /// The outputs asked for: `only` when given, else the pipeline's `want`.
 pub fn wanted(p: &Pipeline, only: &[Output]) -> Vec<Output> {
     let mut w: Vec<Output> = if only.is_empty() {
@@ -680,15 +750,27 @@ fn stage_settings(p: &Pipeline, s: Stage) -> String {
         ),
         Stage::Bracket => format!("{:?}", sp.analyse.blast_tolerance),
         Stage::Report => format!("{:?}", sp.report),
+        Stage::Design => format!("{:?}", sp.design),
     }
 }
 
 /// The plan of a run: which outputs are up to date, which stages run and why. Hashes the
 /// input records (the outputs' keys are made of their contents); loads nothing else.
 pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, PipelineError> {
-    let input = CampaignInput::from_paths(&p.inputs)?;
-    let mut hashes: Vec<(String, String)> = input
-        .files
+    let wanted = wanted(p, only);
+    let files = if wanted.iter().any(|o| o.needs_records()) {
+        if p.inputs.is_empty() {
+            return Err(PipelineError::Spec {
+                path: p.path.clone(),
+                line: 1,
+                message: "inputs: give a folder or files for the outputs asked for".into(),
+            });
+        }
+        CampaignInput::from_paths(&p.inputs)?.files
+    } else {
+        Vec::new()
+    };
+    let mut hashes: Vec<(String, String)> = files
         .iter()
         .map(|(f, sets)| {
             let sha = crate::provenance::sha256_file(f).map_err(|source| {
@@ -710,17 +792,16 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
     };
     let record = OutputsRecord::load(&p.out_dir);
     let present = files_under(&p.out_dir);
-    let wanted = wanted(p, only);
     let mut outputs = Vec::new();
     let mut parts_of = Vec::new();
     let mut running: BTreeSet<Stage> = BTreeSet::new();
     let mut needed: BTreeSet<Stage> = BTreeSet::new();
     for &o in &wanted {
         let stages = o.stages(&p.spec.compare);
-        let mut parts = vec![
-            ("blastlab".to_string(), crate::VERSION.to_string()),
-            ("inputs".to_string(), inputs_key.clone()),
-        ];
+        let mut parts = vec![("blastlab".to_string(), crate::VERSION.to_string())];
+        if o.needs_records() {
+            parts.push(("inputs".to_string(), inputs_key.clone()));
+        }
         for &s in &stages {
             let mut k = ContentKey::new("stage settings");
             k.text(&stage_settings(p, s));
@@ -758,7 +839,11 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
                 if changed.is_empty() {
                     "its stages changed".into()
                 } else {
-                    format!("changed since it was written: {}", changed.join(", "))
+                    let mut why = format!("changed since it was written: {}", changed.join(", "));
+                    if changed.contains(&"inputs") && !record.inputs.is_empty() {
+                        why += &format!(" ({})", input_changes(&record.inputs, &hashes));
+                    }
+                    why
                 }
             }
             Some(_) if !files_ok => "its files in the output folder were changed or removed".into(),
@@ -827,6 +912,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         outputs,
         stages,
         parts: parts_of,
+        input_hashes: hashes,
     })
 }
 
@@ -883,11 +969,18 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, cache: RunCacheRef) -> Camp
         rods_dir: p.rods.clone(),
         keep_traces: true,
         calibration_only: !run.contains(&Stage::Analyse),
+        progress: crate::progress::ProgressRef::default(),
     }
 }
 
-/// Run the pipeline for `only` (all its outputs when empty), with the cache in `cache_dir`.
-pub fn run(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<RunSummary, PipelineError> {
+/// Run the pipeline for `only` (all its outputs when empty), with the cache in `cache_dir`;
+/// `progress` hears of each phase.
+pub fn run(
+    p: &Pipeline,
+    only: &[Output],
+    cache_dir: &Path,
+    progress: crate::progress::ProgressRef,
+) -> Result<RunSummary, PipelineError> {
     let plan = plan(p, only, cache_dir)?;
     let mut summary = RunSummary {
         out_dir: p.out_dir.display().to_string(),
@@ -906,22 +999,29 @@ pub fn run(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<RunSummary
         .flat_map(|(o, _)| o.stages(&p.spec.compare))
         .collect();
     let store = Arc::new(cache::DirCache::new(cache_dir));
-    let settings = settings(p, &run_stages, RunCacheRef(Some(store.clone())));
-    let input = CampaignInput::from_paths(&p.inputs)?;
-    let report = crate::campaign::run(&input, &settings)?;
+    let report = if run_stages.contains(&Stage::Load) {
+        let mut settings = settings(p, &run_stages, RunCacheRef(Some(store.clone())));
+        settings.progress = progress.clone();
+        let input = CampaignInput::from_paths(&p.inputs)?;
+        Some(crate::campaign::run(&input, &settings)?)
+    } else {
+        None
+    };
     summary.fv_runs_from_cache = store.hits.load(std::sync::atomic::Ordering::Relaxed);
     summary.fv_runs_made = store.stored.load(std::sync::atomic::Ordering::Relaxed);
     // every output asked for is written (the ones up to date too: the folder is replaced
     // whole); outputs written before but not asked for this time are carried over
+    progress.begin("write", summary.plan.parts.len() as u64);
     let previous = OutputsRecord::load(&p.out_dir);
     let stage = crate::io::Staged::new(&p.out_dir)?;
     let mut record = OutputsRecord {
         blastlab_version: crate::VERSION.to_string(),
+        inputs: summary.plan.input_hashes.clone(),
         ..OutputsRecord::default()
     };
     for (o, parts) in &summary.plan.parts {
         let before = files_under(stage.path());
-        write_output(&stage, *o, &report, &p.spec.report)?;
+        write_output(&stage, *o, report.as_ref(), &p.spec)?;
         let files = files_under(stage.path())
             .into_iter()
             .filter(|f| !before.contains(f))
@@ -951,6 +1051,7 @@ pub fn run(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<RunSummary
                 files,
             },
         );
+        progress.advance("write");
     }
     for (name, e) in &previous.outputs {
         if record.outputs.contains_key(name) {
@@ -986,18 +1087,47 @@ pub fn run(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<RunSummary
         })?;
     stage.write(OUTPUTS_RECORD, &(text + "\n"))?;
     stage.commit()?;
-    summary.report = Some(report);
+    progress.end("write");
+    summary.report = report;
     Ok(summary)
 }
 
-/// Write one output into the staging folder.
+/// Write one output into the staging folder (`r`: the campaign, when a record output runs).
 fn write_output(
     stage: &crate::io::Staged,
     o: Output,
-    r: &CampaignReport,
-    rep: &ReportStage,
+    r: Option<&CampaignReport>,
+    spec: &Spec,
 ) -> Result<(), crate::io::OutputError> {
     use crate::report::campaign as rc;
+    let render = |file: &str, problem: String| crate::io::OutputError::Render {
+        path: stage.path().join(file),
+        problem,
+    };
+    if o == Output::Design {
+        let d = spec
+            .design
+            .as_ref()
+            .ok_or_else(|| render("design.json", "no [design] section".into()))?
+            .run()
+            .map_err(|m| render("design.json", m))?;
+        let json =
+            serde_json::to_string_pretty(&d).map_err(|e| render("design.json", e.to_string()))?;
+        stage.write("design.json", &(json + "\n"))?;
+        let charts = crate::report::design_charts::design_charts(
+            &d.foam,
+            &d.structure,
+            &d.threats,
+            &d.blasts,
+            d.required_length_m,
+        )
+        .map_err(|e| render("design", e.to_string()))?;
+        for (name, text) in charts {
+            stage.write(&format!("design/{name}"), &text)?;
+        }
+        return Ok(());
+    }
+    let r = r.ok_or_else(|| render(o.name(), "the campaign did not run".into()))?;
     match o {
         Output::Calibration => rc::write_calibrations(stage, r),
         Output::Impulses => {
@@ -1005,22 +1135,19 @@ fn write_output(
             Ok(())
         }
         Output::Brackets => {
-            let json = serde_json::to_string_pretty(&r.groups).map_err(|e| {
-                crate::io::OutputError::Render {
-                    path: stage.path().join("brackets.json"),
-                    problem: e.to_string(),
-                }
-            })?;
+            let json = serde_json::to_string_pretty(&r.groups)
+                .map_err(|e| render("brackets.json", e.to_string()))?;
             stage.write("brackets.json", &(json + "\n"))?;
             Ok(())
         }
         Output::Shots => rc::write_shots(stage, r),
         Output::Summary => rc::write_summary(stage, r),
         Output::Report => {
-            let formats = formats(&rep.formats).unwrap_or_default();
+            let formats = formats(&spec.report.formats).unwrap_or_default();
             crate::report::html::write_campaign(r, &stage.path().join("report"), formats)?;
             Ok(())
         }
+        Output::Design => Ok(()),
     }
 }
 

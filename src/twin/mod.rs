@@ -279,14 +279,21 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> Result<Instruments, Scenari
 /// Make every record of the scenario at `scenario` into `out_dir` (module doc); returns the
 /// index written beside them (`index.json`). Nothing is written unless every shot was made.
 pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, ScenarioError> {
-    run_within(scenario, out_dir, &crate::physics::work::Limits::default())
+    run_within(
+        scenario,
+        out_dir,
+        &crate::physics::work::Limits::default(),
+        &crate::progress::ProgressRef::default(),
+    )
 }
 
-/// [`run`] with the blasts' tube runs held to `limits` (refused up front past them).
+/// [`run`] with the blasts' tube runs held to `limits` (refused up front past them);
+/// `progress` hears of the blasts, the shots and the writing.
 pub fn run_within(
     scenario: &Path,
     out_dir: &Path,
     limits: &crate::physics::work::Limits,
+    progress: &crate::progress::ProgressRef,
 ) -> Result<serde_json::Value, ScenarioError> {
     let file = &scenario.display().to_string();
     let text =
@@ -335,32 +342,40 @@ pub fn run_within(
         let e = window.entry(s.blast.as_str()).or_insert(0.0);
         *e = e.max(d);
     }
+    progress.begin("blasts", window.len() as u64);
     let blasts: BTreeMap<&str, Blast> = window
         .par_iter()
         .map(|(name, w)| {
-            run_blast(name, &sc.blasts[*name], *w + 1e-3, file, limits).map(|b| (*name, b))
+            let b = run_blast(name, &sc.blasts[*name], *w + 1e-3, file, limits).map(|b| (*name, b));
+            progress.advance("blasts");
+            b
         })
         .collect::<Result<_, ScenarioError>>()?;
+    progress.end("blasts");
     // everything is made before anything is written: a bad shot leaves no partial campaign
+    progress.begin("shots", (sc.shot.len() + sc.quasistatic.len()) as u64);
     let made: Vec<Made> = sc
         .shot
         .par_iter()
         .map(|s| {
-            make_shot(
+            let m = make_shot(
                 s,
                 &blasts[s.blast.as_str()],
                 &inst,
                 file,
                 &scenario_name,
                 limits,
-            )
+            );
+            progress.advance("shots");
+            m
         })
-        .chain(
-            sc.quasistatic
-                .par_iter()
-                .map(|q| make_quasistatic(q, file, &scenario_name)),
-        )
+        .chain(sc.quasistatic.par_iter().map(|q| {
+            let m = make_quasistatic(q, file, &scenario_name);
+            progress.advance("shots");
+            m
+        }))
         .collect::<Result<_, ScenarioError>>()?;
+    progress.end("shots");
     std::fs::create_dir_all(out_dir).map_err(|e| ScenarioError::Write {
         path: out_dir.to_path_buf(),
         problem: e.to_string(),

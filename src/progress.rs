@@ -1,0 +1,60 @@
+//! Progress of long work, reported to whoever listens (the CLI draws bars or prints lines;
+//! the library only says what it is doing). A [`ProgressRef`] in settings is equal to any
+//! other: it never changes a result.
+
+use std::sync::Arc;
+
+/// A listener for the phases of a long job (`what`: "reduce", "fv bisection", ...).
+pub trait Progress: Send + Sync {
+    /// A phase of `total` steps begins (0: a count not known).
+    fn begin(&self, what: &str, total: u64);
+    /// One step of the phase is done.
+    fn advance(&self, what: &str);
+    /// The phase is over.
+    fn end(&self, what: &str);
+}
+
+/// An optional shared [`Progress`].
+#[derive(Clone, Default)]
+pub struct ProgressRef(pub Option<Arc<dyn Progress>>);
+
+impl ProgressRef {
+    pub fn begin(&self, what: &str, total: u64) {
+        if let Some(p) = &self.0 {
+            p.begin(what, total);
+        }
+    }
+    pub fn advance(&self, what: &str) {
+        if let Some(p) = &self.0 {
+            p.advance(what);
+        }
+    }
+    pub fn end(&self, what: &str) {
+        if let Some(p) = &self.0 {
+            p.end(what);
+        }
+    }
+    /// `f` between `begin(what, 0)` and `end(what)` (a phase without steps).
+    pub fn phase<T>(&self, what: &str, f: impl FnOnce() -> T) -> T {
+        self.begin(what, 0);
+        let out = f();
+        self.end(what);
+        out
+    }
+}
+
+impl std::fmt::Debug for ProgressRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "ProgressRef(listener)"
+        } else {
+            "ProgressRef(none)"
+        })
+    }
+}
+
+impl PartialEq for ProgressRef {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
