@@ -394,3 +394,27 @@ fn filter_takes_the_calibrations_window() {
         "--window calibration",
     );
 }
+
+/// The truth files are one type, written and read alike: every shot's truth reads as
+/// `twin::truth::Truth` and writes back to the same bytes (foam and direct shots).
+#[test]
+fn truth_files_round_trip_through_their_type() {
+    let mut n = 0;
+    for (id, kind, _) in records() {
+        if kind != "foam" && kind != "direct" {
+            continue;
+        }
+        let path = fixture(&format!("twin/{id}.truth.json"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let t: blastlab::twin::truth::Truth = serde_json::from_str(&text).unwrap();
+        assert_eq!(t.shot_id, id);
+        assert_eq!(t.transmitted.is_some(), kind == "foam", "{id}");
+        let back = serde_json::to_string_pretty(&t).unwrap() + "\n";
+        assert!(
+            back == text,
+            "{id}: the truth does not write back to its bytes"
+        );
+        n += 1;
+    }
+    assert_eq!(n, 13);
+}

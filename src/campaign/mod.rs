@@ -383,13 +383,7 @@ fn truth_checks(
         let Some(info) = inputs.iter().find(|i| i.shot_id == s.shot_id) else {
             continue;
         };
-        let p = Path::new(&info.file);
-        let Some(stem) = p.file_stem() else { continue };
-        let tp = p.with_file_name(format!("{}.truth.json", stem.to_string_lossy()));
-        let Ok(text) = std::fs::read_to_string(&tp) else {
-            continue;
-        };
-        let Ok(t) = serde_json::from_str::<serde_json::Value>(&text) else {
+        let Some(t) = crate::twin::truth::Truth::beside(Path::new(&info.file)) else {
             continue;
         };
         let mut out = Vec::new();
@@ -410,26 +404,27 @@ fn truth_checks(
                 if rods_done.insert(rod) {
                     add(
                         "rod factor (Pa/V)",
-                        t["rod"]["factor_pa_per_v"].as_f64(),
+                        Some(t.rod.factor_pa_per_v),
                         Some(rc.fit.combined.factor_pa_per_v),
                     );
                     add(
                         "ring period (s)",
-                        t["rod"]["ring_period_s"].as_f64(),
+                        Some(t.rod.ring_period_s),
                         rc.fit.ring_period_s,
                     );
                 }
             }
         }
+        let truth_tr = t.transmitted.as_ref();
         if let Some(tr) = &s.transmitted {
             add(
                 "plateau (Pa)",
-                t["transmitted"]["plateau_pa"].as_f64(),
+                truth_tr.and_then(|x| x.plateau_pa),
                 tr.plateau_pa,
             );
             add(
                 "transmitted impulse (Pa s)",
-                t["transmitted"]["positive_impulse_pa_s"].as_f64(),
+                truth_tr.map(|x| x.positive_impulse_pa_s),
                 Some(tr.impulse_pa_s),
             );
         }
@@ -437,13 +432,13 @@ fn truth_checks(
             if s.kind == ShotKind::Foam {
                 add(
                     "applied impulse (Pa s)",
-                    t["applied"]["impulse_pa_s"].as_f64(),
+                    Some(t.applied.impulse_pa_s),
                     Some(a.impulse_pa_s),
                 );
             }
         }
-        let regime = match (&s.transmitted, t["transmitted"]["regime"].as_str()) {
-            (Some(tr), Some(want)) => Some((want.to_string(), tr.regime.to_string())),
+        let regime = match (&s.transmitted, truth_tr) {
+            (Some(tr), Some(want)) => Some((want.regime.clone(), tr.regime.to_string())),
             _ => None,
         };
         if !out.is_empty() || regime.is_some() {

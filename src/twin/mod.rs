@@ -26,6 +26,7 @@
 mod blast;
 mod shot;
 pub mod synthetic;
+pub mod truth;
 
 use crate::physics::twin::chain::Resonator;
 use crate::physics::twin::Instruments;
@@ -278,6 +279,14 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> Result<Instruments, Scenari
 
 /// Make every record of the scenario at `scenario` into `out_dir` (module doc); returns the
 /// index written beside them (`index.json`). Nothing is written unless every shot was made.
+///
+/// ```
+/// // the bundled campaign, regenerated (the records and truths of fixtures/twin)
+/// let out = tempfile::tempdir()?;
+/// let index = blastlab::twin::run("fixtures/twin/campaign.toml".as_ref(), out.path())?;
+/// assert_eq!(index["records"].as_array().unwrap().len(), 15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, ScenarioError> {
     run_within(
         scenario,

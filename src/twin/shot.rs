@@ -1,6 +1,10 @@
 //! One shot or quasi-static test of a scenario, made in memory with its truth.
 
 use super::blast::Blast;
+use super::truth::{
+    AppliedTruth, Generator, History, RodTruth, RpplTruth, SpecimenTruth, TransmittedTruth,
+    TriggerTruth, Truth,
+};
 use super::{input, quantity, QsSpec, ScenarioError, ShotSpec};
 use crate::analysis::pulse::{load_after_rise, positive_phase, transmitted_pulse};
 use crate::physics::fv::Foam;
@@ -80,20 +84,42 @@ pub(super) fn make_shot(
         s.date.as_deref().unwrap_or("2026-11-20T09:00:00+00:00"),
     );
     meta.set("rod_id", s.rod_id.as_deref().unwrap_or("R1"));
-    let mut truth = json!({
-        "shot_id": s.id, "kind": s.kind,
-        "generator": {"blastlab_version": crate::VERSION, "scenario": scenario_name, "seed": s.seed, "blast": s.blast},
-        "rod": {
-            "factor_pa_per_v": inst.factor_pa_per_v(),
-            "ring_period_s": ring_period,
-            "gauge_delay_s": rod.gauge_delay_s(),
-            "static_gain": rod.static_gain(),
-            "segments": rod.segments, "damping_ratio": rod.damping_ratio,
-            "e_pa": rod.e_pa, "rho_kg_m3": rod.rho_kg_m3, "gauge_x_m": rod.gauge_x_m,
+    let mut truth = Truth {
+        shot_id: s.id.clone(),
+        kind: s.kind.clone(),
+        generator: Generator {
+            blastlab_version: crate::VERSION.to_string(),
+            scenario: scenario_name.to_string(),
+            seed: s.seed,
+            blast: s.blast.clone(),
         },
-        "trigger": {"level_pa": level, "blast_time_s": t_trig},
-        "applied": {"arrival_s": t_rel(arr), "peak_pa": peak, "impulse_pa_s": applied.impulse, "positive_duration_s": applied.duration},
-    });
+        rod: RodTruth {
+            factor_pa_per_v: inst.factor_pa_per_v(),
+            ring_period_s: ring_period,
+            gauge_delay_s: rod.gauge_delay_s(),
+            static_gain: rod.static_gain(),
+            segments: rod.segments.clone(),
+            damping_ratio: rod.damping_ratio,
+            e_pa: rod.e_pa,
+            rho_kg_m3: rod.rho_kg_m3,
+            gauge_x_m: rod.gauge_x_m,
+        },
+        trigger: TriggerTruth {
+            level_pa: level,
+            blast_time_s: t_trig,
+        },
+        applied: AppliedTruth {
+            arrival_s: t_rel(arr),
+            peak_pa: peak,
+            impulse_pa_s: applied.impulse,
+            positive_duration_s: applied.duration,
+        },
+        specimen: None,
+        transmitted: None,
+        rppl: None,
+        clipped_samples: serde_json::Map::new(),
+        file: None,
+    };
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
         "foam" => {
@@ -157,40 +183,48 @@ pub(super) fn make_shot(
             let comp = m.rppl.compaction(&rppl_load).ok();
             let applied_impulse_record = face_daq.iter().sum::<f64>() / fs;
             let decim = 4;
-            truth["specimen"] = json!({
-                "material": m.name, "density_kg_m3": m.rho_kg_m3, "length_m": length,
-                "diameter_m": diameter, "cells": cells,
-                "sigma_p0_pa": env.sigma_p0(),
+            truth.specimen = Some(SpecimenTruth {
+                material: m.name.clone(),
+                density_kg_m3: m.rho_kg_m3,
+                length_m: length,
+                diameter_m: diameter,
+                cells,
+                sigma_p0_pa: env.sigma_p0(),
             });
-            truth["transmitted"] = json!({
-                "arrival_s": t_rel(tp.arrival),
-                "peak_pa": tp.peak,
-                "peak_time_s": t_rel(tp.peak_index),
-                "plateau_pa": plat.map(|p| p.level),
-                "plateau_window_s": plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
-                "plateau_start_s": plat.map(|p| t_rel(p.start)),
-                "plateau_duration_s": plat.map(|p| (p.hi - p.start) as f64 / fs),
-                "peak_over_plateau": plat.map(|p| tp.peak / p.level),
-                "enhancement_ratio": pulse.enhancement_ratio,
-                "enhanced": pulse.enhanced,
-                "above_applied": tp.peak > peak,
-                "peak_over_applied": tp.peak / peak,
-                "regime": pulse.regime.as_str(),
-                "impulse_pa_s": tr_daq.iter().sum::<f64>() / fs,
-                "applied_impulse_pa_s": applied_impulse_record,
-                "positive_impulse_pa_s": tp.impulse,
+            truth.transmitted = Some(TransmittedTruth {
+                arrival_s: t_rel(tp.arrival),
+                peak_pa: tp.peak,
+                peak_time_s: t_rel(tp.peak_index),
+                plateau_pa: plat.map(|p| p.level),
+                plateau_window_s: plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
+                plateau_start_s: plat.map(|p| t_rel(p.start)),
+                plateau_duration_s: plat.map(|p| (p.hi - p.start) as f64 / fs),
+                peak_over_plateau: plat.map(|p| tp.peak / p.level),
+                enhancement_ratio: pulse.enhancement_ratio,
+                enhanced: pulse.enhanced,
+                above_applied: tp.peak > peak,
+                peak_over_applied: tp.peak / peak,
+                regime: pulse.regime.as_str().to_string(),
+                impulse_pa_s: tr_daq.iter().sum::<f64>() / fs,
+                applied_impulse_pa_s: applied_impulse_record,
+                positive_impulse_pa_s: tp.impulse,
                 // the stress the twin put on the rod face, every 4th sample (6.4 us) to 0.1 Pa
-                "history": {
-                    "t0_s": t_rel(0),
-                    "dt_s": decim as f64 / fs,
-                    "pa": tr_daq.iter().step_by(decim).map(|v| round_to(*v, 0.1)).collect::<Vec<f64>>(),
+                history: History {
+                    t0_s: t_rel(0),
+                    dt_s: decim as f64 / fs,
+                    pa: tr_daq
+                        .iter()
+                        .step_by(decim)
+                        .map(|v| round_to(*v, 0.1))
+                        .collect(),
                 },
             });
-            truth["rppl"] = json!({
-                "sigma0_pa": m.rppl.sigma0, "eps_d": m.rppl.eps_d,
-                "t_c_s": comp.as_ref().map(|c| c.t_c_s),
-                "l_cr_m": comp.as_ref().map(|c| c.l_cr_m),
-                "length_over_l_cr": comp.as_ref().map(|c| length / c.l_cr_m),
+            truth.rppl = Some(RpplTruth {
+                sigma0_pa: m.rppl.sigma0,
+                eps_d: m.rppl.eps_d,
+                t_c_s: comp.as_ref().map(|c| c.t_c_s),
+                l_cr_m: comp.as_ref().map(|c| c.l_cr_m),
+                length_over_l_cr: comp.as_ref().map(|c| length / c.l_cr_m),
             });
             meta.set("specimen.material", m.name.as_str());
             meta.set("specimen.density_kg_m3", m.rho_kg_m3);
@@ -233,7 +267,8 @@ pub(super) fn make_shot(
         }
         channels.push(ch);
     }
-    truth["clipped_samples"] = serde_json::Value::Object(clipped);
+    truth.clipped_samples = clipped;
+    let truth = serde_json::to_value(&truth).map_err(|e| input(&place, e.to_string()))?;
     Ok(Made {
         record: Record { meta, channels },
         truth,

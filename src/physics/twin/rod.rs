@@ -21,7 +21,7 @@
 //! gauge reads the stress interpolated between the cell centres either side of it.
 
 /// One section of constant diameter.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Segment {
     pub length_m: f64,
     pub diameter_m: f64,
