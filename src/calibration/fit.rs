@@ -424,6 +424,26 @@ impl RodFit {
 
 /// Condition and fit each direct shot on `rod` against `reference` (Sec 5.3.3), and combine
 /// them ([`combine`]). Shots are conditioned in parallel; the result keeps their order.
+///
+/// ```
+/// use blastlab::calibration::fit::{fit_rod, DirectShot};
+/// use blastlab::dsp::condition::WindowChoice;
+/// use blastlab::twin::synthetic::{shot, ShotSpec};
+/// // three synthetic direct shots on one rod: the factor against P2 within 1% of the truth
+/// let made: Vec<_> = [0.8e6, 1.0e6, 1.3e6]
+///     .iter()
+///     .enumerate()
+///     .map(|(k, p)| shot(&ShotSpec::direct(&format!("D{k}"), *p, 40 + k as u64)))
+///     .collect();
+/// let shots: Vec<DirectShot> = made
+///     .iter()
+///     .map(|(r, _)| DirectShot { record: r, file: "synthetic", sha256: "-" })
+///     .collect();
+/// let fit = fit_rod(&shots, "R1", "P2", WindowChoice::Auto)?;
+/// let truth = made[0].1.factor_pa_per_v;
+/// assert!((fit.combined.factor_pa_per_v / truth - 1.0).abs() < 0.01);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn fit_rod(
     shots: &[DirectShot],
     rod: &str,

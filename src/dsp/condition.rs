@@ -182,6 +182,19 @@ impl Conditioned {
 }
 
 /// Condition `record` (see the module doc).
+///
+/// ```
+/// use blastlab::dsp::condition::{condition, ConditionOptions};
+/// use blastlab::twin::synthetic::{shot, ShotSpec};
+/// // a synthetic direct shot on a rod ringing at 64 us: the window is its ring period
+/// let mut spec = ShotSpec::direct("D1", 1.0e6, 3);
+/// spec.ring_period_s = 64e-6;
+/// let (rec, truth) = shot(&spec);
+/// let c = condition(&rec, &ConditionOptions::default())?;
+/// assert!((c.window_s / truth.ring_period_s - 1.0).abs() < 0.02);
+/// assert_eq!(c.window_source, "ring period from the spectrum");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned, DspError> {
     let fs = record.sample_rate_hz();
     let trigger = record.trigger_sample();

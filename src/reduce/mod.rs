@@ -612,6 +612,26 @@ pub fn condition_with(
 
 /// Reduce one shot (module doc): a foam shot's applied and transmitted figures and its
 /// models, or a direct shot's drift check of the calibration.
+///
+/// ```
+/// use blastlab::calibration::choose::CalibrationChoice;
+/// use blastlab::compare::ModelSettings;
+/// use blastlab::reduce::{shot, ReduceSettings, Window};
+/// use blastlab::twin::synthetic::{shot as synthetic, ShotSpec};
+/// // a synthetic direct shot reduced with its rod's true factor: the factor P2 implies
+/// // drifts from it by less than 2%
+/// let (rec, truth) = synthetic(&ShotSpec::direct("D1", 1.0e6, 5));
+/// let settings = ReduceSettings {
+///     calibration: CalibrationChoice::Factor(truth.factor_pa_per_v),
+///     window: Window::Auto,
+///     models: ModelSettings::none(),
+///     ..ReduceSettings::default()
+/// };
+/// let r = shot(&rec, &settings)?;
+/// let drift = r.direct.unwrap().against_reference.unwrap().drift_rel;
+/// assert!(drift.abs() < 0.02, "{drift}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction, ReduceError> {
     let shot_id = record.shot_id();
     let kind = record.shot_kind();

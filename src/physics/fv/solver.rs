@@ -784,6 +784,33 @@ impl GasLoadedBar {
 }
 
 /// Run the finite-volume model.
+///
+/// ```
+/// use blastlab::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
+/// use blastlab::physics::load::Load;
+/// use blastlab::physics::material::FIG_4_1;
+/// // a step of half the foam's critical stress on the Fig 4.1 foam: an elastic wave, so the
+/// // loaded face moves at p / (rho0 a_E) (Eq 4.4), exactly, before the wave comes back
+/// let foam = Foam::new(FIG_4_1, 351.0)?;
+/// let p = 0.5 * FIG_4_1.sigma_p0();
+/// let problem = Problem {
+///     foam,
+///     length_m: 0.2,
+///     cells: 100,
+///     cfl: 0.6,
+///     scheme: Scheme::Waf(Limiter::VanLeer),
+///     drive: Drive::Pressure(Load::Step { p }),
+///     distal: Distal::Fixed,
+///     initial_stress: 0.0,
+///     t_end: 0.5 * 0.2 / foam.a_e,
+///     profile_times: vec![],
+///     xt_rows: 0,
+/// };
+/// let sol = fv::run(&problem)?;
+/// let v = *sol.face_v_m_s.last().unwrap();
+/// assert!((v / (p / foam.z) - 1.0).abs() < 1e-9, "{v}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(p: &Problem) -> Result<Solution, FvError> {
     run_within(p, &Limits::default())
 }
