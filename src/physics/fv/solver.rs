@@ -531,44 +531,55 @@ pub fn estimate(p: &Problem) -> (f64, f64) {
 }
 
 fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
-    let bad = |m: String| Err(FvError::Problem(m));
+    let bad = |what: &'static str, expected: &'static str, got: String| {
+        Err(FvError::Setting {
+            what,
+            expected,
+            got,
+        })
+    };
     if !(p.length_m.is_finite() && p.length_m > 0.0) {
-        return bad(format!(
-            "the length must be positive (got {} m)",
-            p.length_m
-        ));
+        return bad("the length", "positive", format!("{} m", p.length_m));
     }
     if p.cells < 2 {
-        return bad(format!("at least 2 cells are needed (got {})", p.cells));
+        return bad("the number of cells", "at least 2", p.cells.to_string());
     }
     if !(p.cfl > 0.0 && p.cfl <= 1.0) {
-        return bad(format!("the CFL number must be in (0, 1] (got {})", p.cfl));
+        return bad("the CFL number", "in (0, 1]", p.cfl.to_string());
     }
     if !(p.t_end.is_finite() && p.t_end > 0.0) {
-        return bad(format!("the end time must be positive (got {} s)", p.t_end));
+        return bad("the end time", "positive", format!("{} s", p.t_end));
     }
     if !p.initial_stress.is_finite() {
-        return bad("the initial stress must be finite".to_string());
+        return bad(
+            "the initial stress",
+            "finite",
+            format!("{} Pa", p.initial_stress),
+        );
     }
     for &t in &p.profile_times {
         if !(t >= 0.0 && t <= p.t_end) {
-            return bad(format!(
-                "a profile time must lie in [0, t_end = {} s] (got {t} s)",
-                p.t_end
-            ));
+            return bad(
+                "a profile time",
+                "in [0, t_end]",
+                format!("{t} s with t_end = {} s", p.t_end),
+            );
         }
     }
     match p.distal {
         Distal::Free if p.initial_stress != 0.0 => {
-            return bad(format!(
-                "a free end cannot hold the initial stress of {} Pa; use a fixed or elastic end",
-                p.initial_stress
-            ))
+            return bad(
+                "the initial stress of a bar with a free end",
+                "zero (a free end cannot hold it; use a fixed or elastic end)",
+                format!("{} Pa", p.initial_stress),
+            )
         }
         Distal::Elastic { rho, c } if !(rho > 0.0 && c > 0.0 && (rho * c).is_finite()) => {
-            return bad(format!(
-                "an elastic substrate needs a positive density and wave speed (got {rho} kg/m^3, {c} m/s)"
-            ))
+            return bad(
+                "an elastic substrate's density and wave speed",
+                "positive",
+                format!("{rho} kg/m^3, {c} m/s"),
+            )
         }
         _ => {}
     }
@@ -578,9 +589,11 @@ fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
     } = p.drive
     {
         if !(mass_per_area > 0.0 && mass_per_area.is_finite() && speed.is_finite()) {
-            return bad(format!(
-                "an impactor needs a positive mass per area and a finite speed (got {mass_per_area} kg/m^2, {speed} m/s)"
-            ));
+            return bad(
+                "an impactor's mass per area and speed",
+                "positive and finite",
+                format!("{mass_per_area} kg/m^2, {speed} m/s"),
+            );
         }
     }
     // a run the machine cannot finish is refused up front
@@ -733,9 +746,11 @@ impl GasLoadedBar {
     ) -> Result<GasLoadedBar, FvError> {
         check(p, limits)?;
         if !(p_ambient > 0.0 && p_ambient.is_finite()) {
-            return Err(FvError::Problem(format!(
-                "the ambient pressure must be positive (got {p_ambient})"
-            )));
+            return Err(FvError::Setting {
+                what: "the ambient pressure",
+                expected: "positive",
+                got: format!("{p_ambient} Pa"),
+            });
         }
         let mut bar = build(p, limits);
         bar.left = Left::Gas {
@@ -956,4 +971,58 @@ pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
         }),
         impactor,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::fv::{FvError, Limiter};
+    use crate::physics::load::Load;
+    use crate::physics::material::FIG_4_1;
+
+    fn problem() -> Problem {
+        Problem {
+            foam: crate::physics::fv::Foam::new(FIG_4_1, 351.0).unwrap(),
+            length_m: 0.1,
+            cells: 50,
+            cfl: 0.6,
+            scheme: Scheme::Waf(Limiter::VanLeer),
+            drive: Drive::Pressure(Load::Step { p: 1e5 }),
+            distal: Distal::Fixed,
+            initial_stress: 0.0,
+            t_end: 1e-5,
+            profile_times: vec![],
+            xt_rows: 0,
+        }
+    }
+
+    /// A setting out of range is refused as a typed error naming the setting, its range
+    /// and the value given.
+    #[test]
+    fn settings_out_of_range_are_typed_errors() {
+        type Case = (fn(&mut Problem), &'static str, &'static str);
+        let cases: [Case; 4] = [
+            (|p| p.cells = 1, "the number of cells", "1"),
+            (|p| p.cfl = 1.5, "the CFL number", "1.5"),
+            (|p| p.length_m = -1.0, "the length", "-1 m"),
+            (
+                |p| p.profile_times = vec![1.0],
+                "a profile time",
+                "1 s with t_end = 0.00001 s",
+            ),
+        ];
+        for (change, what, got) in cases {
+            let mut p = problem();
+            change(&mut p);
+            match run(&p) {
+                Err(FvError::Setting {
+                    what: w, got: g, ..
+                }) => {
+                    assert_eq!((w, g.as_str()), (what, got));
+                }
+                other => panic!("{what}: {:?}", other.map(|_| ())),
+            }
+        }
+        assert!(run(&problem()).is_ok());
+    }
 }

@@ -182,8 +182,14 @@ pub struct Acquired {
 pub enum TwinError {
     #[error(transparent)]
     Rod(#[from] RodError),
-    #[error("{0}")]
-    Input(String),
+    /// The histories handed over are not one length, or empty.
+    #[error(
+        "the histories must be non-empty and of one length (P1 {p1}, P2 {p2}, face {face} samples)"
+    )]
+    Histories { p1: usize, p2: usize, face: usize },
+    /// The sampling is not a positive rate and oversampling.
+    #[error("sample rate and oversampling must be positive (got {rate_hz} Hz, x{oversample})")]
+    Sampling { rate_hz: f64, oversample: usize },
 }
 
 /// Digitise one shot: the rod's response to the face stress, the gauges, the transducers,
@@ -193,14 +199,17 @@ pub fn acquire(inst: &Instruments, hist: &Histories, seed: u64) -> Result<Acquir
     use rayon::prelude::*;
     let n = hist.face_pa.len();
     if hist.p1_pa.len() != n || hist.p2_pa.len() != n || n == 0 {
-        return Err(TwinError::Input(
-            "the histories must be non-empty and of one length".into(),
-        ));
+        return Err(TwinError::Histories {
+            p1: hist.p1_pa.len(),
+            p2: hist.p2_pa.len(),
+            face: n,
+        });
     }
     if inst.oversample == 0 || inst.sample_rate_hz.is_nan() || inst.sample_rate_hz <= 0.0 {
-        return Err(TwinError::Input(
-            "sample rate and oversampling must be positive".into(),
-        ));
+        return Err(TwinError::Sampling {
+            rate_hz: inst.sample_rate_hz,
+            oversample: inst.oversample,
+        });
     }
     let h = inst.h();
     let stress = inst.rod.respond(&hist.face_pa, h)?;
