@@ -1,8 +1,6 @@
 //! Progress of long work, reported to whoever listens (the CLI draws bars or prints lines;
-//! the library only says what it is doing). A [`ProgressRef`] in settings is equal to any
-//! other: it never changes a result.
-
-use std::sync::Arc;
+//! the library only says what it is doing). A [`ProgressRef`] in settings is a
+//! [`crate::hook::Hook`]: it never changes a result.
 
 /// A listener for the phases of a long job (`what`: "reduce", "fv bisection", ...).
 pub trait Progress: Send + Sync {
@@ -15,8 +13,7 @@ pub trait Progress: Send + Sync {
 }
 
 /// An optional shared [`Progress`].
-#[derive(Clone, Default)]
-pub struct ProgressRef(pub Option<Arc<dyn Progress>>);
+pub type ProgressRef = crate::hook::Hook<dyn Progress>;
 
 impl ProgressRef {
     pub fn begin(&self, what: &str, total: u64) {
@@ -40,21 +37,5 @@ impl ProgressRef {
         let out = f();
         self.end(what);
         out
-    }
-}
-
-impl std::fmt::Debug for ProgressRef {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(if self.0.is_some() {
-            "ProgressRef(listener)"
-        } else {
-            "ProgressRef(none)"
-        })
-    }
-}
-
-impl PartialEq for ProgressRef {
-    fn eq(&self, _: &Self) -> bool {
-        true
     }
 }

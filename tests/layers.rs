@@ -13,6 +13,7 @@ const LAYERS: &[&[&str]] = &[
     &[
         "units",
         "io",
+        "hook",
         "progress",
         "provenance",
         "numerics",

@@ -15,14 +15,14 @@ pub fn listener(quiet: bool) -> ProgressRef {
         return ProgressRef::default();
     }
     if std::io::stderr().is_terminal() {
-        ProgressRef(Some(Arc::new(Bars {
+        ProgressRef::new(Arc::new(Bars {
             multi: MultiProgress::with_draw_target(ProgressDrawTarget::stderr()),
             bars: Mutex::new(HashMap::new()),
-        })))
+        }))
     } else {
-        ProgressRef(Some(Arc::new(Lines {
+        ProgressRef::new(Arc::new(Lines {
             started: Mutex::new(HashMap::new()),
-        })))
+        }))
     }
 }
 

@@ -16,7 +16,6 @@ use crate::physics::fv::Foam;
 use crate::physics::load::Load;
 use crate::physics::twin::rod::Rod;
 use crate::provenance::ContentKey;
-use std::sync::Arc;
 
 /// Where finite-volume runs are kept between invocations.
 pub trait RunCache: Send + Sync + std::fmt::Debug {
@@ -26,26 +25,9 @@ pub trait RunCache: Send + Sync + std::fmt::Debug {
     fn put(&self, key: &str, bytes: &[u8]);
 }
 
-/// An optional shared [`RunCache`] in settings: equal to any other (it never changes a
+/// An optional shared [`RunCache`] in settings (a [`crate::hook::Hook`]: it never changes a
 /// result, only whether a run is made again).
-#[derive(Clone, Default)]
-pub struct RunCacheRef(pub Option<Arc<dyn RunCache>>);
-
-impl std::fmt::Debug for RunCacheRef {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(if self.0.is_some() {
-            "RunCacheRef(store)"
-        } else {
-            "RunCacheRef(none)"
-        })
-    }
-}
-
-impl PartialEq for RunCacheRef {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
+pub type RunCacheRef = crate::hook::Hook<dyn RunCache>;
 
 impl RunCacheRef {
     /// The value under `key` decoded by `decode`, or computed by `make` (and kept).
@@ -209,7 +191,7 @@ pub fn decode_history(b: &[u8]) -> Option<History> {
 mod tests {
     use super::*;
     use std::collections::HashMap;
-    use std::sync::Mutex;
+    use std::sync::{Arc, Mutex};
 
     #[derive(Debug, Default)]
     struct Mem(Mutex<HashMap<String, Vec<u8>>>);
@@ -261,7 +243,7 @@ mod tests {
     #[test]
     fn the_cache_serves_stored_runs_and_replaces_damaged_ones() {
         let store = Arc::new(Mem::default());
-        let cache = RunCacheRef(Some(store.clone()));
+        let cache = RunCacheRef::new(store.clone());
         let runs = std::cell::Cell::new(0);
         let make = || -> Result<History, ()> {
             runs.set(runs.get() + 1);
@@ -279,7 +261,7 @@ mod tests {
         assert_eq!((runs.get(), h.1), (2, 100));
         get(&cache);
         assert_eq!(runs.get(), 2, "the damaged entry was replaced");
-        get(&RunCacheRef(None));
+        get(&RunCacheRef::none());
         assert_eq!(runs.get(), 3);
     }
 }

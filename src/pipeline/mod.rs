@@ -1000,7 +1000,7 @@ pub fn run(
         .collect();
     let store = Arc::new(cache::DirCache::new(cache_dir));
     let report = if run_stages.contains(&Stage::Load) {
-        let mut settings = settings(p, &run_stages, RunCacheRef(Some(store.clone())));
+        let mut settings = settings(p, &run_stages, RunCacheRef::new(store.clone()));
         settings.progress = progress.clone();
         let input = CampaignInput::from_paths(&p.inputs)?;
         Some(crate::campaign::run(&input, &settings)?)
