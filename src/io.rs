@@ -32,6 +32,32 @@ impl OutputError {
     }
 }
 
+/// The prefix of a staging folder, followed by the writing process's id.
+const STAGING: &str = ".blastlab-staging-";
+
+/// Remove the staging folders in `parent` left by a process that no longer runs (a run
+/// killed midway cannot remove its own); on systems without `/proc` nothing is removed.
+fn remove_abandoned(parent: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let Some(rest) = name.strip_prefix(STAGING) else {
+            continue;
+        };
+        let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
 /// A staging folder for `target`.
 pub struct Staged {
     target: PathBuf,
@@ -65,8 +91,9 @@ impl Staged {
             _ => PathBuf::from("."),
         };
         std::fs::create_dir_all(&parent).map_err(io(&parent))?;
+        remove_abandoned(&parent);
         let dir = tempfile::Builder::new()
-            .prefix(".blastlab-staging-")
+            .prefix(&format!("{STAGING}{}-", std::process::id()))
             .tempdir_in(&parent)
             .map_err(io(&parent))?;
         Ok(Staged {
@@ -151,4 +178,22 @@ pub fn write_atomic(path: &std::path::Path, text: &str) -> std::io::Result<()> {
     }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    /// A staging folder of a process that is gone is removed when the next output is
+    /// staged beside it; one of a running process (pid 1) is left alone.
+    #[test]
+    fn abandoned_staging_folders_are_removed() {
+        let d = tempfile::tempdir().unwrap();
+        let dead = d.path().join(format!("{}4294967294-abc", super::STAGING));
+        let live = d.path().join(format!("{}1-abc", super::STAGING));
+        std::fs::create_dir_all(dead.join("x")).unwrap();
+        std::fs::create_dir_all(&live).unwrap();
+        let s = super::Staged::new(&d.path().join("out")).unwrap();
+        assert!(!dead.exists() && live.exists());
+        s.commit().unwrap();
+        assert!(d.path().join("out").join(super::MARKER).is_file());
+    }
 }

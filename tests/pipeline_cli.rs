@@ -397,4 +397,10 @@ fn a_killed_run_leaves_no_partial_output_and_the_rerun_completes() {
         &[],
     );
     assert_eq!(bytes(&out, &FILES), bytes(&clean, &FILES));
+    // no staging folder is left beside the output, the killed run's included
+    let left: Vec<String> = listing(dir.path())
+        .into_iter()
+        .filter(|f| f.contains(".blastlab-staging-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }
