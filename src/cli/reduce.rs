@@ -97,16 +97,9 @@ pub fn model_settings(text: &str, sweep: bool) -> anyhow::Result<ModelSettings> 
     Ok(m)
 }
 
-/// Parse `--window`.
+/// Parse `--window` ([`Window::parse`]).
 pub fn window(text: &str) -> anyhow::Result<Window> {
-    Ok(match text {
-        "calibration" => Window::Calibration,
-        "auto" => Window::Auto,
-        _ => match super::filter::window_choice(text)? {
-            crate::dsp::condition::WindowChoice::Seconds(s) => Window::Seconds(s),
-            crate::dsp::condition::WindowChoice::Auto => Window::Auto,
-        },
-    })
+    Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
 }
 
 /// Parse `--calibration`/`--factor` into a choice.

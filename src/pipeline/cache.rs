@@ -38,11 +38,6 @@ impl DirCache {
             .then(|| self.dir.join("runs").join(&key[..2]).join(key))
     }
 
-    /// Is there a valid entry under `key` (for the plan)?
-    pub fn holds(&self, key: &str) -> bool {
-        self.read(key).is_some()
-    }
-
     fn read(&self, key: &str) -> Option<Vec<u8>> {
         let bytes = std::fs::read(self.entry(key)?).ok()?;
         unwrap_entry(&bytes, key)

@@ -564,19 +564,16 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
     })
 }
 
+/// [`Window::parse`], and a given window below 100 ms (a pipeline file's is checked
+/// before anything runs).
 fn window(text: &str) -> Result<Window, String> {
-    Ok(match text {
-        "calibration" => Window::Calibration,
-        "auto" => Window::Auto,
-        d => {
-            let s =
-                crate::units::parse_quantity(d, crate::units::TIME).map_err(|e| e.to_string())?;
-            if !(s > 0.0 && s < 0.1) {
-                return Err(format!("{d}: expected a window between 0 and 100 ms"));
-            }
-            Window::Seconds(s)
+    let w = Window::parse(text)?;
+    if let Window::Seconds(s) = w {
+        if s >= 0.1 {
+            return Err(format!("{text}: expected a window between 0 and 100 ms"));
         }
-    })
+    }
+    Ok(w)
 }
 
 fn formats(list: &[String]) -> Result<crate::report::html::Formats, String> {
@@ -791,7 +788,15 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         k.finish()
     };
     let record = OutputsRecord::load(&p.out_dir);
-    let present = files_under(&p.out_dir);
+    // files no recorded output owns (a stale or foreign file) make the folder not ours
+    let owned: BTreeSet<&str> = record
+        .outputs
+        .values()
+        .flat_map(|e| e.files.iter().map(|f| f.0.as_str()))
+        .collect();
+    let strays = files_under(&p.out_dir)
+        .iter()
+        .any(|f| !owned.contains(f.as_str()));
     let mut outputs = Vec::new();
     let mut parts_of = Vec::new();
     let mut running: BTreeSet<Stage> = BTreeSet::new();
@@ -819,13 +824,6 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
                     crate::provenance::sha256_file(&p.out_dir.join(rel)).is_ok_and(|h| &h == sha)
                 })
         });
-        // files no recorded output owns (a stale or foreign file) make the folder not ours
-        let owned: BTreeSet<&str> = record
-            .outputs
-            .values()
-            .flat_map(|e| e.files.iter().map(|f| f.0.as_str()))
-            .collect();
-        let strays = present.iter().any(|f| !owned.contains(f.as_str()));
         let up_to_date = prev.is_some_and(|e| e.key == key) && files_ok && !strays;
         let why = match prev {
             _ if up_to_date => String::new(),

@@ -57,6 +57,24 @@ pub enum Window {
     Seconds(f64),
 }
 
+impl Window {
+    /// `calibration`, `auto`, or a positive duration with its unit (`64us`).
+    pub fn parse(text: &str) -> Result<Window, String> {
+        Ok(match text {
+            "calibration" => Window::Calibration,
+            "auto" => Window::Auto,
+            d => {
+                let s = crate::units::parse_quantity(d, crate::units::TIME)
+                    .map_err(|e| e.to_string())?;
+                if !(s > 0.0 && s.is_finite()) {
+                    return Err(format!("{d}: the window must be a positive duration"));
+                }
+                Window::Seconds(s)
+            }
+        })
+    }
+}
+
 /// How to reduce a shot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReduceSettings {
