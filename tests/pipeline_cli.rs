@@ -226,6 +226,34 @@ fn only_what_an_output_needs_runs() {
         .as_f64()
         .unwrap();
     assert!((applied / truth - 1.0).abs() < 0.02, "{applied} vs {truth}");
+    // and against a reduction written here from the definition (docs/REDUCTION.md), on the
+    // record's own P1 volts: baseline over the pre-trigger samples, times the sensitivity,
+    // summed from the first sample above a tenth of the peak until a 64 us moving average
+    // falls below zero
+    let rec = blastlab::record::read_record(&dir.path().join("shots/F480-L76.h5"))
+        .unwrap()
+        .record;
+    let p1 = rec.channel("P1").unwrap();
+    let (fs, trig) = (rec.sample_rate_hz(), rec.trigger_sample() as usize);
+    let base = p1.samples[..trig].iter().map(|&v| v as f64).sum::<f64>() / trig as f64;
+    let sens = p1.sensitivity_pa_per_v.unwrap();
+    let pa: Vec<f64> = p1
+        .samples
+        .iter()
+        .map(|&v| (v as f64 - base) * sens)
+        .collect();
+    let peak = pa.iter().copied().fold(0.0, f64::max);
+    let start = pa.iter().position(|&x| x > 0.1 * peak).unwrap();
+    let w = (64e-6 * fs).round() as usize;
+    let top = start + pa[start..].iter().position(|&x| x == peak).unwrap();
+    let end = (top..pa.len() - w)
+        .find(|&i| pa[i..i + w].iter().sum::<f64>() < 0.0)
+        .map_or(pa.len(), |i| i + w / 2);
+    let mine = pa[start..end].iter().sum::<f64>() / fs;
+    assert!(
+        (applied / mine - 1.0).abs() < 0.005,
+        "{applied} vs {mine} by hand"
+    );
     // a calibration alone reduces no foam shot
     let r = run(&["run", ps, "--only", "calibration", "--json"], &[]);
     assert_eq!(r["fv_runs_made"], 0);
