@@ -38,16 +38,25 @@ fn bytes(dir: &Path, files: &[&str]) -> Vec<Vec<u8>> {
         .collect()
 }
 
-const FILES: [&str; 8] = [
+const FILES: [&str; 11] = [
     "summary.json",
     "summary.md",
     "impulses.csv",
     "brackets.json",
     "calibration/R1.toml",
     "F480-L76/trace.csv",
+    "F480-L76/reduction.json",
+    "F480-L76/filtered.h5",
+    "D02/trace.csv",
     "report/index.html",
     "report/F384-L200.html",
 ];
+
+/// (reductions from the cache, shots reduced, records read for their header).
+fn shots(r: &Value) -> (u64, u64, u64) {
+    let n = |k: &str| r[k].as_u64().unwrap_or_else(|| panic!("{k}: {r}"));
+    (n("shots_from_cache"), n("shots_reduced"), n("records_read"))
+}
 
 #[test]
 fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
@@ -59,6 +68,8 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
     let made = cold["fv_runs_made"].as_u64().unwrap();
     // 10 foam shots x 5 lengths, and the bisections
     assert!(made >= 50, "{cold}");
+    // 13 blast shots reduced, 15 records read (the two quasi-static ones too)
+    assert_eq!(shots(&cold), (0, 13, 15), "{cold}");
     let first = bytes(&out, &FILES);
     // warm: every output up to date, nothing loaded or run
     let warm = run(&["run", ps, "--json"], &[]);
@@ -78,7 +89,10 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
         &[],
     );
     assert_eq!(r["fv_runs_made"], 0, "{r}");
-    assert!(r["fv_runs_from_cache"].as_u64().unwrap() >= 50);
+    // no shot reduced again, no record read: every reduction from the cache
+    assert_eq!(shots(&r), (13, 0, 0), "{r}");
+    // (the bisections' runs are asked for again; the shots' come with their reductions)
+    assert!(r["fv_runs_from_cache"].as_u64().unwrap() >= 10, "{r}");
     let report = r["plan"]["outputs"]
         .as_array()
         .unwrap()
@@ -109,7 +123,9 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
         r["fv_runs_from_cache"].as_u64().unwrap(),
     );
     assert!((5..40).contains(&made), "{made} made");
-    assert!(cached >= 45, "{cached} from the cache");
+    assert!(cached >= 5, "{cached} from the cache");
+    // only the changed shot is read and reduced
+    assert_eq!(shots(&r), (12, 1, 1), "{r}");
     // a stale file in the output folder is not left behind
     std::fs::write(out.join("stale.txt"), "x").unwrap();
     let r = run(&["run", ps, "--json"], &[]);
@@ -118,6 +134,12 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
         .unwrap()
         .contains("files no output wrote"));
     assert!(!out.join("stale.txt").exists());
+    // a reduction setting changes every shot's key: all are reduced again (no record read)
+    let r = run(
+        &["run", ps, "--set", "condition.window=\"auto\"", "--json"],
+        &[],
+    );
+    assert_eq!(shots(&r), (0, 13, 0), "{r}");
 }
 
 /// The outputs are the same bytes with a cold or warm cache, on one thread or two; a
@@ -131,19 +153,42 @@ fn outputs_do_not_depend_on_the_cache_or_the_threads() {
     let c1 = dir.path().join("cache1");
     let c2 = dir.path().join("cache2");
     let cold = run(&["run", ps, "--cache", c1.to_str().unwrap(), "--json"], &[]);
-    // damage every kept run: all are made again, to the same bytes
+    // every shot's reduction taken back from the cache: the same bytes as computed
+    let d = dir.path().join("d");
+    let set_out = format!("outputs.dir={:?}", d.to_str().unwrap());
+    let warm = run(
+        &[
+            "run",
+            ps,
+            "--cache",
+            c1.to_str().unwrap(),
+            "--set",
+            &set_out,
+            "--json",
+        ],
+        &[],
+    );
+    assert_eq!(shots(&warm), (13, 0, 0), "{warm}");
+    assert_eq!(
+        bytes(&a, &FILES),
+        bytes(&d, &FILES),
+        "reductions from the cache"
+    );
+    // damage every kept run and reduction: all are made again, to the same bytes
     let mut damaged = 0;
-    for sub in std::fs::read_dir(c1.join("runs")).unwrap() {
-        for e in std::fs::read_dir(sub.unwrap().path()).unwrap() {
-            let p = e.unwrap().path();
-            let mut v = std::fs::read(&p).unwrap();
-            let k = v.len() - 1;
-            v[k] ^= 0x55;
-            std::fs::write(&p, v).unwrap();
-            damaged += 1;
+    for kind in ["runs", "shots"] {
+        for sub in std::fs::read_dir(c1.join(kind)).unwrap() {
+            for e in std::fs::read_dir(sub.unwrap().path()).unwrap() {
+                let p = e.unwrap().path();
+                let mut v = std::fs::read(&p).unwrap();
+                let k = v.len() - 1;
+                v[k] ^= 0x55;
+                std::fs::write(&p, v).unwrap();
+                damaged += 1;
+            }
         }
     }
-    assert!(damaged >= 50);
+    assert!(damaged >= 63);
     let set_out = format!("outputs.dir={:?}", b.to_str().unwrap());
     let r = run(
         &[
@@ -157,7 +202,9 @@ fn outputs_do_not_depend_on_the_cache_or_the_threads() {
         ],
         &[("RAYON_NUM_THREADS", "1")],
     );
-    // every damaged run made again (the cold run made each once and served its repeats)
+    // every damaged reduction and run made again (the cold run made each once and served
+    // its repeats)
+    assert_eq!(shots(&r), (0, 13, 0), "{r}");
     assert_eq!(r["fv_runs_made"], cold["fv_runs_made"], "{r}");
     assert_eq!(r["fv_runs_from_cache"], cold["fv_runs_from_cache"], "{r}");
     assert_eq!(

@@ -141,7 +141,7 @@ fn the_second_twin_campaign_is_recovered() {
             "transmitted impulse",
         );
         assert_eq!(Value::Bool(tr.enhanced), tt["enhanced"], "{id}");
-        assert_eq!(tr.regime, tt["regime"].as_str().unwrap(), "{id}");
+        assert_eq!(tr.regime.as_str(), tt["regime"].as_str().unwrap(), "{id}");
         // the transmitted figures carry the calibration's uncertainty
         assert_eq!(
             tr.uncertainty_rel,
@@ -323,7 +323,7 @@ fn a_closed_form_shot_gives_its_closed_form_figures() {
         "{} vs {ti}",
         t.impulse_pa_s
     );
-    assert!(!t.enhanced && t.regime == "rectangular");
+    assert!(!t.enhanced && t.regime.as_str() == "rectangular");
     assert!((t.enhancement_ratio.unwrap() - 0.9).abs() < 0.02);
     assert!((r.impulse_ratio.unwrap() - ti / impulse).abs() < 0.01);
     assert_eq!(
@@ -333,7 +333,7 @@ fn a_closed_form_shot_gives_its_closed_form_figures() {
     // the second jump
     let r = reduce::shot(&closed_form_record(Some(1.6)), &closed_form_settings()).unwrap();
     let t = r.transmitted.as_ref().unwrap();
-    assert!(t.enhanced && t.regime == "enhanced", "{t:?}");
+    assert!(t.enhanced && t.regime.as_str() == "enhanced", "{t:?}");
     assert!((t.enhancement_ratio.unwrap() - 1.6).abs() < 0.02, "{t:?}");
     assert!((t.plateau_duration_s.unwrap() - 3e-3).abs() < 64e-6);
     assert!((t.peak_pa / (1.6 * s) - 1.0).abs() < 0.01);

@@ -200,7 +200,7 @@ pub fn plateau(x: &[f64], front: usize, ring: usize) -> Result<Plateau, NoPlatea
 }
 
 /// What the transmitted pulse looks like (module doc).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Regime {
     Rectangular,
@@ -215,6 +215,12 @@ impl Regime {
             Regime::Enhanced => "enhanced",
             Regime::AboveApplied => "above_applied",
         }
+    }
+}
+
+impl std::fmt::Display for Regime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
     }
 }
 

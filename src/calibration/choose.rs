@@ -35,7 +35,7 @@ pub fn store_dir(dir: Option<&Path>) -> PathBuf {
 }
 
 /// The calibration a reduction used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct UsedCalibration {
     pub factor_pa_per_v: f64,
     /// Relative standard uncertainty of the factor (None for a factor given by hand).

@@ -264,6 +264,10 @@ pub struct CampaignSettings {
     pub calibration_only: bool,
     /// Who hears of the phases (load, calibrate, reduce, bracket).
     pub progress: crate::progress::ProgressRef,
+    /// Where shots' reductions are kept between runs ([`crate::reduce::stored`]).
+    pub reductions: crate::compare::RunCacheRef,
+    /// Where records' headers are kept between runs (so an unchanged record is not read).
+    pub records: crate::compare::RunCacheRef,
 }
 
 impl Default for CampaignSettings {
@@ -281,6 +285,8 @@ impl Default for CampaignSettings {
             keep_traces: false,
             calibration_only: false,
             progress: crate::progress::ProgressRef::default(),
+            reductions: crate::compare::RunCacheRef::none(),
+            records: crate::compare::RunCacheRef::none(),
         }
     }
 }
@@ -452,33 +458,128 @@ fn truth_checks(
     all
 }
 
-fn load_input(
-    path: &Path,
-    sets: &[(String, MetaValue)],
-) -> Result<(Record, InputFile), CampaignError> {
+/// A record of the campaign: its identity and header, and its samples once read.
+struct Input {
+    path: PathBuf,
+    sets: Vec<(String, MetaValue)>,
+    info: InputFile,
+    /// [`crate::reduce::stored::record_key`].
+    record_key: String,
+    /// The record's metadata (after the manifest's), without samples.
+    header: Record,
+    /// The record as read; None while only its kept header was needed.
+    record: Option<Record>,
+}
+
+impl Input {
+    /// The record with its samples: as read, or read now.
+    fn record(&self) -> Result<std::borrow::Cow<'_, Record>, CampaignError> {
+        match &self.record {
+            Some(r) => Ok(std::borrow::Cow::Borrowed(r)),
+            None => Ok(std::borrow::Cow::Owned(
+                read_with(&self.path, &self.sets)?.1,
+            )),
+        }
+    }
+}
+
+fn read_with(path: &Path, sets: &[(String, MetaValue)]) -> Result<(Layout, Record), CampaignError> {
     let loaded = read_record(path)?;
     let mut record = loaded.record;
     for (k, v) in sets {
         record.meta.set(k.clone(), v.clone());
     }
+    Ok((loaded.layout, record))
+}
+
+/// A record's identity and header: kept ones from `kept` (the record is then not read), else
+/// the record read and its header kept.
+fn load_input(
+    path: &Path,
+    sets: &[(String, MetaValue)],
+    kept: &crate::compare::RunCacheRef,
+) -> Result<Input, CampaignError> {
+    use crate::reduce::stored;
     let sha256 = crate::provenance::sha256_file(path).map_err(|source| CampaignError::Hash {
         path: path.to_path_buf(),
         source,
     })?;
+    let file = path.display().to_string();
+    let record_key = stored::record_key(&file, &sha256, &format!("{sets:?}"));
+    let header = kept
+        .0
+        .as_ref()
+        .and_then(|k| k.get(&record_key))
+        .and_then(|b| stored::decode_header(&b));
+    let (layout, meta, record) = match header {
+        Some((layout, meta)) => (layout, meta, None),
+        None => {
+            let (layout, record) = read_with(path, sets)?;
+            if let Some(k) = &kept.0 {
+                k.put(&record_key, &stored::encode_header(layout, &record.meta));
+            }
+            (layout, record.meta.clone(), Some(record))
+        }
+    };
+    let header = Record {
+        meta,
+        channels: Vec::new(),
+    };
     let info = InputFile {
-        file: path.display().to_string(),
+        file,
         sha256,
-        layout: match loaded.layout {
+        layout: match layout {
             Layout::Csv => "csv",
             Layout::Hdf5 => "h5",
             Layout::Mcap => "mcap",
             Layout::Foreign => "foreign",
         },
-        shot_id: record.shot_id(),
-        kind: record.kind(),
+        shot_id: header.shot_id(),
+        kind: header.kind(),
         overridden: sets.iter().map(|s| s.0.clone()).collect(),
     };
-    Ok((record, info))
+    Ok(Input {
+        path: path.to_path_buf(),
+        sets: sets.to_vec(),
+        info,
+        record_key,
+        header,
+        record,
+    })
+}
+
+/// One shot reduced: taken from `kept` when a reduction of the same record with the same
+/// calibration, specimen, rod and settings is kept there ([`crate::reduce::stored`]), else
+/// made (reading the record if it was not) and kept.
+fn reduce_input(
+    input: &Input,
+    settings: &ReduceSettings,
+    kept: &crate::compare::RunCacheRef,
+) -> Result<ShotReduction, CampaignError> {
+    use crate::reduce::stored;
+    let info = &input.info;
+    let shot_err = |source| CampaignError::Shot {
+        file: info.file.clone(),
+        source,
+    };
+    let resolved = crate::reduce::resolve(&input.header, settings).map_err(shot_err)?;
+    let key = stored::key(&input.record_key, &resolved, settings);
+    if let Some(s) = kept
+        .0
+        .as_ref()
+        .and_then(|k| k.get(&key))
+        .and_then(|b| stored::decode(&b))
+    {
+        return Ok(s);
+    }
+    let record = input.record()?;
+    let s = crate::reduce::shot_with(&record, &resolved, settings)
+        .map(|x| x.with_source(&info.file, &info.sha256))
+        .map_err(shot_err)?;
+    if let (Some(k), Some(b)) = (&kept.0, stored::keepable(&s)) {
+        k.put(&key, &b);
+    }
+    Ok(s)
 }
 
 /// Run the campaign (module doc).
@@ -492,11 +593,11 @@ pub fn run(
         .map_or("the files given".to_string(), |f| f.display().to_string());
     let progress = &settings.progress;
     progress.begin("load", input.files.len() as u64);
-    let loaded: Vec<(Record, InputFile)> = input
+    let mut loaded: Vec<Input> = input
         .files
         .par_iter()
         .map(|(p, sets)| {
-            let r = load_input(p, sets);
+            let r = load_input(p, sets, &settings.records);
             progress.advance("load");
             r
         })
@@ -505,10 +606,12 @@ pub fn run(
     if loaded.is_empty() {
         return Err(CampaignError::Empty(place));
     }
-    for (i, (_, a)) in loaded.iter().enumerate() {
-        if let Some((_, b)) = loaded[..i]
+    for (i, a) in loaded.iter().enumerate() {
+        let a = &a.info;
+        if let Some(b) = loaded[..i]
             .iter()
-            .find(|(_, b)| b.shot_id == a.shot_id && !a.shot_id.is_empty())
+            .map(|b| &b.info)
+            .find(|b| b.shot_id == a.shot_id && !a.shot_id.is_empty())
         {
             return Err(CampaignError::Duplicate {
                 shot: a.shot_id.clone(),
@@ -523,11 +626,11 @@ pub fn run(
         .iter()
         .map(|(p, w)| (p.display().to_string(), w.clone()))
         .collect();
-    for (r, info) in &loaded {
-        if !r.shot_kind().is_blast() {
+    for i in &loaded {
+        if !i.header.shot_kind().is_blast() {
             skipped.push((
-                info.file.clone(),
-                format!("kind {:?}: not a blast shot", r.kind()),
+                i.info.file.clone(),
+                format!("kind {:?}: not a blast shot", i.header.kind()),
             ));
         }
     }
@@ -535,19 +638,26 @@ pub fn run(
     progress.begin("calibrate", 0);
     let mut rods = Vec::new();
     let mut choice_of_rod: Vec<(String, CalibrationChoice)> = Vec::new();
+    let rod_of = |r: &Record| r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string());
     if let CampaignCalibration::Auto { .. } = &settings.calibration {
-        let rod_ids: BTreeSet<String> = loaded
+        // the direct shots' samples are fitted: read the ones whose header was kept
+        loaded
+            .par_iter_mut()
+            .filter(|i| i.record.is_none() && i.header.shot_kind() == ShotKind::Direct)
+            .try_for_each(|i| -> Result<(), CampaignError> {
+                i.record = Some(read_with(&i.path, &i.sets)?.1);
+                Ok(())
+            })?;
+        let direct: Vec<(&Record, &InputFile)> = loaded
             .iter()
+            .filter_map(|i| Some((i.record.as_ref()?, &i.info)))
             .filter(|(r, _)| r.shot_kind() == ShotKind::Direct)
-            .map(|(r, _)| r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string()))
             .collect();
+        let rod_ids: BTreeSet<String> = direct.iter().map(|(r, _)| rod_of(r)).collect();
         for rod in rod_ids {
-            let shots: Vec<DirectShot> = loaded
+            let shots: Vec<DirectShot> = direct
                 .iter()
-                .filter(|(r, _)| {
-                    r.shot_kind() == ShotKind::Direct
-                        && r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string()) == rod
-                })
+                .filter(|(r, _)| rod_of(r) == rod)
                 .map(|(r, i)| DirectShot {
                     record: r,
                     file: &i.file,
@@ -598,7 +708,7 @@ pub fn run(
         match &settings.calibration {
             CampaignCalibration::Given(c) => c.clone(),
             CampaignCalibration::Auto { store } => {
-                let rod = r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string());
+                let rod = rod_of(r);
                 choice_of_rod
                     .iter()
                     .find(|(id, _)| *id == rod)
@@ -610,13 +720,14 @@ pub fn run(
     // every blast shot reduced, in parallel, in input order
     let n_blast = loaded
         .iter()
-        .filter(|(r, _)| r.shot_kind().is_blast() && !settings.calibration_only)
+        .filter(|i| i.header.shot_kind().is_blast() && !settings.calibration_only)
         .count();
     progress.begin("reduce", n_blast as u64);
     let shots: Vec<ShotReduction> = loaded
         .par_iter()
-        .filter(|(r, _)| r.shot_kind().is_blast() && !settings.calibration_only)
-        .map(|(r, info)| {
+        .filter(|i| i.header.shot_kind().is_blast() && !settings.calibration_only)
+        .map(|i| {
+            let r = &i.header;
             let s = ReduceSettings {
                 calibration: choice_for(r),
                 window: settings.window,
@@ -629,12 +740,7 @@ pub fn run(
                 reference: settings.reference.clone(),
                 keep_traces: true,
             };
-            let out = crate::reduce::shot(r, &s)
-                .map(|x| x.with_source(&info.file, &info.sha256))
-                .map_err(|source| CampaignError::Shot {
-                    file: info.file.clone(),
-                    source,
-                });
+            let out = reduce_input(i, &s, &settings.reductions);
             progress.advance("reduce");
             out
         })
@@ -653,16 +759,13 @@ pub fn run(
             warnings.push(format!("{}: {w}", s.shot_id));
         }
     }
-    let truth = truth_checks(
-        &loaded.iter().map(|l| l.1.clone()).collect::<Vec<_>>(),
-        &shots,
-        &rods,
-    );
+    let inputs: Vec<InputFile> = loaded.into_iter().map(|i| i.info).collect();
+    let truth = truth_checks(&inputs, &shots, &rods);
     Ok(CampaignReport {
         truth,
         blastlab_version: crate::VERSION,
         folder: input.folder.as_ref().map(|f| f.display().to_string()),
-        inputs: loaded.into_iter().map(|(_, i)| i).collect(),
+        inputs,
         skipped,
         rods,
         shots,
@@ -722,7 +825,9 @@ fn group(
                 .collect();
             let above: Vec<bool> = g
                 .iter()
-                .map(|s| tr(s).is_some_and(|t| t.regime == "above_applied"))
+                .map(|s| {
+                    tr(s).is_some_and(|t| t.regime == crate::analysis::pulse::Regime::AboveApplied)
+                })
                 .collect();
             let series = |flags: &[bool]| -> Vec<(f64, bool)> {
                 lengths.iter().copied().zip(flags.iter().copied()).collect()

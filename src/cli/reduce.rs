@@ -191,6 +191,7 @@ pub fn print_text(r: &ShotReduction) {
             t.plateau_duration_s
                 .map_or("-".into(), |s| format!("{:.3} ms", s * 1e3)),
             t.no_plateau
+                .as_deref()
                 .map_or(String::new(), |w| format!(" (no plateau: {w})"))
         );
         println!(
@@ -241,7 +242,7 @@ pub fn print_text(r: &ShotReduction) {
             n.cells,
             mpa(n.figures.plateau_pa),
             mpa(n.figures.peak_pa),
-            n.figures.regime.unwrap_or("-"),
+            n.figures.regime.map_or("-", |r| r.as_str()),
             pct(n.errors.plateau_rel),
             pct(n.errors.peak_rel),
             n.errors.arrival_s.map_or("-".into(), |a| format!("{:+.3} ms", a * 1e3)),
@@ -254,7 +255,7 @@ pub fn print_text(r: &ShotReduction) {
                 s.length_m * 1e3,
                 mpa(s.figures.plateau_pa),
                 mpa(s.figures.peak_pa),
-                s.figures.regime.unwrap_or("-"),
+                s.figures.regime.map_or("-", |r| r.as_str()),
                 s.errors.nrmse
             );
         }

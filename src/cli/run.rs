@@ -100,8 +100,8 @@ pub fn execute(
     }
     if ran {
         eprintln!(
-            "finite-volume runs: {} from the cache, {} made; {wall:.2} s",
-            s.fv_runs_from_cache, s.fv_runs_made
+            "shots: {} reductions from the cache, {} reduced ({} records read); finite-volume runs: {} from the cache, {} made; {wall:.2} s",
+            s.shots_from_cache, s.shots_reduced, s.records_read, s.fv_runs_from_cache, s.fv_runs_made
         );
     } else {
         eprintln!("nothing to do: every output asked for is up to date ({wall:.2} s)");

@@ -29,7 +29,7 @@
 //!   the rod, X_f(t_f) = L, so eps_D = 2 int_0^t_f M dt / (rho L^2) (Eqs 3.1, 3.7, 3.9),
 //!   the routine form of the seed's eps_D = 0.7 against 0.4 discussion (Sec 5.5.2).
 
-use crate::analysis::pulse::{load_after_rise, transmitted_pulse, TransmittedPulse};
+use crate::analysis::pulse::{load_after_rise, transmitted_pulse, Regime, TransmittedPulse};
 use crate::dsp::moving_average::moving_average;
 use crate::physics::fv::{Foam, FvError};
 use crate::physics::load::Load;
@@ -38,7 +38,8 @@ use crate::physics::rppl::{Rppl, RpplError};
 use crate::physics::twin::rod::Rod;
 use crate::physics::twin::specimen_on_rod;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 pub mod run_cache;
 pub use run_cache::{RunCache, RunCacheRef};
@@ -132,23 +133,23 @@ pub struct Measured<'a> {
 }
 
 /// The figures of a model's transmitted history, by the measurement's definitions.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelFigures {
     pub arrival_s: Option<f64>,
     pub plateau_pa: Option<f64>,
     pub plateau_duration_s: Option<f64>,
     /// Why there is no plateau, when there is none.
-    pub no_plateau: Option<&'static str>,
+    pub no_plateau: Option<Cow<'static, str>>,
     pub peak_pa: Option<f64>,
     pub peak_time_s: Option<f64>,
     pub impulse_pa_s: Option<f64>,
     pub enhanced: Option<bool>,
     pub enhancement_ratio: Option<f64>,
-    pub regime: Option<&'static str>,
+    pub regime: Option<Regime>,
 }
 
 /// Model minus measurement.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelErrors {
     pub plateau_rel: Option<f64>,
     pub plateau_duration_rel: Option<f64>,
@@ -159,7 +160,7 @@ pub struct ModelErrors {
 }
 
 /// The RPPL parameters a shot implies (module doc).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ImpliedRppl {
     /// The measured plateau.
     pub sigma0_pa: f64,
@@ -171,10 +172,10 @@ pub struct ImpliedRppl {
     pub eps_d_min: Option<f64>,
     pub library_sigma0_pa: f64,
     pub library_eps_d: f64,
-    pub basis: &'static str,
+    pub basis: Cow<'static, str>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RpplComparison {
     pub sigma0_pa: f64,
     pub eps_d: f64,
@@ -187,7 +188,7 @@ pub struct RpplComparison {
     pub implied: Option<ImpliedRppl>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FvRun {
     pub length_m: f64,
     pub length_factor: f64,
@@ -196,7 +197,7 @@ pub struct FvRun {
     pub errors: ModelErrors,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FvComparison {
     #[serde(flatten)]
     pub nominal: FvRun,
@@ -204,7 +205,7 @@ pub struct FvComparison {
 }
 
 /// The models of one shot.
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct Comparison {
     pub rppl: Option<RpplComparison>,
     pub fv: Option<FvComparison>,
@@ -244,13 +245,15 @@ pub fn figures(m: &Measured, x: &[f64]) -> ModelFigures {
         plateau_duration_s: p
             .and_then(|p| p.plateau.ok())
             .map(|q| (q.hi - q.start) as f64 * m.dt),
-        no_plateau: p.and_then(|p| p.plateau.err()).map(|e| e.reason()),
+        no_plateau: p
+            .and_then(|p| p.plateau.err())
+            .map(|e| Cow::Borrowed(e.reason())),
         peak_pa: p.map(|p| p.phase.peak),
         peak_time_s: p.map(|p| time(m, p.phase.peak_index)),
         impulse_pa_s: p.map(|p| p.phase.impulse),
         enhanced: p.map(|p| p.enhanced),
         enhancement_ratio: p.and_then(|p| p.enhancement_ratio),
-        regime: p.map(|p| p.regime.as_str()),
+        regime: p.map(|p| p.regime),
     }
 }
 
@@ -321,7 +324,7 @@ fn implied(
             eps_d_min: None,
             library_sigma0_pa: lib.sigma0,
             library_eps_d: lib.eps_d,
-            basis: "enhanced: the plateau ends when the compaction front reaches the rod (Eqs 3.1, 3.7)",
+            basis: Cow::Borrowed("enhanced: the plateau ends when the compaction front reaches the rod (Eqs 3.1, 3.7)"),
         })
     } else {
         let t_c = (p.hi - p.start) as f64 * m.dt;
@@ -339,7 +342,9 @@ fn implied(
             eps_d_min: (im > 0.0).then(|| 2.0 * im / (rho * length_m * length_m)),
             library_sigma0_pa: lib.sigma0,
             library_eps_d: lib.eps_d,
-            basis: "rectangular: the plateau lasts T_c (Eq 3.11) and L > L_cr bounds eps_D",
+            basis: Cow::Borrowed(
+                "rectangular: the plateau lasts T_c (Eq 3.11) and L > L_cr bounds eps_D",
+            ),
         })
     }
 }

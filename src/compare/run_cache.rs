@@ -91,6 +91,9 @@ impl Writer {
         self.0.extend_from_slice(&x.to_le_bytes());
         self
     }
+    pub fn f64(&mut self, x: f64) -> &mut Self {
+        self.u64(x.to_bits())
+    }
     pub fn f64s(&mut self, x: &[f64]) -> &mut Self {
         self.u64(x.len() as u64);
         self.0.reserve(8 * x.len());
@@ -98,6 +101,23 @@ impl Writer {
             self.0.extend_from_slice(&v.to_le_bytes());
         }
         self
+    }
+    pub fn f32s(&mut self, x: &[f32]) -> &mut Self {
+        self.u64(x.len() as u64);
+        self.0.reserve(4 * x.len());
+        for v in x {
+            self.0.extend_from_slice(&v.to_le_bytes());
+        }
+        self
+    }
+    /// A count and the bytes.
+    pub fn bytes(&mut self, x: &[u8]) -> &mut Self {
+        self.u64(x.len() as u64);
+        self.0.extend_from_slice(x);
+        self
+    }
+    pub fn text(&mut self, x: &str) -> &mut Self {
+        self.bytes(x.as_bytes())
     }
 }
 
@@ -110,19 +130,41 @@ impl Reader<'_> {
         self.0 = rest;
         Some(u64::from_le_bytes(*head))
     }
-    pub fn f64s(&mut self) -> Option<Vec<f64>> {
+    pub fn f64(&mut self) -> Option<f64> {
+        self.u64().map(f64::from_bits)
+    }
+    /// `n` items of `size` bytes, after their count.
+    fn items(&mut self, size: usize) -> Option<&[u8]> {
         let n = usize::try_from(self.u64()?).ok()?;
-        let bytes = n.checked_mul(8)?;
+        let bytes = n.checked_mul(size)?;
         if bytes > self.0.len() {
             return None;
         }
         let (head, rest) = self.0.split_at(bytes);
         self.0 = rest;
+        Some(head)
+    }
+    pub fn f64s(&mut self) -> Option<Vec<f64>> {
         Some(
-            head.chunks_exact(8)
+            self.items(8)?
+                .chunks_exact(8)
                 .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
                 .collect(),
         )
+    }
+    pub fn f32s(&mut self) -> Option<Vec<f32>> {
+        Some(
+            self.items(4)?
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes(c.try_into().unwrap_or([0; 4])))
+                .collect(),
+        )
+    }
+    pub fn bytes(&mut self) -> Option<&[u8]> {
+        self.items(1)
+    }
+    pub fn text(&mut self) -> Option<String> {
+        String::from_utf8(self.bytes()?.to_vec()).ok()
     }
     /// Everything was read.
     pub fn done(&self) -> bool {
@@ -136,6 +178,12 @@ pub type History = (Vec<f64>, usize, Option<FvField>);
 pub fn encode_history((x, cells, field): &History) -> Vec<u8> {
     let mut w = Writer::default();
     w.u64(*cells as u64).f64s(x);
+    write_field(&mut w, field.as_ref());
+    w.0
+}
+
+/// A finite-volume run's fields, after a flag (0: none).
+pub fn write_field(w: &mut Writer, field: Option<&FvField>) {
     match field {
         None => {
             w.u64(0);
@@ -155,15 +203,20 @@ pub fn encode_history((x, cells, field): &History) -> Vec<u8> {
             w.f64s(&f.cell_x_m).f64s(&f.permanent_strain);
         }
     }
-    w.0
 }
 
 pub fn decode_history(b: &[u8]) -> Option<History> {
     let mut r = Reader(b);
     let cells = usize::try_from(r.u64()?).ok()?;
     let x = r.f64s()?;
-    let field = match r.u64()? {
-        0 => None,
+    let field = read_field(&mut r)?;
+    r.done().then_some((x, cells, field))
+}
+
+/// What [`write_field`] wrote (None: not a field).
+pub fn read_field(r: &mut Reader) -> Option<Option<FvField>> {
+    match r.u64()? {
+        0 => Some(None),
         1 => {
             let t_s = r.f64s()?;
             let x_m = r.f64s()?;
@@ -171,20 +224,19 @@ pub fn decode_history(b: &[u8]) -> Option<History> {
                 let n = usize::try_from(r.u64()?).ok()?;
                 (0..n.min(1 << 20)).map(|_| r.f64s()).collect()
             };
-            let sigma_pa = rows(&mut r)?;
-            let eps = rows(&mut r)?;
-            Some(FvField {
+            let sigma_pa = rows(r)?;
+            let eps = rows(r)?;
+            Some(Some(FvField {
                 t_s,
                 x_m,
                 sigma_pa,
                 eps,
                 cell_x_m: r.f64s()?,
                 permanent_strain: r.f64s()?,
-            })
+            }))
         }
-        _ => return None,
-    };
-    r.done().then_some((x, cells, field))
+        _ => None,
+    }
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! The pipeline's cache folder (`.blastlab-cache/` beside the pipeline, or `--cache DIR`):
-//! finite-volume runs under their content keys ([`crate::compare::RunCache`]). (What an
+//! finite-volume runs, shots' reductions and records' headers under their content keys
+//! ([`crate::compare::RunCache`], [`crate::reduce::stored`]). (What an
 //! output folder holds is recorded in the folder itself: [`super::OUTPUTS_RECORD`].)
 //!
 //! An entry is `BLCACHE1`, the blastlab version, the key, the payload's length and SHA-256,
@@ -15,27 +16,49 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 const MAGIC: &[u8] = b"BLCACHE1\n";
 
-/// A cache folder, counting what it served and what it had to store.
+/// One kind of entry of a cache folder (its subfolder: `runs`, finite-volume runs;
+/// `shots`, shots' reductions; `records`, records' headers), counting what it served and
+/// what it had to store.
 #[derive(Debug)]
 pub struct DirCache {
     pub dir: PathBuf,
+    pub sub: &'static str,
     pub hits: AtomicUsize,
+    /// Asked for and not there (or not whole).
+    pub misses: AtomicUsize,
     pub stored: AtomicUsize,
 }
 
 impl DirCache {
+    /// The finite-volume runs of the cache folder `dir`.
     pub fn new(dir: &Path) -> Self {
+        DirCache::of(dir, "runs")
+    }
+
+    /// The entries of the cache folder `dir` kept in its subfolder `sub`.
+    pub fn of(dir: &Path, sub: &'static str) -> Self {
         DirCache {
             dir: dir.to_path_buf(),
+            sub,
             hits: AtomicUsize::new(0),
+            misses: AtomicUsize::new(0),
             stored: AtomicUsize::new(0),
         }
+    }
+
+    /// How many entries the folder keeps.
+    pub fn kept(&self) -> usize {
+        std::fs::read_dir(self.dir.join(self.sub)).map_or(0, |d| {
+            d.flatten()
+                .map(|e| std::fs::read_dir(e.path()).map_or(0, |x| x.count()))
+                .sum::<usize>()
+        })
     }
 
     fn entry(&self, key: &str) -> Option<PathBuf> {
         // keys are lowercase hex content keys; anything else is not ours
         (key.len() == 64 && key.bytes().all(|b| b.is_ascii_hexdigit()))
-            .then(|| self.dir.join("runs").join(&key[..2]).join(key))
+            .then(|| self.dir.join(self.sub).join(&key[..2]).join(key))
     }
 
     fn read(&self, key: &str) -> Option<Vec<u8>> {
@@ -75,6 +98,8 @@ impl RunCache for DirCache {
         let v = self.read(key);
         if v.is_some() {
             self.hits.fetch_add(1, Ordering::Relaxed);
+        } else {
+            self.misses.fetch_add(1, Ordering::Relaxed);
         }
         v
     }

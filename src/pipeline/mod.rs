@@ -655,6 +655,15 @@ struct OutputsRecord {
     inputs: Vec<(String, String)>,
 }
 
+/// An output's key from its parts.
+fn output_key(o: Output, parts: &[(String, String)]) -> String {
+    let mut k = ContentKey::new(o.name());
+    for (n, v) in parts {
+        k.text(n).text(v);
+    }
+    k.finish()
+}
+
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 struct RecordedOutput {
     key: String,
@@ -812,11 +821,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
             k.text(&stage_settings(p, s));
             parts.push((s.name().to_string(), k.finish()));
         }
-        let mut k = ContentKey::new(o.name());
-        for (n, v) in &parts {
-            k.text(n).text(v);
-        }
-        let key = k.finish();
+        let key = output_key(o, &parts);
         let prev = record.outputs.get(o.name());
         let files_ok = prev.is_some_and(|e| {
             !e.files.is_empty()
@@ -860,13 +865,17 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         parts_of.push((o, parts));
     }
     let fv_note = if running.contains(&Stage::Fv) {
-        let runs = std::fs::read_dir(cache_dir.join("runs")).map_or(0, |d| {
-            d.flatten()
-                .map(|e| std::fs::read_dir(e.path()).map_or(0, |x| x.count()))
-                .sum::<usize>()
-        });
+        let runs = cache::DirCache::new(cache_dir).kept();
         format!(
             "; each finite-volume run is taken from the cache when its inputs are those of a kept run ({runs} kept)"
+        )
+    } else {
+        String::new()
+    };
+    let shot_note = if running.contains(&Stage::Load) {
+        let shots = cache::DirCache::of(cache_dir, "shots").kept();
+        format!(
+            "; each shot's reduction is taken from the cache when its record, calibration, specimen, rod and settings are those of a kept one ({shots} kept): a changed record is read and reduced, the others are not"
         )
     } else {
         String::new()
@@ -883,6 +892,9 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
                 let mut why = format!("for {}", users.join(", "));
                 if s == Stage::Fv {
                     why += &fv_note;
+                }
+                if s == Stage::Load {
+                    why += &shot_note;
                 }
                 ("runs", why)
             } else if needed.contains(&s) {
@@ -923,11 +935,35 @@ pub struct RunSummary {
     pub report: Option<CampaignReport>,
     pub fv_runs_from_cache: usize,
     pub fv_runs_made: usize,
+    /// Shots' reductions taken from the cache, and made (and kept).
+    pub shots_from_cache: usize,
+    pub shots_reduced: usize,
+    /// Records read for a header not kept (a new or changed record).
+    pub records_read: usize,
     pub out_dir: String,
 }
 
-/// The campaign settings the pipeline's stages give for the stages in `run`.
-pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, cache: RunCacheRef) -> CampaignSettings {
+/// The cache folder's stores: finite-volume runs, shots' reductions, records' headers.
+#[derive(Debug, Clone)]
+pub struct Stores {
+    pub runs: Arc<cache::DirCache>,
+    pub shots: Arc<cache::DirCache>,
+    pub records: Arc<cache::DirCache>,
+}
+
+impl Stores {
+    pub fn new(cache_dir: &Path) -> Stores {
+        Stores {
+            runs: Arc::new(cache::DirCache::new(cache_dir)),
+            shots: Arc::new(cache::DirCache::of(cache_dir, "shots")),
+            records: Arc::new(cache::DirCache::of(cache_dir, "records")),
+        }
+    }
+}
+
+/// The campaign settings the pipeline's stages give for the stages in `run`, with the
+/// cache's stores.
+pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> CampaignSettings {
     let sp = &p.spec;
     let calibration = match sp.calibrate.from {
         CalibrationFrom::Factor => {
@@ -954,7 +990,7 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, cache: RunCacheRef) -> Camp
     if run.contains(&Stage::Report) {
         models.xt_rows = crate::report::XT_ROWS;
     }
-    models.cache = cache;
+    models.cache = RunCacheRef::new(stores.runs.clone());
     CampaignSettings {
         calibration,
         reference: sp.calibrate.reference.clone(),
@@ -968,6 +1004,8 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, cache: RunCacheRef) -> Camp
         keep_traces: true,
         calibration_only: !run.contains(&Stage::Analyse),
         progress: crate::progress::ProgressRef::default(),
+        reductions: RunCacheRef::new(stores.shots.clone()),
+        records: RunCacheRef::new(stores.records.clone()),
     }
 }
 
@@ -985,6 +1023,9 @@ pub fn run(
         report: None,
         fv_runs_from_cache: 0,
         fv_runs_made: 0,
+        shots_from_cache: 0,
+        shots_reduced: 0,
+        records_read: 0,
         plan,
     };
     if !summary.plan.runs() {
@@ -996,17 +1037,21 @@ pub fn run(
         .iter()
         .flat_map(|(o, _)| o.stages(&p.spec.compare))
         .collect();
-    let store = Arc::new(cache::DirCache::new(cache_dir));
+    let stores = Stores::new(cache_dir);
     let report = if run_stages.contains(&Stage::Load) {
-        let mut settings = settings(p, &run_stages, RunCacheRef::new(store.clone()));
+        let mut settings = settings(p, &run_stages, &stores);
         settings.progress = progress.clone();
         let input = CampaignInput::from_paths(&p.inputs)?;
         Some(crate::campaign::run(&input, &settings)?)
     } else {
         None
     };
-    summary.fv_runs_from_cache = store.hits.load(std::sync::atomic::Ordering::Relaxed);
-    summary.fv_runs_made = store.stored.load(std::sync::atomic::Ordering::Relaxed);
+    let count = |c: &std::sync::atomic::AtomicUsize| c.load(std::sync::atomic::Ordering::Relaxed);
+    summary.fv_runs_from_cache = count(&stores.runs.hits);
+    summary.fv_runs_made = count(&stores.runs.stored);
+    summary.shots_from_cache = count(&stores.shots.hits);
+    summary.shots_reduced = count(&stores.shots.misses);
+    summary.records_read = count(&stores.records.misses);
     // every output asked for is written (the ones up to date too: the folder is replaced
     // whole); outputs written before but not asked for this time are carried over
     progress.begin("write", summary.plan.parts.len() as u64);
@@ -1018,6 +1063,7 @@ pub fn run(
         ..OutputsRecord::default()
     };
     for (o, parts) in &summary.plan.parts {
+        let parts = parts.clone();
         let before = files_under(stage.path());
         write_output(&stage, *o, report.as_ref(), &p.spec)?;
         let files = files_under(stage.path())
@@ -1034,18 +1080,11 @@ pub fn run(
                 Ok((f, sha))
             })
             .collect::<Result<Vec<_>, crate::io::OutputError>>()?;
-        let key = summary
-            .plan
-            .outputs
-            .iter()
-            .find(|x| x.output == o.name())
-            .map(|x| x.key.clone())
-            .unwrap_or_default();
         record.outputs.insert(
             o.name().to_string(),
             RecordedOutput {
-                key,
-                parts: parts.clone(),
+                key: output_key(*o, &parts),
+                parts,
                 files,
             },
         );

@@ -310,7 +310,7 @@ pub struct ChannelStats {
 pub const SHOT_KINDS: &[&str] = &["direct", "foam", "quasistatic", "other"];
 
 /// What a shot record is (its `kind` key, [`SHOT_KINDS`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ShotKind {
     /// A direct blast on the rod: calibrates it.

@@ -13,7 +13,7 @@ use serde::Serialize;
 pub const DRIFT_WARNING: f64 = 0.03;
 
 /// The factor one reference implies.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Implied {
     pub reference: String,
     pub factor_pa_per_v: f64,
@@ -23,7 +23,7 @@ pub struct Implied {
     pub lag_s: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct DirectCheck {
     /// The peak of the filtered, calibrated gauge mean.
     pub rod_peak_pa: f64,

@@ -21,7 +21,7 @@
 //! - `impulse_ratio` is the transmitted impulse over the applied one (Sec 5.4.3: the foam
 //!   does not change the impulse).
 
-use crate::analysis::pulse::{positive_phase_from, transmitted_pulse, TransmittedPulse};
+use crate::analysis::pulse::{positive_phase_from, transmitted_pulse, Regime, TransmittedPulse};
 use crate::calibration::choose::{choose, CalibrationChoice, ChooseError, UsedCalibration};
 use crate::compare::{compare, CompareError, Comparison, Measured, ModelSettings};
 use crate::dsp::arrival::{largest_jump, Front, LEVEL_SAMPLES};
@@ -29,10 +29,12 @@ use crate::dsp::condition::{condition, ConditionOptions, Conditioned, DspError, 
 use crate::dsp::friedlander;
 use crate::dsp::moving_average::moving_average;
 use crate::record::{Channel, ChannelKind, Meta, MetaValue, Record, ShotKind};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::path::PathBuf;
 
 pub mod direct;
+pub mod stored;
 
 /// The applied peak is read under a moving average this long (module doc).
 pub const TRANSDUCER_SMOOTH_S: f64 = 4.8e-6;
@@ -168,7 +170,7 @@ impl ReduceError {
 }
 
 /// The Friedlander fit of the applied pressure.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FriedlanderFit {
     pub peak_pa: f64,
     pub duration_s: f64,
@@ -179,7 +181,7 @@ pub struct FriedlanderFit {
 }
 
 /// The applied pressure's figures (module doc).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Applied {
     pub channel: String,
     pub arrival_s: f64,
@@ -193,20 +195,20 @@ pub struct Applied {
 }
 
 /// The transmitted stress's figures ([`crate::analysis::pulse`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Transmitted {
     pub arrival_s: f64,
     pub plateau_pa: Option<f64>,
     pub plateau_start_s: Option<f64>,
     pub plateau_duration_s: Option<f64>,
     /// Why there is no plateau, when there is none.
-    pub no_plateau: Option<&'static str>,
+    pub no_plateau: Option<Cow<'static, str>>,
     pub peak_pa: f64,
     pub peak_time_s: f64,
     pub impulse_pa_s: f64,
     pub enhanced: bool,
     pub enhancement_ratio: Option<f64>,
-    pub regime: &'static str,
+    pub regime: Regime,
     /// The calibration's relative uncertainty, carried by every stress and impulse here.
     pub uncertainty_rel: Option<f64>,
     pub plateau_uncertainty_pa: Option<f64>,
@@ -214,7 +216,7 @@ pub struct Transmitted {
 }
 
 /// The specimen as the metadata describes it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Specimen {
     pub material: String,
     pub length_m: f64,
@@ -262,15 +264,15 @@ pub fn running_impulse(x: &[f64], from: usize, dt: f64) -> Vec<f64> {
 }
 
 /// The file a reduction came from (provenance).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Source {
     pub file: String,
     pub sha256: String,
-    pub blastlab_version: &'static str,
+    pub blastlab_version: Cow<'static, str>,
 }
 
 /// One shot reduced.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ShotReduction {
     pub shot_id: String,
     /// Set by [`ShotReduction::with_source`] when the record came from a file.
@@ -309,7 +311,7 @@ impl ShotReduction {
         self.source = Some(Source {
             file: file.to_string(),
             sha256: sha256.to_string(),
-            blastlab_version: crate::VERSION,
+            blastlab_version: Cow::Borrowed(crate::VERSION),
         });
         self
     }
@@ -402,13 +404,13 @@ fn transmitted(c: &Conditioned, t: &TransmittedPulse, unc: Option<f64>) -> Trans
         plateau_pa: plat.map(|p| p.level),
         plateau_start_s: plat.map(|p| c.time(p.start as f64)),
         plateau_duration_s: plat.map(|p| (p.hi - p.start) as f64 * dt),
-        no_plateau: t.plateau.err().map(|e| e.reason()),
+        no_plateau: t.plateau.err().map(|e| Cow::Borrowed(e.reason())),
         peak_pa: t.phase.peak,
         peak_time_s: c.time(t.phase.peak_index as f64),
         impulse_pa_s: t.phase.impulse,
         enhanced: t.enhanced,
         enhancement_ratio: t.enhancement_ratio,
-        regime: t.regime.as_str(),
+        regime: t.regime,
         uncertainty_rel: unc,
         plateau_uncertainty_pa: plat.and_then(|p| u(p.level)),
         peak_uncertainty_pa: u(t.phase.peak),
@@ -651,6 +653,62 @@ pub fn condition_with(
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction, ReduceError> {
+    let resolved = resolve(record, settings)?;
+    shot_with(record, &resolved, settings)
+}
+
+/// What a reduction takes besides the record's samples and the settings: the calibration
+/// and, for a foam shot, its specimen, foam and rod, each found from the record's metadata,
+/// the settings and the files they name (the calibration store, a rod description, a
+/// material file). Made from the metadata alone, so a stored reduction can be keyed by it
+/// without reading the samples ([`stored`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resolved {
+    pub calibration: UsedCalibration,
+    pub foam: Option<FoamParts>,
+}
+
+/// A foam shot's specimen, its foam and the rod that supports it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoamParts {
+    pub specimen: Specimen,
+    pub material: crate::physics::material::Material,
+    pub rod: crate::rods::RodDescription,
+}
+
+/// Find what a reduction of `record` takes besides its samples ([`Resolved`]); only the
+/// record's metadata is read.
+pub fn resolve(record: &Record, settings: &ReduceSettings) -> Result<Resolved, ReduceError> {
+    let shot = record.shot_id();
+    let kind = record.shot_kind();
+    if !kind.is_blast() {
+        return Err(ReduceError::Kind {
+            shot,
+            kind: record.kind(),
+        });
+    }
+    let calibration = choose(&settings.calibration, record)
+        .map_err(|source| ReduceError::Calibration { shot, source })?;
+    let foam = if kind == ShotKind::Foam {
+        let (specimen, material) = specimen(record)?;
+        let rod = rod_of(record, &calibration, settings.rods_dir.as_deref())?;
+        Some(FoamParts {
+            specimen,
+            material,
+            rod,
+        })
+    } else {
+        None
+    };
+    Ok(Resolved { calibration, foam })
+}
+
+/// Reduce one shot with what [`resolve`] found for it.
+pub fn shot_with(
+    record: &Record,
+    resolved: &Resolved,
+    settings: &ReduceSettings,
+) -> Result<ShotReduction, ReduceError> {
     let shot_id = record.shot_id();
     let kind = record.shot_kind();
     if !kind.is_blast() {
@@ -659,10 +717,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
             kind: record.kind(),
         });
     }
-    let cal = choose(&settings.calibration, record).map_err(|source| ReduceError::Calibration {
-        shot: shot_id.clone(),
-        source,
-    })?;
+    let cal = resolved.calibration.clone();
     // a foam shot's applied pressure is fitted below, bounded by its positive phase; a
     // direct shot's calibration window is the conditioning's fit, as `calibrate` has it
     let c = condition_with(
@@ -769,8 +824,16 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
     if let Err(e) = tp.plateau {
         warnings.push(format!("no transmitted plateau: {}", e.reason()));
     }
-    let (spec, material) = specimen(record)?;
-    let rod = rod_of(record, &cal, settings.rods_dir.as_deref())?;
+    let (spec, material, rod) = match &resolved.foam {
+        Some(f) => (f.specimen.clone(), &f.material, f.rod.clone()),
+        None => {
+            return Err(ReduceError::Metadata {
+                shot: shot_id,
+                key: "kind",
+                problem: "foam, but its specimen was not resolved (reduce::resolve)".into(),
+            })
+        }
+    };
     let measured = Measured {
         dt,
         trigger: trig,
@@ -784,7 +847,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
     };
     out.models = compare(
         &measured,
-        &material,
+        material,
         spec.length_m,
         &rod.rod(),
         &settings.models,
@@ -808,7 +871,7 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
         f.meta.set("reduce.transmitted.peak_pa", tr.peak_pa);
         f.meta
             .set("reduce.transmitted.impulse_pa_s", tr.impulse_pa_s);
-        f.meta.set("reduce.transmitted.regime", tr.regime);
+        f.meta.set("reduce.transmitted.regime", tr.regime.as_str());
     }
     out.impulse_ratio = Some(tr.impulse_pa_s / app.impulse_pa_s);
     out.applied = Some(app);

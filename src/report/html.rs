@@ -73,7 +73,7 @@ fn model_row(name: &str, f: &ModelFigures, e: &ModelErrors) -> String {
         ms(f.plateau_duration_s),
         mpa(f.peak_pa),
         ms(f.arrival_s),
-        f.regime.unwrap_or("-"),
+        f.regime.map_or("-", |r| r.as_str()),
         pct(e.plateau_rel),
         pct(e.plateau_duration_rel),
         pct(e.peak_rel),
@@ -121,7 +121,9 @@ fn figures_table(r: &ShotReduction) -> String {
             t.impulse_pa_s,
             r.impulse_ratio.map_or("-".into(), |x| format!("{x:.3}")),
             t.enhancement_ratio.map_or("-".into(), |x| format!("{x:.2}")),
-            t.no_plateau.map_or(String::new(), |w| format!("; no plateau: {}", esc(w)))
+            t.no_plateau
+                .as_deref()
+                .map_or(String::new(), |w| format!("; no plateau: {}", esc(w)))
         );
         if let Some(m) = &r.models.rppl {
             s += &model_row(
@@ -168,7 +170,7 @@ fn figures_table(r: &ShotReduction) -> String {
                 },
                 mpa(Some(i.library_sigma0_pa)),
                 i.library_eps_d,
-                esc(i.basis)
+                esc(&i.basis)
             );
         }
     }

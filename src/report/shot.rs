@@ -112,7 +112,7 @@ pub fn charts(r: &ShotReduction) -> Vec<Chart> {
     let mut b = Chart::new(
         format!(
             "{title}: transmitted stress against the models ({})",
-            r.transmitted.as_ref().map_or("", |x| x.regime)
+            r.transmitted.as_ref().map_or("", |x| x.regime.as_str())
         ),
         time(),
         stress(),
