@@ -111,10 +111,16 @@ pub fn library() -> Result<BTreeMap<String, Material>, MaterialError> {
         .collect()
 }
 
+/// The file a material name names, when it names one (a `.toml` path or an existing file)
+/// rather than a library entry.
+pub fn file_named(name_or_path: &str) -> Option<&Path> {
+    let p = Path::new(name_or_path);
+    (name_or_path.ends_with(".toml") || p.is_file()).then_some(p)
+}
+
 /// A material by library name, or from a TOML file.
 pub fn resolve(name_or_path: &str) -> Result<Material, MaterialError> {
-    let p = Path::new(name_or_path);
-    if name_or_path.ends_with(".toml") || p.is_file() {
+    if let Some(p) = file_named(name_or_path) {
         let text =
             std::fs::read_to_string(p).map_err(|e| MaterialError::Read(name_or_path.into(), e))?;
         let e: Entry = toml::from_str(&text)

@@ -70,8 +70,60 @@ impl ContentKey {
     }
 }
 
+/// What a file or folder holds now, as a short text that changes whenever it does:
+/// `absent`, `file <SHA-256>`, or `dir <key>` over every entry's name and state (folders
+/// walked whole, entries in name order; an entry that cannot be read counts as
+/// `unreadable`). A result that depends on whether a file exists (a rod description
+/// beside the built-in one, a calibration store's folder) records its path's state.
+pub fn path_state(path: &Path) -> String {
+    if path.is_file() {
+        return match sha256_file(path) {
+            Ok(h) => format!("file {h}"),
+            Err(_) => "unreadable".into(),
+        };
+    }
+    if !path.is_dir() {
+        return "absent".into();
+    }
+    let Ok(rd) = std::fs::read_dir(path) else {
+        return "unreadable".into();
+    };
+    let mut names: Vec<std::ffi::OsString> = rd.flatten().map(|e| e.file_name()).collect();
+    names.sort();
+    let mut k = ContentKey::new("folder state");
+    for n in names {
+        k.text(&n.to_string_lossy())
+            .text(&path_state(&path.join(&n)));
+    }
+    format!("dir {}", k.finish())
+}
+
 #[cfg(test)]
 mod tests {
+    /// A folder's state changes when a file in it is added, changed or removed, a file's
+    /// when a byte changes; a missing path is absent.
+    #[test]
+    fn path_states_follow_their_contents() {
+        use super::path_state;
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path().join("store");
+        assert_eq!(path_state(&d), "absent");
+        std::fs::create_dir_all(d.join("R1")).unwrap();
+        let empty = path_state(&d);
+        assert!(empty.starts_with("dir "), "{empty}");
+        std::fs::write(d.join("R1/2026-01-01.toml"), "a").unwrap();
+        let one = path_state(&d);
+        assert_ne!(one, empty);
+        std::fs::write(d.join("R1/2026-01-01.toml"), "b").unwrap();
+        let changed = path_state(&d);
+        assert_ne!(changed, one);
+        std::fs::write(d.join("R1/2026-01-01.toml"), "a").unwrap();
+        assert_eq!(path_state(&d), one, "the same contents, the same state");
+        std::fs::remove_file(d.join("R1/2026-01-01.toml")).unwrap();
+        assert_eq!(path_state(&d), empty);
+        assert!(path_state(&d.join("R1")).starts_with("dir "));
+    }
+
     #[test]
     fn known_digest() {
         let dir = tempfile::tempdir().unwrap();

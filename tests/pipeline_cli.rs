@@ -479,3 +479,94 @@ fn a_killed_run_leaves_no_partial_output_and_the_rerun_completes() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// What the reductions read besides the records is part of the outputs' keys: a changed
+/// rod description, or a newer calibration in the store, makes the outputs stale (the plan
+/// names the file) and every shot is reduced again; going back to the old file takes the
+/// old reductions back from the cache.
+#[test]
+fn a_changed_rod_description_or_calibration_store_reruns_what_read_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let p = pipeline(dir.path(), &out);
+    let ps = p.to_str().unwrap();
+    let rods = dir.path().join("rods");
+    std::fs::create_dir_all(&rods).unwrap();
+    let r1 = std::fs::read_to_string(root().join("data/rods/R1.toml")).unwrap();
+    std::fs::write(rods.join("R1.toml"), &r1).unwrap();
+    let base = [
+        "--set",
+        "calibrate.rods=\"rods\"",
+        "--set",
+        "compare.fv=false",
+    ];
+    let go = |extra: &[&str]| {
+        let mut a = vec!["run", ps];
+        a.extend_from_slice(&base);
+        a.extend_from_slice(extra);
+        a.push("--json");
+        run(&a, &[])
+    };
+    let first = go(&[]);
+    assert_eq!(shots(&first), (0, 13, 15), "{first}");
+    let before = bytes(&out, &["summary.json"]);
+    assert_eq!(shots(&go(&[])), (0, 0, 0), "warm: nothing runs");
+    // the rod's gauge station moved by a millimetre
+    assert!(r1.contains("gauge_x_m = 0.03425"));
+    std::fs::write(
+        rods.join("R1.toml"),
+        r1.replace("gauge_x_m = 0.03425", "gauge_x_m = 0.03325"),
+    )
+    .unwrap();
+    let plan = go(&["--explain"]);
+    let why = plan["outputs"][0]["why"].as_str().unwrap();
+    assert!(
+        why.contains("read (") && why.contains("R1.toml changed"),
+        "{why}"
+    );
+    let r = go(&[]);
+    assert_eq!(shots(&r), (0, 13, 0), "{r}");
+    assert_ne!(bytes(&out, &["summary.json"]), before);
+    std::fs::write(rods.join("R1.toml"), &r1).unwrap();
+    let r = go(&[]);
+    assert_eq!(shots(&r), (13, 0, 0), "{r}");
+    assert_eq!(
+        bytes(&out, &["summary.json"]),
+        before,
+        "back to the first bytes"
+    );
+    // from the store: a newer calibration there changes every shot's
+    let cal = std::fs::read_to_string(out.join("calibration/R1.toml")).unwrap();
+    let store = dir.path().join("store/R1");
+    std::fs::create_dir_all(&store).unwrap();
+    std::fs::write(store.join("2026-11-01.toml"), &cal).unwrap();
+    let from_store = [
+        "--set",
+        "calibrate.from=\"store\"",
+        "--set",
+        "calibrate.store=\"store\"",
+    ];
+    let r = go(&from_store);
+    assert_eq!(shots(&r), (0, 13, 0), "{r}");
+    assert_eq!(shots(&go(&from_store)), (0, 0, 0), "warm");
+    let factor = cal
+        .lines()
+        .find_map(|l| l.strip_prefix("factor_pa_per_v = "))
+        .unwrap();
+    let newer = cal.replacen(
+        &format!("factor_pa_per_v = {factor}"),
+        &format!(
+            "factor_pa_per_v = {}",
+            factor.parse::<f64>().unwrap() * 1.01
+        ),
+        1,
+    );
+    std::fs::write(store.join("2026-11-02.toml"), newer).unwrap();
+    let mut explain = from_store.to_vec();
+    explain.push("--explain");
+    let plan = go(&explain);
+    let why = plan["outputs"][1]["why"].as_str().unwrap();
+    assert!(why.contains("read (") && why.contains("store"), "{why}");
+    let r = go(&from_store);
+    assert_eq!(shots(&r), (0, 13, 0), "{r}");
+}

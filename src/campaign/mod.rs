@@ -356,6 +356,10 @@ pub struct CampaignReport {
     /// The twin's truth beside the recovered figures, for records that carry a truth file.
     pub truth: Vec<TruthShot>,
     pub warnings: Vec<String>,
+    /// The files and folders besides the records that the reductions read ([`reads_of`]),
+    /// sorted: a pipeline records their states and reruns when one changes.
+    #[serde(skip)]
+    pub reads: Vec<PathBuf>,
 }
 
 /// A shot's recovered figures against the digital twin's truth (`ID.truth.json` beside a
@@ -546,6 +550,33 @@ fn load_input(
         header,
         record,
     })
+}
+
+/// The files and folders besides its record that a shot's reduction reads: its rod's
+/// description file (absent: the built-in one is used, and a file put there later would
+/// be), its rod's folder in the calibration store when its calibration is the store's
+/// newest (the store folder and the named file for a named one), and its material's file
+/// when its metadata names one.
+fn reads_of(header: &Record, choice: &CalibrationChoice, rods_dir: Option<&Path>) -> Vec<PathBuf> {
+    let rod = header
+        .meta
+        .get("rod_id")
+        .map_or("R1".into(), |v| v.to_string());
+    let mut out = vec![crate::rods::rods_dir(rods_dir).join(format!("{rod}.toml"))];
+    match choice {
+        CalibrationChoice::Store(dir) => out.push(dir.join(&rod)),
+        CalibrationChoice::Named { name, dir } => {
+            out.push(dir.clone());
+            out.push(PathBuf::from(name));
+        }
+        CalibrationChoice::Factor(_) | CalibrationChoice::Made { .. } => {}
+    }
+    if let Some(m) = header.meta.get("specimen.material") {
+        if let Some(p) = crate::materials::file_named(&m.to_string()) {
+            out.push(p.to_path_buf());
+        }
+    }
+    out
 }
 
 /// One shot reduced: taken from `kept` when a reduction of the same record with the same
@@ -759,6 +790,22 @@ pub fn run(
             warnings.push(format!("{}: {w}", s.shot_id));
         }
     }
+    let mut reads: Vec<PathBuf> = loaded
+        .iter()
+        .filter(|i| i.header.shot_kind().is_blast() && !settings.calibration_only)
+        .flat_map(|i| {
+            reads_of(
+                &i.header,
+                &choice_for(&i.header),
+                settings.rods_dir.as_deref(),
+            )
+        })
+        .chain(rods.iter().map(|r| {
+            crate::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{}.toml", r.rod_id))
+        }))
+        .collect();
+    reads.sort();
+    reads.dedup();
     let inputs: Vec<InputFile> = loaded.into_iter().map(|i| i.info).collect();
     let truth = truth_checks(&inputs, &shots, &rods);
     Ok(CampaignReport {
@@ -766,6 +813,7 @@ pub fn run(
         blastlab_version: crate::VERSION,
         folder: input.folder.as_ref().map(|f| f.display().to_string()),
         inputs,
+        reads,
         skipped,
         rods,
         shots,

@@ -653,6 +653,28 @@ struct OutputsRecord {
     /// ones that changed.
     #[serde(default)]
     inputs: Vec<(String, String)>,
+    /// The files and folders besides the records the reductions read (a rod description, a
+    /// calibration store's folder, a material file) with their states
+    /// ([`crate::provenance::path_state`]) when the outputs were made.
+    #[serde(default)]
+    reads: Vec<(String, String)>,
+}
+
+/// The states now of the paths `reads` names.
+fn read_states<'a>(reads: impl IntoIterator<Item = &'a str>) -> Vec<(String, String)> {
+    reads
+        .into_iter()
+        .map(|p| (p.to_string(), crate::provenance::path_state(Path::new(p))))
+        .collect()
+}
+
+/// The key part of what the reductions read besides the records.
+fn reads_key(states: &[(String, String)]) -> String {
+    let mut k = ContentKey::new("reads");
+    for (p, s) in states {
+        k.text(p).text(s);
+    }
+    k.finish()
 }
 
 /// An output's key from its parts.
@@ -797,6 +819,9 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         k.finish()
     };
     let record = OutputsRecord::load(&p.out_dir);
+    // what the last run's reductions read besides the records, as it is now
+    let reads_now = read_states(record.reads.iter().map(|r| r.0.as_str()));
+    let reads_part = reads_key(&reads_now);
     // files no recorded output owns (a stale or foreign file) make the folder not ours
     let owned: BTreeSet<&str> = record
         .outputs
@@ -815,6 +840,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         let mut parts = vec![("blastlab".to_string(), crate::VERSION.to_string())];
         if o.needs_records() {
             parts.push(("inputs".to_string(), inputs_key.clone()));
+            parts.push(("read".to_string(), reads_part.clone()));
         }
         for &s in &stages {
             let mut k = ContentKey::new("stage settings");
@@ -823,11 +849,11 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         }
         let key = output_key(o, &parts);
         let prev = record.outputs.get(o.name());
+        // (an output may hold no file: the calibration of a campaign with no direct shot)
         let files_ok = prev.is_some_and(|e| {
-            !e.files.is_empty()
-                && e.files.iter().all(|(rel, sha)| {
-                    crate::provenance::sha256_file(&p.out_dir.join(rel)).is_ok_and(|h| &h == sha)
-                })
+            e.files.iter().all(|(rel, sha)| {
+                crate::provenance::sha256_file(&p.out_dir.join(rel)).is_ok_and(|h| &h == sha)
+            })
         });
         let up_to_date = prev.is_some_and(|e| e.key == key) && files_ok && !strays;
         let why = match prev {
@@ -845,6 +871,16 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
                     let mut why = format!("changed since it was written: {}", changed.join(", "));
                     if changed.contains(&"inputs") && !record.inputs.is_empty() {
                         why += &format!(" ({})", input_changes(&record.inputs, &hashes));
+                    }
+                    if changed.contains(&"read") {
+                        let what: Vec<&str> = record
+                            .reads
+                            .iter()
+                            .zip(&reads_now)
+                            .filter(|(a, b)| a.1 != b.1)
+                            .map(|(a, _)| a.0.as_str())
+                            .collect();
+                        why += &format!(" ({} changed)", what.join(", "));
                     }
                     why
                 }
@@ -1057,13 +1093,25 @@ pub fn run(
     progress.begin("write", summary.plan.parts.len() as u64);
     let previous = OutputsRecord::load(&p.out_dir);
     let stage = crate::io::Staged::new(&p.out_dir)?;
+    // what this run's reductions read, as it was when they read it (the key part the plan
+    // will compare against next time)
+    let reads = match &report {
+        Some(r) => read_states(r.reads.iter().filter_map(|p| p.to_str())),
+        None => previous.reads.clone(),
+    };
     let mut record = OutputsRecord {
         blastlab_version: crate::VERSION.to_string(),
         inputs: summary.plan.input_hashes.clone(),
+        reads: reads.clone(),
         ..OutputsRecord::default()
     };
     for (o, parts) in &summary.plan.parts {
-        let parts = parts.clone();
+        let mut parts = parts.clone();
+        for (n, v) in &mut parts {
+            if n == "read" {
+                *v = reads_key(&reads);
+            }
+        }
         let before = files_under(stage.path());
         write_output(&stage, *o, report.as_ref(), &p.spec)?;
         let files = files_under(stage.path())
