@@ -1,5 +1,5 @@
-//! Pipelines (issue 16): a warm rerun of the demo campaign (every output up to date), `--only
-//! impulses` cold, and cold runs of 5 and 10 foam shots on one and two threads (`cargo bench
+//! Pipelines (issue 16): a warm rerun of the demo campaign (every output up to date), a rerun
+//! after one shot changed, `--only impulses` cold, and cold runs of 5 and 10 foam shots on one and two threads (`cargo bench
 //! --bench pipeline`).
 
 use blastlab::pipeline::{self, Output, Pipeline};
@@ -50,6 +50,36 @@ fn bench(c: &mut Criterion) {
             let s = pipeline::run(&p, &[], &cache, ProgressRef::default()).expect("warm");
             assert!(!s.plan.runs());
         })
+    });
+    // one shot changed: the demo campaign cold once, then each rerun after F384-L102's length
+    // was changed to a value not seen before (so its reduction and runs are new)
+    let one = tempfile::tempdir().expect("tmp");
+    let shots_dir = one.path().join("shots");
+    std::fs::create_dir_all(&shots_dir).expect("dir");
+    for e in std::fs::read_dir(root().join("fixtures/twin")).expect("fixtures") {
+        let e = e.expect("entry");
+        std::fs::copy(e.path(), shots_dir.join(e.file_name())).expect("copy");
+    }
+    let changed = shots_dir.join("F384-L102.csv");
+    let text = std::fs::read_to_string(&changed).expect("csv");
+    let (out, cache) = (one.path().join("out"), one.path().join("cache"));
+    let p1 = campaign(vec![shots_dir.clone()], &out);
+    pipeline::run(&p1, &[], &cache, ProgressRef::default()).expect("cold");
+    let n = std::cell::Cell::new(0u32);
+    g.bench_function("demo_one_shot_changed", |b| {
+        b.iter_batched(
+            || {
+                n.set(n.get() + 1);
+                let length = format!("specimen.length_mm: {}", 102.0 + 0.01 * n.get() as f64);
+                std::fs::write(&changed, text.replace("specimen.length_mm: 102", &length))
+                    .expect("write");
+            },
+            |()| {
+                let s = pipeline::run(&p1, &[], &cache, ProgressRef::default()).expect("run");
+                assert_eq!((s.shots_reduced, s.shots_from_cache), (1, 12));
+            },
+            BatchSize::PerIteration,
+        )
     });
     // --only impulses, cold (a new output folder and cache each time)
     g.bench_function("demo_only_impulses_cold", |b| {

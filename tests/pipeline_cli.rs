@@ -117,6 +117,13 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
     let plan = run(&["run", ps, "--explain", "--json"], &[]);
     let why = plan["outputs"][1]["why"].as_str().unwrap();
     assert!(why.contains("inputs (F384-L102.csv changed)"), "{why}");
+    let load = &plan["stages"][0];
+    assert_eq!(load["stage"], "load");
+    let why = load["why"].as_str().unwrap();
+    assert!(
+        why.contains("1 of 15 records new or changed, read and reduced (F384-L102.csv)"),
+        "{why}"
+    );
     let r = run(&["run", ps, "--json"], &[]);
     let (made, cached) = (
         r["fv_runs_made"].as_u64().unwrap(),

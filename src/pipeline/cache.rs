@@ -61,6 +61,11 @@ impl DirCache {
             .then(|| self.dir.join(self.sub).join(&key[..2]).join(key))
     }
 
+    /// Whether a whole entry of this version is kept under `key` (not counted as a hit).
+    pub fn holds(&self, key: &str) -> bool {
+        self.read(key).is_some()
+    }
+
     fn read(&self, key: &str) -> Option<Vec<u8>> {
         let bytes = std::fs::read(self.entry(key)?).ok()?;
         unwrap_entry(&bytes, key)

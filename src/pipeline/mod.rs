@@ -798,6 +798,8 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
     } else {
         Vec::new()
     };
+    let records = cache::DirCache::of(cache_dir, "records");
+    let mut unseen = Vec::new();
     let mut hashes: Vec<(String, String)> = files
         .iter()
         .map(|(f, sets)| {
@@ -807,10 +809,23 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
                     source,
                 }
             })?;
+            // the campaign's key of the record's header (campaign::load_input)
+            let key = crate::reduce::stored::record_key(
+                &f.display().to_string(),
+                &sha,
+                &format!("{sets:?}"),
+            );
+            if !records.holds(&key) {
+                unseen.push(
+                    f.file_name()
+                        .map_or(f.display().to_string(), |n| n.to_string_lossy().to_string()),
+                );
+            }
             Ok((format!("{} {sets:?}", f.display()), sha))
         })
         .collect::<Result<_, PipelineError>>()?;
     hashes.sort();
+    unseen.sort();
     let inputs_key = {
         let mut k = ContentKey::new("inputs");
         for (f, h) in &hashes {
@@ -910,8 +925,17 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
     };
     let shot_note = if running.contains(&Stage::Load) {
         let shots = cache::DirCache::of(cache_dir, "shots").kept();
+        let new = match unseen.len() {
+            0 => "no record is new or changed".to_string(),
+            n if n == files.len() => format!("all {n} records are new or changed"),
+            n => format!(
+                "{n} of {} records new or changed, read and reduced ({})",
+                files.len(),
+                unseen.join(", ")
+            ),
+        };
         format!(
-            "; each shot's reduction is taken from the cache when its record, calibration, specimen, rod and settings are those of a kept one ({shots} kept): a changed record is read and reduced, the others are not"
+            "; {new}; each other shot's reduction is taken from the cache when its record, calibration, specimen, rod and settings are those of a kept one ({shots} kept)"
         )
     } else {
         String::new()
