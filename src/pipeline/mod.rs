@@ -925,18 +925,21 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
     };
     let shot_note = if running.contains(&Stage::Load) {
         let shots = cache::DirCache::of(cache_dir, "shots").kept();
-        let new = match unseen.len() {
-            0 => "no record is new or changed".to_string(),
-            n if n == files.len() => format!("all {n} records are new or changed"),
-            n => format!(
-                "{n} of {} records new or changed, read and reduced ({})",
-                files.len(),
-                unseen.join(", ")
-            ),
+        let kept = |others: &str| {
+            format!("{others} reduction is taken from the cache when its calibration, specimen, rod and settings are those of a kept one ({shots} kept)")
         };
-        format!(
-            "; {new}; each other shot's reduction is taken from the cache when its record, calibration, specimen, rod and settings are those of a kept one ({shots} kept)"
-        )
+        match unseen.len() {
+            0 => format!("; no record is new or changed: {}", kept("each shot's")),
+            n if n == files.len() => {
+                format!("; all {n} records are new or changed: each is read and reduced")
+            }
+            n => format!(
+                "; {n} of {} records new or changed, read and reduced ({}); {}",
+                files.len(),
+                unseen.join(", "),
+                kept("each other shot's")
+            ),
+        }
     } else {
         String::new()
     };
