@@ -31,3 +31,7 @@ pub mod verify;
 
 /// The blastlab version written into every output's provenance.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+/// The build: the version and a hash of the sources it was compiled from (`build.rs`). The
+/// caches key their entries by it, so a build of other sources never takes them back; the
+/// outputs' provenance names [`VERSION`].
+pub const BUILD: &str = concat!(env!("CARGO_PKG_VERSION"), "+", env!("BLASTLAB_SOURCE"));

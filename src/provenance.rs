@@ -25,10 +25,11 @@ pub fn sha256_file(path: &Path) -> std::io::Result<String> {
 pub struct ContentKey(Sha256);
 
 impl ContentKey {
-    /// A key for one kind of result (e.g. "fv_history") of this blastlab version.
+    /// A key for one kind of result (e.g. "fv_history") of this build of blastlab
+    /// ([`crate::BUILD`]: its version and sources).
     pub fn new(kind: &str) -> Self {
         let mut k = ContentKey(Sha256::new());
-        k.text(crate::VERSION).text(kind);
+        k.text(crate::BUILD).text(kind);
         k
     }
 
@@ -100,6 +101,32 @@ pub fn path_state(path: &Path) -> String {
 
 #[cfg(test)]
 mod tests {
+    /// The build names the version and a 64-bit hash of the sources (`build.rs`), and every
+    /// content key starts with it.
+    #[test]
+    fn keys_carry_the_build() {
+        let (v, src) = crate::BUILD.split_once('+').unwrap();
+        assert_eq!(v, crate::VERSION);
+        assert!(
+            src.len() == 16 && src.bytes().all(|b| b.is_ascii_hexdigit()),
+            "{src}"
+        );
+        let key = |build: &str| {
+            let mut h = sha2::Sha256::new();
+            use sha2::Digest;
+            for part in [build, "k"] {
+                h.update((part.len() as u64).to_le_bytes());
+                h.update(part.as_bytes());
+            }
+            h.finalize()
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect::<String>()
+        };
+        assert_eq!(super::ContentKey::new("k").finish(), key(crate::BUILD));
+        assert_ne!(super::ContentKey::new("k").finish(), key(crate::VERSION));
+    }
+
     /// A folder's state changes when a file in it is added, changed or removed, a file's
     /// when a byte changes; a missing path is absent.
     #[test]

@@ -19,6 +19,7 @@ const LAYERS: &[&[&str]] = &[
         "numerics",
         "lab",
         "VERSION",
+        "BUILD",
     ],
     &["physics", "materials", "rods", "tubespec"],
     &["record"],

@@ -3,7 +3,8 @@
 //! ([`crate::compare::RunCache`], [`crate::reduce::stored`]). (What an
 //! output folder holds is recorded in the folder itself: [`super::OUTPUTS_RECORD`].)
 //!
-//! An entry is `BLCACHE1`, the blastlab version, the key, the payload's length and SHA-256,
+//! An entry is `BLCACHE1`, the build ([`crate::BUILD`]: the version and a hash of the
+//! sources), the key, the payload's length and SHA-256,
 //! then the payload. One that does not match in any of these (another version, a truncated
 //! write, a file copied under another key, bytes changed) is ignored and rebuilt, never
 //! trusted. Entries are written to a temporary name and renamed, so a run killed midway
@@ -76,13 +77,13 @@ impl DirCache {
 pub fn wrap_entry(key: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(payload.len() + 200);
     out.extend_from_slice(MAGIC);
-    out.extend_from_slice(format!("{}\n{key}\n{}\n", crate::VERSION, payload.len()).as_bytes());
+    out.extend_from_slice(format!("{}\n{key}\n{}\n", crate::BUILD, payload.len()).as_bytes());
     out.extend_from_slice(&Sha256::digest(payload));
     out.extend_from_slice(payload);
     out
 }
 
-/// The payload of an entry, if it is a whole entry of this version under `key`.
+/// The payload of an entry, if it is a whole entry of this build under `key`.
 pub fn unwrap_entry(bytes: &[u8], key: &str) -> Option<Vec<u8>> {
     let rest = bytes.strip_prefix(MAGIC)?;
     let mut lines = rest.splitn(4, |&b| b == b'\n');
@@ -90,7 +91,7 @@ pub fn unwrap_entry(bytes: &[u8], key: &str) -> Option<Vec<u8>> {
     let k = lines.next()?;
     let len = lines.next()?;
     let tail = lines.next()?;
-    if version != crate::VERSION.as_bytes() || k != key.as_bytes() {
+    if version != crate::BUILD.as_bytes() || k != key.as_bytes() {
         return None;
     }
     let len: usize = std::str::from_utf8(len).ok()?.parse().ok()?;
@@ -150,7 +151,8 @@ mod tests {
         let other = "cd".repeat(32);
         std::fs::write(c.entry(&other).unwrap().parent().unwrap().join("x"), b"").ok();
         assert!(unwrap_entry(&good, &other).is_none(), "another key");
-        let foreign = String::from_utf8_lossy(&good).replacen(crate::VERSION, "0.0.0-other", 1);
+        let foreign =
+            String::from_utf8_lossy(&good).replacen(crate::BUILD, "0.1.0+other-sources", 1);
         assert!(
             unwrap_entry(foreign.as_bytes(), &key).is_none(),
             "another version"

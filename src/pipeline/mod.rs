@@ -11,7 +11,7 @@
 //!
 //! What is not recomputed:
 //! - an output whose key (the content hashes of its inputs, the settings of every stage it
-//!   needs and the blastlab version) is the one recorded when the files in the output folder
+//!   needs and the blastlab build) is the one recorded when the files in the output folder
 //!   were written, and whose files are still those bytes, is left as it is; when every output
 //!   asked for is so, nothing is loaded;
 //! - every finite-volume run (the costly stage) is kept in the cache folder under the content
@@ -698,7 +698,7 @@ impl OutputsRecord {
         std::fs::read_to_string(dir.join(OUTPUTS_RECORD))
             .ok()
             .and_then(|t| serde_json::from_str::<OutputsRecord>(&t).ok())
-            .filter(|m| m.blastlab_version == crate::VERSION)
+            .filter(|m| m.blastlab_version == crate::BUILD)
             .unwrap_or_default()
     }
 }
@@ -852,7 +852,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
     let mut needed: BTreeSet<Stage> = BTreeSet::new();
     for &o in &wanted {
         let stages = o.stages(&p.spec.compare);
-        let mut parts = vec![("blastlab".to_string(), crate::VERSION.to_string())];
+        let mut parts = vec![("blastlab".to_string(), crate::BUILD.to_string())];
         if o.needs_records() {
             parts.push(("inputs".to_string(), inputs_key.clone()));
             parts.push(("read".to_string(), reads_part.clone()));
@@ -1127,7 +1127,7 @@ pub fn run(
         None => previous.reads.clone(),
     };
     let mut record = OutputsRecord {
-        blastlab_version: crate::VERSION.to_string(),
+        blastlab_version: crate::BUILD.to_string(),
         inputs: summary.plan.input_hashes.clone(),
         reads: reads.clone(),
         ..OutputsRecord::default()

@@ -5,7 +5,7 @@
 //! reads: the record's identity (its file name, the SHA-256 of its bytes, the metadata a
 //! manifest set on it), what [`super::resolve`] found for it (the calibration, and for a
 //! foam shot its specimen, foam and rod, each read afresh from the files they come from),
-//! the reduction's settings and the blastlab version. So a new calibration, a changed
+//! the reduction's settings and the build ([`crate::BUILD`]: version and sources). So a new calibration, a changed
 //! material file or rod description, a model setting, or one changed bit of the record
 //! makes a new key; nothing else does.
 //!
@@ -28,7 +28,7 @@ use crate::rods::RodDescription;
 /// (`sets`, printed).
 pub fn record_key(file: &str, sha256: &str, sets: &str) -> String {
     let mut k = ContentKey::new("record header");
-    k.text(crate::VERSION).text(file).text(sha256).text(sets);
+    k.text(file).text(sha256).text(sets);
     k.finish()
 }
 
@@ -36,8 +36,7 @@ pub fn record_key(file: &str, sha256: &str, sets: &str) -> String {
 /// and the settings.
 pub fn key(record_key: &str, resolved: &Resolved, settings: &ReduceSettings) -> String {
     let mut k = ContentKey::new("shot reduction");
-    k.text(crate::VERSION)
-        .text(record_key)
+    k.text(record_key)
         // Debug prints every f64 in its shortest exact form: distinct values, distinct text
         .text(&format!("{resolved:?}"))
         .text(&format!("{settings:?}"));
