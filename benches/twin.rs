@@ -1,7 +1,7 @@
 //! The digital twin: the bundled campaign end to end (target: under 10 s), one shot's
 //! instrument chain, and the rod alone.
 
-use blastlab::physics::twin::{acquire, Histories, Instruments};
+use blastlab::twin::instruments::{acquire, Histories, Instruments};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::process::Command;
 

@@ -4,7 +4,7 @@
 //! rod `R1` is built in; a lab adds its own rods as TOML files of the same keys in a folder
 //! (`--rods-dir`, else `$BLASTLAB_RODS_DIR`, else `./data/rods`), looked up by `rod_id`.
 
-use crate::physics::twin::rod::{Rod, Segment};
+use crate::physics::rod::{Rod, Segment};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 

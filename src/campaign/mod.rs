@@ -948,7 +948,7 @@ fn fv_enhanced(
     b: &Blast,
     foam: Foam,
     length: f64,
-    rod: &crate::physics::twin::rod::Rod,
+    rod: &crate::physics::rod::Rod,
     cache: &crate::compare::RunCacheRef,
 ) -> Result<bool, crate::compare::CompareError> {
     use crate::compare::run_cache::{key_foam_rod, key_load, Reader, Writer};

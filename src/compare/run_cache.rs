@@ -14,7 +14,7 @@
 use super::FvField;
 use crate::physics::fv::Foam;
 use crate::physics::load::Load;
-use crate::physics::twin::rod::Rod;
+use crate::physics::rod::Rod;
 use crate::provenance::ContentKey;
 
 /// Where finite-volume runs are kept between invocations.

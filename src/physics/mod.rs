@@ -6,6 +6,6 @@ pub mod fv;
 pub mod gas;
 pub mod load;
 pub mod material;
+pub mod rod;
 pub mod rppl;
-pub mod twin;
 pub mod work;

@@ -24,13 +24,16 @@
 //! enters a file.
 
 mod blast;
+pub mod chain;
+pub mod instruments;
+pub mod rng;
 mod shot;
 pub mod synthetic;
 pub mod truth;
 
-use crate::physics::twin::chain::Resonator;
-use crate::physics::twin::Instruments;
 use crate::tubespec::TubeSpec;
+use crate::twin::chain::Resonator;
+use crate::twin::instruments::Instruments;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
 use blast::{run_blast, Blast};
 use rayon::prelude::*;
@@ -74,7 +77,7 @@ pub enum ScenarioError {
     Instruments {
         place: String,
         #[source]
-        source: crate::physics::twin::TwinError,
+        source: crate::twin::instruments::TwinError,
     },
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),

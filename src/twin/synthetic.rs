@@ -4,8 +4,8 @@
 
 use crate::record::model::{Channel, ChannelKind, Meta, Record};
 
-use crate::physics::twin::chain::{digitise, Adc, Amplifier};
-pub use crate::physics::twin::rng::SplitMix64;
+use crate::twin::chain::{digitise, Adc, Amplifier};
+pub use crate::twin::rng::SplitMix64;
 
 /// A lab-like record: `P1`, `P2` (pressure, with sensitivities) and `SG1`..`SG4` (strain),
 /// each a decaying pulse after the trigger with a 15.6 kHz ring and noise, quantised to the

@@ -4,7 +4,7 @@
 //! on the rod face and the RPPL's figures. Fields are in the order of the file; sections a
 //! direct shot does not have are absent.
 
-use crate::physics::twin::rod::Segment;
+use crate::physics::rod::Segment;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -602,7 +602,7 @@ fn plateau() -> Vec<Case> {
 
 /// The short rod's ring period (Sec 5.3.2-5.3.3).
 fn rod() -> Vec<Case> {
-    use crate::physics::twin::rod::{Rod, Segment};
+    use crate::physics::rod::{Rod, Segment};
     let g = "rod";
     let uniform = Rod {
         segments: vec![Segment {

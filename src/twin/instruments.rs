@@ -2,23 +2,18 @@
 //! transducers and the stress on the rod's face (computed by the tube and foam models) to
 //! the volts a DAQ records, with the truth a reduction should recover.
 //!
-//! - [`rod`]: the stepped short rod as 1-D elastic waves, the stress at its gauges;
-//! - [`chain`]: transducer resonance, amplifiers (roll-off, AC coupling), noise, ADC;
+//! - [`crate::physics::rod`]: the stepped short rod as 1-D elastic waves, the stress at its
+//!   gauges;
+//! - [`super::chain`]: transducer resonance, amplifiers (roll-off, AC coupling), noise, ADC;
 //! - [`acquire`]: one shot's six channels (`P1`, `P2`, `SG1`..`SG4`).
 //!
 //! The analog side runs at `oversample` times the DAQ rate (16 x 625 kHz = 10 MHz), the DAQ
 //! takes every `oversample`-th value (the PCI-6120 samples; the amplifiers' roll-off is the
 //! only anti-aliasing, as in the lab).
 
-pub mod chain;
-pub mod rng;
-pub mod rod;
-
-use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
-use crate::physics::load::Load;
-use chain::{Adc, Amplifier, Resonator};
-use rng::SplitMix64;
-use rod::{Rod, RodError};
+use super::chain::{Adc, Amplifier, Resonator};
+use super::rng::SplitMix64;
+use crate::physics::rod::{Rod, RodError};
 
 /// The four semiconductor gauges at mid-rod, 90 degrees apart (Sec 5.2.2-5.2.3), each
 /// powered by a constant current: `V = I R_g GF eps`, then amplified.
@@ -85,7 +80,7 @@ impl Instruments {
                 offsets_v: [2.1e-3, -1.4e-3, 0.6e-3, -2.6e-3],
             },
             transducers: Transducers {
-                resonator: chain::KULITE,
+                resonator: super::chain::KULITE,
                 sensitivity_pa_per_v: [4.0e5, 4.0e5],
                 noise_v: 2.0e-3,
                 offsets_v: [1.2e-3, -0.8e-3],
@@ -119,42 +114,6 @@ impl Instruments {
     pub fn factor_pa_per_v(&self) -> f64 {
         let mean_scale = (0..4).map(|k| self.gauge_scale(k)).sum::<f64>() / 4.0;
         self.rod.e_pa / (self.rod.static_gain() * mean_scale * self.gauges.amplifier_gain)
-    }
-}
-
-/// The default cells of a specimen: one per millimetre, at least 60.
-pub fn specimen_cells(length_m: f64) -> usize {
-    ((length_m * 1e3).round() as usize).max(60)
-}
-
-/// A foam specimen of `length_m` glued to the rod's face (Sec 5.3) as the finite-volume bar
-/// of Ch. 4: WAF with the Van Leer limiter at Courant 0.6, `cells` (default a cell per
-/// millimetre, at least 60), under `load`, its distal end the rod's elastic impedance
-/// (`rho c` of the aluminium: the foam's waves see the rod as an elastic half-space; the
-/// rod's own ringing is the twin's [`Rod`]).
-pub fn specimen_on_rod(
-    foam: Foam,
-    length_m: f64,
-    cells: Option<usize>,
-    load: Load,
-    rod: &Rod,
-    t_end: f64,
-) -> Problem {
-    Problem {
-        foam,
-        length_m,
-        cells: cells.unwrap_or_else(|| specimen_cells(length_m)),
-        cfl: 0.6,
-        scheme: Scheme::Waf(Limiter::VanLeer),
-        drive: Drive::Pressure(load),
-        distal: Distal::Elastic {
-            rho: rod.rho_kg_m3,
-            c: rod.wave_speed(),
-        },
-        initial_stress: 0.0,
-        t_end,
-        profile_times: Vec::new(),
-        xt_rows: 0,
     }
 }
 
@@ -249,7 +208,8 @@ pub fn acquire(inst: &Instruments, hist: &Histories, seed: u64) -> Result<Acquir
                 )
             };
             amp(gain).apply(&mut x, h);
-            let (v, clipped) = chain::digitise(&x, inst.oversample, noise, offset, adc, &mut rng);
+            let (v, clipped) =
+                super::chain::digitise(&x, inst.oversample, noise, offset, adc, &mut rng);
             (name, v, clipped)
         })
         .collect();

@@ -1,6 +1,7 @@
 //! The instrumented short stepped rod (seed Sec 5.2.2, Fig 5.3) as 1-D elastic waves with
 //! the area change: the stress at the gauges' section for a pressure history on the loaded
-//! face, and the rod's ring period.
+//! face, and the rod's ring period; and a foam specimen glued to its face as the
+//! finite-volume problem the models run ([`specimen_on_rod`]).
 //!
 //! The rod is 68.5 mm of aluminium (rho 2700 kg/m3, E 69 GPa, Sec 5.3.2), 44.5 mm in diameter
 //! at the loaded face and 19.2 mm at the gauges, free to slide at the loaded end and fixed to
@@ -19,6 +20,9 @@
 //! proportional to mass (`-2 zeta w_1 v`, semi-implicit): every mode decays at the rate of the
 //! fundamental with damping ratio `zeta`, and a static load is carried without error. The
 //! gauge reads the stress interpolated between the cell centres either side of it.
+
+use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
+use crate::physics::load::Load;
 
 /// One section of constant diameter.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -248,6 +252,42 @@ impl Rod {
             out.push(s[j] * (1.0 - f) + s[j + 1] * f);
         }
         Ok(out)
+    }
+}
+
+/// The default cells of a specimen: one per millimetre, at least 60.
+pub fn specimen_cells(length_m: f64) -> usize {
+    ((length_m * 1e3).round() as usize).max(60)
+}
+
+/// A foam specimen of `length_m` glued to the rod's face (Sec 5.3) as the finite-volume bar
+/// of Ch. 4: WAF with the Van Leer limiter at Courant 0.6, `cells` (default a cell per
+/// millimetre, at least 60), under `load`, its distal end the rod's elastic impedance
+/// (`rho c` of the aluminium: the foam's waves see the rod as an elastic half-space; the
+/// rod's own ringing is [`Rod`]).
+pub fn specimen_on_rod(
+    foam: Foam,
+    length_m: f64,
+    cells: Option<usize>,
+    load: Load,
+    rod: &Rod,
+    t_end: f64,
+) -> Problem {
+    Problem {
+        foam,
+        length_m,
+        cells: cells.unwrap_or_else(|| specimen_cells(length_m)),
+        cfl: 0.6,
+        scheme: Scheme::Waf(Limiter::VanLeer),
+        drive: Drive::Pressure(load),
+        distal: Distal::Elastic {
+            rho: rod.rho_kg_m3,
+            c: rod.wave_speed(),
+        },
+        initial_stress: 0.0,
+        t_end,
+        profile_times: Vec::new(),
+        xt_rows: 0,
     }
 }
 
