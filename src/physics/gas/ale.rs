@@ -37,21 +37,35 @@ pub struct WalledSolution {
 pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
     use super::euler::EulerError;
     let n = p.cells;
-    let fine = n >= 2 && p.length > 0.0 && p.cfl > 0.0 && p.cfl <= 1.0 && p.t_end > 0.0;
-    if !fine {
-        return Err(EulerError::Problem(format!(
-            "a walled tube needs cells >= 2, length > 0, 0 < CFL <= 1, t_end > 0 (got {n}, {}, {}, {})",
-            p.length, p.cfl, p.t_end
-        )));
+    let bad = |what, expected, got: String| {
+        Err(EulerError::Setting {
+            what,
+            expected,
+            got,
+        })
+    };
+    if n < 2 {
+        return bad("the cells", "at least 2", n.to_string());
+    }
+    if !(p.length > 0.0 && p.length.is_finite()) {
+        return bad("the length", "positive", format!("{} m", p.length));
+    }
+    if !(p.cfl > 0.0 && p.cfl <= 1.0) {
+        return bad("the CFL number", "in (0, 1]", p.cfl.to_string());
+    }
+    if !(p.t_end > 0.0 && p.t_end.is_finite()) {
+        return bad("the end time", "positive", format!("{} s", p.t_end));
     }
     let (wl, wr) = p.wall_speeds;
     let g = p.gas.gamma;
     let mut xl = 0.0;
     let mut xr = p.length;
     if xr + wr * p.t_end <= xl + wl * p.t_end {
-        return Err(EulerError::Problem(
-            "the walls meet before t_end".to_string(),
-        ));
+        return bad(
+            "the walls' speeds",
+            "such that the walls do not meet before the end time",
+            format!("{wl} and {wr} m/s over {} m", p.length),
+        );
     }
     let mut dx = (xr - xl) / n as f64;
     // conserved per cell, times the cell width: Q = U dx
@@ -87,9 +101,10 @@ pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
                 q[i][k] -= dt * (f[i + 1][k] - f[i][k]);
             }
             if q[i][0].is_nan() || q[i][0] <= 0.0 {
-                return Err(EulerError::Problem(format!(
-                    "density lost in cell {i} at t = {t:e} s"
-                )));
+                return Err(EulerError::Stalled {
+                    t_s: t,
+                    why: format!("cell {i} lost its density"),
+                });
             }
         }
         xl += wl * dt;

@@ -167,8 +167,16 @@ pub struct GasSolution {
 /// Why a run cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EulerError {
-    #[error("{0}")]
-    Problem(String),
+    /// A setting of the problem out of its range: which, what it must be, what it was.
+    #[error("{what} must be {expected} (got {got})")]
+    Setting {
+        what: &'static str,
+        expected: &'static str,
+        got: String,
+    },
+    /// The run cannot go on (a cell lost its density, the walls met).
+    #[error("the run cannot go on at t = {t_s:e} s: {why}")]
+    Stalled { t_s: f64, why: String },
     #[error(transparent)]
     Gas(#[from] GasError),
     /// Refused up front: the estimate is past the limits.
@@ -211,27 +219,38 @@ pub fn run_within(
     p: &Shock1d,
     limits: &crate::physics::work::Limits,
 ) -> Result<GasSolution, EulerError> {
-    let bad = |m: String| Err(EulerError::Problem(m));
+    let bad = |what, expected, got: String| {
+        Err(EulerError::Setting {
+            what,
+            expected,
+            got,
+        })
+    };
     if p.cells < 2 {
-        return bad(format!("at least 2 cells are needed (got {})", p.cells));
+        return bad("the cells", "at least 2", p.cells.to_string());
     }
     if !(p.length > 0.0 && p.length.is_finite()) {
-        return bad(format!("the length must be positive (got {} m)", p.length));
+        return bad("the length", "positive", format!("{} m", p.length));
     }
     if !(p.x0 > 0.0 && p.x0 < p.length) {
-        return bad(format!(
-            "x0 must lie inside (0, {}) (got {})",
-            p.length, p.x0
-        ));
+        return bad(
+            "x0 (the diaphragm)",
+            "inside the tube (0, length)",
+            format!("{} m in a {} m tube", p.x0, p.length),
+        );
     }
     if !(p.cfl > 0.0 && p.cfl <= 1.0) {
-        return bad(format!("the CFL number must be in (0, 1] (got {})", p.cfl));
+        return bad("the CFL number", "in (0, 1]", p.cfl.to_string());
     }
     if !(p.t_end > 0.0 && p.t_end.is_finite()) {
-        return bad(format!("the end time must be positive (got {} s)", p.t_end));
+        return bad("the end time", "positive", format!("{} s", p.t_end));
     }
     if p.left.gamma != p.right.gamma {
-        return bad("the finite-volume run takes one gamma for both states".to_string());
+        return bad(
+            "gamma",
+            "the same on both sides (the finite-volume run takes one gas)",
+            format!("{} and {}", p.left.gamma, p.right.gamma),
+        );
     }
     star(&p.left, &p.right)?;
     let (updates, bytes) = estimate(p);
@@ -341,7 +360,10 @@ pub fn run_within(
             }
             dt *= 0.5;
             if dt < 1e-14 * p.t_end {
-                return bad(format!("positivity could not be kept at t = {t:e} s"));
+                return Err(EulerError::Stalled {
+                    t_s: t,
+                    why: "positivity could not be kept".into(),
+                });
             }
         }
         std::mem::swap(&mut u, &mut new);
@@ -379,6 +401,42 @@ impl From<crate::physics::work::TooMuchWork> for EulerError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Each setting out of its range is refused as a typed error naming the setting and
+    /// the value given; a sound problem runs.
+    #[test]
+    fn settings_out_of_range_are_typed_errors() {
+        let sod = || Shock1d {
+            left: Prim::air(1.0, 0.0, 1.0),
+            right: Prim::air(0.125, 0.0, 0.1),
+            x0: 0.5,
+            length: 1.0,
+            cells: 50,
+            cfl: 0.9,
+            t_end: 0.2,
+            scheme: GasScheme::Waf,
+        };
+        type Case = (fn(&mut Shock1d), &'static str, &'static str);
+        let cases: [Case; 6] = [
+            (|p| p.cells = 1, "the cells", "1"),
+            (|p| p.length = 0.0, "the length", "0 m"),
+            (|p| p.x0 = 1.5, "x0 (the diaphragm)", "1.5 m in a 1 m tube"),
+            (|p| p.cfl = 1.5, "the CFL number", "1.5"),
+            (|p| p.t_end = -1.0, "the end time", "-1 s"),
+            (|p| p.right.gamma = 1.67, "gamma", "1.4 and 1.67"),
+        ];
+        for (change, what, got) in cases {
+            let mut p = sod();
+            change(&mut p);
+            match run(&p) {
+                Err(EulerError::Setting {
+                    what: w, got: g, ..
+                }) => assert_eq!((w, g.as_str()), (what, got)),
+                other => panic!("{what}: {:?}", other.map(|_| ())),
+            }
+        }
+        assert!(run(&sod()).is_ok());
+    }
 
     /// Toro's five tests (his Table 6.2: x0, t_end) at 100 and 400 cells: the L1 error falls
     /// for every scheme, WAF beats Godunov, and density and pressure stay positive.
