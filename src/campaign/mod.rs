@@ -571,8 +571,8 @@ fn reads_of(header: &Record, choice: &CalibrationChoice, rods_dir: Option<&Path>
         }
         CalibrationChoice::Factor(_) | CalibrationChoice::Made { .. } => {}
     }
-    if let Some(m) = header.meta.get("specimen.material") {
-        if let Some(p) = crate::materials::file_named(&m.to_string()) {
+    if let Some(m) = header.meta.specimen().material() {
+        if let Some(p) = crate::materials::file_named(&m) {
             out.push(p.to_path_buf());
         }
     }

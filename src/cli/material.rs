@@ -100,23 +100,21 @@ fn quasistatic_curve(path: &std::path::Path) -> anyhow::Result<Option<(Vec<f64>,
         return Ok(None);
     };
     let r = loaded.record;
-    if r.meta.get("kind") != Some(&crate::record::MetaValue::Text("quasistatic".into())) {
+    if r.shot_kind() != crate::record::ShotKind::Quasistatic {
         return Ok(None);
     }
     let name = path.display();
-    let num = |key: &str| {
-        r.meta
-            .get(key)
-            .and_then(|v| v.as_f64())
-            .filter(|v| *v > 0.0)
-            .ok_or_else(|| {
-                BadInput(format!(
-                    "{name}: a quasistatic record needs a positive {key}"
-                ))
-            })
+    use crate::record::specimen_keys as key;
+    let sp = r.meta.specimen();
+    let num = |v: Option<f64>, key: &str| {
+        v.filter(|v| *v > 0.0).ok_or_else(|| {
+            BadInput(format!(
+                "{name}: a quasistatic record needs a positive {key}"
+            ))
+        })
     };
-    let length = num("specimen.length_mm")? * 1e-3;
-    let diameter = num("specimen.diameter_mm")? * 1e-3;
+    let length = num(sp.length_mm(), key::LENGTH_MM)? * 1e-3;
+    let diameter = num(sp.diameter_mm(), key::DIAMETER_MM)? * 1e-3;
     let area = 0.25 * std::f64::consts::PI * diameter * diameter;
     let channel = |ch: &str, key: &str| -> anyhow::Result<Vec<f64>> {
         let c = r.channels.iter().find(|c| c.name == ch).ok_or_else(|| {

@@ -20,7 +20,10 @@ pub mod timebase;
 
 pub use error::{RecordError, Result};
 pub use foreign::{ImportHints, ImportReport};
-pub use model::{Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record, ShotKind};
+pub use model::{
+    specimen_keys, Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record, ShotKind,
+    SpecimenMeta,
+};
 
 use std::io::Read;
 use std::path::Path;

@@ -104,6 +104,55 @@ impl From<f64> for MetaValue {
     }
 }
 
+/// The specimen's metadata keys (`RECORDS.md`): one spelling for the writers (the twin) and
+/// the readers ([`SpecimenMeta`]).
+pub mod specimen_keys {
+    /// A library name (`cement-384`) or a material TOML file.
+    pub const MATERIAL: &str = "specimen.material";
+    pub const DENSITY_KG_M3: &str = "specimen.density_kg_m3";
+    pub const LENGTH_MM: &str = "specimen.length_mm";
+    pub const DIAMETER_MM: &str = "specimen.diameter_mm";
+    /// Post-test strains between ruler marks, loaded end first, as a comma list.
+    pub const RESIDUAL_STRAIN: &str = "specimen.residual_strain";
+    pub const MARK_SPACING_MM: &str = "specimen.mark_spacing_mm";
+}
+
+/// The specimen a record's metadata describes, by typed accessors over its `specimen.*`
+/// keys ([`specimen_keys`]); what a value must be beyond its type (a positive length, a
+/// known material) is the reader's to say.
+#[derive(Debug, Clone, Copy)]
+pub struct SpecimenMeta<'a>(&'a Meta);
+
+impl SpecimenMeta<'_> {
+    fn number(&self, key: &str) -> Option<f64> {
+        self.0.get(key).and_then(|v| v.as_f64())
+    }
+    /// The material's name or file, as written.
+    pub fn material(&self) -> Option<String> {
+        self.0.get(specimen_keys::MATERIAL).map(|v| v.to_string())
+    }
+    pub fn length_mm(&self) -> Option<f64> {
+        self.number(specimen_keys::LENGTH_MM)
+    }
+    pub fn diameter_mm(&self) -> Option<f64> {
+        self.number(specimen_keys::DIAMETER_MM)
+    }
+    pub fn mark_spacing_mm(&self) -> Option<f64> {
+        self.number(specimen_keys::MARK_SPACING_MM)
+    }
+    /// The residual strains: None when absent, `Err(text)` when not a comma list of finite
+    /// numbers.
+    pub fn residual_strain(&self) -> Option<std::result::Result<Vec<f64>, String>> {
+        let text = self.0.get(specimen_keys::RESIDUAL_STRAIN)?.to_string();
+        let parsed: std::result::Result<Vec<f64>, _> =
+            text.split(',').map(|x| x.trim().parse::<f64>()).collect();
+        Some(match parsed {
+            Ok(e) if !e.is_empty() && e.iter().all(|x| x.is_finite()) => Ok(e),
+            _ => Err(text),
+        })
+    }
+}
+
 /// Ordered key -> value pairs (keys unique, insertion order kept).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Meta(Vec<(String, MetaValue)>);
@@ -139,6 +188,10 @@ impl Meta {
     }
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
+    }
+    /// The specimen the metadata describes (its `specimen.*` keys).
+    pub fn specimen(&self) -> SpecimenMeta<'_> {
+        SpecimenMeta(self)
     }
     /// Reorder so that the keys named in `order` come first, in that order.
     pub fn reorder(&mut self, order: &[&str]) {
@@ -612,6 +665,29 @@ fn all_finite(x: &[f32]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The specimen's keys read as their types: numbers from integers, floats or numeric
+    /// text; residual strains as a list, or the text back when it is not one.
+    #[test]
+    fn specimen_metadata_reads_typed() {
+        let mut m = Meta::new();
+        m.set(specimen_keys::MATERIAL, "cement-384");
+        m.set(specimen_keys::LENGTH_MM, 102_i64);
+        m.set(specimen_keys::DIAMETER_MM, "44.5");
+        m.set(specimen_keys::RESIDUAL_STRAIN, "0.5, 0.25,0");
+        let sp = m.specimen();
+        assert_eq!(sp.material().as_deref(), Some("cement-384"));
+        assert_eq!(
+            (sp.length_mm(), sp.diameter_mm()),
+            (Some(102.0), Some(44.5))
+        );
+        assert_eq!(sp.mark_spacing_mm(), None);
+        assert_eq!(sp.residual_strain(), Some(Ok(vec![0.5, 0.25, 0.0])));
+        m.set(specimen_keys::RESIDUAL_STRAIN, "0.5;0.25");
+        assert_eq!(m.specimen().residual_strain(), Some(Err("0.5;0.25".into())));
+        m.set(specimen_keys::LENGTH_MM, "long");
+        assert_eq!(m.specimen().length_mm(), None);
+    }
 
     fn rec() -> Record {
         let mut meta = Meta::new();

@@ -422,29 +422,23 @@ fn transmitted(c: &Conditioned, t: &TransmittedPulse, unc: Option<f64>) -> Trans
 pub fn specimen(
     record: &Record,
 ) -> Result<(Specimen, crate::physics::material::Material), ReduceError> {
+    use crate::record::specimen_keys as key;
     let shot = record.shot_id();
-    let name = record
-        .meta
-        .get("specimen.material")
-        .map(|v| v.to_string())
-        .ok_or_else(|| ReduceError::Metadata {
-            shot: shot.clone(),
-            key: "specimen.material",
-            problem: "missing: a foam shot names its foam (a library name such as cement-384, or a TOML file)".into(),
-        })?;
-    let length_mm = record
-        .meta
-        .get("specimen.length_mm")
-        .and_then(|v| v.as_f64())
-        .ok_or_else(|| ReduceError::Metadata {
-            shot: shot.clone(),
-            key: "specimen.length_mm",
-            problem: "missing or not a number: the specimen's length in millimetres".into(),
-        })?;
+    let sp = record.meta.specimen();
+    let name = sp.material().ok_or_else(|| ReduceError::Metadata {
+        shot: shot.clone(),
+        key: key::MATERIAL,
+        problem: "missing: a foam shot names its foam (a library name such as cement-384, or a TOML file)".into(),
+    })?;
+    let length_mm = sp.length_mm().ok_or_else(|| ReduceError::Metadata {
+        shot: shot.clone(),
+        key: key::LENGTH_MM,
+        problem: "missing or not a number: the specimen's length in millimetres".into(),
+    })?;
     if !(length_mm.is_finite() && length_mm > 0.0 && length_mm < 5000.0) {
         return Err(ReduceError::Metadata {
             shot,
-            key: "specimen.length_mm",
+            key: key::LENGTH_MM,
             problem: format!("{length_mm} mm: expected a length between 0 and 5000 mm"),
         });
     }
@@ -452,38 +446,20 @@ pub fn specimen(
         shot: shot.clone(),
         source,
     })?;
-    let diameter_m = record
-        .meta
-        .get("specimen.diameter_mm")
-        .and_then(|v| v.as_f64())
-        .filter(|d| d.is_finite() && *d > 0.0)
-        .map(|d| d * 1e-3);
-    let residual_strain = match record.meta.get("specimen.residual_strain") {
+    let positive_m = |mm: Option<f64>| mm.filter(|d| d.is_finite() && *d > 0.0).map(|d| d * 1e-3);
+    let diameter_m = positive_m(sp.diameter_mm());
+    let residual_strain = match sp.residual_strain() {
         None => None,
-        Some(v) => {
-            let text = v.to_string();
-            let parsed: Result<Vec<f64>, _> =
-                text.split(',').map(|x| x.trim().parse::<f64>()).collect();
-            match parsed {
-                Ok(e) if !e.is_empty() && e.iter().all(|x| x.is_finite()) => Some(e),
-                _ => {
-                    return Err(ReduceError::Metadata {
-                        shot,
-                        key: "specimen.residual_strain",
-                        problem: format!(
-                            "{text:?}: expected a comma list of strains, loaded end first"
-                        ),
-                    })
-                }
-            }
+        Some(Ok(e)) => Some(e),
+        Some(Err(text)) => {
+            return Err(ReduceError::Metadata {
+                shot,
+                key: key::RESIDUAL_STRAIN,
+                problem: format!("{text:?}: expected a comma list of strains, loaded end first"),
+            })
         }
     };
-    let mark_spacing_m = record
-        .meta
-        .get("specimen.mark_spacing_mm")
-        .and_then(|v| v.as_f64())
-        .filter(|d| d.is_finite() && *d > 0.0)
-        .map(|d| d * 1e-3);
+    let mark_spacing_m = positive_m(sp.mark_spacing_mm());
     Ok((
         Specimen {
             material: m.name.clone(),

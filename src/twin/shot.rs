@@ -10,6 +10,7 @@ use crate::analysis::pulse::{load_after_rise, positive_phase, transmitted_pulse}
 use crate::physics::fv::Foam;
 use crate::physics::load::Load;
 use crate::physics::rod::{specimen_cells, specimen_on_rod};
+use crate::record::specimen_keys as key;
 use crate::record::{write_record, Channel, ChannelKind, Meta, Record};
 use crate::twin::chain::Adc;
 use crate::twin::instruments::{acquire, Histories, Instruments};
@@ -227,10 +228,10 @@ pub(super) fn make_shot(
                 l_cr_m: comp.as_ref().map(|c| c.l_cr_m),
                 length_over_l_cr: comp.as_ref().map(|c| length / c.l_cr_m),
             });
-            meta.set("specimen.material", m.name.as_str());
-            meta.set("specimen.density_kg_m3", m.rho_kg_m3);
-            meta.set("specimen.length_mm", round_to(length * 1e3, 1e-6));
-            meta.set("specimen.diameter_mm", round_to(diameter * 1e3, 1e-6));
+            meta.set(key::MATERIAL, m.name.as_str());
+            meta.set(key::DENSITY_KG_M3, m.rho_kg_m3);
+            meta.set(key::LENGTH_MM, round_to(length * 1e3, 1e-6));
+            meta.set(key::DIAMETER_MM, round_to(diameter * 1e3, 1e-6));
             out
         }
         k => {
@@ -383,10 +384,10 @@ pub(super) fn make_quasistatic(
         "date",
         q.date.as_deref().unwrap_or("2026-11-18T14:00:00+00:00"),
     );
-    meta.set("specimen.material", m.name.as_str());
-    meta.set("specimen.density_kg_m3", m.rho_kg_m3);
-    meta.set("specimen.length_mm", round_to(length * 1e3, 1e-6));
-    meta.set("specimen.diameter_mm", round_to(diameter * 1e3, 1e-6));
+    meta.set(key::MATERIAL, m.name.as_str());
+    meta.set(key::DENSITY_KG_M3, m.rho_kg_m3);
+    meta.set(key::LENGTH_MM, round_to(length * 1e3, 1e-6));
+    meta.set(key::DIAMETER_MM, round_to(diameter * 1e3, 1e-6));
     meta.set("twin.seed", q.seed as i64);
     meta.set("twin.scenario", scenario_name);
     meta.set(
