@@ -8,6 +8,8 @@
 //! eps_p0). The current critical point (eps_p, sigma_p) is the furthest point reached on the
 //! envelope; unloading and reloading below it run parallel to the elastic line,
 //! `sigma = sigma_p + E (eps - eps_p)`, back onto the envelope at the critical point.
+//! [`Foam`] is this law as the finite volumes evaluate it ([`Foam::constitute`]: a cell's
+//! stress and critical point from its strain), with the constants of the wave relations.
 //!
 //! Beyond the seed, near densification: once the envelope at the critical point is stiffer
 //! than the elastic line (tangent > E; for the foams of the library only past eps ~ 0.7),
@@ -269,6 +271,134 @@ pub fn ashby_gibson_eps_d(rho_f: f64, rho_s: f64) -> f64 {
 /// gravity (Eq 5.2), in kg/m^3.
 pub fn cement_paste_density(w_c: f64, cement_specific_gravity: f64) -> f64 {
     1000.0 * (1.0 + w_c) / (1.0 / cement_specific_gravity + w_c)
+}
+
+// The constitutive law of the foam as the finite volumes use it (Eq 4.1 with unloading and
+// reloading along the unloading line, Sec 4.2); its Riemann problem is in
+// `physics::fv::riemann`.
+
+/// The foam as the finite volumes need it: the envelope of Eq 4.1 and the density, with
+/// the constants of the wave relations computed once; its stress-strain law with unloading
+/// ([`Foam::constitute`]). The wave relations of its Riemann problem are in
+/// [`crate::physics::fv::riemann`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Foam {
+    pub env: Envelope,
+    pub rho0: f64,
+    /// E in 1-D strain.
+    pub e: f64,
+    /// Elastic impedance rho0 a_E.
+    pub z: f64,
+    /// Linear wave speed a_E (Eq 4.5).
+    pub a_e: f64,
+    offset: f64,
+    ae: f64,
+    inv_alpha: f64,
+}
+
+/// Why a foam cannot be modelled.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FoamError {
+    #[error("the envelope needs E > 0, A > 0, alpha > 0 and 0 < eps_p0 < 1 (got E = {e} Pa, A = {a}, alpha = {alpha}, eps_p0 = {eps_p0})")]
+    Envelope {
+        e: f64,
+        a: f64,
+        alpha: f64,
+        eps_p0: f64,
+    },
+    #[error("the density must be positive (got {0} kg/m^3)")]
+    Density(f64),
+}
+
+impl Foam {
+    pub fn new(env: Envelope, rho0: f64) -> Result<Foam, FoamError> {
+        let ok = env.e_pa.is_finite()
+            && env.e_pa > 0.0
+            && env.a.is_finite()
+            && env.a > 0.0
+            && env.alpha.is_finite()
+            && env.alpha > 0.0
+            && env.eps_p0 > 0.0
+            && env.eps_p0 < 1.0;
+        if !ok {
+            return Err(FoamError::Envelope {
+                e: env.e_pa,
+                a: env.a,
+                alpha: env.alpha,
+                eps_p0: env.eps_p0,
+            });
+        }
+        if !(rho0.is_finite() && rho0 > 0.0) {
+            return Err(FoamError::Density(rho0));
+        }
+        let ae = env.a * env.e_pa;
+        Ok(Foam {
+            env,
+            rho0,
+            e: env.e_pa,
+            z: (env.e_pa * rho0).sqrt(),
+            a_e: (env.e_pa / rho0).sqrt(),
+            offset: env.sigma_p0() - ae * (1.0 - env.eps_p0).powf(-env.alpha),
+            ae,
+            inv_alpha: 1.0 / env.alpha,
+        })
+    }
+
+    pub fn sigma_p0(&self) -> f64 {
+        self.env.sigma_p0()
+    }
+
+    /// Strain on the concave branch of the envelope at stress sigma > sigma_p0 (the inverse
+    /// of Eq 4.1); always below 1.
+    #[inline]
+    pub fn envelope_strain(&self, sigma: f64) -> f64 {
+        let x = (sigma - self.offset) / self.ae;
+        let e = 1.0 - x.powf(-self.inv_alpha);
+        // round-off may give exactly 1 for absurd stresses; stay inside the model
+        e.min(1.0 - f64::EPSILON)
+    }
+
+    /// Tangent of the envelope at (eps, sigma) on the concave branch: alpha (sigma -
+    /// offset) / (1 - eps), with no power evaluated.
+    #[inline]
+    pub(crate) fn envelope_tangent(&self, eps: f64, sigma: f64) -> f64 {
+        self.env.alpha * (sigma - self.offset) / (1.0 - eps)
+    }
+
+    /// Stress on the envelope at eps beyond eps_p0.
+    #[inline]
+    pub(crate) fn envelope_stress(&self, eps: f64) -> f64 {
+        self.offset + self.ae * (1.0 - eps).powf(-self.env.alpha)
+    }
+
+    /// The unloading modulus at a critical point and its impedance: E, or the envelope's
+    /// tangent when stiffer ([`Envelope::unloading_modulus`], computed here from the stress
+    /// without a power).
+    #[inline]
+    pub fn unloading(&self, cp: CriticalPoint) -> (f64, f64) {
+        if cp.eps <= self.env.eps_p0 {
+            return (self.e, self.z);
+        }
+        let t = self.envelope_tangent(cp.eps, cp.sigma);
+        if t > self.e {
+            (t, (t * self.rho0).sqrt())
+        } else {
+            (self.e, self.z)
+        }
+    }
+
+    /// The stress and critical point of a cell after its strain becomes eps (Eq 4.1 with
+    /// unloading and reloading along the unloading line), given the unloading modulus `e_u`
+    /// of the current critical point.
+    #[inline]
+    pub fn constitute(&self, cp: CriticalPoint, e_u: f64, eps: f64) -> (f64, CriticalPoint) {
+        if eps > cp.eps {
+            let s = self.envelope_stress(eps);
+            (s, CriticalPoint { eps, sigma: s })
+        } else {
+            (cp.sigma + e_u * (eps - cp.eps), cp)
+        }
+    }
 }
 
 /// A foam: density, envelope (when measured), RPPL idealisation.

@@ -10,8 +10,9 @@ pub mod limiter;
 pub mod riemann;
 pub mod solver;
 
+pub use crate::physics::material::{Foam, FoamError};
 pub use limiter::Limiter;
-pub use riemann::{Foam, FoamError, Side, Star};
+pub use riemann::{Side, Star};
 pub use solver::{estimate, run, run_within, Solution};
 
 use crate::physics::load::Load;
