@@ -1,7 +1,7 @@
 //! The shock-tube prediction of issue 5: helium at 10 bar (2 m) into air at 1 bar (1.5 m),
 //! 2000 cells, 10 ms, WAF and Godunov on the Lagrangian grid (target: under 1 s).
 
-use blastlab::physics::gas::ideal_tube::gas;
+use blastlab::physics::exact::ideal_tube::gas;
 use blastlab::physics::gas::lagrangian::{run, Area, Column, LeftEnd, Tube, TubeScheme};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;

@@ -2,7 +2,7 @@
 //! Fig 4.1, 0.2 m, t = 0.3543 ms), N = 25 ... 3200, WAF (Van Leer) and Godunov:
 //! `cargo run --release --example fv_convergence` prints the table of BENCHMARKS.md.
 
-use blastlab::physics::fv::exact::step_response;
+use blastlab::physics::exact::foam_step::step_response;
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use blastlab::physics::load::Load;
 use blastlab::physics::material::FIG_4_1;

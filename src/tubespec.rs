@@ -3,7 +3,7 @@
 //! tube of [`crate::physics::gas::lagrangian`] with its ideal theory beside it. Shared by
 //! `blastlab tube`, `blastlab fsi --tube` and the twin's scenarios.
 
-use crate::physics::gas::ideal_tube::{gas, ideal, rarefaction_arrival, Gas, IdealTube, GASES};
+use crate::physics::exact::ideal_tube::{gas, ideal, rarefaction_arrival, Gas, IdealTube, GASES};
 use crate::physics::gas::lagrangian::{Area, Column, LeftEnd, Tube, TubeScheme};
 use crate::units::{parse_quantity, LENGTH, PRESSURE, TEMPERATURE};
 

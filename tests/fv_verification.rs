@@ -1,7 +1,7 @@
 //! The finite-volume model against exact solutions (seed Sec 4.5), conservation laws and
 //! closed forms (Eq 5.4, rigid-mass impact, acoustic transmission), and under stress.
 
-use blastlab::physics::fv::exact::{step_response, StepSolution, Uniform};
+use blastlab::physics::exact::foam_step::{step_response, StepSolution, Uniform};
 use blastlab::physics::fv::solver::{Profile, Solution};
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use blastlab::physics::load::Load;

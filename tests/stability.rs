@@ -12,11 +12,11 @@
 //!
 //! Each failing case proptest finds is kept in `proptest-regressions/` and rerun first.
 
+use blastlab::physics::exact::gas_riemann::{star, Prim};
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Problem, Scheme};
 use blastlab::physics::gas::lagrangian::{
     run as run_tube, Area, Column, LeftEnd, Tube, TubeScheme,
 };
-use blastlab::physics::gas::riemann::{star, Prim};
 use blastlab::physics::load::Load;
 use blastlab::physics::material::Envelope;
 use proptest::prelude::*;
@@ -147,7 +147,7 @@ proptest! {
         let t_end = transits * (l4 + l1) / driver.c().max(driven.c());
         let r = match run_tube(&tube, t_end, &[]) {
             Ok(r) => r,
-            Err(blastlab::physics::gas::riemann::GasError::TooMuchWork(_)) => return Ok(()),
+            Err(blastlab::physics::exact::gas_riemann::GasError::TooMuchWork(_)) => return Ok(()),
             Err(e) => panic!("{e}"),
         };
         for s in &r.column.cells {

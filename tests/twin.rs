@@ -272,7 +272,7 @@ fn scenario(dir: &Path, name: &str, text: &str) -> String {
 /// peak (Rankine-Hugoniot), then the reflected shock 45 mm / W_r after the face.
 #[test]
 fn analytic_pulse_has_the_incident_shock_of_its_reflection() {
-    use blastlab::physics::gas::ideal_tube::{gas, shock_for_reflected};
+    use blastlab::physics::exact::ideal_tube::{gas, shock_for_reflected};
     let dir = tempfile::tempdir().unwrap();
     let sc = scenario(
         dir.path(),

@@ -2,8 +2,8 @@
 //! solution (seed Sec 3.5; Toro's tests).
 
 use super::{print_json, BadInput};
+use crate::physics::exact::gas_riemann::{star, Prim};
 use crate::physics::gas::euler::{self, GasScheme, Shock1d};
-use crate::physics::gas::riemann::{star, Prim};
 use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, LENGTH, PRESSURE, TIME, VELOCITY};
 use serde_json::json;
 

@@ -35,10 +35,10 @@
 
 use crate::numerics::optimize::interface_root;
 use crate::numerics::quadrature::GL5;
+use crate::physics::exact::gas_riemann::{gas_velocity, GasError, Prim};
 use crate::physics::fv::solver::GasLoadedBar;
 use crate::physics::fv::{FvError, Problem};
 use crate::physics::gas::lagrangian::{self, Lagrangian, RightFace, Tube};
-use crate::physics::gas::riemann::{gas_velocity, GasError, Prim};
 use crate::physics::load::Load;
 use crate::physics::rppl::Rppl;
 

@@ -1,6 +1,7 @@
 //! Pure numerics of the models: no file I/O, no CLI types.
 
 pub mod design;
+pub mod exact;
 pub mod fsi;
 pub mod fv;
 pub mod gas;

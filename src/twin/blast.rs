@@ -1,7 +1,7 @@
 //! The blasts of a scenario: the numerical tube or an analytic pulse at the face.
 
 use super::{input, quantity, BlastSpec, ScenarioError};
-use crate::physics::gas::ideal_tube::{gas, shock_for_reflected};
+use crate::physics::exact::ideal_tube::{gas, shock_for_reflected};
 use crate::physics::gas::lagrangian::run_within as run_tube;
 use crate::physics::load::Load;
 use crate::units::{PRESSURE, TEMPERATURE, TIME};

@@ -9,9 +9,9 @@
 //! range a discontinuous solution allows. The seed's slips met on the way are listed with
 //! what blastlab does instead ([`SLIPS`]).
 
-use crate::physics::fv::exact::step_response;
+use crate::physics::exact::foam_step::step_response;
+use crate::physics::exact::gas_riemann::{star, Prim};
 use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
-use crate::physics::gas::riemann::{star, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::FIG_4_1;
 use rayon::prelude::*;
@@ -853,7 +853,7 @@ fn fsi() -> Vec<Case> {
 /// the reflected shock against its closed form in the Mach number (written here, not the
 /// library's form in the pressure ratio).
 fn shock_tube() -> Vec<Case> {
-    use crate::physics::gas::ideal_tube::{gas, ideal, incident_shock, Gas};
+    use crate::physics::exact::ideal_tube::{gas, ideal, incident_shock, Gas};
     let g = "shock-tube";
     let mut out = Vec::new();
     let Some(air) = gas("air") else {

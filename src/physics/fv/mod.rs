@@ -5,7 +5,6 @@
 //! impactor) and the time loop ([`solver`]). [`exact`] holds the closed-form step-load
 //! solutions of Sec 4.5 the solver is checked against.
 
-pub mod exact;
 pub mod limiter;
 pub mod riemann;
 pub mod solver;

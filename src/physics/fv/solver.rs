@@ -23,7 +23,7 @@
 use super::limiter::ratio;
 use super::{Distal, Drive, FvError, Problem, Scheme, Side};
 use crate::numerics::optimize::interface_root;
-use crate::physics::gas::riemann::{gas_velocity, Prim};
+use crate::physics::exact::gas_riemann::{gas_velocity, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::CriticalPoint;
 use crate::physics::work::{admit, Limits};

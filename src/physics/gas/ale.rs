@@ -7,7 +7,7 @@
 //! gas there and passes no mass.
 
 use super::euler::{cons, godunov_moving, prim, Cons};
-use super::riemann::Prim;
+use crate::physics::exact::gas_riemann::Prim;
 
 /// A closed tube whose ends move at constant speeds.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,7 +124,7 @@ pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::gas::riemann::star;
+    use crate::physics::exact::gas_riemann::star;
 
     /// A piston driven at constant speed into still air: a shock with the gas behind it
     /// moving with the piston. The exact state is the star state of two streams colliding

@@ -6,7 +6,7 @@
 //! positive: a cell whose update would lose either is redone with Godunov fluxes on its two
 //! faces (the exact solution's average is positive at CFL <= 1/2, halved steps otherwise).
 
-use super::riemann::{sample, sample_vacuum, star, GasError, Prim};
+use crate::physics::exact::gas_riemann::{sample, sample_vacuum, star, GasError, Prim};
 use crate::physics::fv::Limiter;
 
 /// The numerical flux.

@@ -23,7 +23,7 @@
 //! do not move). Masses, momenta and energies are per unit area of the driven section;
 //! positions and widths in metres.
 
-use super::riemann::{star_pu, star_pu_adaptive_c, GasError, Prim};
+use crate::physics::exact::gas_riemann::{star_pu, star_pu_adaptive_c, GasError, Prim};
 use crate::physics::fv::limiter::{ratio, Limiter};
 
 /// The numerical flux of the tube.
@@ -534,7 +534,7 @@ pub fn estimate(tube: &Tube, t_end: f64, gauges: usize) -> (f64, f64) {
     let hi = cells.iter().max_by(|a, b| a.p.total_cmp(&b.p));
     let lo = cells.iter().min_by(|a, b| a.p.total_cmp(&b.p));
     if let (Some(l), Some(r)) = (hi, lo) {
-        if let Ok(st) = super::riemann::star(l, r) {
+        if let Ok(st) = crate::physics::exact::gas_riemann::star(l, r) {
             for (rho, g) in [(st.rho_l, l.gamma), (st.rho_r, r.gamma)] {
                 let s = Prim {
                     rho,
@@ -608,7 +608,7 @@ pub fn run_within(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::gas::ideal_tube::{gas, ideal};
+    use crate::physics::exact::ideal_tube::{gas, ideal};
 
     /// A prescribed ghost of lower pressure at the back end (Eq 3.36's boundary): the gas
     /// flows out through the back face, which moves with the star velocity of the Riemann

@@ -9,7 +9,5 @@
 
 pub mod ale;
 pub mod euler;
-pub mod ideal_tube;
 pub mod lagrangian;
-pub mod riemann;
 pub mod seed_blast;

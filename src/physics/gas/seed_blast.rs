@@ -38,7 +38,7 @@
 //! than it states.
 
 use super::lagrangian::{Area, Column, LeftEnd, Tube, TubeScheme};
-use super::riemann::Prim;
+use crate::physics::exact::gas_riemann::Prim;
 
 /// One standard atmosphere (Pa).
 pub const ATM: f64 = 101_325.0;

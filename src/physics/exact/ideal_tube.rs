@@ -43,8 +43,8 @@ pub const GASES: [Gas; 4] = [
 
 impl Gas {
     /// The gas at rest at pressure p and temperature t.
-    pub fn at_rest(&self, p: f64, t: f64) -> super::riemann::Prim {
-        super::riemann::Prim {
+    pub fn at_rest(&self, p: f64, t: f64) -> super::gas_riemann::Prim {
+        super::gas_riemann::Prim {
             rho: p / (self.r * t),
             u: 0.0,
             p,
@@ -227,7 +227,7 @@ mod tests {
         assert!((back.shock_mach - 2.0).abs() < 1e-9, "{}", back.shock_mach);
         assert!(shock_for_reflected(air, p1, t1, -1.0).is_none());
     }
-    use crate::physics::gas::riemann::{star, Prim};
+    use super::super::gas_riemann::{star, Prim};
 
     /// The diaphragm's Riemann problem, solved exactly with a gamma per side, gives p2 and
     /// u2 independently; the reflection at the end wall is the Riemann problem of gas 2
