@@ -300,44 +300,63 @@ fn is_unit_token(s: &str) -> bool {
         )
 }
 
-/// Read a foreign export.
-pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> {
-    let file = File::open(path).map_err(|source| RecordError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut reader = BufReader::with_capacity(1 << 18, file);
-    let cerr = |line: u64, column: String, expected: String, found: String| RecordError::Csv {
-        path: path.to_path_buf(),
-        line,
-        column,
-        expected,
-        found,
-    };
-    let read_line = |reader: &mut BufReader<File>, buf: &mut Vec<u8>| -> Result<Option<String>> {
-        buf.clear();
-        let n = reader
-            .read_until(b'\n', buf)
-            .map_err(|source| RecordError::Read {
-                path: path.to_path_buf(),
-                source,
-            })?;
-        if n == 0 {
-            return Ok(None);
-        }
-        let s = String::from_utf8_lossy(buf);
-        Ok(Some(
-            s.trim_start_matches('\u{feff}')
-                .trim_end_matches(['\n', '\r'])
-                .to_string(),
-        ))
-    };
+/// Where an import's errors are: the file.
+struct At<'a>(&'a Path);
 
-    // 1. The head: lines until a run of numeric-looking rows (or the end).
+impl At<'_> {
+    fn csv(&self, line: u64, column: String, expected: String, found: String) -> RecordError {
+        RecordError::Csv {
+            path: self.0.to_path_buf(),
+            line,
+            column,
+            expected,
+            found,
+        }
+    }
+    fn io(&self, source: std::io::Error) -> RecordError {
+        RecordError::Read {
+            path: self.0.to_path_buf(),
+            source,
+        }
+    }
+}
+
+/// Read a foreign export: its head (the lines before the data), the dialect, the header
+/// block, the columns, the data rows, the sample rate and trigger, the record.
+pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> {
+    let at = At(path);
+    let file = File::open(path).map_err(|e| at.io(e))?;
+    let mut reader = BufReader::with_capacity(1 << 18, file);
+    let head = read_head(&mut reader, &at)?;
+    let d = dialect(&head, &at)?;
+    let h = header_block(&head, &d);
+    let mut cols = columns(&h, &d, &at)?;
+    let (rows, times) = data_rows(path, &head, reader, &d, &cols, &at)?;
+    let tb = timebase(&h, &d, cols.time, &times, hints, &mut cols.notes, &at)?;
+    Ok(build(path, &d, &h, cols, rows, tb))
+}
+
+/// One line of the head, without its end and a byte-order mark; None at the end.
+fn read_line(reader: &mut BufReader<File>, buf: &mut Vec<u8>, at: &At) -> Result<Option<String>> {
+    buf.clear();
+    let n = reader.read_until(b'\n', buf).map_err(|e| at.io(e))?;
+    if n == 0 {
+        return Ok(None);
+    }
+    let s = String::from_utf8_lossy(buf);
+    Ok(Some(
+        s.trim_start_matches('\u{feff}')
+            .trim_end_matches(['\n', '\r'])
+            .to_string(),
+    ))
+}
+
+/// Step 1: the head: lines until a run of numeric-looking rows (or the end).
+fn read_head(reader: &mut BufReader<File>, at: &At) -> Result<Vec<String>> {
     let mut buf = Vec::new();
     let mut head: Vec<String> = Vec::new();
     while head.len() < HEAD_LIMIT {
-        match read_line(&mut reader, &mut buf)? {
+        match read_line(reader, &mut buf, at)? {
             Some(l) => head.push(l),
             None => break,
         }
@@ -351,6 +370,21 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             break;
         }
     }
+    Ok(head)
+}
+
+/// How the export is written: its delimiter and decimal mark, its columns, where its data
+/// start (0-based lines of the head: after the header block, and the first data row).
+struct Dialect {
+    delim: char,
+    decimal_comma: bool,
+    ncols: usize,
+    data_start: usize,
+    first_data: usize,
+}
+
+/// Step 2-4: the dialect, from the last lines of the head.
+fn dialect(head: &[String], at: &At) -> Result<Dialect> {
     let candidates: Vec<&String> = head.iter().filter(|l| !l.trim().is_empty()).collect();
     let probe: Vec<&String> = candidates
         .iter()
@@ -360,7 +394,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         .copied()
         .collect();
     if probe.is_empty() {
-        return Err(cerr(
+        return Err(at.csv(
             1,
             "1".into(),
             "a text export with data rows".into(),
@@ -375,7 +409,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             counts[0] > 1 && counts.iter().all(|&c| c == counts[0])
         })
         .ok_or_else(|| {
-            cerr(
+            at.csv(
                 1,
                 "-".into(),
                 "rows split by ';', tab, ',' or spaces into equal numbers of fields".into(),
@@ -399,7 +433,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             .iter()
             .position(|l| l == probe[0])
             .map_or(1, |i| i as u64 + 1);
-        return Err(cerr(
+        return Err(at.csv(
             line,
             "-".into(),
             "data rows of numbers (decimal point or comma)".into(),
@@ -428,19 +462,53 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         .position(|l| !l.trim().is_empty())
         .map(|i| i + data_start);
     let Some(first_data) = first_data else {
-        return Err(cerr(
+        return Err(at.csv(
             head.len() as u64 + 1,
             "1".into(),
             "data rows after the header block".into(),
             "end of file".into(),
         ));
     };
+    Ok(Dialect {
+        delim,
+        decimal_comma,
+        ncols,
+        data_start,
+        first_data,
+    })
+}
 
-    // 5. The header block: key/value lines and table rows with a cell per column.
+/// The header block: key/value pairs (with their 1-based lines) and table rows with a cell
+/// per column (with the rows holding the units and the channel names, when found).
+struct Header {
+    pairs: Vec<(String, String)>,
+    pair_lines: Vec<u64>,
+    table: Vec<(usize, Vec<String>)>,
+    units_row: Option<usize>,
+    names_row: Option<usize>,
+}
+
+impl Header {
+    fn cell(&self, row: Option<usize>, j: usize) -> String {
+        row.and_then(|r| self.table.get(r))
+            .map(|(_, r)| r[j].clone())
+            .unwrap_or_default()
+    }
+    fn value(&self, keys: &[&str]) -> Option<(usize, &(String, String))> {
+        self.pairs
+            .iter()
+            .enumerate()
+            .find(|(_, (k, _))| keys.contains(&norm_key(k).as_str()))
+    }
+}
+
+/// Step 5: the header block: key/value lines and table rows with a cell per column.
+fn header_block(head: &[String], d: &Dialect) -> Header {
+    let (delim, ncols) = (d.delim, d.ncols);
     let mut pairs: Vec<(String, String)> = Vec::new();
     let mut pair_lines: Vec<u64> = Vec::new();
     let mut table: Vec<(usize, Vec<String>)> = Vec::new();
-    for (i, l) in head[..data_start].iter().enumerate() {
+    for (i, l) in head[..d.data_start].iter().enumerate() {
         let f = split_line(l, delim);
         if f.len() >= ncols && ncols > 2 {
             table.push((i, f.iter().map(|s| s.to_string()).collect()));
@@ -457,7 +525,6 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             }
         }
     }
-    let mut notes = Vec::new();
     let units_row = table
         .iter()
         .position(|(_, r)| r[..ncols].iter().all(|c| c.is_empty() || is_unit_token(c)));
@@ -465,19 +532,33 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         .iter()
         .position(|(_, r)| NAME_ROW_LABELS.contains(&norm_key(&r[0]).as_str()))
         .or_else(|| (0..table.len()).find(|&i| Some(i) != units_row));
-    let cell = |row: Option<usize>, j: usize| -> String {
-        row.and_then(|r| table.get(r))
-            .map(|(_, r)| r[j].clone())
-            .unwrap_or_default()
-    };
+    Header {
+        pairs,
+        pair_lines,
+        table,
+        units_row,
+        names_row,
+    }
+}
+
+/// The time column (0-based, with its unit's factor to seconds) and the channel columns.
+struct Columns {
+    time: Option<(usize, f64)>,
+    columns: Vec<ImportColumn>,
+    notes: Vec<String>,
+}
+
+/// Step 6-7: the time column and the channel columns.
+fn columns(h: &Header, d: &Dialect, at: &At) -> Result<Columns> {
+    let ncols = d.ncols;
     // 6. Time column.
     let time_col = (0..ncols).find(|&j| {
-        let unit = cell(units_row, j);
+        let unit = h.cell(h.units_row, j);
         let is_time_unit = !unit.is_empty() && parse_quantity(&format!("1{unit}"), TIME).is_ok();
-        is_time_unit || table.iter().any(|(_, r)| is_time_label(&r[j]))
+        is_time_unit || h.table.iter().any(|(_, r)| is_time_label(&r[j]))
     });
     let time_scale = time_col.map(|j| {
-        let unit = cell(units_row, j);
+        let unit = h.cell(h.units_row, j);
         if unit.is_empty() {
             1.0
         } else {
@@ -485,9 +566,10 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         }
     });
     // 7. Channel columns.
+    let mut notes = Vec::new();
     let mut columns: Vec<ImportColumn> = Vec::new();
     for j in (0..ncols).filter(|&j| Some(j) != time_col) {
-        let label = cell(names_row, j);
+        let label = h.cell(h.names_row, j);
         let short: String = label
             .split([' ', '(', '\t'])
             .next()
@@ -506,7 +588,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
                 label.clone()
             };
         }
-        let unit_text = cell(units_row, j);
+        let unit_text = h.cell(h.units_row, j);
         let (unit, scale) = match volts_scale(&unit_text) {
             Some(s) => ("V".to_string(), s),
             None if unit_text.is_empty() => {
@@ -533,64 +615,76 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         });
     }
     if columns.is_empty() {
-        return Err(cerr(
-            first_data as u64 + 1,
+        return Err(at.csv(
+            d.first_data as u64 + 1,
             "-".into(),
             "at least one channel column besides time".into(),
             format!("{ncols} column(s)"),
         ));
     }
-
-    // 8. The data rows, on every core: the head's data lines first, then the rest of the file.
-    let grammar = RowGrammar {
-        delim: delim as u8,
-        decimal_comma,
-        ncols,
+    Ok(Columns {
         time: time_col.zip(time_scale),
-        columns: &columns,
+        columns,
+        notes,
+    })
+}
+
+/// Step 8: the data rows, on every core: the head's data lines first, then the rest of the
+/// file; the time column's steps checked at each row's line.
+fn data_rows(
+    path: &Path,
+    head: &[String],
+    reader: BufReader<File>,
+    d: &Dialect,
+    cols: &Columns,
+    at: &At,
+) -> Result<(Rows, TimeColumn)> {
+    let (ncols, first_data) = (d.ncols, d.first_data as u64);
+    let grammar = RowGrammar {
+        delim: d.delim as u8,
+        decimal_comma: d.decimal_comma,
+        ncols,
+        time: cols.time,
+        columns: &cols.columns,
     };
-    let mut first_lines = head[first_data..].join("\n").into_bytes();
+    let mut first_lines = head[d.first_data..].join("\n").into_bytes();
     first_lines.push(b'\n');
     let body_bytes = std::fs::metadata(path).map_or(0, |m| m.len());
     let rows = csv_body::parse_lines(
         std::io::Cursor::new(first_lines).chain(reader),
-        columns.len(),
+        cols.columns.len(),
         grammar.time.is_some(),
         body_bytes,
         |piece| parse_rows(piece, &grammar),
     )
     .map_err(|e| match e {
-        BodyError::Io(source) => RecordError::Read {
-            path: path.to_path_buf(),
-            source,
-        },
-        BodyError::Fields { line, found } => cerr(
-            first_data as u64 + line,
+        BodyError::Io(source) => at.io(source),
+        BodyError::Fields { line, found } => at.csv(
+            first_data + line,
             "-".into(),
             format!("{ncols} fields as in the first data row"),
             format!("{found} fields"),
         ),
         BodyError::Number { line, field, text } => {
-            let (column, expected) = match columns.iter().find(|c| c.column == field + 1) {
+            let (column, expected) = match cols.columns.iter().find(|c| c.column == field + 1) {
                 Some(c) => (format!("{} ({})", c.column, c.name), "a finite number"),
                 None => (format!("{} (time)", field + 1), "a time"),
             };
-            cerr(first_data as u64 + line, column, expected.into(), text)
+            at.csv(first_data + line, column, expected.into(), text)
         }
-        BodyError::Quoted => cerr(
-            first_data as u64 + 1,
+        BodyError::Quoted => at.csv(
+            first_data + 1,
             "-".into(),
             "unquoted fields".into(),
             "a quote".into(),
         ),
     })?;
-    let n_rows = rows.len();
     let mut times = TimeColumn::new(None);
     if let Some((tc, _)) = grammar.time {
         for (k, &t) in rows.times.iter().enumerate() {
             times.push(t).map_err(|b| {
-                cerr(
-                    first_data as u64 + rows.line_of(k),
+                at.csv(
+                    first_data + rows.line_of(k),
                     format!("{} (time)", tc + 1),
                     format!(
                         "times increasing by one sample interval ({} s)",
@@ -601,36 +695,50 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             })?;
         }
     }
-    let samples = rows.columns;
+    Ok((rows, times))
+}
 
-    // 9. Sample rate and trigger, from the header, the time column and the user's hints.
-    let header_value = |keys: &[&str]| -> Option<(usize, &(String, String))> {
-        pairs
-            .iter()
-            .enumerate()
-            .find(|(_, (k, _))| keys.contains(&norm_key(k).as_str()))
-    };
+/// The sample rate and the trigger, each with where it came from.
+struct Timebase {
+    fs: f64,
+    fs_source: String,
+    trigger: i64,
+    trig_source: String,
+}
+
+/// Step 9: sample rate and trigger, from the header, the time column and the user's hints.
+fn timebase(
+    h: &Header,
+    d: &Dialect,
+    time: Option<(usize, f64)>,
+    times: &TimeColumn,
+    hints: &ImportHints,
+    notes: &mut Vec<String>,
+    at: &At,
+) -> Result<Timebase> {
+    let path = at.0;
+    let time_col = time.map(|t| t.0);
     let fix = |v: &str| {
-        if decimal_comma {
+        if d.decimal_comma {
             v.replace(',', ".")
         } else {
             v.to_string()
         }
     };
-    let fs_header = if let Some((at, (k, v))) = header_value(RATE_KEYS) {
+    let fs_header = if let Some((i, (k, v))) = h.value(RATE_KEYS) {
         let fs = parse_quantity(&fix(v), FREQUENCY).map_err(|e| {
-            cerr(
-                pair_lines[at],
+            at.csv(
+                h.pair_lines[i],
                 format!("2 ({k})"),
                 "a sample rate (e.g. 1250000 Hz)".into(),
                 e.to_string(),
             )
         })?;
         Some((fs, format!("header {k:?} = {v:?}")))
-    } else if let Some((at, (k, v))) = header_value(INTERVAL_KEYS) {
+    } else if let Some((i, (k, v))) = h.value(INTERVAL_KEYS) {
         let dt = parse_quantity(&fix(v), TIME).map_err(|e| {
-            cerr(
-                pair_lines[at],
+            at.csv(
+                h.pair_lines[i],
                 format!("2 ({k})"),
                 "a sample interval".into(),
                 e.to_string(),
@@ -674,11 +782,11 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         ));
     }
     let trig_time = time_col.map(|_| trigger_from_first_time(times.first(), fs));
-    let trig_header = match header_value(TRIGGER_KEYS) {
-        Some((at, (k, v))) => Some((
+    let trig_header = match h.value(TRIGGER_KEYS) {
+        Some((i, (k, v))) => Some((
             v.trim().parse::<i64>().map_err(|_| {
-                cerr(
-                    pair_lines[at],
+                at.csv(
+                    h.pair_lines[i],
                     format!("2 ({k})"),
                     "an integer trigger sample".into(),
                     v.clone(),
@@ -707,8 +815,25 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             (0, "none (first sample)".to_string())
         }
     };
+    Ok(Timebase {
+        fs,
+        fs_source,
+        trigger,
+        trig_source,
+    })
+}
 
-    // 10. The record.
+/// Step 10: the record and the report of what was found.
+fn build(
+    path: &Path,
+    d: &Dialect,
+    h: &Header,
+    cols: Columns,
+    rows: Rows,
+    tb: Timebase,
+) -> (Record, ImportReport) {
+    let n_rows = rows.len();
+    let time_col = cols.time.map(|t| t.0);
     let mut meta = Meta::new();
     let stem = path
         .file_stem()
@@ -716,9 +841,9 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         .unwrap_or_default();
     meta.set("shot_id", stem);
     meta.set("kind", "other");
-    meta.set("sample_rate_hz", rate_value(fs, 1e-12));
-    meta.set("trigger_sample", trigger);
-    if let Some(date) = pairs.iter().find_map(|(k, v)| {
+    meta.set("sample_rate_hz", rate_value(tb.fs, 1e-12));
+    meta.set("trigger_sample", tb.trigger);
+    if let Some(date) = h.pairs.iter().find_map(|(k, v)| {
         matches!(
             norm_key(k).as_str(),
             "starttime" | "startzeit" | "date" | "datum"
@@ -734,7 +859,7 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default(),
     );
-    for (k, v) in &pairs {
+    for (k, v) in &h.pairs {
         let key: String = k
             .chars()
             .map(|c| {
@@ -747,9 +872,10 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
             .collect();
         meta.set(format!("import.{key}"), MetaValue::from_text(v));
     }
-    let channels = columns
+    let channels = cols
+        .columns
         .iter()
-        .zip(samples)
+        .zip(rows.columns)
         .map(|(c, s)| {
             let mut ch = Channel::new(c.name.clone(), s);
             ch.unit = c.unit.clone();
@@ -760,30 +886,31 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
         })
         .collect();
     let report = ImportReport {
-        delimiter: match delim {
+        delimiter: match d.delim {
             '\t' => "tab".into(),
             ' ' => "space".into(),
-            d => d.to_string(),
+            c => c.to_string(),
         },
-        decimal_mark: if decimal_comma {
+        decimal_mark: if d.decimal_comma {
             ",".into()
         } else {
             ".".into()
         },
-        data_start_line: first_data as u64 + 1,
+        data_start_line: d.first_data as u64 + 1,
         n_rows,
-        sample_rate_hz: fs,
-        sample_rate_source: fs_source,
-        trigger_sample: trigger,
-        trigger_source: trig_source,
+        sample_rate_hz: tb.fs,
+        sample_rate_source: tb.fs_source,
+        trigger_sample: tb.trigger,
+        trigger_source: tb.trig_source,
         time_column: time_col.map(|j| {
             // label from the row that says "Time"/"Zeit" for this column, if any
-            let l = table
+            let l = h
+                .table
                 .iter()
                 .map(|(_, r)| r[j].clone())
                 .find(|c| is_time_label(c))
                 .unwrap_or_else(|| "time".into());
-            let u = cell(units_row, j);
+            let u = h.cell(h.units_row, j);
             format!(
                 "column {} ({l}{})",
                 j + 1,
@@ -794,11 +921,11 @@ pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> 
                 }
             )
         }),
-        columns,
-        header: pairs,
-        notes,
+        columns: cols.columns,
+        header: h.pairs.clone(),
+        notes: cols.notes,
     };
-    Ok((Record { meta, channels }, report))
+    (Record { meta, channels }, report)
 }
 
 /// RFC 3339 from the two unambiguous spellings DAQ programs use: `06.03.2019 14:39:34`
