@@ -213,51 +213,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         }
     }
     // 3 (first, as it decides what else is needed): which channels are the gauges
-    let gauge_idx: Vec<usize> = match &opts.gauges {
-        Some(names) => names
-            .iter()
-            .map(|g| {
-                record
-                    .channels
-                    .iter()
-                    .position(|c| &c.name == g)
-                    .ok_or_else(|| DspError::MissingChannel {
-                        channel: g.clone(),
-                        available: record
-                            .channels
-                            .iter()
-                            .map(|c| c.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    })
-            })
-            .collect::<Result<_, _>>()?,
-        None => (0..record.channels.len())
-            .filter(|&i| record.channels[i].kind == ChannelKind::Strain)
-            .collect(),
-    };
-    for (k, &i) in gauge_idx.iter().enumerate() {
-        let c = &record.channels[i];
-        if gauge_idx[..k].contains(&i) {
-            return Err(DspError::RepeatedGauge {
-                channel: c.name.clone(),
-            });
-        }
-        // a pressure channel is never a gauge; an "other" one may be (an export's A1..A4
-        // named as gauges before their kinds were set)
-        if c.kind == ChannelKind::Pressure {
-            return Err(DspError::NotAGauge {
-                channel: c.name.clone(),
-                gauges: record
-                    .channels
-                    .iter()
-                    .filter(|c| c.kind == ChannelKind::Strain)
-                    .map(|c| c.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            });
-        }
-    }
+    let gauge_idx = gauge_channels(record, opts)?;
     let gauge_names: Vec<String> = gauge_idx
         .iter()
         .map(|&i| record.channels[i].name.clone())
@@ -288,24 +244,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             k.describe()
         ));
     }
-    let prepared: Vec<(Vec<f64>, bool)> = pressure_idx
-        .par_iter()
-        .map(|&i| {
-            let c = &record.channels[i];
-            let base = baseline_of(c);
-            let scale = if c.unit == "V" {
-                c.sensitivity_pa_per_v.unwrap_or(1.0)
-            } else {
-                1.0
-            };
-            let b = base.unwrap_or(0.0);
-            let mut x: Vec<f64> = c.samples.iter().map(|&v| (v as f64 - b) * scale).collect();
-            if opts.undo_ac_coupling {
-                undo_ac_coupling(&mut x, fs, AC_COUPLING_TAU_S);
-            }
-            (x, base.is_some())
-        })
-        .collect();
+    let prepared = pressures_pa(record, &pressure_idx, trigger, fs, opts.undo_ac_coupling);
     // the gauges: baselines, then their mean in one pass over the f32 samples (the inverse
     // of AC coupling is linear, so it is applied to the mean)
     let gauge_base: Vec<Option<f64>> = gauge_idx
@@ -351,13 +290,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     }
 
     // 4: rod front, ring, window
-    let noise = |x: &[f64]| {
-        if pre >= super::baseline::MIN_PRETRIGGER {
-            mean_std(&x[..pre])
-        } else {
-            (0.0, 0.0)
-        }
-    };
+    let noise = |x: &[f64]| pretrigger_noise(x, pre);
     let rod_arrival = if gauge_mean_v.is_empty() {
         None
     } else {
@@ -373,23 +306,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         let end = (a + RING_SAMPLES).min(n);
         ring_period_under_load(&gauge_mean_v[a..end], fs, opts.band_hz)
     };
-    let (window_s, window_source) = match opts.window {
-        WindowChoice::Seconds(w) => (w, "given"),
-        WindowChoice::Auto => match ring {
-            Some(r) if r.prominence >= MIN_PROMINENCE => {
-                (r.period_s, "ring period from the spectrum")
-            }
-            _ => {
-                if !gauge_mean_v.is_empty() {
-                    notes.push(format!(
-                        "no ring stands out in the gauge spectrum: window {} us (the seed's measured period)",
-                        FALLBACK_WINDOW_S * 1e6
-                    ));
-                }
-                (FALLBACK_WINDOW_S, "fallback 64 us")
-            }
-        },
-    };
+    let (window_s, window_source) = window(opts.window, ring, !gauge_mean_v.is_empty(), &mut notes);
     let wlen = window_s * fs;
 
     // 5: filtered mean, transmitted stress, bending on filtered components
@@ -403,69 +320,21 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .map(|v| v * f)
                 .collect::<Vec<f64>>()
         });
-    let (bending_ratio, bending_flagged) = match (&rod_arrival, gsrc.len()) {
-        (Some(f), k) if k >= 2 && opts.products.bending => {
-            // only the loading window matters: filter the bending components over it (plus
-            // a window either side so the filter is whole inside it)
-            let lo = ((f.index + wlen).ceil() as usize).min(n);
-            let hi = (lo + (5e-3 * fs) as usize).min(n);
-            let reach = wlen.ceil() as usize + 1;
-            let (a, b) = (lo.saturating_sub(reach), (hi + reach).min(n));
-            let owned: Vec<Vec<f64>> = gsrc
-                .iter()
-                .map(|(smp, base)| smp[a..b].iter().map(|&v| v as f64 - base).collect())
-                .collect();
-            let part: Vec<&[f64]> = owned.iter().map(|v| v.as_slice()).collect();
-            let (b1, b2) = gauges::bending_components(&part);
-            let (f1, f2) = (moving_average(&b1, wlen), moving_average(&b2, wlen));
-            let amp: Vec<f64> = f1
-                .iter()
-                .zip(&f2)
-                .map(|(x, y)| (x * x + y * y).sqrt())
-                .collect();
-            let (lo, hi) = (lo - a, hi - a);
-            let gauge_filtered_v = &gauge_filtered_v[a..b];
-            let r = gauges::bending_ratio(gauge_filtered_v, &amp, lo, hi);
-            if r > opts.bending_flag {
-                notes.push(format!(
-                    "bending {:.1}% of the axial signal exceeds {:.0}%: check the specimen's seating and alignment",
-                    100.0 * r,
-                    100.0 * opts.bending_flag
-                ));
-            }
-            (r, r > opts.bending_flag)
-        }
+    let (bending_ratio, bending_flagged) = match rod_arrival {
+        Some(f) if gsrc.len() >= 2 && opts.products.bending => bending(
+            &gsrc,
+            f,
+            wlen,
+            &gauge_filtered_v,
+            fs,
+            opts.bending_flag,
+            &mut notes,
+        ),
         _ => (0.0, false),
     };
 
     // 6: pressure arrivals, the channels in parallel
-    let pressures: Vec<PressureTrace> = pressure_idx
-        .par_iter()
-        .zip(prepared)
-        .map(|(&i, (pa, _))| {
-            let c = &record.channels[i];
-            let (b, s) = noise(&pa);
-            let arrival = first_front(&pa, start, b, s);
-            // P1 sits at the loaded face: its first front is the face's load, there is no
-            // reflected shock to look for on it
-            // upstream of it (P2) the reflected shock follows the incident one: looked for on
-            // every upstream channel, so any of them can serve as the reference
-            let reflected = if c.name != FACE_CHANNEL {
-                arrival.and_then(|f| {
-                    let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
-                    largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
-                })
-            } else {
-                None
-            };
-            PressureTrace {
-                name: c.name.clone(),
-                pa,
-                arrival,
-                reflected,
-            }
-        })
-        .collect();
+    let pressures = arrivals(record, &pressure_idx, prepared, start, pre, fs);
 
     // 7: Friedlander fit of the applied pressure
     let applied_src = pressures
@@ -501,6 +370,206 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         clipped,
         notes,
     })
+}
+
+/// The level and spread of `x` over the `pre` samples before the trigger (0, 0 when there
+/// are too few of them).
+fn pretrigger_noise(x: &[f64], pre: usize) -> (f64, f64) {
+    if pre >= super::baseline::MIN_PRETRIGGER {
+        mean_std(&x[..pre])
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// Steps 1-2: the pressure channels `idx` to f64 pascals, each with its baseline removed
+/// (and whether there was one), the AC coupling undone when asked; in parallel.
+fn pressures_pa(
+    record: &Record,
+    idx: &[usize],
+    trigger: i64,
+    fs: f64,
+    undo_ac: bool,
+) -> Vec<(Vec<f64>, bool)> {
+    idx.par_iter()
+        .map(|&i| {
+            let c = &record.channels[i];
+            let base = pretrigger_mean(&c.samples, trigger);
+            let scale = if c.unit == "V" {
+                c.sensitivity_pa_per_v.unwrap_or(1.0)
+            } else {
+                1.0
+            };
+            let b = base.unwrap_or(0.0);
+            let mut x: Vec<f64> = c.samples.iter().map(|&v| (v as f64 - b) * scale).collect();
+            if undo_ac {
+                undo_ac_coupling(&mut x, fs, AC_COUPLING_TAU_S);
+            }
+            (x, base.is_some())
+        })
+        .collect()
+}
+
+/// Step 3: the gauges' channels (the options' names, else every strain channel), each at
+/// most once and none a pressure transducer.
+fn gauge_channels(record: &Record, opts: &ConditionOptions) -> Result<Vec<usize>, DspError> {
+    let gauge_idx: Vec<usize> = match &opts.gauges {
+        Some(names) => names
+            .iter()
+            .map(|g| {
+                record
+                    .channels
+                    .iter()
+                    .position(|c| &c.name == g)
+                    .ok_or_else(|| DspError::MissingChannel {
+                        channel: g.clone(),
+                        available: record
+                            .channels
+                            .iter()
+                            .map(|c| c.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+        None => (0..record.channels.len())
+            .filter(|&i| record.channels[i].kind == ChannelKind::Strain)
+            .collect(),
+    };
+    for (k, &i) in gauge_idx.iter().enumerate() {
+        let c = &record.channels[i];
+        if gauge_idx[..k].contains(&i) {
+            return Err(DspError::RepeatedGauge {
+                channel: c.name.clone(),
+            });
+        }
+        // a pressure channel is never a gauge; an "other" one may be (an export's A1..A4
+        // named as gauges before their kinds were set)
+        if c.kind == ChannelKind::Pressure {
+            return Err(DspError::NotAGauge {
+                channel: c.name.clone(),
+                gauges: record
+                    .channels
+                    .iter()
+                    .filter(|c| c.kind == ChannelKind::Strain)
+                    .map(|c| c.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+    }
+    Ok(gauge_idx)
+}
+
+/// Step 4's window: the one given, else the ring period when it stands out in the
+/// spectrum, else the seed's measured 64 us (with a note when there are gauges to ring).
+fn window(
+    choice: WindowChoice,
+    ring: Option<RingEstimate>,
+    has_gauges: bool,
+    notes: &mut Vec<String>,
+) -> (f64, &'static str) {
+    match choice {
+        WindowChoice::Seconds(w) => (w, "given"),
+        WindowChoice::Auto => match ring {
+            Some(r) if r.prominence >= MIN_PROMINENCE => {
+                (r.period_s, "ring period from the spectrum")
+            }
+            _ => {
+                if has_gauges {
+                    notes.push(format!(
+                        "no ring stands out in the gauge spectrum: window {} us (the seed's measured period)",
+                        FALLBACK_WINDOW_S * 1e6
+                    ));
+                }
+                (FALLBACK_WINDOW_S, "fallback 64 us")
+            }
+        },
+    }
+}
+
+/// Step 5's bending indicator: the bending components of the gauges (baselines removed)
+/// filtered over the loading window after the rod's front `f`, against the filtered mean;
+/// flagged (with a note) above `flag`.
+fn bending(
+    gsrc: &[(&[f32], f64)],
+    f: Front,
+    wlen: f64,
+    gauge_filtered_v: &[f64],
+    fs: f64,
+    flag: f64,
+    notes: &mut Vec<String>,
+) -> (f64, bool) {
+    let n = gauge_filtered_v.len();
+    // only the loading window matters: filter the bending components over it (plus
+    // a window either side so the filter is whole inside it)
+    let lo = ((f.index + wlen).ceil() as usize).min(n);
+    let hi = (lo + (5e-3 * fs) as usize).min(n);
+    let reach = wlen.ceil() as usize + 1;
+    let (a, b) = (lo.saturating_sub(reach), (hi + reach).min(n));
+    let owned: Vec<Vec<f64>> = gsrc
+        .iter()
+        .map(|(smp, base)| smp[a..b].iter().map(|&v| v as f64 - base).collect())
+        .collect();
+    let part: Vec<&[f64]> = owned.iter().map(|v| v.as_slice()).collect();
+    let (b1, b2) = gauges::bending_components(&part);
+    let (f1, f2) = (moving_average(&b1, wlen), moving_average(&b2, wlen));
+    let amp: Vec<f64> = f1
+        .iter()
+        .zip(&f2)
+        .map(|(x, y)| (x * x + y * y).sqrt())
+        .collect();
+    let (lo, hi) = (lo - a, hi - a);
+    let gauge_filtered_v = &gauge_filtered_v[a..b];
+    let r = gauges::bending_ratio(gauge_filtered_v, &amp, lo, hi);
+    if r > flag {
+        notes.push(format!(
+            "bending {:.1}% of the axial signal exceeds {:.0}%: check the specimen's seating and alignment",
+            100.0 * r,
+            100.0 * flag
+        ));
+    }
+    (r, r > flag)
+}
+
+/// Step 6: each pressure channel's first front after `start` (its noise from the `pre`
+/// samples before the trigger), and, upstream of the face, the reflected shock after it.
+fn arrivals(
+    record: &Record,
+    pressure_idx: &[usize],
+    prepared: Vec<(Vec<f64>, bool)>,
+    start: usize,
+    pre: usize,
+    fs: f64,
+) -> Vec<PressureTrace> {
+    let noise = |x: &[f64]| pretrigger_noise(x, pre);
+    pressure_idx
+        .par_iter()
+        .zip(prepared)
+        .map(|(&i, (pa, _))| {
+            let c = &record.channels[i];
+            let (b, s) = noise(&pa);
+            let arrival = first_front(&pa, start, b, s);
+            // P1 sits at the loaded face: its first front is the face's load, there is no
+            // reflected shock to look for on it
+            // upstream of it (P2) the reflected shock follows the incident one: looked for on
+            // every upstream channel, so any of them can serve as the reference
+            let reflected = if c.name != FACE_CHANNEL {
+                arrival.and_then(|f| {
+                    let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
+                    largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
+                })
+            } else {
+                None
+            };
+            PressureTrace {
+                name: c.name.clone(),
+                pa,
+                arrival,
+                reflected,
+            }
+        })
+        .collect()
 }
 
 /// Fit the positive phase of `pa` after the front at `arrival` (fractional index). The
