@@ -49,8 +49,18 @@ pub enum FsiError {
     Gas(#[from] GasError),
     #[error("foam: {0}")]
     Foam(#[from] FvError),
-    #[error("{0}")]
-    Problem(String),
+    #[error("RPPL foam: {0}")]
+    Rppl(#[from] crate::physics::rppl::RpplError),
+    /// A setting of the problem out of its range: which, what it must be, what it was.
+    #[error("{what} must be {expected} (got {got})")]
+    Setting {
+        what: &'static str,
+        expected: &'static str,
+        got: String,
+    },
+    /// The gas's shock did not reach the target within the window: no load to hand over.
+    #[error("the shock does not reach the target end within the {window_s} s window")]
+    NoArrival { window_s: f64 },
 }
 
 /// The foam at the target end.
@@ -247,9 +257,13 @@ impl Face {
                 peak_v: 0.0,
             }),
             FoamModel::Rppl { foam, length_m } => {
-                foam.check().map_err(|e| FsiError::Problem(e.to_string()))?;
+                foam.check()?;
                 if !(*length_m > 0.0 && length_m.is_finite()) {
-                    return Err(FsiError::Problem("the foam length must be positive".into()));
+                    return Err(FsiError::Setting {
+                        what: "the foam length",
+                        expected: "positive",
+                        got: format!("{length_m} m"),
+                    });
                 }
                 Ok(Face::Rppl {
                     foam: *foam,
@@ -401,10 +415,19 @@ pub fn run_within(c: &Fsi, limits: &crate::physics::work::Limits) -> Result<FsiR
 
 /// The coupled run itself.
 fn coupled(c: &Fsi) -> Result<FsiRun, FsiError> {
-    if !(c.t_end > 0.0 && c.t_end.is_finite() && c.p_ambient > 0.0) {
-        return Err(FsiError::Problem(
-            "the window and the ambient pressure must be positive".into(),
-        ));
+    if !(c.t_end > 0.0 && c.t_end.is_finite()) {
+        return Err(FsiError::Setting {
+            what: "the window",
+            expected: "positive",
+            got: format!("{} s", c.t_end),
+        });
+    }
+    if !(c.p_ambient > 0.0 && c.p_ambient.is_finite()) {
+        return Err(FsiError::Setting {
+            what: "the ambient pressure",
+            expected: "positive",
+            got: format!("{} Pa", c.p_ambient),
+        });
     }
     let mut gas = Lagrangian::new(&c.tube);
     let e0 = gas.total_energy();
@@ -549,9 +572,7 @@ pub fn rigid_wall_load_within(
     let k0 = pa
         .iter()
         .position(|&p| top > 0.0 && p > 0.5 * top)
-        .ok_or_else(|| {
-            FsiError::Problem("the shock does not reach the target end within the window".into())
-        })?;
+        .ok_or(FsiError::NoArrival { window_s: t_end })?;
     let arrival_s = t_s[k0 - 1];
     // each step's value at the step's middle, linear between (second order in the step; at
     // the step's end it would lag by half a step), flat over the first half step
@@ -598,6 +619,48 @@ mod tests {
                 assert!(w.to_string().contains("100000 cells"), "{w}")
             }
             other => panic!("{:?}", other.map(|r| r.steps)),
+        }
+    }
+
+    /// Settings out of range and a window the shock does not cross are typed errors with
+    /// their values; a bad RPPL foam is the RPPL's own error.
+    #[test]
+    fn bad_settings_are_typed_errors() {
+        let tube = crate::physics::gas::seed_blast::tube(200).unwrap();
+        let foam = Rppl {
+            sigma0: 1e6,
+            rho: 150.0,
+            eps_d: 0.922,
+        };
+        let fsi = |foam: Rppl, length_m: f64, t_end: f64| Fsi {
+            tube: tube.clone(),
+            p_ambient: 101_325.0,
+            foam: FoamModel::Rppl { foam, length_m },
+            t_end,
+            settle_s: 5e-4,
+        };
+        match run(&fsi(foam, 1.0, -1.0)) {
+            Err(FsiError::Setting { what, got, .. }) => {
+                assert_eq!((what, got.as_str()), ("the window", "-1 s"))
+            }
+            other => panic!("{:?}", other.map(|r| r.steps)),
+        }
+        match run(&fsi(foam, 0.0, 1e-3)) {
+            Err(FsiError::Setting { what, got, .. }) => {
+                assert_eq!((what, got.as_str()), ("the foam length", "0 m"))
+            }
+            other => panic!("{:?}", other.map(|r| r.steps)),
+        }
+        let bad = Rppl { eps_d: 1.5, ..foam };
+        assert!(matches!(
+            run(&fsi(bad, 1.0, 1e-3)),
+            Err(FsiError::Rppl(
+                crate::physics::rppl::RpplError::BadFoam { .. }
+            ))
+        ));
+        match rigid_wall_load(&tube, 101_325.0, 1e-6) {
+            Err(FsiError::NoArrival { window_s }) => assert_eq!(window_s, 1e-6),
+            other => panic!("{:?}", other.map(|l| l.arrival_s)),
         }
     }
 
