@@ -91,7 +91,7 @@ proptest! {
         let sol = match fv::run(&p) {
             Ok(s) => s,
             // refused up front (too much work near densification) is an answer, not a crash
-            Err(fv::FvError::TooMuchWork(_)) | Err(fv::FvError::Stalled { .. }) => return Ok(()),
+            Err(fv::FvError::TooMuchWork(_)) | Err(fv::FvError::Stalled(_)) => return Ok(()),
             Err(e) => panic!("{e}"),
         };
         for pr in sol.profiles.iter().chain([&sol.final_state]) {

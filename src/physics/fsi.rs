@@ -41,6 +41,7 @@ use crate::physics::fv::{FvError, Problem};
 use crate::physics::gas::lagrangian::{self, Lagrangian, RightFace, Tube};
 use crate::physics::load::Load;
 use crate::physics::rppl::Rppl;
+use crate::physics::Setting;
 
 /// Why a coupled run cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -51,13 +52,8 @@ pub enum FsiError {
     Foam(#[from] FvError),
     #[error("RPPL foam: {0}")]
     Rppl(#[from] crate::physics::rppl::RpplError),
-    /// A setting of the problem out of its range: which, what it must be, what it was.
-    #[error("{what} must be {expected} (got {got})")]
-    Setting {
-        what: &'static str,
-        expected: &'static str,
-        got: String,
-    },
+    #[error(transparent)]
+    Setting(#[from] crate::physics::Setting),
     /// The gas's shock did not reach the target within the window: no load to hand over.
     #[error("the shock does not reach the target end within the {window_s} s window")]
     NoArrival { window_s: f64 },
@@ -259,11 +255,11 @@ impl Face {
             FoamModel::Rppl { foam, length_m } => {
                 foam.check()?;
                 if !(*length_m > 0.0 && length_m.is_finite()) {
-                    return Err(FsiError::Setting {
+                    return Err(FsiError::from(Setting {
                         what: "the foam length",
                         expected: "positive",
                         got: format!("{length_m} m"),
-                    });
+                    }));
                 }
                 Ok(Face::Rppl {
                     foam: *foam,
@@ -416,18 +412,18 @@ pub fn run_within(c: &Fsi, limits: &crate::physics::work::Limits) -> Result<FsiR
 /// The coupled run itself.
 fn coupled(c: &Fsi) -> Result<FsiRun, FsiError> {
     if !(c.t_end > 0.0 && c.t_end.is_finite()) {
-        return Err(FsiError::Setting {
+        return Err(FsiError::from(Setting {
             what: "the window",
             expected: "positive",
             got: format!("{} s", c.t_end),
-        });
+        }));
     }
     if !(c.p_ambient > 0.0 && c.p_ambient.is_finite()) {
-        return Err(FsiError::Setting {
+        return Err(FsiError::from(Setting {
             what: "the ambient pressure",
             expected: "positive",
             got: format!("{} Pa", c.p_ambient),
-        });
+        }));
     }
     let mut gas = Lagrangian::new(&c.tube);
     let e0 = gas.total_energy();
@@ -640,13 +636,13 @@ mod tests {
             settle_s: 5e-4,
         };
         match run(&fsi(foam, 1.0, -1.0)) {
-            Err(FsiError::Setting { what, got, .. }) => {
+            Err(FsiError::Setting(Setting { what, got, .. })) => {
                 assert_eq!((what, got.as_str()), ("the window", "-1 s"))
             }
             other => panic!("{:?}", other.map(|r| r.steps)),
         }
         match run(&fsi(foam, 0.0, 1e-3)) {
-            Err(FsiError::Setting { what, got, .. }) => {
+            Err(FsiError::Setting(Setting { what, got, .. })) => {
                 assert_eq!((what, got.as_str()), ("the foam length", "0 m"))
             }
             other => panic!("{:?}", other.map(|r| r.steps)),

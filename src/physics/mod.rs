@@ -10,3 +10,21 @@ pub mod material;
 pub mod rod;
 pub mod rppl;
 pub mod work;
+
+/// A setting of a physics problem out of its range: which, what it must be, what it was
+/// (the finite volumes', the Euler runs', the coupled run's errors carry it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{what} must be {expected} (got {got})")]
+pub struct Setting {
+    pub what: &'static str,
+    pub expected: &'static str,
+    pub got: String,
+}
+
+/// A run that cannot go on at `t_s`, and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the run cannot go on at t = {t_s:e} s: {why}")]
+pub struct Stalled {
+    pub t_s: f64,
+    pub why: String,
+}

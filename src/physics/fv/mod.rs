@@ -71,15 +71,10 @@ pub struct Problem {
 /// Why a run cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FvError {
-    /// A setting of the problem out of its range: which, what it must be, what it was.
-    #[error("{what} must be {expected} (got {got})")]
-    Setting {
-        what: &'static str,
-        expected: &'static str,
-        got: String,
-    },
-    #[error("the run cannot go on at t = {t_s:e} s: {why}")]
-    Stalled { t_s: f64, why: String },
+    #[error(transparent)]
+    Setting(#[from] crate::physics::Setting),
+    #[error(transparent)]
+    Stalled(#[from] crate::physics::Stalled),
     /// The run was refused up front: its estimate is past the limits.
     #[error(transparent)]
     TooMuchWork(Box<crate::physics::work::TooMuchWork>),

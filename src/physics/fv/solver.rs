@@ -27,6 +27,7 @@ use crate::physics::exact::gas_riemann::{gas_velocity, Prim};
 use crate::physics::load::Load;
 use crate::physics::material::CriticalPoint;
 use crate::physics::work::{admit, Limits};
+use crate::physics::{Setting, Stalled};
 use ndarray::Array2;
 use std::time::Instant;
 
@@ -371,11 +372,11 @@ impl Bar {
                 dt *= 0.5;
             }
             if attempts > 60 || dt < 1e-300 {
-                return Err(FvError::Stalled {
+                return Err(FvError::from(Stalled {
                     t_s: self.t,
                     why: "the update leaves the model (eps >= 1) however small the step"
                         .to_string(),
-                });
+                }));
             }
         };
         if attempts > 1 {
@@ -532,11 +533,11 @@ pub fn estimate(p: &Problem) -> (f64, f64) {
 
 fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
     let bad = |what: &'static str, expected: &'static str, got: String| {
-        Err(FvError::Setting {
+        Err(FvError::from(Setting {
             what,
             expected,
             got,
-        })
+        }))
     };
     if !(p.length_m.is_finite() && p.length_m > 0.0) {
         return bad("the length", "positive", format!("{} m", p.length_m));
@@ -677,13 +678,13 @@ impl Bar {
     /// a stress beyond the load's peak, from a reflection, stiffened the foam further).
     fn within_budget(&self) -> Result<(), FvError> {
         if self.cell_updates as f64 > self.max_updates {
-            return Err(FvError::Stalled {
+            return Err(FvError::from(Stalled {
                 t_s: self.t,
                 why: format!(
                     "{:e} cell updates spent (the limit; --max-work raises it): near densification the envelope's stiffness makes the step tiny; use fewer cells or a shorter window",
                     self.max_updates
                 ),
-            });
+            }));
         }
         Ok(())
     }
@@ -746,11 +747,11 @@ impl GasLoadedBar {
     ) -> Result<GasLoadedBar, FvError> {
         check(p, limits)?;
         if !(p_ambient > 0.0 && p_ambient.is_finite()) {
-            return Err(FvError::Setting {
+            return Err(FvError::from(Setting {
                 what: "the ambient pressure",
                 expected: "positive",
                 got: format!("{p_ambient} Pa"),
-            });
+            }));
         }
         let mut bar = build(p, limits);
         bar.left = Left::Gas {
@@ -901,10 +902,10 @@ pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
             bar.within_budget()?;
             let st = bar.step(remaining)?;
             if st.dt < remaining && st.dt < 1e-12 * p.t_end {
-                return Err(FvError::Stalled {
+                return Err(FvError::from(Stalled {
                     t_s: bar.t,
                     why: format!("the step fell to {:e} s, below 1e-12 of the window", st.dt),
-                });
+                }));
             }
             if st.dt == remaining {
                 bar.t = stop;
@@ -1015,9 +1016,9 @@ mod tests {
             let mut p = problem();
             change(&mut p);
             match run(&p) {
-                Err(FvError::Setting {
+                Err(FvError::Setting(Setting {
                     what: w, got: g, ..
-                }) => {
+                })) => {
                     assert_eq!((w, g.as_str()), (what, got));
                 }
                 other => panic!("{what}: {:?}", other.map(|_| ())),

@@ -8,6 +8,7 @@
 
 use super::euler::{cons, godunov_moving, prim, Cons};
 use crate::physics::exact::gas_riemann::Prim;
+use crate::physics::{Setting, Stalled};
 
 /// A closed tube whose ends move at constant speeds.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,11 +39,11 @@ pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
     use super::euler::EulerError;
     let n = p.cells;
     let bad = |what, expected, got: String| {
-        Err(EulerError::Setting {
+        Err(EulerError::from(Setting {
             what,
             expected,
             got,
-        })
+        }))
     };
     if n < 2 {
         return bad("the cells", "at least 2", n.to_string());
@@ -101,10 +102,10 @@ pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
                 q[i][k] -= dt * (f[i + 1][k] - f[i][k]);
             }
             if q[i][0].is_nan() || q[i][0] <= 0.0 {
-                return Err(EulerError::Stalled {
+                return Err(EulerError::from(Stalled {
                     t_s: t,
                     why: format!("cell {i} lost its density"),
-                });
+                }));
             }
         }
         xl += wl * dt;

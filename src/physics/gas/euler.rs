@@ -8,6 +8,7 @@
 
 use crate::physics::exact::gas_riemann::{sample, sample_vacuum, star, GasError, Prim};
 use crate::physics::fv::Limiter;
+use crate::physics::{Setting, Stalled};
 
 /// The numerical flux.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -167,16 +168,11 @@ pub struct GasSolution {
 /// Why a run cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EulerError {
-    /// A setting of the problem out of its range: which, what it must be, what it was.
-    #[error("{what} must be {expected} (got {got})")]
-    Setting {
-        what: &'static str,
-        expected: &'static str,
-        got: String,
-    },
-    /// The run cannot go on (a cell lost its density, the walls met).
-    #[error("the run cannot go on at t = {t_s:e} s: {why}")]
-    Stalled { t_s: f64, why: String },
+    #[error(transparent)]
+    Setting(#[from] crate::physics::Setting),
+    /// The run cannot go on (a cell lost its density, positivity could not be kept).
+    #[error(transparent)]
+    Stalled(#[from] crate::physics::Stalled),
     #[error(transparent)]
     Gas(#[from] GasError),
     /// Refused up front: the estimate is past the limits.
@@ -220,11 +216,11 @@ pub fn run_within(
     limits: &crate::physics::work::Limits,
 ) -> Result<GasSolution, EulerError> {
     let bad = |what, expected, got: String| {
-        Err(EulerError::Setting {
+        Err(EulerError::from(Setting {
             what,
             expected,
             got,
-        })
+        }))
     };
     if p.cells < 2 {
         return bad("the cells", "at least 2", p.cells.to_string());
@@ -360,10 +356,10 @@ pub fn run_within(
             }
             dt *= 0.5;
             if dt < 1e-14 * p.t_end {
-                return Err(EulerError::Stalled {
+                return Err(EulerError::from(Stalled {
                     t_s: t,
                     why: "positivity could not be kept".into(),
-                });
+                }));
             }
         }
         std::mem::swap(&mut u, &mut new);
@@ -429,9 +425,9 @@ mod tests {
             let mut p = sod();
             change(&mut p);
             match run(&p) {
-                Err(EulerError::Setting {
+                Err(EulerError::Setting(Setting {
                     what: w, got: g, ..
-                }) => assert_eq!((w, g.as_str()), (what, got)),
+                })) => assert_eq!((w, g.as_str()), (what, got)),
                 other => panic!("{what}: {:?}", other.map(|_| ())),
             }
         }
