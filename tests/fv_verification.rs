@@ -405,12 +405,12 @@ fn transmitted_plateau_is_the_reflected_precursor_of_eq_5_4() {
         (cement(24e6, 1.0 / 350.0, 2.9, 0.016), 384.0),
         (cement(35e6, 1.0 / 250.0, 2.8, 0.018), 480.0),
     ] {
-        let exact = env.reflected_precursor();
+        let exact = blastlab::physics::exact::wall_reflection::reflected_precursor(&env);
         let (mean, spread) = plateau(env, rho);
         assert!((mean / exact - 1.0).abs() < 0.01, "{mean} vs {exact}");
         assert!(spread < 0.01 * exact, "not flat: {spread}");
         // and it is the exact root, not the tangent approximation of Eq 5.6
-        let tangent = env.reflected_precursor_tangent();
+        let tangent = blastlab::physics::exact::wall_reflection::reflected_precursor_tangent(&env);
         assert!(
             (mean - exact).abs() < 0.2 * (mean - tangent).abs(),
             "{mean}"

@@ -118,7 +118,7 @@ fn the_second_twin_campaign_is_recovered() {
             .unwrap()
             .envelope
             .unwrap();
-        let eq54 = env.reflected_precursor();
+        let eq54 = blastlab::physics::exact::wall_reflection::reflected_precursor(&env);
         let p = tr.plateau_pa.unwrap();
         eprintln!(
             "{id} plateau against Eq 5.4: {:+.2}%",
@@ -462,7 +462,8 @@ fn stored_calibration_and_factor_agree_and_a_campaign_without_direct_shots_uses_
 fn the_reflected_compaction_front_of_sec_5_6_2() {
     let m = blastlab::materials::resolve("cement-384").unwrap();
     let env = m.envelope.unwrap();
-    let (s3, e3) = env.reflect_at_wall(1.0e6, 0.55, 23.5, 384.0);
+    let (s3, e3) =
+        blastlab::physics::exact::wall_reflection::reflect_at_wall(&env, 1.0e6, 0.55, 23.5, 384.0);
     assert!((s3 / 2.46e6 - 1.0).abs() < 0.005 / 2.46, "{s3}");
     // Eq 4.1 and Eq 5.7, independently
     let (e, a, al, ep0): (f64, f64, f64, f64) = (2.4e7, 1.0 / 350.0, 2.9, 0.016);
@@ -817,7 +818,8 @@ fn the_finite_volumes_reproduce_the_enhancement_of_sec_5_6_2() {
         (peak / 2.46e6 - 1.0).abs() < 0.10,
         "FV enhancement {peak} vs 2.46 MPa"
     );
-    let (s3, _) = env.reflect_at_wall(s2, e2, v2, 384.0);
+    let (s3, _) =
+        blastlab::physics::exact::wall_reflection::reflect_at_wall(&env, s2, e2, v2, 384.0);
     assert!(
         (peak / s3 - 1.0).abs() < 0.05,
         "FV {peak} vs Eq 5.7 from its own state {s3}"

@@ -176,8 +176,14 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
         let env = material.as_ref()?.envelope?;
         let sigma_d = foam.sigma0 + foam.rho * v * v / foam.eps_d;
         Some(
-            env.reflect_at_wall(sigma_d, env.strain(sigma_d), v, foam.rho)
-                .0,
+            crate::physics::exact::wall_reflection::reflect_at_wall(
+                &env,
+                sigma_d,
+                env.strain(sigma_d),
+                v,
+                foam.rho,
+            )
+            .0,
         )
     });
     if let Some((t, v)) = arrival {

@@ -119,44 +119,6 @@ impl Envelope {
             cp
         }
     }
-
-    /// The state behind a wave reflecting at a rigid wall (Eqs 5.4 and 5.7): from the
-    /// pre-wave state (sigma2, eps2) moving at v2 toward the wall, the post-wave state on
-    /// the envelope with (sigma3 - sigma2)(eps3 - eps2) = rho0 v2^2 and v3 = 0. The first
-    /// root above eps2, bracketed and bisected to round-off.
-    pub fn reflect_at_wall(&self, sigma2: f64, eps2: f64, v2: f64, rho0: f64) -> (f64, f64) {
-        let target = rho0 * v2 * v2;
-        let g = |e: f64| (self.stress(e) - sigma2) * (e - eps2) - target;
-        let mut lo = eps2;
-        let mut hi = eps2;
-        // march toward eps = 1 (g -> +inf there) to bracket the first root
-        let mut step = ((1.0 - eps2) * 1e-3).max(1e-12);
-        while g(hi) <= 0.0 {
-            lo = hi;
-            hi = (hi + step).min(1.0 - 1e-15);
-            step *= 1.5;
-            if hi >= 1.0 - 1e-15 {
-                break;
-            }
-        }
-        let e3 = crate::numerics::optimize::bisect(|e| -g(e), lo, hi);
-        (self.stress(e3), e3)
-    }
-
-    /// The plateau transmitted for L > L_cr: the elastic precursor (sigma_p0, moving at
-    /// sigma_p0 / (a_E rho0), Eq 5.3) reflected at the wall, Eq 5.4 solved exactly.
-    pub fn reflected_precursor(&self) -> f64 {
-        // rho0 v2^2 = sigma_p0^2 / E whatever the density (a_E^2 = E / rho0)
-        let s = self.sigma_p0();
-        self.reflect_at_wall(s, self.eps_p0, s / self.e_pa.sqrt(), 1.0)
-            .0
-    }
-
-    /// Eq 5.6: the tangent approximation of the same plateau.
-    pub fn reflected_precursor_tangent(&self) -> f64 {
-        let s = self.sigma_p0();
-        s + (self.a * self.alpha / (1.0 - self.eps_p0).powf(self.alpha + 1.0)).sqrt() * s
-    }
 }
 
 /// A least-squares fit of the envelope to a quasi-static curve.
@@ -445,55 +407,6 @@ mod tests {
         // reloading past the critical point rejoins the envelope
         assert_eq!(env.stress_with(cp, 0.31), env.stress(0.31));
         assert_eq!(env.advance(cp, 0.2), cp);
-    }
-
-    #[test]
-    fn reflected_plateaus_of_the_cement_foams() {
-        // Table 5.1; Eq 5.6 gives 0.420 and 0.699 MPa (Sec 5.6.1)
-        let c384 = Envelope {
-            e_pa: 24e6,
-            a: 1.0 / 350.0,
-            alpha: 2.9,
-            eps_p0: 0.016,
-        };
-        let c480 = Envelope {
-            e_pa: 35e6,
-            a: 1.0 / 250.0,
-            alpha: 2.8,
-            eps_p0: 0.018,
-        };
-        assert!((c384.reflected_precursor_tangent() / 1e6 - 0.420).abs() < 0.5e-3);
-        assert!((c480.reflected_precursor_tangent() / 1e6 - 0.699).abs() < 0.5e-3);
-        // solved exactly, Eq 5.4 gives the plateau the seed's finite-volume runs found,
-        // 0.425 and 0.71 MPa (Sec 5.6.1), above the tangent estimate (the secant is steeper)
-        for (env, fv) in [(c384, 0.425e6), (c480, 0.71e6)] {
-            let (s3, e3) = env.reflect_at_wall(
-                env.sigma_p0(),
-                env.eps_p0,
-                env.sigma_p0() / env.e_pa.sqrt(),
-                1.0,
-            );
-            // both wave relations hold at the solution
-            let lhs = (s3 - env.sigma_p0()) * (e3 - env.eps_p0);
-            assert!((lhs / (env.sigma_p0().powi(2) / env.e_pa) - 1.0).abs() < 1e-10);
-            assert!((s3 - env.stress(e3)).abs() < 1e-6);
-            assert!((s3 / fv - 1.0).abs() < 0.01, "exact {s3} vs FV {fv}");
-            assert!(s3 > env.reflected_precursor_tangent());
-            assert_eq!(env.reflected_precursor(), s3);
-        }
-    }
-
-    #[test]
-    fn the_projectile_of_sec_5_6_2() {
-        // sigma2 = 1.0 MPa, eps2 = 0.55, v2 = 23.5 m/s in cement-384: sigma3 = 2.46 MPa
-        let c384 = Envelope {
-            e_pa: 24e6,
-            a: 1.0 / 350.0,
-            alpha: 2.9,
-            eps_p0: 0.016,
-        };
-        let (s3, _) = c384.reflect_at_wall(1.0e6, 0.55, 23.5, 384.0);
-        assert!((s3 / 1e6 - 2.46).abs() < 0.005, "{s3}");
     }
 
     #[test]

@@ -11,6 +11,7 @@
 
 use crate::physics::exact::foam_step::step_response;
 use crate::physics::exact::gas_riemann::{star, Prim};
+use crate::physics::exact::wall_reflection;
 use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
 use crate::physics::load::Load;
 use crate::physics::material::FIG_4_1;
@@ -567,7 +568,10 @@ fn plateau() -> Vec<Case> {
             g,
             format!("{name}: plateau, tangent estimate"),
             "Sec 5.6.1, Eq 5.6",
-            (eq56, env.reflected_precursor_tangent() / 1e6),
+            (
+                eq56,
+                wall_reflection::reflected_precursor_tangent(&env) / 1e6,
+            ),
             "MPa",
             Tolerance::Abs(5e-4),
             PRINTED,
@@ -576,7 +580,7 @@ fn plateau() -> Vec<Case> {
             g,
             format!("{name}: plateau, exact root of Eq 5.4"),
             "Sec 5.6.1, Eq 5.4 (the seed's FV plateau)",
-            (fv, env.reflected_precursor() / 1e6),
+            (fv, wall_reflection::reflected_precursor(&env) / 1e6),
             "MPa",
             Tolerance::Rel(0.01),
             "the seed quotes its finite-volume plateau to two or three digits: 1%",
@@ -586,7 +590,7 @@ fn plateau() -> Vec<Case> {
         .ok()
         .and_then(|m| m.envelope)
     {
-        let (s3, _) = env.reflect_at_wall(1.0e6, 0.55, 23.5, 384.0);
+        let (s3, _) = wall_reflection::reflect_at_wall(&env, 1.0e6, 0.55, 23.5, 384.0);
         out.push(case(
             g,
             "cement-384: stress behind the reflected front (1.0 MPa, eps 0.55, 23.5 m/s)",

@@ -11,10 +11,11 @@
 //!   reflected-shock relations; seed Sec 5.2), the shot planner's first answer (a Mach 2
 //!   shock in air: p2/p1 = 4.5, p5/p1 = 15; and the exact Riemann solutions of the same
 //!   tubes);
-//! - the wall reflection of a foam's wave (Eqs 5.4 and 5.7) is
-//!   [`crate::physics::material::Envelope::reflect_at_wall`], with the seed's 0.420 and
-//!   0.699 MPa plateaus (Eq 5.6) among its tests.
+//! - [`wall_reflection`]: a foam's wave reflected at a rigid wall (Eqs 5.4-5.7) on the
+//!   envelope, with the seed's 0.420 and 0.699 MPa plateaus (Eq 5.6), its finite volumes'
+//!   0.425 and 0.71 MPa, and the 2.46 MPa of the projectile of Sec 5.6.2.
 
 pub mod foam_step;
 pub mod gas_riemann;
 pub mod ideal_tube;
+pub mod wall_reflection;
