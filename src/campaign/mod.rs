@@ -356,7 +356,8 @@ pub struct CampaignReport {
     /// The twin's truth beside the recovered figures, for records that carry a truth file.
     pub truth: Vec<TruthShot>,
     pub warnings: Vec<String>,
-    /// The files and folders besides the records that the reductions read ([`reads_of`]),
+    /// The files and folders besides the records that the reductions read
+    /// ([`crate::reduce::reads`], and the rods the campaign calibrated),
     /// sorted: a pipeline records their states and reruns when one changes.
     #[serde(skip)]
     pub reads: Vec<PathBuf>,
@@ -509,7 +510,7 @@ fn load_input(
         source,
     })?;
     let file = path.display().to_string();
-    let record_key = stored::record_key(&file, &sha256, &format!("{sets:?}"));
+    let record_key = stored::record_key_of(path, &sha256, sets);
     let header = kept
         .0
         .as_ref()
@@ -550,33 +551,6 @@ fn load_input(
         header,
         record,
     })
-}
-
-/// The files and folders besides its record that a shot's reduction reads: its rod's
-/// description file (absent: the built-in one is used, and a file put there later would
-/// be), its rod's folder in the calibration store when its calibration is the store's
-/// newest (the store folder and the named file for a named one), and its material's file
-/// when its metadata names one.
-fn reads_of(header: &Record, choice: &CalibrationChoice, rods_dir: Option<&Path>) -> Vec<PathBuf> {
-    let rod = header
-        .meta
-        .get("rod_id")
-        .map_or("R1".into(), |v| v.to_string());
-    let mut out = vec![crate::rods::rods_dir(rods_dir).join(format!("{rod}.toml"))];
-    match choice {
-        CalibrationChoice::Store(dir) => out.push(dir.join(&rod)),
-        CalibrationChoice::Named { name, dir } => {
-            out.push(dir.clone());
-            out.push(PathBuf::from(name));
-        }
-        CalibrationChoice::Factor(_) | CalibrationChoice::Made { .. } => {}
-    }
-    if let Some(m) = header.meta.specimen().material() {
-        if let Some(p) = crate::materials::file_named(&m) {
-            out.push(p.to_path_buf());
-        }
-    }
-    out
 }
 
 /// One shot reduced: taken from `kept` when a reduction of the same record with the same
@@ -669,7 +643,6 @@ pub fn run(
     progress.begin("calibrate", 0);
     let mut rods = Vec::new();
     let mut choice_of_rod: Vec<(String, CalibrationChoice)> = Vec::new();
-    let rod_of = |r: &Record| r.meta.get("rod_id").map_or("R1".into(), |v| v.to_string());
     if let CampaignCalibration::Auto { .. } = &settings.calibration {
         // the direct shots' samples are fitted: read the ones whose header was kept
         loaded
@@ -684,11 +657,11 @@ pub fn run(
             .filter_map(|i| Some((i.record.as_ref()?, &i.info)))
             .filter(|(r, _)| r.shot_kind() == ShotKind::Direct)
             .collect();
-        let rod_ids: BTreeSet<String> = direct.iter().map(|(r, _)| rod_of(r)).collect();
+        let rod_ids: BTreeSet<String> = direct.iter().map(|(r, _)| r.rod_id()).collect();
         for rod in rod_ids {
             let shots: Vec<DirectShot> = direct
                 .iter()
-                .filter(|(r, _)| rod_of(r) == rod)
+                .filter(|(r, _)| r.rod_id() == rod)
                 .map(|(r, i)| DirectShot {
                     record: r,
                     file: &i.file,
@@ -739,7 +712,7 @@ pub fn run(
         match &settings.calibration {
             CampaignCalibration::Given(c) => c.clone(),
             CampaignCalibration::Auto { store } => {
-                let rod = rod_of(r);
+                let rod = r.rod_id();
                 choice_of_rod
                     .iter()
                     .find(|(id, _)| *id == rod)
@@ -748,6 +721,19 @@ pub fn run(
         }
     };
     progress.end("calibrate");
+    // how a shot is reduced
+    let reduce_settings = |r: &Record| ReduceSettings {
+        calibration: choice_for(r),
+        window: settings.window,
+        models: if r.shot_kind() == ShotKind::Foam {
+            settings.models.clone()
+        } else {
+            ModelSettings::none()
+        },
+        rods_dir: settings.rods_dir.clone(),
+        reference: settings.reference.clone(),
+        keep_traces: true,
+    };
     // every blast shot reduced, in parallel, in input order
     let n_blast = loaded
         .iter()
@@ -758,20 +744,7 @@ pub fn run(
         .par_iter()
         .filter(|i| i.header.shot_kind().is_blast() && !settings.calibration_only)
         .map(|i| {
-            let r = &i.header;
-            let s = ReduceSettings {
-                calibration: choice_for(r),
-                window: settings.window,
-                models: if r.shot_kind() == ShotKind::Foam {
-                    settings.models.clone()
-                } else {
-                    ModelSettings::none()
-                },
-                rods_dir: settings.rods_dir.clone(),
-                reference: settings.reference.clone(),
-                keep_traces: true,
-            };
-            let out = reduce_input(i, &s, &settings.reductions);
+            let out = reduce_input(i, &reduce_settings(&i.header), &settings.reductions);
             progress.advance("reduce");
             out
         })
@@ -793,13 +766,7 @@ pub fn run(
     let mut reads: Vec<PathBuf> = loaded
         .iter()
         .filter(|i| i.header.shot_kind().is_blast() && !settings.calibration_only)
-        .flat_map(|i| {
-            reads_of(
-                &i.header,
-                &choice_for(&i.header),
-                settings.rods_dir.as_deref(),
-            )
-        })
+        .flat_map(|i| crate::reduce::reads(&i.header, &reduce_settings(&i.header)))
         .chain(rods.iter().map(|r| {
             crate::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{}.toml", r.rod_id))
         }))

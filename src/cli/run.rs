@@ -100,7 +100,7 @@ pub fn execute(
     }
     if ran {
         eprintln!(
-            "shots: {} reductions from the cache, {} reduced ({} records read); finite-volume runs: {} from the cache, {} made; {wall:.2} s",
+            "shots: {} reductions from the cache, {} reduced (records read: {}); finite-volume runs: {} from the cache, {} made; {wall:.2} s",
             s.shots_from_cache, s.shots_reduced, s.records_read, s.fv_runs_from_cache, s.fv_runs_made
         );
     } else {

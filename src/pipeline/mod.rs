@@ -810,11 +810,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
                 }
             })?;
             // the campaign's key of the record's header (campaign::load_input)
-            let key = crate::reduce::stored::record_key(
-                &f.display().to_string(),
-                &sha,
-                &format!("{sets:?}"),
-            );
+            let key = crate::reduce::stored::record_key_of(f, &sha, sets);
             if !records.holds(&key) {
                 unseen.push(
                     f.file_name()

@@ -414,6 +414,12 @@ pub struct Record {
 }
 
 impl Record {
+    /// The rod the record was shot on (`rod_id`; R1, the lab's rod, when it names none).
+    pub fn rod_id(&self) -> String {
+        self.meta
+            .get("rod_id")
+            .map_or_else(|| "R1".to_string(), |v| v.to_string())
+    }
     pub fn shot_id(&self) -> String {
         self.meta
             .get("shot_id")

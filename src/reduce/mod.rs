@@ -549,12 +549,7 @@ pub fn rod_of(
     if let Some(r) = &cal.rod {
         return Ok(r.clone());
     }
-    let id = record
-        .meta
-        .get("rod_id")
-        .map(|v| v.to_string())
-        .unwrap_or_else(|| "R1".into());
-    crate::rods::resolve(&id, rods_dir).map_err(|source| ReduceError::Rod {
+    crate::rods::resolve(&record.rod_id(), rods_dir).map_err(|source| ReduceError::Rod {
         shot: record.shot_id(),
         source,
     })
@@ -677,6 +672,32 @@ pub fn resolve(record: &Record, settings: &ReduceSettings) -> Result<Resolved, R
         None
     };
     Ok(Resolved { calibration, foam })
+}
+
+/// The files and folders besides its record that [`resolve`] reads for `record` (a
+/// pipeline records their states and reruns when one changes): its rod's description file
+/// (absent: the built-in one is used, and a file put there later would be), its rod's
+/// folder in the calibration store when its calibration is the store's newest (the store
+/// folder and the named file for a named one), and its material's file when its metadata
+/// names one.
+pub fn reads(record: &Record, settings: &ReduceSettings) -> Vec<PathBuf> {
+    let rod = record.rod_id();
+    let mut out =
+        vec![crate::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{rod}.toml"))];
+    match &settings.calibration {
+        CalibrationChoice::Store(dir) => out.push(dir.join(&rod)),
+        CalibrationChoice::Named { name, dir } => {
+            out.push(dir.clone());
+            out.push(PathBuf::from(name));
+        }
+        CalibrationChoice::Factor(_) | CalibrationChoice::Made { .. } => {}
+    }
+    if let Some(m) = record.meta.specimen().material() {
+        if let Some(p) = crate::materials::file_named(&m) {
+            out.push(p.to_path_buf());
+        }
+    }
+    out
 }
 
 /// Reduce one shot with what [`resolve`] found for it.

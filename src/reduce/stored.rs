@@ -32,6 +32,12 @@ pub fn record_key(file: &str, sha256: &str, sets: &str) -> String {
     k.finish()
 }
 
+/// [`record_key`] of the record at `path` whose bytes hash to `sha256`, with the metadata
+/// `sets` a manifest sets on it (the campaign's and the pipeline plan's, so both agree).
+pub fn record_key_of(path: &std::path::Path, sha256: &str, sets: &[(String, MetaValue)]) -> String {
+    record_key(&path.display().to_string(), sha256, &format!("{sets:?}"))
+}
+
 /// The key of a reduction of the record `record_key` names, with what was resolved for it
 /// and the settings.
 pub fn key(record_key: &str, resolved: &Resolved, settings: &ReduceSettings) -> String {
