@@ -93,8 +93,21 @@ pub fn path_state(path: &Path) -> String {
     names.sort();
     let mut k = ContentKey::new("folder state");
     for n in names {
-        k.text(&n.to_string_lossy())
-            .text(&path_state(&path.join(&n)));
+        let entry = path.join(&n);
+        // a link to a folder counts by its target's name, not walked: a link back up the
+        // tree would never end
+        let linked_dir = std::fs::symlink_metadata(&entry)
+            .is_ok_and(|m| m.file_type().is_symlink())
+            && entry.is_dir();
+        let state = if linked_dir {
+            format!(
+                "link {}",
+                std::fs::read_link(&entry).unwrap_or_default().display()
+            )
+        } else {
+            path_state(&entry)
+        };
+        k.text(&n.to_string_lossy()).text(&state);
     }
     format!("dir {}", k.finish())
 }
@@ -149,6 +162,13 @@ mod tests {
         std::fs::remove_file(d.join("R1/2026-01-01.toml")).unwrap();
         assert_eq!(path_state(&d), empty);
         assert!(path_state(&d.join("R1")).starts_with("dir "));
+        // a link back up the tree is named, not walked
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(&d, d.join("R1/up")).unwrap();
+            let looped = path_state(&d);
+            assert!(looped.starts_with("dir ") && looped != empty);
+        }
     }
 
     #[test]
