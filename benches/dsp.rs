@@ -42,6 +42,54 @@ fn bench(c: &mut Criterion) {
         b.iter(|| condition(&rec, &opts).expect("condition"))
     });
     g.finish();
+
+    // the passes the instrument checks add to a conditioning (dsp::health, quiet, spikes):
+    // every channel's dead test and spike scan over the whole record, its quiet level, and
+    // the gauges' comparison over the loading window
+    use blastlab::dsp::{arrival, health, quiet, spikes};
+    let fs = rec.sample_rate_hz();
+    let mut g = c.benchmark_group("health_6ch_1.25M");
+    g.sample_size(20);
+    g.bench_function("checks", |b| {
+        b.iter(|| {
+            let mut dead = 0;
+            let mut found = 0;
+            let mut views = Vec::new();
+            for ch in &rec.channels {
+                dead += usize::from(health::is_dead(&ch.samples));
+                let head: Vec<f64> = ch.samples[..(60e-3 * fs) as usize]
+                    .iter()
+                    .map(|&v| v as f64)
+                    .collect();
+                let (_, noise) = quiet::probe(&head, fs);
+                found += spikes::find(&ch.samples, noise).len();
+                let l = quiet::level(&head, 1200, 1.0, ch.samples.len());
+                views.push((ch.name.clone(), head, l));
+            }
+            let gv: Vec<health::GaugeView> = views
+                .iter()
+                .filter(|v| v.0.starts_with("SG"))
+                .map(|(n, x, l)| health::GaugeView {
+                    name: n,
+                    x,
+                    noise: l.noise,
+                    front: arrival::first_front(
+                        x,
+                        0,
+                        l.baseline,
+                        l.noise,
+                        arrival::FrontScale::at(fs),
+                    )
+                    .map(|f| f.index),
+                    dead: false,
+                    status: None,
+                })
+                .collect();
+            let a = health::assess(&gv, &[], fs, "P1", "P2");
+            (dead, found, a.findings.len())
+        })
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);

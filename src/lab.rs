@@ -4,3 +4,9 @@
 
 /// The 10 s AC-coupling time constant of the lab's amplifiers.
 pub const AC_COUPLING_TAU_S: f64 = 10.0;
+
+/// The pressure transducers' resonance (Kulite, Sec 5.2.3: a ring near 240 kHz after each
+/// shock) and its damping ratio: the twin rings its transducers so, and the reduction's
+/// applied peak takes the ring out.
+pub const TRANSDUCER_RESONANCE_HZ: f64 = 240e3;
+pub const TRANSDUCER_DAMPING: f64 = 0.05;

@@ -126,14 +126,55 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
                 1.0
             };
             let trig = rec.trigger_sample();
-            let base = crate::dsp::baseline::pretrigger_mean(&c.samples, trig).unwrap_or(0.0);
             let fs = rec.sample_rate_hz();
-            let pa: Vec<f64> = c
-                .samples
-                .iter()
-                .map(|&v| (v as f64 - base) * scale)
-                .collect();
-            let from = usize::try_from(trig).unwrap_or(0).min(pa.len());
+            // a pressure channel is conditioned as a reduction conditions it (its baseline
+            // from the record's quiet part, its front anywhere: dsp::condition), so a load
+            // read here is the load the reduction's models take; another channel (an
+            // export's column in pascals) by its pre-trigger mean
+            let conditioned = if c.kind == crate::record::ChannelKind::Pressure {
+                let opts = crate::dsp::condition::ConditionOptions {
+                    window: crate::dsp::condition::WindowChoice::Seconds(
+                        crate::dsp::condition::FALLBACK_WINDOW_S,
+                    ),
+                    products: crate::dsp::condition::Products::TRACES,
+                    pressures: Some(vec![channel.to_string()]),
+                    ..Default::default()
+                };
+                let cond = crate::dsp::condition::condition(&rec, &opts)
+                    .map_err(|e| bad(spec, format!("{file}: {e}")))?;
+                cond.pressures
+                    .into_iter()
+                    .find(|p| p.name == channel)
+                    .map(|p| (p.pa, p.arrival))
+            } else {
+                None
+            };
+            let (pa, arrival) = match conditioned {
+                Some(x) => x,
+                None => {
+                    let base =
+                        crate::dsp::baseline::pretrigger_mean(&c.samples, trig).unwrap_or(0.0);
+                    let pa: Vec<f64> = c
+                        .samples
+                        .iter()
+                        .map(|&v| (v as f64 - base) * scale)
+                        .collect();
+                    let from = usize::try_from(trig).unwrap_or(0).min(pa.len());
+                    let quiet = if from >= 16 {
+                        crate::dsp::arrival::mean_std(&pa[..from])
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let front = crate::dsp::arrival::first_front(
+                        &pa,
+                        from,
+                        quiet.0,
+                        quiet.1,
+                        crate::dsp::arrival::FrontScale::at(fs),
+                    );
+                    (pa, front)
+                }
+            };
             let start = match t0 {
                 Some(t) => {
                     let k = trig as f64 + t * fs;
@@ -143,18 +184,12 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
                     k.round() as usize
                 }
                 None => {
-                    let quiet = if from >= 16 {
-                        crate::dsp::arrival::mean_std(&pa[..from])
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    let front = crate::dsp::arrival::first_front(&pa, from, quiet.0, quiet.1)
-                        .ok_or_else(|| {
-                            bad(
-                                spec,
-                                format!("no shock front on {channel} after the trigger; give the start with @T0"),
-                            )
-                        })?;
+                    let front = arrival.ok_or_else(|| {
+                        bad(
+                            spec,
+                            format!("no shock front on {channel}; give the start with @T0"),
+                        )
+                    })?;
                     let a = front.index.floor().max(0.0) as usize;
                     crate::analysis::pulse::rise_top(
                         &pa,

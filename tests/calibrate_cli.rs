@@ -238,7 +238,7 @@ fn the_real_exports_filter_and_report_the_bar_ring() {
 
 /// Issue 14: the factor's stated uncertainty covers what the shots' spread cannot see. On the
 /// twin's three direct shots the spread is ~0.03% while the factors against P1 and P2 differ
-/// by 0.6%: each reference's factor must lie within its stated uncertainty of the twin's
+/// by 0.6% (a wave passes P2 before the wall at 0.5 ms): each reference's factor must lie within its stated uncertainty of the twin's
 /// rod factor (an input of the twin, not an output of the estimator), and a P2 whose stated
 /// sensitivity is 3% high moves the P2 factor by 3% and its uncertainty past 1%.
 #[test]
@@ -270,8 +270,8 @@ fn the_factors_uncertainty_covers_the_references_disagreement() {
         assert!(u < 0.01, "{reference}: {u}");
         factors.push(f);
         let other = v["other_reference"]["factor_pa_per_v"].as_f64().unwrap();
-        let half = v["uncertainty"]["references_rel"].as_f64().unwrap();
-        assert!((half - 0.5 * (other / f - 1.0).abs()).abs() < 1e-12);
+        let whole = v["uncertainty"]["references_rel"].as_f64().unwrap();
+        assert!((whole - (other / f - 1.0).abs()).abs() < 1e-12);
     }
     // each reference's factor is the other's "other reference"
     assert!((factors[0] / factors[1] - 1.0).abs() > 1e-4);
@@ -294,4 +294,33 @@ fn the_factors_uncertainty_covers_the_references_disagreement() {
         factors[0]
     );
     assert!(v["uncertainty_rel"].as_f64().unwrap() > 0.011, "{v}");
+}
+
+/// `calibrate D01.*` picking up the twin's `D01.truth.json` says the file is JSON, not a
+/// shot record; `calibrate --save` writes where `reduce` reads
+/// (`$BLASTLAB_CALIBRATION_DIR`).
+#[test]
+fn a_truth_file_is_named_json_and_save_honours_the_store_variable() {
+    let truth = fixture("twin/D01.truth.json");
+    let rec = fixture("twin/D01.csv");
+    let (code, _, err) = blastlab(&[
+        "calibrate",
+        rec.to_str().unwrap(),
+        truth.to_str().unwrap(),
+        "--rod",
+        "R1",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("D01.truth.json") && err.contains("JSON file"),
+        "{err}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let store = dir.path().join("store");
+    let (code, out, err) = common::blastlab_env(
+        &["calibrate", rec.to_str().unwrap(), "--rod", "R1", "--save"],
+        &[("BLASTLAB_CALIBRATION_DIR", store.to_str().unwrap())],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(store.join("R1/2026-11-16.toml").is_file(), "{out}");
 }

@@ -98,7 +98,7 @@ fn calibration_recovers_the_factor_and_the_lag() {
     for (k, peak) in [0.7e6, 1.1e6, 1.4e6].iter().enumerate() {
         let (rec, truth) = shot(&ShotSpec::direct(&format!("C{k}"), *peak, 40 + k as u64));
         let c = condition(&rec, &ConditionOptions::default()).unwrap();
-        let f = fit_shot(&c, "P2").unwrap();
+        let f = fit_shot(&c, "P2", None).unwrap();
         eprintln!(
             "shot {k}: factor {:+.3}%, lag {:.2} us (truth {:.2}), residual {:.4}",
             100.0 * (f.factor_pa_per_v / truth.factor_pa_per_v - 1.0),
@@ -126,11 +126,11 @@ fn calibration_lag_by_correlation_when_p2_shows_no_reflected_front() {
     use blastlab::calibration::fit::fit_shot;
     let (rec, truth) = shot(&ShotSpec::direct("X", 1.2e6, 77));
     let mut c = condition(&rec, &ConditionOptions::default()).unwrap();
-    let with_front = fit_shot(&c, "P2").unwrap();
+    let with_front = fit_shot(&c, "P2", None).unwrap();
     for p in &mut c.pressures {
         p.reflected = None;
     }
-    let f = fit_shot(&c, "P2").unwrap();
+    let f = fit_shot(&c, "P2", None).unwrap();
     eprintln!(
         "lag by correlation {:.2} us vs truth {:.2} us (from fronts {:.2} us)",
         f.lag_s * 1e6,

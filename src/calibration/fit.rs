@@ -30,6 +30,9 @@ use crate::dsp::moving_average::moving_average;
 pub enum CalibrationError {
     #[error("no reference pressure channel {0:?}")]
     NoReference(String),
+    /// The reference channel reads no pressure ([`crate::dsp::health`]).
+    #[error("the reference {reference} cannot be used ({why}): calibrate against the other transducer (--reference)")]
+    UnusableReference { reference: String, why: String },
     #[error("no strain channels: nothing to calibrate")]
     NoGauges,
     #[error("no transmitted front found on the rod: is this a blast shot?")]
@@ -85,6 +88,14 @@ impl CalibrationError {
 /// ~300 m/s of the weakest reflected shock in air.
 pub const REFLECTED_GUARD_S: f64 = 2.5e-4;
 
+/// The factors against P1 and P2 may differ by this before a warning names both (the fit's
+/// own uncertainty, twice, when larger). Where both read the wall's pressure they agree to
+/// 0.3% (tests/instrument_faults.rs); a transducer's sensitivity is itself known to about
+/// 0.5-1%, and a wave passing P2 before the wall (the twin's tube shows one at 0.5 ms, 20%
+/// high on P2 for 0.2 ms) moves the factor against P2 by a few tenths of a percent: 1% is
+/// beyond all of that and short of a wrong sensitivity or position.
+pub const REFERENCES_AGREE: f64 = 0.01;
+
 /// The longest lag searched: 1 ms.
 pub const MAX_LAG_S: f64 = 1e-3;
 /// The loading window's length after the front: up to 5 ms, or the applied pulse's fitted
@@ -116,13 +127,34 @@ fn interp(x: &[f64], at: f64) -> f64 {
     x[k as usize] * (1.0 - f) + x[k as usize + 1] * f
 }
 
-/// Fit one conditioned direct shot against its `reference` pressure channel.
-pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, CalibrationError> {
+/// Fit one conditioned direct shot against its `reference` pressure channel. With
+/// `gauge_delay_s` (the rod's description: the gauge station's distance from the face over
+/// the bar's wave speed, [`crate::physics::rod::Rod::gauge_delay_s`]) the gauges lag the
+/// face's pressure by exactly that, for P1 and for P2 alike (behind its reflected shock P2
+/// reads the wall's pressure at the same time): the lag is not a free parameter traded
+/// against the factor. Without it the lag comes from the fronts (module doc).
+pub fn fit_shot(
+    c: &Conditioned,
+    reference: &str,
+    gauge_delay_s: Option<f64>,
+) -> Result<ShotFactor, CalibrationError> {
     let p = c
         .pressure(reference)
         .ok_or_else(|| CalibrationError::NoReference(reference.to_string()))?;
     if c.gauge_filtered_v.is_empty() {
         return Err(CalibrationError::NoGauges);
+    }
+    // a reference without a front (dead, disconnected: dsp::health) reads no pressure
+    if p.arrival.is_none() {
+        let why = c
+            .instruments
+            .iter()
+            .find(|f| f.channel == reference && f.is_fault())
+            .map_or("no front anywhere in the record".to_string(), |f| f.line());
+        return Err(CalibrationError::UnusableReference {
+            reference: reference.to_string(),
+            why,
+        });
     }
     let front = c.rod_arrival.ok_or(CalibrationError::NoRodFront)?;
     let wlen = c.window_samples();
@@ -180,7 +212,7 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
     } else {
         None
     };
-    let scores: Vec<(isize, f64)> = if face_front.is_some() {
+    let scores: Vec<(isize, f64)> = if face_front.is_some() || gauge_delay_s.is_some() {
         Vec::new()
     } else {
         (-max_lag..=max_lag).map(|l| (l, corr(l))).collect()
@@ -199,12 +231,19 @@ pub fn fit_shot(c: &Conditioned, reference: &str) -> Result<ShotFactor, Calibrat
         }
         _ => 0.0,
     };
-    let lag = match face_front {
-        Some(r) => r.index - front.index,
-        None => best as f64 + delta,
+    let lag = match (gauge_delay_s, face_front) {
+        (Some(d), _) if d.is_finite() && d >= 0.0 => -d * c.fs,
+        (_, Some(r)) => r.index - front.index,
+        _ => best as f64 + delta,
     };
-    // P2 before its filtered reflected front still shows the incident wave
-    let after_reflected = p.reflected.map_or(0.0, |r| r.index + wlen - lag);
+    // P2 before its filtered reflected front still shows the incident wave: the window
+    // starts one filter window after it has passed, for either reference (the same window,
+    // so the factors against P1 and P2 differ by the references alone)
+    let upstream_reflected = c
+        .pressure(crate::dsp::condition::UPSTREAM_CHANNEL)
+        .and_then(|q| q.reflected)
+        .or(p.reflected);
+    let after_reflected = upstream_reflected.map_or(0.0, |r| r.index + wlen - lag);
     let fit_start = fit_lo.max(after_reflected).ceil() as usize;
     // the least-squares factor through the origin over [start, end] at a lag
     let fit_at = |lag: f64, start: usize, end: usize| -> Option<(f64, f64, usize)> {
@@ -265,9 +304,11 @@ pub struct Combined {
     /// The mean of the shots' [`ShotFactor::systematic_rel`]: shared by every shot, so not
     /// reduced by averaging them.
     pub systematic_rel: f64,
-    /// Half the relative difference between the factors against P1 and against P2 when a
-    /// record has both (the references' own systematic: position, ring, sensitivity); 0
-    /// with one reference.
+    /// The relative difference between the factors against P1 and against P2 when a record
+    /// has both (the references' own systematic: position, a wave passing P2 before the
+    /// wall, sensitivity); 0 with one reference. The whole difference, not half: the factor
+    /// reported is the reference's own, not the two's mean, and either reference may be
+    /// the one that is off.
     pub references_rel: f64,
     /// The factor against the other pressure channel (P1 when the reference is P2, and so
     /// on), when the shots have it.
@@ -332,10 +373,10 @@ pub fn combine(shots: &[ShotFactor]) -> Option<Combined> {
 }
 
 impl Combined {
-    /// Add the factor the same shots give against another reference: half the relative
+    /// Add the factor the same shots give against another reference: the relative
     /// difference joins the uncertainty.
     pub fn with_other_reference(mut self, name: &str, factor: f64) -> Combined {
-        self.references_rel = 0.5 * (factor / self.factor_pa_per_v - 1.0).abs();
+        self.references_rel = (factor / self.factor_pa_per_v - 1.0).abs();
         self.uncertainty_rel = self
             .spread_rel
             .hypot(self.systematic_rel)
@@ -396,6 +437,8 @@ pub struct RodFit {
     /// The shots' dates (YYYY-MM-DD), in the order given.
     pub dates: Vec<String>,
     pub consistent: bool,
+    /// What the fit found doubtful (the references disagreeing beyond its uncertainty).
+    pub warnings: Vec<String>,
 }
 
 impl RodFit {
@@ -439,7 +482,7 @@ impl RodFit {
 ///     .iter()
 ///     .map(|(r, _)| DirectShot { record: r, file: "synthetic", sha256: "-" })
 ///     .collect();
-/// let fit = fit_rod(&shots, "R1", "P2", WindowChoice::Auto)?;
+/// let fit = fit_rod(&shots, "R1", "P2", WindowChoice::Auto, None)?;
 /// let truth = made[0].1.factor_pa_per_v;
 /// assert!((fit.combined.factor_pa_per_v / truth - 1.0).abs() < 0.01);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -449,6 +492,7 @@ pub fn fit_rod(
     rod: &str,
     reference: &str,
     window: crate::dsp::condition::WindowChoice,
+    gauge_delay_s: Option<f64>,
 ) -> Result<RodFit, CalibrationError> {
     use rayon::prelude::*;
     if shots.is_empty() {
@@ -489,7 +533,7 @@ pub fn fit_rod(
                     source,
                 }
             })?;
-            let f = fit_shot(&c, reference).map_err(|e| CalibrationError::Shot {
+            let f = fit_shot(&c, reference, gauge_delay_s).map_err(|e| CalibrationError::Shot {
                 file: s.file.to_string(),
                 source: Box::new(e),
             })?;
@@ -497,7 +541,11 @@ pub fn fit_rod(
             let other = [FACE_CHANNEL, "P2"]
                 .into_iter()
                 .find(|o| *o != reference && c.pressure(o).is_some())
-                .and_then(|o| fit_shot(&c, o).ok().map(|f| (o, f.factor_pa_per_v)));
+                .and_then(|o| {
+                    fit_shot(&c, o, gauge_delay_s)
+                        .ok()
+                        .map(|f| (o, f.factor_pa_per_v))
+                });
             Ok((f, c.ring.map(|r| r.period_s), c.window_s, other))
         })
         .collect::<Result<_, CalibrationError>>()?;
@@ -521,6 +569,19 @@ pub fn fit_rod(
         .map(|d| d.get(..10).unwrap_or(&d).to_string())
         .collect();
     let consistent = all.agrees.iter().all(|x| *x);
+    let mut warnings = Vec::new();
+    if let Some((name, f)) = &all.other_reference {
+        let d = f / all.factor_pa_per_v - 1.0;
+        let allowed = (2.0 * all.spread_rel.hypot(all.systematic_rel)).max(REFERENCES_AGREE);
+        if d.abs() > allowed {
+            warnings.push(format!(
+                "the factors against {reference} ({:.5e} Pa/V) and against {name} ({f:.5e} Pa/V) differ by {:+.2}%, beyond the {:.2}% the fit allows: check both transducers' sensitivities and positions",
+                all.factor_pa_per_v,
+                100.0 * d,
+                100.0 * allowed
+            ));
+        }
+    }
     let rows = per_shot
         .iter()
         .zip(shots)
@@ -544,6 +605,7 @@ pub fn fit_rod(
         shots: rows,
         dates,
         consistent,
+        warnings,
     })
 }
 
@@ -554,6 +616,7 @@ pub fn fit_rod_files(
     rod: &str,
     reference: &str,
     window: crate::dsp::condition::WindowChoice,
+    gauge_delay_s: Option<f64>,
 ) -> Result<RodFit, CalibrationError> {
     let mut recs = Vec::new();
     for path in files {
@@ -574,5 +637,5 @@ pub fn fit_rod_files(
             sha256: s,
         })
         .collect();
-    fit_rod(&shots, rod, reference, window)
+    fit_rod(&shots, rod, reference, window, gauge_delay_s)
 }

@@ -339,6 +339,10 @@ pub struct Group {
     pub l_cr: Bracket,
     pub l_th: Bracket,
     pub model_l_cr_m: ModelLcr,
+    /// Shots of the group whose instruments were degraded (a gauge left out, a channel
+    /// corrected: [`crate::dsp::health`]), each with what was found: the brackets rest on
+    /// them.
+    pub degraded_shots: Vec<(String, String)>,
 }
 
 /// What a campaign found.
@@ -669,12 +673,17 @@ pub fn run(
                 })
                 .collect();
             let window = crate::dsp::condition::WindowChoice::Auto;
-            let fit = fit_rod(&shots, &rod, &settings.reference, window).map_err(|source| {
-                CampaignError::Calibration {
-                    rod: rod.clone(),
-                    source: Box::new(source),
-                }
-            })?;
+            // the gauges' lag behind the face from the rod's description
+            let delay = crate::rods::resolve(&rod, settings.rods_dir.as_deref())
+                .ok()
+                .map(|d| d.rod().gauge_delay_s());
+            let fit =
+                fit_rod(&shots, &rod, &settings.reference, window, delay).map_err(|source| {
+                    CampaignError::Calibration {
+                        rod: rod.clone(),
+                        source: Box::new(source),
+                    }
+                })?;
             // the fit made the other reference's factor beside its own
             let against_p1 = fit
                 .combined
@@ -682,6 +691,9 @@ pub fn run(
                 .as_ref()
                 .filter(|(n, _)| n == crate::dsp::condition::FACE_CHANNEL)
                 .map(|(_, f)| *f);
+            for w in &fit.warnings {
+                warnings.push(format!("rod {rod}: {w}"));
+            }
             if !fit.consistent {
                 warnings.push(format!(
                     "rod {rod}: the direct shots' factors disagree (see the per-shot factors)"
@@ -870,6 +882,27 @@ fn group(
                 l_cr,
                 l_th,
                 model_l_cr_m: model,
+                degraded_shots: g
+                    .iter()
+                    .filter_map(|s| {
+                        let f: Vec<String> = s
+                            .instruments
+                            .iter()
+                            .filter(|f| {
+                                f.is_fault() || f.action != crate::dsp::health::Action::None
+                            })
+                            .map(|f| {
+                                format!(
+                                    "{} {} ({})",
+                                    f.channel,
+                                    f.verdict.as_str(),
+                                    f.action.as_str()
+                                )
+                            })
+                            .collect();
+                        (!f.is_empty()).then(|| (s.shot_id.clone(), f.join(", ")))
+                    })
+                    .collect(),
             })
         })
         .collect();

@@ -28,9 +28,15 @@ pub struct Args {
     /// The calibration's date (YYYY-MM-DD) when the shots carry none.
     #[arg(long)]
     date: Option<String>,
-    /// The folder of calibrations.
-    #[arg(long, default_value = "calibration")]
-    calibration_dir: PathBuf,
+    /// The folder of calibrations (default: $BLASTLAB_CALIBRATION_DIR, else ./calibration,
+    /// where `reduce` looks).
+    #[arg(long)]
+    calibration_dir: Option<PathBuf>,
+    /// Where rod descriptions are looked for (default: $BLASTLAB_RODS_DIR, else data/rods;
+    /// R1 is built in): the gauges' lag behind the face is the rod's gauge station over its
+    /// wave speed.
+    #[arg(long)]
+    rods_dir: Option<PathBuf>,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
@@ -38,7 +44,20 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let window = window_choice(&a.window)?;
-    let fitted = fit_rod_files(&a.files, &a.rod, &a.reference, window)?;
+    let fitted = match crate::rods::resolve(&a.rod, a.rods_dir.as_deref()) {
+        Ok(rod) => fit_rod_files(
+            &a.files,
+            &a.rod,
+            &a.reference,
+            window,
+            Some(rod.rod().gauge_delay_s()),
+        )?,
+        Err(e) => {
+            // a shot on another rod says more than the unknown rod: its error first
+            fit_rod_files(&a.files, &a.rod, &a.reference, window, None)?;
+            return Err(e.into());
+        }
+    };
     let (all, shots, ring, win, consistent) = (
         &fitted.combined,
         &fitted.shots,
@@ -65,6 +84,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "filter_window_s": win,
         "per_shot": shots_json,
         "consistent": consistent,
+        "warnings": fitted.warnings,
     });
     if a.save {
         let date =
@@ -84,7 +104,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .into());
         }
         let cal = fitted.calibration(date);
-        let path = store::save(&a.calibration_dir, &cal)?;
+        let dir = crate::calibration::choose::store_dir(a.calibration_dir.as_deref());
+        let path = store::save(&dir, &cal)?;
         out["saved"] = json!(path);
     }
     if a.json {
@@ -130,6 +151,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             100.0 * sh.residual_rel,
             if sh.agrees { "yes" } else { "NO" }
         );
+    }
+    for w in &fitted.warnings {
+        println!("warning: {w}");
     }
     if let Some(p) = out.get("saved") {
         println!("saved {}", p.as_str().unwrap_or_default());

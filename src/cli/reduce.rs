@@ -272,6 +272,23 @@ pub fn print_text(r: &ShotReduction) {
             );
         }
     }
+    let faults: Vec<&crate::dsp::health::Finding> = r
+        .instruments
+        .iter()
+        .filter(|f| f.is_fault() || f.action != crate::dsp::health::Action::None)
+        .collect();
+    if faults.is_empty() {
+        println!("  instruments  all {} channels ok", r.instruments.len());
+    } else {
+        println!(
+            "  instruments  {} of {} channel verdicts not ok (each also a warning below):",
+            faults.len(),
+            r.instruments.len()
+        );
+        for f in faults {
+            println!("               {}", f.line());
+        }
+    }
     for w in &r.warnings {
         println!("  warning: {w}");
     }

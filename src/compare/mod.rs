@@ -238,7 +238,10 @@ fn time(m: &Measured, i: usize) -> f64 {
 
 /// The figures of `x` (on the record's samples) by the measurement's definitions.
 pub fn figures(m: &Measured, x: &[f64]) -> ModelFigures {
-    let p = transmitted_pulse(x, m.trigger, m.dt, m.ring_samples, m.applied_peak_pa);
+    // from the trigger, or the applied arrival when the DAQ triggered later (a model's
+    // history is zero before its load starts)
+    let from = m.trigger.min(m.applied_arrival);
+    let p = transmitted_pulse(x, from, m.dt, m.ring_samples, m.applied_peak_pa);
     ModelFigures {
         arrival_s: p.map(|p| time(m, p.phase.arrival)),
         plateau_pa: p.and_then(|p| p.plateau.ok()).map(|q| q.level),

@@ -10,10 +10,45 @@
 //! [`THRESHOLD_SIGMAS`] noise deviations (from the pre-trigger window) or 5% of the record's
 //! peak, whichever is larger; a later front (the reflected shock on P2) as the largest jump
 //! of the windowed mean difference after the first one.
+//!
+//! Every span is a duration, turned into samples at the record's rate ([`FrontScale::at`]):
+//! the same fronts are found at 100 kHz and at 10 MHz.
 
-/// Samples over which a level is taken (12.8 us at 625 kHz): longer than a few periods of the
-/// transducer's 240 kHz resonance, shorter than the rod's ring.
+/// The span over which a level is taken: 12.8 us (8 samples at 625 kHz), longer than a few
+/// periods of the transducer's 240 kHz resonance, shorter than the rod's ring.
+pub const LEVEL_S: f64 = 12.8e-6;
+/// The amplifier's rise skipped after a threshold crossing before the level after a front
+/// is read: 3.2 us (two samples at 625 kHz; the 100 kHz roll-off's time constant is 1.6 us).
+pub const RISE_S: f64 = 3.2e-6;
+/// Samples over which a level is taken at the seed's 625 kHz ([`LEVEL_S`]).
 pub const LEVEL_SAMPLES: usize = 8;
+
+/// The spans of front detection in samples at one sample rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrontScale {
+    /// Samples of a level ([`LEVEL_S`]), at least 3.
+    pub level: usize,
+    /// Samples of the amplifier's rise ([`RISE_S`]), at least 1.
+    pub rise: usize,
+}
+
+impl FrontScale {
+    /// The spans at `fs` (Hz); the seed's 625 kHz gives 8 and 2 samples.
+    pub fn at(fs: f64) -> FrontScale {
+        let n = |s: f64, min: usize| {
+            let k = (s * fs).round();
+            if k.is_finite() && k >= min as f64 {
+                (k as usize).min(1 << 20)
+            } else {
+                min
+            }
+        };
+        FrontScale {
+            level: n(LEVEL_S, 3),
+            rise: n(RISE_S, 1),
+        }
+    }
+}
 /// Noise deviations a first front must exceed.
 pub const THRESHOLD_SIGMAS: f64 = 8.0;
 
@@ -85,8 +120,15 @@ fn max_excursion(x: &[f64], baseline: f64) -> f64 {
 }
 
 /// The first front at or after `from`, for a signal whose quiet level and noise are
-/// `(baseline, sigma)`. Rises and falls both count (the sign of the larger excursion).
-pub fn first_front(x: &[f64], from: usize, baseline: f64, sigma: f64) -> Option<Front> {
+/// `(baseline, sigma)`, with the spans of `scale`. Rises and falls both count (the sign of
+/// the larger excursion).
+pub fn first_front(
+    x: &[f64],
+    from: usize,
+    baseline: f64,
+    sigma: f64,
+    scale: FrontScale,
+) -> Option<Front> {
     let tail = x.get(from..)?;
     let peak = max_excursion(tail, baseline);
     let thr = (THRESHOLD_SIGMAS * sigma).max(0.05 * peak);
@@ -94,9 +136,10 @@ pub fn first_front(x: &[f64], from: usize, baseline: f64, sigma: f64) -> Option<
         return None;
     }
     let j = from + tail.iter().position(|v| (v - baseline).abs() > thr)?;
-    let w = LEVEL_SAMPLES;
-    let after_hi = (j + 2 + w).min(x.len());
-    let after = median(&x[(j + 2).min(after_hi)..after_hi]);
+    let w = scale.level;
+    let r = scale.rise;
+    let after_hi = (j + r + w).min(x.len());
+    let after = median(&x[(j + r).min(after_hi)..after_hi]);
     let before = baseline;
     let index = crossing(x, j.saturating_sub(w).max(from), j + w, before, after)?;
     Some(Front {
@@ -106,16 +149,25 @@ pub fn first_front(x: &[f64], from: usize, baseline: f64, sigma: f64) -> Option<
     })
 }
 
-/// The largest jump (by the difference of means over [`LEVEL_SAMPLES`] either side) in
+/// The largest jump (by the difference of means over `scale.level` samples either side) in
 /// `[lo, hi)`, in the direction `sign` (+1 rises, -1 falls). For the reflected shock on P2.
-pub fn largest_jump(x: &[f64], lo: usize, hi: usize, sign: f64) -> Option<Front> {
-    let w = LEVEL_SAMPLES;
-    let hi = hi.min(x.len().saturating_sub(w + 2));
+pub fn largest_jump(
+    x: &[f64],
+    lo: usize,
+    hi: usize,
+    sign: f64,
+    scale: FrontScale,
+) -> Option<Front> {
+    let w = scale.level;
+    let r = scale.rise;
+    let hi = hi.min(x.len().saturating_sub(w + r));
     let lo = lo.max(w);
     if lo >= hi {
         return None;
     }
     // the difference of the windowed means either side (direct sums: w is 8)
+    // the difference of the windowed means either side (direct sums: w is a few tens of
+    // samples at most, and the window a few milliseconds)
     let mut best = (f64::NEG_INFINITY, lo);
     for i in lo..hi {
         let before: f64 = x[i - w..i].iter().sum::<f64>() / w as f64;
@@ -128,7 +180,7 @@ pub fn largest_jump(x: &[f64], lo: usize, hi: usize, sign: f64) -> Option<Front>
     let i = best.1;
     // the level before leaves out the last sample, which may already be on the rise
     let before = median(&x[i - w..i - 1]);
-    let after = median(&x[(i + 2).min(x.len())..(i + 2 + w).min(x.len())]);
+    let after = median(&x[(i + r).min(x.len())..(i + r + w).min(x.len())]);
     let index = crossing(x, i - w / 2, i + w, before, after)?;
     Some(Front {
         index,
@@ -169,7 +221,7 @@ mod tests {
             let tau = 0.5;
             let x = step(1000, t0, 1.0, tau, 0.3, 0.01, k as u64);
             let (b, s) = mean_std(&x[..200]);
-            let f = first_front(&x, 200, b, s).unwrap();
+            let f = first_front(&x, 200, b, s, FrontScale::at(625e3)).unwrap();
             let truth = t0 + tau * std::f64::consts::LN_2;
             assert!(
                 (f.index - truth).abs() < 1.0,
@@ -187,7 +239,7 @@ mod tests {
         for (a, b) in x.iter_mut().zip(&y) {
             *a += b;
         }
-        let f = largest_jump(&x, 320, 2000, 1.0).unwrap();
+        let f = largest_jump(&x, 320, 2000, 1.0, FrontScale::at(625e3)).unwrap();
         assert!(
             (f.index - (1012.4 + 0.5 * std::f64::consts::LN_2)).abs() < 1.0,
             "{}",
@@ -198,6 +250,6 @@ mod tests {
     #[test]
     fn quiet_signal_has_no_front() {
         let x = vec![0.0; 500];
-        assert!(first_front(&x, 0, 0.0, 0.0).is_none());
+        assert!(first_front(&x, 0, 0.0, 0.0, FrontScale::at(625e3)).is_none());
     }
 }

@@ -6,7 +6,9 @@
 //! channel's extremes are the Gaussian tail's few samples. So a side is taken as clipped when
 //! at least [`MIN_CLIPPED`] samples sit at the extreme value and they outnumber
 //! [`SPIKE_RATIO`] times the fullest of the next [`NEIGHBOURS`] levels inside it. Channels with
-//! fewer than 8 distinct levels (constant, or a digital line) are not judged.
+//! fewer than 8 distinct levels (constant, or a digital line) are not judged. A converter held
+//! past its range holds its extreme code for consecutive samples: fewer than
+//! [`MIN_SCATTERED`] samples at the extreme must include a run of three.
 
 /// At least this many samples at the extreme.
 pub const MIN_CLIPPED: usize = 3;
@@ -14,6 +16,9 @@ pub const MIN_CLIPPED: usize = 3;
 pub const SPIKE_RATIO: f64 = 2.0;
 /// The levels just inside the extreme that are compared.
 pub const NEIGHBOURS: usize = 4;
+/// At least this many samples at the extreme count as clipped even when none are
+/// consecutive (a transducer ringing past the range at every cycle).
+pub const MIN_SCATTERED: usize = 8;
 
 /// One clipped side of a channel.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -76,6 +81,20 @@ fn side(x: &[f32], high: bool) -> Option<(f32, usize, usize, Vec<usize>)> {
     Some((level, count, first, top[1..].iter().map(|t| t.1).collect()))
 }
 
+/// The longest run of consecutive samples equal to `level`.
+fn longest_run(x: &[f32], level: f32) -> usize {
+    let (mut best, mut cur) = (0, 0);
+    for &v in x {
+        if v == level {
+            cur += 1;
+            best = best.max(cur);
+        } else {
+            cur = 0;
+        }
+    }
+    best
+}
+
 /// Count distinct values up to `limit` (stops early).
 fn distinct_at_least(x: &[f32], limit: usize) -> bool {
     let mut seen: Vec<u32> = Vec::with_capacity(limit);
@@ -121,11 +140,18 @@ pub fn clipping(x: &[f32]) -> Clipping {
     let judge = |high: bool| {
         let (level, count, first, inside) = side(x, high)?;
         let fullest = inside.iter().copied().max().unwrap_or(0);
-        (count >= MIN_CLIPPED && count as f64 >= SPIKE_RATIO * fullest as f64).then_some(Clip {
-            level: level as f64,
-            samples: count,
-            first_index: first,
-        })
+        // a converter held past its range holds its extreme code for consecutive samples;
+        // a few scattered samples at a noisy rounded extreme are chance (a clean twin shot
+        // showed three, two of them adjacent): fewer than MIN_SCATTERED need a run of three
+        let run = longest_run(x, level);
+        let held = run >= 3 || count >= MIN_SCATTERED;
+        (held && count >= MIN_CLIPPED && count as f64 >= SPIKE_RATIO * fullest as f64).then_some(
+            Clip {
+                level: level as f64,
+                samples: count,
+                first_index: first,
+            },
+        )
     };
     Clipping {
         high: if n_hi >= MIN_CLIPPED {

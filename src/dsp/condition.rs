@@ -9,11 +9,13 @@
 //! 6. Arrivals on the pressure channels (P2: incident and reflected shock).
 //! 7. The Friedlander fit of the applied pressure (P1, else P2 after its reflected shock).
 
-use super::arrival::{first_front, largest_jump, mean_std, Front};
-use super::baseline::{pretrigger_mean, undo_ac_coupling, AC_COUPLING_TAU_S};
+use super::arrival::{first_front, largest_jump, mean_std, Front, FrontScale};
+use super::baseline::{undo_ac_coupling, AC_COUPLING_TAU_S};
 use super::friedlander::{self, Friedlander};
-use super::gauges::{self, BENDING_FLAG};
+use super::gauges::{self, GaugeSource, BENDING_FLAG};
+use super::health::{assess, is_dead, Action, Finding, GaugeView, PressureView, Status, Verdict};
 use super::moving_average::moving_average;
+use super::quiet::{level, probe, probe_front, quiet_end, Level, MIN_QUIET};
 use super::ring_period::{ring_period_under_load, RingEstimate, DEFAULT_BAND_HZ};
 use crate::record::{ChannelKind, Record};
 use rayon::prelude::*;
@@ -36,6 +38,15 @@ pub enum DspError {
     /// The requested filter window is not a positive duration.
     #[error("filter window {window_s} s is not positive")]
     BadWindow { window_s: f64 },
+    /// The instruments' checks found a fault no action saves ([`super::health`]).
+    #[error("{problem} [{verdicts}]")]
+    Instruments { problem: String, verdicts: String },
+    /// A channel's stated status is not one blastlab knows.
+    #[error(
+        "channel.{channel}.status = {value:?}: expected one of {}",
+        Status::KNOWN
+    )]
+    BadStatus { channel: String, value: String },
 }
 
 /// How the moving-average window is chosen.
@@ -49,6 +60,9 @@ pub enum WindowChoice {
 
 /// The pressure channel at the loaded face (RECORDS.md).
 pub const FACE_CHANNEL: &str = "P1";
+/// The pressure channel 45 mm upstream of the face (RECORDS.md): it sees the incident shock
+/// first.
+pub const UPSTREAM_CHANNEL: &str = "P2";
 
 /// The window used when the spectrum shows no ring: the seed's measured 64 us.
 pub const FALLBACK_WINDOW_S: f64 = 64e-6;
@@ -56,10 +70,9 @@ pub const FALLBACK_WINDOW_S: f64 = 64e-6;
 pub const MIN_PROMINENCE: f64 = 10.0;
 /// The longest positive phase looked for (s).
 pub const MAX_PHASE_S: f64 = 50e-3;
-/// Samples taken as quiet when the record has no pre-trigger window.
-pub const QUIET_FALLBACK: usize = 64;
-/// Samples of gauge signal analysed for the ring (26 ms at 625 kHz).
-pub const RING_SAMPLES: usize = 16384;
+/// The span of gauge signal analysed for the ring: 26.2 ms (16384 samples at 625 kHz; at
+/// other rates the power of two at or above it).
+pub const RING_S: f64 = 16384.0 / 625e3;
 
 #[derive(Debug, Clone)]
 pub struct ConditionOptions {
@@ -151,6 +164,9 @@ pub struct Conditioned {
     pub fs: f64,
     pub trigger: i64,
     pub n: usize,
+    /// The end of the quiet part (samples before it are before every front): fronts and
+    /// pulses are searched from here, wherever the trigger is ([`super::quiet`]).
+    pub quiet_end: usize,
     pub pressures: Vec<PressureTrace>,
     pub gauge_names: Vec<String>,
     pub gauge_mean_v: Vec<f64>,
@@ -165,6 +181,10 @@ pub struct Conditioned {
     pub applied: Option<AppliedFit>,
     /// Channels found saturated ([`super::clipping`]), with their clipped sides.
     pub clipped: Vec<(String, super::clipping::Clipping)>,
+    /// Every checked channel's verdicts ([`super::health`]).
+    pub instruments: Vec<Finding>,
+    /// The relative uncertainty the gauges left out add to the transmitted stress.
+    pub gauge_uncertainty_rel: f64,
     pub notes: Vec<String>,
 }
 
@@ -199,6 +219,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let fs = record.sample_rate_hz();
     let trigger = record.trigger_sample();
     let n = record.n_samples();
+    let scale = FrontScale::at(fs);
     let mut notes = Vec::new();
     if let WindowChoice::Seconds(w) = opts.window {
         if !(w > 0.0 && w.is_finite()) {
@@ -218,8 +239,6 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .iter()
         .map(|&i| record.channels[i].name.clone())
         .collect();
-    let baseline_of = |c: &crate::record::Channel| pretrigger_mean(&c.samples, trigger);
-    // 1-2: pressure channels to f64 pascals, baseline removed, in parallel
     let pressure_idx: Vec<usize> = (0..record.channels.len())
         .filter(|&i| record.channels[i].kind == ChannelKind::Pressure && !gauge_idx.contains(&i))
         .filter(|&i| {
@@ -228,6 +247,19 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .is_none_or(|w| w.iter().any(|n| *n == record.channels[i].name))
         })
         .collect();
+    // the face's and the upstream transducer are checked even when the figures need only
+    // one of them: where they sit says whether they are wired right
+    let checked_idx: Vec<usize> = [FACE_CHANNEL, UPSTREAM_CHANNEL]
+        .iter()
+        .filter_map(|name| {
+            record
+                .channels
+                .iter()
+                .position(|c| c.name == *name && c.kind == ChannelKind::Pressure)
+        })
+        .filter(|i| !gauge_idx.contains(i) && !pressure_idx.contains(i))
+        .collect();
+    let all_p: Vec<usize> = pressure_idx.iter().chain(&checked_idx).copied().collect();
     // saturated channels: their extremes are not measured (a clipped P1 understates the
     // applied peak, a clipped gauge the transmitted stress)
     // (only the channels this conditioning uses: `info` checks every channel)
@@ -238,64 +270,186 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .map(|c| (c.name.clone(), super::clipping::clipping(&c.samples)))
         .filter(|(_, k)| k.any())
         .collect();
+    let mut findings: Vec<Finding> = Vec::new();
     for (name, k) in &clipped {
         notes.push(format!(
             "channel {name} is {}: its extreme is not measured",
             k.describe()
         ));
+        findings.push(Finding {
+            channel: name.clone(),
+            verdict: Verdict::Clipped,
+            action: Action::Noted,
+            evidence: format!("{}: its extreme is not measured", k.describe()).into(),
+        });
     }
-    let prepared = pressures_pa(record, &pressure_idx, trigger, fs, opts.undo_ac_coupling);
-    // the gauges: baselines, then their mean in one pass over the f32 samples (the inverse
-    // of AC coupling is linear, so it is applied to the mean)
-    let gauge_base: Vec<Option<f64>> = gauge_idx
+    let status: Vec<Option<Status>> = record
+        .channels
         .iter()
-        .map(|&i| baseline_of(&record.channels[i]))
+        .map(|c| channel_status(record, c))
+        .collect::<Result<_, _>>()?;
+
+    // 1: the pressure channels in volts (f64), despiked; their first fronts on a first
+    // estimate of their levels
+    let mut praw: Vec<Prepared> = pressure_idx
+        .par_iter()
+        .map(|&i| {
+            Prepared::new(
+                record.channels[i].name.clone(),
+                &record.channels[i].samples,
+                fs,
+            )
+        })
         .collect();
-    if prepared.iter().any(|(_, based)| !based) || gauge_base.iter().any(Option::is_none) {
+    let p_first = praw
+        .iter()
+        .filter_map(|p| p.probe_front)
+        .fold(f64::INFINITY, f64::min);
+    // the span the checks need: every front lies within MAX_PHASE_S of the pressures'
+    // first (the whole record when they show none)
+    let span = if p_first.is_finite() {
+        ((p_first + MAX_PHASE_S * fs) as usize).min(n)
+    } else {
+        n
+    };
+    // the channels only checked, over that span
+    praw.extend(checked_idx.iter().map(|&i| {
+        let c = &record.channels[i];
+        Prepared::new(c.name.clone(), &c.samples[..span.min(c.samples.len())], fs)
+    }));
+    let mut graw: Vec<Prepared> = gauge_idx
+        .par_iter()
+        .map(|&i| {
+            Prepared::new(
+                record.channels[i].name.clone(),
+                &record.channels[i].samples[..span],
+                fs,
+            )
+            .with_spikes_in(&record.channels[i].samples)
+        })
+        .collect();
+    // the quiet part: before the first front of any channel, wherever the trigger is
+    let fronts: Vec<f64> = praw
+        .iter()
+        .chain(&graw)
+        .filter_map(|p| p.probe_front)
+        .collect();
+    let quiet = quiet_end(&fronts, n, fs);
+    if quiet < MIN_QUIET {
         notes.push(format!(
-            "fewer than {} samples before the trigger: baselines not removed",
-            super::baseline::MIN_PRETRIGGER
+            "fewer than {MIN_QUIET} quiet samples before the first front: baselines not removed, noise taken from the first samples"
         ));
     }
-    let gsrc: Vec<(&[f32], f64)> = gauge_idx
+    // 2: each channel's level over the quiet part removed (pressures then to pascals); its
+    // front on that level
+    praw.par_iter_mut().zip(&all_p).for_each(|(p, &i)| {
+        let c = &record.channels[i];
+        let sc = if c.unit == "V" {
+            c.sensitivity_pa_per_v.unwrap_or(1.0)
+        } else {
+            1.0
+        };
+        p.settle(quiet, n, sc, scale);
+        if opts.undo_ac_coupling {
+            undo_ac_coupling(&mut p.x, fs, AC_COUPLING_TAU_S);
+        }
+    });
+    graw.par_iter_mut()
+        .for_each(|g| g.settle(quiet, n, 1.0, scale));
+    for p in praw.iter().chain(&graw) {
+        p.note(&mut findings, fs, trigger);
+    }
+
+    // the instruments' health (dsp::health): verdicts, and what is done about them
+    let gviews: Vec<GaugeView> = graw
         .iter()
-        .zip(&gauge_base)
-        .map(|(&i, b)| (record.channels[i].samples.as_slice(), b.unwrap_or(0.0)))
+        .zip(&gauge_idx)
+        .map(|(g, &i)| GaugeView {
+            name: &g.name,
+            x: &g.x,
+            noise: g
+                .level
+                .noise
+                .max(g.probe_noise * f64::from(!g.level.measured)),
+            front: g.front.map(|f| f.index),
+            dead: g.dead,
+            status: status[i],
+        })
         .collect();
+    let pviews: Vec<PressureView> = praw
+        .iter()
+        .zip(&all_p)
+        .filter(|(p, _)| p.name == FACE_CHANNEL || p.name == UPSTREAM_CHANNEL)
+        .map(|(p, &i)| PressureView {
+            name: &p.name,
+            x: &p.x,
+            front: p.front.map(|f| f.index),
+            dead: p.dead,
+            status: status[i],
+        })
+        .collect();
+    let health = assess(&gviews, &pviews, fs, FACE_CHANNEL, UPSTREAM_CHANNEL);
+    findings.extend(health.findings.iter().cloned());
+    // one line a channel: ok only when nothing else was found on it
+    findings = tidy(findings);
+    for f in findings
+        .iter()
+        .filter(|f| f.is_fault() && f.verdict != Verdict::Clipped)
+    {
+        notes.push(format!("instrument {}", f.line()));
+    }
+    if let Some(why) = &health.refusal {
+        return Err(DspError::Instruments {
+            problem: why.clone(),
+            verdicts: findings
+                .iter()
+                .filter(|f| f.is_fault())
+                .map(|f| f.line())
+                .collect::<Vec<_>>()
+                .join("; "),
+        });
+    }
+    let gsrc: Vec<GaugeSource> = graw
+        .iter()
+        .zip(&gauge_idx)
+        .zip(&health.gauge_sign)
+        .filter(|(_, w)| **w != 0.0)
+        .map(|((g, &i), &w)| GaugeSource {
+            samples: g
+                .despiked
+                .as_deref()
+                .unwrap_or(record.channels[i].samples.as_slice()),
+            base: g.level.baseline,
+            slope: g.level.slope,
+            sign: w,
+        })
+        .collect();
+    let gauge_names: Vec<String> = gauge_names
+        .into_iter()
+        .zip(&health.gauge_sign)
+        .filter(|(_, w)| **w != 0.0)
+        .map(|(n, _)| n)
+        .collect();
+    drop(gviews);
+    drop(pviews);
     let gauge_mean_v = if gsrc.is_empty() {
         notes.push("no strain channels: no transmitted stress".into());
         Vec::new()
     } else {
-        let mut m = gauges::mean(&gsrc);
+        let mut m = gauges::signed_mean(&gsrc);
         if opts.undo_ac_coupling {
             undo_ac_coupling(&mut m, fs, AC_COUPLING_TAU_S);
         }
         m
     };
-    // The pre-trigger window gives the quiet level and noise, and fronts are searched after
-    // it. Exports whose trigger lies outside the record (before its start, or after its end)
-    // have none: then the first QUIET_FALLBACK samples stand in for the noise and fronts are
-    // searched from the record's start.
-    let pre = usize::try_from(trigger).unwrap_or(0).min(n);
-    let has_pre = pre >= super::baseline::MIN_PRETRIGGER && pre < n;
-    let (quiet, start) = if has_pre {
-        (pre, pre)
-    } else {
-        (QUIET_FALLBACK.min(n), 0)
-    };
-    if !has_pre {
-        notes.push(format!(
-            "no pre-trigger window inside the record: noise taken from the first {quiet} samples, fronts searched from the start"
-        ));
-    }
 
     // 4: rod front, ring, window
-    let noise = |x: &[f64]| pretrigger_noise(x, pre);
+    let noise = |x: &[f64]| quiet_noise(x, quiet);
     let rod_arrival = if gauge_mean_v.is_empty() {
         None
     } else {
         let (b, s) = noise(&gauge_mean_v);
-        first_front(&gauge_mean_v, start, b, s)
+        first_front(&gauge_mean_v, quiet.min(n), b, s, scale)
     };
     let want_ring = opts.products.spectrum || matches!(opts.window, WindowChoice::Auto);
     let ring = if gauge_mean_v.is_empty() || !want_ring {
@@ -303,7 +457,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     } else {
         // under load: from the front when there is one, else the whole signal
         let a = rod_arrival.map_or(0, |f| f.index.floor().max(0.0) as usize);
-        let end = (a + RING_SAMPLES).min(n);
+        let end = (a + ring_samples(fs)).min(n);
         ring_period_under_load(&gauge_mean_v[a..end], fs, opts.band_hz)
     };
     let (window_s, window_source) = window(opts.window, ring, !gauge_mean_v.is_empty(), &mut notes);
@@ -333,13 +487,14 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         _ => (0.0, false),
     };
 
-    // 6: pressure arrivals, the channels in parallel
-    let pressures = arrivals(record, &pressure_idx, prepared, start, pre, fs);
+    // 6: pressure arrivals (the channels the figures use), the channels in parallel
+    praw.truncate(pressure_idx.len());
+    let pressures = arrivals(praw, &health.unusable_pressures, fs);
 
     // 7: Friedlander fit of the applied pressure
     let applied_src = pressures
         .iter()
-        .find(|p| p.name == "P1")
+        .find(|p| p.name == FACE_CHANNEL)
         .and_then(|p| p.arrival.map(|a| (p, a)))
         .or_else(|| {
             pressures
@@ -355,6 +510,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         fs,
         trigger,
         n,
+        quiet_end: quiet,
         pressures,
         gauge_names,
         gauge_mean_v,
@@ -368,46 +524,212 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         bending_flagged,
         applied,
         clipped,
+        instruments: findings,
+        gauge_uncertainty_rel: health.uncertainty_rel,
         notes,
     })
 }
 
-/// The level and spread of `x` over the `pre` samples before the trigger (0, 0 when there
-/// are too few of them).
-fn pretrigger_noise(x: &[f64], pre: usize) -> (f64, f64) {
-    if pre >= super::baseline::MIN_PRETRIGGER {
-        mean_std(&x[..pre])
+/// The samples of the ring analysis: 26.2 ms (16384 samples at 625 kHz), a power of two.
+fn ring_samples(fs: f64) -> usize {
+    let k = (RING_S * fs).round();
+    if k.is_finite() && k >= 64.0 {
+        (k as usize).min(1 << 22).next_power_of_two()
     } else {
-        (0.0, 0.0)
+        64
     }
 }
 
-/// Steps 1-2: the pressure channels `idx` to f64 pascals, each with its baseline removed
-/// (and whether there was one), the AC coupling undone when asked; in parallel.
-fn pressures_pa(
-    record: &Record,
-    idx: &[usize],
-    trigger: i64,
-    fs: f64,
-    undo_ac: bool,
-) -> Vec<(Vec<f64>, bool)> {
-    idx.par_iter()
-        .map(|&i| {
-            let c = &record.channels[i];
-            let base = pretrigger_mean(&c.samples, trigger);
-            let scale = if c.unit == "V" {
-                c.sensitivity_pa_per_v.unwrap_or(1.0)
-            } else {
-                1.0
-            };
-            let b = base.unwrap_or(0.0);
-            let mut x: Vec<f64> = c.samples.iter().map(|&v| (v as f64 - b) * scale).collect();
-            if undo_ac {
-                undo_ac_coupling(&mut x, fs, AC_COUPLING_TAU_S);
+/// One channel on its way through steps 1-2: its samples in f64 (volts, then with its
+/// level removed and, for a pressure, in pascals), its spikes, level and front.
+struct Prepared {
+    name: String,
+    x: Vec<f64>,
+    /// The first estimate's level and noise ([`super::quiet::probe`]).
+    probe_level: f64,
+    probe_noise: f64,
+    probe_front: Option<f64>,
+    spikes: Vec<usize>,
+    /// A gauge's despiked f32 samples over the whole record (None: no spikes).
+    despiked: Option<Vec<f32>>,
+    dead: bool,
+    level: Level,
+    front: Option<Front>,
+    scale_pa: f64,
+}
+
+impl Prepared {
+    fn new(name: String, samples: &[f32], fs: f64) -> Prepared {
+        let mut x: Vec<f64> = samples.iter().map(|&v| v as f64).collect();
+        let dead = is_dead(samples);
+        let (probe_level, probe_noise) = probe(&x, fs);
+        let spikes = if dead {
+            Vec::new()
+        } else {
+            super::spikes::find(&x, probe_noise)
+        };
+        super::spikes::remove(&mut x, &spikes);
+        let probe_front = if dead { None } else { probe_front(&x, fs) };
+        Prepared {
+            name,
+            x,
+            probe_level,
+            probe_noise,
+            probe_front,
+            spikes,
+            despiked: None,
+            dead,
+            level: Level::NONE,
+            front: None,
+            scale_pa: 1.0,
+        }
+    }
+
+    /// A gauge's spikes over the whole record (`all`; `x` is its first part).
+    fn with_spikes_in(mut self, all: &[f32]) -> Prepared {
+        if self.dead {
+            return self;
+        }
+        if all.len() > self.x.len() {
+            self.spikes = super::spikes::find(all, self.probe_noise);
+        }
+        if !self.spikes.is_empty() {
+            let mut d = all.to_vec();
+            for &i in &self.spikes {
+                if i > 0 && i + 1 < d.len() {
+                    d[i] = (0.5 * (d[i - 1] as f64 + d[i + 1] as f64)) as f32;
+                }
             }
-            (x, base.is_some())
-        })
-        .collect()
+            // the copy over the span the same
+            for (v, w) in self.x.iter_mut().zip(&d) {
+                *v = *w as f64;
+            }
+            self.despiked = Some(d);
+        }
+        self
+    }
+
+    /// Read the level over the quiet part `[0, quiet)`, remove it (times `scale` into the
+    /// channel's unit for the figures) and find the front on it.
+    fn settle(&mut self, quiet: usize, n_total: usize, scale: f64, fs: FrontScale) {
+        if !self.dead {
+            let b0 = self.probe_level;
+            let excursion = self.x.iter().fold(0.0f64, |m, v| m.max((v - b0).abs()));
+            self.level = level(&self.x, quiet, excursion, n_total);
+        }
+        let l = self.level;
+        if l.slope == 0.0 {
+            let b = l.baseline;
+            for v in &mut self.x {
+                *v = (*v - b) * scale;
+            }
+        } else {
+            for (i, v) in self.x.iter_mut().enumerate() {
+                *v = (*v - l.at(i)) * scale;
+            }
+        }
+        self.scale_pa = scale;
+        let sigma = if l.measured {
+            l.noise
+        } else {
+            self.probe_noise
+        } * scale;
+        if !self.dead {
+            self.front = first_front(&self.x, quiet.min(self.x.len()), 0.0, sigma, fs);
+        }
+    }
+
+    /// Findings of steps 1-2: spikes, a step or a drift in the quiet part.
+    fn note(&self, findings: &mut Vec<Finding>, fs: f64, trigger: i64) {
+        let t_ms = |i: usize| (i as f64 - trigger as f64) / fs * 1e3;
+        if !self.spikes.is_empty() {
+            findings.push(Finding {
+                channel: self.name.clone(),
+                verdict: Verdict::Spikes,
+                action: Action::Despiked,
+                evidence: format!(
+                    "{} lone sample{} far off both neighbours (first at {:.3} ms), each replaced by their mean",
+                    self.spikes.len(),
+                    if self.spikes.len() == 1 { "" } else { "s" },
+                    t_ms(self.spikes[0])
+                )
+                .into(),
+            });
+        }
+        if let Some(s) = self.level.step {
+            findings.push(Finding {
+                channel: self.name.clone(),
+                verdict: Verdict::BaselineStep,
+                action: Action::Rebased,
+                evidence: format!(
+                    "its level steps by {:.4} V at {:.3} ms, before the first front ({:.0} times its noise): the baseline is the level after the step",
+                    s.height,
+                    t_ms(s.index),
+                    s.height.abs() / self.level.noise.max(f64::MIN_POSITIVE)
+                )
+                .into(),
+            });
+        }
+        if self.level.slope != 0.0 {
+            findings.push(Finding {
+                channel: self.name.clone(),
+                verdict: Verdict::Drift,
+                action: Action::Detrended,
+                evidence: format!(
+                    "its quiet level drifts by {:.3} V/s (from the quiet part): that line is removed from the whole channel",
+                    self.level.slope * fs
+                )
+                .into(),
+            });
+        }
+    }
+}
+
+/// One line a channel in the channels' order: a channel with a finding has no "ok" line.
+fn tidy(findings: Vec<Finding>) -> Vec<Finding> {
+    let faulty: std::collections::BTreeSet<String> = findings
+        .iter()
+        .filter(|f| f.is_fault() || f.action != Action::None)
+        .map(|f| f.channel.clone())
+        .collect();
+    let mut out: Vec<Finding> = Vec::new();
+    for f in findings {
+        if f.verdict == Verdict::Ok && f.action == Action::None && faulty.contains(&f.channel) {
+            continue;
+        }
+        if !out.contains(&f) {
+            out.push(f);
+        }
+    }
+    out
+}
+
+/// A channel's status as the lab states it: `channel.NAME.status` in the record's
+/// metadata, or the channel's own `status` attribute.
+fn channel_status(record: &Record, c: &crate::record::Channel) -> Result<Option<Status>, DspError> {
+    let key = format!("channel.{}.status", c.name);
+    let v = record
+        .meta
+        .get(&key)
+        .or_else(|| c.extra.get("status"))
+        .map(|v| v.to_string());
+    match v {
+        None => Ok(None),
+        Some(t) => Status::parse(&t).map(Some).ok_or(DspError::BadStatus {
+            channel: c.name.clone(),
+            value: t,
+        }),
+    }
+}
+
+/// The level and spread of `x` over its quiet part `[0, quiet)` (0, 0 when there are too
+/// few samples).
+fn quiet_noise(x: &[f64], quiet: usize) -> (f64, f64) {
+    if quiet >= MIN_QUIET && quiet <= x.len() {
+        mean_std(&x[..quiet])
+    } else {
+        (0.0, 0.0)
+    }
 }
 
 /// Step 3: the gauges' channels (the options' names, else every strain channel), each at
@@ -488,11 +810,11 @@ fn window(
     }
 }
 
-/// Step 5's bending indicator: the bending components of the gauges (baselines removed)
-/// filtered over the loading window after the rod's front `f`, against the filtered mean;
-/// flagged (with a note) above `flag`.
+/// Step 5's bending indicator: the bending components of the gauges in use (levels
+/// removed, signs as the checks set them) filtered over the loading window after the rod's
+/// front `f`, against the filtered mean; flagged (with a note) above `flag`.
 fn bending(
-    gsrc: &[(&[f32], f64)],
+    gsrc: &[GaugeSource],
     f: Front,
     wlen: f64,
     gauge_filtered_v: &[f64],
@@ -507,10 +829,7 @@ fn bending(
     let hi = (lo + (5e-3 * fs) as usize).min(n);
     let reach = wlen.ceil() as usize + 1;
     let (a, b) = (lo.saturating_sub(reach), (hi + reach).min(n));
-    let owned: Vec<Vec<f64>> = gsrc
-        .iter()
-        .map(|(smp, base)| smp[a..b].iter().map(|&v| v as f64 - base).collect())
-        .collect();
+    let owned: Vec<Vec<f64>> = gsrc.iter().map(|g| g.values(a, b)).collect();
     let part: Vec<&[f64]> = owned.iter().map(|v| v.as_slice()).collect();
     let (b1, b2) = gauges::bending_components(&part);
     let (f1, f2) = (moving_average(&b1, wlen), moving_average(&b2, wlen));
@@ -532,39 +851,30 @@ fn bending(
     (r, r > flag)
 }
 
-/// Step 6: each pressure channel's first front after `start` (its noise from the `pre`
-/// samples before the trigger), and, upstream of the face, the reflected shock after it.
-fn arrivals(
-    record: &Record,
-    pressure_idx: &[usize],
-    prepared: Vec<(Vec<f64>, bool)>,
-    start: usize,
-    pre: usize,
-    fs: f64,
-) -> Vec<PressureTrace> {
-    let noise = |x: &[f64]| pretrigger_noise(x, pre);
-    pressure_idx
-        .par_iter()
-        .zip(prepared)
-        .map(|(&i, (pa, _))| {
-            let c = &record.channels[i];
-            let (b, s) = noise(&pa);
-            let arrival = first_front(&pa, start, b, s);
+/// Step 6: each pressure channel's first front (found on its quiet level, anywhere in the
+/// record) and, upstream of the face, the reflected shock after it; a channel the checks
+/// found unusable has neither.
+fn arrivals(prepared: Vec<Prepared>, unusable: &[String], fs: f64) -> Vec<PressureTrace> {
+    let scale = FrontScale::at(fs);
+    prepared
+        .into_par_iter()
+        .map(|p| {
+            let arrival = p.front.filter(|_| !unusable.contains(&p.name));
             // P1 sits at the loaded face: its first front is the face's load, there is no
             // reflected shock to look for on it
             // upstream of it (P2) the reflected shock follows the incident one: looked for on
             // every upstream channel, so any of them can serve as the reference
-            let reflected = if c.name != FACE_CHANNEL {
+            let reflected = if p.name != FACE_CHANNEL {
                 arrival.and_then(|f| {
-                    let lo = f.index.ceil() as usize + 2 * super::arrival::LEVEL_SAMPLES;
-                    largest_jump(&pa, lo, lo + (2e-3 * fs) as usize, 1.0)
+                    let lo = f.index.ceil() as usize + 2 * scale.level;
+                    largest_jump(&p.x, lo, lo + (2e-3 * fs) as usize, 1.0, scale)
                 })
             } else {
                 None
             };
             PressureTrace {
-                name: c.name.clone(),
-                pa,
+                name: p.name,
+                pa: p.x,
                 arrival,
                 reflected,
             }

@@ -36,6 +36,55 @@ pub fn mean<T: Copy + Into<f64> + Sync>(gauges: &[(&[T], f64)]) -> Vec<f64> {
     m
 }
 
+/// A gauge as the mean takes it: its raw samples, the level to remove (`base + slope i`)
+/// and its sign (+1, or -1 for a gauge wired inverted).
+#[derive(Debug, Clone, Copy)]
+pub struct GaugeSource<'a> {
+    pub samples: &'a [f32],
+    pub base: f64,
+    pub slope: f64,
+    pub sign: f64,
+}
+
+impl GaugeSource<'_> {
+    /// Its values over `[a, b)`, level removed and sign applied.
+    pub fn values(&self, a: usize, b: usize) -> Vec<f64> {
+        self.samples[a..b]
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| self.sign * (v as f64 - self.base - self.slope * (a + k) as f64))
+            .collect()
+    }
+}
+
+/// [`mean`] of gauges with their levels and signs ([`GaugeSource`]): the same pass, the
+/// same bits as [`mean`] when every sign is +1 and no slope is removed.
+pub fn signed_mean(gauges: &[GaugeSource]) -> Vec<f64> {
+    use rayon::prelude::*;
+    if gauges.iter().all(|g| g.sign == 1.0 && g.slope == 0.0) {
+        let plain: Vec<(&[f32], f64)> = gauges.iter().map(|g| (g.samples, g.base)).collect();
+        return mean(&plain);
+    }
+    let n = gauges.first().map_or(0, |g| g.samples.len());
+    let inv = 1.0 / gauges.len() as f64;
+    let base: f64 = gauges.iter().map(|g| g.sign * g.base).sum();
+    let slope: f64 = gauges.iter().map(|g| g.sign * g.slope).sum();
+    let mut m = vec![0.0f64; n];
+    m.par_chunks_mut(1 << 15).enumerate().for_each(|(ci, out)| {
+        let (off, len) = (ci << 15, out.len());
+        for g in gauges {
+            let s = g.sign;
+            for (o, &v) in out.iter_mut().zip(&g.samples[off..off + len]) {
+                *o += s * v as f64;
+            }
+        }
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = (*o - base - slope * (off + k) as f64) * inv;
+        }
+    });
+    m
+}
+
 /// The bending components, to be filtered before taking the amplitude: `(g1 - g3)/2` and
 /// `(g2 - g4)/2` for four gauges 90 degrees apart; otherwise half the range between gauges
 /// and zero.
@@ -110,5 +159,32 @@ mod tests {
         }
         let b = bending(&refs);
         assert!((bending_ratio(&m, &b, 0, n) - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_signed_mean_flips_and_detrends() {
+        // gauge 2 inverted and drifting: its sign and line removed, the mean is the load
+        let a: Vec<f32> = (0..100).map(|i| i as f32 / 10.0).collect();
+        let inv: Vec<f32> = (0..100)
+            .map(|i| -(i as f32) / 10.0 + 0.5 + 0.01 * i as f32)
+            .collect();
+        let g = [
+            GaugeSource {
+                samples: &a,
+                base: 0.0,
+                slope: 0.0,
+                sign: 1.0,
+            },
+            GaugeSource {
+                samples: &inv,
+                base: 0.5,
+                slope: 0.01,
+                sign: -1.0,
+            },
+        ];
+        let m = signed_mean(&g);
+        for (i, v) in m.iter().enumerate() {
+            assert!((v - i as f64 / 10.0).abs() < 1e-5, "{i}: {v}");
+        }
     }
 }

@@ -9,5 +9,8 @@ pub mod clipping;
 pub mod condition;
 pub mod friedlander;
 pub mod gauges;
+pub mod health;
 pub mod moving_average;
+pub mod quiet;
 pub mod ring_period;
+pub mod spikes;

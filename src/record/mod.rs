@@ -130,6 +130,21 @@ pub fn detect_layout(path: &Path) -> Result<Layout> {
             found: "a damaged HDF5 or MCAP signature".into(),
         });
     }
+    // a JSON file beside the records (a twin's truth, a reduction) is not a record: say so
+    // before a text reader reads its braces as a delimiter
+    let text_start = head
+        .iter()
+        .position(|b| !b.is_ascii_whitespace() && *b != 0xEF && *b != 0xBB && *b != 0xBF);
+    if let Some(k) = text_start {
+        let next = head[k + 1..].iter().find(|b| !b.is_ascii_whitespace());
+        if matches!(head[k], b'{' | b'[') && matches!(next, None | Some(b'"' | b'{' | b'}' | b']'))
+        {
+            return Err(RecordError::UnknownLayout {
+                path: path.to_path_buf(),
+                found: "it is a JSON file (a truth or results file beside the records?)".into(),
+            });
+        }
+    }
     if csv::sniff(&head) {
         return Ok(Layout::Csv);
     }

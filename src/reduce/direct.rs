@@ -42,11 +42,12 @@ pub fn check(
     c: &Conditioned,
     cal: &UsedCalibration,
     reference: &str,
+    gauge_delay_s: Option<f64>,
     warnings: &mut Vec<String>,
 ) -> DirectCheck {
     let rod = c.transmitted_pa.as_ref().map_or(f64::NAN, |s| peak(s));
     let mut implied = |r: &str| -> Option<Implied> {
-        match fit_shot(c, r) {
+        match fit_shot(c, r, gauge_delay_s) {
             Ok(f) => Some(Implied {
                 reference: r.to_string(),
                 factor_pa_per_v: f.factor_pa_per_v,

@@ -24,7 +24,7 @@
 use crate::analysis::pulse::{positive_phase_from, transmitted_pulse, Regime, TransmittedPulse};
 use crate::calibration::choose::{choose, CalibrationChoice, ChooseError, UsedCalibration};
 use crate::compare::{compare, CompareError, Comparison, Measured, ModelSettings};
-use crate::dsp::arrival::{largest_jump, Front, LEVEL_SAMPLES};
+use crate::dsp::arrival::{largest_jump, Front, FrontScale};
 use crate::dsp::condition::{condition, ConditionOptions, Conditioned, DspError, WindowChoice};
 use crate::dsp::friedlander;
 use crate::dsp::moving_average::moving_average;
@@ -38,6 +38,78 @@ pub mod stored;
 
 /// The applied peak is read under a moving average this long (module doc).
 pub const TRANSDUCER_SMOOTH_S: f64 = 4.8e-6;
+/// The transducer's ring is taken out of the applied peak by the 4.8 us average when the
+/// record has at least 2.5 samples a period of it (600 kHz for the Kulite's 240 kHz); below
+/// that rate it aliases into a slow beat no short average removes, and the peak is read past
+/// it ([`peak_past_the_ring`]).
+pub const RING_RESOLVED_HZ: f64 = 2.5 * crate::lab::TRANSDUCER_RESONANCE_HZ;
+
+/// The applied peak of `seg` (P1 from the front's sample on; the halfway crossing
+/// `front` samples in) at a rate that aliases the transducer's ring: the larger of the
+/// decay's value at the front, extrapolated by a least-squares quadratic over the 150 us
+/// after five decay times of the ring (1 / (zeta 2 pi f): 13 us for the Kulite), and the
+/// largest sample after that (a pulse that rises after its front).
+pub fn peak_past_the_ring(seg: &[f64], front: f64, fs: f64) -> f64 {
+    let tau = 1.0
+        / (crate::lab::TRANSDUCER_DAMPING
+            * std::f64::consts::TAU
+            * crate::lab::TRANSDUCER_RESONANCE_HZ);
+    let lo = (front + 5.0 * tau * fs).ceil().max(0.0) as usize;
+    let hi = (lo + (150e-6 * fs).round() as usize).min(seg.len());
+    let later = seg
+        .get(lo..)
+        .unwrap_or(&[])
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if hi < lo + 4 {
+        return later.max(seg.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    }
+    // quadratic in t (samples from the front): normal equations, centred for conditioning
+    let ts: Vec<f64> = (lo..hi).map(|i| i as f64 - front).collect();
+    let tm = ts.iter().sum::<f64>() / ts.len() as f64;
+    let mut m = [[0.0f64; 3]; 3];
+    let mut r = [0.0f64; 3];
+    for (t, &y) in ts.iter().zip(&seg[lo..hi]) {
+        let u = t - tm;
+        let b = [1.0, u, u * u];
+        for i in 0..3 {
+            r[i] += b[i] * y;
+            for j in 0..3 {
+                m[i][j] += b[i] * b[j];
+            }
+        }
+    }
+    let c = solve3(m, r);
+    let at_front = c.map_or(f64::NEG_INFINITY, |c| {
+        let u = -tm;
+        c[0] + c[1] * u + c[2] * u * u
+    });
+    at_front.max(later)
+}
+
+/// `m x = r` for a 3x3 system by Cramer's rule (None when singular).
+fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |a: [[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(m);
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut a = m;
+        for i in 0..3 {
+            a[i][k] = r[i];
+        }
+        *xk = det(a) / d;
+    }
+    Some(x)
+}
+
 /// A Friedlander fit whose relative residual exceeds this is a warning.
 pub const FIT_WARNING: f64 = 0.15;
 /// The reflected shock reaches a transducer near the face within this of the incident one.
@@ -291,6 +363,9 @@ pub struct ShotReduction {
     pub impulse_ratio: Option<f64>,
     pub models: Comparison,
     pub direct: Option<direct::DirectCheck>,
+    /// Every checked channel's verdict, its evidence and the action taken
+    /// ([`crate::dsp::health`]).
+    pub instruments: Vec<crate::dsp::health::Finding>,
     pub warnings: Vec<String>,
     #[serde(skip)]
     pub traces: Option<Traces>,
@@ -323,10 +398,11 @@ impl ShotReduction {
 /// front itself (P1 at the face sees the reflected pressure at once). Returns (the face's
 /// front, the incident one when told apart).
 pub fn face_arrival(p1: &[f64], first: Front, fs: f64) -> (Front, Option<Front>) {
-    let lo = first.index.ceil() as usize + 2 * LEVEL_SAMPLES;
+    let scale = FrontScale::at(fs);
+    let lo = first.index.ceil() as usize + 2 * scale.level;
     let hi = first.index as usize + (REFLECTED_WITHIN_S * fs) as usize;
     let jump = first.level_after - first.level_before;
-    match largest_jump(p1, lo, hi, 1.0) {
+    match largest_jump(p1, lo, hi, 1.0, scale) {
         Some(r) if jump > 0.0 && r.level_after - r.level_before >= REFLECTED_JUMP * jump => {
             (r, Some(first))
         }
@@ -340,19 +416,29 @@ pub fn applied<'c>(
     warnings: &mut Vec<String>,
 ) -> Option<(Applied, usize, &'c [f64])> {
     let p1 = c.pressure(crate::dsp::condition::FACE_CHANNEL)?;
+
     let first = p1.arrival?;
     let (face, incident) = face_arrival(&p1.pa, first, c.fs);
     let dt = 1.0 / c.fs;
-    let trig = c.trigger.max(0) as usize;
-    let a = (face.index.floor().max(0.0) as usize).max(trig);
+    // the face's front lies after the quiet part, wherever the trigger is
+    let mut a = (face.index.floor().max(0.0) as usize).max(c.quiet_end.min(c.n));
+    // at a low rate the sample before the halfway crossing may still be at (or below) the
+    // quiet level: the phase starts at the first sample of the rise
+    if p1.pa.get(a).is_some_and(|v| *v <= 0.0) {
+        a = (face.index.ceil().max(0.0) as usize).min(p1.pa.len().saturating_sub(1));
+    }
     // from the sample at the front's halfway crossing on: the phase's impulse counts the
     // rise from there (the half sample before it is the integration's first-order error)
     let phase = positive_phase_from(&p1.pa, a, dt)?;
     let smooth_len = (TRANSDUCER_SMOOTH_S * c.fs).round().max(1.0);
     let seg = &p1.pa[a..phase.end];
-    let peak = moving_average(seg, smooth_len)
-        .into_iter()
-        .fold(f64::NEG_INFINITY, f64::max);
+    let peak = if c.fs >= RING_RESOLVED_HZ {
+        moving_average(seg, smooth_len)
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max)
+    } else {
+        peak_past_the_ring(seg, face.index - a as f64, c.fs)
+    };
     // Friedlander over the phase, Td in [0.8, 1] of its duration, the first two samples
     // after the front (the amplifier's rise) skipped
     let a0 = (face.index.ceil() as usize + 2).min(phase.end);
@@ -637,6 +723,8 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
 pub struct Resolved {
     pub calibration: UsedCalibration,
     pub foam: Option<FoamParts>,
+    /// A direct shot's rod: the gauges' lag behind the face in the drift check's fit.
+    pub direct_rod: Option<crate::rods::RodDescription>,
 }
 
 /// A foam shot's specimen, its foam and the rod that supports it.
@@ -671,7 +759,16 @@ pub fn resolve(record: &Record, settings: &ReduceSettings) -> Result<Resolved, R
     } else {
         None
     };
-    Ok(Resolved { calibration, foam })
+    let direct_rod = if kind == ShotKind::Direct {
+        Some(rod_of(record, &calibration, settings.rods_dir.as_deref())?)
+    } else {
+        None
+    };
+    Ok(Resolved {
+        calibration,
+        foam,
+        direct_rod,
+    })
 }
 
 /// The files and folders besides its record that [`resolve`] reads for `record` (a
@@ -748,7 +845,10 @@ pub fn shot_with(
             what: "the rod's gauges give the transmitted stress",
         })?;
     let dt = 1.0 / c.fs;
-    let trig = c.trigger.max(0) as usize;
+    // time 0 is the trigger (clamped into the record); the pulses are searched after the
+    // quiet part, wherever the DAQ triggered
+    let trig = (c.trigger.max(0) as usize).min(c.n);
+    let from = c.quiet_end.min(c.n);
     let filtered = settings
         .keep_traces
         .then(|| filtered_record(record, &c, Some((cal.factor_pa_per_v, cal.source.as_str()))));
@@ -774,6 +874,7 @@ pub fn shot_with(
         impulse_ratio: None,
         models: Comparison::default(),
         direct: None,
+        instruments: c.instruments.clone(),
         warnings: Vec::new(),
         traces: None,
         filtered,
@@ -781,7 +882,17 @@ pub fn shot_with(
     };
     let applied_fig = applied(&c, &mut warnings);
     if kind == ShotKind::Direct {
-        out.direct = Some(direct::check(&c, &cal, &settings.reference, &mut warnings));
+        let delay = resolved
+            .direct_rod
+            .as_ref()
+            .map(|r| r.rod().gauge_delay_s());
+        out.direct = Some(direct::check(
+            &c,
+            &cal,
+            &settings.reference,
+            delay,
+            &mut warnings,
+        ));
         if let Some((a, _, _)) = &applied_fig {
             out.applied = Some(a.clone());
         }
@@ -808,14 +919,20 @@ pub fn shot_with(
     // a foam shot
     let (app, a_idx, p1_pa) = applied_fig.ok_or_else(|| ReduceError::NoSignal {
         shot: shot_id.clone(),
-        what: "P1 shows no applied pressure after the trigger (no P1 channel, or no front on it)"
-            .into(),
+        what: match c
+            .instruments
+            .iter()
+            .find(|f| f.channel == crate::dsp::condition::FACE_CHANNEL && f.is_fault())
+        {
+            Some(f) => format!("no usable applied pressure: {}", f.line()),
+            None => "P1 shows no applied pressure (no P1 channel, or no front on it)".into(),
+        },
     })?;
     let ring = (c.window_s * c.fs).round().max(1.0) as usize;
-    let tp = transmitted_pulse(gauges, trig, dt, ring, app.peak_pa).ok_or_else(|| {
+    let tp = transmitted_pulse(gauges, from, dt, ring, app.peak_pa).ok_or_else(|| {
         ReduceError::NoSignal {
             shot: shot_id.clone(),
-            what: "no transmitted stress after the trigger".into(),
+            what: "no transmitted stress in the record".into(),
         }
     })?;
     if let Err(e) = tp.plateau {
@@ -853,7 +970,13 @@ pub fn shot_with(
         shot: shot_id.clone(),
         source,
     })?;
-    let tr = transmitted(&c, &tp, cal.uncertainty_rel);
+    // the gauges left out widen the transmitted figures' uncertainty (dsp::health)
+    let unc = match (cal.uncertainty_rel, c.gauge_uncertainty_rel) {
+        (u, 0.0) => u,
+        (Some(u), g) => Some(u.hypot(g)),
+        (None, g) => Some(g),
+    };
+    let tr = transmitted(&c, &tp, unc);
     if let Some(f) = &mut out.filtered {
         f.meta.set("reduce.applied.arrival_s", app.arrival_s);
         f.meta.set("reduce.applied.peak_pa", app.peak_pa);
@@ -885,9 +1008,59 @@ pub fn shot_with(
             transmitted_pa: gauges.to_vec(),
             raw_gauges_pa: Vec::new(),
             applied_impulse_pa_s: running_impulse(p1_pa, a_idx, dt),
-            transmitted_impulse_pa_s: running_impulse(gauges, trig, dt),
+            transmitted_impulse_pa_s: running_impulse(gauges, from, dt),
         });
     }
     out.warnings = warnings;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At 250 kHz a Friedlander decay with the Kulite's 240 kHz ring (aliased to a 10 kHz
+    /// beat) reads its peak past the ring: within 0.2% of the closed form at the front,
+    /// where the raw samples overshoot by ~20%.
+    #[test]
+    fn the_peak_past_an_aliased_ring() {
+        let (fs, p, td) = (250e3, 1.2e6, 6e-3);
+        let front = 0.37; // the halfway crossing, samples into the segment
+        let zeta_w = crate::lab::TRANSDUCER_DAMPING
+            * std::f64::consts::TAU
+            * crate::lab::TRANSDUCER_RESONANCE_HZ;
+        // the ring's crest on the first sample after the front
+        let t1 = (1.0 - front) / fs;
+        let seg: Vec<f64> = (0..3000)
+            .map(|i| {
+                let t = (i as f64 - front) / fs;
+                if t < 0.0 {
+                    return 0.0;
+                }
+                let decay = p * (1.0 - t / td) * (-t / td).exp();
+                let ring = 0.25
+                    * p
+                    * (-zeta_w * t).exp()
+                    * (std::f64::consts::TAU * crate::lab::TRANSDUCER_RESONANCE_HZ * (t - t1))
+                        .cos();
+                decay + ring
+            })
+            .collect();
+        let raw = seg.iter().copied().fold(f64::MIN, f64::max);
+        assert!(raw / p - 1.0 > 0.1, "the raw samples overshoot: {raw}");
+        let got = peak_past_the_ring(&seg, front, fs);
+        assert!((got / p - 1.0).abs() < 2e-3, "{got} vs {p}");
+    }
+
+    #[test]
+    fn solve3_inverts_a_known_system() {
+        let m = [[4.0, 1.0, 2.0], [1.0, 3.0, 0.5], [2.0, 0.5, 5.0]];
+        let x = [1.0, -2.0, 0.5];
+        let r = [0, 1, 2].map(|i| m[i][0] * x[0] + m[i][1] * x[1] + m[i][2] * x[2]);
+        let got = solve3(m, r).unwrap();
+        for k in 0..3 {
+            assert!((got[k] - x[k]).abs() < 1e-12);
+        }
+        assert!(solve3([[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 0.0, 1.0]], r).is_none());
+    }
 }

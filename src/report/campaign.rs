@@ -106,6 +106,38 @@ pub fn markdown(r: &CampaignReport) -> String {
             let _ = writeln!(m, "{row}");
         }
     }
+    // each shot's instruments (dsp::health): the faults found and what was done
+    let faulty: Vec<String> = r
+        .shots
+        .iter()
+        .filter_map(|s| {
+            let f: Vec<String> = s
+                .instruments
+                .iter()
+                .filter(|f| f.is_fault() || f.action != crate::dsp::health::Action::None)
+                .map(|f| f.line())
+                .collect();
+            (!f.is_empty()).then(|| format!("- {}: {}", s.shot_id, f.join("; ")))
+        })
+        .collect();
+    if faulty.is_empty() {
+        let _ = writeln!(
+            m,
+            "
+Instruments: every channel of the {} shot(s) ok.",
+            r.shots.len()
+        );
+    } else {
+        let _ = writeln!(
+            m,
+            "
+Instruments (faults found, and what was done):
+"
+        );
+        for l in faulty {
+            let _ = writeln!(m, "{l}");
+        }
+    }
     let direct: Vec<&ShotReduction> = r
         .shots
         .iter()
@@ -154,6 +186,12 @@ pub fn markdown(r: &CampaignReport) -> String {
                 .as_ref()
                 .map_or(String::new(), |n| format!(" ({n})"))
         );
+        for (shot, what) in &g.degraded_shots {
+            let _ = writeln!(
+                m,
+                "  - the brackets rest on {shot}, whose instruments were degraded: {what}"
+            );
+        }
     }
     if !r.truth.is_empty() {
         let _ = writeln!(

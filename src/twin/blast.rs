@@ -26,12 +26,15 @@ pub(super) enum Blast {
 }
 
 impl Blast {
-    pub(super) fn trigger(&self, level: f64) -> Option<f64> {
+    /// When P2 (or, `on_p1`, P1 at the face) first exceeds `level`.
+    pub(super) fn trigger_on(&self, level: f64, on_p1: bool) -> Option<f64> {
         match self {
-            Blast::Tube { t_end, p2, .. } => {
-                let k = p2.iter().position(|&p| p > level)?;
+            Blast::Tube { t_end, p1, p2, .. } => {
+                let p = if on_p1 { p1 } else { p2 };
+                let k = p.iter().position(|&p| p > level)?;
                 Some(if k == 0 { 0.0 } else { t_end[k - 1] })
             }
+            Blast::Pulse { load, t_face, .. } if on_p1 => (load.at(0.0) > level).then_some(*t_face),
             Blast::Pulse {
                 load,
                 t_inc,

@@ -25,6 +25,7 @@
 
 mod blast;
 pub mod chain;
+pub mod faults;
 pub mod instruments;
 pub mod rng;
 mod shot;
@@ -163,6 +164,9 @@ struct ShotSpec {
     duration: Option<String>,
     pretrigger: Option<String>,
     trigger_level: Option<String>,
+    /// Instrument faults to make ([`faults`]): `["dead:SG3", "swap:P1:P2", ...]`.
+    #[serde(default)]
+    faults: Vec<String>,
 }
 
 #[derive(Debug, Deserialize)]

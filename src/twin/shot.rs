@@ -13,6 +13,7 @@ use crate::physics::rod::{specimen_cells, specimen_on_rod};
 use crate::record::specimen_keys as key;
 use crate::record::{write_record, Channel, ChannelKind, Meta, Record};
 use crate::twin::chain::Adc;
+use crate::twin::faults::Fault;
 use crate::twin::instruments::{acquire, Histories, Instruments};
 use crate::twin::rng::SplitMix64;
 use crate::units::{FREQUENCY, LENGTH, PRESSURE, TIME};
@@ -41,11 +42,35 @@ pub(super) fn make_shot(
 ) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[shot]] {}", s.id);
     check_name(&s.id, &s.layout, &place)?;
+    let faults: Vec<Fault> = s
+        .faults
+        .iter()
+        .map(|f| Fault::parse(f).map_err(|e| input(&place, format!("faults: {e}"))))
+        .collect::<Result<_, _>>()?;
+    // a fault that changes the DAQ: its rate (the analog side stays near 10 MHz)
+    let mut inst = inst.clone();
+    for f in &faults {
+        if let Fault::Rate(r) = f {
+            inst.oversample = ((10e6 / r).round() as usize).max(1);
+            inst.sample_rate_hz = *r;
+        }
+    }
+    let inst = &inst;
     let fs = inst.sample_rate_hz;
     let os = inst.oversample;
     let h = inst.h();
     let duration = quantity(&s.duration, 16e-3, TIME, &place, "duration")?;
-    let pre = quantity(&s.pretrigger, 2e-3, TIME, &place, "pretrigger")?;
+    let mut pre = quantity(&s.pretrigger, 2e-3, TIME, &place, "pretrigger")?;
+    let mut on_p1 = false;
+    let mut offset = 0.0;
+    for f in &faults {
+        match f {
+            Fault::Pretrigger(t) => pre = *t,
+            Fault::TriggerOn(c) => on_p1 = c == "P1",
+            Fault::TriggerOffset(t) => offset += t,
+            _ => {}
+        }
+    }
     let level = quantity(&s.trigger_level, 20e3, PRESSURE, &place, "trigger_level")?;
     if !(duration > 0.0 && pre >= 0.0 && pre < duration && duration <= 1.0) {
         return Err(input(
@@ -55,12 +80,15 @@ pub(super) fn make_shot(
     }
     let n = (duration * fs).round() as usize;
     let pre_n = (pre * fs).round() as usize;
-    let t_trig = blast.trigger(level).ok_or_else(|| {
+    let t_trig = blast.trigger_on(level, on_p1).ok_or_else(|| {
         input(
             &place,
-            format!("the blast never raises P2 above the trigger level {level} Pa"),
+            format!(
+                "the blast never raises {} above the trigger level {level} Pa",
+                if on_p1 { "P1" } else { "P2" }
+            ),
         )
-    })?;
+    })? + offset;
     let t0 = t_trig - pre_n as f64 / fs;
     if t0 + n as f64 / fs > blast.end() + 1e-12 {
         return Err(input(
@@ -121,6 +149,7 @@ pub(super) fn make_shot(
         rppl: None,
         clipped_samples: serde_json::Map::new(),
         file: None,
+        faults: Vec::new(),
     };
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
@@ -259,9 +288,26 @@ pub(super) fn make_shot(
         place: place.clone(),
         source,
     })?;
+    let mut acquired = acq.channels;
+    super::faults::apply(
+        &mut acquired,
+        &faults,
+        fs,
+        pre_n,
+        |c| {
+            if c.starts_with('P') {
+                inst.transducers.noise_v
+            } else {
+                inst.gauges.noise_v
+            }
+        },
+        inst.adc_range_v,
+        s.seed,
+    );
+    truth.faults = s.faults.clone();
     let mut channels = Vec::new();
     let mut clipped = serde_json::Map::new();
-    for ((name, samples), c) in acq.channels.into_iter().zip(acq.clipped) {
+    for ((name, samples), c) in acquired.into_iter().zip(acq.clipped) {
         clipped.insert(name.clone(), json!(c));
         let mut ch = Channel::new(name.as_str(), samples);
         if let Some(k) = ["P1", "P2"].iter().position(|p| *p == name) {

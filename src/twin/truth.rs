@@ -26,6 +26,10 @@ pub struct Truth {
     /// The record file, once written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
+    /// The instrument faults made on the record ([`super::faults`]); the figures above are
+    /// those of sound instruments.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
