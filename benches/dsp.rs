@@ -63,7 +63,7 @@ fn bench(c: &mut Criterion) {
                     .collect();
                 let (_, noise) = quiet::probe(&head, fs);
                 found += spikes::find(&ch.samples, noise).len();
-                let l = quiet::level(&head, 1200, 1.0, ch.samples.len());
+                let l = quiet::level(&head, 1200, ch.samples.len());
                 views.push((ch.name.clone(), head, l));
             }
             let gv: Vec<health::GaugeView> = views

@@ -545,8 +545,7 @@ fn ring_samples(fs: f64) -> usize {
 struct Prepared {
     name: String,
     x: Vec<f64>,
-    /// The first estimate's level and noise ([`super::quiet::probe`]).
-    probe_level: f64,
+    /// The first estimate's noise ([`super::quiet::probe`]).
     probe_noise: f64,
     probe_front: Option<f64>,
     spikes: Vec<usize>,
@@ -562,18 +561,17 @@ impl Prepared {
     fn new(name: String, samples: &[f32], fs: f64) -> Prepared {
         let mut x: Vec<f64> = samples.iter().map(|&v| v as f64).collect();
         let dead = is_dead(samples);
-        let (probe_level, probe_noise) = probe(&x, fs);
+        let (_, probe_noise) = probe(&x, fs);
         let spikes = if dead {
             Vec::new()
         } else {
-            super::spikes::find(&x, probe_noise)
+            super::spikes::find(samples, probe_noise)
         };
         super::spikes::remove(&mut x, &spikes);
         let probe_front = if dead { None } else { probe_front(&x, fs) };
         Prepared {
             name,
             x,
-            probe_level,
             probe_noise,
             probe_front,
             spikes,
@@ -613,9 +611,7 @@ impl Prepared {
     /// channel's unit for the figures) and find the front on it.
     fn settle(&mut self, quiet: usize, n_total: usize, scale: f64, fs: FrontScale) {
         if !self.dead {
-            let b0 = self.probe_level;
-            let excursion = self.x.iter().fold(0.0f64, |m, v| m.max((v - b0).abs()));
-            self.level = level(&self.x, quiet, excursion, n_total);
+            self.level = level(&self.x, quiet, n_total);
         }
         let l = self.level;
         if l.slope == 0.0 {

@@ -568,7 +568,7 @@ pub fn assess(
                 Verdict::WrongPlace,
                 Action::Refused,
                 format!(
-                    "its first front comes {:+.1} us from {}'s, but it sits 45 mm upstream and sees the incident shock first",
+                    "its first front comes {:+.1} us from {}'s, but it sits 45 mm upstream and sees the incident shock first (or the record starts after that shock: no quiet part before it)",
                     us(fb - fa),
                     a.name
                 ),

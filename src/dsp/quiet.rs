@@ -55,10 +55,30 @@ pub fn probe(x: &[f64], fs: f64) -> (f64, f64) {
     (m, 1.4826 * mad)
 }
 
-/// The first front of `x` anywhere in the record, on the [`probe`] level.
+/// The first front of `x` anywhere in the record, on the [`probe`] level. When the front
+/// lies inside the probe's span (a record that starts a few tens of microseconds before
+/// it), the span is halved until the front lies in its second half or beyond, so the level
+/// is read before the front (down to [`MIN_QUIET`] samples).
 pub fn probe_front(x: &[f64], fs: f64) -> Option<f64> {
-    let (b, s) = probe(x, fs);
-    first_front(x, 0, b, s, FrontScale::at(fs)).map(|f| f.index)
+    let scale = FrontScale::at(fs);
+    let k0 = ((PROBE_S * fs) as usize)
+        .min(x.len() / 8)
+        .max(MIN_QUIET)
+        .min(x.len());
+    let mut k = k0;
+    loop {
+        let head = &x[..k];
+        let m = median(head.to_vec());
+        let s = 1.4826 * median(head.iter().map(|v| (v - m).abs()).collect());
+        let f = first_front(x, 0, m, s, scale).map(|f| f.index);
+        match f {
+            Some(i) if i >= 0.5 * k as f64 => return Some(i),
+            _ if k / 2 < MIN_QUIET => {
+                return f.filter(|_| k == k0);
+            }
+            _ => k /= 2,
+        }
+    }
 }
 
 /// The end of the quiet part: before the earliest of `fronts` (fractional indices) by two
@@ -174,10 +194,10 @@ fn best_step(x: &[f64]) -> Option<(usize, f64, f64, f64)> {
     Some((k, m1, m2, (res / (n - 2) as f64).sqrt()))
 }
 
-/// The level of `x` over its quiet part `[0, quiet)` (module doc). `excursion` is the
-/// channel's largest excursion from it (for the drift's threshold); `n_total` the record's
-/// length (a drift is judged by what it would do over the whole record).
-pub fn level(x: &[f64], quiet: usize, excursion: f64, n_total: usize) -> Level {
+/// The level of `x` over its quiet part `[0, quiet)` (module doc). A drift is judged by what
+/// it would do over the record's `n_total` samples against the largest excursion of `x`
+/// from the quiet level (computed only when a drift stands out of the noise).
+pub fn level(x: &[f64], quiet: usize, n_total: usize) -> Level {
     let q = quiet.min(x.len());
     if q < MIN_QUIET {
         return Level::NONE;
@@ -218,7 +238,9 @@ pub fn level(x: &[f64], quiet: usize, excursion: f64, n_total: usize) -> Level {
     }
     let t = (slope / se).abs();
     let over_record = (slope * n_total as f64).abs();
-    if t > TREND_SIGMAS && over_record > DRIFT_FRACTION * excursion && over_record > 4.0 * sd_line {
+    let excursion = || x.iter().fold(0.0f64, |e, v| e.max((v - m).abs()));
+    if t > TREND_SIGMAS && over_record > 4.0 * sd_line && over_record > DRIFT_FRACTION * excursion()
+    {
         return Level {
             baseline: a,
             slope,
@@ -257,7 +279,7 @@ pub(crate) mod tests {
     fn quiet_noise_has_no_step_and_no_drift() {
         for seed in 0..20 {
             let x = noise(1250, 1e-3, seed);
-            let l = level(&x, 1250, 1.0, 10_000);
+            let l = level(&x, 1250, 10_000);
             assert!(l.step.is_none() && l.slope == 0.0, "seed {seed}: {l:?}");
             assert!((l.noise / 1e-3 - 1.0).abs() < 0.1);
         }
@@ -269,7 +291,7 @@ pub(crate) mod tests {
         for v in &mut x[700..] {
             *v += 0.05;
         }
-        let l = level(&x, 1250, 1.0, 10_000);
+        let l = level(&x, 1250, 10_000);
         let s = l.step.expect("a step");
         assert!((s.index as i64 - 700).abs() <= 2, "{s:?}");
         assert!((s.height - 0.05).abs() < 1e-3);
@@ -283,7 +305,7 @@ pub(crate) mod tests {
         for (i, v) in x.iter_mut().enumerate() {
             *v += 0.01 + 2e-5 * i as f64;
         }
-        let l = level(&x, 1250, 1.0, 10_000);
+        let l = level(&x, 1250, 10_000);
         assert!(l.step.is_none());
         assert!((l.slope / 2e-5 - 1.0).abs() < 0.02, "{}", l.slope);
         assert!((l.at(5000) - (0.01 + 0.1)).abs() < 2e-3);

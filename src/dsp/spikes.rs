@@ -16,16 +16,99 @@ pub const SPIKE_SIGMAS: f64 = 30.0;
 pub const SPIKE_ISOLATION: f64 = 0.15;
 
 /// The spikes of `x` (indices, ascending), with `noise` the standard deviation of `x` in its
-/// quiet part.
-pub fn find<T: Copy + Into<f64>>(x: &[T], noise: f64) -> Vec<usize> {
+/// quiet part (at least the converter's step).
+pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
     let n = x.len();
     if n < 9 || !(noise.is_finite()) {
         return Vec::new();
     }
-    let v = |i: usize| -> f64 { x[i].into() };
+    let v = |i: usize| -> f64 { x[i] as f64 };
     let d = |i: usize| v(i) - 0.5 * (v(i - 1) + v(i + 1));
     // white noise of deviation s gives a second difference of deviation s sqrt(3/2); a
     // quantised flat channel (noise 0) has no spikes to find below one level
+    // the noise is at least the converter's step (a quiet channel quantised to one code has
+    // no deviation, and a one-code toggle is no spike): the smallest step seen between
+    // neighbouring samples at the record's start
+    let step = x[..n.min(4096)]
+        .windows(2)
+        .map(|w| (w[1] as f64 - w[0] as f64).abs())
+        .filter(|d| *d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let floor = if step.is_finite() {
+        step
+    } else {
+        f64::INFINITY
+    };
+    let thr = SPIKE_SIGMAS * noise.max(floor) * 1.5f64.sqrt();
+    if !thr.is_finite() {
+        return Vec::new();
+    }
+    // a branch-free screen first, in f32 lanes (a 16-bit converter's codes are exact in
+    // f32; the screen only has to find blocks far above the threshold): the largest
+    // |2 x[i] - x[i-1] - x[i+1]| of each block of 64 samples; only blocks above twice the
+    // threshold (with a margin for the f32 rounding) are looked at sample by sample, in f64
+    const B: usize = 64;
+    let thr2 = (2.0 * thr * 0.999) as f32;
+    let f = x;
+    let mut hot: Vec<usize> = Vec::new();
+    let mut start = 1;
+    while start + 1 < n {
+        let end = (start + B).min(n - 1);
+        let (l, c, r) = (
+            &f[start - 1..end - 1],
+            &f[start..end],
+            &f[start + 1..end + 1],
+        );
+        let mut m = [0.0f32; 8];
+        let (lc, cc, rc) = (l.chunks_exact(8), c.chunks_exact(8), r.chunks_exact(8));
+        let (lr, cr, rr) = (lc.remainder(), cc.remainder(), rc.remainder());
+        for ((a8, b8), c8) in lc.zip(cc).zip(rc) {
+            for k in 0..8 {
+                let e = (2.0 * b8[k] - a8[k] - c8[k]).abs();
+                m[k] = if e > m[k] { e } else { m[k] };
+            }
+        }
+        for ((&a, &b), &c2) in lr.iter().zip(cr).zip(rr) {
+            let e = (2.0 * b - a - c2).abs();
+            m[0] = if e > m[0] { e } else { m[0] };
+        }
+        // a NaN sample compares false everywhere: it is not a spike
+        if m.iter().any(|v| *v > thr2) {
+            hot.push(start);
+        }
+        start = end;
+    }
+    let mut out = Vec::new();
+    for b in hot {
+        let lo = b.max(4);
+        let hi = (b + B).min(n.saturating_sub(4));
+        let mut i = lo.max(out.last().map_or(0, |&l: &usize| l + 5));
+        while i < hi {
+            let di = d(i);
+            if di.abs() > thr {
+                let (l, r) = (d(i - 1), d(i + 1));
+                let half = |e: f64| e * di < 0.0 && (0.3..=0.7).contains(&(e.abs() / di.abs()));
+                let isolated = [i - 4, i - 3, i - 2, i + 2, i + 3, i + 4]
+                    .iter()
+                    .all(|&j| d(j).abs() < SPIKE_ISOLATION * di.abs());
+                if half(l) && half(r) && isolated {
+                    out.push(i);
+                    i += 5;
+                    continue;
+                }
+            }
+            i += 1;
+        }
+    }
+    out
+}
+
+/// [`find`] without the screen, sample by sample (the reference the tests hold it to).
+#[cfg(test)]
+fn find_plain<T: Copy + Into<f64>>(x: &[T], noise: f64) -> Vec<usize> {
+    let n = x.len();
+    let v = |i: usize| -> f64 { x[i].into() };
+    let d = |i: usize| v(i) - 0.5 * (v(i - 1) + v(i + 1));
     let thr = SPIKE_SIGMAS * noise.max(f64::MIN_POSITIVE) * 1.5f64.sqrt();
     let mut out = Vec::new();
     let mut i = 4;
@@ -65,6 +148,7 @@ mod tests {
     #[test]
     fn lone_glitches_are_found_and_fronts_are_not() {
         let mut x = noise(5000, 1e-3, 7);
+        let f32s = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
         // a front through a one-pole roll-off, ringing at 240 kHz sampled at 625 kHz
         for (i, v) in x.iter_mut().enumerate().skip(2000) {
             let t = (i - 2000) as f64;
@@ -75,12 +159,25 @@ mod tests {
         for v in &mut x[3500..] {
             *v += 0.5;
         }
-        assert!(find(&x, 1e-3).is_empty(), "{:?}", find(&x, 1e-3));
+        assert!(
+            find(&f32s(&x), 1e-3).is_empty(),
+            "{:?}",
+            find(&f32s(&x), 1e-3)
+        );
         let clean = x.clone();
         x[1000] += 0.8;
         x[2600] -= 2.0;
-        let s = find(&x, 1e-3);
+        let s = find(&f32s(&x), 1e-3);
         assert_eq!(s, vec![1000, 2600]);
+        assert_eq!(find_plain(&f32s(&x), 1e-3), s);
+        // spikes at block edges and in a row of blocks: the screen misses none
+        let mut y = noise(20_000, 1e-3, 8);
+        for k in [63, 128, 191, 5000, 5007, 19_990] {
+            y[k] += 0.5;
+        }
+        let y = f32s(&y);
+        assert_eq!(find(&y, 1e-3), find_plain(&y, 1e-3));
+        assert_eq!(find(&y, 1e-3).len(), 6, "{:?}", find(&y, 1e-3));
         remove(&mut x, &s);
         assert!((x[1000] - clean[1000]).abs() < 5e-3);
         assert!((x[2600] - clean[2600]).abs() < 5e-3);
