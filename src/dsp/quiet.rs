@@ -45,11 +45,16 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// median absolute deviation of its first [`PROBE_S`] (at most n / 8, at least
 /// [`MIN_QUIET`] samples).
 pub fn probe(x: &[f64], fs: f64) -> (f64, f64) {
-    let k = ((PROBE_S * fs) as usize)
-        .min(x.len() / 8)
-        .max(MIN_QUIET)
-        .min(x.len());
-    let head = &x[..k];
+    median_mad(&x[..probe_len(x.len(), fs)])
+}
+
+/// The probe's span in samples ([`PROBE_S`], at most n / 8, at least [`MIN_QUIET`]).
+fn probe_len(n: usize, fs: f64) -> usize {
+    ((PROBE_S * fs) as usize).min(n / 8).max(MIN_QUIET).min(n)
+}
+
+/// The median of `head` and 1.4826 times its median absolute deviation.
+fn median_mad(head: &[f64]) -> (f64, f64) {
     let m = median(head.to_vec());
     let mad = median(head.iter().map(|v| (v - m).abs()).collect());
     (m, 1.4826 * mad)
@@ -61,15 +66,10 @@ pub fn probe(x: &[f64], fs: f64) -> (f64, f64) {
 /// is read before the front (down to [`MIN_QUIET`] samples).
 pub fn probe_front(x: &[f64], fs: f64) -> Option<f64> {
     let scale = FrontScale::at(fs);
-    let k0 = ((PROBE_S * fs) as usize)
-        .min(x.len() / 8)
-        .max(MIN_QUIET)
-        .min(x.len());
+    let k0 = probe_len(x.len(), fs);
     let mut k = k0;
     loop {
-        let head = &x[..k];
-        let m = median(head.to_vec());
-        let s = 1.4826 * median(head.iter().map(|v| (v - m).abs()).collect());
+        let (m, s) = median_mad(&x[..k]);
         let f = first_front(x, 0, m, s, scale).map(|f| f.index);
         match f {
             Some(i) if i >= 0.5 * k as f64 => return Some(i),

@@ -15,31 +15,47 @@ pub const SPIKE_SIGMAS: f64 = 30.0;
 /// The samples two to four away stay below this fraction of a spike's second difference.
 pub const SPIKE_ISOLATION: f64 = 0.15;
 
-/// The spikes of `x` (indices, ascending), with `noise` the standard deviation of `x` in its
-/// quiet part (at least the converter's step).
-pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
-    let n = x.len();
-    if n < 9 || !(noise.is_finite()) {
-        return Vec::new();
+/// The second difference of `x` at `i`.
+fn d2(x: &[f32], i: usize) -> f64 {
+    x[i] as f64 - 0.5 * (x[i - 1] as f64 + x[i + 1] as f64)
+}
+
+/// Whether sample `i` (4 <= i < len - 4) is a lone spike above `thr` (module doc).
+fn spike_at(x: &[f32], i: usize, thr: f64) -> bool {
+    let di = d2(x, i);
+    if di.abs() <= thr {
+        return false;
     }
-    let v = |i: usize| -> f64 { x[i] as f64 };
-    let d = |i: usize| v(i) - 0.5 * (v(i - 1) + v(i + 1));
-    // white noise of deviation s gives a second difference of deviation s sqrt(3/2); a
-    // quantised flat channel (noise 0) has no spikes to find below one level
-    // the noise is at least the converter's step (a quiet channel quantised to one code has
-    // no deviation, and a one-code toggle is no spike): the smallest step seen between
-    // neighbouring samples at the record's start
-    let step = x[..n.min(4096)]
+    let half = |e: f64| e * di < 0.0 && (0.3..=0.7).contains(&(e.abs() / di.abs()));
+    half(d2(x, i - 1))
+        && half(d2(x, i + 1))
+        && [i - 4, i - 3, i - 2, i + 2, i + 3, i + 4]
+            .iter()
+            .all(|&j| d2(x, j).abs() < SPIKE_ISOLATION * di.abs())
+}
+
+/// The second difference's threshold for `x` with quiet noise `noise`: white noise of
+/// deviation s gives a second difference of deviation s sqrt(3/2). The noise is at least the
+/// converter's step (a channel quantised to one code has no deviation, and a one-code toggle
+/// is no spike): the smallest step between neighbouring samples at the record's start;
+/// infinite (nothing to find) when there is none.
+fn threshold(x: &[f32], noise: f64) -> f64 {
+    let step = x[..x.len().min(4096)]
         .windows(2)
         .map(|w| (w[1] as f64 - w[0] as f64).abs())
         .filter(|d| *d > 0.0)
         .fold(f64::INFINITY, f64::min);
-    let floor = if step.is_finite() {
-        step
-    } else {
-        f64::INFINITY
-    };
-    let thr = SPIKE_SIGMAS * noise.max(floor) * 1.5f64.sqrt();
+    SPIKE_SIGMAS * noise.max(step) * 1.5f64.sqrt()
+}
+
+/// The spikes of `x` (indices, ascending), with `noise` the standard deviation of `x` in its
+/// quiet part (at least the converter's step).
+pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
+    let n = x.len();
+    if n < 9 || !noise.is_finite() {
+        return Vec::new();
+    }
+    let thr = threshold(x, noise);
     if !thr.is_finite() {
         return Vec::new();
     }
@@ -49,15 +65,14 @@ pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
     // threshold (with a margin for the f32 rounding) are looked at sample by sample, in f64
     const B: usize = 64;
     let thr2 = (2.0 * thr * 0.999) as f32;
-    let f = x;
     let mut hot: Vec<usize> = Vec::new();
     let mut start = 1;
     while start + 1 < n {
         let end = (start + B).min(n - 1);
         let (l, c, r) = (
-            &f[start - 1..end - 1],
-            &f[start..end],
-            &f[start + 1..end + 1],
+            &x[start - 1..end - 1],
+            &x[start..end],
+            &x[start + 1..end + 1],
         );
         let mut m = [0.0f32; 8];
         let (lc, cc, rc) = (l.chunks_exact(8), c.chunks_exact(8), r.chunks_exact(8));
@@ -78,26 +93,17 @@ pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
         }
         start = end;
     }
-    let mut out = Vec::new();
+    let mut out: Vec<usize> = Vec::new();
     for b in hot {
-        let lo = b.max(4);
         let hi = (b + B).min(n.saturating_sub(4));
-        let mut i = lo.max(out.last().map_or(0, |&l: &usize| l + 5));
+        let mut i = b.max(4).max(out.last().map_or(0, |&l| l + 5));
         while i < hi {
-            let di = d(i);
-            if di.abs() > thr {
-                let (l, r) = (d(i - 1), d(i + 1));
-                let half = |e: f64| e * di < 0.0 && (0.3..=0.7).contains(&(e.abs() / di.abs()));
-                let isolated = [i - 4, i - 3, i - 2, i + 2, i + 3, i + 4]
-                    .iter()
-                    .all(|&j| d(j).abs() < SPIKE_ISOLATION * di.abs());
-                if half(l) && half(r) && isolated {
-                    out.push(i);
-                    i += 5;
-                    continue;
-                }
+            if spike_at(x, i, thr) {
+                out.push(i);
+                i += 5;
+            } else {
+                i += 1;
             }
-            i += 1;
         }
     }
     out
@@ -105,28 +111,17 @@ pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
 
 /// [`find`] without the screen, sample by sample (the reference the tests hold it to).
 #[cfg(test)]
-fn find_plain<T: Copy + Into<f64>>(x: &[T], noise: f64) -> Vec<usize> {
-    let n = x.len();
-    let v = |i: usize| -> f64 { x[i].into() };
-    let d = |i: usize| v(i) - 0.5 * (v(i - 1) + v(i + 1));
-    let thr = SPIKE_SIGMAS * noise.max(f64::MIN_POSITIVE) * 1.5f64.sqrt();
+fn find_plain(x: &[f32], noise: f64) -> Vec<usize> {
+    let thr = threshold(x, noise);
     let mut out = Vec::new();
     let mut i = 4;
-    while i + 4 < n {
-        let di = d(i);
-        if di.abs() > thr {
-            let (l, r) = (d(i - 1), d(i + 1));
-            let half = |e: f64| e * di < 0.0 && (0.3..=0.7).contains(&(e.abs() / di.abs()));
-            let isolated = [i - 4, i - 3, i - 2, i + 2, i + 3, i + 4]
-                .iter()
-                .all(|&j| d(j).abs() < SPIKE_ISOLATION * di.abs());
-            if half(l) && half(r) && isolated {
-                out.push(i);
-                i += 5;
-                continue;
-            }
+    while i + 4 < x.len() {
+        if spike_at(x, i, thr) {
+            out.push(i);
+            i += 5;
+        } else {
+            i += 1;
         }
-        i += 1;
     }
     out
 }
