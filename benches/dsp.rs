@@ -43,10 +43,14 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    // the passes the instrument checks add to a conditioning (dsp::health, quiet, spikes):
-    // every channel's dead test and spike scan over the whole record, its quiet level, and
-    // the gauges' comparison over the loading window
+    // the passes the instrument checks add to a conditioning (dsp::health, quiet, spikes),
+    // each run alone over a whole channel (the conditioning runs them in one sweep of each
+    // channel with its clipping survey, so this overstates them; their cost inside a
+    // reduction is measured commit against commit: benches/compare_commits.sh): every
+    // channel's survey (the dead test), spike screen, probe and quiet level, and the gauges
+    // compared over the loading window
     use blastlab::dsp::{arrival, health, quiet, spikes};
+    use blastlab::record::stats;
     let fs = rec.sample_rate_hz();
     let mut g = c.benchmark_group("health_6ch_1.25M");
     g.sample_size(20);
@@ -56,13 +60,13 @@ fn bench(c: &mut Criterion) {
             let mut found = 0;
             let mut views = Vec::new();
             for ch in &rec.channels {
-                dead += usize::from(health::is_dead(&ch.samples));
+                dead += usize::from(stats::survey(&ch.samples).stats.at_most_two_values());
+                let (_, noise) = quiet::probe_of(&ch.samples, fs);
+                found += spikes::find(&ch.samples, noise).len();
                 let head: Vec<f64> = ch.samples[..(60e-3 * fs) as usize]
                     .iter()
                     .map(|&v| v as f64)
                     .collect();
-                let (_, noise) = quiet::probe(&head, fs);
-                found += spikes::find(&ch.samples, noise).len();
                 let l = quiet::level(&head, 1200, ch.samples.len());
                 views.push((ch.name.clone(), head, l));
             }

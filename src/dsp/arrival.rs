@@ -101,22 +101,56 @@ pub struct Front {
     pub level_after: f64,
 }
 
-/// The largest |x - baseline| (eight running maxima, so the loop vectorises; NaN samples
-/// are skipped).
-fn max_excursion(x: &[f64], baseline: f64) -> f64 {
-    let mut m = [0.0f64; 8];
-    let mut chunks = x.chunks_exact(8);
-    for c in &mut chunks {
-        for k in 0..8 {
-            let a = (c[k] - baseline).abs();
-            m[k] = if a > m[k] { a } else { m[k] };
+/// The least and greatest value of a signal: its largest excursion from any baseline
+/// follows from them ([`Range::excursion`]), so a channel's range taken while it is being
+/// written serves every front search on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Range {
+    /// The range of nothing: every excursion from it is zero.
+    pub const EMPTY: Range = Range {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+
+    /// The range of `x` (eight running extremes, so the loop vectorises; NaN samples are
+    /// skipped).
+    pub fn of(x: &[f64]) -> Range {
+        let mut lo = [f64::INFINITY; 8];
+        let mut hi = [f64::NEG_INFINITY; 8];
+        let mut chunks = x.chunks_exact(8);
+        for c in &mut chunks {
+            for k in 0..8 {
+                lo[k] = if c[k] < lo[k] { c[k] } else { lo[k] };
+                hi[k] = if c[k] > hi[k] { c[k] } else { hi[k] };
+            }
         }
+        let mut r = Range::EMPTY;
+        for &v in chunks.remainder() {
+            r.take(v);
+        }
+        for k in 0..8 {
+            r.take(lo[k]);
+            r.take(hi[k]);
+        }
+        r
     }
-    for &v in chunks.remainder() {
-        let a = (v - baseline).abs();
-        m[0] = if a > m[0] { a } else { m[0] };
+
+    /// Widen the range to hold `v` (NaN is skipped).
+    #[inline]
+    pub fn take(&mut self, v: f64) {
+        self.lo = if v < self.lo { v } else { self.lo };
+        self.hi = if v > self.hi { v } else { self.hi };
     }
-    m.iter().copied().fold(0.0, f64::max)
+
+    /// The largest |x - baseline| over the range's samples (0 for an empty range).
+    pub fn excursion(&self, baseline: f64) -> f64 {
+        (self.hi - baseline).max(baseline - self.lo).max(0.0)
+    }
 }
 
 /// The first front at or after `from`, for a signal whose quiet level and noise are
@@ -130,7 +164,20 @@ pub fn first_front(
     scale: FrontScale,
 ) -> Option<Front> {
     let tail = x.get(from..)?;
-    let peak = max_excursion(tail, baseline);
+    first_front_in(x, from, baseline, sigma, scale, Range::of(tail))
+}
+
+/// [`first_front`] with the range of `x[from..]` already taken (`tail_range`).
+pub fn first_front_in(
+    x: &[f64],
+    from: usize,
+    baseline: f64,
+    sigma: f64,
+    scale: FrontScale,
+    tail_range: Range,
+) -> Option<Front> {
+    let tail = x.get(from..)?;
+    let peak = tail_range.excursion(baseline);
     let thr = (THRESHOLD_SIGMAS * sigma).max(0.05 * peak);
     if peak <= thr || peak == 0.0 {
         return None;

@@ -20,6 +20,8 @@ pub const NEIGHBOURS: usize = 4;
 /// consecutive (a transducer ringing past the range at every cycle).
 pub const MIN_SCATTERED: usize = 8;
 
+use crate::record::stats::{survey, Survey};
+
 /// One clipped side of a channel.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Clip {
@@ -58,10 +60,109 @@ impl Clipping {
     }
 }
 
-/// The extreme of `x` on one side (`high`: the maximum) with its count, and the counts of the
-/// next [`NEIGHBOURS`] distinct levels inside it, in one pass.
-fn side(x: &[f32], high: bool) -> Option<(f32, usize, usize, Vec<usize>)> {
-    // the top NEIGHBOURS + 1 distinct levels (descending for high) with their counts
+/// The extreme of `x` on one side (`high`: the maximum) with its count and the index of its
+/// first sample, the counts of the next [`NEIGHBOURS`] distinct levels inside it, and the
+/// longest run of consecutive samples at the extreme.
+struct Side {
+    level: f32,
+    count: usize,
+    first: usize,
+    inside: Vec<usize>,
+    run: usize,
+}
+
+/// At most this many samples are gathered near an extreme before [`side_plain`] takes over.
+const MAX_NEAR: usize = 1 << 14;
+
+/// [`Side`] from the samples near the extreme: those within `band` of it, the band widened
+/// until it holds [`NEIGHBOURS`] levels inside the extreme (or the whole range). The samples
+/// outside the band cannot be among the extreme's neighbours, so this is exact; the
+/// gathering pass is one compare a sample, rarely true.
+fn side(x: &[f32], survey: &Survey, high: bool) -> Side {
+    side_with(x, survey, high, MAX_NEAR)
+}
+
+/// [`side`], gathering at most `max_near` samples.
+fn side_with(x: &[f32], survey: &Survey, high: bool, max_near: usize) -> Side {
+    let stats = &survey.stats;
+    let (extreme, range) = if high {
+        (stats.max, stats.max - stats.min)
+    } else {
+        (stats.min, stats.max - stats.min)
+    };
+    let mut band = range / 4096.0;
+    loop {
+        let whole = band >= range;
+        // the band's edge in f32, rounded outwards (the comparison is in f32)
+        let edge = if high {
+            (extreme - band) as f32
+        } else {
+            (extreme + band) as f32
+        };
+        let mut near: Vec<(usize, f32)> = Vec::new();
+        let mut full = false;
+        // only the blocks that reach the band
+        let edge = if whole {
+            if high {
+                f32::NEG_INFINITY
+            } else {
+                f32::INFINITY
+            }
+        } else {
+            edge
+        };
+        'gather: for (a, b) in survey.blocks_reaching(edge, high) {
+            for (i, &v) in x[a..b].iter().enumerate() {
+                let inside = if high { v >= edge } else { v <= edge };
+                if inside {
+                    if near.len() == max_near {
+                        full = true;
+                        break 'gather;
+                    }
+                    near.push((a + i, v));
+                }
+            }
+        }
+        if full {
+            return side_plain(x, high);
+        }
+        let mut levels: Vec<f32> = near.iter().map(|p| p.1).collect();
+        levels.sort_by(|a, b| if high { b.total_cmp(a) } else { a.total_cmp(b) });
+        levels.dedup();
+        if levels.len() > NEIGHBOURS || whole {
+            levels.truncate(NEIGHBOURS + 1);
+            let count = |l: f32| near.iter().filter(|p| p.1 == l).count();
+            let at: Vec<usize> = near
+                .iter()
+                .filter(|p| p.1 == levels[0])
+                .map(|p| p.0)
+                .collect();
+            let mut run = 0;
+            let mut cur = 0;
+            for (k, &i) in at.iter().enumerate() {
+                cur = if k > 0 && at[k - 1] + 1 == i {
+                    cur + 1
+                } else {
+                    1
+                };
+                run = run.max(cur);
+            }
+            return Side {
+                level: levels[0],
+                count: at.len(),
+                first: at.first().copied().unwrap_or(0),
+                inside: levels[1..].iter().map(|&l| count(l)).collect(),
+                run,
+            };
+        }
+        band *= 16.0;
+    }
+}
+
+/// [`Side`] sample by sample: the top [`NEIGHBOURS`] + 1 distinct levels kept as the samples
+/// go by (the reference [`side`] is held to, and its fall-back when many samples crowd the
+/// extreme).
+fn side_plain(x: &[f32], high: bool) -> Side {
     let mut top: Vec<(f32, usize, usize)> = Vec::with_capacity(NEIGHBOURS + 2);
     let above = |a: f32, b: f32| if high { a > b } else { a < b };
     for (i, &v) in x.iter().enumerate() {
@@ -77,8 +178,14 @@ fn side(x: &[f32], high: bool) -> Option<(f32, usize, usize, Vec<usize>)> {
             None => top.push((v, 1, i)),
         }
     }
-    let (level, count, first) = *top.first()?;
-    Some((level, count, first, top[1..].iter().map(|t| t.1).collect()))
+    let (level, count, first) = top.first().copied().unwrap_or((0.0, 0, 0));
+    Side {
+        level,
+        count,
+        first,
+        inside: top.iter().skip(1).map(|t| t.1).collect(),
+        run: longest_run(x, level),
+    }
 }
 
 /// The longest run of consecutive samples equal to `level`.
@@ -112,54 +219,41 @@ fn distinct_at_least(x: &[f32], limit: usize) -> bool {
 
 /// The clipping of channel samples `x` (module doc).
 pub fn clipping(x: &[f32]) -> Clipping {
-    if x.len() < 16 {
-        return Clipping::default();
-    }
-    // the common case first, in two branch-free passes: fewer than MIN_CLIPPED samples at
-    // either extreme is no clipping, whatever the levels inside
-    // one pass: each extreme and how often it occurs (a new extreme is rare, so the
-    // branches predict well)
-    let (mut lo, mut hi, mut n_lo, mut n_hi) = (x[0], x[0], 0usize, 0usize);
-    for &v in x {
-        if v > hi {
-            hi = v;
-            n_hi = 1;
-        } else if v == hi {
-            n_hi += 1;
-        }
-        if v < lo {
-            lo = v;
-            n_lo = 1;
-        } else if v == lo {
-            n_lo += 1;
-        }
-    }
-    if (n_lo < MIN_CLIPPED && n_hi < MIN_CLIPPED) || !distinct_at_least(x, 8) {
+    clipping_given(x, &survey(x))
+}
+
+/// [`clipping`] with the channel's survey already taken ([`survey`] of `x`).
+pub fn clipping_given(x: &[f32], survey: &Survey) -> Clipping {
+    let stats = &survey.stats;
+    // the common case first: fewer than MIN_CLIPPED samples at either extreme is no
+    // clipping, whatever the levels inside
+    if x.len() < 16
+        || (stats.n_min < MIN_CLIPPED && stats.n_max < MIN_CLIPPED)
+        || !distinct_at_least(x, 8)
+    {
         return Clipping::default();
     }
     let judge = |high: bool| {
-        let (level, count, first, inside) = side(x, high)?;
-        let fullest = inside.iter().copied().max().unwrap_or(0);
+        let s = side(x, survey, high);
+        let fullest = s.inside.iter().copied().max().unwrap_or(0);
         // a converter held past its range holds its extreme code for consecutive samples;
         // a few scattered samples at a noisy rounded extreme are chance (a clean twin shot
         // showed three, two of them adjacent): fewer than MIN_SCATTERED need a run of three
-        let run = longest_run(x, level);
-        let held = run >= 3 || count >= MIN_SCATTERED;
-        (held && count >= MIN_CLIPPED && count as f64 >= SPIKE_RATIO * fullest as f64).then_some(
-            Clip {
-                level: level as f64,
-                samples: count,
-                first_index: first,
-            },
-        )
+        let held = s.run >= 3 || s.count >= MIN_SCATTERED;
+        (held && s.count >= MIN_CLIPPED && s.count as f64 >= SPIKE_RATIO * fullest as f64)
+            .then_some(Clip {
+                level: s.level as f64,
+                samples: s.count,
+                first_index: s.first,
+            })
     };
     Clipping {
-        high: if n_hi >= MIN_CLIPPED {
+        high: if stats.n_max >= MIN_CLIPPED {
             judge(true)
         } else {
             None
         },
-        low: if n_lo >= MIN_CLIPPED {
+        low: if stats.n_min >= MIN_CLIPPED {
             judge(false)
         } else {
             None
@@ -227,5 +321,36 @@ mod tests {
         assert!(!clipping(&[1.0; 100]).any());
         let digital: Vec<f32> = (0..100).map(|i| (i % 2) as f32).collect();
         assert!(!clipping(&digital).any());
+    }
+
+    proptest::proptest! {
+        /// The banded gathering finds what the sample-by-sample pass finds.
+        #[test]
+        fn the_band_agrees_with_the_plain_pass(
+            codes in proptest::collection::vec(-300i32..300, 16..3000),
+            clip in 0i32..300,
+            crowd in proptest::bool::ANY,
+        ) {
+            let lsb = 20.0f32 / 65536.0;
+            // clipped at +-clip codes (some runs at the extremes), or a crowd of samples
+            // near the top that overflows the gathering and takes the fall-back
+            let x: Vec<f32> = codes
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| {
+                    let c = if crowd && i % 2 == 0 { 290 + c.rem_euclid(7) } else { c };
+                    c.clamp(-clip - 1, clip + 1) as f32 * lsb
+                })
+                .collect();
+            let st = survey(&x);
+            for high in [true, false] {
+                let max_near = if crowd { 50 } else { MAX_NEAR };
+                let (a, b) = (side_with(&x, &st, high, max_near), side_plain(&x, high));
+                proptest::prop_assert_eq!(
+                    (a.level, a.count, a.first, &a.inside, a.run),
+                    (b.level, b.count, b.first, &b.inside, b.run)
+                );
+            }
+        }
     }
 }

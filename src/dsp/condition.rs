@@ -9,14 +9,18 @@
 //! 6. Arrivals on the pressure channels (P2: incident and reflected shock).
 //! 7. The Friedlander fit of the applied pressure (P1, else P2 after its reflected shock).
 
-use super::arrival::{first_front, largest_jump, mean_std, Front, FrontScale};
+use super::arrival::{
+    first_front, first_front_in, largest_jump, mean_std, Front, FrontScale, Range,
+};
 use super::baseline::{undo_ac_coupling, AC_COUPLING_TAU_S};
 use super::friedlander::{self, Friedlander};
 use super::gauges::{self, GaugeSource, BENDING_FLAG};
-use super::health::{assess, is_dead, Action, Finding, GaugeView, PressureView, Status, Verdict};
+use super::health::{assess, Action, Finding, GaugeView, PressureView, Status, Verdict};
 use super::moving_average::moving_average;
-use super::quiet::{level, probe, probe_front, quiet_end, Level, MIN_QUIET};
+use super::quiet::{level, probe_front, probe_of, quiet_end, Level, MIN_QUIET};
 use super::ring_period::{ring_period_under_load, RingEstimate, DEFAULT_BAND_HZ};
+use super::spikes::Screen;
+use crate::record::stats::{Survey, Surveyor, BLOCK};
 use crate::record::{ChannelKind, Record};
 use rayon::prelude::*;
 
@@ -260,29 +264,6 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .filter(|i| !gauge_idx.contains(i) && !pressure_idx.contains(i))
         .collect();
     let all_p: Vec<usize> = pressure_idx.iter().chain(&checked_idx).copied().collect();
-    // saturated channels: their extremes are not measured (a clipped P1 understates the
-    // applied peak, a clipped gauge the transmitted stress)
-    // (only the channels this conditioning uses: `info` checks every channel)
-    let used: Vec<usize> = gauge_idx.iter().chain(&pressure_idx).copied().collect();
-    let clipped: Vec<(String, super::clipping::Clipping)> = used
-        .par_iter()
-        .map(|&i| &record.channels[i])
-        .map(|c| (c.name.clone(), super::clipping::clipping(&c.samples)))
-        .filter(|(_, k)| k.any())
-        .collect();
-    let mut findings: Vec<Finding> = Vec::new();
-    for (name, k) in &clipped {
-        notes.push(format!(
-            "channel {name} is {}: its extreme is not measured",
-            k.describe()
-        ));
-        findings.push(Finding {
-            channel: name.clone(),
-            verdict: Verdict::Clipped,
-            action: Action::Noted,
-            evidence: format!("{}: its extreme is not measured", k.describe()).into(),
-        });
-    }
     let status: Vec<Option<Status>> = record
         .channels
         .iter()
@@ -294,11 +275,8 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let mut praw: Vec<Prepared> = pressure_idx
         .par_iter()
         .map(|&i| {
-            Prepared::new(
-                record.channels[i].name.clone(),
-                &record.channels[i].samples,
-                fs,
-            )
+            let c = &record.channels[i];
+            Prepared::new(c.name.clone(), &c.samples, n, fs, false)
         })
         .collect();
     let p_first = praw
@@ -315,19 +293,45 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     // the channels only checked, over that span
     praw.extend(checked_idx.iter().map(|&i| {
         let c = &record.channels[i];
-        Prepared::new(c.name.clone(), &c.samples[..span.min(c.samples.len())], fs)
+        Prepared::new(c.name.clone(), &c.samples, span, fs, false)
     }));
     let mut graw: Vec<Prepared> = gauge_idx
         .par_iter()
         .map(|&i| {
-            Prepared::new(
-                record.channels[i].name.clone(),
-                &record.channels[i].samples[..span],
-                fs,
-            )
-            .with_spikes_in(&record.channels[i].samples)
+            let c = &record.channels[i];
+            Prepared::new(c.name.clone(), &c.samples, span, fs, true)
         })
         .collect();
+    // saturated channels: their extremes are not measured (a clipped P1 understates the
+    // applied peak, a clipped gauge the transmitted stress); only the channels this
+    // conditioning uses (`info` checks every channel), from their surveys
+    let clipped: Vec<(String, super::clipping::Clipping)> = praw[..pressure_idx.len()]
+        .par_iter()
+        .zip(&pressure_idx)
+        .chain(graw.par_iter().zip(&gauge_idx))
+        .map(|(p, &i)| {
+            let c = &record.channels[i];
+            (
+                c.name.clone(),
+                super::clipping::clipping_given(&c.samples, &p.survey),
+            )
+        })
+        .filter(|(_, k)| k.any())
+        .collect();
+    let mut findings: Vec<Finding> = Vec::new();
+    for (name, k) in &clipped {
+        notes.push(format!(
+            "channel {name} is {}: its extreme is not measured",
+            k.describe()
+        ));
+        findings.push(Finding {
+            channel: name.clone(),
+            verdict: Verdict::Clipped,
+            action: Action::Noted,
+            evidence: format!("{}: its extreme is not measured", k.describe()).into(),
+        });
+    }
+
     // the quiet part: before the first front of any channel, wherever the trigger is
     let fronts: Vec<f64> = praw
         .iter()
@@ -349,13 +353,14 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         } else {
             1.0
         };
-        p.settle(quiet, n, sc, scale);
+        p.settle(quiet, n, sc, scale, &c.samples);
         if opts.undo_ac_coupling {
             undo_ac_coupling(&mut p.x, fs, AC_COUPLING_TAU_S);
         }
     });
     graw.par_iter_mut()
-        .for_each(|g| g.settle(quiet, n, 1.0, scale));
+        .zip(&gauge_idx)
+        .for_each(|(g, &i)| g.settle(quiet, n, 1.0, scale, &record.channels[i].samples));
     for p in praw.iter().chain(&graw) {
         p.note(&mut findings, fs, trigger);
     }
@@ -552,78 +557,107 @@ struct Prepared {
     /// A gauge's despiked f32 samples over the whole record (None: no spikes).
     despiked: Option<Vec<f32>>,
     dead: bool,
+    /// The survey of the samples read (the whole record for a gauge, the span otherwise).
+    survey: Survey,
     level: Level,
     front: Option<Front>,
     scale_pa: f64,
 }
 
 impl Prepared {
-    fn new(name: String, samples: &[f32], fs: f64) -> Prepared {
-        let mut x: Vec<f64> = samples.iter().map(|&v| v as f64).collect();
-        let dead = is_dead(samples);
-        let (_, probe_noise) = probe(&x, fs);
-        let spikes = if dead {
-            Vec::new()
-        } else {
-            super::spikes::find(samples, probe_noise)
+    /// The channel `name` over its first `span` samples of `all`, in one sweep of the
+    /// samples block by block (each block surveyed, screened for spikes and converted to
+    /// f64 while it is in the cache: the record is read from memory once); its spikes found
+    /// over the whole record when `everywhere` (a gauge, whose despiked samples the mean
+    /// takes over the whole record; its survey then covers the whole record too), over the
+    /// span otherwise.
+    fn new(name: String, all: &[f32], span: usize, fs: f64, everywhere: bool) -> Prepared {
+        let span = span.min(all.len());
+        let read = if everywhere { all } else { &all[..span] };
+        let (_, probe_noise) = probe_of(&read[..span], fs);
+        let mut surveyor = Surveyor::new(read.len(), false);
+        let mut screen = Screen::new(read, probe_noise);
+        let mut x: Vec<f64> = Vec::with_capacity(span);
+        for (k, b) in read.chunks(BLOCK).enumerate() {
+            surveyor.take(b);
+            if let Some(s) = screen.as_mut() {
+                s.advance(read, (k + 1) * BLOCK);
+            }
+            let keep = span.saturating_sub(k * BLOCK).min(b.len());
+            x.extend(b[..keep].iter().map(|&v| f64::from(v)));
+        }
+        let survey = surveyor.finish(read);
+        let dead = survey.stats.at_most_two_values();
+        let spikes = match screen {
+            Some(s) if !dead => s.finish(read),
+            _ => Vec::new(),
         };
-        super::spikes::remove(&mut x, &spikes);
-        let probe_front = if dead { None } else { probe_front(&x, fs) };
+        let despiked = (everywhere && !spikes.is_empty()).then(|| {
+            let mut d = all.to_vec();
+            super::spikes::remove_f32(&mut d, &spikes);
+            d
+        });
+        match &despiked {
+            Some(d) => {
+                for (v, w) in x.iter_mut().zip(d) {
+                    *v = f64::from(*w);
+                }
+            }
+            None => super::spikes::remove(&mut x, &spikes),
+        }
+        let range = x_range(&x, read, &survey, &spikes, 0);
+        let probe_front = if dead {
+            None
+        } else {
+            probe_front(&x, fs, range)
+        };
         Prepared {
             name,
             x,
             probe_noise,
             probe_front,
             spikes,
-            despiked: None,
+            despiked,
             dead,
+            survey,
             level: Level::NONE,
             front: None,
             scale_pa: 1.0,
         }
     }
 
-    /// A gauge's spikes over the whole record (`all`; `x` is its first part).
-    fn with_spikes_in(mut self, all: &[f32]) -> Prepared {
-        if self.dead {
-            return self;
-        }
-        if all.len() > self.x.len() {
-            self.spikes = super::spikes::find(all, self.probe_noise);
-        }
-        if !self.spikes.is_empty() {
-            let mut d = all.to_vec();
-            for &i in &self.spikes {
-                if i > 0 && i + 1 < d.len() {
-                    d[i] = (0.5 * (d[i - 1] as f64 + d[i + 1] as f64)) as f32;
-                }
-            }
-            // the copy over the span the same
-            for (v, w) in self.x.iter_mut().zip(&d) {
-                *v = *w as f64;
-            }
-            self.despiked = Some(d);
-        }
-        self
-    }
-
     /// Read the level over the quiet part `[0, quiet)`, remove it (times `scale` into the
     /// channel's unit for the figures) and find the front on it.
-    fn settle(&mut self, quiet: usize, n_total: usize, scale: f64, fs: FrontScale) {
+    ///
+    /// `all` is the channel's samples (the range past the quiet part is read from the
+    /// survey's blocks where the samples are unchanged).
+    fn settle(&mut self, quiet: usize, n_total: usize, scale: f64, fs: FrontScale, all: &[f32]) {
         if !self.dead {
             self.level = level(&self.x, quiet, n_total);
         }
         let l = self.level;
-        if l.slope == 0.0 {
+        let from = quiet.min(self.x.len());
+        let tail = if l.slope == 0.0 {
             let b = l.baseline;
-            for v in &mut self.x {
+            let raw = x_range(&self.x, all, &self.survey, &self.spikes, from);
+            for v in self.x.iter_mut() {
                 *v = (*v - b) * scale;
+            }
+            // (v - b) * scale is monotone in v, so the range maps end to end
+            let (lo, hi) = ((raw.lo - b) * scale, (raw.hi - b) * scale);
+            if raw.lo > raw.hi {
+                Range::EMPTY
+            } else if scale >= 0.0 {
+                Range { lo, hi }
+            } else {
+                Range { lo: hi, hi: lo }
             }
         } else {
             for (i, v) in self.x.iter_mut().enumerate() {
                 *v = (*v - l.at(i)) * scale;
             }
-        }
+            Range::of(&self.x[from..])
+        };
         self.scale_pa = scale;
         let sigma = if l.measured {
             l.noise
@@ -631,7 +665,7 @@ impl Prepared {
             self.probe_noise
         } * scale;
         if !self.dead {
-            self.front = first_front(&self.x, quiet.min(self.x.len()), 0.0, sigma, fs);
+            self.front = first_front_in(&self.x, from, 0.0, sigma, fs, tail);
         }
     }
 
@@ -678,6 +712,20 @@ impl Prepared {
                 .into(),
             });
         }
+    }
+}
+
+/// The range of `x[from..]`, a channel's samples in f64 over its span: from the survey of
+/// its f32 samples `all` unless a spike was replaced inside the span.
+fn x_range(x: &[f64], all: &[f32], survey: &Survey, spikes: &[usize], from: usize) -> Range {
+    let from = from.min(x.len());
+    if spikes.iter().any(|&i| i >= from && i < x.len()) {
+        return Range::of(&x[from..]);
+    }
+    let [lo, hi] = survey.range(all, from, x.len());
+    Range {
+        lo: f64::from(lo),
+        hi: f64::from(hi),
     }
 }
 

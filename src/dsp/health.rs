@@ -251,20 +251,10 @@ impl Assessment {
     }
 }
 
-/// Whether a channel holds fewer than three distinct values (a dead channel).
+/// Whether a channel holds fewer than three distinct values (a dead channel), from its
+/// one-pass summary ([`crate::record::stats`]).
 pub fn is_dead(x: &[f32]) -> bool {
-    let mut seen: [Option<u32>; 2] = [None, None];
-    for v in x {
-        let b = v.to_bits();
-        match seen {
-            [Some(a), _] if a == b => {}
-            [_, Some(c)] if c == b => {}
-            [None, _] => seen[0] = Some(b),
-            [_, None] => seen[1] = Some(b),
-            _ => return false,
-        }
-    }
-    true
+    crate::record::stats::summarize(x).at_most_two_values()
 }
 
 fn median_of(v: &mut [f64]) -> f64 {

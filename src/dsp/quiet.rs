@@ -16,7 +16,7 @@
 //! eighth of the record): robust to a front inside that span as long as it lies in its
 //! second half.
 
-use super::arrival::{first_front, mean_std, FrontScale};
+use super::arrival::{first_front_in, mean_std, FrontScale, Range};
 
 /// The span of the first level estimate (s).
 pub const PROBE_S: f64 = 0.5e-3;
@@ -48,6 +48,15 @@ pub fn probe(x: &[f64], fs: f64) -> (f64, f64) {
     median_mad(&x[..probe_len(x.len(), fs)])
 }
 
+/// [`probe`] of a channel's f32 samples (only the probe's span converted).
+pub fn probe_of(samples: &[f32], fs: f64) -> (f64, f64) {
+    let head: Vec<f64> = samples[..probe_len(samples.len(), fs)]
+        .iter()
+        .map(|&v| f64::from(v))
+        .collect();
+    median_mad(&head)
+}
+
 /// The probe's span in samples ([`PROBE_S`], at most n / 8, at least [`MIN_QUIET`]).
 fn probe_len(n: usize, fs: f64) -> usize {
     ((PROBE_S * fs) as usize).min(n / 8).max(MIN_QUIET).min(n)
@@ -64,13 +73,15 @@ fn median_mad(head: &[f64]) -> (f64, f64) {
 /// lies inside the probe's span (a record that starts a few tens of microseconds before
 /// it), the span is halved until the front lies in its second half or beyond, so the level
 /// is read before the front (down to [`MIN_QUIET`] samples).
-pub fn probe_front(x: &[f64], fs: f64) -> Option<f64> {
+///
+/// `range` is the range of the whole of `x` ([`Range::of`]), taken once for every span tried.
+pub fn probe_front(x: &[f64], fs: f64, range: Range) -> Option<f64> {
     let scale = FrontScale::at(fs);
     let k0 = probe_len(x.len(), fs);
     let mut k = k0;
     loop {
         let (m, s) = median_mad(&x[..k]);
-        let f = first_front(x, 0, m, s, scale).map(|f| f.index);
+        let f = first_front_in(x, 0, m, s, scale, range).map(|f| f.index);
         match f {
             Some(i) if i >= 0.5 * k as f64 => return Some(i),
             _ if k / 2 < MIN_QUIET => {

@@ -51,62 +51,106 @@ fn threshold(x: &[f32], noise: f64) -> f64 {
 /// The spikes of `x` (indices, ascending), with `noise` the standard deviation of `x` in its
 /// quiet part (at least the converter's step).
 pub fn find(x: &[f32], noise: f64) -> Vec<usize> {
-    let n = x.len();
-    if n < 9 || !noise.is_finite() {
-        return Vec::new();
+    match Screen::new(x, noise) {
+        Some(mut s) => {
+            s.advance(x, x.len());
+            s.finish(x)
+        }
+        None => Vec::new(),
     }
-    let thr = threshold(x, noise);
-    if !thr.is_finite() {
-        return Vec::new();
+}
+
+/// Samples a block of the screen.
+const B: usize = 256;
+/// Its lanes.
+const LANES: usize = 32;
+
+/// The spike search of [`find`] in two parts, so a caller can screen a channel block by
+/// block while it reads the samples for other work: a branch-free screen in 32 f32 lanes
+/// (a 16-bit converter's codes are exact in f32; the screen only has to find blocks far
+/// above the threshold) keeps the blocks of 256 samples whose largest
+/// |2 x[i] - x[i-1] - x[i+1]| exceeds twice the threshold (with a margin for the f32
+/// rounding); [`Screen::finish`] looks at those sample by sample, in f64. (Blocks of 64 in
+/// 8 lanes measured 3 times slower: the lanes' compares waited on each other, and the fold
+/// at each block's end dominated.)
+pub struct Screen {
+    thr: f64,
+    thr2: f32,
+    /// The next block's first sample.
+    next: usize,
+    hot: Vec<usize>,
+}
+
+impl Screen {
+    /// The screen of `x` with quiet noise `noise`; None when nothing can be a spike (too
+    /// few samples, no noise, no converter step).
+    pub fn new(x: &[f32], noise: f64) -> Option<Screen> {
+        if x.len() < 9 || !noise.is_finite() {
+            return None;
+        }
+        let thr = threshold(x, noise);
+        thr.is_finite().then(|| Screen {
+            thr,
+            thr2: (2.0 * thr * 0.999) as f32,
+            next: 1,
+            hot: Vec::new(),
+        })
     }
-    // a branch-free screen first, in f32 lanes (a 16-bit converter's codes are exact in
-    // f32; the screen only has to find blocks far above the threshold): the largest
-    // |2 x[i] - x[i-1] - x[i+1]| of each block of 64 samples; only blocks above twice the
-    // threshold (with a margin for the f32 rounding) are looked at sample by sample, in f64
-    const B: usize = 64;
-    let thr2 = (2.0 * thr * 0.999) as f32;
-    let mut hot: Vec<usize> = Vec::new();
-    let mut start = 1;
-    while start + 1 < n {
-        let end = (start + B).min(n - 1);
-        let (l, c, r) = (
-            &x[start - 1..end - 1],
-            &x[start..end],
-            &x[start + 1..end + 1],
-        );
-        let mut m = [0.0f32; 8];
-        let (lc, cc, rc) = (l.chunks_exact(8), c.chunks_exact(8), r.chunks_exact(8));
-        let (lr, cr, rr) = (lc.remainder(), cc.remainder(), rc.remainder());
-        for ((a8, b8), c8) in lc.zip(cc).zip(rc) {
-            for k in 0..8 {
-                let e = (2.0 * b8[k] - a8[k] - c8[k]).abs();
-                m[k] = if e > m[k] { e } else { m[k] };
+
+    /// Screen the blocks of `x` that start before `upto`.
+    pub fn advance(&mut self, x: &[f32], upto: usize) {
+        let n = x.len();
+        while self.next + 1 < n && self.next < upto {
+            let start = self.next;
+            let end = (start + B).min(n - 1);
+            let (l, c, r) = (
+                &x[start - 1..end - 1],
+                &x[start..end],
+                &x[start + 1..end + 1],
+            );
+            let mut m = [0.0f32; LANES];
+            let (lc, cc, rc) = (
+                l.chunks_exact(LANES),
+                c.chunks_exact(LANES),
+                r.chunks_exact(LANES),
+            );
+            let (lr, cr, rr) = (lc.remainder(), cc.remainder(), rc.remainder());
+            for ((a8, b8), c8) in lc.zip(cc).zip(rc) {
+                for k in 0..LANES {
+                    let e = (2.0 * b8[k] - a8[k] - c8[k]).abs();
+                    m[k] = if e > m[k] { e } else { m[k] };
+                }
+            }
+            for ((&a, &b), &c2) in lr.iter().zip(cr).zip(rr) {
+                let e = (2.0 * b - a - c2).abs();
+                m[0] = if e > m[0] { e } else { m[0] };
+            }
+            // a NaN sample compares false everywhere: it is not a spike
+            if m.iter().any(|v| *v > self.thr2) {
+                self.hot.push(start);
+            }
+            self.next = end;
+        }
+    }
+
+    /// The spikes in the blocks screened so far (indices, ascending).
+    pub fn finish(self, x: &[f32]) -> Vec<usize> {
+        let n = x.len();
+        let mut out: Vec<usize> = Vec::new();
+        for b in self.hot {
+            let hi = (b + B).min(n.saturating_sub(4));
+            let mut i = b.max(4).max(out.last().map_or(0, |&l| l + 5));
+            while i < hi {
+                if spike_at(x, i, self.thr) {
+                    out.push(i);
+                    i += 5;
+                } else {
+                    i += 1;
+                }
             }
         }
-        for ((&a, &b), &c2) in lr.iter().zip(cr).zip(rr) {
-            let e = (2.0 * b - a - c2).abs();
-            m[0] = if e > m[0] { e } else { m[0] };
-        }
-        // a NaN sample compares false everywhere: it is not a spike
-        if m.iter().any(|v| *v > thr2) {
-            hot.push(start);
-        }
-        start = end;
+        out
     }
-    let mut out: Vec<usize> = Vec::new();
-    for b in hot {
-        let hi = (b + B).min(n.saturating_sub(4));
-        let mut i = b.max(4).max(out.last().map_or(0, |&l| l + 5));
-        while i < hi {
-            if spike_at(x, i, thr) {
-                out.push(i);
-                i += 5;
-            } else {
-                i += 1;
-            }
-        }
-    }
-    out
 }
 
 /// [`find`] without the screen, sample by sample (the reference the tests hold it to).
@@ -131,6 +175,15 @@ pub fn remove(x: &mut [f64], at: &[usize]) {
     for &i in at {
         if i > 0 && i + 1 < x.len() {
             x[i] = 0.5 * (x[i - 1] + x[i + 1]);
+        }
+    }
+}
+
+/// [`remove`] on the record's f32 samples (the mean taken in f64).
+pub fn remove_f32(x: &mut [f32], at: &[usize]) {
+    for &i in at {
+        if i > 0 && i + 1 < x.len() {
+            x[i] = (0.5 * (f64::from(x[i - 1]) + f64::from(x[i + 1]))) as f32;
         }
     }
 }

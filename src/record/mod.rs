@@ -15,6 +15,7 @@ pub mod hdf5;
 pub mod mcap;
 pub mod mcap_write;
 pub mod model;
+pub mod stats;
 pub mod text;
 pub mod timebase;
 

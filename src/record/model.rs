@@ -2,6 +2,7 @@
 //! f32 volts sampled at one rate.
 
 use super::error::{RecordError, Result};
+pub use super::stats::ChannelStats;
 use std::fmt;
 use std::path::Path;
 
@@ -279,25 +280,10 @@ impl Channel {
         }
     }
 
-    /// Minimum, maximum and mean of the samples (f64 arithmetic); zeros when empty.
+    /// Minimum, maximum (with how many samples sit at each) and mean of the samples, in one
+    /// pass ([`super::stats::summarize`]); zeros when empty.
     pub fn stats(&self) -> ChannelStats {
-        if self.samples.is_empty() {
-            return ChannelStats::default();
-        }
-        let mut min = f64::INFINITY;
-        let mut max = f64::NEG_INFINITY;
-        let mut sum = 0.0f64;
-        for &s in &self.samples {
-            let s = s as f64;
-            min = min.min(s);
-            max = max.max(s);
-            sum += s;
-        }
-        ChannelStats {
-            min,
-            max,
-            mean: sum / self.samples.len() as f64,
-        }
+        super::stats::summarize(&self.samples)
     }
 
     /// Set an attribute by its name in the layouts (`kind`, `unit`, `sensitivity_pa_per_v`,
@@ -349,14 +335,6 @@ impl Channel {
         out.extend(self.extra.iter().map(|(k, v)| (k.to_string(), v.clone())));
         out
     }
-}
-
-/// Summary statistics of a channel, in its unit.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ChannelStats {
-    pub min: f64,
-    pub max: f64,
-    pub mean: f64,
 }
 
 /// The shot kinds of `RECORDS.md`.
