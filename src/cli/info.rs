@@ -1,7 +1,10 @@
 //! `blastlab info FILE [--json]`
 
 use super::{print_json, PathArg};
+use crate::dsp::clipping::{clipping_given, Clipping};
+use crate::record::stats::survey_with_mean;
 use crate::record::text::Shortest;
+use crate::record::ChannelStats;
 use crate::record::{read_record, Loaded};
 use serde_json::json;
 
@@ -14,15 +17,29 @@ pub struct Args {
     json: bool,
 }
 
+/// Each channel's statistics and clipping from one pass over its samples, the channels on
+/// every core.
+fn surveys(r: &crate::record::Record) -> Vec<(ChannelStats, Clipping)> {
+    use rayon::prelude::*;
+    r.channels
+        .par_iter()
+        .map(|c| {
+            let s = survey_with_mean(&c.samples);
+            (s.stats, clipping_given(&c.samples, &s))
+        })
+        .collect()
+}
+
 /// The JSON description of a loaded record (keys of the contract, plus `import` for
 /// foreign exports).
 pub fn describe(loaded: &Loaded) -> serde_json::Value {
     let r = &loaded.record;
+    let surveys = surveys(r);
     let channels: Vec<serde_json::Value> = r
         .channels
         .iter()
-        .map(|c| {
-            let s = c.stats();
+        .zip(&surveys)
+        .map(|(c, (s, clip))| {
             let mut o = json!({"name": c.name, "kind": c.kind.as_str(), "unit": c.unit});
             if let Some(sens) = c.sensitivity_pa_per_v {
                 o["sensitivity_pa_per_v"] = json!(sens);
@@ -30,7 +47,6 @@ pub fn describe(loaded: &Loaded) -> serde_json::Value {
             o["min"] = json!(s.min);
             o["max"] = json!(s.max);
             o["mean"] = json!(s.mean);
-            let clip = crate::dsp::clipping::clipping(&c.samples);
             o["clipped"] = if clip.any() { json!(clip) } else { json!(null) };
             o
         })
@@ -96,8 +112,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "  {:<8} {:<9} {:<5} {:>14} {:>12} {:>12} {:>12}",
         "name", "kind", "unit", "Pa/V", "min", "max", "mean"
     );
-    for c in &r.channels {
-        let s = c.stats();
+    let surveys = surveys(r);
+    for (c, (s, _)) in r.channels.iter().zip(&surveys) {
         let sens = c
             .sensitivity_pa_per_v
             .map(|x| format!("{x:.4e}"))
@@ -113,8 +129,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             s.mean
         );
     }
-    for c in &r.channels {
-        let clip = crate::dsp::clipping::clipping(&c.samples);
+    for (c, (_, clip)) in r.channels.iter().zip(&surveys) {
         if clip.any() {
             println!(
                 "warning: channel {} {} ({}): saturated, its extreme is not measured",
