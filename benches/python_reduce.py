@@ -7,16 +7,23 @@ import time
 import numpy as np
 
 fs, n, trig = 625e3, 1_250_000, 1000
-rng = np.random.default_rng(1)
-t = (np.arange(n) - trig) / fs
-p1 = np.where(t > 2e-4, 1.2e6 * (1 - (t - 2e-4) / 8e-3) * np.exp(-(t - 2e-4) / 8e-3), 0) / 4e5
-chans = [p1.astype(np.float32), p1.astype(np.float32)]
-sig = np.where((t > 1e-3) & (t < 4e-3), 4.2e5, 0.0) / 2.4e6
-for k in range(4):
-    chans.append((sig * (1 + 0.03 * k) + 1e-3 * rng.standard_normal(n)).astype(np.float32))
 
 
-def reduce(ch):
+def shot():
+    """The synthetic shot the in-memory figure is timed on."""
+    rng = np.random.default_rng(1)
+    t = (np.arange(n) - trig) / fs
+    p1 = np.where(t > 2e-4, 1.2e6 * (1 - (t - 2e-4) / 8e-3) * np.exp(-(t - 2e-4) / 8e-3), 0) / 4e5
+    chans = [p1.astype(np.float32), p1.astype(np.float32)]
+    sig = np.where((t > 1e-3) & (t < 4e-3), 4.2e5, 0.0) / 2.4e6
+    for k in range(4):
+        chans.append((sig * (1 + 0.03 * k) + 1e-3 * rng.standard_normal(n)).astype(np.float32))
+    return chans
+
+
+def reduce(ch, fs=fs, trig=trig):
+    """ch: P1, P2, SG1..SG4 (volts, float32); fs in Hz; trig the trigger sample."""
+    n = len(ch[0])
     base = [c[:trig].mean(dtype=np.float64) for c in ch]
     p = (ch[0].astype(np.float64) - base[0]) * 4e5
     g = sum(ch[k].astype(np.float64) - base[k] for k in range(2, 6)) / 4
@@ -45,9 +52,11 @@ def reduce(ch):
     return pa.max(), imp_a, st.max(), plateau, imp_t
 
 
-best = 1e9
-for _ in range(5):
-    t0 = time.perf_counter()
-    reduce(chans)
-    best = min(best, time.perf_counter() - t0)
-print(f"numpy reduction of a 2 s, 6-channel shot: {best * 1e3:.1f} ms (best of 5)")
+if __name__ == "__main__":
+    chans = shot()
+    best = 1e9
+    for _ in range(5):
+        t0 = time.perf_counter()
+        reduce(chans)
+        best = min(best, time.perf_counter() - t0)
+    print(f"numpy reduction of a 2 s, 6-channel shot: {best * 1e3:.1f} ms (best of 5)")

@@ -7,24 +7,73 @@ use std::process::ExitCode;
 /// progress ends the program with the read guard's message and exit 2
 /// (`blastlab::record::hdf5::guard`): a damaged file can make libhdf5 report an attribute
 /// of 2e18 bytes, whose allocation would otherwise abort with a backtrace.
+///
+/// A block of 4 MiB or more (a channel, its f64 copy, a filtered trace) is offered to the
+/// kernel for transparent huge pages ([`huge_pages`]): a 2 s record's reduction touches
+/// ~120 MB of fresh memory, and at 4 KiB a page that was 30 000 page faults, a third of the
+/// command's time on this project's (virtualised) machine (BENCHMARKS.md, "as the user runs
+/// it").
 struct Allocator;
+
+/// Blocks from this size on are placed on a huge page's boundary and advised for huge pages.
+const HUGE_FROM: usize = 2 << 20;
+const HUGE: usize = 2 << 20;
+
+/// The layout a block is asked of the system in: a large one aligned to a huge page (glibc
+/// maps it on its own; the alignment's slack is address space, never touched).
+fn placed(layout: std::alloc::Layout) -> std::alloc::Layout {
+    if layout.size() >= HUGE_FROM && layout.align() < HUGE {
+        std::alloc::Layout::from_size_align(layout.size(), HUGE).unwrap_or(layout)
+    } else {
+        layout
+    }
+}
+
+/// `madvise(MADV_HUGEPAGE)` over the 2 MiB-aligned interior of a fresh block (glibc maps
+/// such blocks on their own, so the advice covers only this block). Only advice: where the
+/// kernel's transparent huge pages are off, or none is free, the pages stay small.
+fn huge_pages(p: *mut u8, size: usize) {
+    #[cfg(target_os = "linux")]
+    if size >= HUGE_FROM && !p.is_null() {
+        let start = (p as usize).next_multiple_of(HUGE);
+        let end = (p as usize + size) / HUGE * HUGE;
+        if end > start {
+            unsafe {
+                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+}
 
 unsafe impl std::alloc::GlobalAlloc for Allocator {
     unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        let p = unsafe { std::alloc::System.alloc(layout) };
+        let p = unsafe { std::alloc::System.alloc(placed(layout)) };
         if p.is_null() {
             refuse_if_reading();
         }
+        huge_pages(p, layout.size());
         p
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
+        unsafe { std::alloc::System.dealloc(ptr, placed(layout)) }
     }
     unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
-        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+        if placed(layout) == layout {
+            let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+            if p.is_null() {
+                refuse_if_reading();
+            }
+            return p;
+        }
+        // the system's aligned zeroed allocation writes every byte before the advice could
+        // apply; advise first, then zero (in huge pages)
+        let p = unsafe { std::alloc::System.alloc(placed(layout)) };
         if p.is_null() {
             refuse_if_reading();
+            return p;
         }
+        huge_pages(p, layout.size());
+        unsafe { std::ptr::write_bytes(p, 0, layout.size()) };
         p
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new: usize) -> *mut u8 {
@@ -32,12 +81,28 @@ unsafe impl std::alloc::GlobalAlloc for Allocator {
         if p.is_null() {
             refuse_if_reading();
         }
+        if new > layout.size() {
+            huge_pages(p, new);
+        }
         p
     }
 }
 
 #[global_allocator]
 static ALLOCATOR: Allocator = Allocator;
+
+/// Keep freed memory in the process for the next allocation instead of returning it to the
+/// kernel: a reduction frees and allocates channel-sized blocks in turn, and each fresh page
+/// is a fault and a zeroing (on this project's virtualised machine ~1 GB/s). Blocks come from
+/// the heap, not from maps of their own, and the heap is not trimmed; the process ends soon
+/// after, and its peak memory is unchanged.
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);
+    }
+}
 
 /// During an HDF5 read: print the guard's message and exit 2 (no allocation here).
 fn refuse_if_reading() {
@@ -76,6 +141,7 @@ fn main() -> ExitCode {
         default_hook(info);
     }));
     install_hdf5_guard();
+    keep_freed_memory();
     let result = blastlab::cli::run();
     report_peak_memory();
     match result {

@@ -1,40 +1,86 @@
 //! Provenance of outputs: content hashes of inputs and the blastlab version.
+//!
+//! SHA-256 (so `sha256sum` checks a recorded digest) by `ring`, whose assembly picks the
+//! CPU's fastest path (SHA extensions where present, else AVX2/BMI2): on this project's
+//! machine (no SHA extensions) it hashes ~250 MB/s where the `sha2` crate's portable code
+//! managed ~130 (BENCHMARKS.md, "as the user runs it"). A record's digest is taken while it is
+//! read and reduced ([`PendingSha256`]), on the other core.
 
-use sha2::{Digest, Sha256};
+use ring::digest::{Context, SHA256};
 use std::io::Read;
 use std::path::Path;
 
 /// SHA-256 of a file's content, lowercase hex, read in 1 MiB pieces.
 pub fn sha256_file(path: &Path) -> std::io::Result<String> {
     let mut f = std::fs::File::open(path)?;
-    let mut h = Sha256::new();
+    let mut h = Context::new(&SHA256);
     let mut buf = vec![0u8; 1 << 20];
     loop {
-        let n = f.read(&mut buf)?;
+        let n = match f.read(&mut buf) {
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
         if n == 0 {
             break;
         }
         h.update(&buf[..n]);
     }
-    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+    Ok(hex(h.finish().as_ref()))
+}
+
+/// SHA-256 of bytes in memory (the raw 32 bytes).
+pub fn sha256(bytes: &[u8]) -> [u8; 32] {
+    let d = ring::digest::digest(&SHA256, bytes);
+    let mut out = [0u8; 32];
+    out.copy_from_slice(d.as_ref());
+    out
+}
+
+/// A file's SHA-256 being taken on a thread of its own while the command reads and reduces
+/// the record: the command pays for the digest only where it outlasts the work (the file is
+/// read twice, the second time from the page cache).
+pub struct PendingSha256(std::thread::JoinHandle<std::io::Result<String>>);
+
+impl PendingSha256 {
+    pub fn start(path: &Path) -> PendingSha256 {
+        let p = path.to_path_buf();
+        PendingSha256(std::thread::spawn(move || sha256_file(&p)))
+    }
+
+    /// The digest (lowercase hex), or why the file could not be read.
+    pub fn wait(self) -> std::io::Result<String> {
+        self.0
+            .join()
+            .unwrap_or_else(|_| Err(std::io::Error::other("the hashing thread panicked")))
+    }
+}
+
+fn hex(b: &[u8]) -> String {
+    use std::fmt::Write;
+    b.iter()
+        .fold(String::with_capacity(2 * b.len()), |mut s, x| {
+            let _ = write!(s, "{x:02x}");
+            s
+        })
 }
 
 /// A content key: SHA-256 over typed parts, each length-prefixed (so no two different
 /// sequences of parts hash alike), the blastlab version first. Floats go in by their bits:
 /// two inputs share a key only if every number is the same to the last bit.
-pub struct ContentKey(Sha256);
+pub struct ContentKey(Context);
 
 impl ContentKey {
     /// A key for one kind of result (e.g. "fv_history") of this build of blastlab
     /// ([`crate::BUILD`]: its version and sources).
     pub fn new(kind: &str) -> Self {
-        let mut k = ContentKey(Sha256::new());
+        let mut k = ContentKey(Context::new(&SHA256));
         k.text(crate::BUILD).text(kind);
         k
     }
 
     pub fn bytes(&mut self, b: &[u8]) -> &mut Self {
-        self.0.update((b.len() as u64).to_le_bytes());
+        self.0.update(&(b.len() as u64).to_le_bytes());
         self.0.update(b);
         self
     }
@@ -44,30 +90,26 @@ impl ContentKey {
     }
 
     pub fn f64(&mut self, x: f64) -> &mut Self {
-        self.0.update(x.to_bits().to_le_bytes());
+        self.0.update(&x.to_bits().to_le_bytes());
         self
     }
 
     pub fn f64s(&mut self, x: &[f64]) -> &mut Self {
-        self.0.update((x.len() as u64).to_le_bytes());
+        self.0.update(&(x.len() as u64).to_le_bytes());
         for v in x {
-            self.0.update(v.to_bits().to_le_bytes());
+            self.0.update(&v.to_bits().to_le_bytes());
         }
         self
     }
 
     pub fn u64(&mut self, x: u64) -> &mut Self {
-        self.0.update(x.to_le_bytes());
+        self.0.update(&x.to_le_bytes());
         self
     }
 
     /// The key, lowercase hex.
     pub fn finish(self) -> String {
-        self.0
-            .finalize()
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect()
+        hex(self.0.finish().as_ref())
     }
 }
 
@@ -180,6 +222,33 @@ mod tests {
             super::sha256_file(&p).unwrap(),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
         );
+    }
+
+    /// The file's digest, taken on its own thread or not, is the one `sha2` (an independent
+    /// implementation) gives for its bytes, across the 1 MiB read pieces and a length that is
+    /// no multiple of SHA-256's 64-byte block; a missing file is its error, not a panic.
+    #[test]
+    fn digest_beside_the_work_is_the_files() {
+        use sha2::Digest;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("big");
+        let bytes: Vec<u8> = (0..(3usize << 20) + 77)
+            .map(|i| (i * 31 % 251) as u8)
+            .collect();
+        std::fs::write(&p, &bytes).unwrap();
+        let want: String = sha2::Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        let pending = super::PendingSha256::start(&p);
+        assert_eq!(super::sha256_file(&p).unwrap(), want);
+        assert_eq!(pending.wait().unwrap(), want);
+        assert_eq!(
+            super::sha256(&bytes).as_slice(),
+            sha2::Sha256::digest(&bytes).as_slice()
+        );
+        let missing = super::PendingSha256::start(&dir.path().join("none")).wait();
+        assert_eq!(missing.unwrap_err().kind(), std::io::ErrorKind::NotFound);
     }
 
     /// Parts are length-prefixed: ("ab", "c") and ("a", "bc") differ; a float's last bit

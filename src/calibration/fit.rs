@@ -620,13 +620,14 @@ pub fn fit_rod_files(
 ) -> Result<RodFit, CalibrationError> {
     let mut recs = Vec::new();
     for path in files {
+        let pending = crate::provenance::PendingSha256::start(path);
         let record = crate::record::read_record(path)?.record;
-        let sha = crate::provenance::sha256_file(path).map_err(|source| {
-            crate::record::RecordError::Read {
+        let sha = pending
+            .wait()
+            .map_err(|source| crate::record::RecordError::Read {
                 path: path.clone(),
                 source,
-            }
-        })?;
+            })?;
         recs.push((record, path.display().to_string(), sha));
     }
     let shots: Vec<DirectShot> = recs

@@ -129,7 +129,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
 pub fn run(a: Args) -> anyhow::Result<()> {
     Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
-    let hash = super::PendingHash::start(&a.input);
+    let hash = crate::provenance::PendingSha256::start(&a.input);
     let loaded = read_record(&a.input)?;
     let record = loaded.record;
     let resolved = resolve(&a, &record)?;

@@ -383,27 +383,18 @@ fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The input's SHA-256 for [`stamp_provenance`], computed on a thread of its own while the
-/// command reads and conditions the record (it reads the file a second time: ~20 ms of a 30
-/// MB record, hidden behind the work instead of added after it).
-pub(crate) struct PendingHash(std::thread::JoinHandle<std::io::Result<String>>);
-
-impl PendingHash {
-    pub(crate) fn start(input: &Path) -> PendingHash {
-        let p = input.to_path_buf();
-        PendingHash(std::thread::spawn(move || {
-            crate::provenance::sha256_file(&p)
-        }))
-    }
-}
-
 /// Set the provenance keys of a derived record ([`crate::record::Record::stamp_provenance`]).
 fn stamp_provenance(
     record: &mut crate::record::Record,
     input: &Path,
     action: &str,
 ) -> anyhow::Result<()> {
-    stamp_provenance_with(record, input, action, PendingHash::start(input))
+    stamp_provenance_with(
+        record,
+        input,
+        action,
+        crate::provenance::PendingSha256::start(input),
+    )
 }
 
 /// [`stamp_provenance`] with the hash started earlier.
@@ -411,17 +402,13 @@ fn stamp_provenance_with(
     record: &mut crate::record::Record,
     input: &Path,
     action: &str,
-    hash: PendingHash,
+    hash: crate::provenance::PendingSha256,
 ) -> anyhow::Result<()> {
     let read_err = |source| crate::record::RecordError::Read {
         path: input.to_path_buf(),
         source,
     };
-    let hash = hash
-        .0
-        .join()
-        .map_err(|_| read_err(std::io::Error::other("the hashing thread failed")))?
-        .map_err(read_err)?;
+    let hash = hash.wait().map_err(read_err)?;
     record.stamp_provenance(action, &input.to_string_lossy(), &hash);
     Ok(())
 }

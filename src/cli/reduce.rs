@@ -320,17 +320,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     };
     let mut all = Vec::new();
     for f in &a.files {
+        // the digest on the other core while the record is read and reduced
+        let pending = crate::provenance::PendingSha256::start(f);
         let record = crate::record::read_record(f)?.record;
-        let sha = crate::provenance::sha256_file(f).map_err(|source| {
-            crate::record::RecordError::Read {
-                path: f.clone(),
-                source,
-            }
-        })?;
         let file = f.display().to_string();
         let r = crate::reduce::shot(&record, &settings)
-            .map_err(|e| anyhow::Error::new(e).context(file.clone()))?
-            .with_source(&file, &sha);
+            .map_err(|e| anyhow::Error::new(e).context(file.clone()))?;
+        let sha = pending
+            .wait()
+            .map_err(|source| crate::record::RecordError::Read {
+                path: f.clone(),
+                source,
+            })?;
+        let r = r.with_source(&file, &sha);
         if let Some(s) = &stage {
             crate::report::shot::write_into(s, &format!("{}/", r.shot_id), &r)?;
         }

@@ -11,7 +11,6 @@
 //! leaves no half entry under a key.
 
 use crate::compare::RunCache;
-use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -78,7 +77,7 @@ pub fn wrap_entry(key: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(payload.len() + 200);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(format!("{}\n{key}\n{}\n", crate::BUILD, payload.len()).as_bytes());
-    out.extend_from_slice(&Sha256::digest(payload));
+    out.extend_from_slice(&crate::provenance::sha256(payload));
     out.extend_from_slice(payload);
     out
 }
@@ -96,7 +95,7 @@ pub fn unwrap_entry(bytes: &[u8], key: &str) -> Option<Vec<u8>> {
     }
     let len: usize = std::str::from_utf8(len).ok()?.parse().ok()?;
     let (digest, payload) = tail.split_at_checked(32)?;
-    (payload.len() == len && Sha256::digest(payload).as_slice() == digest).then(|| payload.to_vec())
+    (payload.len() == len && crate::provenance::sha256(payload) == digest).then(|| payload.to_vec())
 }
 
 impl RunCache for DirCache {
