@@ -21,6 +21,9 @@ const N: usize = 1_250_000;
 
 struct Case {
     name: &'static str,
+    /// Run blastlab with its digest store off (`BLASTLAB_DIGEST_STORE=off`): what the first
+    /// command on a new record pays.
+    first: bool,
     blastlab: Vec<String>,
     python: Option<Vec<String>>,
 }
@@ -69,26 +72,45 @@ fn main() {
     let cases = vec![
         Case {
             name: "floor (--version / python start)",
+            first: false,
             blastlab: args(&["--version"]),
             python: p(&["floor"]),
         },
         Case {
             name: "info HDF5 --json",
+            first: false,
             blastlab: args(&["info", s(&h5), "--json"]),
             python: p(&["info", s(&h5)]),
         },
         Case {
             name: "info CSV --json",
+            first: false,
             blastlab: args(&["info", s(&csv), "--json"]),
             python: p(&["info", s(&csv)]),
         },
         Case {
             name: "info MCAP --json",
+            first: false,
             blastlab: args(&["info", s(&mcap), "--json"]),
             python: p(&["info", s(&mcap)]),
         },
         Case {
+            name: "reduce --models none --json, first run of a record",
+            first: true,
+            blastlab: args(&[
+                "reduce",
+                s(&h5),
+                "--factor",
+                "6.11e5",
+                "--models",
+                "none",
+                "--json",
+            ]),
+            python: p(&["reduce", s(&h5)]),
+        },
+        Case {
             name: "reduce --models none --json",
+            first: false,
             blastlab: args(&[
                 "reduce",
                 s(&h5),
@@ -102,22 +124,24 @@ fn main() {
         },
         Case {
             name: "convert HDF5 -> HDF5",
+            first: false,
             blastlab: args(&["convert", s(&h5), s(&conv_b), "--force"]),
             python: p(&["convert", s(&h5), s(&conv_p)]),
         },
         Case {
             name: "campaign fixtures/twin --models none",
+            first: false,
             blastlab: args(&["campaign", s(&twin), "--models", "none", "--json"]),
             python: None,
         },
         Case {
             name: "campaign fixtures/twin (models, cache warm)",
+            first: false,
             blastlab: args(&["campaign", s(&twin), "--out", s(&camp), "--json"]),
             python: None,
         },
     ];
     let exe = env!("CARGO_BIN_EXE_blastlab");
-    fv_table(exe, d, filter.as_deref(), rounds.div_ceil(2));
     println!(
         "| command ({rounds} rounds, medians) | blastlab | Python process | Python work | work / blastlab |"
     );
@@ -130,13 +154,18 @@ fn main() {
             continue;
         }
         // one untimed run each: the file in the page cache, the fixtures' models cached
-        run(exe, &c.blastlab, d);
+        let env: &[(&str, &str)] = if c.first {
+            &[("BLASTLAB_DIGEST_STORE", "off")]
+        } else {
+            &[]
+        };
+        run_in(exe, &c.blastlab, d, env);
         if let Some(py) = &c.python {
             run(&py[0], &py[1..], d);
         }
         let (mut tb, mut tp, mut wp) = (vec![], vec![], vec![]);
         for _ in 0..rounds {
-            tb.push(run(exe, &c.blastlab, d).0);
+            tb.push(run_in(exe, &c.blastlab, d, env).0);
             if let Some(py) = &c.python {
                 let (t, out) = run(&py[0], &py[1..], d);
                 tp.push(t);
@@ -158,11 +187,15 @@ fn main() {
             println!("| `{}` | {:.1} ms | | | |", c.name, b * 1e3);
         }
     }
+    println!();
+    fv_table(exe, d, filter.as_deref(), rounds.div_ceil(2).min(3));
 }
 
 /// `model fv` over a spread of loads (issue 27): the seed's 3.5 MPa step (Sec 4.5), Friedlander
-/// blasts on cement-384 and cement-480, al-foam-150 under the seed's Sec 3.6 blast as stated
-/// (10 MPa, 1/e in 0.32 ms), a rigid impactor (Sec 4.7.1), each at 100, 1000 and 2000 cells,
+/// blasts on cement-384 and cement-480, the seed's Sec 3.6 blast as stated (10 MPa, 1/e in
+/// 0.32 ms) on al-foam-351 (the library's al-foam-150, the foam of Sec 3.6, has no load
+/// envelope, so the finite volumes cannot take it), a rigid impactor (Sec 4.7.1), each at
+/// 100, 1000 and 2000 cells,
 /// whole process; the rate is the run's cell updates (its `--json` stats) over the wall time.
 fn fv_table(exe: &str, d: &Path, filter: Option<&str>, rounds: usize) {
     if filter.is_some_and(|f| !"model fv".contains(f)) {
@@ -214,9 +247,9 @@ fn fv_table(exe: &str, d: &Path, filter: Option<&str>, rounds: usize) {
             ],
         ),
         (
-            "Sec 3.6 blast 10 MPa 0.32 ms, al-foam-150, 0.4 m",
+            "Sec 3.6 blast 10 MPa 0.32 ms, al-foam-351, 0.4 m",
             [
-                "al-foam-150",
+                "al-foam-351",
                 "0.4m",
                 "--load",
                 "exponential:10MPa:0.32ms",
@@ -241,10 +274,10 @@ fn fv_table(exe: &str, d: &Path, filter: Option<&str>, rounds: usize) {
     for (name, c) in cases {
         for cells in [100usize, 1000, 2000] {
             // the same simulated time at every resolution where it stays a few seconds
-            let t_end = match (c[0], cells) {
-                ("al-foam-351", _) if c[2] == "--load" => "0.3543ms",
-                ("al-foam-351", _) => "2ms",
-                ("al-foam-150", _) => "3ms",
+            let t_end = match (c[3], cells) {
+                ("step:3.5MPa", _) => "0.3543ms",
+                ("exponential:10MPa:0.32ms", _) => "3ms",
+                ("320kg/m2:52.6m/s", _) => "2ms",
                 (_, 2000) => "3ms",
                 _ => "10ms",
             };
@@ -305,9 +338,14 @@ fn args(a: &[&str]) -> Vec<String> {
 /// One process, its wall time and stdout; a failure stops the benchmark (a figure of a
 /// failing command would be meaningless).
 fn run(exe: &str, a: &[String], cwd: &Path) -> (f64, String) {
+    run_in(exe, a, cwd, &[])
+}
+
+fn run_in(exe: &str, a: &[String], cwd: &Path, env: &[(&str, &str)]) -> (f64, String) {
     let t = Instant::now();
     let out = Command::new(exe)
         .args(a)
+        .envs(env.iter().copied())
         .current_dir(cwd)
         .output()
         .expect("start the process");

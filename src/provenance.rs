@@ -11,8 +11,98 @@ use std::io::Read;
 use std::path::Path;
 
 /// SHA-256 of a file's content, lowercase hex, read in 1 MiB pieces.
+///
+/// A file of [`REMEMBERED_FROM`] bytes or more is hashed once per state: its digest is kept
+/// in the digest store ([`digest_store`]) under the file's identity and state as the kernel
+/// reports them (device, inode, size, modification and change times to the nanosecond), the
+/// way `git` trusts its index. Any write to the file changes its change time (which no
+/// program can set back), so a changed file is hashed again; a second reduction of a 30 MB
+/// record does not pay the ~120 ms of SHA-256 again. The store is a cache: an entry that
+/// cannot be read or written is ignored.
 pub fn sha256_file(path: &Path) -> std::io::Result<String> {
+    sha256_file_kept_in(path, digest_store().as_deref())
+}
+
+/// [`sha256_file`] with the digest store given (`None`: keep nothing).
+fn sha256_file_kept_in(path: &Path, store: Option<&Path>) -> std::io::Result<String> {
     let mut f = std::fs::File::open(path)?;
+    let meta = f.metadata()?;
+    let remembered = store.and_then(|s| remembered_as(s, &meta));
+    if let Some(d) = remembered.as_ref().and_then(|k| recall(k)) {
+        return Ok(d);
+    }
+    let d = sha256_of(&mut f)?;
+    if let Some(k) = &remembered {
+        remember(k, &d);
+    }
+    Ok(d)
+}
+
+/// Files from this size on have their digests kept (below it, hashing is as quick as the
+/// look-up).
+pub const REMEMBERED_FROM: u64 = 4 << 20;
+
+/// The digest store: `$BLASTLAB_DIGEST_STORE`, else `$XDG_CACHE_HOME/blastlab/sha256`, else
+/// `~/.cache/blastlab/sha256`; `BLASTLAB_DIGEST_STORE=off` keeps nothing.
+pub fn digest_store() -> Option<std::path::PathBuf> {
+    use std::path::PathBuf;
+    match std::env::var_os("BLASTLAB_DIGEST_STORE") {
+        Some(v) if v == "off" => None,
+        Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
+        _ => std::env::var_os("XDG_CACHE_HOME")
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .map(|c| c.join("blastlab").join("sha256")),
+    }
+}
+
+/// The store's entry for a file in this state, if it is large enough to keep.
+fn remembered_as(store: &Path, m: &std::fs::Metadata) -> Option<std::path::PathBuf> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if !m.is_file() || m.len() < REMEMBERED_FROM {
+            return None;
+        }
+        let mut k = ContentKey(Context::new(&SHA256));
+        k.text("file state")
+            .u64(m.dev())
+            .u64(m.ino())
+            .u64(m.len())
+            .u64(m.mtime() as u64)
+            .u64(m.mtime_nsec() as u64)
+            .u64(m.ctime() as u64)
+            .u64(m.ctime_nsec() as u64);
+        Some(store.join(k.finish()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (store, m);
+        None
+    }
+}
+
+fn recall(entry: &Path) -> Option<String> {
+    let d = std::fs::read_to_string(entry).ok()?;
+    (d.len() == 64 && d.bytes().all(|b| b.is_ascii_hexdigit())).then_some(d)
+}
+
+/// Keep a digest (a temporary name renamed into place: a reader never sees half an entry).
+fn remember(entry: &Path, digest: &str) {
+    let Some(dir) = entry.parent() else { return };
+    if std::fs::create_dir_all(dir).is_err() {
+        return;
+    }
+    if let Ok(mut t) = tempfile::NamedTempFile::new_in(dir) {
+        use std::io::Write;
+        if t.write_all(digest.as_bytes()).is_ok() {
+            let _ = t.persist(entry);
+        }
+    }
+}
+
+fn sha256_of(f: &mut std::fs::File) -> std::io::Result<String> {
     let mut h = Context::new(&SHA256);
     let mut buf = vec![0u8; 1 << 20];
     loop {
@@ -249,6 +339,55 @@ mod tests {
         );
         let missing = super::PendingSha256::start(&dir.path().join("none")).wait();
         assert_eq!(missing.unwrap_err().kind(), std::io::ErrorKind::NotFound);
+    }
+
+    /// A large file's digest is kept and served again while the file is unchanged; a file
+    /// rewritten with other bytes of the same size is hashed again (its change time moved),
+    /// and a damaged entry is not trusted.
+    #[test]
+    fn kept_digests_follow_the_file() {
+        use sha2::Digest;
+        let dir = tempfile::tempdir().unwrap();
+        let store = dir.path().join("store");
+        let p = dir.path().join("rec.h5");
+        let mut bytes = vec![7u8; super::REMEMBERED_FROM as usize + 5];
+        std::fs::write(&p, &bytes).unwrap();
+        let want = |b: &[u8]| -> String {
+            sha2::Sha256::digest(b)
+                .iter()
+                .map(|x| format!("{x:02x}"))
+                .collect()
+        };
+        let first = super::sha256_file_kept_in(&p, Some(&store)).unwrap();
+        assert_eq!(first, want(&bytes));
+        let entries: Vec<_> = std::fs::read_dir(&store).unwrap().flatten().collect();
+        assert_eq!(entries.len(), 1, "one entry kept");
+        assert_eq!(std::fs::read_to_string(entries[0].path()).unwrap(), first);
+        // served from the store: an entry changed by hand shows through (the file's state did
+        // not change), so the store is really consulted...
+        let forged = "f".repeat(64);
+        std::fs::write(entries[0].path(), &forged).unwrap();
+        assert_eq!(
+            super::sha256_file_kept_in(&p, Some(&store)).unwrap(),
+            forged
+        );
+        // ...and a damaged entry is not trusted
+        std::fs::write(entries[0].path(), "not a digest").unwrap();
+        assert_eq!(super::sha256_file_kept_in(&p, Some(&store)).unwrap(), first);
+        // the same size, other bytes: hashed again
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        bytes[3] = 8;
+        std::fs::write(&p, &bytes).unwrap();
+        assert_eq!(
+            super::sha256_file_kept_in(&p, Some(&store)).unwrap(),
+            want(&bytes)
+        );
+        // a small file is never kept
+        let small = dir.path().join("small.csv");
+        std::fs::write(&small, b"abc").unwrap();
+        let empty = tempfile::tempdir().unwrap();
+        super::sha256_file_kept_in(&small, Some(empty.path())).unwrap();
+        assert_eq!(std::fs::read_dir(empty.path()).unwrap().count(), 0);
     }
 
     /// Parts are length-prefixed: ("ab", "c") and ("a", "bc") differ; a float's last bit
