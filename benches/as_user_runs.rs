@@ -29,6 +29,11 @@ struct Case {
 }
 
 fn main() {
+    // `cargo test --all-targets` runs bench targets without `--bench`: nothing to time then
+    if !std::env::args().any(|a| a == "--bench") {
+        println!("as_user_runs: timed by `cargo bench --bench as_user_runs`, not by cargo test");
+        return;
+    }
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
     let rounds: usize = std::env::var("BLASTLAB_BENCH_ROUNDS")
         .ok()
@@ -69,6 +74,15 @@ fn main() {
     let conv_p = d.join("conv_python.h5");
     let camp = d.join("campaign");
     let twin = root.join("fixtures/twin");
+    let reduce = args(&[
+        "reduce",
+        s(&h5),
+        "--factor",
+        "6.11e5",
+        "--models",
+        "none",
+        "--json",
+    ]);
     let cases = vec![
         Case {
             name: "floor (--version / python start)",
@@ -97,29 +111,13 @@ fn main() {
         Case {
             name: "reduce --models none --json, first run of a record",
             first: true,
-            blastlab: args(&[
-                "reduce",
-                s(&h5),
-                "--factor",
-                "6.11e5",
-                "--models",
-                "none",
-                "--json",
-            ]),
+            blastlab: reduce.clone(),
             python: p(&["reduce", s(&h5)]),
         },
         Case {
             name: "reduce --models none --json",
             first: false,
-            blastlab: args(&[
-                "reduce",
-                s(&h5),
-                "--factor",
-                "6.11e5",
-                "--models",
-                "none",
-                "--json",
-            ]),
+            blastlab: reduce.clone(),
             python: p(&["reduce", s(&h5)]),
         },
         Case {
