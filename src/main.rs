@@ -8,33 +8,33 @@ use std::process::ExitCode;
 /// (`blastlab::record::hdf5::guard`): a damaged file can make libhdf5 report an attribute
 /// of 2e18 bytes, whose allocation would otherwise abort with a backtrace.
 ///
-/// A block of 4 MiB or more (a channel, its f64 copy, a filtered trace) is offered to the
-/// kernel for transparent huge pages ([`huge_pages`]): a 2 s record's reduction touches
-/// ~120 MB of fresh memory, and at 4 KiB a page that was 30 000 page faults, a third of the
-/// command's time on this project's (virtualised) machine (BENCHMARKS.md, "as the user runs
-/// it").
+/// A block of 2 MiB or more (a channel, its f64 copy, a filtered trace) is placed on a huge
+/// page's boundary and offered to the kernel for transparent huge pages ([`huge_pages`]): a
+/// 2 s record's reduction touches ~120 MB of fresh memory, and at 4 KiB a page that was
+/// 30 000 page faults, a quarter of the command's time on this project's (virtualised)
+/// machine (BENCHMARKS.md, "As the user runs it").
 struct Allocator;
 
-/// Blocks from this size on are placed on a huge page's boundary and advised for huge pages.
-const HUGE_FROM: usize = 2 << 20;
+/// A transparent huge page on x86-64 Linux; blocks from this size on are placed on its
+/// boundary and advised for huge pages.
 const HUGE: usize = 2 << 20;
 
-/// The layout a block is asked of the system in: a large one aligned to a huge page (glibc
-/// maps it on its own; the alignment's slack is address space, never touched).
+/// The layout a block is asked of the system in: a large one aligned to a huge page (the
+/// alignment's slack is never touched, so it costs address space, not memory).
 fn placed(layout: std::alloc::Layout) -> std::alloc::Layout {
-    if layout.size() >= HUGE_FROM && layout.align() < HUGE {
+    if layout.size() >= HUGE && layout.align() < HUGE {
         std::alloc::Layout::from_size_align(layout.size(), HUGE).unwrap_or(layout)
     } else {
         layout
     }
 }
 
-/// `madvise(MADV_HUGEPAGE)` over the 2 MiB-aligned interior of a fresh block (glibc maps
-/// such blocks on their own, so the advice covers only this block). Only advice: where the
+/// `madvise(MADV_HUGEPAGE)` over the 2 MiB-aligned interior of a block (the advice covers
+/// only whole huge pages inside it, never a neighbour's memory). Only advice: where the
 /// kernel's transparent huge pages are off, or none is free, the pages stay small.
 fn huge_pages(p: *mut u8, size: usize) {
     #[cfg(target_os = "linux")]
-    if size >= HUGE_FROM && !p.is_null() {
+    if size >= HUGE && !p.is_null() {
         let start = (p as usize).next_multiple_of(HUGE);
         let end = (p as usize + size) / HUGE * HUGE;
         if end > start {
