@@ -133,7 +133,7 @@ fn main() {
             python: None,
         },
         Case {
-            name: "campaign fixtures/twin (models, cache warm)",
+            name: "campaign fixtures/twin --out (models)",
             first: false,
             blastlab: args(&["campaign", s(&twin), "--out", s(&camp), "--json"]),
             python: None,
@@ -151,7 +151,7 @@ fn main() {
         {
             continue;
         }
-        // one untimed run each: the file in the page cache, the fixtures' models cached
+        // one untimed run each: the files in the page cache, a record's digest kept
         let env: &[(&str, &str)] = if c.first {
             &[("BLASTLAB_DIGEST_STORE", "off")]
         } else {
