@@ -222,3 +222,40 @@ fn a_run_from_an_absurd_initial_stress_is_refused_up_front() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The case proptest found on CI: a 1432:1 air-air tube, Godunov at CFL 0.945. The time step
+/// left out the wave the right-hand wall sends back, so the reflected shock (42 MPa on a
+/// 13 MPa cell) swept the last cell's whole width in one step and its density went negative.
+#[test]
+fn a_strong_shock_reflecting_from_the_wall_keeps_the_last_cell_positive() {
+    let driver = Prim {
+        rho: 5.015865562043052,
+        u: 0.0,
+        p: 33650997.54177409,
+        gamma: 1.4,
+    };
+    let driven = Prim {
+        rho: 1.8638088167034381,
+        u: 0.0,
+        p: 23500.494935617968,
+        gamma: 1.4,
+    };
+    let (l4, l1) = (1.3267918774111784, 0.2);
+    let tube = Tube {
+        column: Column::sections(&[(driver, l4, 19), (driven, l1, 20)]),
+        area: Area::Uniform,
+        scheme: TubeScheme::Godunov,
+        cfl: 0.9452219846572215,
+        left: LeftEnd::Wall,
+    };
+    let t_end = 0.2 * (l4 + l1) / driver.c().max(driven.c());
+    let r = run_tube(&tube, t_end, &[]).expect("the run stays admissible");
+    for s in &r.column.cells {
+        assert!(s.rho > 0.0 && s.p > 0.0, "{s:?}");
+    }
+    // the reflection happened inside the window: the wall holds more than the incident shock
+    assert!(
+        r.wall_pa.iter().cloned().fold(0.0, f64::max) > 3e7,
+        "no reflection in the window"
+    );
+}

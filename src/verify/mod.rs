@@ -713,7 +713,7 @@ fn design() -> Vec<Case> {
     out
 }
 
-const BLAST_EVIDENCE: &str = "the seed's setup as written (Sec 3.6: 40 atm and 49 kg/m3 in the first 5 of 100 cells over 1.5 m, the 69.6e6 J source read as J/m3 of the driver cells, Eq 3.36 at the back end until the blast reaches the mass; physics::gas::seed_blast) gives on a rigid wall at the mass 13.6 MPa falling to 1/e of it in 0.19 ms with the seed's 100 cells (12.5 MPa and 0.23 ms converged, 1600 cells), not the 10 MPa and 0.32 ms the seed states; the other readings of the source's unit give drivers of 1.4 GPa (J/kg) or 375 MPa (J/m2 over the driver), or add nothing (a rate over the first microsecond step)";
+const BLAST_EVIDENCE: &str = "the seed's setup as written (Sec 3.6: 40 atm and 49 kg/m3 in the first 5 of 100 cells over 1.5 m, the 69.6e6 J source read as J/m3 of the driver cells, Eq 3.36 at the back end until the blast reaches the mass; physics::gas::seed_blast) gives on a rigid wall at the mass 10.9 MPa falling to 1/e of it in 0.27 ms with the seed's 100 cells (12.2-13.1 MPa and 0.22-0.24 ms at 400 to 1600 cells: the peak of a reading behind a sharp front settles slowly), not the 10 MPa and 0.32 ms the seed states; the other readings of the source's unit give drivers of 1.4 GPa (J/kg) or 375 MPa (J/m2 over the driver), or add nothing (a rate over the first microsecond step)";
 
 const STATED_EVIDENCE: &str = "the seed's own uncoupled L_cr are not those of the blast it states: an exponential of 10 MPa and 0.32 ms gives 0.243 and 0.0340 m by Eqs 3.11-3.14 (these rows, the closed form of physics::rppl; the same from a separate integration in Python); both 0.331 and 0.0311 m are those of an exponential of 8.0 MPa and 0.56 ms (4.5 kPa s against the stated 3.2 kPa s): the seed's blast at the mass was longer than it says, so its L_cr cannot be reproduced from its stated blast to 5%";
 
@@ -1137,8 +1137,8 @@ mod tests {
         );
         // the numbers the evidence states are the ones computed (to their printed digits)
         let value = |q: &str| cases.iter().find(|c| c.quantity == q).unwrap().value;
-        assert!((value("blast, 100 cells: peak on a rigid wall at the mass") - 13.6).abs() < 0.05);
-        assert!((value("blast, 100 cells: from the peak to 1/e of it") - 0.19).abs() < 0.005);
+        assert!((value("blast, 100 cells: peak on a rigid wall at the mass") - 10.9).abs() < 0.05);
+        assert!((value("blast, 100 cells: from the peak to 1/e of it") - 0.27).abs() < 0.005);
         assert!((value("150 kg/m3: L_cr of exp(10 MPa, 0.32 ms)") - 0.243).abs() < 5e-4);
         assert!((value("350 kg/m3: L_cr of exp(10 MPa, 0.32 ms)") - 0.0340).abs() < 5e-5);
         let rel = |q: &str, r: f64| value(q) / r - 1.0;

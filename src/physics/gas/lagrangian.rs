@@ -305,16 +305,26 @@ impl Lagrangian {
             self.dq1[j] = p - l.p;
             self.dq2[j] = r.p - p;
         }
+        // The wave the target end sends back into the last cell, taken as a wall's: the
+        // reflected shock is the fastest wave there (a yielding face, as in the coupled
+        // runs, sends a weaker one), and leaving it out let a strong shock's reflection
+        // collapse the last cell (p4/p1 = 1432 at CFL 0.95, found by tests/stability.rs).
+        let last = self.cells[n - 1];
+        let guess = (self.ps[n] > 0.0).then_some(self.ps[n]);
+        let (pw, _) = star_pu_adaptive_c(
+            &last,
+            &Prim { u: -last.u, ..last },
+            self.c[n - 1],
+            self.c[n - 1],
+            guess,
+        )?;
+        self.cl[n] = chord(&last, self.c[n - 1], pw, last.u);
         let mut dt = f64::INFINITY;
         for i in 0..n {
             let w = &self.cells[i];
             let width = self.faces[i + 1] - self.faces[i];
             // mass speeds into cell i: the right wave of face i, the left wave of face i + 1
-            let c_mass = (w.rho * self.c[i]).max(self.cr[i]).max(if i + 1 < n {
-                self.cl[i + 1]
-            } else {
-                0.0
-            });
+            let c_mass = (w.rho * self.c[i]).max(self.cr[i]).max(self.cl[i + 1]);
             dt = dt.min(self.cfl * width * w.rho / c_mass);
         }
         // the ghost is released at its time exactly

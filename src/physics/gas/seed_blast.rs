@@ -30,7 +30,10 @@
 //!
 //! What this blast gives on a rigid wall at the mass, against the seed's "10 MPa, falling to
 //! 10/e MPa in 0.32 ms" (see `blastlab verify --only fsi`): with the seed's 100 cells a peak
-//! of 13.6 MPa falling to 1/e of it in 0.19 ms; converged (1600 cells) 12.5 MPa and 0.23 ms.
+//! of 10.9 MPa falling to 1/e of it in 0.27 ms; at 400, 800 and 1600 cells 12.7, 13.1 and
+//! 12.2 MPa and 0.23, 0.22 and 0.24 ms (the peak of a reading behind a sharp front settles
+//! slowly with the cells). Before the tube's time step counted the wave the wall sends back,
+//! the 100-cell peak read 13.6 MPa: the reflected shock overran the last cell.
 //! The seed's setup as written does not give its stated
 //! blast; the seed's own uncoupled L_cr (0.331 and 0.0311 m by Eqs 3.11-3.14) are not those of
 //! an exponential 10 MPa / 0.32 ms blast either (0.243 and 0.0340 m), but are both those of an
