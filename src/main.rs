@@ -91,15 +91,26 @@ unsafe impl std::alloc::GlobalAlloc for Allocator {
 #[global_allocator]
 static ALLOCATOR: Allocator = Allocator;
 
-/// Keep freed memory in the process for the next allocation instead of returning it to the
-/// kernel: a reduction frees and allocates channel-sized blocks in turn, and each fresh page
-/// is a fault and a zeroing (on this project's virtualised machine ~1 GB/s). Blocks come from
-/// the heap, not from maps of their own, and the heap is not trimmed; the process ends soon
-/// after, and its peak memory is unchanged.
+/// Blocks from this size on are maps of their own, given back to the kernel when freed.
+///
+/// Smaller blocks come from the heap and stay in the process when freed. Left to glibc (whose
+/// threshold rises to the size of each map freed, up to 32 MiB) or set at 1 GiB, every
+/// channel-sized block came from the heap, and a freed 10 MB block of f64 times or a grown
+/// vector's old storage stayed as a hole that later blocks did not fit: `convert` of a 30 MB
+/// CSV record peaked at 53-64 MiB above the baseline instead of 41-46 (tests/memory.rs holds
+/// it under 2.2 times the samples). At 4 MiB the page faults of a 2 s record's `reduce` fall
+/// from 8600 to 7060 (the maps are advised for huge pages, [`huge_pages`]) and its time is
+/// unchanged within the machine's noise (BENCHMARKS.md, "As the user runs it").
+const OWN_MAP: usize = 2 * HUGE;
+
+/// Keep freed memory below [`OWN_MAP`] in the process for the next allocation instead of
+/// returning it to the kernel: a reduction frees and allocates blocks in turn, and each fresh
+/// page is a fault and a zeroing (on this project's virtualised machine ~1 GB/s). The heap is
+/// not trimmed; the process ends soon after.
 fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     unsafe {
-        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, OWN_MAP as libc::c_int);
         libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);
     }
 }
