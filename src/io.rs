@@ -23,13 +23,58 @@ pub enum OutputError {
     Foreign { path: PathBuf },
     #[error("{path}: {problem}")]
     Render { path: PathBuf, problem: String },
+    #[error("{a_flag} {a} and {b_flag} {b} are the same folder or one holds the other: each output folder is replaced whole, so one would remove the other's files; give two folders apart")]
+    Overlap {
+        a_flag: &'static str,
+        a: PathBuf,
+        b_flag: &'static str,
+        b: PathBuf,
+    },
 }
 
 impl OutputError {
     /// Only a folder that is not ours is the user's input.
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, OutputError::Foreign { .. })
+        matches!(
+            self,
+            OutputError::Foreign { .. } | OutputError::Overlap { .. }
+        )
     }
+}
+
+/// `path` made absolute with its links resolved as far as it exists (the rest taken as
+/// written), so two spellings of one folder compare equal.
+fn resolved(path: &Path) -> PathBuf {
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut head = abs.as_path();
+    let mut tail = Vec::new();
+    loop {
+        if let Ok(c) = head.canonicalize() {
+            return tail.iter().rev().fold(c, |p: PathBuf, n| p.join(n));
+        }
+        match (head.parent(), head.file_name()) {
+            (Some(p), Some(n)) => {
+                tail.push(n.to_os_string());
+                head = p;
+            }
+            _ => return abs,
+        }
+    }
+}
+
+/// Refuse two output folders of one command that are the same or nested (`reduce --out X
+/// --report X`: the report's replacement of X removed the shots' folders, issue 31).
+pub fn check_apart(a: (&'static str, &Path), b: (&'static str, &Path)) -> Result<(), OutputError> {
+    let (ra, rb) = (resolved(a.1), resolved(b.1));
+    if ra.starts_with(&rb) || rb.starts_with(&ra) {
+        return Err(OutputError::Overlap {
+            a_flag: a.0,
+            a: a.1.to_path_buf(),
+            b_flag: b.0,
+            b: b.1.to_path_buf(),
+        });
+    }
+    Ok(())
 }
 
 /// The prefix of a staging folder, followed by the writing process's id.

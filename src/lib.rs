@@ -15,6 +15,7 @@ pub mod io;
 pub mod lab;
 pub mod loadspec;
 pub mod materials;
+pub mod names;
 pub mod numerics;
 pub mod physics;
 pub mod pipeline;

@@ -59,7 +59,8 @@ pub enum RodError {
         "no rod {rod:?}: not built in (known: R1) and no {path} (write one like data/rods/R1.toml)"
     )]
     Unknown { rod: String, path: PathBuf },
-    #[error("{0:?} is not a rod id: use letters, digits, '-', '_' and '.'")]
+    /// The rod id breaks the rule of names that become paths (the message says how).
+    #[error("{0}")]
     BadId(String),
 }
 
@@ -104,22 +105,13 @@ impl RodDescription {
     }
 }
 
-/// A rod id names a file and a folder: letters, digits, '-', '_' and '.', not `.` or `..`.
+/// A rod id names a file and a folder: the rule of [`crate::names`].
 pub fn is_rod_id(rod: &str) -> bool {
-    !rod.is_empty()
-        && rod != "."
-        && rod != ".."
-        && rod
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+    crate::names::is_ok(rod)
 }
 
 fn check_id(rod: &str) -> Result<(), RodError> {
-    if is_rod_id(rod) {
-        Ok(())
-    } else {
-        Err(RodError::BadId(rod.to_string()))
-    }
+    crate::names::check("the rod id", rod).map_err(|e| RodError::BadId(e.to_string()))
 }
 
 /// The folder of rod descriptions: `dir`, else `$BLASTLAB_RODS_DIR`, else `data/rods`.

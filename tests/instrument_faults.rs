@@ -295,7 +295,7 @@ struct Writer {
 }
 
 impl Writer {
-    fn record_text(&self) -> String {
+    fn record_text(&self, name: &str) -> String {
         let fs = self.fs;
         let pre = (2e-3 * fs) as usize;
         let n = pre + (10e-3 * fs) as usize;
@@ -337,7 +337,9 @@ impl Writer {
         let q = |v: f64| ((v.clamp(-10.0, 10.0) / lsb).round() * lsb) as f32;
         let mut state = [0.0f64; 6];
         let mut out = String::new();
-        out += "# shot_id: W1\n# kind: direct\n";
+        // each shot its own id (the file's stem): calibration counts a shot once
+        let id = name.split('.').next().unwrap_or("W1");
+        out += &format!("# shot_id: {id}\n# kind: direct\n");
         out += &format!("# sample_rate_hz: {fs}\n# trigger_sample: {pre}\n");
         out += "# date: 2026-11-16\n# rod_id: R1\n";
         for p in ["P1", "P2"] {
@@ -377,7 +379,7 @@ impl Writer {
 
     fn record(&self, dir: &Path, name: &str) -> Record {
         let p = dir.join(name);
-        std::fs::write(&p, self.record_text()).unwrap();
+        std::fs::write(&p, self.record_text(name)).unwrap();
         read_record(&p).unwrap().record
     }
 }

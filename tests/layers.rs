@@ -12,6 +12,7 @@ use std::path::Path;
 const LAYERS: &[&[&str]] = &[
     &[
         "units",
+        "names",
         "io",
         "hook",
         "progress",

@@ -70,6 +70,12 @@ pub enum CalibrationError {
     },
     #[error("no direct shots to calibrate the rod on")]
     NoShots,
+    /// One shot given twice (one file twice, or a record and its conversion): it would count
+    /// as two and shrink the stated uncertainty by sqrt(2) or more.
+    #[error(
+        "the same shot {shot} is in {a} and {b}: each shot counts once in the rod's calibration"
+    )]
+    Duplicate { shot: String, a: String, b: String },
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),
 }
@@ -498,8 +504,18 @@ pub fn fit_rod(
     if shots.is_empty() {
         return Err(CalibrationError::NoShots);
     }
-    for s in shots {
+    for (i, s) in shots.iter().enumerate() {
         let r = s.record;
+        if let Some(first) = shots[..i]
+            .iter()
+            .find(|o| o.record.shot_id() == r.shot_id())
+        {
+            return Err(CalibrationError::Duplicate {
+                shot: r.shot_id(),
+                a: first.file.to_string(),
+                b: s.file.to_string(),
+            });
+        }
         if r.shot_kind() != crate::record::ShotKind::Direct {
             return Err(CalibrationError::NotDirect {
                 file: s.file.to_string(),

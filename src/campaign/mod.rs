@@ -183,6 +183,11 @@ impl CampaignInput {
         let mpath = dir.join(MANIFEST);
         if mpath.is_file() {
             input.apply_manifest(&mpath, dir)?;
+        } else if mpath.symlink_metadata().is_ok() {
+            return Err(CampaignError::Manifest {
+                path: mpath,
+                problem: "is not a regular file (a folder, a device or a dangling link): the manifest must be a TOML file".into(),
+            });
         }
         Ok(input)
     }
@@ -223,6 +228,21 @@ impl CampaignInput {
                     ))
                 })?;
                 sets.push((key.clone(), mv));
+            }
+            // the overrides are held to the record model's rules here, where they are
+            // written: on a header the rules admit, with the manifest's values on top
+            let mut probe = Record::default();
+            probe.meta.set("shot_id", "probe");
+            probe.meta.set("kind", "foam");
+            probe.meta.set("sample_rate_hz", 1.0);
+            for (key, v) in &sets {
+                probe.meta.set(key.clone(), v.clone());
+            }
+            if let Err(RecordError::Invalid { place, problem, .. }) = probe.validate_meta(path) {
+                return Err(bad(format!(
+                    "record[{k}] ({:?}): {place}: {problem}",
+                    e.file
+                )));
             }
             match self
                 .files
@@ -498,6 +518,10 @@ fn read_with(path: &Path, sets: &[(String, MetaValue)]) -> Result<(Layout, Recor
     for (k, v) in sets {
         record.meta.set(k.clone(), v.clone());
     }
+    // a manifest's overrides are held to the rules of the record's own metadata
+    if !sets.is_empty() {
+        record.validate_meta(path)?;
+    }
     Ok((loaded.layout, record))
 }
 
@@ -519,7 +543,17 @@ fn load_input(
         .0
         .as_ref()
         .and_then(|k| k.get(&record_key))
-        .and_then(|b| stored::decode_header(&b));
+        .and_then(|b| stored::decode_header(&b))
+        // a kept header is evidence, not authority: one a fresh read would refuse is not
+        // used (the record is read, and refused or kept anew)
+        .filter(|(_, meta)| {
+            Record {
+                meta: meta.clone(),
+                channels: Vec::new(),
+            }
+            .validate_meta(path)
+            .is_ok()
+        });
     let (layout, meta, record) = match header {
         Some((layout, meta)) => (layout, meta, None),
         None => {
@@ -578,6 +612,8 @@ fn reduce_input(
         .as_ref()
         .and_then(|k| k.get(&key))
         .and_then(|b| stored::decode(&b))
+        // evidence, not authority: a kept reduction of another shot is not this one's
+        .filter(|s| s.shot_id == info.shot_id)
     {
         return Ok(s);
     }

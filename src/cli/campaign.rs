@@ -79,6 +79,9 @@ pub fn run_with(
     outs: Outputs,
     json: bool,
 ) -> anyhow::Result<()> {
+    if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
+        crate::io::check_apart(("--out", o), ("--report", r))?;
+    }
     let input = CampaignInput::from_paths(inputs)?;
     let report = crate::campaign::run(&input, settings)?;
     let written = match outs.out {

@@ -314,6 +314,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         settings.models.xt_rows = XT_ROWS;
     }
     let formats = formats(&a.report.format)?;
+    if let (Some(o), Some(r)) = (&a.out, &a.report.report) {
+        crate::io::check_apart(("--out", o), ("--report", r))?;
+    }
     let stage = match &a.out {
         Some(out) => Some(crate::io::Staged::new(out)?),
         None => None,
@@ -333,6 +336,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 source,
             })?;
         let r = r.with_source(&file, &sha);
+        // one shot id, one folder and one page: a second record of it would replace the first
+        if let Some(first) = all
+            .iter()
+            .find(|o: &&crate::reduce::ShotReduction| o.shot_id == r.shot_id)
+        {
+            return Err(super::BadInput(format!(
+                "the same shot {} is in {} and {file}: give each record once, or set one's shot_id (blastlab import --set shot_id=...)",
+                r.shot_id,
+                first.source.as_ref().map_or("an earlier record", |s| s.file.as_str())
+            ))
+            .into());
+        }
         if let Some(s) = &stage {
             crate::report::shot::write_into(s, &format!("{}/", r.shot_id), &r)?;
         }

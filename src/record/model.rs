@@ -465,6 +465,13 @@ impl Record {
     /// `sample_rate_hz`; an integer `trigger_sample` if present; at least one channel;
     /// unique, non-empty channel names without `,` or `/`; equal lengths; finite samples.
     pub fn validate(&self, path: &Path) -> Result<()> {
+        self.validate_meta(path)?;
+        self.validate_channels(path)
+    }
+
+    /// The metadata's part of [`Record::validate`], for a header without its channels (a
+    /// kept header, a record's metadata after a manifest's overrides).
+    pub fn validate_meta(&self, path: &Path) -> Result<()> {
         for key in ["shot_id", "kind", "sample_rate_hz"] {
             if !self.meta.contains(key) {
                 return Err(RecordError::invalid(
@@ -490,14 +497,12 @@ impl Record {
                 "the shot id is empty",
             ));
         }
-        // the shot id names folders and files of the outputs: a plain name only
-        if id.contains(['/', '\\']) || id.starts_with('.') || id.chars().any(char::is_control) {
+        // the shot id names folders, files and links of the outputs (crate::names)
+        if let Err(e) = crate::names::check("the shot id", &id) {
             return Err(RecordError::invalid(
                 path,
                 "metadata key \"shot_id\"",
-                format!(
-                    "{id:?} must be a plain name: no '/', '\\', control characters or leading '.'"
-                ),
+                e.to_string(),
             ));
         }
         if let Some(d) = self.meta.get("date").map(|v| v.to_string()) {
@@ -534,6 +539,30 @@ impl Record {
                 ));
             }
         }
+        for (k, v) in self.meta.iter() {
+            if k.is_empty() || k.contains(['\n', ':']) || k.trim() != k || k.starts_with("channel.")
+            {
+                return Err(RecordError::invalid(
+                    path,
+                    format!("metadata key {k:?}"),
+                    "keys must be non-empty, without ':' or newlines, and not start with \"channel.\"",
+                ));
+            }
+            if let MetaValue::Text(t) = v {
+                if t.contains(['\n', '\r']) {
+                    return Err(RecordError::invalid(
+                        path,
+                        format!("metadata key {k:?}"),
+                        "values must be one line",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The channels' part of [`Record::validate`].
+    fn validate_channels(&self, path: &Path) -> Result<()> {
         if self.channels.is_empty() {
             return Err(RecordError::invalid(
                 path,
@@ -602,25 +631,6 @@ impl Record {
                     format!("channel {:?}, sample {j}", c.name),
                     format!("sample is {}; expected a finite voltage", c.samples[j]),
                 ));
-            }
-        }
-        for (k, v) in self.meta.iter() {
-            if k.is_empty() || k.contains(['\n', ':']) || k.trim() != k || k.starts_with("channel.")
-            {
-                return Err(RecordError::invalid(
-                    path,
-                    format!("metadata key {k:?}"),
-                    "keys must be non-empty, without ':' or newlines, and not start with \"channel.\"",
-                ));
-            }
-            if let MetaValue::Text(t) = v {
-                if t.contains(['\n', '\r']) {
-                    return Err(RecordError::invalid(
-                        path,
-                        format!("metadata key {k:?}"),
-                        "values must be one line",
-                    ));
-                }
             }
         }
         Ok(())

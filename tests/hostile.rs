@@ -1,0 +1,246 @@
+//! Issue 31's hostile-input probe, each bad outcome a regression test: names that become
+//! paths, manifests, and output folders that would overwrite each other.
+
+mod common;
+use common::*;
+use std::path::Path;
+
+/// A copy of the twin's CSV record D01 with its `shot_id` line replaced.
+fn record_with_id(dir: &Path, file: &str, id: &str) -> String {
+    let text = std::fs::read_to_string(fixture("twin/D01.csv")).unwrap();
+    let text = text.replacen("# shot_id: D01\n", &format!("# shot_id: {id}\n"), 1);
+    assert!(text.contains(&format!("# shot_id: {id}\n")));
+    let p = dir.join(file);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// Cases 6, 7 and 15: shot ids that would be a script link, the report's index page, a
+/// summary file, an escape or an over-long name are refused where the record is read,
+/// naming the file, the key and what is wrong; the lab's own ids pass.
+#[test]
+fn shot_ids_that_become_bad_paths_or_links_are_refused_at_the_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let long = "S".repeat(252);
+    for (id, word) in [
+        ("javascript:alert(5)", "holds ':'"),
+        ("index", "taken by blastlab's own outputs"),
+        ("summary.md", "taken by blastlab's own outputs"),
+        ("..", "must start with a letter or a digit"),
+        (long.as_str(), "252 characters long"),
+    ] {
+        let p = record_with_id(dir.path(), "x.csv", id);
+        for cmd in [
+            vec!["info", p.as_str()],
+            vec!["reduce", p.as_str(), "--factor", "6e5", "--models", "none"],
+        ] {
+            let (code, out, err) = blastlab(&cmd);
+            assert_eq!(code, 2, "{id}: {err}");
+            assert!(out.is_empty(), "{out}");
+            assert!(err.contains("x.csv") && err.contains("shot_id"), "{err}");
+            assert!(err.contains(word), "{id}: {err}");
+        }
+    }
+    let p = record_with_id(dir.path(), "ok.csv", "2026-11-20_D01");
+    let (code, _, err) = blastlab(&["info", &p]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Case 6: two records of one shot id in one `reduce` are refused, naming both files, and
+/// nothing is written (the second's folder replaced the first's).
+#[test]
+fn reduce_refuses_one_shot_id_in_two_records() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = record_with_id(dir.path(), "a.csv", "D01");
+    let b = record_with_id(dir.path(), "b.csv", "D01");
+    let out = dir.path().join("out");
+    let (code, _, err) = blastlab(&[
+        "reduce",
+        &a,
+        &b,
+        "--factor",
+        "6e5",
+        "--models",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("a.csv") && err.contains("b.csv") && err.contains("D01"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+/// Case 4: a manifest's overrides are held to the record model's rules (a shot id that
+/// escapes, a zero sample rate, an unknown kind, a date that is none), naming the manifest;
+/// a `manifest.toml` that is a folder is refused, not ignored.
+#[test]
+fn a_manifests_overrides_are_checked_like_the_records_own() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(fixture("twin/D01.csv"), dir.path().join("D01.csv")).unwrap();
+    let out = dir.path().join("out");
+    for (meta, word) in [
+        ("shot_id = \"../x\"", "holds '/'"),
+        ("sample_rate_hz = 0", "positive number of Hz"),
+        ("kind = \"nonsense\"", "is not one of"),
+        ("date = \"yesterday\"", "calendar date"),
+    ] {
+        std::fs::write(
+            dir.path().join("manifest.toml"),
+            format!("[[record]]\nfile = \"D01.csv\"\nmeta = {{ {meta} }}\n"),
+        )
+        .unwrap();
+        let (code, _, err) = blastlab(&[
+            "campaign",
+            dir.path().to_str().unwrap(),
+            "--models",
+            "none",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{meta}: {err}");
+        assert!(
+            err.contains("manifest.toml") && err.contains(word),
+            "{meta}: {err}"
+        );
+        assert!(!out.exists() && !dir.path().join("x").exists());
+    }
+    std::fs::remove_file(dir.path().join("manifest.toml")).unwrap();
+    std::fs::create_dir(dir.path().join("manifest.toml")).unwrap();
+    let (code, _, err) = blastlab(&["campaign", dir.path().to_str().unwrap(), "--models", "none"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("manifest.toml") && err.contains("not a regular file"),
+        "{err}"
+    );
+}
+
+/// Case 5: `--out` and `--report` in one folder (or one inside the other) are refused before
+/// any work, and what the folder held is left as it was.
+#[test]
+fn out_and_report_in_one_folder_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = fixture("twin/D01.csv");
+    let x = dir.path().join("x");
+    std::fs::create_dir(&x).unwrap();
+    std::fs::write(x.join("keep.txt"), "mine").unwrap();
+    let xs = x.to_str().unwrap().to_string();
+    let nested = x.join("sub");
+    let nested = nested.to_str().unwrap();
+    let spelled = format!("{}/../x", x.display());
+    for (out, rep) in [
+        (xs.as_str(), xs.as_str()),
+        (xs.as_str(), nested),
+        (spelled.as_str(), xs.as_str()),
+    ] {
+        for cmd in ["reduce", "campaign"] {
+            let (code, _, err) = blastlab(&[
+                cmd,
+                rec.to_str().unwrap(),
+                "--factor",
+                "6e5",
+                "--models",
+                "none",
+                "--out",
+                out,
+                "--report",
+                rep,
+            ]);
+            assert_eq!(code, 2, "{cmd} {out} {rep}: {err}");
+            assert!(err.contains("--out") && err.contains("--report"), "{err}");
+        }
+    }
+    assert_eq!(listing(&x), ["keep.txt"]);
+}
+
+/// Case 11: one direct shot given twice counts once: refused, naming both, nothing saved
+/// (it shrank the stated uncertainty from +-6.5% to +-0.3% and was saved).
+#[test]
+fn calibrate_refuses_one_shot_given_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = dir.path().join("store");
+    let d01 = fixture("twin/D01.csv");
+    let d = d01.to_str().unwrap();
+    let (code, _, err) = blastlab(&[
+        "calibrate",
+        d,
+        fixture("twin/D02.h5").to_str().unwrap(),
+        d,
+        "--rod",
+        "R1",
+        "--save",
+        "--calibration-dir",
+        store.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("the same shot D01") && err.contains("D01.csv"),
+        "{err}"
+    );
+    assert!(!store.exists() || listing(&store).is_empty());
+}
+
+/// Case 12: a filter window of 100 ms or more (the pipeline's rule) is refused by `filter`,
+/// `calibrate` and `reduce` alike, and nothing is written.
+#[test]
+fn windows_past_100_ms_are_refused_everywhere() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o.h5");
+    let rec = fixture("twin/D02.h5");
+    let r = rec.to_str().unwrap();
+    for w in ["1e9s", "100ms", "0.1s"] {
+        let (code, _, err) = blastlab(&[
+            "filter",
+            r,
+            out.to_str().unwrap(),
+            "--window",
+            w,
+            "--factor",
+            "6e5",
+        ]);
+        assert_eq!(code, 2, "{w}: {err}");
+        assert!(err.contains("below 100 ms"), "{err}");
+        assert!(!out.exists());
+        assert_refused(
+            &["calibrate", r, "--rod", "R1", "--window", w],
+            "below 100 ms",
+        );
+        assert_refused(
+            &[
+                "reduce", r, "--factor", "6e5", "--models", "none", "--window", w,
+            ],
+            "below 100 ms",
+        );
+    }
+    let (code, _, err) = blastlab(&[
+        "filter",
+        r,
+        out.to_str().unwrap(),
+        "--window",
+        "99ms",
+        "--factor",
+        "6e5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// Case 10: a tau where the p-i closed forms lose their digits is refused (it printed
+/// `inf inf`, and from 1e-6 wrong numbers, with exit 0); at the smallest tau admitted every
+/// pulse's point is on its impulse asymptote (i = 1 to 1e-5, p = 1/tau times the pulse's
+/// impulse factor).
+#[test]
+fn p_i_points_refuse_a_tau_below_their_digits() {
+    for pulse in ["friedlander", "exponential", "triangular", "rectangular"] {
+        for tau in ["1e-10", "1e-300", "1e-6"] {
+            assert_refused(
+                &["design", "pi", "--pulse", pulse, "--tau", tau],
+                "impulse asymptote",
+            );
+        }
+        let v = blastlab_json(&["design", "pi", "--pulse", pulse, "--tau", "1e-4", "--json"]);
+        let i = v["points"][0]["i"].as_f64().unwrap();
+        assert!((i - 1.0).abs() < 1e-5, "{pulse}: i = {i}");
+    }
+}
