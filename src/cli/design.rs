@@ -87,6 +87,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
             return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
         }
+        if let Some(bad) = tau.iter().find(|t| **t < crate::physics::design::MIN_TAU) {
+            return Err(BadInput(format!(
+                "--tau {bad:e}: below {:e} the p-i point sits on its impulse asymptote (i = 1) and the closed forms lose their digits; use tau >= {:e}",
+                crate::physics::design::MIN_TAU,
+                crate::physics::design::MIN_TAU
+            ))
+            .into());
+        }
         if let Some(bad) = tau.iter().find(|t| **t > crate::physics::design::MAX_TAU) {
             return Err(BadInput(format!(
                 "--tau {bad:e}: past {:e} the p-i point sits on its pressure asymptote (the scan's work grows with tau); use tau <= {:e}",

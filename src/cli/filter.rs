@@ -45,9 +45,15 @@ pub fn window_choice(text: &str) -> anyhow::Result<WindowChoice> {
         return Ok(WindowChoice::Auto);
     }
     let s = crate::units::parse_quantity(text, crate::units::TIME)?;
-    if s <= 0.0 {
+    if !(s > 0.0 && s.is_finite()) {
         return Err(BadInput(format!(
             "--window {text}: the window must be a positive duration"
+        ))
+        .into());
+    }
+    if s >= crate::dsp::moving_average::MAX_WINDOW_S {
+        return Err(BadInput(format!(
+            "--window {text}: expected a window below 100 ms (the rod rings at ~64 us; a longer one flattens the whole shot)"
         ))
         .into());
     }

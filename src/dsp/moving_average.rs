@@ -17,6 +17,11 @@
 //! Cost: O(n) by a running sum in f64, re-summed exactly at the start of every block of
 //! [`BLOCK`] outputs (so rounding cannot drift), blocks in parallel.
 
+/// The longest window a user may give (100 ms). The rod's ring period is ~64 us and the
+/// longest loading a shock tube gives is a few tens of ms: a window of 100 ms or more spans
+/// the whole shot and writes a flattened record, never what anyone asked for.
+pub const MAX_WINDOW_S: f64 = 0.1;
+
 use rayon::prelude::*;
 
 /// Outputs per block: the running sum restarts from an exact sum at each block.

@@ -230,8 +230,14 @@ pub fn worked_example() -> (Rppl, Structure, [(f64, f64); 5]) {
 /// tells nothing new, and a tau of 1e300 would scan forever.
 pub const MAX_TAU: f64 = 1e4;
 
+/// The smallest tau a p-i point is computed for. Below it the point sits on the curve's
+/// impulse asymptote (i = 1) to 1e-5, and the closed forms' cancellation grows as 1/tau^2:
+/// measured, the Friedlander's i reads 0.993 at 1e-6, 1.11 at 1e-7, 0.49 at 1e-8 and inf at
+/// 1e-10 (issue 31), the exponential's 1.05 at 1e-7.
+pub const MIN_TAU: f64 = 1e-4;
+
 /// The iso-damage point for `pulse` with shape parameter tau (omega times the duration, or
-/// times the decay time for the exponential); tau in (0, [`MAX_TAU`]].
+/// times the decay time for the exponential); tau in [[`MIN_TAU`], [`MAX_TAU`]].
 pub fn iso_damage(pulse: Pulse, tau: f64) -> PiPoint {
     let p = match pulse {
         // Eq 6.20

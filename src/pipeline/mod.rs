@@ -564,16 +564,9 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
     })
 }
 
-/// [`Window::parse`], and a given window below 100 ms (a pipeline file's is checked
-/// before anything runs).
+/// [`Window::parse`] (a pipeline file's window is checked before anything runs).
 fn window(text: &str) -> Result<Window, String> {
-    let w = Window::parse(text)?;
-    if let Window::Seconds(s) = w {
-        if s >= 0.1 {
-            return Err(format!("{text}: expected a window between 0 and 100 ms"));
-        }
-    }
-    Ok(w)
+    Window::parse(text)
 }
 
 fn formats(list: &[String]) -> Result<crate::report::html::Formats, String> {

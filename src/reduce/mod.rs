@@ -143,6 +143,11 @@ impl Window {
                 if !(s > 0.0 && s.is_finite()) {
                     return Err(format!("{d}: the window must be a positive duration"));
                 }
+                if s >= crate::dsp::moving_average::MAX_WINDOW_S {
+                    return Err(format!(
+                        "{d}: expected a window below 100 ms (the rod rings at ~64 us; a longer one flattens the whole shot)"
+                    ));
+                }
                 Window::Seconds(s)
             }
         })
