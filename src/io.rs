@@ -42,6 +42,42 @@ impl OutputError {
     }
 }
 
+/// Read the whole of `path` if it is a regular file of at most `max` bytes (a link is
+/// followed only when `follow_links`). A FIFO, device, socket or folder is refused before it
+/// is opened (a FIFO blocks the read forever, `/dev/zero` never ends: issue 31), and a file
+/// that grows past `max` while read is refused too. The error is an `io::Error` of kind
+/// `InvalidInput` saying which.
+pub fn read_regular(path: &Path, max: u64, follow_links: bool) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let refuse = |what: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, what);
+    let meta = if follow_links {
+        std::fs::metadata(path)?
+    } else {
+        std::fs::symlink_metadata(path)?
+    };
+    if !meta.is_file() {
+        return Err(refuse(if meta.file_type().is_symlink() {
+            "is a link; a regular file was expected".into()
+        } else {
+            "is not a regular file (a folder, FIFO, device or socket)".into()
+        }));
+    }
+    if meta.len() > max {
+        return Err(refuse(format!(
+            "is {} bytes; at most {max} are read here",
+            meta.len()
+        )));
+    }
+    let mut out = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)?
+        .take(max + 1)
+        .read_to_end(&mut out)?;
+    if out.len() as u64 > max {
+        return Err(refuse(format!("grew past {max} bytes while read")));
+    }
+    Ok(out)
+}
+
 /// `path` made absolute with its links resolved as far as it exists (the rest taken as
 /// written), so two spellings of one folder compare equal.
 fn resolved(path: &Path) -> PathBuf {

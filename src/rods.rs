@@ -62,6 +62,16 @@ pub enum RodError {
     /// The rod id breaks the rule of names that become paths (the message says how).
     #[error("{0}")]
     BadId(String),
+    /// A rods folder given (`--rods-dir`, `$BLASTLAB_RODS_DIR`) that is not a folder: the
+    /// built-in R1 is not silently used instead of the lab's own rods.
+    #[error("{path}: the rods folder {problem}")]
+    Folder {
+        path: PathBuf,
+        problem: &'static str,
+    },
+    /// `DIR/ROD.toml` exists but is no regular file (a folder, a FIFO, a device): not read.
+    #[error("{path}: is not a regular file (a folder, a FIFO or a device): a rod description is a TOML file")]
+    NotAFile { path: PathBuf },
 }
 
 impl RodError {
@@ -127,7 +137,30 @@ pub fn rods_dir(dir: Option<&Path>) -> PathBuf {
 /// The description of `rod_id`: `DIR/ROD.toml` when it exists, else the built-in one.
 pub fn resolve(rod_id: &str, dir: Option<&Path>) -> Result<RodDescription, RodError> {
     check_id(rod_id)?;
-    let path = rods_dir(dir).join(format!("{rod_id}.toml"));
+    let folder = rods_dir(dir);
+    // a folder the user named must be there; only the default may be absent (R1 built in)
+    if dir.is_some() || std::env::var_os("BLASTLAB_RODS_DIR").is_some() {
+        match std::fs::metadata(&folder) {
+            Ok(m) if m.is_dir() => {}
+            Ok(_) => {
+                return Err(RodError::Folder {
+                    path: folder,
+                    problem: "is not a folder",
+                })
+            }
+            Err(_) => {
+                return Err(RodError::Folder {
+                    path: folder,
+                    problem: "does not exist",
+                })
+            }
+        }
+    }
+    let path = folder.join(format!("{rod_id}.toml"));
+    // the file's kind is asked before it is opened: a FIFO would block the read forever
+    if std::fs::metadata(&path).is_ok_and(|m| !m.is_file()) {
+        return Err(RodError::NotAFile { path });
+    }
     if path.is_file() {
         let text = std::fs::read_to_string(&path).map_err(|source| RodError::Read {
             path: path.clone(),
@@ -162,12 +195,39 @@ mod tests {
     /// Sec 5.3.2's 1-D model.
     #[test]
     fn r1_is_the_seed_rod() {
-        let d = resolve("R1", Some(Path::new("/nonexistent"))).unwrap();
+        let d = resolve("R1", None).unwrap();
         assert_eq!(d.rod(), Rod::seed());
         assert!((d.rod().ring_period_s() * 1e6 - 64.2).abs() < 0.1);
+        let empty = tempfile::tempdir().unwrap();
         assert!(matches!(
-            resolve("R9", Some(Path::new("/nonexistent"))),
+            resolve("R9", Some(empty.path())),
             Err(RodError::Unknown { .. })
+        ));
+        assert_eq!(
+            resolve("R1", Some(empty.path())).unwrap().rod(),
+            Rod::seed()
+        );
+        // a folder named that is not there, or not a folder, is said, not replaced by R1
+        assert!(matches!(
+            resolve("R1", Some(Path::new("/nonexistent"))),
+            Err(RodError::Folder {
+                problem: "does not exist",
+                ..
+            })
+        ));
+        let file = empty.path().join("f");
+        std::fs::write(&file, "").unwrap();
+        assert!(matches!(
+            resolve("R1", Some(&file)),
+            Err(RodError::Folder {
+                problem: "is not a folder",
+                ..
+            })
+        ));
+        std::fs::create_dir(empty.path().join("R1.toml")).unwrap();
+        assert!(matches!(
+            resolve("R1", Some(empty.path())),
+            Err(RodError::NotAFile { .. })
         ));
         assert!(matches!(resolve("../x", None), Err(RodError::BadId(_))));
         let bad = R1.replace("gauge_x_m = 0.03425", "gauge_x_m = 0.5");

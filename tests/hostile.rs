@@ -244,3 +244,51 @@ fn p_i_points_refuse_a_tau_below_their_digits() {
         assert!((i - 1.0).abs() < 1e-5, "{pulse}: i = {i}");
     }
 }
+
+/// Cases 2 and 13: a rods folder given that is not there or not a folder, and an `R1.toml`
+/// or a stored calibration that is a FIFO, are refused (exit 2, naming the path) instead of
+/// the built-in R1 used without a word or a read that blocks forever.
+#[cfg(unix)]
+#[test]
+fn rods_and_calibrations_that_are_not_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = fixture("twin/F384-L200.mcap");
+    let r = rec.to_str().unwrap();
+    let reduce = |extra: &[&str]| {
+        let mut a = vec!["reduce", r, "--models", "none"];
+        a.extend_from_slice(extra);
+        blastlab(&a)
+    };
+    let missing = dir.path().join("no-such-rods");
+    let (code, _, err) = reduce(&["--factor", "6e5", "--rods-dir", missing.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("no-such-rods") && err.contains("does not exist"),
+        "{err}"
+    );
+    let rods = dir.path().join("rods");
+    std::fs::create_dir(&rods).unwrap();
+    let fifo = |p: &Path| {
+        assert!(std::process::Command::new("mkfifo")
+            .arg(p)
+            .status()
+            .unwrap()
+            .success());
+    };
+    fifo(&rods.join("R1.toml"));
+    let (code, _, err) = reduce(&["--factor", "6e5", "--rods-dir", rods.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("R1.toml") && err.contains("not a regular file"),
+        "{err}"
+    );
+    let store = dir.path().join("store");
+    std::fs::create_dir_all(store.join("R1")).unwrap();
+    fifo(&store.join("R1/2026-11-01.toml"));
+    let (code, _, err) = reduce(&["--calibration-dir", store.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("2026-11-01.toml") && err.contains("not a regular file"),
+        "{err}"
+    );
+}

@@ -96,9 +96,15 @@ fn stem_key(stem: &str) -> (String, u32) {
 /// Read one calibration file and check it: a positive, finite factor and uncertainty, a
 /// calendar date, and the rod of the folder it is in.
 pub fn load(path: &Path) -> Result<Calibration, StoreError> {
-    let text = std::fs::read_to_string(path).map_err(|source| StoreError::Read {
+    // a calibration is a few hundred bytes of TOML; a FIFO or device is not opened
+    let bytes =
+        crate::io::read_regular(path, 1 << 20, true).map_err(|source| StoreError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    let text = String::from_utf8(bytes).map_err(|_| StoreError::Parse {
         path: path.to_path_buf(),
-        source,
+        problem: "is not UTF-8 text".into(),
     })?;
     let cal: Calibration = toml::from_str(&text).map_err(|e| StoreError::Parse {
         path: path.to_path_buf(),

@@ -67,10 +67,15 @@ impl DirCache {
     }
 
     fn read(&self, key: &str) -> Option<Vec<u8>> {
-        let bytes = std::fs::read(self.entry(key)?).ok()?;
+        // an entry is a regular file this cache wrote: not a link, FIFO or device, and no
+        // larger than any entry can be
+        let bytes = crate::io::read_regular(&self.entry(key)?, MAX_ENTRY, false).ok()?;
         unwrap_entry(&bytes, key)
     }
 }
+
+/// The largest entry read back (1 GiB): a reduction with its traces is tens of MB.
+pub const MAX_ENTRY: u64 = 1 << 30;
 
 /// The header and payload of an entry (see the module doc).
 pub fn wrap_entry(key: &str, payload: &[u8]) -> Vec<u8> {
@@ -158,5 +163,41 @@ mod tests {
         );
         assert!(c.get("../../etc/passwd").is_none(), "not a key");
         assert_eq!(c.hits.load(Ordering::Relaxed), 1);
+    }
+
+    /// Issue 31, case 2: an entry that is a FIFO (whose read would block forever), a link to
+    /// `/dev/zero` (read without end: 18 GiB) or a link to a good entry is not read at all.
+    #[cfg(unix)]
+    #[test]
+    fn entries_that_are_no_regular_file_are_not_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let c = DirCache::new(dir.path());
+        let key = "ef".repeat(32);
+        c.put(&key, b"payload");
+        let path = c.entry(&key).unwrap();
+        let good = dir.path().join("good");
+        std::fs::rename(&path, &good).unwrap();
+        std::os::unix::fs::symlink(&good, &path).unwrap();
+        assert!(c.get(&key).is_none(), "a link, even to a good entry");
+        std::fs::remove_file(&path).unwrap();
+        std::os::unix::fs::symlink("/dev/zero", &path).unwrap();
+        assert!(c.get(&key).is_none(), "a link to /dev/zero");
+        std::fs::remove_file(&path).unwrap();
+        let made = std::process::Command::new("mkfifo")
+            .arg(&path)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        assert!(c.get(&key).is_none(), "a FIFO");
+        let e = crate::io::read_regular(&path, 10, true).unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+        // and a regular file past the bound is refused, one within it read whole
+        std::fs::remove_file(&path).unwrap();
+        std::fs::write(&path, [7u8; 11]).unwrap();
+        assert!(crate::io::read_regular(&path, 10, false).is_err());
+        assert_eq!(
+            crate::io::read_regular(&path, 11, false).unwrap(),
+            [7u8; 11]
+        );
     }
 }
