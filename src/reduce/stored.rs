@@ -261,7 +261,35 @@ pub fn decode(b: &[u8]) -> Option<ShotReduction> {
     s.models.rppl_pa = read_opt_f64s(&mut r)?;
     s.models.fv_pa = read_opt_f64s(&mut r)?;
     s.models.fv_field = read_field(&mut r)?;
-    r.done().then_some(s)
+    (r.done() && consistent(&s)).then_some(s)
+}
+
+/// What a fresh reduction always holds, checked on a decoded one (issue 31: an entry forged
+/// with a consistent checksum but an arrival past the traces' end panicked the campaign,
+/// one with a shot id `../escaped` wrote outside the output folder): a shot id of the
+/// names rule, traces of one length (or empty where the shot's kind has none) with a
+/// positive step and their indices inside them.
+fn consistent(s: &ShotReduction) -> bool {
+    if !crate::names::is_ok(&s.shot_id) {
+        return false;
+    }
+    let Some(t) = &s.traces else { return true };
+    let n = t.t_s.len();
+    n > 0
+        && t.dt_s.is_finite()
+        && t.dt_s > 0.0
+        && t.trigger < n
+        && t.applied_pa.len() == n
+        && t.applied_arrival.is_none_or(|a| a < n)
+        // the others are the shot's length, or empty where its kind has none
+        && [
+            &t.transmitted_pa,
+            &t.raw_gauges_pa,
+            &t.applied_impulse_pa_s,
+            &t.transmitted_impulse_pa_s,
+        ]
+        .iter()
+        .all(|v| v.is_empty() || v.len() == n)
 }
 
 /// The bytes to keep for `s`: only when they decode to a reduction equal to `s` (a NaN
@@ -316,6 +344,35 @@ mod tests {
         let mut padded = b.clone();
         padded.push(0);
         assert!(decode(&padded).is_none());
+    }
+
+    /// Entries that encode well but hold what no reduction can (issue 31, case 3: an arrival
+    /// past the traces' end panicked `analysis::pulse`; a shot id that escapes the output
+    /// folder; empty traces) are not decoded.
+    #[test]
+    fn a_forged_but_well_encoded_reduction_is_refused() {
+        let s = reduced();
+        let n = s.traces.as_ref().unwrap().t_s.len();
+        let forged = |f: &dyn Fn(&mut ShotReduction)| {
+            let mut x = s.clone();
+            f(&mut x);
+            decode(&encode(&x).unwrap())
+        };
+        assert!(forged(&|_| {}).is_some());
+        assert!(forged(&|x| x.traces.as_mut().unwrap().applied_arrival = Some(n)).is_none());
+        assert!(
+            forged(&|x| x.traces.as_mut().unwrap().applied_arrival = Some(usize::MAX / 2))
+                .is_none()
+        );
+        assert!(forged(&|x| x.traces.as_mut().unwrap().trigger = n + 5).is_none());
+        assert!(forged(&|x| x.shot_id = "../escaped".into()).is_none());
+        assert!(forged(&|x| x.shot_id = "/abs".into()).is_none());
+        assert!(forged(&|x| {
+            let t = x.traces.as_mut().unwrap();
+            t.applied_pa.clear();
+        })
+        .is_none());
+        assert!(forged(&|x| x.traces.as_mut().unwrap().dt_s = 0.0).is_none());
     }
 
     /// A figure that is NaN would come back as something else (JSON writes null): such a
