@@ -546,7 +546,9 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
             "analyse.blast_tolerance: expected a fraction in [0, 1)".into(),
         ));
     }
-    window(&spec.condition.window).map_err(|m| err(0..0, format!("condition.window: {m}")))?;
+    // a pipeline file's window is checked before anything runs
+    Window::parse(&spec.condition.window)
+        .map_err(|m| err(0..0, format!("condition.window: {m}")))?;
     formats(&spec.report.formats).map_err(|m| err(0..0, format!("report.formats: {m}")))?;
     if spec.outputs.want.is_empty() {
         return Err(err(
@@ -562,11 +564,6 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
         inputs,
         spec,
     })
-}
-
-/// [`Window::parse`] (a pipeline file's window is checked before anything runs).
-fn window(text: &str) -> Result<Window, String> {
-    Window::parse(text)
 }
 
 fn formats(list: &[String]) -> Result<crate::report::html::Formats, String> {
@@ -1046,7 +1043,7 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
     CampaignSettings {
         calibration,
         reference: sp.calibrate.reference.clone(),
-        window: window(&sp.condition.window).unwrap_or(Window::Calibration),
+        window: Window::parse(&sp.condition.window).unwrap_or(Window::Calibration),
         models,
         blast_tolerance: sp.analyse.blast_tolerance,
         fv_bisection: sp.compare.bisection
