@@ -4,12 +4,32 @@
 //!   renamed into place;
 //! - [`Staged`]: an output folder: everything goes into a staging folder beside the target,
 //!   which is then renamed into place (a previous output of blastlab's is replaced whole, so
-//!   a rerun leaves no stale files; a folder blastlab did not write is never replaced).
+//!   a rerun leaves no stale files; a folder blastlab did not write is never replaced, and a
+//!   file the user put into one of blastlab's folders is never removed without `--force`).
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
-/// The marker file of a folder blastlab wrote.
+/// The marker file of a folder blastlab wrote. It lists the files blastlab put there, one
+/// relative path a line after its first line, so a file the user added since is seen.
 pub const MARKER: &str = ".blastlab-output";
+
+/// The first line of [`MARKER`].
+const MARKER_HEAD: &str = "written by blastlab; replaced whole by the next run; its files:";
+
+/// The command line's `--force`: replace output folders that hold files blastlab did not
+/// write, and files of the twin's names that it did not write (issue 31).
+static FORCE: AtomicBool = AtomicBool::new(false);
+
+/// Set `--force` for this process.
+pub fn set_force(on: bool) {
+    FORCE.store(on, Ordering::Relaxed);
+}
+
+/// Whether `--force` was given.
+pub fn force() -> bool {
+    FORCE.load(Ordering::Relaxed)
+}
 
 /// Why an output folder cannot be written.
 #[derive(Debug, thiserror::Error)]
@@ -23,6 +43,10 @@ pub enum OutputError {
     Foreign { path: PathBuf },
     #[error("{path}: {problem}")]
     Render { path: PathBuf, problem: String },
+    #[error("{path}: {problem}")]
+    BadPath { path: PathBuf, problem: String },
+    #[error("{path}: holds {} the user put there since blastlab wrote it ({}); the folder is replaced whole, so move {} out or give --force", if files.len() == 1 { "a file" } else { "files" }, list(files), if files.len() == 1 { "it" } else { "them" })]
+    UserFiles { path: PathBuf, files: Vec<String> },
     #[error("{a_flag} {a} and {b_flag} {b} are the same folder or one holds the other: each output folder is replaced whole, so one would remove the other's files; give two folders apart")]
     Overlap {
         a_flag: &'static str,
@@ -37,9 +61,123 @@ impl OutputError {
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            OutputError::Foreign { .. } | OutputError::Overlap { .. }
+            OutputError::Foreign { .. }
+                | OutputError::Overlap { .. }
+                | OutputError::BadPath { .. }
+                | OutputError::UserFiles { .. }
         )
     }
+}
+
+/// At most five names, then how many more.
+fn list(files: &[String]) -> String {
+    let mut s = files.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+    if files.len() > 5 {
+        s += &format!(" and {} more", files.len() - 5);
+    }
+    s
+}
+
+/// Refuse an output path no file system takes: a NUL, or a name longer than 255 bytes
+/// (each would fail deep in the writing as an I/O error, exit 1; issue 31 case 15).
+pub fn check_output_path(path: &Path) -> Result<(), OutputError> {
+    let bad = |problem: String| OutputError::BadPath {
+        path: PathBuf::from(path.to_string_lossy().replace('\0', "\\0")),
+        problem,
+    };
+    if path.as_os_str().is_empty() {
+        return Err(bad("an empty path; name a file or folder".into()));
+    }
+    if path.as_os_str().as_encoded_bytes().contains(&0) {
+        return Err(bad("holds a NUL character, which no path can".into()));
+    }
+    if let Some(c) = path.components().find(|c| c.as_os_str().len() > 255) {
+        return Err(bad(format!(
+            "a name of {} bytes; file systems take at most 255",
+            c.as_os_str().len()
+        )));
+    }
+    Ok(())
+}
+
+/// Every file under `dir` (relative, '/'-separated, sorted; links listed, never followed,
+/// so a walk stays inside `dir` whatever it holds: issue 31 case 1).
+pub fn files_under(dir: &Path) -> Vec<String> {
+    fn walk(root: &Path, d: &Path, out: &mut Vec<String>) {
+        let Ok(rd) = std::fs::read_dir(d) else { return };
+        for e in rd.flatten() {
+            let p = e.path();
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                walk(root, &p, out);
+            } else if let Ok(rel) = p.strip_prefix(root) {
+                out.push(rel.to_string_lossy().replace('\\', "/"));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+/// The files a blastlab folder's marker lists, or `None` for a marker of a blastlab before
+/// the list (its files are all taken as blastlab's, as they were then).
+fn marker_files(dir: &Path) -> Option<Vec<String>> {
+    let text = read_regular(&dir.join(MARKER), 1 << 24, false).ok()?;
+    let text = String::from_utf8_lossy(&text);
+    let mut lines = text.lines();
+    if lines.next() != Some(MARKER_HEAD) {
+        return None;
+    }
+    Some(lines.map(str::to_string).collect())
+}
+
+/// Check `target` as an output folder: a path that can be, not a file, empty or blastlab's
+/// with no file the user put in since (unless `--force`). Links are taken as the folder
+/// they point to. Nothing under a folder that is not blastlab's is listed.
+pub fn check_output_dir(target: &Path) -> Result<(), OutputError> {
+    check_output_path(target)?;
+    let link = std::fs::symlink_metadata(target).is_ok_and(|m| m.file_type().is_symlink());
+    if link && !target.exists() {
+        return Err(OutputError::BadPath {
+            path: target.to_path_buf(),
+            problem: "is a link to nothing; give a folder, or a link to one".into(),
+        });
+    }
+    if !target.exists() {
+        return Ok(());
+    }
+    if !target.is_dir() {
+        return Err(OutputError::BadPath {
+            path: target.to_path_buf(),
+            problem: "is a file; an output folder was expected".into(),
+        });
+    }
+    let empty = std::fs::read_dir(target)
+        .map_err(io(target))?
+        .next()
+        .is_none();
+    if empty {
+        return Ok(());
+    }
+    if !target.join(MARKER).is_file() {
+        return Err(OutputError::Foreign {
+            path: target.to_path_buf(),
+        });
+    }
+    if let Some(ours) = marker_files(target) {
+        let theirs: Vec<String> = files_under(target)
+            .into_iter()
+            .filter(|f| f != MARKER && !ours.contains(f))
+            .collect();
+        if !theirs.is_empty() && !force() {
+            return Err(OutputError::UserFiles {
+                path: target.to_path_buf(),
+                files: theirs,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Read the whole of `path` if it is a regular file of at most `max` bytes (a link is
@@ -141,7 +279,10 @@ fn remove_abandoned(parent: &Path) {
 
 /// A staging folder for `target`.
 pub struct Staged {
+    /// The folder replaced (a link's folder when the user named a link).
     target: PathBuf,
+    /// The path as the user gave it.
+    shown: PathBuf,
     dir: tempfile::TempDir,
 }
 
@@ -153,20 +294,18 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 }
 
 impl Staged {
-    /// Stage an output for `target`; refused up front when `target` exists, is not empty
-    /// and is not a blastlab output.
+    /// Stage an output for `target`; refused up front ([`check_output_dir`]) when `target`
+    /// exists, is not empty and is not a blastlab output, or holds the user's files. A
+    /// `target` that is a link stays one: the folder it points to is replaced.
     pub fn new(target: &Path) -> Result<Staged, OutputError> {
-        if target.exists() {
-            let empty = std::fs::read_dir(target)
-                .map_err(io(target))?
-                .next()
-                .is_none();
-            if !empty && !target.join(MARKER).is_file() {
-                return Err(OutputError::Foreign {
-                    path: target.to_path_buf(),
-                });
-            }
-        }
+        check_output_dir(target)?;
+        let shown = target.to_path_buf();
+        let target = &if std::fs::symlink_metadata(target).is_ok_and(|m| m.file_type().is_symlink())
+        {
+            target.canonicalize().map_err(io(target))?
+        } else {
+            target.to_path_buf()
+        };
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -179,6 +318,7 @@ impl Staged {
             .map_err(io(&parent))?;
         Ok(Staged {
             target: target.to_path_buf(),
+            shown,
             dir,
         })
     }
@@ -200,18 +340,25 @@ impl Staged {
 
     /// Rename the staged folder into place (replacing a previous blastlab output whole).
     pub fn commit(self) -> Result<PathBuf, OutputError> {
-        self.write(
-            MARKER,
-            "written by blastlab; replaced whole by the next run\n",
-        )?;
+        let mut marker = MARKER_HEAD.to_string() + "\n";
+        for f in files_under(self.dir.path())
+            .into_iter()
+            .filter(|f| f != MARKER)
+        {
+            marker += &f;
+            marker += "\n";
+        }
+        self.write(MARKER, &marker)?;
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
             let _ =
                 std::fs::set_permissions(self.dir.path(), std::fs::Permissions::from_mode(0o755));
         }
+        // a file the user put in while the run ran is not lost either
+        check_output_dir(&self.shown)?;
         let staged = self.dir.keep();
-        let target = self.target;
+        let (target, shown) = (self.target, self.shown);
         if target.exists() {
             let old = target.with_file_name(format!(
                 ".blastlab-old-{}",
@@ -238,7 +385,7 @@ impl Staged {
                 source: e,
             });
         }
-        Ok(target)
+        Ok(shown)
     }
 }
 

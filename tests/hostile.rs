@@ -292,3 +292,155 @@ fn rods_and_calibrations_that_are_not_files_are_refused() {
         "{err}"
     );
 }
+
+/// `reduce SHOT --out OUT` on the twin's D01, models off.
+fn reduce_into(out: &str, extra: &[&str]) -> (i32, String, String) {
+    let rec = fixture("twin/D01.csv");
+    let mut args = vec![
+        "reduce",
+        rec.to_str().unwrap(),
+        "--factor",
+        "6e5",
+        "--models",
+        "none",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    blastlab(&args)
+}
+
+/// Case 8: a file the user put into a blastlab output folder is not deleted by the next
+/// run: refused, naming it, the folder untouched; `--force` replaces the folder whole.
+#[test]
+fn a_users_file_in_an_output_folder_is_kept_unless_forced() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    assert_eq!(reduce_into(o, &[]).0, 0);
+    let before = listing(&out);
+    std::fs::write(out.join("D01").join("notes.txt"), "my notes").unwrap();
+    let (code, _, err) = reduce_into(o, &[]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("D01/notes.txt") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("D01/notes.txt")).unwrap(),
+        "my notes"
+    );
+    let (code, _, err) = reduce_into(o, &["--force"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(listing(&out), before);
+    // blastlab's own files are its to replace: a plain rerun passes
+    assert_eq!(reduce_into(o, &[]).0, 0);
+}
+
+/// Case 8: an output folder that is a link stays a link (the folder it points to is
+/// replaced); case 15: an output that is a file or a link to nothing is bad input (exit 2,
+/// it was exit 1), and nothing is written.
+#[test]
+fn linked_output_folders_stay_links_and_files_are_not_folders() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("real");
+    std::fs::create_dir(&real).unwrap();
+    let link = dir.path().join("link");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    for _ in 0..2 {
+        let (code, _, err) = reduce_into(link.to_str().unwrap(), &[]);
+        assert_eq!(code, 0, "{err}");
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert!(real.join("D01").join("reduction.json").is_file());
+    }
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let dangling = dir.path().join("dangling");
+    std::os::unix::fs::symlink(dir.path().join("nowhere"), &dangling).unwrap();
+    let long = dir.path().join("n".repeat(300));
+    for (p, word) in [
+        (&file, "is a file"),
+        (&dangling, "a link to nothing"),
+        (&long, "at most 255"),
+    ] {
+        let (code, _, err) = reduce_into(p.to_str().unwrap(), &[]);
+        assert_eq!(code, 2, "{}: {err}", p.display());
+        assert!(err.contains(word), "{err}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    assert!(!dir.path().join("nowhere").exists());
+}
+
+/// Case 1: a pipeline whose output folder is `/` (or a link to it, or holds a link to it) is
+/// refused before anything under it is listed (the plan walked the whole disk).
+#[test]
+fn a_pipeline_writing_into_the_root_is_refused_before_any_walk() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("p.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "[inputs]\nfiles = [{:?}]\n[outputs]\ndir = \"o\"\nwant = [\"impulses\"]\n",
+            fixture("twin/F480-L76.h5").display()
+        ),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink("/", dir.path().join("root")).unwrap();
+    let holder = dir.path().join("holder");
+    std::fs::create_dir(&holder).unwrap();
+    std::os::unix::fs::symlink("/", holder.join("up")).unwrap();
+    let s = spec.to_str().unwrap();
+    for d in ["/", "root", "holder"] {
+        let set = format!("outputs.dir={d:?}");
+        for extra in [&["--explain"][..], &[]] {
+            let mut args = vec!["run", s, "--set", set.as_str()];
+            args.extend_from_slice(extra);
+            let (code, _, err) = blastlab(&args);
+            assert_eq!(code, 2, "{d}: {err}");
+            assert!(err.contains("not written by blastlab"), "{err}");
+        }
+    }
+}
+
+/// Case 8: the twin does not write over a file of one of its names that it did not write
+/// (refused before anything is made, naming it); over its own files it does.
+#[test]
+fn the_twin_does_not_write_over_the_users_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = dir.path().join("sc.toml");
+    std::fs::write(
+        &sc,
+        "[blasts.b]\npulse = \"friedlander:1MPa:3ms:1.5\"\n[[shot]]\nid = \"S1\"\nblast = \"b\"\nkind = \"direct\"\nduration = \"4ms\"\nseed = 1\n",
+    )
+    .unwrap();
+    let out = dir.path().join("tw");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("S1.h5"), "my own S1").unwrap();
+    let (s, o) = (sc.to_str().unwrap(), out.to_str().unwrap());
+    let (code, _, err) = blastlab(&["twin", s, o]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("S1.h5") && err.contains("--force"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("S1.h5")).unwrap(),
+        "my own S1"
+    );
+    assert_eq!(listing(&out), ["S1.h5"]);
+    std::fs::write(out.join("index.json"), "{}").unwrap();
+    std::fs::remove_file(out.join("S1.h5")).unwrap();
+    let (code, _, err) = blastlab(&["twin", s, o]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("index.json"), "{err}");
+    std::fs::remove_file(out.join("index.json")).unwrap();
+    for _ in 0..2 {
+        let (code, _, err) = blastlab(&["twin", s, o]);
+        assert_eq!(code, 0, "{err}");
+    }
+    std::fs::write(out.join("S1.h5"), "mine again").unwrap();
+    std::fs::remove_file(out.join("index.json")).unwrap();
+    assert_eq!(blastlab(&["twin", s, o]).0, 2);
+    let (code, _, err) = blastlab(&["twin", s, o, "--force"]);
+    assert_eq!(code, 0, "{err}");
+}

@@ -133,9 +133,17 @@ fn a_warm_rerun_does_nothing_and_changes_rerun_only_what_they_touch() {
     assert!(cached >= 5, "{cached} from the cache");
     // only the changed shot is read and reduced
     assert_eq!(shots(&r), (12, 1, 1), "{r}");
-    // a stale file in the output folder is not left behind
+    // a file the user put into the output folder is not deleted (issue 31 case 8) ...
     std::fs::write(out.join("stale.txt"), "x").unwrap();
-    let r = run(&["run", ps, "--json"], &[]);
+    let (code, _, err) = blastlab(&["run", ps, "--json"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("stale.txt") && err.contains("--force"),
+        "{err}"
+    );
+    assert!(out.join("stale.txt").exists());
+    // ... but with --force it is not left behind either
+    let r = run(&["run", ps, "--json", "--force"], &[]);
     assert!(r["plan"]["outputs"][0]["why"]
         .as_str()
         .unwrap()

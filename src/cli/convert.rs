@@ -10,9 +10,6 @@ pub struct Args {
     input: PathArg,
     /// Where to write; the extension names the layout (.csv, .h5, .mcap).
     output: PathArg,
-    /// Replace OUT if it exists (otherwise an existing file is refused).
-    #[arg(long)]
-    force: bool,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
@@ -21,7 +18,8 @@ pub struct Args {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let out_layout = Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
-    if a.output.exists() && !a.force {
+    // (`--force`, the global flag, replaces it)
+    if a.output.exists() && !crate::io::force() {
         return Err(super::BadInput(format!(
             "{}: exists; give --force to replace it",
             a.output.display()

@@ -40,6 +40,10 @@ pub struct BadInput(pub String);
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Replace an output folder of blastlab's even when it holds files the user put there,
+    /// and the twin's files of the same names in its folder (they are refused otherwise).
+    #[arg(long, global = true)]
+    force: bool,
 }
 
 #[derive(Subcommand)]
@@ -133,6 +137,7 @@ enum Command {
 /// Parse the arguments and run the command.
 pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
+    crate::io::set_force(cli.force);
     match cli.command {
         Command::Info(a) => info::run(a),
         Command::Convert(a) => convert::run(a),

@@ -695,21 +695,8 @@ impl OutputsRecord {
 
 /// Every file under `dir` (relative, sorted), but the record and the marker.
 fn files_under(dir: &Path) -> Vec<String> {
-    fn walk(root: &Path, d: &Path, out: &mut Vec<String>) {
-        let Ok(rd) = std::fs::read_dir(d) else { return };
-        for e in rd.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(root, &p, out);
-            } else if let Ok(rel) = p.strip_prefix(root) {
-                out.push(rel.to_string_lossy().replace('\\', "/"));
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(dir, dir, &mut out);
+    let mut out = crate::io::files_under(dir);
     out.retain(|f| f != OUTPUTS_RECORD && f != crate::io::MARKER);
-    out.sort();
     out
 }
 
@@ -819,6 +806,8 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         }
         k.finish()
     };
+    // the folder is checked for being blastlab's before anything in it is listed
+    crate::io::check_output_dir(&p.out_dir)?;
     let record = OutputsRecord::load(&p.out_dir);
     // what the last run's reductions read besides the records, as it is now
     let reads_now = read_states(record.reads.iter().map(|r| r.0.as_str()));

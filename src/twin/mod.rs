@@ -84,6 +84,10 @@ pub enum ScenarioError {
     Record(#[from] crate::record::RecordError),
     #[error("{path}: cannot write: {problem}")]
     Write { path: PathBuf, problem: String },
+    #[error("{path}: exists and the twin did not write it ({why}); move it, choose another folder, or give --force to replace it")]
+    WouldReplace { path: PathBuf, why: String },
+    #[error(transparent)]
+    Output(#[from] crate::io::OutputError),
 }
 
 impl ScenarioError {
@@ -92,6 +96,7 @@ impl ScenarioError {
         match self {
             ScenarioError::Write { .. } | ScenarioError::Fv { .. } => false,
             ScenarioError::Record(r) => r.is_bad_input(),
+            ScenarioError::Output(o) => o.is_bad_input(),
             _ => true,
         }
     }
@@ -303,6 +308,64 @@ pub fn run(scenario: &Path, out_dir: &Path) -> Result<serde_json::Value, Scenari
     )
 }
 
+/// Refuse, before anything is made, to write over a file in `out_dir` the twin did not write:
+/// a file of one of `names` (or `index.json`) is replaced only when the folder's
+/// `index.json` is a twin's index that lists it, or with `--force` (issue 31 case 8: the
+/// twin wrote over the user's files of the same names without a word).
+fn check_replaceable(
+    out_dir: &Path,
+    names: impl Iterator<Item = String>,
+) -> Result<(), ScenarioError> {
+    crate::io::check_output_path(out_dir)?;
+    if out_dir.exists() && !out_dir.is_dir() {
+        return Err(crate::io::OutputError::BadPath {
+            path: out_dir.to_path_buf(),
+            problem: "is a file; the twin's output folder was expected".into(),
+        }
+        .into());
+    }
+    if crate::io::force() {
+        return Ok(());
+    }
+    let index_path = out_dir.join("index.json");
+    // the files a previous twin run listed (none when there is no twin index)
+    let listed: Option<std::collections::BTreeSet<String>> =
+        crate::io::read_regular(&index_path, 1 << 26, false)
+            .ok()
+            .and_then(|t| serde_json::from_slice::<serde_json::Value>(&t).ok())
+            .filter(|v| v.get("scenario").is_some())
+            .and_then(|v| {
+                let records = v.get("records")?.as_array()?;
+                Some(
+                    records
+                        .iter()
+                        .flat_map(|r| [r.get("file"), r.get("truth")])
+                        .flatten()
+                        .filter_map(|f| f.as_str().map(str::to_string))
+                        .collect(),
+                )
+            });
+    let refuse = |path: PathBuf, why: String| ScenarioError::WouldReplace { path, why };
+    if std::fs::symlink_metadata(&index_path).is_ok() && listed.is_none() {
+        return Err(refuse(
+            index_path.clone(),
+            "it is not a twin's index of records".into(),
+        ));
+    }
+    for name in names {
+        let path = out_dir.join(&name);
+        if std::fs::symlink_metadata(&path).is_ok()
+            && !listed.as_ref().is_some_and(|l| l.contains(&name))
+        {
+            return Err(refuse(
+                path,
+                format!("{} does not list it", index_path.display()),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// [`run`] with the blasts' tube runs held to `limits` (refused up front past them);
 /// `progress` hears of the blasts, the shots and the writing.
 pub fn run_within(
@@ -345,6 +408,14 @@ pub fn run_within(
             ));
         }
     }
+    check_replaceable(
+        out_dir,
+        sc.shot
+            .iter()
+            .map(|s| (&s.id, &s.layout))
+            .chain(sc.quasistatic.iter().map(|q| (&q.id, &q.layout)))
+            .flat_map(|(id, layout)| [format!("{id}.{layout}"), format!("{id}.truth.json")]),
+    )?;
     let inst = instruments(&sc.instruments, file)?;
     let scenario_name = scenario
         .file_name()
