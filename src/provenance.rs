@@ -83,9 +83,108 @@ fn remembered_as(store: &Path, m: &std::fs::Metadata) -> Option<std::path::PathB
     }
 }
 
+/// What a digest-store entry holds: the digest and its seal ([`seal`]) under the entry's name
+/// (a digest written there by anything but this user's blastlab is not believed).
+fn entry_text(entry: &Path, digest: &str) -> String {
+    let name = entry
+        .file_name()
+        .map(|n| n.to_string_lossy())
+        .unwrap_or_default();
+    format!(
+        "{digest}\n{}",
+        hex(&seal(&[name.as_bytes(), digest.as_bytes()]))
+    )
+}
+
 fn recall(entry: &Path) -> Option<String> {
-    let d = std::fs::read_to_string(entry).ok()?;
-    (d.len() == 64 && d.bytes().all(|b| b.is_ascii_hexdigit())).then_some(d)
+    let text = crate::io::read_regular(entry, 256, false).ok()?;
+    let text = String::from_utf8(text).ok()?;
+    let d = text.split('\n').next()?;
+    (d.len() == 64 && d.bytes().all(|b| b.is_ascii_hexdigit()) && entry_text(entry, d) == text)
+        .then(|| d.to_string())
+}
+
+/// The length of this user's cache secret.
+const SECRET_LEN: usize = 32;
+
+/// Where this user's cache secret is kept: `$BLASTLAB_CACHE_SECRET`, else
+/// `$XDG_CACHE_HOME/blastlab/secret`, else `~/.cache/blastlab/secret`.
+fn secret_path() -> Option<std::path::PathBuf> {
+    use std::path::PathBuf;
+    match std::env::var_os("BLASTLAB_CACHE_SECRET") {
+        Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
+        _ => std::env::var_os("XDG_CACHE_HOME")
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .map(|c| c.join("blastlab").join("secret")),
+    }
+}
+
+/// This user's cache secret: 32 random bytes made once and kept (mode 0600) at
+/// [`secret_path`]; where it can be neither read nor made, a secret of this process alone
+/// (what it caches is then not taken up by a later run, only made again).
+fn secret() -> &'static [u8; SECRET_LEN] {
+    static SECRET: std::sync::OnceLock<[u8; SECRET_LEN]> = std::sync::OnceLock::new();
+    SECRET.get_or_init(|| {
+        let read = |p: &Path| -> Option<[u8; SECRET_LEN]> {
+            crate::io::read_regular(p, SECRET_LEN as u64, false)
+                .ok()?
+                .try_into()
+                .ok()
+        };
+        let mut fresh = [0u8; SECRET_LEN];
+        use ring::rand::SecureRandom;
+        if ring::rand::SystemRandom::new().fill(&mut fresh).is_err() {
+            // no system randomness: the time and the process, which no other user knows
+            let t = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos());
+            fresh = sha256(format!("{t} {} {:p}", std::process::id(), &fresh).as_bytes());
+        }
+        let Some(path) = secret_path() else {
+            return fresh;
+        };
+        if let Some(s) = read(&path) {
+            return s;
+        }
+        // made beside it and linked into place: of two first runs at once, one secret wins
+        // and both use it
+        let made = (|| -> Option<()> {
+            let dir = path.parent()?;
+            std::fs::create_dir_all(dir).ok()?;
+            let mut t = tempfile::NamedTempFile::new_in(dir).ok()?;
+            use std::io::Write;
+            t.write_all(&fresh).ok()?;
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                std::fs::set_permissions(t.path(), std::fs::Permissions::from_mode(0o600)).ok()?;
+            }
+            let _ = std::fs::hard_link(t.path(), &path);
+            Some(())
+        })();
+        match made.and_then(|_| read(&path)) {
+            Some(s) => s,
+            None => fresh,
+        }
+    })
+}
+
+/// A seal of `parts` under this user's cache secret (HMAC-SHA-256): what this user's
+/// blastlab wrote into a cache carries it, and anything else (an entry copied from another
+/// machine, or edited and its checksum recomputed: issue 31 case 3) cannot, so it is not
+/// believed and the work is done again. Each part is length-prefixed.
+pub fn seal(parts: &[&[u8]]) -> [u8; 32] {
+    let key = ring::hmac::Key::new(ring::hmac::HMAC_SHA256, secret());
+    let mut ctx = ring::hmac::Context::with_key(&key);
+    for p in parts {
+        ctx.update(&(p.len() as u64).to_le_bytes());
+        ctx.update(p);
+    }
+    let mut out = [0u8; 32];
+    out.copy_from_slice(ctx.sign().as_ref());
+    out
 }
 
 /// Keep a digest (a temporary name renamed into place: a reader never sees half an entry).
@@ -96,7 +195,7 @@ fn remember(entry: &Path, digest: &str) {
     }
     if let Ok(mut t) = tempfile::NamedTempFile::new_in(dir) {
         use std::io::Write;
-        if t.write_all(digest.as_bytes()).is_ok() {
+        if t.write_all(entry_text(entry, digest).as_bytes()).is_ok() {
             let _ = t.persist(entry);
         }
     }
@@ -362,15 +461,22 @@ mod tests {
         assert_eq!(first, want(&bytes));
         let entries: Vec<_> = std::fs::read_dir(&store).unwrap().flatten().collect();
         assert_eq!(entries.len(), 1, "one entry kept");
-        assert_eq!(std::fs::read_to_string(entries[0].path()).unwrap(), first);
-        // served from the store: an entry changed by hand shows through (the file's state did
-        // not change), so the store is really consulted...
+        let kept = std::fs::read_to_string(entries[0].path()).unwrap();
+        assert!(kept.starts_with(&format!("{first}\n")), "{kept}");
+        // served from the store: an entry sealed by this user shows through (the file's
+        // state did not change), so the store is really consulted...
         let forged = "f".repeat(64);
-        std::fs::write(entries[0].path(), &forged).unwrap();
+        let sealed = super::entry_text(&entries[0].path(), &forged);
+        std::fs::write(entries[0].path(), &sealed).unwrap();
         assert_eq!(
             super::sha256_file_kept_in(&p, Some(&store)).unwrap(),
             forged
         );
+        // ...a digest written without this user's seal is not (issue 31 case 3)...
+        for unsealed in [forged.clone(), kept.replacen(&first, &forged, 1)] {
+            std::fs::write(entries[0].path(), &unsealed).unwrap();
+            assert_eq!(super::sha256_file_kept_in(&p, Some(&store)).unwrap(), first);
+        }
         // ...and a damaged entry is not trusted
         std::fs::write(entries[0].path(), "not a digest").unwrap();
         assert_eq!(super::sha256_file_kept_in(&p, Some(&store)).unwrap(), first);

@@ -444,3 +444,47 @@ fn the_twin_does_not_write_over_the_users_files() {
     let (code, _, err) = blastlab(&["twin", s, o, "--force"]);
     assert_eq!(code, 0, "{err}");
 }
+
+/// Case 3: cache entries are this user's evidence, not authority. A cache another user's
+/// blastlab filled (another secret: an entry copied in, or one forged with its checksum
+/// recomputed) is not taken up: every shot is read and reduced again and the outputs are the
+/// same bytes; under the user's own secret the entries serve.
+#[test]
+fn a_cache_sealed_under_another_secret_is_not_believed() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("p.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "[inputs]\nfolder = {:?}\n[compare]\nfv = false\nrppl = false\n[outputs]\ndir = \"o\"\nwant = [\"impulses\"]\n",
+            fixture("twin").display()
+        ),
+    )
+    .unwrap();
+    let (mine, theirs) = (dir.path().join("mine"), dir.path().join("theirs"));
+    let run = |secret: &Path| {
+        let (code, out, err) = blastlab_env(
+            &["run", spec.to_str().unwrap(), "--json", "--force"],
+            &[("BLASTLAB_CACHE_SECRET", secret.to_str().unwrap())],
+        );
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let impulses = std::fs::read(dir.path().join("o/impulses.csv")).unwrap();
+        (
+            v["shots_from_cache"].as_u64().unwrap(),
+            v["shots_reduced"].as_u64().unwrap(),
+            impulses,
+        )
+    };
+    let (_, reduced, first) = run(&theirs);
+    assert!(reduced >= 10, "{reduced}");
+    assert!(theirs.is_file());
+    // the folder's outputs are up to date: drop them so the shots are needed again
+    std::fs::remove_dir_all(dir.path().join("o")).unwrap();
+    let (hits, again, second) = run(&mine);
+    assert_eq!((hits, again), (0, reduced));
+    assert_eq!(first, second);
+    std::fs::remove_dir_all(dir.path().join("o")).unwrap();
+    let (hits, again, _) = run(&mine);
+    assert_eq!((hits, again), (reduced, 0));
+}

@@ -3,18 +3,20 @@
 //! ([`crate::compare::RunCache`], [`crate::reduce::stored`]). (What an
 //! output folder holds is recorded in the folder itself: [`super::OUTPUTS_RECORD`].)
 //!
-//! An entry is `BLCACHE1`, the build ([`crate::BUILD`]: the version and a hash of the
-//! sources), the key, the payload's length and SHA-256,
-//! then the payload. One that does not match in any of these (another version, a truncated
-//! write, a file copied under another key, bytes changed) is ignored and rebuilt, never
-//! trusted. Entries are written to a temporary name and renamed, so a run killed midway
+//! An entry is `BLCACHE2`, the build ([`crate::BUILD`]: the version and a hash of the
+//! sources), the key, the payload's length and its seal (HMAC-SHA-256 of the build, key and
+//! payload under this user's cache secret, [`crate::provenance::seal`]), then the payload.
+//! One that does not match in any of these (another version, a truncated write, a file
+//! copied under another key, bytes changed, an entry forged with its checksum recomputed or
+//! copied from another user) is ignored and rebuilt, never trusted: entries are evidence of
+//! this user's own earlier work, not authority. Entries are written to a temporary name and renamed, so a run killed midway
 //! leaves no half entry under a key.
 
 use crate::compare::RunCache;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-const MAGIC: &[u8] = b"BLCACHE1\n";
+const MAGIC: &[u8] = b"BLCACHE2\n";
 
 /// One kind of entry of a cache folder (its subfolder: `runs`, finite-volume runs;
 /// `shots`, shots' reductions; `records`, records' headers), counting what it served and
@@ -82,9 +84,13 @@ pub fn wrap_entry(key: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(payload.len() + 200);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(format!("{}\n{key}\n{}\n", crate::BUILD, payload.len()).as_bytes());
-    out.extend_from_slice(&crate::provenance::sha256(payload));
+    out.extend_from_slice(&seal_of(key, payload));
     out.extend_from_slice(payload);
     out
+}
+
+fn seal_of(key: &str, payload: &[u8]) -> [u8; 32] {
+    crate::provenance::seal(&[crate::BUILD.as_bytes(), key.as_bytes(), payload])
 }
 
 /// The payload of an entry, if it is a whole entry of this build under `key`.
@@ -100,7 +106,7 @@ pub fn unwrap_entry(bytes: &[u8], key: &str) -> Option<Vec<u8>> {
     }
     let len: usize = std::str::from_utf8(len).ok()?.parse().ok()?;
     let (digest, payload) = tail.split_at_checked(32)?;
-    (payload.len() == len && crate::provenance::sha256(payload) == digest).then(|| payload.to_vec())
+    (payload.len() == len && seal_of(key, payload) == digest).then(|| payload.to_vec())
 }
 
 impl RunCache for DirCache {
@@ -163,6 +169,42 @@ mod tests {
         );
         assert!(c.get("../../etc/passwd").is_none(), "not a key");
         assert_eq!(c.hits.load(Ordering::Relaxed), 1);
+    }
+
+    /// Issue 31, case 3: an entry edited and given a checksum anyone can compute (the
+    /// payload's SHA-256, the seal of the old entries, or a seal under another secret) is not
+    /// believed; only this user's seal is.
+    #[test]
+    fn a_forged_entry_with_its_checksum_recomputed_is_not_believed() {
+        let dir = tempfile::tempdir().unwrap();
+        let c = DirCache::of(dir.path(), "records");
+        let key = "0f".repeat(32);
+        c.put(&key, b"{\"material\":\"cement-384\"}");
+        let path = c.entry(&key).unwrap();
+        let good = std::fs::read(&path).unwrap();
+        let forged_payload = b"{\"material\":\"cement-480\"}";
+        let head = good.len() - forged_payload.len() - 32;
+        let forge = |digest: &[u8]| {
+            let mut f = good[..head].to_vec();
+            f.extend_from_slice(digest);
+            f.extend_from_slice(forged_payload);
+            f
+        };
+        assert_eq!(
+            good[head..head + 32],
+            seal_of(&key, b"{\"material\":\"cement-384\"}")
+        );
+        for digest in [crate::provenance::sha256(forged_payload), {
+            let k = ring::hmac::Key::new(ring::hmac::HMAC_SHA256, &[9u8; 32]);
+            let mut out = [0u8; 32];
+            out.copy_from_slice(ring::hmac::sign(&k, forged_payload).as_ref());
+            out
+        }] {
+            std::fs::write(&path, forge(&digest)).unwrap();
+            assert!(c.get(&key).is_none());
+        }
+        std::fs::write(&path, forge(&seal_of(&key, forged_payload))).unwrap();
+        assert_eq!(c.get(&key).as_deref(), Some(&forged_payload[..]));
     }
 
     /// Issue 31, case 2: an entry that is a FIFO (whose read would block forever), a link to
