@@ -488,3 +488,65 @@ fn a_cache_sealed_under_another_secret_is_not_believed() {
     let (hits, again, _) = run(&mine);
     assert_eq!((hits, again), (reduced, 0));
 }
+
+/// Case 14: a calibration far too uncertain to use (one shot's gauges at 1/100 of their
+/// gain: +-168%) is said to be so, marked inconsistent, and not stored.
+#[test]
+fn a_calibration_too_uncertain_to_use_is_not_stored() {
+    let dir = tempfile::tempdir().unwrap();
+    let d03 = dir.path().join("d03.csv");
+    assert_eq!(
+        blastlab(&[
+            "convert",
+            fixture("twin/D03.mcap").to_str().unwrap(),
+            d03.to_str().unwrap()
+        ])
+        .0,
+        0
+    );
+    let text = std::fs::read_to_string(&d03).unwrap();
+    let scaled: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.starts_with('#') || l.starts_with("t_s") {
+                return l.replace("shot_id: D03", "shot_id: D03x");
+            }
+            let mut v: Vec<String> = l.split(',').map(str::to_string).collect();
+            for x in &mut v[3..7] {
+                *x = format!("{}", x.parse::<f64>().unwrap() * 0.01);
+            }
+            v.join(",")
+        })
+        .collect();
+    let bad = dir.path().join("d03x.csv");
+    std::fs::write(&bad, scaled.join("\n") + "\n").unwrap();
+    let store = dir.path().join("store");
+    let (d01, d02) = (fixture("twin/D01.csv"), fixture("twin/D02.h5"));
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "calibrate".to_string(),
+            d01.display().to_string(),
+            d02.display().to_string(),
+            bad.display().to_string(),
+            "--rod".into(),
+            "R1".into(),
+            "--calibration-dir".into(),
+            store.display().to_string(),
+        ];
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let a = args(&["--json"]);
+    let v = blastlab_json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(v["uncertainty_rel"].as_f64().unwrap() > 1.0, "{v}");
+    assert_eq!(v["consistent"], false);
+    assert!(v["warnings"].to_string().contains("above the 20%"), "{v}");
+    let a = args(&["--save"]);
+    let (code, _, err) = blastlab(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("not stored") && err.contains("uncertainty_rel"),
+        "{err}"
+    );
+    assert!(!store.exists() || listing(&store).is_empty());
+}

@@ -584,8 +584,17 @@ pub fn fit_rod(
         .filter_map(|s| s.record.meta.get("date").map(|v| v.to_string()))
         .map(|d| d.get(..10).unwrap_or(&d).to_string())
         .collect();
-    let consistent = all.agrees.iter().all(|x| *x);
     let mut warnings = Vec::new();
+    // consistent: every shot agrees with the others, and the factor is known well enough
+    let limit = super::store::CONSISTENT_UNCERTAINTY;
+    if all.uncertainty_rel > limit {
+        warnings.push(format!(
+            "the factor's uncertainty is +-{:.1}%, above the {:.0}% a consistent calibration may have: look at the shots (a dead or clipped reference, a misread arrival) before using it",
+            100.0 * all.uncertainty_rel,
+            100.0 * limit
+        ));
+    }
+    let consistent = all.agrees.iter().all(|x| *x) && all.uncertainty_rel <= limit;
     if let Some((name, f)) = &all.other_reference {
         let d = f / all.factor_pa_per_v - 1.0;
         let allowed = (2.0 * all.spread_rel.hypot(all.systematic_rel)).max(REFERENCES_AGREE);

@@ -5,8 +5,10 @@
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// A calibration as stored.
+/// A calibration as stored. Unknown keys are refused (a misspelt key would otherwise be
+/// dropped without a word).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Calibration {
     pub rod_id: String,
     /// Day of the calibration (the newest source shot's date), YYYY-MM-DD.
@@ -27,6 +29,7 @@ pub struct Calibration {
 
 /// A direct shot a calibration was made from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SourceShot {
     pub shot_id: String,
     pub file: String,
@@ -57,12 +60,84 @@ pub enum StoreError {
     },
     #[error("{0:?} is not a rod id: use letters, digits, '-', '_' and '.'")]
     BadRod(String),
+    #[error("{path}: not stored: {problem}")]
+    Implausible { path: PathBuf, problem: String },
 }
 
 impl StoreError {
     /// Bad input (exit 2) unless the machine failed to write.
     pub fn is_bad_input(&self) -> bool {
         !matches!(self, StoreError::Write { .. })
+    }
+}
+
+/// The plausible range of a rod's factor (Pa of face stress per volt of the gauge mean). The
+/// seed's rod R1 has about 6.1e5 Pa/V; amplifier gains and gauge factors move it by a few
+/// decades at most, so three decades below and four above take every rod a lab would build,
+/// and a 1e300 or 1e-300 (a typo, a unit slip, a damaged file) is refused (issue 31 case 14).
+pub const FACTOR_RANGE: (f64, f64) = (1e2, 1e10);
+
+/// The largest uncertainty a calibration may state and still be called consistent (20%: the
+/// seed's three direct shots spread by 6.5%; a fit three times as uncertain tells a lab to
+/// look at its shots before it uses the factor).
+pub const CONSISTENT_UNCERTAINTY: f64 = 0.2;
+
+/// The largest uncertainty a stored calibration may state at all: a factor uncertain by
+/// more than itself is no calibration.
+pub const MAX_UNCERTAINTY: f64 = 1.0;
+
+impl Calibration {
+    /// Check the figures a reduction takes from a calibration: a plausible factor
+    /// ([`FACTOR_RANGE`]), an uncertainty of at most [`MAX_UNCERTAINTY`] (and of at most
+    /// [`CONSISTENT_UNCERTAINTY`] when marked consistent), a ring period and filter window
+    /// above zero and below the 100 ms any moving average may span
+    /// ([`crate::dsp::moving_average::MAX_WINDOW_S`]), a calendar date, a rod id and shot
+    /// ids of the names rule, and the embedded rod description's own checks. The message
+    /// names the key and what was expected.
+    pub fn check(&self) -> Result<(), String> {
+        let f = self.factor_pa_per_v;
+        let (lo, hi) = FACTOR_RANGE;
+        if !(f.is_finite() && (lo..=hi).contains(&f)) {
+            return Err(format!(
+                "factor_pa_per_v = {f}: expected a factor of {lo:e} to {hi:e} Pa per volt"
+            ));
+        }
+        let u = self.uncertainty_rel;
+        if !(u.is_finite() && (0.0..=MAX_UNCERTAINTY).contains(&u)) {
+            return Err(format!(
+                "uncertainty_rel = {u}: expected a fraction from 0 to {MAX_UNCERTAINTY}"
+            ));
+        }
+        if self.consistent && u > CONSISTENT_UNCERTAINTY {
+            return Err(format!(
+                "consistent = true but uncertainty_rel = {u}: a consistent calibration states at most {CONSISTENT_UNCERTAINTY}"
+            ));
+        }
+        let most = crate::dsp::moving_average::MAX_WINDOW_S;
+        for (key, v) in [
+            ("ring_period_s", self.ring_period_s),
+            ("filter_window_s", self.filter_window_s),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v < most) {
+                return Err(format!(
+                    "{key} = {v}: expected a duration above 0 and below {most} s"
+                ));
+            }
+        }
+        if !is_date(&self.date) {
+            return Err(format!(
+                "date = {:?}: expected a calendar date YYYY-MM-DD",
+                self.date
+            ));
+        }
+        crate::names::check("rod_id", &self.rod_id).map_err(|e| e.to_string())?;
+        for s in &self.shots {
+            crate::names::check("shots.shot_id", &s.shot_id).map_err(|e| e.to_string())?;
+        }
+        if let Some(rod) = &self.rod {
+            rod.rod().check().map_err(|e| format!("rod: {e}"))?;
+        }
+        Ok(())
     }
 }
 
@@ -93,8 +168,8 @@ fn stem_key(stem: &str) -> (String, u32) {
     }
 }
 
-/// Read one calibration file and check it: a positive, finite factor and uncertainty, a
-/// calendar date, and the rod of the folder it is in.
+/// Read one calibration file and check it ([`Calibration::check`]; known keys only), the
+/// date its name carries and the rod of the folder it is in.
 pub fn load(path: &Path) -> Result<Calibration, StoreError> {
     // a calibration is a few hundred bytes of TOML; a FIFO or device is not opened
     let bytes =
@@ -114,22 +189,18 @@ pub fn load(path: &Path) -> Result<Calibration, StoreError> {
         path: path.to_path_buf(),
         problem,
     };
-    let f = cal.factor_pa_per_v;
-    if !(f.is_finite() && f > 0.0) {
+    cal.check().map_err(&bad)?;
+    // a file of the store is named for its date: the two must agree, or the choice of the
+    // newest calibration on or before a shot (made from the names) takes the wrong one
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    if is_rod_folder_layout(path) && stem.get(..10) != Some(cal.date.as_str()) {
         return Err(bad(format!(
-            "factor_pa_per_v = {f}: expected a positive, finite number of Pa per volt"
-        )));
-    }
-    if !(cal.uncertainty_rel.is_finite() && cal.uncertainty_rel >= 0.0) {
-        return Err(bad(format!(
-            "uncertainty_rel = {}: expected a finite fraction >= 0",
-            cal.uncertainty_rel
-        )));
-    }
-    if !is_date(&cal.date) {
-        return Err(bad(format!(
-            "date = {:?}: expected a calendar date YYYY-MM-DD",
-            cal.date
+            "date = {:?} but the file is named for {:?}",
+            cal.date,
+            stem.get(..10).unwrap_or(&stem)
         )));
     }
     let folder = path
@@ -239,6 +310,11 @@ pub fn newest_for(dir: &Path, rod: &str, date: &str) -> Result<Entry, StoreError
 /// returns the path written. Existing calibrations are never overwritten.
 pub fn save(dir: &Path, cal: &Calibration) -> Result<PathBuf, StoreError> {
     check_rod(&cal.rod_id)?;
+    // nothing is stored that would be refused when read back
+    cal.check().map_err(|problem| StoreError::Implausible {
+        path: dir.join(&cal.rod_id),
+        problem,
+    })?;
     let rod_dir = dir.join(&cal.rod_id);
     let werr = |path: &Path, problem: String| StoreError::Write {
         path: path.to_path_buf(),
@@ -276,7 +352,8 @@ mod tests {
         Calibration {
             rod_id: rod.into(),
             date: date.into(),
-            factor_pa_per_v: f,
+            // in units of 1e5 Pa/V, a plausible rod
+            factor_pa_per_v: f * 1e5,
             uncertainty_rel: 0.01,
             ring_period_s: 64e-6,
             filter_window_s: 64e-6,
@@ -303,14 +380,14 @@ mod tests {
                 .unwrap()
                 .calibration
                 .factor_pa_per_v,
-            2.0
+            2e5
         );
         assert_eq!(
             newest_for(dir.path(), "R1", "2026-01-20")
                 .unwrap()
                 .calibration
                 .factor_pa_per_v,
-            1.0
+            1e5
         );
         // ... but it is for February
         assert!(matches!(
@@ -324,6 +401,11 @@ mod tests {
             })
             .unwrap()
         };
+        let edited = |from: &str, to: &str| {
+            let t = text("6e5", "R1", "2026-04-06");
+            assert!(t.contains(from), "{t}");
+            t.replace(from, to)
+        };
         for (name, body, word) in [
             ("2026-04-01.toml", text("0.0", "R1", "2026-04-01"), "factor"),
             (
@@ -332,8 +414,50 @@ mod tests {
                 "factor",
             ),
             ("2026-04-03.toml", text("NaN", "R1", "2026-04-03"), "factor"),
-            ("2026-04-04.toml", text("7.0", "R2", "2026-04-04"), "folder"),
-            ("2026-04-05.toml", text("7.0", "R1", "2026-13-45"), "date"),
+            ("2026-04-04.toml", text("7e5", "R2", "2026-04-04"), "folder"),
+            ("2026-04-05.toml", text("7e5", "R1", "2026-13-45"), "date"),
+            // issue 31 case 14: implausible figures, a date other than the name's, unknown
+            // keys, a huge uncertainty marked consistent
+            (
+                "2026-04-06.toml",
+                text("1e300", "R1", "2026-04-06"),
+                "factor",
+            ),
+            (
+                "2026-04-06.toml",
+                text("1e-300", "R1", "2026-04-06"),
+                "factor",
+            ),
+            (
+                "2026-04-06.toml",
+                text("7e5", "R1", "2026-04-07"),
+                "named for",
+            ),
+            (
+                "2026-04-06.toml",
+                edited("filter_window_s = 0.000064", "filter_window_s = -1.0"),
+                "filter_window_s",
+            ),
+            (
+                "2026-04-06.toml",
+                edited("filter_window_s = 0.000064", "filter_window_s = 1e9"),
+                "filter_window_s",
+            ),
+            (
+                "2026-04-06.toml",
+                edited("uncertainty_rel = 0.01", "uncertainty_rel = 1090.0"),
+                "uncertainty_rel",
+            ),
+            (
+                "2026-04-06.toml",
+                edited("uncertainty_rel = 0.01", "uncertainty_rel = 0.5"),
+                "consistent",
+            ),
+            (
+                "2026-04-06.toml",
+                edited("reference = ", "facter = 3.0\nreference = "),
+                "facter",
+            ),
         ] {
             std::fs::write(r1.join(name), body).unwrap();
             let e = newest_for(dir.path(), "R1", &name[..10])
@@ -373,9 +497,9 @@ mod tests {
         save(dir.path(), &cal("R2", "2026-02-01", 9.0)).unwrap();
         assert_eq!(list(dir.path(), None).unwrap().len(), 4);
         let pick = |d: &str| newest_for(dir.path(), "R1", d).map(|e| e.calibration.factor_pa_per_v);
-        assert_eq!(pick("2026-02-15").unwrap(), 1.0);
-        assert_eq!(pick("2026-03-01T10:00:00+00:00").unwrap(), 3.0);
-        assert_eq!(pick("2027-01-01").unwrap(), 3.0);
+        assert_eq!(pick("2026-02-15").unwrap(), 1e5);
+        assert_eq!(pick("2026-03-01T10:00:00+00:00").unwrap(), 3e5);
+        assert_eq!(pick("2027-01-01").unwrap(), 3e5);
         assert!(matches!(
             pick("2025-12-31"),
             Err(StoreError::NoneFor { .. })
