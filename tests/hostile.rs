@@ -550,3 +550,61 @@ fn a_calibration_too_uncertain_to_use_is_not_stored() {
     );
     assert!(!store.exists() || listing(&store).is_empty());
 }
+
+/// Case 15: `--x -1` reaches the value's own check (it was "unexpected argument '-1'"), and
+/// `run --only design` on a pipeline without `[design]` is bad input (it was exit 1 from
+/// inside the staging folder).
+#[test]
+fn negative_values_and_a_missing_design_section_are_bad_input_named() {
+    let (code, _, err) = blastlab(&["design", "pi", "--pulse", "rectangular", "--tau", "-1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--tau -1") && err.contains("positive"),
+        "{err}"
+    );
+    let (code, _, err) = blastlab(&[
+        "model",
+        "fv",
+        "--material",
+        "cement-384",
+        "--length",
+        "-1",
+        "--cells",
+        "10",
+        "--load",
+        "step:1MPa",
+        "--t-end",
+        "1ms",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--length -1"), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("p.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "[inputs]\nfiles = [{:?}]\n[outputs]\ndir = \"o\"\nwant = [\"impulses\"]\n",
+            fixture("twin/F480-L76.h5").display()
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = blastlab(&["run", spec.to_str().unwrap(), "--only", "design"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("p.toml") && err.contains("[design]"), "{err}");
+    assert!(!err.contains("staging"), "{err}");
+    assert!(!dir.path().join("o").exists());
+    // a record written to a name no file system takes, or into a folder: bad input, named
+    let long = dir.path().join(format!("{}.h5", "n".repeat(300)));
+    let rec = fixture("twin/D01.csv");
+    for cmd in ["convert", "import", "filter"] {
+        for (out, word) in [(long.as_path(), "at most 255"), (dir.path(), "")] {
+            let mut args = vec![cmd, rec.to_str().unwrap(), out.to_str().unwrap()];
+            if cmd == "filter" {
+                args.extend(["--factor", "6e5"]);
+            }
+            let (code, _, err) = blastlab(&args);
+            assert_eq!(code, 2, "{cmd}: {err}");
+            assert!(err.contains(word), "{cmd}: {err}");
+        }
+    }
+}

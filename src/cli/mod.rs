@@ -136,7 +136,9 @@ enum Command {
 
 /// Parse the arguments and run the command.
 pub fn run() -> anyhow::Result<()> {
-    let cli = Cli::parse();
+    use clap::{CommandFactory, FromArgMatches};
+    let cli = Cli::from_arg_matches(&negatives_are_values(Cli::command()).get_matches())
+        .unwrap_or_else(|e| e.exit());
     crate::io::set_force(cli.force);
     match cli.command {
         Command::Info(a) => info::run(a),
@@ -157,6 +159,22 @@ pub fn run() -> anyhow::Result<()> {
         Command::Run(a) => run::run(a),
         Command::Verify(a) => verify::run(a),
     }
+}
+
+/// Every command takes `--x -1` as the value -1 (clap's default reads it as an unknown flag:
+/// "unexpected argument '-1' found", issue 31 case 15), so a value's own check answers: a
+/// negative lag or position is taken, a negative length is refused by its parser with the
+/// value named. (`--x=-5us`, with a unit, always worked.)
+fn negatives_are_values(c: clap::Command) -> clap::Command {
+    let names: Vec<String> = c
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    let mut c = c.allow_negative_numbers(true);
+    for n in names {
+        c = c.mut_subcommand(n, negatives_are_values);
+    }
+    c
 }
 
 /// Exit code for an error: 2 for bad input (the user's files or arguments), 1 otherwise.
@@ -368,8 +386,18 @@ fn quantity_flag(
     .into())
 }
 
-/// Refuse to write over an input: raw records are never modified.
+/// Refuse to write over an input (raw records are never modified), into a folder, or to a
+/// path no file system takes.
 fn refuse_overwrite(input: &Path, output: &Path) -> anyhow::Result<()> {
+    // a path no file system takes (a NUL, a name past 255 bytes) is the user's input
+    crate::io::check_output_path(output)?;
+    if output.is_dir() {
+        return Err(BadInput(format!(
+            "{}: is a folder; name the record file to write",
+            output.display()
+        ))
+        .into());
+    }
     if let (Ok(a), Ok(b)) = (input.canonicalize(), output.canonicalize()) {
         if a == b {
             return Err(BadInput(format!(

@@ -763,6 +763,14 @@ fn stage_settings(p: &Pipeline, s: Stage) -> String {
 /// input records (the outputs' keys are made of their contents); loads nothing else.
 pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, PipelineError> {
     let wanted = wanted(p, only);
+    if wanted.contains(&Output::Design) && p.spec.design.is_none() {
+        return Err(PipelineError::Spec {
+            path: p.path.clone(),
+            line: 1,
+            message: "--only design: the pipeline has no [design] section to size a cladding from"
+                .into(),
+        });
+    }
     let files = if wanted.iter().any(|o| o.needs_records()) {
         if p.inputs.is_empty() {
             return Err(PipelineError::Spec {
