@@ -101,6 +101,34 @@ pub fn positive_phase(t_s: &[f64], pa: &[f64], p1: f64, scale: f64, t_end: f64) 
     }
 }
 
+/// What says the numerical tube is not to be believed. The reflected pressure of a constant
+/// section cannot exceed ideal theory's p5 by much (a nozzle's contraction raises it by tens
+/// of percent, seed Sec 5.2); twice p5 or more is the solver's, not the gas's. Seen at an
+/// extreme pressure ratio (helium 1e4 bar on air 1e-3 bar: 114 MPa against p5 = 0.081
+/// MPa), where one Lagrangian cell of the driver outweighs the driven cells beside it a
+/// million times and cannot expand as the rarefaction asks, so it drives the air like a
+/// piston (issue 31 case 9).
+fn trust_warnings(b: &crate::tubespec::BuiltTube, peak_pa: f64) -> Vec<String> {
+    let p5 = b.ideal.p5_pa;
+    if peak_pa.is_nan() || peak_pa <= 2.0 * p5 {
+        return Vec::new();
+    }
+    let c = &b.tube.column;
+    let mass = |i: usize| c.cells[i].rho * c.widths[i];
+    let ratio = (1..c.cells.len())
+        .map(|i| {
+            let (a, b) = (mass(i - 1), mass(i));
+            a.max(b) / a.min(b)
+        })
+        .fold(1.0, f64::max);
+    vec![format!(
+        "the numerical peak ({:.4} MPa) is {:.0} times ideal theory's p5 ({:.4} MPa): not to be believed; neighbouring cells' masses differ up to {ratio:.1e} times (the driver's cells cannot expand as its rarefaction asks): lower the pressure ratio",
+        peak_pa / 1e6,
+        peak_pa / p5,
+        p5 / 1e6
+    )]
+}
+
 pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
     let b = a.tube.build()?;
     let id = b.ideal;
@@ -140,6 +168,22 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
             a.rate
         )));
     }
+    // the sampled histories are held too (issue 31 case 9: `--rate 1e9` took 5.6 GB past
+    // the 2 GB limit): 16 bytes a sample and series as numbers, and ~200 with --json (a
+    // JSON value of 32 bytes, its text, the growth of both; measured 180 at 1e6 samples)
+    let samples = (t_end * rate).floor();
+    let series = if a.json {
+        2.0 * gauges.len() as f64 * 200.0
+    } else {
+        (2.0 + gauges.len() as f64) * 16.0
+    };
+    crate::physics::work::admit(
+        &format!("{samples:.0} samples of {} gauges", gauges.len()),
+        0.0,
+        samples * series,
+        &a.work.limits(),
+        "use a lower --rate or a shorter --t-end",
+    )?;
     let r = super::progress::listener(a.json)
         .phase("tube", || {
             run_within(&b.tube, t_end, &positions, &a.work.limits())
@@ -147,12 +191,14 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
         .map_err(|e| bad(e.to_string()))?;
     let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let ph = positive_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
-    let mut gj = serde_json::Map::new();
-    for (k, (name, _)) in gauges.iter().enumerate() {
-        let (_, pa) = sampled(&r.t_s, &r.gauge_pa[k], rate, t_end);
-        gj.insert(name.clone(), json!({"t_s": ts, "pa": pa}));
-    }
-    let out = json!({
+    let warnings = trust_warnings(&b, ph.peak);
+    if a.json {
+        let mut gj = serde_json::Map::new();
+        for (k, (name, _)) in gauges.iter().enumerate() {
+            let (_, pa) = sampled(&r.t_s, &r.gauge_pa[k], rate, t_end);
+            gj.insert(name.clone(), json!({"t_s": ts, "pa": pa}));
+        }
+        let out = json!({
         "ideal": {"shock_mach": id.shock_mach, "p2_pa": id.p2_pa, "u2_m_s": id.u2_m_s, "t2_k": id.t2_k, "p5_pa": id.p5_pa,
                   "shock_arrival_s": b.arrival_s(), "rarefaction_arrival_s": b.rarefaction_arrival_s},
         "gauges": gj,
@@ -160,14 +206,17 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
         "positive_duration_s": ph.duration,
         "positive_phase_complete": ph.complete,
         "impulse_pa_s": ph.impulse,
+        "warnings": warnings,
         "stats": {"cells": b.tube.column.cells.len(), "steps": r.steps, "t_end_s": t_end,
                   "scheme": b.tube.scheme, "positivity_fixes": r.positivity_fixes},
-    });
-    if a.json {
+        });
         return print_json(&out);
     }
     if let Some(g) = given.line() {
         println!("{g}");
+    }
+    for w in &warnings {
+        println!("warning: {w}");
     }
     println!(
         "ideal (constant section): Ms {:.4}, p2 {:.4} MPa, u2 {:.1} m/s, T2 {:.1} K, p5 {:.4} MPa, shock at the end {:.3} ms, reflected rarefaction {}",

@@ -559,8 +559,15 @@ pub fn estimate(tube: &Tube, t_end: f64, gauges: usize) -> (f64, f64) {
     }
     let steps = t_end * 1.1 * smax * compression / (tube.cfl * wmin);
     let bytes = 8.0 * (steps * (3.0 + gauges as f64) + 20.0 * n);
-    (steps * n, bytes)
+    (steps * n * UPDATE_COST, bytes)
 }
+
+/// One cell update of the gas tube in the limits' units (a foam cell update,
+/// [`crate::physics::work::UPDATES_PER_S`]): the gas tube's two Riemann problems a face and
+/// its WAF fluxes run 4.9e6 cell updates/s here against the foam's 2.2e7 (measured: 2e9
+/// updates of the 2000-cell tube took 405 s), so the default limit is the same minute and a
+/// half of waiting for either.
+pub const UPDATE_COST: f64 = 4.5;
 
 /// [`run`] within `limits`: refused up front when [`estimate`] exceeds them.
 pub fn run_within(
@@ -585,8 +592,35 @@ pub fn run_within(
     let mut end_pa = Vec::new();
     let mut gauge_pa = vec![Vec::new(); gauges.len()];
     let mut wall_pa = Vec::new();
+    let n = tube.column.cells.len() as f64;
     while g.t < t_end {
         let dt = g.prepare()?.min(t_end - g.t);
+        // the limits hold during the run too: the estimate sees the incident shock's
+        // compression, but the driven gas of an extreme pressure ratio is squeezed into a
+        // layer far thinner (helium 1e4 bar on air 1e-3 bar: 3.3 m into 5 mm, cells of
+        // 1 um, steps of 0.3 ns: > 300 000 steps where 1 000 were estimated; issue 31 case
+        // 9), so a run past the limits stops with what it would have needed at its pace
+        let done = g.steps as f64 * n * UPDATE_COST;
+        let held = 8.0 * g.steps as f64 * (3.0 + gauges.len() as f64);
+        if done > limits.max_cell_updates || held > limits.max_bytes {
+            let left = (t_end - g.t) / dt;
+            let steps_needed = g.steps as f64 + left;
+            return Err(GasError::TooMuchWork(Box::new(
+                crate::physics::work::TooMuchWork {
+                    what: format!(
+                        "a shock-tube run of {} cells over {t_end} s (stopped at t = {:.4e} s after {} steps: the time step has shrunk to {dt:.2e} s)",
+                        tube.column.cells.len(),
+                        g.t,
+                        g.steps
+                    ),
+                    updates: steps_needed * n * UPDATE_COST,
+                    mib: 8.0 * steps_needed * (3.0 + gauges.len() as f64) / (1024.0 * 1024.0),
+                    max_updates: limits.max_cell_updates,
+                    max_mib: limits.max_bytes / (1024.0 * 1024.0),
+                    hint: "the gas is compressed far past the estimate's incident shock (an extreme pressure ratio); use a lower pressure ratio, fewer cells or a shorter window".into(),
+                },
+            )));
+        }
         g.advance(dt, RightFace::Wall)?;
         if t_end - g.t <= 1e-12 * t_end {
             g.t = t_end;
