@@ -49,12 +49,19 @@ pub fn digest_store() -> Option<std::path::PathBuf> {
     match std::env::var_os("BLASTLAB_DIGEST_STORE") {
         Some(v) if v == "off" => None,
         Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
-        _ => std::env::var_os("XDG_CACHE_HOME")
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-            .map(|c| c.join("blastlab").join("sha256")),
+        _ => user_cache().map(|c| c.join("sha256")),
     }
+}
+
+/// This user's cache folder of blastlab: `$XDG_CACHE_HOME/blastlab`, else
+/// `~/.cache/blastlab`.
+fn user_cache() -> Option<std::path::PathBuf> {
+    use std::path::PathBuf;
+    std::env::var_os("XDG_CACHE_HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+        .map(|c| c.join("blastlab"))
 }
 
 /// The store's entry for a file in this state, if it is large enough to keep.
@@ -113,11 +120,7 @@ fn secret_path() -> Option<std::path::PathBuf> {
     use std::path::PathBuf;
     match std::env::var_os("BLASTLAB_CACHE_SECRET") {
         Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
-        _ => std::env::var_os("XDG_CACHE_HOME")
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-            .map(|c| c.join("blastlab").join("secret")),
+        _ => user_cache().map(|c| c.join("secret")),
     }
 }
 

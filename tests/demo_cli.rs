@@ -118,8 +118,22 @@ fn demo_recovers_the_campaign() {
         );
         assert!(x == y, "{f} differs between runs");
     }
+    // a file the user put in is not deleted without --force (issue 31 case 8); with it, a
+    // rerun leaves no stale file
     std::fs::write(out.join("stale.txt"), "old").unwrap();
-    demo(&out);
+    let fx = fixture("twin");
+    let args = [
+        "demo",
+        out.to_str().unwrap(),
+        "--fixtures",
+        fx.to_str().unwrap(),
+    ];
+    let (code, _, err) = blastlab(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("stale.txt"), "{err}");
+    assert!(out.join("stale.txt").exists());
+    let (code, _, err) = blastlab(&[&args[..], &["--force"]].concat());
+    assert_eq!(code, 0, "{err}");
     assert!(!out.join("stale.txt").exists());
 }
 

@@ -608,3 +608,98 @@ fn negative_values_and_a_missing_design_section_are_bad_input_named() {
         }
     }
 }
+
+/// Case 9: a tube whose driven gas is squeezed far past the estimate's incident shock
+/// (helium 1e4 bar on air 1e-3 bar) stops at the work limit with what it would need (it ran
+/// past 300 s: the default limit now also holds during the run, here a small one for speed),
+/// and one that runs says its peak is not to be believed; `--rate 1e9` with `--json` is
+/// refused up front for its samples' memory (it took 5.6 GB past the 2 GB limit).
+#[test]
+fn a_tube_past_its_estimate_stops_at_the_limit_and_sampling_is_counted() {
+    let tube = [
+        "tube",
+        "--driver",
+        "helium:1e4bar:1.3m",
+        "--driven",
+        "air:1e-3bar:3.3m",
+        "--cells",
+        "200",
+        "--t-end",
+        "1.2ms",
+    ];
+    let mut args = tube.to_vec();
+    args.extend(["--max-work", "2e7"]);
+    let (code, _, err) = blastlab(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("stopped at t =") && err.contains("--max-work"),
+        "{err}"
+    );
+    let mut args = tube[..5].to_vec();
+    args.extend(["--cells", "100", "--t-end", "1.05ms", "--json"]);
+    let v = blastlab_json(&args);
+    let w = v["warnings"].to_string();
+    assert!(w.contains("not to be believed"), "{v}");
+    // and a tube of the seed's lab is believed
+    let v = blastlab_json(&[
+        "tube",
+        "--driver",
+        "helium:20bar:0.1m",
+        "--driven",
+        "air:1bar:3.3m",
+        "--nozzle",
+        "8.9cm:4.5cm:20cm",
+        "--cells",
+        "400",
+        "--json",
+    ]);
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(0), "{v}");
+    let (code, _, err) = blastlab(&[
+        "tube",
+        "--driver",
+        "helium:10bar:2m",
+        "--driven",
+        "air:1bar:1.5m",
+        "--t-end",
+        "10ms",
+        "--rate",
+        "1e9",
+        "--json",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("samples") && err.contains("--rate"), "{err}");
+}
+
+/// Case 2: a FIFO or a dangling link in a campaign's folder is skipped with a note before
+/// anything opens it (a FIFO's read blocks forever); a link to a record is taken.
+#[test]
+fn a_campaign_folder_skips_what_is_not_a_regular_file_with_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::copy(fixture("twin/D01.csv"), d.join("D01.csv")).unwrap();
+    std::os::unix::fs::symlink(fixture("twin/D02.h5"), d.join("D02.h5")).unwrap();
+    std::os::unix::fs::symlink(d.join("nowhere.h5"), d.join("gone.h5")).unwrap();
+    let made = std::process::Command::new("mkfifo")
+        .arg(d.join("pipe.csv"))
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let (code, out, err) = blastlab(&[
+        "campaign",
+        d.to_str().unwrap(),
+        "--factor",
+        "6e5",
+        "--models",
+        "none",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let skipped = v["skipped"].to_string();
+    assert!(
+        skipped.contains("pipe.csv") && skipped.contains("gone.h5"),
+        "{skipped}"
+    );
+    assert!(skipped.contains("not a regular file"), "{skipped}");
+    assert!(!skipped.contains("D02"), "{skipped}");
+}

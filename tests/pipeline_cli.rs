@@ -554,6 +554,9 @@ fn a_changed_rod_description_or_calibration_store_reruns_what_read_it() {
     let cal = std::fs::read_to_string(out.join("calibration/R1.toml")).unwrap();
     let store = dir.path().join("store/R1");
     std::fs::create_dir_all(&store).unwrap();
+    // (dated as its name: the store checks the two agree)
+    assert!(cal.contains("date = \"2026-11-16\""), "{cal}");
+    let cal = cal.replace("date = \"2026-11-16\"", "date = \"2026-11-01\"");
     std::fs::write(store.join("2026-11-01.toml"), &cal).unwrap();
     let from_store = [
         "--set",
@@ -568,14 +571,16 @@ fn a_changed_rod_description_or_calibration_store_reruns_what_read_it() {
         .lines()
         .find_map(|l| l.strip_prefix("factor_pa_per_v = "))
         .unwrap();
-    let newer = cal.replacen(
-        &format!("factor_pa_per_v = {factor}"),
-        &format!(
-            "factor_pa_per_v = {}",
-            factor.parse::<f64>().unwrap() * 1.01
-        ),
-        1,
-    );
+    let newer = cal
+        .replacen(
+            &format!("factor_pa_per_v = {factor}"),
+            &format!(
+                "factor_pa_per_v = {}",
+                factor.parse::<f64>().unwrap() * 1.01
+            ),
+            1,
+        )
+        .replace("date = \"2026-11-01\"", "date = \"2026-11-02\"");
     std::fs::write(store.join("2026-11-02.toml"), newer).unwrap();
     let mut explain = from_store.to_vec();
     explain.push("--explain");

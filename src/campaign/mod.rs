@@ -149,17 +149,34 @@ impl CampaignInput {
             path: dir.to_path_buf(),
             source,
         };
-        let mut names: Vec<PathBuf> = std::fs::read_dir(dir)
+        let entries: Vec<PathBuf> = std::fs::read_dir(dir)
             .map_err(folder_err)?
             .filter_map(|e| e.ok())
             .map(|e| e.path())
-            .filter(|p| p.is_file())
             .collect();
-        names.sort();
         let mut input = CampaignInput {
             folder: Some(dir.to_path_buf()),
             ..Default::default()
         };
+        // records are regular files (a link to one is taken: a lab links its shots into a
+        // campaign's folder); subfolders are not walked, and a FIFO, device, socket or
+        // dangling link is skipped with a note before anything opens it (issue 31 case 2)
+        let mut names = Vec::new();
+        for p in entries {
+            let hidden = p
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with('.'));
+            if p.is_file() {
+                names.push(p);
+            } else if !p.is_dir() && !hidden {
+                input.skipped.push((
+                    p,
+                    "not a regular file (a FIFO, device, socket or dangling link)".into(),
+                ));
+            }
+        }
+        names.sort();
+        input.skipped.sort();
         for p in names {
             let name = p
                 .file_name()
