@@ -145,33 +145,53 @@ fn secret() -> &'static [u8; SECRET_LEN] {
                 .map_or(0, |d| d.as_nanos());
             fresh = sha256(format!("{t} {} {:p}", std::process::id(), &fresh).as_bytes());
         }
-        let Some(path) = secret_path() else {
-            return fresh;
-        };
-        if let Some(s) = read(&path) {
-            return s;
-        }
-        // made beside it and linked into place: of two first runs at once, one secret wins
-        // and both use it
-        let made = (|| -> Option<()> {
-            let dir = path.parent()?;
-            std::fs::create_dir_all(dir).ok()?;
-            let mut t = tempfile::NamedTempFile::new_in(dir).ok()?;
-            use std::io::Write;
-            t.write_all(&fresh).ok()?;
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                std::fs::set_permissions(t.path(), std::fs::Permissions::from_mode(0o600)).ok()?;
+        // the user's cache folder, else (a home that cannot be written) a folder of this
+        // user's own in the temporary folder
+        for path in secret_path().into_iter().chain(temp_secret_path()) {
+            if let Some(s) = read(&path) {
+                return s;
             }
-            let _ = std::fs::hard_link(t.path(), &path);
-            Some(())
-        })();
-        match made.and_then(|_| read(&path)) {
-            Some(s) => s,
-            None => fresh,
+            // made beside it and linked into place: of two first runs at once, one secret
+            // wins and both use it
+            let made = (|| -> Option<()> {
+                let dir = path.parent()?;
+                std::fs::create_dir_all(dir).ok()?;
+                let mut t = tempfile::NamedTempFile::new_in(dir).ok()?;
+                use std::io::Write;
+                t.write_all(&fresh).ok()?;
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt;
+                    std::fs::set_permissions(t.path(), std::fs::Permissions::from_mode(0o600))
+                        .ok()?;
+                }
+                let _ = std::fs::hard_link(t.path(), &path);
+                Some(())
+            })();
+            if let Some(s) = made.and_then(|_| read(&path)) {
+                return s;
+            }
         }
+        fresh
     })
+}
+
+/// `$TMPDIR/blastlab-UID/secret`, in a folder this user owns and no one else may enter (a
+/// folder of that name someone else made, or a link, is not used).
+fn temp_secret_path() -> Option<std::path::PathBuf> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::{DirBuilderExt, MetadataExt};
+        let uid = std::fs::metadata("/proc/self").ok()?.uid();
+        let dir = std::env::temp_dir().join(format!("blastlab-{uid}"));
+        let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+        let m = std::fs::symlink_metadata(&dir).ok()?;
+        (m.is_dir() && m.uid() == uid && m.mode() & 0o077 == 0).then(|| dir.join("secret"))
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
 }
 
 /// A seal of `parts` under this user's cache secret (HMAC-SHA-256): what this user's
