@@ -216,6 +216,22 @@ pub fn read_regular(path: &Path, max: u64, follow_links: bool) -> std::io::Resul
     Ok(out)
 }
 
+/// The largest text file read whole as an input (a pipeline, scenario, manifest, material,
+/// load history): 64 MiB, far past any a lab writes by hand.
+pub const MAX_TEXT: u64 = 64 << 20;
+
+/// Read a text input that must be a regular file (links followed) of at most [`MAX_TEXT`]
+/// bytes: a FIFO given as a pipeline or scenario blocked the command forever (issue 31).
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    let bytes = read_regular(path, MAX_TEXT, true)?;
+    String::from_utf8(bytes).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "is not UTF-8 text".to_string(),
+        )
+    })
+}
+
 /// `path` made absolute with its links resolved as far as it exists (the rest taken as
 /// written), so two spellings of one folder compare equal.
 fn resolved(path: &Path) -> PathBuf {

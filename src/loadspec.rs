@@ -213,7 +213,8 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
 /// Two numeric columns of a text file (comma, semicolon or tab; `#` comments and a header
 /// line allowed); with `increasing`, the first column must increase strictly.
 pub fn two_columns(path: &str, increasing: bool) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let text =
+        crate::io::read_text(Path::new(path)).map_err(|e| format!("cannot read {path}: {e}"))?;
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for (k, line) in text.lines().enumerate() {
         let line = line.trim();

@@ -122,7 +122,7 @@ pub fn file_named(name_or_path: &str) -> Option<&Path> {
 pub fn resolve(name_or_path: &str) -> Result<Material, MaterialError> {
     if let Some(p) = file_named(name_or_path) {
         let text =
-            std::fs::read_to_string(p).map_err(|e| MaterialError::Read(name_or_path.into(), e))?;
+            crate::io::read_text(p).map_err(|e| MaterialError::Read(name_or_path.into(), e))?;
         let e: Entry = toml::from_str(&text)
             .map_err(|e| MaterialError::Parse(name_or_path.into(), e.to_string()))?;
         let name = p

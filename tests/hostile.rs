@@ -703,3 +703,49 @@ fn a_campaign_folder_skips_what_is_not_a_regular_file_with_a_note() {
     assert!(skipped.contains("not a regular file"), "{skipped}");
     assert!(!skipped.contains("D02"), "{skipped}");
 }
+
+/// Case 2: a FIFO given as a record, a pipeline, a scenario or a material is refused before
+/// it is opened (each blocked the command forever); run under `timeout` so a regression
+/// fails instead of hanging the suite.
+#[test]
+fn a_fifo_given_as_an_input_is_refused_not_waited_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rec, toml) = (dir.path().join("f.csv"), dir.path().join("f.toml"));
+    for f in [&rec, &toml] {
+        let made = std::process::Command::new("mkfifo")
+            .arg(f)
+            .status()
+            .unwrap();
+        assert!(made.success());
+    }
+    let (r, t) = (rec.to_str().unwrap(), toml.to_str().unwrap());
+    let out = dir.path().join("o");
+    let o = out.to_str().unwrap();
+    for args in [
+        vec!["info", r],
+        vec!["reduce", r, "--factor", "6e5"],
+        vec!["convert", r, "x.h5"],
+        vec!["run", t],
+        vec!["twin", t, o],
+        vec![
+            "model",
+            "rppl",
+            "--material",
+            t,
+            "--length",
+            "0.1",
+            "--load",
+            "step:1MPa",
+        ],
+    ] {
+        let got = std::process::Command::new("timeout")
+            .arg("20")
+            .arg(env!("CARGO_BIN_EXE_blastlab"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&got.stderr);
+        assert_eq!(got.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("not a regular file"), "{args:?}: {err}");
+    }
+}

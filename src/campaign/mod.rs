@@ -214,7 +214,7 @@ impl CampaignInput {
             path: path.to_path_buf(),
             problem,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
+        let text = crate::io::read_text(path).map_err(|e| bad(format!("cannot read: {e}")))?;
         let m: Manifest = toml::from_str(&text).map_err(|e| bad(e.to_string()))?;
         let root = dir
             .canonicalize()

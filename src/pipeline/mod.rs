@@ -440,7 +440,7 @@ fn apply_set(table: &mut toml::Table, set: &str) -> Result<(), String> {
 
 /// Read a pipeline file, with `sets` (`stage.key=value`) applied over it.
 pub fn load(path: &Path, sets: &[String]) -> Result<Pipeline, PipelineError> {
-    let text = std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
+    let text = crate::io::read_text(path).map_err(|source| PipelineError::Read {
         path: path.to_path_buf(),
         source,
     })?;
@@ -685,7 +685,7 @@ struct RecordedOutput {
 
 impl OutputsRecord {
     fn load(dir: &Path) -> OutputsRecord {
-        std::fs::read_to_string(dir.join(OUTPUTS_RECORD))
+        crate::io::read_text(&dir.join(OUTPUTS_RECORD))
             .ok()
             .and_then(|t| serde_json::from_str::<OutputsRecord>(&t).ok())
             .filter(|m| m.blastlab_version == crate::BUILD)

@@ -77,6 +77,25 @@ pub struct Loaded {
 
 /// The first 64 KiB of `path` (all of it when shorter): what layouts are recognised from.
 fn head_of(path: &Path) -> Result<Vec<u8>> {
+    // a record is a regular file (a link to one is followed): a FIFO given as a record
+    // blocked every command forever, a device never ends (issue 31)
+    let meta = std::fs::metadata(path).map_err(|source| RecordError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    if !meta.is_file() {
+        return Err(RecordError::Read {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                if meta.is_dir() {
+                    "is a folder; a record file was expected"
+                } else {
+                    "is not a regular file (a FIFO, device or socket); a record file was expected"
+                },
+            ),
+        });
+    }
     let mut f = std::fs::File::open(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
         source,

@@ -376,7 +376,7 @@ pub fn run_within(
 ) -> Result<serde_json::Value, ScenarioError> {
     let file = &scenario.display().to_string();
     let text =
-        std::fs::read_to_string(scenario).map_err(|e| input(file, format!("cannot read: {e}")))?;
+        crate::io::read_text(scenario).map_err(|e| input(file, format!("cannot read: {e}")))?;
     let sc: Scenario = toml::from_str(&text).map_err(|e| input(file, format!("{e}")))?;
     if sc.shot.is_empty() && sc.quasistatic.is_empty() {
         return Err(input(

@@ -121,6 +121,6 @@ impl Truth {
     pub fn beside(record: &std::path::Path) -> Option<Truth> {
         let stem = record.file_stem()?;
         let p = record.with_file_name(format!("{}.truth.json", stem.to_string_lossy()));
-        serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
+        serde_json::from_str(&crate::io::read_text(&p).ok()?).ok()
     }
 }
