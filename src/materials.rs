@@ -119,6 +119,21 @@ pub fn file_named(name_or_path: &str) -> Option<&Path> {
 }
 
 /// A material by library name, or from a TOML file.
+/// [`resolve`] a material for the finite volumes: it must carry a load envelope (Eq 4.1),
+/// from which its [`crate::physics::fv::Foam`] is made.
+pub fn fv_foam(name_or_path: &str) -> Result<(Material, crate::physics::fv::Foam), MaterialError> {
+    let m = resolve(name_or_path)?;
+    let env = m.envelope.ok_or_else(|| {
+        MaterialError::Incomplete(
+            m.name.clone(),
+            "no load envelope (Eq 4.1: e_pa, a, alpha, eps_p0); the finite-volume model needs one (`blastlab material fit` makes it from a quasi-static curve)".into(),
+        )
+    })?;
+    let foam = crate::physics::fv::Foam::new(env, m.rho_kg_m3)
+        .map_err(|e| MaterialError::Incomplete(m.name.clone(), e.to_string()))?;
+    Ok((m, foam))
+}
+
 pub fn resolve(name_or_path: &str) -> Result<Material, MaterialError> {
     if let Some(p) = file_named(name_or_path) {
         let text =

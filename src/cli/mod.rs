@@ -255,6 +255,7 @@ impl WorkFlags {
         crate::physics::work::Limits {
             max_cell_updates: self.max_work,
             max_bytes: self.max_memory,
+            stop: crate::hook::Hook::none(),
         }
     }
 }

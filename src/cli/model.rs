@@ -1,9 +1,9 @@
 //! `blastlab model rppl (--rho R --sigma0 S --eps-d E) [--length L] --load SPEC [--json]`
 
 use super::{print_json, BadInput};
+use crate::compare::answers::RpplAnswer;
 use crate::physics::rppl::Rppl;
 use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, PRESSURE};
-use serde_json::json;
 
 #[derive(clap::Subcommand)]
 pub enum ModelCommand {
@@ -95,113 +95,39 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
             eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
         },
     };
-    foam.check().map_err(|e| BadInput(e.to_string()))?;
     let load = crate::loadspec::parse(&a.load).map_err(|e| BadInput(e.to_string()))?;
-    let peak = load.peak();
-    if peak.is_nan() || peak <= 0.0 || !peak.is_finite() {
-        return Err(BadInput(format!(
-            "--load {}: the pressure is never positive: nothing loads the foam",
-            a.load
-        ))
-        .into());
-    }
     let length = a
         .length
         .as_deref()
         .map(|l| given.quantity("length", l, crate::units::LENGTH, (1e-4, 10.0)))
         .transpose()?;
-    if peak <= foam.sigma0 {
-        // nothing compacts: the rigid foam passes the load on as it is (Eq 3.9: M never
-        // grows)
-        let note = format!(
-            "the load's peak {:.4} MPa never exceeds the crushing strength sigma0 {:.4} MPa: nothing compacts, the foam passes the load on unchanged",
-            peak / 1e6,
-            foam.sigma0 / 1e6
-        );
-        if a.json {
-            return print_json(&json!({
-                "compacts": false, "peak_pa": peak, "sigma0_pa": foam.sigma0,
-                "t_c_s": 0.0, "l_cr_m": 0.0, "note": note,
-            }));
-        }
-        print_head(&given, &foam);
-        println!("  {note}");
-        return Ok(());
-    }
-    let c = foam
-        .compaction(&load)
-        .map_err(|e| BadInput(e.to_string()))?;
-    let applies = length.is_none_or(|l| l >= c.l_cr_m);
-    // for L < L_cr: when the front reaches the substrate (X_f = L), and how fast the
-    // compacted foam then moves (the 'projectile' of Sec 5.6.2)
-    let arrival = match length {
-        Some(l) if !applies => {
-            let reached = |t: f64| l - foam.front_position(&load, t, c.t_c_s);
-            let t = crate::numerics::optimize::bisect(reached, 0.0, c.t_c_s);
-            Some((t, foam.motion(&load, t, c.t_c_s).1))
-        }
-        _ => None,
-    };
-    let t_stop = arrival.map_or(c.t_c_s, |x| x.0);
-    let t_end = match arrival {
-        Some((t, _)) => t,
-        None => load
-            .end()
-            .unwrap_or(2.0 * c.t_c_s)
-            .max(1.5 * c.t_c_s)
-            .max(1e-6),
-    };
-    let n = 400;
-    let mut ts: Vec<f64> = (0..=n).map(|k| t_end * k as f64 / n as f64).collect();
-    if c.t_c_s > 0.0 && c.t_c_s < t_end {
-        ts.push(c.t_c_s);
-        ts.sort_by(f64::total_cmp);
-    }
-    let pa: Vec<f64> = ts
-        .iter()
-        .map(|&t| foam.transmitted(&load, t, c.t_c_s))
-        .collect();
-    let e = foam.energies(&load, t_stop, c.t_c_s);
-    let mut out = json!({
-        "t_c_s": c.t_c_s, "u_fc_m": c.u_fc_m, "l_cr_m": c.l_cr_m, "v0_m_s": c.v0_m_s,
-        "applies": applies, "compacts": true, "peak_pa": peak,
-        "transmitted": {"t_s": ts, "pa": pa},
-        "energy_j_m2": {"work": e.work, "kinetic": e.kinetic, "dissipated_chord": e.dissipated_chord, "dissipated_quasistatic": e.dissipated_quasistatic},
-    });
-    // L < L_cr: the compacted foam strikes the substrate at velocity v. Its state behind the
-    // front is taken on the envelope at the RPPL stress behind the front, sigma_D of
-    // Eq 3.39 (as Sec 5.6.2 takes it from the envelope: 1.0 MPa at strain 0.55); the RPPL's
-    // own strain eps_D is not on the envelope. Eq 5.7 then gives the reflected stress.
-    let reflected = arrival.and_then(|(_, v)| {
-        let env = material.as_ref()?.envelope?;
-        let sigma_d = foam.sigma0 + foam.rho * v * v / foam.eps_d;
-        Some(
-            crate::physics::exact::wall_reflection::reflect_at_wall(
-                &env,
-                sigma_d,
-                env.strain(sigma_d),
-                v,
-                foam.rho,
-            )
-            .0,
-        )
-    });
-    if let Some((t, v)) = arrival {
-        out["substrate_arrival_s"] = json!(t);
-        out["substrate_velocity_m_s"] = json!(v);
-        out["reflected_stress_pa"] = json!(reflected);
-        out["note"] = json!(if reflected.is_some() {
-            "L < L_cr: the RPPL model does not apply; the compacted foam strikes the substrate at substrate_velocity_m_s and reflected_stress_pa is Eq 5.7 on the foam's envelope from the RPPL state behind the front (an estimate: the finite-volume model resolves the enhancement)"
-        } else {
-            "L < L_cr: the RPPL model does not apply; the compacted foam strikes the substrate at substrate_velocity_m_s (the reflected stress of Eq 5.7 needs the foam's envelope: use --material)"
-        });
-    }
-    if let Some(m) = &material {
-        out["material"] = json!(m.name);
-    }
+    let answer = crate::compare::answers::rppl(
+        &foam,
+        material.as_ref().and_then(|m| m.envelope.as_ref()),
+        material.as_ref().map(|m| m.name.as_str()),
+        &load,
+        &a.load,
+        length,
+    )
+    .map_err(|e| BadInput(e.to_string()))?;
     if a.json {
-        return print_json(&out);
+        return print_json(&answer.to_json());
     }
+    let a = match answer {
+        RpplAnswer::Rigid { peak_pa, sigma0_pa } => {
+            print_head(&given, &foam);
+            println!("  {}", RpplAnswer::rigid_note(peak_pa, sigma0_pa));
+            return Ok(());
+        }
+        RpplAnswer::Compacts(a) => a,
+    };
+    let (c, e, t_stop, arrival, reflected) = (
+        &a.compaction,
+        &a.energies,
+        a.t_stop_s,
+        a.arrival,
+        a.reflected_pa,
+    );
     print_head(&given, &foam);
     println!(
         "  T_c {:.4} ms, u_fc {:.3} mm, L_cr {:.3} mm, v0 {:.2} m/s",

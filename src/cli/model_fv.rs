@@ -1,9 +1,8 @@
 //! `blastlab model fv`: the finite-volume foam bar (seed Ch. 4).
 
 use super::{print_json, BadInput};
-use crate::physics::fv::{self, Distal, Drive, Foam, Limiter, Problem, Scheme};
-use crate::units::{parse_quantity, DENSITY, LENGTH, MASS_PER_AREA, PRESSURE, TIME, VELOCITY};
-use serde_json::json;
+use crate::physics::fv::{self, Distal, Drive, Problem, Scheme};
+use crate::units::{parse_quantity, LENGTH, MASS_PER_AREA, PRESSURE, TIME, VELOCITY};
 
 #[derive(clap::Args)]
 pub struct FvArgs {
@@ -61,46 +60,9 @@ fn bad(m: impl Into<String>) -> anyhow::Error {
     BadInput(m.into()).into()
 }
 
-fn distal(text: &str) -> anyhow::Result<Distal> {
-    match text {
-        "fixed" => Ok(Distal::Fixed),
-        "free" => Ok(Distal::Free),
-        _ => {
-            let parts: Vec<&str> = text.split(':').collect();
-            if parts.len() == 3 && parts[0] == "elastic" {
-                Ok(Distal::Elastic {
-                    rho: parse_quantity(parts[1], DENSITY)?,
-                    c: parse_quantity(parts[2], VELOCITY)?,
-                })
-            } else {
-                Err(bad(format!(
-                    "--boundary {text:?}: expected fixed, free or elastic:RHO:C"
-                )))
-            }
-        }
-    }
-}
-
 fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
-    let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
-    let env = m.envelope.ok_or_else(|| {
-        bad(format!(
-            "material {}: no load envelope (Eq 4.1: e_pa, a, alpha, eps_p0); the finite-volume model needs one (`blastlab material fit` makes it from a quasi-static curve)",
-            m.name
-        ))
-    })?;
-    let foam = Foam::new(env, m.rho_kg_m3).map_err(|e| bad(format!("material {}: {e}", m.name)))?;
-    let scheme = match (a.scheme.as_str(), a.limiter.as_str()) {
-        ("godunov", _) => Scheme::Godunov,
-        ("waf", "vanleer") => Scheme::Waf(Limiter::VanLeer),
-        ("waf", "superbee") => Scheme::Waf(Limiter::Superbee),
-        ("waf", l) => {
-            return Err(bad(format!(
-                "--limiter {l:?}: expected vanleer or superbee"
-            )))
-        }
-        (s, _) => return Err(bad(format!("--scheme {s:?}: expected waf or godunov"))),
-    };
+    let (_, foam) = crate::materials::fv_foam(&a.material).map_err(|e| bad(e.to_string()))?;
+    let scheme = Scheme::parse(&a.scheme, &a.limiter).map_err(|e| bad(e.to_string()))?;
     let drive = match (&a.load, &a.impactor) {
         (Some(_), Some(_)) => return Err(bad("give --load or --impactor, not both")),
         (None, None) => return Err(bad("--load (or --impactor) is required")),
@@ -131,7 +93,7 @@ fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
         cfl: a.cfl,
         scheme,
         drive,
-        distal: distal(&a.boundary)?,
+        distal: Distal::parse(&a.boundary).map_err(|e| bad(e.to_string()))?,
         initial_stress: given.quantity(
             "initial-stress",
             &a.initial_stress,
@@ -151,7 +113,7 @@ pub fn run(a: FvArgs) -> anyhow::Result<()> {
     let sol = fv::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
     let e = sol.energy;
     let i = sol.impulse;
-    let peak = sol.transmitted_pa.iter().cloned().fold(f64::MIN, f64::max);
+    let peak = crate::compare::answers::fv_peak(&sol);
     if !a.json {
         if let Some(g) = given.line() {
             println!("{g}");
@@ -175,26 +137,6 @@ pub fn run(a: FvArgs) -> anyhow::Result<()> {
         println!("  permanent strain: up to {pmax:.4}");
         return Ok(());
     }
-    let prof = |pr: &fv::solver::Profile| json!({"t_s": pr.t_s, "x_m": sol.x_m, "v_m_s": pr.v_m_s, "sigma_pa": pr.sigma_pa, "eps": pr.eps});
-    let mut out = json!({
-        "material": a.material,
-        "t_s": sol.t_s,
-        "transmitted_pa": sol.transmitted_pa,
-        "face_pa": sol.face_pa,
-        "face_v_m_s": sol.face_v_m_s,
-        "profiles": sol.profiles.iter().map(prof).collect::<Vec<_>>(),
-        "permanent_strain": {"x_m": sol.x_m, "eps": sol.permanent_strain},
-        "energy_j_m2": e,
-        "impulse_pa_s": i,
-        "stats": sol.stats,
-    });
-    if let Some(imp) = sol.impactor {
-        out["impactor"] = json!(imp);
-    }
-    if let Some(xt) = &sol.xt {
-        let rows =
-            |a: &ndarray::Array2<f64>| a.outer_iter().map(|r| r.to_vec()).collect::<Vec<_>>();
-        out["xt"] = json!({"t_s": xt.t_s, "x_m": xt.x_m, "sigma_pa": rows(&xt.sigma_pa), "v_m_s": rows(&xt.v_m_s)});
-    }
+    let out = crate::compare::answers::fv_json(&a.material, &sol);
     print_json(&out)
 }

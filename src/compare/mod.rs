@@ -41,6 +41,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
+pub mod answers;
 pub mod run_cache;
 pub use run_cache::{RunCache, RunCacheRef};
 

@@ -9,11 +9,17 @@
 //! they err high; a run that would take hours or exhaust the machine is refused in
 //! microseconds instead of being killed by the user.
 
-/// The most work and memory a run may take.
-#[derive(Debug, Clone, Copy, PartialEq)]
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The most work and memory a run may take, and a request to stop.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
     pub max_cell_updates: f64,
     pub max_bytes: f64,
+    /// Set from outside (the Python package's Ctrl-C) to stop a run between two steps: the
+    /// solvers that check it (`Hook::check_stop`) end with [`Interrupted`]. A hook: it
+    /// changes when a run ends, never what a finished run gives.
+    pub stop: crate::hook::Hook<AtomicBool>,
 }
 
 impl Default for Limits {
@@ -21,8 +27,26 @@ impl Default for Limits {
         Limits {
             max_cell_updates: 2e9,
             max_bytes: 2.0 * 1024.0 * 1024.0 * 1024.0,
+            stop: crate::hook::Hook::none(),
         }
     }
+}
+
+impl crate::hook::Hook<AtomicBool> {
+    /// [`Interrupted`] at `t_s` once the stop flag is set.
+    pub fn check_stop(&self, t_s: f64) -> Result<(), Interrupted> {
+        match &self.0 {
+            Some(flag) if flag.load(Ordering::Relaxed) => Err(Interrupted { t_s }),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// A run stopped from outside (its [`Limits::stop`] flag) at `t_s`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the run was interrupted at t = {t_s:e} s")]
+pub struct Interrupted {
+    pub t_s: f64,
 }
 
 /// Cell updates per second the estimate's time is quoted at (the foam solver at 2000 cells).

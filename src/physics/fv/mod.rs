@@ -25,6 +25,28 @@ pub enum Scheme {
     Godunov,
 }
 
+impl Scheme {
+    /// `waf` with a limiter (`vanleer`, `superbee`) or `godunov` (the limiter unused), as the
+    /// command line and the Python package name them.
+    pub fn parse(scheme: &str, limiter: &str) -> Result<Scheme, crate::physics::Setting> {
+        match (scheme, limiter) {
+            ("godunov", _) => Ok(Scheme::Godunov),
+            ("waf", "vanleer") => Ok(Scheme::Waf(Limiter::VanLeer)),
+            ("waf", "superbee") => Ok(Scheme::Waf(Limiter::Superbee)),
+            ("waf", l) => Err(crate::physics::Setting {
+                what: "the limiter",
+                expected: "vanleer or superbee",
+                got: format!("{l:?}"),
+            }),
+            (s, _) => Err(crate::physics::Setting {
+                what: "the scheme",
+                expected: "waf or godunov",
+                got: format!("{s:?}"),
+            }),
+        }
+    }
+}
+
 /// What drives the loaded end (X = 0).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Drive {
@@ -46,6 +68,35 @@ pub enum Distal {
     /// with the bar at the start: sigma - sigma_initial = rho c v at the interface. The
     /// short aluminium rod of the tests is about 2700 kg/m^3 and 5100 m/s.
     Elastic { rho: f64, c: f64 },
+}
+
+impl Distal {
+    /// `fixed`, `free` or `elastic:RHO:C` (quantities with units, e.g.
+    /// `elastic:2700kg/m3:5100m/s`).
+    pub fn parse(text: &str) -> Result<Distal, crate::physics::Setting> {
+        let bad = || crate::physics::Setting {
+            what: "the boundary",
+            expected: "fixed, free or elastic:RHO:C with a positive density and wave speed",
+            got: format!("{text:?}"),
+        };
+        match text {
+            "fixed" => Ok(Distal::Fixed),
+            "free" => Ok(Distal::Free),
+            _ => {
+                let parts: Vec<&str> = text.split(':').collect();
+                if parts.len() != 3 || parts[0] != "elastic" {
+                    return Err(bad());
+                }
+                let q = |t: &str, dim| crate::units::parse_quantity(t, dim).map_err(|_| bad());
+                let rho = q(parts[1], crate::units::DENSITY)?;
+                let c = q(parts[2], crate::units::VELOCITY)?;
+                if !(rho.is_finite() && rho > 0.0 && c.is_finite() && c > 0.0) {
+                    return Err(bad());
+                }
+                Ok(Distal::Elastic { rho, c })
+            }
+        }
+    }
 }
 
 /// A finite-volume run.
@@ -75,6 +126,9 @@ pub enum FvError {
     Setting(#[from] crate::physics::Setting),
     #[error(transparent)]
     Stalled(#[from] crate::physics::Stalled),
+    /// Stopped from outside ([`crate::physics::work::Limits::stop`]).
+    #[error(transparent)]
+    Interrupted(#[from] crate::physics::work::Interrupted),
     /// The run was refused up front: its estimate is past the limits.
     #[error(transparent)]
     TooMuchWork(Box<crate::physics::work::TooMuchWork>),
