@@ -469,6 +469,51 @@ impl RodFit {
     pub fn newest_date(&self) -> Option<String> {
         self.dates.iter().max().cloned()
     }
+
+    /// The fit as `calibrate --json` gives it (without `saved`).
+    pub fn to_json(&self) -> serde_json::Value {
+        use serde_json::json;
+        let all = &self.combined;
+        let shots: Vec<_> = self
+            .shots
+            .iter()
+            .map(|s| json!({"shot_id": s.shot_id, "factor_pa_per_v": s.factor_pa_per_v, "lag_s": s.lag_s, "residual_rel": s.residual_rel, "agrees": s.agrees}))
+            .collect();
+        json!({
+            "rod_id": self.rod_id,
+            "factor_pa_per_v": all.factor_pa_per_v,
+            "uncertainty_rel": all.uncertainty_rel,
+            "uncertainty": {
+                "spread_rel": all.spread_rel,
+                "fit_choices_rel": all.systematic_rel,
+                "references_rel": all.references_rel,
+            },
+            "other_reference": all.other_reference.as_ref().map(|(n, f)| json!({"channel": n, "factor_pa_per_v": f})),
+            "ring_period_s": self.ring_period_s,
+            "filter_window_s": self.filter_window_s,
+            "per_shot": shots,
+            "consistent": self.consistent,
+            "warnings": self.warnings,
+        })
+    }
+
+    /// Store the calibration in `dir` ([`super::store::save`]), dated `date` or else the
+    /// newest shot's date; its path.
+    pub fn save(
+        &self,
+        dir: &std::path::Path,
+        date: Option<&str>,
+    ) -> Result<std::path::PathBuf, super::store::StoreError> {
+        use super::store::StoreError;
+        let date = match date {
+            Some(d) => d.to_string(),
+            None => self.newest_date().ok_or(StoreError::NoDate)?,
+        };
+        if !super::store::is_date(&date) {
+            return Err(StoreError::BadDate(date));
+        }
+        super::store::save(dir, &self.calibration(date))
+    }
 }
 
 /// Condition and fit each direct shot on `rod` against `reference` (Sec 5.3.3), and combine

@@ -62,6 +62,11 @@ pub enum StoreError {
     BadRod(String),
     #[error("{path}: not stored: {problem}")]
     Implausible { path: PathBuf, problem: String },
+    /// A calibration to save with no date: the shots carry none and none was given.
+    #[error("the shots carry no date: give the calibration's date (--date YYYY-MM-DD)")]
+    NoDate,
+    #[error("the date {0:?}: expected a calendar date YYYY-MM-DD")]
+    BadDate(String),
 }
 
 impl StoreError {

@@ -65,47 +65,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         fitted.filter_window_s,
         fitted.consistent,
     );
-    let dates = &fitted.dates;
-    let shots_json: Vec<_> = shots
-        .iter()
-        .map(|s| json!({"shot_id": s.shot_id, "factor_pa_per_v": s.factor_pa_per_v, "lag_s": s.lag_s, "residual_rel": s.residual_rel, "agrees": s.agrees}))
-        .collect();
-    let mut out = json!({
-        "rod_id": a.rod,
-        "factor_pa_per_v": all.factor_pa_per_v,
-        "uncertainty_rel": all.uncertainty_rel,
-        "uncertainty": {
-            "spread_rel": all.spread_rel,
-            "fit_choices_rel": all.systematic_rel,
-            "references_rel": all.references_rel,
-        },
-        "other_reference": all.other_reference.as_ref().map(|(n, f)| json!({"channel": n, "factor_pa_per_v": f})),
-        "ring_period_s": ring,
-        "filter_window_s": win,
-        "per_shot": shots_json,
-        "consistent": consistent,
-        "warnings": fitted.warnings,
-    });
+    let mut out = fitted.to_json();
     if a.save {
-        let date =
-            match (&a.date, dates.iter().max()) {
-                (Some(d), _) => d.clone(),
-                (None, Some(d)) => d.clone(),
-                (None, None) => return Err(BadInput(
-                    "the shots carry no date: give the calibration's date with --date YYYY-MM-DD"
-                        .into(),
-                )
-                .into()),
-            };
-        if !crate::calibration::store::is_date(&date) {
-            return Err(BadInput(format!(
-                "--date {date}: expected a calendar date YYYY-MM-DD"
-            ))
-            .into());
-        }
-        let cal = fitted.calibration(date);
         let dir = crate::calibration::choose::store_dir(a.calibration_dir.as_deref());
-        let path = store::save(&dir, &cal)?;
+        let path = fitted.save(&dir, a.date.as_deref())?;
         out["saved"] = json!(path);
     }
     if a.json {
