@@ -5,7 +5,8 @@
 #     HDF5 from source with a newer cmake on every clean CI run, and the same library that
 #     h5py users have);
 #   - with --python (the test suite's set-up): the venv for the cross-reader tests (h5py,
-#     mcap) at .venv-xtest, and Debian's chromium, which renders the HTML reports in the
+#     mcap) and the Python package's tests (maturin builds it, pytest, pandas) at
+#     .venv-xtest, and Debian's chromium, which renders the HTML reports in the
 #     report tests (headless screenshots).
 # Idempotent: whatever is already there is left alone.
 set -euo pipefail
@@ -34,8 +35,8 @@ if ! command -v cargo >/dev/null 2>&1; then
 fi
 
 if [ "$want_python" = 1 ]; then
-  if [ ! -x .venv-xtest/bin/python ] || ! .venv-xtest/bin/python -c "import h5py, mcap, zstandard, lz4" 2>/dev/null; then
-    echo "setup: creating .venv-xtest for the cross-reader tests"
+  if [ ! -x .venv-xtest/bin/python ] || ! .venv-xtest/bin/python -c "import h5py, mcap, zstandard, lz4, pandas, pytest, maturin" 2>/dev/null; then
+    echo "setup: creating .venv-xtest for the cross-reader and Python package tests"
     python3 -m venv .venv-xtest
     .venv-xtest/bin/pip install -q --disable-pip-version-check -r tests/python/requirements.txt
   fi

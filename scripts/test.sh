@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh machine: set-up, formatting, lints, every test (the
-# cross-reader tests against h5py and the Python mcap reader included).
+# cross-reader tests against h5py and the Python mcap reader included, and the Python
+# package's own tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --python
 cargo fmt --all -- --check
 cargo clippy --all-targets --locked -- -D warnings
+cargo clippy -p blastlab-python --locked -- -D warnings
 export BLASTLAB_PYTHON="$PWD/.venv-xtest/bin/python"
 export BLASTLAB_REQUIRE_PYTHON=1
 export BLASTLAB_REQUIRE_CHROMIUM=1
 cargo test --locked --all-targets
 cargo test --locked --doc
+# the Python package (python/): built by maturin into the test venv, then its tests
+# against the command built above (docs/python.md)
+PATH="$PWD/.venv-xtest/bin:$PATH" .venv-xtest/bin/pip install -q --disable-pip-version-check --no-build-isolation ./python
+BLASTLAB_BIN="$PWD/target/debug/blastlab" .venv-xtest/bin/python -m pytest -q python/tests

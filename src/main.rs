@@ -158,25 +158,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", message(&e));
+            eprintln!("error: {}", blastlab::cli::message(&e));
             ExitCode::from(blastlab::cli::exit_code(&e))
         }
     }
-}
-
-/// The error with its causes, each once: a cause whose text the message already ends with
-/// (an error that names its source in its own text) is not repeated.
-fn message(e: &anyhow::Error) -> String {
-    let mut m = String::new();
-    for cause in e.chain() {
-        let c = cause.to_string();
-        if m.is_empty() {
-            m = c;
-        } else if !m.ends_with(&c) {
-            m = format!("{m}: {c}");
-        }
-    }
-    m
 }
 
 /// With `BLASTLAB_REPORT_PEAK_RSS` set, print the process's peak resident memory to stderr

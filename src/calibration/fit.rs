@@ -78,6 +78,9 @@ pub enum CalibrationError {
     Duplicate { shot: String, a: String, b: String },
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),
+    /// The rod named has no description.
+    #[error(transparent)]
+    Rod(#[from] crate::rods::RodError),
 }
 
 impl CalibrationError {
@@ -85,6 +88,7 @@ impl CalibrationError {
     pub fn is_bad_input(&self) -> bool {
         match self {
             CalibrationError::Record(r) => r.is_bad_input(),
+            CalibrationError::Rod(r) => r.is_bad_input(),
             _ => true,
         }
     }
@@ -677,6 +681,25 @@ pub fn fit_rod(
         consistent,
         warnings,
     })
+}
+
+/// [`fit_rod_files`] on the rod `rod` as described in `rods_dir` (else the default folder,
+/// [`crate::rods::resolve`]): its gauges' lag behind the face from its description. When the
+/// rod is unknown, a shot on another rod is the error said first (it says more).
+pub fn fit_named_rod(
+    files: &[std::path::PathBuf],
+    rod: &str,
+    reference: &str,
+    window: crate::dsp::condition::WindowChoice,
+    rods_dir: Option<&std::path::Path>,
+) -> Result<RodFit, CalibrationError> {
+    match crate::rods::resolve(rod, rods_dir) {
+        Ok(r) => fit_rod_files(files, rod, reference, window, Some(r.rod().gauge_delay_s())),
+        Err(e) => {
+            fit_rod_files(files, rod, reference, window, None)?;
+            Err(e.into())
+        }
+    }
 }
 
 /// [`fit_rod`] on record files: each read (any layout) and hashed for the calibration's

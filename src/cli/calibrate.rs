@@ -3,7 +3,6 @@
 
 use super::filter::window_choice;
 use super::{print_json, BadInput, PathArg};
-use crate::calibration::fit::fit_rod_files;
 use crate::calibration::store;
 use serde_json::json;
 use std::path::PathBuf;
@@ -44,20 +43,13 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let window = window_choice(&a.window)?;
-    let fitted = match crate::rods::resolve(&a.rod, a.rods_dir.as_deref()) {
-        Ok(rod) => fit_rod_files(
-            &a.files,
-            &a.rod,
-            &a.reference,
-            window,
-            Some(rod.rod().gauge_delay_s()),
-        )?,
-        Err(e) => {
-            // a shot on another rod says more than the unknown rod: its error first
-            fit_rod_files(&a.files, &a.rod, &a.reference, window, None)?;
-            return Err(e.into());
-        }
-    };
+    let fitted = crate::calibration::fit::fit_named_rod(
+        &a.files,
+        &a.rod,
+        &a.reference,
+        window,
+        a.rods_dir.as_deref(),
+    )?;
     let (all, shots, ring, win, consistent) = (
         &fitted.combined,
         &fitted.shots,

@@ -185,6 +185,22 @@ fn negatives_are_values(c: clap::Command) -> clap::Command {
     c
 }
 
+/// The error with its causes, each once: a cause whose text the message already ends with
+/// (an error that names its source in its own text) is not repeated. What `blastlab` prints
+/// after `error: ` (and the Python package's exceptions carry).
+pub fn message(e: &anyhow::Error) -> String {
+    let mut m = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if m.is_empty() {
+            m = c;
+        } else if !m.ends_with(&c) {
+            m = format!("{m}: {c}");
+        }
+    }
+    m
+}
+
 /// Exit code for an error: 2 for bad input (the user's files or arguments), 1 otherwise.
 /// Each layer's error says whether it is bad input; the first one found in the chain of
 /// causes decides.
@@ -255,7 +271,6 @@ impl WorkFlags {
         crate::physics::work::Limits {
             max_cell_updates: self.max_work,
             max_bytes: self.max_memory,
-            stop: crate::hook::Hook::none(),
         }
     }
 }

@@ -36,12 +36,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let failed = verify::failures(&cases);
     if a.json {
-        super::print_json(&serde_json::json!({
-            "cases": cases,
-            "failed": failed,
-            "explained": verify::explained(&cases),
-            "slips": SLIPS.iter().map(|(s, i)| serde_json::json!({"slip": s, "instead": i})).collect::<Vec<_>>(),
-        }))?;
+        super::print_json(&verify::to_json(&cases))?;
     } else {
         for g in GROUPS {
             let rows: Vec<_> = cases.iter().filter(|c| c.group == *g).collect();

@@ -9,17 +9,13 @@
 //! they err high; a run that would take hours or exhaust the machine is refused in
 //! microseconds instead of being killed by the user.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// The most work and memory a run may take, and a request to stop.
-#[derive(Debug, Clone, PartialEq)]
+/// The most work and memory a run may take.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
     pub max_cell_updates: f64,
     pub max_bytes: f64,
-    /// Set from outside (the Python package's Ctrl-C) to stop a run between two steps: the
-    /// solvers that check it (`Hook::check_stop`) end with [`Interrupted`]. A hook: it
-    /// changes when a run ends, never what a finished run gives.
-    pub stop: crate::hook::Hook<AtomicBool>,
 }
 
 impl Default for Limits {
@@ -27,22 +23,42 @@ impl Default for Limits {
         Limits {
             max_cell_updates: 2e9,
             max_bytes: 2.0 * 1024.0 * 1024.0 * 1024.0,
-            stop: crate::hook::Hook::none(),
         }
     }
 }
 
-impl crate::hook::Hook<AtomicBool> {
-    /// [`Interrupted`] at `t_s` once the stop flag is set.
-    pub fn check_stop(&self, t_s: f64) -> Result<(), Interrupted> {
-        match &self.0 {
-            Some(flag) if flag.load(Ordering::Relaxed) => Err(Interrupted { t_s }),
-            _ => Ok(()),
-        }
+/// How many requests to stop are in force ([`interrupt`]).
+static INTERRUPTS: AtomicUsize = AtomicUsize::new(0);
+
+/// While the guard lives, every run in the process that checks ([`check_interrupt`]) stops
+/// between two steps with [`Interrupted`]: Ctrl-C in the Python package, which the process
+/// as a whole receives (as a terminal's Ctrl-C stops the command line's every run). It
+/// changes when a run ends, never what a finished run gives.
+pub fn interrupt() -> InterruptGuard {
+    INTERRUPTS.fetch_add(1, Ordering::SeqCst);
+    InterruptGuard(())
+}
+
+/// The request of [`interrupt`]; dropping it withdraws the request.
+#[must_use]
+pub struct InterruptGuard(());
+
+impl Drop for InterruptGuard {
+    fn drop(&mut self) {
+        INTERRUPTS.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
-/// A run stopped from outside (its [`Limits::stop`] flag) at `t_s`.
+/// [`Interrupted`] at `t_s` while a request to stop is in force.
+pub fn check_interrupt(t_s: f64) -> Result<(), Interrupted> {
+    if INTERRUPTS.load(Ordering::Relaxed) > 0 {
+        Err(Interrupted { t_s })
+    } else {
+        Ok(())
+    }
+}
+
+/// A run stopped from outside ([`interrupt`]) at `t_s`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the run was interrupted at t = {t_s:e} s")]
 pub struct Interrupted {

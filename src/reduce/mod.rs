@@ -321,7 +321,8 @@ pub struct Traces {
     /// The unfiltered gauge mean times the factor (direct shots' plot).
     pub raw_gauges_pa: Vec<f64>,
     /// The running impulses (momentum per area, Fig 5.13 b and 5.19 c, d) of the applied
-    /// pressure from its reflected arrival and of the transmitted stress from the trigger:
+    /// pressure from its reflected arrival and of the transmitted stress from the end of the
+    /// quiet part before the shot (where the pulses are searched, at or before the trigger):
     /// signed integrals, as the momentum is (Pa s).
     pub applied_impulse_pa_s: Vec<f64>,
     pub transmitted_impulse_pa_s: Vec<f64>,

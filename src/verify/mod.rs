@@ -1136,6 +1136,17 @@ pub fn run(only: Option<&str>) -> Vec<Case> {
 }
 
 /// "N cases: P within their tolerance, E outside it with the evidence of why, F failed".
+/// The cases as `verify --json` gives them: each case, the failures, the explained
+/// differences and the slips the report warns of.
+pub fn to_json(cases: &[Case]) -> serde_json::Value {
+    serde_json::json!({
+        "cases": cases,
+        "failed": failures(cases),
+        "explained": explained(cases),
+        "slips": SLIPS.iter().map(|(s, i)| serde_json::json!({"slip": s, "instead": i})).collect::<Vec<_>>(),
+    })
+}
+
 pub fn summary(cases: &[Case]) -> String {
     format!(
         "{} cases: {} within their tolerance, {} outside it with the evidence of why (explained), {} failed",

@@ -126,7 +126,7 @@ pub enum FvError {
     Setting(#[from] crate::physics::Setting),
     #[error(transparent)]
     Stalled(#[from] crate::physics::Stalled),
-    /// Stopped from outside ([`crate::physics::work::Limits::stop`]).
+    /// Stopped from outside ([`crate::physics::work::interrupt`]).
     #[error(transparent)]
     Interrupted(#[from] crate::physics::work::Interrupted),
     /// The run was refused up front: its estimate is past the limits.

@@ -213,8 +213,6 @@ struct Bar {
     steps: u64,
     cell_updates: u64,
     max_updates: f64,
-    /// The run's stop flag ([`Limits::stop`]), checked every 64 steps.
-    stop: crate::hook::Hook<std::sync::atomic::AtomicBool>,
     first_order_steps: u64,
 }
 
@@ -671,7 +669,6 @@ fn build(p: &Problem, limits: &Limits) -> Bar {
         steps: 0,
         cell_updates: 0,
         max_updates: limits.max_cell_updates,
-        stop: limits.stop.clone(),
         first_order_steps: 0,
     }
 }
@@ -681,7 +678,7 @@ impl Bar {
     /// a stress beyond the load's peak, from a reflection, stiffened the foam further).
     fn within_budget(&self) -> Result<(), FvError> {
         if self.steps % 64 == 0 {
-            self.stop.check_stop(self.t)?;
+            crate::physics::work::check_interrupt(self.t)?;
         }
         if self.cell_updates as f64 > self.max_updates {
             return Err(FvError::from(Stalled {

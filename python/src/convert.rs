@@ -1,0 +1,93 @@
+//! JSON answers as Python objects, and quantities from Python arguments.
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+use serde_json::Value;
+
+/// A number list as f64s, when every element is a number (and there is at least one).
+fn numbers(a: &[Value]) -> Option<Vec<f64>> {
+    if a.is_empty() {
+        return None;
+    }
+    a.iter().map(Value::as_f64).collect()
+}
+
+/// `v` as Python: objects as dicts (in order), arrays as lists, numbers as int or float as
+/// `json.loads` would give them. With `arrays`, a list of numbers becomes a float64 numpy
+/// array and a list of equal-length number lists a 2-D one (the models' histories and
+/// fields).
+pub fn to_py<'py>(py: Python<'py>, v: &Value, arrays: bool) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_pyobject(py)?.into_any()
+            } else if let Some(u) = n.as_u64() {
+                u.into_pyobject(py)?.into_any()
+            } else {
+                n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any()
+            }
+        }
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(a) => {
+            if arrays {
+                if let Some(x) = numbers(a) {
+                    return Ok(PyArray1::from_vec(py, x).into_any());
+                }
+                let rows: Option<Vec<Vec<f64>>> = a
+                    .iter()
+                    .map(|r| r.as_array().and_then(|r| numbers(r)))
+                    .collect();
+                if let Some(rows) = rows {
+                    if !rows.is_empty() && rows.iter().all(|r| r.len() == rows[0].len()) {
+                        if let Ok(m) = numpy::PyArray2::from_vec2(py, &rows) {
+                            return Ok(m.into_any());
+                        }
+                    }
+                }
+            }
+            let list = PyList::empty(py);
+            for x in a {
+                list.append(to_py(py, x, arrays)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, to_py(py, x, arrays)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// A quantity argument: a number (SI) or a text with its unit (`"100mm"`), refused outside
+/// `[lo, hi]` (SI) like the command line's flag of the same name.
+pub fn quantity(
+    v: &Bound<'_, PyAny>,
+    name: &str,
+    dim: blastlab::units::Dim,
+    (lo, hi): (f64, f64),
+) -> PyResult<f64> {
+    let x = if let Ok(s) = v.extract::<String>() {
+        blastlab::units::parse_quantity(&s, dim).map_err(|e| crate::bad(format!("{name}: {e}")))?
+    } else {
+        v.extract::<f64>().map_err(|_| {
+            crate::bad(format!(
+                "{name}: expected a number in {} or a text with its unit",
+                dim.si_unit()
+            ))
+        })?
+    };
+    if !(x >= lo && x <= hi) {
+        return Err(crate::bad(format!(
+            "{name} = {x} {}: expected {lo:e} to {hi:e} {}",
+            dim.si_unit(),
+            dim.si_unit()
+        )));
+    }
+    Ok(x)
+}

@@ -1,0 +1,154 @@
+//! `blastlab._blastlab`: the library's records, reduction, campaign, calibration and models
+//! for Python (the package `blastlab`, python/blastlab/, wraps it).
+//!
+//! Rules this module keeps:
+//! - every call that reads, reduces or runs a model releases the interpreter lock
+//!   (`Python::detach`), so Python threads run them in parallel;
+//! - the long ones (reduce, campaign, the finite volumes) run on a worker thread while the
+//!   calling thread watches for Ctrl-C, which sets the run's stop flag
+//!   (`blastlab::physics::work::Limits::stop`) and raises `KeyboardInterrupt`;
+//! - errors split as the command line's exit code does (`blastlab::cli::exit_code`): bad
+//!   input is `blastlab.BadInput` (a `ValueError`) with the message the command prints, the
+//!   rest `blastlab.Error` (a `RuntimeError`); a panic becomes `blastlab.Error`, never a
+//!   `PanicException`.
+
+mod convert;
+mod models;
+mod record;
+mod reduce;
+
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    blastlab,
+    BadInput,
+    pyo3::exceptions::PyValueError,
+    "Bad input: a record, its metadata or an argument (the command line's exit code 2)."
+);
+pyo3::create_exception!(
+    blastlab,
+    Error,
+    pyo3::exceptions::PyRuntimeError,
+    "A failure on sound input (a model that cannot go on, a disk that will not take a file)."
+);
+
+/// A library error as a Python exception, split as the command line splits its exit code.
+pub(crate) fn py_err(e: anyhow::Error) -> PyErr {
+    let msg = blastlab::cli::message(&e);
+    // a finite-volume run's own errors: its settings and its refused estimate are the
+    // request's; a stalled run is not
+    for cause in e.chain() {
+        if let Some(f) = cause.downcast_ref::<blastlab::physics::fv::FvError>() {
+            use blastlab::physics::fv::FvError;
+            return match f {
+                FvError::Setting(_) | FvError::TooMuchWork(_) => BadInput::new_err(msg),
+                FvError::Interrupted(_) => pyo3::exceptions::PyKeyboardInterrupt::new_err(msg),
+                FvError::Stalled(_) => Error::new_err(msg),
+            };
+        }
+        if cause
+            .downcast_ref::<blastlab::compare::answers::RpplAnswerError>()
+            .is_some()
+        {
+            return BadInput::new_err(msg);
+        }
+    }
+    if blastlab::cli::exit_code(&e) == 2 {
+        BadInput::new_err(msg)
+    } else {
+        Error::new_err(msg)
+    }
+}
+
+/// Bad input with a message.
+pub(crate) fn bad(msg: impl Into<String>) -> PyErr {
+    BadInput::new_err(msg.into())
+}
+
+fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// `f` without the interpreter lock, a panic turned into `blastlab.Error`.
+pub(crate) fn detached<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> anyhow::Result<T> + Send,
+) -> PyResult<T> {
+    let out = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
+    match out {
+        Ok(r) => r.map_err(py_err),
+        Err(p) => Err(Error::new_err(format!(
+            "internal error (a bug: please report it): {}",
+            panic_text(p)
+        ))),
+    }
+}
+
+/// `f` on a worker thread without the interpreter lock while this thread checks for Ctrl-C
+/// every 50 ms; on one, the runs in progress are asked to stop
+/// (`blastlab::physics::work::interrupt`: the finite volumes check between steps) and
+/// `KeyboardInterrupt` is raised once `f` has ended.
+pub(crate) fn interruptible<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> anyhow::Result<T> + Send,
+) -> PyResult<T> {
+    type Answer<T> = std::thread::Result<anyhow::Result<T>>;
+    let (out, interrupted): (Answer<T>, Option<PyErr>) = py.detach(|| {
+        std::thread::scope(|s| {
+            let (tx, rx) = std::sync::mpsc::channel();
+            s.spawn(move || {
+                let _ = tx.send(std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
+            });
+            let mut interrupted: Option<(PyErr, blastlab::physics::work::InterruptGuard)> = None;
+            loop {
+                match rx.recv_timeout(std::time::Duration::from_millis(50)) {
+                    Ok(r) => return (r, interrupted.map(|(e, _guard)| e)),
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                        if interrupted.is_none() {
+                            if let Err(e) = Python::attach(|py| py.check_signals()) {
+                                interrupted = Some((e, blastlab::physics::work::interrupt()));
+                            }
+                        }
+                    }
+                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                        let gone: Box<dyn std::any::Any + Send> =
+                            Box::new("the worker ended without an answer".to_string());
+                        return (Err(gone), interrupted.map(|(e, _guard)| e));
+                    }
+                }
+            }
+        })
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    match out {
+        Ok(r) => r.map_err(py_err),
+        Err(p) => Err(Error::new_err(format!(
+            "internal error (a bug: please report it): {}",
+            panic_text(p)
+        ))),
+    }
+}
+
+#[pymodule]
+fn _blastlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("BadInput", py.get_type::<BadInput>())?;
+    m.add("Error", py.get_type::<Error>())?;
+    m.add("__version__", blastlab::VERSION)?;
+    m.add_class::<record::Record>()?;
+    m.add_class::<reduce::Reduction>()?;
+    m.add_class::<reduce::Campaign>()?;
+    m.add_function(wrap_pyfunction!(record::read, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce::reduce, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce::campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(models::rppl, m)?)?;
+    m.add_function(wrap_pyfunction!(models::fv, m)?)?;
+    m.add_function(wrap_pyfunction!(models::verify, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,458 @@
+//! `blastlab.reduce`, `blastlab.campaign`, `blastlab.calibrate`: the shot's figures, the
+//! series' brackets, the rod's factor, as the command line computes them.
+
+use crate::convert::to_py;
+use crate::record::Record;
+use blastlab::calibration::choose::{store_dir, CalibrationChoice};
+use blastlab::compare::ModelSettings;
+use blastlab::reduce::{ReduceSettings, ShotReduction, Window};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+/// The models asked for: any of "rppl" and "fv" (an empty tuple: none).
+fn model_settings(models: Vec<String>, sweep: bool) -> PyResult<ModelSettings> {
+    let mut m = ModelSettings::none();
+    for name in &models {
+        match name.as_str() {
+            "rppl" => m.rppl = true,
+            "fv" => m.fv = true,
+            other => {
+                return Err(crate::bad(format!(
+                    "models: unknown model {other:?}; expected any of \"rppl\", \"fv\""
+                )))
+            }
+        }
+    }
+    if m.fv && sweep {
+        m.sweep = blastlab::compare::SWEEP.to_vec();
+    }
+    Ok(m)
+}
+
+fn window(text: &str) -> PyResult<Window> {
+    Window::parse(text).map_err(|e| crate::bad(format!("window {e}")))
+}
+
+/// `factor` / `calibration` as the command line's `--factor` / `--calibration`.
+fn calibration_choice(
+    factor: Option<f64>,
+    calibration: Option<String>,
+    dir: &Option<PathBuf>,
+) -> PyResult<Option<CalibrationChoice>> {
+    let dir = store_dir(dir.as_deref());
+    match (factor, calibration) {
+        (Some(_), Some(_)) => Err(crate::bad("give factor or calibration, not both")),
+        (Some(f), None) if f.is_finite() && f > 0.0 => Ok(Some(CalibrationChoice::Factor(f))),
+        (Some(f), None) => Err(crate::bad(format!(
+            "factor {f}: expected a positive number of Pa per volt"
+        ))),
+        (None, Some(name)) => Ok(Some(CalibrationChoice::Named { name, dir })),
+        (None, None) => Ok(None),
+    }
+}
+
+/// A shot reduced: the figures (attributes named as the keys of `to_dict()`, which equals
+/// `blastlab reduce FILE --json`), the traces and the models' histories as numpy arrays
+/// (`traces`), and the report's own figures inline in Jupyter.
+#[pyclass(frozen, module = "blastlab", name = "Reduction")]
+pub struct Reduction {
+    pub r: ShotReduction,
+    json: serde_json::Value,
+}
+
+impl Reduction {
+    pub fn new(r: ShotReduction) -> PyResult<Self> {
+        let json = serde_json::to_value(&r)
+            .map_err(|e| crate::Error::new_err(format!("the reduction as JSON: {e}")))?;
+        Ok(Reduction { r, json })
+    }
+}
+
+fn view<'py>(owner: &Bound<'py, PyAny>, x: &[f64]) -> PyResult<Bound<'py, PyAny>> {
+    let v = numpy::ndarray::ArrayView1::from(x);
+    // SAFETY: `x` belongs to a frozen pyclass (the owner, the array's base), which nothing
+    // mutates; the array is made read-only.
+    let arr = unsafe { PyArray1::<f64>::borrow_from_array(&v, owner.clone()) };
+    let kw = PyDict::new(owner.py());
+    kw.set_item("write", false)?;
+    arr.call_method("setflags", (), Some(&kw))?;
+    Ok(arr.into_any())
+}
+
+#[pymethods]
+impl Reduction {
+    /// The figures as `blastlab reduce FILE --json` gives them (plain dicts and lists).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json, false)
+    }
+
+    /// A top-level figure of `to_dict()` (`shot_id`, `applied`, `transmitted`, `models`,
+    /// `instruments`, `warnings`, ...).
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        match self.json.get(name) {
+            Some(v) => to_py(py, v, false),
+            None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+                "Reduction has no figure {name:?} (see to_dict().keys())"
+            ))),
+        }
+    }
+
+    fn __dir__(&self) -> Vec<String> {
+        let mut names: Vec<String> = self
+            .json
+            .as_object()
+            .map(|o| o.keys().cloned().collect())
+            .unwrap_or_default();
+        names.extend(
+            ["to_dict", "traces", "instruments", "warnings"]
+                .iter()
+                .map(|s| s.to_string()),
+        );
+        names.sort();
+        names.dedup();
+        names
+    }
+
+    /// The warnings, in words.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.r.warnings.clone()
+    }
+
+    /// Every checked channel's verdict, its evidence and the action taken (an empty list
+    /// when the record's channels were not checked).
+    #[getter]
+    fn instruments<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match self.json.get("instruments") {
+            Some(v) => to_py(py, v, false),
+            None => Ok(PyList::empty(py).into_any()),
+        }
+    }
+
+    /// The histories behind the figures on the record's samples, read-only float64 arrays:
+    /// `t_s` (from the trigger), `applied_pa`, `transmitted_pa` (filtered, calibrated gauge
+    /// mean), `raw_gauges_pa`, `applied_impulse_pa_s`, `transmitted_impulse_pa_s`, and the
+    /// models' transmitted stress `rppl_pa` / `fv_pa` when they ran.
+    #[getter]
+    fn traces<'py>(this: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let py = this.py();
+        let me = this.get();
+        let d = PyDict::new(py);
+        let owner = this.clone().into_any();
+        if let Some(t) = &me.r.traces {
+            for (k, x) in [
+                ("t_s", &t.t_s),
+                ("applied_pa", &t.applied_pa),
+                ("transmitted_pa", &t.transmitted_pa),
+                ("raw_gauges_pa", &t.raw_gauges_pa),
+                ("applied_impulse_pa_s", &t.applied_impulse_pa_s),
+                ("transmitted_impulse_pa_s", &t.transmitted_impulse_pa_s),
+            ] {
+                if !x.is_empty() {
+                    d.set_item(k, view(&owner, x)?)?;
+                }
+            }
+        }
+        for (k, x) in [
+            ("rppl_pa", &me.r.models.rppl_pa),
+            ("fv_pa", &me.r.models.fv_pa),
+        ] {
+            if let Some(x) = x {
+                d.set_item(k, view(&owner, x)?)?;
+            }
+        }
+        Ok(d)
+    }
+
+    /// The shot's page of the HTML report (its figures as SVG and its tables), for Jupyter.
+    fn _repr_html_(&self) -> String {
+        blastlab::report::html::shot_page(&self.r, None)
+    }
+
+    fn __repr__(&self) -> String {
+        let plateau = self
+            .r
+            .transmitted
+            .as_ref()
+            .and_then(|t| t.plateau_pa)
+            .map_or(String::new(), |p| format!(", plateau {:.4} MPa", p / 1e6));
+        let peak = self.r.applied.as_ref().map_or(String::new(), |a| {
+            format!(", applied peak {:.4} MPa", a.peak_pa / 1e6)
+        });
+        format!(
+            "<blastlab.Reduction {} ({}){peak}{plateau}, {} warning(s)>",
+            self.r.shot_id,
+            self.r.kind,
+            self.r.warnings.len()
+        )
+    }
+}
+
+/// Reduce a shot (a `Record`, or a record file in any layout) as `blastlab reduce` does.
+#[pyfunction]
+#[pyo3(signature = (record, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), threat=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn reduce(
+    py: Python<'_>,
+    record: &Bound<'_, PyAny>,
+    factor: Option<f64>,
+    calibration: Option<String>,
+    calibration_dir: Option<PathBuf>,
+    rods_dir: Option<PathBuf>,
+    models: Vec<String>,
+    sweep: bool,
+    window: String,
+    threat: Option<String>,
+) -> PyResult<Reduction> {
+    // no x-t rows: stepping onto their times moves the finite volumes' figures (by ~1e-4),
+    // and to_dict() is `reduce --json`'s answer, which keeps none
+    let models = model_settings(models, sweep)?;
+    let settings = {
+        let choice = calibration_choice(factor, calibration, &calibration_dir)?;
+        ReduceSettings {
+            calibration: choice
+                .unwrap_or_else(|| CalibrationChoice::Store(store_dir(calibration_dir.as_deref()))),
+            window: self::window(&window)?,
+            models,
+            rods_dir,
+            reference: "P2".into(),
+            keep_traces: true,
+        }
+    };
+    let given: Option<Bound<'_, Record>> = record.downcast::<Record>().ok().cloned();
+    let path: Option<PathBuf> = match &given {
+        Some(_) => None,
+        None => Some(record.extract::<PathBuf>().map_err(|_| {
+            crate::bad("record: expected a blastlab.Record or a path to a record file")
+        })?),
+    };
+    let held = given.as_ref().map(|g| g.get());
+    let r = crate::interruptible(py, move || {
+        let (loaded, file) = match (held, &path) {
+            (Some(rec), _) => (None, rec.path.clone()),
+            (None, Some(p)) => (Some(p.clone()), Some(p.clone())),
+            (None, None) => unreachable!("a record or a path"),
+        };
+        let pending = file
+            .as_ref()
+            .map(|f| blastlab::provenance::PendingSha256::start(f));
+        let read;
+        let rec = match (&loaded, held) {
+            (Some(p), _) => {
+                read = blastlab::record::read_record(p)?.record;
+                &read
+            }
+            (None, Some(h)) => &h.rec,
+            (None, None) => unreachable!("a record or a path"),
+        };
+        let shot = blastlab::reduce::shot(rec, &settings);
+        let mut r = match (&file, shot) {
+            (Some(f), Ok(r)) => {
+                let sha = pending
+                    .map(|p| p.wait())
+                    .transpose()
+                    .map_err(|source| blastlab::record::RecordError::Read {
+                        path: f.clone(),
+                        source,
+                    })?
+                    .unwrap_or_default();
+                r.with_source(&f.display().to_string(), &sha)
+            }
+            (None, Ok(r)) => r,
+            (Some(f), Err(e)) => return Err(anyhow::Error::new(e).context(f.display().to_string())),
+            (None, Err(e)) => return Err(e.into()),
+        };
+        if let Some(spec) = &threat {
+            blastlab::reduce::threat::compare(&mut r, spec)
+                .map_err(|e| blastlab::cli::BadInput(format!("threat {e}")))?;
+        }
+        Ok(r)
+    })?;
+    Reduction::new(r)
+}
+
+/// A series reduced: `to_dict()` equals `blastlab campaign ... --json`; `shots` the shots'
+/// reductions, `groups` the brackets of L_cr and the models' L_cr per material and blast.
+#[pyclass(frozen, module = "blastlab", name = "Campaign")]
+pub struct Campaign {
+    json: serde_json::Value,
+    html: String,
+    shots: Vec<Py<Reduction>>,
+}
+
+#[pymethods]
+impl Campaign {
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json, false)
+    }
+
+    /// The shots' reductions, in input order.
+    #[getter]
+    fn shots<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, self.shots.iter().map(|s| s.clone_ref(py)))
+    }
+
+    /// Per material and blast: the shots, the brackets of L_cr and L_th, the models' L_cr.
+    #[getter]
+    fn groups<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json["groups"], false)
+    }
+
+    /// The rods calibrated on the campaign's direct shots.
+    #[getter]
+    fn rods<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json["rods"], false)
+    }
+
+    #[getter]
+    fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json["warnings"], false)
+    }
+
+    /// The campaign's page of the HTML report, for Jupyter.
+    fn _repr_html_(&self) -> String {
+        self.html.clone()
+    }
+
+    /// One row a shot (pandas' `json_normalize` of each shot's `to_dict()`: nested figures
+    /// as `applied.peak_pa`, ...), indexed by shot id; needs pandas.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pd = py.import("pandas").map_err(|_| {
+            pyo3::exceptions::PyImportError::new_err(
+                "Campaign.to_pandas needs pandas: pip install pandas",
+            )
+        })?;
+        let rows = to_py(py, &self.json["shots"], false)?;
+        let kw = PyDict::new(py);
+        kw.set_item("sep", ".")?;
+        let df = pd.call_method("json_normalize", (rows,), Some(&kw))?;
+        if self.shots.is_empty() {
+            return Ok(df);
+        }
+        df.call_method1("set_index", ("shot_id",))
+    }
+
+    fn __len__(&self) -> usize {
+        self.shots.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<blastlab.Campaign {} shots, {} groups>",
+            self.shots.len(),
+            self.json["groups"].as_array().map_or(0, |g| g.len())
+        )
+    }
+}
+
+/// Reduce a series as `blastlab campaign` does: a folder (its records found by their
+/// content) or a list of record files.
+#[pyfunction]
+#[pyo3(signature = (inputs, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), bisection=true, blast_tolerance=0.15))]
+#[allow(clippy::too_many_arguments)]
+pub fn campaign(
+    py: Python<'_>,
+    inputs: &Bound<'_, PyAny>,
+    factor: Option<f64>,
+    calibration: Option<String>,
+    calibration_dir: Option<PathBuf>,
+    rods_dir: Option<PathBuf>,
+    models: Vec<String>,
+    sweep: bool,
+    window: String,
+    bisection: bool,
+    blast_tolerance: f64,
+) -> PyResult<Campaign> {
+    use blastlab::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
+    let paths: Vec<PathBuf> = if let Ok(p) = inputs.extract::<PathBuf>() {
+        vec![p]
+    } else {
+        inputs.extract::<Vec<PathBuf>>().map_err(|_| {
+            crate::bad("inputs: expected a folder, a record file or a list of record files")
+        })?
+    };
+    if !(blast_tolerance.is_finite() && (0.0..1.0).contains(&blast_tolerance)) {
+        return Err(crate::bad(format!(
+            "blast_tolerance {blast_tolerance}: expected a fraction in [0, 1)"
+        )));
+    }
+    let calibration = match calibration_choice(factor, calibration, &calibration_dir)? {
+        Some(c) => CampaignCalibration::Given(c),
+        None => CampaignCalibration::Auto {
+            store: store_dir(calibration_dir.as_deref()),
+        },
+    };
+    let models = model_settings(models, sweep)?;
+    let settings = CampaignSettings {
+        calibration,
+        window: self::window(&window)?,
+        models,
+        blast_tolerance,
+        fv_bisection: bisection,
+        rods_dir,
+        keep_traces: true,
+        ..CampaignSettings::default()
+    };
+    let (report, html) = crate::interruptible(py, move || {
+        let input = CampaignInput::from_paths(&paths)?;
+        let report = blastlab::campaign::run(&input, &settings)?;
+        let html = blastlab::report::html::campaign_page(&report);
+        Ok((report, html))
+    })?;
+    let json = serde_json::to_value(&report)
+        .map_err(|e| crate::Error::new_err(format!("the campaign as JSON: {e}")))?;
+    let shots = report
+        .shots
+        .into_iter()
+        .map(|s| Py::new(py, Reduction::new(s)?))
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok(Campaign { json, html, shots })
+}
+
+/// Calibrate a rod on direct shots as `blastlab calibrate` does; the answer equals its
+/// `--json` (with `saved`, the file written, when `save`).
+#[pyfunction]
+#[pyo3(signature = (files, *, rod, reference="P2".to_string(), window="auto".to_string(), save=false, date=None, calibration_dir=None, rods_dir=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn calibrate<'py>(
+    py: Python<'py>,
+    files: Vec<PathBuf>,
+    rod: String,
+    reference: String,
+    window: String,
+    save: bool,
+    date: Option<String>,
+    calibration_dir: Option<PathBuf>,
+    rods_dir: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyAny>> {
+    use blastlab::dsp::condition::WindowChoice;
+    let window = match self::window(&window)? {
+        Window::Auto => WindowChoice::Auto,
+        Window::Seconds(s) => WindowChoice::Seconds(s),
+        Window::Calibration => return Err(crate::bad(
+            "window \"calibration\": a calibration makes the window; give \"auto\" or a duration",
+        )),
+    };
+    if files.is_empty() {
+        return Err(crate::bad("files: give at least one direct shot"));
+    }
+    let out = crate::interruptible(py, move || {
+        let fitted = blastlab::calibration::fit::fit_named_rod(
+            &files,
+            &rod,
+            &reference,
+            window,
+            rods_dir.as_deref(),
+        )?;
+        let mut out = fitted.to_json();
+        if save {
+            let dir = store_dir(calibration_dir.as_deref());
+            let path = fitted.save(&dir, date.as_deref())?;
+            out["saved"] = serde_json::json!(path);
+        }
+        Ok(out)
+    })?;
+    to_py(py, &out, false)
+}

@@ -1,0 +1,428 @@
+"""The Python package against the command line's JSON on the bundled fixtures, against an
+independent reader (h5py) and against closed budgets; dtypes, shapes, memory, exceptions,
+threads and Ctrl-C.
+
+Run by scripts/test.sh in .venv-xtest after `pip install ./python`; BLASTLAB_BIN names the
+command-line binary (default: target/debug/blastlab, which `cargo test` builds).
+"""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import blastlab
+
+ROOT = Path(__file__).resolve().parents[2]
+FIX = ROOT / "fixtures" / "twin"
+BIN = os.environ.get("BLASTLAB_BIN", str(ROOT / "target" / "debug" / "blastlab"))
+# the twin's rod factor (fixtures/twin/*.truth.json: rod.factor_pa_per_v)
+FACTOR = json.loads((FIX / "F384-L102.truth.json").read_text())["rod"]["factor_pa_per_v"]
+RECORDS = ["F384-L102.csv", "F384-L300.h5", "F384-L200.mcap"]
+
+
+def cli(*args, ok=True):
+    """The command's JSON answer (or, with ok=False, its exit code and stderr)."""
+    p = subprocess.run([BIN, *map(str, args)], capture_output=True, text=True, cwd=ROOT)
+    if not ok:
+        return p.returncode, p.stderr
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
+
+
+def plain(x):
+    """numpy arrays as lists, recursively (the JSON the command prints)."""
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, dict):
+        return {k: plain(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [plain(v) for v in x]
+    return x
+
+
+def without(d, *keys):
+    """`d` without the run-time figures (wall clock) that differ between two runs."""
+    if isinstance(d, dict):
+        return {k: without(v, *keys) for k, v in d.items() if k not in keys}
+    if isinstance(d, list):
+        return [without(v, *keys) for v in d]
+    return d
+
+
+# --- records -------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", RECORDS)
+def test_read_matches_info(name):
+    rec = blastlab.read(FIX / name)
+    info = cli("info", FIX / name, "--json")
+    assert rec.shot_id == info["shot_id"] and rec.kind == info["kind"]
+    assert rec.sample_rate_hz == info["sample_rate_hz"]
+    assert len(rec) == rec.n_samples == info["n_samples"]
+    assert rec.layout == info["layout"]
+    assert list(rec.channels) == [c["name"] for c in info["channels"]]
+    for c in info["channels"]:
+        x = rec.channels[c["name"]]
+        assert x.dtype == np.float32 and x.shape == (info["n_samples"],)
+        assert not x.flags.writeable
+        assert float(x.min()) == c["min"] and float(x.max()) == c["max"]
+        # the mean in f64 over f32 samples: numpy's pairwise sum against blastlab's
+        assert abs(x.astype(np.float64).mean() - c["mean"]) <= 1e-12 * max(1.0, abs(c["mean"]))
+        attrs = rec.channel_attrs[c["name"]]
+        assert attrs["kind"] == c["kind"] and attrs["unit"] == c["unit"]
+    # typed metadata: ints stay ints, floats floats, text text
+    for k, v in info["meta"].items():
+        got = rec.meta[k]
+        assert got == v, k
+    assert isinstance(rec.meta["trigger_sample"], int)
+    assert isinstance(rec.meta["shot_id"], str)
+
+
+def test_time_axis_from_the_trigger():
+    rec = blastlab.read(FIX / "F384-L200.mcap")
+    t = rec.t
+    trig = rec.meta.get("trigger_sample", 0)
+    assert t.dtype == np.float64 and t.shape == (rec.n_samples,)
+    assert t[trig] == 0.0
+    assert np.allclose(np.diff(t), 1.0 / rec.sample_rate_hz, rtol=1e-9, atol=0)
+
+
+def test_channels_are_views_of_the_samples_read():
+    rec = blastlab.read(FIX / "F384-L300.h5")
+    a, b = rec.channels["P1"], rec.channels["P1"]
+    # two views of the same memory, owned by the record: not copies
+    assert np.shares_memory(a, b)
+    assert a.base is not None
+    with pytest.raises(ValueError):
+        a[0] = 1.0
+
+
+def test_hdf5_samples_equal_h5py():
+    h5py = pytest.importorskip("h5py")
+    rec = blastlab.read(FIX / "F384-L300.h5")
+    with h5py.File(FIX / "F384-L300.h5", "r") as f:
+        found = {}
+        f.visititems(
+            lambda n, o: found.__setitem__(n.split("/")[-1], o[()])
+            if isinstance(o, h5py.Dataset) and o.ndim == 1 and o.dtype == np.float32
+            else None
+        )
+    assert found, "no float32 datasets in the file"
+    for name, x in rec.channels.items():
+        assert name in found, name
+        assert np.array_equal(found[name], x), name
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".h5", ".mcap"])
+def test_write_and_read_back(tmp_path, suffix):
+    rec = blastlab.read(FIX / "F384-L200.mcap")
+    out = tmp_path / ("copy" + suffix)
+    rec.write(out)
+    back = blastlab.read(out)
+    assert back.shot_id == rec.shot_id and back.sample_rate_hz == rec.sample_rate_hz
+    for name, x in rec.channels.items():
+        assert np.array_equal(back.channels[name], x), name
+
+
+def test_record_made_in_python():
+    n = 2000
+    meta = {"shot_id": "PY1", "kind": "foam", "sample_rate_hz": 625000, "trigger_sample": 100}
+    chans = {"P1": np.linspace(0, 1, n), "SG1": np.zeros(n, dtype=np.float32)}
+    rec = blastlab.Record(meta, chans)
+    assert rec.channels["P1"].dtype == np.float32
+    assert np.allclose(rec.channels["P1"], np.linspace(0, 1, n).astype(np.float32))
+    assert rec.t[100] == 0.0
+    with pytest.raises(blastlab.BadInput, match="sample_rate_hz"):
+        blastlab.Record({"shot_id": "X", "kind": "foam"}, chans)
+    with pytest.raises(blastlab.BadInput):
+        blastlab.Record(meta, {"P1": np.zeros(3), "P2": np.zeros(4)})
+
+
+def test_to_pandas():
+    pd = pytest.importorskip("pandas")
+    rec = blastlab.read(FIX / "F384-L200.mcap")
+    df = rec.to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    assert list(df.columns) == list(rec.channels)
+    assert df.index.name == "t_s" and len(df) == rec.n_samples
+    assert np.array_equal(df["SG2"].to_numpy(), rec.channels["SG2"])
+
+
+# --- reduce --------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", RECORDS)
+def test_reduce_equals_cli_without_models(name):
+    r = blastlab.reduce(FIX / name, factor=FACTOR, models=())
+    want = cli("reduce", FIX / name, "--factor", FACTOR, "--models", "none", "--json")
+    assert r.to_dict() == want
+    assert r.shot_id == want["shot_id"]
+    assert r.transmitted == want["transmitted"] and r.applied == want["applied"]
+    assert r.warnings == want["warnings"] and r.instruments == want["instruments"]
+
+
+def test_reduce_equals_cli_with_models():
+    name = FIX / "F384-L200.mcap"
+    r = blastlab.reduce(name, factor=FACTOR)
+    assert r.to_dict() == cli("reduce", name, "--factor", FACTOR, "--json")
+    fv = r.to_dict()["models"]["fv"]
+    assert fv["cells"] > 0 and len(fv["sweep"]) == 4
+    tr = r.traces
+    for k in ("rppl_pa", "fv_pa"):
+        assert tr[k].dtype == np.float64 and tr[k].shape == tr["t_s"].shape
+
+
+def test_reduce_a_record_equals_reduce_a_path():
+    rec = blastlab.read(FIX / "F384-L102.csv")
+    a = blastlab.reduce(rec, factor=FACTOR, models=())
+    b = blastlab.reduce(FIX / "F384-L102.csv", factor=FACTOR, models=())
+    assert a.to_dict() == b.to_dict()
+
+
+def test_traces_carry_the_figures():
+    """The plateau and impulse from the arrays, by the definitions, independently of the
+    reduction's own code: the mean of the transmitted trace over the plateau window, and the
+    running sum of the transmitted stress."""
+    r = blastlab.reduce(FIX / "F384-L300.h5", factor=FACTOR, models=())
+    tr, t = r.traces, r.transmitted
+    n = len(tr["t_s"])
+    for k in ("t_s", "applied_pa", "transmitted_pa", "applied_impulse_pa_s", "transmitted_impulse_pa_s"):
+        assert tr[k].dtype == np.float64 and tr[k].shape == (n,) and not tr[k].flags.writeable
+    dt = tr["t_s"][1] - tr["t_s"][0]
+    inside = (tr["t_s"] >= t["plateau_start_s"]) & (
+        tr["t_s"] < t["plateau_start_s"] + t["plateau_duration_s"]
+    )
+    plateau = tr["transmitted_pa"][inside].mean()
+    assert abs(plateau / t["plateau_pa"] - 1) < 0.02, (plateau, t["plateau_pa"])
+    # the running impulse is the running sum of the stress (a signed integral, Pa s) from
+    # the end of the quiet part before the shot (zero before, at or before the trigger)
+    imp = tr["transmitted_impulse_pa_s"]
+    k = int(np.argmax(imp != 0))
+    assert 0 < k <= int(np.argmin(abs(tr["t_s"])))
+    want = np.cumsum(np.where(np.arange(n) >= k, tr["transmitted_pa"], 0.0)) * dt
+    assert np.allclose(want, tr["transmitted_impulse_pa_s"], rtol=1e-9, atol=1e-9)
+    assert abs(tr["transmitted_impulse_pa_s"][-1] / t["impulse_pa_s"] - 1) < 0.02
+
+
+def test_repr_html_is_the_report_page():
+    r = blastlab.reduce(FIX / "F384-L200.mcap", factor=FACTOR, models=("rppl",))
+    html = r._repr_html_()
+    assert "F384-L200" in html and html.count("<svg") >= 2
+    assert "<script" not in html
+
+
+def test_threat_in_the_reduction():
+    name = FIX / "F384-L200.mcap"
+    r = blastlab.reduce(name, factor=FACTOR, models=(), threat="100kg@20m")
+    want = cli("reduce", name, "--factor", FACTOR, "--models", "none", "--threat", "100kg@20m", "--json")
+    assert r.to_dict() == want and r.threat["peak_pa"] > 0
+
+
+# --- campaign, calibrate ---------------------------------------------------------------------
+
+
+def test_campaign_equals_cli():
+    c = blastlab.campaign(FIX, models=())
+    want = cli("campaign", FIX, "--models", "none", "--json")
+    assert c.to_dict() == want
+    assert len(c) == len(c.shots) == len(want["shots"])
+    assert [s.shot_id for s in c.shots] == [s["shot_id"] for s in want["shots"]]
+    assert c.groups == want["groups"] and c.rods == want["rods"]
+    pd = pytest.importorskip("pandas")
+    df = c.to_pandas()
+    assert len(df) == len(want["shots"]) and df.index.name == "shot_id"
+    first = want["shots"][0]
+    assert df.loc[first["shot_id"], "calibration.factor_pa_per_v"] == first["calibration"]["factor_pa_per_v"]
+
+
+def test_calibrate_equals_cli(tmp_path):
+    files = [FIX / "D01.csv", FIX / "D02.h5", FIX / "D03.mcap"]
+    got = blastlab.calibrate(files, rod="R1")
+    assert got == cli("calibrate", *files, "--rod", "R1", "--json")
+    saved = blastlab.calibrate(files, rod="R1", save=True, calibration_dir=tmp_path)
+    assert Path(saved["saved"]).is_file() and Path(saved["saved"]).parent == tmp_path / "R1"
+    # the twin's rod factor, recovered within the stated uncertainty (twice)
+    assert abs(got["factor_pa_per_v"] / FACTOR - 1) < 2 * got["uncertainty_rel"] + 0.01
+
+
+# --- models, verify ---------------------------------------------------------------------------
+
+
+def test_rppl_equals_cli():
+    got = blastlab.models.rppl(load="triangle:6MPa:1.1ms", rho=60, sigma0="3.27MPa", eps_d=0.5, length="0.25m")
+    want = cli("model", "rppl", "--rho", "60", "--sigma0", "3.27MPa", "--eps-d", "0.5", "--length", "0.25m", "--load", "triangle:6MPa:1.1ms", "--json")
+    assert isinstance(got["transmitted"]["pa"], np.ndarray)
+    assert plain(got) == want
+    got = blastlab.models.rppl("cement-384", length=0.02, load="friedlander:2MPa:6ms:1.5")
+    assert plain(got) == cli("model", "rppl", "--material", "cement-384", "--length", "20mm", "--load", "friedlander:2MPa:6ms:1.5", "--json")
+
+
+def test_fv_equals_cli_and_closes_its_budgets():
+    args = dict(material="al-foam-351", length="0.2m", cells=200, load="step:3.5MPa", t_end="0.3543ms", profiles=["0.1173ms", "0.2358ms"], xt=5)
+    got = blastlab.models.fv(**args)
+    want = cli("model", "fv", "--material", "al-foam-351", "--length", "0.2m", "--cells", "200", "--load", "step:3.5MPa", "--t-end", "0.3543ms", "--profiles", "0.1173ms,0.2358ms", "--xt", "5", "--json")
+    assert without(plain(got), "wall_s") == without(want, "wall_s")
+    assert got["t_s"].dtype == np.float64 and got["t_s"].shape == got["transmitted_pa"].shape
+    assert got["xt"]["sigma_pa"].ndim == 2 and got["xt"]["sigma_pa"].shape[0] == 5
+    assert len(got["profiles"]) == 2 and got["profiles"][0]["sigma_pa"].shape == (200,)
+    # the momentum budget, from the histories (not the solver's own sums): the applied
+    # impulse is the step's pressure times the window
+    i = got["impulse_pa_s"]
+    assert abs(i["applied"] - 3.5e6 * 0.3543e-3) < 1e-6 * i["applied"]
+    assert abs(i["applied"] - i["transmitted"] - i["momentum_in_bar"]) < 1e-9 * i["applied"]
+
+
+def test_fv_impactor():
+    got = blastlab.models.fv("cement-384", 0.1, 50, impactor=("320kg/m2", 52.6), t_end="1ms")
+    want = cli("model", "fv", "--material", "cement-384", "--length", "0.1", "--cells", "50", "--impactor", "320kg/m2:52.6m/s", "--t-end", "1ms", "--json")
+    assert without(plain(got), "wall_s") == without(want, "wall_s")
+
+
+def test_verify_equals_cli():
+    got = blastlab.verify("riemann")
+    want = cli("verify", "--only", "riemann", "--json")
+    assert got == want and got["failed"] == 0 and len(got["cases"]) > 0
+
+
+# --- errors ---------------------------------------------------------------------------------
+
+
+def test_exceptions_split_as_the_exit_code():
+    assert issubclass(blastlab.BadInput, ValueError)
+    assert issubclass(blastlab.Error, RuntimeError)
+    missing = ROOT / "no-such-record.h5"
+    code, err = cli("info", missing, ok=False)
+    assert code == 2
+    with pytest.raises(blastlab.BadInput) as e:
+        blastlab.read(missing)
+    # the message the command prints after "error: "
+    assert err.strip() == "error: " + str(e.value)
+
+
+def test_bad_arguments_are_bad_input():
+    with pytest.raises(blastlab.BadInput, match="unknown model"):
+        blastlab.reduce(FIX / "F384-L200.mcap", models=("rppl", "bogus"))
+    with pytest.raises(blastlab.BadInput, match="factor"):
+        blastlab.reduce(FIX / "F384-L200.mcap", factor=-1.0)
+    with pytest.raises(blastlab.BadInput):
+        blastlab.reduce(12345)
+    with pytest.raises(blastlab.BadInput, match="window"):
+        blastlab.reduce(FIX / "F384-L200.mcap", factor=FACTOR, window="1s")
+    with pytest.raises(blastlab.BadInput, match="no material"):
+        blastlab.models.fv("no-such-foam", 0.1, 10, "step:1MPa", t_end="1ms")
+    with pytest.raises(blastlab.BadInput, match="cells"):
+        blastlab.models.fv("cement-384", 0.1, 0, "step:1MPa", t_end="1ms")
+    with pytest.raises(blastlab.BadInput, match="length"):
+        blastlab.models.fv("cement-384", 200.0, 10, "step:1MPa", t_end="1ms")
+    with pytest.raises(blastlab.BadInput, match="cell updates"):
+        blastlab.models.fv("cement-384", 0.1, 100000, "step:1MPa", t_end="1s")
+    with pytest.raises(blastlab.BadInput, match="only"):
+        blastlab.verify("nope")
+
+
+def test_a_shot_without_calibration_says_so(tmp_path):
+    code, err = cli("reduce", FIX / "F384-L200.mcap", "--models", "none", "--calibration-dir", tmp_path, "--json", ok=False)
+    assert code == 2
+    with pytest.raises(blastlab.BadInput) as e:
+        blastlab.reduce(FIX / "F384-L200.mcap", models=(), calibration_dir=tmp_path)
+    assert err.strip() == "error: " + str(e.value)
+
+
+# --- threads, memory, Ctrl-C -----------------------------------------------------------------
+
+
+def test_two_threads_reduce_as_one():
+    names = [FIX / "F384-L102.csv", FIX / "F384-L300.h5"]
+    alone = [blastlab.reduce(n, factor=FACTOR, models=("fv",), sweep=False).to_dict() for n in names]
+    out = [None, None]
+
+    def work(k):
+        out[k] = blastlab.reduce(names[k], factor=FACTOR, models=("fv",), sweep=False).to_dict()
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert out == alone
+
+
+MEMORY_PROBE = textwrap.dedent(
+    """
+    import sys, numpy, blastlab  # numpy loaded before the baseline: ~16 MB of its own
+    def status_kib(key):
+        # VmHWM, the peak, starts afresh at exec (ru_maxrss would carry the parent's)
+        for line in open("/proc/self/status"):
+            if line.startswith(key):
+                return int(line.split()[1])
+    before = status_kib("VmHWM:")
+    rec = blastlab.read(sys.argv[1])
+    chans = rec.channels
+    total = sum(x.nbytes for x in chans.values())
+    peak = status_kib("VmHWM:")
+    print(before, peak, total)
+    """
+)
+
+
+def test_reading_30_mb_does_not_copy_the_samples_twice(tmp_path):
+    n = 1_250_000  # 2 s at 625 kHz, 6 channels of f32: 30 MB
+    rng = np.random.default_rng(7)
+    chans = {k: rng.standard_normal(n).astype(np.float32) * 0.01 for k in ["P1", "P2", "SG1", "SG2", "SG3", "SG4"]}
+    rec = blastlab.Record({"shot_id": "BIG", "kind": "foam", "sample_rate_hz": 625000, "trigger_sample": 0}, chans)
+    path = tmp_path / "big.h5"
+    rec.write(path)
+    del rec, chans
+    p = subprocess.run([sys.executable, "-c", MEMORY_PROBE, str(path)], capture_output=True, text=True, check=True)
+    before_kib, peak_kib, total = map(int, p.stdout.split())
+    grew = (peak_kib - before_kib) * 1024
+    assert total == 6 * n * 4
+    # one copy of the samples and the reader's working space; a second copy would be 2x
+    assert grew < 1.5 * total, (grew / total, p.stdout)
+
+
+INTERRUPT_PROBE = textwrap.dedent(
+    """
+    import sys, time, blastlab
+    t = time.time()
+    print("start", flush=True)
+    try:
+        blastlab.models.fv("cement-384", 0.2, 2000, "friedlander:1.3MPa:6ms:1.2", t_end="0.1s", max_work=1e12, max_memory=1e11)
+        print("finished", time.time() - t)
+    except KeyboardInterrupt:
+        print("interrupted", time.time() - t)
+    """
+)
+
+
+def test_ctrl_c_stops_a_long_run():
+    p = subprocess.Popen([sys.executable, "-c", INTERRUPT_PROBE], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(1.0)
+    sent = time.time()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert out.startswith("interrupted"), out
+    assert time.time() - sent < 5.0
+
+
+# --- the worked example of docs/python.md ---------------------------------------------------
+
+
+def test_docs_example_runs(monkeypatch):
+    text = (ROOT / "docs" / "python.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert blocks, "no python blocks in docs/python.md"
+    monkeypatch.chdir(ROOT)
+    scope = {}
+    exec(compile("\n".join(blocks), "docs/python.md", "exec"), scope)
