@@ -119,7 +119,7 @@ fn bad_requests_exit_2_with_a_reason() {
         (&["--load", "step:1MPa", "--cfl", "1.5"], "CFL"),
         (
             &["--load", "step:1MPa", "--boundary", "sticky"],
-            "expected fixed, free or elastic",
+            "fixed, free or elastic:RHO:C",
         ),
         (
             &["--load", "step:1MPa", "--impactor", "1kg/m2:1m/s"],
@@ -129,7 +129,7 @@ fn bad_requests_exit_2_with_a_reason() {
         (&["--load", "step:1m"], "pressure"),
         (
             &["--load", "step:1MPa", "--scheme", "roe"],
-            "expected waf or godunov",
+            "waf or godunov",
         ),
         (&["--load", "step:1MPa", "--profiles", "1s"], "profile time"),
         (
