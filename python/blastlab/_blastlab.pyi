@@ -20,7 +20,12 @@ class Error(RuntimeError):
 class Record:
     """One shot: metadata and channels (volts)."""
 
-    def __init__(self, meta: Dict[str, Union[int, float, str]], channels: Dict[str, npt.ArrayLike]) -> None: ...
+    def __init__(
+        self,
+        meta: Dict[str, Union[int, float, str]],
+        channels: Dict[str, npt.ArrayLike],
+        attrs: Optional[Dict[str, Dict[str, Union[int, float, str]]]] = None,
+    ) -> None: ...
     @property
     def meta(self) -> Dict[str, Union[int, float, str]]: ...
     @property

@@ -9,8 +9,9 @@ use pyo3::types::{PyDict, PyString};
 use std::path::PathBuf;
 
 /// One shot: metadata and channels (RECORDS.md). Made by `blastlab.read(path)`, or from a
-/// metadata dict and a dict of channel arrays (volts; names by the lab's convention: P1,
-/// P2, SG1..SG4).
+/// metadata dict, a dict of channel arrays (volts; names by the lab's convention: P1, P2,
+/// SG1..SG4) and optionally each channel's attributes (`{"P1": {"sensitivity_pa_per_v":
+/// 4e5}}`).
 #[pyclass(frozen, module = "blastlab", name = "Record")]
 pub struct Record {
     pub rec: blastlab::record::model::Record,
@@ -48,6 +49,37 @@ fn meta_from_py(key: &str, v: &Bound<'_, PyAny>) -> PyResult<MetaValue> {
     )))
 }
 
+/// A channel attribute by its name in the layouts (RECORDS.md): kind, unit,
+/// sensitivity_pa_per_v, anything else kept as it is.
+fn set_attr(c: &mut Channel, key: &str, v: MetaValue) -> PyResult<()> {
+    use blastlab::record::model::ChannelKind;
+    match key {
+        "kind" => {
+            c.kind = ChannelKind::parse(&v.to_string()).ok_or_else(|| {
+                crate::bad(format!(
+                    "channel {}: kind {v} is not one of pressure, strain, other",
+                    c.name
+                ))
+            })?
+        }
+        "unit" => c.unit = v.to_string(),
+        "sensitivity_pa_per_v" => {
+            c.sensitivity_pa_per_v = Some(
+                v.as_f64()
+                    .filter(|s| *s != 0.0 && s.is_finite())
+                    .ok_or_else(|| {
+                        crate::bad(format!(
+                            "channel {}: sensitivity_pa_per_v {v} is not a non-zero number",
+                            c.name
+                        ))
+                    })?,
+            )
+        }
+        _ => c.extra.set(key, v),
+    }
+    Ok(())
+}
+
 impl Record {
     fn view<'py>(this: &Bound<'py, Self>, samples: &[f32]) -> PyResult<Bound<'py, PyAny>> {
         let view = ArrayView1::from(samples);
@@ -65,8 +97,12 @@ impl Record {
 #[pymethods]
 impl Record {
     #[new]
-    #[pyo3(signature = (meta, channels))]
-    fn new(meta: &Bound<'_, PyDict>, channels: &Bound<'_, PyDict>) -> PyResult<Self> {
+    #[pyo3(signature = (meta, channels, attrs=None))]
+    fn new(
+        meta: &Bound<'_, PyDict>,
+        channels: &Bound<'_, PyDict>,
+        attrs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let mut rec = blastlab::record::model::Record::default();
         for (k, v) in meta.iter() {
             let key: String = k
@@ -89,7 +125,29 @@ impl Record {
                 .extract()
                 .map_err(|_| crate::bad(format!("channel {name}: expected a 1-D array")))?;
             let samples = arr.as_slice()?.to_vec();
-            rec.channels.push(Channel::new(name, samples));
+            let mut c = Channel::new(name.clone(), samples);
+            if let Some(a) = attrs.and_then(|a| a.get_item(&name).ok().flatten()) {
+                let a = a.downcast::<PyDict>().map_err(|_| {
+                    crate::bad(format!("attrs[{name:?}]: expected a dict of attributes"))
+                })?;
+                for (k, v) in a.iter() {
+                    let key: String = k.extract().map_err(|_| {
+                        crate::bad(format!("attrs[{name:?}]: the keys must be str"))
+                    })?;
+                    set_attr(&mut c, &key, meta_from_py(&key, &v)?)?;
+                }
+            }
+            rec.channels.push(c);
+        }
+        if let Some(a) = attrs {
+            for k in a.keys() {
+                let k: String = k
+                    .extract()
+                    .map_err(|_| crate::bad("attrs: the keys must be channel names (str)"))?;
+                if rec.channel(&k).is_none() {
+                    return Err(crate::bad(format!("attrs: no channel {k:?}")));
+                }
+            }
         }
         rec.validate(std::path::Path::new("<Record>"))
             .map_err(|e| crate::py_err(e.into()))?;

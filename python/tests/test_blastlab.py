@@ -134,6 +134,21 @@ def test_write_and_read_back(tmp_path, suffix):
         assert np.array_equal(back.channels[name], x), name
 
 
+def test_record_made_in_python_with_attributes(tmp_path):
+    n = 1000
+    meta = {"shot_id": "PY2", "kind": "direct", "sample_rate_hz": 625000}
+    chans = {"P1": np.zeros(n), "SG1": np.zeros(n)}
+    rec = blastlab.Record(meta, chans, {"P1": {"sensitivity_pa_per_v": 4e5, "label": "face"}})
+    assert rec.channel_attrs["P1"]["sensitivity_pa_per_v"] == 4e5
+    assert rec.channel_attrs["P1"]["label"] == "face"
+    rec.write(tmp_path / "a.h5")
+    assert blastlab.read(tmp_path / "a.h5").channel_attrs["P1"] == rec.channel_attrs["P1"]
+    with pytest.raises(blastlab.BadInput, match="no channel"):
+        blastlab.Record(meta, chans, {"P9": {"unit": "V"}})
+    with pytest.raises(blastlab.BadInput, match="kind"):
+        blastlab.Record(meta, chans, {"P1": {"kind": "sound"}})
+
+
 def test_record_made_in_python():
     n = 2000
     meta = {"shot_id": "PY1", "kind": "foam", "sample_rate_hz": 625000, "trigger_sample": 100}
@@ -419,10 +434,11 @@ def test_ctrl_c_stops_a_long_run():
 # --- the worked example of docs/python.md ---------------------------------------------------
 
 
-def test_docs_example_runs(monkeypatch):
-    text = (ROOT / "docs" / "python.md").read_text()
+@pytest.mark.parametrize("doc", ["docs/python.md", "README.md"])
+def test_docs_examples_run(monkeypatch, doc):
+    text = (ROOT / doc).read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
-    assert blocks, "no python blocks in docs/python.md"
+    assert blocks, f"no python blocks in {doc}"
     monkeypatch.chdir(ROOT)
     scope = {}
-    exec(compile("\n".join(blocks), "docs/python.md", "exec"), scope)
+    exec(compile("\n".join(blocks), doc, "exec"), scope)
