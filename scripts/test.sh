@@ -20,4 +20,4 @@ cargo test --workspace --locked --doc
 # dependencies) links the library the tests built, where `pip install ./python` (release) would
 # compile it all again
 MATURIN_PEP517_ARGS="--profile dev" PATH="$PWD/.venv-xtest/bin:$PATH" .venv-xtest/bin/pip install -q --disable-pip-version-check --no-build-isolation ./python
-BLASTLAB_BIN="$PWD/target/debug/blastlab" .venv-xtest/bin/python -m pytest -q python/tests
+BLASTLAB_BIN="${CARGO_TARGET_DIR:-$PWD/target}/debug/blastlab" .venv-xtest/bin/python -m pytest -q python/tests
