@@ -673,6 +673,72 @@ fn campaign_on_the_command_line_with_a_manifest() {
     assert!(!out2.exists());
 }
 
+/// The campaign's finite-volume L_cr (issue 27): by default (`--cells auto`) the bisection is
+/// refined by doubling from half the cells its blast shot's comparison chose until the L_cr
+/// moves by at most 2%; `--cells N` bisects at N cells at every length. On the bundled
+/// cement-480 under the strong blast the seed's 100 cells put the L_cr 3.2% long against
+/// 400 cells; the refined one lies within 1.5% of those (each bisected to 2%: their
+/// midpoints carry +-1%).
+#[test]
+fn campaign_refines_the_models_l_cr() {
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["F480-L76.h5", "F480-L115.mcap", "F480-L178.h5"] {
+        std::fs::copy(fixture(&format!("twin/{f}")), dir.path().join(f)).unwrap();
+    }
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "campaign",
+            dir.path().to_str().unwrap(),
+            "--factor",
+            "6.13e5",
+            "--no-sweep",
+            "--json",
+        ];
+        a.extend_from_slice(extra);
+        blastlab_json(&a)
+    };
+    let auto = run(&[]);
+    assert_eq!(auto["groups"].as_array().unwrap().len(), 1);
+    let g = &auto["groups"][0];
+    let m = &g["model_l_cr_m"];
+    let blast = m["blast_shot"].as_str().unwrap();
+    let shot = auto["shots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["shot_id"] == blast)
+        .unwrap();
+    let chosen = shot["models"]["fv"]["cells"].as_u64().unwrap();
+    let r = &m["fv_refinement"];
+    assert!(r["converged"].as_bool().unwrap(), "{m}");
+    assert!(r["estimate_rel"].as_f64().unwrap() <= 0.02, "{m}");
+    assert_eq!(r["runs"][0]["cells"].as_u64().unwrap(), chosen / 2, "{m}");
+    assert_eq!(m["fv_cells"], r["cells"]);
+    let l_cr = |v: &Value| v["groups"][0]["model_l_cr_m"]["fv"].as_f64().unwrap();
+    let seed = run(&["--cells", "100"]);
+    assert_eq!(seed["groups"][0]["model_l_cr_m"]["fv_cells"], 100);
+    assert!(seed["groups"][0]["model_l_cr_m"]
+        .get("fv_refinement")
+        .is_none());
+    let fine = l_cr(&run(&["--cells", "400"]));
+    let (la, ls) = (l_cr(&auto), l_cr(&seed));
+    assert!(
+        (la / fine - 1.0).abs() < 0.015,
+        "auto {la} against 400 cells {fine}"
+    );
+    assert!(
+        ls / fine - 1.0 > 0.02,
+        "the seed's cells {ls} against 400 cells {fine}"
+    );
+    // all in the measured bracket
+    let b = g["l_cr_bracket_m"].as_array().unwrap();
+    let (lo, hi) = (b[0].as_f64().unwrap(), b[1].as_f64().unwrap());
+    assert!(
+        lo < la && la < hi && lo < ls && ls < hi,
+        "{la} {ls} in {lo}..{hi}"
+    );
+}
+
 /// The README's "Reduce your own shot", step by step: a DAQ program's text export (no
 /// metadata, channels A1..A6) imported with the metadata a lab fills in, the rod calibrated
 /// and saved from the direct shots, the shot reduced with the stored calibration: the same
@@ -876,6 +942,22 @@ fn reduce_cells_auto_settles_the_peak() {
         run("auto")["models"]["fv"]["refinement"] == *r,
         "auto is deterministic"
     );
+    // auto is the default (the seed's 100 cells miss 1% here, above); 100 is one flag away
+    // and refines nothing
+    let default = blastlab_json(&[
+        "reduce",
+        fixture("twin/F480-L115.mcap").to_str().unwrap(),
+        "--factor",
+        "6.11e5",
+        "--models",
+        "fv",
+        "--no-sweep",
+        "--json",
+    ]);
+    assert_eq!(default["models"]["fv"], auto["models"]["fv"]);
+    let seed_run = run("100");
+    assert_eq!(seed_run["models"]["fv"]["cells"], 100);
+    assert!(seed_run["models"]["fv"].get("refinement").is_none());
     assert_refused(
         &[
             "reduce",

@@ -57,9 +57,22 @@ fn verify_passes_and_writes_its_report() {
         committed == md,
         "docs/verify.md is not the current report: regenerate it with `blastlab verify --out DIR` and copy DIR/verify.md"
     );
-    assert!(std::fs::read_to_string(out.join("verify.html"))
-        .unwrap()
-        .contains("<table>"));
+    let html = std::fs::read_to_string(out.join("verify.html")).unwrap();
+    assert!(html.contains("<table>"));
+    // the work-precision figure (issue 27): error against time, a line a scheme, under
+    // foam-fv's cases
+    let fig = &html[html
+        .find("<h3>Run time against error</h3>")
+        .expect("the figure")..];
+    assert!(
+        fig.starts_with("<h3>Run time against error</h3><figure class=\"work-precision\"><svg")
+            && fig.contains("WAF (van Leer)")
+            && fig.contains("Godunov")
+            && fig.find("</figure>") < fig.find("<h2>"),
+        "{}",
+        &fig[..fig.len().min(400)]
+    );
+    assert!(md.contains("| WAF (van Leer) | 800 |") && md.contains("| Godunov | 25 |"));
     let only = blastlab_json(&["verify", "--only", "riemann", "--json"]);
     assert_eq!(only["cases"].as_array().unwrap().len(), 20);
     assert_refused(&["verify", "--only", "everything"], "expected one of");

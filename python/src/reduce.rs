@@ -11,7 +11,7 @@ use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
 
 /// The models asked for: any of "rppl" and "fv" (an empty tuple: none); `cells` a number or
-/// "auto[:TOL]" as `--cells` (None: the seed's 100).
+/// `"auto[:TOL]"` as `--cells` (None: `auto`, the comparison's default; 100 the seed's setup).
 fn model_settings(
     models: Vec<String>,
     sweep: bool,

@@ -487,6 +487,11 @@ def test_reduce_cells_auto_equals_cli():
     got = blastlab.reduce(f, factor=6.11e5, models=("fv",), sweep=False, cells="auto").to_dict()
     assert got["models"]["fv"] == want["models"]["fv"]
     assert got["models"]["fv"]["refinement"]["converged"]
+    # auto is the default, as the command's; 100 (the seed's) refines nothing
+    default = blastlab.reduce(f, factor=6.11e5, models=("fv",), sweep=False).to_dict()
+    assert default["models"]["fv"] == got["models"]["fv"]
+    seed = blastlab.reduce(f, factor=6.11e5, models=("fv",), sweep=False, cells=100).to_dict()
+    assert seed["models"]["fv"]["cells"] == 100 and "refinement" not in seed["models"]["fv"]
     assert blastlab.reduce(f, factor=6.11e5, models=("fv",), sweep=False, cells=200).to_dict()["models"]["fv"]["cells"] == 200
     with pytest.raises(blastlab.BadInput, match="cells"):
         blastlab.reduce(f, factor=6.11e5, cells="auto:90%")

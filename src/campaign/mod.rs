@@ -20,8 +20,10 @@
 //!   transmitted peak exceeds the applied peak and the shortest that does not;
 //! - the models' L_cr for a group are computed on the blast of its shot with the median
 //!   applied peak: the RPPL's in closed form (Eq 3.11, 6.3), the finite volumes' by
-//!   bisection on length between an enhanced and a not enhanced length (to 2%), with the
-//!   seed's 100 cells (Sec 5.5.1).
+//!   bisection on length between an enhanced and a not enhanced length (to 2%), at the cells
+//!   the shot's own comparison took (`--cells auto` by default: the fewest whose figures
+//!   settle to 1%; a fixed `--cells N` at every length, the seed's 100 with `--cells 100`).
+//!   The cells stay the same at every length of the bisection, as in the shot's sweep.
 
 use crate::analysis::pulse::{bracket, load_after_rise, transmitted_pulse, Bracket};
 use crate::calibration::choose::CalibrationChoice;
@@ -358,6 +360,13 @@ pub struct ModelLcr {
     pub fv: Option<f64>,
     /// Why the finite volumes' L_cr is missing, when it is.
     pub fv_note: Option<String>,
+    /// The cells of the bisection's runs: `--cells N`, or where `--cells auto`'s doubling
+    /// from the cells the blast shot's comparison chose ended.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fv_cells: Option<usize>,
+    /// How `--cells auto` refined the L_cr ([`LCR_TOLERANCE`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fv_refinement: Option<crate::physics::fv::refine::Doubling>,
     /// The shot whose blast the models were run on.
     pub blast_shot: String,
 }
@@ -1001,21 +1010,24 @@ fn fv_enhanced(
     b: &Blast,
     foam: Foam,
     length: f64,
+    cells: usize,
     rod: &crate::physics::rod::Rod,
-    cache: &crate::compare::RunCacheRef,
+    models: &ModelSettings,
 ) -> Result<bool, crate::compare::CompareError> {
     use crate::compare::run_cache::{key_foam_rod, key_load, Reader, Writer};
     let end = (b.phase_end + (2e-3 / b.dt) as usize).min(b.n);
     let spec = crate::compare::FvSpecimen {
         foam,
         length_m: length,
-        cells: Some(crate::compare::SEED_CELLS),
+        cells: Some(cells),
         xt_rows: 0,
+        scheme: models.scheme,
     };
     let key = || {
         let mut k = crate::provenance::ContentKey::new("fv_enhanced");
         key_load(&mut k, &b.load);
         key_foam_rod(&mut k, &foam, rod);
+        crate::compare::run_cache::key_scheme(&mut k, models.scheme);
         k.u64(b.start as u64)
             .u64(end as u64)
             .u64(b.n as u64)
@@ -1025,7 +1037,7 @@ fn fv_enhanced(
             .f64(b.window)
             .f64(b.applied_peak)
             .f64(length)
-            .u64(crate::compare::SEED_CELLS as u64);
+            .u64(cells as u64);
         k.finish()
     };
     let decode = |bytes: &[u8]| {
@@ -1038,7 +1050,7 @@ fn fv_enhanced(
         w.u64(u64::from(*v));
         w.0
     };
-    cache.get_or(key, decode, encode, || {
+    models.cache.get_or(key, decode, encode, || {
         let (x, _, _) = crate::compare::fv_on_record(
             &b.load,
             (b.start, end.saturating_sub(b.start), b.n),
@@ -1069,6 +1081,8 @@ fn model_l_cr(
         rppl: None,
         fv: None,
         fv_note: None,
+        fv_cells: None,
+        fv_refinement: None,
         blast_shot: rep.shot_id.clone(),
     };
     let Some(b) = blast_of(rep) else {
@@ -1096,19 +1110,83 @@ fn model_l_cr(
         out.fv_note = Some("the shot's rod is not known".into());
         return Ok(out);
     };
-    let enhanced = |l: f64| {
-        fv_enhanced(&b, foam, l, &rod, &settings.models.cache).map_err(|e| CampaignError::Model {
+    let enhanced = |l: f64, cells: usize| {
+        fv_enhanced(&b, foam, l, cells, &rod, &settings.models).map_err(|e| CampaignError::Model {
             material: m.name.clone(),
             problem: e.to_string(),
         })
     };
-    // a bracket: start from the measured one (or the group's lengths), widen by 1.5x
+    // a bracket: start from the measured one (or the group's lengths)
     let lmin = lengths.iter().copied().fold(f64::INFINITY, f64::min);
     let lmax = lengths.iter().copied().fold(0.0, f64::max);
-    let (mut lo, mut hi) = (
+    let bracket = (
         measured.lower_m.unwrap_or(lmin),
         measured.upper_m.unwrap_or(lmax),
     );
+    let found = match settings.models.cells {
+        crate::compare::FvCells::Fixed(n) => {
+            out.fv_cells = Some(n);
+            bisect_l_cr(|l| enhanced(l, n), bracket, LCR_BISECTION)?
+        }
+        crate::compare::FvCells::Auto(tol) => {
+            // from half the cells the shot's own comparison chose (so that a blast whose
+            // L_cr those cells already hold takes one bisection at a quarter of the cost and
+            // one at them), doubled until L_cr moves by at most LCR_TOLERANCE (or the shot's
+            // tolerance, if looser); each doubling bisects to a quarter of that, from the last
+            // one's L_cr
+            let tol = tol.max(LCR_TOLERANCE);
+            let start = (rep
+                .models
+                .fv
+                .as_ref()
+                .map_or(crate::compare::SEED_CELLS, |f| f.nominal.cells)
+                / 2)
+            .clamp(crate::compare::AUTO_START, LCR_MAX_CELLS / 2);
+            let mut near = bracket;
+            let run = |n: usize| {
+                let r = bisect_l_cr(|l| enhanced(l, n), near, 0.25 * tol)?;
+                if let Ok(l) = r {
+                    near = (l / 1.05, l * 1.05);
+                }
+                Ok::<_, CampaignError>(r)
+            };
+            let (last, d) = crate::physics::fv::refine::doubling(
+                start,
+                LCR_MAX_CELLS,
+                tol,
+                run,
+                |r: &Result<f64, String>| vec![r.as_ref().ok().copied()],
+            )?;
+            out.fv_cells = Some(d.cells);
+            out.fv_refinement = Some(d);
+            last
+        }
+    };
+    match found {
+        Ok(l) => out.fv = Some(l),
+        Err(note) => out.fv_note = Some(note),
+    }
+    Ok(out)
+}
+
+/// The bisection's relative bracket with fixed cells (`--cells N`): 2%.
+const LCR_BISECTION: f64 = 0.02;
+/// With `--cells auto`, the L_cr is refined to 2% by default (the shot's tolerance when
+/// looser): 1% would take 1600 cells on the bundled campaign's cement-384 at 1.1 MPa (its L_cr
+/// still moves 1.2% from 400 to 800 cells) and minutes a group, for a figure compared with a
+/// measured bracket tens of millimetres wide.
+pub const LCR_TOLERANCE: f64 = 0.02;
+/// The most cells the L_cr's refinement doubles to.
+pub const LCR_MAX_CELLS: usize = 800;
+
+/// The length between an enhanced and a not enhanced one to a relative bracket `rel`, by
+/// bisection from `(lo, hi)` (widened by 1.5x until it brackets): the midpoint, or why there
+/// is none (nothing short enhances, or everything long does).
+fn bisect_l_cr<E>(
+    mut enhanced: impl FnMut(f64) -> Result<bool, E>,
+    (mut lo, mut hi): (f64, f64),
+    rel: f64,
+) -> Result<Result<f64, String>, E> {
     if hi <= lo {
         hi = lo * 1.5;
     }
@@ -1118,11 +1196,10 @@ fn model_l_cr(
         lo /= 1.5;
         tries += 1;
         if tries > 5 {
-            out.fv_note = Some(format!(
+            return Ok(Err(format!(
                 "no length down to {:.0} mm enhances: the blast hardly exceeds the plateau",
                 lo * 1e3
-            ));
-            return Ok(out);
+            )));
         }
     }
     while enhanced(hi)? {
@@ -1130,11 +1207,10 @@ fn model_l_cr(
         hi *= 1.5;
         tries += 1;
         if tries > 8 {
-            out.fv_note = Some(format!("still enhanced at {:.0} mm", hi * 1e3));
-            return Ok(out);
+            return Ok(Err(format!("still enhanced at {:.0} mm", hi * 1e3)));
         }
     }
-    while hi / lo - 1.0 > 0.02 {
+    while hi / lo - 1.0 > rel {
         let mid = 0.5 * (lo + hi);
         if enhanced(mid)? {
             lo = mid;
@@ -1142,6 +1218,5 @@ fn model_l_cr(
             hi = mid;
         }
     }
-    out.fv = Some(0.5 * (lo + hi));
-    Ok(out)
+    Ok(Ok(0.5 * (lo + hi)))
 }

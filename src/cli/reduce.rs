@@ -32,11 +32,12 @@ pub struct ReductionFlags {
     /// Skip the finite-volume runs at 0.8, 0.9, 1.1 and 1.2 times the length.
     #[arg(long)]
     pub no_sweep: bool,
-    /// Cells of the finite-volume bar: a number (default: the seed's 100) or `auto[:TOL]`
-    /// (from 25, doubled until the nominal run's plateau, peak and arrival change by at
-    /// most TOL, default 1%, over a doubling; the sweep at the cells chosen).
-    #[arg(long)]
-    pub cells: Option<String>,
+    /// Cells of the finite-volume bar: `auto[:TOL]` (from 25, doubled until the nominal
+    /// run's plateau, peak and arrival change by at most TOL, default 1%, over a doubling;
+    /// the sweep and the campaign's bisection at the cells chosen) or a number (the seed's
+    /// setup: 100).
+    #[arg(long, default_value = "auto")]
+    pub cells: String,
     /// Moving-average window: `calibration` (the one stored with the calibration, else
     /// auto), `auto` (this shot's ring period) or a duration such as `64us`.
     #[arg(long, default_value = "calibration")]
@@ -95,9 +96,7 @@ pub fn model_settings(f: &ReductionFlags) -> anyhow::Result<ModelSettings> {
             .into()
         },
     )?;
-    if let Some(c) = f.cells.as_deref() {
-        super::cells_flag(c)?.apply(&mut m);
-    }
+    super::cells_flag(&f.cells)?.apply(&mut m);
     Ok(m)
 }
 

@@ -30,8 +30,21 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let cases = verify::run(a.only.as_deref());
     if let Some(dir) = &a.out {
         let staged = crate::io::Staged::new(dir)?;
-        crate::io::write_atomic(&staged.path().join("verify.md"), &verify::markdown(&cases))?;
-        crate::io::write_atomic(&staged.path().join("verify.html"), &verify::html(&cases))?;
+        // the work-precision study beside foam-fv's cases (a measurement of this machine)
+        let study = if a.only.as_deref().is_none_or(|g| g == "foam-fv") {
+            verify::work_precision::study()
+        } else {
+            Vec::new()
+        };
+        let svg = (!study.is_empty()).then(|| crate::report::verify_charts::work_precision(&study));
+        crate::io::write_atomic(
+            &staged.path().join("verify.md"),
+            &verify::markdown(&cases, &study),
+        )?;
+        crate::io::write_atomic(
+            &staged.path().join("verify.html"),
+            &verify::html(&cases, svg.as_deref()),
+        )?;
         staged.commit()?;
     }
     let failed = verify::failures(&cases);

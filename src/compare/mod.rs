@@ -12,7 +12,11 @@
 //! - the RPPL's rigid precursor is shifted by the elastic transit `L / sqrt(E / rho)` to be
 //!   compared at the rod; a foam shorter than its L_cr is taken as rigid once the compaction
 //!   front reaches the rod (the load passes through it: the RPPL cannot give the spike);
-//! - finite volumes with the seed's 100 cells and CFL 0.6 (Sec 5.5.1) at every length;
+//! - finite volumes at CFL 0.6 (Sec 5.5.1) with the fewest cells (doubled from 25) whose
+//!   plateau, peak and arrival change by at most 1% over a doubling ([`DEFAULT_CELLS`]),
+//!   not the seed's 100 cells: those miss 1% on an enhanced shot's peak (BENCHMARKS.md's
+//!   work-precision study); `--cells 100` is the seed's setup. The sweep and the campaign's
+//!   bisection run at the cells the nominal length chose;
 //! - the finite-volume history is filtered with the same moving average as the measurement
 //!   (so both carry the same smoothing of fronts) and runs only as long as the measured
 //!   transmitted pulse lasts (plus two ring periods): a run stops when the window ends;
@@ -32,7 +36,7 @@
 use crate::analysis::pulse::{load_after_rise, transmitted_pulse, Regime, TransmittedPulse};
 use crate::dsp::moving_average::moving_average;
 use crate::physics::fv::solver::Separation;
-use crate::physics::fv::{Foam, FvError};
+use crate::physics::fv::{Foam, FvError, Limiter, Scheme};
 use crate::physics::load::Load;
 use crate::physics::material::Material;
 use crate::physics::rod::specimen_on_rod;
@@ -54,7 +58,8 @@ pub const SEED_CELLS: usize = 100;
 
 /// How many cells the finite volumes take: a number, or `auto[:TOL]` (successive refinement
 /// to a relative tolerance, default 1%), as `--cells` and the Python `cells=` give it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The comparison's default is [`DEFAULT_CELLS`], `auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum FvCells {
     Fixed(usize),
     Auto(f64),
@@ -78,7 +83,7 @@ impl FvCells {
         };
         if let Some(rest) = t.strip_prefix("auto") {
             return match rest.strip_prefix(':') {
-                None if rest.is_empty() => Ok(FvCells::Auto(0.01)),
+                None if rest.is_empty() => Ok(FvCells::Auto(DEFAULT_TOLERANCE)),
                 Some(tol) => crate::units::parse_quantity(tol, crate::units::DIMENSIONLESS)
                     .ok()
                     .filter(|x| *x > 0.0 && *x < 0.5)
@@ -96,15 +101,19 @@ impl FvCells {
 
     /// These cells in `m` (the comparison's runs).
     pub fn apply(self, m: &mut ModelSettings) {
-        match self {
-            FvCells::Fixed(n) => {
-                m.fv_cells = Some(n);
-                m.fv_tolerance = None;
-            }
-            FvCells::Auto(tol) => m.fv_tolerance = Some(tol),
-        }
+        m.cells = self;
     }
 }
+
+/// The comparison's scheme: WAF with the van Leer limiter (Sec 4.3, Sec 5.5.1).
+pub const SEED_SCHEME: Scheme = Scheme::Waf(Limiter::VanLeer);
+
+/// The comparison's cells unless set: `auto` at 1% (issue 27). BENCHMARKS.md's
+/// work-precision study of the bundled campaign: the seed's 100 cells hold the plateau to
+/// 0.31% but miss 1% on an enhanced shot's peak (2.7% on F480-L115, 1.5% on F384-L230-mid)
+/// and the arrival by 22 us; `--cells 100` is the seed's setup.
+pub const DEFAULT_TOLERANCE: f64 = 0.01;
+pub const DEFAULT_CELLS: FvCells = FvCells::Auto(DEFAULT_TOLERANCE);
 
 /// Where `--cells auto` starts and how far it may double (BENCHMARKS.md's work-precision
 /// study: 1600 cells hold the campaign's peaks to 0.12%).
@@ -133,12 +142,16 @@ pub enum CompareError {
 pub struct ModelSettings {
     pub rppl: bool,
     pub fv: bool,
-    /// Cells of the finite-volume bar (None: [`SEED_CELLS`], at every length of the sweep).
-    pub fv_cells: Option<usize>,
-    /// Choose the cells instead (`--cells auto[:TOL]`): from [`AUTO_START`] cells, doubled
-    /// until the nominal run's plateau, peak and arrival change by at most this (relative)
-    /// over a doubling (at most [`AUTO_MAX`]); the sweep runs at the cells chosen.
-    pub fv_tolerance: Option<f64>,
+    /// Cells of the finite-volume bar: a number at every length of the sweep, or chosen
+    /// (`auto[:TOL]`, the default [`DEFAULT_CELLS`]): from [`AUTO_START`] cells, doubled
+    /// until the nominal run's plateau, peak and arrival change by at most TOL (relative)
+    /// over a doubling (at most [`AUTO_MAX`]); the sweep and the campaign's bisection run at
+    /// the cells chosen.
+    pub cells: FvCells,
+    /// The scheme of every finite-volume run: WAF with the van Leer limiter, the seed's
+    /// (Sec 4.3; set otherwise only by the work-precision study, examples/work_precision.rs).
+    #[serde(skip)]
+    pub scheme: Scheme,
     /// Length factors of the finite-volume sweep (empty: none).
     pub sweep: Vec<f64>,
     /// Rows of the nominal run's x-t field kept for the report (0: none, the default).
@@ -153,8 +166,8 @@ impl Default for ModelSettings {
         ModelSettings {
             rppl: true,
             fv: true,
-            fv_cells: None,
-            fv_tolerance: None,
+            cells: DEFAULT_CELLS,
+            scheme: SEED_SCHEME,
             sweep: SWEEP.to_vec(),
             xt_rows: 0,
             cache: RunCacheRef::default(),
@@ -167,8 +180,8 @@ impl ModelSettings {
         ModelSettings {
             rppl: false,
             fv: false,
-            fv_cells: None,
-            fv_tolerance: None,
+            cells: DEFAULT_CELLS,
+            scheme: SEED_SCHEME,
             sweep: Vec::new(),
             xt_rows: 0,
             cache: RunCacheRef::default(),
@@ -508,6 +521,7 @@ pub struct FvSpecimen {
     pub length_m: f64,
     pub cells: Option<usize>,
     pub xt_rows: usize,
+    pub scheme: Scheme,
 }
 
 /// The finite-volume run of `spec` under `load` on a record's samples: the load starts at
@@ -531,6 +545,7 @@ pub fn fv_on_record(
         steps.max(1) as f64 * dt,
     );
     problem.xt_rows = spec.xt_rows;
+    problem.scheme = spec.scheme;
     let cells = problem.cells;
     let sol = crate::physics::fv::run(&problem).map_err(|source| CompareError::Fv {
         length_m: spec.length_m,
@@ -597,6 +612,7 @@ pub fn fv_history_cached(
         let mut k = crate::provenance::ContentKey::new("fv_history");
         run_cache::key_load(&mut k, load);
         run_cache::key_foam_rod(&mut k, &spec.foam, rod);
+        run_cache::key_scheme(&mut k, spec.scheme);
         let n = m.transmitted_pa.len();
         let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
         k.u64(a as u64)
@@ -652,11 +668,15 @@ pub fn compare(
             length_m,
             cells: Some(n),
             xt_rows: settings.xt_rows,
+            scheme: settings.scheme,
         };
         let mut refinement = None;
-        let mut chosen = settings.fv_cells.unwrap_or(SEED_CELLS);
+        let mut chosen = match settings.cells {
+            FvCells::Fixed(n) => n,
+            FvCells::Auto(_) => AUTO_START,
+        };
         let mut nominal_run = None;
-        if let Some(tol) = settings.fv_tolerance {
+        if let FvCells::Auto(tol) = settings.cells {
             let run =
                 |n: usize| fv_history_cached(m, a, &load, nominal_spec(n), rod, &settings.cache);
             // the plateau, the peak and the arrival from the trigger
@@ -685,6 +705,7 @@ pub fn compare(
                         length_m: k * length_m,
                         cells: Some(chosen),
                         xt_rows: 0,
+                        scheme: settings.scheme,
                     }
                 };
                 fv_history_cached(m, a, &load, spec, rod, &settings.cache)

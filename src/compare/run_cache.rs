@@ -66,6 +66,14 @@ pub fn key_load(k: &mut ContentKey, load: &Load) {
 }
 
 /// The key parts of a foam and a rod.
+/// The scheme, in a key only when it is not the comparison's own (so the keys kept before
+/// the scheme could change stay what they were).
+pub fn key_scheme(k: &mut ContentKey, scheme: crate::physics::fv::Scheme) {
+    if scheme != super::SEED_SCHEME {
+        k.text("scheme").text(&format!("{scheme:?}"));
+    }
+}
+
 pub fn key_foam_rod(k: &mut ContentKey, foam: &Foam, rod: &Rod) {
     let e = foam.env;
     k.f64(e.e_pa)

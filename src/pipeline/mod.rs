@@ -201,8 +201,19 @@ pub struct CompareStage {
     /// The finite volumes' L_cr by bisection on length, per group.
     #[serde(default = "yes")]
     pub bisection: bool,
-    /// Cells of the finite-volume bar (default: the seed's 100).
+    /// Cells of the finite-volume bar (default: `auto`, the comparison's
+    /// [`crate::compare::DEFAULT_CELLS`]; 100 is the seed's setup).
     pub cells: Option<usize>,
+}
+
+impl CompareStage {
+    /// The cells the stage's comparison takes.
+    pub fn fv_cells(&self) -> crate::compare::FvCells {
+        self.cells.map_or(
+            crate::compare::DEFAULT_CELLS,
+            crate::compare::FvCells::Fixed,
+        )
+    }
 }
 
 fn yes() -> bool {
@@ -751,7 +762,9 @@ fn stage_settings(p: &Pipeline, s: Stage) -> String {
         Stage::Rppl => "rppl".into(),
         Stage::Fv => format!(
             "{:?} {:?} {:?}",
-            sp.compare.cells, sp.compare.sweep, sp.compare.bisection
+            sp.compare.fv_cells(),
+            sp.compare.sweep,
+            sp.compare.bisection
         ),
         Stage::Bracket => format!("{:?}", sp.analyse.blast_tolerance),
         Stage::Report => format!("{:?}", sp.report),
@@ -1029,7 +1042,7 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
     let mut models = ModelSettings::none();
     models.rppl = sp.compare.rppl && run.contains(&Stage::Rppl);
     models.fv = sp.compare.fv && run.contains(&Stage::Fv);
-    models.fv_cells = sp.compare.cells;
+    sp.compare.fv_cells().apply(&mut models);
     if models.fv && sp.compare.sweep {
         models.sweep = crate::compare::SWEEP.to_vec();
     }

@@ -172,7 +172,7 @@ Instruments (faults found, and what was done):
     for g in &r.groups {
         let _ = writeln!(
             m,
-            "- {} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm, FV L_cr {} mm{}",
+            "- {} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm, FV L_cr {} mm{}{}",
             g.material,
             mpa(Some(g.applied_peak_pa)),
             g.shots.len(),
@@ -181,6 +181,15 @@ Instruments (faults found, and what was done):
             bracket_text(&g.l_th, "L_th"),
             mm(g.model_l_cr_m.rppl),
             mm(g.model_l_cr_m.fv),
+            match (
+                g.model_l_cr_m.fv,
+                &g.model_l_cr_m.fv_refinement,
+                g.model_l_cr_m.fv_cells,
+            ) {
+                (Some(_), Some(d), _) => format!(" ({})", d.describe("L_cr")),
+                (Some(_), None, Some(c)) => format!(" at {c} cells"),
+                _ => String::new(),
+            },
             g.model_l_cr_m
                 .fv_note
                 .as_ref()

@@ -588,7 +588,10 @@ pub fn campaign_page(r: &CampaignReport) -> String {
             g.model_l_cr_m.rppl.map_or("-".into(), |l| format!("{:.0}", l * 1e3)),
             g.model_l_cr_m.fv.map_or(
                 g.model_l_cr_m.fv_note.clone().map_or("-".into(), |n| esc(&n)),
-                |l| format!("{:.0}", l * 1e3)
+                |l| match g.model_l_cr_m.fv_cells {
+                    Some(c) => format!("{:.0} ({c} cells)", l * 1e3),
+                    None => format!("{:.0}", l * 1e3),
+                }
             )
         );
     }

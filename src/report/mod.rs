@@ -10,3 +10,4 @@ pub mod figure;
 pub mod html;
 pub mod png;
 pub mod shot;
+pub mod verify_charts;

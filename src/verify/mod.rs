@@ -18,6 +18,8 @@ use crate::physics::material::FIG_4_1;
 use rayon::prelude::*;
 use serde::Serialize;
 
+pub mod work_precision;
+
 /// How far a value may lie from its reference.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -382,8 +384,9 @@ fn foam_exact() -> Vec<Case> {
 }
 
 /// The L1 error of the stress of `cells` finite volumes on Sec 4.5.3's problem at its last
-/// output time (3.543e-4 s), against cell averages of the exact solution, over p.
-fn fv_error(cells: usize, scheme: Scheme) -> Option<f64> {
+/// output time (3.543e-4 s), against cell averages of the exact solution, over p; and the
+/// run's cell updates.
+fn fv_error_and_work(cells: usize, scheme: Scheme) -> Option<(f64, u64)> {
     let t = 3.543e-4;
     let p = Problem {
         foam: Foam::new(FIG_4_1, 351.0).ok()?,
@@ -407,7 +410,12 @@ fn fv_error(cells: usize, scheme: Scheme) -> Option<f64> {
             (pr.sigma_pa[i] - ex.average(i as f64 * dx, (i + 1) as f64 * dx, t).sigma).abs() * dx
         })
         .sum();
-    Some(e / 0.2 / 3.5e6)
+    Some((e / 0.2 / 3.5e6, sol.stats.cell_updates))
+}
+
+/// [`fv_error_and_work`]'s error.
+fn fv_error(cells: usize, scheme: Scheme) -> Option<f64> {
+    fv_error_and_work(cells, scheme).map(|(e, _)| e)
 }
 
 /// The finite volumes against the exact solution of Sec 4.5.3: the error at the seed's 200
@@ -1157,8 +1165,9 @@ pub fn summary(cases: &[Case]) -> String {
     )
 }
 
-/// The report as Markdown: one table a group, then the slips.
-pub fn markdown(cases: &[Case]) -> String {
+/// The report as Markdown: one table a group (after `foam-fv`'s, the work-precision study
+/// when it was made, [`work_precision::study`]), then the slips.
+pub fn markdown(cases: &[Case], study: &[work_precision::Line]) -> String {
     let mut s = String::from("# blastlab verify: the seed's numbers reproduced\n\n");
     s.push_str(&format!("{}.\n\n", summary(cases)));
     for g in GROUPS {
@@ -1194,6 +1203,13 @@ pub fn markdown(cases: &[Case]) -> String {
         for (k, e) in &notes {
             s.push_str(&format!("[{k}] {e}\n\n"));
         }
+        if *g == "foam-fv" && !study.is_empty() {
+            s.push_str(&format!(
+                "### Run time against error\n\n{}\n\n{}\n",
+                work_precision::CAPTION,
+                work_precision::markdown(study)
+            ));
+        }
     }
     s.push_str("## The seed's slips\n\n");
     for (slip, instead) in SLIPS {
@@ -1202,8 +1218,9 @@ pub fn markdown(cases: &[Case]) -> String {
     s
 }
 
-/// The report as one HTML page (no script): one table a group, then the slips.
-pub fn html(cases: &[Case]) -> String {
+/// The report as one HTML page (no script): one table a group (after `foam-fv`'s, the
+/// work-precision figure when it was drawn: `figure_svg`, an inline SVG), then the slips.
+pub fn html(cases: &[Case], figure_svg: Option<&str>) -> String {
     let esc = |s: &str| {
         s.replace('&', "&amp;")
             .replace('<', "&lt;")
@@ -1246,6 +1263,12 @@ pub fn html(cases: &[Case]) -> String {
         s.push_str("</table>");
         for (k, e) in &notes {
             s.push_str(&format!("<p class=note>[{k}] {}</p>", esc(e)));
+        }
+        if let (true, Some(svg)) = (*g == "foam-fv", figure_svg) {
+            s.push_str(&format!(
+                "<h3>Run time against error</h3><figure class=\"work-precision\">{svg}<figcaption>{}</figcaption></figure>",
+                esc(work_precision::CAPTION)
+            ));
         }
     }
     s.push_str("<h2>The seed's slips</h2><ul>");
