@@ -10,6 +10,9 @@ cargo fmt --all -- --check
 # one feature resolution, so the library is compiled once for all of them
 # (python/Cargo.toml)
 cargo clippy --workspace --all-targets --locked -- -D warnings
+# the API documentation's links resolve (docs/ARCHITECTURE.md; the command line's flag
+# docs are its --help text, not links, so the private items are not held to it)
+RUSTDOCFLAGS="-D rustdoc::broken_intra_doc_links" cargo doc --workspace --no-deps --locked --quiet
 export BLASTLAB_PYTHON="$PWD/.venv-xtest/bin/python"
 export BLASTLAB_REQUIRE_PYTHON=1
 export BLASTLAB_REQUIRE_CHROMIUM=1

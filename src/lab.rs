@@ -1,4 +1,4 @@
-//! Constants of the lab that two layers share (ARCHITECTURE.md: they live at the bottom):
+//! Constants of the lab that two layers share (docs/ARCHITECTURE.md: they live at the bottom):
 //! the instruments' own figures, used by the conditioning that undoes them and by the twin
 //! that simulates them.
 

@@ -1,6 +1,6 @@
 //! blastlab: shock-tube blast experiments on protective foams.
 //!
-//! Layers, each knowing only those before it (see `ARCHITECTURE.md`):
+//! Layers, each knowing only those before it (see `docs/ARCHITECTURE.md`):
 //! records -> dsp -> calibration -> analysis -> compare -> report, with pure physics beside.
 //! This crate holds the library; the `blastlab` binary is a thin front end over it.
 

@@ -1,4 +1,4 @@
-//! The house (ARCHITECTURE.md): arrows point down. This test reads every `crate::` path in
+//! The house (docs/ARCHITECTURE.md): arrows point down. This test reads every `crate::` path in
 //! `src/` (outside `#[cfg(test)]` modules), maps each module to its layer, and checks that
 //! no module uses one of a higher layer. Arrows that still point up are listed in
 //! [`KNOWN_UPWARD`] (issue 17's remaining work); the test fails when a new one appears, and
@@ -7,7 +7,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-/// The layers, bottom first (ARCHITECTURE.md's picture). A module may use its own layer and
+/// The layers, bottom first (docs/ARCHITECTURE.md's picture). A module may use its own layer and
 /// any below it.
 const LAYERS: &[&[&str]] = &[
     &[
@@ -43,7 +43,7 @@ const LAYERS: &[&[&str]] = &[
 /// Upward arrows not yet removed: (from module file, to top-level module).
 const KNOWN_UPWARD: &[(&str, &str)] = &[];
 
-/// Layers side by side that must not use each other (ARCHITECTURE.md: `record` never imports
+/// Layers side by side that must not use each other (docs/ARCHITECTURE.md: `record` never imports
 /// `physics`, `physics` never imports `record`).
 const SIBLINGS: &[(&str, &str)] = &[("record", "physics"), ("physics", "record")];
 
