@@ -1145,7 +1145,7 @@ fn model_l_cr(
             let mut near = bracket;
             let run = |n: usize| {
                 let r = bisect_l_cr(|l| enhanced(l, n), near, 0.25 * tol)?;
-                if let Ok(l) = r {
+                if let Some(l) = r.length() {
                     near = (l / 1.05, l * 1.05);
                 }
                 Ok::<_, CampaignError>(r)
@@ -1155,17 +1155,15 @@ fn model_l_cr(
                 LCR_MAX_CELLS,
                 tol,
                 run,
-                |r: &Result<f64, String>| vec![r.as_ref().ok().copied()],
+                |r: &Bisected| vec![r.length()],
             )?;
             out.fv_cells = Some(d.cells);
             out.fv_refinement = Some(d);
             last
         }
     };
-    match found {
-        Ok(l) => out.fv = Some(l),
-        Err(note) => out.fv_note = Some(note),
-    }
+    out.fv = found.length();
+    out.fv_note = found.note();
     Ok(out)
 }
 
@@ -1179,6 +1177,37 @@ pub const LCR_TOLERANCE: f64 = 0.02;
 /// The most cells the L_cr's refinement doubles to.
 pub const LCR_MAX_CELLS: usize = 800;
 
+/// What a bisection on length found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Bisected {
+    /// The midpoint of the last bracket.
+    Found(f64),
+    /// No length down to this one enhances.
+    NoneEnhances(f64),
+    /// Still enhanced at this length.
+    StillEnhanced(f64),
+}
+
+impl Bisected {
+    fn length(self) -> Option<f64> {
+        match self {
+            Bisected::Found(l) => Some(l),
+            _ => None,
+        }
+    }
+    /// Why there is no L_cr, for the group's `fv_note`.
+    fn note(self) -> Option<String> {
+        match self {
+            Bisected::Found(_) => None,
+            Bisected::NoneEnhances(l) => Some(format!(
+                "no length down to {:.0} mm enhances: the blast hardly exceeds the plateau",
+                l * 1e3
+            )),
+            Bisected::StillEnhanced(l) => Some(format!("still enhanced at {:.0} mm", l * 1e3)),
+        }
+    }
+}
+
 /// The length between an enhanced and a not enhanced one to a relative bracket `rel`, by
 /// bisection from `(lo, hi)` (widened by 1.5x until it brackets): the midpoint, or why there
 /// is none (nothing short enhances, or everything long does).
@@ -1186,7 +1215,7 @@ fn bisect_l_cr<E>(
     mut enhanced: impl FnMut(f64) -> Result<bool, E>,
     (mut lo, mut hi): (f64, f64),
     rel: f64,
-) -> Result<Result<f64, String>, E> {
+) -> Result<Bisected, E> {
     if hi <= lo {
         hi = lo * 1.5;
     }
@@ -1196,10 +1225,7 @@ fn bisect_l_cr<E>(
         lo /= 1.5;
         tries += 1;
         if tries > 5 {
-            return Ok(Err(format!(
-                "no length down to {:.0} mm enhances: the blast hardly exceeds the plateau",
-                lo * 1e3
-            )));
+            return Ok(Bisected::NoneEnhances(lo));
         }
     }
     while enhanced(hi)? {
@@ -1207,7 +1233,7 @@ fn bisect_l_cr<E>(
         hi *= 1.5;
         tries += 1;
         if tries > 8 {
-            return Ok(Err(format!("still enhanced at {:.0} mm", hi * 1e3)));
+            return Ok(Bisected::StillEnhanced(hi));
         }
     }
     while hi / lo - 1.0 > rel {
@@ -1218,5 +1244,5 @@ fn bisect_l_cr<E>(
             hi = mid;
         }
     }
-    Ok(Ok(0.5 * (lo + hi)))
+    Ok(Bisected::Found(0.5 * (lo + hi)))
 }

@@ -2,10 +2,12 @@
 //! the structure given as quantities with units (`sigma0 = "3.27MPa"`, `k = "2.5e7"`). The
 //! same parsing serves `blastlab design --foam k=v,... --structure k=v,...`.
 
+use crate::physics::blast::BlastError;
 use crate::physics::design::{assess, Assessment, Structure};
-use crate::physics::rppl::Rppl;
+use crate::physics::rppl::{Rppl, RpplError};
 use crate::units::{
-    parse_quantity, Dim, DENSITY, DIMENSIONLESS, IMPULSE, LENGTH, MASS_PER_AREA, PRESSURE,
+    parse_quantity, Dim, UnitError, DENSITY, DIMENSIONLESS, IMPULSE, LENGTH, MASS_PER_AREA,
+    PRESSURE,
 };
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -33,6 +35,53 @@ pub const STRUCTURE_KEYS: [(&str, Dim); 4] = [
     ("sigma_as", PRESSURE),
 ];
 
+/// What is wrong with a design's foam, structure or threats (all of it bad input: the
+/// user's pipeline file or flags). The CLI prefixes the flag, the pipeline the file.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignInputError {
+    #[error("{what}: unknown key {key:?}; expected {expected}")]
+    UnknownKey {
+        what: String,
+        key: String,
+        expected: String,
+    },
+    #[error("{what}.{key}: {source}")]
+    Quantity {
+        what: String,
+        key: String,
+        #[source]
+        source: UnitError,
+    },
+    #[error("{what}: {key} is required and must be positive")]
+    Required {
+        what: &'static str,
+        key: &'static str,
+    },
+    #[error("foam: {0}")]
+    Foam(#[source] RpplError),
+    #[error("{0}")]
+    Threat(#[from] BlastError),
+    #[error("{0}")]
+    Unit(#[from] UnitError),
+    #[error("{text}: expected P0:I0, e.g. 6MPa:3.3kPa.s, or threat:CHARGE@STANDOFF, e.g. threat:100kg@20m")]
+    NotAThreat { text: String },
+    #[error("{text}: peak and impulse must be positive")]
+    NotPositive { text: String },
+    #[error("design.k_sigma: expected a positive number")]
+    KSigma,
+    #[error("design.blasts: give at least one P0:I0")]
+    NoBlasts,
+    #[error("design.blasts: {0}")]
+    Blasts(#[source] Box<DesignInputError>),
+}
+
+impl DesignInputError {
+    /// Always: every variant is about what the user gave.
+    pub fn is_bad_input(&self) -> bool {
+        true
+    }
+}
+
 /// `[design]` of a pipeline file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -56,44 +105,53 @@ pub fn quantities(
     what: &str,
     values: &[(String, String)],
     keys: &[(&str, Dim)],
-) -> Result<Vec<(String, f64)>, String> {
+) -> Result<Vec<(String, f64)>, DesignInputError> {
     values
         .iter()
         .map(|(k, v)| {
             let (_, dim) = keys.iter().find(|(name, _)| name == k).ok_or_else(|| {
-                format!(
-                    "{what}: unknown key {k:?}; expected {}",
-                    keys.iter().map(|x| x.0).collect::<Vec<_>>().join(", ")
-                )
+                DesignInputError::UnknownKey {
+                    what: what.to_string(),
+                    key: k.clone(),
+                    expected: keys.iter().map(|x| x.0).collect::<Vec<_>>().join(", "),
+                }
             })?;
-            let x = parse_quantity(v, *dim).map_err(|e| format!("{what}.{k}: {e}"))?;
+            let x = parse_quantity(v, *dim).map_err(|source| DesignInputError::Quantity {
+                what: what.to_string(),
+                key: k.clone(),
+                source,
+            })?;
             Ok((k.clone(), x))
         })
         .collect()
 }
 
-fn positive(v: &[(String, f64)], key: &str, what: &str) -> Result<f64, String> {
+fn positive(
+    v: &[(String, f64)],
+    key: &'static str,
+    what: &'static str,
+) -> Result<f64, DesignInputError> {
     v.iter()
         .find(|(k, _)| k == key)
         .map(|x| x.1)
         .filter(|x| x.is_finite() && *x > 0.0)
-        .ok_or_else(|| format!("{what}: {key} is required and must be positive"))
+        .ok_or(DesignInputError::Required { what, key })
 }
 
 /// The foam of Eq 6.1's design from its quantities.
-pub fn foam_from(values: &[(String, String)]) -> Result<Rppl, String> {
+pub fn foam_from(values: &[(String, String)]) -> Result<Rppl, DesignInputError> {
     let f = quantities("foam", values, &FOAM_KEYS)?;
     let foam = Rppl {
         sigma0: positive(&f, "sigma0", "foam")?,
         eps_d: positive(&f, "eps_d", "foam")?,
         rho: positive(&f, "rho", "foam")?,
     };
-    foam.check().map_err(|e| format!("foam: {e}"))?;
+    foam.check().map_err(DesignInputError::Foam)?;
     Ok(foam)
 }
 
 /// The structure's SDOF model from its quantities.
-pub fn structure_from(values: &[(String, String)]) -> Result<Structure, String> {
+pub fn structure_from(values: &[(String, String)]) -> Result<Structure, DesignInputError> {
     let s = quantities("structure", values, &STRUCTURE_KEYS)?;
     Ok(Structure {
         k: positive(&s, "k", "structure")?,
@@ -104,25 +162,29 @@ pub fn structure_from(values: &[(String, String)]) -> Result<Structure, String> 
 }
 
 /// A threat's blast as the design takes it: the normally reflected peak and impulse.
-pub fn reflected(t: &crate::physics::blast::Threat) -> Result<(f64, f64), String> {
-    let b = t.parameters().map_err(|e| e.to_string())?;
+pub fn reflected(t: &crate::physics::blast::Threat) -> Result<(f64, f64), DesignInputError> {
+    let b = t.parameters()?;
     Ok((b.reflected_overpressure_pa, b.reflected_impulse_pa_s))
 }
 
 /// A threat `P0:I0`, or `threat:CHARGE@STANDOFF[:BURST]` (its normally reflected peak and
 /// impulse, `physics::blast`).
-pub fn threat(text: &str) -> Result<(f64, f64), String> {
+pub fn threat(text: &str) -> Result<(f64, f64), DesignInputError> {
     if let Some(spec) = text.strip_prefix("threat:") {
-        let t = crate::physics::blast::Threat::parse_spec(spec).map_err(|e| e.to_string())?;
+        let t = crate::physics::blast::Threat::parse_spec(spec)?;
         return reflected(&t);
     }
     let (p, i) = text
         .split_once(':')
-        .ok_or_else(|| format!("{text}: expected P0:I0, e.g. 6MPa:3.3kPa.s, or threat:CHARGE@STANDOFF, e.g. threat:100kg@20m"))?;
-    let p0 = parse_quantity(p, PRESSURE).map_err(|e| e.to_string())?;
-    let i0 = parse_quantity(i, IMPULSE).map_err(|e| e.to_string())?;
+        .ok_or_else(|| DesignInputError::NotAThreat {
+            text: text.to_string(),
+        })?;
+    let p0 = parse_quantity(p, PRESSURE)?;
+    let i0 = parse_quantity(i, IMPULSE)?;
     if !(p0 > 0.0 && i0 > 0.0 && p0.is_finite() && i0.is_finite()) {
-        return Err(format!("{text}: peak and impulse must be positive"));
+        return Err(DesignInputError::NotPositive {
+            text: text.to_string(),
+        });
     }
     Ok((p0, i0))
 }
@@ -170,19 +232,19 @@ fn texts(m: &BTreeMap<String, toml::Value>) -> Vec<(String, String)> {
 
 impl DesignStage {
     /// The design this stage asks for, or what is wrong with it.
-    pub fn run(&self) -> Result<Design, String> {
+    pub fn run(&self) -> Result<Design, DesignInputError> {
         let foam = foam_from(&texts(&self.foam))?;
         let structure = structure_from(&texts(&self.structure))?;
         if !(self.k_sigma.is_finite() && self.k_sigma > 0.0) {
-            return Err("design.k_sigma: expected a positive number".into());
+            return Err(DesignInputError::KSigma);
         }
         if self.blasts.is_empty() {
-            return Err("design.blasts: give at least one P0:I0".into());
+            return Err(DesignInputError::NoBlasts);
         }
         let threats = self
             .blasts
             .iter()
-            .map(|b| threat(b).map_err(|e| format!("design.blasts: {e}")))
+            .map(|b| threat(b).map_err(|e| DesignInputError::Blasts(Box::new(e))))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(design(foam, structure, self.k_sigma, &threats))
     }

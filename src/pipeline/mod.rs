@@ -533,7 +533,7 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
             ))
         }
         Some(d) => {
-            d.run().map_err(|m| err(0..0, m))?;
+            d.run().map_err(|m| err(0..0, m.to_string()))?;
         }
         None => {}
     }
@@ -1218,7 +1218,7 @@ fn write_output(
             .as_ref()
             .ok_or_else(|| render("design.json", "no [design] section".into()))?
             .run()
-            .map_err(|m| render("design.json", m))?;
+            .map_err(|m| render("design.json", m.to_string()))?;
         let json =
             serde_json::to_string_pretty(&d).map_err(|e| render("design.json", e.to_string()))?;
         stage.write("design.json", &(json + "\n"))?;
