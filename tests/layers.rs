@@ -62,45 +62,12 @@ fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
-/// `text` with every `#[cfg(test)] mod NAME { ... }` block cut out (braces matched).
-fn without_test_modules(text: &str) -> String {
-    let mut out = String::new();
-    let mut rest = text;
-    while let Some(k) = rest.find("#[cfg(test)]") {
-        let after = rest[k + 12..].trim_start();
-        if !after.starts_with("mod ") {
-            out.push_str(&rest[..k + 12]);
-            rest = &rest[k + 12..];
-            continue;
-        }
-        out.push_str(&rest[..k]);
-        let Some(open) = rest[k..].find('{') else {
-            return out;
-        };
-        let mut depth = 0usize;
-        let mut end = rest.len();
-        for (i, c) in rest[k + open..].char_indices() {
-            match c {
-                '{' => depth += 1,
-                '}' => {
-                    depth -= 1;
-                    if depth == 0 {
-                        end = k + open + i + 1;
-                        break;
-                    }
-                }
-                _ => {}
-            }
-        }
-        rest = &rest[end..];
-    }
-    out.push_str(rest);
-    out
-}
-
-/// The top-level modules a source text uses through `crate::`, outside its test module.
+/// The top-level modules a source text uses through `crate::`, its test modules included
+/// (a lower layer's test that reaches up to the twin would tie the floors together as much as
+/// its code; test signals live on the floor their users need: `record::synthetic`,
+/// `numerics::rng`).
 fn uses(text: &str) -> BTreeSet<String> {
-    let body = &without_test_modules(text);
+    let body = text;
     let mut out = BTreeSet::new();
     for (i, _) in body.match_indices("crate::") {
         let rest = &body[i + 7..];

@@ -239,7 +239,7 @@ pub fn largest_jump(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::twin::synthetic::SplitMix64;
+    use crate::numerics::rng::SplitMix64;
 
     /// A step at fractional index `t0` through a one-pole low-pass of time constant `tau`
     /// samples, with a 240 kHz ring and noise; the exact halfway time is t0 + tau ln 2.

@@ -264,7 +264,7 @@ pub fn clipping_given(x: &[f32], survey: &Survey) -> Clipping {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::twin::synthetic::SplitMix64;
+    use crate::numerics::rng::SplitMix64;
 
     /// A 16-bit converter of +-10 V: the code of v, clipped.
     fn adc(v: f64) -> f32 {

@@ -179,7 +179,7 @@ pub fn fit(tau: &[f64], p: &[f64], td_range: (f64, f64)) -> Option<Friedlander> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::twin::synthetic::SplitMix64;
+    use crate::numerics::rng::SplitMix64;
 
     #[test]
     fn impulse_closed_form_against_quadrature() {

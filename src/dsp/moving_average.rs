@@ -144,7 +144,7 @@ pub fn moving_average_naive(x: &[f64], len: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::twin::synthetic::SplitMix64;
+    use crate::numerics::rng::SplitMix64;
 
     #[test]
     fn window_geometry() {

@@ -224,7 +224,7 @@ pub fn ring_period_under_load(x: &[f64], fs: f64, band_hz: (f64, f64)) -> Option
 mod tests {
     use super::*;
     use crate::dsp::moving_average::moving_average;
-    use crate::twin::synthetic::SplitMix64;
+    use crate::numerics::rng::SplitMix64;
     use std::f64::consts::{PI, TAU};
 
     const FS: f64 = 625e3;

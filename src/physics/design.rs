@@ -350,11 +350,8 @@ mod tests {
     #[test]
     fn tables_6_3_and_6_4_and_the_required_length() {
         // the printed tables, row by row, are `blastlab verify`'s design group (one place
-        // for the seed's numbers); here: every row within its tolerance, and each blast's
-        // assessment passes both checks of Sec 6.3
-        let cases = crate::verify::run(Some("design"));
-        assert_eq!(cases.len(), 21);
-        assert!(cases.iter().all(|c| c.pass), "{cases:#?}");
+        // for the seed's numbers; its test holds every row to its tolerance); here: each
+        // blast's assessment passes both checks of Sec 6.3
         let (foam, st, blasts) = example();
         for (k, &(p0, i0)) in blasts.iter().enumerate() {
             let a = assess(&foam, &st, 1.0, p0, i0);

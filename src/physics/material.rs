@@ -534,7 +534,7 @@ mod tests {
 
     #[test]
     fn fit_recovers_a_known_envelope() {
-        use crate::twin::synthetic::SplitMix64;
+        use crate::numerics::rng::SplitMix64;
         let truth = Envelope {
             e_pa: 24e6,
             a: 1.0 / 350.0,

@@ -607,7 +607,7 @@ mod tests {
     /// long enough for several windows; a quoted body falls back to the csv crate.
     #[test]
     fn the_fast_body_and_the_csv_crate_agree() {
-        let r = crate::twin::synthetic::lab_like_record("T", 150_000, 3);
+        let r = crate::record::synthetic::lab_like_record("T", 150_000, 3);
         let mut text = Vec::new();
         write(&r, &mut text).unwrap();
         let len = text.len() as u64;

@@ -16,6 +16,7 @@ pub mod mcap;
 pub mod mcap_write;
 pub mod model;
 pub mod stats;
+pub mod synthetic;
 pub mod text;
 pub mod timebase;
 

@@ -304,13 +304,15 @@ mod tests {
     use super::*;
     use crate::calibration::choose::CalibrationChoice;
     use crate::compare::ModelSettings;
+    use crate::record::synthetic::lab_like_record;
     use crate::reduce::{shot, Window};
-    use crate::twin::synthetic::{shot as synthetic, ShotSpec};
 
+    /// A direct shot's reduction with its traces and filtered record: what is kept needs no
+    /// physics, so the record layer's signal generator does (the twin is above this layer).
     fn reduced() -> ShotReduction {
-        let (rec, truth) = synthetic(&ShotSpec::direct("D1", 1.0e6, 5));
+        let rec = lab_like_record("D1", 60_000, 5);
         let settings = ReduceSettings {
-            calibration: CalibrationChoice::Factor(truth.factor_pa_per_v),
+            calibration: CalibrationChoice::Factor(6.1e5),
             window: Window::Auto,
             models: ModelSettings::none(),
             keep_traces: true,
@@ -405,7 +407,7 @@ mod tests {
     #[test]
     fn the_key_follows_every_input() {
         let s = ReduceSettings::default();
-        let (rec, _) = synthetic(&ShotSpec::direct("D1", 1.0e6, 5));
+        let rec = lab_like_record("D1", 60_000, 5);
         let mut with = s.clone();
         with.calibration = CalibrationChoice::Factor(1.0e6);
         let r = crate::reduce::resolve(&rec, &with).unwrap();

@@ -7,7 +7,7 @@
 //! (zero-order hold), so a chain run at a fine internal rate has no discretisation error of
 //! its own beyond the hold.
 
-use super::rng::SplitMix64;
+use crate::numerics::rng::SplitMix64;
 
 /// A second-order transducer `x'' + 2 zeta w x' + w^2 x = w^2 u` (unit static gain): a
 /// pressure sensor's diaphragm ringing at its natural frequency after a shock.

@@ -21,7 +21,7 @@
 //! The truth stays that of sound instruments: what a reduction should still recover where
 //! the fault can be corrected.
 
-use crate::twin::rng::SplitMix64;
+use crate::numerics::rng::SplitMix64;
 use crate::units::{parse_quantity, FREQUENCY, TIME};
 
 /// One fault of a shot.

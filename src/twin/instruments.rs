@@ -12,7 +12,7 @@
 //! only anti-aliasing, as in the lab).
 
 use super::chain::{Adc, Amplifier, Resonator};
-use super::rng::SplitMix64;
+use crate::numerics::rng::SplitMix64;
 use crate::physics::rod::{Rod, RodError};
 
 /// The four semiconductor gauges at mid-rod, 90 degrees apart (Sec 5.2.2-5.2.3), each

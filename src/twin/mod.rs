@@ -27,7 +27,6 @@ mod blast;
 pub mod chain;
 pub mod faults;
 pub mod instruments;
-pub mod rng;
 mod shot;
 pub mod synthetic;
 pub mod truth;

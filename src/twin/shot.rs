@@ -7,6 +7,7 @@ use super::truth::{
 };
 use super::{input, quantity, QsSpec, ScenarioError, ShotSpec};
 use crate::analysis::pulse::{load_after_rise, positive_phase, transmitted_pulse};
+use crate::numerics::rng::SplitMix64;
 use crate::physics::load::Load;
 use crate::physics::rod::{specimen_cells, specimen_on_rod};
 use crate::record::specimen_keys as key;
@@ -14,7 +15,6 @@ use crate::record::{write_record, Channel, ChannelKind, Meta, Record};
 use crate::twin::chain::Adc;
 use crate::twin::faults::Fault;
 use crate::twin::instruments::{acquire, Histories, Instruments};
-use crate::twin::rng::SplitMix64;
 use crate::units::{FREQUENCY, LENGTH, PRESSURE, TIME};
 use serde_json::json;
 use std::path::Path;

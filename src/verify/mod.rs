@@ -1283,6 +1283,16 @@ pub fn html(cases: &[Case], figure_svg: Option<&str>) -> String {
 mod tests {
     use super::*;
 
+    /// The seed's design tables (6.3 and 6.4) and the required length, row by row: every
+    /// case of the design group within its tolerance (moved here from `physics::design`'s
+    /// tests, which may not reach up to `verify`).
+    #[test]
+    fn the_design_tables_hold() {
+        let cases = run(Some("design"));
+        assert_eq!(cases.len(), 21);
+        assert!(cases.iter().all(|c| c.pass), "{cases:#?}");
+    }
+
     #[test]
     fn every_case_passes_and_every_group_has_cases() {
         let cases = run(None);

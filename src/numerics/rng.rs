@@ -1,4 +1,5 @@
-//! The twin's noise source: a seeded generator, so the same scenario gives the same record.
+//! A seeded pseudo-random generator: the twin's noise (the same scenario gives the same
+//! record) and the lower layers' test signals, on the ground floor so that both may use it.
 
 /// SplitMix64: a small, fast, well-mixed generator; enough for reproducible test noise.
 #[derive(Debug, Clone)]
