@@ -4,6 +4,9 @@
 //! [`KNOWN_UPWARD`] (issue 17's remaining work); the test fails when a new one appears, and
 //! when a listed one is gone (so the list only shrinks).
 
+mod common;
+use common::rust_files;
+
 use std::collections::BTreeSet;
 use std::path::Path;
 
@@ -49,17 +52,6 @@ const SIBLINGS: &[(&str, &str)] = &[("record", "physics"), ("physics", "record")
 
 fn layer_of(top: &str) -> Option<usize> {
     LAYERS.iter().position(|l| l.contains(&top))
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-    for e in std::fs::read_dir(dir).unwrap().filter_map(|e| e.ok()) {
-        let p = e.path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
 }
 
 /// The top-level modules a source text uses through `crate::`, its test modules included

@@ -906,20 +906,22 @@ fn the_finite_volumes_reproduce_the_enhancement_of_sec_5_6_2() {
 /// BENCHMARKS.md), where the seed's 100 cells are 1.5-2.7% off on this enhanced shot.
 #[test]
 fn reduce_cells_auto_settles_the_peak() {
-    let run = |cells: &str| {
-        blastlab_json(&[
+    let reduce = |extra: &[&str]| {
+        let f = fixture("twin/F480-L115.mcap");
+        let mut a = vec![
             "reduce",
-            fixture("twin/F480-L115.mcap").to_str().unwrap(),
+            f.to_str().unwrap(),
             "--factor",
             "6.11e5",
             "--models",
             "fv",
             "--no-sweep",
-            "--cells",
-            cells,
             "--json",
-        ])
+        ];
+        a.extend_from_slice(extra);
+        blastlab_json(&a)
     };
+    let run = |cells: &str| reduce(&["--cells", cells]);
     let auto = run("auto");
     let fv = &auto["models"]["fv"];
     let r = &fv["refinement"];
@@ -944,16 +946,7 @@ fn reduce_cells_auto_settles_the_peak() {
     );
     // auto is the default (the seed's 100 cells miss 1% here, above); 100 is one flag away
     // and refines nothing
-    let default = blastlab_json(&[
-        "reduce",
-        fixture("twin/F480-L115.mcap").to_str().unwrap(),
-        "--factor",
-        "6.11e5",
-        "--models",
-        "fv",
-        "--no-sweep",
-        "--json",
-    ]);
+    let default = reduce(&[]);
     assert_eq!(default["models"]["fv"], auto["models"]["fv"]);
     let seed_run = run("100");
     assert_eq!(seed_run["models"]["fv"]["cells"], 100);

@@ -24,6 +24,18 @@ pub fn blastlab_env(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String
 }
 
 /// The repository root (where Cargo.toml is).
+/// Every `.rs` file under `dir`, depth first.
+pub fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap().filter_map(|e| e.ok()) {
+        let p = e.path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
