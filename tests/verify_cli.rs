@@ -68,7 +68,7 @@ fn verify_passes_and_writes_its_report() {
         fig.starts_with("<h3>Run time against error</h3><figure class=\"work-precision\"><svg")
             && fig.contains("WAF (van Leer)")
             && fig.contains("Godunov")
-            && fig.find("</figure>") < fig.find("<h2>"),
+            && fig.find("</figure>").expect("closed") < fig.find("<h2>").expect("a next group"),
         "{}",
         &fig[..fig.len().min(400)]
     );
