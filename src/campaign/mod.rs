@@ -20,10 +20,12 @@
 //!   transmitted peak exceeds the applied peak and the shortest that does not;
 //! - the models' L_cr for a group are computed on the blast of its shot with the median
 //!   applied peak: the RPPL's in closed form (Eq 3.11, 6.3), the finite volumes' by
-//!   bisection on length between an enhanced and a not enhanced length (to 2%), at the cells
-//!   the shot's own comparison took (`--cells auto` by default: the fewest whose figures
-//!   settle to 1%; a fixed `--cells N` at every length, the seed's 100 with `--cells 100`).
-//!   The cells stay the same at every length of the bisection, as in the shot's sweep.
+//!   bisection on length between an enhanced and a not enhanced length. With a fixed
+//!   `--cells N` (the seed's 100 with `--cells 100`) one bisection to 2% at N cells; with
+//!   `--cells auto` (the default) bisections refined by doubling from half the cells the
+//!   shot's own comparison chose until the L_cr moves by at most [`LCR_TOLERANCE`] (2%),
+//!   each to a quarter of that. The cells stay the same at every length of a bisection, as
+//!   in the shot's sweep.
 
 use crate::analysis::pulse::{bracket, load_after_rise, transmitted_pulse, Bracket};
 use crate::calibration::choose::CalibrationChoice;

@@ -34,8 +34,8 @@ pub struct ReductionFlags {
     pub no_sweep: bool,
     /// Cells of the finite-volume bar: `auto[:TOL]` (from 25, doubled until the nominal
     /// run's plateau, peak and arrival change by at most TOL, default 1%, over a doubling;
-    /// the sweep and the campaign's bisection at the cells chosen) or a number (the seed's
-    /// setup: 100).
+    /// the sweep at the cells chosen; a campaign's L_cr refined from half of them to 2%) or a
+    /// number (the seed's setup: 100).
     #[arg(long, default_value = "auto")]
     pub cells: String,
     /// Moving-average window: `calibration` (the one stored with the calibration, else

@@ -15,8 +15,9 @@
 //! - finite volumes at CFL 0.6 (Sec 5.5.1) with the fewest cells (doubled from 25) whose
 //!   plateau, peak and arrival change by at most 1% over a doubling ([`DEFAULT_CELLS`]),
 //!   not the seed's 100 cells: those miss 1% on an enhanced shot's peak (BENCHMARKS.md's
-//!   work-precision study); `--cells 100` is the seed's setup. The sweep and the campaign's
-//!   bisection run at the cells the nominal length chose;
+//!   work-precision study); `--cells 100` is the seed's setup. The sweep runs at the cells
+//!   the nominal length chose (the campaign's L_cr is refined on its own, from half of them:
+//!   `campaign`'s module doc);
 //! - the finite-volume history is filtered with the same moving average as the measurement
 //!   (so both carry the same smoothing of fronts) and runs only as long as the measured
 //!   transmitted pulse lasts (plus two ring periods): a run stops when the window ends;
@@ -145,8 +146,8 @@ pub struct ModelSettings {
     /// Cells of the finite-volume bar: a number at every length of the sweep, or chosen
     /// (`auto[:TOL]`, the default [`DEFAULT_CELLS`]): from [`AUTO_START`] cells, doubled
     /// until the nominal run's plateau, peak and arrival change by at most TOL (relative)
-    /// over a doubling (at most [`AUTO_MAX`]); the sweep and the campaign's bisection run at
-    /// the cells chosen.
+    /// over a doubling (at most [`AUTO_MAX`]); the sweep runs at the cells chosen, the
+    /// campaign's L_cr bisection is refined from half of them.
     pub cells: FvCells,
     /// The scheme of every finite-volume run: WAF with the van Leer limiter, the seed's
     /// (Sec 4.3; set otherwise only by the work-precision study, examples/work_precision.rs).
