@@ -56,9 +56,9 @@ pub enum OutputError {
     },
 }
 
-impl OutputError {
+impl crate::error::Blame for OutputError {
     /// Only a folder that is not ours is the user's input.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         matches!(
             self,
             OutputError::Foreign { .. }

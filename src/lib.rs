@@ -10,6 +10,7 @@ pub mod campaign;
 pub mod cli;
 pub mod compare;
 pub mod dsp;
+pub mod error;
 pub mod hook;
 pub mod io;
 pub mod lab;

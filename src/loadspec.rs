@@ -23,6 +23,15 @@ pub enum LoadSpecError {
     Record(#[from] crate::record::RecordError),
 }
 
+impl crate::error::Blame for LoadSpecError {
+    fn is_bad_input(&self) -> bool {
+        match self {
+            LoadSpecError::Spec { .. } => true,
+            LoadSpecError::Record(r) => crate::error::Blame::is_bad_input(r),
+        }
+    }
+}
+
 fn bad(spec: &str, problem: impl Into<String>) -> LoadSpecError {
     LoadSpecError::Spec {
         spec: spec.to_string(),

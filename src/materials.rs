@@ -42,6 +42,9 @@ pub enum MaterialError {
     Incomplete(String, String),
 }
 
+// a name not in the library, or a file the user named that cannot be read or is no material
+crate::error::always_bad_input!(MaterialError);
+
 fn build(name: &str, e: Entry) -> Result<Material, MaterialError> {
     let bad = |m: &str| MaterialError::Incomplete(name.to_string(), m.to_string());
     if e.rho_kg_m3.is_nan() || e.rho_kg_m3 <= 0.0 {

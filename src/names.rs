@@ -39,6 +39,8 @@ pub struct BadName {
     pub problem: String,
 }
 
+crate::error::always_bad_input!(BadName);
+
 /// Check `name` against the rule above; `what` names its role in the message.
 pub fn check(what: &'static str, name: &str) -> Result<(), BadName> {
     let bad = |problem: String| BadName {

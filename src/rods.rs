@@ -74,9 +74,9 @@ pub enum RodError {
     NotAFile { path: PathBuf },
 }
 
-impl RodError {
+impl crate::error::Blame for RodError {
     /// Every rod error is the user's input.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         true
     }
 }

@@ -126,6 +126,8 @@ pub enum UnitError {
     },
 }
 
+crate::error::always_bad_input!(UnitError);
+
 /// Base units: symbol, scale to SI, dimension. Longest symbols are tried first by the
 /// prefix split, so `Pa` is never read as peta-annum and `min` never as milli-inch.
 const BASE_UNITS: &[(&str, f64, Dim)] = &[

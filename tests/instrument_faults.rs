@@ -13,6 +13,7 @@ use blastlab::calibration::fit::{fit_rod, DirectShot};
 use blastlab::compare::ModelSettings;
 use blastlab::dsp::condition::WindowChoice;
 use blastlab::dsp::health::{Action, Verdict};
+use blastlab::error::Blame;
 use blastlab::record::{read_record, Record};
 use blastlab::reduce::{shot, ReduceError, ReduceSettings, ShotReduction, Window};
 use serde_json::Value;

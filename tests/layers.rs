@@ -15,6 +15,7 @@ use std::path::Path;
 const LAYERS: &[&[&str]] = &[
     &[
         "units",
+        "error",
         "names",
         "io",
         "hook",

@@ -13,6 +13,7 @@ use blastlab::calibration::choose::CalibrationChoice;
 use blastlab::calibration::store::{self, Calibration};
 use blastlab::campaign::{self, CampaignCalibration, CampaignInput, CampaignSettings};
 use blastlab::compare::ModelSettings;
+use blastlab::error::Blame;
 use blastlab::record::{read_record, Channel, ChannelKind, Meta, Record};
 use blastlab::reduce::{self, ReduceSettings, Window};
 use common::*;

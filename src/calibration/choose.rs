@@ -91,8 +91,8 @@ pub enum ChooseError {
     BadStored { file: String, factor: f64 },
 }
 
-impl ChooseError {
-    pub fn is_bad_input(&self) -> bool {
+impl crate::error::Blame for ChooseError {
+    fn is_bad_input(&self) -> bool {
         match self {
             ChooseError::Store(s) => s.is_bad_input(),
             _ => true,

@@ -83,9 +83,9 @@ pub enum CalibrationError {
     Rod(#[from] crate::rods::RodError),
 }
 
-impl CalibrationError {
+impl crate::error::Blame for CalibrationError {
     /// Bad input (exit 2) unless a record could not be read for another cause.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         match self {
             CalibrationError::Record(r) => r.is_bad_input(),
             CalibrationError::Rod(r) => r.is_bad_input(),

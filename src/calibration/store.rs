@@ -69,9 +69,9 @@ pub enum StoreError {
     BadDate(String),
 }
 
-impl StoreError {
+impl crate::error::Blame for StoreError {
     /// Bad input (exit 2) unless the machine failed to write.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         !matches!(self, StoreError::Write { .. })
     }
 }

@@ -82,8 +82,8 @@ pub enum CampaignError {
     Model { material: String, problem: String },
 }
 
-impl CampaignError {
-    pub fn is_bad_input(&self) -> bool {
+impl crate::error::Blame for CampaignError {
+    fn is_bad_input(&self) -> bool {
         match self {
             CampaignError::Record(r) => r.is_bad_input(),
             CampaignError::Shot { source, .. } => source.is_bad_input(),

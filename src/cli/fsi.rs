@@ -94,7 +94,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             (b.tube, b.p1)
         }
     };
-    let m = crate::materials::resolve(&a.material).map_err(|e| bad(e.to_string()))?;
+    let m = crate::materials::resolve(&a.material)?;
     let mut given = super::Given::default();
     let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
     let t_end = given.quantity("t-end", &a.t_end, TIME, (1e-6, 1.0))?;
@@ -133,32 +133,28 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     };
     let limits = a.work.limits();
     let progress = super::progress::listener(a.json);
-    let coupled = progress
-        .phase("coupled run", || {
-            fsi::run_within(
-                &Fsi {
-                    tube: tube.clone(),
-                    p_ambient: pa,
-                    foam: foam.clone(),
-                    t_end,
-                    settle_s: 5e-4,
-                },
-                &limits,
-            )
-        })
-        .map_err(|e| bad(e.to_string()))?;
+    let coupled = progress.phase("coupled run", || {
+        fsi::run_within(
+            &Fsi {
+                tube: tube.clone(),
+                p_ambient: pa,
+                foam: foam.clone(),
+                t_end,
+                settle_s: 5e-4,
+            },
+            &limits,
+        )
+    })?;
     // the uncoupled analysis over the coupled window and half as long again
     let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
-    let wall = progress
-        .phase("rigid wall", || {
-            fsi::rigid_wall_load_within(&tube, pa, window, &limits)
-        })
-        .map_err(|e| bad(e.to_string()))?;
+    let wall = progress.phase("rigid wall", || {
+        fsi::rigid_wall_load_within(&tube, pa, window, &limits)
+    })?;
     let (load, arrival) = (&wall.load, wall.arrival_s);
     let (tw, pw) = (&wall.t_s, &wall.pa);
     let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {
         FoamModel::Rppl { foam: f, .. } => {
-            let c = f.compaction(load).map_err(|e| bad(e.to_string()))?;
+            let c = f.compaction(load)?;
             let (mut d, mut v) = (Vec::new(), Vec::new());
             for &t in &coupled.t_s {
                 let (u, uv) = f.motion(load, (t - arrival).max(0.0), c.t_c_s);
@@ -172,9 +168,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             let mut p = (**p).clone();
             p.drive = Drive::Pressure(load.clone());
             p.t_end = window - arrival;
-            let sol = progress
-                .phase("uncoupled", || fv::run_within(&p, &a.work.limits()))
-                .map_err(|e| bad(e.to_string()))?;
+            let sol = progress.phase("uncoupled", || fv::run_within(&p, &a.work.limits()))?;
             // the face's displacement: sol.t_s are the steps' middles, so each step is
             // twice as long as from the previous step's end to its middle
             let (mut disp, mut end) = (0.0, 0.0);

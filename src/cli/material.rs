@@ -68,7 +68,7 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
             Ok(())
         }
         MaterialCommand::List { json } => {
-            let lib = crate::materials::library().map_err(|e| BadInput(e.to_string()))?;
+            let lib = crate::materials::library()?;
             if json {
                 return print_json(&serde_json::to_value(lib.values().collect::<Vec<_>>())?);
             }

@@ -31,6 +31,8 @@ use std::path::{Path, PathBuf};
 #[error("{0}")]
 pub struct BadInput(pub String);
 
+crate::error::always_bad_input!(BadInput);
+
 #[derive(Parser)]
 #[command(
     name = "blastlab",
@@ -202,57 +204,70 @@ pub fn message(e: &anyhow::Error) -> String {
 }
 
 /// Exit code for an error: 2 for bad input (the user's files or arguments), 1 otherwise.
-/// Each layer's error says whether it is bad input; the first one found in the chain of
-/// causes decides.
+/// Each layer's error says whether it is bad input ([`crate::error::Blame`]); the first
+/// error of blastlab's in the chain of causes decides (an outer error answers for what it
+/// wraps). An error of no blastlab type (an I/O error with no context) is a failure: 1.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
-    fn code(bad: bool) -> u8 {
-        if bad {
-            2
-        } else {
-            1
-        }
+    if err.chain().find_map(blame).unwrap_or(false) {
+        2
+    } else {
+        1
     }
-    macro_rules! layered {
-        ($cause:expr, $($t:ty),*) => {
-            $(if let Some(e) = $cause.downcast_ref::<$t>() {
-                return code(e.is_bad_input());
+}
+
+/// Whether `cause` is bad input, when it is one of blastlab's errors. Every error type of
+/// the library is listed here (`tests/errors.rs` fails on one left out): `anyhow` finds a
+/// cause only by its type, and a trait object cannot be asked for its other traits.
+fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
+    use crate::error::Blame;
+    macro_rules! every {
+        ($($t:ty),* $(,)?) => {
+            $(if let Some(e) = cause.downcast_ref::<$t>() {
+                return Some(e.is_bad_input());
             })*
         };
     }
-    macro_rules! always_bad {
-        ($cause:expr, $($t:ty),*) => {
-            $(if $cause.downcast_ref::<$t>().is_some() {
-                return 2;
-            })*
-        };
-    }
-    for cause in err.chain() {
-        layered!(
-            cause,
-            crate::record::RecordError,
-            crate::calibration::store::StoreError,
-            crate::calibration::choose::ChooseError,
-            crate::reduce::ReduceError,
-            crate::pipeline::PipelineError,
-            crate::campaign::CampaignError,
-            crate::io::OutputError,
-            crate::twin::ScenarioError,
-            crate::rods::RodError,
-            crate::tubespec::TubeSpecError,
-            crate::calibration::fit::CalibrationError,
-            crate::physics::fv::FvError,
-            crate::compare::answers::RpplAnswerError
-        );
-        always_bad!(
-            cause,
-            crate::materials::MaterialError,
-            crate::physics::blast::BlastError,
-            crate::units::UnitError,
-            crate::physics::work::TooMuchWork,
-            BadInput
-        );
-    }
-    1
+    every!(
+        BadInput,
+        crate::units::UnitError,
+        crate::names::BadName,
+        crate::io::OutputError,
+        crate::physics::Setting,
+        crate::physics::Stalled,
+        crate::physics::work::TooMuchWork,
+        crate::physics::work::Interrupted,
+        crate::physics::rod::RodError,
+        crate::physics::material::FoamError,
+        crate::physics::rppl::RpplError,
+        crate::physics::blast::BlastError,
+        crate::physics::exact::gas_riemann::GasError,
+        crate::physics::gas::euler::EulerError,
+        crate::physics::fv::FvError,
+        crate::physics::fsi::FsiError,
+        crate::materials::MaterialError,
+        crate::rods::RodError,
+        crate::tubespec::TubeSpecError,
+        crate::tubespec::matching::MatchError,
+        crate::record::RecordError,
+        crate::dsp::condition::DspError,
+        crate::calibration::fit::CalibrationError,
+        crate::calibration::store::StoreError,
+        crate::calibration::choose::ChooseError,
+        crate::compare::CompareError,
+        crate::compare::FvCellsError,
+        crate::compare::UnknownModel,
+        crate::compare::answers::RpplAnswerError,
+        crate::loadspec::LoadSpecError,
+        crate::reduce::ReduceError,
+        crate::twin::ScenarioError,
+        crate::twin::instruments::TwinError,
+        crate::campaign::CampaignError,
+        crate::report::png::PngError,
+        crate::report::design_charts::ChartError,
+        crate::pipeline::PipelineError,
+        crate::pipeline::design::DesignInputError,
+    );
+    None
 }
 
 /// The limits of a solver's work (`crate::physics::work`), shared by the commands that run

@@ -84,8 +84,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
         .material
         .as_deref()
         .map(crate::materials::resolve)
-        .transpose()
-        .map_err(|e| BadInput(e.to_string()))?;
+        .transpose()?;
     let mut given = super::Given::default();
     let foam = match &material {
         Some(m) => m.rppl,
@@ -95,7 +94,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
             eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
         },
     };
-    let load = crate::loadspec::parse(&a.load).map_err(|e| BadInput(e.to_string()))?;
+    let load = crate::loadspec::parse(&a.load)?;
     let length = a
         .length
         .as_deref()

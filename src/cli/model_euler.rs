@@ -83,9 +83,9 @@ pub fn run(a: EulerArgs) -> anyhow::Result<()> {
         t_end: given.quantity("t-end", &a.t_end, TIME, (1e-12, 1e3))?,
         scheme,
     };
-    let st = star(&left, &right).map_err(|e| bad(e.to_string()))?;
-    let sol = euler::run_within(&p, &a.work.limits()).map_err(|e| bad(e.to_string()))?;
-    let e = euler::l1_error(&p, &sol).map_err(|e| bad(e.to_string()))?;
+    let st = star(&left, &right)?;
+    let sol = euler::run_within(&p, &a.work.limits())?;
+    let e = euler::l1_error(&p, &sol)?;
     if !a.json {
         if let Some(g) = given.line() {
             println!("{g}");

@@ -80,14 +80,12 @@ fn bad(m: impl Into<String>) -> anyhow::Error {
 }
 
 fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
-    let (_, foam) = crate::materials::fv_foam(&a.material).map_err(|e| bad(e.to_string()))?;
-    let scheme = Scheme::parse(&a.scheme, &a.limiter).map_err(|e| bad(e.to_string()))?;
+    let (_, foam) = crate::materials::fv_foam(&a.material)?;
+    let scheme = Scheme::parse(&a.scheme, &a.limiter)?;
     let drive = match (&a.load, &a.impactor) {
         (Some(_), Some(_)) => return Err(bad("give --load or --impactor, not both")),
         (None, None) => return Err(bad("--load (or --impactor) is required")),
-        (Some(l), None) => {
-            Drive::Pressure(crate::loadspec::parse(l).map_err(|e| bad(e.to_string()))?)
-        }
+        (Some(l), None) => Drive::Pressure(crate::loadspec::parse(l)?),
         (None, Some(i)) => {
             let (m, v) = i
                 .split_once(':')
@@ -122,7 +120,7 @@ fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
             .map(|b| given.quantity("bond", b, PRESSURE, (1.0, 1e9)))
             .transpose()?,
     };
-    let tension = foam.tension.with(&wish).map_err(|e| bad(e.to_string()))?;
+    let tension = foam.tension.with(&wish)?;
     if wish.crushed_strain.is_some() && !tension.strength_pa.is_finite() {
         return Err(bad(
             "--crushed-strain: this foam carries any tension (give --tensile-strength)",
@@ -139,7 +137,7 @@ fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
         cfl: a.cfl,
         scheme,
         drive,
-        distal: Distal::parse(&a.boundary).map_err(|e| bad(e.to_string()))?,
+        distal: Distal::parse(&a.boundary)?,
         initial_stress: given.quantity(
             "initial-stress",
             &a.initial_stress,

@@ -114,17 +114,9 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
     let target = Target::parse(target)?;
     let mut given = super::Given::default();
     let rate = given.quantity("rate", &a.rate, FREQUENCY, (1e3, 1e9))?;
-    let m = super::progress::listener(a.json)
-        .phase("tube match", || {
-            find(&a.tube, &target, rate, &a.work.limits())
-        })
-        .map_err(|e| -> anyhow::Error {
-            if e.is_bad_input() {
-                bad(e.to_string())
-            } else {
-                e.into()
-            }
-        })?;
+    let m = super::progress::listener(a.json).phase("tube match", || {
+        find(&a.tube, &target, rate, &a.work.limits())
+    })?;
     let (g4, _, _, t4) = a.tube.driver_section()?;
     let setting = |s: &crate::tubespec::matching::Setting| {
         format!(
@@ -264,11 +256,9 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
         &a.work.limits(),
         "use a lower --rate or a shorter --t-end",
     )?;
-    let r = super::progress::listener(a.json)
-        .phase("tube", || {
-            run_within(&b.tube, t_end, &positions, &a.work.limits())
-        })
-        .map_err(|e| bad(e.to_string()))?;
+    let r = super::progress::listener(a.json).phase("tube", || {
+        run_within(&b.tube, t_end, &positions, &a.work.limits())
+    })?;
     let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let ph = positive_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
     let warnings = trust_warnings(&b, ph.peak);

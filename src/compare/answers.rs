@@ -18,10 +18,10 @@ pub enum RpplAnswerError {
     Model(#[from] RpplError),
 }
 
-impl RpplAnswerError {
+impl crate::error::Blame for RpplAnswerError {
     /// Always bad input (exit 2): the foam's parameters or the load asked for (a load that
     /// never pushes, or one that never falls below sigma0) leave the model nothing to answer.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         true
     }
 }

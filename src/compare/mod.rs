@@ -138,6 +138,17 @@ pub enum CompareError {
     NoLoad,
 }
 
+impl crate::error::Blame for CompareError {
+    /// The finite volumes as their own error says (a stalled run is not bad input, a run
+    /// refused for its size or a setting is); everything else is the shot or its foam.
+    fn is_bad_input(&self) -> bool {
+        match self {
+            CompareError::Fv { source, .. } => source.is_bad_input(),
+            CompareError::Rppl(_) | CompareError::Material { .. } | CompareError::NoLoad => true,
+        }
+    }
+}
+
 /// Which models, with what numerics.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelSettings {
@@ -218,6 +229,8 @@ impl ModelSettings {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("unknown model {0:?}")]
 pub struct UnknownModel(pub String);
+
+crate::error::always_bad_input!(FvCellsError, UnknownModel);
 
 /// The measurement a model is compared with: histories on the record's samples.
 #[derive(Debug, Clone, Copy)]

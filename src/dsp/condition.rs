@@ -53,6 +53,9 @@ pub enum DspError {
     BadStatus { channel: String, value: String },
 }
 
+// the record's channels and metadata, or instruments refused as faulty
+crate::error::always_bad_input!(DspError);
+
 /// How the moving-average window is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WindowChoice {

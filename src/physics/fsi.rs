@@ -59,6 +59,19 @@ pub enum FsiError {
     NoArrival { window_s: f64 },
 }
 
+impl crate::error::Blame for FsiError {
+    /// As the gas or foam run says; a setting, or a window too short for the shock, is the
+    /// request's.
+    fn is_bad_input(&self) -> bool {
+        match self {
+            FsiError::Gas(e) => e.is_bad_input(),
+            FsiError::Foam(e) => e.is_bad_input(),
+            FsiError::Rppl(e) => e.is_bad_input(),
+            FsiError::Setting(_) | FsiError::NoArrival { .. } => true,
+        }
+    }
+}
+
 /// The foam at the target end.
 #[derive(Debug, Clone)]
 pub enum FoamModel {

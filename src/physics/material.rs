@@ -376,6 +376,8 @@ pub enum FoamError {
     NoEnvelope,
 }
 
+crate::error::always_bad_input!(FoamError);
+
 impl Foam {
     pub fn new(env: Envelope, rho0: f64) -> Result<Foam, FoamError> {
         let ok = env.e_pa.is_finite()

@@ -22,10 +22,20 @@ pub struct Setting {
     pub got: String,
 }
 
+// a setting outside its range is the request's
+crate::error::always_bad_input!(Setting);
+
 /// A run that cannot go on at `t_s`, and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the run cannot go on at t = {t_s:e} s: {why}")]
 pub struct Stalled {
     pub t_s: f64,
     pub why: String,
+}
+
+impl crate::error::Blame for Stalled {
+    /// A run that stalls on settings it accepted is the solver's failure.
+    fn is_bad_input(&self) -> bool {
+        false
+    }
 }

@@ -50,6 +50,8 @@ pub enum RodError {
     Geometry(String),
 }
 
+crate::error::always_bad_input!(RodError);
+
 /// Cells per millimetre of rod (0.5 mm cells: the ring's 15.6 kHz has 500 cells per
 /// wavelength, the grid's dispersion is far below the 1% the reduction resolves).
 const CELLS_PER_MM: f64 = 2.0;

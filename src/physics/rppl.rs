@@ -38,6 +38,9 @@ pub enum RpplError {
     NoEnd,
 }
 
+// the foam's parameters, or a load that never falls below sigma0
+crate::error::always_bad_input!(RpplError);
+
 /// The model's answer for one load.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Compaction {

@@ -65,6 +65,13 @@ pub struct Interrupted {
     pub t_s: f64,
 }
 
+impl crate::error::Blame for Interrupted {
+    /// Stopped from outside (Ctrl-C): not the input's fault.
+    fn is_bad_input(&self) -> bool {
+        false
+    }
+}
+
 /// Cell updates per second the estimate's time is quoted at (the foam solver at 2000 cells).
 pub const UPDATES_PER_S: f64 = 2.2e7;
 
@@ -79,6 +86,9 @@ pub struct TooMuchWork {
     pub max_mib: f64,
     pub hint: String,
 }
+
+// work refused up front for its size: the request asks too much
+crate::error::always_bad_input!(TooMuchWork);
 
 fn human(s: f64) -> String {
     if !s.is_finite() {

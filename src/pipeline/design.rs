@@ -75,9 +75,9 @@ pub enum DesignInputError {
     Blasts(#[source] Box<DesignInputError>),
 }
 
-impl DesignInputError {
+impl crate::error::Blame for DesignInputError {
     /// Always: every variant is about what the user gave.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         true
     }
 }

@@ -60,9 +60,9 @@ pub enum PipelineError {
     Output(#[from] crate::io::OutputError),
 }
 
-impl PipelineError {
+impl crate::error::Blame for PipelineError {
     /// All but a failure to write are the user's input.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         match self {
             PipelineError::Output(e) => e.is_bad_input(),
             PipelineError::Campaign(e) => e.is_bad_input(),

@@ -60,12 +60,6 @@ pub enum RecordError {
 }
 
 impl RecordError {
-    /// True when the error is the user's input (exit code 2), false for failures of the
-    /// machine (a write that failed: exit code 1).
-    pub fn is_bad_input(&self) -> bool {
-        !matches!(self, RecordError::Write { .. })
-    }
-
     pub(crate) fn invalid(
         path: impl Into<PathBuf>,
         place: impl Into<String>,
@@ -76,6 +70,14 @@ impl RecordError {
             place: place.into(),
             problem: problem.into(),
         }
+    }
+}
+
+impl crate::error::Blame for RecordError {
+    /// True when the error is the user's input (exit code 2), false for failures of the
+    /// machine (a write that failed: exit code 1).
+    fn is_bad_input(&self) -> bool {
+        !matches!(self, RecordError::Write { .. })
     }
 }
 

@@ -251,13 +251,13 @@ impl From<crate::record::RecordError> for ReduceError {
     }
 }
 
-impl ReduceError {
+impl crate::error::Blame for ReduceError {
     /// Bad input (exit 2): the record, its metadata or the settings. A model that fails on
     /// sound input is not.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         match self {
             ReduceError::Calibration { source, .. } => source.is_bad_input(),
-            ReduceError::Compare { source, .. } => !matches!(source, CompareError::Fv { .. }),
+            ReduceError::Compare { source, .. } => source.is_bad_input(),
             ReduceError::Read(e) => e.is_bad_input(),
             ReduceError::InFile { source, .. } => source.is_bad_input(),
             _ => true,

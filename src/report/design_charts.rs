@@ -13,6 +13,13 @@ pub struct ChartError {
     pub problem: String,
 }
 
+impl crate::error::Blame for ChartError {
+    /// A chart that cannot be drawn is blastlab's failure, not the user's.
+    fn is_bad_input(&self) -> bool {
+        false
+    }
+}
+
 fn logspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |k| a * (b / a).powf(k as f64 / (n - 1) as f64))
 }

@@ -16,6 +16,13 @@ pub enum PngError {
     Encode(String),
 }
 
+impl crate::error::Blame for PngError {
+    /// The figure is blastlab's own: rasterising it failed.
+    fn is_bad_input(&self) -> bool {
+        false
+    }
+}
+
 /// Rasterise `svg` at `scale` (2 = twice the SVG's pixel size, for slides and papers).
 pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, PngError> {
     let mut opt = resvg::usvg::Options::default();

@@ -266,8 +266,8 @@ pub enum MatchError {
     Run(String),
 }
 
-impl MatchError {
-    pub fn is_bad_input(&self) -> bool {
+impl crate::error::Blame for MatchError {
+    fn is_bad_input(&self) -> bool {
         match self {
             MatchError::Spec(e) => e.is_bad_input(),
             // a run past its limits names them; the user's request

@@ -84,9 +84,9 @@ pub enum TubeSpecError {
     Unit(#[from] crate::units::UnitError),
 }
 
-impl TubeSpecError {
+impl crate::error::Blame for TubeSpecError {
     /// Every tube error is the user's input.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         true
     }
 }

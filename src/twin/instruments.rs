@@ -151,6 +151,13 @@ pub enum TwinError {
     Sampling { rate_hz: f64, oversample: usize },
 }
 
+impl crate::error::Blame for TwinError {
+    /// The rod and the sampling are the scenario's.
+    fn is_bad_input(&self) -> bool {
+        true
+    }
+}
+
 /// Digitise one shot: the rod's response to the face stress, the gauges, the transducers,
 /// amplifiers, noise and converter. Each channel draws its noise from its own stream of
 /// `seed`, so the result does not depend on the order of the work.

@@ -89,9 +89,9 @@ pub enum ScenarioError {
     Output(#[from] crate::io::OutputError),
 }
 
-impl ScenarioError {
+impl crate::error::Blame for ScenarioError {
     /// Bad input (exit 2) unless the machine failed to write or a run failed.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         match self {
             ScenarioError::Write { .. } | ScenarioError::Fv { .. } => false,
             ScenarioError::Record(r) => r.is_bad_input(),

@@ -23,7 +23,6 @@ pub fn blastlab_env(args: &[&str], env: &[(&str, &str)]) -> (i32, String, String
     )
 }
 
-/// The repository root (where Cargo.toml is).
 /// Every `.rs` file under `dir`, depth first.
 pub fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in std::fs::read_dir(dir).unwrap().filter_map(|e| e.ok()) {
@@ -36,6 +35,7 @@ pub fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The repository root (where Cargo.toml is).
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }

@@ -133,6 +133,8 @@ pub enum BlastError {
     },
 }
 
+crate::error::always_bad_input!(BlastError);
+
 /// A charge at a standoff.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Threat {

@@ -47,6 +47,9 @@ pub enum GasError {
     TooMuchWork(Box<crate::physics::work::TooMuchWork>),
 }
 
+// the states given, or a problem refused for its size
+crate::error::always_bad_input!(GasError);
+
 /// Toro's pressure function f_K and its derivative (Eqs 4.6-4.7 of Toro; seed Eq 3.27):
 /// the velocity change across the wave that brings state s to pressure p, a shock for
 /// p > p_K, a rarefaction otherwise.

@@ -135,10 +135,10 @@ pub enum FvError {
     TooMuchWork(Box<crate::physics::work::TooMuchWork>),
 }
 
-impl FvError {
+impl crate::error::Blame for FvError {
     /// Bad input (exit 2): the run's settings, or a run refused up front for its size. A run
     /// that stalls or is stopped from outside is not.
-    pub fn is_bad_input(&self) -> bool {
+    fn is_bad_input(&self) -> bool {
         matches!(self, FvError::Setting(_) | FvError::TooMuchWork(_))
     }
 }

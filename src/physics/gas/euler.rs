@@ -180,6 +180,18 @@ pub enum EulerError {
     TooMuchWork(Box<crate::physics::work::TooMuchWork>),
 }
 
+impl crate::error::Blame for EulerError {
+    /// The settings, the states and a run refused for its size are the request's; a run
+    /// that stalls is not.
+    fn is_bad_input(&self) -> bool {
+        match self {
+            EulerError::Setting(_) | EulerError::TooMuchWork(_) => true,
+            EulerError::Stalled(_) => false,
+            EulerError::Gas(e) => e.is_bad_input(),
+        }
+    }
+}
+
 /// The work and memory of a run of `p` whose states are valid: the fastest characteristic
 /// speed |u| + c over the four states of the exact solution (the outer states and the two
 /// star states; Lax's condition puts every shock between the characteristics either side)

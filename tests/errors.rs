@@ -1,0 +1,100 @@
+//! One error trait (docs/ARCHITECTURE.md, "a typed error per layer"): every error type of the
+//! library says whether it is bad input (`blastlab::error::Blame`), and the command line's
+//! exit code asks every one of them. This test reads the sources: an error type without the
+//! trait, or missing from `cli::exit_code`'s list, would be a cause the exit code cannot
+//! see (it would exit 1 on a user's mistake, or 2 on a failure); and a command that turns a
+//! typed error into a string loses what it says about itself.
+
+mod common;
+use common::{root, rust_files};
+
+/// The names of the error types `text` derives (`thiserror::Error`).
+fn error_types(text: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let lines: Vec<&str> = text.lines().collect();
+    for (i, l) in lines.iter().enumerate() {
+        let l = l.trim();
+        let derives = l.starts_with("#[derive(")
+            && (l.contains("thiserror::Error") || l.contains(" Error)") || l.contains(" Error,"));
+        if !derives {
+            continue;
+        }
+        // the item follows its attributes and doc comments
+        let item = lines[i + 1..]
+            .iter()
+            .map(|l| l.trim())
+            .find(|l| !l.starts_with("#[") && !l.starts_with("///") && !l.starts_with(')'));
+        let Some(item) = item else { continue };
+        for kw in ["pub enum ", "pub struct ", "enum ", "struct "] {
+            if let Some(rest) = item.strip_prefix(kw) {
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                names.push(name);
+                break;
+            }
+        }
+    }
+    names
+}
+
+fn implements_blame(text: &str, name: &str) -> bool {
+    text.contains(&format!("impl crate::error::Blame for {name} "))
+        || text.lines().any(|l| {
+            l.trim_start()
+                .starts_with("crate::error::always_bad_input!(")
+                && l.split(|c: char| !c.is_alphanumeric() && c != '_')
+                    .any(|w| w == name)
+        })
+}
+
+#[test]
+fn every_error_type_answers_for_itself_and_the_exit_code_asks_it() {
+    let mut files = Vec::new();
+    rust_files(&root().join("src"), &mut files);
+    let cli = std::fs::read_to_string(root().join("src/cli/mod.rs")).unwrap();
+    let list_start = cli.find("every!(").expect("cli::blame's list");
+    let list = &cli[list_start..list_start + cli[list_start..].find(");").unwrap()];
+    let mut seen = 0;
+    let mut faults = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        for name in error_types(&text) {
+            seen += 1;
+            let rel = f.strip_prefix(root()).unwrap().display().to_string();
+            if !implements_blame(&text, &name) {
+                faults.push(format!("{rel}: {name} does not implement error::Blame"));
+            }
+            let listed = list
+                .split(|c: char| !c.is_alphanumeric() && c != '_')
+                .any(|w| w == name);
+            if !listed {
+                faults.push(format!("{rel}: {name} is not in cli::blame's list"));
+            }
+        }
+    }
+    // the library's error types as of issue 32 (the parser must find them all)
+    assert!(seen >= 38, "found only {seen} error types");
+    assert!(faults.is_empty(), "{}", faults.join("\n"));
+}
+
+#[test]
+fn the_command_line_passes_typed_errors_on() {
+    let mut files = Vec::new();
+    rust_files(&root().join("src/cli"), &mut files);
+    let mut faults = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (i, l) in text.lines().enumerate() {
+            if l.contains("bad(e.to_string())") || l.contains("BadInput(e.to_string())") {
+                faults.push(format!("{}:{}: {}", f.display(), i + 1, l.trim()));
+            }
+        }
+    }
+    assert!(
+        faults.is_empty(),
+        "a typed error made a string (its exit code is then always 2):\n{}",
+        faults.join("\n")
+    );
+}
