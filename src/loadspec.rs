@@ -148,7 +148,7 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
             // export's column in pascals) by its pre-trigger mean
             let conditioned = if c.kind == crate::record::ChannelKind::Pressure {
                 let opts = crate::dsp::condition::ConditionOptions {
-                    window: crate::dsp::condition::WindowChoice::Seconds(
+                    window: crate::dsp::window::Window::Seconds(
                         crate::dsp::condition::FALLBACK_WINDOW_S,
                     ),
                     products: crate::dsp::condition::Products::TRACES,
@@ -218,18 +218,44 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
             Load::sampled(t, p)
         }
         "csv" => {
-            let (t, p) = two_columns(rest, true).map_err(|m| bad(spec, m))?;
+            let (t, p) = two_columns(rest, true).map_err(|e| bad(spec, e.to_string()))?;
             Load::sampled(t, p)
         }
         other => return Err(bad(spec, format!("unknown kind {other:?}"))),
     })
 }
 
+/// Why a two-column text file was refused ([`two_columns`]).
+#[derive(Debug, thiserror::Error)]
+pub enum ColumnsError {
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path} line {line}: the first column must increase")]
+    NotIncreasing { path: String, line: usize },
+    #[error("{path} line {line}: expected two numbers, found {found:?}")]
+    NotNumbers {
+        path: String,
+        line: usize,
+        found: String,
+    },
+    #[error("{path}: fewer than two rows of numbers")]
+    TooFew { path: String },
+}
+
+// a file the user named: unreadable or not two columns of numbers
+crate::error::always_bad_input!(ColumnsError);
+
 /// Two numeric columns of a text file (comma, semicolon or tab; `#` comments and a header
 /// line allowed); with `increasing`, the first column must increase strictly.
-pub fn two_columns(path: &str, increasing: bool) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text =
-        crate::io::read_text(Path::new(path)).map_err(|e| format!("cannot read {path}: {e}"))?;
+pub fn two_columns(path: &str, increasing: bool) -> Result<(Vec<f64>, Vec<f64>), ColumnsError> {
+    let text = crate::io::read_text(Path::new(path)).map_err(|source| ColumnsError::Read {
+        path: path.to_string(),
+        source,
+    })?;
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for (k, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -241,25 +267,28 @@ pub fn two_columns(path: &str, increasing: bool) -> Result<(Vec<f64>, Vec<f64>),
         match nums {
             Some((Ok(a), Ok(b))) if a.is_finite() && b.is_finite() => {
                 if increasing && x.last().is_some_and(|&l| a <= l) {
-                    return Err(format!(
-                        "{path} line {}: the first column must increase",
-                        k + 1
-                    ));
+                    return Err(ColumnsError::NotIncreasing {
+                        path: path.to_string(),
+                        line: k + 1,
+                    });
                 }
                 x.push(a);
                 y.push(b);
             }
             _ if x.is_empty() => continue, // a header
             _ => {
-                return Err(format!(
-                    "{path} line {}: expected two numbers, found {line:?}",
-                    k + 1
-                ))
+                return Err(ColumnsError::NotNumbers {
+                    path: path.to_string(),
+                    line: k + 1,
+                    found: line.to_string(),
+                })
             }
         }
     }
     if x.len() < 2 {
-        return Err(format!("{path}: fewer than two rows of numbers"));
+        return Err(ColumnsError::TooFew {
+            path: path.to_string(),
+        });
     }
     Ok((x, y))
 }

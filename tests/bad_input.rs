@@ -1056,3 +1056,73 @@ fn quantities_are_echoed_and_implausible_ones_refused_with_a_hint() {
         "{out}"
     );
 }
+
+/// One window rule (issue 32): `filter`, `calibrate`, `reduce`, `campaign` and a pipeline
+/// refuse the same windows with the same words, and `calibrate` refuses the window its own
+/// fit makes.
+#[test]
+fn one_window_rule_for_every_command() {
+    let tmp = tempfile::tempdir().unwrap();
+    let shot = fixture("twin/F384-L102.csv");
+    let direct = fixture("twin/D01.csv");
+    let (shot, direct) = (shot.to_str().unwrap(), direct.to_str().unwrap());
+    let out = tmp.path().join("out.csv");
+    let out = out.to_str().unwrap();
+    let folder = fixture("twin");
+    let folder = folder.to_str().unwrap();
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["filter", shot, out],
+        vec!["calibrate", direct, "--rod", "R1"],
+        vec!["reduce", shot, "--models", "none"],
+        vec!["campaign", folder, "--models", "none"],
+    ];
+    for (window, words) in [
+        (
+            "5s",
+            "--window 5s: expected a window below 100 ms (the rod rings at ~64 us",
+        ),
+        (
+            "0us",
+            "--window 0us: the window must be a positive duration",
+        ),
+        (
+            "nope",
+            "--window \"nope\": expected a number with an optional unit suffix",
+        ),
+    ] {
+        for c in &commands {
+            let mut args = c.clone();
+            args.extend(["--window", window]);
+            let (code, _, err) = blastlab(&args);
+            assert_eq!(code, 2, "{args:?}: {err}");
+            assert!(err.contains(words), "{args:?}: {err}");
+        }
+    }
+    assert!(!Path::new(out).exists(), "filter wrote {out}");
+    let pipeline = root().join("pipelines/shot.toml");
+    let (code, _, err) = blastlab(&[
+        "run",
+        pipeline.to_str().unwrap(),
+        "--set",
+        "condition.window=\"5s\"",
+        "--explain",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("condition.window: 5s: expected a window below 100 ms"),
+        "{err}"
+    );
+    let (code, _, err) = blastlab(&[
+        "calibrate",
+        direct,
+        "--rod",
+        "R1",
+        "--window",
+        "calibration",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("window \"calibration\": the calibration makes the window"),
+        "{err}"
+    );
+}

@@ -206,12 +206,13 @@ fn clipped_channels_are_reported_by_info_filter_and_reduce() {
 /// every product; an `Auto` window makes the spectrum whatever is asked, since it needs it.
 #[test]
 fn products_not_asked_for_are_not_made_and_change_nothing_else() {
-    use blastlab::dsp::condition::{Products, WindowChoice};
+    use blastlab::dsp::condition::Products;
+    use blastlab::dsp::window::Window;
     let mut spec = ShotSpec::direct("D9", 1.0e6, 9);
     spec.bending = 0.2;
     let (rec, _) = shot(&spec);
     let all = ConditionOptions {
-        window: WindowChoice::Seconds(64e-6),
+        window: Window::Seconds(64e-6),
         factor_pa_per_v: Some(6.1e5),
         ..ConditionOptions::default()
     };
@@ -237,7 +238,7 @@ fn products_not_asked_for_are_not_made_and_change_nothing_else() {
         assert_eq!(x.arrival.map(|f| f.index), y.arrival.map(|f| f.index));
     }
     let auto = ConditionOptions {
-        window: WindowChoice::Auto,
+        window: Window::Auto,
         products: Products::TRACES,
         ..all.clone()
     };

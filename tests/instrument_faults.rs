@@ -11,7 +11,6 @@ mod common;
 use blastlab::calibration::choose::CalibrationChoice;
 use blastlab::calibration::fit::{fit_rod, DirectShot};
 use blastlab::compare::ModelSettings;
-use blastlab::dsp::condition::WindowChoice;
 use blastlab::dsp::health::{Action, Verdict};
 use blastlab::error::Blame;
 use blastlab::record::{read_record, Record};
@@ -426,7 +425,7 @@ fn p1_and_p2_agree_on_an_independent_writer_s_shots() {
         .collect();
     let delay = Some(0.03425 / (69e9f64 / 2700.0).sqrt());
     let against = |reference: &str| {
-        fit_rod(&shots, "R1", reference, WindowChoice::Auto, delay)
+        fit_rod(&shots, "R1", reference, Window::Auto, delay)
             .unwrap()
             .combined
             .factor_pa_per_v
@@ -440,7 +439,7 @@ fn p1_and_p2_agree_on_an_independent_writer_s_shots() {
     assert!((f2 / factor - 1.0).abs() < 0.005, "P2: {f2}");
     assert!((f1 / factor - 1.0).abs() < 0.005, "P1: {f1}");
     assert!((f1 / f2 - 1.0).abs() < 0.003, "P1 {f1} vs P2 {f2}");
-    let fit = fit_rod(&shots, "R1", "P2", WindowChoice::Auto, delay).unwrap();
+    let fit = fit_rod(&shots, "R1", "P2", Window::Auto, delay).unwrap();
     assert!(fit.warnings.is_empty(), "{:?}", fit.warnings);
 }
 

@@ -2,7 +2,8 @@
 //! reduction of the records recovers against the truth the twin wrote.
 
 mod common;
-use blastlab::dsp::condition::{condition, ConditionOptions, WindowChoice};
+use blastlab::dsp::condition::{condition, ConditionOptions};
+use blastlab::dsp::window::Window;
 use blastlab::record::read_record;
 use common::*;
 use serde_json::Value;
@@ -123,7 +124,7 @@ fn reduced_transmitted_stress_matches_the_fv_history() {
         // filtered over the rod's ring period as the calibration measured it
         let opts = ConditionOptions {
             factor_pa_per_v: Some(factor),
-            window: WindowChoice::Seconds(window),
+            window: Window::Seconds(window),
             ..Default::default()
         };
         let c = condition(&rec, &opts).unwrap();

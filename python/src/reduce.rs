@@ -396,14 +396,7 @@ pub fn calibrate<'py>(
     calibration_dir: Option<PathBuf>,
     rods_dir: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    use blastlab::dsp::condition::WindowChoice;
-    let window = match self::window(&window)? {
-        Window::Auto => WindowChoice::Auto,
-        Window::Seconds(s) => WindowChoice::Seconds(s),
-        Window::Calibration => return Err(crate::bad(
-            "window \"calibration\": a calibration makes the window; give \"auto\" or a duration",
-        )),
-    };
+    let window = self::window(&window)?;
     if files.is_empty() {
         return Err(crate::bad("files: give at least one direct shot"));
     }

@@ -176,3 +176,57 @@ pub fn choose(choice: &CalibrationChoice, record: &Record) -> Result<UsedCalibra
         } => used(calibration, source.clone(), None),
     }
 }
+
+/// The calibration `choice` gives for `record`, or none when the choice is the store's
+/// default ([`CalibrationChoice::Store`]) and the shot names no rod or no date, or its rod
+/// has no calibration stored on or before the shot: a shot that may stay in volts
+/// (`filter`'s default: the gauge mean in volts, no transmitted stress). A named calibration
+/// that cannot be found, a factor out of range or a damaged store are still errors.
+pub fn choose_if_any(
+    choice: &CalibrationChoice,
+    record: &Record,
+) -> Result<Option<UsedCalibration>, ChooseError> {
+    match choose(choice, record) {
+        Ok(u) => Ok(Some(u)),
+        Err(
+            ChooseError::NoRod { .. }
+            | ChooseError::NoDate { .. }
+            | ChooseError::Store(StoreError::NoneFor { .. }),
+        ) if matches!(choice, CalibrationChoice::Store(_)) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::synthetic::lab_like_record;
+
+    #[test]
+    fn the_store_may_have_nothing_for_a_shot_but_a_named_calibration_must_exist() {
+        let empty = std::env::temp_dir().join(format!("blastlab-choose-{}", std::process::id()));
+        std::fs::create_dir_all(&empty).unwrap();
+        let shot = lab_like_record("S1", 2000, 1);
+        let store = CalibrationChoice::Store(empty.clone());
+        // nothing stored for R1: the shot stays in volts
+        assert!(choose_if_any(&store, &shot).unwrap().is_none());
+        assert!(matches!(
+            choose(&store, &shot),
+            Err(ChooseError::Store(StoreError::NoneFor { .. }))
+        ));
+        let mut no_rod = shot.clone();
+        no_rod.meta.remove("rod_id");
+        assert!(choose_if_any(&store, &no_rod).unwrap().is_none());
+        // a calibration the user names is found or refused, never skipped
+        let named = CalibrationChoice::Named {
+            name: "R1/2026-01-01".into(),
+            dir: empty.clone(),
+        };
+        assert!(choose_if_any(&named, &shot).is_err());
+        let factor = CalibrationChoice::Factor(6.1e5);
+        let u = choose_if_any(&factor, &shot).unwrap().unwrap();
+        assert_eq!(u.factor_pa_per_v, 6.1e5);
+        assert!(choose_if_any(&CalibrationChoice::Factor(-1.0), &shot).is_err());
+        std::fs::remove_dir_all(&empty).unwrap();
+    }
+}

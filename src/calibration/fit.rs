@@ -70,6 +70,11 @@ pub enum CalibrationError {
     },
     #[error("no direct shots to calibrate the rod on")]
     NoShots,
+    /// The window `calibration` asked of the fit that makes it.
+    #[error(
+        "window \"calibration\": the calibration makes the window; give \"auto\" or a duration"
+    )]
+    CalibrationWindow,
     /// One shot given twice (one file twice, or a record and its conversion): it would count
     /// as two and shrink the stated uncertainty by sqrt(2) or more.
     #[error(
@@ -525,7 +530,7 @@ impl RodFit {
 ///
 /// ```
 /// use blastlab::calibration::fit::{fit_rod, DirectShot};
-/// use blastlab::dsp::condition::WindowChoice;
+/// use blastlab::dsp::window::Window;
 /// use blastlab::twin::synthetic::{shot, ShotSpec};
 /// // three synthetic direct shots on one rod: the factor against P2 within 1% of the truth
 /// let made: Vec<_> = [0.8e6, 1.0e6, 1.3e6]
@@ -537,7 +542,7 @@ impl RodFit {
 ///     .iter()
 ///     .map(|(r, _)| DirectShot { record: r, file: "synthetic", sha256: "-" })
 ///     .collect();
-/// let fit = fit_rod(&shots, "R1", "P2", WindowChoice::Auto, None)?;
+/// let fit = fit_rod(&shots, "R1", "P2", Window::Auto, None)?;
 /// let truth = made[0].1.factor_pa_per_v;
 /// assert!((fit.combined.factor_pa_per_v / truth - 1.0).abs() < 0.01);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -546,12 +551,15 @@ pub fn fit_rod(
     shots: &[DirectShot],
     rod: &str,
     reference: &str,
-    window: crate::dsp::condition::WindowChoice,
+    window: crate::dsp::window::Window,
     gauge_delay_s: Option<f64>,
 ) -> Result<RodFit, CalibrationError> {
     use rayon::prelude::*;
     if shots.is_empty() {
         return Err(CalibrationError::NoShots);
+    }
+    if window == crate::dsp::window::Window::Calibration {
+        return Err(CalibrationError::CalibrationWindow);
     }
     for (i, s) in shots.iter().enumerate() {
         let r = s.record;
@@ -690,7 +698,7 @@ pub fn fit_named_rod(
     files: &[std::path::PathBuf],
     rod: &str,
     reference: &str,
-    window: crate::dsp::condition::WindowChoice,
+    window: crate::dsp::window::Window,
     rods_dir: Option<&std::path::Path>,
 ) -> Result<RodFit, CalibrationError> {
     match crate::rods::resolve(rod, rods_dir) {
@@ -708,9 +716,12 @@ pub fn fit_rod_files(
     files: &[std::path::PathBuf],
     rod: &str,
     reference: &str,
-    window: crate::dsp::condition::WindowChoice,
+    window: crate::dsp::window::Window,
     gauge_delay_s: Option<f64>,
 ) -> Result<RodFit, CalibrationError> {
+    if window == crate::dsp::window::Window::Calibration {
+        return Err(CalibrationError::CalibrationWindow);
+    }
     let mut recs = Vec::new();
     for path in files {
         let pending = crate::provenance::PendingSha256::start(path);

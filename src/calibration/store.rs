@@ -48,10 +48,21 @@ pub enum StoreError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{path}: cannot write: {problem}")]
-    Write { path: PathBuf, problem: String },
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
     #[error("{path}: not a calibration file: {problem}")]
     Parse { path: PathBuf, problem: String },
+    /// A file that parses but whose figures are refused ([`Calibration::check`]).
+    #[error("{path}: not a calibration file: {source}")]
+    Refused {
+        path: PathBuf,
+        #[source]
+        source: Box<Implausible>,
+    },
     #[error("no calibration for rod {rod:?} in {dir} dated on or before {date}")]
     NoneFor {
         rod: String,
@@ -60,8 +71,12 @@ pub enum StoreError {
     },
     #[error("{0:?} is not a rod id: use letters, digits, '-', '_' and '.'")]
     BadRod(String),
-    #[error("{path}: not stored: {problem}")]
-    Implausible { path: PathBuf, problem: String },
+    #[error("{path}: not stored: {source}")]
+    Implausible {
+        path: PathBuf,
+        #[source]
+        source: Box<Implausible>,
+    },
     /// A calibration to save with no date: the shots carry none and none was given.
     #[error("the shots carry no date: give the calibration's date (--date YYYY-MM-DD)")]
     NoDate,
@@ -75,6 +90,28 @@ impl crate::error::Blame for StoreError {
         !matches!(self, StoreError::Write { .. })
     }
 }
+
+/// A figure of a calibration that a reduction would not take ([`Calibration::check`]); each
+/// names the key and what was expected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Implausible {
+    #[error("factor_pa_per_v = {0}: expected a factor of {lo:e} to {hi:e} Pa per volt", lo = FACTOR_RANGE.0, hi = FACTOR_RANGE.1)]
+    Factor(f64),
+    #[error("uncertainty_rel = {0}: expected a fraction from 0 to {MAX_UNCERTAINTY}")]
+    Uncertainty(f64),
+    #[error("consistent = true but uncertainty_rel = {0}: a consistent calibration states at most {CONSISTENT_UNCERTAINTY}")]
+    Inconsistent(f64),
+    #[error("{key} = {value}: expected a duration above 0 and below {most} s", most = crate::dsp::window::Window::RANGE_S.1)]
+    Duration { key: &'static str, value: f64 },
+    #[error("date = {0:?}: expected a calendar date YYYY-MM-DD")]
+    Date(String),
+    #[error(transparent)]
+    Name(#[from] crate::names::BadName),
+    #[error("rod: {0}")]
+    Rod(#[source] crate::physics::rod::RodError),
+}
+
+crate::error::always_bad_input!(Implausible);
 
 /// The plausible range of a rod's factor (Pa of face stress per volt of the gauge mean). The
 /// seed's rod R1 has about 6.1e5 Pa/V; amplifier gains and gauge factors move it by a few
@@ -96,51 +133,39 @@ impl Calibration {
     /// ([`FACTOR_RANGE`]), an uncertainty of at most [`MAX_UNCERTAINTY`] (and of at most
     /// [`CONSISTENT_UNCERTAINTY`] when marked consistent), a ring period and filter window
     /// above zero and below the 100 ms any moving average may span
-    /// ([`crate::dsp::moving_average::MAX_WINDOW_S`]), a calendar date, a rod id and shot
+    /// ([`crate::dsp::window::Window::RANGE_S`]), a calendar date, a rod id and shot
     /// ids of the names rule, and the embedded rod description's own checks. The message
     /// names the key and what was expected.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), Implausible> {
         let f = self.factor_pa_per_v;
         let (lo, hi) = FACTOR_RANGE;
         if !(f.is_finite() && (lo..=hi).contains(&f)) {
-            return Err(format!(
-                "factor_pa_per_v = {f}: expected a factor of {lo:e} to {hi:e} Pa per volt"
-            ));
+            return Err(Implausible::Factor(f));
         }
         let u = self.uncertainty_rel;
         if !(u.is_finite() && (0.0..=MAX_UNCERTAINTY).contains(&u)) {
-            return Err(format!(
-                "uncertainty_rel = {u}: expected a fraction from 0 to {MAX_UNCERTAINTY}"
-            ));
+            return Err(Implausible::Uncertainty(u));
         }
         if self.consistent && u > CONSISTENT_UNCERTAINTY {
-            return Err(format!(
-                "consistent = true but uncertainty_rel = {u}: a consistent calibration states at most {CONSISTENT_UNCERTAINTY}"
-            ));
+            return Err(Implausible::Inconsistent(u));
         }
-        let most = crate::dsp::moving_average::MAX_WINDOW_S;
-        for (key, v) in [
+        for (key, value) in [
             ("ring_period_s", self.ring_period_s),
             ("filter_window_s", self.filter_window_s),
         ] {
-            if !(v.is_finite() && v > 0.0 && v < most) {
-                return Err(format!(
-                    "{key} = {v}: expected a duration above 0 and below {most} s"
-                ));
+            if !crate::dsp::window::Window::in_range(value) {
+                return Err(Implausible::Duration { key, value });
             }
         }
         if !is_date(&self.date) {
-            return Err(format!(
-                "date = {:?}: expected a calendar date YYYY-MM-DD",
-                self.date
-            ));
+            return Err(Implausible::Date(self.date.clone()));
         }
-        crate::names::check("rod_id", &self.rod_id).map_err(|e| e.to_string())?;
+        crate::names::check("rod_id", &self.rod_id)?;
         for s in &self.shots {
-            crate::names::check("shots.shot_id", &s.shot_id).map_err(|e| e.to_string())?;
+            crate::names::check("shots.shot_id", &s.shot_id)?;
         }
         if let Some(rod) = &self.rod {
-            rod.rod().check().map_err(|e| format!("rod: {e}"))?;
+            rod.rod().check().map_err(Implausible::Rod)?;
         }
         Ok(())
     }
@@ -194,7 +219,10 @@ pub fn load(path: &Path) -> Result<Calibration, StoreError> {
         path: path.to_path_buf(),
         problem,
     };
-    cal.check().map_err(&bad)?;
+    cal.check().map_err(|e| StoreError::Refused {
+        path: path.to_path_buf(),
+        source: Box::new(e),
+    })?;
     // a file of the store is named for its date: the two must agree, or the choice of the
     // newest calibration on or before a shot (made from the names) takes the wrong one
     let stem = path
@@ -316,17 +344,17 @@ pub fn newest_for(dir: &Path, rod: &str, date: &str) -> Result<Entry, StoreError
 pub fn save(dir: &Path, cal: &Calibration) -> Result<PathBuf, StoreError> {
     check_rod(&cal.rod_id)?;
     // nothing is stored that would be refused when read back
-    cal.check().map_err(|problem| StoreError::Implausible {
+    cal.check().map_err(|e| StoreError::Implausible {
         path: dir.join(&cal.rod_id),
-        problem,
+        source: Box::new(e),
     })?;
     let rod_dir = dir.join(&cal.rod_id);
-    let werr = |path: &Path, problem: String| StoreError::Write {
+    let werr = |path: &Path, source: std::io::Error| StoreError::Write {
         path: path.to_path_buf(),
-        problem,
+        source,
     };
-    std::fs::create_dir_all(&rod_dir).map_err(|e| werr(&rod_dir, e.to_string()))?;
-    let text = toml::to_string_pretty(cal).map_err(|e| werr(&rod_dir, e.to_string()))?;
+    std::fs::create_dir_all(&rod_dir).map_err(|e| werr(&rod_dir, e))?;
+    let text = toml::to_string_pretty(cal).map_err(|e| werr(&rod_dir, std::io::Error::other(e)))?;
     let mut seq = 1;
     loop {
         let name = if seq == 1 {
@@ -338,13 +366,13 @@ pub fn save(dir: &Path, cal: &Calibration) -> Result<PathBuf, StoreError> {
         let tmp = tempfile::Builder::new()
             .prefix(".blastlab-partial-")
             .tempfile_in(&rod_dir)
-            .map_err(|e| werr(&rod_dir, e.to_string()))?;
-        std::fs::write(tmp.path(), &text).map_err(|e| werr(tmp.path(), e.to_string()))?;
+            .map_err(|e| werr(&rod_dir, e))?;
+        std::fs::write(tmp.path(), &text).map_err(|e| werr(tmp.path(), e))?;
         // persist_noclobber: never replaces an existing calibration
         match tmp.persist_noclobber(&path) {
             Ok(_) => return Ok(path),
             Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => seq += 1,
-            Err(e) => return Err(werr(&path, e.error.to_string())),
+            Err(e) => return Err(werr(&path, e.error)),
         }
     }
 }

@@ -736,7 +736,7 @@ pub fn run(
                     sha256: &i.sha256,
                 })
                 .collect();
-            let window = crate::dsp::condition::WindowChoice::Auto;
+            let window = crate::dsp::window::Window::Auto;
             // the gauges' lag behind the face from the rod's description
             let delay = crate::rods::resolve(&rod, settings.rods_dir.as_deref())
                 .ok()

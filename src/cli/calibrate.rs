@@ -1,7 +1,6 @@
 //! `blastlab calibrate FILES... --rod ID [--reference P2] [--save] [--json]` and
 //! `blastlab calibration list|show`.
 
-use super::filter::window_choice;
 use super::{print_json, BadInput, PathArg};
 use crate::calibration::store;
 use serde_json::json;
@@ -42,7 +41,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let window = window_choice(&a.window)?;
+    let window = super::window_flag(&a.window)?;
     let fitted = crate::calibration::fit::fit_named_rod(
         &a.files,
         &a.rod,

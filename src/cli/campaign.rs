@@ -1,7 +1,7 @@
 //! `blastlab campaign DIR|FILES... [--calibration C | --factor F] [--out DIR] [--json]`: one
 //! call of [`crate::campaign::run`], then its files ([`crate::report::campaign::write`]).
 
-use super::reduce::{calibration_choice, model_settings, window, ReductionFlags, ReportFlags};
+use super::reduce::{calibration_choice, model_settings, ReductionFlags, ReportFlags};
 use super::{print_json, PathArg};
 use crate::calibration::choose::store_dir;
 use crate::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
@@ -49,7 +49,7 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
     };
     Ok(CampaignSettings {
         calibration,
-        window: window(&f.window)?,
+        window: super::window_flag(&f.window)?,
         models: {
             let mut m = model_settings(f)?;
             if a.out.is_some() || a.report.report.is_some() {

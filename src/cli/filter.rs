@@ -1,8 +1,8 @@
 //! `blastlab filter FILE OUT [--window auto|64us] [--calibration C | --factor F] [--json]`
 
 use super::{print_json, refuse_overwrite, BadInput, PathArg};
-use crate::calibration::store;
-use crate::dsp::condition::{condition, ConditionOptions, Conditioned, WindowChoice};
+use crate::dsp::condition::{condition, ConditionOptions, Conditioned};
+use crate::dsp::window::Window;
 use crate::record::{read_record, Layout, Record};
 use serde_json::json;
 use std::path::PathBuf;
@@ -39,33 +39,11 @@ pub struct Args {
     json: bool,
 }
 
-/// Parse `auto` or a duration.
-pub fn window_choice(text: &str) -> anyhow::Result<WindowChoice> {
-    if text == "auto" {
-        return Ok(WindowChoice::Auto);
-    }
-    let s = crate::units::parse_quantity(text, crate::units::TIME)?;
-    if !(s > 0.0 && s.is_finite()) {
-        return Err(BadInput(format!(
-            "--window {text}: the window must be a positive duration"
-        ))
-        .into());
-    }
-    if s >= crate::dsp::moving_average::MAX_WINDOW_S {
-        return Err(BadInput(format!(
-            "--window {text}: expected a window below 100 ms (the rod rings at ~64 us; a longer one flattens the whole shot)"
-        ))
-        .into());
-    }
-    Ok(WindowChoice::Seconds(s))
-}
-
-/// Resolve the calibration to use: (factor, where it came from).
 /// The calibration to apply: (factor, where it came from, its filter window if stored).
 type Resolved = (f64, String, Option<f64>);
 
 fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
-    use crate::calibration::choose::{choose, CalibrationChoice, ChooseError};
+    use crate::calibration::choose::{choose_if_any, CalibrationChoice};
     if let Some(f) = a.factor {
         // filter takes a negative factor too (gauges wired the other way round)
         if !(f.is_finite() && f != 0.0) {
@@ -82,18 +60,10 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
             name: c.clone(),
             dir,
         },
+        // without a named calibration, a shot with none stays in volts
         None => CalibrationChoice::Store(dir),
     };
-    match choose(&choice, record) {
-        Ok(u) => Ok(Some((u.factor_pa_per_v, u.source, u.filter_window_s))),
-        // without a named calibration, a shot with none stays in volts
-        Err(
-            ChooseError::NoRod { .. }
-            | ChooseError::NoDate { .. }
-            | ChooseError::Store(store::StoreError::NoneFor { .. }),
-        ) if a.calibration.is_none() => Ok(None),
-        Err(e) => Err(e.into()),
-    }
+    Ok(choose_if_any(&choice, record)?.map(|u| (u.factor_pa_per_v, u.source, u.filter_window_s)))
 }
 
 /// The JSON summary of a conditioning.
@@ -139,19 +109,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let loaded = read_record(&a.input)?;
     let record = loaded.record;
     let resolved = resolve(&a, &record)?;
-    let window = if a.window == "calibration" {
-        match resolved.as_ref().and_then(|c| c.2) {
-            Some(w) if w > 0.0 && w.is_finite() => WindowChoice::Seconds(w),
-            _ => {
+    let window = match super::window_flag(&a.window)? {
+        // filter names the window it used: a calibration without one is refused, not guessed
+        Window::Calibration => match resolved.as_ref().and_then(|c| c.2) {
+            Some(w) => Window::Seconds(w),
+            None => {
                 return Err(BadInput(format!(
                     "--window calibration: {} has no calibration with a filter window (give --calibration, or save one for the shot's rod)",
                     a.input.display()
                 ))
                 .into())
             }
-        }
-    } else {
-        window_choice(&a.window)?
+        },
+        w => w,
     };
     let cal = resolved.map(|(f, src, _)| (f, src));
     let opts = ConditionOptions {

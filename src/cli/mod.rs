@@ -250,17 +250,22 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::tubespec::matching::MatchError,
         crate::record::RecordError,
         crate::dsp::condition::DspError,
+        crate::dsp::window::WindowError,
         crate::calibration::fit::CalibrationError,
         crate::calibration::store::StoreError,
+        crate::calibration::store::Implausible,
         crate::calibration::choose::ChooseError,
         crate::compare::CompareError,
         crate::compare::FvCellsError,
         crate::compare::UnknownModel,
         crate::compare::answers::RpplAnswerError,
         crate::loadspec::LoadSpecError,
+        crate::loadspec::ColumnsError,
         crate::reduce::ReduceError,
         crate::twin::ScenarioError,
         crate::twin::instruments::TwinError,
+        crate::twin::faults::FaultSpecError,
+        crate::twin::faults::FaultProblem,
         crate::campaign::CampaignError,
         crate::report::png::PngError,
         crate::report::design_charts::ChartError,
@@ -485,6 +490,12 @@ fn stamp_provenance_with(
 }
 
 type PathArg = PathBuf;
+
+/// Parse `--window calibration|auto|DURATION` ([`crate::dsp::window::Window::parse`]: one
+/// rule for every command that filters).
+pub fn window_flag(text: &str) -> anyhow::Result<crate::dsp::window::Window> {
+    crate::dsp::window::Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
+}
 
 /// Parse `--cells N|auto[:TOL]` ([`crate::compare::FvCells::parse`]).
 pub fn cells_flag(text: &str) -> anyhow::Result<crate::compare::FvCells> {

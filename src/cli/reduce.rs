@@ -4,7 +4,7 @@
 use super::{print_json, BadInput, PathArg};
 use crate::calibration::choose::{store_dir, CalibrationChoice};
 use crate::compare::ModelSettings;
-use crate::reduce::{ReduceSettings, ShotReduction, Window};
+use crate::reduce::{ReduceSettings, ShotReduction};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -98,11 +98,6 @@ pub fn model_settings(f: &ReductionFlags) -> anyhow::Result<ModelSettings> {
     )?;
     super::cells_flag(&f.cells)?.apply(&mut m);
     Ok(m)
-}
-
-/// Parse `--window` ([`Window::parse`]).
-pub fn window(text: &str) -> anyhow::Result<Window> {
-    Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
 }
 
 /// Parse `--calibration`/`--factor` into a choice ([`CalibrationChoice::given`]).
@@ -309,7 +304,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let settings = ReduceSettings {
         calibration: calibration_choice(&f.calibration, f.factor, &f.calibration_dir)?
             .unwrap_or_else(|| CalibrationChoice::Store(store_dir(f.calibration_dir.as_deref()))),
-        window: window(&f.window)?,
+        window: super::window_flag(&f.window)?,
         models: model_settings(f)?,
         rods_dir: f.rods_dir.clone(),
         reference: "P2".into(),

@@ -20,6 +20,7 @@ use super::moving_average::moving_average;
 use super::quiet::{level, probe_front, probe_of, quiet_end, Level, MIN_QUIET};
 use super::ring_period::{ring_period_under_load, RingEstimate, DEFAULT_BAND_HZ};
 use super::spikes::Screen;
+use super::window::Window;
 use crate::record::stats::{Survey, Surveyor, BLOCK};
 use crate::record::{ChannelKind, Record};
 use rayon::prelude::*;
@@ -40,8 +41,10 @@ pub enum DspError {
     #[error("gauge {channel:?} is named twice; each gauge once")]
     RepeatedGauge { channel: String },
     /// The requested filter window is not a positive duration.
-    #[error("filter window {window_s} s is not positive")]
+    #[error("filter window {window_s} s: expected a duration above 0 and below 100 ms (Window::RANGE_S)")]
     BadWindow { window_s: f64 },
+    #[error("the window \"calibration\" is the rod calibration's: resolve it with the calibration (Window::or_calibrated) before conditioning")]
+    UnresolvedWindow,
     /// The instruments' checks found a fault no action saves ([`super::health`]).
     #[error("{problem} [{verdicts}]")]
     Instruments { problem: String, verdicts: String },
@@ -55,15 +58,6 @@ pub enum DspError {
 
 // the record's channels and metadata, or instruments refused as faulty
 crate::error::always_bad_input!(DspError);
-
-/// How the moving-average window is chosen.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WindowChoice {
-    /// The ring period found in the gauge signal (64 us if none stands out).
-    Auto,
-    /// A given window in seconds.
-    Seconds(f64),
-}
 
 /// The pressure channel at the loaded face (RECORDS.md).
 pub const FACE_CHANNEL: &str = "P1";
@@ -83,7 +77,7 @@ pub const RING_S: f64 = 16384.0 / 625e3;
 
 #[derive(Debug, Clone)]
 pub struct ConditionOptions {
-    pub window: WindowChoice,
+    pub window: Window,
     pub factor_pa_per_v: Option<f64>,
     pub undo_ac_coupling: bool,
     pub band_hz: (f64, f64),
@@ -102,7 +96,7 @@ pub struct ConditionOptions {
 impl Default for ConditionOptions {
     fn default() -> Self {
         ConditionOptions {
-            window: WindowChoice::Auto,
+            window: Window::Auto,
             factor_pa_per_v: None,
             undo_ac_coupling: false,
             band_hz: DEFAULT_BAND_HZ,
@@ -228,10 +222,12 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let n = record.n_samples();
     let scale = FrontScale::at(fs);
     let mut notes = Vec::new();
-    if let WindowChoice::Seconds(w) = opts.window {
-        if !(w > 0.0 && w.is_finite()) {
-            return Err(DspError::BadWindow { window_s: w });
+    match opts.window {
+        Window::Seconds(w) if !Window::in_range(w) => {
+            return Err(DspError::BadWindow { window_s: w })
         }
+        Window::Calibration => return Err(DspError::UnresolvedWindow),
+        _ => {}
     }
     for c in &record.channels {
         if c.kind == ChannelKind::Pressure && c.unit == "V" && c.sensitivity_pa_per_v.is_none() {
@@ -459,7 +455,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         let (b, s) = noise(&gauge_mean_v);
         first_front(&gauge_mean_v, quiet.min(n), b, s, scale)
     };
-    let want_ring = opts.products.spectrum || matches!(opts.window, WindowChoice::Auto);
+    let want_ring = opts.products.spectrum || matches!(opts.window, Window::Auto);
     let ring = if gauge_mean_v.is_empty() || !want_ring {
         None
     } else {
@@ -833,14 +829,15 @@ fn gauge_channels(record: &Record, opts: &ConditionOptions) -> Result<Vec<usize>
 /// Step 4's window: the one given, else the ring period when it stands out in the
 /// spectrum, else the seed's measured 64 us (with a note when there are gauges to ring).
 fn window(
-    choice: WindowChoice,
+    choice: Window,
     ring: Option<RingEstimate>,
     has_gauges: bool,
     notes: &mut Vec<String>,
 ) -> (f64, &'static str) {
     match choice {
-        WindowChoice::Seconds(w) => (w, "given"),
-        WindowChoice::Auto => match ring {
+        Window::Seconds(w) => (w, "given"),
+        // refused at the start of `condition`
+        Window::Calibration | Window::Auto => match ring {
             Some(r) if r.prominence >= MIN_PROMINENCE => {
                 (r.period_s, "ring period from the spectrum")
             }

@@ -14,3 +14,4 @@ pub mod moving_average;
 pub mod quiet;
 pub mod ring_period;
 pub mod spikes;
+pub mod window;

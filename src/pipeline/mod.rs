@@ -425,15 +425,17 @@ fn line_of(text: &str, at: usize) -> usize {
     text[..at.min(text.len())].matches('\n').count() + 1
 }
 
-/// Apply `stage.key=value` to the table (the value read as TOML, else as a string).
-fn apply_set(table: &mut toml::Table, set: &str) -> Result<(), String> {
-    let (path, value) = set
-        .split_once('=')
-        .ok_or("expected stage.key=value".to_string())?;
-    let (stage, key) = path
-        .trim()
-        .split_once('.')
-        .ok_or("expected stage.key=value".to_string())?;
+/// Apply `stage.key=value` to the table (the value read as TOML, else as a string); a
+/// `--set` that is not of that shape is refused naming the pipeline file at `path`.
+fn apply_set(table: &mut toml::Table, set: &str, path: &Path) -> Result<(), PipelineError> {
+    let refused = |message: String| PipelineError::Set {
+        path: path.to_path_buf(),
+        set: set.to_string(),
+        message,
+    };
+    let shape = || refused("expected stage.key=value".to_string());
+    let (at, value) = set.split_once('=').ok_or_else(shape)?;
+    let (stage, key) = at.trim().split_once('.').ok_or_else(shape)?;
     let value = value.trim();
     let v: toml::Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
         .ok()
@@ -443,7 +445,7 @@ fn apply_set(table: &mut toml::Table, set: &str) -> Result<(), String> {
         .entry(stage.to_string())
         .or_insert_with(|| toml::Value::Table(toml::Table::new()));
     let toml::Value::Table(section) = section else {
-        return Err(format!("{stage} is not a section"));
+        return Err(refused(format!("{stage} is not a section")));
     };
     section.insert(key.to_string(), v);
     Ok(())
@@ -471,11 +473,7 @@ pub fn load_text(path: &Path, text: &str, sets: &[String]) -> Result<Pipeline, P
     if !sets.is_empty() {
         let mut table: toml::Table = toml::from_str(&text).map_err(spec_err)?;
         for set in sets {
-            apply_set(&mut table, set).map_err(|message| PipelineError::Set {
-                path: path.to_path_buf(),
-                set: set.clone(),
-                message,
-            })?;
+            apply_set(&mut table, set, path)?;
         }
         let set_err = |message: String| PipelineError::Set {
             path: path.to_path_buf(),
@@ -560,7 +558,13 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
     // a pipeline file's window is checked before anything runs
     Window::parse(&spec.condition.window)
         .map_err(|m| err(0..0, format!("condition.window: {m}")))?;
-    formats(&spec.report.formats).map_err(|m| err(0..0, format!("report.formats: {m}")))?;
+    let list = &spec.report.formats;
+    formats(list).ok_or_else(|| {
+        err(
+            0..0,
+            format!("report.formats: {list:?}: expected \"svg\" and/or \"png\""),
+        )
+    })?;
     if spec.outputs.want.is_empty() {
         return Err(err(
             spec.outputs.dir.span(),
@@ -577,9 +581,9 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
     })
 }
 
-fn formats(list: &[String]) -> Result<crate::report::html::Formats, String> {
+/// The report's figure formats (`["svg"]`, `["svg", "png"]`); None when one is unknown.
+fn formats(list: &[String]) -> Option<crate::report::html::Formats> {
     crate::report::html::Formats::parse(&list.join(","))
-        .ok_or_else(|| format!("{list:?}: expected \"svg\" and/or \"png\""))
 }
 
 /// One stage in the plan.

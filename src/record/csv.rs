@@ -39,7 +39,7 @@ pub fn sniff(head: &[u8]) -> bool {
 /// comma-delimited header without semicolons or tabs. A UTF-8 byte-order mark is ignored, and
 /// so is a last line cut by the end of `head` (a header or metadata line longer than the
 /// bytes sniffed), so long lines do not turn a blastlab CSV into a foreign export.
-pub fn recognise(head: &[u8]) -> std::result::Result<(), String> {
+pub fn recognise(head: &[u8]) -> std::result::Result<(), NotBlastlabCsv> {
     let text = String::from_utf8_lossy(head);
     let text = strip_bom(&text);
     let cut = !text.ends_with('\n');
@@ -57,24 +57,60 @@ pub fn recognise(head: &[u8]) -> std::result::Result<(), String> {
         }
         // the header line (or its start, when the sniffed bytes end inside it)
         if line.contains(';') {
-            return Err(format!("line {n} (the header) is delimited by semicolons"));
+            return Err(NotBlastlabCsv::Semicolons { line: n });
         }
         if line.contains('\t') {
-            return Err(format!("line {n} (the header) is delimited by tabs"));
+            return Err(NotBlastlabCsv::Tabs { line: n });
         }
         if line.contains(',') || line.trim() == "t_s" || (last && cut && line.starts_with("t_s")) {
             return Ok(());
         }
-        return Err(format!(
-            "line {n} is neither a `#` line nor a comma-delimited header: {:?}",
-            line.chars().take(60).collect::<String>()
-        ));
+        return Err(NotBlastlabCsv::NotAHeader {
+            line: n,
+            start: line.chars().take(60).collect(),
+        });
     }
     if cut && n > 0 {
         // only `#` lines in the bytes sniffed: the header lies beyond them
         return Ok(());
     }
-    Err("no header line after the `#` lines".into())
+    Err(NotBlastlabCsv::NoHeader)
+}
+
+/// Why a file is not the blastlab CSV layout ([`recognise`]): a reason given in the notes of
+/// a file read as a foreign export, not an error.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NotBlastlabCsv {
+    Semicolons {
+        line: usize,
+    },
+    Tabs {
+        line: usize,
+    },
+    /// The line's first 60 characters.
+    NotAHeader {
+        line: usize,
+        start: String,
+    },
+    NoHeader,
+}
+
+impl std::fmt::Display for NotBlastlabCsv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotBlastlabCsv::Semicolons { line } => {
+                write!(f, "line {line} (the header) is delimited by semicolons")
+            }
+            NotBlastlabCsv::Tabs { line } => {
+                write!(f, "line {line} (the header) is delimited by tabs")
+            }
+            NotBlastlabCsv::NotAHeader { line, start } => write!(
+                f,
+                "line {line} is neither a `#` line nor a comma-delimited header: {start:?}"
+            ),
+            NotBlastlabCsv::NoHeader => write!(f, "no header line after the `#` lines"),
+        }
+    }
 }
 
 struct PendingAttr {

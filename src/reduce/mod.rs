@@ -25,7 +25,7 @@ use crate::analysis::pulse::{positive_phase_from, transmitted_pulse, Regime, Tra
 use crate::calibration::choose::{choose, CalibrationChoice, ChooseError, UsedCalibration};
 use crate::compare::{compare, CompareError, Comparison, Measured, ModelSettings};
 use crate::dsp::arrival::{largest_jump, Front, FrontScale};
-use crate::dsp::condition::{condition, ConditionOptions, Conditioned, DspError, WindowChoice};
+use crate::dsp::condition::{condition, ConditionOptions, Conditioned, DspError};
 use crate::dsp::friedlander;
 use crate::dsp::moving_average::moving_average;
 use crate::record::{Channel, ChannelKind, Meta, MetaValue, Record, ShotKind};
@@ -119,41 +119,8 @@ pub const REFLECTED_WITHIN_S: f64 = 2.5e-4;
 /// jump of a shock in air is at least the incident one: p5 - p2 >= p2 - p1).
 pub const REFLECTED_JUMP: f64 = 0.7;
 
-/// Which moving-average window.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Window {
-    /// The window stored with the calibration (the rod's ring period as its direct shots
-    /// showed it), else the ring period in this shot's spectrum.
-    Calibration,
-    /// The ring period in this shot's spectrum.
-    Auto,
-    /// Given, seconds.
-    Seconds(f64),
-}
-
-impl Window {
-    /// `calibration`, `auto`, or a positive duration with its unit (`64us`).
-    pub fn parse(text: &str) -> Result<Window, String> {
-        Ok(match text {
-            "calibration" => Window::Calibration,
-            "auto" => Window::Auto,
-            d => {
-                let s = crate::units::parse_quantity(d, crate::units::TIME)
-                    .map_err(|e| e.to_string())?;
-                if !(s > 0.0 && s.is_finite()) {
-                    return Err(format!("{d}: the window must be a positive duration"));
-                }
-                if s >= crate::dsp::moving_average::MAX_WINDOW_S {
-                    return Err(format!(
-                        "{d}: expected a window below 100 ms (the rod rings at ~64 us; a longer one flattens the whole shot)"
-                    ));
-                }
-                Window::Seconds(s)
-            }
-        })
-    }
-}
+/// Which moving-average window (one type for every command: [`crate::dsp::window`]).
+pub use crate::dsp::window::Window;
 
 /// How to reduce a shot.
 #[derive(Debug, Clone, PartialEq)]
@@ -229,8 +196,6 @@ pub enum ReduceError {
         #[source]
         source: CompareError,
     },
-    #[error("{shot}: the filter window {window_s} s is not a positive duration")]
-    BadWindow { shot: String, window_s: f64 },
     #[error("{shot}: kind {kind:?}: reduce takes foam and direct shots")]
     Kind { shot: String, kind: String },
     /// The record file could not be read (or hashed).
@@ -678,18 +643,7 @@ pub fn condition_with(
     fit_applied: bool,
 ) -> Result<Conditioned, ReduceError> {
     let shot = record.shot_id();
-    let window = match window {
-        Window::Auto => WindowChoice::Auto,
-        Window::Calibration => cal
-            .filter_window_s
-            .map_or(WindowChoice::Auto, WindowChoice::Seconds),
-        Window::Seconds(w) => {
-            if !(w.is_finite() && w > 0.0) {
-                return Err(ReduceError::BadWindow { shot, window_s: w });
-            }
-            WindowChoice::Seconds(w)
-        }
-    };
+    let window = window.or_calibrated(cal.filter_window_s);
     let opts = ConditionOptions {
         window,
         // a calibrated window is the rod's ring period: its ring is looked for around it

@@ -41,8 +41,51 @@ pub enum Fault {
     Pretrigger(f64),
 }
 
+/// A fault spec the twin does not take: the spec as written and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{spec:?}: {problem}")]
+pub struct FaultSpecError {
+    pub spec: String,
+    #[source]
+    pub problem: FaultProblem,
+}
+
+/// What is wrong with a fault spec ([`Fault::parse`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FaultProblem {
+    #[error("names no channel")]
+    NoChannel,
+    #[error("no channel {0:?} (channels: {list})", list = CHANNELS.join(", "))]
+    UnknownChannel(String),
+    #[error("needs {0}")]
+    Needs(String),
+    #[error(transparent)]
+    Unit(crate::units::UnitError),
+    #[error("{0:?}: expected a voltage (e.g. 50mV, 0.3V)")]
+    Volts(String),
+    #[error("{0} must be finite")]
+    NotFinite(String),
+    #[error("too many parts (expected {0})")]
+    TooManyParts(usize),
+    #[error("gain:CH:K needs a number K")]
+    GainNeedsNumber,
+    #[error("swaps a channel with itself")]
+    SwapsItself,
+    #[error("the twin triggers on P1 or P2 (use trigger_offset for a later line)")]
+    TriggerChannel,
+    #[error("the rate must lie in 100 kHz .. 10 MHz")]
+    Rate,
+    #[error("a pre-trigger length is not negative")]
+    NegativePretrigger,
+    #[error("unknown fault {0:?} (known: dead, disconnected, inverted, gain, swap, spike, step, drift, trigger, trigger_offset, rate, pretrigger)")]
+    UnknownKind(String),
+}
+
+// a scenario's fault list is the user's
+crate::error::always_bad_input!(FaultSpecError, FaultProblem);
+
 /// A voltage: a number with an optional `V`, `mV` or `uV` suffix.
-fn volts(text: &str) -> Result<f64, String> {
+fn volts(text: &str) -> Result<f64, FaultProblem> {
     let t = text.trim();
     let (num, scale) = if let Some(v) = t.strip_suffix("mV") {
         (v, 1e-3)
@@ -58,7 +101,7 @@ fn volts(text: &str) -> Result<f64, String> {
         .ok()
         .filter(|v| v.is_finite())
         .map(|v| v * scale)
-        .ok_or_else(|| format!("{text:?}: expected a voltage (e.g. 50mV, 0.3V)"))
+        .ok_or_else(|| FaultProblem::Volts(text.to_string()))
 }
 
 /// The channels a fault may name.
@@ -66,38 +109,38 @@ pub const CHANNELS: [&str; 6] = ["P1", "P2", "SG1", "SG2", "SG3", "SG4"];
 
 impl Fault {
     /// Parse `KIND:ARGS` (module doc).
-    pub fn parse(text: &str) -> Result<Fault, String> {
+    pub fn parse(text: &str) -> Result<Fault, FaultSpecError> {
         let parts: Vec<&str> = text.split(':').map(str::trim).collect();
-        let ch = |k: usize| -> Result<String, String> {
-            let c = parts
-                .get(k)
-                .ok_or_else(|| format!("{text:?}: names no channel"))?;
+        let bad = |problem: FaultProblem| FaultSpecError {
+            spec: text.to_string(),
+            problem,
+        };
+        let ch = |k: usize| -> Result<String, FaultSpecError> {
+            let c = parts.get(k).ok_or_else(|| bad(FaultProblem::NoChannel))?;
             if CHANNELS.contains(c) {
                 Ok(c.to_string())
             } else {
-                Err(format!(
-                    "{text:?}: no channel {c:?} (channels: {})",
-                    CHANNELS.join(", ")
-                ))
+                Err(bad(FaultProblem::UnknownChannel(c.to_string())))
             }
         };
-        let num = |k: usize, dim: Option<crate::units::Dim>, what: &str| -> Result<f64, String> {
-            let t = parts
-                .get(k)
-                .ok_or_else(|| format!("{text:?}: needs {what}"))?;
-            let v = match dim {
-                Some(d) => parse_quantity(t, d).map_err(|e| format!("{text:?}: {e}"))?,
-                None => volts(t).map_err(|e| format!("{text:?}: {e}"))?,
+        let num =
+            |k: usize, dim: Option<crate::units::Dim>, what: &str| -> Result<f64, FaultSpecError> {
+                let t = parts
+                    .get(k)
+                    .ok_or_else(|| bad(FaultProblem::Needs(what.to_string())))?;
+                let v = match dim {
+                    Some(d) => parse_quantity(t, d).map_err(|e| bad(FaultProblem::Unit(e)))?,
+                    None => volts(t).map_err(bad)?,
+                };
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(bad(FaultProblem::NotFinite(what.to_string())))
+                }
             };
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(format!("{text:?}: {what} must be finite"))
-            }
-        };
-        let arity = |n: usize| -> Result<(), String> {
+        let arity = |n: usize| -> Result<(), FaultSpecError> {
             if parts.len() > n {
-                Err(format!("{text:?}: too many parts (expected {n})"))
+                Err(bad(FaultProblem::TooManyParts(n)))
             } else {
                 Ok(())
             }
@@ -121,14 +164,14 @@ impl Fault {
                     .get(2)
                     .and_then(|t| t.parse::<f64>().ok())
                     .filter(|k| k.is_finite())
-                    .ok_or_else(|| format!("{text:?}: gain:CH:K needs a number K"))?;
+                    .ok_or_else(|| bad(FaultProblem::GainNeedsNumber))?;
                 Fault::Gain(ch(1)?, k)
             }
             "swap" => {
                 arity(3)?;
                 let (a, b) = (ch(1)?, ch(2)?);
                 if a == b {
-                    return Err(format!("{text:?}: swaps a channel with itself"));
+                    return Err(bad(FaultProblem::SwapsItself));
                 }
                 Fault::Swap(a, b)
             }
@@ -145,8 +188,8 @@ impl Fault {
                 arity(3)?;
                 let (v, at) = match parts.get(2).and_then(|t| t.split_once('@')) {
                     Some((v, t)) => (
-                        volts(v).map_err(|e| format!("{text:?}: {e}"))?,
-                        Some(parse_quantity(t, TIME).map_err(|e| format!("{text:?}: {e}"))?),
+                        volts(v).map_err(bad)?,
+                        Some(parse_quantity(t, TIME).map_err(|e| bad(FaultProblem::Unit(e)))?),
                     ),
                     None => (num(2, None, "a height")?, None),
                 };
@@ -160,9 +203,7 @@ impl Fault {
                 arity(2)?;
                 let c = ch(1)?;
                 if c != "P1" && c != "P2" {
-                    return Err(format!(
-                        "{text:?}: the twin triggers on P1 or P2 (use trigger_offset for a later line)"
-                    ));
+                    return Err(bad(FaultProblem::TriggerChannel));
                 }
                 Fault::TriggerOn(c)
             }
@@ -174,7 +215,7 @@ impl Fault {
                 arity(2)?;
                 let r = num(1, Some(FREQUENCY), "a sample rate")?;
                 if !(100e3..=10e6).contains(&r) {
-                    return Err(format!("{text:?}: the rate must lie in 100 kHz .. 10 MHz"));
+                    return Err(bad(FaultProblem::Rate));
                 }
                 Fault::Rate(r)
             }
@@ -182,15 +223,11 @@ impl Fault {
                 arity(2)?;
                 let t = num(1, Some(TIME), "a duration")?;
                 if t < 0.0 {
-                    return Err(format!("{text:?}: a pre-trigger length is not negative"));
+                    return Err(bad(FaultProblem::NegativePretrigger));
                 }
                 Fault::Pretrigger(t)
             }
-            k => {
-                return Err(format!(
-                "{text:?}: unknown fault {k:?} (known: dead, disconnected, inverted, gain, swap, spike, step, drift, trigger, trigger_offset, rate, pretrigger)"
-            ))
-            }
+            k => return Err(bad(FaultProblem::UnknownKind(k.to_string()))),
         };
         Ok(f)
     }
