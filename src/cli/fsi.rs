@@ -6,8 +6,8 @@
 use super::tube::TubeSpec;
 use super::{print_json, BadInput};
 use crate::io::write_atomic;
-use crate::physics::fsi::{self, compacted_extent, FoamModel, Fsi};
-use crate::physics::fv::{self, Distal, Drive, Limiter, Problem, Scheme};
+use crate::physics::fsi::{self, FoamModel, Fsi};
+use crate::physics::fv::{Distal, Drive, Limiter, Problem, Scheme};
 use crate::physics::gas::seed_blast;
 use crate::physics::load::Load;
 use crate::report::figure::{decimate, render, Axis, Chart, Series, Style};
@@ -131,85 +131,30 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         }
         s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
     };
-    let limits = a.work.limits();
     let progress = super::progress::listener(a.json);
-    let coupled = progress.phase("coupled run", || {
-        fsi::run_within(
-            &Fsi {
-                tube: tube.clone(),
-                p_ambient: pa,
-                foam: foam.clone(),
-                t_end,
-                settle_s: 5e-4,
-            },
-            &limits,
-        )
-    })?;
-    // the uncoupled analysis over the coupled window and half as long again
-    let window = (1.5 * coupled.t_s.last().copied().unwrap_or(t_end)).min(t_end);
-    let wall = progress.phase("rigid wall", || {
-        fsi::rigid_wall_load_within(&tube, pa, window, &limits)
-    })?;
-    let (load, arrival) = (&wall.load, wall.arrival_s);
-    let (tw, pw) = (&wall.t_s, &wall.pa);
-    let (un_disp, un_v, un_len, un_end, un_energy) = match &foam {
-        FoamModel::Rppl { foam: f, .. } => {
-            let c = f.compaction(load)?;
-            let (mut d, mut v) = (Vec::new(), Vec::new());
-            for &t in &coupled.t_s {
-                let (u, uv) = f.motion(load, (t - arrival).max(0.0), c.t_c_s);
-                d.push(u.min(f.eps_d * length));
-                v.push(uv);
-            }
-            let e = f.energies(load, c.t_c_s, c.t_c_s);
-            (d, v, c.l_cr_m, Some(c.t_c_s + arrival), json!(e))
-        }
-        FoamModel::Fv(p) => {
-            let mut p = (**p).clone();
-            p.drive = Drive::Pressure(load.clone());
-            p.t_end = window - arrival;
-            let sol = progress.phase("uncoupled", || fv::run_within(&p, &a.work.limits()))?;
-            // the face's displacement: sol.t_s are the steps' middles, so each step is
-            // twice as long as from the previous step's end to its middle
-            let (mut disp, mut end) = (0.0, 0.0);
-            let mut d = Vec::with_capacity(sol.t_s.len());
-            for (&mid, &v) in sol.t_s.iter().zip(&sol.face_v_m_s) {
-                let dt = 2.0 * (mid - end);
-                disp += v * dt;
-                end += dt;
-                d.push(disp);
-            }
-            // onto the coupled run's clock
-            let pick = |xs: &[f64]| -> Vec<f64> {
-                coupled
-                    .t_s
-                    .iter()
-                    .map(|&t| {
-                        let k = sol.t_s.partition_point(|&s| s + arrival <= t);
-                        if k == 0 {
-                            0.0
-                        } else {
-                            xs[k - 1]
-                        }
-                    })
-                    .collect()
-            };
-            let ext = compacted_extent(&sol.x_m, &sol.permanent_strain);
-            (
-                pick(&d),
-                pick(&sol.face_v_m_s),
-                ext,
-                None,
-                json!(sol.energy),
-            )
-        }
-    };
+    let st = crate::physics::fsi_study::study(
+        &Fsi {
+            tube: tube.clone(),
+            p_ambient: pa,
+            foam,
+            t_end,
+            settle_s: 5e-4,
+        },
+        &a.work.limits(),
+        &progress,
+    )?;
+    let coupled = &st.coupled;
+    let (tw, pw) = (&st.wall.t_s, &st.wall.pa);
+    let un = &st.uncoupled;
+    let (un_disp, un_v, un_len, un_end) = (
+        &un.face_disp_m,
+        &un.face_v_m_s,
+        un.l_cr_m,
+        un.compaction_end_s,
+    );
+    let un_energy = json!(un.energy);
     let e = coupled.final_energy();
-    let coupled_l_cr = if coupled.fully_compacted_s.is_some() {
-        None
-    } else {
-        Some(coupled.compacted_m)
-    };
+    let coupled_l_cr = st.coupled_l_cr_m();
     if let Some(dir) = &a.plot {
         std::fs::create_dir_all(dir).map_err(|e| bad(format!("--plot {}: {e}", dir.display())))?;
         let ms = |t: &[f64]| t.iter().map(|x| x * 1e3).collect::<Vec<_>>();

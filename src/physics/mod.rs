@@ -4,6 +4,7 @@ pub mod blast;
 pub mod design;
 pub mod exact;
 pub mod fsi;
+pub mod fsi_study;
 pub mod fv;
 pub mod gas;
 pub mod load;
