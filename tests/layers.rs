@@ -55,7 +55,8 @@ fn layer_of(top: &str) -> Option<usize> {
     LAYERS.iter().position(|l| l.contains(&top))
 }
 
-/// The top-level modules a source text uses through `crate::`, its test modules included
+/// The top-level modules a source text uses through `crate::` (and its doc examples through
+/// `blastlab::`), its test modules included
 /// (a lower layer's test that reaches up to the twin would tie the floors together as much as
 /// its code; test signals live on the floor their users need: `record::synthetic`,
 /// `numerics::rng`).
@@ -76,6 +77,23 @@ fn uses(text: &str) -> BTreeSet<String> {
         }
         if !name.is_empty() {
             out.insert(name);
+        }
+    }
+    // doc examples (doctests) are test code of the module they document: a lower layer's
+    // example that builds its input with the twin ties the floors together as much as code
+    for line in body.lines() {
+        let l = line.trim_start();
+        if !(l.starts_with("///") || l.starts_with("//!")) {
+            continue;
+        }
+        for (i, _) in l.match_indices("blastlab::") {
+            let name: String = l[i + 10..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            if !name.is_empty() && !name.chars().next().unwrap().is_ascii_uppercase() {
+                out.insert(name);
+            }
         }
     }
     out

@@ -252,6 +252,24 @@ pub struct TransmittedPulse {
 /// the sample `from` (the trigger), against the applied peak. Without a plateau the pulse is
 /// enhanced when its peak is above the applied one (a spike with nothing steady before it),
 /// and not otherwise.
+///
+/// ```
+/// use blastlab::analysis::pulse::transmitted_pulse;
+/// // 1.6 ms to a 0.4 MPa plateau held 8 ms, then a 0.6 MPa rise (the densified foam reaching
+/// // the rod) and the fall: a plateau, enhanced by 1.5 (at 625 kHz, 40 samples a ring)
+/// let x: Vec<f64> = (0..20_000)
+///     .map(|i| match i {
+///         0..=999 => 0.0,
+///         1000..=5999 => 0.4e6,
+///         6000..=6999 => 0.6e6,
+///         _ => 0.0,
+///     })
+///     .collect();
+/// let p = transmitted_pulse(&x, 0, 1.6e-6, 40, 1.1e6).unwrap();
+/// let plateau = p.plateau.unwrap();
+/// assert!((plateau.level - 0.4e6).abs() < 1.0 && plateau.start == 1000);
+/// assert!(p.enhanced && (p.enhancement_ratio.unwrap() - 1.5).abs() < 1e-9);
+/// ```
 pub fn transmitted_pulse(
     x: &[f64],
     from: usize,

@@ -531,20 +531,19 @@ impl RodFit {
 /// ```
 /// use blastlab::calibration::fit::{fit_rod, DirectShot};
 /// use blastlab::dsp::window::Window;
-/// use blastlab::twin::synthetic::{shot, ShotSpec};
-/// // three synthetic direct shots on one rod: the factor against P2 within 1% of the truth
-/// let made: Vec<_> = [0.8e6, 1.0e6, 1.3e6]
+/// use blastlab::record::read_record;
+/// // the bundled campaign's three direct shots: the rod's factor against P2 within 1% of
+/// // the one the twin built them with (fixtures/twin/D01.truth.json: 613059.87 Pa/V)
+/// let made: Vec<_> = ["D01.csv", "D02.h5", "D03.mcap"]
 ///     .iter()
-///     .enumerate()
-///     .map(|(k, p)| shot(&ShotSpec::direct(&format!("D{k}"), *p, 40 + k as u64)))
-///     .collect();
+///     .map(|f| read_record(format!("fixtures/twin/{f}").as_ref()).map(|l| l.record))
+///     .collect::<Result<_, _>>()?;
 /// let shots: Vec<DirectShot> = made
 ///     .iter()
-///     .map(|(r, _)| DirectShot { record: r, file: "synthetic", sha256: "-" })
+///     .map(|r| DirectShot { record: r, file: "fixture", sha256: "-" })
 ///     .collect();
 /// let fit = fit_rod(&shots, "R1", "P2", Window::Auto, None)?;
-/// let truth = made[0].1.factor_pa_per_v;
-/// assert!((fit.combined.factor_pa_per_v / truth - 1.0).abs() < 0.01);
+/// assert!((fit.combined.factor_pa_per_v / 613059.87 - 1.0).abs() < 0.01);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn fit_rod(

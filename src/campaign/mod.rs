@@ -656,6 +656,22 @@ fn reduce_input(
 }
 
 /// Run the campaign (module doc).
+///
+/// ```
+/// use blastlab::campaign::{self, CampaignInput, CampaignSettings};
+/// use blastlab::compare::ModelSettings;
+/// // the bundled campaign without the models: the rod calibrated on its three direct shots
+/// // (within 1% of the twin's 613059.87 Pa/V), and cement-384 at 1.1 MPa enhanced at 200 mm
+/// // but not at 300 mm
+/// let input = CampaignInput::discover("fixtures/twin".as_ref())?;
+/// let settings = CampaignSettings { models: ModelSettings::none(), ..CampaignSettings::default() };
+/// let r = campaign::run(&input, &settings)?;
+/// assert!((r.rods[0].fit.combined.factor_pa_per_v / 613059.87 - 1.0).abs() < 0.01);
+/// let g = r.groups.iter().find(|g| g.material == "cement-384" && g.shots.len() == 3).unwrap();
+/// let [lo, hi] = g.l_cr_bracket_m.unwrap();
+/// assert!((lo - 0.2).abs() < 1e-9 && (hi - 0.3).abs() < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(
     input: &CampaignInput,
     settings: &CampaignSettings,

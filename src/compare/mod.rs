@@ -650,6 +650,49 @@ pub fn fv_history_cached(
 
 /// Compare the shot with the models `settings` asks for; `material` and `length_m` are the
 /// specimen's, `rod` the rod it sat on.
+///
+/// ```
+/// use blastlab::analysis::pulse::transmitted_pulse;
+/// use blastlab::compare::{compare, Measured, ModelSettings};
+/// // 1.1 MPa decaying over 10 ms on cement-384, sampled at 625 kHz: the RPPL model's L_cr
+/// // against Eqs 3.8-3.12 integrated here in closed form
+/// let (dt, n, at, p0, tau) = (1.6e-6, 30_000, 500, 1.1e6, 10e-3);
+/// let applied: Vec<f64> = (0..n)
+///     .map(|i| if i < at { 0.0 } else { p0 * (-((i - at) as f64) * dt / tau).exp() })
+///     .collect();
+/// let transmitted: Vec<f64> = (0..n)
+///     .map(|i| if (at + 100..at + 5000).contains(&i) { 0.4e6 } else { 0.0 })
+///     .collect();
+/// let pulse = transmitted_pulse(&transmitted, 0, dt, 40, p0).unwrap();
+/// let m = Measured {
+///     dt,
+///     trigger: 0,
+///     applied_pa: &applied,
+///     applied_arrival: at,
+///     applied_peak_pa: p0,
+///     transmitted_pa: &transmitted,
+///     transmitted: &pulse,
+///     window_samples: 40.0,
+///     ring_samples: 40,
+/// };
+/// let foam = blastlab::materials::resolve("cement-384")?;
+/// let rod = blastlab::rods::resolve("R1", None)?.rod();
+/// let settings = ModelSettings { rppl: true, ..ModelSettings::none() };
+/// let model = compare(&m, &foam, 0.3, &rod, &settings)?.rppl.unwrap();
+/// // M(t) = p0 tau (1 - e^(-t/tau)) - sigma0 t is zero at t_c (Eq 3.11), and
+/// // L_cr^2 = 2 / (rho eps_D) * (the integral of M to t_c) (Eqs 3.8-3.10, 3.12)
+/// let f = foam.rppl;
+/// let mom = |t: f64| p0 * tau * (1.0 - (-t / tau).exp()) - f.sigma0 * t;
+/// let (mut lo, mut hi) = (1e-6, 1.0);
+/// for _ in 0..200 {
+///     let mid = 0.5 * (lo + hi);
+///     if mom(mid) > 0.0 { lo = mid } else { hi = mid }
+/// }
+/// let area = p0 * tau * (lo - tau * (1.0 - (-lo / tau).exp())) - f.sigma0 * lo * lo / 2.0;
+/// let l_cr = (2.0 * area / (f.rho * f.eps_d)).sqrt();
+/// assert!((model.l_cr_m / l_cr - 1.0).abs() < 0.01, "{} m against {l_cr} m", model.l_cr_m);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn compare(
     m: &Measured,
     material: &Material,

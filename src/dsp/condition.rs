@@ -206,13 +206,12 @@ impl Conditioned {
 ///
 /// ```
 /// use blastlab::dsp::condition::{condition, ConditionOptions};
-/// use blastlab::twin::synthetic::{shot, ShotSpec};
-/// // a synthetic direct shot on a rod ringing at 64 us: the window is its ring period
-/// let mut spec = ShotSpec::direct("D1", 1.0e6, 3);
-/// spec.ring_period_s = 64e-6;
-/// let (rec, truth) = shot(&spec);
+/// use blastlab::record::read_record;
+/// // a direct shot of the bundled campaign, whose rod rings at 64.2 us
+/// // (fixtures/twin/D02.truth.json): the window is its ring period, found in the spectrum
+/// let rec = read_record("fixtures/twin/D02.h5".as_ref())?.record;
 /// let c = condition(&rec, &ConditionOptions::default())?;
-/// assert!((c.window_s / truth.ring_period_s - 1.0).abs() < 0.02);
+/// assert!((c.window_s / 64.2e-6 - 1.0).abs() < 0.02);
 /// assert_eq!(c.window_source, "ring period from the spectrum");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

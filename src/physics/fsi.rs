@@ -32,6 +32,28 @@
 //! u_f'/eps_D: rate (sigma_0 + rho_f u_f'^2 / (2 eps_D)) u_f', integrated over each step's
 //! exact motion by 5-point Gauss-Legendre) and the kinetic energy rho_f X_f u_f'^2 / 2; the
 //! quasi-static area sigma_0 u_f beside them. For the FV foam, the bar's own budget.
+//!
+//! ```
+//! use blastlab::physics::fsi::{run, FoamModel, Fsi};
+//! use blastlab::physics::gas::seed_blast;
+//! use blastlab::physics::rppl::Rppl;
+//! // Sec 3.6's 150 kg/m3 aluminium foam, 1 m long, at the end of the seed's blast tube:
+//! // compaction ends inside it, and the blast's work is the chord's dissipation and the
+//! // foam's kinetic energy (Eq 3.44; none left once it stops)
+//! let foam = Rppl { rho: 150.0, sigma0: 1e6, eps_d: 0.922 };
+//! let r = run(&Fsi {
+//!     tube: seed_blast::tube(200).unwrap(),
+//!     p_ambient: seed_blast::ATM,
+//!     foam: FoamModel::Rppl { foam, length_m: 1.0 },
+//!     t_end: 0.03,
+//!     settle_s: 5e-4,
+//! })?;
+//! assert!(r.fully_compacted_s.is_none() && r.compaction_end_s.is_some());
+//! assert!(r.compacted_m > 0.2 && r.compacted_m < 0.35, "{}", r.compacted_m);
+//! let e = r.final_energy();
+//! assert!((e.dissipated + e.kinetic - e.work).abs() < 1e-6 * e.work);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use crate::numerics::optimize::interface_root;
 use crate::numerics::quadrature::GL5;

@@ -1074,6 +1074,29 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
 
 /// Run the pipeline for `only` (all its outputs when empty), with the cache in `cache_dir`;
 /// `progress` hears of each phase.
+///
+/// ```
+/// use blastlab::pipeline::{load_text, run};
+/// // one shot of the bundled campaign with the RPPL model: reduced once; run again, its
+/// // output is up to date and nothing runs
+/// let out = tempfile::tempdir()?;
+/// let text = format!(
+///     "[inputs]\nfiles = [\"../fixtures/twin/F480-L76.h5\"]\n\
+///      [calibrate]\nfrom = \"factor\"\nfactor = 6.11e5\n\
+///      [compare]\nfv = false\n\
+///      [outputs]\ndir = {:?}\nwant = [\"impulses\"]\n",
+///     out.path().join("result")
+/// );
+/// let p = load_text("pipelines/example.toml".as_ref(), &text, &[])?;
+/// let cache = out.path().join("cache");
+/// let first = run(&p, &[], &cache, Default::default())?;
+/// assert_eq!(first.shots_reduced, 1);
+/// assert!(out.path().join("result/impulses.csv").is_file());
+/// let again = run(&p, &[], &cache, Default::default())?;
+/// assert!(again.plan.outputs.iter().all(|o| o.up_to_date));
+/// assert_eq!(again.shots_reduced, 0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(
     p: &Pipeline,
     only: &[Output],

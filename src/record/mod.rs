@@ -174,15 +174,14 @@ pub fn detect_layout(path: &Path) -> Result<Layout> {
 ///
 /// ```
 /// use blastlab::record::{read_record, write_record};
-/// use blastlab::twin::synthetic::{shot, ShotSpec};
-/// // a direct shot of the synthetic lab, written as MCAP and read back bit for bit
-/// let (rec, _) = shot(&ShotSpec::direct("D1", 1.0e6, 7));
+/// // a direct shot of the bundled campaign (CSV), written as MCAP and read back bit for bit
+/// let rec = read_record("fixtures/twin/D01.csv".as_ref())?.record;
 /// let dir = tempfile::tempdir()?;
-/// let path = dir.path().join("D1.mcap");
+/// let path = dir.path().join("D01.mcap");
 /// write_record(&rec, &path)?;
 /// let back = read_record(&path)?.record;
-/// assert_eq!(back.shot_id(), "D1");
-/// assert_eq!(back.channels.len(), rec.channels.len());
+/// assert_eq!(back.shot_id(), "D01");
+/// assert_eq!(back.channels.len(), 6);
 /// assert_eq!(back.channels[0].samples, rec.channels[0].samples);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -703,12 +703,12 @@ pub fn shot_file(
 /// use blastlab::calibration::choose::CalibrationChoice;
 /// use blastlab::compare::ModelSettings;
 /// use blastlab::reduce::{shot, ReduceSettings, Window};
-/// use blastlab::twin::synthetic::{shot as synthetic, ShotSpec};
-/// // a synthetic direct shot reduced with its rod's true factor: the factor P2 implies
-/// // drifts from it by less than 2%
-/// let (rec, truth) = synthetic(&ShotSpec::direct("D1", 1.0e6, 5));
+/// use blastlab::record::read_record;
+/// // a direct shot of the bundled campaign reduced with its rod's true factor
+/// // (fixtures/twin/D02.truth.json): the factor P2 implies drifts from it by less than 2%
+/// let rec = read_record("fixtures/twin/D02.h5".as_ref())?.record;
 /// let settings = ReduceSettings {
-///     calibration: CalibrationChoice::Factor(truth.factor_pa_per_v),
+///     calibration: CalibrationChoice::Factor(613059.87),
 ///     window: Window::Auto,
 ///     models: ModelSettings::none(),
 ///     ..ReduceSettings::default()

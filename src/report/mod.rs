@@ -1,5 +1,14 @@
 //! Reports: SVG charts, the files of a reduced shot and of a campaign, written whole or not
 //! at all through [`crate::io`].
+//!
+//! ```
+//! use blastlab::report::figure::{render, Axis, Chart, Series, Style};
+//! // one chart of one line, as every figure of a report is drawn: a standalone SVG
+//! let line = Series::new("P1", vec![(0.0, 0.0), (1.0, 1.1), (5.0, 0.2)], Style::nth(0));
+//! let svg = render(&[Chart::new("applied", Axis::linear("time (ms)"), Axis::linear("MPa"))
+//!     .with(line)]);
+//! assert!(svg.starts_with("<svg") && svg.contains("applied") && svg.trim_end().ends_with("</svg>"));
+//! ```
 
 /// Rows of the finite volumes' x-t maps in a report.
 pub const XT_ROWS: usize = 80;

@@ -1119,6 +1119,12 @@ fn blast() -> Vec<Case> {
 type Group = fn() -> Vec<Case>;
 
 /// Every case of `only` (a group name) or of every group.
+///
+/// ```
+/// // Toro's Riemann problems (his Tables 4.1-4.2): every star state within its tolerance
+/// let cases = blastlab::verify::run(Some("riemann"));
+/// assert!(cases.len() >= 10 && cases.iter().all(|c| c.pass));
+/// ```
 pub fn run(only: Option<&str>) -> Vec<Case> {
     let want = |g: &str| only.is_none_or(|o| o == g);
     let groups: [(&str, Group); 11] = [

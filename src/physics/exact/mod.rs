@@ -14,6 +14,16 @@
 //! - [`wall_reflection`]: a foam's wave reflected at a rigid wall (Eqs 5.4-5.7) on the
 //!   envelope, with the seed's 0.420 and 0.699 MPa plateaus (Eq 5.6), its finite volumes'
 //!   0.425 and 0.71 MPa, and the 2.46 MPa of the projectile of Sec 5.6.2.
+//!
+//! ```
+//! use blastlab::physics::exact::gas_riemann::{star, Prim};
+//! // Toro's test 1 (Sod): p* = 0.30313, u* = 0.92745 (his Table 4.2)
+//! let l = Prim { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4 };
+//! let r = Prim { rho: 0.125, u: 0.0, p: 0.1, gamma: 1.4 };
+//! let s = star(&l, &r)?;
+//! assert!((s.p - 0.30313).abs() < 5e-6 && (s.u - 0.92745).abs() < 1e-5);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod foam_step;
 pub mod gas_riemann;

@@ -6,6 +6,26 @@
 //! or a moving face ([`lagrangian`]: what `blastlab tube` and `blastlab fsi` run), and ideal
 //! shock-tube theory ([`crate::physics::exact::ideal_tube`]); the blast of Sec 3.6 built the seed's way
 //! ([`seed_blast`]).
+//!
+//! ```
+//! use blastlab::physics::exact::gas_riemann::Prim;
+//! use blastlab::physics::gas::euler::{l1_error, run, GasScheme, Shock1d};
+//! // Sod's tube (Toro's test 1) by WAF on 200 cells to t = 0.25, against its exact solution
+//! let p = Shock1d {
+//!     left: Prim { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4 },
+//!     right: Prim { rho: 0.125, u: 0.0, p: 0.1, gamma: 1.4 },
+//!     x0: 0.5,
+//!     length: 1.0,
+//!     cells: 200,
+//!     cfl: 0.9,
+//!     t_end: 0.25,
+//!     scheme: GasScheme::Waf,
+//! };
+//! let sol = run(&p)?;
+//! let [rho, _, _] = l1_error(&p, &sol)?;
+//! assert!(rho < 0.01, "L1 density error {rho}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod ale;
 pub mod euler;
