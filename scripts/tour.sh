@@ -45,12 +45,12 @@ echo "== blastlab tube: the seed's tube (helium driver, 8.9 cm to 4.5 cm nozzle)
 echo "== blastlab fsi: Ch. 3's aluminium foams at the end of the tube, coupled and uncoupled (plots in $out/fsi-*)"
 for m in al-foam-150 al-foam-350; do
   "$bl" fsi --material "$m" --length 1m --tube "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m --cells 1000" \
-    --plot "$out/fsi-$m"
+    --out "$out/fsi-$m"
 done
 echo "== blastlab design: the seed's worked example (Sec 6.3)"
 "$bl" design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm,sigma_as=3.27MPa \
   --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s --blast 5MPa:2.8kPa.s --blast 10MPa:2.5kPa.s --blast 9MPa:2kPa.s \
-  --svg "$out/design"
+  --out "$out/design"
 echo "== blastlab twin: a campaign of the lab computed from the physics (records and truth in $out/twin)"
 "$bl" twin fixtures/twin/campaign.toml "$out/twin"
 echo

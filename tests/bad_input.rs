@@ -1126,3 +1126,38 @@ fn one_window_rule_for_every_command() {
         "{err}"
     );
 }
+
+/// Every command that writes a folder takes `--out DIR` (issue 32); the commands whose folder
+/// was a positional OUT_DIR (twin, demo) take either, refuse both when they differ, and twin
+/// refuses neither.
+#[test]
+fn out_names_the_folder_in_every_command() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let scenario = fixture("twin/campaign.toml");
+    let scenario = scenario.to_str().unwrap();
+    let (code, _, err) = blastlab(&["twin", scenario]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("no output folder: give OUT_DIR or --out DIR"),
+        "{err}"
+    );
+    for cmd in [
+        vec!["twin", scenario, a, "--out", b],
+        vec!["demo", a, "--out", b],
+    ] {
+        let (code, _, err) = blastlab(&cmd);
+        assert_eq!(code, 2, "{cmd:?}: {err}");
+        assert!(err.contains("two output folders"), "{err}");
+    }
+    assert_eq!(listing(tmp.path()), Vec::<String>::new());
+    // --out is in the help of each command that writes a folder
+    for cmd in [
+        "twin", "demo", "fsi", "design", "verify", "reduce", "campaign",
+    ] {
+        let (code, out, _) = blastlab(&[cmd, "--help"]);
+        assert_eq!(code, 0);
+        assert!(out.contains("--out <"), "{cmd} --help lacks --out:\n{out}");
+    }
+}

@@ -146,7 +146,9 @@ fn energy_balance_holds_along_the_run() {
         "--tube",
         TUBE,
         "--json",
-        "--plot",
+        // --out, as every command that writes a folder (the old --plot is taken too: the
+        // design test uses its old --svg)
+        "--out",
         dir.path().to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");

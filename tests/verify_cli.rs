@@ -73,7 +73,13 @@ fn verify_passes_and_writes_its_report() {
         &fig[..fig.len().min(400)]
     );
     assert!(md.contains("| WAF (van Leer) | 800 |") && md.contains("| Godunov | 25 |"));
+    let group = blastlab_json(&["verify", "--group", "riemann", "--json"]);
+    assert_eq!(group["cases"].as_array().unwrap().len(), 20);
+    // the old name of the flag is taken too (issue 32: --only names a pipeline's outputs)
     let only = blastlab_json(&["verify", "--only", "riemann", "--json"]);
-    assert_eq!(only["cases"].as_array().unwrap().len(), 20);
-    assert_refused(&["verify", "--only", "everything"], "expected one of");
+    assert_eq!(only, group);
+    assert_refused(
+        &["verify", "--group", "everything"],
+        "--group \"everything\": expected one of",
+    );
 }

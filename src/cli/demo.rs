@@ -6,16 +6,19 @@
 //! in `OUT_DIR/report/index.html`. The finite-volume runs are kept in the pipeline's cache
 //! (`pipelines/.blastlab-cache`, or `--cache DIR`), so a second demo makes none.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The shipped pipeline, for a demo run where `pipelines/` is not at hand.
 const CAMPAIGN_PIPELINE: &str = include_str!("../../pipelines/campaign.toml");
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Where the results go.
-    #[arg(default_value = "demo-out")]
-    out_dir: PathBuf,
+    /// Where the results go (default demo-out); or give it with --out.
+    #[arg(value_name = "OUT_DIR")]
+    out_positional: Option<PathBuf>,
+    /// Where the results go, as every command that writes a folder takes it.
+    #[arg(long = "out", value_name = "DIR")]
+    out_flag: Option<PathBuf>,
     /// The campaign folder.
     #[arg(long, default_value = "fixtures/twin")]
     fixtures: PathBuf,
@@ -34,6 +37,11 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    let out_dir = super::out_dir(
+        a.out_positional.as_deref(),
+        a.out_flag.as_deref(),
+        Some(Path::new("demo-out")),
+    )?;
     let text = std::fs::read_to_string(&a.pipeline).unwrap_or_else(|_| CAMPAIGN_PIPELINE.into());
     let mut p = crate::pipeline::load_text(&a.pipeline, &text, &[]).or_else(|_| {
         // the shipped pipeline's own folder may be missing where the binary runs
@@ -43,7 +51,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             path: a.pipeline.clone(),
             spec,
             inputs: vec![a.fixtures.clone()],
-            out_dir: a.out_dir.clone(),
+            out_dir: out_dir.clone(),
             store: None,
             rods: None,
         })
@@ -56,7 +64,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .into());
     }
     p.inputs = vec![a.fixtures.clone()];
-    p.out_dir = a.out_dir.clone();
+    p.out_dir = out_dir.clone();
     let cache = a
         .cache
         .clone()

@@ -28,8 +28,9 @@ pub struct Args {
     /// (`blastlab threat`); repeatable, after the --blast ones.
     #[arg(long)]
     threat: Vec<String>,
-    /// Write the charts (Figs 6.7, 6.8, 6.9) as SVG into this folder.
-    #[arg(long)]
+    /// Write the charts (Figs 6.7, 6.8, 6.9) as SVG into this folder (`--svg`, the old name,
+    /// is taken too).
+    #[arg(long = "out", alias = "svg", value_name = "DIR")]
     svg: Option<std::path::PathBuf>,
     /// Answer in JSON.
     #[arg(long)]

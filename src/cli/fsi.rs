@@ -27,7 +27,7 @@ pub struct FsiArgs {
     /// The tube, as `blastlab tube` takes it, in one argument: e.g.
     /// "--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m"; or `sec3.6[:CELLS]`, the
     /// blast of seed Sec 3.6 built the seed's way (1.5 m, 100 cells by default; see
-    /// `blastlab verify --only fsi`).
+    /// `blastlab verify --group fsi`).
     #[arg(long, allow_hyphen_values = true)]
     tube: String,
     /// The foam: rppl (the seed's) or fv (the finite-volume foam of Ch. 4).
@@ -40,8 +40,9 @@ pub struct FsiArgs {
     #[arg(long, default_value = "30ms")]
     t_end: String,
     /// Write fsi_face.svg (pressure, displacement, velocity: coupled and uncoupled, like Fig
-    /// 3.7) and fsi_energy.svg (the terms of Eq 3.44, like Fig 3.11) into this directory.
-    #[arg(long)]
+    /// 3.7) and fsi_energy.svg (the terms of Eq 3.44, like Fig 3.11) into this directory
+    /// (`--plot`, the old name, is taken too).
+    #[arg(long = "out", alias = "plot", value_name = "DIR")]
     plot: Option<std::path::PathBuf>,
     /// Answer in JSON.
     #[arg(long)]
@@ -156,7 +157,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     let e = coupled.final_energy();
     let coupled_l_cr = st.coupled_l_cr_m();
     if let Some(dir) = &a.plot {
-        std::fs::create_dir_all(dir).map_err(|e| bad(format!("--plot {}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir).map_err(|e| bad(format!("--out {}: {e}", dir.display())))?;
         let ms = |t: &[f64]| t.iter().map(|x| x * 1e3).collect::<Vec<_>>();
         let tc = ms(&coupled.t_s);
         let tw_ms = ms(tw);

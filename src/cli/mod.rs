@@ -106,7 +106,7 @@ enum Command {
     /// The foam specimen at the end of the shock tube, coupled to the gas (seed Sec 3.5.2)
     /// and uncoupled: face histories, compacted length, L_cr, energy terms (Eq 3.44).
     #[command(
-        after_help = "Example:\n  blastlab fsi --material al-foam-150 --length 0.5m --tube \"--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m\" --plot out --json"
+        after_help = "Example:\n  blastlab fsi --material al-foam-150 --length 0.5m --tube \"--driver air:150atm:7.5cm:2270K --driven air:1atm:1.425m\" --out fsi-out --json"
     )]
     Fsi(fsi::FsiArgs),
     /// The digital twin: shot records computed from the physics (tube or pulse, foam by
@@ -138,7 +138,7 @@ enum Command {
     /// solutions beside blastlab's, one table a group; exit 1 if any lies outside its
     /// tolerance.
     #[command(
-        after_help = "Examples:\n  blastlab verify\n  blastlab verify --only riemann --json\n  blastlab verify --out verify-out"
+        after_help = "Examples:\n  blastlab verify\n  blastlab verify --group riemann --json\n  blastlab verify --out verify-out"
     )]
     Verify(verify::Args),
 }
@@ -490,6 +490,28 @@ fn stamp_provenance_with(
 }
 
 type PathArg = PathBuf;
+
+/// The folder a command writes: given as its positional OUT_DIR or as `--out DIR` (the same
+/// in every command that writes a folder), not both unless they agree; `default` when
+/// neither is given (None: one is required).
+fn out_dir(
+    positional: Option<&Path>,
+    flag: Option<&Path>,
+    default: Option<&Path>,
+) -> anyhow::Result<PathBuf> {
+    match (positional, flag, default) {
+        (Some(p), Some(f), _) if p != f => Err(BadInput(format!(
+            "two output folders: {} and --out {}; give one",
+            p.display(),
+            f.display()
+        ))
+        .into()),
+        (Some(p), _, _) | (None, Some(p), _) | (None, None, Some(p)) => Ok(p.to_path_buf()),
+        (None, None, None) => {
+            Err(BadInput("no output folder: give OUT_DIR or --out DIR".into()).into())
+        }
+    }
+}
 
 /// Parse `--window calibration|auto|DURATION` ([`crate::dsp::window::Window::parse`]: one
 /// rule for every command that filters).

@@ -6,8 +6,12 @@ use std::path::PathBuf;
 pub struct Args {
     /// The scenario (TOML): [blasts.NAME], [[shot]], [[quasistatic]], [instruments].
     scenario: PathBuf,
-    /// Where the records and truth files go (created if missing).
-    out_dir: PathBuf,
+    /// Where the records and truth files go (created if missing); or give it with --out.
+    #[arg(value_name = "OUT_DIR")]
+    out_positional: Option<PathBuf>,
+    /// Where the records and truth files go, as every command that writes a folder takes it.
+    #[arg(long = "out", value_name = "DIR")]
+    out_flag: Option<PathBuf>,
     /// Answer in JSON (the index of what was written).
     #[arg(long)]
     json: bool,
@@ -16,9 +20,10 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    let out_dir = super::out_dir(a.out_positional.as_deref(), a.out_flag.as_deref(), None)?;
     let index = crate::twin::run_within(
         &a.scenario,
-        &a.out_dir,
+        &out_dir,
         &a.work.limits(),
         &super::progress::listener(a.json),
     )?;
@@ -28,10 +33,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     for e in index["records"].as_array().into_iter().flatten() {
         println!(
             "wrote {} and {}",
-            a.out_dir.join(e["file"].as_str().unwrap_or("")).display(),
+            out_dir.join(e["file"].as_str().unwrap_or("")).display(),
             e["truth"].as_str().unwrap_or("")
         );
     }
-    println!("index: {}", a.out_dir.join("index.json").display());
+    println!("index: {}", out_dir.join("index.json").display());
     Ok(())
 }

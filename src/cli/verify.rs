@@ -6,8 +6,9 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct Args {
     /// One group only (riemann, shock-tube, foam-exact, foam-fv, cement, plateau, rod, fsi,
-    /// design, sdof, blast).
-    #[arg(long)]
+    /// design, sdof, blast). `--only`, the old name, is taken too (a pipeline's `--only`
+    /// names outputs, not groups).
+    #[arg(long = "group", alias = "only", value_name = "GROUP")]
     only: Option<String>,
     /// Also write the report as verify.md and verify.html into this folder.
     #[arg(long)]
@@ -21,7 +22,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(g) = &a.only {
         if !GROUPS.contains(&g.as_str()) {
             return Err(super::BadInput(format!(
-                "--only {g:?}: expected one of {}",
+                "--group {g:?}: expected one of {}",
                 GROUPS.join(", ")
             ))
             .into());
