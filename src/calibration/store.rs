@@ -108,7 +108,7 @@ pub enum Implausible {
     #[error(transparent)]
     Name(#[from] crate::names::BadName),
     #[error("rod: {0}")]
-    Rod(#[source] crate::physics::rod::RodError),
+    Rod(#[source] crate::physics::rod::GeometryError),
 }
 
 crate::error::always_bad_input!(Implausible);

@@ -236,7 +236,7 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::physics::Stalled,
         crate::physics::work::TooMuchWork,
         crate::physics::work::Interrupted,
-        crate::physics::rod::RodError,
+        crate::physics::rod::GeometryError,
         crate::physics::material::FoamError,
         crate::physics::rppl::RpplError,
         crate::physics::blast::BlastError,

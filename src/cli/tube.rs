@@ -9,6 +9,7 @@ fn bad(m: String) -> anyhow::Error {
     BadInput(m).into()
 }
 use crate::physics::gas::lagrangian::{run_within, sampled};
+use crate::tubespec::end_wall::{reflected_phase, trust_warnings};
 pub use crate::tubespec::TubeSpec;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
 use serde_json::json;
@@ -39,73 +40,6 @@ pub struct TubeArgs {
     json: bool,
     #[command(flatten)]
     work: super::WorkFlags,
-}
-
-/// The positive phase of a pressure history against ambient p1 (the peak is that of the
-/// sampled record: the Lagrangian reflection's start-up spike, a cell wide and a microsecond
-/// long, is averaged as a DAQ would): the peak, when it starts (the first rise above 1% of
-/// `scale`), how long it lasts (None when it never starts; `complete` false when still
-/// positive at the end) and its impulse (rectangle rule over the samples, each standing for
-/// the interval that ended at it).
-pub struct PositivePhase {
-    pub peak: f64,
-    pub duration: Option<f64>,
-    pub complete: bool,
-    pub impulse: f64,
-}
-
-pub fn positive_phase(t_s: &[f64], pa: &[f64], p1: f64, scale: f64, t_end: f64) -> PositivePhase {
-    let mut t_prev = 0.0;
-    let (mut peak, mut start, mut stop, mut impulse) = (p1, None, None, 0.0);
-    for (&t, &p) in t_s.iter().zip(pa) {
-        let over = p - p1;
-        if start.is_none() && over > 0.01 * scale {
-            start = Some(t_prev);
-        }
-        if start.is_some() && stop.is_none() {
-            if over <= 0.0 {
-                stop = Some(t);
-            } else {
-                impulse += over * (t - t_prev);
-            }
-        }
-        peak = peak.max(p);
-        t_prev = t;
-    }
-    PositivePhase {
-        peak,
-        duration: start.map(|s| stop.unwrap_or(t_end) - s),
-        complete: stop.is_some(),
-        impulse,
-    }
-}
-
-/// What says the numerical tube is not to be believed. The reflected pressure of a constant
-/// section cannot exceed ideal theory's p5 by much (a nozzle's contraction raises it by tens
-/// of percent, seed Sec 5.2); twice p5 or more is the solver's, not the gas's. Seen at an
-/// extreme pressure ratio (helium 1e4 bar on air 1e-3 bar: 114 MPa against p5 = 0.081
-/// MPa), where one Lagrangian cell of the driver outweighs the driven cells beside it a
-/// million times and cannot expand as the rarefaction asks, so it drives the air like a
-/// piston (issue 31 case 9).
-fn trust_warnings(b: &crate::tubespec::BuiltTube, peak_pa: f64) -> Vec<String> {
-    let p5 = b.ideal.p5_pa;
-    if peak_pa.is_nan() || peak_pa <= 2.0 * p5 {
-        return Vec::new();
-    }
-    let c = &b.tube.column;
-    let mass = |i: usize| c.cells[i].rho * c.widths[i];
-    let ratio = (1..c.cells.len())
-        .map(|i| {
-            let (a, b) = (mass(i - 1), mass(i));
-            a.max(b) / a.min(b)
-        })
-        .fold(1.0, f64::max);
-    vec![format!(
-        "the numerical peak ({:.4} MPa) is {:.0} times ideal theory's p5 ({:.4} MPa): not to be believed; neighbouring cells' masses differ up to {ratio:.1e} times (the driver's cells cannot expand as its rarefaction asks): lower the pressure ratio",
-        peak_pa / 1e6,
-        peak_pa / p5,
-        p5 / 1e6
-    )]
 }
 
 /// `tube --match`: the setting, its errors, or "out of reach" with the nearest (exit 2).
@@ -260,7 +194,7 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
         run_within(&b.tube, t_end, &positions, &a.work.limits())
     })?;
     let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
-    let ph = positive_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
+    let ph = reflected_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
     let warnings = trust_warnings(&b, ph.peak);
     if a.json {
         let mut gj = serde_json::Map::new();

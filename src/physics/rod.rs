@@ -45,12 +45,12 @@ pub struct Rod {
 
 /// Why a rod cannot be simulated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RodError {
+pub enum GeometryError {
     #[error("rod: {0}")]
     Geometry(String),
 }
 
-crate::error::always_bad_input!(RodError);
+crate::error::always_bad_input!(GeometryError);
 
 /// Cells per millimetre of rod (0.5 mm cells: the ring's 15.6 kHz has 500 cells per
 /// wavelength, the grid's dispersion is far below the 1% the reduction resolves).
@@ -78,8 +78,8 @@ impl Rod {
         }
     }
 
-    pub fn check(&self) -> Result<(), RodError> {
-        let bad = |m: String| Err(RodError::Geometry(m));
+    pub fn check(&self) -> Result<(), GeometryError> {
+        let bad = |m: String| Err(GeometryError::Geometry(m));
         if self.segments.is_empty() {
             return bad("no segments".into());
         }
@@ -189,10 +189,10 @@ impl Rod {
     /// The stress at the gauges (Pa, compression positive) at each sample of `face_pa`, the
     /// pressure on the loaded face sampled every `dt` and held over each interval. The rod
     /// starts at rest.
-    pub fn respond(&self, face_pa: &[f64], dt: f64) -> Result<Vec<f64>, RodError> {
+    pub fn respond(&self, face_pa: &[f64], dt: f64) -> Result<Vec<f64>, GeometryError> {
         self.check()?;
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(RodError::Geometry(format!(
+            return Err(GeometryError::Geometry(format!(
                 "time step {dt} is not positive"
             )));
         }

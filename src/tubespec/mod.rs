@@ -7,6 +7,7 @@ use crate::physics::exact::ideal_tube::{gas, ideal, rarefaction_arrival, Gas, Id
 use crate::physics::gas::lagrangian::{Area, Column, LeftEnd, Tube, TubeScheme};
 use crate::units::{parse_quantity, LENGTH, PRESSURE, TEMPERATURE};
 
+pub mod end_wall;
 pub mod matching;
 
 /// The tube: what `blastlab tube` and `blastlab fsi --tube` share.

@@ -13,7 +13,7 @@
 
 use super::chain::{Adc, Amplifier, Resonator};
 use crate::numerics::rng::SplitMix64;
-use crate::physics::rod::{Rod, RodError};
+use crate::physics::rod::{GeometryError, Rod};
 
 /// The four semiconductor gauges at mid-rod, 90 degrees apart (Sec 5.2.2-5.2.3), each
 /// powered by a constant current: `V = I R_g GF eps`, then amplified.
@@ -140,7 +140,7 @@ pub struct Acquired {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TwinError {
     #[error(transparent)]
-    Rod(#[from] RodError),
+    Rod(#[from] GeometryError),
     /// The histories handed over are not one length, or empty.
     #[error(
         "the histories must be non-empty and of one length (P1 {p1}, P2 {p2}, face {face} samples)"
