@@ -6,11 +6,10 @@
 use super::tube::TubeSpec;
 use super::{print_json, BadInput};
 use crate::io::write_atomic;
-use crate::physics::fsi::{self, FoamModel, Fsi};
+use crate::physics::fsi::{FoamModel, Fsi};
 use crate::physics::fv::{Distal, Drive, Limiter, Problem, Scheme};
 use crate::physics::gas::seed_blast;
 use crate::physics::load::Load;
-use crate::report::figure::{decimate, render, Axis, Chart, Series, Style};
 use crate::units::{LENGTH, TIME};
 use clap::Parser;
 use serde_json::json;
@@ -158,73 +157,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     let coupled_l_cr = st.coupled_l_cr_m();
     if let Some(dir) = &a.plot {
         std::fs::create_dir_all(dir).map_err(|e| bad(format!("--out {}: {e}", dir.display())))?;
-        let ms = |t: &[f64]| t.iter().map(|x| x * 1e3).collect::<Vec<_>>();
-        let tc = ms(&coupled.t_s);
-        let tw_ms = ms(tw);
-        let line = |label: &str, x: &[f64], y: Vec<f64>, k: usize| {
-            Series::new(label, decimate(x, &y, 2000), Style::nth(k))
-        };
-        let mpa = |v: &[f64]| v.iter().map(|p| p / 1e6).collect::<Vec<_>>();
-        let face = render(&[
-            Chart::new(
-                format!("{}: overpressure at the face", m.name),
-                Axis::linear("time (ms)"),
-                Axis::linear("overpressure (MPa)"),
-            )
-            .with(line("coupled", &tc, mpa(&coupled.face_pa), 0))
-            .with(line("rigid wall (uncoupled)", &tw_ms, mpa(pw), 1)),
-            Chart::new(
-                "displacement of the loaded face",
-                Axis::linear("time (ms)"),
-                Axis::linear("displacement (mm)"),
-            )
-            .with(line(
-                "coupled",
-                &tc,
-                coupled.face_disp_m.iter().map(|u| u * 1e3).collect(),
-                0,
-            ))
-            .with(line(
-                "uncoupled",
-                &tc,
-                un_disp.iter().map(|u| u * 1e3).collect(),
-                1,
-            )),
-            Chart::new(
-                "velocity of the loaded face",
-                Axis::linear("time (ms)"),
-                Axis::linear("velocity (m/s)"),
-            )
-            .with(line("coupled", &tc, coupled.face_v_m_s.clone(), 0))
-            .with(line("uncoupled", &tc, un_v.clone(), 1)),
-        ]);
-        let get = |f: fn(&fsi::FsiEnergy) -> f64| {
-            coupled
-                .energy
-                .iter()
-                .map(|e| f(e) / 1e3)
-                .collect::<Vec<_>>()
-        };
-        let total: Vec<f64> = coupled
-            .energy
-            .iter()
-            .map(|e| (e.dissipated + e.kinetic + e.elastic + e.transmitted) / 1e3)
-            .collect();
-        let energy = render(&[Chart::new(
-            format!("{}: energy per unit area (Eq 3.44)", m.name),
-            Axis::linear("time (ms)"),
-            Axis::linear("energy (kJ/m2)"),
-        )
-        .with(line("I work by the blast", &tc, get(|e| e.work), 0))
-        .with(line("II kinetic", &tc, get(|e| e.kinetic), 1))
-        .with(line(
-            "III dissipated (shock chord)",
-            &tc,
-            get(|e| e.dissipated),
-            2,
-        ))
-        .with(line("IV total (II + III)", &tc, total, 3))
-        .with(line("V quasi-static area", &tc, get(|e| e.quasi_static), 4))]);
+        let (face, energy) = crate::report::fsi_charts::fsi_charts(&m.name, &st);
         for (name, svg) in [("fsi_face.svg", face), ("fsi_energy.svg", energy)] {
             let path = dir.join(name);
             write_atomic(&path, &svg).map_err(|e| bad(format!("{}: {e}", path.display())))?;

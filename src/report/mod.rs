@@ -16,6 +16,7 @@ pub const XT_ROWS: usize = 80;
 pub mod campaign;
 pub mod design_charts;
 pub mod figure;
+pub mod fsi_charts;
 pub mod html;
 pub mod png;
 pub mod shot;
