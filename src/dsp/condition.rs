@@ -41,7 +41,7 @@ pub enum DspError {
     #[error("gauge {channel:?} is named twice; each gauge once")]
     RepeatedGauge { channel: String },
     /// The requested filter window is not a positive duration.
-    #[error("filter window {window_s} s: expected a duration above 0 and below 100 ms (Window::RANGE_S)")]
+    #[error("filter window {window_s} s: expected a duration above 0 and below 100 ms")]
     BadWindow { window_s: f64 },
     #[error("the window \"calibration\" is the rod calibration's: resolve it with the calibration (Window::or_calibrated) before conditioning")]
     UnresolvedWindow,

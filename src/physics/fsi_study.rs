@@ -1,5 +1,5 @@
-//! The coupled run beside the uncoupled analysis of the same specimen (seed Sec 3.5.2, Figs
-//! 3.11-3.16): the gas and the foam solved together ([`crate::physics::fsi::run`]), and the
+//! The coupled run beside the uncoupled analysis of the same specimen (seed Sec 3.5.2; Fig
+//! 3.7 compares the two, Fig 3.11 the coupled run's energy): the gas and the foam solved together ([`crate::physics::fsi::run`]), and the
 //! foam under the load a rigid wall would see at the tube's end
 //! ([`crate::physics::fsi::rigid_wall_load`]), the way a design that ignores the coupling
 //! would load it. What the `fsi` command prints and plots, and what a library user compares.
@@ -144,8 +144,9 @@ mod tests {
     /// Sec 3.6's aluminium foam (150 kg/m3) at the end of the seed's blast tube: the uncoupled
     /// histories are on the coupled clock; the uncoupled face travels toward eps_D L_cr (Eq
     /// 3.12: the compacted length is the face's travel over eps_D), its displacement is the
-    /// integral of its velocity; and the coupling shortens the compaction (seed Sec 3.6: the
-    /// face moving away relieves the pressure on it), 0.28 m against 0.33 m here.
+    /// integral of its velocity; and the coupling shortens the compaction (seed Sec 3.6, Fig
+    /// 3.7: "the uncoupled analysis over-predicts the final compacted length"), 0.28 m
+    /// against 0.33 m here.
     #[test]
     fn the_uncoupled_foam_beside_the_coupled_one() {
         let foam = Rppl {
