@@ -14,7 +14,7 @@
 //! study (the comparison's plateau, peak and arrival against 3200 cells) is BENCHMARKS.md's
 //! and `examples/work_precision.rs`'s: it takes minutes, too long for `verify`.
 
-use super::fv_error_and_work;
+use super::foam_fv::fv_error_and_work;
 use crate::physics::fv::{Limiter, Scheme};
 use serde::Serialize;
 use std::time::Instant;
