@@ -2,52 +2,14 @@
 //! exact solver the gas solvers are checked against.
 
 use super::case::{case, Case, Tolerance};
-use crate::physics::exact::gas_riemann::{star, Prim};
+use crate::physics::exact::gas_riemann::{star, TORO_TESTS};
 
 /// Toro's five Riemann problems (his Table 4.1) and their exact star states (his Table 4.2).
 pub(super) fn riemann() -> Vec<Case> {
-    let p = |rho, u, p| Prim {
-        rho,
-        u,
-        p,
-        gamma: 1.4,
-    };
-    #[allow(clippy::type_complexity)]
-    let tests: [(Prim, Prim, [f64; 4], [f64; 4]); 5] = [
-        (
-            p(1.0, 0.0, 1.0),
-            p(0.125, 0.0, 0.1),
-            [0.30313, 0.92745, 0.42632, 0.26557],
-            [1e-5, 1e-5, 1e-5, 1e-5],
-        ),
-        (
-            p(1.0, -2.0, 0.4),
-            p(1.0, 2.0, 0.4),
-            [0.00189, 0.0, 0.02185, 0.02185],
-            [1e-5, 1e-5, 1e-5, 1e-5],
-        ),
-        (
-            p(1.0, 0.0, 1000.0),
-            p(1.0, 0.0, 0.01),
-            [460.894, 19.5975, 0.57506, 5.99924],
-            [1e-3, 1e-4, 1e-5, 1e-5],
-        ),
-        (
-            p(1.0, 0.0, 0.01),
-            p(1.0, 0.0, 100.0),
-            [46.0950, -6.19633, 5.99242, 0.57511],
-            [1e-4, 1e-5, 1e-5, 1e-5],
-        ),
-        (
-            p(5.99924, 19.5975, 460.894),
-            p(5.99242, -6.19633, 46.0950),
-            [1691.64, 8.68975, 14.2823, 31.0426],
-            [1e-2, 1e-5, 1e-4, 1e-4],
-        ),
-    ];
     let mut out = Vec::new();
-    for (k, (l, r, refs, last)) in tests.iter().enumerate() {
-        let Ok(st) = star(l, r) else {
+    for (k, t) in TORO_TESTS.iter().enumerate() {
+        let (refs, last) = (&t.star, &t.last_digit);
+        let Ok(st) = star(&t.left, &t.right) else {
             continue;
         };
         let names = ["p*", "u*", "rho*L", "rho*R"];

@@ -12,7 +12,7 @@ pub struct Prim {
 
 impl Prim {
     /// A state of air (gamma = 1.4).
-    pub fn air(rho: f64, u: f64, p: f64) -> Prim {
+    pub const fn air(rho: f64, u: f64, p: f64) -> Prim {
         Prim {
             rho,
             u,
@@ -296,6 +296,100 @@ fn sample_side(k: &Prim, p_star: f64, u_star: f64, rho_star: f64, s: f64) -> Pri
     }
 }
 
+/// A Riemann problem as a field: `left` and `right` meet at `x0` at t = 0; the state at
+/// (x, t) is Toro's sampling at x/t of the star region, or of the two rarefactions into
+/// vacuum when the states separate (Sec 4.6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Riemann {
+    pub left: Prim,
+    pub right: Prim,
+    pub x0: f64,
+    /// None when the states separate into vacuum.
+    star: Option<StarRegion>,
+}
+
+impl Riemann {
+    /// The problem solved: its star region, or vacuum; refused when a state is not a gas.
+    pub fn new(left: Prim, right: Prim, x0: f64) -> Result<Riemann, GasError> {
+        let star = match star(&left, &right) {
+            Ok(st) => Some(st),
+            Err(GasError::Vacuum { .. }) => None,
+            Err(e) => return Err(e),
+        };
+        Ok(Riemann {
+            left,
+            right,
+            x0,
+            star,
+        })
+    }
+
+    /// The star region (None in vacuum).
+    pub fn star(&self) -> Option<&StarRegion> {
+        self.star.as_ref()
+    }
+}
+
+impl super::ExactSolution for Riemann {
+    type State = Prim;
+    fn state_at(&self, x: f64, t: f64) -> Prim {
+        let s = (x - self.x0) / t;
+        match &self.star {
+            Some(st) => sample(&self.left, &self.right, st, s),
+            None => sample_vacuum(&self.left, &self.right, s),
+        }
+    }
+}
+
+/// One of Toro's five Riemann problems of air (his Table 4.1) with the exact star state he
+/// prints (his Table 4.2), the reference the exact solver is held to (and through it the gas
+/// solvers' fluxes; `blastlab verify`'s group `riemann`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToroTest {
+    pub left: Prim,
+    pub right: Prim,
+    /// p*, u*, rho*L, rho*R as printed.
+    pub star: [f64; 4],
+    /// One unit of the last digit each is printed to.
+    pub last_digit: [f64; 4],
+}
+
+/// Toro's tests 1-5 (Toro 2009, Tables 4.1-4.2; his exact solver stops at a relative
+/// pressure change of 1e-6 and he prints six digits, so his last digit is not always the
+/// correctly rounded one: test 5's p* = 1691.647 is printed 1691.64).
+pub const TORO_TESTS: [ToroTest; 5] = [
+    ToroTest {
+        left: Prim::air(1.0, 0.0, 1.0),
+        right: Prim::air(0.125, 0.0, 0.1),
+        star: [0.30313, 0.92745, 0.42632, 0.26557],
+        last_digit: [1e-5, 1e-5, 1e-5, 1e-5],
+    },
+    ToroTest {
+        left: Prim::air(1.0, -2.0, 0.4),
+        right: Prim::air(1.0, 2.0, 0.4),
+        star: [0.00189, 0.0, 0.02185, 0.02185],
+        last_digit: [1e-5, 1e-5, 1e-5, 1e-5],
+    },
+    ToroTest {
+        left: Prim::air(1.0, 0.0, 1000.0),
+        right: Prim::air(1.0, 0.0, 0.01),
+        star: [460.894, 19.5975, 0.57506, 5.99924],
+        last_digit: [1e-3, 1e-4, 1e-5, 1e-5],
+    },
+    ToroTest {
+        left: Prim::air(1.0, 0.0, 0.01),
+        right: Prim::air(1.0, 0.0, 100.0),
+        star: [46.0950, -6.19633, 5.99242, 0.57511],
+        last_digit: [1e-4, 1e-5, 1e-5, 1e-5],
+    },
+    ToroTest {
+        left: Prim::air(5.99924, 19.5975, 460.894),
+        right: Prim::air(5.99242, -6.19633, 46.0950),
+        star: [1691.64, 8.68975, 14.2823, 31.0426],
+        last_digit: [1e-2, 1e-5, 1e-4, 1e-4],
+    },
+];
+
 impl From<crate::physics::work::TooMuchWork> for GasError {
     fn from(e: crate::physics::work::TooMuchWork) -> Self {
         GasError::TooMuchWork(Box::new(e))
@@ -306,39 +400,17 @@ impl From<crate::physics::work::TooMuchWork> for GasError {
 mod tests {
     use super::*;
 
-    /// Toro's Table 4.3: the exact star states of his five tests, to the digits printed.
+    /// Toro's Table 4.2: the exact star states of his five tests ([`TORO_TESTS`]), to the
+    /// digits printed.
     #[test]
     fn toros_five_tests() {
-        let p = Prim::air;
-        let cases = [
-            (
-                p(1.0, 0.0, 1.0),
-                p(0.125, 0.0, 0.1),
-                [0.30313, 0.92745, 0.42632, 0.26557],
-            ),
-            (
-                p(1.0, -2.0, 0.4),
-                p(1.0, 2.0, 0.4),
-                [0.00189, 0.00000, 0.02185, 0.02185],
-            ),
-            (
-                p(1.0, 0.0, 1000.0),
-                p(1.0, 0.0, 0.01),
-                [460.894, 19.5975, 0.57506, 5.99924],
-            ),
-            (
-                p(1.0, 0.0, 0.01),
-                p(1.0, 0.0, 100.0),
-                [46.0950, -6.19633, 5.99242, 0.57511],
-            ),
-            (
-                p(5.99924, 19.5975, 460.894),
-                p(5.99242, -6.19633, 46.0950),
-                [1691.64, 8.68975, 14.2823, 31.0426],
-            ),
-        ];
-        for (l, r, want) in cases {
-            let want: [f64; 4] = want;
+        for ToroTest {
+            left: l,
+            right: r,
+            star: want,
+            ..
+        } in TORO_TESTS
+        {
             let s = star(&l, &r).unwrap();
             let got = [s.p, s.u, s.rho_l, s.rho_r];
             for k in 0..4 {
@@ -350,6 +422,28 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The field agrees with the star region on each side of the contact, and is the
+    /// initial states outside the fastest waves.
+    #[test]
+    fn the_field_is_the_sampled_solution() {
+        use crate::physics::exact::ExactSolution;
+        for t in TORO_TESTS {
+            let f = Riemann::new(t.left, t.right, 0.5).unwrap();
+            let st = *f.star().unwrap();
+            let (eps, time) = (1e-9, 0.01);
+            let just = |d: f64| f.state_at(0.5 + (st.u + d) * time, time);
+            assert!((just(-eps).p - st.p).abs() <= 1e-9 * st.p.max(1.0));
+            assert!((just(-eps).rho - st.rho_l).abs() <= 1e-9 * st.rho_l.max(1.0));
+            assert!((just(eps).rho - st.rho_r).abs() <= 1e-9 * st.rho_r.max(1.0));
+            assert_eq!(f.state_at(-1e6, time), t.left);
+            assert_eq!(f.state_at(1e6, time), t.right);
+        }
+        // two states running apart fast enough leave vacuum between them
+        let v = Riemann::new(Prim::air(1.0, -20.0, 0.4), Prim::air(1.0, 20.0, 0.4), 0.0).unwrap();
+        assert!(v.star().is_none());
+        assert_eq!(v.state_at(0.0, 1.0).rho, 0.0);
     }
 
     #[test]

@@ -16,12 +16,18 @@
 //!   0.425 and 0.71 MPa, and the 2.46 MPa of the projectile of Sec 5.6.2.
 //!
 //! ```
-//! use blastlab::physics::exact::gas_riemann::{star, Prim};
+//! use blastlab::physics::exact::gas_riemann::{star, Prim, Riemann};
+//! use blastlab::physics::exact::ExactSolution;
 //! // Toro's test 1 (Sod): p* = 0.30313, u* = 0.92745 (his Table 4.2)
 //! let l = Prim { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4 };
 //! let r = Prim { rho: 0.125, u: 0.0, p: 0.1, gamma: 1.4 };
 //! let s = star(&l, &r)?;
 //! assert!((s.p - 0.30313).abs() < 5e-6 && (s.u - 0.92745).abs() < 1e-5);
+//! // the same problem as a field, its diaphragm at 0.5: the star state just right of the
+//! // contact at t = 0.25 (the contact runs at u*, the shock at 1.75)
+//! let sod = Riemann::new(l, r, 0.5)?;
+//! let w = sod.state_at(0.5 + 0.25 * 1.2, 0.25);
+//! assert!((w.p - s.p).abs() < 1e-12 && (w.rho - s.rho_r).abs() < 1e-12);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -29,3 +35,16 @@ pub mod foam_step;
 pub mod gas_riemann;
 pub mod ideal_tube;
 pub mod wall_reflection;
+
+/// An exact solution of a one-dimensional problem as a field: the state at (x, t). The
+/// solvers are checked against it by sampling it where their cells are
+/// ([`gas_riemann::Riemann`] for the gas, [`foam_step::StepSolution`] for the foam bar);
+/// the published reference values each is checked on lie beside it
+/// ([`gas_riemann::TORO_TESTS`], [`foam_step::SEED_STEPS`]). (The ideal tube's relations and
+/// the wall reflection give uniform states, not fields: they are functions of their inputs.)
+pub trait ExactSolution {
+    /// The state the solution gives at a point.
+    type State;
+    /// The state at `x` (m, or the problem's unit of length) at time `t` > 0.
+    fn state_at(&self, x: f64, t: f64) -> Self::State;
+}
