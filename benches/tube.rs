@@ -2,7 +2,9 @@
 //! 2000 cells, 10 ms, WAF and Godunov on the Lagrangian grid (target: under 1 s).
 
 use blastlab::physics::exact::ideal_tube::gas;
-use blastlab::physics::gas::lagrangian::{run, Area, Column, LeftEnd, Tube, TubeScheme};
+use blastlab::physics::gas::lagrangian::{
+    run, Area, Column, LeftEnd, Tube, TubeProblem, TubeScheme,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::Duration;
 
@@ -24,14 +26,18 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("tube_10ms_2000_cells");
     g.sample_size(10).measurement_time(Duration::from_secs(12));
     for (name, s) in [("waf", TubeScheme::Waf), ("godunov", TubeScheme::Godunov)] {
-        let t = tube(s);
-        let r = run(&t, 10e-3, &[3.455, 3.5]).unwrap();
+        let problem = TubeProblem {
+            tube: tube(s),
+            t_end: 10e-3,
+            gauges: vec![3.455, 3.5],
+        };
+        let r = run(&problem).unwrap();
         eprintln!(
             "{name}: {} steps, {:.1} M cell updates",
             r.steps,
             r.steps as f64 * 2000.0 / 1e6
         );
-        g.bench_function(name, |b| b.iter(|| run(&t, 10e-3, &[3.455, 3.5]).unwrap()));
+        g.bench_function(name, |b| b.iter(|| run(&problem).unwrap()));
     }
     g.finish();
 }

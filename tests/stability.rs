@@ -15,7 +15,7 @@
 use blastlab::physics::exact::gas_riemann::{star, Prim};
 use blastlab::physics::fv::{self, Distal, Drive, Foam, Problem, Scheme};
 use blastlab::physics::gas::lagrangian::{
-    run as run_tube, Area, Column, LeftEnd, Tube, TubeScheme,
+    run as run_tube, Area, Column, LeftEnd, Tube, TubeProblem, TubeScheme,
 };
 use blastlab::physics::load::Load;
 use blastlab::physics::material::Envelope;
@@ -161,7 +161,11 @@ proptest! {
         let masses: Vec<f64> = tube.column.cells.iter().zip(&tube.column.widths).map(|(s, w)| s.rho * w).collect();
         let e0 = energy(&tube.column);
         let t_end = transits * (l4 + l1) / driver.c().max(driven.c());
-        let r = match run_tube(&tube, t_end, &[]) {
+        let r = match run_tube(&TubeProblem {
+            tube: tube.clone(),
+            t_end,
+            gauges: vec![],
+        }) {
             Ok(r) => r,
             Err(blastlab::physics::exact::gas_riemann::GasError::TooMuchWork(_)) => return Ok(()),
             Err(e) => panic!("{e}"),
@@ -265,7 +269,12 @@ fn a_strong_shock_reflecting_from_the_wall_keeps_the_last_cell_positive() {
         left: LeftEnd::Wall,
     };
     let t_end = 0.2 * (l4 + l1) / driver.c().max(driven.c());
-    let r = run_tube(&tube, t_end, &[]).expect("the run stays admissible");
+    let r = run_tube(&TubeProblem {
+        tube: tube.clone(),
+        t_end,
+        gauges: vec![],
+    })
+    .expect("the run stays admissible");
     for s in &r.column.cells {
         assert!(s.rho > 0.0 && s.p > 0.0, "{s:?}");
     }

@@ -8,7 +8,7 @@ use super::{print_json, BadInput};
 fn bad(m: String) -> anyhow::Error {
     BadInput(m).into()
 }
-use crate::physics::gas::lagrangian::{run_within, sampled};
+use crate::physics::gas::lagrangian::{run_within, sampled, TubeProblem};
 use crate::tubespec::end_wall::{reflected_phase, trust_warnings};
 pub use crate::tubespec::TubeSpec;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
@@ -190,9 +190,13 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
         &a.work.limits(),
         "use a lower --rate or a shorter --t-end",
     )?;
-    let r = super::progress::listener(a.json).phase("tube", || {
-        run_within(&b.tube, t_end, &positions, &a.work.limits())
-    })?;
+    let problem = TubeProblem {
+        tube: b.tube.clone(),
+        t_end,
+        gauges: positions.clone(),
+    };
+    let r = super::progress::listener(a.json)
+        .phase("tube", || run_within(&problem, &a.work.limits()))?;
     let (ts, end) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let ph = reflected_phase(&ts, &end, b.p1, id.p5_pa - b.p1, t_end);
     let warnings = trust_warnings(&b, ph.peak);

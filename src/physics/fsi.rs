@@ -428,7 +428,7 @@ pub fn run(c: &Fsi) -> Result<FsiRun, FsiError> {
 /// [`run`] within `limits`: refused up front when the gas's work ([`lagrangian::estimate`]
 /// over the window, with the run's per-step histories) exceeds them.
 pub fn run_within(c: &Fsi, limits: &crate::physics::work::Limits) -> Result<FsiRun, FsiError> {
-    let (updates, bytes) = lagrangian::estimate(&c.tube, c.t_end, 8);
+    let (updates, bytes) = lagrangian::estimate_recording(&c.tube, c.t_end, 8);
     crate::physics::work::admit(
         &format!(
             "the coupled run's gas ({} cells over {} s)",
@@ -594,7 +594,12 @@ pub fn rigid_wall_load_within(
     t_end: f64,
     limits: &crate::physics::work::Limits,
 ) -> Result<WallLoad, FsiError> {
-    let r = lagrangian::run_within(tube, t_end, &[], limits)?;
+    let problem = lagrangian::TubeProblem {
+        tube: tube.clone(),
+        t_end,
+        gauges: Vec::new(),
+    };
+    let r = lagrangian::run_within(&problem, limits)?;
     let t_s: Vec<f64> = std::iter::once(0.0).chain(r.t_s).collect();
     let pa: Vec<f64> = std::iter::once(0.0)
         .chain(r.wall_pa.iter().map(|p| p - p_ambient))

@@ -26,7 +26,7 @@
 
 use super::{BuiltTube, TubeSpec, TubeSpecError};
 use crate::physics::exact::ideal_tube::{ideal, rarefaction_arrival};
-use crate::physics::gas::lagrangian::{run_within, sampled};
+use crate::physics::gas::lagrangian::{run_within, sampled, TubeProblem};
 use crate::physics::work::Limits;
 use crate::units::{parse_quantity, IMPULSE, PRESSURE, TIME};
 
@@ -225,7 +225,12 @@ fn trial(
     let b: BuiltTube = spec.build_with(Some(s.driver_pa), Some(s.driver_m))?;
     // long enough for a shock slowed by the rarefaction that overtakes it, and the window
     let t_end = 1.5 * b.arrival_s() + target.window_s;
-    let r = run_within(&b.tube, t_end, &[], limits).map_err(|e| MatchError::Run(e.to_string()))?;
+    let problem = TubeProblem {
+        tube: b.tube.clone(),
+        t_end,
+        gauges: Vec::new(),
+    };
+    let r = run_within(&problem, limits).map_err(|e| MatchError::Run(e.to_string()))?;
     let (ts, pa) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let over: Vec<f64> = pa.iter().map(|p| p - lab.p1).collect();
     let start = over

@@ -2,7 +2,7 @@
 
 use super::{input, quantity, BlastSpec, ScenarioError};
 use crate::physics::exact::ideal_tube::{gas, shock_for_reflected};
-use crate::physics::gas::lagrangian::run_within as run_tube;
+use crate::physics::gas::lagrangian::{run_within as run_tube, TubeProblem};
 use crate::physics::load::Load;
 use crate::units::{PRESSURE, TEMPERATURE, TIME};
 
@@ -126,7 +126,12 @@ pub(super) fn run_blast(
             })?;
             let end = built.end_m();
             let t_run = 1.25 * built.arrival_s() + window;
-            let r = run_tube(&built.tube, t_run, &[end, end - 0.045], limits)
+            let problem = TubeProblem {
+                tube: built.tube.clone(),
+                t_end: t_run,
+                gauges: vec![end, end - 0.045],
+            };
+            let r = run_tube(&problem, limits)
                 .map_err(|e| input(&place, format!("the tube cannot be run: {e}")))?;
             let amb = built.p1;
             let over = |v: &[f64]| v.iter().map(|p| p - amb).collect::<Vec<f64>>();

@@ -34,8 +34,31 @@ pub struct WalledSolution {
     pub steps: u64,
 }
 
-/// Run the walled tube.
+/// Run the walled tube (the gas solvers' one signature: `run(&Problem)`,
+/// `run_within(&Problem, &Limits)`, `estimate(&Problem)`).
 pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
+    run_within(p, &crate::physics::work::Limits::default())
+}
+
+/// The cell updates and bytes of a run, said before it starts: the fastest signal bounded
+/// by the gas's |u| + c and twice the faster wall (a piston's shock and the gas it sets
+/// moving, with its heating, stay under c + 2 w for gamma <= 5/3), over the narrowest the
+/// cells get (the walls closest at the end), with a tenth of margin; about twenty f64 a
+/// cell. The estimate errs high, as a guard should.
+pub fn estimate(p: &Walled) -> (f64, f64) {
+    let (wl, wr) = p.wall_speeds;
+    let smax = p.gas.u.abs() + p.gas.c() + 2.0 * wl.abs().max(wr.abs());
+    let narrowest = (p.length + (wr - wl) * p.t_end).min(p.length);
+    let dx = narrowest / p.cells as f64;
+    let steps = p.t_end * 1.1 * smax / (p.cfl * dx);
+    (steps * p.cells as f64, 160.0 * p.cells as f64)
+}
+
+/// [`run`] within `limits`: refused up front when [`estimate`] exceeds them.
+pub fn run_within(
+    p: &Walled,
+    limits: &crate::physics::work::Limits,
+) -> Result<WalledSolution, super::euler::EulerError> {
     use super::euler::EulerError;
     let n = p.cells;
     let bad = |what, expected, got: String| {
@@ -68,6 +91,14 @@ pub fn run(p: &Walled) -> Result<WalledSolution, super::euler::EulerError> {
             format!("{wl} and {wr} m/s over {} m", p.length),
         );
     }
+    let (updates, bytes) = estimate(p);
+    crate::physics::work::admit(
+        &format!("a walled-tube run of {n} cells over {} s", p.t_end),
+        updates,
+        bytes,
+        limits,
+        "use fewer cells or a shorter end time",
+    )?;
     let mut dx = (xr - xl) / n as f64;
     // conserved per cell, times the cell width: Q = U dx
     let mut q: Vec<Cons> = vec![cons(&p.gas).map(|v| v * dx); n];
@@ -174,5 +205,21 @@ mod tests {
         assert!((w.rho / rho2 - 1.0).abs() < 0.005, "{} vs {rho2}", w.rho);
         // the piston face has moved
         assert!((sol.x_m[0] - (up * t_end + 0.5 * (1.0 - up * t_end) / 800.0)).abs() < 1e-9);
+        // the guard's estimate errs high, but not wildly: the run's own steps against it
+        let (updates, _) = estimate(&p);
+        let done = sol.steps as f64 * 800.0;
+        assert!(
+            updates >= done && updates < 3.0 * done,
+            "{updates} vs {done}"
+        );
+        // and a run past the limits is refused up front
+        let tight = crate::physics::work::Limits {
+            max_cell_updates: 0.5 * done,
+            ..Default::default()
+        };
+        assert!(matches!(
+            run_within(&p, &tight),
+            Err(super::super::euler::EulerError::TooMuchWork(_))
+        ));
     }
 }

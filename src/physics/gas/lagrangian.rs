@@ -511,15 +511,19 @@ pub struct TubeRun {
     pub positivity_fixes: u64,
 }
 
-/// March the closed tube to t_end, recording the pressure of the cell over each gauge
-/// position (metres from the back end of the driver, fixed in space).
-pub fn run(tube: &Tube, t_end: f64, gauges: &[f64]) -> Result<TubeRun, GasError> {
-    run_within(
-        tube,
-        t_end,
-        gauges,
-        &crate::physics::work::Limits::default(),
-    )
+/// A run of the tube: the closed tube marched to `t_end`, recording the pressure of the cell
+/// over each gauge position (metres from the back end of the driver, fixed in space).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TubeProblem {
+    pub tube: Tube,
+    pub t_end: f64,
+    pub gauges: Vec<f64>,
+}
+
+/// Run the tube problem (the gas solvers' one signature: `run(&Problem)`,
+/// `run_within(&Problem, &Limits)`, `estimate(&Problem)`).
+pub fn run(p: &TubeProblem) -> Result<TubeRun, GasError> {
+    run_within(p, &crate::physics::work::Limits::default())
 }
 
 /// A DAQ's record of a step history: means over the intervals [k, k + 1) / rate of a history held constant over each step
@@ -557,7 +561,13 @@ pub fn sampled(t_ends: &[f64], values: &[f64], rate: f64, t_end: f64) -> (Vec<f6
 /// as the gas is compressed, so the narrowest cell is taken as the narrowest at the start
 /// over the incident shock's density ratio. The estimate errs high, as a guard should
 /// (about 2x the steps of the seed's helium/air tube, measured: 4076 steps to 3.2 ms).
-pub fn estimate(tube: &Tube, t_end: f64, gauges: usize) -> (f64, f64) {
+pub fn estimate(p: &TubeProblem) -> (f64, f64) {
+    estimate_recording(&p.tube, p.t_end, p.gauges.len())
+}
+
+/// [`estimate`] of `tube` to `t_end` recording `gauges` histories (a coupled run records its
+/// own).
+pub(crate) fn estimate_recording(tube: &Tube, t_end: f64, gauges: usize) -> (f64, f64) {
     let cells = &tube.column.cells;
     let n = cells.len() as f64;
     let wmin = tube
@@ -607,12 +617,11 @@ pub const UPDATE_COST: f64 = 4.5;
 
 /// [`run`] within `limits`: refused up front when [`estimate`] exceeds them.
 pub fn run_within(
-    tube: &Tube,
-    t_end: f64,
-    gauges: &[f64],
+    p: &TubeProblem,
     limits: &crate::physics::work::Limits,
 ) -> Result<TubeRun, GasError> {
-    let (updates, bytes) = estimate(tube, t_end, gauges.len());
+    let (tube, t_end, gauges) = (&p.tube, p.t_end, &p.gauges[..]);
+    let (updates, bytes) = estimate(p);
     crate::physics::work::admit(
         &format!(
             "a shock-tube run of {} cells over {t_end} s",
@@ -743,7 +752,12 @@ mod tests {
                 until_s: until,
             },
         };
-        let r = run(&tube, until, &[]).unwrap();
+        let r = run(&TubeProblem {
+            tube: tube.clone(),
+            t_end: until,
+            gauges: vec![],
+        })
+        .unwrap();
         let face = r.faces_m[0];
         assert!(
             (face / (u_star * until) - 1.0).abs() < 2e-3,
@@ -757,7 +771,12 @@ mod tests {
                 "cell {k}: {p} vs p* {p_star}"
             );
         }
-        let later = run(&tube, 2.0 * until, &[]).unwrap();
+        let later = run(&TubeProblem {
+            tube: tube.clone(),
+            t_end: 2.0 * until,
+            gauges: vec![],
+        })
+        .unwrap();
         assert!(
             (later.faces_m[0] - face).abs() < 1e-3 * face.abs(),
             "{} vs {face}",
@@ -793,7 +812,12 @@ mod tests {
             let a1 = (air.gamma * air.r * t).sqrt();
             let arrival = 1.5 / (id.shock_mach * a1);
             // before the shock arrives: the shocked air between the contact and the shock
-            let before = run(&tube, 0.9 * arrival, &[]).unwrap();
+            let before = run(&TubeProblem {
+                tube: tube.clone(),
+                t_end: 0.9 * arrival,
+                gauges: vec![],
+            })
+            .unwrap();
             assert!((mass(&before.column) / mass0 - 1.0).abs() < 1e-13);
             let contact = before.faces_m[400];
             let shock = 2.0 + 0.9 * arrival * id.shock_mach * a1;
@@ -841,7 +865,12 @@ mod tests {
                 TubeScheme::Godunov => assert!(width <= 8, "Godunov shock over {width} cells"),
             }
             // after the reflection at the closed end: p5
-            let after = run(&tube, 1.1 * arrival, &[]).unwrap();
+            let after = run(&TubeProblem {
+                tube: tube.clone(),
+                t_end: 1.1 * arrival,
+                gauges: vec![],
+            })
+            .unwrap();
             let p_end = *after.end_pa.last().unwrap();
             assert!(
                 (p_end / id.p5_pa - 1.0).abs() < 0.005,
@@ -882,7 +911,12 @@ mod tests {
             cfl: 0.9,
             left: LeftEnd::Wall,
         };
-        let r = run(&tube, 2e-3, &[]).unwrap();
+        let r = run(&TubeProblem {
+            tube: tube.clone(),
+            t_end: 2e-3,
+            gauges: vec![],
+        })
+        .unwrap();
         for c in &r.column.cells {
             assert!(c.u.abs() < 1e-6 && (c.p / 1e5 - 1.0).abs() < 1e-9, "{c:?}");
         }
@@ -916,7 +950,12 @@ mod tests {
             left: LeftEnd::Wall,
         };
         let t_end = 6e-3;
-        let r = run(&tube, t_end, &[]).unwrap();
+        let r = run(&TubeProblem {
+            tube: tube.clone(),
+            t_end,
+            gauges: vec![],
+        })
+        .unwrap();
         // states a little upstream of the nozzle (wide part) and a little downstream
         let pick = |x: f64| {
             let k = r.faces_m.partition_point(|&f| f <= x) - 1;

@@ -7,6 +7,11 @@
 //! shock-tube theory ([`crate::physics::exact::ideal_tube`]); the blast of Sec 3.6 built the seed's way
 //! ([`seed_blast`]).
 //!
+//! The three solvers have one signature: a problem type ([`euler::Shock1d`],
+//! [`ale::Walled`], [`lagrangian::TubeProblem`]) and `run(&Problem)`, `run_within(&Problem,
+//! &Limits)` (refused up front past the limits) and `estimate(&Problem) -> (cell updates,
+//! bytes)`; their exact solutions are fields ([`crate::physics::exact::ExactSolution`]).
+//!
 //! ```
 //! use blastlab::physics::exact::gas_riemann::Prim;
 //! use blastlab::physics::gas::euler::{l1_error, run, GasScheme, Shock1d};
@@ -31,3 +36,30 @@ pub mod ale;
 pub mod euler;
 pub mod lagrangian;
 pub mod seed_blast;
+
+#[cfg(test)]
+mod tests {
+    use super::{ale, euler, lagrangian};
+    use crate::physics::work::Limits;
+
+    /// The solvers' one signature, held by the compiler: a solver whose `run`, `run_within`
+    /// or `estimate` takes or gives anything else does not build.
+    #[test]
+    fn the_solvers_have_one_signature() {
+        fn solver<P, S, E>(
+            _run: fn(&P) -> Result<S, E>,
+            _within: fn(&P, &Limits) -> Result<S, E>,
+            _estimate: fn(&P) -> (f64, f64),
+        ) -> usize {
+            1
+        }
+        let n = solver(euler::run, euler::run_within, euler::estimate)
+            + solver(ale::run, ale::run_within, ale::estimate)
+            + solver(
+                lagrangian::run,
+                lagrangian::run_within,
+                lagrangian::estimate,
+            );
+        assert_eq!(n, 3);
+    }
+}
