@@ -249,6 +249,8 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::tubespec::TubeSpecError,
         crate::tubespec::matching::MatchError,
         crate::record::RecordError,
+        crate::record::mcap::ChunkError,
+        crate::record::model::NotStrains,
         crate::dsp::condition::DspError,
         crate::dsp::window::WindowError,
         crate::calibration::fit::CalibrationError,

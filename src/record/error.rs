@@ -45,6 +45,13 @@ pub enum RecordError {
         place: String,
         problem: String,
     },
+    /// A chunk of an MCAP file does not decode.
+    #[error("{path}: MCAP {place}: {source}")]
+    McapChunk {
+        path: PathBuf,
+        place: String,
+        source: super::mcap::ChunkError,
+    },
     /// The record parsed but breaks the model: a required key missing, channels of unequal
     /// length, duplicate names, a sample that is NaN or infinite, a bad metadata value.
     #[error("{path}: {place}: {problem}")]

@@ -146,44 +146,70 @@ fn to_item(rec: McapRecord<'_>) -> Option<Item> {
     }
 }
 
+/// Why a chunk of an MCAP file cannot be decoded (the file is corrupt, or written with a
+/// compression this reader does not take).
+#[derive(Debug, thiserror::Error)]
+pub enum ChunkError {
+    #[error("{codec} chunk does not decompress: {source}")]
+    Decompress {
+        codec: &'static str,
+        source: std::io::Error,
+    },
+    #[error("chunk compression {0:?} is not supported; expected zstd, lz4 or none")]
+    Compression(String),
+    #[error("chunk decompresses to {got} bytes, its header says {header}")]
+    Size { got: usize, header: usize },
+    #[error("chunk CRC {crc:08x} does not match the stored {stored:08x}: the chunk is corrupt")]
+    Crc { crc: u32, stored: u32 },
+    /// The records inside do not tile the chunk.
+    #[error("{0}")]
+    Layout(&'static str),
+    #[error("record in chunk does not parse: {0}")]
+    Record(#[source] mcap::McapError),
+}
+
+crate::error::always_bad_input!(ChunkError);
+
 /// Decompress a chunk, check its CRC and decode the records inside (run in parallel).
 fn decode_chunk<'a>(
     header: &mcap::records::ChunkHeader,
     compressed: &'a [u8],
-) -> std::result::Result<(std::borrow::Cow<'a, [u8]>, Vec<Item>), String> {
+) -> std::result::Result<(std::borrow::Cow<'a, [u8]>, Vec<Item>), ChunkError> {
     let size = header.uncompressed_size as usize;
-    let plain: std::borrow::Cow<'a, [u8]> = match header.compression.as_str() {
-        "" => std::borrow::Cow::Borrowed(compressed),
-        "zstd" => std::borrow::Cow::Owned(
-            zstd::bulk::decompress(compressed, size)
-                .map_err(|e| format!("zstd chunk does not decompress: {e}"))?,
-        ),
-        "lz4" => {
-            let mut out = Vec::with_capacity(size);
-            lz4::Decoder::new(compressed)
-                .and_then(|mut d| d.read_to_end(&mut out))
-                .map_err(|e| format!("lz4 chunk does not decompress: {e}"))?;
-            std::borrow::Cow::Owned(out)
-        }
-        other => {
-            return Err(format!(
-                "chunk compression {other:?} is not supported; expected zstd, lz4 or none"
-            ))
-        }
-    };
+    let plain: std::borrow::Cow<'a, [u8]> =
+        match header.compression.as_str() {
+            "" => std::borrow::Cow::Borrowed(compressed),
+            "zstd" => std::borrow::Cow::Owned(zstd::bulk::decompress(compressed, size).map_err(
+                |source| ChunkError::Decompress {
+                    codec: "zstd",
+                    source,
+                },
+            )?),
+            "lz4" => {
+                let mut out = Vec::with_capacity(size);
+                lz4::Decoder::new(compressed)
+                    .and_then(|mut d| d.read_to_end(&mut out))
+                    .map_err(|source| ChunkError::Decompress {
+                        codec: "lz4",
+                        source,
+                    })?;
+                std::borrow::Cow::Owned(out)
+            }
+            other => return Err(ChunkError::Compression(other.to_string())),
+        };
     if plain.len() != size {
-        return Err(format!(
-            "chunk decompresses to {} bytes, its header says {size}",
-            plain.len()
-        ));
+        return Err(ChunkError::Size {
+            got: plain.len(),
+            header: size,
+        });
     }
     if header.uncompressed_crc != 0 {
         let crc = crc32fast::hash(&plain);
         if crc != header.uncompressed_crc {
-            return Err(format!(
-                "chunk CRC {crc:08x} does not match the stored {:08x}: the chunk is corrupt",
-                header.uncompressed_crc
-            ));
+            return Err(ChunkError::Crc {
+                crc,
+                stored: header.uncompressed_crc,
+            });
         }
     }
     let mut items = Vec::new();
@@ -194,20 +220,25 @@ fn decode_chunk<'a>(
     const MESSAGE_HEAD: usize = 2 + 4 + 8 + 8;
     while pos < plain.len() {
         if plain.len() - pos < 9 {
-            return Err("chunk ends inside a record header".into());
+            return Err(ChunkError::Layout("chunk ends inside a record header"));
         }
         let opcode = plain[pos];
         let mut l = [0u8; 8];
         l.copy_from_slice(&plain[pos + 1..pos + 9]);
         let len = u64::from_le_bytes(l) as usize;
         let start = pos + 9;
-        let end = start
-            .checked_add(len)
-            .filter(|&e| e <= plain.len())
-            .ok_or("a record runs past the end of its chunk")?;
+        let end =
+            start
+                .checked_add(len)
+                .filter(|&e| e <= plain.len())
+                .ok_or(ChunkError::Layout(
+                    "a record runs past the end of its chunk",
+                ))?;
         if opcode == MESSAGE {
             if len < MESSAGE_HEAD {
-                return Err("a message record shorter than its header".into());
+                return Err(ChunkError::Layout(
+                    "a message record shorter than its header",
+                ));
             }
             let channel_id = u16::from_le_bytes([plain[start], plain[start + 1]]);
             let at = start + MESSAGE_HEAD;
@@ -218,8 +249,7 @@ fn decode_chunk<'a>(
             pos = end;
             continue;
         }
-        let rec = mcap::parse_record(opcode, &plain[start..end])
-            .map_err(|e| format!("record in chunk does not parse: {e}"))?;
+        let rec = mcap::parse_record(opcode, &plain[start..end]).map_err(ChunkError::Record)?;
         if let Some(item) = to_item(rec) {
             items.push(item);
         }
@@ -357,8 +387,11 @@ impl State {
     /// Apply decoded chunks' items in file order.
     fn apply_decoded(&mut self, path: &Path, decoded: Decoded) -> Result<()> {
         for (chunk, offset) in decoded {
-            let (plain, items) = chunk
-                .map_err(|e| merr(path, format!("chunk within the first {offset} bytes"), e))?;
+            let (plain, items) = chunk.map_err(|source| RecordError::McapChunk {
+                path: path.to_path_buf(),
+                place: format!("chunk within the first {offset} bytes"),
+                source,
+            })?;
             for item in items {
                 self.apply(path, item, &plain, offset)?;
             }
@@ -370,7 +403,7 @@ impl State {
 /// Chunks as read: header, compressed bytes, the file offset reached.
 type Batch = Vec<(mcap::records::ChunkHeader, Vec<u8>, u64)>;
 /// Chunks decoded: their bytes and items (or what is wrong), with the offset.
-type Decoded = Vec<(std::result::Result<(Vec<u8>, Vec<Item>), String>, u64)>;
+type Decoded = Vec<(std::result::Result<(Vec<u8>, Vec<Item>), ChunkError>, u64)>;
 
 /// Decode a batch of chunks in parallel.
 fn decode_batch(batch: Batch) -> Decoded {
@@ -642,3 +675,55 @@ fn check_timing(path: &Path, meta: &mut Meta, chans: &[ChanState]) -> Result<()>
 }
 
 pub use super::mcap_write::write;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header(size: u64, crc: u32, compression: &str) -> mcap::records::ChunkHeader {
+        mcap::records::ChunkHeader {
+            message_start_time: 0,
+            message_end_time: 0,
+            uncompressed_size: size,
+            uncompressed_crc: crc,
+            compression: compression.into(),
+            compressed_size: size,
+        }
+    }
+
+    /// A corrupt chunk is refused with what is wrong, each as a typed error whose words are
+    /// the reader's message.
+    #[test]
+    fn corrupt_chunks_say_what_is_wrong() {
+        let body = [0u8; 4];
+        let msg = |h: mcap::records::ChunkHeader, b: &[u8]| match decode_chunk(&h, b) {
+            Err(e) => e.to_string(),
+            Ok(_) => "decoded".into(),
+        };
+        assert_eq!(
+            msg(header(4, 0, "brotli"), &body),
+            "chunk compression \"brotli\" is not supported; expected zstd, lz4 or none"
+        );
+        assert_eq!(
+            msg(header(5, 0, ""), &body),
+            "chunk decompresses to 4 bytes, its header says 5"
+        );
+        let crc = crc32fast::hash(&body);
+        assert_eq!(
+            msg(header(4, crc ^ 1, ""), &body),
+            format!(
+                "chunk CRC {crc:08x} does not match the stored {:08x}: the chunk is corrupt",
+                crc ^ 1
+            )
+        );
+        assert_eq!(
+            msg(header(4, crc, ""), &body),
+            "chunk ends inside a record header"
+        );
+        assert!(msg(header(4, 0, "zstd"), &body).starts_with("zstd chunk does not decompress: "));
+        assert!(matches!(
+            decode_chunk(&header(4, 0, "zstd"), &body),
+            Err(ChunkError::Decompress { codec: "zstd", .. })
+        ));
+    }
+}

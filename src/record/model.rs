@@ -143,16 +143,23 @@ impl SpecimenMeta<'_> {
     }
     /// The residual strains: None when absent, `Err(text)` when not a comma list of finite
     /// numbers.
-    pub fn residual_strain(&self) -> Option<std::result::Result<Vec<f64>, String>> {
+    pub fn residual_strain(&self) -> Option<std::result::Result<Vec<f64>, NotStrains>> {
         let text = self.0.get(specimen_keys::RESIDUAL_STRAIN)?.to_string();
         let parsed: std::result::Result<Vec<f64>, _> =
             text.split(',').map(|x| x.trim().parse::<f64>()).collect();
         Some(match parsed {
             Ok(e) if !e.is_empty() && e.iter().all(|x| x.is_finite()) => Ok(e),
-            _ => Err(text),
+            _ => Err(NotStrains(text)),
         })
     }
 }
+
+/// A residual-strain profile that is not a comma list of finite strains (the text as found).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0:?}: expected a comma list of strains, loaded end first")]
+pub struct NotStrains(pub String);
+
+crate::error::always_bad_input!(NotStrains);
 
 /// Ordered key -> value pairs (keys unique, insertion order kept).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -678,7 +685,10 @@ mod tests {
         assert_eq!(sp.mark_spacing_mm(), None);
         assert_eq!(sp.residual_strain(), Some(Ok(vec![0.5, 0.25, 0.0])));
         m.set(specimen_keys::RESIDUAL_STRAIN, "0.5;0.25");
-        assert_eq!(m.specimen().residual_strain(), Some(Err("0.5;0.25".into())));
+        assert_eq!(
+            m.specimen().residual_strain(),
+            Some(Err(NotStrains("0.5;0.25".into())))
+        );
         m.set(specimen_keys::LENGTH_MM, "long");
         assert_eq!(m.specimen().length_mm(), None);
     }

@@ -530,11 +530,11 @@ pub fn specimen(
     let residual_strain = match sp.residual_strain() {
         None => None,
         Some(Ok(e)) => Some(e),
-        Some(Err(text)) => {
+        Some(Err(e)) => {
             return Err(ReduceError::Metadata {
                 shot,
                 key: key::RESIDUAL_STRAIN,
-                problem: format!("{text:?}: expected a comma list of strains, loaded end first"),
+                problem: e.to_string(),
             })
         }
     };
