@@ -5,6 +5,7 @@
 //! This crate holds the library; the `blastlab` binary is a thin front end over it.
 
 pub mod analysis;
+pub mod bench;
 pub mod calibration;
 pub mod campaign;
 pub mod cli;
@@ -14,8 +15,6 @@ pub mod error;
 pub mod hook;
 pub mod io;
 pub mod lab;
-pub mod loadspec;
-pub mod materials;
 pub mod names;
 pub mod numerics;
 pub mod physics;
@@ -25,8 +24,6 @@ pub mod provenance;
 pub mod record;
 pub mod reduce;
 pub mod report;
-pub mod rods;
-pub mod tubespec;
 pub mod twin;
 pub mod units;
 pub mod verify;

@@ -26,14 +26,16 @@ const LAYERS: &[&[&str]] = &[
         "VERSION",
         "BUILD",
     ],
-    &["physics", "materials", "rods", "tubespec"],
+    // the lab's bench as it writes it down (src/bench/): rods, foams and tubes with the
+    // physics they describe
+    &["physics", "bench"],
     &["record"],
     &["dsp"],
     &["calibration"],
     &["analysis"],
-    // the load-spec parser reads a record's pressure channel (record:FILE:CHANNEL) and starts
-    // it at the shock's arrival: it sits with the consumers of analysed records
-    &["compare", "loadspec"],
+    // the bench's load specs read a record's pressure channel (record:FILE:CHANNEL) and start
+    // it at the shock's arrival: `bench::load` sits with the consumers of analysed records
+    &["compare", "bench::load"],
     &["reduce"],
     &["twin"],
     &["campaign"],
@@ -50,6 +52,39 @@ const KNOWN_UPWARD: &[(&str, &str)] = &[];
 /// Layers side by side that must not use each other (docs/ARCHITECTURE.md: `record` never imports
 /// `physics`, `physics` never imports `record`).
 const SIBLINGS: &[(&str, &str)] = &[("record", "physics"), ("physics", "record")];
+
+/// The rooms whose parts sit on different floors: a path into them is placed by its
+/// second segment (`bench::load`), the rest of the room by its name (`bench`).
+const SPLIT_ROOMS: &[(&str, &[&str])] = &[("bench", &["load"])];
+
+/// The module a path names for the layers: its top-level module, or `top::part` for a part
+/// of a split room. `rest` is the path after `crate::`.
+fn room(top: &str, rest: &str) -> String {
+    for (name, parts) in SPLIT_ROOMS {
+        if top == *name {
+            let part: String = rest[top.len()..]
+                .trim_start_matches("::")
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            if parts.contains(&part.as_str()) {
+                return format!("{top}::{part}");
+            }
+        }
+    }
+    top.to_string()
+}
+
+/// The module of a source file (`src/bench/load.rs`: `bench::load`).
+fn module_of(rel: &str) -> String {
+    let path = rel.trim_start_matches("src/");
+    let top = path.split(['/', '.']).next().unwrap();
+    let rest = path[top.len()..]
+        .trim_start_matches('/')
+        .replace('/', "::")
+        .replace(".rs", "");
+    room(top, &format!("{top}::{rest}"))
+}
 
 fn layer_of(top: &str) -> Option<usize> {
     LAYERS.iter().position(|l| l.contains(&top))
@@ -76,7 +111,7 @@ fn uses(text: &str) -> BTreeSet<String> {
             continue;
         }
         if !name.is_empty() {
-            out.insert(name);
+            out.insert(room(&name, rest));
         }
     }
     // doc examples (doctests) are test code of the module they document: a lower layer's
@@ -92,7 +127,7 @@ fn uses(text: &str) -> BTreeSet<String> {
                 .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
                 .collect();
             if !name.is_empty() && !name.chars().next().unwrap().is_ascii_uppercase() {
-                out.insert(name);
+                out.insert(room(&name, &l[i + 10..]));
             }
         }
     }
@@ -115,12 +150,7 @@ fn arrows_point_down() {
         if rel == "src/main.rs" || rel == "src/lib.rs" {
             continue;
         }
-        let top = rel
-            .trim_start_matches("src/")
-            .split(['/', '.'])
-            .next()
-            .unwrap()
-            .to_string();
+        let top = module_of(&rel);
         let Some(mine) = layer_of(&top) else {
             unknown.push(rel.clone());
             continue;

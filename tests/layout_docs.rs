@@ -76,12 +76,13 @@ fn architecture_names_every_room() {
     let layers = std::fs::read_to_string(root().join("tests/layers.rs")).unwrap();
     for layer in [
         "physics",
+        "bench",
         "record",
         "dsp",
         "calibration",
         "analysis",
         "compare",
-        "loadspec",
+        "bench::load",
         "reduce",
         "twin",
         "campaign",

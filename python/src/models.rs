@@ -32,7 +32,8 @@ pub fn rppl<'py>(
             ))
         }
         (Some(name), false) => {
-            let m = blastlab::materials::resolve(name).map_err(|e| crate::bad(e.to_string()))?;
+            let m =
+                blastlab::bench::materials::resolve(name).map_err(|e| crate::bad(e.to_string()))?;
             (m.rppl, Some(m))
         }
         (None, _) => {
@@ -51,8 +52,8 @@ pub fn rppl<'py>(
         }
     };
     let answer = crate::detached(py, || {
-        let l =
-            blastlab::loadspec::parse(&load).map_err(|e| blastlab::cli::BadInput(e.to_string()))?;
+        let l = blastlab::bench::load::parse(&load)
+            .map_err(|e| blastlab::cli::BadInput(e.to_string()))?;
         Ok(blastlab::compare::answers::rppl(
             &foam,
             mat.as_ref().and_then(|m| m.envelope.as_ref()),
@@ -103,7 +104,7 @@ pub fn fv<'py>(
         return Err(crate::bad("max_work and max_memory must be positive"));
     }
     let bad = |e: &dyn std::fmt::Display| crate::bad(e.to_string());
-    let (_, foam) = blastlab::materials::fv_foam(&material).map_err(|e| bad(&e))?;
+    let (_, foam) = blastlab::bench::materials::fv_foam(&material).map_err(|e| bad(&e))?;
     let unlimited = |v: &Bound<'py, PyAny>| {
         v.extract::<String>().is_ok_and(|t| t == "none")
             || v.extract::<f64>().is_ok_and(|x| x == f64::INFINITY)
@@ -130,7 +131,7 @@ pub fn fv<'py>(
     let drive = match (&load, &impactor) {
         (Some(_), Some(_)) => return Err(crate::bad("give load or impactor, not both")),
         (None, None) => return Err(crate::bad("load (or impactor) is required")),
-        (Some(l), None) => Drive::Pressure(blastlab::loadspec::parse(l).map_err(|e| bad(&e))?),
+        (Some(l), None) => Drive::Pressure(blastlab::bench::load::parse(l).map_err(|e| bad(&e))?),
         (None, Some((m, v))) => Drive::Impactor {
             mass_per_area: quantity(m, "impactor mass per area", MASS_PER_AREA, (1e-6, 1e7))?,
             speed: quantity(v, "impactor speed", VELOCITY, (-1e4, 1e4))?,

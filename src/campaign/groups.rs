@@ -277,7 +277,7 @@ fn model_l_cr(
         out.fv_note = Some("the shot's traces were not kept".into());
         return Ok(out);
     };
-    let Ok(m) = crate::materials::resolve(&spec.material) else {
+    let Ok(m) = crate::bench::materials::resolve(&spec.material) else {
         return Ok(out);
     };
     out.rppl = m.rppl.compaction(&b.load).ok().map(|c| c.l_cr_m);

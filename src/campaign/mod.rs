@@ -373,7 +373,8 @@ fn reads(loaded: &[Input], rods: &[RodCalibration], settings: &CampaignSettings)
     let mut reads: Vec<PathBuf> = reduced(loaded, settings)
         .flat_map(|i| crate::reduce::reads(&i.header, &reduce_settings(&i.header, rods, settings)))
         .chain(rods.iter().map(|r| {
-            crate::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{}.toml", r.rod_id))
+            crate::bench::rods::rods_dir(settings.rods_dir.as_deref())
+                .join(format!("{}.toml", r.rod_id))
         }))
         .collect();
     reads.sort();

@@ -94,7 +94,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             (b.tube, b.p1)
         }
     };
-    let m = crate::materials::resolve(&a.material)?;
+    let m = crate::bench::materials::resolve(&a.material)?;
     let mut given = super::Given::default();
     let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
     let t_end = given.quantity("t-end", &a.t_end, TIME, (1e-6, 1.0))?;

@@ -29,7 +29,7 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
             let path = curve.display().to_string();
             let (strain, stress) = match quasistatic_curve(&curve)? {
                 Some(c) => c,
-                None => crate::loadspec::two_columns(&path, true)?,
+                None => crate::bench::load::two_columns(&path, true)?,
             };
             if let Some(e) = strain.iter().find(|e| !(0.0..1.0).contains(*e)) {
                 return Err(BadInput(format!("{path}: strain {e} is outside [0, 1)")).into());
@@ -68,7 +68,7 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
             Ok(())
         }
         MaterialCommand::List { json } => {
-            let lib = crate::materials::library()?;
+            let lib = crate::bench::materials::library()?;
             if json {
                 return print_json(&serde_json::to_value(lib.values().collect::<Vec<_>>())?);
             }

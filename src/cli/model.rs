@@ -83,7 +83,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     let material = a
         .material
         .as_deref()
-        .map(crate::materials::resolve)
+        .map(crate::bench::materials::resolve)
         .transpose()?;
     let mut given = super::Given::default();
     let foam = match &material {
@@ -94,7 +94,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
             eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
         },
     };
-    let load = crate::loadspec::parse(&a.load)?;
+    let load = crate::bench::load::parse(&a.load)?;
     let length = a
         .length
         .as_deref()

@@ -80,12 +80,12 @@ fn bad(m: impl Into<String>) -> anyhow::Error {
 }
 
 fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
-    let (_, foam) = crate::materials::fv_foam(&a.material)?;
+    let (_, foam) = crate::bench::materials::fv_foam(&a.material)?;
     let scheme = Scheme::parse(&a.scheme, &a.limiter)?;
     let drive = match (&a.load, &a.impactor) {
         (Some(_), Some(_)) => return Err(bad("give --load or --impactor, not both")),
         (None, None) => return Err(bad("--load (or --impactor) is required")),
-        (Some(l), None) => Drive::Pressure(crate::loadspec::parse(l)?),
+        (Some(l), None) => Drive::Pressure(crate::bench::load::parse(l)?),
         (None, Some(i)) => {
             let (m, v) = i
                 .split_once(':')

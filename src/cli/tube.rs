@@ -8,9 +8,9 @@ use super::{print_json, BadInput};
 fn bad(m: String) -> anyhow::Error {
     BadInput(m).into()
 }
+use crate::bench::tube::end_wall::{reflected_phase, trust_warnings};
+pub use crate::bench::tube::TubeSpec;
 use crate::physics::gas::lagrangian::{run_within, sampled, TubeProblem};
-use crate::tubespec::end_wall::{reflected_phase, trust_warnings};
-pub use crate::tubespec::TubeSpec;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
 use serde_json::json;
 
@@ -44,7 +44,7 @@ pub struct TubeArgs {
 
 /// `tube --match`: the setting, its errors, or "out of reach" with the nearest (exit 2).
 fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
-    use crate::tubespec::matching::{find, Target};
+    use crate::bench::tube::matching::{find, Target};
     let target = Target::parse(target)?;
     let mut given = super::Given::default();
     let rate = given.quantity("rate", &a.rate, FREQUENCY, (1e3, 1e9))?;
@@ -52,7 +52,7 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
         find(&a.tube, &target, rate, &a.work.limits())
     })?;
     let (g4, _, _, t4) = a.tube.driver_section()?;
-    let setting = |s: &crate::tubespec::matching::Setting| {
+    let setting = |s: &crate::bench::tube::matching::Setting| {
         format!(
             "--driver {}:{:.4}bar:{:.4}m{} --driven {}",
             g4.name,

@@ -675,8 +675,8 @@ pub fn fv_history_cached(
 ///     window_samples: 40.0,
 ///     ring_samples: 40,
 /// };
-/// let foam = blastlab::materials::resolve("cement-384")?;
-/// let rod = blastlab::rods::resolve("R1", None)?.rod();
+/// let foam = blastlab::bench::materials::resolve("cement-384")?;
+/// let rod = blastlab::bench::rods::resolve("R1", None)?.rod();
 /// let settings = ModelSettings { rppl: true, ..ModelSettings::none() };
 /// let model = compare(&m, &foam, 0.3, &rod, &settings)?.rppl.unwrap();
 /// // M(t) = p0 tau (1 - e^(-t/tau)) - sigma0 t is zero at t_c (Eq 3.11), and

@@ -314,7 +314,7 @@ mod tests {
     /// foam keeps its key.
     #[test]
     fn the_key_tells_a_foam_that_cannot_pull() {
-        let (_, foam) = crate::materials::fv_foam("cement-384").unwrap();
+        let (_, foam) = crate::bench::materials::fv_foam("cement-384").unwrap();
         let rod = crate::physics::rod::Rod::seed();
         let key = |f: &Foam| {
             let mut k = ContentKey::new("t");

@@ -182,13 +182,13 @@ pub enum ReduceError {
     Material {
         shot: String,
         #[source]
-        source: crate::materials::MaterialError,
+        source: crate::bench::materials::MaterialError,
     },
     #[error("{shot}: {source}")]
     Rod {
         shot: String,
         #[source]
-        source: crate::rods::RodError,
+        source: crate::bench::rods::RodError,
     },
     #[error("{shot}: {source}")]
     Compare {
@@ -366,7 +366,7 @@ pub struct ShotReduction {
     pub filtered: Option<Record>,
     /// The rod a foam shot's models took as their support (its description's source).
     #[serde(skip)]
-    pub rod: Option<crate::rods::RodDescription>,
+    pub rod: Option<crate::bench::rods::RodDescription>,
 }
 
 impl ShotReduction {
@@ -521,7 +521,7 @@ pub fn specimen(
             problem: format!("{length_mm} mm: expected a length between 0 and 5000 mm"),
         });
     }
-    let m = crate::materials::resolve(&name).map_err(|source| ReduceError::Material {
+    let m = crate::bench::materials::resolve(&name).map_err(|source| ReduceError::Material {
         shot: shot.clone(),
         source,
     })?;
@@ -624,11 +624,11 @@ pub fn rod_of(
     record: &Record,
     cal: &UsedCalibration,
     rods_dir: Option<&std::path::Path>,
-) -> Result<crate::rods::RodDescription, ReduceError> {
+) -> Result<crate::bench::rods::RodDescription, ReduceError> {
     if let Some(r) = &cal.rod {
         return Ok(r.clone());
     }
-    crate::rods::resolve(&record.rod_id(), rods_dir).map_err(|source| ReduceError::Rod {
+    crate::bench::rods::resolve(&record.rod_id(), rods_dir).map_err(|source| ReduceError::Rod {
         shot: record.shot_id(),
         source,
     })
@@ -733,7 +733,7 @@ pub struct Resolved {
     pub calibration: UsedCalibration,
     pub foam: Option<FoamParts>,
     /// A direct shot's rod: the gauges' lag behind the face in the drift check's fit.
-    pub direct_rod: Option<crate::rods::RodDescription>,
+    pub direct_rod: Option<crate::bench::rods::RodDescription>,
 }
 
 /// A foam shot's specimen, its foam and the rod that supports it.
@@ -741,7 +741,7 @@ pub struct Resolved {
 pub struct FoamParts {
     pub specimen: Specimen,
     pub material: crate::physics::material::Material,
-    pub rod: crate::rods::RodDescription,
+    pub rod: crate::bench::rods::RodDescription,
 }
 
 /// Find what a reduction of `record` takes besides its samples ([`Resolved`]); only the
@@ -788,8 +788,9 @@ pub fn resolve(record: &Record, settings: &ReduceSettings) -> Result<Resolved, R
 /// names one.
 pub fn reads(record: &Record, settings: &ReduceSettings) -> Vec<PathBuf> {
     let rod = record.rod_id();
-    let mut out =
-        vec![crate::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{rod}.toml"))];
+    let mut out = vec![
+        crate::bench::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{rod}.toml"))
+    ];
     match &settings.calibration {
         CalibrationChoice::Store(dir) => out.push(dir.join(&rod)),
         CalibrationChoice::Named { name, dir } => {
@@ -799,7 +800,7 @@ pub fn reads(record: &Record, settings: &ReduceSettings) -> Vec<PathBuf> {
         CalibrationChoice::Factor(_) | CalibrationChoice::Made { .. } => {}
     }
     if let Some(m) = record.meta.specimen().material() {
-        if let Some(p) = crate::materials::file_named(&m) {
+        if let Some(p) = crate::bench::materials::file_named(&m) {
             out.push(p.to_path_buf());
         }
     }

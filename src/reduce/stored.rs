@@ -19,10 +19,10 @@
 //! its identity alone, so an unchanged record need not be read to find its key.
 
 use super::{ReduceSettings, Resolved, ShotReduction, Traces};
+use crate::bench::rods::RodDescription;
 use crate::compare::run_cache::{read_field, write_field, Reader, Writer};
 use crate::provenance::ContentKey;
 use crate::record::{Channel, ChannelKind, Layout, Meta, MetaValue, Record};
-use crate::rods::RodDescription;
 
 /// The key of a record's identity: its file, its bytes' SHA-256 and the metadata set on it
 /// (`sets`, printed).

@@ -143,7 +143,7 @@ pub(super) fn run_blast(
             })
         }
         (None, Some(p)) => {
-            let load = crate::loadspec::parse(p)
+            let load = crate::bench::load::parse(p)
                 .map_err(|e| input(&format!("{place} pulse"), e.to_string()))?;
             let p1 = quantity(&spec.ambient, 1e5, PRESSURE, &place, "ambient")?;
             let t1 = quantity(

@@ -31,7 +31,7 @@ mod shot;
 pub mod synthetic;
 pub mod truth;
 
-use crate::tubespec::TubeSpec;
+use crate::bench::tube::TubeSpec;
 use crate::twin::chain::Resonator;
 use crate::twin::instruments::Instruments;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
@@ -59,13 +59,13 @@ pub enum ScenarioError {
     Material {
         place: String,
         #[source]
-        source: crate::materials::MaterialError,
+        source: crate::bench::materials::MaterialError,
     },
     #[error("{place}: {source}")]
     Tube {
         place: String,
         #[source]
-        source: crate::tubespec::TubeSpecError,
+        source: crate::bench::tube::TubeSpecError,
     },
     #[error("{place}: the finite-volume run failed: {source}")]
     Fv {

@@ -157,9 +157,11 @@ pub(super) fn make_shot(
                 .material
                 .as_deref()
                 .ok_or_else(|| input(&place, "a foam shot needs material"))?;
-            let m = crate::materials::resolve(mname).map_err(|source| ScenarioError::Material {
-                place: place.clone(),
-                source,
+            let m = crate::bench::materials::resolve(mname).map_err(|source| {
+                ScenarioError::Material {
+                    place: place.clone(),
+                    source,
+                }
             })?;
             if s.length.is_none() {
                 return Err(input(&place, "a foam shot needs length"));
@@ -364,9 +366,11 @@ pub(super) fn make_quasistatic(
 ) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[quasistatic]] {}", q.id);
     check_name(&q.id, &q.layout, &place)?;
-    let m = crate::materials::resolve(&q.material).map_err(|source| ScenarioError::Material {
-        place: place.clone(),
-        source,
+    let m = crate::bench::materials::resolve(&q.material).map_err(|source| {
+        ScenarioError::Material {
+            place: place.clone(),
+            source,
+        }
     })?;
     let env = m
         .envelope

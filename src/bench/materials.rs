@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The library as shipped.
-pub const LIBRARY: &str = include_str!("../pipelines/materials.toml");
+pub const LIBRARY: &str = include_str!("../../pipelines/materials.toml");
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]

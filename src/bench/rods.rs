@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The built-in rod R1 (the seed's).
-pub const R1: &str = include_str!("../data/rods/R1.toml");
+pub const R1: &str = include_str!("../../data/rods/R1.toml");
 
 /// A rod as described in its TOML file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
