@@ -821,31 +821,18 @@ pub fn shot_with(
             kind: record.kind(),
         });
     }
-    let cal = resolved.calibration.clone();
+    let cal = &resolved.calibration;
     // a foam shot's applied pressure is fitted below, bounded by its positive phase; a
     // direct shot's calibration window is the conditioning's fit, as `calibrate` has it
     let c = condition_with(
         record,
-        &cal,
+        cal,
         settings.window,
         &settings.reference,
         kind == ShotKind::Direct,
     )?;
     let mut warnings: Vec<String> = c.notes.clone();
-    if let (Some(w), true) = (cal.filter_window_s, settings.window == Window::Calibration) {
-        if let Some(r) = c
-            .ring
-            .filter(|r| r.prominence >= crate::dsp::condition::MIN_PROMINENCE)
-        {
-            if (r.period_s / w - 1.0).abs() > 0.05 {
-                warnings.push(format!(
-                    "the shot rings at {:.1} us, the calibration's window is {:.1} us: check the rod and its calibration",
-                    r.period_s * 1e6,
-                    w * 1e6
-                ));
-            }
-        }
-    }
+    warnings.extend(window_warning(&c, cal, settings));
     let gauges: &[f64] = c
         .transmitted_pa
         .as_deref()
@@ -854,18 +841,71 @@ pub fn shot_with(
             channel: "strain",
             what: "the rod's gauges give the transmitted stress",
         })?;
-    let dt = 1.0 / c.fs;
-    // time 0 is the trigger (clamped into the record); the pulses are searched after the
-    // quiet part, wherever the DAQ triggered
-    let trig = (c.trigger.max(0) as usize).min(c.n);
-    let from = c.quiet_end.min(c.n);
+    let mut out = skeleton(record, &c, cal, settings);
+    let applied_fig = applied(&c, &mut warnings);
+    if kind == ShotKind::Direct {
+        finish_direct(
+            &mut out,
+            &c,
+            gauges,
+            resolved,
+            settings,
+            applied_fig,
+            &mut warnings,
+        );
+    } else {
+        finish_foam(
+            &mut out,
+            &c,
+            gauges,
+            resolved,
+            settings,
+            applied_fig,
+            &mut warnings,
+        )?;
+    }
+    out.warnings = warnings;
+    Ok(out)
+}
+
+/// A warning when the shot rings at a period 5% or more from the calibration's window (the
+/// window taken from the calibration): the rod may not be the one calibrated.
+fn window_warning(
+    c: &Conditioned,
+    cal: &UsedCalibration,
+    settings: &ReduceSettings,
+) -> Option<String> {
+    let w = cal.filter_window_s?;
+    if settings.window != Window::Calibration {
+        return None;
+    }
+    let r = c
+        .ring
+        .filter(|r| r.prominence >= crate::dsp::condition::MIN_PROMINENCE)?;
+    ((r.period_s / w - 1.0).abs() > 0.05).then(|| {
+        format!(
+            "the shot rings at {:.1} us, the calibration's window is {:.1} us: check the rod and its calibration",
+            r.period_s * 1e6,
+            w * 1e6
+        )
+    })
+}
+
+/// The reduction before its figures: the shot, its calibration and conditioning, and its
+/// filtered record when traces are kept.
+fn skeleton(
+    record: &Record,
+    c: &Conditioned,
+    cal: &UsedCalibration,
+    settings: &ReduceSettings,
+) -> ShotReduction {
     let filtered = settings
         .keep_traces
-        .then(|| filtered_record(record, &c, Some((cal.factor_pa_per_v, cal.source.as_str()))));
-    let mut out = ShotReduction {
-        shot_id: shot_id.clone(),
+        .then(|| filtered_record(record, c, Some((cal.factor_pa_per_v, cal.source.as_str()))));
+    ShotReduction {
+        shot_id: record.shot_id(),
         source: None,
-        kind,
+        kind: record.shot_kind(),
         rod_id: record.meta.get("rod_id").map(|v| v.to_string()),
         date: record.meta.get("date").map(|v| v.to_string()),
         calibration: cal.clone(),
@@ -890,44 +930,68 @@ pub fn shot_with(
         traces: None,
         filtered,
         rod: None,
-    };
-    let applied_fig = applied(&c, &mut warnings);
-    if kind == ShotKind::Direct {
-        let delay = resolved
-            .direct_rod
-            .as_ref()
-            .map(|r| r.rod().gauge_delay_s());
-        out.direct = Some(direct::check(
-            &c,
-            &cal,
-            &settings.reference,
-            delay,
-            &mut warnings,
-        ));
-        if let Some((a, _, _)) = &applied_fig {
-            out.applied = Some(a.clone());
-        }
-        if settings.keep_traces {
-            out.traces = Some(Traces {
-                t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
-                dt_s: dt,
-                trigger: trig,
-                applied_arrival: applied_fig.as_ref().map(|f| f.1),
-                applied_pa: c.pressure("P1").map(|p| p.pa.clone()).unwrap_or_default(),
-                transmitted_pa: gauges.to_vec(),
-                raw_gauges_pa: c
-                    .gauge_mean_v
-                    .iter()
-                    .map(|v| v * cal.factor_pa_per_v)
-                    .collect(),
-                applied_impulse_pa_s: Vec::new(),
-                transmitted_impulse_pa_s: Vec::new(),
-            });
-        }
-        out.warnings = warnings;
-        return Ok(out);
     }
-    // a foam shot
+}
+
+/// The sample the figures count time from: the trigger, clamped into the record.
+fn trigger_sample(c: &Conditioned) -> usize {
+    (c.trigger.max(0) as usize).min(c.n)
+}
+
+/// A direct shot: its drift check against the reference, the applied pulse and its traces.
+fn finish_direct(
+    out: &mut ShotReduction,
+    c: &Conditioned,
+    gauges: &[f64],
+    resolved: &Resolved,
+    settings: &ReduceSettings,
+    applied_fig: Option<(Applied, usize, &[f64])>,
+    warnings: &mut Vec<String>,
+) {
+    let cal = &resolved.calibration;
+    let delay = resolved
+        .direct_rod
+        .as_ref()
+        .map(|r| r.rod().gauge_delay_s());
+    out.direct = Some(direct::check(c, cal, &settings.reference, delay, warnings));
+    if let Some((a, _, _)) = &applied_fig {
+        out.applied = Some(a.clone());
+    }
+    if settings.keep_traces {
+        out.traces = Some(Traces {
+            t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
+            dt_s: 1.0 / c.fs,
+            trigger: trigger_sample(c),
+            applied_arrival: applied_fig.as_ref().map(|f| f.1),
+            applied_pa: c.pressure("P1").map(|p| p.pa.clone()).unwrap_or_default(),
+            transmitted_pa: gauges.to_vec(),
+            raw_gauges_pa: c
+                .gauge_mean_v
+                .iter()
+                .map(|v| v * cal.factor_pa_per_v)
+                .collect(),
+            applied_impulse_pa_s: Vec::new(),
+            transmitted_impulse_pa_s: Vec::new(),
+        });
+    }
+}
+
+/// A foam shot: the applied and transmitted pulses, the models against them, the figures
+/// stamped on the filtered record, and the traces.
+fn finish_foam(
+    out: &mut ShotReduction,
+    c: &Conditioned,
+    gauges: &[f64],
+    resolved: &Resolved,
+    settings: &ReduceSettings,
+    applied_fig: Option<(Applied, usize, &[f64])>,
+    warnings: &mut Vec<String>,
+) -> Result<(), ReduceError> {
+    let shot_id = out.shot_id.clone();
+    let cal = &resolved.calibration;
+    let dt = 1.0 / c.fs;
+    // the pulses are searched after the quiet part, wherever the DAQ triggered
+    let from = c.quiet_end.min(c.n);
     let (app, a_idx, p1_pa) = applied_fig.ok_or_else(|| ReduceError::NoSignal {
         shot: shot_id.clone(),
         what: match c
@@ -953,7 +1017,7 @@ pub fn shot_with(
         Some(f) => (f.specimen.clone(), &f.material, f.rod.clone()),
         None => {
             return Err(ReduceError::Metadata {
-                shot: shot_id,
+                shot: shot_id.clone(),
                 key: "kind",
                 problem: "foam, but its specimen was not resolved (reduce::resolve)".into(),
             })
@@ -961,7 +1025,7 @@ pub fn shot_with(
     };
     let measured = Measured {
         dt,
-        trigger: trig,
+        trigger: trigger_sample(c),
         applied_pa: p1_pa,
         applied_arrival: a_idx,
         applied_peak_pa: app.peak_pa,
@@ -987,22 +1051,9 @@ pub fn shot_with(
         (Some(u), g) => Some(u.hypot(g)),
         (None, g) => Some(g),
     };
-    let tr = transmitted(&c, &tp, unc);
+    let tr = transmitted(c, &tp, unc);
     if let Some(f) = &mut out.filtered {
-        f.meta.set("reduce.applied.arrival_s", app.arrival_s);
-        f.meta.set("reduce.applied.peak_pa", app.peak_pa);
-        f.meta.set("reduce.applied.impulse_pa_s", app.impulse_pa_s);
-        f.meta.set(
-            "reduce.applied.positive_duration_s",
-            app.positive_duration_s,
-        );
-        if let Some(p) = tr.plateau_pa {
-            f.meta.set("reduce.transmitted.plateau_pa", p);
-        }
-        f.meta.set("reduce.transmitted.peak_pa", tr.peak_pa);
-        f.meta
-            .set("reduce.transmitted.impulse_pa_s", tr.impulse_pa_s);
-        f.meta.set("reduce.transmitted.regime", tr.regime.as_str());
+        stamp_figures(&mut f.meta, &app, &tr);
     }
     out.impulse_ratio = Some(tr.impulse_pa_s / app.impulse_pa_s);
     out.applied = Some(app);
@@ -1013,7 +1064,7 @@ pub fn shot_with(
         out.traces = Some(Traces {
             t_s: (0..c.n).map(|i| c.time(i as f64)).collect(),
             dt_s: dt,
-            trigger: trig,
+            trigger: trigger_sample(c),
             applied_arrival: Some(a_idx),
             applied_pa: p1_pa.to_vec(),
             transmitted_pa: gauges.to_vec(),
@@ -1022,8 +1073,25 @@ pub fn shot_with(
             transmitted_impulse_pa_s: running_impulse(gauges, from, dt),
         });
     }
-    out.warnings = warnings;
-    Ok(out)
+    Ok(())
+}
+
+/// The shot's figures in the filtered record's metadata (`reduce.applied.*`,
+/// `reduce.transmitted.*`).
+fn stamp_figures(meta: &mut crate::record::Meta, app: &Applied, tr: &Transmitted) {
+    meta.set("reduce.applied.arrival_s", app.arrival_s);
+    meta.set("reduce.applied.peak_pa", app.peak_pa);
+    meta.set("reduce.applied.impulse_pa_s", app.impulse_pa_s);
+    meta.set(
+        "reduce.applied.positive_duration_s",
+        app.positive_duration_s,
+    );
+    if let Some(p) = tr.plateau_pa {
+        meta.set("reduce.transmitted.plateau_pa", p);
+    }
+    meta.set("reduce.transmitted.peak_pa", tr.peak_pa);
+    meta.set("reduce.transmitted.impulse_pa_s", tr.impulse_pa_s);
+    meta.set("reduce.transmitted.regime", tr.regime.as_str());
 }
 
 #[cfg(test)]
