@@ -15,7 +15,9 @@ use super::arrival::{
 use super::baseline::{undo_ac_coupling, AC_COUPLING_TAU_S};
 use super::friedlander::{self, Friedlander};
 use super::gauges::{self, GaugeSource, BENDING_FLAG};
-use super::health::{assess, Action, Finding, GaugeView, PressureView, Status, Verdict};
+use super::health::{
+    assess, Action, Assessment, Finding, GaugeView, PressureView, Status, Verdict,
+};
 use super::moving_average::moving_average;
 use super::quiet::{level, probe_front, probe_of, quiet_end, Level, MIN_QUIET};
 use super::ring_period::{ring_period_under_load, RingEstimate, DEFAULT_BAND_HZ};
@@ -221,46 +223,14 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let n = record.n_samples();
     let scale = FrontScale::at(fs);
     let mut notes = Vec::new();
-    match opts.window {
-        Window::Seconds(w) if !Window::in_range(w) => {
-            return Err(DspError::BadWindow { window_s: w })
-        }
-        Window::Calibration => return Err(DspError::UnresolvedWindow),
-        _ => {}
-    }
-    for c in &record.channels {
-        if c.kind == ChannelKind::Pressure && c.unit == "V" && c.sensitivity_pa_per_v.is_none() {
-            return Err(DspError::NoSensitivity {
-                channel: c.name.clone(),
-            });
-        }
-    }
+    check_asked(record, opts)?;
     // 3 (first, as it decides what else is needed): which channels are the gauges
-    let gauge_idx = gauge_channels(record, opts)?;
-    let gauge_names: Vec<String> = gauge_idx
-        .iter()
-        .map(|&i| record.channels[i].name.clone())
-        .collect();
-    let pressure_idx: Vec<usize> = (0..record.channels.len())
-        .filter(|&i| record.channels[i].kind == ChannelKind::Pressure && !gauge_idx.contains(&i))
-        .filter(|&i| {
-            opts.pressures
-                .as_ref()
-                .is_none_or(|w| w.iter().any(|n| *n == record.channels[i].name))
-        })
-        .collect();
-    // the face's and the upstream transducer are checked even when the figures need only
-    // one of them: where they sit says whether they are wired right
-    let checked_idx: Vec<usize> = [FACE_CHANNEL, UPSTREAM_CHANNEL]
-        .iter()
-        .filter_map(|name| {
-            record
-                .channels
-                .iter()
-                .position(|c| c.name == *name && c.kind == ChannelKind::Pressure)
-        })
-        .filter(|i| !gauge_idx.contains(i) && !pressure_idx.contains(i))
-        .collect();
+    let Selected {
+        gauge_idx,
+        gauge_names,
+        pressure_idx,
+        checked_idx,
+    } = select(record, opts)?;
     let all_p: Vec<usize> = pressure_idx.iter().chain(&checked_idx).copied().collect();
     let status: Vec<Option<Status>> = record
         .channels
@@ -316,19 +286,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         })
         .filter(|(_, k)| k.any())
         .collect();
-    let mut findings: Vec<Finding> = Vec::new();
-    for (name, k) in &clipped {
-        notes.push(format!(
-            "channel {name} is {}: its extreme is not measured",
-            k.describe()
-        ));
-        findings.push(Finding {
-            channel: name.clone(),
-            verdict: Verdict::Clipped,
-            action: Action::Noted,
-            evidence: format!("{}: its extreme is not measured", k.describe()).into(),
-        });
-    }
+    let mut findings = clipping_findings(&clipped, &mut notes);
 
     // the quiet part: before the first front of any channel, wherever the trigger is
     let fronts: Vec<f64> = praw
@@ -364,34 +322,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     }
 
     // the instruments' health (dsp::health): verdicts, and what is done about them
-    let gviews: Vec<GaugeView> = graw
-        .iter()
-        .zip(&gauge_idx)
-        .map(|(g, &i)| GaugeView {
-            name: &g.name,
-            x: &g.x,
-            noise: g
-                .level
-                .noise
-                .max(g.probe_noise * f64::from(!g.level.measured)),
-            front: g.front.map(|f| f.index),
-            dead: g.dead,
-            status: status[i],
-        })
-        .collect();
-    let pviews: Vec<PressureView> = praw
-        .iter()
-        .zip(&all_p)
-        .filter(|(p, _)| p.name == FACE_CHANNEL || p.name == UPSTREAM_CHANNEL)
-        .map(|(p, &i)| PressureView {
-            name: &p.name,
-            x: &p.x,
-            front: p.front.map(|f| f.index),
-            dead: p.dead,
-            status: status[i],
-        })
-        .collect();
-    let health = assess(&gviews, &pviews, fs, FACE_CHANNEL, UPSTREAM_CHANNEL);
+    let health = instruments_health(&graw, &gauge_idx, &praw, &all_p, &status, fs);
     findings.extend(health.findings.iter().cloned());
     // one line a channel: ok only when nothing else was found on it
     findings = tidy(findings);
@@ -433,8 +364,6 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .filter(|(_, w)| **w != 0.0)
         .map(|(n, _)| n)
         .collect();
-    drop(gviews);
-    drop(pviews);
     let gauge_mean_v = if gsrc.is_empty() {
         notes.push("no strain channels: no transmitted stress".into());
         Vec::new()
@@ -495,19 +424,11 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let pressures = arrivals(praw, &health.unusable_pressures, fs);
 
     // 7: Friedlander fit of the applied pressure
-    let applied_src = pressures
-        .iter()
-        .find(|p| p.name == FACE_CHANNEL)
-        .and_then(|p| p.arrival.map(|a| (p, a)))
-        .or_else(|| {
-            pressures
-                .iter()
-                .find(|p| p.name == opts.reference)
-                .and_then(|p| p.reflected.map(|a| (p, a)))
-        });
-    let applied = applied_src
-        .filter(|_| opts.products.applied_fit)
-        .and_then(|(p, a)| fit_applied(&p.pa, a.index, fs, wlen));
+    let applied = if opts.products.applied_fit {
+        applied_fit(&pressures, &opts.reference, fs, wlen)
+    } else {
+        None
+    };
 
     Ok(Conditioned {
         fs,
@@ -531,6 +452,155 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         gauge_uncertainty_rel: health.uncertainty_rel,
         notes,
     })
+}
+
+/// What was asked is refused before any work when it cannot be done: a window out of range
+/// or not yet resolved from a calibration, a pressure channel in volts without its
+/// sensitivity.
+fn check_asked(record: &Record, opts: &ConditionOptions) -> Result<(), DspError> {
+    match opts.window {
+        Window::Seconds(w) if !Window::in_range(w) => {
+            return Err(DspError::BadWindow { window_s: w })
+        }
+        Window::Calibration => return Err(DspError::UnresolvedWindow),
+        _ => {}
+    }
+    for c in &record.channels {
+        if c.kind == ChannelKind::Pressure && c.unit == "V" && c.sensitivity_pa_per_v.is_none() {
+            return Err(DspError::NoSensitivity {
+                channel: c.name.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The channels the conditioning works on, by index into the record.
+struct Selected {
+    /// The rod's gauges, and their names.
+    gauge_idx: Vec<usize>,
+    gauge_names: Vec<String>,
+    /// The pressure channels the figures use.
+    pressure_idx: Vec<usize>,
+    /// P1 and P2 when the figures do not use them: checked only.
+    checked_idx: Vec<usize>,
+}
+
+/// Which channels are the gauges, which pressures the figures use, and which are only checked.
+fn select(record: &Record, opts: &ConditionOptions) -> Result<Selected, DspError> {
+    let gauge_idx = gauge_channels(record, opts)?;
+    let gauge_names: Vec<String> = gauge_idx
+        .iter()
+        .map(|&i| record.channels[i].name.clone())
+        .collect();
+    let pressure_idx: Vec<usize> = (0..record.channels.len())
+        .filter(|&i| record.channels[i].kind == ChannelKind::Pressure && !gauge_idx.contains(&i))
+        .filter(|&i| {
+            opts.pressures
+                .as_ref()
+                .is_none_or(|w| w.iter().any(|n| *n == record.channels[i].name))
+        })
+        .collect();
+    // the face's and the upstream transducer are checked even when the figures need only
+    // one of them: where they sit says whether they are wired right
+    let checked_idx: Vec<usize> = [FACE_CHANNEL, UPSTREAM_CHANNEL]
+        .iter()
+        .filter_map(|name| {
+            record
+                .channels
+                .iter()
+                .position(|c| c.name == *name && c.kind == ChannelKind::Pressure)
+        })
+        .filter(|i| !gauge_idx.contains(i) && !pressure_idx.contains(i))
+        .collect();
+    Ok(Selected {
+        gauge_idx,
+        gauge_names,
+        pressure_idx,
+        checked_idx,
+    })
+}
+
+/// A finding and a note for each clipped channel: its extreme is not measured.
+fn clipping_findings(
+    clipped: &[(String, super::clipping::Clipping)],
+    notes: &mut Vec<String>,
+) -> Vec<Finding> {
+    let mut findings = Vec::new();
+    for (name, k) in clipped {
+        notes.push(format!(
+            "channel {name} is {}: its extreme is not measured",
+            k.describe()
+        ));
+        findings.push(Finding {
+            channel: name.clone(),
+            verdict: Verdict::Clipped,
+            action: Action::Noted,
+            evidence: format!("{}: its extreme is not measured", k.describe()).into(),
+        });
+    }
+    findings
+}
+
+/// The instruments' health ([`assess`]) from the settled gauges (`graw`, channels
+/// `gauge_idx`) and pressures (`praw`, channels `all_p`: P1 and P2 are assessed).
+fn instruments_health(
+    graw: &[Prepared],
+    gauge_idx: &[usize],
+    praw: &[Prepared],
+    all_p: &[usize],
+    status: &[Option<Status>],
+    fs: f64,
+) -> Assessment {
+    let gviews: Vec<GaugeView> = graw
+        .iter()
+        .zip(gauge_idx)
+        .map(|(g, &i)| GaugeView {
+            name: &g.name,
+            x: &g.x,
+            noise: g
+                .level
+                .noise
+                .max(g.probe_noise * f64::from(!g.level.measured)),
+            front: g.front.map(|f| f.index),
+            dead: g.dead,
+            status: status[i],
+        })
+        .collect();
+    let pviews: Vec<PressureView> = praw
+        .iter()
+        .zip(all_p)
+        .filter(|(p, _)| p.name == FACE_CHANNEL || p.name == UPSTREAM_CHANNEL)
+        .map(|(p, &i)| PressureView {
+            name: &p.name,
+            x: &p.x,
+            front: p.front.map(|f| f.index),
+            dead: p.dead,
+            status: status[i],
+        })
+        .collect();
+    assess(&gviews, &pviews, fs, FACE_CHANNEL, UPSTREAM_CHANNEL)
+}
+
+/// Friedlander's fit of the applied pressure: on P1 from its arrival, else on the
+/// reference's reflected pulse.
+fn applied_fit(
+    pressures: &[PressureTrace],
+    reference: &str,
+    fs: f64,
+    wlen: f64,
+) -> Option<AppliedFit> {
+    let (p, a) = pressures
+        .iter()
+        .find(|p| p.name == FACE_CHANNEL)
+        .and_then(|p| p.arrival.map(|a| (p, a)))
+        .or_else(|| {
+            pressures
+                .iter()
+                .find(|p| p.name == reference)
+                .and_then(|p| p.reflected.map(|a| (p, a)))
+        })?;
+    fit_applied(&p.pa, a.index, fs, wlen)
 }
 
 /// The samples of the ring analysis: 26.2 ms (16384 samples at 625 kHz), a power of two.
