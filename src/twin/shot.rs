@@ -6,7 +6,7 @@ use super::truth::{
     TriggerTruth, Truth,
 };
 use super::{input, quantity, QsSpec, ScenarioError, ShotSpec};
-use crate::analysis::pulse::{load_after_rise, positive_phase, transmitted_pulse};
+use crate::analysis::pulse::{load_after_rise, positive_phase, transmitted_pulse, PositivePhase};
 use crate::numerics::rng::SplitMix64;
 use crate::physics::load::Load;
 use crate::physics::rod::{specimen_cells, specimen_on_rod};
@@ -153,109 +153,25 @@ pub(super) fn make_shot(
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
         "foam" => {
-            let mname = s
-                .material
-                .as_deref()
-                .ok_or_else(|| input(&place, "a foam shot needs material"))?;
-            let m = crate::bench::materials::resolve(mname).map_err(|source| {
-                ScenarioError::Material {
-                    place: place.clone(),
-                    source,
-                }
-            })?;
-            if s.length.is_none() {
-                return Err(input(&place, "a foam shot needs length"));
-            }
-            let length = quantity(&s.length, 0.0, LENGTH, &place, "length")?;
-            let diameter = quantity(&s.diameter, 44e-3, LENGTH, &place, "diameter")?;
-            if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
-                return Err(input(&place, format!("length {length} m and diameter {diameter} m must be positive (length under 2 m)"
-                )));
-            }
-            let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
-            if !(10..=20000).contains(&cells) {
-                return Err(input(&place, format!("cells {cells}: 10 to 20000")));
-            }
-            let foam = m
-                .fv_foam()
-                .map_err(|e| input(&place, format!("material {}: {e}", m.name)))?;
-            let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
-            let problem = specimen_on_rod(
-                foam,
-                length,
-                Some(cells),
-                Load::sampled(times, face_daq.clone()),
-                rod,
-                n as f64 / fs,
+            let clock = Clock {
+                fs,
+                os,
+                h,
+                n,
+                pre_n,
+            };
+            let foam = foam_shot(s, &place, inst, &clock, &face_daq, &applied, limits)?;
+            meta.set(key::MATERIAL, foam.specimen.material.as_str());
+            meta.set(key::DENSITY_KG_M3, foam.specimen.density_kg_m3);
+            meta.set(key::LENGTH_MM, round_to(foam.specimen.length_m * 1e3, 1e-6));
+            meta.set(
+                key::DIAMETER_MM,
+                round_to(foam.specimen.diameter_m * 1e3, 1e-6),
             );
-            let sol = crate::physics::fv::run_within(&problem, limits).map_err(|source| {
-                ScenarioError::Fv {
-                    place: place.clone(),
-                    source,
-                }
-            })?;
-            // the transmitted stress on the analog grid
-            let out = sol.transmitted_at(0.0, h, n * os);
-            let tr_daq: Vec<f64> = out.iter().step_by(os).copied().collect();
-            let ring = (ring_period * fs).round() as usize;
-            let pulse = transmitted_pulse(&tr_daq, 0, 1.0 / fs, ring, peak)
-                .ok_or_else(|| input(&place, "no stress reaches the rod in the record"))?;
-            let tp = pulse.phase;
-            let plat = pulse.plateau.ok();
-            // the RPPL's critical length for this load, from the top of the reflected shock's
-            // rise (the RPPL's load starts with its jump)
-            let (_, rppl_load) = load_after_rise(&face_daq, arr, 1.0 / fs);
-            let comp = m.rppl.compaction(&rppl_load).ok();
-            let applied_impulse_record = face_daq.iter().sum::<f64>() / fs;
-            let decim = 4;
-            truth.specimen = Some(SpecimenTruth {
-                material: m.name.clone(),
-                density_kg_m3: m.rho_kg_m3,
-                length_m: length,
-                diameter_m: diameter,
-                cells,
-                sigma_p0_pa: foam.sigma_p0(),
-            });
-            truth.transmitted = Some(TransmittedTruth {
-                arrival_s: t_rel(tp.arrival),
-                peak_pa: tp.peak,
-                peak_time_s: t_rel(tp.peak_index),
-                plateau_pa: plat.map(|p| p.level),
-                plateau_window_s: plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
-                plateau_start_s: plat.map(|p| t_rel(p.start)),
-                plateau_duration_s: plat.map(|p| (p.hi - p.start) as f64 / fs),
-                peak_over_plateau: plat.map(|p| tp.peak / p.level),
-                enhancement_ratio: pulse.enhancement_ratio,
-                enhanced: pulse.enhanced,
-                above_applied: tp.peak > peak,
-                peak_over_applied: tp.peak / peak,
-                regime: pulse.regime.as_str().to_string(),
-                impulse_pa_s: tr_daq.iter().sum::<f64>() / fs,
-                applied_impulse_pa_s: applied_impulse_record,
-                positive_impulse_pa_s: tp.impulse,
-                // the stress the twin put on the rod face, every 4th sample (6.4 us) to 0.1 Pa
-                history: History {
-                    t0_s: t_rel(0),
-                    dt_s: decim as f64 / fs,
-                    pa: tr_daq
-                        .iter()
-                        .step_by(decim)
-                        .map(|v| round_to(*v, 0.1))
-                        .collect(),
-                },
-            });
-            truth.rppl = Some(RpplTruth {
-                sigma0_pa: m.rppl.sigma0,
-                eps_d: m.rppl.eps_d,
-                t_c_s: comp.as_ref().map(|c| c.t_c_s),
-                l_cr_m: comp.as_ref().map(|c| c.l_cr_m),
-                length_over_l_cr: comp.as_ref().map(|c| length / c.l_cr_m),
-            });
-            meta.set(key::MATERIAL, m.name.as_str());
-            meta.set(key::DENSITY_KG_M3, m.rho_kg_m3);
-            meta.set(key::LENGTH_MM, round_to(length * 1e3, 1e-6));
-            meta.set(key::DIAMETER_MM, round_to(diameter * 1e3, 1e-6));
-            out
+            truth.specimen = Some(foam.specimen);
+            truth.transmitted = Some(foam.transmitted);
+            truth.rppl = Some(foam.rppl);
+            foam.stress
         }
         k => {
             return Err(input(
@@ -316,6 +232,155 @@ pub(super) fn make_shot(
         truth,
         id: s.id.clone(),
         layout: s.layout.clone(),
+    })
+}
+
+/// The DAQ's clock of a shot: its rate, the oversampling of the analog side and its step,
+/// the samples and where the trigger falls.
+struct Clock {
+    fs: f64,
+    os: usize,
+    h: f64,
+    n: usize,
+    pre_n: usize,
+}
+
+impl Clock {
+    /// Seconds from the trigger of sample `k`.
+    fn t_rel(&self, k: usize) -> f64 {
+        (k as f64 - self.pre_n as f64) / self.fs
+    }
+}
+
+/// A foam shot's specimen run: the stress it puts on the rod face (on the analog grid) and
+/// the truth of its specimen, its transmitted pulse and the RPPL's critical length.
+struct FoamShot {
+    stress: Vec<f64>,
+    specimen: SpecimenTruth,
+    transmitted: TransmittedTruth,
+    rppl: RpplTruth,
+}
+
+/// The specimen of foam shot `s` on the rod under the face's load `face_daq` (at the DAQ's
+/// rate, its positive phase `applied`), run by the finite volumes within `limits`.
+fn foam_shot(
+    s: &ShotSpec,
+    place: &str,
+    inst: &Instruments,
+    clock: &Clock,
+    face_daq: &[f64],
+    applied: &PositivePhase,
+    limits: &crate::physics::work::Limits,
+) -> Result<FoamShot, ScenarioError> {
+    let Clock { fs, os, h, n, .. } = *clock;
+    let t_rel = |k: usize| clock.t_rel(k);
+    let (arr, peak) = (applied.arrival, applied.peak);
+    let rod = &inst.rod;
+    let ring_period = rod.ring_period_s();
+    let mname = s
+        .material
+        .as_deref()
+        .ok_or_else(|| input(place, "a foam shot needs material"))?;
+    let m = crate::bench::materials::resolve(mname).map_err(|source| ScenarioError::Material {
+        place: place.to_string(),
+        source,
+    })?;
+    if s.length.is_none() {
+        return Err(input(place, "a foam shot needs length"));
+    }
+    let length = quantity(&s.length, 0.0, LENGTH, place, "length")?;
+    let diameter = quantity(&s.diameter, 44e-3, LENGTH, place, "diameter")?;
+    if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
+        return Err(input(
+            place,
+            format!(
+                "length {length} m and diameter {diameter} m must be positive (length under 2 m)"
+            ),
+        ));
+    }
+    let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
+    if !(10..=20000).contains(&cells) {
+        return Err(input(place, format!("cells {cells}: 10 to 20000")));
+    }
+    let foam = m
+        .fv_foam()
+        .map_err(|e| input(place, format!("material {}: {e}", m.name)))?;
+    let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
+    let problem = specimen_on_rod(
+        foam,
+        length,
+        Some(cells),
+        Load::sampled(times, face_daq.to_vec()),
+        rod,
+        n as f64 / fs,
+    );
+    let sol =
+        crate::physics::fv::run_within(&problem, limits).map_err(|source| ScenarioError::Fv {
+            place: place.to_string(),
+            source,
+        })?;
+    // the transmitted stress on the analog grid
+    let out = sol.transmitted_at(0.0, h, n * os);
+    let tr_daq: Vec<f64> = out.iter().step_by(os).copied().collect();
+    let ring = (ring_period * fs).round() as usize;
+    let pulse = transmitted_pulse(&tr_daq, 0, 1.0 / fs, ring, peak)
+        .ok_or_else(|| input(place, "no stress reaches the rod in the record"))?;
+    let tp = pulse.phase;
+    let plat = pulse.plateau.ok();
+    // the RPPL's critical length for this load, from the top of the reflected shock's
+    // rise (the RPPL's load starts with its jump)
+    let (_, rppl_load) = load_after_rise(face_daq, arr, 1.0 / fs);
+    let comp = m.rppl.compaction(&rppl_load).ok();
+    let applied_impulse_record = face_daq.iter().sum::<f64>() / fs;
+    let decim = 4;
+    let specimen = SpecimenTruth {
+        material: m.name.clone(),
+        density_kg_m3: m.rho_kg_m3,
+        length_m: length,
+        diameter_m: diameter,
+        cells,
+        sigma_p0_pa: foam.sigma_p0(),
+    };
+    let transmitted = TransmittedTruth {
+        arrival_s: t_rel(tp.arrival),
+        peak_pa: tp.peak,
+        peak_time_s: t_rel(tp.peak_index),
+        plateau_pa: plat.map(|p| p.level),
+        plateau_window_s: plat.map(|p| [t_rel(p.lo), t_rel(p.hi)]),
+        plateau_start_s: plat.map(|p| t_rel(p.start)),
+        plateau_duration_s: plat.map(|p| (p.hi - p.start) as f64 / fs),
+        peak_over_plateau: plat.map(|p| tp.peak / p.level),
+        enhancement_ratio: pulse.enhancement_ratio,
+        enhanced: pulse.enhanced,
+        above_applied: tp.peak > peak,
+        peak_over_applied: tp.peak / peak,
+        regime: pulse.regime.as_str().to_string(),
+        impulse_pa_s: tr_daq.iter().sum::<f64>() / fs,
+        applied_impulse_pa_s: applied_impulse_record,
+        positive_impulse_pa_s: tp.impulse,
+        // the stress the twin put on the rod face, every 4th sample (6.4 us) to 0.1 Pa
+        history: History {
+            t0_s: t_rel(0),
+            dt_s: decim as f64 / fs,
+            pa: tr_daq
+                .iter()
+                .step_by(decim)
+                .map(|v| round_to(*v, 0.1))
+                .collect(),
+        },
+    };
+    let rppl = RpplTruth {
+        sigma0_pa: m.rppl.sigma0,
+        eps_d: m.rppl.eps_d,
+        t_c_s: comp.as_ref().map(|c| c.t_c_s),
+        l_cr_m: comp.as_ref().map(|c| c.l_cr_m),
+        length_over_l_cr: comp.as_ref().map(|c| length / c.l_cr_m),
+    };
+    Ok(FoamShot {
+        stress: out,
+        specimen,
+        transmitted,
+        rppl,
     })
 }
 
