@@ -303,6 +303,213 @@ fn median_signal(g: &[GaugeView], sign: &[f64], of: &[usize], lo: usize, hi: usi
         .collect()
 }
 
+/// What the gauges' checks have found and decided so far: the findings, each gauge's sign
+/// and whether it is left out, a refusal, and the gauges that sit in the wrong place.
+struct GaugeVerdicts {
+    findings: Vec<Finding>,
+    sign: Vec<f64>,
+    out: Vec<bool>,
+    refusal: Option<String>,
+    wrong_gauges: Vec<usize>,
+}
+
+/// The gauges' checks over the loading window from their common front at sample `f` (the
+/// first `span` samples of every gauge): noise only, inverted, swapped or misplaced, and
+/// gain off, against their siblings ([`assess`]'s steps, in its order).
+fn loaded_gauge_checks(
+    g: &[GaugeView],
+    f: f64,
+    span: usize,
+    fs: f64,
+    verdicts: &mut GaugeVerdicts,
+) {
+    let GaugeVerdicts {
+        findings,
+        sign,
+        out,
+        refusal,
+        wrong_gauges,
+    } = verdicts;
+    let us = |samples: f64| samples / fs * 1e6;
+    let tol = super::arrival::FrontScale::at(fs).level as f64;
+    let lo = (f.ceil() as usize).min(span);
+    let hi = (lo + (LOADING_S * fs) as usize).min(span);
+    // noise only
+    let snr: Vec<f64> = g
+        .iter()
+        .map(|v| rms(&v.x[lo..hi]) / v.noise.max(f64::MIN_POSITIVE))
+        .collect();
+    let best = (0..g.len())
+        .filter(|k| !out[*k])
+        .map(|k| snr[k])
+        .fold(0.0, f64::max);
+    for (k, v) in g.iter().enumerate() {
+        if !out[k] && snr[k] < NOISE_ONLY && best > SIGNAL {
+            out[k] = true;
+            findings.push(Finding::new(
+                v.name,
+                Verdict::Disconnected,
+                Action::Dropped,
+                format!(
+                    "noise only: rms {:.2} times its quiet noise over the loading window, where a sibling shows {:.0} times",
+                    snr[k], best
+                ),
+            ));
+        }
+    }
+    // timing: a gauge feeling the load well before its siblings carries a pressure
+    for (k, v) in g.iter().enumerate() {
+        if out[k] {
+            continue;
+        }
+        if let Some(fk) = v.front {
+            if fk < f - tol {
+                wrong_gauges.push(k);
+                out[k] = true;
+                findings.push(Finding::new(
+                    v.name,
+                    Verdict::WrongPlace,
+                    Action::Refused,
+                    format!(
+                        "its first front comes {:.1} us before its siblings' (gauges at one station feel the load within a sample of each other): a pressure-shaped signal on a gauge channel",
+                        us(f - fk)
+                    ),
+                ));
+            }
+        }
+    }
+    // polarity, likeness and gain against the siblings' median
+    let usable = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).collect::<Vec<_>>();
+    let u = usable(out);
+    if u.len() >= 2 && hi > lo + 16 {
+        // the polarity that makes the gauges agree best (the signs maximising the sum of
+        // their pairwise correlations; at most 8 choices for four gauges), then the
+        // compressive-positive convention for the whole set: its loading-window mean is
+        // positive. A gauge left with the minus sign reads the load inverted.
+        let w = |k: usize| &g[k].x[lo..hi];
+        let rho: Vec<Vec<f64>> = u
+            .iter()
+            .map(|&a| u.iter().map(|&b| corr_gain(w(a), w(b)).0).collect())
+            .collect();
+        let m = u.len();
+        let mut best = (f64::NEG_INFINITY, 0usize);
+        for bits in 0..(1usize << (m - 1)) {
+            let s_of = |i: usize| {
+                if i > 0 && bits >> (i - 1) & 1 == 1 {
+                    -1.0
+                } else {
+                    1.0
+                }
+            };
+            let mut score = 0.0;
+            for (i, row) in rho.iter().enumerate() {
+                for (j, r) in row.iter().enumerate().skip(i + 1) {
+                    score += s_of(i) * s_of(j) * r;
+                }
+            }
+            if score > best.0 + 1e-12 {
+                best = (score, bits);
+            }
+        }
+        let mut polar = vec![1.0; g.len()];
+        for (i, &k) in u.iter().enumerate() {
+            polar[k] = if i > 0 && best.1 >> (i - 1) & 1 == 1 {
+                -1.0
+            } else {
+                1.0
+            };
+        }
+        let mean_of = |k: usize| w(k).iter().sum::<f64>() / (hi - lo) as f64;
+        let total: f64 = u.iter().map(|&k| polar[k] * mean_of(k)).sum();
+        // fewer minus signs than plus ones decide a tie-free case; the mean decides the rest
+        let minus = u.iter().filter(|&&k| polar[k] < 0.0).count();
+        let flip_all = if 2 * minus == m {
+            total < 0.0
+        } else {
+            2 * minus > m
+        };
+        if flip_all {
+            for &k in &u {
+                polar[k] = -polar[k];
+            }
+        }
+        for &k in &u {
+            let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
+            let r = median_signal(g, &polar, &others, lo, hi);
+            let (rho, gain) = corr_gain(&g[k].x[lo..hi], &r);
+            if polar[k] < 0.0 && rho < -MIN_CORRELATION {
+                sign[k] = -1.0;
+                findings.push(Finding::new(
+                    g[k].name,
+                    Verdict::Inverted,
+                    Action::Flipped,
+                    format!(
+                        "its loading-window signal is anti-correlated with its siblings' (correlation {rho:.3}, gain {gain:.2})"
+                    ),
+                ));
+            } else if rho.abs() < MIN_CORRELATION {
+                out[k] = true;
+                findings.push(Finding::new(
+                    g[k].name,
+                    Verdict::UnlikeSiblings,
+                    Action::Dropped,
+                    format!(
+                        "its loading-window signal does not follow its siblings' (correlation {rho:.3})"
+                    ),
+                ));
+            }
+        }
+        // gains, the worst first
+        loop {
+            let u = usable(out);
+            if u.len() < 2 {
+                break;
+            }
+            let gains: Vec<(usize, f64)> = u
+                .iter()
+                .map(|&k| {
+                    let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
+                    let r = median_signal(g, sign, &others, lo, hi);
+                    let x: Vec<f64> = g[k].x[lo..hi].iter().map(|v| v * sign[k]).collect();
+                    (k, corr_gain(&x, &r).1)
+                })
+                .collect();
+            let worst = gains
+                .iter()
+                .copied()
+                .filter(|(_, k)| !(*k > 0.0 && k.ln().abs() <= MAX_GAIN.ln()))
+                .max_by(|a, b| {
+                    let d = |x: f64| if x > 0.0 { x.ln().abs() } else { f64::INFINITY };
+                    d(a.1).total_cmp(&d(b.1))
+                });
+            let Some((k, gain)) = worst else { break };
+            if u.len() == 2 {
+                *refusal = Some(format!(
+                    "{} and {} read {:.2} times apart and no third gauge says which is right",
+                    g[u[0]].name,
+                    g[u[1]].name,
+                    gains[0]
+                        .1
+                        .abs()
+                        .max(1e-9)
+                        .max(1.0 / gains[0].1.abs().max(1e-9))
+                ));
+                break;
+            }
+            out[k] = true;
+            findings.push(Finding::new(
+                g[k].name,
+                Verdict::GainOff,
+                Action::Dropped,
+                format!(
+                    "it reads {gain:.2} times its siblings' median over the loading window (healthy gauges stay within {:.0}%)",
+                    100.0 * (MAX_GAIN - 1.0)
+                ),
+            ));
+        }
+    }
+}
+
 /// The checks of the module doc on a shot's gauges and pressure channels, sampled at `fs`.
 /// `face` names the pressure at the loaded face (P1), `upstream` the one upstream of it
 /// (P2); `need_face` says whether the figures need the face's pressure (a foam shot).
@@ -316,10 +523,10 @@ pub fn assess(
     let us = |samples: f64| samples / fs * 1e6;
     let tol = super::arrival::FrontScale::at(fs).level as f64;
     let mut findings: Vec<Finding> = Vec::new();
-    let mut sign = vec![1.0; g.len()];
+    let sign = vec![1.0; g.len()];
     let mut out = vec![false; g.len()];
-    let mut refusal: Option<String> = None;
-    let mut wrong_gauges: Vec<usize> = Vec::new();
+    let refusal: Option<String> = None;
+    let wrong_gauges: Vec<usize> = Vec::new();
 
     // dead gauges
     for (k, v) in g.iter().enumerate() {
@@ -342,181 +549,23 @@ pub fn assess(
         .collect();
     let front = (!fronts.is_empty()).then(|| median_of(&mut fronts));
     let span = g.iter().map(|v| v.x.len()).min().unwrap_or(0);
+    let mut verdicts = GaugeVerdicts {
+        findings,
+        sign,
+        out,
+        refusal,
+        wrong_gauges,
+    };
     if let Some(f) = front {
-        let lo = (f.ceil() as usize).min(span);
-        let hi = (lo + (LOADING_S * fs) as usize).min(span);
-        // noise only
-        let snr: Vec<f64> = g
-            .iter()
-            .map(|v| rms(&v.x[lo..hi]) / v.noise.max(f64::MIN_POSITIVE))
-            .collect();
-        let best = (0..g.len())
-            .filter(|k| !out[*k])
-            .map(|k| snr[k])
-            .fold(0.0, f64::max);
-        for (k, v) in g.iter().enumerate() {
-            if !out[k] && snr[k] < NOISE_ONLY && best > SIGNAL {
-                out[k] = true;
-                findings.push(Finding::new(
-                    v.name,
-                    Verdict::Disconnected,
-                    Action::Dropped,
-                    format!(
-                        "noise only: rms {:.2} times its quiet noise over the loading window, where a sibling shows {:.0} times",
-                        snr[k], best
-                    ),
-                ));
-            }
-        }
-        // timing: a gauge feeling the load well before its siblings carries a pressure
-        for (k, v) in g.iter().enumerate() {
-            if out[k] {
-                continue;
-            }
-            if let Some(fk) = v.front {
-                if fk < f - tol {
-                    wrong_gauges.push(k);
-                    out[k] = true;
-                    findings.push(Finding::new(
-                        v.name,
-                        Verdict::WrongPlace,
-                        Action::Refused,
-                        format!(
-                            "its first front comes {:.1} us before its siblings' (gauges at one station feel the load within a sample of each other): a pressure-shaped signal on a gauge channel",
-                            us(f - fk)
-                        ),
-                    ));
-                }
-            }
-        }
-        // polarity, likeness and gain against the siblings' median
-        let usable = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).collect::<Vec<_>>();
-        let u = usable(&out);
-        if u.len() >= 2 && hi > lo + 16 {
-            // the polarity that makes the gauges agree best (the signs maximising the sum of
-            // their pairwise correlations; at most 8 choices for four gauges), then the
-            // compressive-positive convention for the whole set: its loading-window mean is
-            // positive. A gauge left with the minus sign reads the load inverted.
-            let w = |k: usize| &g[k].x[lo..hi];
-            let rho: Vec<Vec<f64>> = u
-                .iter()
-                .map(|&a| u.iter().map(|&b| corr_gain(w(a), w(b)).0).collect())
-                .collect();
-            let m = u.len();
-            let mut best = (f64::NEG_INFINITY, 0usize);
-            for bits in 0..(1usize << (m - 1)) {
-                let s_of = |i: usize| {
-                    if i > 0 && bits >> (i - 1) & 1 == 1 {
-                        -1.0
-                    } else {
-                        1.0
-                    }
-                };
-                let mut score = 0.0;
-                for (i, row) in rho.iter().enumerate() {
-                    for (j, r) in row.iter().enumerate().skip(i + 1) {
-                        score += s_of(i) * s_of(j) * r;
-                    }
-                }
-                if score > best.0 + 1e-12 {
-                    best = (score, bits);
-                }
-            }
-            let mut polar = vec![1.0; g.len()];
-            for (i, &k) in u.iter().enumerate() {
-                polar[k] = if i > 0 && best.1 >> (i - 1) & 1 == 1 {
-                    -1.0
-                } else {
-                    1.0
-                };
-            }
-            let mean_of = |k: usize| w(k).iter().sum::<f64>() / (hi - lo) as f64;
-            let total: f64 = u.iter().map(|&k| polar[k] * mean_of(k)).sum();
-            // fewer minus signs than plus ones decide a tie-free case; the mean decides the rest
-            let minus = u.iter().filter(|&&k| polar[k] < 0.0).count();
-            let flip_all = if 2 * minus == m {
-                total < 0.0
-            } else {
-                2 * minus > m
-            };
-            if flip_all {
-                for &k in &u {
-                    polar[k] = -polar[k];
-                }
-            }
-            for &k in &u {
-                let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
-                let r = median_signal(g, &polar, &others, lo, hi);
-                let (rho, gain) = corr_gain(&g[k].x[lo..hi], &r);
-                if polar[k] < 0.0 && rho < -MIN_CORRELATION {
-                    sign[k] = -1.0;
-                    findings.push(Finding::new(
-                        g[k].name,
-                        Verdict::Inverted,
-                        Action::Flipped,
-                        format!(
-                            "its loading-window signal is anti-correlated with its siblings' (correlation {rho:.3}, gain {gain:.2})"
-                        ),
-                    ));
-                } else if rho.abs() < MIN_CORRELATION {
-                    out[k] = true;
-                    findings.push(Finding::new(
-                        g[k].name,
-                        Verdict::UnlikeSiblings,
-                        Action::Dropped,
-                        format!(
-                            "its loading-window signal does not follow its siblings' (correlation {rho:.3})"
-                        ),
-                    ));
-                }
-            }
-            // gains, the worst first
-            loop {
-                let u = usable(&out);
-                if u.len() < 2 {
-                    break;
-                }
-                let gains: Vec<(usize, f64)> = u
-                    .iter()
-                    .map(|&k| {
-                        let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
-                        let r = median_signal(g, &sign, &others, lo, hi);
-                        let x: Vec<f64> = g[k].x[lo..hi].iter().map(|v| v * sign[k]).collect();
-                        (k, corr_gain(&x, &r).1)
-                    })
-                    .collect();
-                let worst = gains
-                    .iter()
-                    .copied()
-                    .filter(|(_, k)| !(*k > 0.0 && k.ln().abs() <= MAX_GAIN.ln()))
-                    .max_by(|a, b| {
-                        let d = |x: f64| if x > 0.0 { x.ln().abs() } else { f64::INFINITY };
-                        d(a.1).total_cmp(&d(b.1))
-                    });
-                let Some((k, gain)) = worst else { break };
-                if u.len() == 2 {
-                    refusal =
-                        Some(format!(
-                        "{} and {} read {:.2} times apart and no third gauge says which is right",
-                        g[u[0]].name,
-                        g[u[1]].name,
-                        gains[0].1.abs().max(1e-9).max(1.0 / gains[0].1.abs().max(1e-9))
-                    ));
-                    break;
-                }
-                out[k] = true;
-                findings.push(Finding::new(
-                    g[k].name,
-                    Verdict::GainOff,
-                    Action::Dropped,
-                    format!(
-                        "it reads {gain:.2} times its siblings' median over the loading window (healthy gauges stay within {:.0}%)",
-                        100.0 * (MAX_GAIN - 1.0)
-                    ),
-                ));
-            }
-        }
+        loaded_gauge_checks(g, f, span, fs, &mut verdicts);
     }
+    let GaugeVerdicts {
+        mut findings,
+        mut sign,
+        mut out,
+        mut refusal,
+        mut wrong_gauges,
+    } = verdicts;
 
     // pressure channels: dead, no front, and where they sit
     let mut unusable = Vec::new();
