@@ -230,7 +230,7 @@ fn trial(
         t_end,
         gauges: Vec::new(),
     };
-    let r = run_within(&problem, limits).map_err(|e| MatchError::Run(e.to_string()))?;
+    let r = run_within(&problem, limits).map_err(MatchError::Gas)?;
     let (ts, pa) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let over: Vec<f64> = pa.iter().map(|p| p - lab.p1).collect();
     let start = over
@@ -267,6 +267,10 @@ fn trial(
 pub enum MatchError {
     #[error(transparent)]
     Spec(#[from] TubeSpecError),
+    /// The tube's run failed (refused past its limits, or stalled).
+    #[error("the numerical tube: {0}")]
+    Gas(#[source] crate::physics::exact::gas_riemann::GasError),
+    /// The run gave nothing to match.
     #[error("the numerical tube: {0}")]
     Run(String),
 }
@@ -275,7 +279,8 @@ impl crate::error::Blame for MatchError {
     fn is_bad_input(&self) -> bool {
         match self {
             MatchError::Spec(e) => e.is_bad_input(),
-            // a run past its limits names them; the user's request
+            // as the gas solver answers for its error (a run past its limits names them)
+            MatchError::Gas(e) => e.is_bad_input(),
             MatchError::Run(_) => true,
         }
     }
