@@ -13,9 +13,15 @@ pub enum RecordError {
         #[source]
         source: std::io::Error,
     },
-    /// The output could not be written (directory missing, disk full, permissions).
-    #[error("{path}: cannot write: {problem}")]
-    Write { path: PathBuf, problem: String },
+    /// The output could not be written (directory missing, disk full, permissions): the
+    /// cause is the file system's or the HDF5 library's error when there is one, else what
+    /// the writer found.
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: WriteCause,
+    },
     /// The content matches none of the layouts (CSV, HDF5, MCAP, foreign text export).
     #[error("{path}: not a shot record: {found}; expected a blastlab CSV, an HDF5 file, an MCAP file or a text export of a DAQ program")]
     UnknownLayout { path: PathBuf, found: String },
@@ -89,3 +95,30 @@ impl crate::error::Blame for RecordError {
 }
 
 pub type Result<T> = std::result::Result<T, RecordError>;
+
+/// Why a write failed: the lower error itself (an `io::Error`, an HDF5 error), or the
+/// writer's own words when there is none (`"text".into()`).
+pub type WriteCause = Box<dyn std::error::Error + Send + Sync>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A write that fails keeps the file system's error as its source (a caller can ask its
+    /// kind), and says it in its message.
+    #[test]
+    fn a_failed_write_keeps_its_cause() {
+        let record = crate::record::synthetic::lab_like_record("S1", 1000, 1);
+        let path = std::path::Path::new("/nonexistent-folder/x.csv");
+        let e = crate::record::write_record(&record, path).unwrap_err();
+        assert!(matches!(e, RecordError::Write { .. }));
+        assert!(e
+            .to_string()
+            .starts_with("/nonexistent-folder/x.csv: cannot write: "));
+        let cause = std::error::Error::source(&e).expect("a source");
+        assert!(
+            cause.to_string().contains("No such file or directory"),
+            "{cause}"
+        );
+    }
+}

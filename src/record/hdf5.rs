@@ -505,7 +505,7 @@ fn write_compressed_chunks(
     use rayon::prelude::*;
     let werr = |problem: String| RecordError::Write {
         path: path.to_path_buf(),
-        problem,
+        source: problem.into(),
     };
     let compressed: Vec<Vec<u8>> = samples
         .par_chunks(chunk)
@@ -551,13 +551,13 @@ pub fn read_channel_plain(path: &Path, name: &str) -> Result<Vec<f32>> {
 fn write_attr(path: &Path, loc: &hdf5::Location, name: &str, value: &MetaValue) -> Result<()> {
     let err = |e: hdf5::Error| RecordError::Write {
         path: path.to_path_buf(),
-        problem: format!("attribute {name:?}: {e}"),
+        source: format!("attribute {name:?}: {e}").into(),
     };
     match value {
         MetaValue::Text(t) => {
             let v: VarLenUnicode = t.parse().map_err(|e| RecordError::Write {
                 path: path.to_path_buf(),
-                problem: format!("attribute {name:?}: {e}"),
+                source: format!("attribute {name:?}: {e}").into(),
             })?;
             loc.new_attr::<VarLenUnicode>()
                 .create(name)
@@ -588,7 +588,7 @@ fn write_attr(path: &Path, loc: &hdf5::Location, name: &str, value: &MetaValue) 
 pub fn write(record: &Record, path: &Path, packing: super::Packing) -> Result<()> {
     let werr = |e: hdf5::Error| RecordError::Write {
         path: path.to_path_buf(),
-        problem: e.to_string(),
+        source: e.into(),
     };
     // No file locking: blastlab writes to a private temporary file renamed into place once
     // complete, so nobody else opens it meanwhile; and a lock would outlive the write in

@@ -195,7 +195,7 @@ pub fn write<W: Write>(
     };
     let werr = |e: std::io::Error| RecordError::Write {
         path: path.to_path_buf(),
-        problem: e.to_string(),
+        source: e.into(),
     };
     let n = record.n_samples();
     let nch = record.channels.len();

@@ -20,7 +20,7 @@ pub mod synthetic;
 pub mod text;
 pub mod timebase;
 
-pub use error::{RecordError, Result};
+pub use error::{RecordError, Result, WriteCause};
 pub use foreign::{ImportHints, ImportReport};
 pub use model::{
     specimen_keys, Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record, ShotKind,
@@ -247,9 +247,9 @@ pub enum Packing {
 pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Result<()> {
     let layout = Layout::for_output(path)?;
     record.validate(path)?;
-    let werr = |problem: String| RecordError::Write {
+    let werr = |source: WriteCause| RecordError::Write {
         path: path.to_path_buf(),
-        problem,
+        source,
     };
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
@@ -264,14 +264,13 @@ pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Re
         .suffix(&ext)
         .tempfile_in(dir)
         .map_err(|e| {
-            werr(format!(
-                "cannot create a temporary file in {}: {e}",
-                dir.display()
-            ))
+            // the io error kept (its kind for a caller), with where it happened
+            let what = format!("cannot create a temporary file in {}: {e}", dir.display());
+            werr(std::io::Error::new(e.kind(), what).into())
         })?;
     match layout {
         Layout::Csv => {
-            csv::write(record, tmp.as_file()).map_err(|e| werr(e.to_string()))?;
+            csv::write(record, tmp.as_file()).map_err(|e| werr(e.into()))?;
         }
         Layout::Mcap => {
             let w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file());
@@ -279,7 +278,7 @@ pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Re
         }
         Layout::Hdf5 => {
             hdf5::write(record, tmp.path(), packing).map_err(|e| match e {
-                RecordError::Write { problem, .. } => werr(problem),
+                RecordError::Write { source, .. } => werr(source),
                 other => other,
             })?;
         }
@@ -290,14 +289,14 @@ pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Re
             })
         }
     }
-    tmp.as_file().sync_all().map_err(|e| werr(e.to_string()))?;
+    tmp.as_file().sync_all().map_err(|e| werr(e.into()))?;
     #[cfg(unix)]
     {
         // tempfile creates 0600; a record is an ordinary file for the lab to share
         use std::os::unix::fs::PermissionsExt;
         std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
-            .map_err(|e| werr(e.to_string()))?;
+            .map_err(|e| werr(e.into()))?;
     }
-    tmp.persist(path).map_err(|e| werr(e.error.to_string()))?;
+    tmp.persist(path).map_err(|e| werr(e.error.into()))?;
     Ok(())
 }
