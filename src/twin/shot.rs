@@ -102,7 +102,14 @@ pub(super) fn make_shot(
     let applied = positive_phase(&face_daq, 1.0 / fs)
         .ok_or_else(|| input(&place, "the blast never loads the face"))?;
     let (arr, peak) = (applied.arrival, applied.peak);
-    let t_rel = |k: usize| (k as f64 - pre_n as f64) / fs;
+    let clock = Clock {
+        fs,
+        os,
+        h,
+        n,
+        pre_n,
+    };
+    let t_rel = |k: usize| clock.t_rel(k);
     let mut meta = Meta::new();
     meta.set("shot_id", s.id.as_str());
     meta.set("kind", s.kind.as_str());
@@ -153,13 +160,6 @@ pub(super) fn make_shot(
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
         "foam" => {
-            let clock = Clock {
-                fs,
-                os,
-                h,
-                n,
-                pre_n,
-            };
             let foam = foam_shot(s, &place, inst, &clock, &face_daq, &applied, limits)?;
             meta.set(key::MATERIAL, foam.specimen.material.as_str());
             meta.set(key::DENSITY_KG_M3, foam.specimen.density_kg_m3);

@@ -6,7 +6,7 @@
 //! positive: a cell whose update would lose either is redone with Godunov fluxes on its two
 //! faces (the exact solution's average is positive at CFL <= 1/2, halved steps otherwise).
 
-use crate::physics::exact::gas_riemann::{star, GasError, Prim, Riemann};
+use crate::physics::exact::gas_riemann::{sample, sample_vacuum, star, GasError, Prim, Riemann};
 use crate::physics::exact::ExactSolution;
 use crate::physics::fv::Limiter;
 use crate::physics::{Setting, Stalled};
@@ -54,8 +54,13 @@ fn godunov(l: &Prim, r: &Prim) -> Result<Cons, GasError> {
 /// Godunov's flux through a face moving at w: F(W(w)) - w U(W(w)), with W(w) the exact
 /// solution sampled at x/t = w.
 pub(crate) fn godunov_moving(l: &Prim, r: &Prim, w: f64) -> Result<Cons, GasError> {
-    // the solution at x/t = w: the field of the problem at x = w, t = 1
-    let s = Riemann::new(*l, *r, 0.0)?.state_at(w, 1.0);
+    // Riemann's field at x/t = w, sampled directly: building a `Riemann` on every face
+    // cost this hot loop ~15% (`model euler` at 6000 cells, 6.1 s against 7.1 s)
+    let s = match star(l, r) {
+        Ok(st) => sample(l, r, &st, w),
+        Err(GasError::Vacuum { .. }) => sample_vacuum(l, r, w),
+        Err(e) => return Err(e),
+    };
     let (f, u) = (flux(&s), cons(&s));
     Ok(std::array::from_fn(|k| f[k] - w * u[k]))
 }
@@ -387,8 +392,10 @@ pub fn run_within(
 /// L1 errors of (rho, u, p) per unit length against the exact solution at the cell centres.
 pub fn l1_error(p: &Shock1d, sol: &GasSolution) -> Result<[f64; 3], GasError> {
     // a problem that separates into vacuum is refused (as `model euler` refuses it)
-    star(&p.left, &p.right)?;
     let exact = Riemann::new(p.left, p.right, p.x0)?;
+    if exact.star().is_none() {
+        star(&p.left, &p.right)?;
+    }
     let dx = p.length / p.cells as f64;
     let mut e = [0.0; 3];
     for (x, w) in sol.x_m.iter().zip(&sol.w) {
