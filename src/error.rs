@@ -15,6 +15,11 @@ pub trait Blame: std::error::Error {
     fn is_bad_input(&self) -> bool;
 }
 
+/// The lower error an error was caused by, kept whole as its `#[source]` (an `io::Error`,
+/// a parser's, a solver's), or the words of the layer that raised it when there is none
+/// (`"text".into()`).
+pub type Cause = Box<dyn std::error::Error + Send + Sync>;
+
 /// Implement [`Blame`] for error types that are always the user's input.
 macro_rules! always_bad_input {
     ($($t:ty),* $(,)?) => {

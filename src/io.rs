@@ -41,8 +41,12 @@ pub enum OutputError {
     },
     #[error("{path}: exists and was not written by blastlab (no {MARKER}); choose another --out or remove it")]
     Foreign { path: PathBuf },
-    #[error("{path}: {problem}")]
-    Render { path: PathBuf, problem: String },
+    #[error("{path}: {source}")]
+    Render {
+        path: PathBuf,
+        #[source]
+        source: crate::error::Cause,
+    },
     #[error("{path}: {problem}")]
     BadPath { path: PathBuf, problem: String },
     #[error("{path}: holds {} the user put there since blastlab wrote it ({}); the folder is replaced whole, so move {} out or give --force", if files.len() == 1 { "a file" } else { "files" }, list(files), if files.len() == 1 { "it" } else { "them" })]

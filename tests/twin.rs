@@ -461,3 +461,41 @@ fn a_threat_blast_reduces_to_the_threats_reflected_pulse() {
     assert!((p - 1.0).abs() < 0.02, "peak ratio {p}");
     assert!((i - 1.0).abs() < 0.01, "impulse ratio {i}");
 }
+
+/// A twin that cannot make its output folder says so, and keeps the file system's error
+/// itself as the cause (a caller asks its kind), exit code 1: the machine's failure, not the
+/// scenario's.
+#[test]
+fn a_folder_the_twin_cannot_make_keeps_its_cause() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scenario(
+        dir.path(),
+        "pulse.toml",
+        "[blasts.p]\npulse = \"friedlander:1.2MPa:6ms:1.0\"\n\
+         [[shot]]\nid = \"P\"\nkind = \"direct\"\nblast = \"p\"\nseed = 5\nduration = \"8ms\"\n",
+    );
+    // the folder would go under a file
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("out");
+    let e = blastlab::twin::run(Path::new(&sc), &out).unwrap_err();
+    assert!(
+        matches!(e, blastlab::twin::ScenarioError::Write { .. }),
+        "{e:?}"
+    );
+    let cause = std::error::Error::source(&e).expect("a source");
+    let io = cause
+        .downcast_ref::<std::io::Error>()
+        .expect("the io::Error itself");
+    assert_eq!(io.kind(), std::io::ErrorKind::NotADirectory, "{io}");
+    assert_eq!(
+        e.to_string(),
+        format!("{}: cannot write: {io}", out.display())
+    );
+    let (code, _, err) = blastlab(&["twin", &sc, out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains(&format!("{}: cannot write: ", out.display())),
+        "{err}"
+    );
+}

@@ -291,7 +291,7 @@ fn model_l_cr(
     }
     let foam = m.fv_foam().map_err(|e| CampaignError::Model {
         material: m.name.clone(),
-        problem: e.to_string(),
+        source: e.into(),
     })?;
     // the rod the shot's own models stood on
     let Some(rod) = rep.rod.as_ref().map(|d| d.rod()) else {
@@ -301,7 +301,7 @@ fn model_l_cr(
     let enhanced = |l: f64, cells: usize| {
         fv_enhanced(&b, foam, l, cells, &rod, &settings.models).map_err(|e| CampaignError::Model {
             material: m.name.clone(),
-            problem: e.to_string(),
+            source: e.into(),
         })
     };
     // a bracket: start from the measured one (or the group's lengths)

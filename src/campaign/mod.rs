@@ -84,8 +84,12 @@ pub enum CampaignError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("finite volumes for {material}: {problem}")]
-    Model { material: String, problem: String },
+    #[error("finite volumes for {material}: {source}")]
+    Model {
+        material: String,
+        #[source]
+        source: crate::error::Cause,
+    },
 }
 
 impl crate::error::Blame for CampaignError {

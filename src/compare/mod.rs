@@ -132,8 +132,12 @@ pub enum CompareError {
         #[source]
         source: FvError,
     },
-    #[error("material {material}: {problem}")]
-    Material { material: String, problem: String },
+    #[error("material {material}: {source}")]
+    Material {
+        material: String,
+        #[source]
+        source: Box<crate::physics::material::FoamError>,
+    },
     #[error("the applied pressure starts after the record's end")]
     NoLoad,
 }
@@ -716,7 +720,7 @@ pub fn compare(
     if settings.fv {
         let foam = material.fv_foam().map_err(|e| CompareError::Material {
             material: material.name.clone(),
-            problem: e.to_string(),
+            source: Box::new(e),
         })?;
         // --cells auto: the nominal run refined first (its last run is the nominal one); the
         // sweep at the cells it chose

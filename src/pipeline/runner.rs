@@ -204,7 +204,7 @@ pub fn run(
     let text =
         serde_json::to_string_pretty(&record).map_err(|e| crate::io::OutputError::Render {
             path: p.out_dir.join(OUTPUTS_RECORD),
-            problem: e.to_string(),
+            source: e.into(),
         })?;
     stage.write(OUTPUTS_RECORD, &(text + "\n"))?;
     stage.commit()?;
@@ -279,9 +279,9 @@ fn write_output(
     spec: &Spec,
 ) -> Result<(), crate::io::OutputError> {
     use crate::report::campaign as rc;
-    let render = |file: &str, problem: String| crate::io::OutputError::Render {
+    let render = |file: &str, source: crate::error::Cause| crate::io::OutputError::Render {
         path: stage.path().join(file),
-        problem,
+        source,
     };
     if o == Output::Design {
         let d = spec
@@ -289,9 +289,8 @@ fn write_output(
             .as_ref()
             .ok_or_else(|| render("design.json", "no [design] section".into()))?
             .run()
-            .map_err(|m| render("design.json", m.to_string()))?;
-        let json =
-            serde_json::to_string_pretty(&d).map_err(|e| render("design.json", e.to_string()))?;
+            .map_err(|m| render("design.json", m.into()))?;
+        let json = serde_json::to_string_pretty(&d).map_err(|e| render("design.json", e.into()))?;
         stage.write("design.json", &(json + "\n"))?;
         let charts = crate::report::design_charts::design_charts(
             &d.foam,
@@ -300,7 +299,7 @@ fn write_output(
             &d.blasts,
             d.required_length_m,
         )
-        .map_err(|e| render("design", e.to_string()))?;
+        .map_err(|e| render("design", e.into()))?;
         for (name, text) in charts {
             stage.write(&format!("design/{name}"), &text)?;
         }
@@ -315,7 +314,7 @@ fn write_output(
         }
         Output::Brackets => {
             let json = serde_json::to_string_pretty(&r.groups)
-                .map_err(|e| render("brackets.json", e.to_string()))?;
+                .map_err(|e| render("brackets.json", e.into()))?;
             stage.write("brackets.json", &(json + "\n"))?;
             Ok(())
         }

@@ -97,8 +97,9 @@ impl crate::error::Blame for RecordError {
 pub type Result<T> = std::result::Result<T, RecordError>;
 
 /// Why a write failed: the lower error itself (an `io::Error`, an HDF5 error), or the
-/// writer's own words when there is none (`"text".into()`).
-pub type WriteCause = Box<dyn std::error::Error + Send + Sync>;
+/// writer's own words when there is none (`"text".into()`): the crate's
+/// [`crate::error::Cause`].
+pub type WriteCause = crate::error::Cause;
 
 #[cfg(test)]
 mod tests {

@@ -281,7 +281,7 @@ pub fn write(r: &CampaignReport, out: &Path) -> Result<PathBuf, OutputError> {
 pub fn write_summary(stage: &Staged, r: &CampaignReport) -> Result<(), OutputError> {
     let json = serde_json::to_string_pretty(r).map_err(|e| OutputError::Render {
         path: stage.path().join("summary.json"),
-        problem: e.to_string(),
+        source: e.into(),
     })?;
     stage.write("summary.json", &(json + "\n"))?;
     stage.write("summary.md", &(markdown(r) + &links(r)))?;
@@ -293,7 +293,7 @@ pub fn write_calibrations(stage: &Staged, r: &CampaignReport) -> Result<(), Outp
     for rod in &r.rods {
         let text = toml::to_string_pretty(&rod.calibration).map_err(|e| OutputError::Render {
             path: stage.path().join("calibration"),
-            problem: e.to_string(),
+            source: e.into(),
         })?;
         stage.write(&format!("calibration/{}.toml", rod.rod_id), &text)?;
     }

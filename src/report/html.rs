@@ -669,7 +669,7 @@ pub fn write_figures(
             let png =
                 super::png::svg_to_png(svg, 2.0).map_err(|e| crate::io::OutputError::Render {
                     path: format!("figures/{stem}.png").into(),
-                    problem: e.to_string(),
+                    source: e.into(),
                 })?;
             let p = stage.path().join(format!("figures/{stem}.png"));
             if let Some(d) = p.parent() {

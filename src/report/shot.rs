@@ -7,10 +7,10 @@ use crate::io::{OutputError, Staged};
 use crate::reduce::ShotReduction;
 use std::fmt::Write as _;
 
-fn render_err(id: &str, e: impl std::fmt::Display) -> OutputError {
+fn render_err(id: &str, e: impl Into<crate::error::Cause>) -> OutputError {
     OutputError::Render {
         path: id.into(),
-        problem: e.to_string(),
+        source: e.into(),
     }
 }
 

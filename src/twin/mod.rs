@@ -81,8 +81,12 @@ pub enum ScenarioError {
     },
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),
-    #[error("{path}: cannot write: {problem}")]
-    Write { path: PathBuf, problem: String },
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: crate::error::Cause,
+    },
     #[error("{path}: exists and the twin did not write it ({why}); move it, choose another folder, or give --force to replace it")]
     WouldReplace { path: PathBuf, why: String },
     #[error(transparent)]
@@ -464,7 +468,7 @@ pub fn run_within(
     progress.end("shots");
     std::fs::create_dir_all(out_dir).map_err(|e| ScenarioError::Write {
         path: out_dir.to_path_buf(),
-        problem: e.to_string(),
+        source: e.into(),
     })?;
     let entries: Vec<serde_json::Value> = made
         .par_iter()
@@ -478,11 +482,11 @@ pub fn run_within(
     let index_path = out_dir.join("index.json");
     let text = serde_json::to_string_pretty(&index).map_err(|e| ScenarioError::Write {
         path: index_path.clone(),
-        problem: e.to_string(),
+        source: e.into(),
     })? + "\n";
     crate::io::write_atomic(&index_path, &text).map_err(|e| ScenarioError::Write {
         path: index_path.clone(),
-        problem: e.to_string(),
+        source: e.into(),
     })?;
     Ok(index)
 }

@@ -406,12 +406,12 @@ impl Made {
         let mut truth = self.truth.clone();
         truth["file"] = json!(file);
         write_record(&self.record, &out_dir.join(&file))?;
-        let werr = |e: String| ScenarioError::Write {
+        let werr = |source: crate::error::Cause| ScenarioError::Write {
             path: truth_path.clone(),
-            problem: e,
+            source,
         };
-        let text = serde_json::to_string_pretty(&truth).map_err(|e| werr(e.to_string()))? + "\n";
-        crate::io::write_atomic(&truth_path, &text).map_err(|e| werr(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&truth).map_err(|e| werr(e.into()))? + "\n";
+        crate::io::write_atomic(&truth_path, &text).map_err(|e| werr(e.into()))?;
         Ok(json!({
             "id": id,
             "kind": self.record.meta.get("kind").map(|v| v.to_json()),
