@@ -37,12 +37,14 @@ pub enum RecordError {
         expected: String,
         found: String,
     },
-    /// Something in an HDF5 file is not what the contract requires.
-    #[error("{path}: HDF5 {object}: {problem}")]
+    /// Something in an HDF5 file is not what the contract requires: the cause is the HDF5
+    /// library's error when there is one, else what the reader found.
+    #[error("{path}: HDF5 {object}: {source}")]
     Hdf5 {
         path: PathBuf,
         object: String,
-        problem: String,
+        #[source]
+        source: crate::error::Cause,
     },
     /// Something in an MCAP file is not what the contract requires, or the file is corrupt.
     #[error("{path}: MCAP {place}: {problem}")]

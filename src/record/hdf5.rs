@@ -25,11 +25,11 @@ const DEFLATE_LEVEL: u8 = 2;
 /// The HDF5 signature (at offset 0, or 512, 1024, ... after a user block).
 pub const SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
 
-fn h5err(path: &Path, object: impl Into<String>, e: impl std::fmt::Display) -> RecordError {
+fn h5err(path: &Path, object: impl Into<String>, e: impl Into<crate::error::Cause>) -> RecordError {
     RecordError::Hdf5 {
         path: path.to_path_buf(),
         object: object.into(),
-        problem: e.to_string(),
+        source: e.into(),
     }
 }
 
