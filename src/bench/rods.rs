@@ -51,10 +51,21 @@ pub enum RodError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{place}: not a rod description: {problem}")]
-    Parse { place: String, problem: String },
-    #[error("{place}: {problem}")]
-    Invalid { place: String, problem: String },
+    /// Not TOML of a rod (the cause: the parser's error).
+    #[error("{place}: not a rod description: {source}")]
+    Parse {
+        place: String,
+        #[source]
+        source: crate::error::Cause,
+    },
+    /// A rod whose figures are refused (the cause: the rod's own check), or whose id is not
+    /// its file's name.
+    #[error("{place}: {source}")]
+    Invalid {
+        place: String,
+        #[source]
+        source: crate::error::Cause,
+    },
     #[error(
         "no rod {rod:?}: not built in (known: R1) and no {path} (write one like data/rods/R1.toml)"
     )]
@@ -104,11 +115,11 @@ impl RodDescription {
     pub fn parse(text: &str, place: &str) -> Result<RodDescription, RodError> {
         let mut d: RodDescription = toml::from_str(text).map_err(|e| RodError::Parse {
             place: place.to_string(),
-            problem: e.to_string(),
+            source: e.into(),
         })?;
         d.rod().check().map_err(|e| RodError::Invalid {
             place: place.to_string(),
-            problem: e.to_string(),
+            source: e.into(),
         })?;
         d.source = place.to_string();
         Ok(d)
@@ -170,10 +181,11 @@ pub fn resolve(rod_id: &str, dir: Option<&Path>) -> Result<RodDescription, RodEr
         if d.rod_id != rod_id {
             return Err(RodError::Invalid {
                 place: path.display().to_string(),
-                problem: format!(
+                source: format!(
                     "rod_id {:?} differs from the file's name {rod_id:?}",
                     d.rod_id
-                ),
+                )
+                .into(),
             });
         }
         return Ok(d);

@@ -54,8 +54,13 @@ pub enum StoreError {
         #[source]
         source: std::io::Error,
     },
-    #[error("{path}: not a calibration file: {problem}")]
-    Parse { path: PathBuf, problem: String },
+    /// Not a calibration file (the cause: the TOML parser's error, or what the check found).
+    #[error("{path}: not a calibration file: {source}")]
+    Parse {
+        path: PathBuf,
+        #[source]
+        source: crate::error::Cause,
+    },
     /// A file that parses but whose figures are refused ([`Calibration::check`]).
     #[error("{path}: not a calibration file: {source}")]
     Refused {
@@ -209,15 +214,15 @@ pub fn load(path: &Path) -> Result<Calibration, StoreError> {
         })?;
     let text = String::from_utf8(bytes).map_err(|_| StoreError::Parse {
         path: path.to_path_buf(),
-        problem: "is not UTF-8 text".into(),
+        source: "is not UTF-8 text".into(),
     })?;
     let cal: Calibration = toml::from_str(&text).map_err(|e| StoreError::Parse {
         path: path.to_path_buf(),
-        problem: e.to_string(),
+        source: e.into(),
     })?;
     let bad = |problem: String| StoreError::Parse {
         path: path.to_path_buf(),
-        problem,
+        source: problem.into(),
     };
     cal.check().map_err(|e| StoreError::Refused {
         path: path.to_path_buf(),

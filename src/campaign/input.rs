@@ -128,7 +128,7 @@ impl CampaignInput {
         } else if mpath.symlink_metadata().is_ok() {
             return Err(CampaignError::Manifest {
                 path: mpath,
-                problem: "is not a regular file (a folder, a device or a dangling link): the manifest must be a TOML file".into(),
+                source: "is not a regular file (a folder, a device or a dangling link): the manifest must be a TOML file".into(),
             });
         }
         Ok(input)
@@ -137,10 +137,13 @@ impl CampaignInput {
     fn apply_manifest(&mut self, path: &Path, dir: &Path) -> Result<(), CampaignError> {
         let bad = |problem: String| CampaignError::Manifest {
             path: path.to_path_buf(),
-            problem,
+            source: problem.into(),
         };
         let text = crate::io::read_text(path).map_err(|e| bad(format!("cannot read: {e}")))?;
-        let m: Manifest = toml::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        let m: Manifest = toml::from_str(&text).map_err(|e| CampaignError::Manifest {
+            path: path.to_path_buf(),
+            source: e.into(),
+        })?;
         let root = dir
             .canonicalize()
             .map_err(|e| bad(format!("{}: {e}", dir.display())))?;

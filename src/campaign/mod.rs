@@ -61,8 +61,14 @@ pub enum CampaignError {
     },
     #[error(transparent)]
     Record(#[from] RecordError),
-    #[error("{path}: {problem}")]
-    Manifest { path: PathBuf, problem: String },
+    /// The manifest does not read or parse (the cause: the file system's or the TOML
+    /// parser's error, or what the check found).
+    #[error("{path}: {source}")]
+    Manifest {
+        path: PathBuf,
+        #[source]
+        source: crate::error::Cause,
+    },
     #[error("calibrating rod {rod}: {source}")]
     Calibration {
         rod: String,
