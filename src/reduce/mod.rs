@@ -172,11 +172,14 @@ pub enum ReduceError {
     },
     #[error("{shot}: {what}")]
     NoSignal { shot: String, what: String },
-    #[error("{shot}: metadata {key}: {problem}")]
+    /// A specimen key missing or refused (the cause: the value's own parse error, or what
+    /// the check found).
+    #[error("{shot}: metadata {key}: {source}")]
     Metadata {
         shot: String,
         key: &'static str,
-        problem: String,
+        #[source]
+        source: crate::error::Cause,
     },
     #[error("{shot}: {source}")]
     Material {
@@ -507,18 +510,18 @@ pub fn specimen(
     let name = sp.material().ok_or_else(|| ReduceError::Metadata {
         shot: shot.clone(),
         key: key::MATERIAL,
-        problem: "missing: a foam shot names its foam (a library name such as cement-384, or a TOML file)".into(),
+        source: "missing: a foam shot names its foam (a library name such as cement-384, or a TOML file)".into(),
     })?;
     let length_mm = sp.length_mm().ok_or_else(|| ReduceError::Metadata {
         shot: shot.clone(),
         key: key::LENGTH_MM,
-        problem: "missing or not a number: the specimen's length in millimetres".into(),
+        source: "missing or not a number: the specimen's length in millimetres".into(),
     })?;
     if !(length_mm.is_finite() && length_mm > 0.0 && length_mm < 5000.0) {
         return Err(ReduceError::Metadata {
             shot,
             key: key::LENGTH_MM,
-            problem: format!("{length_mm} mm: expected a length between 0 and 5000 mm"),
+            source: format!("{length_mm} mm: expected a length between 0 and 5000 mm").into(),
         });
     }
     let m = crate::bench::materials::resolve(&name).map_err(|source| ReduceError::Material {
@@ -534,7 +537,7 @@ pub fn specimen(
             return Err(ReduceError::Metadata {
                 shot,
                 key: key::RESIDUAL_STRAIN,
-                problem: e.to_string(),
+                source: e.into(),
             })
         }
     };
@@ -1019,7 +1022,7 @@ fn finish_foam(
             return Err(ReduceError::Metadata {
                 shot: shot_id.clone(),
                 key: "kind",
-                problem: "foam, but its specimen was not resolved (reduce::resolve)".into(),
+                source: "foam, but its specimen was not resolved (reduce::resolve)".into(),
             })
         }
     };

@@ -8,12 +8,14 @@ pub const FONT: &[u8] = include_bytes!("../../data/fonts/DejaVuSans.ttf");
 /// Why a figure cannot be rasterised.
 #[derive(Debug, thiserror::Error)]
 pub enum PngError {
+    /// The SVG parser's error.
     #[error("the figure's SVG does not parse: {0}")]
-    Svg(String),
+    Svg(#[source] crate::error::Cause),
     #[error("the figure is too large to rasterise ({0} x {1} px)")]
     Size(u32, u32),
+    /// The PNG encoder's error.
     #[error("cannot encode the PNG: {0}")]
-    Encode(String),
+    Encode(#[source] crate::error::Cause),
 }
 
 impl crate::error::Blame for PngError {
@@ -28,7 +30,7 @@ pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, PngError> {
     let mut opt = resvg::usvg::Options::default();
     opt.fontdb_mut().load_font_data(FONT.to_vec());
     opt.font_family = "DejaVu Sans".into();
-    let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| PngError::Svg(e.to_string()))?;
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| PngError::Svg(e.into()))?;
     let size = tree.size();
     let (w, h) = (
         (size.width() * scale).ceil() as u32,
@@ -41,9 +43,7 @@ pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, PngError> {
         resvg::tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    pixmap
-        .encode_png()
-        .map_err(|e| PngError::Encode(e.to_string()))
+    pixmap.encode_png().map_err(|e| PngError::Encode(e.into()))
 }
 
 #[cfg(test)]
