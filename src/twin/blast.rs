@@ -143,8 +143,10 @@ pub(super) fn run_blast(
             })
         }
         (None, Some(p)) => {
-            let load = crate::bench::load::parse(p)
-                .map_err(|e| input(&format!("{place} pulse"), e.to_string()))?;
+            let load = crate::bench::load::parse(p).map_err(|source| ScenarioError::Pulse {
+                place: place.clone(),
+                source: Box::new(source),
+            })?;
             let p1 = quantity(&spec.ambient, 1e5, PRESSURE, &place, "ambient")?;
             let t1 = quantity(
                 &spec.temperature,

@@ -49,6 +49,13 @@ use std::path::{Path, PathBuf};
 pub enum ScenarioError {
     #[error("{place}: {problem}")]
     Input { place: String, problem: String },
+    /// A blast's `pulse` that is not a load (the cause: the load's own parse error).
+    #[error("{place} pulse: {source}")]
+    Pulse {
+        place: String,
+        #[source]
+        source: Box<crate::bench::load::LoadSpecError>,
+    },
     #[error("{place}: {source}")]
     Unit {
         place: String,
