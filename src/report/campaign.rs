@@ -67,6 +67,18 @@ pub fn markdown(r: &CampaignReport) -> String {
         "# blastlab campaign: {}\n",
         r.folder.as_deref().unwrap_or("(files)")
     );
+    md_rods(&mut m, r);
+    md_shots(&mut m, r);
+    md_instruments(&mut m, r);
+    md_direct(&mut m, r);
+    md_groups(&mut m, r);
+    md_truth(&mut m, r);
+    md_notes(&mut m, r);
+    m
+}
+
+/// The rods calibrated on the campaign's direct shots, or the calibration each shot used.
+fn md_rods(m: &mut String, r: &CampaignReport) {
     for rod in &r.rods {
         let f = &rod.fit;
         let _ = writeln!(
@@ -99,6 +111,10 @@ pub fn markdown(r: &CampaignReport) -> String {
             .collect();
         let _ = writeln!(m, "Calibration: {}", used.join("; "));
     }
+}
+
+/// The table of shots, one row a shot.
+fn md_shots(m: &mut String, r: &CampaignReport) {
     let _ = writeln!(m, "\n| shot | foam | L (mm) | applied peak (MPa) | applied impulse (Pa s) | plateau (MPa) | transmitted peak (MPa) | transmitted impulse (Pa s) | peak after plateau / plateau | regime | RPPL sigma0 (MPa) / L_cr (mm) | FV plateau / peak (MPa) |");
     let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for s in &r.shots {
@@ -106,7 +122,10 @@ pub fn markdown(r: &CampaignReport) -> String {
             let _ = writeln!(m, "{row}");
         }
     }
-    // each shot's instruments (dsp::health): the faults found and what was done
+}
+
+/// Each shot's instruments ([`crate::dsp::health`]): the faults found and what was done.
+fn md_instruments(m: &mut String, r: &CampaignReport) {
     let faulty: Vec<String> = r
         .shots
         .iter()
@@ -138,6 +157,10 @@ Instruments (faults found, and what was done):
             let _ = writeln!(m, "{l}");
         }
     }
+}
+
+/// The direct shots' drift check against the calibration used.
+fn md_direct(m: &mut String, r: &CampaignReport) {
     let direct: Vec<&ShotReduction> = r
         .shots
         .iter()
@@ -165,6 +188,10 @@ Instruments (faults found, and what was done):
             );
         }
     }
+}
+
+/// L_cr and L_th by group, with the models' L_cr.
+fn md_groups(m: &mut String, r: &CampaignReport) {
     let _ = writeln!(
         m,
         "\nCritical length L_cr (longest enhanced < L_cr < shortest not) and threshold length L_th (longest above the applied peak < L_th < shortest not), by group:\n"
@@ -202,6 +229,10 @@ Instruments (faults found, and what was done):
             );
         }
     }
+}
+
+/// The figures against the twin's truth, when the campaign was computed.
+fn md_truth(m: &mut String, r: &CampaignReport) {
     if !r.truth.is_empty() {
         let _ = writeln!(
             m,
@@ -230,6 +261,10 @@ Instruments (faults found, and what was done):
             );
         }
     }
+}
+
+/// The warnings and the files not reduced.
+fn md_notes(m: &mut String, r: &CampaignReport) {
     if !r.warnings.is_empty() {
         let _ = writeln!(m, "\nWarnings:\n");
         for w in &r.warnings {
@@ -242,7 +277,6 @@ Instruments (faults found, and what was done):
             let _ = writeln!(m, "- {f}: {why}");
         }
     }
-    m
 }
 
 /// The links of the written files (the end of `summary.md`).
