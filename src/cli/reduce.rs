@@ -119,6 +119,16 @@ fn mpa(v: Option<f64>) -> String {
 
 /// The text a person reads.
 pub fn print_text(r: &ShotReduction) {
+    print_setup(r);
+    print_applied(r);
+    print_transmitted(r);
+    print_models(r);
+    print_direct(r);
+    print_instruments(r);
+}
+
+/// The shot, its calibration, filter window and specimen.
+fn print_setup(r: &ShotReduction) {
     println!("{} ({})", r.shot_id, r.kind);
     println!(
         "  calibration  {:.5e} Pa/V{} ({})",
@@ -143,6 +153,10 @@ pub fn print_text(r: &ShotReduction) {
             s.length_m * 1e3
         );
     }
+}
+
+/// The applied pressure and its Friedlander fit.
+fn print_applied(r: &ShotReduction) {
     if let Some(a) = &r.applied {
         println!(
             "  applied      arrival {:.3} ms, peak {} (raw max {}), impulse {:.1} Pa.s over {:.3} ms",
@@ -163,6 +177,10 @@ pub fn print_text(r: &ShotReduction) {
             );
         }
     }
+}
+
+/// The transmitted stress, the impulse ratio and the threat it is set against.
+fn print_transmitted(r: &ShotReduction) {
     if let Some(t) = &r.transmitted {
         let u = t.uncertainty_rel.map_or(String::new(), |u| {
             format!(" (+- {:.2}% from the calibration)", 100.0 * u)
@@ -205,6 +223,10 @@ pub fn print_text(r: &ShotReduction) {
             ratio(t.impulse_ratio)
         );
     }
+}
+
+/// The RPPL and finite-volume comparisons.
+fn print_models(r: &ShotReduction) {
     if let Some(m) = &r.models.rppl {
         println!(
             "  RPPL         sigma0 {}, eps_D {:.2}: T_c {:.3} ms, L_cr {:.1} mm; plateau error {}, duration error {}, nrmse {:.3}",
@@ -261,6 +283,10 @@ pub fn print_text(r: &ShotReduction) {
             );
         }
     }
+}
+
+/// A direct shot's rod peak and the factors it implies.
+fn print_direct(r: &ShotReduction) {
     if let Some(d) = &r.direct {
         println!("  rod peak     {}", mpa(Some(d.rod_peak_pa)));
         for i in [&d.against_reference, &d.against_p1].into_iter().flatten() {
@@ -273,6 +299,10 @@ pub fn print_text(r: &ShotReduction) {
             );
         }
     }
+}
+
+/// The channels' verdicts and the warnings.
+fn print_instruments(r: &ShotReduction) {
     let faults: Vec<&crate::dsp::health::Finding> = r
         .instruments
         .iter()
