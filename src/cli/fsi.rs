@@ -63,37 +63,7 @@ fn bad(m: impl Into<String>) -> anyhow::Error {
 }
 
 pub fn run(a: FsiArgs) -> anyhow::Result<()> {
-    let (tube, pa) = match a.tube.trim().strip_prefix("sec3.6") {
-        Some(rest) => {
-            let cells = match rest.strip_prefix(':') {
-                None if rest.is_empty() => seed_blast::SEED_CELLS,
-                Some(n) => n
-                    .parse::<usize>()
-                    .ok()
-                    .filter(|&n| n <= 100_000)
-                    .unwrap_or(0),
-                None => 0,
-            };
-            let t = seed_blast::tube(cells).ok_or_else(|| {
-                bad(format!(
-                    "--tube {:?}: expected sec3.6 or sec3.6:CELLS with CELLS a multiple of 20 from 20 to 100000",
-                    a.tube
-                ))
-            })?;
-            (t, seed_blast::ATM)
-        }
-        None => {
-            let line = TubeLine::try_parse_from(a.tube.split_whitespace()).map_err(|e| {
-                bad(format!(
-                    "--tube {:?}: {}",
-                    a.tube,
-                    e.to_string().lines().next().unwrap_or("")
-                ))
-            })?;
-            let b = line.spec.build()?;
-            (b.tube, b.p1)
-        }
-    };
+    let (tube, pa) = tube_of(&a.tube)?;
     let m = crate::bench::materials::resolve(&a.material)?;
     let mut given = super::Given::default();
     let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
@@ -103,34 +73,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
             "--length must be positive and --t-end in (0, 1 s]".to_string()
         ));
     }
-    let foam = match a.foam_model.as_str() {
-        "rppl" => FoamModel::Rppl {
-            foam: m.rppl,
-            length_m: length,
-        },
-        "fv" => {
-            let f = m.fv_foam().map_err(|e| {
-                bad(format!(
-                    "material {}: {e} (--foam-model rppl does not)",
-                    m.name
-                ))
-            })?;
-            FoamModel::Fv(Box::new(Problem {
-                foam: f,
-                length_m: length,
-                cells: a.foam_cells,
-                cfl: 0.6,
-                scheme: Scheme::Waf(Limiter::VanLeer),
-                drive: Drive::Pressure(Load::Step { p: 0.0 }),
-                distal: Distal::Fixed,
-                initial_stress: 0.0,
-                t_end,
-                profile_times: Vec::new(),
-                xt_rows: 0,
-            }))
-        }
-        s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
-    };
+    let foam = foam_model(&a, &m, length, t_end)?;
     let progress = super::progress::listener(a.json);
     let st = crate::physics::fsi_study::study(
         &Fsi {
@@ -156,12 +99,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     let e = coupled.final_energy();
     let coupled_l_cr = st.coupled_l_cr_m();
     if let Some(dir) = &a.plot {
-        std::fs::create_dir_all(dir).map_err(|e| bad(format!("--out {}: {e}", dir.display())))?;
-        let (face, energy) = crate::report::fsi_charts::fsi_charts(&m.name, &st);
-        for (name, svg) in [("fsi_face.svg", face), ("fsi_energy.svg", energy)] {
-            let path = dir.join(name);
-            write_atomic(&path, &svg).map_err(|e| bad(format!("{}: {e}", path.display())))?;
-        }
+        write_plots(dir, &m.name, &st)?;
     }
     let out = json!({
         "material": m.name,
@@ -210,5 +148,93 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
         "  energy (J/m2): work {:.1} = dissipated {:.1} + kinetic {:.1} + elastic {:.1} + transmitted {:.1}; quasi-static area {:.1}",
         e.work, e.dissipated, e.kinetic, e.elastic, e.transmitted, e.quasi_static
     );
+    Ok(())
+}
+
+/// The tube of `--tube`: the seed's Sec 3.6 blast, or `blastlab tube`'s flags in one
+/// argument; with its ambient pressure (Pa).
+fn tube_of(arg: &str) -> anyhow::Result<(crate::physics::gas::lagrangian::Tube, f64)> {
+    Ok(match arg.trim().strip_prefix("sec3.6") {
+        Some(rest) => {
+            let cells = match rest.strip_prefix(':') {
+                None if rest.is_empty() => seed_blast::SEED_CELLS,
+                Some(n) => n
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| n <= 100_000)
+                    .unwrap_or(0),
+                None => 0,
+            };
+            let t = seed_blast::tube(cells).ok_or_else(|| {
+                bad(format!(
+                    "--tube {:?}: expected sec3.6 or sec3.6:CELLS with CELLS a multiple of 20 from 20 to 100000",
+                    arg
+                ))
+            })?;
+            (t, seed_blast::ATM)
+        }
+        None => {
+            let line = TubeLine::try_parse_from(arg.split_whitespace()).map_err(|e| {
+                bad(format!(
+                    "--tube {:?}: {}",
+                    arg,
+                    e.to_string().lines().next().unwrap_or("")
+                ))
+            })?;
+            let b = line.spec.build()?;
+            (b.tube, b.p1)
+        }
+    })
+}
+
+/// The foam of `--foam-model`: the seed's RPPL, or the finite volumes (a load envelope needed).
+fn foam_model(
+    a: &FsiArgs,
+    m: &crate::physics::material::Material,
+    length: f64,
+    t_end: f64,
+) -> anyhow::Result<FoamModel> {
+    Ok(match a.foam_model.as_str() {
+        "rppl" => FoamModel::Rppl {
+            foam: m.rppl,
+            length_m: length,
+        },
+        "fv" => {
+            let f = m.fv_foam().map_err(|e| {
+                bad(format!(
+                    "material {}: {e} (--foam-model rppl does not)",
+                    m.name
+                ))
+            })?;
+            FoamModel::Fv(Box::new(Problem {
+                foam: f,
+                length_m: length,
+                cells: a.foam_cells,
+                cfl: 0.6,
+                scheme: Scheme::Waf(Limiter::VanLeer),
+                drive: Drive::Pressure(Load::Step { p: 0.0 }),
+                distal: Distal::Fixed,
+                initial_stress: 0.0,
+                t_end,
+                profile_times: Vec::new(),
+                xt_rows: 0,
+            }))
+        }
+        s => return Err(bad(format!("--foam-model {s:?}: expected rppl or fv"))),
+    })
+}
+
+/// `--out DIR`: the face and energy charts (Figs 3.7, 3.11).
+fn write_plots(
+    dir: &std::path::Path,
+    material: &str,
+    st: &crate::physics::fsi_study::Study,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| bad(format!("--out {}: {e}", dir.display())))?;
+    let (face, energy) = crate::report::fsi_charts::fsi_charts(material, st);
+    for (name, svg) in [("fsi_face.svg", face), ("fsi_energy.svg", energy)] {
+        let path = dir.join(name);
+        write_atomic(&path, &svg).map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    }
     Ok(())
 }
