@@ -78,46 +78,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         json,
     }) = a.sub
     {
-        let shape = match pulse.as_str() {
-            "rectangular" => Pulse::Rectangular,
-            "triangular" => Pulse::Triangular,
-            "exponential" => Pulse::Exponential,
-            "friedlander" => Pulse::Friedlander { b: decay },
-            other => {
-                return Err(BadInput(format!(
-                    "--pulse {other}: expected rectangular, triangular, exponential or friedlander"
-                ))
-                .into())
-            }
-        };
-        if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
-            return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
-        }
-        if let Some(bad) = tau.iter().find(|t| **t < crate::physics::design::MIN_TAU) {
-            return Err(BadInput(format!(
-                "--tau {bad:e}: below {:e} the p-i point sits on its impulse asymptote (i = 1) and the closed forms lose their digits; use tau >= {:e}",
-                crate::physics::design::MIN_TAU,
-                crate::physics::design::MIN_TAU
-            ))
-            .into());
-        }
-        if let Some(bad) = tau.iter().find(|t| **t > crate::physics::design::MAX_TAU) {
-            return Err(BadInput(format!(
-                "--tau {bad:e}: past {:e} the p-i point sits on its pressure asymptote (the scan's work grows with tau); use tau <= {:e}",
-                crate::physics::design::MAX_TAU,
-                crate::physics::design::MAX_TAU
-            ))
-            .into());
-        }
-        let points: Vec<_> = tau.iter().map(|&t| iso_damage(shape, t)).collect();
-        if json {
-            return print_json(&json!({ "points": points }));
-        }
-        println!("{:>12} {:>12} {:>12}", "tau", "p", "i");
-        for p in points {
-            println!("{:>12.5} {:>12.6} {:>12.6}", p.tau, p.p, p.i);
-        }
-        return Ok(());
+        return run_pi(&pulse, &tau, decay, json);
     }
     let foam_text = a
         .foam
@@ -135,13 +96,87 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         )
         .into());
     }
-    let mut threats = a
-        .blast
+    let (threats, named) = threats_of(&a.blast, &a.threat)?;
+    let d = design::design(foam, structure, a.k_sigma, &threats);
+    let (rows, required) = (d.blasts, d.required_length_m);
+    let written = match &a.svg {
+        Some(dir) => write_charts(dir, &foam, &structure, &threats, &rows, required)?,
+        None => Vec::new(),
+    };
+    if a.json {
+        let mut v = json!({ "blasts": rows, "required_length_m": required });
+        if !named.is_empty() {
+            v["threats"] = json!(named);
+        }
+        if !written.is_empty() {
+            v["svg"] = json!(written);
+        }
+        return print_json(&v);
+    }
+    print_design(&named, &rows, required, &written);
+    Ok(())
+}
+
+/// `design pi`: the iso-damage points of a pulse shape (Sec 6.2).
+fn run_pi(pulse: &str, tau: &[f64], decay: f64, json: bool) -> anyhow::Result<()> {
+    let shape = match pulse {
+        "rectangular" => Pulse::Rectangular,
+        "triangular" => Pulse::Triangular,
+        "exponential" => Pulse::Exponential,
+        "friedlander" => Pulse::Friedlander { b: decay },
+        other => {
+            return Err(BadInput(format!(
+                "--pulse {other}: expected rectangular, triangular, exponential or friedlander"
+            ))
+            .into())
+        }
+    };
+    if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
+        return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
+    }
+    if let Some(bad) = tau.iter().find(|t| **t < crate::physics::design::MIN_TAU) {
+        return Err(BadInput(format!(
+            "--tau {bad:e}: below {:e} the p-i point sits on its impulse asymptote (i = 1) and the closed forms lose their digits; use tau >= {:e}",
+            crate::physics::design::MIN_TAU,
+            crate::physics::design::MIN_TAU
+        ))
+        .into());
+    }
+    if let Some(bad) = tau.iter().find(|t| **t > crate::physics::design::MAX_TAU) {
+        return Err(BadInput(format!(
+            "--tau {bad:e}: past {:e} the p-i point sits on its pressure asymptote (the scan's work grows with tau); use tau <= {:e}",
+            crate::physics::design::MAX_TAU,
+            crate::physics::design::MAX_TAU
+        ))
+        .into());
+    }
+    let points: Vec<_> = tau.iter().map(|&t| iso_damage(shape, t)).collect();
+    if json {
+        return print_json(&json!({ "points": points }));
+    }
+    println!("{:>12} {:>12} {:>12}", "tau", "p", "i");
+    for p in points {
+        println!("{:>12.5} {:>12.6} {:>12.6}", p.tau, p.p, p.i);
+    }
+    Ok(())
+}
+
+/// A threat as the design takes it: the reflected peak P0 (Pa) and impulse I0 (Pa s).
+type Threat = (f64, f64);
+
+/// The threats of `--blast P0:I0` and `--threat CHARGE@STANDOFF` as (P0, I0), with what each
+/// `--threat` was.
+fn threats_of(
+    blasts: &[String],
+    specs: &[String],
+) -> anyhow::Result<(Vec<Threat>, Vec<serde_json::Value>)> {
+    let bad = |m: String| anyhow::Error::from(BadInput(m));
+    let mut threats = blasts
         .iter()
         .map(|b| design::threat(b).map_err(|m| bad(format!("--blast {m}"))))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let mut named = Vec::new();
-    for spec in &a.threat {
+    for spec in specs {
         let t = crate::physics::blast::Threat::parse_spec(spec)
             .map_err(|e| bad(format!("--threat {e}")))?;
         let (p0, i0) = design::reflected(&t).map_err(|m| bad(format!("--threat {m}")))?;
@@ -154,32 +189,40 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "i0_pa_s": i0,
         }));
     }
-    let d = design::design(foam, structure, a.k_sigma, &threats);
-    let (rows, required) = (d.blasts, d.required_length_m);
+    Ok((threats, named))
+}
+
+/// `--svg DIR`: the design charts (Figs 6.7-6.9); the paths written.
+fn write_charts(
+    dir: &std::path::Path,
+    foam: &crate::physics::rppl::Rppl,
+    structure: &crate::physics::design::Structure,
+    threats: &[(f64, f64)],
+    rows: &[crate::physics::design::Assessment],
+    required: f64,
+) -> anyhow::Result<Vec<std::path::PathBuf>> {
     let mut written = Vec::new();
-    if let Some(dir) = &a.svg {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
-        for (name, text) in crate::report::design_charts::design_charts(
-            &foam, &structure, &threats, &rows, required,
-        )? {
-            let path = dir.join(name);
-            crate::io::write_atomic(&path, &text)
-                .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
-            written.push(path);
-        }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
+    for (name, text) in
+        crate::report::design_charts::design_charts(foam, structure, threats, rows, required)?
+    {
+        let path = dir.join(name);
+        crate::io::write_atomic(&path, &text)
+            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+        written.push(path);
     }
-    if a.json {
-        let mut v = json!({ "blasts": rows, "required_length_m": required });
-        if !named.is_empty() {
-            v["threats"] = json!(named);
-        }
-        if !written.is_empty() {
-            v["svg"] = json!(written);
-        }
-        return print_json(&v);
-    }
-    for n in &named {
+    Ok(written)
+}
+
+/// The design as a table a person reads.
+fn print_design(
+    named: &[serde_json::Value],
+    rows: &[crate::physics::design::Assessment],
+    required: f64,
+    written: &[std::path::PathBuf],
+) {
+    for n in named {
         println!(
             "threat {}: {}, reflected P0 = {:.2} kPa, I0 = {:.1} Pa.s",
             n["index"],
@@ -215,5 +258,4 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     for p in written {
         println!("wrote {}", p.display());
     }
-    Ok(())
 }
