@@ -138,26 +138,7 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
     }
     let b = a.tube.build()?;
     let id = b.ideal;
-    let gauges: Vec<(String, f64)> = if a.gauge.is_empty() {
-        vec![("P1".into(), 0.0), ("P2".into(), 0.045)]
-    } else {
-        a.gauge
-            .iter()
-            .map(|g| {
-                let (name, d) = g
-                    .split_once(':')
-                    .ok_or_else(|| bad(format!("--gauge {g:?}: expected NAME:DIST")))?;
-                let d = parse_quantity(d, LENGTH)?;
-                if !(0.0..=b.l1).contains(&d) {
-                    return Err(bad(format!(
-                        "--gauge {g:?}: must lie in the driven section (0 to {} m from the end)",
-                        b.l1
-                    )));
-                }
-                Ok((name.to_string(), d))
-            })
-            .collect::<anyhow::Result<_>>()?
-    };
+    let gauges = gauges_of(&a.gauge, b.l1)?;
     let mut given = super::Given::default();
     let t_end = match &a.t_end {
         Some(t) => given.quantity("t-end", t, TIME, (1e-7, 10.0))?,
@@ -174,22 +155,8 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
             a.rate
         )));
     }
-    // the sampled histories are held too (issue 31 case 9: `--rate 1e9` took 5.6 GB past
-    // the 2 GB limit): 16 bytes a sample and series as numbers, and ~200 with --json (a
-    // JSON value of 32 bytes, its text, the growth of both; measured 180 at 1e6 samples)
     let samples = (t_end * rate).floor();
-    let series = if a.json {
-        2.0 * gauges.len() as f64 * 200.0
-    } else {
-        (2.0 + gauges.len() as f64) * 16.0
-    };
-    crate::physics::work::admit(
-        &format!("{samples:.0} samples of {} gauges", gauges.len()),
-        0.0,
-        samples * series,
-        &a.work.limits(),
-        "use a lower --rate or a shorter --t-end",
-    )?;
+    admit_sampling(samples, gauges.len(), a.json, &a.work.limits())?;
     let problem = TubeProblem {
         tube: b.tube.clone(),
         t_end,
@@ -223,7 +190,70 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
     if let Some(g) = given.line() {
         println!("{g}");
     }
-    for w in &warnings {
+    print_text(&b, &r, &ph, t_end, &warnings);
+    Ok(())
+}
+
+/// The gauges of `--gauge NAME:DIST` (distance from the end wall, in the driven section of
+/// length `l1`), P1 at the wall and P2 45 mm upstream when none is given.
+fn gauges_of(given: &[String], l1: f64) -> anyhow::Result<Vec<(String, f64)>> {
+    Ok(if given.is_empty() {
+        vec![("P1".into(), 0.0), ("P2".into(), 0.045)]
+    } else {
+        given
+            .iter()
+            .map(|g| {
+                let (name, d) = g
+                    .split_once(':')
+                    .ok_or_else(|| bad(format!("--gauge {g:?}: expected NAME:DIST")))?;
+                let d = parse_quantity(d, LENGTH)?;
+                if !(0.0..=l1).contains(&d) {
+                    return Err(bad(format!(
+                        "--gauge {g:?}: must lie in the driven section (0 to {} m from the end)",
+                        l1
+                    )));
+                }
+                Ok((name.to_string(), d))
+            })
+            .collect::<anyhow::Result<_>>()?
+    })
+}
+
+/// The sampled histories are held too, so their memory is admitted before the run.
+fn admit_sampling(
+    samples: f64,
+    gauges: usize,
+    json: bool,
+    limits: &crate::physics::work::Limits,
+) -> anyhow::Result<()> {
+    // the sampled histories are held too (issue 31 case 9: `--rate 1e9` took 5.6 GB past
+    // the 2 GB limit): 16 bytes a sample and series as numbers, and ~200 with --json (a
+    // JSON value of 32 bytes, its text, the growth of both; measured 180 at 1e6 samples)
+    let series = if json {
+        2.0 * gauges as f64 * 200.0
+    } else {
+        (2.0 + gauges as f64) * 16.0
+    };
+    crate::physics::work::admit(
+        &format!("{samples:.0} samples of {} gauges", gauges),
+        0.0,
+        samples * series,
+        limits,
+        "use a lower --rate or a shorter --t-end",
+    )?;
+    Ok(())
+}
+
+/// The tube's figures as a person reads them.
+fn print_text(
+    b: &crate::bench::tube::BuiltTube,
+    r: &crate::physics::gas::lagrangian::TubeRun,
+    ph: &crate::bench::tube::end_wall::ReflectedPhase,
+    t_end: f64,
+    warnings: &[String],
+) {
+    let id = b.ideal;
+    for w in warnings {
         println!("warning: {w}");
     }
     println!(
@@ -252,5 +282,4 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
         },
         ph.impulse
     );
-    Ok(())
 }
