@@ -42,7 +42,7 @@ fn bad(spec: &str, problem: impl Into<String>) -> LoadSpecError {
 /// Parse a load spec.
 pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
     let (kind, rest) = spec.split_once(':').ok_or_else(|| bad(spec, "no kind"))?;
-    let q = |text: &str, dim| parse_quantity(text, dim).map_err(|e| bad(spec, e.to_string()));
+    let q = |text: &str, dim| quantity(spec, text, dim);
     let parts: Vec<&str> = rest.split(':').collect();
     let need = |n: usize| {
         if parts.len() == n {
@@ -118,110 +118,132 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
             .and_then(|t| t.reflected_pulse())
             .map_err(|e| bad(spec, e.to_string()))?
             .load(),
-        "record" => {
-            let (file, chan) = rest
-                .rsplit_once(':')
-                .ok_or_else(|| bad(spec, "record takes FILE:CHANNEL[@T0]"))?;
-            let (channel, t0) = match chan.split_once('@') {
-                Some((c, t)) => (c, Some(q(t, TIME)?)),
-                None => (chan, None),
-            };
-            let rec = crate::record::read_record(Path::new(file))?.record;
-            let c = rec
-                .channel(channel)
-                .ok_or_else(|| bad(spec, format!("{file} has no channel {channel:?}")))?;
-            let scale = if c.unit == "V" {
-                c.sensitivity_pa_per_v.ok_or_else(|| {
-                    bad(
-                        spec,
-                        format!("channel {channel} is in volts without sensitivity_pa_per_v"),
-                    )
-                })?
-            } else {
-                1.0
-            };
-            let trig = rec.trigger_sample();
-            let fs = rec.sample_rate_hz();
-            // a pressure channel is conditioned as a reduction conditions it (its baseline
-            // from the record's quiet part, its front anywhere: dsp::condition), so a load
-            // read here is the load the reduction's models take; another channel (an
-            // export's column in pascals) by its pre-trigger mean
-            let conditioned = if c.kind == crate::record::ChannelKind::Pressure {
-                let opts = crate::dsp::condition::ConditionOptions {
-                    window: crate::dsp::window::Window::Seconds(
-                        crate::dsp::condition::FALLBACK_WINDOW_S,
-                    ),
-                    products: crate::dsp::condition::Products::TRACES,
-                    pressures: Some(vec![channel.to_string()]),
-                    ..Default::default()
-                };
-                let cond = crate::dsp::condition::condition(&rec, &opts)
-                    .map_err(|e| bad(spec, format!("{file}: {e}")))?;
-                cond.pressures
-                    .into_iter()
-                    .find(|p| p.name == channel)
-                    .map(|p| (p.pa, p.arrival))
-            } else {
-                None
-            };
-            let (pa, arrival) = match conditioned {
-                Some(x) => x,
-                None => {
-                    let base =
-                        crate::dsp::baseline::pretrigger_mean(&c.samples, trig).unwrap_or(0.0);
-                    let pa: Vec<f64> = c
-                        .samples
-                        .iter()
-                        .map(|&v| (v as f64 - base) * scale)
-                        .collect();
-                    let from = usize::try_from(trig).unwrap_or(0).min(pa.len());
-                    let quiet = if from >= 16 {
-                        crate::dsp::arrival::mean_std(&pa[..from])
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    let front = crate::dsp::arrival::first_front(
-                        &pa,
-                        from,
-                        quiet.0,
-                        quiet.1,
-                        crate::dsp::arrival::FrontScale::at(fs),
-                    );
-                    (pa, front)
-                }
-            };
-            let start = match t0 {
-                Some(t) => {
-                    let k = trig as f64 + t * fs;
-                    if !(k >= 0.0 && k < pa.len() as f64) {
-                        return Err(bad(spec, format!("@{t} s lies outside the record")));
-                    }
-                    k.round() as usize
-                }
-                None => {
-                    let front = arrival.ok_or_else(|| {
-                        bad(
-                            spec,
-                            format!("no shock front on {channel}; give the start with @T0"),
-                        )
-                    })?;
-                    let a = front.index.floor().max(0.0) as usize;
-                    crate::analysis::pulse::rise_top(
-                        &pa,
-                        a,
-                        (crate::analysis::pulse::RISE_S * fs).round() as usize,
-                    )
-                }
-            };
-            let t = (0..pa.len() - start).map(|i| i as f64 / fs).collect();
-            let p = pa[start..].iter().map(|v| v.max(0.0)).collect();
-            Load::sampled(t, p)
-        }
+        "record" => recorded(spec, rest)?,
         "csv" => {
             let (t, p) = two_columns(rest, true).map_err(|e| bad(spec, e.to_string()))?;
             Load::sampled(t, p)
         }
         other => return Err(bad(spec, format!("unknown kind {other:?}"))),
+    })
+}
+
+/// A quantity of the spec, in SI.
+fn quantity(spec: &str, text: &str, dim: crate::units::Dim) -> Result<f64, LoadSpecError> {
+    parse_quantity(text, dim).map_err(|e| bad(spec, e.to_string()))
+}
+
+/// `record:FILE:CHANNEL[@T0]`: a recorded channel in Pa from its shock front's top (or
+/// from T0 after the trigger), as the load.
+fn recorded(spec: &str, rest: &str) -> Result<Load, LoadSpecError> {
+    let q = |text: &str, dim| quantity(spec, text, dim);
+    let (file, chan) = rest
+        .rsplit_once(':')
+        .ok_or_else(|| bad(spec, "record takes FILE:CHANNEL[@T0]"))?;
+    let (channel, t0) = match chan.split_once('@') {
+        Some((c, t)) => (c, Some(q(t, TIME)?)),
+        None => (chan, None),
+    };
+    let rec = crate::record::read_record(Path::new(file))?.record;
+    let c = rec
+        .channel(channel)
+        .ok_or_else(|| bad(spec, format!("{file} has no channel {channel:?}")))?;
+    let scale = if c.unit == "V" {
+        c.sensitivity_pa_per_v.ok_or_else(|| {
+            bad(
+                spec,
+                format!("channel {channel} is in volts without sensitivity_pa_per_v"),
+            )
+        })?
+    } else {
+        1.0
+    };
+    let trig = rec.trigger_sample();
+    let fs = rec.sample_rate_hz();
+    let (pa, arrival) = channel_pa(spec, file, &rec, channel, c, scale)?;
+    let start = match t0 {
+        Some(t) => {
+            let k = trig as f64 + t * fs;
+            if !(k >= 0.0 && k < pa.len() as f64) {
+                return Err(bad(spec, format!("@{t} s lies outside the record")));
+            }
+            k.round() as usize
+        }
+        None => {
+            let front = arrival.ok_or_else(|| {
+                bad(
+                    spec,
+                    format!("no shock front on {channel}; give the start with @T0"),
+                )
+            })?;
+            let a = front.index.floor().max(0.0) as usize;
+            crate::analysis::pulse::rise_top(
+                &pa,
+                a,
+                (crate::analysis::pulse::RISE_S * fs).round() as usize,
+            )
+        }
+    };
+    let t = (0..pa.len() - start).map(|i| i as f64 / fs).collect();
+    let p = pa[start..].iter().map(|v| v.max(0.0)).collect();
+    Ok(Load::sampled(t, p))
+}
+
+/// The channel in Pa with its shock front: a pressure channel conditioned as a reduction
+/// conditions it, another by its pre-trigger mean and `scale` (Pa/V, or 1 for Pa).
+fn channel_pa(
+    spec: &str,
+    file: &str,
+    rec: &crate::record::Record,
+    channel: &str,
+    c: &crate::record::Channel,
+    scale: f64,
+) -> Result<(Vec<f64>, Option<crate::dsp::arrival::Front>), LoadSpecError> {
+    let trig = rec.trigger_sample();
+    let fs = rec.sample_rate_hz();
+    // a pressure channel is conditioned as a reduction conditions it (its baseline
+    // from the record's quiet part, its front anywhere: dsp::condition), so a load
+    // read here is the load the reduction's models take; another channel (an
+    // export's column in pascals) by its pre-trigger mean
+    let conditioned = if c.kind == crate::record::ChannelKind::Pressure {
+        let opts = crate::dsp::condition::ConditionOptions {
+            window: crate::dsp::window::Window::Seconds(crate::dsp::condition::FALLBACK_WINDOW_S),
+            products: crate::dsp::condition::Products::TRACES,
+            pressures: Some(vec![channel.to_string()]),
+            ..Default::default()
+        };
+        let cond = crate::dsp::condition::condition(rec, &opts)
+            .map_err(|e| bad(spec, format!("{file}: {e}")))?;
+        cond.pressures
+            .into_iter()
+            .find(|p| p.name == channel)
+            .map(|p| (p.pa, p.arrival))
+    } else {
+        None
+    };
+    Ok(match conditioned {
+        Some(x) => x,
+        None => {
+            let base = crate::dsp::baseline::pretrigger_mean(&c.samples, trig).unwrap_or(0.0);
+            let pa: Vec<f64> = c
+                .samples
+                .iter()
+                .map(|&v| (v as f64 - base) * scale)
+                .collect();
+            let from = usize::try_from(trig).unwrap_or(0).min(pa.len());
+            let quiet = if from >= 16 {
+                crate::dsp::arrival::mean_std(&pa[..from])
+            } else {
+                (0.0, 0.0)
+            };
+            let front = crate::dsp::arrival::first_front(
+                &pa,
+                from,
+                quiet.0,
+                quiet.1,
+                crate::dsp::arrival::FrontScale::at(fs),
+            );
+            (pa, front)
+        }
     })
 }
 
