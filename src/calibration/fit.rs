@@ -196,24 +196,6 @@ pub fn fit_shot(
             hi_i.saturating_sub(fit_lo.ceil() as usize),
         ));
     }
-    let corr = |lag: isize| -> f64 {
-        let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
-        for (i, &a) in g.iter().enumerate().take(hi_i + 1).skip(lo_i) {
-            let j = i as isize + lag;
-            if j < 0 || j as usize >= pf.len() {
-                return f64::NEG_INFINITY;
-            }
-            let b = pf[j as usize];
-            sgp += a * b;
-            sgg += a * a;
-            spp += b * b;
-        }
-        if sgg > 0.0 && spp > 0.0 {
-            sgp / (sgg * spp).sqrt()
-        } else {
-            f64::NEG_INFINITY
-        }
-    };
     // where the face's load lies on the reference's clock. P1 sits at the face: its own
     // front. P2, once its reflected shock has passed, reads the wall's pressure at the same
     // time (see the module doc), so the face's load time is P1's front when the record has
@@ -227,29 +209,13 @@ pub fn fit_shot(
     } else {
         None
     };
-    let scores: Vec<(isize, f64)> = if face_front.is_some() || gauge_delay_s.is_some() {
-        Vec::new()
-    } else {
-        (-max_lag..=max_lag).map(|l| (l, corr(l))).collect()
-    };
-    let (best, _) = scores
-        .iter()
-        .copied()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap_or((0, 0.0));
-    let at = |l: isize| scores.iter().find(|s| s.0 == l).map(|s| s.1);
-    let delta = match (at(best - 1), at(best), at(best + 1)) {
-        (Some(a), Some(b), Some(cc))
-            if a.is_finite() && cc.is_finite() && a - 2.0 * b + cc < 0.0 =>
-        {
-            (0.5 * (a - cc) / (a - 2.0 * b + cc)).clamp(-0.5, 0.5)
-        }
-        _ => 0.0,
-    };
     let lag = match (gauge_delay_s, face_front) {
         (Some(d), _) if d.is_finite() && d >= 0.0 => -d * c.fs,
         (_, Some(r)) => r.index - front.index,
-        _ => best as f64 + delta,
+        // a given gauge delay that is not a finite non-negative time leaves the lag at 0,
+        // as it always has (a rod's delay, its gauges' distance over its wave speed, is one)
+        _ if gauge_delay_s.is_some() => 0.0,
+        _ => correlated_lag(g, &pf, lo_i, hi_i, max_lag),
     };
     // P2 before its filtered reflected front still shows the incident wave: the window
     // starts one filter window after it has passed, for either reference (the same window,
@@ -260,27 +226,7 @@ pub fn fit_shot(
         .or(p.reflected);
     let after_reflected = upstream_reflected.map_or(0.0, |r| r.index + wlen - lag);
     let fit_start = fit_lo.max(after_reflected).ceil() as usize;
-    // the least-squares factor through the origin over [start, end] at a lag
-    let fit_at = |lag: f64, start: usize, end: usize| -> Option<(f64, f64, usize)> {
-        let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
-        let mut pairs = Vec::new();
-        for (i, &gi) in g.iter().enumerate().take(end + 1).skip(start) {
-            let pv = interp(&pf, i as f64 + lag);
-            if pv.is_nan() {
-                continue;
-            }
-            sgp += gi * pv;
-            sgg += gi * gi;
-            spp += pv * pv;
-            pairs.push((gi, pv));
-        }
-        if pairs.len() < 16 || sgg <= 0.0 {
-            return None;
-        }
-        let factor = sgp / sgg;
-        let res: f64 = pairs.iter().map(|(a, b)| (factor * a - b).powi(2)).sum();
-        Some((factor, (res / spp).sqrt(), pairs.len()))
-    };
+    let fit_at = |lag: f64, start: usize, end: usize| factor_at(g, &pf, lag, start, end);
     let (factor, residual_rel, _) =
         fit_at(lag, fit_start, hi_i).ok_or(CalibrationError::ShortWindow(0))?;
     // what the fit's own choices move the factor by (the spread over shots cannot see a
@@ -304,6 +250,75 @@ pub fn fit_shot(
         window_s: (c.time(fit_lo), c.time(hi)),
         systematic_rel,
     })
+}
+
+/// The lag (samples; sub-sample by the parabola through the best score and its two
+/// neighbours) at which the gauges' filtered volts `g` over [lo, hi] best correlate with the
+/// reference's filtered pressure `pf`, searched over +-`max_lag` samples.
+fn correlated_lag(g: &[f64], pf: &[f64], lo_i: usize, hi_i: usize, max_lag: isize) -> f64 {
+    let corr = |lag: isize| -> f64 {
+        let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
+        for (i, &a) in g.iter().enumerate().take(hi_i + 1).skip(lo_i) {
+            let j = i as isize + lag;
+            if j < 0 || j as usize >= pf.len() {
+                return f64::NEG_INFINITY;
+            }
+            let b = pf[j as usize];
+            sgp += a * b;
+            sgg += a * a;
+            spp += b * b;
+        }
+        if sgg > 0.0 && spp > 0.0 {
+            sgp / (sgg * spp).sqrt()
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let scores: Vec<(isize, f64)> = (-max_lag..=max_lag).map(|l| (l, corr(l))).collect();
+    let (best, _) = scores
+        .iter()
+        .copied()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, 0.0));
+    let at = |l: isize| scores.iter().find(|s| s.0 == l).map(|s| s.1);
+    let delta = match (at(best - 1), at(best), at(best + 1)) {
+        (Some(a), Some(b), Some(cc))
+            if a.is_finite() && cc.is_finite() && a - 2.0 * b + cc < 0.0 =>
+        {
+            (0.5 * (a - cc) / (a - 2.0 * b + cc)).clamp(-0.5, 0.5)
+        }
+        _ => 0.0,
+    };
+    best as f64 + delta
+}
+
+/// The least-squares factor through the origin of `pf` on the gauges' `g` over [start, end]
+/// at a lag (samples): (factor, relative residual, samples used), None below 16 samples.
+fn factor_at(
+    g: &[f64],
+    pf: &[f64],
+    lag: f64,
+    start: usize,
+    end: usize,
+) -> Option<(f64, f64, usize)> {
+    let (mut sgp, mut sgg, mut spp) = (0.0, 0.0, 0.0);
+    let mut pairs = Vec::new();
+    for (i, &gi) in g.iter().enumerate().take(end + 1).skip(start) {
+        let pv = interp(pf, i as f64 + lag);
+        if pv.is_nan() {
+            continue;
+        }
+        sgp += gi * pv;
+        sgg += gi * gi;
+        spp += pv * pv;
+        pairs.push((gi, pv));
+    }
+    if pairs.len() < 16 || sgg <= 0.0 {
+        return None;
+    }
+    let factor = sgp / sgg;
+    let res: f64 = pairs.iter().map(|(a, b)| (factor * a - b).powi(2)).sum();
+    Some((factor, (res / spp).sqrt(), pairs.len()))
 }
 
 /// Several shots' factors combined.
@@ -404,6 +419,26 @@ impl Combined {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lag search finds a known shift between two sampled Gaussian pulses, to a
+    /// fraction of a sample (the parabola through three samples of the correlation, a
+    /// Gaussian 57 samples wide, is off by ~1e-3 samples), and the factor through the origin
+    /// is the ratio the pulses were made with (exactly, on a whole-sample lag).
+    #[test]
+    fn lag_and_factor_of_a_shifted_scaled_pulse() {
+        let pulse = |x: f64| (-((x - 500.0) / 40.0).powi(2)).exp();
+        let pf: Vec<f64> = (0..1000).map(|j| 2.5e6 * pulse(j as f64)).collect();
+        let g: Vec<f64> = (0..1000).map(|i| pulse(i as f64 + 3.3)).collect();
+        let lag = correlated_lag(&g, &pf, 300, 700, 20);
+        assert!((lag - 3.3).abs() < 0.02, "{lag}");
+        let whole: Vec<f64> = (0..1000).map(|i| pulse(i as f64 + 3.0)).collect();
+        let (factor, residual, used) = factor_at(&whole, &pf, 3.0, 300, 700).unwrap();
+        assert!((factor / 2.5e6 - 1.0).abs() < 1e-12, "{factor}");
+        assert!(residual < 1e-12, "{residual}");
+        assert_eq!(used, 401);
+        // fewer than 16 samples: no factor
+        assert!(factor_at(&whole, &pf, 3.0, 300, 310).is_none());
+    }
 
     fn sf(f: f64) -> ShotFactor {
         ShotFactor {
