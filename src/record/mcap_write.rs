@@ -193,22 +193,43 @@ pub fn write<W: Write>(
         super::Packing::Archive => ZSTD_LEVEL,
         super::Packing::Derived => 1,
     };
-    let werr = |e: std::io::Error| RecordError::Write {
+    write_sections(record, out, level).map_err(|e| RecordError::Write {
         path: path.to_path_buf(),
         source: e.into(),
-    };
-    let n = record.n_samples();
-    let nch = record.channels.len();
+    })
+}
+
+/// The file's three parts in order: the head (magic, header, schema, channels, metadata),
+/// the data (the chunks, each with its message indexes; the data-end record), the summary
+/// with the footer.
+fn write_sections<W: Write>(record: &Record, out: W, level: i32) -> std::io::Result<()> {
     let mut out = Out {
         w: std::io::BufWriter::with_capacity(1 << 20, out),
         pos: 0,
         crc: crc32fast::Hasher::new(),
     };
-    out.put(MAGIC).map_err(werr)?;
+    let head = write_head(&mut out, record)?;
+    let data = write_chunks(&mut out, record, level)?;
+    write_summary(&mut out, record.channels.len(), &head, &data)?;
+    out.w.flush()
+}
+
+/// What the summary repeats of the head: the schema and channel records, the metadata
+/// indexes.
+struct Head {
+    schema: Vec<u8>,
+    channels: Vec<Vec<u8>>,
+    metadata_index: Vec<Vec<u8>>,
+}
+
+/// The magic, the header, the schema, one channel a record's channel (its attributes as
+/// metadata), the shot's metadata and its key order.
+fn write_head<W: Write>(out: &mut Out<W>, record: &Record) -> std::io::Result<Head> {
+    out.put(MAGIC)?;
     let mut h = Buf::default();
     h.str("")
         .str(&format!("blastlab {}", env!("CARGO_PKG_VERSION")));
-    out.put(&rec(OP_HEADER, &h.0)).map_err(werr)?;
+    out.put(&rec(OP_HEADER, &h.0))?;
     let schema = schema_record();
     let channels: Vec<Vec<u8>> = record
         .channels
@@ -223,9 +244,9 @@ pub fn write<W: Write>(
             channel_record(k as u16 + 1, &format!("{TOPIC_PREFIX}{}", c.name), &md)
         })
         .collect();
-    out.put(&schema).map_err(werr)?;
+    out.put(&schema)?;
     for c in &channels {
-        out.put(c).map_err(werr)?;
+        out.put(c)?;
     }
     let shot: BTreeMap<String, String> = record
         .meta
@@ -240,8 +261,31 @@ pub fn write<W: Write>(
         let mut b = Buf::default();
         b.u64(out.pos).u64(r.len() as u64).str(name);
         metadata_index.push(rec(OP_METADATA_INDEX, &b.0));
-        out.put(&r).map_err(werr)?;
+        out.put(&r)?;
     }
+    Ok(Head {
+        schema,
+        channels,
+        metadata_index,
+    })
+}
+
+/// What the summary says of the data: the chunk indexes, the messages per channel, the
+/// time span and the number of chunks.
+struct Data {
+    chunk_indexes: Vec<Vec<u8>>,
+    counts: BTreeMap<u16, u64>,
+    t_lo: u64,
+    t_hi: u64,
+    chunks: usize,
+}
+
+/// The samples as chunks of about CHUNK_BYTES of messages, made and compressed in parallel
+/// batches, each followed by its message indexes; then the data-end record with the data
+/// section's CRC.
+fn write_chunks<W: Write>(out: &mut Out<W>, record: &Record, level: i32) -> std::io::Result<Data> {
+    let n = record.n_samples();
+    let nch = record.channels.len();
     // sample blocks per chunk: about CHUNK_BYTES of messages
     let block_bytes = nch.max(1) * (9 + 22 + MSG_HEADER + 4 * SAMPLES_PER_MESSAGE);
     let per_chunk = (CHUNK_BYTES / block_bytes).max(1);
@@ -269,7 +313,7 @@ pub fn write<W: Write>(
             })
             .collect();
         for m in made {
-            let (c, z, crc) = m.map_err(werr)?;
+            let (c, z, crc) = m?;
             t_lo = t_lo.min(c.start_ns);
             t_hi = t_hi.max(c.end_ns);
             for (id, e) in &c.index {
@@ -283,11 +327,10 @@ pub fn write<W: Write>(
                 .u32(crc)
                 .str("zstd")
                 .u64(z.len() as u64);
-            out.put(&[OP_CHUNK]).map_err(werr)?;
-            out.put(&((b.0.len() + z.len()) as u64).to_le_bytes())
-                .map_err(werr)?;
-            out.put(&b.0).map_err(werr)?;
-            out.put(&z).map_err(werr)?;
+            out.put(&[OP_CHUNK])?;
+            out.put(&((b.0.len() + z.len()) as u64).to_le_bytes())?;
+            out.put(&b.0)?;
+            out.put(&z)?;
             let chunk_length = out.pos - chunk_start;
             // message indexes right after their chunk
             let index_start = out.pos;
@@ -300,7 +343,7 @@ pub fn write<W: Write>(
                 }
                 let mut mi = Buf::default();
                 mi.u16(id).bytes32(&e.0);
-                out.put(&rec(OP_MESSAGE_INDEX, &mi.0)).map_err(werr)?;
+                out.put(&rec(OP_MESSAGE_INDEX, &mi.0))?;
             }
             let index_length = out.pos - index_start;
             let mut ci = Buf::default();
@@ -319,8 +362,37 @@ pub fn write<W: Write>(
     let data_crc = out.crc.clone().finalize();
     let mut de = Buf::default();
     de.u32(data_crc);
-    out.put(&rec(OP_DATA_END, &de.0)).map_err(werr)?;
+    out.put(&rec(OP_DATA_END, &de.0))?;
 
+    Ok(Data {
+        chunk_indexes,
+        counts,
+        t_lo,
+        t_hi,
+        chunks: chunks.len(),
+    })
+}
+
+/// The summary section (schema, channels, statistics, chunk indexes, metadata indexes, then
+/// the offsets of each group), the footer and the closing magic.
+fn write_summary<W: Write>(
+    out: &mut Out<W>,
+    nch: usize,
+    head: &Head,
+    data: &Data,
+) -> std::io::Result<()> {
+    let Head {
+        schema,
+        channels,
+        metadata_index,
+    } = head;
+    let Data {
+        ref chunk_indexes,
+        ref counts,
+        t_lo,
+        t_hi,
+        chunks,
+    } = *data;
     // the summary section: groups of schema, channels, statistics, chunk indexes, metadata
     // indexes, then the offsets of each group
     let summary_start = out.pos;
@@ -336,11 +408,11 @@ pub fn write<W: Write>(
         }
         groups.push((op, start, summary_start + summary.len() as u64 - start));
     };
-    group(OP_SCHEMA, std::slice::from_ref(&schema), &mut summary);
-    group(OP_CHANNEL, &channels, &mut summary);
+    group(OP_SCHEMA, std::slice::from_ref(schema), &mut summary);
+    group(OP_CHANNEL, channels, &mut summary);
     let mut st = Buf::default();
     let mut per_channel = Buf::default();
-    for (&id, &k) in &counts {
+    for (&id, &k) in counts {
         per_channel.u16(id).u64(k);
     }
     st.u64(counts.values().sum())
@@ -348,13 +420,13 @@ pub fn write<W: Write>(
         .u32(nch as u32)
         .u32(0)
         .u32(2)
-        .u32(chunks.len() as u32)
-        .u64(if chunks.is_empty() { 0 } else { t_lo })
+        .u32(chunks as u32)
+        .u64(if chunks == 0 { 0 } else { t_lo })
         .u64(t_hi)
         .bytes32(&per_channel.0);
     group(OP_STATISTICS, &[rec(OP_STATISTICS, &st.0)], &mut summary);
-    group(OP_CHUNK_INDEX, &chunk_indexes, &mut summary);
-    group(OP_METADATA_INDEX, &metadata_index, &mut summary);
+    group(OP_CHUNK_INDEX, chunk_indexes, &mut summary);
+    group(OP_METADATA_INDEX, metadata_index, &mut summary);
     let summary_offset_start = summary_start + summary.len() as u64;
     for (op, start, len) in &groups {
         let mut b = Buf::default();
@@ -371,9 +443,8 @@ pub fn write<W: Write>(
     hasher.update(&summary);
     hasher.update(&footer);
     footer.extend_from_slice(&hasher.finalize().to_le_bytes());
-    out.put(&summary).map_err(werr)?;
-    out.put(&footer).map_err(werr)?;
-    out.put(MAGIC).map_err(werr)?;
-    out.w.flush().map_err(werr)?;
+    out.put(&summary)?;
+    out.put(&footer)?;
+    out.put(MAGIC)?;
     Ok(())
 }
