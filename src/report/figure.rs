@@ -402,6 +402,37 @@ fn axes_into(
 
 /// Draw one chart at vertical offset `top`; returns its height.
 fn chart_into(svg: &mut String, c: &Chart, top: f64) -> f64 {
+    let (f, xt, yt) = frame_of(c, top);
+    let _ = writeln!(
+        svg,
+        "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"15\" font-weight=\"bold\">{}</text>",
+        LEFT,
+        top + 22.0,
+        esc(&c.title)
+    );
+    // the plot area, grid and ticks
+    let _ = writeln!(
+        svg,
+        "<rect class=\"plot-area\" x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"white\" stroke=\"#444\"/>",
+        f.x0, f.y0, f.w, f.h
+    );
+    axes_into(svg, &f, (&xt, &yt), (&c.x.label, &c.y.label), true);
+    // clip the data to the plot area
+    // an id unique within a page that inlines several figures, the same on every run
+    let clip = format!("clip-{:016x}-{}", fnv(&c.title), top as i64);
+    let _ = writeln!(
+        svg,
+        "<clipPath id=\"{clip}\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\"/></clipPath>",
+        f.x0, f.y0, f.w, f.h
+    );
+    let _ = writeln!(svg, "<g clip-path=\"url(#{clip})\">");
+    data_into(svg, c, &f);
+    let _ = writeln!(svg, "</g>");
+    legend_into(svg, c, &f)
+}
+
+/// The chart's plot area at `top`: its data ranges and their ticks.
+fn frame_of(c: &Chart, top: f64) -> (Frame, Vec<Tick>, Vec<Tick>) {
     let xs = data_range(
         c.series
             .iter()
@@ -428,29 +459,11 @@ fn chart_into(svg: &mut String, c: &Chart, top: f64) -> f64 {
         xlog: c.x.log,
         ylog: c.y.log,
     };
-    let _ = writeln!(
-        svg,
-        "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"15\" font-weight=\"bold\">{}</text>",
-        LEFT,
-        top + 22.0,
-        esc(&c.title)
-    );
-    // the plot area, grid and ticks
-    let _ = writeln!(
-        svg,
-        "<rect class=\"plot-area\" x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"white\" stroke=\"#444\"/>",
-        f.x0, f.y0, f.w, f.h
-    );
-    axes_into(svg, &f, (&xt, &yt), (&c.x.label, &c.y.label), true);
-    // clip the data to the plot area
-    // an id unique within a page that inlines several figures, the same on every run
-    let clip = format!("clip-{:016x}-{}", fnv(&c.title), top as i64);
-    let _ = writeln!(
-        svg,
-        "<clipPath id=\"{clip}\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\"/></clipPath>",
-        f.x0, f.y0, f.w, f.h
-    );
-    let _ = writeln!(svg, "<g clip-path=\"url(#{clip})\">");
+    (f, xt, yt)
+}
+
+/// The bands, the series (lines or markers) and the marks, in the plot area's coordinates.
+fn data_into(svg: &mut String, c: &Chart, f: &Frame) {
     for b in &c.bands {
         let (a, z) = (f.px(b.x0), f.px(b.x1));
         let _ = writeln!(
@@ -510,8 +523,10 @@ fn chart_into(svg: &mut String, c: &Chart, top: f64) -> f64 {
             esc(&m.label)
         );
     }
-    let _ = writeln!(svg, "</g>");
-    // the legend, below the plot area
+}
+
+/// The legend below the plot area, a row per line of entries; returns the chart's height.
+fn legend_into(svg: &mut String, c: &Chart, f: &Frame) -> f64 {
     let mut labels: Vec<String> = c.series.iter().map(|s| s.label.clone()).collect();
     labels.extend(c.bands.iter().map(|b| b.label.clone()));
     if labels.is_empty() {
