@@ -648,25 +648,41 @@ pub fn render_heat(h: &HeatMap) -> String {
         "<text x=\"{LEFT:.1}\" y=\"22\" font-size=\"15\" font-weight=\"bold\">{}</text>",
         esc(&h.title)
     );
-    // cells: each spans half-way to its neighbours
-    let edges = |c: &[f64]| -> Vec<f64> {
-        let n = c.len();
-        let mut e = Vec::with_capacity(n + 1);
-        for i in 0..=n {
-            let v = if n == 1 {
-                c[0] + if i == 0 { -0.5 } else { 0.5 }
-            } else if i == 0 {
-                c[0] - 0.5 * (c[1] - c[0])
-            } else if i == n {
-                c[n - 1] + 0.5 * (c[n - 1] - c[n - 2])
-            } else {
-                0.5 * (c[i - 1] + c[i])
-            };
-            e.push(v);
-        }
-        e
-    };
-    let (ex, ey) = (edges(&h.xs), edges(&h.ys));
+    heat_cells_into(&mut svg, h, &f, zr);
+    heat_marks_into(&mut svg, h, &f);
+    let _ = writeln!(
+        svg,
+        "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#444\"/>",
+        f.x0, f.y0, f.w, f.h
+    );
+    axes_into(&mut svg, &f, (&xt, &yt), (&h.x.label, &h.y.label), false);
+    colour_bar_into(&mut svg, &f, zr, &zt, &h.z_label);
+    svg += "</svg>\n";
+    svg
+}
+
+/// The edges of cells centred on `c`: each spans half-way to its neighbours.
+fn cell_edges(c: &[f64]) -> Vec<f64> {
+    let n = c.len();
+    let mut e = Vec::with_capacity(n + 1);
+    for i in 0..=n {
+        let v = if n == 1 {
+            c[0] + if i == 0 { -0.5 } else { 0.5 }
+        } else if i == 0 {
+            c[0] - 0.5 * (c[1] - c[0])
+        } else if i == n {
+            c[n - 1] + 0.5 * (c[n - 1] - c[n - 2])
+        } else {
+            0.5 * (c[i - 1] + c[i])
+        };
+        e.push(v);
+    }
+    e
+}
+
+/// The map's cells, colours quantised to LEVELS steps over the z range `zr`.
+fn heat_cells_into(svg: &mut String, h: &HeatMap, f: &Frame, zr: (f64, f64)) {
+    let (ex, ey) = (cell_edges(&h.xs), cell_edges(&h.ys));
     let _ = writeln!(
         svg,
         "<g class=\"plot-area heat\" shape-rendering=\"crispEdges\">"
@@ -705,7 +721,11 @@ pub fn render_heat(h: &HeatMap) -> String {
         svg.push('\n');
     }
     let _ = writeln!(svg, "</g>");
-    // the marks, clipped to the frame: a white dash over a black one, seen on any colour
+}
+
+/// The marks (gaps in the bar), clipped to the frame: a white dash over a black one, seen
+/// on any colour.
+fn heat_marks_into(svg: &mut String, h: &HeatMap, f: &Frame) {
     let (xlo, xhi) = (f.xr.0.min(f.xr.1), f.xr.0.max(f.xr.1));
     let (ylo, yhi) = (f.yr.0.min(f.yr.1), f.yr.0.max(f.yr.1));
     for &((x0, y0), (x1, y1)) in &h.marks {
@@ -720,12 +740,10 @@ pub fn render_heat(h: &HeatMap) -> String {
             "<g class=\"gap\"><line x1=\"{a:.1}\" y1=\"{b:.1}\" x2=\"{c:.1}\" y2=\"{d:.1}\" stroke=\"#000\" stroke-width=\"3\"/><line x1=\"{a:.1}\" y1=\"{b:.1}\" x2=\"{c:.1}\" y2=\"{d:.1}\" stroke=\"#fff\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/></g>"
         );
     }
-    let _ = writeln!(
-        svg,
-        "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#444\"/>",
-        f.x0, f.y0, f.w, f.h
-    );
-    axes_into(&mut svg, &f, (&xt, &yt), (&h.x.label, &h.y.label), false);
+}
+
+/// The colour bar right of the frame, its ticks `zt` over the z range `zr`, and its label.
+fn colour_bar_into(svg: &mut String, f: &Frame, zr: (f64, f64), zt: &[Tick], label: &str) {
     // the colour bar
     let bx = f.x0 + f.w + 18.0;
     let steps = 60;
@@ -739,7 +757,7 @@ pub fn render_heat(h: &HeatMap) -> String {
             f.h / steps as f64 + 0.3
         );
     }
-    for (v, l) in &zt {
+    for (v, l) in zt {
         let y = f.y0 + f.h * (1.0 - (v - zr.0) / (zr.1 - zr.0));
         let _ = write!(
             svg,
@@ -753,10 +771,8 @@ pub fn render_heat(h: &HeatMap) -> String {
     let _ = writeln!(
         svg,
         "\n<text class=\"axis-label\" data-axis=\"z\" x=\"{cx:.1}\" y=\"{cy:.1}\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 {cx:.1} {cy:.1})\">{}</text>",
-        esc(&h.z_label)
+        esc(label)
     );
-    svg += "</svg>\n";
-    svg
 }
 
 fn first(v: &[f64]) -> f64 {
