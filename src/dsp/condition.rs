@@ -221,7 +221,6 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let fs = record.sample_rate_hz();
     let trigger = record.trigger_sample();
     let n = record.n_samples();
-    let scale = FrontScale::at(fs);
     let mut notes = Vec::new();
     check_asked(record, opts)?;
     // 3 (first, as it decides what else is needed): which channels are the gauges
@@ -238,38 +237,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .map(|c| channel_status(record, c))
         .collect::<Result<_, _>>()?;
 
-    // 1: the pressure channels in volts (f64), despiked; their first fronts on a first
-    // estimate of their levels
-    let mut praw: Vec<Prepared> = pressure_idx
-        .par_iter()
-        .map(|&i| {
-            let c = &record.channels[i];
-            Prepared::new(c.name.clone(), &c.samples, n, fs, false)
-        })
-        .collect();
-    let p_first = praw
-        .iter()
-        .filter_map(|p| p.probe_front)
-        .fold(f64::INFINITY, f64::min);
-    // the span the checks need: every front lies within MAX_PHASE_S of the pressures'
-    // first (the whole record when they show none)
-    let span = if p_first.is_finite() {
-        ((p_first + MAX_PHASE_S * fs) as usize).min(n)
-    } else {
-        n
-    };
-    // the channels only checked, over that span
-    praw.extend(checked_idx.iter().map(|&i| {
-        let c = &record.channels[i];
-        Prepared::new(c.name.clone(), &c.samples, span, fs, false)
-    }));
-    let mut graw: Vec<Prepared> = gauge_idx
-        .par_iter()
-        .map(|&i| {
-            let c = &record.channels[i];
-            Prepared::new(c.name.clone(), &c.samples, span, fs, true)
-        })
-        .collect();
+    let (mut praw, mut graw) = prepare(record, &pressure_idx, &checked_idx, &gauge_idx);
     // saturated channels: their extremes are not measured (a clipped P1 understates the
     // applied peak, a clipped gauge the transmitted stress); only the channels this
     // conditioning uses (`info` checks every channel), from their surveys
@@ -300,23 +268,13 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
             "fewer than {MIN_QUIET} quiet samples before the first front: baselines not removed, noise taken from the first samples"
         ));
     }
-    // 2: each channel's level over the quiet part removed (pressures then to pascals); its
-    // front on that level
-    praw.par_iter_mut().zip(&all_p).for_each(|(p, &i)| {
-        let c = &record.channels[i];
-        let sc = if c.unit == "V" {
-            c.sensitivity_pa_per_v.unwrap_or(1.0)
-        } else {
-            1.0
-        };
-        p.settle(quiet, n, sc, scale, &c.samples);
-        if opts.undo_ac_coupling {
-            undo_ac_coupling(&mut p.x, fs, AC_COUPLING_TAU_S);
-        }
-    });
-    graw.par_iter_mut()
-        .zip(&gauge_idx)
-        .for_each(|(g, &i)| g.settle(quiet, n, 1.0, scale, &record.channels[i].samples));
+    settle_levels(
+        record,
+        opts,
+        quiet,
+        (&mut praw, &all_p),
+        (&mut graw, &gauge_idx),
+    );
     for p in praw.iter().chain(&graw) {
         p.note(&mut findings, fs, trigger);
     }
@@ -343,21 +301,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .join("; "),
         });
     }
-    let gsrc: Vec<GaugeSource> = graw
-        .iter()
-        .zip(&gauge_idx)
-        .zip(&health.gauge_sign)
-        .filter(|(_, w)| **w != 0.0)
-        .map(|((g, &i), &w)| GaugeSource {
-            samples: g
-                .despiked
-                .as_deref()
-                .unwrap_or(record.channels[i].samples.as_slice()),
-            base: g.level.baseline,
-            slope: g.level.slope,
-            sign: w,
-        })
-        .collect();
+    let gsrc = gauge_sources(record, &graw, &gauge_idx, &health.gauge_sign);
     let gauge_names: Vec<String> = gauge_names
         .into_iter()
         .zip(&health.gauge_sign)
@@ -376,22 +320,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     };
 
     // 4: rod front, ring, window
-    let noise = |x: &[f64]| quiet_noise(x, quiet);
-    let rod_arrival = if gauge_mean_v.is_empty() {
-        None
-    } else {
-        let (b, s) = noise(&gauge_mean_v);
-        first_front(&gauge_mean_v, quiet.min(n), b, s, scale)
-    };
-    let want_ring = opts.products.spectrum || matches!(opts.window, Window::Auto);
-    let ring = if gauge_mean_v.is_empty() || !want_ring {
-        None
-    } else {
-        // under load: from the front when there is one, else the whole signal
-        let a = rod_arrival.map_or(0, |f| f.index.floor().max(0.0) as usize);
-        let end = (a + ring_samples(fs)).min(n);
-        ring_period_under_load(&gauge_mean_v[a..end], fs, opts.band_hz)
-    };
+    let (rod_arrival, ring) = rod_front_and_ring(&gauge_mean_v, (quiet, n), fs, opts);
     let (window_s, window_source) = window(opts.window, ring, !gauge_mean_v.is_empty(), &mut notes);
     let wlen = window_s * fs;
 
@@ -452,6 +381,130 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         gauge_uncertainty_rel: health.uncertainty_rel,
         notes,
     })
+}
+
+/// Step 1: the pressure channels in volts (f64), despiked, with their first fronts on a
+/// first estimate of their levels; then the channels only checked and the gauges, over the
+/// span the checks need (every front lies within MAX_PHASE_S of the pressures' first; the
+/// whole record when they show none).
+fn prepare(
+    record: &Record,
+    pressure_idx: &[usize],
+    checked_idx: &[usize],
+    gauge_idx: &[usize],
+) -> (Vec<Prepared>, Vec<Prepared>) {
+    let (n, fs) = (record.n_samples(), record.sample_rate_hz());
+    let mut praw: Vec<Prepared> = pressure_idx
+        .par_iter()
+        .map(|&i| {
+            let c = &record.channels[i];
+            Prepared::new(c.name.clone(), &c.samples, n, fs, false)
+        })
+        .collect();
+    let p_first = praw
+        .iter()
+        .filter_map(|p| p.probe_front)
+        .fold(f64::INFINITY, f64::min);
+    // the span the checks need: every front lies within MAX_PHASE_S of the pressures'
+    // first (the whole record when they show none)
+    let span = if p_first.is_finite() {
+        ((p_first + MAX_PHASE_S * fs) as usize).min(n)
+    } else {
+        n
+    };
+    // the channels only checked, over that span
+    praw.extend(checked_idx.iter().map(|&i| {
+        let c = &record.channels[i];
+        Prepared::new(c.name.clone(), &c.samples, span, fs, false)
+    }));
+    let graw: Vec<Prepared> = gauge_idx
+        .par_iter()
+        .map(|&i| {
+            let c = &record.channels[i];
+            Prepared::new(c.name.clone(), &c.samples, span, fs, true)
+        })
+        .collect();
+    (praw, graw)
+}
+
+/// Step 2: each channel's level over the quiet part (before `quiet`) removed, pressures
+/// then to pascals, and its front found on that level.
+fn settle_levels(
+    record: &Record,
+    opts: &ConditionOptions,
+    quiet: usize,
+    (praw, all_p): (&mut [Prepared], &[usize]),
+    (graw, gauge_idx): (&mut [Prepared], &[usize]),
+) {
+    let (n, fs) = (record.n_samples(), record.sample_rate_hz());
+    let scale = FrontScale::at(fs);
+    praw.par_iter_mut().zip(all_p).for_each(|(p, &i)| {
+        let c = &record.channels[i];
+        let sc = if c.unit == "V" {
+            c.sensitivity_pa_per_v.unwrap_or(1.0)
+        } else {
+            1.0
+        };
+        p.settle(quiet, n, sc, scale, &c.samples);
+        if opts.undo_ac_coupling {
+            undo_ac_coupling(&mut p.x, fs, AC_COUPLING_TAU_S);
+        }
+    });
+    graw.par_iter_mut()
+        .zip(gauge_idx)
+        .for_each(|(g, &i)| g.settle(quiet, n, 1.0, scale, &record.channels[i].samples));
+}
+
+/// The gauges kept (a sign of 0 leaves one out), each with its level and sign (-1 for a
+/// gauge wired inverted), on its despiked samples where it had spikes.
+fn gauge_sources<'a>(
+    record: &'a Record,
+    graw: &'a [Prepared],
+    gauge_idx: &[usize],
+    gauge_sign: &[f64],
+) -> Vec<GaugeSource<'a>> {
+    graw.iter()
+        .zip(gauge_idx)
+        .zip(gauge_sign)
+        .filter(|(_, w)| **w != 0.0)
+        .map(|((g, &i), &w)| GaugeSource {
+            samples: g
+                .despiked
+                .as_deref()
+                .unwrap_or(record.channels[i].samples.as_slice()),
+            base: g.level.baseline,
+            slope: g.level.slope,
+            sign: w,
+        })
+        .collect()
+}
+
+/// Step 4: the rod's front on the gauges' mean (after the quiet part), and its ring period
+/// under load when the spectrum or an automatic window asks for it.
+fn rod_front_and_ring(
+    gauge_mean_v: &[f64],
+    (quiet, n): (usize, usize),
+    fs: f64,
+    opts: &ConditionOptions,
+) -> (Option<Front>, Option<RingEstimate>) {
+    let scale = FrontScale::at(fs);
+    let noise = |x: &[f64]| quiet_noise(x, quiet);
+    let rod_arrival = if gauge_mean_v.is_empty() {
+        None
+    } else {
+        let (b, s) = noise(gauge_mean_v);
+        first_front(gauge_mean_v, quiet.min(n), b, s, scale)
+    };
+    let want_ring = opts.products.spectrum || matches!(opts.window, Window::Auto);
+    let ring = if gauge_mean_v.is_empty() || !want_ring {
+        None
+    } else {
+        // under load: from the front when there is one, else the whole signal
+        let a = rod_arrival.map_or(0, |f| f.index.floor().max(0.0) as usize);
+        let end = (a + ring_samples(fs)).min(n);
+        ring_period_under_load(&gauge_mean_v[a..end], fs, opts.band_hz)
+    };
+    (rod_arrival, ring)
 }
 
 /// What was asked is refused before any work when it cannot be done: a window out of range
