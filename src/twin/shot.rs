@@ -58,50 +58,17 @@ pub(super) fn make_shot(
     let fs = inst.sample_rate_hz;
     let os = inst.oversample;
     let h = inst.h();
-    let duration = quantity(&s.duration, 16e-3, TIME, &place, "duration")?;
-    let mut pre = quantity(&s.pretrigger, 2e-3, TIME, &place, "pretrigger")?;
-    let mut on_p1 = false;
-    let mut offset = 0.0;
-    for f in &faults {
-        match f {
-            Fault::Pretrigger(t) => pre = *t,
-            Fault::TriggerOn(c) => on_p1 = c == "P1",
-            Fault::TriggerOffset(t) => offset += t,
-            _ => {}
-        }
-    }
-    let level = quantity(&s.trigger_level, 20e3, PRESSURE, &place, "trigger_level")?;
-    if !(duration > 0.0 && pre >= 0.0 && pre < duration && duration <= 1.0) {
-        return Err(input(
-            &place,
-            format!("need 0 <= pretrigger < duration <= 1 s (got {pre} s, {duration} s)"),
-        ));
-    }
-    let n = (duration * fs).round() as usize;
-    let pre_n = (pre * fs).round() as usize;
-    let t_trig = blast.trigger_on(level, on_p1).ok_or_else(|| {
-        input(
-            &place,
-            format!(
-                "the blast never raises {} above the trigger level {level} Pa",
-                if on_p1 { "P1" } else { "P2" }
-            ),
-        )
-    })? + offset;
-    let t0 = t_trig - pre_n as f64 / fs;
-    if t0 + n as f64 / fs > blast.end() + 1e-12 {
-        return Err(input(
-            &place,
-            "the record runs past the blast's computed window",
-        ));
-    }
+    let Timing {
+        n,
+        pre_n,
+        level,
+        t_trig,
+        t0,
+    } = timing(s, blast, fs, &faults, &place)?;
     let (p1, p2, face) = blast.sample(t0, h, n * os);
-    let rod = &inst.rod;
-    let ring_period = rod.ring_period_s();
     let face_daq: Vec<f64> = face.iter().step_by(os).copied().collect();
     let applied = positive_phase(&face_daq, 1.0 / fs)
         .ok_or_else(|| input(&place, "the blast never loads the face"))?;
-    let (arr, peak) = (applied.arrival, applied.peak);
     let clock = Clock {
         fs,
         os,
@@ -120,43 +87,14 @@ pub(super) fn make_shot(
         s.date.as_deref().unwrap_or("2026-11-20T09:00:00+00:00"),
     );
     meta.set("rod_id", s.rod_id.as_deref().unwrap_or("R1"));
-    let mut truth = Truth {
-        shot_id: s.id.clone(),
-        kind: s.kind.clone(),
-        generator: Generator {
-            blastlab_version: crate::VERSION.to_string(),
-            scenario: scenario_name.to_string(),
-            seed: s.seed,
-            blast: s.blast.clone(),
-        },
-        rod: RodTruth {
-            factor_pa_per_v: inst.factor_pa_per_v(),
-            ring_period_s: ring_period,
-            gauge_delay_s: rod.gauge_delay_s(),
-            static_gain: rod.static_gain(),
-            segments: rod.segments.clone(),
-            damping_ratio: rod.damping_ratio,
-            e_pa: rod.e_pa,
-            rho_kg_m3: rod.rho_kg_m3,
-            gauge_x_m: rod.gauge_x_m,
-        },
-        trigger: TriggerTruth {
-            level_pa: level,
-            blast_time_s: t_trig,
-        },
-        applied: AppliedTruth {
-            arrival_s: t_rel(arr),
-            peak_pa: peak,
-            impulse_pa_s: applied.impulse,
-            positive_duration_s: applied.duration,
-        },
-        specimen: None,
-        transmitted: None,
-        rppl: None,
-        clipped_samples: serde_json::Map::new(),
-        file: None,
-        faults: Vec::new(),
-    };
+    let mut truth = shot_truth(
+        s,
+        scenario_name,
+        inst,
+        (level, t_trig),
+        &applied,
+        t_rel(applied.arrival),
+    );
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
         "foam" => {
@@ -194,14 +132,151 @@ pub(super) fn make_shot(
         p2_pa: p2,
         face_pa: face_stress,
     };
-    let acq = acquire(inst, &hist, s.seed).map_err(|source| ScenarioError::Instruments {
-        place: place.clone(),
+    truth.faults = s.faults.clone();
+    let (channels, clipped) = digitise(inst, &hist, &faults, (fs, pre_n), s.seed, &place)?;
+    truth.clipped_samples = clipped;
+    let truth = serde_json::to_value(&truth).map_err(|e| input(&place, e.to_string()))?;
+    Ok(Made {
+        record: Record { meta, channels },
+        truth,
+        id: s.id.clone(),
+        layout: s.layout.clone(),
+    })
+}
+
+/// The truth every shot has (the generator, the rod, the trigger, the applied pulse), before
+/// its specimen's, its channels' clipping and its faults.
+fn shot_truth(
+    s: &ShotSpec,
+    scenario_name: &str,
+    inst: &Instruments,
+    (level, t_trig): (f64, f64),
+    applied: &PositivePhase,
+    arrival_s: f64,
+) -> Truth {
+    let rod = &inst.rod;
+    Truth {
+        shot_id: s.id.clone(),
+        kind: s.kind.clone(),
+        generator: Generator {
+            blastlab_version: crate::VERSION.to_string(),
+            scenario: scenario_name.to_string(),
+            seed: s.seed,
+            blast: s.blast.clone(),
+        },
+        rod: RodTruth {
+            factor_pa_per_v: inst.factor_pa_per_v(),
+            ring_period_s: rod.ring_period_s(),
+            gauge_delay_s: rod.gauge_delay_s(),
+            static_gain: rod.static_gain(),
+            segments: rod.segments.clone(),
+            damping_ratio: rod.damping_ratio,
+            e_pa: rod.e_pa,
+            rho_kg_m3: rod.rho_kg_m3,
+            gauge_x_m: rod.gauge_x_m,
+        },
+        trigger: TriggerTruth {
+            level_pa: level,
+            blast_time_s: t_trig,
+        },
+        applied: AppliedTruth {
+            arrival_s,
+            peak_pa: applied.peak,
+            impulse_pa_s: applied.impulse,
+            positive_duration_s: applied.duration,
+        },
+        specimen: None,
+        transmitted: None,
+        rppl: None,
+        clipped_samples: serde_json::Map::new(),
+        file: None,
+        faults: Vec::new(),
+    }
+}
+
+/// When the shot's record runs on the blast's clock: its samples, the trigger's sample and
+/// level, the blast's time at the trigger and at the record's first sample; the DAQ's
+/// pretrigger and trigger faults applied.
+fn timing(
+    s: &ShotSpec,
+    blast: &Blast,
+    fs: f64,
+    faults: &[Fault],
+    place: &str,
+) -> Result<Timing, ScenarioError> {
+    let duration = quantity(&s.duration, 16e-3, TIME, place, "duration")?;
+    let mut pre = quantity(&s.pretrigger, 2e-3, TIME, place, "pretrigger")?;
+    let mut on_p1 = false;
+    let mut offset = 0.0;
+    for f in faults {
+        match f {
+            Fault::Pretrigger(t) => pre = *t,
+            Fault::TriggerOn(c) => on_p1 = c == "P1",
+            Fault::TriggerOffset(t) => offset += t,
+            _ => {}
+        }
+    }
+    let level = quantity(&s.trigger_level, 20e3, PRESSURE, place, "trigger_level")?;
+    if !(duration > 0.0 && pre >= 0.0 && pre < duration && duration <= 1.0) {
+        return Err(input(
+            place,
+            format!("need 0 <= pretrigger < duration <= 1 s (got {pre} s, {duration} s)"),
+        ));
+    }
+    let n = (duration * fs).round() as usize;
+    let pre_n = (pre * fs).round() as usize;
+    let t_trig = blast.trigger_on(level, on_p1).ok_or_else(|| {
+        input(
+            place,
+            format!(
+                "the blast never raises {} above the trigger level {level} Pa",
+                if on_p1 { "P1" } else { "P2" }
+            ),
+        )
+    })? + offset;
+    let t0 = t_trig - pre_n as f64 / fs;
+    if t0 + n as f64 / fs > blast.end() + 1e-12 {
+        return Err(input(
+            place,
+            "the record runs past the blast's computed window",
+        ));
+    }
+    Ok(Timing {
+        n,
+        pre_n,
+        level,
+        t_trig,
+        t0,
+    })
+}
+
+/// A shot's record on the blast's clock ([`timing`]).
+struct Timing {
+    n: usize,
+    pre_n: usize,
+    level: f64,
+    t_trig: f64,
+    t0: f64,
+}
+
+/// The histories through the instruments and the DAQ (their noise, the ADC's range), the
+/// scenario's channel faults applied; the channels and each one's clipped samples.
+fn digitise(
+    inst: &Instruments,
+    hist: &Histories,
+    faults: &[Fault],
+    (fs, pre_n): (f64, usize),
+    seed: u64,
+    place: &str,
+) -> Result<(Vec<Channel>, serde_json::Map<String, serde_json::Value>), ScenarioError> {
+    let acq = acquire(inst, hist, seed).map_err(|source| ScenarioError::Instruments {
+        place: place.to_string(),
         source,
     })?;
     let mut acquired = acq.channels;
     super::faults::apply(
         &mut acquired,
-        &faults,
+        faults,
         fs,
         pre_n,
         |c| {
@@ -212,9 +287,8 @@ pub(super) fn make_shot(
             }
         },
         inst.adc_range_v,
-        s.seed,
+        seed,
     );
-    truth.faults = s.faults.clone();
     let mut channels = Vec::new();
     let mut clipped = serde_json::Map::new();
     for ((name, samples), c) in acquired.into_iter().zip(acq.clipped) {
@@ -225,14 +299,7 @@ pub(super) fn make_shot(
         }
         channels.push(ch);
     }
-    truth.clipped_samples = clipped;
-    let truth = serde_json::to_value(&truth).map_err(|e| input(&place, e.to_string()))?;
-    Ok(Made {
-        record: Record { meta, channels },
-        truth,
-        id: s.id.clone(),
-        layout: s.layout.clone(),
-    })
+    Ok((channels, clipped))
 }
 
 /// The DAQ's clock of a shot: its rate, the oversampling of the analog side and its step,
