@@ -520,8 +520,6 @@ pub fn assess(
     face: &str,
     upstream: &str,
 ) -> Assessment {
-    let us = |samples: f64| samples / fs * 1e6;
-    let tol = super::arrival::FrontScale::at(fs).level as f64;
     let mut findings: Vec<Finding> = Vec::new();
     let sign = vec![1.0; g.len()];
     let mut out = vec![false; g.len()];
@@ -567,7 +565,77 @@ pub fn assess(
         mut wrong_gauges,
     } = verdicts;
 
-    // pressure channels: dead, no front, and where they sit
+    let (mut unusable, mut wrong_pressures) =
+        pressure_checks(g, p, (face, upstream), fs, &wrong_gauges, &mut findings);
+
+    // the lab's word wins
+    apply_status(g, p, &mut findings, &mut sign, &mut out, &mut unusable);
+    let overridden = |name: &str| {
+        g.iter()
+            .map(|v| (v.name, v.status))
+            .chain(p.iter().map(|v| (v.name, v.status)))
+            .any(|(n, s)| n == name && s.is_some())
+    };
+    wrong_gauges.retain(|&k| !overridden(g[k].name));
+    wrong_pressures.retain(|n| !overridden(n));
+    if refusal.is_none() && (!wrong_gauges.is_empty() || !wrong_pressures.is_empty()) {
+        let names: Vec<&str> = wrong_gauges
+            .iter()
+            .map(|&k| g[k].name)
+            .chain(wrong_pressures.iter().copied())
+            .collect();
+        refusal = Some(misplaced_refusal(&names));
+    }
+    let no_pair = keep_whole_pairs(g, &mut out, &mut findings);
+    let kept = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).count();
+    let k = kept(&out);
+    if refusal.is_none() && !g.is_empty() && k < 2 && front.is_some() {
+        refusal = Some(format!(
+            "fewer than two usable gauges ({}): the transmitted stress cannot be had",
+            if k == 0 {
+                "none".to_string()
+            } else {
+                (0..g.len())
+                    .filter(|j| !out[*j])
+                    .map(|j| g[j].name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        ));
+    }
+    let uncertainty_rel = kept_uncertainty(k, g.len(), no_pair);
+    let gauge_sign: Vec<f64> = (0..g.len())
+        .map(|k| if out[k] { 0.0 } else { sign[k] })
+        .collect();
+    // every channel without a finding is ok
+    for name in g.iter().map(|v| v.name).chain(p.iter().map(|v| v.name)) {
+        if !findings.iter().any(|f| f.channel == name) {
+            findings.push(Finding::new(name, Verdict::Ok, Action::None, "".into()));
+        }
+    }
+    Assessment {
+        findings,
+        gauge_sign,
+        unusable_pressures: unusable,
+        uncertainty_rel,
+        refusal,
+    }
+}
+
+/// The pressure channels: dead or without a front (`unusable`, the first of the two
+/// returned), and where they sit: P2 (`upstream`) must see the incident shock before P1
+/// (`face`), and P1 its load before the rod's gauges in their place (those not in
+/// `wrong_gauges`); the channels found in the wrong place, the second.
+fn pressure_checks<'a>(
+    g: &[GaugeView],
+    p: &[PressureView<'a>],
+    (face, upstream): (&str, &str),
+    fs: f64,
+    wrong_gauges: &[usize],
+    findings: &mut Vec<Finding>,
+) -> (Vec<String>, Vec<&'a str>) {
+    let us = |samples: f64| samples / fs * 1e6;
+    let tol = super::arrival::FrontScale::at(fs).level as f64;
     let mut unusable = Vec::new();
     for v in p {
         if v.dead {
@@ -665,39 +733,32 @@ pub fn assess(
         }
     }
 
-    // the lab's word wins
-    apply_status(g, p, &mut findings, &mut sign, &mut out, &mut unusable);
-    let overridden = |name: &str| {
-        g.iter()
-            .map(|v| (v.name, v.status))
-            .chain(p.iter().map(|v| (v.name, v.status)))
-            .any(|(n, s)| n == name && s.is_some())
-    };
-    wrong_gauges.retain(|&k| !overridden(g[k].name));
-    wrong_pressures.retain(|n| !overridden(n));
-    if refusal.is_none() && (!wrong_gauges.is_empty() || !wrong_pressures.is_empty()) {
-        let names: Vec<&str> = wrong_gauges
-            .iter()
-            .map(|&k| g[k].name)
-            .chain(wrong_pressures.iter().copied())
-            .collect();
-        refusal = Some(if names.len() == 2 {
-            format!(
-                "{} and {} look swapped (see their verdicts); check the wiring, or state each channel's status in the metadata (channel.NAME.status)",
-                names[0], names[1]
-            )
-        } else {
-            format!(
-                "{} in the wrong place (see the verdicts); check the wiring, or state the channel's status in the metadata (channel.NAME.status)",
-                names.join(", ")
-            )
-        });
-    }
+    (unusable, wrong_pressures)
+}
 
-    // what the mean rests on: whole opposite pairs when the four gauges are 90 degrees apart
+/// The refusal when channels sit in the wrong place: two of them look swapped, or they are
+/// named.
+fn misplaced_refusal(names: &[&str]) -> String {
+    if names.len() == 2 {
+        format!(
+            "{} and {} look swapped (see their verdicts); check the wiring, or state each channel's status in the metadata (channel.NAME.status)",
+            names[0], names[1]
+        )
+    } else {
+        format!(
+            "{} in the wrong place (see the verdicts); check the wiring, or state the channel's status in the metadata (channel.NAME.status)",
+            names.join(", ")
+        )
+    }
+}
+
+/// What the mean rests on: with four gauges 90 degrees apart and some out, whole opposite
+/// pairs only (a gauge whose opposite is out is left out too, its bending would not
+/// cancel); true when no whole pair is left.
+fn keep_whole_pairs(g: &[GaugeView], out: &mut [bool], findings: &mut Vec<Finding>) -> bool {
     let kept = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).count();
     let mut no_pair = false;
-    if g.len() == 4 && kept(&out) < 4 {
+    if g.len() == 4 && kept(out) < 4 {
         let whole: Vec<(usize, usize)> = [(0usize, 2usize), (1, 3)]
             .into_iter()
             .filter(|(a, b)| !out[*a] && !out[*b])
@@ -721,23 +782,14 @@ pub fn assess(
             }
         }
     }
-    let k = kept(&out);
-    if refusal.is_none() && !g.is_empty() && k < 2 && front.is_some() {
-        refusal = Some(format!(
-            "fewer than two usable gauges ({}): the transmitted stress cannot be had",
-            if k == 0 {
-                "none".to_string()
-            } else {
-                (0..g.len())
-                    .filter(|j| !out[*j])
-                    .map(|j| g[j].name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            }
-        ));
-    }
-    let uncertainty_rel = if k > 0 && k < g.len() {
-        let base = GAUGE_SPREAD * (1.0 / k as f64 - 1.0 / g.len() as f64).max(0.0).sqrt();
+    no_pair
+}
+
+/// The mean's uncertainty from the gauges left out: `k` of `n` kept (GAUGE_SPREAD, the
+/// gauges' spread), and half the bending flag more when no whole opposite pair is left.
+fn kept_uncertainty(k: usize, n: usize, no_pair: bool) -> f64 {
+    if k > 0 && k < n {
+        let base = GAUGE_SPREAD * (1.0 / k as f64 - 1.0 / n as f64).max(0.0).sqrt();
         if no_pair {
             base.hypot(0.5 * super::gauges::BENDING_FLAG)
         } else {
@@ -745,22 +797,6 @@ pub fn assess(
         }
     } else {
         0.0
-    };
-    let gauge_sign: Vec<f64> = (0..g.len())
-        .map(|k| if out[k] { 0.0 } else { sign[k] })
-        .collect();
-    // every channel without a finding is ok
-    for name in g.iter().map(|v| v.name).chain(p.iter().map(|v| v.name)) {
-        if !findings.iter().any(|f| f.channel == name) {
-            findings.push(Finding::new(name, Verdict::Ok, Action::None, "".into()));
-        }
-    }
-    Assessment {
-        findings,
-        gauge_sign,
-        unusable_pressures: unusable,
-        uncertainty_rel,
-        refusal,
     }
 }
 
