@@ -382,57 +382,7 @@ fn loaded_gauge_checks(
     let usable = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).collect::<Vec<_>>();
     let u = usable(out);
     if u.len() >= 2 && hi > lo + 16 {
-        // the polarity that makes the gauges agree best (the signs maximising the sum of
-        // their pairwise correlations; at most 8 choices for four gauges), then the
-        // compressive-positive convention for the whole set: its loading-window mean is
-        // positive. A gauge left with the minus sign reads the load inverted.
-        let w = |k: usize| &g[k].x[lo..hi];
-        let rho: Vec<Vec<f64>> = u
-            .iter()
-            .map(|&a| u.iter().map(|&b| corr_gain(w(a), w(b)).0).collect())
-            .collect();
-        let m = u.len();
-        let mut best = (f64::NEG_INFINITY, 0usize);
-        for bits in 0..(1usize << (m - 1)) {
-            let s_of = |i: usize| {
-                if i > 0 && bits >> (i - 1) & 1 == 1 {
-                    -1.0
-                } else {
-                    1.0
-                }
-            };
-            let mut score = 0.0;
-            for (i, row) in rho.iter().enumerate() {
-                for (j, r) in row.iter().enumerate().skip(i + 1) {
-                    score += s_of(i) * s_of(j) * r;
-                }
-            }
-            if score > best.0 + 1e-12 {
-                best = (score, bits);
-            }
-        }
-        let mut polar = vec![1.0; g.len()];
-        for (i, &k) in u.iter().enumerate() {
-            polar[k] = if i > 0 && best.1 >> (i - 1) & 1 == 1 {
-                -1.0
-            } else {
-                1.0
-            };
-        }
-        let mean_of = |k: usize| w(k).iter().sum::<f64>() / (hi - lo) as f64;
-        let total: f64 = u.iter().map(|&k| polar[k] * mean_of(k)).sum();
-        // fewer minus signs than plus ones decide a tie-free case; the mean decides the rest
-        let minus = u.iter().filter(|&&k| polar[k] < 0.0).count();
-        let flip_all = if 2 * minus == m {
-            total < 0.0
-        } else {
-            2 * minus > m
-        };
-        if flip_all {
-            for &k in &u {
-                polar[k] = -polar[k];
-            }
-        }
+        let polar = agreeing_polarity(g, &u, (lo, hi));
         for &k in &u {
             let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
             let r = median_signal(g, &polar, &others, lo, hi);
@@ -459,54 +409,124 @@ fn loaded_gauge_checks(
                 ));
             }
         }
-        // gains, the worst first
-        loop {
-            let u = usable(out);
-            if u.len() < 2 {
-                break;
+        gain_checks(g, (lo, hi), sign, out, findings, refusal);
+    }
+}
+
+/// The signs of the usable gauges `u` (+1 or -1, 1 for the rest) that make them agree best
+/// over the loading window [lo, hi): the signs maximising the sum of their pairwise
+/// correlations (at most 8 choices for four gauges), then the compressive-positive
+/// convention for the whole set (its loading-window mean is positive). A gauge left with
+/// the minus sign reads the load inverted.
+fn agreeing_polarity(g: &[GaugeView], u: &[usize], (lo, hi): (usize, usize)) -> Vec<f64> {
+    let w = |k: usize| &g[k].x[lo..hi];
+    let rho: Vec<Vec<f64>> = u
+        .iter()
+        .map(|&a| u.iter().map(|&b| corr_gain(w(a), w(b)).0).collect())
+        .collect();
+    let m = u.len();
+    let mut best = (f64::NEG_INFINITY, 0usize);
+    for bits in 0..(1usize << (m - 1)) {
+        let s_of = |i: usize| {
+            if i > 0 && bits >> (i - 1) & 1 == 1 {
+                -1.0
+            } else {
+                1.0
             }
-            let gains: Vec<(usize, f64)> = u
-                .iter()
-                .map(|&k| {
-                    let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
-                    let r = median_signal(g, sign, &others, lo, hi);
-                    let x: Vec<f64> = g[k].x[lo..hi].iter().map(|v| v * sign[k]).collect();
-                    (k, corr_gain(&x, &r).1)
-                })
-                .collect();
-            let worst = gains
-                .iter()
-                .copied()
-                .filter(|(_, k)| !(*k > 0.0 && k.ln().abs() <= MAX_GAIN.ln()))
-                .max_by(|a, b| {
-                    let d = |x: f64| if x > 0.0 { x.ln().abs() } else { f64::INFINITY };
-                    d(a.1).total_cmp(&d(b.1))
-                });
-            let Some((k, gain)) = worst else { break };
-            if u.len() == 2 {
-                *refusal = Some(format!(
-                    "{} and {} read {:.2} times apart and no third gauge says which is right",
-                    g[u[0]].name,
-                    g[u[1]].name,
-                    gains[0]
-                        .1
-                        .abs()
-                        .max(1e-9)
-                        .max(1.0 / gains[0].1.abs().max(1e-9))
-                ));
-                break;
+        };
+        let mut score = 0.0;
+        for (i, row) in rho.iter().enumerate() {
+            for (j, r) in row.iter().enumerate().skip(i + 1) {
+                score += s_of(i) * s_of(j) * r;
             }
-            out[k] = true;
-            findings.push(Finding::new(
-                g[k].name,
-                Verdict::GainOff,
-                Action::Dropped,
-                format!(
-                    "it reads {gain:.2} times its siblings' median over the loading window (healthy gauges stay within {:.0}%)",
-                    100.0 * (MAX_GAIN - 1.0)
-                ),
-            ));
         }
+        if score > best.0 + 1e-12 {
+            best = (score, bits);
+        }
+    }
+    let mut polar = vec![1.0; g.len()];
+    for (i, &k) in u.iter().enumerate() {
+        polar[k] = if i > 0 && best.1 >> (i - 1) & 1 == 1 {
+            -1.0
+        } else {
+            1.0
+        };
+    }
+    let mean_of = |k: usize| w(k).iter().sum::<f64>() / (hi - lo) as f64;
+    let total: f64 = u.iter().map(|&k| polar[k] * mean_of(k)).sum();
+    // fewer minus signs than plus ones decide a tie-free case; the mean decides the rest
+    let minus = u.iter().filter(|&&k| polar[k] < 0.0).count();
+    let flip_all = if 2 * minus == m {
+        total < 0.0
+    } else {
+        2 * minus > m
+    };
+    if flip_all {
+        for &k in u {
+            polar[k] = -polar[k];
+        }
+    }
+    polar
+}
+
+/// The gains against the siblings' median over the loading window [lo, hi), the worst
+/// first: a gauge past MAX_GAIN is left out while three or more are usable; with two left,
+/// the run is refused (no third gauge says which is right).
+fn gain_checks(
+    g: &[GaugeView],
+    (lo, hi): (usize, usize),
+    sign: &[f64],
+    out: &mut [bool],
+    findings: &mut Vec<Finding>,
+    refusal: &mut Option<String>,
+) {
+    let usable = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).collect::<Vec<_>>();
+    loop {
+        let u = usable(out);
+        if u.len() < 2 {
+            break;
+        }
+        let gains: Vec<(usize, f64)> = u
+            .iter()
+            .map(|&k| {
+                let others: Vec<usize> = u.iter().copied().filter(|&j| j != k).collect();
+                let r = median_signal(g, sign, &others, lo, hi);
+                let x: Vec<f64> = g[k].x[lo..hi].iter().map(|v| v * sign[k]).collect();
+                (k, corr_gain(&x, &r).1)
+            })
+            .collect();
+        let worst = gains
+            .iter()
+            .copied()
+            .filter(|(_, k)| !(*k > 0.0 && k.ln().abs() <= MAX_GAIN.ln()))
+            .max_by(|a, b| {
+                let d = |x: f64| if x > 0.0 { x.ln().abs() } else { f64::INFINITY };
+                d(a.1).total_cmp(&d(b.1))
+            });
+        let Some((k, gain)) = worst else { break };
+        if u.len() == 2 {
+            *refusal = Some(format!(
+                "{} and {} read {:.2} times apart and no third gauge says which is right",
+                g[u[0]].name,
+                g[u[1]].name,
+                gains[0]
+                    .1
+                    .abs()
+                    .max(1e-9)
+                    .max(1.0 / gains[0].1.abs().max(1e-9))
+            ));
+            break;
+        }
+        out[k] = true;
+        findings.push(Finding::new(
+            g[k].name,
+            Verdict::GainOff,
+            Action::Dropped,
+            format!(
+                "it reads {gain:.2} times its siblings' median over the loading window (healthy gauges stay within {:.0}%)",
+                100.0 * (MAX_GAIN - 1.0)
+            ),
+        ));
     }
 }
 
