@@ -263,6 +263,10 @@ fn quasi_static_records_give_back_their_envelope() {
     }
 }
 
+/// A scenario of one direct shot under a Friedlander pulse.
+const ONE_PULSE: &str = "[blasts.p]\npulse = \"friedlander:1.2MPa:6ms:1.0\"\n\
+     [[shot]]\nid = \"P\"\nkind = \"direct\"\nblast = \"p\"\nseed = 5\nduration = \"8ms\"\n";
+
 fn scenario(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -275,12 +279,7 @@ fn scenario(dir: &Path, name: &str, text: &str) -> String {
 fn analytic_pulse_has_the_incident_shock_of_its_reflection() {
     use blastlab::physics::exact::ideal_tube::{gas, shock_for_reflected};
     let dir = tempfile::tempdir().unwrap();
-    let sc = scenario(
-        dir.path(),
-        "pulse.toml",
-        "[blasts.p]\npulse = \"friedlander:1.2MPa:6ms:1.0\"\n\
-         [[shot]]\nid = \"P\"\nkind = \"direct\"\nblast = \"p\"\nseed = 5\nduration = \"8ms\"\n",
-    );
+    let sc = scenario(dir.path(), "pulse.toml", ONE_PULSE);
     let out = dir.path().join("out");
     let (code, _, err) = blastlab(&["twin", &sc, out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
@@ -468,12 +467,7 @@ fn a_threat_blast_reduces_to_the_threats_reflected_pulse() {
 #[test]
 fn a_folder_the_twin_cannot_make_keeps_its_cause() {
     let dir = tempfile::tempdir().unwrap();
-    let sc = scenario(
-        dir.path(),
-        "pulse.toml",
-        "[blasts.p]\npulse = \"friedlander:1.2MPa:6ms:1.0\"\n\
-         [[shot]]\nid = \"P\"\nkind = \"direct\"\nblast = \"p\"\nseed = 5\nduration = \"8ms\"\n",
-    );
+    let sc = scenario(dir.path(), "pulse.toml", ONE_PULSE);
     // the folder would go under a file
     let file = dir.path().join("a-file");
     std::fs::write(&file, "x").unwrap();
