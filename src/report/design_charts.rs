@@ -69,15 +69,35 @@ pub fn design_charts(
     rows: &[Assessment],
     required: f64,
 ) -> Result<Vec<(String, String)>, ChartError> {
+    let rect: Vec<(f64, f64)> = logspace(0.02, 200.0, 300)
+        .map(|t| iso_damage(Pulse::Rectangular, t))
+        .map(|q| (q.i, q.p))
+        .collect();
+    let fig7 = fig_6_7(rows, required);
+    let fig8 = fig_6_8(rows, &rect);
+    let fig9 = fig_6_9(foam, structure, blasts, required, &rect);
+    Ok(vec![
+        ("p_sigma_i_l.svg".into(), fig7.render()?),
+        ("p_i_transmitted.svg".into(), fig8.render()?),
+        ("p_i_combined.svg".into(), fig9.render()?),
+    ])
+}
+
+/// The iso-L_cr curve of foam length `l` on the p_sigma-i_L chart (Eq 6.9): (i_L, p_sigma),
+/// p_sigma from just above 1 to 100.
+fn iso_curve(l: f64) -> Vec<(f64, f64)> {
+    logspace(1.0005, 100.0, 300)
+        .filter_map(|ps| iso_l_cr(l, ps).map(|il| (il, ps)))
+        .collect()
+}
+
+/// Fig 6.7: the p_sigma-i_L chart, the iso-L_cr curves (the required length's among them)
+/// and the threats.
+fn fig_6_7(rows: &[Assessment], required: f64) -> Chart<'static> {
     let mut lengths = vec![0.05, 0.1, 0.2, 0.5, 1.0];
     if required > 0.0 {
         lengths.push(required);
     }
-    let iso = |l: f64| -> Vec<(f64, f64)> {
-        logspace(1.0005, 100.0, 300)
-            .filter_map(|ps| iso_l_cr(l, ps).map(|il| (il, ps)))
-            .collect()
-    };
     let il_max = rows
         .iter()
         .map(|r| r.i_l_m)
@@ -95,7 +115,7 @@ pub fn design_charts(
                 } else {
                     format!("L_cr = {l} m")
                 },
-                iso(l),
+                iso_curve(l),
                 k,
                 !last,
             )
@@ -103,7 +123,7 @@ pub fn design_charts(
         .collect();
     curves.retain(|c| !c.1.is_empty());
     let threats: Vec<(f64, f64)> = rows.iter().map(|r| (r.i_l_m, r.p_sigma)).collect();
-    let fig7 = Chart {
+    Chart {
         title: "p_sigma - i_L chart: foam length needed (Fig 6.7)",
         x_label: "i_L = i0 / sqrt(rho eps_D sigma0)  (m)",
         y_label: "p_sigma = P0 / sigma0 (-)",
@@ -111,13 +131,14 @@ pub fn design_charts(
         y: (1.0, 100.0),
         curves,
         points: vec![("threats".into(), threats, 6)],
-    };
-    let rect: Vec<(f64, f64)> = logspace(0.02, 200.0, 300)
-        .map(|t| iso_damage(Pulse::Rectangular, t))
-        .map(|q| (q.i, q.p))
-        .collect();
+    }
+}
+
+/// Fig 6.8: the p-i diagram, the rectangular pulse's iso-damage curve `rect` and the
+/// transmitted pulses.
+fn fig_6_8(rows: &[Assessment], rect: &[(f64, f64)]) -> Chart<'static> {
     let pulses: Vec<(f64, f64)> = rows.iter().map(|r| (r.i, r.p)).collect();
-    let fig8 = Chart {
+    Chart {
         title: "p-i diagram: transmitted rectangular pulses (Fig 6.8)",
         x_label: "i = i0 / (y_c sqrt(m k)) (-)",
         y_label: "p = sigma / (y_c k) (-)",
@@ -125,13 +146,24 @@ pub fn design_charts(
         y: (0.1, 100.0),
         curves: vec![(
             "iso-damage, rectangular pulse (y_max = y_c)".into(),
-            rect.clone(),
+            rect.to_vec(),
             0,
             false,
         )],
         points: vec![("transmitted pulses".into(), pulses, 1)],
-    };
-    // original coordinates, in MPa and kPa.s
+    }
+}
+
+/// Fig 6.9: both in the original pressure-impulse coordinates (MPa, kPa.s): the structure's
+/// iso-damage curves with and without the foam, the foam of the required length, the
+/// allowable stress and the threats.
+fn fig_6_9(
+    foam: &Rppl,
+    structure: &Structure,
+    blasts: &[(f64, f64)],
+    required: f64,
+    rect: &[(f64, f64)],
+) -> Chart<'static> {
     let ps_scale = foam.sigma0 / 1e6;
     let il_scale = (foam.rho * foam.eps_d * foam.sigma0).sqrt() / 1e3;
     let p_scale = structure.yc * structure.k / 1e6;
@@ -148,7 +180,7 @@ pub fn design_charts(
     let mut combined = vec![
         (
             "p-i transmitted (rectangular)".to_string(),
-            to_orig(&rect, i_scale, p_scale),
+            to_orig(rect, i_scale, p_scale),
             0,
             false,
         ),
@@ -162,7 +194,7 @@ pub fn design_charts(
     if required > 0.0 {
         combined.push((
             format!("foam L = {required:.3} m"),
-            to_orig(&iso(required), il_scale, ps_scale),
+            to_orig(&iso_curve(required), il_scale, ps_scale),
             1,
             false,
         ));
@@ -187,7 +219,7 @@ pub fn design_charts(
         true,
     ));
     let pmax = threat_pts.iter().map(|p| p.1).fold(allow, f64::max);
-    let fig9 = Chart {
+    Chart {
         title: "Pressure-impulse: with and without the foam (Fig 6.9)",
         x_label: "impulse (kPa.s)",
         y_label: "peak pressure (MPa)",
@@ -195,10 +227,5 @@ pub fn design_charts(
         y: (allow.min(p_scale) / 4.0, pmax * 20.0),
         curves: combined,
         points: vec![("threats".into(), threat_pts, 6)],
-    };
-    Ok(vec![
-        ("p_sigma_i_l.svg".into(), fig7.render()?),
-        ("p_i_transmitted.svg".into(), fig8.render()?),
-        ("p_i_combined.svg".into(), fig9.render()?),
-    ])
+    }
 }
