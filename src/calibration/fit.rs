@@ -588,13 +588,63 @@ pub fn fit_rod(
     window: crate::dsp::window::Window,
     gauge_delay_s: Option<f64>,
 ) -> Result<RodFit, CalibrationError> {
-    use rayon::prelude::*;
     if shots.is_empty() {
         return Err(CalibrationError::NoShots);
     }
     if window == crate::dsp::window::Window::Calibration {
         return Err(CalibrationError::CalibrationWindow);
     }
+    check_shots(shots, rod)?;
+    let fitted = fit_each(shots, reference, window, gauge_delay_s)?;
+    let per_shot: Vec<ShotFactor> = fitted.iter().map(|f| f.0.clone()).collect();
+    let mut all = combine(&per_shot).ok_or(CalibrationError::NoShots)?;
+    // every shot fitted against the other reference too: their mean beside
+    let others: Vec<(&str, f64)> = fitted.iter().filter_map(|f| f.3).collect();
+    if others.len() == fitted.len() {
+        let name = others[0].0;
+        if others.iter().all(|o| o.0 == name) {
+            let m = others.iter().map(|o| o.1).sum::<f64>() / others.len() as f64;
+            all = all.with_other_reference(name, m);
+        }
+    }
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let rings: Vec<f64> = fitted.iter().filter_map(|f| f.1).collect();
+    let windows: Vec<f64> = fitted.iter().map(|f| f.2).collect();
+    let dates = shots
+        .iter()
+        .filter_map(|s| s.record.meta.get("date").map(|v| v.to_string()))
+        .map(|d| d.get(..10).unwrap_or(&d).to_string())
+        .collect();
+    let (warnings, consistent) = combined_warnings(&all, reference);
+    let rows = per_shot
+        .iter()
+        .zip(shots)
+        .zip(&all.agrees)
+        .map(|((f, s), ok)| super::store::SourceShot {
+            shot_id: s.record.shot_id(),
+            file: s.file.to_string(),
+            sha256: s.sha256.to_string(),
+            factor_pa_per_v: f.factor_pa_per_v,
+            lag_s: f.lag_s,
+            residual_rel: f.residual_rel,
+            agrees: *ok,
+        })
+        .collect();
+    Ok(RodFit {
+        rod_id: rod.to_string(),
+        reference: reference.to_string(),
+        ring_period_s: mean(&rings),
+        filter_window_s: mean(&windows).unwrap_or(0.0),
+        combined: all,
+        shots: rows,
+        dates,
+        consistent,
+        warnings,
+    })
+}
+
+/// Every shot once, direct, and on the rod `rod` (a shot that names no rod is taken).
+fn check_shots(shots: &[DirectShot], rod: &str) -> Result<(), CalibrationError> {
     for (i, s) in shots.iter().enumerate() {
         let r = s.record;
         if let Some(first) = shots[..i]
@@ -625,8 +675,23 @@ pub fn fit_rod(
             }
         }
     }
-    type One = (ShotFactor, Option<f64>, f64, Option<(&'static str, f64)>);
-    let fitted: Vec<One> = shots
+    Ok(())
+}
+
+/// One shot fitted: its factor, its ring period, its filter window and, when it has the
+/// other pressure channel, the factor against that one.
+type One = (ShotFactor, Option<f64>, f64, Option<(&'static str, f64)>);
+
+/// Each shot conditioned and fitted against `reference` (and the other pressure channel
+/// beside), the shots on both cores.
+fn fit_each(
+    shots: &[DirectShot],
+    reference: &str,
+    window: crate::dsp::window::Window,
+    gauge_delay_s: Option<f64>,
+) -> Result<Vec<One>, CalibrationError> {
+    use rayon::prelude::*;
+    shots
         .par_iter()
         .map(|s| {
             let opts = crate::dsp::condition::ConditionOptions {
@@ -655,26 +720,12 @@ pub fn fit_rod(
                 });
             Ok((f, c.ring.map(|r| r.period_s), c.window_s, other))
         })
-        .collect::<Result<_, CalibrationError>>()?;
-    let per_shot: Vec<ShotFactor> = fitted.iter().map(|f| f.0.clone()).collect();
-    let mut all = combine(&per_shot).ok_or(CalibrationError::NoShots)?;
-    // every shot fitted against the other reference too: their mean beside
-    let others: Vec<(&str, f64)> = fitted.iter().filter_map(|f| f.3).collect();
-    if others.len() == fitted.len() {
-        let name = others[0].0;
-        if others.iter().all(|o| o.0 == name) {
-            let m = others.iter().map(|o| o.1).sum::<f64>() / others.len() as f64;
-            all = all.with_other_reference(name, m);
-        }
-    }
-    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-    let rings: Vec<f64> = fitted.iter().filter_map(|f| f.1).collect();
-    let windows: Vec<f64> = fitted.iter().map(|f| f.2).collect();
-    let dates = shots
-        .iter()
-        .filter_map(|s| s.record.meta.get("date").map(|v| v.to_string()))
-        .map(|d| d.get(..10).unwrap_or(&d).to_string())
-        .collect();
+        .collect::<Result<_, CalibrationError>>()
+}
+
+/// The combined factor's warnings (an uncertainty above a consistent calibration's, the
+/// two references disagreeing beyond the fit's allowance) and whether it is consistent.
+fn combined_warnings(all: &Combined, reference: &str) -> (Vec<String>, bool) {
     let mut warnings = Vec::new();
     // consistent: every shot agrees with the others, and the factor is known well enough
     let limit = super::store::CONSISTENT_UNCERTAINTY;
@@ -698,31 +749,7 @@ pub fn fit_rod(
             ));
         }
     }
-    let rows = per_shot
-        .iter()
-        .zip(shots)
-        .zip(&all.agrees)
-        .map(|((f, s), ok)| super::store::SourceShot {
-            shot_id: s.record.shot_id(),
-            file: s.file.to_string(),
-            sha256: s.sha256.to_string(),
-            factor_pa_per_v: f.factor_pa_per_v,
-            lag_s: f.lag_s,
-            residual_rel: f.residual_rel,
-            agrees: *ok,
-        })
-        .collect();
-    Ok(RodFit {
-        rod_id: rod.to_string(),
-        reference: reference.to_string(),
-        ring_period_s: mean(&rings),
-        filter_window_s: mean(&windows).unwrap_or(0.0),
-        combined: all,
-        shots: rows,
-        dates,
-        consistent,
-        warnings,
-    })
+    (warnings, consistent)
 }
 
 /// [`fit_rod_files`] on the rod `rod` as described in `rods_dir` (else the default folder,
