@@ -379,7 +379,6 @@ fn loaded_gauge_checks(
         }
     }
     // polarity, likeness and gain against the siblings' median
-    let usable = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).collect::<Vec<_>>();
     let u = usable(out);
     if u.len() >= 2 && hi > lo + 16 {
         let polar = agreeing_polarity(g, &u, (lo, hi));
@@ -411,6 +410,11 @@ fn loaded_gauge_checks(
         }
         gain_checks(g, (lo, hi), sign, out, findings, refusal);
     }
+}
+
+/// The gauges not left out (`out[k]` false), in order.
+fn usable(out: &[bool]) -> Vec<usize> {
+    (0..out.len()).filter(|k| !out[*k]).collect()
 }
 
 /// The signs of the usable gauges `u` (+1 or -1, 1 for the rest) that make them agree best
@@ -480,7 +484,6 @@ fn gain_checks(
     findings: &mut Vec<Finding>,
     refusal: &mut Option<String>,
 ) {
-    let usable = |out: &[bool]| (0..g.len()).filter(|k| !out[*k]).collect::<Vec<_>>();
     loop {
         let u = usable(out);
         if u.len() < 2 {
@@ -541,10 +544,7 @@ pub fn assess(
     upstream: &str,
 ) -> Assessment {
     let mut findings: Vec<Finding> = Vec::new();
-    let sign = vec![1.0; g.len()];
     let mut out = vec![false; g.len()];
-    let refusal: Option<String> = None;
-    let wrong_gauges: Vec<usize> = Vec::new();
 
     // dead gauges
     for (k, v) in g.iter().enumerate() {
@@ -569,10 +569,10 @@ pub fn assess(
     let span = g.iter().map(|v| v.x.len()).min().unwrap_or(0);
     let mut verdicts = GaugeVerdicts {
         findings,
-        sign,
+        sign: vec![1.0; g.len()],
         out,
-        refusal,
-        wrong_gauges,
+        refusal: None,
+        wrong_gauges: Vec::new(),
     };
     if let Some(f) = front {
         loaded_gauge_checks(g, f, span, fs, &mut verdicts);
