@@ -110,124 +110,94 @@ pub const CHANNELS: [&str; 6] = ["P1", "P2", "SG1", "SG2", "SG3", "SG4"];
 impl Fault {
     /// Parse `KIND:ARGS` (module doc).
     pub fn parse(text: &str) -> Result<Fault, FaultSpecError> {
-        let parts: Vec<&str> = text.split(':').map(str::trim).collect();
-        let bad = |problem: FaultProblem| FaultSpecError {
-            spec: text.to_string(),
-            problem,
+        let p = Parts {
+            text,
+            parts: text.split(':').map(str::trim).collect(),
         };
-        let ch = |k: usize| -> Result<String, FaultSpecError> {
-            let c = parts.get(k).ok_or_else(|| bad(FaultProblem::NoChannel))?;
-            if CHANNELS.contains(c) {
-                Ok(c.to_string())
-            } else {
-                Err(bad(FaultProblem::UnknownChannel(c.to_string())))
-            }
-        };
-        let num =
-            |k: usize, dim: Option<crate::units::Dim>, what: &str| -> Result<f64, FaultSpecError> {
-                let t = parts
-                    .get(k)
-                    .ok_or_else(|| bad(FaultProblem::Needs(what.to_string())))?;
-                let v = match dim {
-                    Some(d) => parse_quantity(t, d).map_err(|e| bad(FaultProblem::Unit(e)))?,
-                    None => volts(t).map_err(bad)?,
-                };
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(bad(FaultProblem::NotFinite(what.to_string())))
-                }
-            };
-        let arity = |n: usize| -> Result<(), FaultSpecError> {
-            if parts.len() > n {
-                Err(bad(FaultProblem::TooManyParts(n)))
-            } else {
-                Ok(())
-            }
-        };
-        let f = match parts[0] {
+        let f = match p.parts[0] {
             "dead" => {
-                arity(2)?;
-                Fault::Dead(ch(1)?)
+                p.arity(2)?;
+                Fault::Dead(p.ch(1)?)
             }
             "disconnected" => {
-                arity(2)?;
-                Fault::Disconnected(ch(1)?)
+                p.arity(2)?;
+                Fault::Disconnected(p.ch(1)?)
             }
             "inverted" => {
-                arity(2)?;
-                Fault::Inverted(ch(1)?)
+                p.arity(2)?;
+                Fault::Inverted(p.ch(1)?)
             }
             "gain" => {
-                arity(3)?;
-                let k = parts
+                p.arity(3)?;
+                let k = p
+                    .parts
                     .get(2)
                     .and_then(|t| t.parse::<f64>().ok())
                     .filter(|k| k.is_finite())
-                    .ok_or_else(|| bad(FaultProblem::GainNeedsNumber))?;
-                Fault::Gain(ch(1)?, k)
+                    .ok_or_else(|| p.bad(FaultProblem::GainNeedsNumber))?;
+                Fault::Gain(p.ch(1)?, k)
             }
             "swap" => {
-                arity(3)?;
-                let (a, b) = (ch(1)?, ch(2)?);
+                p.arity(3)?;
+                let (a, b) = (p.ch(1)?, p.ch(2)?);
                 if a == b {
-                    return Err(bad(FaultProblem::SwapsItself));
+                    return Err(p.bad(FaultProblem::SwapsItself));
                 }
                 Fault::Swap(a, b)
             }
             "spike" => {
-                arity(3)?;
-                let v = if parts.len() > 2 {
-                    num(2, None, "a height")?
+                p.arity(3)?;
+                let v = if p.parts.len() > 2 {
+                    p.num(2, None, "a height")?
                 } else {
                     1.0
                 };
-                Fault::Spike(ch(1)?, v)
+                Fault::Spike(p.ch(1)?, v)
             }
             "step" => {
-                arity(3)?;
-                let (v, at) = match parts.get(2).and_then(|t| t.split_once('@')) {
+                p.arity(3)?;
+                let (v, at) = match p.parts.get(2).and_then(|t| t.split_once('@')) {
                     Some((v, t)) => (
-                        volts(v).map_err(bad)?,
-                        Some(parse_quantity(t, TIME).map_err(|e| bad(FaultProblem::Unit(e)))?),
+                        volts(v).map_err(|e| p.bad(e))?,
+                        Some(parse_quantity(t, TIME).map_err(|e| p.bad(FaultProblem::Unit(e)))?),
                     ),
-                    None => (num(2, None, "a height")?, None),
+                    None => (p.num(2, None, "a height")?, None),
                 };
-                Fault::Step(ch(1)?, v, at)
+                Fault::Step(p.ch(1)?, v, at)
             }
             "drift" => {
-                arity(3)?;
-                Fault::Drift(ch(1)?, num(2, None, "the drift over the record")?)
+                p.arity(3)?;
+                Fault::Drift(p.ch(1)?, p.num(2, None, "the drift over the record")?)
             }
             "trigger" => {
-                arity(2)?;
-                let c = ch(1)?;
+                p.arity(2)?;
+                let c = p.ch(1)?;
                 if c != "P1" && c != "P2" {
-                    return Err(bad(FaultProblem::TriggerChannel));
+                    return Err(p.bad(FaultProblem::TriggerChannel));
                 }
                 Fault::TriggerOn(c)
             }
             "trigger_offset" => {
-                arity(2)?;
-                Fault::TriggerOffset(num(1, Some(TIME), "an offset")?)
+                p.arity(2)?;
+                Fault::TriggerOffset(p.num(1, Some(TIME), "an offset")?)
             }
             "rate" => {
-                arity(2)?;
-                let r = num(1, Some(FREQUENCY), "a sample rate")?;
+                p.arity(2)?;
+                let r = p.num(1, Some(FREQUENCY), "a sample rate")?;
                 if !(100e3..=10e6).contains(&r) {
-                    return Err(bad(FaultProblem::Rate));
+                    return Err(p.bad(FaultProblem::Rate));
                 }
                 Fault::Rate(r)
             }
             "pretrigger" => {
-                arity(2)?;
-                let t = num(1, Some(TIME), "a duration")?;
+                p.arity(2)?;
+                let t = p.num(1, Some(TIME), "a duration")?;
                 if t < 0.0 {
-                    return Err(bad(FaultProblem::NegativePretrigger));
+                    return Err(p.bad(FaultProblem::NegativePretrigger));
                 }
                 Fault::Pretrigger(t)
             }
-            k => return Err(bad(FaultProblem::UnknownKind(k.to_string()))),
+            k => return Err(p.bad(FaultProblem::UnknownKind(k.to_string()))),
         };
         Ok(f)
     }
@@ -317,6 +287,65 @@ pub fn apply(
             | Fault::TriggerOffset(_)
             | Fault::Rate(_)
             | Fault::Pretrigger(_) => {}
+        }
+    }
+}
+
+/// A fault's text split at its colons, and what each part must be.
+struct Parts<'a> {
+    text: &'a str,
+    parts: Vec<&'a str>,
+}
+
+impl Parts<'_> {
+    fn bad(&self, problem: FaultProblem) -> FaultSpecError {
+        FaultSpecError {
+            spec: self.text.to_string(),
+            problem,
+        }
+    }
+
+    /// Part `k`, a channel of the twin's record.
+    fn ch(&self, k: usize) -> Result<String, FaultSpecError> {
+        let c = self
+            .parts
+            .get(k)
+            .ok_or_else(|| self.bad(FaultProblem::NoChannel))?;
+        if CHANNELS.contains(c) {
+            Ok(c.to_string())
+        } else {
+            Err(self.bad(FaultProblem::UnknownChannel(c.to_string())))
+        }
+    }
+
+    /// Part `k`, a finite quantity of `dim` (volts when `None`).
+    fn num(
+        &self,
+        k: usize,
+        dim: Option<crate::units::Dim>,
+        what: &str,
+    ) -> Result<f64, FaultSpecError> {
+        let t = self
+            .parts
+            .get(k)
+            .ok_or_else(|| self.bad(FaultProblem::Needs(what.to_string())))?;
+        let v = match dim {
+            Some(d) => parse_quantity(t, d).map_err(|e| self.bad(FaultProblem::Unit(e)))?,
+            None => volts(t).map_err(|e| self.bad(e))?,
+        };
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.bad(FaultProblem::NotFinite(what.to_string())))
+        }
+    }
+
+    /// At most `n` parts.
+    fn arity(&self, n: usize) -> Result<(), FaultSpecError> {
+        if self.parts.len() > n {
+            Err(self.bad(FaultProblem::TooManyParts(n)))
+        } else {
+            Ok(())
         }
     }
 }

@@ -2,26 +2,40 @@
 //! Swisdak, the normal shock, the surface-burst rule, the reflected impulse by quadrature).
 
 use super::case::{case, Case, Tolerance};
+use crate::physics::blast::{
+    ideal_reflected, kingery_bulmash as kb, rankine_hugoniot_speed, BlastError, BlastParameters,
+    Burst, Threat, EXPLOSIVES,
+};
 
 /// The threats' air blast (`physics::blast`) against what shares no code with it: Kingery and
 /// Bulmash's own polynomials beside Swisdak's simplified fits of them, the ideal-gas normal
 /// shock, the 1.8-times-the-charge rule between a surface and a free-air burst, and the
 /// reflected pulse's impulse by quadrature.
 pub(super) fn blast() -> Vec<Case> {
-    use crate::physics::blast::{
-        ideal_reflected, kingery_bulmash as kb, rankine_hugoniot_speed, Burst, Threat, EXPLOSIVES,
-    };
-    let g = "blast";
-    let tnt = |w: f64, r: f64, burst| {
-        Threat {
-            mass_kg: w,
-            explosive: &EXPLOSIVES[0],
-            standoff_m: r,
-            burst,
-        }
-        .parameters()
-    };
     let mut out = Vec::new();
+    swisdak_against_kingery_bulmash(&mut out);
+    weak_shocks_reflect_as_ideal_air(&mut out);
+    free_air_against_surface(&mut out);
+    friedlander_holds_the_impulse(&mut out);
+    out
+}
+
+const G: &str = "blast";
+
+/// `w` kg of TNT at `r` m.
+fn tnt(w: f64, r: f64, burst: Burst) -> Result<BlastParameters, BlastError> {
+    Threat {
+        mass_kg: w,
+        explosive: &EXPLOSIVES[0],
+        standoff_m: r,
+        burst,
+    }
+    .parameters()
+}
+
+/// A surface burst's five figures at four scaled distances against Swisdak's fits, and its
+/// front speed against Rankine-Hugoniot.
+fn swisdak_against_kingery_bulmash(out: &mut Vec<Case>) {
     for z in [0.5, 1.0, 5.0, 20.0] {
         let Ok(b) = tnt(1.0, z, Burst::Surface) else {
             continue;
@@ -64,7 +78,7 @@ pub(super) fn blast() -> Vec<Case> {
             ),
         ] {
             out.push(case(
-                g,
+                G,
                 format!("surface burst, Z = {z}: {what} (Swisdak / Kingery-Bulmash)"),
                 "Swisdak 1994; ARBRL-TR-02555",
                 (curve.at(z).unwrap_or(f64::NAN) * scale, ours),
@@ -74,7 +88,7 @@ pub(super) fn blast() -> Vec<Case> {
             ));
         }
         out.push(case(
-            g,
+            G,
             format!("surface burst, Z = {z}: shock-front speed against Rankine-Hugoniot"),
             "normal shock, gamma = 1.4",
             (
@@ -86,13 +100,17 @@ pub(super) fn blast() -> Vec<Case> {
             "the speed and the pressure are fitted apart; at most 4.1% apart (Z = 0.2)",
         ));
     }
+}
+
+/// Far from the charge the reflected overpressure is the ideal gas's normal reflection.
+fn weak_shocks_reflect_as_ideal_air(out: &mut Vec<Case>) {
     for burst in [Burst::Surface, Burst::FreeAir] {
         for z in [10.0, 40.0] {
             let Ok(b) = tnt(1.0, z, burst) else {
                 continue;
             };
             out.push(case(
-                g,
+                G,
                 format!(
                     "{} burst, Z = {z}: reflected against ideal-gas reflection",
                     burst.name()
@@ -108,6 +126,10 @@ pub(super) fn blast() -> Vec<Case> {
             ));
         }
     }
+}
+
+/// UFC 3-340-02's rule: a surface burst of W reflects the impulse of a free-air burst of 1.8 W.
+fn free_air_against_surface(out: &mut Vec<Case>) {
     for z in [1.0, 5.0, 20.0] {
         let w = 100.0f64;
         let r = z * w.cbrt();
@@ -116,7 +138,7 @@ pub(super) fn blast() -> Vec<Case> {
             continue;
         };
         out.push(case(
-            g,
+            G,
             format!("Z = {z}: reflected impulse, free air of 1.8 W against surface of W"),
             "UFC 3-340-02 Sec 2-13",
             (surf.reflected_impulse_pa_s, free.reflected_impulse_pa_s),
@@ -125,11 +147,15 @@ pub(super) fn blast() -> Vec<Case> {
             "the ground doubles the hemisphere's energy less losses: 1.8 W holds within 2.2% for the impulses",
         ));
     }
+}
+
+/// The reflected Friedlander pulse integrates to the reflected impulse it was fitted to.
+fn friedlander_holds_the_impulse(out: &mut Vec<Case>) {
     if let Ok(t) = Threat::parse("100kg@20m", Burst::Surface) {
         if let (Ok(b), Ok(p)) = (t.parameters(), t.reflected_pulse()) {
             let load = p.load();
             out.push(case(
-                g,
+                G,
                 "100 kg TNT at 20 m: the reflected Friedlander's impulse (quadrature)",
                 "Friedlander fit",
                 (
@@ -142,5 +168,4 @@ pub(super) fn blast() -> Vec<Case> {
             ));
         }
     }
-    out
 }
