@@ -299,57 +299,25 @@ fn read_head<R: BufRead>(path: &Path, reader: &mut R) -> Result<Head> {
             continue;
         }
         if let Some(body) = line.strip_prefix('#') {
-            // a `#` line without a colon is a free comment (RECORDS.md)
-            let Some((k, v)) = parse_comment(body) else {
-                continue;
-            };
-            let value = MetaValue::from_text(v);
-            if let Some(rest) = k.strip_prefix("channel.") {
-                let (ch, attr) = rest.rsplit_once('.').ok_or_else(|| {
-                    csv_err(
-                        path,
-                        line_no,
-                        "1",
-                        "a channel attribute `# channel.NAME.ATTR: value`",
-                        k,
-                    )
-                })?;
-                pending.push(PendingAttr {
-                    channel: ch.to_string(),
-                    attr: attr.to_string(),
-                    value,
-                    line: line_no,
-                });
-            } else {
-                if meta.contains(k) {
-                    return Err(csv_err(
-                        path,
-                        line_no,
-                        "1",
-                        "each metadata key once",
-                        format!("a second {k:?}"),
-                    ));
-                }
-                // the rate decides every time below: a bad one is the header's fault, not
-                // the t_s column's (and a time column must not silently replace it)
-                if k == "sample_rate_hz"
-                    && !value.as_f64().is_some_and(|f| f.is_finite() && f > 0.0)
-                {
-                    return Err(csv_err(
-                        path,
-                        line_no,
-                        "1",
-                        "`# sample_rate_hz:` a positive, finite number of Hz",
-                        v,
-                    ));
-                }
-                meta.set(k, value);
-            }
+            metadata_line(path, line_no, body, &mut meta, &mut pending)?;
             continue;
         }
         break line.split(',').map(|s| s.trim().to_string()).collect();
     };
     let header_line = line_no;
+    check_header(path, &header, header_line, &meta)?;
+    Ok(Head {
+        meta,
+        pending,
+        header,
+        header_line,
+        consumed,
+    })
+}
+
+/// The header line's cells: channel names, each once and none empty, after an optional `t_s`;
+/// without a time column the rate must come from the metadata.
+fn check_header(path: &Path, header: &[String], header_line: u64, meta: &Meta) -> Result<()> {
     let has_time = header[0] == "t_s";
     let names: Vec<String> = header[usize::from(has_time)..].to_vec();
     if names.is_empty() {
@@ -392,14 +360,64 @@ fn read_head<R: BufRead>(path: &Path, reader: &mut R) -> Result<Head> {
             header[0].clone(),
         ));
     }
+    Ok(())
+}
 
-    Ok(Head {
-        meta,
-        pending,
-        header,
-        header_line,
-        consumed,
-    })
+/// One `# key: value` line before the header (RECORDS.md): a channel's attribute, kept until
+/// the header names the channels, or a record's metadata key, each once; `sample_rate_hz` is
+/// checked here, where it is written.
+fn metadata_line(
+    path: &Path,
+    line_no: u64,
+    body: &str,
+    meta: &mut Meta,
+    pending: &mut Vec<PendingAttr>,
+) -> Result<()> {
+    // a `#` line without a colon is a free comment (RECORDS.md)
+    let Some((k, v)) = parse_comment(body) else {
+        return Ok(());
+    };
+    let value = MetaValue::from_text(v);
+    if let Some(rest) = k.strip_prefix("channel.") {
+        let (ch, attr) = rest.rsplit_once('.').ok_or_else(|| {
+            csv_err(
+                path,
+                line_no,
+                "1",
+                "a channel attribute `# channel.NAME.ATTR: value`",
+                k,
+            )
+        })?;
+        pending.push(PendingAttr {
+            channel: ch.to_string(),
+            attr: attr.to_string(),
+            value,
+            line: line_no,
+        });
+    } else {
+        if meta.contains(k) {
+            return Err(csv_err(
+                path,
+                line_no,
+                "1",
+                "each metadata key once",
+                format!("a second {k:?}"),
+            ));
+        }
+        // the rate decides every time below: a bad one is the header's fault, not
+        // the t_s column's (and a time column must not silently replace it)
+        if k == "sample_rate_hz" && !value.as_f64().is_some_and(|f| f.is_finite() && f > 0.0) {
+            return Err(csv_err(
+                path,
+                line_no,
+                "1",
+                "`# sample_rate_hz:` a positive, finite number of Hz",
+                v,
+            ));
+        }
+        meta.set(k, value);
+    }
+    Ok(())
 }
 
 /// The rows through the `csv` crate (quoted fields), one at a time.

@@ -118,10 +118,29 @@ pub fn read(path: &Path) -> Result<Record> {
     let _inside = guard::Reading::begin(path, file_len);
     let file =
         hdf5::File::open(path).map_err(|e| h5err(path, "file", format!("cannot open: {e}")))?;
+    let (meta, channel_order) = root_meta(path, &file)?;
+    let group = file.group("channels").map_err(|_| {
+        h5err(
+            path,
+            "/channels",
+            "group is missing; expected one dataset per channel in /channels",
+        )
+    })?;
+    let names = channel_names(path, &group, channel_order)?;
+    let mut channels = Vec::with_capacity(names.len());
+    for name in names {
+        channels.push(read_channel(path, &group, name, file_len)?);
+    }
+    Ok(Record { meta, channels })
+}
+
+/// The root's attributes: the metadata in `meta_order`'s order, and `channel_order` when the
+/// writer kept one.
+fn root_meta(path: &Path, file: &hdf5::File) -> Result<(Meta, Option<Vec<String>>)> {
     let mut meta = Meta::new();
     let mut channel_order: Option<Vec<String>> = None;
     let mut meta_order: Option<Vec<String>> = None;
-    for name in attr_names(path, "root", &file)? {
+    for name in attr_names(path, "root", file)? {
         let attr = file
             .attr(&name)
             .map_err(|e| h5err(path, format!("root attribute {name:?}"), e))?;
@@ -143,13 +162,16 @@ pub fn read(path: &Path) -> Result<Record> {
     if let Some(order) = &meta_order {
         meta.reorder(&order.iter().map(String::as_str).collect::<Vec<_>>());
     }
-    let group = file.group("channels").map_err(|_| {
-        h5err(
-            path,
-            "/channels",
-            "group is missing; expected one dataset per channel in /channels",
-        )
-    })?;
+    Ok((meta, channel_order))
+}
+
+/// The datasets of `/channels`, those `channel_order` names first and in its order (each must
+/// be there), the rest after them.
+fn channel_names(
+    path: &Path,
+    group: &hdf5::Group,
+    channel_order: Option<Vec<String>>,
+) -> Result<Vec<String>> {
     let mut names = group
         .member_names()
         .map_err(|e| h5err(path, "/channels", e))?;
@@ -167,82 +189,84 @@ pub fn read(path: &Path) -> Result<Record> {
         names = order;
         names.extend(rest);
     }
-    let mut channels = Vec::with_capacity(names.len());
-    for name in names {
-        let obj = format!("/channels/{name}");
-        let ds = group.dataset(&name).map_err(|_| {
-            h5err(
-                path,
-                &obj,
-                "is not a dataset; expected a 1-D dataset of samples",
-            )
-        })?;
-        if ds.ndim() != 1 {
-            return Err(h5err(
-                path,
-                &obj,
-                format!(
-                    "dataset has rank {} (shape {:?}); expected a 1-D dataset",
-                    ds.ndim(),
-                    ds.shape()
-                ),
-            ));
-        }
-        let mut ch = Channel::new(name.clone(), Vec::new());
-        let mut scale = None;
-        let mut offset = None;
-        for an in attr_names(path, &obj, &ds)? {
-            let attr = ds
-                .attr(&an)
-                .map_err(|e| h5err(path, format!("{obj} attribute {an:?}"), e))?;
-            let v = read_attr(path, &obj, &attr)?;
-            match an.as_str() {
-                "scale" => scale = v.as_f64(),
-                "offset" => offset = v.as_f64(),
-                _ => ch.set_attr(&an, v, path, &format!("HDF5 {obj} attribute {an:?}"))?,
-            }
-        }
-        let td = ds
-            .dtype()
-            .and_then(|d| d.to_descriptor())
-            .map_err(|e| h5err(path, &obj, e))?;
-        // a damaged dataspace can claim more samples than the file could hold even
-        // compressed (1024:1 is more than deflate reaches): refused before allocating them
-        let claimed = ds.size() as u128 * 8;
-        if claimed > file_len as u128 * 1024 + (64u128 << 20) {
-            return Err(h5err(
-                path,
-                &obj,
-                format!(
-                    "the dataset claims {} samples, more than a file of {file_len} bytes can hold (a damaged file?)",
-                    ds.size()
-                ),
-            ));
-        }
-        ch.samples = match td {
-            TypeDescriptor::Float(_) => match fast_f32_contiguous(path, &ds)? {
-                Some(v) => v,
-                None => match fast_f32_chunks(path, &ds)? {
-                    Some(v) => v,
-                    None => ds.read_raw::<f32>().map_err(|e| h5err(path, &obj, e))?,
-                },
-            },
-            TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => {
-                let counts = ds.read_raw::<f64>().map_err(|e| h5err(path, &obj, e))?;
-                let (s, o) = (scale.unwrap_or(1.0), offset.unwrap_or(0.0));
-                counts.iter().map(|&c| (o + s * c) as f32).collect()
-            }
-            other => {
-                return Err(h5err(
-                    path,
-                    &obj,
-                    format!("dataset type {other} is not supported; expected f32, f64, i16 or i32"),
-                ))
-            }
-        };
-        channels.push(ch);
+    Ok(names)
+}
+
+/// `/channels/NAME`: a 1-D dataset of floats, or of integer counts with `scale` and `offset`;
+/// a size the file of `file_len` bytes cannot hold is refused before anything is allocated.
+fn read_channel(path: &Path, group: &hdf5::Group, name: String, file_len: u64) -> Result<Channel> {
+    let obj = format!("/channels/{name}");
+    let ds = group.dataset(&name).map_err(|_| {
+        h5err(
+            path,
+            &obj,
+            "is not a dataset; expected a 1-D dataset of samples",
+        )
+    })?;
+    if ds.ndim() != 1 {
+        return Err(h5err(
+            path,
+            &obj,
+            format!(
+                "dataset has rank {} (shape {:?}); expected a 1-D dataset",
+                ds.ndim(),
+                ds.shape()
+            ),
+        ));
     }
-    Ok(Record { meta, channels })
+    let mut ch = Channel::new(name.clone(), Vec::new());
+    let mut scale = None;
+    let mut offset = None;
+    for an in attr_names(path, &obj, &ds)? {
+        let attr = ds
+            .attr(&an)
+            .map_err(|e| h5err(path, format!("{obj} attribute {an:?}"), e))?;
+        let v = read_attr(path, &obj, &attr)?;
+        match an.as_str() {
+            "scale" => scale = v.as_f64(),
+            "offset" => offset = v.as_f64(),
+            _ => ch.set_attr(&an, v, path, &format!("HDF5 {obj} attribute {an:?}"))?,
+        }
+    }
+    let td = ds
+        .dtype()
+        .and_then(|d| d.to_descriptor())
+        .map_err(|e| h5err(path, &obj, e))?;
+    // a damaged dataspace can claim more samples than the file could hold even
+    // compressed (1024:1 is more than deflate reaches): refused before allocating them
+    let claimed = ds.size() as u128 * 8;
+    if claimed > file_len as u128 * 1024 + (64u128 << 20) {
+        return Err(h5err(
+            path,
+            &obj,
+            format!(
+                "the dataset claims {} samples, more than a file of {file_len} bytes can hold (a damaged file?)",
+                ds.size()
+            ),
+        ));
+    }
+    ch.samples = match td {
+        TypeDescriptor::Float(_) => match fast_f32_contiguous(path, &ds)? {
+            Some(v) => v,
+            None => match fast_f32_chunks(path, &ds)? {
+                Some(v) => v,
+                None => ds.read_raw::<f32>().map_err(|e| h5err(path, &obj, e))?,
+            },
+        },
+        TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => {
+            let counts = ds.read_raw::<f64>().map_err(|e| h5err(path, &obj, e))?;
+            let (s, o) = (scale.unwrap_or(1.0), offset.unwrap_or(0.0));
+            counts.iter().map(|&c| (o + s * c) as f32).collect()
+        }
+        other => {
+            return Err(h5err(
+                path,
+                &obj,
+                format!("dataset type {other} is not supported; expected f32, f64, i16 or i32"),
+            ))
+        }
+    };
+    Ok(ch)
 }
 
 /// Elements per block of the contiguous fast path (1 MiB of f32).
