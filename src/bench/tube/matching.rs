@@ -294,19 +294,34 @@ pub fn find(
     rate: f64,
     limits: &Limits,
 ) -> Result<Match, MatchError> {
+    let lab = lab_of(spec)?;
+    // 1. ideal theory
+    let (first, mut reason) = ideal_first(&lab, target);
+    // 2. the numerical tube
+    let trials = search(spec, &lab, target, rate, limits, first)?;
+    let best = *trials
+        .iter()
+        .min_by(|a, b| a.worst().total_cmp(&b.worst()))
+        .ok_or_else(|| MatchError::Run("no run".into()))?;
+    let reached = best.worst() <= REACHED;
+    if !reached && reason.is_none() {
+        reason = Some(why_missed(&lab, target, &best, &trials));
+    }
+    Ok(Match {
+        target: target.clone(),
+        ideal: first,
+        trials,
+        best,
+        reached,
+        reason,
+    })
+}
+
+/// The bench's gases, limits and lengths; a driver shorter than [`MIN_DRIVER_M`] is refused.
+fn lab_of(spec: &TubeSpec) -> Result<Lab, MatchError> {
     let (g4, p4_max, l4_max, t4) = spec.driver_section()?;
     let (g1, p1, l1, t1) = spec.driven_section()?;
     let ln = spec.build()?.ln;
-    let lab = Lab {
-        g4,
-        p4_max,
-        l4_max,
-        t4,
-        g1,
-        p1,
-        t1,
-        l_driven: ln + l1,
-    };
     if l4_max < MIN_DRIVER_M {
         return Err(TubeSpecError::Invalid {
             flag: "driver",
@@ -315,9 +330,32 @@ pub fn find(
         }
         .into());
     }
-    // 1. ideal theory
+    Ok(Lab {
+        g4,
+        p4_max,
+        l4_max,
+        t4,
+        g1,
+        p1,
+        t1,
+        l_driven: ln + l1,
+    })
+}
+
+/// Ideal theory's setting for the target, and why the target is out of its reach when the
+/// largest driver pressure cannot reflect its peak (the search then starts from that pressure).
+fn ideal_first(lab: &Lab, target: &Target) -> (Setting, Option<String>) {
+    let Lab {
+        g4,
+        p4_max,
+        t4,
+        g1,
+        p1,
+        t1,
+        ..
+    } = *lab;
     let mut reason = None;
-    let p4 = match ideal_pressure(&lab, target.peak_pa) {
+    let p4 = match ideal_pressure(lab, target.peak_pa) {
         Some(p) => p,
         None => {
             reason = Some(format!(
@@ -329,14 +367,31 @@ pub fn find(
             p4_max
         }
     };
-    let l4 = ideal_length(&lab, p4, target.impulse_pa_s / target.peak_pa);
-    let first = Setting {
-        driver_pa: p4,
-        driver_m: l4,
-    };
-    // 2. the numerical tube: Newton's method on the logarithms of the driver's pressure and
-    // length, the residuals the logarithms of the peak's and the impulse's ratios to the
-    // target, the Jacobian from two runs 15% off the first and Broyden's update after
+    let l4 = ideal_length(lab, p4, target.impulse_pa_s / target.peak_pa);
+    (
+        Setting {
+            driver_pa: p4,
+            driver_m: l4,
+        },
+        reason,
+    )
+}
+
+/// Newton's method on the logarithms of the driver's pressure and length from `first`, the
+/// residuals the logarithms of the peak's and the impulse's ratios to the target, the Jacobian
+/// from two runs 15% off the first and Broyden's update after; every run tried, in order.
+fn search(
+    spec: &TubeSpec,
+    lab: &Lab,
+    target: &Target,
+    rate: f64,
+    limits: &Limits,
+    first: Setting,
+) -> Result<Vec<Trial>, MatchError> {
+    let Lab {
+        p4_max, l4_max, p1, ..
+    } = *lab;
+    let (p4, l4) = (first.driver_pa, first.driver_m);
     let lo = [(p1 * 1.01).ln(), MIN_DRIVER_M.ln()];
     let hi = [p4_max.ln(), l4_max.ln()];
     let clamp = |x: [f64; 2]| [x[0].clamp(lo[0], hi[0]), x[1].clamp(lo[1], hi[1])];
@@ -346,7 +401,7 @@ pub fn find(
             driver_pa: x[0].exp(),
             driver_m: x[1].exp(),
         };
-        let t = trial(spec, &lab, target, s, rate, limits)?;
+        let t = trial(spec, lab, target, s, rate, limits)?;
         trials.push(t);
         Ok([
             (t.peak_pa.max(1e-3) / target.peak_pa).ln(),
@@ -405,61 +460,51 @@ pub fn find(
         x = xn;
         r = rn;
     }
-    let best = *trials
+    Ok(trials)
+}
+
+/// Why the best run missed the target by more than [`REACHED`]: a limit of the bench that
+/// held the search, a pulse the tube cannot shape, or a search that ran out of runs.
+fn why_missed(lab: &Lab, target: &Target, best: &Trial, trials: &[Trial]) -> String {
+    let (p4_max, l4_max) = (lab.p4_max, lab.l4_max);
+    let at = |v: f64, lim: f64| (v / lim - 1.0).abs() < 1e-6;
+    if at(best.setting.driver_pa, p4_max) && best.peak_error < -REACHED {
+        format!(
+            "the largest driver pressure ({:.4} MPa) gives a peak of {:.4} MPa on the numerical tube, below the target's {:.4} MPa",
+            p4_max / 1e6,
+            best.peak_pa / 1e6,
+            target.peak_pa / 1e6
+        )
+    } else if at(best.setting.driver_m, l4_max) && best.impulse_error < -REACHED {
+        format!(
+            "a positive phase too long for the driver: the longest ({l4_max} m) delivers {:.1} Pa s of the target's {:.1} within its {:.3} ms",
+            best.impulse_pa_s,
+            target.impulse_pa_s,
+            target.window_s * 1e3
+        )
+    } else if at(best.setting.driver_m, MIN_DRIVER_M) && best.impulse_error > REACHED {
+        format!(
+            "a pulse too short for the tube: even a {MIN_DRIVER_M} m driver delivers {:.1} Pa s, above the target's {:.1}",
+            best.impulse_pa_s, target.impulse_pa_s
+        )
+    } else if let Some(min_i) = trials
         .iter()
-        .min_by(|a, b| a.worst().total_cmp(&b.worst()))
-        .ok_or_else(|| MatchError::Run("no run".into()))?;
-    let reached = best.worst() <= REACHED;
-    if !reached && reason.is_none() {
-        let at = |v: f64, lim: f64| (v / lim - 1.0).abs() < 1e-6;
-        reason = Some(
-            if at(best.setting.driver_pa, p4_max) && best.peak_error < -REACHED {
-                format!(
-                "the largest driver pressure ({:.4} MPa) gives a peak of {:.4} MPa on the numerical tube, below the target's {:.4} MPa",
-                p4_max / 1e6,
-                best.peak_pa / 1e6,
-                target.peak_pa / 1e6
-            )
-            } else if at(best.setting.driver_m, l4_max) && best.impulse_error < -REACHED {
-                format!(
-                "a positive phase too long for the driver: the longest ({l4_max} m) delivers {:.1} Pa s of the target's {:.1} within its {:.3} ms",
-                best.impulse_pa_s,
-                target.impulse_pa_s,
-                target.window_s * 1e3
-            )
-            } else if at(best.setting.driver_m, MIN_DRIVER_M) && best.impulse_error > REACHED {
-                format!(
-                "a pulse too short for the tube: even a {MIN_DRIVER_M} m driver delivers {:.1} Pa s, above the target's {:.1}",
-                best.impulse_pa_s, target.impulse_pa_s
-            )
-            } else if let Some(min_i) = trials
-                .iter()
-                .filter(|t| t.peak_error.abs() <= REACHED)
-                .map(|t| t.impulse_pa_s)
-                .min_by(f64::total_cmp)
-                .filter(|&i| i > target.impulse_pa_s * (1.0 + REACHED))
-            {
-                format!(
-                "a pulse too sharp for the tube: at the target's peak it delivered at least {min_i:.1} Pa s within the {:.3} ms window, against the target's {:.1} (the gas behind a tube's shock does not decay as a free-air blast's does, and a closed tube's end stays above ambient)",
-                target.window_s * 1e3,
-                target.impulse_pa_s
-            )
-            } else {
-                format!(
-                    "the search did not come within 5% in {} runs (peak {:+.1}%, impulse {:+.1}%)",
-                    trials.len(),
-                    best.peak_error * 100.0,
-                    best.impulse_error * 100.0
-                )
-            },
-        );
+        .filter(|t| t.peak_error.abs() <= REACHED)
+        .map(|t| t.impulse_pa_s)
+        .min_by(f64::total_cmp)
+        .filter(|&i| i > target.impulse_pa_s * (1.0 + REACHED))
+    {
+        format!(
+            "a pulse too sharp for the tube: at the target's peak it delivered at least {min_i:.1} Pa s within the {:.3} ms window, against the target's {:.1} (the gas behind a tube's shock does not decay as a free-air blast's does, and a closed tube's end stays above ambient)",
+            target.window_s * 1e3,
+            target.impulse_pa_s
+        )
+    } else {
+        format!(
+            "the search did not come within 5% in {} runs (peak {:+.1}%, impulse {:+.1}%)",
+            trials.len(),
+            best.peak_error * 100.0,
+            best.impulse_error * 100.0
+        )
     }
-    Ok(Match {
-        target: target.clone(),
-        ideal: first,
-        trials,
-        best,
-        reached,
-        reason,
-    })
 }
