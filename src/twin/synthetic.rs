@@ -2,6 +2,7 @@
 //! steps), for format tests, benchmarks and the foundation fixtures. It is a signal
 //! generator, not a physical model: the digital twin computes records from the physics.
 
+use crate::dsp::friedlander::Friedlander;
 use crate::record::model::{Channel, Meta, Record};
 
 pub use crate::numerics::rng::SplitMix64;
@@ -123,16 +124,58 @@ pub struct ShotTruth {
 
 /// Generate the record of a [`ShotSpec`] and its truth.
 pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
-    use crate::dsp::friedlander::Friedlander;
-    let fs = spec.fs;
-    let dt = 1.0 / fs;
-    let n = spec.n_samples;
     let fr = Friedlander {
         peak_pa: spec.peak_pa,
         duration_s: spec.duration_s,
         decay: spec.decay,
     };
-    let t_of = |i: usize| (i as f64 - spec.trigger_sample as f64) * dt;
+    let p = pressures(spec, &fr);
+    let gauge_stress = gauge_stress(spec, &fr);
+    let gauge_scale = gauge_scales(spec);
+    let mean_scale = gauge_scale.iter().sum::<f64>() / 4.0;
+    let channels = digitised(spec, &p, &gauge_stress, &gauge_scale);
+    let mut meta = Meta::new();
+    meta.set("shot_id", spec.shot_id.as_str());
+    meta.set("kind", spec.kind.as_str());
+    meta.set("sample_rate_hz", spec.fs);
+    meta.set("trigger_sample", spec.trigger_sample as i64);
+    meta.set("date", spec.date.as_str());
+    meta.set("rod_id", spec.rod_id.as_str());
+    let truth = ShotTruth {
+        factor_pa_per_v: spec.factor_pa_per_v / mean_scale,
+        ring_period_s: spec.ring_period_s,
+        p1_arrival_s: spec.t_face_s,
+        p2_incident_s: p.t_inc,
+        p2_reflected_s: p.t_ref,
+        rod_arrival_s: spec.t_face_s + spec.gauge_delay_s,
+        peak_pa: spec.peak_pa,
+        duration_s: spec.duration_s,
+        decay: spec.decay,
+        impulse_pa_s: fr.impulse_pa_s(),
+        lag_s: -spec.gauge_delay_s,
+    };
+    (Record { meta, channels }, truth)
+}
+
+/// The time of sample `i` from the trigger: its index from the trigger times the sample
+/// interval.
+fn t_of(spec: &ShotSpec, i: usize) -> f64 {
+    let dt = 1.0 / spec.fs;
+    (i as f64 - spec.trigger_sample as f64) * dt
+}
+
+/// The two transducers' pressures (Pa) and P2's incident and reflected fronts (s).
+struct Pressures {
+    p1_pa: Vec<f64>,
+    p2_pa: Vec<f64>,
+    t_inc: f64,
+    t_ref: f64,
+}
+
+/// P1 sees the reflected blast at the face; P2, upstream, the incident front first and the
+/// reflected one after it; each transducer rings after each jump (240 kHz, 8 us decay).
+fn pressures(spec: &ShotSpec, fr: &Friedlander) -> Pressures {
+    let n = spec.n_samples;
     let face = |t: f64| fr.at(t - spec.t_face_s);
     let t_inc = spec.t_face_s - spec.p2_distance_m / spec.incident_speed_m_s;
     let t_ref = spec.t_face_s + spec.p2_distance_m / spec.reflected_speed_m_s;
@@ -155,19 +198,31 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
             0.0
         }
     };
-    let mut rng = SplitMix64::new(spec.seed);
     let p1_pa: Vec<f64> = (0..n)
-        .map(|i| face(t_of(i)) + ring_after(t_of(i), spec.t_face_s, spec.peak_pa))
+        .map(|i| face(t_of(spec, i)) + ring_after(t_of(spec, i), spec.t_face_s, spec.peak_pa))
         .collect();
     let p2_pa: Vec<f64> = (0..n)
         .map(|i| {
-            let t = t_of(i);
+            let t = t_of(spec, i);
             p2(t)
                 + ring_after(t, t_inc, spec.incident_ratio * spec.peak_pa)
                 + ring_after(t, t_ref, spec.peak_pa - p2(t_ref - 1e-9))
         })
         .collect();
-    // stress at the rod face, then at the gauge with the ring
+    Pressures {
+        p1_pa,
+        p2_pa,
+        t_inc,
+        t_ref,
+    }
+}
+
+/// The stress at the gauges: the face's (the given history, or the blast itself) delayed by
+/// the rod's transit, with the rod's ring excited by each change of it.
+fn gauge_stress(spec: &ShotSpec, fr: &Friedlander) -> Vec<f64> {
+    let (fs, n) = (spec.fs, spec.n_samples);
+    let dt = 1.0 / fs;
+    let face = |t: f64| fr.at(t - spec.t_face_s);
     let face_stress: Vec<f64> = match &spec.transmitted_pa {
         Some(h) => (0..n)
             .map(|i| {
@@ -179,7 +234,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
                 }
             })
             .collect(),
-        None => (0..n).map(|i| face(t_of(i))).collect(),
+        None => (0..n).map(|i| face(t_of(spec, i))).collect(),
     };
     let delay = spec.gauge_delay_s * fs;
     let at_gauge: Vec<f64> = (0..n)
@@ -208,7 +263,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let (cr, ci) = num_complex_exp(-dt / spec.ring_decay_s, w * dt);
     let (mut zr, mut zi) = (0.0f64, 0.0f64);
     let mut prev = 0.0;
-    let gauge_stress: Vec<f64> = at_gauge
+    at_gauge
         .iter()
         .map(|&s| {
             let (nr, ni) = (zr * cr - zi * ci, zr * ci + zi * cr);
@@ -217,20 +272,32 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
             prev = s;
             s + zr
         })
-        .collect();
+        .collect()
+}
+
+/// Each gauge's gain with the bending's share at its angle around the rod.
+fn gauge_scales(spec: &ShotSpec) -> [f64; 4] {
     let angles = [
         0.0,
         std::f64::consts::FRAC_PI_2,
         std::f64::consts::PI,
         1.5 * std::f64::consts::PI,
     ];
-    let gauge_scale: Vec<f64> = (0..4)
-        .map(|k| {
-            spec.gauge_gains[k] * (1.0 + spec.bending * (angles[k] - spec.bending_angle_rad).cos())
-        })
-        .collect();
-    let mean_scale = gauge_scale.iter().sum::<f64>() / 4.0;
-    // the front end: roll-off, AC coupling, noise, ADC (the twin's instrument chain)
+    std::array::from_fn(|k| {
+        spec.gauge_gains[k] * (1.0 + spec.bending * (angles[k] - spec.bending_angle_rad).cos())
+    })
+}
+
+/// The six channels through the twin's front end (roll-off, AC coupling, noise, ADC), in the
+/// record's order, the noise drawn from the shot's seed in that order.
+fn digitised(
+    spec: &ShotSpec,
+    p: &Pressures,
+    gauge_stress: &[f64],
+    gauge_scale: &[f64; 4],
+) -> Vec<Channel> {
+    let dt = 1.0 / spec.fs;
+    let mut rng = SplitMix64::new(spec.seed);
     let amp = Amplifier {
         gain: 1.0,
         cutoff_hz: spec.amp_cutoff_hz,
@@ -247,7 +314,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let mut p1c = Channel::new(
         "P1",
         front_end(
-            p1_pa.iter().map(|p| p / spec.sensitivity_p1).collect(),
+            p.p1_pa.iter().map(|p| p / spec.sensitivity_p1).collect(),
             spec.pressure_noise_v,
         ),
     );
@@ -255,7 +322,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
     let mut p2c = Channel::new(
         "P2",
         front_end(
-            p2_pa.iter().map(|p| p / spec.sensitivity_p2).collect(),
+            p.p2_pa.iter().map(|p| p / spec.sensitivity_p2).collect(),
             spec.pressure_noise_v,
         ),
     );
@@ -272,27 +339,7 @@ pub fn shot(spec: &ShotSpec) -> (Record, ShotTruth) {
         );
         channels.push(Channel::new(format!("SG{}", k + 1), samples));
     }
-    let mut meta = Meta::new();
-    meta.set("shot_id", spec.shot_id.as_str());
-    meta.set("kind", spec.kind.as_str());
-    meta.set("sample_rate_hz", fs);
-    meta.set("trigger_sample", spec.trigger_sample as i64);
-    meta.set("date", spec.date.as_str());
-    meta.set("rod_id", spec.rod_id.as_str());
-    let truth = ShotTruth {
-        factor_pa_per_v: spec.factor_pa_per_v / mean_scale,
-        ring_period_s: spec.ring_period_s,
-        p1_arrival_s: spec.t_face_s,
-        p2_incident_s: t_inc,
-        p2_reflected_s: t_ref,
-        rod_arrival_s: spec.t_face_s + spec.gauge_delay_s,
-        peak_pa: spec.peak_pa,
-        duration_s: spec.duration_s,
-        decay: spec.decay,
-        impulse_pa_s: fr.impulse_pa_s(),
-        lag_s: -spec.gauge_delay_s,
-    };
-    (Record { meta, channels }, truth)
+    channels
 }
 
 /// exp(a + i b) as (re, im).
