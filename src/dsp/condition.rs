@@ -238,36 +238,14 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .collect::<Result<_, _>>()?;
 
     let (mut praw, mut graw) = prepare(record, &pressure_idx, &checked_idx, &gauge_idx);
-    // saturated channels: their extremes are not measured (a clipped P1 understates the
-    // applied peak, a clipped gauge the transmitted stress); only the channels this
-    // conditioning uses (`info` checks every channel), from their surveys
-    let clipped: Vec<(String, super::clipping::Clipping)> = praw[..pressure_idx.len()]
-        .par_iter()
-        .zip(&pressure_idx)
-        .chain(graw.par_iter().zip(&gauge_idx))
-        .map(|(p, &i)| {
-            let c = &record.channels[i];
-            (
-                c.name.clone(),
-                super::clipping::clipping_given(&c.samples, &p.survey),
-            )
-        })
-        .filter(|(_, k)| k.any())
-        .collect();
+    let clipped = clipped_channels(
+        record,
+        (&praw[..pressure_idx.len()], &pressure_idx),
+        (&graw, &gauge_idx),
+    );
     let mut findings = clipping_findings(&clipped, &mut notes);
 
-    // the quiet part: before the first front of any channel, wherever the trigger is
-    let fronts: Vec<f64> = praw
-        .iter()
-        .chain(&graw)
-        .filter_map(|p| p.probe_front)
-        .collect();
-    let quiet = quiet_end(&fronts, n, fs);
-    if quiet < MIN_QUIET {
-        notes.push(format!(
-            "fewer than {MIN_QUIET} quiet samples before the first front: baselines not removed, noise taken from the first samples"
-        ));
-    }
+    let quiet = quiet_part(&praw, &graw, n, fs, &mut notes);
     settle_levels(
         record,
         opts,
@@ -282,25 +260,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     // the instruments' health (dsp::health): verdicts, and what is done about them
     let health = instruments_health(&graw, &gauge_idx, &praw, &all_p, &status, fs);
     findings.extend(health.findings.iter().cloned());
-    // one line a channel: ok only when nothing else was found on it
-    findings = tidy(findings);
-    for f in findings
-        .iter()
-        .filter(|f| f.is_fault() && f.verdict != Verdict::Clipped)
-    {
-        notes.push(format!("instrument {}", f.line()));
-    }
-    if let Some(why) = &health.refusal {
-        return Err(DspError::Instruments {
-            problem: why.clone(),
-            verdicts: findings
-                .iter()
-                .filter(|f| f.is_fault())
-                .map(|f| f.line())
-                .collect::<Vec<_>>()
-                .join("; "),
-        });
-    }
+    let findings = verdicts(findings, health.refusal.as_deref(), &mut notes)?;
     let gsrc = gauge_sources(record, &graw, &gauge_idx, &health.gauge_sign);
     let gauge_names: Vec<String> = gauge_names
         .into_iter()
@@ -308,16 +268,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .filter(|(_, w)| **w != 0.0)
         .map(|(n, _)| n)
         .collect();
-    let gauge_mean_v = if gsrc.is_empty() {
-        notes.push("no strain channels: no transmitted stress".into());
-        Vec::new()
-    } else {
-        let mut m = gauges::signed_mean(&gsrc);
-        if opts.undo_ac_coupling {
-            undo_ac_coupling(&mut m, fs, AC_COUPLING_TAU_S);
-        }
-        m
-    };
+    let gauge_mean_v = gauge_mean(&gsrc, opts, fs, &mut notes);
 
     // 4: rod front, ring, window
     let (rod_arrival, ring) = rod_front_and_ring(&gauge_mean_v, (quiet, n), fs, opts);
@@ -381,6 +332,99 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         gauge_uncertainty_rel: health.uncertainty_rel,
         notes,
     })
+}
+
+/// Saturated channels: their extremes are not measured (a clipped P1 understates the applied
+/// peak, a clipped gauge the transmitted stress); only the channels this conditioning uses
+/// (`info` checks every channel), from their surveys.
+fn clipped_channels(
+    record: &Record,
+    (pressures, pressure_idx): (&[Prepared], &[usize]),
+    (gauges, gauge_idx): (&[Prepared], &[usize]),
+) -> Vec<(String, super::clipping::Clipping)> {
+    pressures
+        .par_iter()
+        .zip(pressure_idx)
+        .chain(gauges.par_iter().zip(gauge_idx))
+        .map(|(p, &i)| {
+            let c = &record.channels[i];
+            (
+                c.name.clone(),
+                super::clipping::clipping_given(&c.samples, &p.survey),
+            )
+        })
+        .filter(|(_, k)| k.any())
+        .collect()
+}
+
+/// The quiet part: the samples before the first front of any channel, wherever the trigger
+/// is; too few of them is noted.
+fn quiet_part(
+    praw: &[Prepared],
+    graw: &[Prepared],
+    n: usize,
+    fs: f64,
+    notes: &mut Vec<String>,
+) -> usize {
+    let fronts: Vec<f64> = praw
+        .iter()
+        .chain(graw)
+        .filter_map(|p| p.probe_front)
+        .collect();
+    let quiet = quiet_end(&fronts, n, fs);
+    if quiet < MIN_QUIET {
+        notes.push(format!(
+            "fewer than {MIN_QUIET} quiet samples before the first front: baselines not removed, noise taken from the first samples"
+        ));
+    }
+    quiet
+}
+
+/// One line a channel (ok only when nothing else was found on it); each fault but clipping
+/// noted; the record refused, with every fault's verdict, when the health check refuses it.
+fn verdicts(
+    findings: Vec<Finding>,
+    refusal: Option<&str>,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Finding>, DspError> {
+    let findings = tidy(findings);
+    for f in findings
+        .iter()
+        .filter(|f| f.is_fault() && f.verdict != Verdict::Clipped)
+    {
+        notes.push(format!("instrument {}", f.line()));
+    }
+    if let Some(why) = refusal {
+        return Err(DspError::Instruments {
+            problem: why.to_string(),
+            verdicts: findings
+                .iter()
+                .filter(|f| f.is_fault())
+                .map(|f| f.line())
+                .collect::<Vec<_>>()
+                .join("; "),
+        });
+    }
+    Ok(findings)
+}
+
+/// The gauges' signed mean (volts), with the amplifier's AC coupling undone when asked; empty,
+/// and noted, without strain channels.
+fn gauge_mean(
+    gsrc: &[GaugeSource<'_>],
+    opts: &ConditionOptions,
+    fs: f64,
+    notes: &mut Vec<String>,
+) -> Vec<f64> {
+    if gsrc.is_empty() {
+        notes.push("no strain channels: no transmitted stress".into());
+        return Vec::new();
+    }
+    let mut m = gauges::signed_mean(gsrc);
+    if opts.undo_ac_coupling {
+        undo_ac_coupling(&mut m, fs, AC_COUPLING_TAU_S);
+    }
+    m
 }
 
 /// Step 1: the pressure channels in volts (f64), despiked, with their first fronts on a
