@@ -492,10 +492,31 @@ impl Bar {
 
     fn step(&mut self, dt_max: f64) -> Result<Step, FvError> {
         let n = self.n;
-        let f = self.foam;
         let upd = (self.quiet + 1).min(n);
         let interior_end = if upd == n { n } else { upd };
-        let mut smax = f.a_e;
+        let mut smax = self.interior_stars(interior_end, self.foam.a_e);
+        let (distal_sigma, distal_v) = self.distal_end(upd, &mut smax);
+        let limit = self.cfl * self.dx;
+        let dt = (limit / smax).min(dt_max);
+        let (dt, face_sigma, face_v) = self.admissible_fluxes(upd, dt, dt_max)?;
+        self.update_cells(upd, dt);
+        if self.quiet < n && self.side(self.quiet) != self.init {
+            self.quiet += 1;
+        }
+        self.close_step(upd, dt, (face_sigma, face_v), (distal_sigma, distal_v));
+        Ok(Step {
+            dt,
+            face_sigma,
+            face_v,
+            distal_sigma,
+        })
+    }
+
+    /// The Riemann problems at the interior interfaces `1..interior_end` (Eqs 4.9-4.13), or an
+    /// open crack's two free faces; the fastest wave seen, from `smax`.
+    #[inline]
+    fn interior_stars(&mut self, interior_end: usize, mut smax: f64) -> f64 {
+        let f = self.foam;
         for j in 1..interior_end {
             let l = self.side(j - 1);
             let r = self.side(j);
@@ -522,7 +543,16 @@ impl Bar {
             self.er[j] = st.eps_right;
             smax = smax.max(st.s_right).max(-st.s_left);
         }
-        let (distal_sigma, distal_v) = if upd == n {
+        smax
+    }
+
+    /// The distal end's star state once the disturbance has reached it (the end lets go as a
+    /// free end where a limited foam's bond breaks), else the undisturbed state; its wave
+    /// speed raises `smax`.
+    #[inline]
+    fn distal_end(&mut self, upd: usize, smax: &mut f64) -> (f64, f64) {
+        let (n, f) = (self.n, self.foam);
+        if upd == n {
             let (mut s, mut v, mut spd, mut e) = self.distal_star();
             if self.limited {
                 let opens = self.gap[n] > 0.0 || s < -self.interface_strength(n);
@@ -541,13 +571,25 @@ impl Bar {
             self.sl[n] = -spd;
             self.el[n] = e;
             self.dq1[n] = s - self.sig[n - 1];
-            smax = smax.max(spd);
+            *smax = smax.max(spd);
             (s, v)
         } else {
             (self.init.sigma, 0.0)
-        };
+        }
+    }
+
+    /// The loaded face's star state and every interface's flux for a step of at most `dt`
+    /// (shortened until the face's wave keeps the CFL limit); where the second-order update
+    /// leaves the model, first order there (the fluxes either side of the cell), then
+    /// everywhere, then halved steps. The step taken and the face's stress and velocity.
+    #[inline]
+    fn admissible_fluxes(
+        &mut self,
+        upd: usize,
+        mut dt: f64,
+        dt_max: f64,
+    ) -> Result<(f64, f64, f64), FvError> {
         let limit = self.cfl * self.dx;
-        let mut dt = (limit / smax).min(dt_max);
         let mut godunov = self.scheme == Scheme::Godunov;
         let mut attempts = 0;
         let (face_sigma, face_v) = loop {
@@ -569,8 +611,6 @@ impl Bar {
             self.er[0] = e0;
             self.dq2[0] = self.sig[0] - fs0;
             self.fluxes(upd, dt, godunov);
-            // where the second-order update leaves the model, first order there (the
-            // fluxes either side of the cell), then everywhere, then halved steps
             let mut ok = self.admissible(upd, dt);
             for _ in 0..4 {
                 if ok || godunov {
@@ -607,7 +647,15 @@ impl Bar {
         if attempts > 1 {
             self.first_order_steps += 1;
         }
-        // Eq 4.14 and Eq 4.1
+        Ok((dt, face_sigma, face_v))
+    }
+
+    /// Each disturbed cell's strain and velocity over the step (Eq 4.14) and its stress from
+    /// the model (Eq 4.1), with the unloading branch of a new critical point; a limited foam's
+    /// cracks open or close.
+    #[inline]
+    fn update_cells(&mut self, upd: usize, dt: f64) {
+        let f = self.foam;
         let lam = dt / self.dx;
         let lr = lam / f.rho0;
         let limited = self.limited;
@@ -637,10 +685,18 @@ impl Bar {
         if limited {
             self.advance_gaps(upd, dt, self.t);
         }
-        if self.quiet < n && self.side(self.quiet) != self.init {
-            self.quiet += 1;
-        }
-        // boundaries and budgets
+    }
+
+    /// The ends' states (the impactor's motion and gap, the load's impulse so far) and the
+    /// budgets: work in and out, impulses, counts, the clock.
+    #[inline]
+    fn close_step(
+        &mut self,
+        upd: usize,
+        dt: f64,
+        (face_sigma, face_v): (f64, f64),
+        (distal_sigma, distal_v): (f64, f64),
+    ) {
         if let Left::Impactor { m, v, gap } = &mut self.left {
             let v_mean = *v - face_sigma * dt / (2.0 * *m);
             *gap += (face_v - v_mean) * dt;
@@ -656,12 +712,6 @@ impl Bar {
         self.steps += 1;
         self.cell_updates += upd as u64;
         self.t += dt;
-        Ok(Step {
-            dt,
-            face_sigma,
-            face_v,
-            distal_sigma,
-        })
     }
 
     /// The numerical fluxes at interfaces 0..=upd for a step dt.
@@ -1124,56 +1174,13 @@ pub fn run(p: &Problem) -> Result<Solution, FvError> {
 pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
     check(p, limits)?;
     let clock = Instant::now();
-    let n = p.cells;
-    let f = p.foam;
     let mut bar = build(p, limits);
-    let dx = bar.dx;
-    let x_m: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dx).collect();
-
-    // output times: profiles and x-t rows, each stepped onto exactly
-    let stride = n.div_ceil(500);
-    let xt_cols: Vec<usize> = (0..n).step_by(stride).collect();
-    let xt_times: Vec<f64> = match p.xt_rows {
-        0 => Vec::new(),
-        1 => vec![p.t_end],
-        r => (0..r)
-            .map(|k| p.t_end * k as f64 / (r - 1) as f64)
-            .collect(),
-    };
-    // the x-t rows are not stops: stepping onto their times would change the run (its
-    // figures by ~1e-4), so a field asked for beside a figure leaves the figure as it is;
-    // each row is the state at the end of the first step reaching its time, and the field
-    // keeps the times it was taken at
-    let mut stops: Vec<f64> = p.profile_times.iter().copied().chain([p.t_end]).collect();
-    stops.sort_by(f64::total_cmp);
-    stops.dedup();
-
-    let est = (p.t_end * f.a_e / (p.cfl * dx)).ceil() as usize + stops.len() + 16;
-    let cap = est.min(50_000_000);
-    let mut t_s = Vec::with_capacity(cap);
-    let mut transmitted = Vec::with_capacity(cap);
-    let mut face_pa = Vec::with_capacity(cap);
-    let mut face_v = Vec::with_capacity(cap);
+    let stops = stops_of(p);
+    let mut xt = XtRecorder::new(p);
+    let est = (p.t_end * p.foam.a_e / (p.cfl * bar.dx)).ceil() as usize + stops.len() + 16;
+    let mut history = History::with_capacity(est.min(50_000_000));
     let mut profiles: Vec<Profile> = Vec::with_capacity(p.profile_times.len());
-    let mut xt_sigma = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
-    let mut xt_v = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
-    let mut xt_eps = Array2::<f64>::zeros((xt_times.len(), xt_cols.len()));
-    let mut xt_row = 0;
-    let mut xt_taken: Vec<f64> = Vec::with_capacity(xt_times.len());
-    // `all`: the rows left at the end of the run (a row time of t_end k / (r - 1) may round
-    // past t_end)
-    let mut take_xt = |bar: &Bar, xt_row: &mut usize, all: bool| {
-        while *xt_row < xt_times.len() && (all || bar.t >= xt_times[*xt_row]) {
-            for (c, &i) in xt_cols.iter().enumerate() {
-                xt_sigma[[*xt_row, c]] = bar.sig[i];
-                xt_v[[*xt_row, c]] = bar.v[i];
-                xt_eps[[*xt_row, c]] = bar.eps[i];
-            }
-            xt_taken.push(bar.t);
-            *xt_row += 1;
-        }
-    };
-    take_xt(&bar, &mut xt_row, false);
+    xt.take(&bar, false);
     for &stop in &stops {
         while bar.t < stop {
             let remaining = stop - bar.t;
@@ -1192,20 +1199,17 @@ pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
             if st.dt == remaining {
                 bar.t = stop;
             }
-            t_s.push(bar.t - 0.5 * st.dt);
-            transmitted.push(st.distal_sigma);
-            face_pa.push(st.face_sigma);
-            face_v.push(st.face_v);
-            take_xt(&bar, &mut xt_row, false);
+            history.push(bar.t - 0.5 * st.dt, &st);
+            xt.take(&bar, false);
         }
         for &pt in &p.profile_times {
             if pt == stop {
                 profiles.push(bar.profile());
             }
         }
-        take_xt(&bar, &mut xt_row, false);
+        xt.take(&bar, false);
     }
-    take_xt(&bar, &mut xt_row, true);
+    xt.take(&bar, true);
     // profiles in the order asked
     // (each was taken with the bar's clock set to its stop, so t_s is the time asked)
     let ordered: Vec<Profile> = p
@@ -1213,8 +1217,119 @@ pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
         .iter()
         .filter_map(|&pt| profiles.iter().find(|pr| pr.t_s == pt).cloned())
         .collect();
+    Ok(solution(&bar, history, ordered, xt.field(bar.dx), clock))
+}
 
-    let momentum: f64 = bar.v.iter().map(|v| f.rho0 * v * dx).sum();
+/// The times the run steps onto exactly: the profiles' and the end.
+///
+/// The x-t rows are not stops: stepping onto their times would change the run (its figures by
+/// ~1e-4), so a field asked for beside a figure leaves the figure as it is; each row is the
+/// state at the end of the first step reaching its time, and the field keeps the times it was
+/// taken at.
+fn stops_of(p: &Problem) -> Vec<f64> {
+    let mut stops: Vec<f64> = p.profile_times.iter().copied().chain([p.t_end]).collect();
+    stops.sort_by(f64::total_cmp);
+    stops.dedup();
+    stops
+}
+
+/// The histories, one entry a step at its middle.
+struct History {
+    t_s: Vec<f64>,
+    transmitted: Vec<f64>,
+    face_pa: Vec<f64>,
+    face_v: Vec<f64>,
+}
+
+impl History {
+    fn with_capacity(cap: usize) -> History {
+        History {
+            t_s: Vec::with_capacity(cap),
+            transmitted: Vec::with_capacity(cap),
+            face_pa: Vec::with_capacity(cap),
+            face_v: Vec::with_capacity(cap),
+        }
+    }
+
+    fn push(&mut self, t: f64, st: &Step) {
+        self.t_s.push(t);
+        self.transmitted.push(st.distal_sigma);
+        self.face_pa.push(st.face_sigma);
+        self.face_v.push(st.face_v);
+    }
+}
+
+/// The x-t field as the run goes: every `n / 500`-th cell (rounded up) at the asked rows'
+/// times.
+struct XtRecorder {
+    cols: Vec<usize>,
+    times: Vec<f64>,
+    sigma: Array2<f64>,
+    v: Array2<f64>,
+    eps: Array2<f64>,
+    row: usize,
+    taken: Vec<f64>,
+}
+
+impl XtRecorder {
+    fn new(p: &Problem) -> XtRecorder {
+        let stride = p.cells.div_ceil(500);
+        let cols: Vec<usize> = (0..p.cells).step_by(stride).collect();
+        let times: Vec<f64> = match p.xt_rows {
+            0 => Vec::new(),
+            1 => vec![p.t_end],
+            r => (0..r)
+                .map(|k| p.t_end * k as f64 / (r - 1) as f64)
+                .collect(),
+        };
+        let shape = (times.len(), cols.len());
+        XtRecorder {
+            cols,
+            sigma: Array2::<f64>::zeros(shape),
+            v: Array2::<f64>::zeros(shape),
+            eps: Array2::<f64>::zeros(shape),
+            row: 0,
+            taken: Vec::with_capacity(times.len()),
+            times,
+        }
+    }
+
+    /// The rows whose time the bar has reached; `all`: the rows left at the end of the run (a
+    /// row time of t_end k / (r - 1) may round past t_end).
+    fn take(&mut self, bar: &Bar, all: bool) {
+        while self.row < self.times.len() && (all || bar.t >= self.times[self.row]) {
+            for (c, &i) in self.cols.iter().enumerate() {
+                self.sigma[[self.row, c]] = bar.sig[i];
+                self.v[[self.row, c]] = bar.v[i];
+                self.eps[[self.row, c]] = bar.eps[i];
+            }
+            self.taken.push(bar.t);
+            self.row += 1;
+        }
+    }
+
+    /// The field, when rows were asked for.
+    fn field(self, dx: f64) -> Option<XtField> {
+        (!self.times.is_empty()).then(|| XtField {
+            t_s: self.taken,
+            x_m: self.cols.iter().map(|&i| (i as f64 + 0.5) * dx).collect(),
+            sigma_pa: self.sigma,
+            v_m_s: self.v,
+            eps: self.eps,
+        })
+    }
+}
+
+/// The run's answer from the bar at its end: the histories, the profiles, the budgets.
+fn solution(
+    bar: &Bar,
+    history: History,
+    profiles: Vec<Profile>,
+    xt: Option<XtField>,
+    clock: Instant,
+) -> Solution {
+    let dx = bar.dx;
+    let momentum: f64 = bar.v.iter().map(|v| bar.foam.rho0 * v * dx).sum();
     let energy = bar.energy();
     let permanent_strain = bar.permanent_strain();
     let impactor = match bar.left {
@@ -1225,13 +1340,13 @@ pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
         }),
         _ => None,
     };
-    Ok(Solution {
-        x_m,
-        t_s,
-        transmitted_pa: transmitted,
-        face_pa,
-        face_v_m_s: face_v,
-        profiles: ordered,
+    Solution {
+        x_m: (0..bar.n).map(|i| (i as f64 + 0.5) * dx).collect(),
+        t_s: history.t_s,
+        transmitted_pa: history.transmitted,
+        face_pa: history.face_pa,
+        face_v_m_s: history.face_v,
+        profiles,
         final_state: bar.profile(),
         permanent_strain,
         energy,
@@ -1246,18 +1361,12 @@ pub fn run_within(p: &Problem, limits: &Limits) -> Result<Solution, FvError> {
             first_order_steps: bar.first_order_steps,
             wall_s: clock.elapsed().as_secs_f64(),
         },
-        xt: (!xt_times.is_empty()).then(|| XtField {
-            t_s: xt_taken,
-            x_m: xt_cols.iter().map(|&i| (i as f64 + 0.5) * dx).collect(),
-            sigma_pa: xt_sigma,
-            v_m_s: xt_v,
-            eps: xt_eps,
-        }),
+        xt,
         impactor,
         separations: bar.limited.then(|| bar.separations.clone()),
         separations_dropped: bar.separations_dropped,
         pieces: bar.limited.then(|| bar.pieces()),
-    })
+    }
 }
 
 #[cfg(test)]

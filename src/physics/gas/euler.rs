@@ -230,39 +230,7 @@ pub fn run_within(
     p: &Shock1d,
     limits: &crate::physics::work::Limits,
 ) -> Result<GasSolution, EulerError> {
-    let bad = |what, expected, got: String| {
-        Err(EulerError::from(Setting {
-            what,
-            expected,
-            got,
-        }))
-    };
-    if p.cells < 2 {
-        return bad("the cells", "at least 2", p.cells.to_string());
-    }
-    if !(p.length > 0.0 && p.length.is_finite()) {
-        return bad("the length", "positive", format!("{} m", p.length));
-    }
-    if !(p.x0 > 0.0 && p.x0 < p.length) {
-        return bad(
-            "x0 (the diaphragm)",
-            "inside the tube (0, length)",
-            format!("{} m in a {} m tube", p.x0, p.length),
-        );
-    }
-    if !(p.cfl > 0.0 && p.cfl <= 1.0) {
-        return bad("the CFL number", "in (0, 1]", p.cfl.to_string());
-    }
-    if !(p.t_end > 0.0 && p.t_end.is_finite()) {
-        return bad("the end time", "positive", format!("{} s", p.t_end));
-    }
-    if p.left.gamma != p.right.gamma {
-        return bad(
-            "gamma",
-            "the same on both sides (the finite-volume run takes one gas)",
-            format!("{} and {}", p.left.gamma, p.right.gamma),
-        );
-    }
+    check_setting(p)?;
     star(&p.left, &p.right)?;
     let (updates, bytes) = estimate(p);
     crate::physics::work::admit(
@@ -307,66 +275,9 @@ pub fn run_within(
                         fl[j] = roe(&w[j], &w[j + 1]);
                     }
                 }
-                GasScheme::Waf => {
-                    for j in 0..=n {
-                        waves[j] = match hllc_waves(&w[j], &w[j + 1]) {
-                            Ok(x) => Some(x),
-                            // cells separating into vacuum: Godunov's flux there
-                            Err(GasError::Vacuum { .. }) => None,
-                            Err(e) => return Err(e.into()),
-                        };
-                    }
-                    for j in 0..=n {
-                        let Some(wv) = waves[j].as_ref() else {
-                            fl[j] = godunov(&w[j], &w[j + 1])?;
-                            continue;
-                        };
-                        let mut f: Cons = std::array::from_fn(|i| 0.5 * (wv.f[0][i] + wv.f[3][i]));
-                        for k in 0..3 {
-                            let c = lam * wv.s[k];
-                            let dq = wv.rho[k + 1] - wv.rho[k];
-                            // the upwind interface's jump across the same wave
-                            let up = if c > 0.0 {
-                                j.checked_sub(1).and_then(|m| waves[m].as_ref())
-                            } else {
-                                waves.get(j + 1).and_then(|x| x.as_ref())
-                            };
-                            let r = match up {
-                                Some(u) if dq != 0.0 => (u.rho[k + 1] - u.rho[k]) / dq,
-                                _ => 1.0,
-                            };
-                            let phi = Limiter::Superbee.phi(r, c.abs());
-                            for (i, fi) in f.iter_mut().enumerate() {
-                                *fi -= 0.5 * c.signum() * phi * (wv.f[k + 1][i] - wv.f[k][i]);
-                            }
-                        }
-                        fl[j] = f;
-                    }
-                }
+                GasScheme::Waf => waf_fluxes(&w, &mut waves, &mut fl, lam)?,
             }
-            // update, then first order where positivity would be lost
-            let mut ok = true;
-            for pass in 0..2 {
-                ok = true;
-                for i in 0..n {
-                    for k in 0..3 {
-                        new[i][k] = u[i][k] - lam * (fl[i + 1][k] - fl[i][k]);
-                    }
-                    let s = prim(&new[i], g);
-                    if !(s.rho > 0.0 && s.p > 0.0 && s.p.is_finite()) {
-                        ok = false;
-                        if pass == 0 {
-                            fixes += 1;
-                            fl[i] = godunov(&w[i], &w[i + 1])?;
-                            fl[i + 1] = godunov(&w[i + 1], &w[i + 2])?;
-                        }
-                    }
-                }
-                if ok {
-                    break;
-                }
-            }
-            if ok {
+            if updated(&u, &mut new, &mut fl, &w, (lam, g), &mut fixes)? {
                 break;
             }
             dt *= 0.5;
@@ -387,6 +298,129 @@ pub fn run_within(
         steps,
         positivity_fixes: fixes,
     })
+}
+
+/// The run's setting: cells, length, diaphragm, CFL number, end time, one gas.
+fn check_setting(p: &Shock1d) -> Result<(), EulerError> {
+    let bad = |what, expected, got: String| {
+        Err(EulerError::from(Setting {
+            what,
+            expected,
+            got,
+        }))
+    };
+    if p.cells < 2 {
+        return bad("the cells", "at least 2", p.cells.to_string());
+    }
+    if !(p.length > 0.0 && p.length.is_finite()) {
+        return bad("the length", "positive", format!("{} m", p.length));
+    }
+    if !(p.x0 > 0.0 && p.x0 < p.length) {
+        return bad(
+            "x0 (the diaphragm)",
+            "inside the tube (0, length)",
+            format!("{} m in a {} m tube", p.x0, p.length),
+        );
+    }
+    if !(p.cfl > 0.0 && p.cfl <= 1.0) {
+        return bad("the CFL number", "in (0, 1]", p.cfl.to_string());
+    }
+    if !(p.t_end > 0.0 && p.t_end.is_finite()) {
+        return bad("the end time", "positive", format!("{} s", p.t_end));
+    }
+    if p.left.gamma != p.right.gamma {
+        return bad(
+            "gamma",
+            "the same on both sides (the finite-volume run takes one gas)",
+            format!("{} and {}", p.left.gamma, p.right.gamma),
+        );
+    }
+    Ok(())
+}
+
+/// Toro's weighted average flux with the superbee limiter on each wave's density jump, the
+/// upwind interface's jump across the same wave beside it; Godunov's flux where the cells
+/// separate into vacuum.
+#[inline]
+fn waf_fluxes(
+    w: &[Prim],
+    waves: &mut [Option<Waves>],
+    fl: &mut [Cons],
+    lam: f64,
+) -> Result<(), EulerError> {
+    let n = fl.len() - 1;
+    for j in 0..=n {
+        waves[j] = match hllc_waves(&w[j], &w[j + 1]) {
+            Ok(x) => Some(x),
+            // cells separating into vacuum: Godunov's flux there
+            Err(GasError::Vacuum { .. }) => None,
+            Err(e) => return Err(e.into()),
+        };
+    }
+    for j in 0..=n {
+        let Some(wv) = waves[j].as_ref() else {
+            fl[j] = godunov(&w[j], &w[j + 1])?;
+            continue;
+        };
+        let mut f: Cons = std::array::from_fn(|i| 0.5 * (wv.f[0][i] + wv.f[3][i]));
+        for k in 0..3 {
+            let c = lam * wv.s[k];
+            let dq = wv.rho[k + 1] - wv.rho[k];
+            // the upwind interface's jump across the same wave
+            let up = if c > 0.0 {
+                j.checked_sub(1).and_then(|m| waves[m].as_ref())
+            } else {
+                waves.get(j + 1).and_then(|x| x.as_ref())
+            };
+            let r = match up {
+                Some(u) if dq != 0.0 => (u.rho[k + 1] - u.rho[k]) / dq,
+                _ => 1.0,
+            };
+            let phi = Limiter::Superbee.phi(r, c.abs());
+            for (i, fi) in f.iter_mut().enumerate() {
+                *fi -= 0.5 * c.signum() * phi * (wv.f[k + 1][i] - wv.f[k][i]);
+            }
+        }
+        fl[j] = f;
+    }
+    Ok(())
+}
+
+/// The conservative update into `new` with the step's `lam` = dt/dx; where a cell's density
+/// or pressure would not stay positive, Godunov's fluxes either side of it and a second pass.
+/// False when positivity is still lost (the step is then halved).
+#[inline]
+fn updated(
+    u: &[Cons],
+    new: &mut [Cons],
+    fl: &mut [Cons],
+    w: &[Prim],
+    (lam, g): (f64, f64),
+    fixes: &mut u64,
+) -> Result<bool, EulerError> {
+    let n = u.len();
+    let mut ok = true;
+    for pass in 0..2 {
+        ok = true;
+        for i in 0..n {
+            for k in 0..3 {
+                new[i][k] = u[i][k] - lam * (fl[i + 1][k] - fl[i][k]);
+            }
+            let s = prim(&new[i], g);
+            if !(s.rho > 0.0 && s.p > 0.0 && s.p.is_finite()) {
+                ok = false;
+                if pass == 0 {
+                    *fixes += 1;
+                    fl[i] = godunov(&w[i], &w[i + 1])?;
+                    fl[i + 1] = godunov(&w[i + 1], &w[i + 2])?;
+                }
+            }
+        }
+        if ok {
+            break;
+        }
+    }
+    Ok(ok)
 }
 
 /// L1 errors of (rho, u, p) per unit length against the exact solution at the cell centres.
