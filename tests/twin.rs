@@ -493,3 +493,37 @@ fn a_folder_the_twin_cannot_make_keeps_its_cause() {
         "{err}"
     );
 }
+
+/// A scenario refused for what a lower layer found keeps that layer's error as its source
+/// (the fault's parse error, the file system's), with the message the command prints.
+#[test]
+fn a_refused_scenario_keeps_the_lower_error() {
+    use blastlab::twin::faults::{FaultProblem, FaultSpecError};
+    let dir = tempfile::tempdir().unwrap();
+    let bad_fault = format!("{ONE_PULSE}faults = [\"dead:SG9\"]\n");
+    let sc = scenario(dir.path(), "fault.toml", &bad_fault);
+    let e = blastlab::twin::run(Path::new(&sc), &dir.path().join("o1")).unwrap_err();
+    let cause = std::error::Error::source(&e).expect("a source");
+    let f = cause
+        .downcast_ref::<FaultSpecError>()
+        .expect("the fault's own error");
+    assert_eq!(
+        f.problem,
+        FaultProblem::UnknownChannel("SG9".into()),
+        "{f:?}"
+    );
+    assert_eq!(e.to_string(), format!("{sc}: [[shot]] P: faults: {f}"));
+    let missing = dir.path().join("nosuch.toml");
+    let e = blastlab::twin::run(&missing, &dir.path().join("o2")).unwrap_err();
+    let io = std::error::Error::source(&e)
+        .and_then(|c| c.downcast_ref::<std::io::Error>())
+        .expect("the io::Error itself");
+    assert_eq!(io.kind(), std::io::ErrorKind::NotFound, "{io}");
+    let o3 = dir.path().join("o3");
+    let (code, _, err) = blastlab(&["twin", missing.to_str().unwrap(), o3.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&format!("{}: cannot read: {io}", missing.display())),
+        "{err}"
+    );
+}

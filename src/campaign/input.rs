@@ -139,20 +139,27 @@ impl CampaignInput {
             path: path.to_path_buf(),
             source: problem.into(),
         };
-        let text = crate::io::read_text(path).map_err(|e| bad(format!("cannot read: {e}")))?;
+        let unreadable = |what: String| {
+            move |source| CampaignError::ManifestFile {
+                path: path.to_path_buf(),
+                what,
+                source,
+            }
+        };
+        let text = crate::io::read_text(path).map_err(unreadable("cannot read".into()))?;
         let m: Manifest = toml::from_str(&text).map_err(|e| CampaignError::Manifest {
             path: path.to_path_buf(),
             source: e.into(),
         })?;
         let root = dir
             .canonicalize()
-            .map_err(|e| bad(format!("{}: {e}", dir.display())))?;
+            .map_err(unreadable(dir.display().to_string()))?;
         let mut seen = BTreeSet::new();
         for (k, e) in m.record.iter().enumerate() {
             let p = dir.join(&e.file);
             let canon = p
                 .canonicalize()
-                .map_err(|err| bad(format!("record[{k}] file {:?}: {err}", e.file)))?;
+                .map_err(unreadable(format!("record[{k}] file {:?}", e.file)))?;
             if !canon.starts_with(&root) {
                 return Err(bad(format!(
                     "record[{k}] file {:?} lies outside the campaign folder",

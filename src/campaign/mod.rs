@@ -69,6 +69,15 @@ pub enum CampaignError {
         #[source]
         source: crate::error::Cause,
     },
+    /// The manifest, or a file or folder it names, that the file system cannot give.
+    #[error("{path}: {what}: {source}")]
+    ManifestFile {
+        path: PathBuf,
+        /// What was asked for: "cannot read", the folder, or the `record[k] file`.
+        what: String,
+        #[source]
+        source: std::io::Error,
+    },
     #[error("calibrating rod {rod}: {source}")]
     Calibration {
         rod: String,

@@ -131,8 +131,10 @@ pub(super) fn run_blast(
                 t_end: t_run,
                 gauges: vec![end, end - 0.045],
             };
-            let r = run_tube(&problem, limits)
-                .map_err(|e| input(&place, format!("the tube cannot be run: {e}")))?;
+            let r = run_tube(&problem, limits).map_err(|source| ScenarioError::TubeRun {
+                place: place.clone(),
+                source,
+            })?;
             let amb = built.p1;
             let over = |v: &[f64]| v.iter().map(|p| p - amb).collect::<Vec<f64>>();
             Ok(Blast::Tube {

@@ -49,6 +49,39 @@ use std::path::{Path, PathBuf};
 pub enum ScenarioError {
     #[error("{place}: {problem}")]
     Input { place: String, problem: String },
+    #[error("{place}: cannot read: {source}")]
+    Read {
+        place: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The scenario is not TOML of the scenario's shape (the cause: the TOML parser's error).
+    #[error("{place}: {source}")]
+    Toml {
+        place: String,
+        #[source]
+        source: toml::de::Error,
+    },
+    #[error("{place}: faults: {source}")]
+    Fault {
+        place: String,
+        #[source]
+        source: crate::twin::faults::FaultSpecError,
+    },
+    /// A specimen's material the finite volumes cannot take.
+    #[error("{place}: material {material}: {source}")]
+    Foam {
+        place: String,
+        material: String,
+        #[source]
+        source: crate::physics::material::FoamError,
+    },
+    #[error("{place}: the tube cannot be run: {source}")]
+    TubeRun {
+        place: String,
+        #[source]
+        source: crate::physics::exact::gas_riemann::GasError,
+    },
     /// A blast's `pulse` that is not a load (the cause: the load's own parse error).
     #[error("{place} pulse: {source}")]
     Pulse {
@@ -107,6 +140,8 @@ impl crate::error::Blame for ScenarioError {
             ScenarioError::Write { .. } | ScenarioError::Fv { .. } => false,
             ScenarioError::Record(r) => r.is_bad_input(),
             ScenarioError::Output(o) => o.is_bad_input(),
+            ScenarioError::Foam { source, .. } => source.is_bad_input(),
+            ScenarioError::TubeRun { source, .. } => source.is_bad_input(),
             _ => true,
         }
     }
@@ -385,9 +420,14 @@ pub fn run_within(
     progress: &crate::progress::ProgressRef,
 ) -> Result<serde_json::Value, ScenarioError> {
     let file = &scenario.display().to_string();
-    let text =
-        crate::io::read_text(scenario).map_err(|e| input(file, format!("cannot read: {e}")))?;
-    let sc: Scenario = toml::from_str(&text).map_err(|e| input(file, format!("{e}")))?;
+    let text = crate::io::read_text(scenario).map_err(|source| ScenarioError::Read {
+        place: file.clone(),
+        source,
+    })?;
+    let sc: Scenario = toml::from_str(&text).map_err(|source| ScenarioError::Toml {
+        place: file.clone(),
+        source,
+    })?;
     if sc.shot.is_empty() && sc.quasistatic.is_empty() {
         return Err(input(
             file,

@@ -44,7 +44,12 @@ pub(super) fn make_shot(
     let faults: Vec<Fault> = s
         .faults
         .iter()
-        .map(|f| Fault::parse(f).map_err(|e| input(&place, format!("faults: {e}"))))
+        .map(|f| {
+            Fault::parse(f).map_err(|source| ScenarioError::Fault {
+                place: place.clone(),
+                source,
+            })
+        })
         .collect::<Result<_, _>>()?;
     // a fault that changes the DAQ: its rate (the analog side stays near 10 MHz)
     let mut inst = inst.clone();
@@ -369,9 +374,11 @@ fn foam_shot(
     if !(10..=20000).contains(&cells) {
         return Err(input(place, format!("cells {cells}: 10 to 20000")));
     }
-    let foam = m
-        .fv_foam()
-        .map_err(|e| input(place, format!("material {}: {e}", m.name)))?;
+    let foam = m.fv_foam().map_err(|source| ScenarioError::Foam {
+        place: place.to_string(),
+        material: m.name.clone(),
+        source,
+    })?;
     let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
     let problem = specimen_on_rod(
         foam,
