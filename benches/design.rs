@@ -57,7 +57,7 @@ fn bench(c: &mut Criterion) {
         .collect();
     let req = rows.iter().map(|r| r.l_cr_m).fold(0.0, f64::max);
     c.bench_function("design_svg_charts", |b| {
-        b.iter(|| design_charts(&foam, &st, &blasts, &rows, req).expect("charts"))
+        b.iter(|| design_charts(&foam, &st, &blasts, &rows, req))
     });
 }
 

@@ -190,11 +190,21 @@ impl CampaignInput {
             for (key, v) in &sets {
                 probe.meta.set(key.clone(), v.clone());
             }
-            if let Err(RecordError::Invalid { place, problem, .. }) = probe.validate_meta(path) {
-                return Err(bad(format!(
-                    "record[{k}] ({:?}): {place}: {problem}",
-                    e.file
-                )));
+            match probe.validate_meta(path) {
+                Err(RecordError::Invalid { place, problem, .. }) => {
+                    return Err(bad(format!(
+                        "record[{k}] ({:?}): {place}: {problem}",
+                        e.file
+                    )));
+                }
+                Err(RecordError::Name { place, source, .. }) => {
+                    return Err(bad(format!(
+                        "record[{k}] ({:?}): {place}: {source}",
+                        e.file
+                    )));
+                }
+                Err(other) => return Err(other.into()),
+                Ok(()) => {}
             }
             match self
                 .files

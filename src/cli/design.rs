@@ -205,7 +205,7 @@ fn write_charts(
     std::fs::create_dir_all(dir)
         .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
     for (name, text) in
-        crate::report::design_charts::design_charts(foam, structure, threats, rows, required)?
+        crate::report::design_charts::design_charts(foam, structure, threats, rows, required)
     {
         let path = dir.join(name);
         crate::io::write_atomic(&path, &text)

@@ -270,7 +270,6 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::twin::faults::FaultProblem,
         crate::campaign::CampaignError,
         crate::report::png::PngError,
-        crate::report::design_charts::ChartError,
         crate::pipeline::PipelineError,
         crate::pipeline::design::DesignInputError,
     );

@@ -298,8 +298,7 @@ fn write_output(
             &d.threats,
             &d.blasts,
             d.required_length_m,
-        )
-        .map_err(|e| render("design", e.into()))?;
+        );
         for (name, text) in charts {
             stage.write(&format!("design/{name}"), &text)?;
         }

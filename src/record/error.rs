@@ -68,6 +68,15 @@ pub enum RecordError {
         place: String,
         problem: String,
     },
+    /// A name in the record that would not make a safe file or folder name (the shot id names
+    /// the outputs' folders, files and links: [`crate::names`]).
+    #[error("{path}: {place}: {source}")]
+    Name {
+        path: PathBuf,
+        place: String,
+        #[source]
+        source: crate::names::BadName,
+    },
     /// A request about the record cannot be honoured (a rename of an absent channel, a
     /// `--set` without `=`, writing over the input).
     #[error("{path}: {problem}")]

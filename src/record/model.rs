@@ -505,12 +505,12 @@ impl Record {
             ));
         }
         // the shot id names folders, files and links of the outputs (crate::names)
-        if let Err(e) = crate::names::check("the shot id", &id) {
-            return Err(RecordError::invalid(
-                path,
-                "metadata key \"shot_id\"",
-                e.to_string(),
-            ));
+        if let Err(source) = crate::names::check("the shot id", &id) {
+            return Err(RecordError::Name {
+                path: path.to_path_buf(),
+                place: "metadata key \"shot_id\"".into(),
+                source,
+            });
         }
         if let Some(d) = self.meta.get("date").map(|v| v.to_string()) {
             let day_ok = d.get(..10).is_some_and(crate::units::is_date);

@@ -5,20 +5,6 @@
 use super::figure::{render, Axis, Chart as Figure, Series, Style};
 use crate::physics::design::{iso_damage, iso_l_cr, Assessment, Pulse, Structure};
 use crate::physics::rppl::Rppl;
-/// A chart failed to render.
-#[derive(Debug, thiserror::Error)]
-#[error("chart {name}: {problem}")]
-pub struct ChartError {
-    pub name: String,
-    pub problem: String,
-}
-
-impl crate::error::Blame for ChartError {
-    /// A chart that cannot be drawn is blastlab's failure, not the user's.
-    fn is_bad_input(&self) -> bool {
-        false
-    }
-}
 
 fn logspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |k| a * (b / a).powf(k as f64 / (n - 1) as f64))
@@ -41,7 +27,7 @@ struct Chart<'a> {
 }
 
 impl Chart<'_> {
-    fn render(&self) -> Result<String, ChartError> {
+    fn render(&self) -> String {
         let mut f = Figure::new(
             self.title,
             Axis::log(self.x_label).with_range(self.x.0, self.x.1),
@@ -57,7 +43,7 @@ impl Chart<'_> {
             f.series
                 .push(Series::new(name.clone(), pts.clone(), Style::points(*k)));
         }
-        Ok(render(&[f]))
+        render(&[f])
     }
 }
 
@@ -68,7 +54,7 @@ pub fn design_charts(
     blasts: &[(f64, f64)],
     rows: &[Assessment],
     required: f64,
-) -> Result<Vec<(String, String)>, ChartError> {
+) -> Vec<(String, String)> {
     let rect: Vec<(f64, f64)> = logspace(0.02, 200.0, 300)
         .map(|t| iso_damage(Pulse::Rectangular, t))
         .map(|q| (q.i, q.p))
@@ -76,11 +62,11 @@ pub fn design_charts(
     let fig7 = fig_6_7(rows, required);
     let fig8 = fig_6_8(rows, &rect);
     let fig9 = fig_6_9(foam, structure, blasts, required, &rect);
-    Ok(vec![
-        ("p_sigma_i_l.svg".into(), fig7.render()?),
-        ("p_i_transmitted.svg".into(), fig8.render()?),
-        ("p_i_combined.svg".into(), fig9.render()?),
-    ])
+    vec![
+        ("p_sigma_i_l.svg".into(), fig7.render()),
+        ("p_i_transmitted.svg".into(), fig8.render()),
+        ("p_i_combined.svg".into(), fig9.render()),
+    ]
 }
 
 /// The iso-L_cr curve of foam length `l` on the p_sigma-i_L chart (Eq 6.9): (i_L, p_sigma),

@@ -76,6 +76,13 @@ pub enum ScenarioError {
         #[source]
         source: crate::physics::material::FoamError,
     },
+    /// The `[instruments]` rod's geometry is not a rod.
+    #[error("{place}: [instruments] {source}")]
+    Rod {
+        place: String,
+        #[source]
+        source: crate::physics::rod::GeometryError,
+    },
     #[error("{place}: the tube cannot be run: {source}")]
     TubeRun {
         place: String,
@@ -328,9 +335,10 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> Result<Instruments, Scenari
             ));
         }
     }
-    inst.rod
-        .check()
-        .map_err(|e| input(file, format!("[instruments] {e}")))?;
+    inst.rod.check().map_err(|source| ScenarioError::Rod {
+        place: file.to_string(),
+        source,
+    })?;
     Ok(inst)
 }
 
