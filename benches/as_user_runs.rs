@@ -52,18 +52,43 @@ fn main() {
         std::fs::create_dir_all(k).expect("BLASTLAB_BENCH_DIR");
     }
     let d = kept.as_deref().unwrap_or(dir.path());
+    write_files(&root, &py, d);
+    let exe = env!("CARGO_BIN_EXE_blastlab");
+    println!(
+        "| command ({rounds} rounds, medians) | blastlab | Python process | Python work | work / blastlab |"
+    );
+    println!("|---|---|---|---|---|");
+    for c in cases(&root, &py, d) {
+        if filter
+            .as_ref()
+            .is_some_and(|f| !c.name.contains(f.as_str()))
+        {
+            continue;
+        }
+        time_case(exe, &c, d, rounds);
+    }
+    println!();
+    fv_table(exe, d, filter.as_deref(), rounds.div_ceil(2).min(3));
+}
+
+/// The bench record in `d` as blastlab writes it, and the peers' HDF5, CSV and MCAP of it.
+fn write_files(root: &Path, py: &Path, d: &Path) {
     let rec = lab_like_record("BENCH", N, 42);
     let src = d.join("bench.h5");
     record::write_record(&rec, &src).expect("write the record");
-    let ok = Command::new(&py)
+    let ok = Command::new(py)
         .arg(root.join("benches/python_shapes.py"))
         .args(["write", s(&src), s(d)])
         .status()
         .is_ok_and(|st| st.success());
     assert!(ok, "python_shapes.py write failed");
+}
+
+/// The commands timed, each with its Python peer (none for the campaigns).
+fn cases(root: &Path, py: &Path, d: &Path) -> Vec<Case> {
     let peers = root.join("benches/python_peers.py");
     let p = |args: &[&str]| -> Option<Vec<String>> {
-        let mut v = vec![s(&py).to_string(), s(&peers).to_string()];
+        let mut v = vec![s(py).to_string(), s(&peers).to_string()];
         v.extend(args.iter().map(|a| a.to_string()));
         Some(v)
     };
@@ -83,7 +108,7 @@ fn main() {
         "none",
         "--json",
     ]);
-    let cases = vec![
+    vec![
         Case {
             name: "floor (--version / python start)",
             first: false,
@@ -138,55 +163,45 @@ fn main() {
             blastlab: args(&["campaign", s(&twin), "--out", s(&camp), "--json"]),
             python: None,
         },
-    ];
-    let exe = env!("CARGO_BIN_EXE_blastlab");
-    println!(
-        "| command ({rounds} rounds, medians) | blastlab | Python process | Python work | work / blastlab |"
-    );
-    println!("|---|---|---|---|---|");
-    for c in cases {
-        if filter
-            .as_ref()
-            .is_some_and(|f| !c.name.contains(f.as_str()))
-        {
-            continue;
-        }
-        // one untimed run each: the files in the page cache, a record's digest kept
-        let env: &[(&str, &str)] = if c.first {
-            &[("BLASTLAB_DIGEST_STORE", "off")]
-        } else {
-            &[]
-        };
-        run_in(exe, &c.blastlab, d, env);
+    ]
+}
+
+/// One untimed run of each, then `rounds` rounds alternating blastlab and its peer; one row
+/// of medians.
+fn time_case(exe: &str, c: &Case, d: &Path, rounds: usize) {
+    // one untimed run each: the files in the page cache, a record's digest kept
+    let env: &[(&str, &str)] = if c.first {
+        &[("BLASTLAB_DIGEST_STORE", "off")]
+    } else {
+        &[]
+    };
+    run_in(exe, &c.blastlab, d, env);
+    if let Some(py) = &c.python {
+        run(&py[0], &py[1..], d);
+    }
+    let (mut tb, mut tp, mut wp) = (vec![], vec![], vec![]);
+    for _ in 0..rounds {
+        tb.push(run_in(exe, &c.blastlab, d, env).0);
         if let Some(py) = &c.python {
-            run(&py[0], &py[1..], d);
-        }
-        let (mut tb, mut tp, mut wp) = (vec![], vec![], vec![]);
-        for _ in 0..rounds {
-            tb.push(run_in(exe, &c.blastlab, d, env).0);
-            if let Some(py) = &c.python {
-                let (t, out) = run(&py[0], &py[1..], d);
-                tp.push(t);
-                wp.push(work(&out));
-            }
-        }
-        let b = median(&mut tb);
-        if c.python.is_some() {
-            let (pt, pw) = (median(&mut tp), median(&mut wp));
-            println!(
-                "| `{}` | {:.1} ms | {:.1} ms | {:.1} ms | {:.2}x |",
-                c.name,
-                b * 1e3,
-                pt * 1e3,
-                pw * 1e3,
-                pw / b
-            );
-        } else {
-            println!("| `{}` | {:.1} ms | | | |", c.name, b * 1e3);
+            let (t, out) = run(&py[0], &py[1..], d);
+            tp.push(t);
+            wp.push(work(&out));
         }
     }
-    println!();
-    fv_table(exe, d, filter.as_deref(), rounds.div_ceil(2).min(3));
+    let b = median(&mut tb);
+    if c.python.is_some() {
+        let (pt, pw) = (median(&mut tp), median(&mut wp));
+        println!(
+            "| `{}` | {:.1} ms | {:.1} ms | {:.1} ms | {:.2}x |",
+            c.name,
+            b * 1e3,
+            pt * 1e3,
+            pw * 1e3,
+            pw / b
+        );
+    } else {
+        println!("| `{}` | {:.1} ms | | | |", c.name, b * 1e3);
+    }
 }
 
 /// `model fv` over a spread of loads (issue 27): the seed's 3.5 MPa step (Sec 4.5), Friedlander
