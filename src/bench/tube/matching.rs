@@ -60,10 +60,14 @@ impl Target {
             text: text.to_string(),
             problem,
         };
+        let threat = |e| TubeSpecError::Threat {
+            flag: "match",
+            text: text.to_string(),
+            source: Box::new(e),
+        };
         if let Some(spec) = text.strip_prefix("threat:") {
-            let t =
-                crate::physics::blast::Threat::parse_spec(spec).map_err(|e| bad(e.to_string()))?;
-            let b = t.parameters().map_err(|e| bad(e.to_string()))?;
+            let t = crate::physics::blast::Threat::parse_spec(spec).map_err(threat)?;
+            let b = t.parameters().map_err(threat)?;
             return Ok(Target {
                 peak_pa: b.reflected_overpressure_pa,
                 impulse_pa_s: b.reflected_impulse_pa_s,
@@ -77,7 +81,13 @@ impl Target {
                 "expected threat:CHARGE@STANDOFF or P:I[:W], e.g. 1.3MPa:2.7kPa.s".into(),
             ));
         }
-        let q = |t: &str, dim| parse_quantity(t, dim).map_err(|e| bad(e.to_string()));
+        let q = |t: &str, dim| {
+            parse_quantity(t, dim).map_err(|e| TubeSpecError::Quantity {
+                flag: "match",
+                text: text.to_string(),
+                source: Box::new(e),
+            })
+        };
         let peak_pa = q(parts[0], PRESSURE)?;
         let impulse_pa_s = q(parts[1], IMPULSE)?;
         if !(peak_pa > 0.0 && impulse_pa_s > 0.0 && peak_pa.is_finite() && impulse_pa_s.is_finite())

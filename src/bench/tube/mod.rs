@@ -83,6 +83,22 @@ pub enum TubeSpecError {
     },
     #[error(transparent)]
     Unit(#[from] crate::units::UnitError),
+    /// `--FLAG TEXT` holds a quantity that does not parse (the cause: the unit parser's).
+    #[error("--{flag} {text:?}: {source}")]
+    Quantity {
+        flag: &'static str,
+        text: String,
+        #[source]
+        source: Box<crate::units::UnitError>,
+    },
+    /// `--match threat:...` names a threat the blast fits refuse.
+    #[error("--{flag} {text:?}: {source}")]
+    Threat {
+        flag: &'static str,
+        text: String,
+        #[source]
+        source: Box<crate::physics::blast::BlastError>,
+    },
 }
 
 impl crate::error::Blame for TubeSpecError {
