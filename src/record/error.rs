@@ -58,7 +58,7 @@ pub enum RecordError {
     McapChunk {
         path: PathBuf,
         place: String,
-        source: super::mcap::ChunkError,
+        source: ChunkError,
     },
     /// The record parsed but breaks the model: a required key missing, channels of unequal
     /// length, duplicate names, a sample that is NaN or infinite, a bad metadata value.
@@ -104,6 +104,30 @@ impl crate::error::Blame for RecordError {
         !matches!(self, RecordError::Write { .. })
     }
 }
+
+/// Why a chunk of an MCAP file cannot be decoded (the file is corrupt, or written with a
+/// compression this reader does not take).
+#[derive(Debug, thiserror::Error)]
+pub enum ChunkError {
+    #[error("{codec} chunk does not decompress: {source}")]
+    Decompress {
+        codec: &'static str,
+        source: std::io::Error,
+    },
+    #[error("chunk compression {0:?} is not supported; expected zstd, lz4 or none")]
+    Compression(String),
+    #[error("chunk decompresses to {got} bytes, its header says {header}")]
+    Size { got: usize, header: usize },
+    #[error("chunk CRC {crc:08x} does not match the stored {stored:08x}: the chunk is corrupt")]
+    Crc { crc: u32, stored: u32 },
+    /// The records inside do not tile the chunk.
+    #[error("{0}")]
+    Layout(&'static str),
+    #[error("record in chunk does not parse: {0}")]
+    Record(#[source] mcap::McapError),
+}
+
+crate::error::always_bad_input!(ChunkError);
 
 pub type Result<T> = std::result::Result<T, RecordError>;
 

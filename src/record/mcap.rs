@@ -14,6 +14,7 @@
 //! ignored when reading. The reader streams the file through mcap's sans-io reader and decodes
 //! chunks in parallel batches, so a large record is never held twice.
 
+pub use super::error::ChunkError;
 use super::error::{RecordError, Result};
 use super::model::{Channel, Meta, MetaValue, Record};
 use super::text::Shortest;
@@ -145,30 +146,6 @@ fn to_item(rec: McapRecord<'_>) -> Option<Item> {
         _ => None,
     }
 }
-
-/// Why a chunk of an MCAP file cannot be decoded (the file is corrupt, or written with a
-/// compression this reader does not take).
-#[derive(Debug, thiserror::Error)]
-pub enum ChunkError {
-    #[error("{codec} chunk does not decompress: {source}")]
-    Decompress {
-        codec: &'static str,
-        source: std::io::Error,
-    },
-    #[error("chunk compression {0:?} is not supported; expected zstd, lz4 or none")]
-    Compression(String),
-    #[error("chunk decompresses to {got} bytes, its header says {header}")]
-    Size { got: usize, header: usize },
-    #[error("chunk CRC {crc:08x} does not match the stored {stored:08x}: the chunk is corrupt")]
-    Crc { crc: u32, stored: u32 },
-    /// The records inside do not tile the chunk.
-    #[error("{0}")]
-    Layout(&'static str),
-    #[error("record in chunk does not parse: {0}")]
-    Record(#[source] mcap::McapError),
-}
-
-crate::error::always_bad_input!(ChunkError);
 
 /// Decompress a chunk, check its CRC and decode the records inside (run in parallel).
 fn decode_chunk<'a>(
