@@ -428,44 +428,7 @@ pub fn run_within(
     progress: &crate::progress::ProgressRef,
 ) -> Result<serde_json::Value, ScenarioError> {
     let file = &scenario.display().to_string();
-    let text = crate::io::read_text(scenario).map_err(|source| ScenarioError::Read {
-        place: file.clone(),
-        source,
-    })?;
-    let sc: Scenario = toml::from_str(&text).map_err(|source| ScenarioError::Toml {
-        place: file.clone(),
-        source,
-    })?;
-    if sc.shot.is_empty() && sc.quasistatic.is_empty() {
-        return Err(input(
-            file,
-            "no [[shot]] or [[quasistatic]] tables: nothing to make",
-        ));
-    }
-    let mut ids = std::collections::BTreeSet::new();
-    for id in sc
-        .shot
-        .iter()
-        .map(|s| &s.id)
-        .chain(sc.quasistatic.iter().map(|q| &q.id))
-    {
-        if !ids.insert(id) {
-            return Err(input(file, format!("id {id:?} is used twice")));
-        }
-    }
-    for s in &sc.shot {
-        if !sc.blasts.contains_key(&s.blast) {
-            return Err(input(
-                file,
-                format!(
-                    "[[shot]] {}: no [blasts.{}] (known: {})",
-                    s.id,
-                    s.blast,
-                    sc.blasts.keys().cloned().collect::<Vec<_>>().join(", ")
-                ),
-            ));
-        }
-    }
+    let sc = read_scenario(scenario, file)?;
     check_replaceable(
         out_dir,
         sc.shot
@@ -544,4 +507,48 @@ pub fn run_within(
         source: e.into(),
     })?;
     Ok(index)
+}
+
+/// The scenario file, read and parsed, with its tables checked against each other: something
+/// to make, each id once, each shot's blast defined.
+fn read_scenario(scenario: &Path, file: &str) -> Result<Scenario, ScenarioError> {
+    let text = crate::io::read_text(scenario).map_err(|source| ScenarioError::Read {
+        place: file.to_string(),
+        source,
+    })?;
+    let sc: Scenario = toml::from_str(&text).map_err(|source| ScenarioError::Toml {
+        place: file.to_string(),
+        source,
+    })?;
+    if sc.shot.is_empty() && sc.quasistatic.is_empty() {
+        return Err(input(
+            file,
+            "no [[shot]] or [[quasistatic]] tables: nothing to make",
+        ));
+    }
+    let mut ids = std::collections::BTreeSet::new();
+    for id in sc
+        .shot
+        .iter()
+        .map(|s| &s.id)
+        .chain(sc.quasistatic.iter().map(|q| &q.id))
+    {
+        if !ids.insert(id) {
+            return Err(input(file, format!("id {id:?} is used twice")));
+        }
+    }
+    for s in &sc.shot {
+        if !sc.blasts.contains_key(&s.blast) {
+            return Err(input(
+                file,
+                format!(
+                    "[[shot]] {}: no [blasts.{}] (known: {})",
+                    s.id,
+                    s.blast,
+                    sc.blasts.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(sc)
 }

@@ -349,36 +349,7 @@ fn foam_shot(
     let (arr, peak) = (applied.arrival, applied.peak);
     let rod = &inst.rod;
     let ring_period = rod.ring_period_s();
-    let mname = s
-        .material
-        .as_deref()
-        .ok_or_else(|| input(place, "a foam shot needs material"))?;
-    let m = crate::bench::materials::resolve(mname).map_err(|source| ScenarioError::Material {
-        place: place.to_string(),
-        source,
-    })?;
-    if s.length.is_none() {
-        return Err(input(place, "a foam shot needs length"));
-    }
-    let length = quantity(&s.length, 0.0, LENGTH, place, "length")?;
-    let diameter = quantity(&s.diameter, 44e-3, LENGTH, place, "diameter")?;
-    if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
-        return Err(input(
-            place,
-            format!(
-                "length {length} m and diameter {diameter} m must be positive (length under 2 m)"
-            ),
-        ));
-    }
-    let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
-    if !(10..=20000).contains(&cells) {
-        return Err(input(place, format!("cells {cells}: 10 to 20000")));
-    }
-    let foam = m.fv_foam().map_err(|source| ScenarioError::Foam {
-        place: place.to_string(),
-        material: m.name.clone(),
-        source,
-    })?;
+    let (m, length, diameter, cells, foam) = specimen(s, place)?;
     let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
     let problem = specimen_on_rod(
         foam,
@@ -456,6 +427,54 @@ fn foam_shot(
         transmitted,
         rppl,
     })
+}
+
+/// The specimen a foam shot names: its material (which must have the finite volumes' load
+/// envelope), length and diameter, and the cells it is run with.
+fn specimen(
+    s: &ShotSpec,
+    place: &str,
+) -> Result<
+    (
+        crate::physics::material::Material,
+        f64,
+        f64,
+        usize,
+        crate::physics::fv::Foam,
+    ),
+    ScenarioError,
+> {
+    let mname = s
+        .material
+        .as_deref()
+        .ok_or_else(|| input(place, "a foam shot needs material"))?;
+    let m = crate::bench::materials::resolve(mname).map_err(|source| ScenarioError::Material {
+        place: place.to_string(),
+        source,
+    })?;
+    if s.length.is_none() {
+        return Err(input(place, "a foam shot needs length"));
+    }
+    let length = quantity(&s.length, 0.0, LENGTH, place, "length")?;
+    let diameter = quantity(&s.diameter, 44e-3, LENGTH, place, "diameter")?;
+    if !(length > 0.0 && length < 2.0 && diameter > 0.0) {
+        return Err(input(
+            place,
+            format!(
+                "length {length} m and diameter {diameter} m must be positive (length under 2 m)"
+            ),
+        ));
+    }
+    let cells = s.cells.unwrap_or_else(|| specimen_cells(length));
+    if !(10..=20000).contains(&cells) {
+        return Err(input(place, format!("cells {cells}: 10 to 20000")));
+    }
+    let foam = m.fv_foam().map_err(|source| ScenarioError::Foam {
+        place: place.to_string(),
+        material: m.name.clone(),
+        source,
+    })?;
+    Ok((m, length, diameter, cells, foam))
 }
 
 fn check_name(id: &str, layout: &str, place: &str) -> Result<(), ScenarioError> {
