@@ -217,18 +217,14 @@ where
     let pieces: Vec<&[u8]> = cuts.windows(2).map(|w| &text[w[0]..w[1]]).collect();
     let parsed: Vec<Result<(Rows, u64), (u64, BodyError)>> =
         pieces.par_iter().map(|p| piece(p)).collect();
+    // the first error in file order, its line counted over the pieces before it
     let mut lines = 0u64;
+    let mut parts = Vec::with_capacity(parsed.len());
     for r in parsed {
         match r {
             Ok((part, n_lines)) => {
-                let before = rows.len();
-                rows.blanks_before
-                    .extend(part.blanks_before.iter().map(|b| b + before));
-                rows.times.extend_from_slice(&part.times);
-                for (dst, src) in rows.columns.iter_mut().zip(&part.columns) {
-                    dst.extend_from_slice(src);
-                }
                 lines += n_lines;
+                parts.push(part);
             }
             Err((local, e)) => {
                 let line = lines_before + lines + local;
@@ -242,6 +238,29 @@ where
             }
         }
     }
+    // appended in file order, each column on its own core: the copy and the first touch of
+    // the columns' fresh pages (the dearest part of it, BENCHMARKS.md) shared out
+    let mut before = rows.len();
+    for part in &parts {
+        rows.blanks_before
+            .extend(part.blanks_before.iter().map(|b| b + before));
+        before += part.len();
+    }
+    let Rows { times, columns, .. } = rows;
+    rayon::join(
+        || {
+            for part in &parts {
+                times.extend_from_slice(&part.times);
+            }
+        },
+        || {
+            columns.par_iter_mut().enumerate().for_each(|(c, dst)| {
+                for src in parts.iter().filter_map(|p| p.columns.get(c)) {
+                    dst.extend_from_slice(src);
+                }
+            })
+        },
+    );
     Ok(lines)
 }
 
@@ -365,14 +384,6 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
-/// Whether the 8 bytes (little-endian in `v`) are all ASCII digits.
-#[inline(always)]
-fn eight_digits(v: u64) -> bool {
-    let a = v.wrapping_add(0x4646_4646_4646_4646);
-    let b = v.wrapping_sub(0x3030_3030_3030_3030);
-    (a | b) & 0x8080_8080_8080_8080 == 0
-}
-
 /// The value of 8 ASCII digits (little-endian in `v`, the first digit in the low byte), by
 /// pairing neighbours: 10 a + b per byte pair, then 100 per pair of pairs, then 10^4.
 #[inline(always)]
@@ -383,19 +394,46 @@ fn eight_digits_value(v: u64) -> u64 {
     (v * 10_000 + (v >> 32)) & 0xffff_ffff
 }
 
-/// The digits at the start of `b` folded into `m`: (m, digits read).
+/// How many of the 8 bytes (little-endian in `v`, the first in the low byte) are ASCII digits
+/// before the first that is not (8 when all are). A byte below
+/// `'0'` sets its high bit in `v - 0x30..`, a byte above `'9'` in `v + 0x46..` or (from
+/// 0xBA up, where the sum wraps) in `v - 0x30..`. The borrows and carries of a non-digit run
+/// only into the bytes after it, so the lowest high bit set marks the first non-digit.
+#[inline(always)]
+fn digit_run(v: u64) -> usize {
+    let a = v.wrapping_add(0x4646_4646_4646_4646);
+    let b = v.wrapping_sub(0x3030_3030_3030_3030);
+    ((a | b) & 0x8080_8080_8080_8080).trailing_zeros() as usize / 8
+}
+
+/// 10^k for k digits read at once (k < 8).
+const POW10_U64: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+
+/// The digits at the start of `b` folded into `m`: (m, digits read). Eight bytes at a time:
+/// a run of eight digits is folded whole, a shorter run (the end of the number) is moved to
+/// the high end of the word with `'0'`s before it and folded whole too. `m` wraps as the
+/// digit-by-digit `m * 10 + d` would (the caller refuses more than 19 digits).
 #[inline(always)]
 fn digits(b: &[u8], mut m: u64) -> (u64, usize) {
     let mut n = 0;
     while let Some(chunk) = b.get(n..n + 8) {
         let v = u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
-        if !eight_digits(v) {
-            break;
+        let run = digit_run(v);
+        if run == 8 {
+            m = m
+                .wrapping_mul(100_000_000)
+                .wrapping_add(eight_digits_value(v));
+            n += 8;
+            continue;
         }
-        m = m
-            .wrapping_mul(100_000_000)
-            .wrapping_add(eight_digits_value(v));
-        n += 8;
+        if run > 0 {
+            let shifted = (v << (8 * (8 - run))) | (0x3030_3030_3030_3030 >> (8 * run));
+            m = m
+                .wrapping_mul(POW10_U64[run])
+                .wrapping_add(eight_digits_value(shifted));
+            n += run;
+        }
+        return (m, n);
     }
     for &c in &b[n..] {
         let d = c.wrapping_sub(b'0');
@@ -526,12 +564,54 @@ mod tests {
     fn eight_digits_at_once() {
         for s in ["00000000", "12345678", "99999999", "10000001", "07010203"] {
             let v = u64::from_le_bytes(s.as_bytes().try_into().unwrap());
-            assert!(eight_digits(v));
+            assert_eq!(digit_run(v), 8, "{s}");
             assert_eq!(eight_digits_value(v), s.parse::<u64>().unwrap(), "{s}");
         }
-        for s in ["1234567.", "-1234567", "1234567e", "/0000000", ":0000000"] {
+        for (s, run) in [
+            ("1234567.", 7),
+            ("-1234567", 0),
+            ("1234567e", 7),
+            ("/0000000", 0),
+            (":0000000", 0),
+            ("12,-0.00", 2),
+        ] {
             let v = u64::from_le_bytes(s.as_bytes().try_into().unwrap());
-            assert!(!eight_digits(v), "{s}");
+            assert_eq!(digit_run(v), run, "{s}");
+        }
+    }
+
+    /// [`digits`] against the digit-by-digit fold written out here, on random byte strings
+    /// (digits, punctuation, bytes from 0x80 up) with runs of 0 to 30 digits, wrapping
+    /// beyond 19 digits as the fold does.
+    #[test]
+    fn digits_fold_as_one_digit_at_a_time_does() {
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let others = b".,-+eE \t\r\n:/\x00\x7f\x80\xb9\xba\xff";
+        for _ in 0..100_000 {
+            let run = (next() % 31) as usize;
+            let tail = (next() % 12) as usize;
+            let mut b: Vec<u8> = (0..run).map(|_| b'0' + (next() % 10) as u8).collect();
+            b.extend((0..tail).map(|_| {
+                let r = next();
+                if r % 3 == 0 {
+                    b'0' + (r % 10) as u8
+                } else {
+                    others[(r as usize / 3) % others.len()]
+                }
+            }));
+            let m0 = next() % 1000;
+            let (mut m, mut n) = (m0, 0usize);
+            while let Some(&c) = b.get(n).filter(|c| c.is_ascii_digit()) {
+                m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
+                n += 1;
+            }
+            assert_eq!(digits(&b, m0), (m, n), "{:?}", String::from_utf8_lossy(&b));
         }
     }
 
