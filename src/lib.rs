@@ -13,6 +13,7 @@ pub mod compare;
 pub mod dsp;
 pub mod error;
 pub mod hook;
+pub mod huge_pages;
 pub mod io;
 pub mod lab;
 pub mod names;

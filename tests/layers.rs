@@ -19,6 +19,7 @@ const LAYERS: &[&[&str]] = &[
         "names",
         "io",
         "hook",
+        "huge_pages",
         "progress",
         "provenance",
         "numerics",

@@ -17,6 +17,12 @@ mod models;
 mod record;
 mod reduce;
 
+/// The library's allocator for the extension's own memory (`blastlab::huge_pages`): the
+/// records and traces it makes advised for huge pages, placed where the interpreter's malloc
+/// puts them, whose settings stay as they are.
+#[global_allocator]
+static ALLOCATOR: blastlab::huge_pages::Allocator = blastlab::huge_pages::Allocator::advising();
+
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
