@@ -139,27 +139,31 @@ impl CampaignInput {
             path: path.to_path_buf(),
             source: problem.into(),
         };
-        let unreadable = |what: String| {
+        // the place is put in words only when a file cannot be read
+        fn unreadable<'a>(
+            path: &'a Path,
+            what: impl FnOnce() -> String + 'a,
+        ) -> impl FnOnce(std::io::Error) -> CampaignError + 'a {
             move |source| CampaignError::ManifestFile {
                 path: path.to_path_buf(),
-                what,
+                what: what(),
                 source,
             }
-        };
-        let text = crate::io::read_text(path).map_err(unreadable("cannot read".into()))?;
+        }
+        let text = crate::io::read_text(path).map_err(unreadable(path, || "cannot read".into()))?;
         let m: Manifest = toml::from_str(&text).map_err(|e| CampaignError::Manifest {
             path: path.to_path_buf(),
             source: e.into(),
         })?;
         let root = dir
             .canonicalize()
-            .map_err(unreadable(dir.display().to_string()))?;
+            .map_err(unreadable(path, || dir.display().to_string()))?;
         let mut seen = BTreeSet::new();
         for (k, e) in m.record.iter().enumerate() {
             let p = dir.join(&e.file);
-            let canon = p
-                .canonicalize()
-                .map_err(unreadable(format!("record[{k}] file {:?}", e.file)))?;
+            let canon = p.canonicalize().map_err(unreadable(path, || {
+                format!("record[{k}] file {:?}", e.file)
+            }))?;
             if !canon.starts_with(&root) {
                 return Err(bad(format!(
                     "record[{k}] file {:?} lies outside the campaign folder",

@@ -52,6 +52,13 @@ struct ChanState {
     starts: Vec<(usize, f64, f64)>,
 }
 
+impl ChanState {
+    /// Where the channel's next message is, for an error about it (put in words only then).
+    fn message_place(&self) -> String {
+        format!("channel {:?}, message {}", self.name, self.starts.len())
+    }
+}
+
 /// One record of interest, decoded (a message's samples located in its chunk's bytes).
 enum Item {
     Schema { id: u16, name: String },
@@ -315,7 +322,6 @@ impl State {
                     }
                 };
                 let st = &mut self.chans[idx];
-                let place = format!("channel {:?}, message {}", st.name, st.starts.len());
                 match body {
                     SampleChunk::Ok { t0, dt, at, count } => {
                         if st.starts.is_empty() {
@@ -332,14 +338,14 @@ impl State {
                     SampleChunk::TooShort { len } => {
                         return Err(merr(
                             path,
-                            place,
+                            st.message_place(),
                             format!("{len} bytes; a SampleChunk has at least {MSG_HEADER}"),
                         ))
                     }
                     SampleChunk::CountMismatch { count, bytes } => {
                         return Err(merr(
                             path,
-                            place,
+                            st.message_place(),
                             format!(
                                 "count says {count} samples ({} bytes) but {bytes} bytes follow",
                                 count * 4

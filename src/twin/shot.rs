@@ -349,7 +349,13 @@ fn foam_shot(
     let (arr, peak) = (applied.arrival, applied.peak);
     let rod = &inst.rod;
     let ring_period = rod.ring_period_s();
-    let (m, length, diameter, cells, foam) = specimen(s, place)?;
+    let Specimen {
+        material: m,
+        length,
+        diameter,
+        cells,
+        foam,
+    } = specimen(s, place)?;
     let times: Vec<f64> = (0..n).map(|k| k as f64 / fs).collect();
     let problem = specimen_on_rod(
         foam,
@@ -429,21 +435,22 @@ fn foam_shot(
     })
 }
 
+/// The specimen a foam shot names.
+struct Specimen {
+    material: crate::physics::material::Material,
+    /// m
+    length: f64,
+    /// m
+    diameter: f64,
+    /// The finite volumes' cells.
+    cells: usize,
+    /// The material as the finite volumes' foam (it must have their load envelope).
+    foam: crate::physics::fv::Foam,
+}
+
 /// The specimen a foam shot names: its material (which must have the finite volumes' load
 /// envelope), length and diameter, and the cells it is run with.
-fn specimen(
-    s: &ShotSpec,
-    place: &str,
-) -> Result<
-    (
-        crate::physics::material::Material,
-        f64,
-        f64,
-        usize,
-        crate::physics::fv::Foam,
-    ),
-    ScenarioError,
-> {
+fn specimen(s: &ShotSpec, place: &str) -> Result<Specimen, ScenarioError> {
     let mname = s
         .material
         .as_deref()
@@ -474,7 +481,13 @@ fn specimen(
         material: m.name.clone(),
         source,
     })?;
-    Ok((m, length, diameter, cells, foam))
+    Ok(Specimen {
+        material: m,
+        length,
+        diameter,
+        cells,
+        foam,
+    })
 }
 
 fn check_name(id: &str, layout: &str, place: &str) -> Result<(), ScenarioError> {
