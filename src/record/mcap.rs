@@ -432,16 +432,22 @@ impl Pipeline {
         Ok(())
     }
 
-    /// Apply everything read so far.
+    /// Apply everything read so far: the decoded batch while the last one is decoded, as
+    /// [`Pipeline::push`] does, then the last.
     fn drain(&mut self, state: &mut State, path: &Path) -> Result<()> {
-        if let Some(p) = self.pending.take() {
-            state.apply_decoded(path, p)?;
-        }
         let batch = std::mem::take(&mut self.batch);
-        if !batch.is_empty() {
-            state.apply_decoded(path, decode_batch(batch))?;
-        }
-        Ok(())
+        let last = match self.pending.take() {
+            Some(p) if !batch.is_empty() => {
+                let (decoded, applied) =
+                    rayon::join(|| decode_batch(batch), || state.apply_decoded(path, p));
+                applied?;
+                decoded
+            }
+            Some(p) => p,
+            None if !batch.is_empty() => decode_batch(batch),
+            None => return Ok(()),
+        };
+        state.apply_decoded(path, last)
     }
 }
 
