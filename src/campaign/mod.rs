@@ -94,7 +94,9 @@ pub enum CampaignError {
     Empty(String),
     #[error("the same shot {shot} is in {a} and {b}")]
     Duplicate { shot: String, a: String, b: String },
-    #[error("{path}: cannot hash: {source}")]
+    /// A record that cannot be read to take its digest (the first read of every input, so a
+    /// missing file is refused here: the user's word for it is "read", not "hash").
+    #[error("{path}: cannot read: {source}")]
     Hash {
         path: PathBuf,
         source: std::io::Error,

@@ -248,8 +248,9 @@ fn trial(
         .position(|&o| o > 0.01 * target.peak_pa)
         .ok_or_else(|| {
             MatchError::Run(format!(
-                "no shock reached the end within {t_end:.4} s at driver {} Pa, {} m",
-                s.driver_pa, s.driver_m
+                "no shock reached the end within {t_end:.4} s at driver {:.4} MPa, {:.3} m",
+                s.driver_pa / 1e6,
+                s.driver_m
             ))
         })?;
     // each sample stands for the interval that ended at it
