@@ -1,18 +1,18 @@
 //! The allocator of the `blastlab` binary and of the Python package's extension: the
 //! system's, except that a block of 2 MiB or more (a channel, its f64 copy, a filtered trace)
-//! is placed on a huge page's boundary and offered to the kernel for transparent huge pages
-//! ([`huge_pages`]).
+//! is offered to the kernel for transparent huge pages (`huge_pages`); the binary's blocks
+//! are also placed on a huge page's boundary, so all of each is in huge pages
+//! ([`Allocator::new`] against [`Allocator::advising`]).
 //!
 //! Fresh memory is dear on this project's (virtualised) machine: first writes to 100 MB of
-//! it took 60-70 ms in 4 KiB pages and 16-18 ms in huge pages, against 4-5 ms for writing the
-//! same memory again (a C program, BENCHMARKS.md "As the user runs it"). A 2 s record's
-//! reduction touches ~100 MB of it; at 4 KiB a page that was 30 000 page faults, a quarter of
-//! the command's time.
+//! it took 60-70 ms in 4 KiB pages and 16-18 ms in huge pages (once 120 ms, the host backing
+//! the memory), against 4-5 ms for writing the same memory again (a C program, BENCHMARKS.md
+//! "As the user runs it"). A 2 s record's reduction touches ~100 MB of it; at 4 KiB a page
+//! that was 30 000 page faults, a quarter of the command's time.
 //!
 //! The binary also keeps the memory it frees ([`keep_freed_memory`]); a host process (the
 //! Python interpreter) keeps its own malloc settings: only the blocks Rust asks for are
-//! placed and advised, and what the allocator does with a failed allocation is the caller's
-//! ([`Allocator::new`]).
+//! advised, and what the allocator does with a failed allocation is the caller's.
 
 /// A transparent huge page on x86-64 Linux; blocks from this size on are placed on its
 /// boundary and advised for huge pages.
@@ -39,9 +39,9 @@ impl Allocator {
     /// A host process's (the Python extension's): the system's placement kept, only the
     /// whole huge pages inside each large block advised. Placing the blocks there changed
     /// how the interpreter's malloc reused its memory: h5py's reads beside `blastlab.read`
-    /// slowed from 6 to 13-16 ms and `read` itself from 6.5 to 11-12 ms, where the advice
-    /// alone left both as they were and still halved `reduce` (BENCHMARKS.md, "The Python
-    /// package"). A failed allocation aborts, as Rust's do.
+    /// slowed from 6 to 13-16 ms and `read` itself from 6.5 to 11-12 ms, where with the
+    /// advice alone h5py kept its speed and `reduce` still lost a third to a half of its time
+    /// (BENCHMARKS.md, "The Python package"). A failed allocation aborts, as Rust's do.
     pub const fn advising() -> Allocator {
         Allocator {
             on_null: || {},
@@ -145,9 +145,9 @@ unsafe impl std::alloc::GlobalAlloc for Allocator {
 const OWN_MAP: usize = 2 * HUGE;
 
 /// For the binary only (it changes the whole process's malloc): keep freed memory below
-/// [`OWN_MAP`] in the process for the next allocation instead of returning it to the kernel.
-/// A reduction frees and allocates blocks in turn, and each fresh page is a fault and a
-/// zeroing. The heap is not trimmed; the process ends soon after.
+/// `OWN_MAP` (4 MiB) in the process for the next allocation instead of returning it to the
+/// kernel. A reduction frees and allocates blocks in turn, and each fresh page is a fault and
+/// a zeroing. The heap is not trimmed; the process ends soon after.
 pub fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets two of glibc's malloc parameters

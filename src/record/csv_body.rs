@@ -395,10 +395,10 @@ fn eight_digits_value(v: u64) -> u64 {
 }
 
 /// How many of the 8 bytes (little-endian in `v`, the first in the low byte) are ASCII digits
-/// before the first that is not (8 when all are). A byte below
-/// `'0'` sets its high bit in `v - 0x30..`, a byte above `'9'` in `v + 0x46..` or (from
-/// 0xBA up, where the sum wraps) in `v - 0x30..`. The borrows and carries of a non-digit run
-/// only into the bytes after it, so the lowest high bit set marks the first non-digit.
+/// before the first that is not (8 when all are). A byte below `'0'` sets its high bit in
+/// `v - 0x30..`, a byte above `'9'` in `v + 0x46..` or (from 0xBA up, where the sum wraps) in
+/// `v - 0x30..`. The borrows and carries of a non-digit run only into the bytes after it, so
+/// the lowest high bit set marks the first non-digit.
 #[inline(always)]
 fn digit_run(v: u64) -> usize {
     let a = v.wrapping_add(0x4646_4646_4646_4646);
