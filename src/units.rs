@@ -368,6 +368,112 @@ pub fn is_date(d: &str) -> bool {
     (1..=days).contains(&day)
 }
 
+/// What a recorded channel's unit measures: the DAQ's volts, a physical pressure or strain a
+/// transducer's own software already converted to, a time axis, or another physical quantity
+/// kept as it is (an accelerometer's g, a load cell's N).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SignalQuantity {
+    Voltage,
+    Pressure,
+    Strain,
+    Time,
+    Other,
+}
+
+/// A channel unit recognised by [`signal_unit`]: what it measures and its factor to the SI
+/// unit (`V`, `Pa`, strain as a plain ratio, `s`; 1 for [`SignalQuantity::Other`], which is
+/// kept as read).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SignalUnit {
+    pub quantity: SignalQuantity,
+    pub to_si: f64,
+    /// The SI unit the samples are turned into (`V`, `Pa`, `strain`, `s`), or the unit as
+    /// written for another quantity.
+    pub si: &'static str,
+}
+
+/// Strain spellings of gauge amplifiers and exports: ratio, micro- and milli-strain.
+const STRAIN_UNITS: &[(&str, f64)] = &[
+    ("strain", 1.0),
+    ("m/m", 1.0),
+    ("mm/mm", 1.0),
+    ("ε", 1.0),
+    ("mm/m", 1e-3),
+    ("ue", 1e-6),
+    ("uε", 1e-6),
+    ("µε", 1e-6),
+    ("με", 1e-6),
+    ("µe", 1e-6),
+    ("μe", 1e-6),
+    ("um/m", 1e-6),
+    ("µm/m", 1e-6),
+    ("μm/m", 1e-6),
+    ("microstrain", 1e-6),
+    ("ustrain", 1e-6),
+    ("µstrain", 1e-6),
+    ("μstrain", 1e-6),
+];
+
+/// Units of other quantities a lab's channels carry, kept as read (never converted, never
+/// taken for volts).
+const OTHER_UNITS: &[&str] = &[
+    "-", "1", "%", "A", "mA", "N", "kN", "g", "m/s2", "m/s^2", "m/s", "m", "mm", "um", "µm", "K",
+    "degC", "°C", "Hz", "counts", "count", "LSB", "Ohm", "Ω",
+];
+
+/// The unit `text` of a recorded channel (a header cell, a units row, a file's property), or
+/// None when it is not one blastlab knows. Voltage: `V`, `mV`, `uV`/`µV`, `kV`; pressure: any
+/// prefixed `Pa`, `bar`/`mbar`, `psi`, `atm` (1 psi = 6894.757 Pa, 1 atm = 101 325 Pa);
+/// strain: `strain`, `m/m`, `mm/m`, `ue`, `µε`, `um/m`, `microstrain`; time: `s`, `ms`,
+/// `us`, `ns`, `min`.
+///
+/// ```
+/// use blastlab::units::{signal_unit, SignalQuantity};
+/// let kpa = signal_unit("kPa").unwrap();
+/// assert_eq!((kpa.quantity, kpa.to_si), (SignalQuantity::Pressure, 1e3));
+/// assert!((signal_unit("psi").unwrap().to_si - 6894.757).abs() < 1e-3);
+/// assert_eq!(signal_unit("µε").unwrap().to_si, 1e-6);
+/// assert_eq!(signal_unit("mV").unwrap().quantity, SignalQuantity::Voltage);
+/// assert!(signal_unit("furlong").is_none());
+/// ```
+pub fn signal_unit(text: &str) -> Option<SignalUnit> {
+    let u = text.trim();
+    let unit = |quantity, to_si, si| {
+        Some(SignalUnit {
+            quantity,
+            to_si,
+            si,
+        })
+    };
+    match u {
+        "" => return None,
+        "V" | "v" | "Volt" | "volt" | "Volts" | "volts" => {
+            return unit(SignalQuantity::Voltage, 1.0, "V")
+        }
+        "mV" => return unit(SignalQuantity::Voltage, 1e-3, "V"),
+        "uV" | "µV" | "μV" => return unit(SignalQuantity::Voltage, 1e-6, "V"),
+        "kV" => return unit(SignalQuantity::Voltage, 1e3, "V"),
+        _ => {}
+    }
+    if let Some(&(_, f)) = STRAIN_UNITS.iter().find(|(s, _)| s.eq_ignore_ascii_case(u)) {
+        return unit(SignalQuantity::Strain, f, "strain");
+    }
+    if let Some(&o) = OTHER_UNITS.iter().find(|o| **o == u) {
+        return unit(SignalQuantity::Other, 1.0, o);
+    }
+    // a number before the unit, as the command line's parser takes it; a plain number (no
+    // unit) was excluded above
+    let q = format!("1{u}");
+    if let Ok(pa) = parse_quantity(&q, PRESSURE) {
+        return unit(SignalQuantity::Pressure, pa, "Pa");
+    }
+    if let Ok(s) = parse_quantity(&q, TIME) {
+        return unit(SignalQuantity::Time, s, "s");
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

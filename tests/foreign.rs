@@ -209,8 +209,8 @@ fn other_dialects_import() {
     let names: Vec<&str> = l.record.channels.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(
         names,
-        ["Gauge", "Gauge B"],
-        "duplicate short names fall back to the label"
+        ["Gauge", "Gauge_B"],
+        "duplicate short names fall back to the label, made safe"
     );
 }
 

@@ -119,7 +119,7 @@ impl CampaignInput {
                 Err(RecordError::UnknownLayout { found, .. }) => input
                     .skipped
                     .push((p, format!("not a shot record: {found}"))),
-                Err(e) => return Err(e.into()),
+                Err(e) => input.skipped.push((p, format!("cannot be read: {e}"))),
             }
         }
         let mpath = dir.join(MANIFEST);

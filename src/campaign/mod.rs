@@ -6,8 +6,10 @@
 //!
 //! Choices, stated:
 //! - every file of the folder is looked at except known non-records (`.json`, `.toml`,
-//!   `.md`, `.svg`, `.html`, `.png`, hidden files); a file no layout recognises is listed as
-//!   skipped, a file recognised but broken is an error (bad data must not vanish quietly);
+//!   `.md`, `.svg`, `.html`, `.png`, hidden files); a file no layout recognises, or one that
+//!   cannot be read (a damaged record, an export no reader takes), is listed under `skipped`
+//!   with its reason and the rest are reduced (bad data must not vanish quietly: it is
+//!   named, and `strict` makes it an error);
 //! - an optional `manifest.toml` adds files (inside the folder only) and overrides
 //!   metadata: `[[record]] file = "F1.h5"` with `meta = { "specimen.length_mm" = 200 }`;
 //!   the records on disk are never modified;
@@ -92,6 +94,9 @@ pub enum CampaignError {
     },
     #[error("{0}: no shot records found (blastlab CSV, HDF5, MCAP or a DAQ text export)")]
     Empty(String),
+    /// A strict campaign met a file it would otherwise pass over.
+    #[error("{file}: {why} (--strict: every file of the folder must be a readable record; without --strict it is listed under skipped)")]
+    Strict { file: String, why: String },
     #[error("the same shot {shot} is in {a} and {b}")]
     Duplicate { shot: String, a: String, b: String },
     /// A record that cannot be read to take its digest (the first read of every input, so a
@@ -151,6 +156,10 @@ pub struct CampaignSettings {
     pub reductions: crate::compare::RunCacheRef,
     /// Where records' headers are kept between runs (so an unchanged record is not read).
     pub records: crate::compare::RunCacheRef,
+    /// A file of the folder that cannot be read, or that no layout recognises, is an error
+    /// instead of a line under `skipped` (`campaign --strict`). Records of shots that are not
+    /// blast shots (quasi-static curves) are passed over either way.
+    pub strict: bool,
 }
 
 impl Default for CampaignSettings {
@@ -170,6 +179,7 @@ impl Default for CampaignSettings {
             progress: crate::progress::ProgressRef::default(),
             reductions: crate::compare::RunCacheRef::none(),
             records: crate::compare::RunCacheRef::none(),
+            strict: false,
         }
     }
 }
@@ -255,7 +265,7 @@ pub fn run(
 ) -> Result<CampaignReport, CampaignError> {
     let progress = &settings.progress;
     progress.begin("load", input.files.len() as u64);
-    let mut loaded: Vec<Input> = input
+    let results: Vec<Result<Input, CampaignError>> = input
         .files
         .par_iter()
         .map(|(p, sets)| {
@@ -263,8 +273,32 @@ pub fn run(
             progress.advance("load");
             r
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
     progress.end("load");
+    // a record that cannot be read is passed over with its reason (the rest are reduced),
+    // unless the campaign is strict; a manifest's override that a record refuses stays an
+    // error (the manifest is the lab's own word, and wrong)
+    let mut unreadable: Vec<(String, String)> = Vec::new();
+    let mut loaded: Vec<Input> = Vec::with_capacity(results.len());
+    for ((path, sets), r) in input.files.iter().zip(results) {
+        match r {
+            Ok(i) => loaded.push(i),
+            Err(e @ (CampaignError::Record(_) | CampaignError::Hash { .. }))
+                if sets.is_empty() && !settings.strict =>
+            {
+                unreadable.push((path.display().to_string(), format!("cannot be read: {e}")));
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    if settings.strict {
+        if let Some((file, why)) = input.skipped.first() {
+            return Err(CampaignError::Strict {
+                file: file.display().to_string(),
+                why: why.clone(),
+            });
+        }
+    }
     if loaded.is_empty() {
         let place = input
             .folder
@@ -274,7 +308,9 @@ pub fn run(
     }
     input::refuse_duplicates(&loaded)?;
     let mut warnings = Vec::new();
-    let skipped = input::skipped(input, &loaded);
+    let mut skipped = input::skipped(input, &loaded);
+    skipped.extend(unreadable);
+    skipped.sort();
     // the rods, calibrated on the direct shots
     progress.begin("calibrate", 0);
     let rods = match &settings.calibration {

@@ -26,6 +26,11 @@ pub struct Args {
     out: Option<PathBuf>,
     #[command(flatten)]
     report: ReportFlags,
+    /// Make a file of the folder that cannot be read (or that no layout recognises) an error;
+    /// without it such a file is listed under skipped with its reason and the rest are
+    /// reduced.
+    #[arg(long)]
+    strict: bool,
     /// Answer in JSON (the campaign report).
     #[arg(long)]
     json: bool,
@@ -62,6 +67,7 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
         rods_dir: f.rods_dir.clone(),
         keep_traces: a.out.is_some() || a.report.report.is_some(),
         progress: super::progress::listener(a.json),
+        strict: a.strict,
         ..CampaignSettings::default()
     })
 }

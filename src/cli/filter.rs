@@ -80,7 +80,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
         "ring_uncertainty_s": c.ring.map(|r| r.uncertainty_s),
         "ring_strongest_hz": c.ring.map(|r| r.strongest_hz),
         "ring_confidence": c.ring.map(|r| r.confidence(crate::dsp::condition::MIN_PROMINENCE)),
-        "bending_ratio": c.bending_ratio,
+        "bending_ratio": c.bending_measured.then_some(c.bending_ratio),
         "bending_flagged": c.bending_flagged,
         "arrivals_s": {
             "P1": t(p1),
@@ -193,11 +193,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             );
         }
     }
-    println!(
-        "  bending     {:.1}%{}",
-        100.0 * c.bending_ratio,
-        if c.bending_flagged { " FLAGGED" } else { "" }
-    );
+    if c.bending_measured {
+        println!(
+            "  bending     {:.1}%{}",
+            100.0 * c.bending_ratio,
+            if c.bending_flagged { " FLAGGED" } else { "" }
+        );
+    } else {
+        println!(
+            "  bending     not measured ({})",
+            if c.gauge_names.len() < 2 {
+                "it takes two or more gauges"
+            } else {
+                "no front on the gauges' mean"
+            }
+        );
+    }
     for n in &c.notes {
         println!("  note: {n}");
     }

@@ -1,4 +1,4 @@
-//! `blastlab import FILE OUT [--rename A1=SG1,...] [--set key=value ...] [--json]`
+//! `blastlab import FILE... OUT [--rename A1=SG1,...] [--set key=value ...] [--json]`
 
 use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
 use crate::record::{read_record_with, write_record, ChannelKind, ImportHints, Layout, MetaValue};
@@ -6,13 +6,16 @@ use serde_json::json;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The export to import (or any record).
-    input: PathArg,
-    /// Where to write; the extension names the layout (.csv, .h5, .mcap).
-    output: PathArg,
+    /// The export to import (or any record), then where to write (the extension names the
+    /// layout: .csv, .h5, .mcap). Several inputs are one shot's files (an oscilloscope's
+    /// one file a channel): joined into one record, their rate, trigger and length checked.
+    #[arg(required = true, num_args = 2..)]
+    paths: Vec<PathArg>,
     /// Rename channels: OLD=NEW, comma-separated or repeated. A channel renamed to P1/P2 or
     /// SG1..SG4 takes that kind (pressure, strain) unless --set says otherwise.
-    #[arg(long, value_delimiter = ',')]
+    /// OLD may be a channel's label as the export wrote it, commas and all
+    /// (`--rename "P1, face=P1"`).
+    #[arg(long)]
     rename: Vec<String>,
     /// Set metadata: key=value (repeatable). `channel.NAME.ATTR=value` sets a channel
     /// attribute (kind, unit, sensitivity_pa_per_v, ...); `sample_rate_hz` and
@@ -31,9 +34,36 @@ fn split_pair<'a>(arg: &'a str, flag: &str) -> anyhow::Result<(&'a str, &'a str)
         .ok_or_else(|| BadInput(format!("--{flag} {arg:?}: expected KEY=VALUE")).into())
 }
 
+/// `A1=P1,A2=P2` as its pairs; a comma inside an old name (a label such as `P1, face`) stays
+/// in it: a piece without `=` belongs to the next.
+fn rename_pairs(arg: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let mut pending = String::new();
+    for piece in arg.split(',') {
+        if !pending.is_empty() {
+            pending.push(',');
+        }
+        pending.push_str(piece);
+        if piece.contains('=') {
+            out.push(std::mem::take(&mut pending));
+        }
+    }
+    if !pending.is_empty() {
+        out.push(pending);
+    }
+    out
+}
+
 pub fn run(a: Args) -> anyhow::Result<()> {
-    Layout::for_output(&a.output)?;
-    refuse_overwrite(&a.input, &a.output)?;
+    let (output, inputs) = a
+        .paths
+        .split_last()
+        .ok_or_else(|| BadInput("import: expected FILE... OUT".into()))?;
+    let output = output.clone();
+    Layout::for_output(&output)?;
+    for input in inputs {
+        refuse_overwrite(input, &output)?;
+    }
     let mut sets = Vec::new();
     let mut hints = ImportHints::default();
     for s in &a.set {
@@ -50,18 +80,39 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     ))
                 })?)
             }
-            _ => {}
+            _ => {
+                // a column's unit is the reader's to know before it checks the unit
+                if let Some(name) = k
+                    .strip_prefix("channel.")
+                    .and_then(|r| r.strip_suffix(".unit"))
+                {
+                    hints.units.push((name.to_string(), v.to_string()));
+                }
+            }
         }
         sets.push((k.to_string(), v.to_string()));
     }
     let mut renames = Vec::new();
-    for r in &a.rename {
+    for r in a.rename.iter().flat_map(|r| rename_pairs(r)) {
+        let r = &r;
         let (old, new) = split_pair(r, "rename")?;
         renames.push((old.to_string(), new.to_string()));
     }
 
-    let loaded = read_record_with(&a.input, &hints)?;
-    let mut record = loaded.record;
+    let mut parts = Vec::new();
+    let mut loaded_all = Vec::new();
+    for input in inputs {
+        let l = read_record_with(input, &hints)?;
+        parts.push((input.to_path_buf(), l.record.clone()));
+        loaded_all.push(l);
+    }
+    let (mut record, join_notes) = if parts.len() == 1 {
+        (parts.remove(0).1, Vec::new())
+    } else {
+        crate::record::join::join(parts)?
+    };
+    let loaded = &loaded_all[0];
+    let input = &inputs[0];
     for (old, new) in &renames {
         if record.channel(new).is_some() && old != new {
             return Err(BadInput(format!(
@@ -69,12 +120,29 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             ))
             .into());
         }
-        let ch = record.channel_mut(old).ok_or_else(|| {
-            BadInput(format!(
-                "--rename {old}={new}: {}: no channel {old:?}",
-                a.input.display()
-            ))
-        })?;
+        // by its name, or by the label the export gave it (a name made safe keeps it)
+        let by_label = record
+            .channels
+            .iter()
+            .position(|c| c.extra.get("label").is_some_and(|l| l.to_string() == *old));
+        let names = record
+            .channels
+            .iter()
+            .map(|c| c.name.clone())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let idx = record
+            .channels
+            .iter()
+            .position(|c| c.name == *old)
+            .or(by_label)
+            .ok_or_else(|| {
+                BadInput(format!(
+                    "--rename {old}={new}: {}: no channel {old:?} (channels: {names})",
+                    input.display()
+                ))
+            })?;
+        let ch = &mut record.channels[idx];
         ch.name = new.clone();
         let implied = ChannelKind::from_name(new);
         if implied != ChannelKind::Other {
@@ -91,19 +159,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             let ch = record.channel_mut(name).ok_or_else(|| {
                 BadInput(format!("--set {k}: no channel {name:?} (after renames)"))
             })?;
-            ch.set_attr(attr, value, &a.input, &place)?;
+            ch.set_attr(attr, value, input, &place)?;
         } else if k == "sample_rate_hz" {
             // already applied as a hint, in SI
         } else {
             record.meta.set(k.clone(), value);
         }
     }
-    stamp_provenance(&mut record, &a.input, "import")?;
-    write_record(&record, &a.output)?;
+    stamp_provenance(&mut record, input, "import")?;
+    write_record(&record, &output)?;
     if a.json {
         let mut v = json!({
-            "input": a.input, "input_layout": loaded.layout.as_str(),
-            "output": a.output, "n_channels": record.channels.len(), "n_samples": record.n_samples(),
+            "input": input, "inputs": inputs, "input_layout": loaded.layout.as_str(),
+            "output": output, "join_notes": join_notes, "n_channels": record.channels.len(), "n_samples": record.n_samples(),
             "channels": record.channels.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
         });
         if let Some(rep) = &loaded.import {
@@ -126,9 +194,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             println!("note: {n}");
         }
     }
+    for n in &join_notes {
+        println!("note: {n}");
+    }
     println!(
         "wrote {} ({} channels: {}; {} samples)",
-        a.output.display(),
+        output.display(),
         record.channels.len(),
         record
             .channels

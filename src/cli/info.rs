@@ -85,8 +85,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     );
     if let Some(rep) = &loaded.import {
         println!(
-            "import    delimiter {:?}, decimal mark {:?}, data from line {} ({} rows)",
-            rep.delimiter, rep.decimal_mark, rep.data_start_line, rep.n_rows
+            "import    delimiter {:?}, decimal mark {:?}, {}, data from line {} ({} rows)",
+            rep.delimiter, rep.decimal_mark, rep.encoding, rep.data_start_line, rep.n_rows
         );
         println!("          sample rate from {}", rep.sample_rate_source);
         println!("          trigger from {}", rep.trigger_source);
@@ -94,8 +94,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             println!("          time in {t}");
         }
         for c in &rep.columns {
+            // a physical unit says how it reaches SI before any figure
+            let si = crate::units::signal_unit(&c.unit)
+                .filter(|u| u.to_si != 1.0 && u.quantity != crate::units::SignalQuantity::Voltage)
+                .map(|u| format!(", x{} to {} before any figure", Shortest(u.to_si), u.si))
+                .unwrap_or_default();
             println!(
-                "          column {} {:?} -> channel {} ({})",
+                "          column {} {:?} -> channel {} ({}{si})",
                 c.column, c.label, c.name, c.unit
             );
         }

@@ -25,6 +25,7 @@ use super::spikes::Screen;
 use super::window::Window;
 use crate::record::stats::{Survey, Surveyor, BLOCK};
 use crate::record::{ChannelKind, Record};
+use crate::units::{signal_unit, SignalQuantity};
 use rayon::prelude::*;
 
 /// Why a record cannot be conditioned.
@@ -33,6 +34,20 @@ pub enum DspError {
     /// A pressure channel lacks the sensitivity that turns its volts into pascals.
     #[error("channel {channel:?} is a pressure channel without sensitivity_pa_per_v; set it (blastlab import --set channel.{channel}.sensitivity_pa_per_v=...)")]
     NoSensitivity { channel: String },
+    /// A pressure channel already in a physical unit (Pa, kPa, bar, psi, ...) also carries a
+    /// sensitivity: which of the two holds cannot be told.
+    #[error("channel {channel:?} is already in {unit} but also has sensitivity_pa_per_v {sensitivity}: a sensitivity turns volts into pascals; remove it, or set channel.{channel}.unit=V if the samples are volts")]
+    SensitivityOnPhysical {
+        channel: String,
+        unit: String,
+        sensitivity: f64,
+    },
+    /// A pressure channel whose unit is neither volts nor a pressure.
+    #[error("channel {channel:?} is a pressure channel in {unit:?}, which is neither volts nor a pressure unit (Pa, kPa, MPa, bar, mbar, psi, atm); set channel.{channel}.unit=...")]
+    PressureUnit { channel: String, unit: String },
+    /// A rod gauge recorded in a strain unit: the rod's calibration factor is in Pa per volt.
+    #[error("gauge {channel:?} is recorded in {unit} (strain), but the rod's calibration factor turns gauge volts into stress (Pa/V); export the gauges in volts, or set channel.{channel}.unit=V if they are volts")]
+    GaugeInStrain { channel: String, unit: String },
     /// A channel named in the options is not in the record.
     #[error("no channel {channel:?} in the record (channels: {available})")]
     MissingChannel { channel: String, available: String },
@@ -181,6 +196,9 @@ pub struct Conditioned {
     pub window_source: &'static str,
     pub bending_ratio: f64,
     pub bending_flagged: bool,
+    /// Whether the bending was measured: two or more gauges kept and the rod's front found
+    /// (else `bending_ratio` is 0 and says nothing).
+    pub bending_measured: bool,
     pub applied: Option<AppliedFit>,
     /// Channels found saturated ([`super::clipping`]), with their clipped sides.
     pub clipped: Vec<(String, super::clipping::Clipping)>,
@@ -286,6 +304,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
                 .map(|v| v * f)
                 .collect::<Vec<f64>>()
         });
+    let bending_measured = rod_arrival.is_some() && gsrc.len() >= 2 && opts.products.bending;
     let (bending_ratio, bending_flagged) = match rod_arrival {
         Some(f) if gsrc.len() >= 2 && opts.products.bending => bending(
             &gsrc,
@@ -326,6 +345,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         window_source,
         bending_ratio,
         bending_flagged,
+        bending_measured,
         applied,
         clipped,
         instruments: findings,
@@ -484,11 +504,7 @@ fn settle_levels(
     let scale = FrontScale::at(fs);
     praw.par_iter_mut().zip(all_p).for_each(|(p, &i)| {
         let c = &record.channels[i];
-        let sc = if c.unit == "V" {
-            c.sensitivity_pa_per_v.unwrap_or(1.0)
-        } else {
-            1.0
-        };
+        let sc = pascals_per_unit(c);
         p.settle(quiet, n, sc, scale, &c.samples);
         if opts.undo_ac_coupling {
             undo_ac_coupling(&mut p.x, fs, AC_COUPLING_TAU_S);
@@ -563,13 +579,58 @@ fn check_asked(record: &Record, opts: &ConditionOptions) -> Result<(), DspError>
         _ => {}
     }
     for c in &record.channels {
-        if c.kind == ChannelKind::Pressure && c.unit == "V" && c.sensitivity_pa_per_v.is_none() {
-            return Err(DspError::NoSensitivity {
+        if c.kind != ChannelKind::Pressure {
+            continue;
+        }
+        match (signal_unit(&c.unit), c.sensitivity_pa_per_v) {
+            (Some(u), None) if u.quantity == SignalQuantity::Voltage => {
+                return Err(DspError::NoSensitivity {
+                    channel: c.name.clone(),
+                })
+            }
+            (Some(u), Some(s)) if u.quantity == SignalQuantity::Pressure => {
+                return Err(DspError::SensitivityOnPhysical {
+                    channel: c.name.clone(),
+                    unit: c.unit.clone(),
+                    sensitivity: s,
+                })
+            }
+            (Some(u), _)
+                if matches!(
+                    u.quantity,
+                    SignalQuantity::Voltage | SignalQuantity::Pressure
+                ) => {}
+            _ => {
+                return Err(DspError::PressureUnit {
+                    channel: c.name.clone(),
+                    unit: c.unit.clone(),
+                })
+            }
+        }
+    }
+    for i in gauge_channels(record, opts)? {
+        let c = &record.channels[i];
+        if signal_unit(&c.unit).is_some_and(|u| u.quantity == SignalQuantity::Strain) {
+            return Err(DspError::GaugeInStrain {
                 channel: c.name.clone(),
+                unit: c.unit.clone(),
             });
         }
     }
     Ok(())
+}
+
+/// Pascals per recorded unit of a pressure channel: its sensitivity times the volts per unit
+/// (`V`, or `mV` of a record that kept it) for a transducer recorded in volts, the unit's own
+/// factor for one already in a pressure unit (a `kPa` column is 1000 Pa per unit: converted
+/// before any figure, the record keeping what was read). [`check_asked`] has refused every
+/// other case before this is asked.
+fn pascals_per_unit(c: &crate::record::Channel) -> f64 {
+    match signal_unit(&c.unit) {
+        Some(u) if u.quantity == SignalQuantity::Pressure => u.to_si,
+        Some(u) => u.to_si * c.sensitivity_pa_per_v.unwrap_or(1.0),
+        None => c.sensitivity_pa_per_v.unwrap_or(1.0),
+    }
 }
 
 /// The channels the conditioning works on, by index into the record.

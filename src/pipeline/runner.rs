@@ -94,6 +94,7 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
         progress: crate::progress::ProgressRef::default(),
         reductions: RunCacheRef::new(stores.shots.clone()),
         records: RunCacheRef::new(stores.records.clone()),
+        strict: false,
     }
 }
 

@@ -45,6 +45,7 @@ pub fn recognise(head: &[u8]) -> std::result::Result<(), NotBlastlabCsv> {
     let cut = !text.ends_with('\n');
     let mut lines = text.split('\n').peekable();
     let mut n = 0;
+    let mut signed = false;
     while let Some(line) = lines.next() {
         n += 1;
         let last = lines.peek().is_none();
@@ -53,6 +54,7 @@ pub fn recognise(head: &[u8]) -> std::result::Result<(), NotBlastlabCsv> {
             continue;
         }
         if line.starts_with('#') {
+            signed |= is_signature_line(line);
             continue;
         }
         // the header line (or its start, when the sniffed bytes end inside it)
@@ -62,8 +64,25 @@ pub fn recognise(head: &[u8]) -> std::result::Result<(), NotBlastlabCsv> {
         if line.contains('\t') {
             return Err(NotBlastlabCsv::Tabs { line: n });
         }
-        if line.contains(',') || line.trim() == "t_s" || (last && cut && line.starts_with("t_s")) {
+        let first = line
+            .split(',')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .trim_matches('"');
+        if line.trim() == "t_s" || (last && cut && line.starts_with("t_s")) {
             return Ok(());
+        }
+        if line.contains(',') {
+            // blastlab's own signature: its time column `t_s` first, or its `# key: value`
+            // metadata; any other comma-delimited header is another program's export
+            if first == "t_s" || signed {
+                return Ok(());
+            }
+            return Err(NotBlastlabCsv::NoSignature {
+                line: n,
+                start: line.chars().take(60).collect(),
+            });
         }
         return Err(NotBlastlabCsv::NotAHeader {
             line: n,
@@ -93,6 +112,25 @@ pub enum NotBlastlabCsv {
         start: String,
     },
     NoHeader,
+    /// A comma-delimited header without blastlab's signature (`t_s` first, or `# shot_id:`
+    /// style metadata before it).
+    NoSignature {
+        line: usize,
+        start: String,
+    },
+}
+
+/// A `#` line of blastlab's own metadata: `# shot_id: S1`, `# sample_rate_hz: 625000`,
+/// `# channel.P1.unit: V`, ... (what [`write`] puts first).
+fn is_signature_line(line: &str) -> bool {
+    let body = line.trim_start_matches('#').trim();
+    body.split_once(':').is_some_and(|(k, _)| {
+        let k = k.trim();
+        matches!(
+            k,
+            "shot_id" | "kind" | "sample_rate_hz" | "trigger_sample" | "rod_id"
+        ) || k.starts_with("channel.")
+    })
 }
 
 impl std::fmt::Display for NotBlastlabCsv {
@@ -109,6 +147,10 @@ impl std::fmt::Display for NotBlastlabCsv {
                 "line {line} is neither a `#` line nor a comma-delimited header: {start:?}"
             ),
             NotBlastlabCsv::NoHeader => write!(f, "no header line after the `#` lines"),
+            NotBlastlabCsv::NoSignature { line, start } => write!(
+                f,
+                "line {line} is a comma-delimited header without blastlab's signature (a first column t_s, or `# shot_id: ...` metadata): {start:?}"
+            ),
         }
     }
 }

@@ -12,6 +12,7 @@ pub mod csv_body;
 pub mod error;
 pub mod foreign;
 pub mod hdf5;
+pub mod join;
 pub mod mcap;
 pub mod mcap_write;
 pub mod model;
@@ -21,7 +22,7 @@ pub mod text;
 pub mod timebase;
 
 pub use error::{RecordError, Result, WriteCause};
-pub use foreign::{ImportHints, ImportReport};
+pub use foreign::{safe_name, ImportHints, ImportReport};
 pub use model::{
     specimen_keys, Channel, ChannelKind, ChannelStats, Meta, MetaValue, Record, ShotKind,
     SpecimenMeta,

@@ -1,0 +1,137 @@
+//! The foreign-export corpus (`fixtures/foreign/`): exports written by the tools a lab uses
+//! (pandas, numpy, the csv module, scope and DAQ layouts, a tunnel's one-gauge files:
+//! `tests/python/foreign_corpus.py`), each beside its writer's truth. Every file is read by
+//! content alone and checked against that truth: the rate and the trigger exact, each
+//! channel's name, label and unit (its factor to SI exactly the writer's: 1 psi = 6894.757
+//! Pa), every sample within the file's printed precision (and f32's rounding).
+
+use blastlab::record::{read_record_with, ImportHints, Layout};
+use blastlab::units::signal_unit;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/foreign")
+}
+
+fn files() -> Vec<String> {
+    let index = std::fs::read_to_string(corpus().join("index.json")).unwrap();
+    serde_json::from_str(&index).unwrap()
+}
+
+fn truth(name: &str) -> Value {
+    let t = std::fs::read_to_string(corpus().join(format!("{name}.truth.json"))).unwrap();
+    serde_json::from_str(&t).unwrap()
+}
+
+/// One export against its truth; the mismatches as text (empty when it reads right).
+fn check(name: &str) -> Vec<String> {
+    let t = truth(name);
+    let mut hints = ImportHints::default();
+    if let Some(fs) = t["hints"]["sample_rate_hz"].as_f64() {
+        hints.sample_rate_hz = Some(fs);
+    }
+    let loaded = match read_record_with(&corpus().join(name), &hints) {
+        Ok(l) => l,
+        Err(e) => return vec![format!("refused: {e}")],
+    };
+    let mut bad = Vec::new();
+    if loaded.layout != Layout::Foreign {
+        bad.push(format!("read as {:?}", loaded.layout));
+    }
+    let rec = &loaded.record;
+    let fs = rec.sample_rate_hz();
+    let want_fs = t["sample_rate_hz"].as_f64().unwrap();
+    if fs != want_fs {
+        bad.push(format!("rate {fs} Hz, the writer's {want_fs} Hz"));
+    }
+    let want_trig = t["trigger_sample"].as_i64().unwrap();
+    if rec.trigger_sample() != want_trig {
+        bad.push(format!(
+            "trigger {} , the writer's {want_trig}",
+            rec.trigger_sample()
+        ));
+    }
+    let want = t["channels"].as_array().unwrap();
+    let names: Vec<&str> = rec.channels.iter().map(|c| c.name.as_str()).collect();
+    if rec.channels.len() != want.len() {
+        bad.push(format!("channels {names:?}, the writer's {}", want.len()));
+        return bad;
+    }
+    let (rel, abs) = (
+        t["rel_tol"].as_f64().unwrap(),
+        t["abs_tol"].as_f64().unwrap(),
+    );
+    for (c, w) in rec.channels.iter().zip(want) {
+        let wname = w["name"].as_str().unwrap();
+        if c.name != wname {
+            bad.push(format!("channel {:?}, the writer's {wname:?}", c.name));
+        }
+        if let Some(l) = w["label"].as_str() {
+            let got = c
+                .extra
+                .get("label")
+                .map(|v| v.to_string())
+                .unwrap_or_default();
+            if got != l {
+                bad.push(format!("{wname}: label {got:?}, the writer's {l:?}"));
+            }
+        }
+        let to_si = w["to_si"].as_f64().unwrap();
+        match signal_unit(&c.unit) {
+            Some(u) if u.to_si == to_si => {}
+            other => bad.push(format!(
+                "{wname}: unit {:?} ({:?}), the writer's {:?} (x{to_si} to SI)",
+                c.unit,
+                other.map(|u| u.to_si),
+                w["unit"]
+            )),
+        }
+        let samples = w["samples"].as_array().unwrap();
+        if samples.len() != c.samples.len() {
+            bad.push(format!(
+                "{wname}: {} samples, the writer's {}",
+                c.samples.len(),
+                samples.len()
+            ));
+            continue;
+        }
+        let worst = samples
+            .iter()
+            .zip(&c.samples)
+            .enumerate()
+            .map(|(k, (x, &y))| {
+                let x = x.as_f64().unwrap();
+                let tol = abs + (rel + 1.2e-7) * x.abs() + 1e-30;
+                ((y as f64 - x).abs() / tol, k, x, y)
+            })
+            .fold((0.0, 0, 0.0, 0.0f32), |a, b| if b.0 > a.0 { b } else { a });
+        if worst.0 > 1.0 {
+            bad.push(format!(
+                "{wname}: sample {} reads {} where the writer held {} ({:.2}x the tolerance)",
+                worst.1, worst.3, worst.2, worst.0
+            ));
+        }
+    }
+    bad
+}
+
+#[test]
+fn every_export_of_the_corpus_reads_as_its_writer_wrote_it() {
+    let files = files();
+    assert!(files.len() >= 33, "{} files", files.len());
+    let mut failures = Vec::new();
+    for f in &files {
+        let bad = check(f);
+        if !bad.is_empty() {
+            failures.push(format!("{f}:\n    {}", bad.join("\n    ")));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} exports misread:\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n")
+    );
+}
