@@ -283,10 +283,15 @@ pub fn run(
     for ((path, sets), r) in input.files.iter().zip(results) {
         match r {
             Ok(i) => loaded.push(i),
-            Err(e @ (CampaignError::Record(_) | CampaignError::Hash { .. }))
-                if sets.is_empty() && !settings.strict =>
-            {
-                unreadable.push((path.display().to_string(), format!("cannot be read: {e}")));
+            Err(e @ (CampaignError::Record(_) | CampaignError::Hash { .. })) if sets.is_empty() => {
+                let why = format!("cannot be read: {e}");
+                if settings.strict {
+                    return Err(CampaignError::Strict {
+                        file: path.display().to_string(),
+                        why,
+                    });
+                }
+                unreadable.push((path.display().to_string(), why));
             }
             Err(e) => return Err(e),
         }

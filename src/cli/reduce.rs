@@ -353,8 +353,43 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         None => None,
     };
     let mut all = Vec::new();
+    let mut pressure_only: Vec<crate::reduce::pressure::PressureShot> = Vec::new();
     for f in &a.files {
-        let mut r = crate::reduce::shot_file(f, None, &settings)?;
+        // a record with pressures and no gauges is reduced for what its pressures hold,
+        // with no rod and no calibration (crate::reduce::pressure)
+        let rec = crate::record::read_record(f)
+            .map_err(crate::reduce::ReduceError::from)?
+            .record;
+        if crate::reduce::pressure::is_pressure_only(&rec) {
+            let r = crate::reduce::pressure::shot_file(f, Some(&rec))?;
+            let taken = all
+                .iter()
+                .map(|o: &crate::reduce::ShotReduction| {
+                    (&o.shot_id, o.source.as_ref().map(|s| s.file.clone()))
+                })
+                .chain(
+                    pressure_only
+                        .iter()
+                        .map(|o| (&o.shot_id, o.source.as_ref().map(|s| s.file.clone()))),
+                )
+                .find(|(id, _)| **id == r.shot_id)
+                .map(|(_, file)| file.unwrap_or_else(|| "an earlier record".into()));
+            if let Some(first) = taken {
+                return Err(super::BadInput(format!(
+                    "the same shot {} is in {first} and {}: give each record once, or set one's shot_id (blastlab import --set shot_id=...)",
+                    r.shot_id,
+                    f.display()
+                ))
+                .into());
+            }
+            if let Some(s) = &stage {
+                let json = serde_json::to_string_pretty(&r)?;
+                s.write(&format!("{}/reduction.json", r.shot_id), &json)?;
+            }
+            pressure_only.push(r);
+            continue;
+        }
+        let mut r = crate::reduce::shot_file(f, Some(&rec), &settings)?;
         let file = f.display().to_string();
         if let Some(spec) = &a.threat {
             crate::reduce::threat::compare(&mut r, spec)
@@ -382,19 +417,29 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         None => None,
     };
     let reported = match &a.report.report {
-        Some(dir) => Some(crate::report::html::write_shots(&all, dir, formats)?),
-        None => None,
+        Some(dir) if !all.is_empty() => Some(crate::report::html::write_shots(&all, dir, formats)?),
+        _ => None,
     };
     if a.json {
-        let v = if all.len() == 1 {
-            serde_json::to_value(&all[0])?
-        } else {
-            json!({ "shots": all })
+        let v = match (all.len(), pressure_only.len()) {
+            (1, 0) => serde_json::to_value(&all[0])?,
+            (0, 1) => serde_json::to_value(&pressure_only[0])?,
+            (_, 0) => json!({ "shots": all }),
+            _ => json!({ "shots": all, "pressure_only": pressure_only }),
         };
         return print_json(&v);
     }
     for r in &all {
         print_text(r);
+    }
+    for r in &pressure_only {
+        print!("{r}");
+    }
+    if a.report.report.is_some() && !pressure_only.is_empty() {
+        println!(
+            "note: the report has no page for a pressure-only shot ({}); its figures are above and in --json",
+            pressure_only.iter().map(|r| r.shot_id.as_str()).collect::<Vec<_>>().join(", ")
+        );
     }
     if let Some(w) = written {
         println!("written to {}/ (one folder per shot)", w.display());

@@ -34,6 +34,7 @@ use std::borrow::Cow;
 use std::path::PathBuf;
 
 pub mod direct;
+pub mod pressure;
 pub mod stored;
 pub mod threat;
 
