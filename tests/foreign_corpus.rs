@@ -5,7 +5,7 @@
 //! channel's name, label and unit (its factor to SI exactly the writer's: 1 psi = 6894.757
 //! Pa), every sample within the file's printed precision (and f32's rounding).
 
-use blastlab::record::{read_record_with, ImportHints, Layout};
+use blastlab::record::{read_record_with, ImportHints};
 use blastlab::units::signal_unit;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -36,8 +36,9 @@ fn check(name: &str) -> Vec<String> {
         Err(e) => return vec![format!("refused: {e}")],
     };
     let mut bad = Vec::new();
-    if loaded.layout != Layout::Foreign {
-        bad.push(format!("read as {:?}", loaded.layout));
+    let reader = t["reader"].as_str().unwrap_or("foreign");
+    if loaded.layout.as_str() != reader {
+        bad.push(format!("read as {:?}, not {reader}", loaded.layout));
     }
     let rec = &loaded.record;
     let fs = rec.sample_rate_hz();

@@ -327,6 +327,7 @@ pub(super) fn load_input(
             Layout::Hdf5 => "h5",
             Layout::Mcap => "mcap",
             Layout::Foreign => "foreign",
+            Layout::Tdms => "tdms",
         },
         shot_id: header.shot_id(),
         kind: header.kind(),

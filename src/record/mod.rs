@@ -18,6 +18,7 @@ pub mod mcap_write;
 pub mod model;
 pub mod stats;
 pub mod synthetic;
+pub mod tdms;
 pub mod text;
 pub mod timebase;
 
@@ -38,6 +39,8 @@ pub enum Layout {
     Hdf5,
     Mcap,
     Foreign,
+    /// NI TDMS (read only).
+    Tdms,
 }
 
 impl Layout {
@@ -47,6 +50,7 @@ impl Layout {
             Layout::Hdf5 => "hdf5",
             Layout::Mcap => "mcap",
             Layout::Foreign => "foreign",
+            Layout::Tdms => "tdms",
         }
     }
 
@@ -120,6 +124,9 @@ pub fn detect_layout(path: &Path) -> Result<Layout> {
     }
     if head.starts_with(mcap::MAGIC) {
         return Ok(Layout::Mcap);
+    }
+    if head.starts_with(tdms::MAGIC) {
+        return Ok(Layout::Tdms);
     }
     // an HDF5 user block puts the signature at 512, 1024, 2048, ...
     let mut off = 512;
@@ -206,6 +213,10 @@ pub fn read_record_with(path: &Path, hints: &ImportHints) -> Result<Loaded> {
         Layout::Csv => (csv::read(path)?, None),
         Layout::Hdf5 => (hdf5::read(path)?, None),
         Layout::Mcap => (mcap::read(path)?, None),
+        Layout::Tdms => {
+            let (r, rep) = tdms::read(path)?;
+            (r, Some(rep))
+        }
         Layout::Foreign => {
             let (r, mut rep) = foreign::read(path, hints)?;
             // say why it is not a blastlab CSV, so a misread file is noticed
@@ -283,7 +294,7 @@ pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Re
                 other => other,
             })?;
         }
-        Layout::Foreign => {
+        Layout::Foreign | Layout::Tdms => {
             return Err(RecordError::UnknownExtension {
                 path: path.to_path_buf(),
                 ext,

@@ -64,6 +64,7 @@ pub fn decode_header(b: &[u8]) -> Option<(Layout, Meta)> {
         "hdf5" => Layout::Hdf5,
         "mcap" => Layout::Mcap,
         "foreign" => Layout::Foreign,
+        "tdms" => Layout::Tdms,
         _ => return None,
     };
     let meta = read_meta(&mut r)?;

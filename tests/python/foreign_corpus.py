@@ -16,6 +16,7 @@ import csv
 import io
 import json
 import os
+import struct
 import sys
 
 import numpy as np
@@ -43,13 +44,14 @@ def signals(seed, fs, trig, n=N):
 CORPUS = []
 
 
-def truth(name, writer, layout, fs, trig, channels, hints=None, rel=0.0, abs_tol=0.0, time_rel=None):
+def truth(name, writer, layout, fs, trig, channels, hints=None, rel=0.0, abs_tol=0.0, time_rel=None, reader="foreign"):
     """channels: (expected name, label, unit as written, factor to SI, values as written)."""
     CORPUS.append(name)
     doc = {
         "file": name,
         "writer": writer,
         "layout": layout,
+        "reader": reader,
         "sample_rate_hz": fs,
         "trigger_sample": trig,
         "hints": hints or {},
@@ -304,6 +306,101 @@ def kolsky_side_block():
           [("Incident", "Incident (V)", "V", 1.0, v), ("Transmitted", "Transmitted (V)", "V", 1.0, 0.4 * v)], abs_tol=5e-7)
 
 
+def tdms_value(t, v, e):
+    if t == 0x20:
+        b = v.encode()
+        return struct.pack(e + "I", len(b)) + b
+    return struct.pack(e + {0x02: "h", 0x03: "i", 0x07: "I", 0x09: "f", 0x0A: "d"}[t], v)
+
+
+def tdms_segment(objects, raw, toc, big=False):
+    """One TDMS segment written from NI's description of the format (not npTDMS): objects
+    are (path, raw-data index bytes, [(name, type, value)])."""
+    e = ">" if big else "<"
+    meta = struct.pack(e + "I", len(objects))
+    for path, index, props in objects:
+        pb = path.encode()
+        meta += struct.pack(e + "I", len(pb)) + pb + index + struct.pack(e + "I", len(props))
+        for name, t, v in props:
+            nb = name.encode()
+            meta += struct.pack(e + "I", len(nb)) + nb + struct.pack(e + "I", t) + tdms_value(t, v, e)
+    toc |= (1 << 1) | (1 << 3) | (1 << 2) | ((1 << 6) if big else 0)
+    # the ToC mask is little-endian always; the rest of the lead-in in the segment's order
+    lead = b"TDSm" + struct.pack("<I", toc) + struct.pack(e + "IQQ", 4713, len(meta) + len(raw), len(meta))
+    return lead + meta + raw
+
+
+def tdms_files():
+    from nptdms import ChannelObject, GroupObject, RootObject, TdmsFile, TdmsWriter
+    fs, trig = 1_000_000.0, 200
+    t, p1, p2, v = signals(20, fs, trig)
+    props = lambda unit: {"wf_increment": 1 / fs, "wf_start_offset": -trig / fs, "unit_string": unit}
+    # npTDMS, two segments of float64 (LabVIEW logs in pieces), volts and kPa
+    with TdmsWriter(path("nptdms-two-segments.tdms")) as w:
+        root = RootObject(properties={"operator": "JK", "tube": "seed"})
+        for part in (slice(0, N // 2), slice(N // 2, N)):
+            w.write_segment([root, GroupObject("Shot", properties={}),
+                             ChannelObject("Shot", "P1", p1[part] / 1e3, properties=props("kPa")),
+                             ChannelObject("Shot", "SG1", v[part], properties=props("Volts"))])
+    truth("nptdms-two-segments.tdms", "npTDMS TdmsWriter", "TDMS, two segments, f64", fs, trig,
+          [("P1", "P1", "kPa", 1e3, p1 / 1e3), ("SG1", "SG1", "V", 1.0, v)], rel=1e-15, reader="tdms")
+    # npTDMS, float32 channels, a name with spaces and brackets
+    with TdmsWriter(path("nptdms-float32.tdms")) as w:
+        w.write_segment([ChannelObject("Bars", "Incident bar [V]", v.astype(np.float32), properties=props("V")),
+                         ChannelObject("Bars", "Transmitted bar [V]", (0.3 * v).astype(np.float32), properties=props("V"))])
+    truth("nptdms-float32.tdms", "npTDMS TdmsWriter float32", "TDMS, f32, names with spaces", fs, trig,
+          [("Incident_bar_V", "Incident bar [V]", "V", 1.0, v.astype(np.float32)),
+           ("Transmitted_bar_V", "Transmitted bar [V]", "V", 1.0, (0.3 * v).astype(np.float32))], rel=0.0, reader="tdms")
+
+    def plain_index(e, dtype, n):
+        return struct.pack(e + "IIIQ", 20, dtype, 1, n)
+
+    def chan_props(unit):
+        return [("wf_increment", 0x0A, 1 / fs), ("wf_start_offset", 0x0A, -trig / fs), ("unit_string", 0x20, unit)]
+
+    # interleaved f64, little- and big-endian, in two segments each
+    for big in (False, True):
+        e = ">" if big else "<"
+        data = np.column_stack([p1 / 1e5, p2 / 1e5])
+        segs = b""
+        for part in (slice(0, N // 2), slice(N // 2, N)):
+            objs = [("/", struct.pack(e + "I", 0xFFFFFFFF), []), ("/'Tube'", struct.pack(e + "I", 0xFFFFFFFF), []),
+                    ("/'Tube'/'P1'", plain_index(e, 0x0A, part.stop - part.start), chan_props("bar")),
+                    ("/'Tube'/'P2'", plain_index(e, 0x0A, part.stop - part.start), chan_props("bar"))]
+            raw = data[part].astype(e + "f8").tobytes()
+            segs += tdms_segment(objs, raw, toc=(1 << 5), big=big)
+        name = f"tdms-interleaved-{'be' if big else 'le'}.tdms"
+        open(path(name), "wb").write(segs)
+        back = TdmsFile.read(path(name))
+        assert np.array_equal(back["Tube"]["P1"][:], p1 / 1e5), "npTDMS reads the hand-written file back"
+        truth(name, "a TDMS writer from NI's format description (checked by npTDMS)", "TDMS interleaved " + ("big" if big else "little") + "-endian",
+              fs, trig, [("P1", "P1", "bar", 1e5, p1 / 1e5), ("P2", "P2", "bar", 1e5, p2 / 1e5)], rel=1e-15, reader="tdms")
+    # DAQmx raw data: int16 counts of two channels in one buffer, each with its linear scale
+    e = "<"
+    counts = np.round(np.column_stack([v / 3.0518e-4, 0.5 * v / 3.0518e-4])).astype("<i2")
+    slope, icpt = 3.0518e-4, 0.0015
+
+    def daqmx_index(n, offset):
+        return (struct.pack(e + "I", 0x00001269) + struct.pack(e + "IIQ", 0xFFFFFFFF, 1, n)
+                + struct.pack(e + "I", 1) + struct.pack(e + "IIIII", 3, 0, offset, 0, 0)
+                + struct.pack(e + "I", 1) + struct.pack(e + "I", 4))
+
+    def daqmx_props():
+        # as DAQmx logs: scale 0 the raw scaler's counts, scale 1 linear on scale 0
+        return chan_props("Volts") + [("NI_Number_Of_Scales", 0x07, 2), ("NI_Scale[1]_Scale_Type", 0x20, "Linear"),
+                                      ("NI_Scale[1]_Linear_Slope", 0x0A, slope), ("NI_Scale[1]_Linear_Y_Intercept", 0x0A, icpt),
+                                      ("NI_Scale[1]_Linear_Input_Source", 0x07, 0)]
+    objs = [("/", struct.pack(e + "I", 0xFFFFFFFF), []), ("/'Dev1'", struct.pack(e + "I", 0xFFFFFFFF), []),
+            ("/'Dev1'/'ai0'", daqmx_index(N, 0), daqmx_props()), ("/'Dev1'/'ai1'", daqmx_index(N, 2), daqmx_props())]
+    open(path("tdms-daqmx.tdms"), "wb").write(tdms_segment(objs, counts.tobytes(), toc=(1 << 7)))
+    back = TdmsFile.read(path("tdms-daqmx.tdms"))
+    want0 = counts[:, 0] * slope + icpt
+    want1 = counts[:, 1] * slope + icpt
+    assert np.allclose(back["Dev1"]["ai0"][:], want0, rtol=1e-12), "npTDMS scales the DAQmx data the same"
+    truth("tdms-daqmx.tdms", "a TDMS writer from NI's format description (DAQmx raw data, checked by npTDMS)", "TDMS DAQmx int16 with linear scales",
+          fs, trig, [("ai0", "ai0", "V", 1.0, want0), ("ai1", "ai1", "V", 1.0, want1)], rel=1e-12, reader="tdms")
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     pandas_dialects()
@@ -312,6 +409,7 @@ def main():
     scope_layouts()
     tunnel_gauges()
     kolsky_side_block()
+    tdms_files()
     with open(os.path.join(OUT, "index.json"), "w") as f:
         json.dump(CORPUS, f, indent=0)
     print(f"{len(CORPUS)} exports in {OUT}")
