@@ -328,6 +328,8 @@ pub(super) fn load_input(
             Layout::Mcap => "mcap",
             Layout::Foreign => "foreign",
             Layout::Tdms => "tdms",
+            Layout::Mat => "mat",
+            Layout::Sheet => "sheet",
         },
         shot_id: header.shot_id(),
         kind: header.kind(),

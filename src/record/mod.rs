@@ -13,9 +13,11 @@ pub mod error;
 pub mod foreign;
 pub mod hdf5;
 pub mod join;
+pub mod mat;
 pub mod mcap;
 pub mod mcap_write;
 pub mod model;
+pub mod sheet;
 pub mod stats;
 pub mod synthetic;
 pub mod tdms;
@@ -41,6 +43,10 @@ pub enum Layout {
     Foreign,
     /// NI TDMS (read only).
     Tdms,
+    /// MATLAB level-5 `.mat` (read only).
+    Mat,
+    /// A spreadsheet workbook: `.xlsx`, `.ods`, `.xls` (read only).
+    Sheet,
 }
 
 impl Layout {
@@ -51,6 +57,8 @@ impl Layout {
             Layout::Mcap => "mcap",
             Layout::Foreign => "foreign",
             Layout::Tdms => "tdms",
+            Layout::Mat => "mat",
+            Layout::Sheet => "sheet",
         }
     }
 
@@ -127,6 +135,13 @@ pub fn detect_layout(path: &Path) -> Result<Layout> {
     }
     if head.starts_with(tdms::MAGIC) {
         return Ok(Layout::Tdms);
+    }
+    // a MATLAB -v7.3 file is HDF5 behind a 512-byte header: the MAT reader says what to do
+    if head.starts_with(mat::MAGIC) || head.starts_with(mat::MAGIC_73) {
+        return Ok(Layout::Mat);
+    }
+    if sheet::sniff(&head) {
+        return Ok(Layout::Sheet);
     }
     // an HDF5 user block puts the signature at 512, 1024, 2048, ...
     let mut off = 512;
@@ -217,6 +232,14 @@ pub fn read_record_with(path: &Path, hints: &ImportHints) -> Result<Loaded> {
             let (r, rep) = tdms::read(path)?;
             (r, Some(rep))
         }
+        Layout::Mat => {
+            let (r, rep) = mat::read(path, hints)?;
+            (r, Some(rep))
+        }
+        Layout::Sheet => {
+            let (r, rep) = sheet::read(path, hints)?;
+            (r, Some(rep))
+        }
         Layout::Foreign => {
             let (r, mut rep) = foreign::read(path, hints)?;
             // say why it is not a blastlab CSV, so a misread file is noticed
@@ -294,7 +317,7 @@ pub fn write_record_packed(record: &Record, path: &Path, packing: Packing) -> Re
                 other => other,
             })?;
         }
-        Layout::Foreign | Layout::Tdms => {
+        Layout::Foreign | Layout::Tdms | Layout::Mat | Layout::Sheet => {
             return Err(RecordError::UnknownExtension {
                 path: path.to_path_buf(),
                 ext,

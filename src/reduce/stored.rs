@@ -65,6 +65,8 @@ pub fn decode_header(b: &[u8]) -> Option<(Layout, Meta)> {
         "mcap" => Layout::Mcap,
         "foreign" => Layout::Foreign,
         "tdms" => Layout::Tdms,
+        "mat" => Layout::Mat,
+        "sheet" => Layout::Sheet,
         _ => return None,
     };
     let meta = read_meta(&mut r)?;

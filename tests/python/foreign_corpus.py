@@ -401,6 +401,54 @@ def tdms_files():
           fs, trig, [("ai0", "ai0", "V", 1.0, want0), ("ai1", "ai1", "V", 1.0, want1)], rel=1e-12, reader="tdms")
 
 
+def mat_files():
+    import scipy.io
+    fs, trig = 625_000.0, 150
+    t, p1, p2, v = signals(30, fs, trig)
+    # scipy's savemat: a time vector and the channels (column vectors, as MATLAB saves them)
+    scipy.io.savemat(path("scipy-savemat.mat"), {"t": t.reshape(-1, 1), "P1": (p1 / 4e5).reshape(-1, 1),
+                                               "P2": (p2 / 4e5).reshape(-1, 1), "note": "shot 12"})
+    truth("scipy-savemat.mat", "scipy.io.savemat", "MAT v5, t and channels", fs, trig,
+          [("P1", "P1", "V", 1.0, p1 / 4e5), ("P2", "P2", "V", 1.0, p2 / 4e5)], rel=1e-15, reader="mat")
+    # compressed, no time vector: the rate and the trigger as scalars, float32 and int16 data
+    scipy.io.savemat(path("scipy-savemat-compressed.mat"),
+                     {"fs": fs, "trigger_sample": trig, "SG1": v.astype(np.float32),
+                      "counts": np.round(v * 1e4).astype(np.int16)}, do_compression=True)
+    truth("scipy-savemat-compressed.mat", "scipy.io.savemat do_compression=True", "MAT v5 compressed, fs and trigger scalars", fs, trig,
+          [("SG1", "SG1", "V", 1.0, v.astype(np.float32)), ("counts", "counts", "V", 1.0, np.round(v * 1e4))], rel=0.0, reader="mat")
+
+
+def workbooks():
+    import openpyxl
+    fs, trig = 500_000.0, 80
+    t, p1, p2, v = signals(40, fs, trig)
+    # openpyxl: a head block, a names row and a units row, numbers as cells
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    ws.title = "Shot 7"
+    ws.append(["Sample rate", 500000])
+    ws.append(["Operator", "JK"])
+    ws.append([])
+    ws.append(["Time", "P1", "P2"])
+    ws.append(["s", "kPa", "kPa"])
+    for a, b, c in zip(t, p1 / 1e3, p2 / 1e3):
+        ws.append([float(a), float(b), float(c)])
+    wb.create_sheet("Notes").append(["free text", "on a second sheet"])
+    wb.save(path("openpyxl-head.xlsx"))
+    truth("openpyxl-head.xlsx", "openpyxl", "xlsx: head, names and units rows", fs, trig,
+          [("P1", "P1", "kPa", 1e3, p1 / 1e3), ("P2", "P2", "kPa", 1e3, p2 / 1e3)], rel=1e-15, reader="sheet")
+    # pandas to_excel: units in the header, the index left out
+    df = pd.DataFrame({"Time [s]": t, "P1 [psi]": p1 / PSI, "SG1 [V]": v})
+    df.to_excel(path("pandas-to-excel.xlsx"), index=False, sheet_name="data")
+    truth("pandas-to-excel.xlsx", "pandas to_excel (openpyxl)", "xlsx: Name [unit] header", fs, trig,
+          [("P1", "P1 [psi]", "psi", PSI, p1 / PSI), ("SG1", "SG1 [V]", "V", 1.0, v)], rel=1e-15, reader="sheet")
+    # pandas to_excel to an OpenDocument sheet (LibreOffice's)
+    df = pd.DataFrame({"Time/s": t, "P1/bar": p1 / 1e5})
+    df.to_excel(path("pandas-to-ods.ods"), index=False, engine="odf")
+    truth("pandas-to-ods.ods", "pandas to_excel engine=odf", "ods: Name/unit header", fs, trig,
+          [("P1", "P1/bar", "bar", 1e5, p1 / 1e5)], rel=1e-15, reader="sheet")
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     pandas_dialects()
@@ -410,6 +458,8 @@ def main():
     tunnel_gauges()
     kolsky_side_block()
     tdms_files()
+    mat_files()
+    workbooks()
     with open(os.path.join(OUT, "index.json"), "w") as f:
         json.dump(CORPUS, f, indent=0)
     print(f"{len(CORPUS)} exports in {OUT}")

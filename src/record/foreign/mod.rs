@@ -317,8 +317,34 @@ impl At<'_> {
 /// Read a foreign export: its head (the lines before the data), the dialect, the header
 /// block, the columns, the data rows, the sample rate and trigger, the record.
 pub fn read(path: &Path, hints: &ImportHints) -> Result<(Record, ImportReport)> {
+    let src = source::open(path).map_err(|e| At(path).io(e))?;
+    read_source(path, src, hints)
+}
+
+/// [`read`] of a table another reader made text of (a spreadsheet's sheet, a MAT file's
+/// variables: [`super::sheet`], [`super::mat`]): `text` is its rows, `encoding` names the
+/// file's own format in the report.
+pub fn read_table(
+    path: &Path,
+    text: Vec<u8>,
+    encoding: &'static str,
+    notes: Vec<String>,
+    hints: &ImportHints,
+) -> Result<(Record, ImportReport)> {
+    let src = source::Source {
+        reader: Box::new(std::io::Cursor::new(text)),
+        encoding,
+        notes,
+    };
+    read_source(path, src, hints)
+}
+
+fn read_source(
+    path: &Path,
+    src: source::Source,
+    hints: &ImportHints,
+) -> Result<(Record, ImportReport)> {
     let at = At(path);
-    let src = source::open(path).map_err(|e| at.io(e))?;
     let encoding = src.encoding;
     let mut notes = src.notes;
     let mut reader = src.reader;
