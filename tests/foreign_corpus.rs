@@ -5,6 +5,7 @@
 //! channel's name, label and unit (its factor to SI exactly the writer's: 1 psi = 6894.757
 //! Pa), every sample within the file's printed precision (and f32's rounding).
 
+mod common;
 use blastlab::record::{read_record_with, ImportHints};
 use blastlab::units::signal_unit;
 use serde_json::Value;
@@ -135,4 +136,55 @@ fn every_export_of_the_corpus_reads_as_its_writer_wrote_it() {
         files.len(),
         failures.join("\n")
     );
+}
+
+/// An oscilloscope's one file a channel is one shot: `import` joins the four Tektronix files
+/// (their rate, trigger and length checked), each channel's samples as its own file read; a
+/// file of another acquisition is refused naming both files.
+#[test]
+fn one_file_a_channel_joins_into_one_shot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("shot.h5");
+    let tek: Vec<String> = (1..=4)
+        .map(|k| {
+            corpus()
+                .join(format!("tek-CH{k}.csv"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    let mut args: Vec<&str> = vec!["import"];
+    args.extend(tek.iter().map(String::as_str));
+    args.extend([out.to_str().unwrap(), "--rename", "CH1=P1,CH2=P2"]);
+    let (code, _, err) = common::blastlab(&args);
+    assert_eq!(code, 0, "{err}");
+    let rec = blastlab::record::read_record(&out).unwrap().record;
+    let names: Vec<&str> = rec.channels.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["P1", "P2", "CH3", "CH4"]);
+    assert_eq!(rec.sample_rate_hz(), 25e6);
+    assert_eq!(rec.trigger_sample(), 250);
+    for (k, c) in rec.channels.iter().enumerate() {
+        let t = truth(&format!("tek-CH{}.csv", k + 1));
+        let want = t["channels"][0]["samples"].as_array().unwrap();
+        let worst = want
+            .iter()
+            .zip(&c.samples)
+            .map(|(w, &s)| (w.as_f64().unwrap() - s as f64).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 5e-6 + 1e-7, "{}: {worst}", c.name);
+    }
+    // another acquisition (the LeCroy file: 10 MHz) is refused naming both
+    let lecroy = corpus().join("lecroy-C1.csv");
+    let (code, _, err) = common::blastlab(&[
+        "import",
+        &tek[0],
+        lecroy.to_str().unwrap(),
+        dir.path().join("bad.h5").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("lecroy-C1.csv") && err.contains("tek-CH1.csv") && err.contains("sample rate"),
+        "{err}"
+    );
+    assert!(!dir.path().join("bad.h5").exists());
 }

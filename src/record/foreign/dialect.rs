@@ -113,10 +113,18 @@ pub(super) fn data_columns(
 /// Step 2-4: the dialect, from the last lines of the head.
 pub(super) fn dialect(head: &[String], at: &At) -> Result<Dialect> {
     let candidates: Vec<&String> = head.iter().filter(|l| !l.trim().is_empty()).collect();
-    let probe: Vec<&String> = candidates
+    // the probe: the head's last run of lines that read as data rows (a short file's header
+    // lines are not probed as data), else its last lines
+    let run = candidates
         .iter()
         .rev()
         .take(DATA_RUN)
+        .take_while(|l| looks_numeric(l))
+        .count();
+    let probe: Vec<&String> = candidates
+        .iter()
+        .rev()
+        .take(if run > 0 { run } else { DATA_RUN })
         .rev()
         .copied()
         .collect();
