@@ -77,6 +77,8 @@ pub enum Verdict {
     BaselineStep,
     Drift,
     WrongPlace,
+    /// A gauge loaded at another time than its siblings: not at the rod's station.
+    OffStation,
 }
 
 impl Verdict {
@@ -93,6 +95,7 @@ impl Verdict {
             Verdict::BaselineStep => "baseline_step",
             Verdict::Drift => "drift",
             Verdict::WrongPlace => "wrong_place",
+            Verdict::OffStation => "off_station",
         }
     }
     /// Whether the channel is healthy under this verdict (ok) or only corrected (spikes,
@@ -332,6 +335,8 @@ fn loaded_gauge_checks(
     } = verdicts;
     let us = |samples: f64| samples / fs * 1e6;
     let tol = super::arrival::FrontScale::at(fs).level as f64;
+    // gauges off the rod's station first; the others' checks then take the station's front
+    let f = off_station(g, span, fs, (&mut *findings, &mut out[..], &mut *refusal)).unwrap_or(f);
     let lo = (f.ceil() as usize).min(span);
     let hi = (lo + (LOADING_S * fs) as usize).min(span);
     // noise only
@@ -410,6 +415,99 @@ fn loaded_gauge_checks(
         }
         gain_checks(g, (lo, hi), sign, out, findings, refusal);
     }
+}
+
+/// Gauges loaded at another time than their siblings: the gauges whose own pulse is real
+/// (their rms over the loading window after their own front at least [`SIGNAL`] times their
+/// noise) fall into groups whose fronts lie within a level span of each other; when there is
+/// more than one group, the largest (the earliest of equal ones) is taken for the rod's
+/// station and a later group, or an earlier one of two or more gauges, is not at it (two
+/// bars of a split-Hopkinson bar, a gauge of another rod; one gauge loaded early is the
+/// pressure-on-a-gauge case of the timing check that follows). Such a gauge is neither disconnected (it holds a pulse) nor in the mean:
+/// the record is refused naming both groups and the time between them. The check runs
+/// before the noise-only one, which over the common loading window would call it
+/// disconnected; the station's front is returned for the other checks.
+fn off_station(
+    g: &[GaugeView],
+    span: usize,
+    fs: f64,
+    (findings, out, refusal): (&mut Vec<Finding>, &mut [bool], &mut Option<String>),
+) -> Option<f64> {
+    let tol = super::arrival::FrontScale::at(fs).level as f64;
+    let window = (LOADING_S * fs) as usize;
+    let mut loud: Vec<(f64, usize)> = g
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| !out[*k])
+        .filter_map(|(k, v)| {
+            let fk = v.front?;
+            let a = (fk.ceil().max(0.0) as usize).min(span);
+            let own = rms(&v.x[a..(a + window).min(span)]) / v.noise.max(f64::MIN_POSITIVE);
+            (own >= SIGNAL).then_some((fk, k))
+        })
+        .collect();
+    loud.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut groups: Vec<Vec<(f64, usize)>> = Vec::new();
+    for x in loud {
+        match groups.last_mut() {
+            Some(last) if x.0 - last[last.len() - 1].0 <= tol => last.push(x),
+            _ => groups.push(vec![x]),
+        }
+    }
+    if groups.len() < 2 {
+        return None;
+    }
+    let main = (0..groups.len())
+        .max_by(|&a, &b| groups[a].len().cmp(&groups[b].len()).then(b.cmp(&a)))
+        .unwrap_or(0);
+    let f = groups[main][0].0;
+    // a single gauge loaded before the others is the pressure-on-a-gauge case, which the
+    // timing check after this one names with the pressure it was swapped with
+    let off: Vec<usize> = (0..groups.len())
+        .filter(|&j| j != main && (groups[j][0].0 > f || groups[j].len() >= 2))
+        .collect();
+    if off.is_empty() {
+        return None;
+    }
+    let ms = |i: f64| i / fs * 1e3;
+    let names = |grp: &[(f64, usize)]| {
+        let mut ks: Vec<usize> = grp.iter().map(|&(_, k)| k).collect();
+        ks.sort_unstable();
+        ks.iter().map(|&k| g[k].name).collect::<Vec<_>>().join(", ")
+    };
+    let mut parts = Vec::new();
+    for grp in off.iter().map(|&j| &groups[j]) {
+        let (fk, dir) = (grp[0].0, if grp[0].0 < f { "before" } else { "after" });
+        for &(fk, k) in grp {
+            out[k] = true;
+            findings.push(Finding::new(
+                g[k].name,
+                Verdict::OffStation,
+                Action::Refused,
+                format!(
+                    "its own pulse ({:.3} ms into the record) comes {:.1} us {} that of {} ({:.3} ms): gauges at one station feel one front within a sample",
+                    ms(fk),
+                    (fk - f).abs() / fs * 1e6,
+                    if fk < f { "before" } else { "after" },
+                    names(&groups[main]),
+                    ms(f)
+                ),
+            ));
+        }
+        parts.push(format!(
+            "{} {:.1} us {dir} {}",
+            names(grp),
+            (fk - f).abs() / fs * 1e6,
+            names(&groups[main])
+        ));
+    }
+    if refusal.is_none() {
+        *refusal = Some(format!(
+            "the gauges are loaded at different times ({}; see their verdicts): these are not one rod's gauges at one station (two bars of a split-Hopkinson bar?); keep the rod's gauges only (blastlab import --rename, or channel.NAME.status = drop for the others in the metadata)",
+            parts.join("; ")
+        ));
+    }
+    Some(f)
 }
 
 /// The gauges not left out (`out[k]` false), in order.
