@@ -926,6 +926,20 @@ impl Prepared {
                 .into(),
             });
         }
+        if let Some(s) = self.level.precursor {
+            findings.push(Finding {
+                channel: self.name.clone(),
+                verdict: Verdict::BaselineStep,
+                action: Action::None,
+                evidence: format!(
+                    "its level steps by {:.4} V at {:.3} ms, before the first front ({:.0} times its noise), and the record's end settles back to the level before it: the step is part of the signal (a precursor), the baseline is the level before it",
+                    s.height,
+                    t_ms(s.index),
+                    s.height.abs() / self.level.noise.max(f64::MIN_POSITIVE)
+                )
+                .into(),
+            });
+        }
         if self.level.slope != 0.0 {
             findings.push(Finding {
                 channel: self.name.clone(),

@@ -125,6 +125,9 @@ pub struct Level {
     pub noise: f64,
     /// A step found in the quiet part (the baseline is the level after it).
     pub step: Option<Step>,
+    /// A step found in the quiet part that is part of the signal (a precursor: the channel's
+    /// end settles back to the level before it), so the baseline is the level before it.
+    pub precursor: Option<Step>,
     /// Whether there were quiet samples to read a level from.
     pub measured: bool,
 }
@@ -140,6 +143,7 @@ impl Level {
         slope: 0.0,
         noise: 0.0,
         step: None,
+        precursor: None,
         measured: false,
     };
 }
@@ -205,6 +209,27 @@ fn best_step(x: &[f64]) -> Option<(usize, f64, f64, f64)> {
     Some((k, m1, m2, (res / (n - 2) as f64).sqrt()))
 }
 
+/// Whether a step in the quiet part (the levels `before` and `after` it) is part of the
+/// signal rather than a change of the channel's zero: the channel's end (its last tenth, at
+/// least [`MIN_QUIET`] samples, after the quiet part) settles, within three times the quiet
+/// noise, back to the level before the step (nearer than a quarter of the step to it, and
+/// farther than three quarters from the level after it). A re-zeroed amplifier or a relay
+/// keeps its new level to the record's end and is rebased as before; a precursor of the
+/// pulse (a small wave ahead of the main one) ends with the pulse, and taking its level as
+/// the baseline would shift every later value by it.
+fn settles_back(x: &[f64], (before, after): (f64, f64), noise: f64, quiet: usize) -> bool {
+    let n = x.len();
+    let len = (n / 10).max(MIN_QUIET).min(n.saturating_sub(quiet));
+    if len < MIN_QUIET {
+        return false;
+    }
+    let (m, sd) = mean_std(&x[n - len..]);
+    let h = (after - before).abs();
+    sd < 3.0 * noise.max(f64::MIN_POSITIVE)
+        && (m - before).abs() < 0.25 * h
+        && (m - after).abs() > 0.75 * h
+}
+
 /// The level of `x` over its quiet part `[0, quiet)` (module doc). A drift is judged by what
 /// it would do over the record's `n_total` samples against the largest excursion of `x`
 /// from the quiet level (computed only when a drift stands out of the noise).
@@ -220,6 +245,7 @@ pub fn level(x: &[f64], quiet: usize, n_total: usize) -> Level {
         slope: 0.0,
         noise: sd,
         step: None,
+        precursor: None,
         measured: true,
     };
     if q < MIN_TREND {
@@ -233,6 +259,21 @@ pub fn level(x: &[f64], quiet: usize, n_total: usize) -> Level {
             && h.abs() > TREND_SIGMAS * se_step
             && sd_step < 0.8 * sd_line
         {
+            if settles_back(x, (m1, m2), sd_step, q) {
+                // part of the signal: the baseline is the level before it
+                let (m_before, sd_before) = mean_std(&head[..k]);
+                return Level {
+                    baseline: m_before,
+                    slope: 0.0,
+                    noise: sd_before,
+                    step: None,
+                    precursor: Some(Step {
+                        index: k,
+                        height: h,
+                    }),
+                    measured: true,
+                };
+            }
             // the level after the step, just before the load
             let (m_after, sd_after) = mean_std(&head[k..]);
             return Level {
@@ -243,6 +284,7 @@ pub fn level(x: &[f64], quiet: usize, n_total: usize) -> Level {
                     index: k,
                     height: h,
                 }),
+                precursor: None,
                 measured: true,
             };
         }
@@ -257,6 +299,7 @@ pub fn level(x: &[f64], quiet: usize, n_total: usize) -> Level {
             slope,
             noise: sd_line,
             step: None,
+            precursor: None,
             measured: true,
         };
     }
@@ -307,6 +350,34 @@ pub(crate) mod tests {
         assert!((s.index as i64 - 700).abs() <= 2, "{s:?}");
         assert!((s.height - 0.05).abs() < 1e-3);
         assert!((l.baseline - 0.05).abs() < 3e-4, "{}", l.baseline);
+    }
+
+    #[test]
+    fn a_precursor_that_ends_with_the_pulse_is_not_the_baseline() {
+        // quiet, a 4% step at 500, the pulse at 1250..1500, then back to the first level
+        let mut x = noise(4000, 1e-3, 9);
+        for v in &mut x[500..1500] {
+            *v += 0.06;
+        }
+        for v in &mut x[1250..1500] {
+            *v += 1.5;
+        }
+        let l = level(&x, 1200, 4000);
+        assert!(l.step.is_none(), "{l:?}");
+        let p = l.precursor.expect("a precursor");
+        assert!((p.index as i64 - 500).abs() <= 2 && (p.height - 0.06).abs() < 1e-3);
+        assert!(l.baseline.abs() < 3e-4, "{}", l.baseline);
+        // the same step kept to the record's end is a new zero: rebased
+        let mut y = noise(4000, 1e-3, 9);
+        for v in &mut y[500..] {
+            *v += 0.06;
+        }
+        for v in &mut y[1250..1500] {
+            *v += 1.5;
+        }
+        let l = level(&y, 1200, 4000);
+        assert!(l.precursor.is_none() && l.step.is_some(), "{l:?}");
+        assert!((l.baseline - 0.06).abs() < 3e-4);
     }
 
     #[test]
