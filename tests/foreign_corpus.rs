@@ -188,3 +188,16 @@ fn one_file_a_channel_joins_into_one_shot() {
     );
     assert!(!dir.path().join("bad.h5").exists());
 }
+
+/// A scope's rate past 10 MHz is read, and `info` says what the conditioning does with it:
+/// its spans are times (the 12.8 us level is 160 samples at 12.5 MHz), nothing decimated.
+#[test]
+fn info_says_what_happens_past_10_mhz() {
+    let p = corpus().join("pandas-time-us-12MHz.csv");
+    let (code, out, err) = common::blastlab(&["info", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("12.5 MHz, past the 10 MHz") && out.contains("12.8 us = 160 samples"),
+        "{out}"
+    );
+}

@@ -83,6 +83,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         Shortest((r.duration_s() * 1e6).round() / 1e3),
         r.trigger_sample()
     );
+    if fs > 10e6 {
+        // a split-Hopkinson bar's scope: every span of the conditioning is a time
+        let level = crate::dsp::arrival::FrontScale::at(fs).level;
+        println!(
+            "rate      {} MHz, past the 10 MHz of a DAQ: the conditioning's spans are times, not samples (a level {} us = {level} samples), so its figures do not hang on the rate; nothing is decimated",
+            Shortest(fs / 1e6),
+            Shortest((crate::dsp::arrival::LEVEL_S * 1e7).round() / 10.0)
+        );
+    }
     if let Some(rep) = &loaded.import {
         println!(
             "import    delimiter {:?}, decimal mark {:?}, {}, data from line {} ({} rows)",

@@ -22,8 +22,9 @@ pub enum RecordError {
         #[source]
         source: WriteCause,
     },
-    /// The content matches none of the layouts (CSV, HDF5, MCAP, foreign text export).
-    #[error("{path}: not a shot record: {found}; expected a blastlab CSV, an HDF5 file, an MCAP file or a text export of a DAQ program")]
+    /// The content matches none of the layouts read (CSV, HDF5, MCAP, text exports, TDMS,
+    /// MAT, workbooks).
+    #[error("{path}: not a shot record: {found}; expected a blastlab CSV, HDF5 or MCAP record, a text export of a DAQ program, scope or spreadsheet, NI TDMS, a MATLAB .mat (level 5) or an .xlsx/.ods/.xls workbook (another program's binary file: export it as CSV)")]
     UnknownLayout { path: PathBuf, found: String },
     /// The output's extension does not name a layout.
     #[error("{path}: cannot tell the layout to write from the extension {ext:?}; expected .csv, .h5 (or .hdf5) or .mcap")]
