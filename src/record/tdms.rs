@@ -21,7 +21,7 @@
 
 use super::error::{RecordError, Result};
 use super::foreign::{safe_name, ImportColumn, ImportReport};
-use super::model::{Channel, ChannelKind, Meta, MetaValue, Record};
+use super::model::{Channel, MetaValue, Record};
 use super::text::Shortest;
 use crate::units::{signal_unit, SignalQuantity};
 use std::path::Path;
@@ -675,13 +675,7 @@ fn build(path: &Path, objects: Vec<Object>) -> Result<(Record, ImportReport)> {
     };
     let n = first.values.len();
     let mut notes = Vec::new();
-    let mut meta = Meta::new();
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    meta.set("shot_id", safe_name(&stem, "shot"));
-    meta.set("kind", "other");
+    let mut meta = super::foreign::imported_meta(path);
     let inc = |o: &Object| o.prop("wf_increment").and_then(Value::as_f64);
     let dt = inc(first).filter(|d| d.is_finite() && *d > 0.0).ok_or_else(|| {
         RecordError::invalid(
@@ -784,26 +778,19 @@ fn build(path: &Path, objects: Vec<Object>) -> Result<(Record, ImportReport)> {
             }
             None => o.values.iter().map(|v| (v * scale) as f32).collect(),
         };
-        let mut ch = Channel::new(name.clone(), samples);
-        ch.unit = unit.clone();
-        if ch.kind == ChannelKind::Other {
-            ch.kind = match quantity {
-                SignalQuantity::Pressure => ChannelKind::Pressure,
-                SignalQuantity::Strain => ChannelKind::Strain,
-                _ => ChannelKind::Other,
-            };
-        }
-        ch.extra.set("label", label.clone());
-        ch.extra.set("group", group.clone());
-        channels.push(ch);
-        columns.push(ImportColumn {
+        let column = ImportColumn {
             column: j + 1,
             label: label.clone(),
             name,
             unit,
             scale,
             quantity,
-        });
+        };
+        let mut ch = super::foreign::imported_channel(&column, samples);
+        ch.extra.set("label", label.clone());
+        ch.extra.set("group", group.clone());
+        channels.push(ch);
+        columns.push(column);
     }
     let report = ImportReport {
         delimiter: "-".into(),

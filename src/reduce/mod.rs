@@ -682,6 +682,18 @@ pub fn shot_file(
     read: Option<&Record>,
     settings: &ReduceSettings,
 ) -> Result<ShotReduction, ReduceError> {
+    let (r, file, sha) = of_file(path, read, |record| shot(record, settings))?;
+    Ok(r.with_source(&file, &sha))
+}
+
+/// `reduce` of the record file `path` (read here unless `read` holds it), with the file's
+/// name and its SHA-256, taken on the other core while the record is read and reduced; an
+/// error of `reduce` names the file.
+pub(crate) fn of_file<T>(
+    path: &std::path::Path,
+    read: Option<&Record>,
+    reduce: impl FnOnce(&Record) -> Result<T, ReduceError>,
+) -> Result<(T, String, String), ReduceError> {
     let pending = crate::provenance::PendingSha256::start(path);
     let loaded;
     let record = match read {
@@ -692,12 +704,12 @@ pub fn shot_file(
         }
     };
     let file = path.display().to_string();
-    let r = shot(record, settings).map_err(|e| ReduceError::InFile {
+    let r = reduce(record).map_err(|e| ReduceError::InFile {
         file: file.clone(),
         source: Box::new(e),
     })?;
     let sha = crate::record::wait_digest(pending, path)?;
-    Ok(r.with_source(&file, &sha))
+    Ok((r, file, sha))
 }
 
 /// Reduce one shot (module doc): a foam shot's applied and transmitted figures and its

@@ -167,29 +167,16 @@ fn incident(
     })
 }
 
-/// [`shot`] of the record file `path` (read here unless given), its source set.
+/// [`shot`] of the record file `path` (read here unless given), its source set
+/// ([`super::of_file`]).
 pub fn shot_file(
     path: &std::path::Path,
     read: Option<&Record>,
 ) -> Result<PressureShot, ReduceError> {
-    let pending = crate::provenance::PendingSha256::start(path);
-    let loaded;
-    let record = match read {
-        Some(r) => r,
-        None => {
-            loaded = crate::record::read_record(path)?.record;
-            &loaded
-        }
-    };
-    let file = path.display().to_string();
-    let mut r = shot(record).map_err(|e| ReduceError::InFile {
-        file: file.clone(),
-        source: Box::new(e),
-    })?;
-    let sha = crate::record::wait_digest(pending, path)?;
+    let (mut r, file, sha256) = super::of_file(path, read, shot)?;
     r.source = Some(Source {
         file,
-        sha256: sha,
+        sha256,
         blastlab_version: Cow::Borrowed(crate::VERSION),
     });
     Ok(r)

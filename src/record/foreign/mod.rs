@@ -616,6 +616,34 @@ fn data_rows(
     })
 }
 
+/// The metadata an imported file's record starts with: its shot id from the file's stem
+/// (made safe), kind `other` (`import --set kind=...` says what the shot was).
+pub(crate) fn imported_meta(path: &Path) -> Meta {
+    let mut meta = Meta::new();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    meta.set("shot_id", safe_name(&stem, "shot"));
+    meta.set("kind", "other");
+    meta
+}
+
+/// An imported column's channel: its name, samples and unit, and its kind from the name's
+/// convention (`P1`, `SG3`), else from what the unit measures (a pressure or a strain).
+pub(crate) fn imported_channel(c: &ImportColumn, samples: Vec<f32>) -> Channel {
+    let mut ch = Channel::new(c.name.clone(), samples);
+    ch.unit = c.unit.clone();
+    if ch.kind == ChannelKind::Other {
+        ch.kind = match c.quantity {
+            SignalQuantity::Pressure => ChannelKind::Pressure,
+            SignalQuantity::Strain => ChannelKind::Strain,
+            _ => ChannelKind::Other,
+        };
+    }
+    ch
+}
+
 /// Step 10: the record and the report of what was found.
 fn build(
     path: &Path,
@@ -628,13 +656,7 @@ fn build(
     let n_rows = rows.len();
     let time_col = cols.time.map(|t| t.0);
     cols.notes.append(&mut tb.notes);
-    let mut meta = Meta::new();
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
-    meta.set("shot_id", safe_name(&stem, "shot"));
-    meta.set("kind", "other");
+    let mut meta = imported_meta(path);
     meta.set("sample_rate_hz", rate_value(tb.fs, 1e-12));
     meta.set("trigger_sample", tb.trigger);
     if let Some(date) = h.pairs.iter().find_map(|(k, v)| {
@@ -671,16 +693,7 @@ fn build(
         .iter()
         .zip(rows.columns)
         .map(|(c, s)| {
-            let mut ch = Channel::new(c.name.clone(), s);
-            ch.unit = c.unit.clone();
-            // the unit says what the channel measures where the name's convention does not
-            if ch.kind == ChannelKind::Other {
-                ch.kind = match c.quantity {
-                    SignalQuantity::Pressure => ChannelKind::Pressure,
-                    SignalQuantity::Strain => ChannelKind::Strain,
-                    _ => ChannelKind::Other,
-                };
-            }
+            let mut ch = imported_channel(c, s);
             if !c.label.is_empty() {
                 ch.extra.set("label", c.label.clone());
             }
