@@ -137,3 +137,48 @@ fn info_says_how_a_physical_unit_reaches_si() {
         "{err}"
     );
 }
+
+/// A time column whose steps truly vary (an adaptive solver's output: 1 us steps, then 2 us)
+/// is refused at the row where they change, pointing to `--resample`; with it, the channels
+/// are interpolated onto the asked clock: a ramp of 1000 V/s reads 1000 t at every new
+/// sample (linear interpolation is exact on a line).
+#[test]
+fn varying_steps_are_refused_unless_resampled_on_request() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from("Time;P1\ns;V\n");
+    let mut t = 0.0f64;
+    for k in 0..200 {
+        text += &format!("{t:.9e};{:.9e}\n", 1000.0 * t);
+        t += if k < 100 { 1e-6 } else { 2e-6 };
+    }
+    let p = dir.path().join("adaptive.txt");
+    std::fs::write(&p, text).unwrap();
+    let (code, _, err) = blastlab(&["info", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--resample") && err.contains("(time)"),
+        "{err}"
+    );
+    let out = dir.path().join("uniform.h5");
+    let (code, stdout, err) = blastlab(&[
+        "import",
+        p.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--resample",
+        "1MHz",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("resampled as asked"), "{stdout}");
+    let rec = blastlab::record::read_record(&out).unwrap().record;
+    assert_eq!(rec.sample_rate_hz(), 1e6);
+    let x = &rec.channel("P1").unwrap().samples;
+    // 100 us at 1 us steps and 99 steps of 2 us: 298 us, 299 samples
+    assert_eq!(x.len(), 299);
+    for (k, &v) in x.iter().enumerate() {
+        let want = 1000.0 * k as f64 * 1e-6;
+        assert!(
+            (v as f64 - want).abs() <= 1e-6 * want.max(1e-3),
+            "sample {k}: {v} for {want}"
+        );
+    }
+}

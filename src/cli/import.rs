@@ -22,6 +22,11 @@ pub struct Args {
     /// `trigger_sample` override what the export says.
     #[arg(long)]
     set: Vec<String>,
+    /// Resample a text export whose time column's steps truly vary (a simulation's adaptive
+    /// output) onto a uniform clock at this rate (e.g. 1MHz), by linear interpolation
+    /// between its rows; never done unless asked.
+    #[arg(long)]
+    resample: Option<String>,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
@@ -91,6 +96,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
         }
         sets.push((k.to_string(), v.to_string()));
+    }
+    if let Some(r) = &a.resample {
+        hints.resample_hz = Some(crate::units::parse_quantity(r, crate::units::FREQUENCY)?);
     }
     let mut renames = Vec::new();
     for r in a.rename.iter().flat_map(|r| rename_pairs(r)) {

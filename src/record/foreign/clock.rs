@@ -130,7 +130,7 @@ pub(super) fn time_column_rate(
     Err(bad_row(
         k.max(1),
         format!(
-            "times of one sample rate (steps of about {} s, each row within half a step of a uniform clock); blastlab does not resample silently",
+            "times of one sample rate (steps of about {} s, each row within half a step of a uniform clock); blastlab does not resample silently: blastlab import FILE OUT --resample RATE does, on request",
             Brief(fit.dt)
         ),
         format!(

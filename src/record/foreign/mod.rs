@@ -94,6 +94,11 @@ pub struct ImportColumn {
 pub struct ImportHints {
     pub sample_rate_hz: Option<f64>,
     pub trigger_sample: Option<i64>,
+    /// Resample every channel onto a uniform clock at this rate from the time column
+    /// (`import --resample RATE`, for a record whose steps truly vary): linear interpolation
+    /// between the rows, from the first row's time to the last, said in a note. Never done
+    /// unless asked.
+    pub resample_hz: Option<f64>,
     /// A column's unit by its channel name or its label as written
     /// (`--set channel.NAME.unit=kPa`): over the file's, before the unit is checked.
     pub units: Vec<(String, String)>,
@@ -354,7 +359,10 @@ fn read_source(
     let mut cols = columns(&h, &d, &head[d.first_data..], hints, &at)?;
     notes.append(&mut cols.notes);
     cols.notes = notes;
-    let rows = data_rows(path, &head, reader, &d, &cols, &at)?;
+    let mut rows = data_rows(path, &head, reader, &d, &cols, &at)?;
+    if let Some(fs) = hints.resample_hz {
+        resample(&mut rows, fs, &mut cols.notes, &at)?;
+    }
     let tb = timebase(&h, &d, &cols, &rows, hints, &at)?;
     let (rec, mut rep) = build(path, &d, &h, cols, rows, tb);
     rep.encoding = encoding.into();
@@ -614,6 +622,64 @@ fn data_rows(
             "a quote".into(),
         ),
     })
+}
+
+/// The rows resampled onto a uniform clock at `fs` from their time column, by linear
+/// interpolation (the `resample_hz` hint): the times must not go back; the new clock runs
+/// from the first row's time for as many samples as fit before the last's.
+fn resample(rows: &mut Rows, fs: f64, notes: &mut Vec<String>, at: &At) -> Result<()> {
+    let t = &rows.times;
+    let bad = |why: String| RecordError::invalid(at.0, "--resample", why);
+    if t.len() < 2 {
+        return Err(bad("the file has no time column (or one row): there is nothing to resample from; give the rate with --set sample_rate_hz=...".into()));
+    }
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(bad(format!("{} Hz is not a positive rate", Shortest(fs))));
+    }
+    if let Some(k) = (1..t.len()).find(|&k| t[k] < t[k - 1]) {
+        return Err(bad(format!(
+            "the time column goes back at its row {}: times must not go back to be resampled",
+            k + 1
+        )));
+    }
+    let (t0, t1) = (t[0], t[t.len() - 1]);
+    let n = ((t1 - t0) * fs).floor() as usize + 1;
+    if n > 1 << 28 {
+        return Err(bad(format!(
+            "{n} samples at {} Hz over {} s: more than a record holds",
+            Shortest(fs),
+            Brief(t1 - t0)
+        )));
+    }
+    let mut new_cols: Vec<Vec<f32>> = vec![Vec::with_capacity(n); rows.columns.len()];
+    let mut j = 0usize;
+    let mut new_t = Vec::with_capacity(n);
+    for k in 0..n {
+        let tk = t0 + k as f64 / fs;
+        while j + 2 < t.len() && t[j + 1] < tk {
+            j += 1;
+        }
+        let (ta, tb) = (t[j], t[j + 1]);
+        let w = if tb > ta {
+            ((tk - ta) / (tb - ta)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        for (dst, src) in new_cols.iter_mut().zip(&rows.columns) {
+            let (a, b) = (src[j] as f64, src[j + 1] as f64);
+            dst.push((a + w * (b - a)) as f32);
+        }
+        new_t.push(tk);
+    }
+    notes.push(format!(
+        "resampled as asked: {} rows onto {n} samples at {} Hz by linear interpolation between the rows",
+        t.len(),
+        Shortest(fs)
+    ));
+    rows.times = new_t;
+    rows.columns = new_cols;
+    rows.blanks_before.clear();
+    Ok(())
 }
 
 /// The metadata an imported file's record starts with: its shot id from the file's stem
