@@ -168,7 +168,7 @@ fn incident(
 }
 
 /// [`shot`] of the record file `path` (read here unless given), its source set
-/// ([`super::of_file`]).
+/// (`reduce::of_file`).
 pub fn shot_file(
     path: &std::path::Path,
     read: Option<&Record>,

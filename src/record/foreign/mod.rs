@@ -2,7 +2,7 @@
 //! semicolon, tab, comma or space delimiters, decimal points or commas, quoted fields, LF,
 //! CRLF or CR line ends, UTF-8, UTF-16 or Windows-1252 text ([`source`]); a localised header
 //! block (`Samplerate;1250000 Hz`, `TriggerSample;-4340`, `Kanal;A1 (0.A1);...`), `# key
-//! value` heads, a units row or units in the names (`Time/s`, `P1 [kPa]`: [`label`]), and
+//! value` heads, a units row or units in the names (`Time/s`, `P1 [kPa]`: the `label` room), and
 //! metadata in columns beside the data (an oscilloscope's `Record Length`, `Sample
 //! Interval`, `Trigger Point` in columns 1-3, time and value in 4-5).
 //!
@@ -24,7 +24,7 @@
 //!   simulation's output steps) gives the rate of a straight-line fit over the whole column,
 //!   with a note; one whose steps truly vary is refused at the row where they do;
 //! - a channel's name is its label up to the first space or parenthesis (`A1 (0.A1)` -> `A1`),
-//!   made safe ([`label::safe_name`]: `P1, face` -> `P1`, `Druck Düse` -> `Druck`), the full
+//!   made safe ([`safe_name`]: `P1, face` -> `P1`, `Druck Düse` -> `Druck`), the full
 //!   label kept as the channel attribute `label`;
 //! - samples in mV or uV are scaled to volts; a channel in a pressure unit (Pa, kPa, MPa,
 //!   bar, mbar, psi, atm) or a strain unit (strain, µε, ...) keeps the values and the unit as

@@ -8,7 +8,7 @@
 //!   a note. A file that mixes CR-only with LF ends keeps LF as the line end.
 //!
 //! Bytes that are not UTF-8 inside a line (a Latin-1, Windows-1252 or GBK header written by a
-//! localised program) are read line by line in [`super::read_line`]: as Windows-1252 text,
+//! localised program) are read line by line in `read_line` (the head's reader): as Windows-1252 text,
 //! with a note naming the line; a number is never read from such bytes.
 
 use std::fs::File;
