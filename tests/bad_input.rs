@@ -948,7 +948,14 @@ fn trigger_beyond_the_record_is_refused_for_shots() {
 fn patch_trigger(p: &Path, ext: &str, trig: i64) {
     match ext {
         "h5" => {
-            let f = hdf5::File::open_rw(p).unwrap();
+            // no file lock: a child process another test spawns meanwhile would inherit the
+            // descriptor (libhdf5 does not set close-on-exec) and hold the lock, and the
+            // `blastlab info` that follows would find the file locked (as tests/fuzz.rs and
+            // record::hdf5's writer do)
+            let f = hdf5::File::with_options()
+                .with_fapl(|p| p.file_locking(false))
+                .open_rw(p)
+                .unwrap();
             let a = f.attr("trigger_sample").unwrap();
             a.write_scalar(&trig).unwrap();
         }
