@@ -9,7 +9,7 @@ one-gauge-a-file writer with a `# key value` head. tests/foreign_corpus.rs reads
 with blastlab and checks it against the truth.
 
 Run: .venv-xtest/bin/python tests/python/foreign_corpus.py fixtures/foreign
-(deterministic: the same bytes each run).
+(deterministic in every sample and truth; the workbooks and MAT files carry their writers' timestamps, so their bytes change from run to run).
 """
 
 import csv
@@ -44,7 +44,7 @@ def signals(seed, fs, trig, n=N):
 CORPUS = []
 
 
-def truth(name, writer, layout, fs, trig, channels, hints=None, rel=0.0, abs_tol=0.0, time_rel=None, reader="foreign"):
+def truth(name, writer, layout, fs, trig, channels, hints=None, rel=0.0, abs_tol=0.0, reader="foreign"):
     """channels: (expected name, label, unit as written, factor to SI, values as written)."""
     CORPUS.append(name)
     doc = {
