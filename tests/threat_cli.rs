@@ -71,7 +71,7 @@ fn threat_prints_what_a_designer_reads() {
         "reflected overpressure       137.76 kPa   impulse      688.1 Pa.s",
         "positive phase               16.542 ms",
         "Friedlander P = 137.76 kPa, Td = 16.542 ms, b = 1.7459",
-        "as a load: threat:100kg@20m",
+        "as a load: threat:100kg-TNT@20m",
     ] {
         assert!(text.contains(want), "{want:?} not in\n{text}");
     }
@@ -116,12 +116,17 @@ fn threat_prints_what_a_designer_reads() {
 #[test]
 fn bad_threats_are_refused_with_exit_2() {
     for (args, says) in [
-        (vec!["threat", "0kg@20m"], "positive mass"),
-        (vec!["threat", "-5kg@20m"], "positive mass"),
+        (vec!["threat", "0kg@20m"], "1 g to 1000 t (got 0 kg)"),
+        (vec!["threat", "-5kg@20m"], "1 g to 1000 t"),
+        (
+            vec!["threat", "1e300kg@1e100m"],
+            "1 g to 1000 t (got 1e300 kg)",
+        ),
+        (vec!["threat", "1e4kg@2e4m"], "1 mm to 10 km (got 20000 m)"),
         (vec!["threat", "NaNkg@20m"], "not a mass"),
         (vec!["threat", "infkg@20m"], "kg"),
-        (vec!["threat", "100kg@0m"], "positive length"),
-        (vec!["threat", "100kg@-2m"], "positive length"),
+        (vec!["threat", "100kg@0m"], "1 mm to 10 km"),
+        (vec!["threat", "100kg@-2m"], "1 mm to 10 km"),
         (vec!["threat", "100kg"], "no '@'"),
         (vec!["threat", "100kg@0.5m"], "fireball's near field"),
         (vec!["threat", "1kg@100m"], "below the fits' weakest"),
@@ -315,4 +320,54 @@ fn a_reduced_shot_beside_a_threat() {
         "{err}"
     );
     assert!(!bad.exists());
+}
+
+/// Every load spec `threat` prints carries every choice that shaped the blast: fired as a
+/// load it gives the RPPL critical length of the Friedlander pulse printed beside it (issue
+/// 49: `threat 5kg@3m --explosive C4` printed `threat:5kg@3m`, 5 kg of TNT, L_cr 52 mm
+/// against 66 mm). The Friedlander is printed to 7 digits, so the two agree to 1e-5.
+#[test]
+fn every_printed_load_is_the_threat_printed() {
+    let l_cr = |load: &str| {
+        blastlab_json(&[
+            "model",
+            "rppl",
+            "--material",
+            "cement-384",
+            "--load",
+            load,
+            "--json",
+        ])["l_cr_m"]
+            .as_f64()
+            .unwrap()
+    };
+    for args in [
+        vec!["5kg@3m", "--explosive", "C4"],
+        vec!["5kg-PETN@3m"],
+        vec!["5kg@3m", "--explosive", "PETN", "--burst", "free-air"],
+        vec!["3kg-comp b@2.5m", "--burst", "free-air"],
+        vec!["22lb-H6@4m"],
+        vec!["0.7kg-tritonal@1.7m"],
+        vec!["100kg@8m"],
+    ] {
+        let mut a = vec!["threat"];
+        a.extend(args.iter().copied());
+        a.push("--json");
+        let t = blastlab_json(&a);
+        let spec = t["load_threat"].as_str().unwrap().to_string();
+        let friedlander = t["load"].as_str().unwrap().to_string();
+        let (by_spec, by_pulse) = (l_cr(&spec), l_cr(&friedlander));
+        assert!(
+            (by_spec / by_pulse - 1.0).abs() < 1e-5,
+            "{args:?}: {spec} gives L_cr {by_spec}, {friedlander} {by_pulse}"
+        );
+        // and the text prints that spec
+        a.pop();
+        let (code, text, err) = blastlab(&a);
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            text.contains(&format!("as a load: {spec} (or {friedlander})")),
+            "{text}"
+        );
+    }
 }

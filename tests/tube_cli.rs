@@ -326,7 +326,7 @@ fn a_target_out_of_reach_says_why_and_the_nearest() {
         "{err}"
     );
     assert!(
-        err.contains("the nearest setting, --driver helium:2.0000bar"),
+        err.contains("the nearest setting, --driver helium:2.00000bar"),
         "{err}"
     );
     for (target, says) in [
@@ -350,4 +350,95 @@ fn a_target_out_of_reach_says_why_and_the_nearest() {
         assert_eq!(code, 2, "{target}: {out}{err}");
         assert!(err.contains(says), "{target}: {err}");
     }
+}
+
+/// The shot `tube --match` prints, fired as printed (split on spaces, as a shell would),
+/// gives the figures the match reports: the peak overpressure and the impulse over the
+/// target's window (issue 49: with `--nozzle` the shot was printed without it and gave 0.72
+/// MPa for 1.3). Within 0.5%: the fired run starts its phase at 1% of ideal theory's p5 - p1
+/// and the match at 1% of the target's peak, a sample apart at most on a shock's rise; the
+/// settings are the same to the printed 1 Pa and 0.01 mm.
+#[test]
+fn the_printed_shot_fires_as_printed() {
+    for nozzle in [Some("8.9cm:4.5cm:20cm"), None] {
+        let mut args = vec![
+            "tube",
+            "--match",
+            "1.3MPa:2.7kPa.s",
+            "--driver",
+            "helium:40bar:2m",
+            "--driven",
+            "air:1bar:3.3m",
+            "--cells",
+            "400",
+            "--json",
+        ];
+        if let Some(n) = nozzle {
+            args.extend(["--nozzle", n]);
+        }
+        let m = blastlab_json(&args);
+        assert_eq!(m["match"]["reached"], true, "{m}");
+        let shot = m["setting"].as_str().unwrap().to_string();
+        if let Some(n) = nozzle {
+            assert!(shot.contains(&format!("--nozzle {n}")), "{shot}");
+        }
+        assert!(shot.contains("--cells 400"), "{shot}");
+        let best = &m["match"]["best"];
+        let mut fired: Vec<&str> = vec!["tube"];
+        fired.extend(shot.split(' '));
+        fired.push("--json");
+        let v = blastlab_json(&fired);
+        let peak = v["peak_reflected_overpressure_pa"].as_f64().unwrap();
+        let imp = v["impulse_pa_s"].as_f64().unwrap();
+        let (mp, mi) = (
+            best["peak_pa"].as_f64().unwrap(),
+            best["impulse_pa_s"].as_f64().unwrap(),
+        );
+        assert!(
+            (peak / mp - 1.0).abs() < 0.005,
+            "{nozzle:?}: {peak} vs {mp} ({shot})"
+        );
+        assert!(
+            (imp / mi - 1.0).abs() < 0.005,
+            "{nozzle:?}: {imp} vs {mi} ({shot})"
+        );
+        // and the target within the match's 5%
+        assert!((peak / 1.3e6 - 1.0).abs() < 0.05, "{peak}");
+    }
+}
+
+/// The nearest setting of a target out of reach, fired as printed, gives the peak the
+/// message states (the nozzle kept).
+#[test]
+fn the_nearest_setting_fires_as_printed() {
+    let (code, out, err) = blastlab(&[
+        "tube",
+        "--match",
+        "1.3MPa:2.7kPa.s",
+        "--driver",
+        "helium:2bar:1m",
+        "--driven",
+        "air:1bar:3m",
+        "--nozzle",
+        "8.9cm:4.5cm:20cm",
+        "--cells",
+        "300",
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    let from = err.find("the nearest setting, ").unwrap() + "the nearest setting, ".len();
+    let rest = &err[from..];
+    let shot = &rest[..rest.find(", gives a peak of ").unwrap()];
+    assert!(shot.contains("--nozzle 8.9cm:4.5cm:20cm"), "{err}");
+    let said: f64 = rest[rest.find("gives a peak of ").unwrap() + 16..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let mut fired: Vec<&str> = vec!["tube"];
+    fired.extend(shot.split(' '));
+    fired.push("--json");
+    let v = blastlab_json(&fired);
+    let peak = v["peak_reflected_overpressure_pa"].as_f64().unwrap() / 1e6;
+    assert!((peak / said - 1.0).abs() < 0.005, "{peak} vs {said}: {err}");
 }

@@ -51,6 +51,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "parameters": b,
             "reflected_pulse": pulse,
             "load": load,
+            "load_threat": format!("threat:{}", t.spec()),
         }));
     }
     println!("threat: {}", t.describe());
@@ -104,14 +105,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             td * 1e3
         );
     }
-    println!(
-        "  as a load: threat:{}{} (or {load})",
-        a.spec,
-        if t.burst == Burst::Surface {
-            String::new()
-        } else {
-            format!(":{}", t.burst.name())
-        }
-    );
+    println!("  as a load: threat:{} (or {load})", t.spec());
     Ok(())
 }

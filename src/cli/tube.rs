@@ -51,20 +51,15 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
     let m = super::progress::listener(a.json).phase("tube match", || {
         find(&a.tube, &target, rate, &a.work.limits())
     })?;
-    let (g4, _, _, t4) = a.tube.driver_section()?;
-    let setting = |s: &crate::bench::tube::matching::Setting| {
-        format!(
-            "--driver {}:{:.4}bar:{:.4}m{} --driven {}",
-            g4.name,
-            s.driver_pa / 1e5,
-            s.driver_m,
-            if (t4 - 293.15).abs() > 1e-9 {
-                format!(":{t4}K")
-            } else {
-                String::new()
-            },
-            a.tube.driven
-        )
+    // the shot as `blastlab tube` takes it, run over the target's window from the pulse's
+    // arrival, so that it prints the figures of the match
+    let setting = |t: &crate::bench::tube::matching::Trial| -> anyhow::Result<String> {
+        Ok(format!(
+            "{} --t-end {:.4}ms",
+            a.tube
+                .command_with(t.setting.driver_pa, t.setting.driver_m)?,
+            (t.arrival_s + m.target.window_s) * 1e3
+        ))
     };
     let best = m.best;
     if !m.reached {
@@ -72,7 +67,7 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
             "{} is out of reach of this tube: {}; the nearest setting, {}, gives a peak of {:.4} MPa ({:+.1}%) and {:.1} Pa s ({:+.1}%) within {:.3} ms",
             m.target.what,
             m.reason.as_deref().unwrap_or("no setting came within 5%"),
-            setting(&best.setting),
+            setting(&best)?,
             best.peak_pa / 1e6,
             best.peak_error * 100.0,
             best.impulse_pa_s,
@@ -83,7 +78,7 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
     if a.json {
         return print_json(&json!({
             "match": m,
-            "setting": setting(&best.setting),
+            "setting": setting(&best)?,
             "cells": a.tube.cells,
         }));
     }
@@ -119,7 +114,7 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
     );
     println!(
         "the shot: {} (numerical tube, {} cells: peak {:+.1}%, impulse {:+.1}%)",
-        setting(&best.setting),
+        setting(&best)?,
         a.tube.cells,
         best.peak_error * 100.0,
         best.impulse_error * 100.0
@@ -178,6 +173,7 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
                   "shock_arrival_s": b.arrival_s(), "rarefaction_arrival_s": b.rarefaction_arrival_s},
         "gauges": gj,
         "peak_reflected_pa": ph.peak,
+        "peak_reflected_overpressure_pa": ph.peak - b.p1,
         "positive_duration_s": ph.duration,
         "positive_phase_complete": ph.complete,
         "impulse_pa_s": ph.impulse,
@@ -270,11 +266,12 @@ fn print_text(
         }
     );
     println!(
-        "numerical ({} cells, {} steps, to {:.3} ms): peak reflected {:.4} MPa, positive phase {}, impulse {:.2} Pa s",
+        "numerical ({} cells, {} steps, to {:.3} ms): peak reflected {:.4} MPa (overpressure {:.4} MPa), positive phase {}, impulse {:.1} Pa s",
         b.tube.column.cells.len(),
         r.steps,
         t_end * 1e3,
         ph.peak / 1e6,
+        (ph.peak - b.p1) / 1e6,
         match (ph.duration, ph.complete) {
             (Some(d), true) => format!("{:.3} ms", d * 1e3),
             (Some(d), false) => format!("> {:.3} ms (still positive at the window's end)", d * 1e3),

@@ -132,6 +132,9 @@ pub struct Trial {
     /// (numerical - target) / target.
     pub peak_error: f64,
     pub impulse_error: f64,
+    /// The start of the pulse at the end (the sampled interval in which it rose above 1% of
+    /// the target's peak), s from the diaphragm's burst: the window counts from here.
+    pub arrival_s: f64,
 }
 
 impl Trial {
@@ -269,6 +272,7 @@ fn trial(
         impulse_pa_s: impulse,
         peak_error: peak / target.peak_pa - 1.0,
         impulse_error: impulse / target.impulse_pa_s - 1.0,
+        arrival_s: t0,
     })
 }
 
@@ -388,6 +392,16 @@ fn ideal_first(lab: &Lab, target: &Target) -> (Setting, Option<String>) {
     )
 }
 
+/// A setting as the shot is printed ([`TubeSpec::command_with`]: 1 Pa, 0.01 mm): every run
+/// is made at a setting that the printed command gives back, so the shot fired as printed
+/// is the run reported (issue 49).
+pub fn printable(s: Setting) -> Setting {
+    Setting {
+        driver_pa: s.driver_pa.round(),
+        driver_m: (s.driver_m * 1e5).round() / 1e5,
+    }
+}
+
 /// Newton's method on the logarithms of the driver's pressure and length from `first`, the
 /// residuals the logarithms of the peak's and the impulse's ratios to the target, the Jacobian
 /// from two runs 15% off the first and Broyden's update after; every run tried, in order.
@@ -408,10 +422,10 @@ fn search(
     let clamp = |x: [f64; 2]| [x[0].clamp(lo[0], hi[0]), x[1].clamp(lo[1], hi[1])];
     let mut trials: Vec<Trial> = Vec::new();
     let run = |x: [f64; 2], trials: &mut Vec<Trial>| -> Result<[f64; 2], MatchError> {
-        let s = Setting {
+        let s = printable(Setting {
             driver_pa: x[0].exp(),
             driver_m: x[1].exp(),
-        };
+        });
         let t = trial(spec, lab, target, s, rate, limits)?;
         trials.push(t);
         Ok([

@@ -160,6 +160,39 @@ impl TubeSpec {
         section(&self.driven, "driven")
     }
 
+    /// The flags of `blastlab tube` that build this tube with the driver's pressure and
+    /// length replaced: what a planner prints as the shot ([`matching`]). Every choice that
+    /// shapes the run is carried (the nozzle, and the cells and the scheme where not the
+    /// defaults), so the command fired as printed builds the tube the planner ran (issue 49:
+    /// the shot printed without its nozzle gave 0.72 MPa for 1.3). The pressure is printed
+    /// in bar to 1 Pa and the length in m to 0.01 mm, the steps the planner's runs are
+    /// made at ([`matching::printable`]).
+    pub fn command_with(&self, driver_pa: f64, driver_m: f64) -> Result<String, TubeSpecError> {
+        let (g4, _, _, t4) = self.driver_section()?;
+        let temperature = if (t4 - 293.15).abs() > 1e-9 {
+            format!(":{t4}K")
+        } else {
+            String::new()
+        };
+        let mut flags = format!(
+            "--driver {}:{:.5}bar:{:.5}m{temperature} --driven {}",
+            g4.name,
+            driver_pa / 1e5,
+            driver_m,
+            self.driven
+        );
+        if let Some(n) = &self.nozzle {
+            flags.push_str(&format!(" --nozzle {n}"));
+        }
+        if self.cells != default_cells() {
+            flags.push_str(&format!(" --cells {}", self.cells));
+        }
+        if self.scheme != default_scheme() {
+            flags.push_str(&format!(" --scheme {}", self.scheme));
+        }
+        Ok(flags)
+    }
+
     /// The tube with the driver's pressure and length replaced (a shot planned within the
     /// lab's tube, [`matching`]).
     pub fn build_with(

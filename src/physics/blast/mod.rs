@@ -259,9 +259,12 @@ impl Threat {
                 "{charge:?} is not a mass with its unit (e.g. 100kg), optionally followed by -EXPLOSIVE"
             ))
         })?;
-        if !(mass_kg > 0.0 && mass_kg.is_finite()) {
+        if !(MASS_RANGE_KG.0..=MASS_RANGE_KG.1).contains(&mass_kg) {
             return Err(bad(format!(
-                "the charge must be a positive mass (got {mass_kg} kg)"
+                "the charge must be {} g to {} t (got {} kg)",
+                MASS_RANGE_KG.0 * 1e3,
+                MASS_RANGE_KG.1 / 1e3,
+                fmt_short(mass_kg)
             )));
         }
         if let Some(other) = named {
@@ -274,9 +277,12 @@ impl Threat {
                 )));
             }
         }
-        if !(standoff_m > 0.0 && standoff_m.is_finite()) {
+        if !(STANDOFF_RANGE_M.0..=STANDOFF_RANGE_M.1).contains(&standoff_m) {
             return Err(bad(format!(
-                "the standoff must be a positive length (got {standoff_m} m)"
+                "the standoff must be {} mm to {} km (got {} m)",
+                STANDOFF_RANGE_M.0 * 1e3,
+                STANDOFF_RANGE_M.1 / 1e3,
+                fmt_short(standoff_m)
             )));
         }
         let explosive = tnt::explosive(name).ok_or_else(|| BlastError::UnknownExplosive {
@@ -306,6 +312,24 @@ impl Threat {
             }
             None => Threat::parse(spec, Burst::Surface),
         }
+    }
+
+    /// The threat as a load spec takes it back (`threat:` + this): `5kg-C-4@3m`,
+    /// `100kg-TNT@20m:free-air`. Every choice that shaped the blast is written (the explosive
+    /// always, the burst when not a surface burst) and the numbers in their shortest form that
+    /// reads back to the same value, so the spec printed is the threat computed (issue 49:
+    /// `threat 5kg@3m --explosive C4` printed `threat:5kg@3m`, 5 kg of TNT).
+    pub fn spec(&self) -> String {
+        format!(
+            "{}kg-{}@{}m{}",
+            self.mass_kg,
+            self.explosive.name.replace(' ', ""),
+            self.standoff_m,
+            match self.burst {
+                Burst::Surface => String::new(),
+                b => format!(":{}", b.name()),
+            }
+        )
     }
 
     /// The threat as it is written: `100 kg TNT at 20 m, surface burst`.
@@ -409,6 +433,24 @@ pub fn pulse_of(p: f64, td: f64, impulse: f64) -> ReflectedPulse {
 }
 
 /// A number as a person writes it: 100, 2.5, 0.125.
+/// The charges a threat may have: 1 g to 1000 t of explosive. Kingery and Bulmash's fits
+/// scale by the cube root of the charge and hold for any mass within their scaled range, but a
+/// charge outside this is no threat a foam cladding is sized for, and one of 1e300 kg at 1e100
+/// m (inside the fits' scaled range) printed 300-digit figures (issue 49).
+pub const MASS_RANGE_KG: (f64, f64) = (1e-3, 1e6);
+/// The standoffs a threat may have: 1 mm to 10 km.
+pub const STANDOFF_RANGE_M: (f64, f64) = (1e-3, 1e4);
+
+/// A number in its shortest exact form, or in scientific notation when that would be long
+/// (a message's "got ..." for an absurd input).
+fn fmt_short(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 fn fmt_g(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
