@@ -39,10 +39,37 @@ fn bad(spec: &str, problem: impl Into<String>) -> LoadSpecError {
     }
 }
 
+/// The largest pressure a load may have, Pa (10 GPa: beyond any shock tube's or charge's
+/// reflected pressure on a foam; issue 49: nothing bounded a load, and absurd ones ran for
+/// minutes or gave nothing).
+pub const PRESSURE_LIMIT_PA: f64 = 1e10;
+/// The durations (T0, Td) and step times a load may have, s: 10 ns to 10 s (a blast's
+/// positive phase runs from microseconds to a fraction of a second; a Td of 1e16 s made the
+/// finite volumes apply 0 Pa s under 8 MPa).
+pub const TIME_RANGE_S: (f64, f64) = (1e-8, 10.0);
+
 /// Parse a load spec.
 pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
     let (kind, rest) = spec.split_once(':').ok_or_else(|| bad(spec, "no kind"))?;
-    let q = |text: &str, dim| quantity(spec, text, dim);
+    let q = |text: &str, dim| {
+        let v = quantity(spec, text, dim)?;
+        if dim == PRESSURE && !(-PRESSURE_LIMIT_PA..=PRESSURE_LIMIT_PA).contains(&v) {
+            return Err(bad(
+                spec,
+                format!(
+                    "{text}: a pressure must lie within +-{} GPa",
+                    PRESSURE_LIMIT_PA / 1e9
+                ),
+            ));
+        }
+        if dim == TIME && !(-TIME_RANGE_S.1..=TIME_RANGE_S.1).contains(&v) {
+            return Err(bad(
+                spec,
+                format!("{text}: a time must lie within {} s", TIME_RANGE_S.1),
+            ));
+        }
+        Ok(v)
+    };
     let parts: Vec<&str> = rest.split(':').collect();
     let need = |n: usize| {
         if parts.len() == n {
@@ -55,8 +82,17 @@ pub fn parse(spec: &str) -> Result<Load, LoadSpecError> {
         }
     };
     let positive = |v: f64, what: &str| {
-        if v > 0.0 {
+        if v >= TIME_RANGE_S.0 {
             Ok(v)
+        } else if v > 0.0 {
+            Err(bad(
+                spec,
+                format!(
+                    "{what} must be {} ns to {} s (got {v:e} s)",
+                    TIME_RANGE_S.0 * 1e9,
+                    TIME_RANGE_S.1
+                ),
+            ))
         } else {
             Err(bad(spec, format!("{what} must be positive")))
         }

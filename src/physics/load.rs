@@ -218,23 +218,52 @@ impl Load {
 }
 
 /// First and second integrals of P (1 - t/Td) exp(-b t/Td) from 0 to s (s <= Td).
+///
+/// In the form's own time u = t/Td, x = s/Td: with g_n(z) = integral_0^1 v^n e^(-z v) dv
+/// and z = b x,
+///   I1 = P Td (x g0 - x^2 g1),
+///   I2 = P Td^2 (x^2 (g0 - g1) + x^3 (g2 - g1)),
+/// sums of terms of one sign for 0 <= x <= 1 (g0 - g1 and g1 - g2 are integrals of positive
+/// functions), so no digits cancel there; [`g012`] holds the g_n to full precision for
+/// every z. The plain closed form, (1 - e^(-ks))/k and its kin with k = b/Td, cancels as k
+/// goes to 0: `friedlander:2MPa:6ms:1e-7` gave an RPPL L_cr of 1.06 mm for ~509 (issue 49).
 fn friedlander_integrals(p: f64, td: f64, b: f64, s: f64) -> (f64, f64) {
-    if b.abs() < 1e-8 {
-        return (
-            p * (s - s * s / (2.0 * td)),
-            p * (s * s / 2.0 - s * s * s / (6.0 * td)),
-        );
+    let x = s / td;
+    let (g0, g1, g2) = g012(b * x);
+    let i1 = p * td * (x * g0 - x * x * g1);
+    let i2 = p * td * td * (x * x * (g0 - g1) - x * x * x * (g1 - g2));
+    (i1, i2)
+}
+
+/// (g0, g1, g2)(z), g_n(z) = integral_0^1 v^n e^(-z v) dv: by the series
+/// sum_m (-z)^m / (m! (n + m + 1)) for |z| < 2 (its terms fall below 1e-17 of the first by
+/// m = 30, and alternate without cancelling more than e^2 ~ a digit), by the closed forms
+/// g0 = (1 - e^-z)/z, g1 = (1 - e^-z (1 + z))/z^2, g2 = (2 - e^-z (z^2 + 2z + 2))/z^3 beyond
+/// (where the subtraction loses at most the digit it lost at z = 2).
+pub(crate) fn g012(z: f64) -> (f64, f64, f64) {
+    if z.abs() < 2.0 {
+        let (mut g0, mut g1, mut g2) = (0.0, 0.0, 0.0);
+        // term = (-z)^m / m!
+        let mut term = 1.0;
+        for m in 0..40 {
+            let mf = m as f64;
+            g0 += term / (mf + 1.0);
+            g1 += term / (mf + 2.0);
+            g2 += term / (mf + 3.0);
+            term *= -z / (mf + 1.0);
+            if term.abs() < 1e-18 {
+                break;
+            }
+        }
+        (g0, g1, g2)
+    } else {
+        let e = (-z).exp();
+        (
+            -(-z).exp_m1() / z,
+            (1.0 - e * (1.0 + z)) / (z * z),
+            (2.0 - e * (z * z + 2.0 * z + 2.0)) / (z * z * z),
+        )
     }
-    let k = b / td;
-    let e = (-k * s).exp();
-    // integral_0^s (1 - x/td) e^{-k x} dx
-    let j0 = (1.0 - e) / k; // integral e^{-kx}
-    let j1 = (1.0 - e * (1.0 + k * s)) / (k * k); // integral x e^{-kx}
-    let i1 = p * (j0 - j1 / td);
-    // second integral: integral_0^s (s - x) f(x) dx = s I1 - integral x f(x)
-    let j2 = (2.0 - e * (k * k * s * s + 2.0 * k * s + 2.0)) / (k * k * k); // integral x^2 e^{-kx}
-    let xf = p * (j1 - j2 / td);
-    (i1, s * i1 - xf)
 }
 
 #[cfg(test)]
@@ -242,6 +271,42 @@ mod tests {
     use super::*;
 
     use crate::numerics::quadrature::integrate as quad;
+
+    /// The Friedlander integrals over b from 1e-12 to 50 and s over the positive phase,
+    /// against an adaptive-free quadrature of the form itself (Gauss-Legendre panels, 1e-12
+    /// relative for these smooth integrands): the closed form cancelled as b/Td -> 0 (issue
+    /// 49). Td from 1 us to 10 s: the form is scale-free in Td, so the errors must be too.
+    #[test]
+    fn friedlander_integrals_hold_for_every_decay() {
+        for &td in &[1e-6, 6e-3, 10.0] {
+            for &b in &[
+                0.0, 1e-12, 1e-9, 1e-7, 1e-4, 0.01, 0.3, 1.0, 1.99, 2.0, 2.01, 5.0, 17.0, 50.0,
+            ] {
+                let l = Load::Friedlander { p: 2e6, td, b };
+                for &x in &[1e-6, 0.01, 0.25, 0.5, 0.9, 1.0] {
+                    let t = x * td;
+                    let i1 = quad(|u| l.at(u), 0.0, t, 400);
+                    let i2 = quad(|u| (t - u) * l.at(u), 0.0, t, 400);
+                    let (a, c) = l.integrals(t);
+                    assert!(
+                        (a / i1 - 1.0).abs() < 1e-11,
+                        "td {td} b {b} x {x}: I1 {a} vs {i1}"
+                    );
+                    assert!(
+                        (c / i2 - 1.0).abs() < 1e-11,
+                        "td {td} b {b} x {x}: I2 {c} vs {i2}"
+                    );
+                }
+            }
+        }
+        // the triangle's at b = 0 exactly, and past the phase the impulse holds
+        let l = Load::Friedlander {
+            p: 2e6,
+            td: 6e-3,
+            b: 1e-7,
+        };
+        assert!((l.impulse(1.0) / 6000.0 - 1.0).abs() < 1e-7);
+    }
 
     #[test]
     fn integrals_against_quadrature() {

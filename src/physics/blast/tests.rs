@@ -261,10 +261,14 @@ fn threats_parse_and_refuse() {
     assert_eq!((t.mass_kg, t.explosive.name), (1e-3, "PETN"));
     for (spec, says) in [
         ("100kg", "no '@'"),
-        ("0kg@20m", "positive mass"),
-        ("-5kg@20m", "positive mass"),
-        ("100kg@0m", "positive length"),
-        ("100kg@-3m", "positive length"),
+        ("0kg@20m", "the charge must be 1 g to 1000 t"),
+        ("-5kg@20m", "the charge must be 1 g to 1000 t"),
+        (
+            "1e300kg@1e100m",
+            "the charge must be 1 g to 1000 t (got 1e300 kg)",
+        ),
+        ("100kg@0m", "the standoff must be 1 mm to 10 km"),
+        ("100kg@-3m", "the standoff must be 1 mm to 10 km"),
         ("NaNkg@20m", "not a mass"),
         ("100m@20m", "not a mass"),
         ("100kg-semtex@20m", "known: TNT, C-4"),
@@ -276,6 +280,21 @@ fn threats_parse_and_refuse() {
     ] {
         let e = Threat::parse(spec, Burst::Surface).unwrap_err().to_string();
         assert!(e.contains(says), "{spec}: {e}");
+    }
+    // every spec a threat prints reads back to the same threat
+    for (spec, burst) in [
+        ("5kg-C4@3m", Burst::Surface),
+        ("0.1lb-Composition B@7ft", Burst::FreeAir),
+        ("1e-3kg-PETN@0.5m", Burst::Surface),
+        ("3.3333333333kg-H6@1.2345678901m", Burst::FreeAir),
+    ] {
+        let t = Threat::parse(spec, burst).unwrap();
+        assert_eq!(
+            Threat::parse_spec(&t.spec()).unwrap(),
+            t,
+            "{spec}: {}",
+            t.spec()
+        );
     }
     // the free-air fits start closer in
     assert!(Threat::parse("1kg@0.16m", Burst::FreeAir).is_ok());
