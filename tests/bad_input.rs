@@ -1168,3 +1168,39 @@ fn out_names_the_folder_in_every_command() {
         assert!(out.contains("--out <"), "{cmd} --help lacks --out:\n{out}");
     }
 }
+
+/// Issue 49, cause 6: a factor given on the command line gets the store's plausibility
+/// range (1e2 to 1e10 Pa/V) in `reduce` and `filter`: `--factor 1e300`
+/// reduced to `nrmse inf` with exit 0. The message states the range and the factor in a
+/// few digits, not 300.
+#[test]
+fn a_factor_given_by_hand_must_be_plausible() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("o.h5");
+    let rec = fixture("twin/F384-L102.csv");
+    let (rec, o) = (rec.to_str().unwrap(), o.to_str().unwrap());
+    for args in [
+        vec!["reduce", rec, "--factor", "1e300", "--models", "none"],
+        vec!["reduce", rec, "--factor", "1e-300", "--models", "none"],
+        vec!["reduce", rec, "--factor", "50", "--models", "none"],
+        vec!["filter", rec, o, "--factor", "1e300"],
+        vec!["filter", rec, o, "--factor", "3e11"],
+    ] {
+        let (code, out, err) = blastlab(&args);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert!(err.contains("1e2 to 1e10 Pa per volt"), "{args:?}: {err}");
+        assert!(err.len() < 200, "{args:?}: {err}");
+        assert!(
+            out.is_empty() && !std::path::Path::new(o).exists(),
+            "{args:?}"
+        );
+    }
+    // the lab's own factors pass
+    for args in [
+        vec!["reduce", rec, "--factor", "6.1e5", "--models", "none"],
+        vec!["filter", rec, o, "--factor", "6.1e5"],
+    ] {
+        let (code, _, err) = blastlab(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+    }
+}

@@ -3,7 +3,7 @@
 //! (Sec 5.3.3: the rod is recalibrated from time to time; a shot is reduced with the
 //! calibration in force when it was fired).
 
-use super::store::{self, StoreError};
+use super::store::{self, StoreError, FACTOR_RANGE};
 use crate::record::Record;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -36,12 +36,18 @@ impl CalibrationChoice {
     ) -> Result<Option<Self>, ChooseError> {
         match (factor, name) {
             (Some(_), Some(_)) => Err(ChooseError::Both),
-            (Some(f), None) if f.is_finite() && f > 0.0 => Ok(Some(CalibrationChoice::Factor(f))),
+            (Some(f), None) if plausible(f) => Ok(Some(CalibrationChoice::Factor(f))),
             (Some(f), None) => Err(ChooseError::BadFactor(f)),
             (None, Some(name)) => Ok(Some(CalibrationChoice::Named { name, dir })),
             (None, None) => Ok(None),
         }
     }
+}
+
+/// A factor given by hand gets the store's plausibility range ([`FACTOR_RANGE`]): one of
+/// 1e300 reduced to `nrmse inf` with exit 0 (issue 49).
+pub fn plausible(f: f64) -> bool {
+    f.is_finite() && (FACTOR_RANGE.0..=FACTOR_RANGE.1).contains(&f)
 }
 
 /// The store folder: `dir`, else `$BLASTLAB_CALIBRATION_DIR`, else `./calibration`.
@@ -75,7 +81,7 @@ pub struct UsedCalibration {
 /// Why no calibration could be had.
 #[derive(Debug, thiserror::Error)]
 pub enum ChooseError {
-    #[error("calibration factor {0}: expected a positive, finite number of Pa per volt")]
+    #[error("calibration factor {0:e}: expected a factor of {lo:e} to {hi:e} Pa per volt (a rod's plausible range; the seed's R1 is about 6.1e5)", lo = FACTOR_RANGE.0, hi = FACTOR_RANGE.1)]
     BadFactor(f64),
     #[error("give a calibration factor or a stored calibration, not both")]
     Both,
@@ -130,7 +136,7 @@ fn used(
 pub fn choose(choice: &CalibrationChoice, record: &Record) -> Result<UsedCalibration, ChooseError> {
     match choice {
         CalibrationChoice::Factor(f) => {
-            if !(f.is_finite() && *f > 0.0) {
+            if !plausible(*f) {
                 return Err(ChooseError::BadFactor(*f));
             }
             Ok(UsedCalibration {

@@ -45,10 +45,11 @@ type Resolved = (f64, String, Option<f64>);
 fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
     use crate::calibration::choose::{choose_if_any, CalibrationChoice};
     if let Some(f) = a.factor {
-        // filter takes a negative factor too (gauges wired the other way round)
-        if !(f.is_finite() && f != 0.0) {
+        // the store's plausibility range, as reduce's factor gets
+        if !crate::calibration::choose::plausible(f) {
+            let (lo, hi) = crate::calibration::store::FACTOR_RANGE;
             return Err(BadInput(format!(
-                "--factor {f}: expected a non-zero number of Pa per volt"
+                "--factor {f:e}: expected a factor of {lo:e} to {hi:e} Pa per volt (a rod's plausible range)"
             ))
             .into());
         }
