@@ -1204,3 +1204,36 @@ fn a_factor_given_by_hand_must_be_plausible() {
         assert_eq!(code, 0, "{args:?}: {err}");
     }
 }
+
+/// Issue 49, cause 5: a bar may not start pulled past its foam's tensile strength (cement-384
+/// holds 57.6 kPa; -100 kPa was accepted and pulled the rod).
+#[test]
+fn an_initial_stress_past_the_tensile_strength_is_refused() {
+    let args = |stress: &'static str| {
+        vec![
+            "model",
+            "fv",
+            "--material",
+            "cement-384",
+            "--length",
+            "100mm",
+            "--cells",
+            "50",
+            "--load",
+            "step:1MPa",
+            "--t-end",
+            "0.1ms",
+            "--boundary",
+            "fixed",
+            stress,
+        ]
+    };
+    let (code, out, err) = blastlab(&args("--initial-stress=-100kPa"));
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("no more tension than the foam's tensile strength"),
+        "{err}"
+    );
+    let (code, _, err) = blastlab(&args("--initial-stress=-50kPa"));
+    assert_eq!(code, 0, "{err}");
+}

@@ -329,3 +329,62 @@ fn no_run_pulls_past_the_materials_strength() {
         "reduce's finite volumes pulled on the rod with {lowest} Pa (strength {s} Pa)"
     );
 }
+
+/// Issue 49, cause 5: the tension law holds at every Courant number the solver accepts,
+/// 0.6 to 1.0, over random blasts into a free and a glued end: no cell pulls past its
+/// strength, and no cell strained past the crushed strain (so crushed: its permanent strain,
+/// eps - sigma/E_u, is larger still when sigma < 0) holds tension. At CFL 1 cells held
+/// -131 kPa where the foam holds 57.6 kPa. The slack is the solver's 1e-6 of the cell's
+/// stresses (a few Pa here) and rounding.
+#[test]
+fn the_tension_law_holds_at_every_courant_number() {
+    let mut rng = blastlab::numerics::rng::SplitMix64::new(49);
+    for case in 0..24 {
+        let cfl = [0.6, 0.7, 0.8, 0.9, 0.95, 1.0][case % 6];
+        let s_t = if case % 4 < 2 { 57.6e3 } else { 1e3 };
+        let p = 0.5e6 + 2.5e6 * rng.next_f64();
+        let td = 0.2e-3 + 5e-3 * rng.next_f64();
+        let b = 3.0 * rng.next_f64();
+        let distal = if case % 2 == 0 {
+            Distal::Free
+        } else {
+            Distal::Elastic {
+                rho: 2700.0,
+                c: 5100.0,
+            }
+        };
+        let t_end = 2.0 * td + 2e-3;
+        let pr = Problem {
+            foam: Foam::new(FIG_4_1, RHO).unwrap().with_tension(strength(s_t)),
+            length_m: 0.1,
+            cells: 100,
+            cfl,
+            scheme: Scheme::Waf(Limiter::VanLeer),
+            drive: Drive::Pressure(Load::Friedlander { p, td, b }),
+            distal,
+            initial_stress: 0.0,
+            t_end,
+            profile_times: (1..200).map(|k| t_end * k as f64 / 200.0).collect(),
+            xt_rows: 0,
+        };
+        let sol = fv::run(&pr).unwrap();
+        let slack = 1e-6 * (s_t + 20e6) + 1e-9;
+        let (mut worst_intact, mut worst_crushed) = (0.0f64, 0.0f64);
+        for prof in &sol.profiles {
+            for (s, e) in prof.sigma_pa.iter().zip(&prof.eps) {
+                worst_intact = worst_intact.min(*s);
+                if *e > 0.05 {
+                    worst_crushed = worst_crushed.min(*s);
+                }
+            }
+        }
+        assert!(
+            worst_intact >= -s_t - slack,
+            "case {case}: CFL {cfl}, strength {s_t}, {p} Pa {td} s b {b}: a cell holds {worst_intact} Pa"
+        );
+        assert!(
+            worst_crushed >= -slack,
+            "case {case}: CFL {cfl}: a crushed cell holds {worst_crushed} Pa"
+        );
+    }
+}

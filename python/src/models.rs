@@ -162,6 +162,9 @@ pub fn fv<'py>(
         max_bytes: max_memory,
     };
     let answer = crate::interruptible(py, move || {
+        // the dict's numbers are admitted with the run (issue 49: 9999 profiles of 3000
+        // cells passed the check on the run alone, and the interpreter grew to 18 GB)
+        blastlab::physics::fv::solver::admit_answer(&problem, &limits)?;
         let sol = blastlab::physics::fv::run_within(&problem, &limits)?;
         Ok(blastlab::compare::answers::fv_json(&material, &sol))
     })?;

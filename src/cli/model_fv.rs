@@ -182,6 +182,19 @@ pub fn run(a: FvArgs) -> anyhow::Result<()> {
     let mut given = super::Given::default();
     let p = problem(&a, &mut given)?;
     // both kinds are the request's: outside the model, or beyond what a run may spend
+    // the answer as JSON values is admitted with the run (its profiles and histories)
+    if a.json {
+        let last = match super::cells_flag(&a.cells)? {
+            crate::compare::FvCells::Fixed(_) => p.clone(),
+            crate::compare::FvCells::Auto(_) => fv::Problem {
+                cells: *fv::refine::rungs(p.cells, crate::compare::AUTO_MAX)
+                    .last()
+                    .unwrap_or(&p.cells),
+                ..p.clone()
+            },
+        };
+        fv::solver::admit_answer(&last, &a.work.limits())?;
+    }
     let (sol, refined) = match super::cells_flag(&a.cells)? {
         crate::compare::FvCells::Fixed(_) => (fv::run_within(&p, &a.work.limits())?, None),
         crate::compare::FvCells::Auto(tol) => {

@@ -26,7 +26,7 @@
 
 use super::{BuiltTube, TubeSpec, TubeSpecError};
 use crate::physics::exact::ideal_tube::{ideal, rarefaction_arrival};
-use crate::physics::gas::lagrangian::{run_within, sampled, TubeProblem};
+use crate::physics::gas::lagrangian::{estimate, run_within, sampled, TubeProblem, UPDATE_COST};
 use crate::physics::work::Limits;
 use crate::units::{parse_quantity, IMPULSE, PRESSURE, TIME};
 
@@ -135,6 +135,9 @@ pub struct Trial {
     /// The start of the pulse at the end (the sampled interval in which it rose above 1% of
     /// the target's peak), s from the diaphragm's burst: the window counts from here.
     pub arrival_s: f64,
+    /// The run's work in the limits' cell updates.
+    #[serde(skip)]
+    pub updates: f64,
 }
 
 impl Trial {
@@ -157,6 +160,9 @@ pub struct Match {
     pub reached: bool,
     /// Why not, when not.
     pub reason: Option<String>,
+    /// The work of every run, in the limits' cell updates (what the up-front estimate
+    /// bounds).
+    pub updates: f64,
 }
 
 /// The driver pressure (within `p_max`) whose ideal reflected overpressure is `p_over`, or
@@ -244,6 +250,7 @@ fn trial(
         gauges: Vec::new(),
     };
     let r = run_within(&problem, limits).map_err(MatchError::Gas)?;
+    let spent = r.steps as f64 * b.tube.column.cells.len() as f64 * UPDATE_COST;
     let (ts, pa) = sampled(&r.t_s, &r.end_pa, rate, t_end);
     let over: Vec<f64> = pa.iter().map(|p| p - lab.p1).collect();
     let start = over
@@ -273,6 +280,7 @@ fn trial(
         peak_error: peak / target.peak_pa - 1.0,
         impulse_error: impulse / target.impulse_pa_s - 1.0,
         arrival_s: t0,
+        updates: spent,
     })
 }
 
@@ -312,13 +320,16 @@ pub fn find(
     let lab = lab_of(spec)?;
     // 1. ideal theory
     let (first, mut reason) = ideal_first(&lab, target);
-    // 2. the numerical tube
+    // 2. the numerical tube: the search's every run admitted up front, each as the first
+    // (issue 49: the limit held per run, and a search ran 243 s before "out of reach")
+    admit_search(spec, target, first, limits)?;
     let trials = search(spec, &lab, target, rate, limits, first)?;
     let best = *trials
         .iter()
         .min_by(|a, b| a.worst().total_cmp(&b.worst()))
         .ok_or_else(|| MatchError::Run("no run".into()))?;
     let reached = best.worst() <= REACHED;
+    let trials_updates = trials.iter().map(|t| t.updates).sum();
     if !reached && reason.is_none() {
         reason = Some(why_missed(&lab, target, &best, &trials));
     }
@@ -329,6 +340,7 @@ pub fn find(
         best,
         reached,
         reason,
+        updates: trials_updates,
     })
 }
 
@@ -426,7 +438,14 @@ fn search(
             driver_pa: x[0].exp(),
             driver_m: x[1].exp(),
         });
-        let t = trial(spec, lab, target, s, rate, limits)?;
+        // the search as a whole within the limits: each run may spend what the runs
+        // before it left
+        let spent: f64 = trials.iter().map(|t| t.updates).sum();
+        let left = Limits {
+            max_cell_updates: limits.max_cell_updates - spent,
+            ..*limits
+        };
+        let t = trial(spec, lab, target, s, rate, &left)?;
         trials.push(t);
         Ok([
             (t.peak_pa.max(1e-3) / target.peak_pa).ln(),
@@ -486,6 +505,35 @@ fn search(
         r = rn;
     }
     Ok(trials)
+}
+
+/// The search's work before it starts: [`RUNS`] runs of the tube at the first setting (its
+/// window as [`trial`] takes it), refused past `limits` with the estimate in the message.
+fn admit_search(
+    spec: &TubeSpec,
+    target: &Target,
+    first: Setting,
+    limits: &Limits,
+) -> Result<(), MatchError> {
+    let s = printable(first);
+    let b = spec.build_with(Some(s.driver_pa), Some(s.driver_m))?;
+    let problem = TubeProblem {
+        t_end: 1.5 * b.arrival_s() + target.window_s,
+        tube: b.tube,
+        gauges: Vec::new(),
+    };
+    let (updates, bytes) = estimate(&problem);
+    crate::physics::work::admit(
+        &format!(
+            "a search of up to {RUNS} shock-tube runs of {} cells",
+            problem.tube.column.cells.len()
+        ),
+        updates * RUNS as f64,
+        bytes,
+        limits,
+        "use fewer --cells",
+    )
+    .map_err(|e| MatchError::Gas(e.into()))
 }
 
 /// Why the best run missed the target by more than [`REACHED`]: a limit of the bench that

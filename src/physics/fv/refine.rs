@@ -7,9 +7,9 @@
 //! C/2N, the error at 2N itself). The run at 2N is kept once every figure changed by less than
 //! the tolerance; the estimate is that change.
 
-use super::solver::{run_within, Solution};
+use super::solver::{estimate, run_within, Solution};
 use super::{FvError, Problem};
-use crate::physics::work::Limits;
+use crate::physics::work::{admit, Limits};
 
 /// How a doubling went: its tolerance, the cells it stopped at, the estimate of the
 /// figures' error there (their largest relative change over the last doubling), whether that
@@ -140,7 +140,11 @@ pub fn doubling<T, E>(
     ))
 }
 
-/// [`doubling`] of the finite-volume run `p` from `p.cells` cells, each run within `limits`.
+/// [`doubling`] of the finite-volume run `p` from `p.cells` cells to at most `max_cells`,
+/// within `limits` as a whole: the ladder to its last rung is estimated and admitted before
+/// the first run (the sum of every rung's cell updates, the largest rung's memory), and each
+/// run may spend only what the runs before it left (issue 49: `--cells auto:1e-9` was
+/// estimated as its first 25-cell run, "~0 s", and ran 151 s).
 pub fn refine(
     p: &Problem,
     tol: f64,
@@ -148,22 +152,60 @@ pub fn refine(
     limits: &Limits,
     figures: impl Fn(&Solution) -> Vec<Option<f64>>,
 ) -> Result<Refined, FvError> {
+    let at = |n: usize| Problem {
+        cells: n,
+        ..p.clone()
+    };
+    let (updates, bytes) = ladder_estimate(p.cells, max_cells, |n| estimate(&at(n)));
+    admit(
+        &format!(
+            "a refinement of the finite volumes from {} to at most {} cells (every rung)",
+            p.cells,
+            rungs(p.cells, max_cells).last().copied().unwrap_or(p.cells)
+        ),
+        updates,
+        bytes,
+        limits,
+        "use a looser tolerance, a shorter window or fixed cells",
+    )?;
+    let mut spent = 0.0;
     let (solution, doubling) = doubling(
         p.cells,
         max_cells,
         tol,
         |n| {
-            run_within(
-                &Problem {
-                    cells: n,
-                    ..p.clone()
-                },
-                limits,
-            )
+            let left = Limits {
+                max_cell_updates: limits.max_cell_updates - spent,
+                ..*limits
+            };
+            let sol = run_within(&at(n), &left)?;
+            spent += sol.stats.cell_updates as f64;
+            Ok::<_, FvError>(sol)
         },
         figures,
     )?;
     Ok(Refined { solution, doubling })
+}
+
+/// The cells of every rung [`doubling`] may run: `start`, twice as many, ... up to `max`.
+pub fn rungs(start: usize, max: usize) -> Vec<usize> {
+    let mut out = vec![start];
+    let mut n = start;
+    while n * 2 <= max {
+        n *= 2;
+        out.push(n);
+    }
+    out
+}
+
+/// The work of a whole ladder ([`rungs`]) from each rung's estimate (cell updates, bytes):
+/// the sum of the updates and the largest rung's bytes (one run is held at a time, and the
+/// last kept).
+pub fn ladder_estimate(start: usize, max: usize, rung: impl Fn(usize) -> (f64, f64)) -> (f64, f64) {
+    rungs(start, max)
+        .into_iter()
+        .map(rung)
+        .fold((0.0, 0.0), |(u, b), (ur, br)| (u + ur, b.max(br)))
 }
 
 #[cfg(test)]

@@ -646,12 +646,46 @@ impl Bar {
             let fine = e.is_finite()
                 && self.fs[i].is_finite()
                 && self.fs[i + 1].is_finite()
-                && 1.0 - e >= self.gap_factor * (1.0 - local);
+                && 1.0 - e >= self.gap_factor * (1.0 - local)
+                && (!self.limited || self.holds_in_tension(i, e));
             if !fine {
                 self.offending.push(i);
             }
         }
         self.offending.is_empty()
+    }
+
+    /// How far past its strength a cell may be pulled, as a fraction of its strength and its
+    /// critical point's stress: 1 Pa in a cell crushed at 1 MPa, far below a gauge's noise,
+    /// and the size of the second-order update's ripple about zero in crushed cells that
+    /// would otherwise redo a quarter of the steps.
+    const TENSION_SLACK: f64 = 1e-6;
+
+    /// Whether cell `i` at strain `e` stays within what it holds in tension: on its unloading
+    /// line (e at or below its critical point's strain; beyond, it is on the envelope, in
+    /// compression) the stress sigma_cp + E_u (e - eps_cp) may not pull harder than its
+    /// strength (zero for a crushed cell), to rounding. The interfaces open where their star
+    /// stress would pass the strength, but a second-order update, and the first-order one
+    /// past a Courant number of 1/2, is no average of those star states and can take a cell
+    /// past it (issue 49: -131 kPa in cement-384, which holds 57.6 kPa, at CFL 1); such a step
+    /// is redone first order, then halved, as one that leaves the model. At a Courant number
+    /// of at most 1/2 the first-order update averages the Riemann states on the cell's own
+    /// unloading line, none of which pulls past the strength, so the redo always ends. The
+    /// first cell may be pulled as hard as the loaded face pulls it (the face cannot open),
+    /// and a cell already past its strength so (the face's pull, or the strength lost to
+    /// crushing) no further.
+    #[inline]
+    fn holds_in_tension(&self, i: usize, e: f64) -> bool {
+        if e > self.cpe[i] {
+            return true;
+        }
+        let s = self.cps[i] + self.eu[i] * (e - self.cpe[i]);
+        // the loaded face cannot open: its drive pulls the first cell as hard as it pulls
+        // (a gas below ambient on a crushed face layer); and a cell the face pulled past its
+        // strength may relax from there, not be pulled further
+        let pulled = if i == 0 { -self.fs[0] } else { 0.0 };
+        let strength = self.strength[i].max(pulled).max(-self.sig[i]);
+        s >= -strength - Self::TENSION_SLACK * (strength + self.cps[i].abs())
     }
 
     fn profile(&self) -> Profile {
@@ -683,8 +717,7 @@ fn fastest_wave(p: &Problem) -> f64 {
 /// The work and memory of a run of `p`: cell updates at the fastest wave's step
 /// (`fastest_wave`), four f64 per step of history, three per x-t cell and per profile cell.
 pub fn estimate(p: &Problem) -> (f64, f64) {
-    let dx = p.length_m / p.cells as f64;
-    let steps = p.t_end * fastest_wave(p) / (p.cfl * dx);
+    let steps = estimated_steps(p);
     let updates = steps * p.cells as f64;
     let cols = p.cells.min(500) as f64;
     let bytes = 8.0
@@ -693,6 +726,45 @@ pub fn estimate(p: &Problem) -> (f64, f64) {
             + 3.0 * p.profile_times.len() as f64 * p.cells as f64
             + 40.0 * p.cells as f64);
     (updates, bytes)
+}
+
+/// The steps of a run of `p` at the fastest wave's step ([`estimate`]).
+fn estimated_steps(p: &Problem) -> f64 {
+    let dx = p.length_m / p.cells as f64;
+    p.t_end * fastest_wave(p) / (p.cfl * dx)
+}
+
+/// Bytes a run's answer takes as JSON values (`model fv --json`, the Python package's dict):
+/// every number of the histories (four a step), the profiles (three a cell) and the x-t
+/// field (three a cell of at most 500 columns) held as a `serde_json::Value`, its text and
+/// the growth of both: ~200 bytes a number (measured: 1.19 GB at the peak for 6.2 M numbers,
+/// `model fv --cells 1000 --profiles` x 2000 --json; 110 MB without --json). Issue 49: 9999
+/// profiles of 3000 cells passed the 2 GB check, and the interpreter grew to 18 GB.
+pub fn answer_bytes(p: &Problem) -> f64 {
+    let cols = p.cells.min(500) as f64;
+    let numbers = 4.0 * estimated_steps(p)
+        + 3.0 * p.profile_times.len() as f64 * p.cells as f64
+        + 3.0 * p.xt_rows as f64 * cols;
+    200.0 * numbers
+}
+
+/// Admit the answer of a run of `p` as JSON values ([`answer_bytes`]) beside the run's own
+/// memory ([`estimate`]), or refuse it before it starts.
+pub fn admit_answer(p: &Problem, limits: &Limits) -> Result<(), FvError> {
+    let (updates, bytes) = estimate(p);
+    admit(
+        &format!(
+            "a finite-volume run of {} cells over {} s with its answer as JSON ({} profiles)",
+            p.cells,
+            p.t_end,
+            p.profile_times.len()
+        ),
+        updates,
+        bytes + answer_bytes(p),
+        limits,
+        "use fewer profiles, fewer cells, fewer x-t rows or a shorter window",
+    )?;
+    Ok(())
 }
 
 fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
@@ -721,6 +793,16 @@ fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
             "the initial stress",
             "finite",
             format!("{} Pa", p.initial_stress),
+        );
+    }
+    // a bar may not start pulled past what its foam holds in tension (issue 49: -100 kPa
+    // was accepted past cement-384's 57.6 kPa and pulled the rod)
+    let holds = p.foam.tension.bond_strength(p.foam.tension.strength_pa);
+    if p.initial_stress < -holds {
+        return bad(
+            "the initial stress",
+            "no more tension than the foam's tensile strength and its bond",
+            format!("{} Pa with a strength of {} Pa", p.initial_stress, holds),
         );
     }
     for &t in &p.profile_times {

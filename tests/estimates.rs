@@ -1,0 +1,120 @@
+//! Issue 49, cause 4: the estimate is of the whole command, and the limit holds for it: the
+//! refinement ladder of `--cells auto` to its last rung, the answer's profiles as JSON, and
+//! every run of `tube --match`'s search.
+
+mod common;
+use common::*;
+
+/// The cell updates a refusal states ("needs about 5.7e8 cell updates").
+fn stated_updates(err: &str) -> f64 {
+    let at = err.find("needs about ").expect(err) + "needs about ".len();
+    err[at..].split(' ').next().unwrap().parse().expect(err)
+}
+
+fn fv_args<'a>(cells: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "model",
+        "fv",
+        "--material",
+        "cement-384",
+        "--length",
+        "100mm",
+        "--cells",
+        cells,
+        "--load",
+        "step:1MPa",
+        "--t-end",
+        "1ms",
+    ];
+    a.extend_from_slice(extra);
+    a
+}
+
+/// `--cells auto:1e-9` (a tolerance no doubling meets: every rung runs) is estimated as the
+/// whole ladder, within a factor of 3 of the cell updates its runs make (each rung run here
+/// with fixed cells); below that it is refused before any run, above it runs.
+#[test]
+fn cells_auto_is_estimated_to_its_last_rung() {
+    let (code, _, err) = blastlab(&fv_args("auto:1e-9", &["--max-work", "1e3"]));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("from 25 to at most 3200 cells"), "{err}");
+    let estimate = stated_updates(&err);
+    let auto = blastlab_json(&fv_args("auto:1e-9", &["--json"]));
+    let mut done = 0.0;
+    for r in auto["refinement"]["runs"].as_array().unwrap() {
+        let n = r["cells"].as_u64().unwrap().to_string();
+        let v = blastlab_json(&fv_args(&n, &["--json"]));
+        done += v["stats"]["cell_updates"].as_f64().unwrap();
+    }
+    assert!(
+        estimate / done < 3.0 && done / estimate < 3.0,
+        "estimate {estimate:e} against {done:e} done"
+    );
+    // a limit below the ladder's work refuses it up front, whatever the first rung costs
+    let (code, out, err) = blastlab(&fv_args(
+        "auto:1e-9",
+        &["--max-work", &format!("{}", 0.5 * estimate)],
+    ));
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("every rung"), "{err}");
+}
+
+/// The answer's profiles count: 9999 profiles of 3000 cells as JSON are refused up front
+/// (the run alone needs a few hundred MB; its dict or JSON text ~18 GB).
+#[test]
+fn profiles_count_in_the_memory_estimate() {
+    let times: Vec<String> = (1..10000).map(|k| format!("{k}e-7s")).collect();
+    let times = times.join(",");
+    let mut a = fv_args("3000", &["--profiles", &times, "--json"]);
+    let (code, out, err) = blastlab(&a);
+    assert_eq!(code, 2, "{}{err}", &out[..out.len().min(200)]);
+    assert!(
+        err.contains("9999 profiles") && err.contains("fewer profiles"),
+        "{err}"
+    );
+    // a handful of profiles runs
+    a[7] = "100";
+    let p = a.iter().position(|x| x.starts_with("1e-7s,")).unwrap();
+    a[p] = "0.1ms,0.5ms";
+    let v = blastlab_json(&a);
+    assert_eq!(v["profiles"].as_array().unwrap().len(), 2);
+}
+
+/// `tube --match` is admitted for its whole search before the first run: a limit below it
+/// refuses at once, naming the search; the stated work bounds the work the search does.
+#[test]
+fn the_tube_search_is_admitted_as_a_whole() {
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "tube",
+            "--match",
+            "1.3MPa:2.7kPa.s",
+            "--driver",
+            "helium:40bar:2m",
+            "--driven",
+            "air:1bar:3.3m",
+            "--cells",
+            "300",
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let (code, out, err) = blastlab(&args(&["--max-work", "1e3"]));
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("a search of up to 10 shock-tube runs"),
+        "{err}"
+    );
+    let estimate = stated_updates(&err);
+    let m = blastlab_json(&args(&["--json"]));
+    let done = m["match"]["updates"].as_f64().unwrap();
+    assert!(
+        estimate >= done,
+        "estimate {estimate:e} below the {done:e} done"
+    );
+    // worst case 10 runs, each estimated ~2x high: the search ran at least 4
+    assert!(
+        estimate / done < 6.0,
+        "estimate {estimate:e} against {done:e}"
+    );
+}
