@@ -749,3 +749,83 @@ fn a_fifo_given_as_an_input_is_refused_not_waited_on() {
         assert!(err.contains("not a regular file"), "{args:?}: {err}");
     }
 }
+
+/// Issue 49: a campaign manifest sets a channel's status (`channel.NAME.status`), as the
+/// README and docs/REDUCTION.md say, checked where the manifest is read; other `channel.*`
+/// keys, a status that is none, and a channel the record lacks are refused naming the key.
+#[test]
+fn a_manifest_sets_a_channels_status() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(fixture("twin/D01.csv"), dir.path().join("D01.csv")).unwrap();
+    let write = |meta: &str| {
+        std::fs::write(
+            dir.path().join("manifest.toml"),
+            format!("[[record]]\nfile = \"D01.csv\"\nmeta = {{ {meta} }}\n"),
+        )
+        .unwrap()
+    };
+    let campaign = |out: &std::path::Path| {
+        blastlab(&[
+            "campaign",
+            dir.path().to_str().unwrap(),
+            "--models",
+            "none",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    write("\"channel.SG3.status\" = \"dead\"");
+    let out = dir.path().join("out");
+    let (code, _, err) = campaign(&out);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("D01/reduction.json")).unwrap())
+            .unwrap();
+    let sg3 = r["instruments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|i| i["channel"] == "SG3")
+        .unwrap();
+    assert_ne!(sg3["action"], "none", "{sg3}");
+    for (meta, word) in [
+        (
+            "\"channel.SG3.status\" = \"broken-ish\"",
+            "expected one of ok, dead",
+        ),
+        (
+            "\"channel.SG3.unit\" = \"mV\"",
+            "sets channel.NAME.status only",
+        ),
+        ("\"channel.SG9.status\" = \"dead\"", "no channel \"SG9\""),
+    ] {
+        write(meta);
+        let out = dir.path().join("out2");
+        let (code, _, err) = campaign(&out);
+        assert_eq!(code, 2, "{meta}: {err}");
+        assert!(err.contains(word), "{meta}: {err}");
+    }
+}
+
+/// Issue 49: two contradictory `channel.SG3.status` lines in one record are refused naming
+/// both lines (the last won).
+#[test]
+fn a_channel_attribute_given_twice_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(fixture("twin/D01.csv")).unwrap();
+    let text = text.replacen(
+        "# channel.P1.kind: pressure\n",
+        "# channel.SG3.status: dead\n# channel.P1.kind: pressure\n# channel.SG3.status: ok\n",
+        1,
+    );
+    let p = dir.path().join("D01.csv");
+    std::fs::write(&p, text).unwrap();
+    let (code, _, err) = blastlab(&["info", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("line 13")
+            && err.contains("on line 11")
+            && err.contains("each channel attribute once"),
+        "{err}"
+    );
+}

@@ -183,6 +183,21 @@ impl CampaignInput {
                         "record[{k}] meta {key}: expected a string, number or date"
                     ))
                 })?;
+                // a channel's status (README, docs/REDUCTION.md): the one channel attribute a
+                // manifest sets, checked here and set on the channel when the record is read
+                if let Some(rest) = key.strip_prefix("channel.") {
+                    let status = rest.strip_suffix(".status").filter(|c| !c.is_empty());
+                    if status.is_none() {
+                        return Err(bad(format!(
+                            "record[{k}] meta {key}: a manifest sets channel.NAME.status only"
+                        )));
+                    }
+                    if crate::dsp::health::Status::parse(&mv.to_string()).is_none() {
+                        return Err(bad(format!(
+                            "record[{k}] meta {key} = {mv}: expected one of ok, dead, disconnected, drop, inverted"
+                        )));
+                    }
+                }
                 sets.push((key.clone(), mv));
             }
             // the overrides are held to the record model's rules here, where they are
@@ -191,7 +206,7 @@ impl CampaignInput {
             probe.meta.set("shot_id", "probe");
             probe.meta.set("kind", "foam");
             probe.meta.set("sample_rate_hz", 1.0);
-            for (key, v) in &sets {
+            for (key, v) in sets.iter().filter(|(key, _)| !key.starts_with("channel.")) {
                 probe.meta.set(key.clone(), v.clone());
             }
             match probe.validate_meta(path) {
@@ -267,6 +282,21 @@ pub(super) fn read_with(
     let loaded = read_record(path)?;
     let mut record = loaded.record;
     for (k, v) in sets {
+        // channel.NAME.status (checked where the manifest was read) goes on the channel
+        if let Some(name) = k
+            .strip_prefix("channel.")
+            .and_then(|r| r.strip_suffix(".status"))
+        {
+            let c = record.channel_mut(name).ok_or_else(|| {
+                RecordError::invalid(
+                    path,
+                    format!("the manifest's {k}"),
+                    format!("the record has no channel {name:?}"),
+                )
+            })?;
+            c.extra.set("status", v.clone());
+            continue;
+        }
         record.meta.set(k.clone(), v.clone());
     }
     // a manifest's overrides are held to the rules of the record's own metadata

@@ -430,6 +430,22 @@ fn metadata_line(
                 k,
             )
         })?;
+        // one channel attribute twice with two values: say which, not keep the last
+        if let Some(first) = pending
+            .iter()
+            .find(|p| p.channel == ch && p.attr == attr && p.value.to_string() != value.to_string())
+        {
+            return Err(csv_err(
+                path,
+                line_no,
+                "1",
+                "each channel attribute once",
+                format!(
+                    "{k} = {value} here and {} on line {}",
+                    first.value, first.line
+                ),
+            ));
+        }
         pending.push(PendingAttr {
             channel: ch.to_string(),
             attr: attr.to_string(),
