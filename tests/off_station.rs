@@ -62,3 +62,43 @@ fn gauges_loaded_half_a_millisecond_apart_are_refused_naming_both_groups() {
     assert!(!err.contains("disconnected"), "{err}");
     assert!(!out.exists());
 }
+
+/// Issue 49: a record with no pre-trigger samples (it starts after the incident shock has
+/// passed P2) says so, not that P2 and P1 look swapped.
+#[test]
+fn a_record_without_its_pre_trigger_part_says_so() {
+    let text = std::fs::read_to_string(fixture("twin/F384-L102.csv")).unwrap();
+    let mut out = Vec::new();
+    let mut row = 0;
+    let mut header = true;
+    for line in text.lines() {
+        if line.starts_with('#') {
+            out.push(line.replace("# trigger_sample: 1250", "# trigger_sample: 0"));
+        } else if header {
+            out.push(line.to_string());
+            header = false;
+        } else {
+            row += 1;
+            if row > 1250 {
+                out.push(line.to_string());
+            }
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("late.csv");
+    std::fs::write(&p, out.join("\n") + "\n").unwrap();
+    let (code, _, err) = blastlab(&[
+        "reduce",
+        p.to_str().unwrap(),
+        "--factor",
+        "6.1e5",
+        "--models",
+        "none",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("0 samples before its trigger") && err.contains("pre-trigger part"),
+        "{err}"
+    );
+    assert!(!err.contains("look swapped"), "{err}");
+}

@@ -278,7 +278,24 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     // the instruments' health (dsp::health): verdicts, and what is done about them
     let health = instruments_health(&graw, &gauge_idx, &praw, &all_p, &status, fs);
     findings.extend(health.findings.iter().cloned());
-    let findings = verdicts(findings, health.refusal.as_deref(), &mut notes)?;
+    // a record that starts at or after the shock has no quiet part to place its channels
+    // by: say so, not that two channels look swapped (issue 49)
+    let refusal = match &health.refusal {
+        Some(_)
+            if (quiet as i64).min(trigger) < MIN_QUIET as i64
+                && health
+                    .findings
+                    .iter()
+                    .any(|f| f.verdict == super::health::Verdict::WrongPlace) =>
+        {
+            Some(format!(
+                "the record has {} samples before its trigger and {quiet} quiet ones before its first front: it seems to start at or after the shock (a record needs at least {MIN_QUIET} quiet samples before its trigger), so its channels can be neither placed nor baselined; export it with its pre-trigger part",
+                trigger
+            ))
+        }
+        r => r.clone(),
+    };
+    let findings = verdicts(findings, refusal.as_deref(), &mut notes)?;
     let gsrc = gauge_sources(record, &graw, &gauge_idx, &health.gauge_sign);
     let gauge_names: Vec<String> = gauge_names
         .into_iter()
@@ -286,7 +303,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .filter(|(_, w)| **w != 0.0)
         .map(|(n, _)| n)
         .collect();
-    let gauge_mean_v = gauge_mean(&gsrc, opts, fs, &mut notes);
+    let gauge_mean_v = gauge_mean(&gsrc, gauge_idx.len(), opts, fs, &mut notes);
 
     // 4: rod front, ring, window
     let (rod_arrival, ring) = rod_front_and_ring(&gauge_mean_v, (quiet, n), fs, opts);
@@ -429,15 +446,23 @@ fn verdicts(
 }
 
 /// The gauges' signed mean (volts), with the amplifier's AC coupling undone when asked; empty,
-/// and noted, without strain channels.
+/// and noted, without strain channels (of the record's `strain_channels`, none used: a record
+/// whose every gauge was left out says so, not that it has none; issue 49).
 fn gauge_mean(
     gsrc: &[GaugeSource<'_>],
+    strain_channels: usize,
     opts: &ConditionOptions,
     fs: f64,
     notes: &mut Vec<String>,
 ) -> Vec<f64> {
     if gsrc.is_empty() {
-        notes.push("no strain channels: no transmitted stress".into());
+        notes.push(if strain_channels == 0 {
+            "no strain channels: no transmitted stress".into()
+        } else {
+            format!(
+                "every one of the {strain_channels} strain channels was left out (see the instruments' verdicts): no transmitted stress"
+            )
+        });
         return Vec::new();
     }
     let mut m = gauges::signed_mean(gsrc);

@@ -258,9 +258,10 @@ fn trial(
         .position(|&o| o > 0.01 * target.peak_pa)
         .ok_or_else(|| {
             MatchError::Run(format!(
-                "no shock reached the end within {t_end:.4} s at driver {:.4} MPa, {:.3} m",
+                "at driver {:.4} MPa, {:.3} m the pulse at the end stayed below 1% of the target's {:.4} MPa within {t_end:.4} s: the target is out of this tube's reach",
                 s.driver_pa / 1e6,
-                s.driver_m
+                s.driver_m,
+                target.peak_pa / 1e6
             ))
         })?;
     // each sample stands for the interval that ended at it
