@@ -4,20 +4,6 @@
 mod common;
 use common::*;
 
-fn rppl_l_cr(load: &str) -> f64 {
-    blastlab_json(&[
-        "model",
-        "rppl",
-        "--material",
-        "cement-384",
-        "--load",
-        load,
-        "--json",
-    ])["l_cr_m"]
-        .as_f64()
-        .unwrap()
-}
-
 /// A Friedlander of tiny b is its triangle (the form's b -> 0 limit): the RPPL critical
 /// length and the finite volumes' steps and applied impulse are the triangle's (the closed
 /// form cancelled: L_cr 1.06 mm for 509, 2.3 M steps for 9 229, 6138 Pa s of 6000).

@@ -328,19 +328,7 @@ fn a_reduced_shot_beside_a_threat() {
 /// against 66 mm). The Friedlander is printed to 7 digits, so the two agree to 1e-5.
 #[test]
 fn every_printed_load_is_the_threat_printed() {
-    let l_cr = |load: &str| {
-        blastlab_json(&[
-            "model",
-            "rppl",
-            "--material",
-            "cement-384",
-            "--load",
-            load,
-            "--json",
-        ])["l_cr_m"]
-            .as_f64()
-            .unwrap()
-    };
+    let l_cr = rppl_l_cr;
     for args in [
         vec!["5kg@3m", "--explosive", "C4"],
         vec!["5kg-PETN@3m"],

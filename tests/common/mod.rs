@@ -142,3 +142,18 @@ pub fn python() -> Option<PathBuf> {
     );
     None
 }
+
+/// The RPPL critical length (m) of cement-384 under a load spec (`model rppl --json`).
+pub fn rppl_l_cr(load: &str) -> f64 {
+    blastlab_json(&[
+        "model",
+        "rppl",
+        "--material",
+        "cement-384",
+        "--load",
+        load,
+        "--json",
+    ])["l_cr_m"]
+        .as_f64()
+        .unwrap()
+}
