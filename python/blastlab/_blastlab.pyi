@@ -152,7 +152,7 @@ def rppl(
 def fv(
     material: str,
     length: Quantity,
-    cells: int,
+    cells: Union[int, str],
     load: Optional[str] = None,
     *,
     t_end: Quantity,

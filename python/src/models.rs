@@ -75,7 +75,9 @@ pub fn rppl<'py>(
 /// (`pipelines/materials.toml`: cement foams at 0.15 sigma_p0) and the dict carries its
 /// `separations`; `tensile_strength`, `bond` (the distal glue) and `crushed_strain` replace
 /// the material's, `tensile_strength="none"` (or `math.inf`) carries any tension (the seed's
-/// model; `model fv --tensile-strength`). Ctrl-C stops the run between two steps.
+/// model; `model fv --tensile-strength`). `cells` is a number or `"auto[:TOL]"`, as
+/// `model fv --cells` (the dict then carries `refinement`). Ctrl-C stops the run between two
+/// steps.
 #[pyfunction]
 #[pyo3(signature = (material, length, cells, load=None, *, t_end, impactor=None, boundary="fixed".to_string(), cfl=0.6, scheme="waf".to_string(), limiter="vanleer".to_string(), initial_stress=None, profiles=Vec::new(), xt=0, max_work=2e9, max_memory=2147483648.0, tensile_strength=None, bond=None, crushed_strain=None))]
 #[allow(clippy::too_many_arguments)]
@@ -83,7 +85,7 @@ pub fn fv<'py>(
     py: Python<'py>,
     material: String,
     length: Bound<'py, PyAny>,
-    cells: usize,
+    cells: Bound<'py, PyAny>,
     load: Option<String>,
     t_end: Bound<'py, PyAny>,
     impactor: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)>,
@@ -141,10 +143,24 @@ pub fn fv<'py>(
         .iter()
         .map(|t| quantity(t, "profile time", TIME, (0.0, 10.0)))
         .collect::<PyResult<Vec<f64>>>()?;
+    // a number of cells or "auto[:TOL]", as `model fv --cells` (a bool is no number here)
+    let cells = {
+        use pyo3::types::PyBool;
+        let text = match cells.extract::<usize>() {
+            Ok(n) if !cells.is_instance_of::<PyBool>() => n.to_string(),
+            _ => cells
+                .extract::<String>()
+                .map_err(|_| crate::bad("cells: expected a number or \"auto[:TOL]\""))?,
+        };
+        blastlab::compare::FvCells::parse(&text).map_err(|e| crate::bad(e.to_string()))?
+    };
     let problem = Problem {
         foam,
         length_m: quantity(&length, "length", LENGTH, (1e-4, 10.0))?,
-        cells,
+        cells: match cells {
+            blastlab::compare::FvCells::Fixed(n) => n,
+            blastlab::compare::FvCells::Auto(_) => blastlab::compare::AUTO_START,
+        },
         cfl,
         scheme: Scheme::parse(&scheme, &limiter).map_err(|e| bad(&e))?,
         drive,
@@ -164,9 +180,29 @@ pub fn fv<'py>(
     let answer = crate::interruptible(py, move || {
         // the dict's numbers are admitted with the run (issue 49: 9999 profiles of 3000
         // cells passed the check on the run alone, and the interpreter grew to 18 GB)
-        blastlab::physics::fv::solver::admit_answer(&problem, &limits)?;
-        let sol = blastlab::physics::fv::run_within(&problem, &limits)?;
-        Ok(blastlab::compare::answers::fv_json(&material, &sol))
+        use blastlab::physics::fv::{refine, solver};
+        match cells {
+            blastlab::compare::FvCells::Fixed(_) => {
+                solver::admit_answer(&problem, &limits)?;
+                let sol = blastlab::physics::fv::run_within(&problem, &limits)?;
+                Ok(blastlab::compare::answers::fv_json(&material, &sol))
+            }
+            // the refinement ladder of `model fv --cells auto`, its answer with `refinement`
+            blastlab::compare::FvCells::Auto(tol) => {
+                let max = blastlab::compare::AUTO_MAX;
+                let last = Problem {
+                    cells: *refine::rungs(problem.cells, max)
+                        .last()
+                        .unwrap_or(&problem.cells),
+                    ..problem.clone()
+                };
+                solver::admit_answer(&last, &limits)?;
+                let r = refine::refine(&problem, tol, max, &limits, refine::distal_figures)?;
+                let mut out = blastlab::compare::answers::fv_json(&material, &r.solution);
+                out["refinement"] = serde_json::to_value(&r.doubling)?;
+                Ok(out)
+            }
+        }
     })?;
     to_py(py, &answer, true)
 }

@@ -283,6 +283,18 @@ def test_rppl_equals_cli():
     assert plain(got) == cli("model", "rppl", "--material", "cement-384", "--length", "20mm", "--load", "friedlander:2MPa:6ms:1.5", "--json")
 
 
+def test_fv_cells_auto_is_the_clis():
+    # issue 49: models.fv takes cells="auto[:TOL]" as model fv --cells does; a bool is no
+    # number of cells
+    got = blastlab.models.fv("cement-384", "100mm", "auto:2%", "step:1MPa", t_end="1ms")
+    want = cli("model", "fv", "--material", "cement-384", "--length", "100mm", "--cells", "auto:2%", "--load", "step:1MPa", "--t-end", "1ms", "--json")
+    assert without(plain(got), "wall_s") == without(want, "wall_s")
+    assert got["refinement"]["cells"] >= 50
+    for bad in (True, "many", 2.5):
+        with pytest.raises(blastlab.BadInput, match="cells"):
+            blastlab.models.fv("cement-384", "100mm", bad, "step:1MPa", t_end="1ms")
+
+
 def test_fv_equals_cli_and_closes_its_budgets():
     args = dict(material="al-foam-351", length="0.2m", cells=200, load="step:3.5MPa", t_end="0.3543ms", profiles=["0.1173ms", "0.2358ms"], xt=5)
     got = blastlab.models.fv(**args)
@@ -376,7 +388,7 @@ def test_bad_arguments_are_bad_input():
     with pytest.raises(blastlab.BadInput, match="length"):
         blastlab.models.fv("cement-384", 200.0, 10, "step:1MPa", t_end="1ms")
     with pytest.raises(blastlab.BadInput, match="cell updates"):
-        blastlab.models.fv("cement-384", 0.1, 100000, "step:1MPa", t_end="1s")
+        blastlab.models.fv("cement-384", 0.1, 20000, "step:1MPa", t_end="1s")
     with pytest.raises(blastlab.BadInput, match="only"):
         blastlab.verify("nope")
 
