@@ -190,12 +190,7 @@ pub fn fv<'py>(
             // the refinement ladder of `model fv --cells auto`, its answer with `refinement`
             blastlab::compare::FvCells::Auto(tol) => {
                 let max = blastlab::compare::AUTO_MAX;
-                let last = Problem {
-                    cells: *refine::rungs(problem.cells, max)
-                        .last()
-                        .unwrap_or(&problem.cells),
-                    ..problem.clone()
-                };
+                let last = refine::last_rung(&problem, max);
                 solver::admit_answer(&last, &limits)?;
                 let r = refine::refine(&problem, tol, max, &limits, refine::distal_figures)?;
                 let mut out = blastlab::compare::answers::fv_json(&material, &r.solution);

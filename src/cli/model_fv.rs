@@ -186,12 +186,7 @@ pub fn run(a: FvArgs) -> anyhow::Result<()> {
     if a.json {
         let last = match super::cells_flag(&a.cells)? {
             crate::compare::FvCells::Fixed(_) => p.clone(),
-            crate::compare::FvCells::Auto(_) => fv::Problem {
-                cells: *fv::refine::rungs(p.cells, crate::compare::AUTO_MAX)
-                    .last()
-                    .unwrap_or(&p.cells),
-                ..p.clone()
-            },
+            crate::compare::FvCells::Auto(_) => fv::refine::last_rung(&p, crate::compare::AUTO_MAX),
         };
         fv::solver::admit_answer(&last, &a.work.limits())?;
     }

@@ -187,6 +187,15 @@ pub fn refine(
     Ok(Refined { solution, doubling })
 }
 
+/// `p` at the cells of the last rung a refinement from `p.cells` to `max` may run: the run
+/// whose answer is the largest (what `model fv --json` and the Python package admit).
+pub fn last_rung(p: &Problem, max: usize) -> Problem {
+    Problem {
+        cells: *rungs(p.cells, max).last().unwrap_or(&p.cells),
+        ..p.clone()
+    }
+}
+
 /// The cells of every rung [`doubling`] may run: `start`, twice as many, ... up to `max`.
 pub fn rungs(start: usize, max: usize) -> Vec<usize> {
     let mut out = vec![start];
