@@ -25,6 +25,7 @@ pub mod provenance;
 pub mod record;
 pub mod reduce;
 pub mod report;
+pub mod shpb;
 pub mod twin;
 pub mod units;
 pub mod verify;

@@ -37,7 +37,7 @@ const LAYERS: &[&[&str]] = &[
     // the bench's load specs read a record's pressure channel (record:FILE:CHANNEL) and start
     // it at the shock's arrival: `bench::load` sits with the consumers of analysed records
     &["compare", "bench::load"],
-    &["reduce"],
+    &["reduce", "shpb"],
     &["twin"],
     &["campaign"],
     &["verify"],

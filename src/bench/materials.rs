@@ -27,6 +27,10 @@ struct Entry {
     tensile_strength_pa: Option<f64>,
     crushed_strain: Option<f64>,
     bond_pa: Option<f64>,
+    /// The strain rate the envelope was measured at (1/s): what `blastlab shpb` writes with
+    /// the law it fitted; for the reader, not used by the models.
+    #[allow(dead_code)]
+    strain_rate_per_s: Option<f64>,
 }
 
 /// Why a material cannot be had.

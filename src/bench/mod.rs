@@ -9,6 +9,7 @@
 //! recorded pressure channel (`record:FILE:CHANNEL`) conditioned and started at the shock's
 //! arrival, which needs the record, conditioning and analysis floors below it.
 
+pub mod bars;
 pub mod load;
 pub mod materials;
 pub mod rods;

@@ -18,6 +18,7 @@ mod model_fv;
 mod progress;
 mod reduce;
 mod run;
+mod shpb;
 mod threat;
 mod tube;
 mod twin;
@@ -119,6 +120,13 @@ enum Command {
         after_help = "Examples:\n  blastlab reduce F384-L200.mcap\n  blastlab reduce shot.h5 --factor 6.1e5 --models none --json\n  blastlab reduce shot.h5 --calibration R1/2026-11-16 --out reduced"
     )]
     Reduce(reduce::Args),
+    /// Reduce a split-Hopkinson (Kolsky) bar shot: the three waves at the specimen's faces,
+    /// its stress, strain and strain rate, the faces' balance, and a foam's plateau,
+    /// densification, energy and Eq 4.1 law (a material file for --material).
+    #[command(
+        after_help = "Examples:\n  blastlab shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --density 351kg/m3 --eps-d 0.818 --out bar-out\n  blastlab shpb fixtures/external-daq/SeeSst_SHPB_001_Ti25_30b_Al12b_0_001.txt --bar my-bar.toml --incident A1,A2 --transmitted A3,A4 --dispersion pochhammer-chree --json"
+    )]
+    Shpb(shpb::Args),
     /// A folder of shots: calibrate the rod on its direct shots, reduce every foam shot,
     /// group by material and blast, bracket L_cr and L_th beside the models' L_cr.
     #[command(
@@ -154,6 +162,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Convert(a) => convert::run(a),
         Command::Import(a) => import::run(a),
         Command::Filter(a) => filter::run(a),
+        Command::Shpb(a) => shpb::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Calibration(c) => calibrate::run_store(c),
         Command::Model(c) => model::run(c),
@@ -246,6 +255,9 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::physics::fsi::FsiError,
         crate::bench::materials::MaterialError,
         crate::bench::rods::RodError,
+        crate::bench::bars::BarError,
+        crate::shpb::ShpbError,
+        crate::shpb::outputs::NoMaterial,
         crate::bench::tube::TubeSpecError,
         crate::bench::tube::matching::MatchError,
         crate::record::RecordError,

@@ -1,5 +1,6 @@
 //! Pure numerics of the models: no file I/O, no CLI types.
 
+pub mod bar;
 pub mod blast;
 pub mod design;
 pub mod exact;

@@ -1,0 +1,274 @@
+//! `blastlab shpb` as a user runs it (issue 50): the foam bar shot that
+//! `tests/python/bar_shot.py` wrote (a massless Eq 4.1 specimen between the AL20 bars,
+//! integrated in Python: no blastlab code made it), its curve against the law it was made
+//! with, its fitted law used by `model fv`, and what is refused.
+
+mod common;
+use common::{assert_refused, blastlab, blastlab_json, fixture, floats};
+
+const SHOT: &str = "shpb/al-foam-351.csv";
+
+/// Eq 4.1 with the seed's Fig 4.1 constants (E 90 MPa, A 0.0294, alpha 1.5, eps_p0 0.024),
+/// written here from the seed.
+fn fig_4_1(eps: f64) -> f64 {
+    let (e, a, alpha, p0) = (9e7, 0.0294, 1.5, 0.024);
+    if eps <= p0 {
+        e * eps
+    } else {
+        e * p0 - a * e * (1.0f64 - p0).powf(-alpha) + a * e * (1.0 - eps).powf(-alpha)
+    }
+}
+
+fn reduce_json(extra: &[&str]) -> serde_json::Value {
+    let shot = fixture(SHOT);
+    let mut args = vec![
+        "shpb",
+        shot.to_str().unwrap(),
+        "--bar",
+        "AL20",
+        "--specimen",
+        "10mm:15mm",
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    blastlab_json(&args)
+}
+
+/// The reduced curve lies on the law the shot was made with, within 3% over the plateau
+/// (strains 0.05 to the largest, loading: the massless specimen is in equilibrium, so what
+/// is left is the gauges' 2 uV of noise on a 24 ue transmitted wave), and the fit gives the
+/// law's constants back within 2%.
+#[test]
+fn the_foam_shot_gives_back_its_law() {
+    let v = reduce_json(&[]);
+    let strain = floats(&v["strain"]);
+    let stress = floats(&v["stress_pa"]);
+    let top = v["peak_strain"].as_f64().unwrap();
+    assert!(top > 0.5, "{top}");
+    let mut checked = 0;
+    let mut last = 0.0;
+    for (e, s) in strain.iter().zip(&stress) {
+        if *e > 0.05 && *e > last && *e < top {
+            let want = fig_4_1(*e);
+            assert!((s / want - 1.0).abs() < 0.03, "eps {e}: {s} vs {want}");
+            checked += 1;
+        }
+        last = last.max(*e);
+    }
+    assert!(checked > 150, "{checked}");
+    let fit = &v["foam"]["fit"]["envelope"];
+    for (key, want) in [
+        ("e_pa", 9e7),
+        ("a", 0.0294),
+        ("alpha", 1.5),
+        ("eps_p0", 0.024),
+    ] {
+        let got = fit[key].as_f64().unwrap();
+        assert!((got / want - 1.0).abs() < 0.02, "{key}: {got} vs {want}");
+    }
+    // the massless specimen is balanced from its first 20 us on
+    assert!(v["balance"]["share_within"].as_f64().unwrap() > 0.95);
+    assert!(v["balance"]["from_s"].as_f64().unwrap() < 25e-6);
+    // the rate 2 c0 (eps_i - eps_t) / L0 of a 2.2e-3 incident strain, less the specimen's share
+    let rate = v["peak_strain_rate_per_s"].as_f64().unwrap();
+    let c0 = (71.7e9f64 / 2810.0).sqrt();
+    assert!(
+        rate < 2.0 * c0 * 2.2e-3 / 0.01 && rate > 0.95 * 2.0 * c0 * 2.2e-3 / 0.01,
+        "{rate}"
+    );
+    for key in [
+        "t_s",
+        "true_strain",
+        "true_stress_pa",
+        "strain_rate_per_s",
+        "warnings",
+    ] {
+        assert!(v[key].is_array(), "{key}");
+    }
+    for key in ["incident", "reflected", "transmitted"] {
+        assert_eq!(v["waves"][key].as_array().unwrap().len(), strain.len());
+    }
+    assert_eq!(v["method"], "one-wave");
+    // the dispersion correction changes a 20 us rise in 20 mm bars by little: the plateau
+    // stays on the law
+    let d = reduce_json(&["--dispersion", "pochhammer-chree"]);
+    assert_eq!(d["dispersion"], "pochhammer-chree");
+    let (ds, dst) = (floats(&d["strain"]), floats(&d["stress_pa"]));
+    let j = ds.iter().position(|e| *e > 0.3).unwrap();
+    assert!((dst[j] / fig_4_1(ds[j]) - 1.0).abs() < 0.03);
+}
+
+/// The fitted law, written as a material file, is what `model fv --material PATH` takes,
+/// and it answers as the library's al-foam-351 (the same law) within 0.5% of the peak.
+#[test]
+fn the_fitted_law_runs_in_the_finite_volumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bar-out");
+    let shot = fixture(SHOT);
+    let (code, text, err) = blastlab(&[
+        "shpb",
+        shot.to_str().unwrap(),
+        "--bar",
+        "AL20",
+        "--specimen",
+        "10mm:15mm",
+        "--density",
+        "351kg/m3",
+        "--eps-d",
+        "0.818",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("Eq 4.1: E 8.9"), "{text}");
+    let m = out.join("material.toml");
+    assert!(out.join("curve.csv").is_file() && out.join("bar-shot.json").is_file());
+    let run = |material: &str| {
+        let v = blastlab_json(&[
+            "model",
+            "fv",
+            "--material",
+            material,
+            "--length",
+            "100mm",
+            "--cells",
+            "100",
+            "--load",
+            "friedlander:2MPa:6ms:1.5",
+            "--t-end",
+            "8ms",
+            "--json",
+        ]);
+        floats(&v["transmitted_pa"]).into_iter().fold(0.0, f64::max)
+    };
+    let fitted = run(m.to_str().unwrap());
+    let library = run("al-foam-351");
+    assert!((fitted / library - 1.0).abs() < 0.005, "{fitted} {library}");
+    // without the density there is no material file, and the text says why
+    let (code, text, _) = blastlab(&[
+        "shpb",
+        shot.to_str().unwrap(),
+        "--bar",
+        "AL20",
+        "--specimen",
+        "10mm:15mm",
+    ]);
+    assert_eq!(code, 0);
+    assert!(
+        text.contains("material: none: the specimen's density is not known"),
+        "{text}"
+    );
+}
+
+/// The committed shot is what the Python writer writes (so the fixture's provenance holds).
+#[test]
+fn the_fixture_is_the_python_writers() {
+    let Some(py) = common::python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("shot.csv");
+    let st = std::process::Command::new(py)
+        .arg(common::root().join("tests/python/bar_shot.py"))
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(fixture(SHOT)).unwrap()
+    );
+}
+
+/// What is refused, with exit 2 and the words that say why.
+#[test]
+fn bad_bar_shots_are_refused() {
+    let shot = fixture(SHOT);
+    let s = shot.to_str().unwrap();
+    // the channels swapped: the "transmitted" pulse comes before the incident one
+    assert_refused(
+        &[
+            "shpb",
+            s,
+            "--bar",
+            "AL20",
+            "--specimen",
+            "10mm:15mm",
+            "--incident",
+            "transmitted",
+            "--transmitted",
+            "incident",
+        ],
+        "do not time like an incident and a transmitted bar",
+    );
+    assert_refused(&["shpb", s, "--bar", "AL20"], "give --specimen");
+    assert_refused(
+        &["shpb", s, "--bar", "no-such-bar", "--specimen", "1cm:1cm"],
+        "no bar \"no-such-bar\"",
+    );
+    assert_refused(
+        &["shpb", s, "--bar", "AL20", "--specimen", "1cm"],
+        "LENGTH:DIAMETER",
+    );
+    assert_refused(
+        &[
+            "shpb",
+            s,
+            "--bar",
+            "AL20",
+            "--specimen",
+            "1cm:1cm",
+            "--incident",
+            "P9",
+        ],
+        "no channel \"P9\"",
+    );
+    assert_refused(
+        &[
+            "shpb",
+            s,
+            "--bar",
+            "AL20",
+            "--specimen",
+            "1cm:1cm",
+            "--method",
+            "four-wave",
+        ],
+        "one-wave",
+    );
+    // a bar whose incident gauge is 0.1 m from the specimen: the 290 us pulse meets its
+    // reflection after 40 us
+    let dir = tempfile::tempdir().unwrap();
+    let short = dir.path().join("short.toml");
+    let text = std::fs::read_to_string(common::root().join("data/bars/AL20.toml"))
+        .unwrap()
+        .replace("gauge_to_specimen_m = 1.0", "gauge_to_specimen_m = 0.1");
+    std::fs::write(&short, text).unwrap();
+    let (code, _, err) = blastlab(&[
+        "shpb",
+        s,
+        "--bar",
+        short.to_str().unwrap(),
+        "--specimen",
+        "10mm:15mm",
+    ]);
+    // the record was shot with the gauge at 1.0 m: described at 0.1 m, the transmitted wave
+    // comes far too late for this bar, and that is what is said first
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("gauge distances"), "{err}");
+    // a strain channel in Pa is no gauge
+    let csv = dir.path().join("pa.csv");
+    let body = std::fs::read_to_string(&shot)
+        .unwrap()
+        .replacen("s,V,V", "s,Pa,V", 1);
+    std::fs::write(&csv, body).unwrap();
+    assert_refused(
+        &[
+            "shpb",
+            csv.to_str().unwrap(),
+            "--bar",
+            "AL20",
+            "--specimen",
+            "10mm:15mm",
+        ],
+        "a bar's gauge channel is in volts",
+    );
+}
