@@ -278,6 +278,7 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::reduce::ReduceError,
         crate::twin::ScenarioError,
         crate::twin::instruments::TwinError,
+        crate::twin::bar_shot::BarShotError,
         crate::twin::faults::FaultSpecError,
         crate::twin::faults::FaultProblem,
         crate::campaign::CampaignError,

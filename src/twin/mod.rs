@@ -23,6 +23,7 @@
 //! Same scenario, same bytes: the noise is seeded per shot and channel, no clock or path
 //! enters a file.
 
+pub mod bar_shot;
 mod blast;
 pub mod chain;
 pub mod faults;

@@ -56,6 +56,17 @@ pub enum Drive {
     /// A rigid impactor of mass per unit area m (kg/m^2) arriving at speed v (m/s) at t = 0
     /// (Sec 4.7.1). It separates when the contact would pull, and moves on freely.
     Impactor { mass_per_area: f64, speed: f64 },
+    /// An elastic incident bar against the face (a split-Hopkinson bar): the bar's incident
+    /// wave `incident` (its stress in the bar, Pa against s, reaching the face at t = 0), its
+    /// impedance `rho_c` (Pa s/m) and its section `area_ratio` times the specimen's. The face
+    /// carries the bar's force, `sigma = area_ratio (2 sigma_i - rho_c v)` (the incident
+    /// wave and its reflection); while that would pull, the face is free (sigma = 0: a
+    /// specimen is not glued to its bars).
+    Bar {
+        incident: Load,
+        rho_c: f64,
+        area_ratio: f64,
+    },
 }
 
 /// The distal end (X = L).

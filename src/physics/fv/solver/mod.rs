@@ -59,6 +59,14 @@ enum Left {
         v: f64,
         gap: f64,
     },
+    /// An incident bar ([`super::Drive::Bar`]): its wave's stress history, `1 / (rho c)` and
+    /// `A_s / (A_b rho c)`.
+    Bar {
+        load: Load,
+        impulse_t: f64,
+        per_rho_c: f64,
+        k: f64,
+    },
     /// A gas against the face (the air-foam interface): its state next to the face and the
     /// ambient pressure the foam's zero stress stands for.
     Gas {
@@ -341,6 +349,22 @@ impl Bar {
                 let (phi, e, spd) = f.prescribed_stress(&side, 0.0);
                 (0.0, side.v + phi, spd, e)
             }
+            Left::Bar {
+                load,
+                impulse_t,
+                per_rho_c,
+                k,
+            } => {
+                // the bar's face: v = 2 sigma_i / (rho c) - sigma k, the step's mean wave
+                let si = (load.impulse(self.t + dt) - impulse_t) / dt;
+                let free = 2.0 * si * per_rho_c;
+                let (s, e, spd) = f.solve_boundary(&side, *k, free - side.v, self.sst[0]);
+                if s >= 0.0 {
+                    return (s, free - s * k, spd, e);
+                }
+                let (phi, e, spd) = f.prescribed_stress(&side, 0.0);
+                (0.0, side.v + phi, spd, e)
+            }
             Left::Gas { gas, p_ambient } => {
                 // the gas-solid Riemann problem: the gas's wave u_g - f_g(p) (Eq 3.27) meets
                 // the foam's v_1 + phi(sigma) at sigma = p - p_ambient (the secant of Eq 3.35)
@@ -566,7 +590,11 @@ impl Bar {
             *gap += (face_v - v_mean) * dt;
             *v -= face_sigma * dt / *m;
         }
-        if let Left::Pressure { load, impulse_t } = &mut self.left {
+        if let Left::Pressure { load, impulse_t }
+        | Left::Bar {
+            load, impulse_t, ..
+        } = &mut self.left
+        {
             *impulse_t = load.impulse(self.t + dt);
         }
         self.work += face_sigma * face_v * dt;
@@ -708,6 +736,12 @@ fn fastest_wave(p: &Problem) -> f64 {
         Drive::Pressure(load) => load.peak(),
         // an impactor's stress is the foam's impedance times its speed at most
         Drive::Impactor { speed, .. } => f.rho0 * f.a_e * speed.abs(),
+        // a bar's face carries at most twice its incident wave (a rigid specimen)
+        Drive::Bar {
+            incident,
+            area_ratio,
+            ..
+        } => 2.0 * area_ratio * incident.peak(),
     };
     let loaded = f.state_at(peak.max(p.initial_stress).max(0.0));
     let speed = |e_u: f64| (e_u / f.rho0).sqrt();
@@ -844,6 +878,18 @@ fn check(p: &Problem, limits: &Limits) -> Result<(), FvError> {
             );
         }
     }
+    if let Drive::Bar {
+        rho_c, area_ratio, ..
+    } = p.drive
+    {
+        if !(rho_c > 0.0 && rho_c.is_finite() && area_ratio > 0.0 && area_ratio.is_finite()) {
+            return bad(
+                "an incident bar's impedance and area ratio",
+                "positive and finite",
+                format!("{rho_c} Pa s/m, {area_ratio}"),
+            );
+        }
+    }
     // a run the machine cannot finish is refused up front
     let (updates, bytes) = estimate(p);
     admit(
@@ -876,6 +922,16 @@ fn build(p: &Problem, limits: &Limits) -> Bar {
             m: *mass_per_area,
             v: *speed,
             gap: 0.0,
+        },
+        Drive::Bar {
+            incident,
+            rho_c,
+            area_ratio,
+        } => Left::Bar {
+            load: incident.clone(),
+            impulse_t: 0.0,
+            per_rho_c: 1.0 / rho_c,
+            k: 1.0 / (rho_c * area_ratio),
         },
     };
     let filled = |x: f64| vec![x; n];
@@ -1102,6 +1158,52 @@ mod tests {
     use crate::physics::fv::{FvError, Limiter};
     use crate::physics::load::Load;
     use crate::physics::material::FIG_4_1;
+
+    /// An incident bar on an elastic foam: before the distal end answers, the face's
+    /// stress is the impedances' closed form, `sigma = 2 r sigma_i z / (z + r rho c)`, with
+    /// `z = rho0 a_E` the foam's and `r` the bar's area over the specimen's; a bar's wave
+    /// that would pull leaves the face free.
+    #[test]
+    fn an_incident_bar_loads_the_face_by_the_impedances() {
+        let mut p = problem();
+        let (rho_c, r, si) = (2810.0 * 5051.3, 1.78, 0.5e6);
+        p.drive = Drive::Bar {
+            incident: Load::Step { p: si },
+            rho_c,
+            area_ratio: r,
+        };
+        // elastic: 2 r sigma_i z / (z + r rho c) stays below sigma_p0 (2.16 MPa)
+        let f = p.foam;
+        let want = 2.0 * r * si * f.z / (f.z + r * rho_c);
+        assert!(want < FIG_4_1.sigma_p0(), "{want}");
+        // within the first transit (0.1 m at 506 m/s: 198 us)
+        p.t_end = 100e-6;
+        let sol = run(&p).unwrap();
+        let late = sol.t_s.iter().position(|&t| t > 20e-6).unwrap();
+        for j in late..sol.t_s.len() {
+            assert!(
+                (sol.face_pa[j] / want - 1.0).abs() < 1e-6,
+                "{} {want}",
+                sol.face_pa[j]
+            );
+            let v = sol.face_v_m_s[j];
+            assert!((v - want / f.z).abs() < 1e-6 * v.abs(), "{v}");
+        }
+        // a tensile wave in the bar: the face stays free and unloaded
+        p.drive = Drive::Bar {
+            incident: Load::Step { p: -si },
+            rho_c,
+            area_ratio: r,
+        };
+        let sol = run(&p).unwrap();
+        assert!(sol.face_pa.iter().all(|s| *s == 0.0));
+        p.drive = Drive::Bar {
+            incident: Load::Step { p: si },
+            rho_c: -1.0,
+            area_ratio: r,
+        };
+        assert!(run(&p).is_err());
+    }
 
     fn problem() -> Problem {
         Problem {
