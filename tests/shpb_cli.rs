@@ -144,6 +144,22 @@ fn the_fitted_law_runs_in_the_finite_volumes() {
     let fitted = run(m.to_str().unwrap());
     let library = run("al-foam-351");
     assert!((fitted / library - 1.0).abs() < 0.005, "{fitted} {library}");
+    // the page: the five charts and the fit
+    let rep = dir.path().join("rep");
+    let (code, _, err) = blastlab(&[
+        "shpb",
+        shot.to_str().unwrap(),
+        "--bar",
+        "AL20",
+        "--specimen",
+        "10mm:15mm",
+        "--report",
+        rep.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let page = std::fs::read_to_string(rep.join("al-foam-351.html")).unwrap();
+    assert_eq!(page.matches("<svg").count(), 5);
+    assert!(page.contains("Eq 4.1 fit") && page.contains("No warnings."));
     // without the density there is no material file, and the text says why
     let (code, text, _) = blastlab(&[
         "shpb",

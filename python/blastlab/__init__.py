@@ -16,6 +16,7 @@ them in parallel; Ctrl-C stops a long run.
 
 from ._blastlab import (
     BadInput,
+    BarShot,
     Campaign,
     Error,
     Record,
@@ -25,12 +26,14 @@ from ._blastlab import (
     campaign,
     read,
     reduce,
+    shpb,
     verify,
 )
 from . import models
 
 __all__ = [
     "BadInput",
+    "BarShot",
     "Campaign",
     "Error",
     "Record",
@@ -41,5 +44,6 @@ __all__ = [
     "models",
     "read",
     "reduce",
+    "shpb",
     "verify",
 ]

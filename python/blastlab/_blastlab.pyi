@@ -171,3 +171,40 @@ def fv(
     crushed_strain: Optional[float] = None,
 ) -> Dict[str, Any]: ...
 def verify(only: Optional[str] = None) -> Dict[str, Any]: ...
+
+class BarShot:
+    """A split-Hopkinson bar shot reduced; attributes are the top-level keys of to_dict()."""
+
+    shot_id: str
+    bar: str
+    method: str
+    mode: str
+    peak_stress_pa: float
+    peak_strain: float
+    peak_strain_rate_per_s: float
+    balance: Dict[str, Any]
+    timing: Dict[str, Any]
+    foam: Optional[Dict[str, Any]]
+    warnings: List[str]
+    def to_dict(self) -> Dict[str, Any]:
+        """Equal to `blastlab shpb FILE --json`."""
+    @property
+    def curve(self) -> Dict[str, "np.ndarray"]: ...
+    @property
+    def material_toml(self) -> Optional[str]: ...
+    def _repr_html_(self) -> str: ...
+
+def shpb(
+    record: Union[Record, Path, str],
+    *,
+    bar: str,
+    specimen: Tuple[float, float],
+    incident: Optional[Sequence[str]] = None,
+    transmitted: Optional[Sequence[str]] = None,
+    mode: str = "compression",
+    method: str = "one-wave",
+    dispersion: Optional[str] = None,
+    align_bound: Union[str, float, None] = None,
+    density: Optional[float] = None,
+    eps_d: Optional[float] = None,
+) -> BarShot: ...

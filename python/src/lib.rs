@@ -16,6 +16,7 @@ mod convert;
 mod models;
 mod record;
 mod reduce;
+mod shpb;
 
 /// The library's allocator for the extension's own memory (`blastlab::huge_pages`): the
 /// records and traces it makes advised for huge pages, placed where the interpreter's malloc
@@ -138,6 +139,8 @@ fn _blastlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<record::Record>()?;
     m.add_class::<reduce::Reduction>()?;
     m.add_class::<reduce::Campaign>()?;
+    m.add_class::<shpb::BarShot>()?;
+    m.add_function(wrap_pyfunction!(shpb::shpb, m)?)?;
     m.add_function(wrap_pyfunction!(record::read, m)?)?;
     m.add_function(wrap_pyfunction!(reduce::reduce, m)?)?;
     m.add_function(wrap_pyfunction!(reduce::campaign, m)?)?;

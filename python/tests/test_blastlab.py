@@ -507,3 +507,53 @@ def test_reduce_cells_auto_equals_cli():
     assert blastlab.reduce(f, factor=6.11e5, models=("fv",), sweep=False, cells=200).to_dict()["models"]["fv"]["cells"] == 200
     with pytest.raises(blastlab.BadInput, match="cells"):
         blastlab.reduce(f, factor=6.11e5, cells="auto:90%")
+
+
+# --- the split-Hopkinson bar (issue 50) ---------------------------------------------------
+
+BAR_SHOT = ROOT / "fixtures" / "shpb" / "al-foam-351.csv"
+
+
+def test_shpb_equals_the_command(monkeypatch):
+    """blastlab.shpb's figures are `blastlab shpb --json`'s, and its arrays its curve."""
+    monkeypatch.chdir(ROOT)  # the bar is found in data/bars as the command finds it
+    want = cli("shpb", BAR_SHOT, "--bar", "AL20", "--specimen", "10mm:15mm",
+               "--density", "351kg/m3", "--eps-d", "0.818", "--json")
+    s = blastlab.shpb(BAR_SHOT, bar="AL20", specimen=(0.010, 0.015), density=351.0, eps_d=0.818)
+    got = plain(s.to_dict())
+    assert got == want
+    assert s.peak_stress_pa == want["peak_stress_pa"]
+    c = s.curve
+    assert np.array_equal(c["stress_pa"], np.array(want["stress_pa"]))
+    assert np.array_equal(c["reflected"], np.array(want["waves"]["reflected"]))
+    assert not c["strain"].flags.writeable
+    assert s.material_toml == want["material_toml"] and "envelope" in s.material_toml
+    assert "Bar shot" in s._repr_html_() and "<svg" in s._repr_html_()
+    # a record read in Python reduces the same
+    rec = blastlab.read(BAR_SHOT)
+    again = blastlab.shpb(rec, bar="AL20", specimen=(0.010, 0.015), density=351.0, eps_d=0.818)
+    assert plain(again.to_dict()) == want
+    # the fitted law is what the models take
+    assert abs(s.foam["fit"]["envelope"]["alpha"] / 1.5 - 1) < 0.02
+
+
+def test_shpb_refuses_what_the_command_refuses(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    code, err = cli("shpb", BAR_SHOT, "--bar", "AL20", "--specimen", "1cm:1cm",
+                    "--incident", "transmitted", "--transmitted", "incident", ok=False)
+    assert code == 2
+    with pytest.raises(blastlab.BadInput) as e:
+        blastlab.shpb(BAR_SHOT, bar="AL20", specimen=(0.01, 0.01),
+                      incident=["transmitted"], transmitted=["incident"])
+    assert str(e.value) in err
+    for kwargs in [dict(method="four-wave"), dict(mode="shear"), dict(align_bound=True),
+                   dict(align_bound=-1.0), dict(dispersion="magic"), dict(density=-1.0),
+                   dict(eps_d=1.5), dict(bar="no-such-bar")]:
+        args = dict(bar="AL20", specimen=(0.01, 0.015))
+        args.update(kwargs)
+        with pytest.raises(blastlab.BadInput):
+            blastlab.shpb(BAR_SHOT, **args)
+    with pytest.raises(blastlab.BadInput):
+        blastlab.shpb(42, bar="AL20", specimen=(0.01, 0.015))
+    with pytest.raises(blastlab.BadInput):
+        blastlab.shpb(BAR_SHOT, bar="AL20", specimen=(0.0, 0.015))

@@ -55,6 +55,10 @@ pub struct Args {
     /// DIR/material.toml (the fitted Eq 4.1 law for --material PATH).
     #[arg(long)]
     out: Option<std::path::PathBuf>,
+    /// Write the shot's HTML page: DIR/ID.html (the waves at the faces, the balance, the
+    /// curve beside its Eq 4.1 fit, the strain rate; opens offline).
+    #[arg(long)]
+    report: Option<std::path::PathBuf>,
     /// Answer in JSON.
     #[arg(long)]
     json: bool,
@@ -162,13 +166,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
         staged.commit()?;
     }
+    if let Some(dir) = &a.report {
+        let staged = crate::io::Staged::new(dir)?;
+        staged.write(
+            &crate::report::html::shot_file(&shot.shot_id),
+            &crate::report::bar_page::bar_page(&shot),
+        )?;
+        staged.commit()?;
+    }
     if a.json {
-        let mut v = serde_json::to_value(&shot)?;
-        v["material_toml"] = match &material {
-            Ok(m) => serde_json::Value::String(m.clone()),
-            Err(why) => serde_json::json!({ "none": why.to_string() }),
-        };
-        return print_json(&v);
+        return print_json(&outputs::answer(&shot, &material)?);
     }
     print_text(&shot, &path, &material, a.out.as_deref());
     Ok(())

@@ -41,21 +41,21 @@ fn pct(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:+.1}%", 100.0 * x))
 }
 
-fn page(title: &str, body: &str) -> String {
+pub(super) fn page(title: &str, body: &str) -> String {
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width\">\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
         esc(title)
     )
 }
 
-fn figure(svg: &str, caption: &str) -> String {
+pub(super) fn figure(svg: &str, caption: &str) -> String {
     format!(
         "<figure>\n{svg}<figcaption>{}</figcaption>\n</figure>\n",
         esc(caption)
     )
 }
 
-fn warnings(w: &[String]) -> String {
+pub(super) fn warnings(w: &[String]) -> String {
     if w.is_empty() {
         return "<div class=\"ok\">No warnings.</div>\n".into();
     }

@@ -13,6 +13,7 @@
 /// Rows of the finite volumes' x-t maps in a report.
 pub const XT_ROWS: usize = 80;
 
+pub mod bar_page;
 pub mod campaign;
 pub mod design_charts;
 pub mod figure;

@@ -86,3 +86,17 @@ pub fn material_toml(
         e.eps_p0
     ))
 }
+
+/// The shot as `blastlab shpb --json` answers it: the [`BarShot`] with `material_toml`, the
+/// fitted material's text or `{"none": why}`.
+pub fn answer(
+    s: &BarShot,
+    material: &Result<String, NoMaterial>,
+) -> Result<serde_json::Value, serde_json::Error> {
+    let mut v = serde_json::to_value(s)?;
+    v["material_toml"] = match material {
+        Ok(m) => serde_json::Value::String(m.clone()),
+        Err(why) => serde_json::json!({ "none": why.to_string() }),
+    };
+    Ok(v)
+}

@@ -1,0 +1,217 @@
+//! `blastlab.shpb`: a split-Hopkinson bar shot reduced as `blastlab shpb` reduces it.
+
+use crate::convert::to_py;
+use crate::record::Record;
+use blastlab::physics::bar::kolsky::{Method, Specimen};
+use blastlab::shpb::{outputs, Align, BarShot as Shot, Mode, Request};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+
+/// A bar shot reduced: `to_dict()` equals `blastlab shpb FILE --json`; its curve and waves
+/// as read-only numpy arrays (`curve`); the fitted material's text (`material_toml`, None
+/// when it cannot be had: `to_dict()["material_toml"]["none"]` says why); its page inline
+/// in Jupyter.
+#[pyclass(frozen, module = "blastlab", name = "BarShot")]
+pub struct BarShot {
+    s: Shot,
+    json: serde_json::Value,
+    material: Option<String>,
+}
+
+#[pymethods]
+impl BarShot {
+    /// The figures as `blastlab shpb FILE --json` gives them.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.json, false)
+    }
+
+    /// A top-level figure of `to_dict()` (`peak_stress_pa`, `balance`, `foam`, ...).
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        match self.json.get(name) {
+            Some(v) => to_py(py, v, false),
+            None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+                "BarShot has no figure {name:?} (see to_dict().keys())"
+            ))),
+        }
+    }
+
+    fn __dir__(&self) -> Vec<String> {
+        let mut names: Vec<String> = self
+            .json
+            .as_object()
+            .map(|o| o.keys().cloned().collect())
+            .unwrap_or_default();
+        names.extend(
+            ["to_dict", "curve", "material_toml"]
+                .iter()
+                .map(|s| s.to_string()),
+        );
+        names.sort();
+        names.dedup();
+        names
+    }
+
+    /// The fitted law as a material file's text (for `--material PATH`), or None.
+    #[getter]
+    fn material_toml(&self) -> Option<String> {
+        self.material.clone()
+    }
+
+    /// The curve and the face waves, read-only float64 arrays on one time grid: `t_s`,
+    /// `strain`, `stress_pa`, `strain_rate_per_s`, `true_strain`, `true_stress_pa`,
+    /// `incident`, `reflected`, `transmitted`.
+    #[getter]
+    fn curve<'py>(this: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let py = this.py();
+        let s = &this.get().s;
+        let d = PyDict::new(py);
+        let owner = this.clone().into_any();
+        for (k, x) in [
+            ("t_s", &s.t_s),
+            ("strain", &s.strain),
+            ("stress_pa", &s.stress_pa),
+            ("strain_rate_per_s", &s.strain_rate_per_s),
+            ("true_strain", &s.true_strain),
+            ("true_stress_pa", &s.true_stress_pa),
+            ("incident", &s.waves.incident),
+            ("reflected", &s.waves.reflected),
+            ("transmitted", &s.waves.transmitted),
+        ] {
+            // SAFETY: `x` belongs to the frozen BarShot `owner`, which nothing mutates
+            d.set_item(k, unsafe { crate::convert::readonly_view(&owner, x) }?)?;
+        }
+        Ok(d)
+    }
+
+    /// The shot's page (the waves, the balance, the curve and its fit), for Jupyter.
+    fn _repr_html_(&self) -> String {
+        blastlab::report::bar_page::bar_page(&self.s)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<blastlab.BarShot {} on {}: peak stress {:.4} MPa, peak strain {:.4}, {} warning(s)>",
+            self.s.shot_id,
+            self.s.bar,
+            self.s.peak_stress_pa / 1e6,
+            self.s.peak_strain,
+            self.s.warnings.len()
+        )
+    }
+}
+
+/// Reduce a bar shot (a `Record`, or a record file in any layout) as `blastlab shpb` does.
+/// `specimen` is (length, diameter) in metres; `align_bound` None (not aligned), "auto" or
+/// seconds; `density` in kg/m^3 and `eps_d` for the material file.
+#[pyfunction]
+#[pyo3(signature = (record, *, bar, specimen, incident=None, transmitted=None, mode="compression".to_string(), method="one-wave".to_string(), dispersion=None, align_bound=None, density=None, eps_d=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn shpb(
+    py: Python<'_>,
+    record: &Bound<'_, PyAny>,
+    bar: String,
+    specimen: (f64, f64),
+    incident: Option<Vec<String>>,
+    transmitted: Option<Vec<String>>,
+    mode: String,
+    method: String,
+    dispersion: Option<String>,
+    align_bound: Option<Bound<'_, PyAny>>,
+    density: Option<f64>,
+    eps_d: Option<f64>,
+) -> PyResult<BarShot> {
+    let mode = Mode::parse(&mode).ok_or_else(|| {
+        crate::bad(format!(
+            "mode {mode:?}: expected \"compression\" or \"tension\""
+        ))
+    })?;
+    let method = Method::parse(&method).ok_or_else(|| {
+        crate::bad(format!(
+            "method {method:?}: expected \"one-wave\", \"two-wave\" or \"three-wave\""
+        ))
+    })?;
+    let dispersion = match dispersion.as_deref() {
+        None | Some("none") => false,
+        Some("pochhammer-chree") => true,
+        Some(o) => {
+            return Err(crate::bad(format!(
+                "dispersion {o:?}: expected \"pochhammer-chree\" or None"
+            )))
+        }
+    };
+    let align =
+        match &align_bound {
+            None => Align::None,
+            Some(a) => match a.extract::<String>() {
+                Ok(t) if t == "auto" => Align::Auto,
+                Ok(t) if t == "none" => Align::None,
+                Ok(t) => {
+                    return Err(crate::bad(format!(
+                        "align_bound {t:?}: expected None, \"auto\" or a time in seconds"
+                    )))
+                }
+                Err(_) => match a.extract::<f64>() {
+                    Ok(b) if b.is_finite() && b >= 0.0 && a.extract::<bool>().is_err() => {
+                        Align::Within(b)
+                    }
+                    _ => return Err(crate::bad(
+                        "align_bound: expected None, \"auto\" or a time of 0 or more in seconds",
+                    )),
+                },
+            },
+        };
+    for (what, v) in [("density", density), ("eps_d", eps_d)] {
+        if let Some(v) = v {
+            let ok = v.is_finite() && v > 0.0 && (what != "eps_d" || v <= 1.0);
+            if !ok {
+                return Err(crate::bad(format!(
+                    "{what} {v}: expected a positive number{}",
+                    if what == "eps_d" { " up to 1" } else { "" }
+                )));
+            }
+        }
+    }
+    let held = record.downcast::<Record>().ok();
+    let (rec, source) = match &held {
+        Some(h) => {
+            let r = h.get();
+            (
+                Some(r.rec.clone()),
+                r.path
+                    .as_ref()
+                    .map_or_else(|| "record".to_string(), |p| p.display().to_string()),
+            )
+        }
+        None => {
+            let p = record.extract::<PathBuf>().map_err(|_| {
+                crate::bad("record: expected a blastlab.Record or a path to a record file")
+            })?;
+            (None, p.display().to_string())
+        }
+    };
+    let (s, json, material) = crate::detached(py, move || {
+        let rec = match rec {
+            Some(r) => r,
+            None => blastlab::record::read_record(std::path::Path::new(&source))?.record,
+        };
+        let req = Request {
+            bar: blastlab::bench::bars::resolve(&bar)?,
+            specimen: Specimen {
+                length_m: specimen.0,
+                diameter_m: specimen.1,
+            },
+            incident: incident.unwrap_or_default(),
+            transmitted: transmitted.unwrap_or_default(),
+            mode,
+            method,
+            dispersion,
+            align,
+        };
+        let s = blastlab::shpb::reduce(&rec, &source, &req)?;
+        let material = outputs::material_toml(&s, density, eps_d, &source);
+        let json = outputs::answer(&s, &material)?;
+        Ok((s, json, material.ok()))
+    })?;
+    Ok(BarShot { s, json, material })
+}
