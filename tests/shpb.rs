@@ -476,12 +476,14 @@ fn a_pulse_that_meets_its_reflection_is_not_reduced_past_it() {
     );
 }
 
-/// Dispersion: the waves at the faces are made here, carried to the gauges through the
-/// first Pochhammer-Chree mode by a plain discrete Fourier transform written in this test
-/// (blastlab's table gives `c(w)`; its roots are checked against a second solution of the
-/// frequency equation in the library's own tests), and `--dispersion pochhammer-chree`
-/// brings them back to their face shapes within 1% of the pulse, where carrying them back
-/// at the bar speed alone leaves the ringing of a 5 us rise in 20 mm bars.
+/// Dispersion: the striker's clean pulse at the incident gauge is carried to the faces and
+/// on to the transmitted gauge through the first Pochhammer-Chree mode by a plain discrete
+/// Fourier transform written in this test (blastlab's table gives `c(w)`; its roots are
+/// checked against a second solution of the frequency equation in the library's own tests),
+/// the specimen being of the bars' own impedance (the bar goes on). `--dispersion
+/// pochhammer-chree` gives the waves at the faces as this carriage made them, within 1% of
+/// the pulse; carrying them at the bar speed alone leaves the ringing of a 5 us rise in
+/// 20 mm bars, over 5%.
 #[test]
 fn dispersion_is_undone() {
     use blastlab::physics::bar::dispersion::PhaseVelocity;
@@ -495,13 +497,11 @@ fn dispersion_is_undone() {
     );
     let n = 2048;
     let dt = 1.0 / FS;
-    // a matched specimen (no reflection); the face pulse has a 5 us rise
     let sp = Specimen {
         length_m: 0.02,
         diameter_m: bi.diameter_m,
     };
-    let lag = sp.length_m / c;
-    let face = |t: f64| {
+    let clean = |t: f64| {
         let (r, p) = (5e-6, 150e-6);
         1e-3 * if t <= 0.0 {
             0.0
@@ -515,10 +515,10 @@ fn dispersion_is_undone() {
             0.0
         }
     };
-    // carry x(t) (on n samples) a distance d with a plain DFT
+    // carry x(t) (on n samples) a distance d with a plain DFT (the pulses sit well inside
+    // the record, so its circularity moves nothing into them)
     let carry = |x: &[f64], d: f64| -> Vec<f64> {
         let m = x.len();
-        let mut out = vec![0.0; m];
         let mut spec = vec![(0.0, 0.0); m / 2 + 1];
         for (k, s) in spec.iter_mut().enumerate() {
             let (mut re, mut im) = (0.0, 0.0);
@@ -534,48 +534,97 @@ fn dispersion_is_undone() {
                 re * phase.sin() + im * phase.cos(),
             );
         }
-        for (j, o) in out.iter_mut().enumerate() {
-            let mut v = spec[0].0;
-            for (k, s) in spec.iter().enumerate().skip(1) {
-                let ph = 2.0 * std::f64::consts::PI * (k * j) as f64 / m as f64;
-                let w = if k == m / 2 { 1.0 } else { 2.0 };
-                v += w * (s.0 * ph.cos() - s.1 * ph.sin());
-            }
-            *o = v / m as f64;
-        }
-        out
+        (0..m)
+            .map(|j| {
+                let mut v = spec[0].0;
+                for (k, s) in spec.iter().enumerate().skip(1) {
+                    let ph = 2.0 * std::f64::consts::PI * (k * j) as f64 / m as f64;
+                    let w = if k == m / 2 { 1.0 } else { 2.0 };
+                    v += w * (s.0 * ph.cos() - s.1 * ph.sin());
+                }
+                v / m as f64
+            })
+            .collect()
     };
-    // the face waves on a long, padded grid: the incident foot at the face at 800 us
-    let tf = 800e-6;
-    let inc_face: Vec<f64> = (0..n).map(|j| face(j as f64 * dt - tf)).collect();
-    let tr_face: Vec<f64> = (0..n).map(|j| face(j as f64 * dt - tf - lag)).collect();
-    let inc = carry(&inc_face, -xi); // the gauge sees it before the face does
-    let tr = carry(&tr_face, xt); // the transmitted gauge sees it after its face
+    let tg = 400e-6;
+    let inc: Vec<f64> = (0..n).map(|j| clean(j as f64 * dt - tg)).collect();
+    let face_inc = carry(&inc, xi);
+    let face_tr = carry(&inc, xi + sp.length_m);
+    let tr = carry(&inc, xi + sp.length_m + xt);
     let rec = record(&inc, &tr, b.incident.strain_per_volt().unwrap());
     let mut req = request(sp, Method::ThreeWave);
     let plain = reduce(&rec, "plain", &req).unwrap();
     req.dispersion = true;
     let fixed = reduce(&rec, "fixed", &req).unwrap();
-    let err = |s: &BarShot| {
-        // the shot's face time 0 is its detected foot: compare on the record's clock
-        let t_face0 = s.timing.incident_foot_s + xi / c;
+    // the largest difference from the carriage's faces, over the pulse, on the record's clock
+    let err = |s: &BarShot, w: &[f64], truth: &[f64]| {
+        let t0 = s.timing.incident_foot_s + xi / c;
         s.t_s
             .iter()
-            .zip(&s.waves.incident)
-            .map(|(t, v)| (v - face(t + t_face0 - tf)).abs())
+            .zip(w)
+            .map(|(t, v)| {
+                let k = (t0 + t) * FS;
+                let (i, f) = (k.floor() as usize, k - k.floor());
+                (v - (truth[i] + f * (truth[i + 1] - truth[i]))).abs()
+            })
             .fold(0.0f64, f64::max)
             / 1e-3
     };
-    assert!(err(&fixed) < 0.01, "{}", err(&fixed));
-    assert!(err(&plain) > 0.05, "{}", err(&plain));
-    let err_t = |s: &BarShot| {
-        let t_face0 = s.timing.incident_foot_s + xi / c;
-        s.t_s
-            .iter()
-            .zip(&s.waves.transmitted)
-            .map(|(t, v)| (v - face(t + t_face0 - tf - lag)).abs())
-            .fold(0.0f64, f64::max)
-            / 1e-3
+    let e_inc = err(&fixed, &fixed.waves.incident, &face_inc);
+    let e_tr = err(&fixed, &fixed.waves.transmitted, &face_tr);
+    assert!(e_inc < 0.01 && e_tr < 0.01, "{e_inc} {e_tr}");
+    let p_inc = err(&plain, &plain.waves.incident, &face_inc);
+    assert!(p_inc > 0.05, "{p_inc}");
+    assert!(fixed.waves.reflected.iter().all(|v| v.abs() < 0.01e-3));
+}
+
+/// A tension bar: the same shot with every wave's sign turned gives every figure with its
+/// sign turned (compression stays positive), and no foam figures.
+#[test]
+fn a_tension_shot_is_the_compression_shot_turned() {
+    let b = bar();
+    let c = b.incident.bar.wave_speed();
+    let (xi, xt) = (
+        b.incident.gauge_to_specimen_m,
+        b.transmitted.gauge_to_specimen_m,
+    );
+    let sp = Specimen {
+        length_m: 0.008,
+        diameter_m: 0.012,
     };
-    assert!(err_t(&fixed) < 0.01, "{}", err_t(&fixed));
+    let (ey, t0) = (0.35e-3, 300e-6);
+    let ei = |t: f64| pulse(t - t0, 1e-3);
+    let et = |t: f64| ei(t).min(ey);
+    let inc: Vec<f64> = (0..4000)
+        .map(|j| {
+            let t = j as f64 / FS;
+            ei(t) + (et(t - 2.0 * xi / c) - ei(t - 2.0 * xi / c))
+        })
+        .collect();
+    let tr: Vec<f64> = (0..4000)
+        .map(|j| et(j as f64 / FS - xi / c - xt / c))
+        .collect();
+    let per_volt = b.incident.strain_per_volt().unwrap();
+    let comp = reduce(
+        &record(&inc, &tr, per_volt),
+        "c",
+        &request(sp, Method::OneWave),
+    )
+    .unwrap();
+    let neg = |x: &[f64]| x.iter().map(|v| -v).collect::<Vec<f64>>();
+    let mut req = request(sp, Method::OneWave);
+    req.mode = Mode::Tension;
+    let ten = reduce(&record(&neg(&inc), &neg(&tr), per_volt), "t", &req).unwrap();
+    assert_eq!(comp.t_s.len(), ten.t_s.len());
+    for j in 0..comp.t_s.len() {
+        for (a, b) in [
+            (comp.stress_pa[j], ten.stress_pa[j]),
+            (comp.strain[j], ten.strain[j]),
+            (comp.strain_rate_per_s[j], ten.strain_rate_per_s[j]),
+        ] {
+            assert!((a + b).abs() <= 1e-6 * a.abs().max(1e-9), "{j}: {a} {b}");
+        }
+    }
+    assert!(ten.peak_stress_pa < 0.0 && (ten.peak_stress_pa + comp.peak_stress_pa).abs() < 1.0);
+    assert!(ten.foam.is_none() && comp.foam.is_some());
 }

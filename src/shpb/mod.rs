@@ -522,42 +522,6 @@ pub fn reduce(record: &Record, src: &str, req: &Request) -> Result<BarShot, Shpb
     let t_s: Vec<f64> = (0..m).map(|j| -pre + j as f64 * dt).collect();
 
     // each wave carried to its face
-    let carried = if req.dispersion {
-        let pv = |side: &BarSide, which: &str| {
-            let nu = side.bar.poisson.ok_or_else(|| crate::physics::Setting {
-                what: "the Pochhammer-Chree correction",
-                expected: "the bars' poisson_ratio in the bar description",
-                got: format!("none for the {which} bar"),
-            })?;
-            PhaseVelocity::first_mode(nu)
-        };
-        let (pvi, pvt) = (pv(bi, "incident")?, pv(bt, "transmitted")?);
-        let (ai, at) = (0.5 * bi.bar.diameter_m, 0.5 * bt.bar.diameter_m);
-        Some((
-            propagate(&gi.strain, dt, xi, ci, ai, &pvi),
-            propagate(&gi.strain, dt, -xi, ci, ai, &pvi),
-            propagate(&gt.strain, dt, -xt, ct, at, &pvt),
-        ))
-    } else {
-        None
-    };
-    // face time t on the record's clock: ti0 + xi / ci + t
-    let face_at = |which: usize, t: f64| -> f64 {
-        let rec = ti0 + xi / ci + t;
-        match (&carried, which) {
-            (Some((p, _, _)), 0) => pulses::at(p, rec * fs),
-            (Some((_, p, _)), 1) => pulses::at(p, rec * fs),
-            (Some((_, _, p)), _) => pulses::at(p, rec * fs),
-            (None, 0) => pulses::at(&gi.strain, (rec - xi / ci) * fs),
-            (None, 1) => pulses::at(&gi.strain, (rec + xi / ci) * fs),
-            (None, _) => pulses::at(&gt.strain, (rec + xt / ct) * fs),
-        }
-    };
-    let wave = |which: usize, lag: f64| -> Vec<f64> {
-        t_s.iter().map(|&t| face_at(which, t + lag)).collect()
-    };
-    let incident = wave(0, 0.0);
-    let transmitted = wave(2, 0.0);
     let bound = match req.align {
         Align::Within(b) if !(b.is_finite() && b >= 0.0) => {
             return Err(crate::physics::Setting {
@@ -571,6 +535,52 @@ pub fn reduce(record: &Record, src: &str, req: &Request) -> Result<BarShot, Shpb
         Align::Auto => 2.0 * (0.002 + 0.01 * xi) / ci,
         Align::None => 0.0,
     };
+    let carried = if req.dispersion {
+        let pv = |side: &BarSide, which: &str| {
+            let nu = side.bar.poisson.ok_or_else(|| crate::physics::Setting {
+                what: "the Pochhammer-Chree correction",
+                expected: "the bars' poisson_ratio in the bar description",
+                got: format!("none for the {which} bar"),
+            })?;
+            PhaseVelocity::first_mode(nu)
+        };
+        let (pvi, pvt) = (pv(bi, "incident")?, pv(bt, "transmitted")?);
+        let (ai, at) = (0.5 * bi.bar.diameter_m, 0.5 * bt.bar.diameter_m);
+        // only the stretch of the channel the window reads, with room for the carriage and
+        // the spread of its slowest frequencies (the first mode's phase velocity stays above
+        // half the bar speed): a long record is not transformed whole
+        let (lo_t, hi_t) = (ti0 + xi / ci - pre - bound, ti0 + xi / ci + end_s + bound);
+        let segment = |x: &[f64], d: f64, c: f64, pv: &PhaseVelocity, a: f64| {
+            let reach = 2.0 * d.abs() / c + pre;
+            let lo = (((lo_t - reach) * fs).floor().max(0.0) as usize).min(x.len());
+            let hi = (((hi_t + reach) * fs).ceil().max(0.0) as usize + 2).min(x.len());
+            (lo, propagate(&x[lo..hi.max(lo)], dt, d, c, a, pv))
+        };
+        Some((
+            segment(&gi.strain, xi, ci, &pvi, ai),
+            segment(&gi.strain, -xi, ci, &pvi, ai),
+            segment(&gt.strain, -xt, ct, &pvt, at),
+        ))
+    } else {
+        None
+    };
+    // face time t on the record's clock: ti0 + xi / ci + t
+    let face_at = |which: usize, t: f64| -> f64 {
+        let rec = ti0 + xi / ci + t;
+        match (&carried, which) {
+            (Some(((o, p), _, _)), 0) => pulses::at(p, rec * fs - *o as f64),
+            (Some((_, (o, p), _)), 1) => pulses::at(p, rec * fs - *o as f64),
+            (Some((_, _, (o, p))), _) => pulses::at(p, rec * fs - *o as f64),
+            (None, 0) => pulses::at(&gi.strain, (rec - xi / ci) * fs),
+            (None, 1) => pulses::at(&gi.strain, (rec + xi / ci) * fs),
+            (None, _) => pulses::at(&gt.strain, (rec + xt / ct) * fs),
+        }
+    };
+    let wave = |which: usize, lag: f64| -> Vec<f64> {
+        t_s.iter().map(|&t| face_at(which, t + lag)).collect()
+    };
+    let incident = wave(0, 0.0);
+    let transmitted = wave(2, 0.0);
     let nominal = wave(1, 0.0);
     let energy = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
     let lag = if bound > 0.0 && energy(&nominal) >= 0.0025 * energy(&incident) {
