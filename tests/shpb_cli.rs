@@ -288,3 +288,82 @@ fn bad_bar_shots_are_refused() {
         "a bar's gauge channel is in volts",
     );
 }
+
+/// A campaign folder with a bar shot (its bar and specimen in its metadata): the shot is
+/// reduced with the bar's analysis, not passed over, and its fitted law stands beside the
+/// library's for the material it names, within 2% (the shot was made from that law).
+#[test]
+fn a_campaign_reduces_its_bar_shots() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("shots");
+    std::fs::create_dir(&folder).unwrap();
+    let shot = fixture(SHOT);
+    let rec = folder.join("B351.h5");
+    let (code, _, err) = blastlab(&[
+        "import",
+        shot.to_str().unwrap(),
+        rec.to_str().unwrap(),
+        "--set",
+        "bar=AL20",
+        "--set",
+        "specimen.length_mm=10",
+        "--set",
+        "specimen.diameter_mm=15",
+        "--set",
+        "specimen.material=al-foam-351",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rep = dir.path().join("rep");
+    let v = blastlab_json(&[
+        "campaign",
+        folder.to_str().unwrap(),
+        "--models",
+        "none",
+        "--json",
+        "--report",
+        rep.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        v["skipped"].as_array().unwrap().len(),
+        0,
+        "{}",
+        v["skipped"]
+    );
+    let rows = v["bar_shots"].as_array().unwrap();
+    assert_eq!(rows.len(), 1);
+    let (fit, lib) = (&rows[0]["fitted"], &rows[0]["library"]);
+    for key in ["e_pa", "a", "alpha", "eps_p0"] {
+        let (f, l) = (fit[key].as_f64().unwrap(), lib[key].as_f64().unwrap());
+        assert!((f / l - 1.0).abs() < 0.02, "{key}: {f} vs {l}");
+    }
+    let page = std::fs::read_to_string(rep.join("index.html")).unwrap();
+    assert!(page.contains("Split-Hopkinson bar shots") && page.contains("al-foam-351"));
+    // a bar shot whose bar is unknown is listed with the reason, not as "not a blast shot"
+    let bad = folder.join("B352.h5");
+    let (code, _, err) = blastlab(&[
+        "import",
+        shot.to_str().unwrap(),
+        bad.to_str().unwrap(),
+        "--set",
+        "bar=NOPE",
+        "--set",
+        "shot_id=B352",
+        "--set",
+        "specimen.length_mm=10",
+        "--set",
+        "specimen.diameter_mm=15",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = blastlab_json(&[
+        "campaign",
+        folder.to_str().unwrap(),
+        "--models",
+        "none",
+        "--json",
+    ]);
+    let skipped = v["skipped"].to_string();
+    assert!(
+        skipped.contains("a bar shot on bar NOPE") && skipped.contains("no bar"),
+        "{skipped}"
+    );
+}

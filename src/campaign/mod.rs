@@ -33,6 +33,7 @@
 //! header), [`rods`] (the rods calibrated on the direct shots), [`groups`] (the groups, their
 //! brackets and the models' L_cr), [`truth`] (the twin's truth beside the recovered figures).
 
+pub mod bars;
 pub mod groups;
 pub mod input;
 pub mod rods;
@@ -196,6 +197,9 @@ pub struct CampaignReport {
     /// Every direct and foam shot, in input order.
     pub shots: Vec<ShotReduction>,
     pub groups: Vec<Group>,
+    /// The split-Hopkinson bar shots of the folder ([`bars`]), with their fitted laws.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bar_shots: Vec<bars::BarShotRow>,
     /// The twin's truth beside the recovered figures, for records that carry a truth file.
     pub truth: Vec<TruthShot>,
     pub warnings: Vec<String>,
@@ -314,6 +318,8 @@ pub fn run(
     input::refuse_duplicates(&loaded)?;
     let mut warnings = Vec::new();
     let mut skipped = input::skipped(input, &loaded);
+    let bar_shots = bars::reduce(&loaded, &mut skipped);
+    skipped.retain(|s| !s.1.is_empty());
     skipped.extend(unreadable);
     skipped.sort();
     // the rods, calibrated on the direct shots
@@ -350,6 +356,7 @@ pub fn run(
         rods,
         shots,
         groups,
+        bar_shots,
         warnings,
     })
 }

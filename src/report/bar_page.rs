@@ -189,3 +189,40 @@ pub fn bar_page(s: &BarShot) -> String {
     }
     page(&format!("Bar shot {}", s.shot_id), &b)
 }
+
+/// The campaign page's table of bar shots: each fitted law beside the library's (empty when
+/// the campaign has none).
+pub fn campaign_table(rows: &[crate::campaign::bars::BarShotRow]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut b = String::from(
+        "<h2>Split-Hopkinson bar shots</h2>\n<p>One-wave analysis; the seed's Eq 4.1 law fitted to each shot, beside the material library's law.</p>\n<table>\n<tr><th>shot</th><th>material</th><th>bar</th><th>rate (1/s)</th><th>plateau (MPa)</th><th>fitted E (MPa), A, alpha, eps_p0</th><th>library E (MPa), A, alpha, eps_p0</th><th>balanced</th></tr>\n",
+    );
+    let law = |e: Option<crate::physics::material::Envelope>| {
+        e.map_or("-".into(), |e| {
+            format!(
+                "{:.1}, {:.4}, {:.3}, {:.4}",
+                e.e_pa / 1e6,
+                e.a,
+                e.alpha,
+                e.eps_p0
+            )
+        })
+    };
+    for r in rows {
+        let _ = writeln!(
+            b,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0}%</td></tr>",
+            esc(&r.shot_id),
+            esc(r.material.as_deref().unwrap_or("-")),
+            esc(&r.bar),
+            r.strain_rate_per_s.map_or("-".into(), |v| format!("{v:.0}")),
+            r.plateau_stress_pa.map_or("-".into(), |v| format!("{:.3}", v / 1e6)),
+            law(r.fitted),
+            law(r.library),
+            100.0 * r.balance_share
+        );
+    }
+    b + "</table>\n"
+}

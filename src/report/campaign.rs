@@ -73,6 +73,7 @@ pub fn markdown(r: &CampaignReport) -> String {
     md_direct(&mut m, r);
     md_groups(&mut m, r);
     md_truth(&mut m, r);
+    md_bars(&mut m, r);
     md_notes(&mut m, r);
     m
 }
@@ -260,6 +261,56 @@ fn md_truth(m: &mut String, r: &CampaignReport) {
                 })
             );
         }
+    }
+}
+
+/// The split-Hopkinson bar shots, each fitted law beside the library's for its material.
+fn md_bars(m: &mut String, r: &CampaignReport) {
+    if r.bar_shots.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        m,
+        "\nSplit-Hopkinson bar shots (one-wave), the Eq 4.1 law fitted to each beside the material library's:\n"
+    );
+    let _ = writeln!(
+        m,
+        "| shot | material | bar | rate (1/s) | plateau (MPa) | E (MPa) | A | alpha | eps_p0 | library E, A, alpha, eps_p0 | balanced |"
+    );
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for b in &r.bar_shots {
+        let law = |e: &Option<crate::physics::material::Envelope>| match e {
+            Some(e) => format!(
+                "{:.1} | {:.4} | {:.3} | {:.4}",
+                e.e_pa / 1e6,
+                e.a,
+                e.alpha,
+                e.eps_p0
+            ),
+            None => "- | - | - | -".into(),
+        };
+        let lib = b.library.map_or("-".into(), |e| {
+            format!(
+                "{:.1}, {:.4}, {:.3}, {:.4}",
+                e.e_pa / 1e6,
+                e.a,
+                e.alpha,
+                e.eps_p0
+            )
+        });
+        let _ = writeln!(
+            m,
+            "| {} | {} | {} | {} | {} | {} | {lib} | {:.0}% |",
+            b.shot_id,
+            b.material.as_deref().unwrap_or("-"),
+            b.bar,
+            b.strain_rate_per_s
+                .map_or("-".into(), |v| format!("{v:.0}")),
+            b.plateau_stress_pa
+                .map_or("-".into(), |v| format!("{:.3}", v / 1e6)),
+            law(&b.fitted),
+            100.0 * b.balance_share
+        );
     }
 }
 

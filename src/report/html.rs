@@ -602,6 +602,7 @@ pub fn campaign_page(r: &CampaignReport) -> String {
             "Each group's transmitted peak and plateau against the specimen's length; the shaded span is the group's L_cr bracket.",
         );
     }
+    b += &super::bar_page::campaign_table(&r.bar_shots);
     page(
         &format!(
             "blastlab: campaign {}",
