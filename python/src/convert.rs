@@ -111,3 +111,31 @@ pub fn quantity(
     }
     Ok(x)
 }
+
+/// A top-level figure of a result's JSON as a Python attribute (`class` names the result in
+/// the error), for the result classes' `__getattr__`.
+pub fn figure<'py>(
+    py: Python<'py>,
+    json: &serde_json::Value,
+    name: &str,
+    class: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    match json.get(name) {
+        Some(v) => to_py(py, v, false),
+        None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+            "{class} has no figure {name:?} (see to_dict().keys())"
+        ))),
+    }
+}
+
+/// The names a result class shows to `dir()`: its JSON's top-level keys and `extra`.
+pub fn figure_names(json: &serde_json::Value, extra: &[&str]) -> Vec<String> {
+    let mut names: Vec<String> = json
+        .as_object()
+        .map(|o| o.keys().cloned().collect())
+        .unwrap_or_default();
+    names.extend(extra.iter().map(|s| s.to_string()));
+    names.sort();
+    names.dedup();
+    names
+}

@@ -80,28 +80,14 @@ impl Reduction {
     /// A top-level figure of `to_dict()` (`shot_id`, `applied`, `transmitted`, `models`,
     /// `instruments`, `warnings`, ...).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
-        match self.json.get(name) {
-            Some(v) => to_py(py, v, false),
-            None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
-                "Reduction has no figure {name:?} (see to_dict().keys())"
-            ))),
-        }
+        crate::convert::figure(py, &self.json, name, "Reduction")
     }
 
     fn __dir__(&self) -> Vec<String> {
-        let mut names: Vec<String> = self
-            .json
-            .as_object()
-            .map(|o| o.keys().cloned().collect())
-            .unwrap_or_default();
-        names.extend(
-            ["to_dict", "traces", "instruments", "warnings"]
-                .iter()
-                .map(|s| s.to_string()),
-        );
-        names.sort();
-        names.dedup();
-        names
+        crate::convert::figure_names(
+            &self.json,
+            &["to_dict", "traces", "instruments", "warnings"],
+        )
     }
 
     /// The warnings, in words.

@@ -28,28 +28,11 @@ impl BarShot {
 
     /// A top-level figure of `to_dict()` (`peak_stress_pa`, `balance`, `foam`, ...).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
-        match self.json.get(name) {
-            Some(v) => to_py(py, v, false),
-            None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
-                "BarShot has no figure {name:?} (see to_dict().keys())"
-            ))),
-        }
+        crate::convert::figure(py, &self.json, name, "BarShot")
     }
 
     fn __dir__(&self) -> Vec<String> {
-        let mut names: Vec<String> = self
-            .json
-            .as_object()
-            .map(|o| o.keys().cloned().collect())
-            .unwrap_or_default();
-        names.extend(
-            ["to_dict", "curve", "material_toml"]
-                .iter()
-                .map(|s| s.to_string()),
-        );
-        names.sort();
-        names.dedup();
-        names
+        crate::convert::figure_names(&self.json, &["to_dict", "curve", "material_toml"])
     }
 
     /// The fitted law as a material file's text (for `--material PATH`), or None.

@@ -190,6 +190,19 @@ pub fn bar_page(s: &BarShot) -> String {
     page(&format!("Bar shot {}", s.shot_id), &b)
 }
 
+/// An Eq 4.1 law in a table's cell: `E (MPa), A, alpha, eps_p0`, or `-`.
+pub fn law_text(e: Option<crate::physics::material::Envelope>) -> String {
+    e.map_or("-".into(), |e| {
+        format!(
+            "{:.1}, {:.4}, {:.3}, {:.4}",
+            e.e_pa / 1e6,
+            e.a,
+            e.alpha,
+            e.eps_p0
+        )
+    })
+}
+
 /// The campaign page's table of bar shots: each fitted law beside the library's (empty when
 /// the campaign has none).
 pub fn campaign_table(rows: &[crate::campaign::bars::BarShotRow]) -> String {
@@ -199,17 +212,6 @@ pub fn campaign_table(rows: &[crate::campaign::bars::BarShotRow]) -> String {
     let mut b = String::from(
         "<h2>Split-Hopkinson bar shots</h2>\n<p>One-wave analysis; the seed's Eq 4.1 law fitted to each shot, beside the material library's law.</p>\n<table>\n<tr><th>shot</th><th>material</th><th>bar</th><th>rate (1/s)</th><th>plateau (MPa)</th><th>fitted E (MPa), A, alpha, eps_p0</th><th>library E (MPa), A, alpha, eps_p0</th><th>balanced</th></tr>\n",
     );
-    let law = |e: Option<crate::physics::material::Envelope>| {
-        e.map_or("-".into(), |e| {
-            format!(
-                "{:.1}, {:.4}, {:.3}, {:.4}",
-                e.e_pa / 1e6,
-                e.a,
-                e.alpha,
-                e.eps_p0
-            )
-        })
-    };
     for r in rows {
         let _ = writeln!(
             b,
@@ -219,8 +221,8 @@ pub fn campaign_table(rows: &[crate::campaign::bars::BarShotRow]) -> String {
             esc(&r.bar),
             r.strain_rate_per_s.map_or("-".into(), |v| format!("{v:.0}")),
             r.plateau_stress_pa.map_or("-".into(), |v| format!("{:.3}", v / 1e6)),
-            law(r.fitted),
-            law(r.library),
+            law_text(r.fitted),
+            law_text(r.library),
             100.0 * r.balance_share
         );
     }

@@ -275,32 +275,13 @@ fn md_bars(m: &mut String, r: &CampaignReport) {
     );
     let _ = writeln!(
         m,
-        "| shot | material | bar | rate (1/s) | plateau (MPa) | E (MPa) | A | alpha | eps_p0 | library E, A, alpha, eps_p0 | balanced |"
+        "| shot | material | bar | rate (1/s) | plateau (MPa) | fitted E (MPa), A, alpha, eps_p0 | library E (MPa), A, alpha, eps_p0 | balanced |"
     );
-    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
     for b in &r.bar_shots {
-        let law = |e: &Option<crate::physics::material::Envelope>| match e {
-            Some(e) => format!(
-                "{:.1} | {:.4} | {:.3} | {:.4}",
-                e.e_pa / 1e6,
-                e.a,
-                e.alpha,
-                e.eps_p0
-            ),
-            None => "- | - | - | -".into(),
-        };
-        let lib = b.library.map_or("-".into(), |e| {
-            format!(
-                "{:.1}, {:.4}, {:.3}, {:.4}",
-                e.e_pa / 1e6,
-                e.a,
-                e.alpha,
-                e.eps_p0
-            )
-        });
         let _ = writeln!(
             m,
-            "| {} | {} | {} | {} | {} | {} | {lib} | {:.0}% |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.0}% |",
             b.shot_id,
             b.material.as_deref().unwrap_or("-"),
             b.bar,
@@ -308,7 +289,8 @@ fn md_bars(m: &mut String, r: &CampaignReport) {
                 .map_or("-".into(), |v| format!("{v:.0}")),
             b.plateau_stress_pa
                 .map_or("-".into(), |v| format!("{:.3}", v / 1e6)),
-            law(&b.fitted),
+            super::bar_page::law_text(b.fitted),
+            super::bar_page::law_text(b.library),
             100.0 * b.balance_share
         );
     }
