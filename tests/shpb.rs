@@ -628,3 +628,58 @@ fn a_tension_shot_is_the_compression_shot_turned() {
     assert!(ten.peak_stress_pa < 0.0 && (ten.peak_stress_pa + comp.peak_stress_pa).abs() < 1.0);
     assert!(ten.foam.is_none() && comp.foam.is_some());
 }
+
+/// Two gauges of one station averaged: a dead or inverted one is refused, naming it, where
+/// it would halve or cancel the average without a word; two live ones give one gauge's curve.
+#[test]
+fn a_dead_gauge_in_an_average_is_refused() {
+    let b = bar();
+    let c = b.incident.bar.wave_speed();
+    let (xi, xt) = (
+        b.incident.gauge_to_specimen_m,
+        b.transmitted.gauge_to_specimen_m,
+    );
+    let t0 = 300e-6;
+    let ei = |t: f64| pulse(t - t0, 1e-3);
+    let inc: Vec<f64> = (0..4000)
+        .map(|j| {
+            let t = j as f64 / FS;
+            ei(t) - 0.9 * ei(t - 2.0 * xi / c)
+        })
+        .collect();
+    let tr: Vec<f64> = (0..4000)
+        .map(|j| 0.1 * ei(j as f64 / FS - xi / c - xt / c))
+        .collect();
+    let per_volt = b.incident.strain_per_volt().unwrap();
+    let sp = Specimen {
+        length_m: 0.01,
+        diameter_m: 0.015,
+    };
+    let with = |second: Vec<f64>| {
+        let mut rec = record(&inc, &tr, per_volt);
+        let mut c2 = Channel::new(
+            "IB2",
+            second.iter().map(|v| (v / per_volt) as f32).collect(),
+        );
+        c2.unit = "V".into();
+        rec.channels.push(c2);
+        let mut req = request(sp, Method::OneWave);
+        req.incident = vec!["incident".into(), "IB2".into()];
+        reduce(&rec, "avg", &req)
+    };
+    let one = reduce(
+        &record(&inc, &tr, per_volt),
+        "one",
+        &request(sp, Method::OneWave),
+    )
+    .unwrap();
+    let two = with(inc.clone()).unwrap();
+    assert_eq!(one.stress_pa, two.stress_pa);
+    for bad in [vec![0.0; 4000], inc.iter().map(|v| -v).collect()] {
+        let e = with(bad).unwrap_err().to_string();
+        assert!(
+            e.contains("channel IB2") && e.contains("leave it out"),
+            "{e}"
+        );
+    }
+}

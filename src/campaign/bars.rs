@@ -33,9 +33,9 @@ pub struct BarShotRow {
     pub warnings: Vec<String>,
 }
 
-/// Reduce the loaded records that are bar shots; each one reduced leaves `skipped`, each one
+/// Reduce the loaded records that are bar shots: each one reduced leaves `skipped`, each one
 /// that cannot be has its reason there instead of "not a blast shot".
-pub(super) fn reduce(loaded: &[Input], skipped: &mut [(String, String)]) -> Vec<BarShotRow> {
+pub(super) fn reduce(loaded: &[Input], skipped: &mut Vec<(String, String)>) -> Vec<BarShotRow> {
     let mut rows = Vec::new();
     for i in loaded {
         let h = &i.header;
@@ -45,16 +45,14 @@ pub(super) fn reduce(loaded: &[Input], skipped: &mut [(String, String)]) -> Vec<
         let Some(bar) = h.meta.get(BAR_KEY).map(|v| v.to_string()) else {
             continue;
         };
-        let file = i.info.file.clone();
+        let file = &i.info.file;
         match one(i, &bar) {
             Ok(row) => {
                 rows.push(row);
-                for s in skipped.iter_mut().filter(|s| s.0 == file) {
-                    s.1.clear();
-                }
+                skipped.retain(|s| &s.0 != file);
             }
             Err(why) => {
-                for s in skipped.iter_mut().filter(|s| s.0 == file) {
+                for s in skipped.iter_mut().filter(|s| &s.0 == file) {
                     s.1 = format!("a bar shot on bar {bar} that cannot be reduced: {why}");
                 }
             }

@@ -319,7 +319,6 @@ pub fn run(
     let mut warnings = Vec::new();
     let mut skipped = input::skipped(input, &loaded);
     let bar_shots = bars::reduce(&loaded, &mut skipped);
-    skipped.retain(|s| !s.1.is_empty());
     skipped.extend(unreadable);
     skipped.sort();
     // the rods, calibrated on the direct shots

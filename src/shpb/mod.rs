@@ -259,7 +259,7 @@ fn gauge(
     src: &str,
 ) -> Result<Gauge, ShpbError> {
     let n = record.n_samples();
-    let mut sum = vec![0.0; n];
+    let mut each: Vec<Vec<f64>> = Vec::with_capacity(names.len());
     for name in &names {
         let Some(c) = record.channel(name) else {
             return Err(ShpbError::Channel {
@@ -290,12 +290,41 @@ fn gauge(
                 })
             }
         };
-        for (s, &v) in sum.iter_mut().zip(&c.samples) {
-            *s += factor * v as f64;
+        each.push(c.samples.iter().map(|&v| factor * v as f64).collect());
+    }
+    // gauges averaged at one station must each see the pulse, with one sign and a like size:
+    // a dead, inverted or misplaced one would halve (or cancel) the average without a word
+    if each.len() > 1 {
+        let pulse = |x: &[f64]| pulses::first_pulse(x, 0, x.len()).map(|p| p.sign * p.peak);
+        let peaks: Vec<Option<f64>> = each.iter().map(|x| pulse(x)).collect();
+        let top = peaks.iter().flatten().fold(0.0f64, |m, p| m.max(p.abs()));
+        for (name, p) in names.iter().zip(&peaks) {
+            let like = p.is_some_and(|p| p.abs() >= 0.5 * top);
+            let same_sign = p
+                .zip(peaks[0])
+                .is_none_or(|(a, b)| a.signum() == b.signum());
+            if !like || !same_sign {
+                return Err(ShpbError::Channel {
+                    source_name: src.into(),
+                    problem: format!(
+                        "channel {name} of the {which} bar's gauges {} does not see the pulse the others see ({}; the largest is {:.3e} strain): a dead, inverted or misplaced gauge would spoil their average; leave it out",
+                        names.join("+"),
+                        p.map_or("no pulse".to_string(), |p| format!("its pulse {p:.3e} strain")),
+                        top
+                    ),
+                });
+            }
         }
     }
     let k = names.len() as f64;
-    sum.iter_mut().for_each(|v| *v /= k);
+    let sum: Vec<f64> = (0..n)
+        .map(|j| {
+            each.iter()
+                .map(|x| x.get(j).copied().unwrap_or(0.0))
+                .sum::<f64>()
+                / k
+        })
+        .collect();
     if let Some(j) = sum.iter().position(|v| !v.is_finite()) {
         return Err(ShpbError::Channel {
             source_name: src.into(),
@@ -384,7 +413,7 @@ pub fn reduce(record: &Record, src: &str, req: &Request) -> Result<BarShot, Shpb
     let pt = normalise(&mut gt, pt, req.mode, "transmitted", &mut warnings);
 
     // the incident pulse's length, before its reflection returns to the gauge
-    let want0 = req.mode.sign();
+    let want = req.mode.sign();
     let round_trip = 2.0 * xi / ci;
     let reflect_at = pi.foot + (round_trip * fs).floor() as usize;
     let (end_i, overlaps) = pulses::pulse_end(&gi.strain, &pi, reflect_at);
@@ -458,10 +487,10 @@ pub fn reduce(record: &Record, src: &str, req: &Request) -> Result<BarShot, Shpb
     if overlaps {
         let top = gi.strain[pi.foot..reflect_at.min(n)]
             .iter()
-            .fold(0.0f64, |m, v| m.max(want0 * v));
+            .fold(0.0f64, |m, v| m.max(want * v));
         let rise = gi.strain[pi.foot..reflect_at.min(n)]
             .iter()
-            .position(|v| want0 * v >= 0.9 * top)
+            .position(|v| want * v >= 0.9 * top)
             .unwrap_or(0) as f64
             * dt;
         let problem = format!(
@@ -645,7 +674,6 @@ pub fn reduce(record: &Record, src: &str, req: &Request) -> Result<BarShot, Shpb
             }
         }
     }
-    let want = req.mode.sign();
     let pick = |x: &[f64]| {
         x.iter()
             .copied()
