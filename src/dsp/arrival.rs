@@ -188,11 +188,31 @@ pub fn first_front_in(
     let after_hi = (j + r + w).min(x.len());
     let after = median(&x[(j + r).min(after_hi)..after_hi]);
     let before = baseline;
-    let index = crossing(x, j.saturating_sub(w).max(from), j + w, before, after)?;
+    // a slow foot (a bar's ramped pulse: the signal lingers near the threshold for longer
+    // than a level span) crosses halfway before the span around the threshold: the last
+    // crossing before it is the front
+    let index = crossing(x, j.saturating_sub(w).max(from), j + w, before, after)
+        .or_else(|| last_crossing_before(x, from, j, before, after))?;
     Some(Front {
         index,
         level_before: before,
         level_after: after,
+    })
+}
+
+/// The last halfway crossing between `before` and `after` in `x[lo..hi]` (linear
+/// interpolation), searched back from `hi`.
+fn last_crossing_before(x: &[f64], lo: usize, hi: usize, before: f64, after: f64) -> Option<f64> {
+    let mid = 0.5 * (before + after);
+    let up = after > before;
+    (lo.max(1)..hi.min(x.len())).rev().find_map(|i| {
+        let (a, b) = (x[i - 1], x[i]);
+        let crossed = if up {
+            a < mid && b >= mid
+        } else {
+            a > mid && b <= mid
+        };
+        crossed.then(|| i as f64 - 1.0 + (mid - a) / (b - a))
     })
 }
 

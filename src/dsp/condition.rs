@@ -19,7 +19,7 @@ use super::health::{
     assess, Action, Assessment, Finding, GaugeView, PressureView, Status, Verdict,
 };
 use super::moving_average::moving_average;
-use super::quiet::{level, probe_front, probe_of, quiet_end, Level, MIN_QUIET};
+use super::quiet::{level_in, probe_front, probe_of, quiet_end, Lead, Level, MIN_QUIET};
 use super::ring_period::{ring_period_under_load, RingEstimate, DEFAULT_BAND_HZ};
 use super::spikes::Screen;
 use super::window::Window;
@@ -256,6 +256,16 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
         .collect::<Result<_, _>>()?;
 
     let (mut praw, mut graw) = prepare(record, &pressure_idx, &checked_idx, &gauge_idx);
+    // a quiet stretch after the trigger is no baseline (a loaded plateau past a burst looks
+    // as still as one): the pre-trigger part holds the channel's rest level
+    for p in praw.iter_mut().chain(graw.iter_mut()) {
+        if p.lead
+            .is_some_and(|l| trigger > 0 && l.start as i64 >= trigger)
+        {
+            p.lead = None;
+            p.probe_front = None;
+        }
+    }
     let clipped = clipped_channels(
         record,
         (&praw[..pressure_idx.len()], &pressure_idx),
@@ -263,11 +273,12 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     );
     let mut findings = clipping_findings(&clipped, &mut notes);
 
-    let quiet = quiet_part(&praw, &graw, n, fs, &mut notes);
+    let quiet_range = quiet_part(&praw, &graw, n, fs, &mut notes);
+    let quiet = quiet_range.end;
     settle_levels(
         record,
         opts,
-        quiet,
+        quiet_range.clone(),
         (&mut praw, &all_p),
         (&mut graw, &gauge_idx),
     );
@@ -306,7 +317,7 @@ pub fn condition(record: &Record, opts: &ConditionOptions) -> Result<Conditioned
     let gauge_mean_v = gauge_mean(&gsrc, gauge_idx.len(), opts, fs, &mut notes);
 
     // 4: rod front, ring, window
-    let (rod_arrival, ring) = rod_front_and_ring(&gauge_mean_v, (quiet, n), fs, opts);
+    let (rod_arrival, ring) = rod_front_and_ring(&gauge_mean_v, (quiet_range, n), fs, opts);
     let (window_s, window_source) = window(opts.window, ring, !gauge_mean_v.is_empty(), &mut notes);
     let wlen = window_s * fs;
 
@@ -395,26 +406,49 @@ fn clipped_channels(
 }
 
 /// The quiet part: the samples before the first front of any channel, wherever the trigger
-/// is; too few of them is noted.
+/// is; too few of them is noted. It starts after the head of the record where a channel's
+/// head is not quiet (a burst of the trigger's pickup: [`super::quiet::quiet_lead`]), and
+/// when no channel shows a front it ends with the channels' quiet leading stretches (not at
+/// the record's end: the whole record's mean is not a baseline).
 fn quiet_part(
     praw: &[Prepared],
     graw: &[Prepared],
     n: usize,
     fs: f64,
     notes: &mut Vec<String>,
-) -> usize {
+) -> std::ops::Range<usize> {
     let fronts: Vec<f64> = praw
         .iter()
         .chain(graw)
         .filter_map(|p| p.probe_front)
         .collect();
-    let quiet = quiet_end(&fronts, n, fs);
+    let leads: Vec<Lead> = praw.iter().chain(graw).filter_map(|p| p.lead).collect();
+    let mut quiet = quiet_end(&fronts, n, fs);
+    if fronts.is_empty() {
+        if let Some(end) = leads.iter().map(|l| l.end).min() {
+            quiet = end;
+        }
+    }
+    let start = leads.iter().map(|l| l.start).max().unwrap_or(0);
+    let start = if quiet.saturating_sub(start) >= MIN_QUIET {
+        start
+    } else {
+        0
+    };
+    if start > 0 {
+        notes.push(format!(
+            "the record's first {:.1} us are not quiet on every channel (a burst at its head): baselines and noise read from {:.1} us to {:.1} us",
+            start as f64 / fs * 1e6,
+            start as f64 / fs * 1e6,
+            quiet as f64 / fs * 1e6
+        ));
+    }
     if quiet < MIN_QUIET {
         notes.push(format!(
             "fewer than {MIN_QUIET} quiet samples before the first front: baselines not removed, noise taken from the first samples"
         ));
     }
-    quiet
+    start..quiet
 }
 
 /// One line a channel (ok only when nothing else was found on it); each fault but clipping
@@ -521,7 +555,7 @@ fn prepare(
 fn settle_levels(
     record: &Record,
     opts: &ConditionOptions,
-    quiet: usize,
+    quiet: std::ops::Range<usize>,
     (praw, all_p): (&mut [Prepared], &[usize]),
     (graw, gauge_idx): (&mut [Prepared], &[usize]),
 ) {
@@ -530,14 +564,14 @@ fn settle_levels(
     praw.par_iter_mut().zip(all_p).for_each(|(p, &i)| {
         let c = &record.channels[i];
         let sc = pascals_per_unit(c);
-        p.settle(quiet, n, sc, scale, &c.samples);
+        p.settle(quiet.clone(), n, sc, scale, &c.samples);
         if opts.undo_ac_coupling {
             undo_ac_coupling(&mut p.x, fs, AC_COUPLING_TAU_S);
         }
     });
     graw.par_iter_mut()
         .zip(gauge_idx)
-        .for_each(|(g, &i)| g.settle(quiet, n, 1.0, scale, &record.channels[i].samples));
+        .for_each(|(g, &i)| g.settle(quiet.clone(), n, 1.0, scale, &record.channels[i].samples));
 }
 
 /// The gauges kept (a sign of 0 leaves one out), each with its level and sign (-1 for a
@@ -568,12 +602,13 @@ fn gauge_sources<'a>(
 /// under load when the spectrum or an automatic window asks for it.
 fn rod_front_and_ring(
     gauge_mean_v: &[f64],
-    (quiet, n): (usize, usize),
+    (quiet_range, n): (std::ops::Range<usize>, usize),
     fs: f64,
     opts: &ConditionOptions,
 ) -> (Option<Front>, Option<RingEstimate>) {
     let scale = FrontScale::at(fs);
-    let noise = |x: &[f64]| quiet_noise(x, quiet);
+    let quiet = quiet_range.end;
+    let noise = |x: &[f64]| quiet_noise(x, quiet_range.clone());
     let rod_arrival = if gauge_mean_v.is_empty() {
         None
     } else {
@@ -757,6 +792,11 @@ fn instruments_health(
         .map(|(p, &i)| PressureView {
             name: &p.name,
             x: &p.x,
+            noise: p
+                .level
+                .noise
+                .max(p.probe_noise * f64::from(!p.level.measured))
+                * p.scale_pa.abs(),
             front: p.front.map(|f| f.index),
             dead: p.dead,
             status: status[i],
@@ -804,6 +844,9 @@ struct Prepared {
     /// The first estimate's noise ([`super::quiet::probe`]).
     probe_noise: f64,
     probe_front: Option<f64>,
+    /// The quiet leading stretch the front was found after, when the head is not quiet
+    /// ([`super::quiet::probe_front`]).
+    lead: Option<Lead>,
     spikes: Vec<usize>,
     /// A gauge's despiked f32 samples over the whole record (None: no spikes).
     despiked: Option<Vec<f32>>,
@@ -857,8 +900,8 @@ impl Prepared {
             None => super::spikes::remove(&mut x, &spikes),
         }
         let range = x_range(&x, read, &survey, &spikes, 0);
-        let probe_front = if dead {
-            None
+        let (probe_front, lead) = if dead {
+            (None, None)
         } else {
             probe_front(&x, fs, range)
         };
@@ -867,6 +910,7 @@ impl Prepared {
             x,
             probe_noise,
             probe_front,
+            lead,
             spikes,
             despiked,
             dead,
@@ -882,12 +926,19 @@ impl Prepared {
     ///
     /// `all` is the channel's samples (the range past the quiet part is read from the
     /// survey's blocks where the samples are unchanged).
-    fn settle(&mut self, quiet: usize, n_total: usize, scale: f64, fs: FrontScale, all: &[f32]) {
+    fn settle(
+        &mut self,
+        quiet: std::ops::Range<usize>,
+        n_total: usize,
+        scale: f64,
+        fs: FrontScale,
+        all: &[f32],
+    ) {
+        let from = quiet.end.min(self.x.len());
         if !self.dead {
-            self.level = level(&self.x, quiet, n_total);
+            self.level = level_in(&self.x, quiet, n_total);
         }
         let l = self.level;
-        let from = quiet.min(self.x.len());
         let tail = if l.slope == 0.0 {
             let b = l.baseline;
             let raw = x_range(&self.x, all, &self.survey, &self.spikes, from);
@@ -1001,9 +1052,21 @@ fn tidy(findings: Vec<Finding>) -> Vec<Finding> {
         .filter(|f| f.is_fault() || f.action != Action::None)
         .map(|f| f.channel.clone())
         .collect();
+    // a channel without a front had no quiet part of its own: a step or drift read there
+    // was read off its signal, and is not said
+    let no_front: std::collections::BTreeSet<String> = findings
+        .iter()
+        .filter(|f| f.verdict == Verdict::NoFront)
+        .map(|f| f.channel.clone())
+        .collect();
     let mut out: Vec<Finding> = Vec::new();
     for f in findings {
         if f.verdict == Verdict::Ok && f.action == Action::None && faulty.contains(&f.channel) {
+            continue;
+        }
+        if matches!(f.verdict, Verdict::BaselineStep | Verdict::Drift)
+            && no_front.contains(&f.channel)
+        {
             continue;
         }
         if !out.contains(&f) {
@@ -1031,11 +1094,10 @@ fn channel_status(record: &Record, c: &crate::record::Channel) -> Result<Option<
     }
 }
 
-/// The level and spread of `x` over its quiet part `[0, quiet)` (0, 0 when there are too
-/// few samples).
-fn quiet_noise(x: &[f64], quiet: usize) -> (f64, f64) {
-    if quiet >= MIN_QUIET && quiet <= x.len() {
-        mean_std(&x[..quiet])
+/// The level and spread of `x` over its quiet part (0, 0 when there are too few samples).
+fn quiet_noise(x: &[f64], quiet: std::ops::Range<usize>) -> (f64, f64) {
+    if quiet.len() >= MIN_QUIET && quiet.end <= x.len() {
+        mean_std(&x[quiet])
     } else {
         (0.0, 0.0)
     }

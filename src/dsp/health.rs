@@ -61,6 +61,11 @@ pub const MAX_GAIN: f64 = 1.5;
 /// The relative spread (one deviation) of a semiconductor gauge batch's gauge factors: the
 /// twin's batch (1.03, 0.98, 1.01, 0.97) has 2.7%; a lab's matched set a few percent.
 pub const GAUGE_SPREAD: f64 = 0.03;
+/// A channel without a front that moves more than this many quiet noise deviations from its
+/// baseline holds a signal ([`Verdict::NoFront`]), not noise: twice the front threshold
+/// ([`crate::dsp::arrival::THRESHOLD_SIGMAS`]), so that noise's own extremes over a long record
+/// (about five deviations in a million samples) never reach it.
+pub const NO_FRONT_SIGMAS: f64 = 2.0 * super::arrival::THRESHOLD_SIGMAS;
 
 /// What a channel's data show.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -79,6 +84,10 @@ pub enum Verdict {
     WrongPlace,
     /// A gauge loaded at another time than its siblings: not at the rod's station.
     OffStation,
+    /// A channel that moves far out of its quiet noise but shows no front to place it by
+    /// (no quiet level before it, or no crossing a front is read from): the figures that
+    /// need its front are left out, not read off a guessed one.
+    NoFront,
 }
 
 impl Verdict {
@@ -96,6 +105,7 @@ impl Verdict {
             Verdict::Drift => "drift",
             Verdict::WrongPlace => "wrong_place",
             Verdict::OffStation => "off_station",
+            Verdict::NoFront => "no_front",
         }
     }
     /// Whether the channel is healthy under this verdict (ok) or only corrected (spikes,
@@ -228,6 +238,8 @@ pub struct PressureView<'a> {
     pub name: &'a str,
     /// Baseline removed and despiked, over the analysis span.
     pub x: &'a [f64],
+    /// Its quiet noise (in the unit of `x`).
+    pub noise: f64,
     pub front: Option<f64>,
     pub dead: bool,
     pub status: Option<Status>,
@@ -674,6 +686,24 @@ pub fn assess(
     };
     if let Some(f) = front {
         loaded_gauge_checks(g, f, span, fs, &mut verdicts);
+    } else {
+        // no gauge shows a front: the station's checks cannot be made, and a gauge that
+        // moves far out of its noise is not called ok
+        for (k, v) in g.iter().enumerate() {
+            if verdicts.out[k] {
+                continue;
+            }
+            if let Some(evidence) = no_front(v.x, v.noise, fs) {
+                verdicts.findings.push(Finding::new(
+                    v.name,
+                    Verdict::NoFront,
+                    Action::Noted,
+                    format!(
+                        "{evidence}: the rod's arrival and bending are not measured, nor are the gauges' station checks (noise only, timing, gain) made"
+                    ),
+                ));
+            }
+        }
     }
     let GaugeVerdicts {
         mut findings,
@@ -740,6 +770,33 @@ pub fn assess(
     }
 }
 
+/// The evidence that a channel without a front holds a signal: its largest excursion from
+/// the baseline, when more than [`NO_FRONT_SIGMAS`] times its noise (a channel of noise only
+/// gives `None`: it is disconnected, not without a front). The noise is the smaller of the
+/// quiet part's and that of the channel's stillest stretch (its quietest block of four level
+/// spans, at least 64 samples): where no quiet part precedes the signal, the one read
+/// holds the signal itself.
+fn no_front(x: &[f64], noise: f64, fs: f64) -> Option<String> {
+    let (i, e) =
+        x.iter().enumerate().fold(
+            (0, 0.0f64),
+            |(k, e), (i, v)| if v.abs() > e { (i, v.abs()) } else { (k, e) },
+        );
+    let block = (4 * super::arrival::FrontScale::at(fs).level).max(64);
+    let stillest = x
+        .chunks_exact(block)
+        .map(|c| super::arrival::mean_std(c).1)
+        .fold(f64::INFINITY, f64::min);
+    let noise = noise.min(stillest);
+    let ratio = e / noise;
+    (noise > 0.0 && ratio > NO_FRONT_SIGMAS).then(|| {
+        format!(
+            "no front found, though it moves {ratio:.0} times its quiet noise from its baseline ({:.3} ms into the record)",
+            i as f64 / fs * 1e3
+        )
+    })
+}
+
 /// The pressure channels: dead or without a front (`unusable`, the first of the two
 /// returned), and where they sit: P2 (`upstream`) must see the incident shock before P1
 /// (`face`), and P1 its load before the rod's gauges in their place (those not in
@@ -766,12 +823,20 @@ fn pressure_checks<'a>(
             ));
         } else if v.front.is_none() {
             unusable.push(v.name.to_string());
-            findings.push(Finding::new(
-                v.name,
-                Verdict::Disconnected,
-                Action::Dropped,
-                "no front above its quiet noise anywhere in the record".into(),
-            ));
+            findings.push(match no_front(v.x, v.noise, fs) {
+                Some(evidence) => Finding::new(
+                    v.name,
+                    Verdict::NoFront,
+                    Action::Dropped,
+                    format!("{evidence}: its arrival, peak and impulse are not read"),
+                ),
+                None => Finding::new(
+                    v.name,
+                    Verdict::Disconnected,
+                    Action::Dropped,
+                    "no front above its quiet noise anywhere in the record".into(),
+                ),
+            });
         }
     }
     let find = |name: &str| {

@@ -74,8 +74,15 @@ fn median_mad(head: &[f64]) -> (f64, f64) {
 /// it), the span is halved until the front lies in its second half or beyond, so the level
 /// is read before the front (down to [`MIN_QUIET`] samples).
 ///
+/// When the record's head is not quiet (a burst of the trigger's pickup, a settling
+/// amplifier), no span of it gives a level to find the front on; the front is then sought
+/// after the quietest leading stretch ([`quiet_lead`]), on its level, and the stretch is
+/// returned with it (the second member: the quiet part then starts there, not at sample 0).
+/// (A loaded plateau past a burst is as still as a baseline: the conditioning takes a
+/// stretch only before the record's trigger.)
+///
 /// `range` is the range of the whole of `x` ([`Range::of`]), taken once for every span tried.
-pub fn probe_front(x: &[f64], fs: f64, range: Range) -> Option<f64> {
+pub fn probe_front(x: &[f64], fs: f64, range: Range) -> (Option<f64>, Option<Lead>) {
     let scale = FrontScale::at(fs);
     let k0 = probe_len(x.len(), fs);
     let mut k = k0;
@@ -83,13 +90,139 @@ pub fn probe_front(x: &[f64], fs: f64, range: Range) -> Option<f64> {
         let (m, s) = median_mad(&x[..k]);
         let f = first_front_in(x, 0, m, s, scale, range).map(|f| f.index);
         match f {
-            Some(i) if i >= 0.5 * k as f64 => return Some(i),
+            Some(i) if i >= 0.5 * k as f64 => return (Some(i), None),
             _ if k / 2 < MIN_QUIET => {
-                return f.filter(|_| k == k0);
+                if let Some(i) = f.filter(|_| k == k0) {
+                    return (Some(i), None);
+                }
+                break;
             }
             _ => k /= 2,
         }
     }
+    // the head is not quiet: the quietest leading stretch, and the front after it
+    let Some((lead, peak)) = quiet_lead(x, fs) else {
+        return (None, None);
+    };
+    let tail = Range::of(&x[lead.start..]);
+    let f = first_front_in(x, lead.start, lead.level, lead.noise, scale, tail)
+        .map(|f| f.index)
+        .filter(|&i| i >= lead.end as f64);
+    match f {
+        Some(_) => (f, Some(lead)),
+        // no front: the stretch is still the baseline's place, when it lies before the
+        // largest excursion and after a head that is not quiet
+        None => (None, (lead.start > 0 && lead.end <= peak).then_some(lead)),
+    }
+}
+
+/// A channel's quiet leading stretch, found by [`quiet_lead`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lead {
+    /// Its first sample.
+    pub start: usize,
+    /// One past its last sample.
+    pub end: usize,
+    /// Its median level.
+    pub level: f64,
+    /// Its noise (1.4826 times the median absolute deviation).
+    pub noise: f64,
+}
+
+/// The quiet leading stretch of `x`: a change-point search in level and spread, block by
+/// block.
+///
+/// The record is cut into blocks of one level span ([`crate::dsp::arrival::LEVEL_S`], at
+/// least [`MIN_QUIET`] samples). The reference noise `s0` is the smallest standard deviation
+/// of any block (the record's stillest stretch: a burst at its head may be its largest
+/// excursion), and at least the channel's resolution (the smallest step between two of its
+/// samples). A block is quiet when its deviation is within
+/// four times `s0`, and a quiet block continues a stretch when its mean lies within six `s0`
+/// of the stretch's first block. The stretch is the first run of at least two quiet blocks: a
+/// burst at the head (the trigger's pickup, an amplifier settling) is left before it, and a
+/// small step later in the quiet part (a precursor) after it, for [`level`] to judge. `None`
+/// when the record holds no such run. `peak` is the index of the largest excursion (from the
+/// blocks' median level), for the caller to see that the stretch lies before it.
+///
+/// A careful experimentalist reads the baseline where the channel is visibly still and
+/// level, before the load; this is that rule, stated so a machine can keep it.
+pub fn quiet_lead(x: &[f64], fs: f64) -> Option<(Lead, usize)> {
+    let b = FrontScale::at(fs).level.max(MIN_QUIET);
+    let nb = x.len() / b;
+    if nb < 2 {
+        return None;
+    }
+    let stats: Vec<(f64, f64)> = x.chunks_exact(b).map(mean_std).collect();
+    let centre = median(stats.iter().map(|s| s.0).collect());
+    let peak = x
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |(k, e), (i, v)| {
+            let d = (v - centre).abs();
+            if d > e {
+                (i, d)
+            } else {
+                (k, e)
+            }
+        })
+        .0;
+    let before = (peak / b).min(nb);
+    let reference = &stats[..];
+    let resolution = x[..reference.len() * b]
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .filter(|d| *d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let s0 = reference
+        .iter()
+        .map(|s| s.1)
+        .fold(f64::INFINITY, f64::min)
+        .max(if resolution.is_finite() {
+            resolution
+        } else {
+            0.0
+        });
+    if s0.is_nan() || s0 <= 0.0 {
+        // a flat head: quiet from the first sample
+        let end = (before.max(1) * b).min(x.len());
+        return Some((
+            Lead {
+                start: 0,
+                end,
+                level: stats[0].0,
+                noise: 0.0,
+            },
+            peak,
+        ));
+    }
+    let quiet = |s: &(f64, f64)| s.1 <= 4.0 * s0;
+    let mut k = 0;
+    while k + 1 < nb {
+        if quiet(&stats[k]) {
+            let m0 = stats[k].0;
+            let run = stats[k..]
+                .iter()
+                .take_while(|s| quiet(s) && (s.0 - m0).abs() <= 6.0 * s0)
+                .count();
+            if run >= 2 {
+                let (start, end) = (k * b, (k + run) * b);
+                let (level, noise) = median_mad(&x[start..end]);
+                return Some((
+                    Lead {
+                        start,
+                        end,
+                        level,
+                        noise,
+                    },
+                    peak,
+                ));
+            }
+            k += run.max(1);
+        } else {
+            k += 1;
+        }
+    }
+    None
 }
 
 /// The end of the quiet part: before the earliest of `fronts` (fractional indices) by two
@@ -234,6 +367,26 @@ fn settles_back(x: &[f64], (before, after): (f64, f64), noise: f64, quiet: usize
 /// it would do over the record's `n_total` samples against the largest excursion of `x`
 /// from the quiet level (computed only when a drift stands out of the noise).
 pub fn level(x: &[f64], quiet: usize, n_total: usize) -> Level {
+    level_in(x, 0..quiet, n_total)
+}
+
+/// [`level`] over the quiet part `quiet` that starts after the record's head (a head that
+/// is not quiet, [`quiet_lead`]): the line is fitted there and given from sample 0, a step's
+/// index counts from sample 0.
+pub fn level_in(x: &[f64], quiet: std::ops::Range<usize>, n_total: usize) -> Level {
+    let from = quiet.start.min(x.len());
+    if from == 0 {
+        return level_from_start(x, quiet.end, n_total);
+    }
+    let mut l = level_from_start(&x[from..], quiet.end.saturating_sub(from), n_total);
+    l.baseline -= l.slope * from as f64;
+    for s in [&mut l.step, &mut l.precursor].into_iter().flatten() {
+        s.index += from;
+    }
+    l
+}
+
+fn level_from_start(x: &[f64], quiet: usize, n_total: usize) -> Level {
     let q = quiet.min(x.len());
     if q < MIN_QUIET {
         return Level::NONE;
@@ -391,6 +544,67 @@ pub(crate) mod tests {
         assert!(l.step.is_none());
         assert!((l.slope / 2e-5 - 1.0).abs() < 0.02, "{}", l.slope);
         assert!((l.at(5000) - (0.01 + 0.1)).abs() < 2e-3);
+    }
+
+    /// A 1 MHz burst of twice the pulse's height over the first 100 us (the trigger's
+    /// pickup), then 100 us quiet at an offset of 0.02, then a 1.5 pulse: the stretch is
+    /// the quiet one, its level the offset, and the front is found after it.
+    #[test]
+    fn a_burst_at_the_head_is_left_before_the_quiet_stretch() {
+        let fs = 10e6;
+        let mut x = noise(20_000, 5e-3, 11);
+        for (i, v) in x.iter_mut().enumerate() {
+            *v += 0.02;
+            if i < 1000 {
+                *v += 3.0 * (std::f64::consts::TAU * 1e6 * i as f64 / fs).sin();
+            }
+            if i >= 2000 {
+                *v += 1.5 * (-((i - 2000) as f64) / 3000.0).exp();
+            }
+        }
+        let (l, _) = quiet_lead(&x, fs).expect("a quiet stretch");
+        // blocks of 128 samples: the burst ends inside the eighth
+        assert_eq!(l.start, 1024, "{l:?}");
+        assert!(l.end <= 2000 && l.end >= 1800, "{l:?}");
+        assert!((l.level - 0.02).abs() < 5e-3 * 3.0 / 20.0, "{l:?}");
+        assert!((l.noise / 5e-3 - 1.0).abs() < 0.15, "{l:?}");
+        let (f, lead) = probe_front(&x, fs, Range::of(&x));
+        let f = f.expect("the front");
+        assert!((f - 2000.0).abs() < 2.0, "{f}");
+        assert_eq!(lead, Some(l));
+        // the level over that quiet part, given from sample 0
+        let lv = level_in(&x, l.start..1900, 20_000);
+        assert!((lv.baseline - 0.02).abs() < 1e-3, "{lv:?}");
+        assert_eq!(lv.slope, 0.0);
+        // a quiet head needs no stretch: the ordinary probe finds the front
+        let y: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| if i < 1000 { 0.02 } else { *v })
+            .collect();
+        assert_eq!(probe_front(&y, fs, Range::of(&y)).1, None);
+        // noise alone has no front and no stretch to report
+        let z = noise(20_000, 5e-3, 12);
+        assert_eq!(probe_front(&z, fs, Range::of(&z)), (None, None));
+    }
+
+    #[test]
+    fn a_level_after_the_head_is_the_level_of_the_shifted_samples() {
+        let mut x = noise(3000, 1e-3, 4);
+        for (i, v) in x.iter_mut().enumerate() {
+            *v += 0.01 + 2e-5 * i as f64;
+            if (1000..1700).contains(&i) {
+                *v += 0.0;
+            }
+        }
+        let shifted = level(&x[500..], 2500, 10_000);
+        let l = level_in(&x, 500..3000, 10_000);
+        assert!((l.slope - shifted.slope).abs() < 1e-15);
+        assert!(
+            (l.at(800) - shifted.at(300)).abs() < 1e-12,
+            "{l:?} {shifted:?}"
+        );
+        assert!((l.at(0) - 0.01).abs() < 1e-3, "{l:?}");
     }
 
     #[test]
