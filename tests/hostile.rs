@@ -795,7 +795,7 @@ fn a_manifest_sets_a_channels_status() {
         ),
         (
             "\"channel.SG3.unit\" = \"mV\"",
-            "sets channel.NAME.status only",
+            "channel.NAME.ATTR for ATTR one of status, kind, sensitivity_pa_per_v",
         ),
         ("\"channel.SG9.status\" = \"dead\"", "no channel \"SG9\""),
     ] {

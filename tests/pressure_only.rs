@@ -179,3 +179,77 @@ fn a_campaign_lists_an_unreadable_file_and_reduces_the_rest() {
         "{err}"
     );
 }
+
+/// A pressure-only shot inside a campaign: not a calibration's direct shot (the rod is
+/// calibrated on the gauged direct shots alone), not a foam shot to bracket, but reduced for
+/// its pressures and listed in a table of its own, against the twin's truth of the shot it
+/// was made from.
+#[test]
+fn a_campaign_reduces_its_pressure_only_shot_beside_the_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = d01_without_gauges(dir.path());
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace("# shot_id: D01", "# shot_id: P01");
+    std::fs::write(&p, text).unwrap();
+    for f in ["D01.csv", "D02.h5", "F384-L102.csv"] {
+        std::fs::copy(fixture(&format!("twin/{f}")), dir.path().join(f)).unwrap();
+    }
+    let out = dir.path().join("out");
+    let d = dir.path().to_str().unwrap();
+    let (code, stdout, err) = blastlab(&[
+        "campaign",
+        d,
+        "--models",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    // the rod calibrated on D01 and D02 only
+    assert_eq!(r["rods"][0]["fit"]["shots"].as_array().unwrap().len(), 2);
+    let ids: Vec<&str> = r["shots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["shot_id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["D01", "D02", "F384-L102"]);
+    assert!(
+        r["skipped"].as_array().unwrap().is_empty(),
+        "{}",
+        r["skipped"]
+    );
+    let ps = r["pressure_shots"].as_array().unwrap();
+    assert_eq!(ps.len(), 1);
+    assert_eq!(ps[0]["shot_id"], "P01");
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture("twin/D01.truth.json")).unwrap())
+            .unwrap();
+    let rel = |k: &str| {
+        ps[0]["applied"][k].as_f64().unwrap() / truth["applied"][k].as_f64().unwrap() - 1.0
+    };
+    assert!(rel("impulse_pa_s").abs() < 0.01, "{}", rel("impulse_pa_s"));
+    assert!(rel("positive_duration_s").abs() < 0.01);
+    assert!(rel("peak_pa").abs() < 0.03);
+    assert!(ps[0]["incident"]["speed_m_s"].as_f64().is_some());
+    // the summary's table, and the page's
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(
+        md.contains("Pressure-only shots") && md.contains("| P01 |"),
+        "{md}"
+    );
+    let (code, _, err) = blastlab(&[
+        "campaign",
+        d,
+        "--models",
+        "none",
+        "--report",
+        dir.path().join("rep").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(dir.path().join("rep/index.html")).unwrap();
+    assert!(html.contains("<h2>Pressure-only shots</h2>") && html.contains("<td>P01</td>"));
+}

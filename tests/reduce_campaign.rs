@@ -964,3 +964,83 @@ fn reduce_cells_auto_settles_the_peak() {
         "--cells",
     );
 }
+
+/// A shot kept as one file a channel (a scope's `Ch1.csv` .. `Ch6.csv`, each `Time/s,CHn/V`
+/// rows) is put together by the manifest (`files`, `rename`, channel attributes), and the
+/// campaign reduces it to the figures of the same shot in one file: the samples are the same
+/// text, so the figures agree to the last printed digit. Files of another acquisition are
+/// refused naming both.
+#[test]
+fn a_manifest_joins_one_file_a_channel_into_a_shot() {
+    let text = std::fs::read_to_string(fixture("twin/F384-L102.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let names = ["P1", "P2", "SG1", "SG2", "SG3", "SG4"];
+    let dir = tempfile::tempdir().unwrap();
+    let (one, scope) = (dir.path().join("one"), dir.path().join("scope"));
+    std::fs::create_dir_all(&one).unwrap();
+    std::fs::create_dir_all(&scope).unwrap();
+    std::fs::copy(fixture("twin/F384-L102.csv"), one.join("F384-L102.csv")).unwrap();
+    for k in 0..names.len() {
+        let mut f = format!("Time/s,CH{}/V\n", k + 1);
+        for r in &rows {
+            f += &format!("{},{}\n", r[0], r[k + 1]);
+        }
+        std::fs::write(scope.join(format!("Ch{}.csv", k + 1)), f).unwrap();
+    }
+    let manifest = r#"[[record]]
+files = ["Ch1.csv", "Ch2.csv", "Ch3.csv", "Ch4.csv", "Ch5.csv", "Ch6.csv"]
+rename = { CH1 = "P1", CH2 = "P2", CH3 = "SG1", CH4 = "SG2", CH5 = "SG3", CH6 = "SG4" }
+meta = { shot_id = "F384-L102", kind = "foam", rod_id = "R1", date = "2026-11-17T11:00:00+00:00", "specimen.material" = "cement-384", "specimen.length_mm" = 102, "channel.P1.sensitivity_pa_per_v" = 400000, "channel.P2.sensitivity_pa_per_v" = 400000 }
+"#;
+    std::fs::write(scope.join("manifest.toml"), manifest).unwrap();
+    let run = |d: &Path| {
+        blastlab_json(&[
+            "campaign",
+            d.to_str().unwrap(),
+            "--factor",
+            "6.1e5",
+            "--models",
+            "none",
+            "--json",
+        ])
+    };
+    let (a, b) = (run(&one), run(&scope));
+    assert_eq!(b["shots"].as_array().unwrap().len(), 1, "{b}");
+    assert!(
+        b["skipped"].as_array().unwrap().is_empty(),
+        "{}",
+        b["skipped"]
+    );
+    let joined = &b["inputs"][0]["joined"];
+    assert_eq!(joined.as_array().map(Vec::len), Some(5), "{}", b["inputs"]);
+    for key in ["applied", "transmitted"] {
+        assert_eq!(a["shots"][0][key], b["shots"][0][key], "{key}");
+    }
+    assert_eq!(a["shots"][0]["instruments"], b["shots"][0]["instruments"]);
+    // a channel of another acquisition (one sample short) is refused, naming both files
+    let short: String = std::fs::read_to_string(scope.join("Ch6.csv"))
+        .unwrap()
+        .lines()
+        .take(rows.len())
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(scope.join("Ch6.csv"), short).unwrap();
+    let (code, _, err) = blastlab(&[
+        "campaign",
+        scope.to_str().unwrap(),
+        "--factor",
+        "6.1e5",
+        "--models",
+        "none",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("Ch6.csv") && err.contains("Ch1.csv") && err.contains("number of samples"),
+        "{err}"
+    );
+}

@@ -20,8 +20,20 @@ pub struct CampaignInput {
     /// The folder (for messages and the manifest), when one was given.
     pub folder: Option<PathBuf>,
     pub files: Vec<(PathBuf, Vec<(String, MetaValue)>)>,
+    /// Shots a manifest puts together from several files, or whose channels it renames,
+    /// by the first file (the one in `files`).
+    pub parts: std::collections::BTreeMap<PathBuf, Parts>,
     /// Files of the folder that are not records, and why.
     pub skipped: Vec<(PathBuf, String)>,
+}
+
+/// What a manifest's entry adds to its first file: the shot's other files (an
+/// oscilloscope's one file a channel, joined by [`crate::record::join::join`]: one rate, one
+/// trigger, one length) and the channels' new names (old, new), applied after the join.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Parts {
+    pub more: Vec<PathBuf>,
+    pub rename: Vec<(String, String)>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -34,10 +46,20 @@ struct Manifest {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ManifestEntry {
-    file: String,
+    /// The record's file; or `files`, a shot's files joined into one record.
+    #[serde(default)]
+    file: Option<String>,
+    #[serde(default)]
+    files: Vec<String>,
+    /// Channels renamed (old name or label = new name), after the join.
+    #[serde(default)]
+    rename: toml::Table,
     #[serde(default)]
     meta: toml::Table,
 }
+
+/// The channel attributes a manifest may set (`channel.NAME.ATTR`).
+pub const MANIFEST_CHANNEL_ATTRS: &[&str] = &["status", "kind", "sensitivity_pa_per_v"];
 
 fn meta_value(v: &toml::Value) -> Option<MetaValue> {
     Some(match v {
@@ -56,6 +78,7 @@ impl CampaignInput {
         CampaignInput {
             folder: None,
             files: paths.iter().map(|p| (p.clone(), Vec::new())).collect(),
+            parts: Default::default(),
             skipped: Vec::new(),
         }
     }
@@ -160,21 +183,44 @@ impl CampaignInput {
             .map_err(unreadable(path, || dir.display().to_string()))?;
         let mut seen = BTreeSet::new();
         for (k, e) in m.record.iter().enumerate() {
-            let p = dir.join(&e.file);
-            let canon = p.canonicalize().map_err(unreadable(path, || {
-                format!("record[{k}] file {:?}", e.file)
-            }))?;
-            if !canon.starts_with(&root) {
-                return Err(bad(format!(
-                    "record[{k}] file {:?} lies outside the campaign folder",
-                    e.file
-                )));
+            let names: Vec<&String> = match (&e.file, e.files.as_slice()) {
+                (Some(f), []) => vec![f],
+                (None, [_, ..]) => e.files.iter().collect(),
+                (Some(_), [_, ..]) => {
+                    return Err(bad(format!(
+                        "record[{k}]: give `file` (one record) or `files` (a shot's files joined), not both"
+                    )))
+                }
+                (None, []) => {
+                    return Err(bad(format!(
+                        "record[{k}]: no `file` (or `files`, a shot's files joined into one record)"
+                    )))
+                }
+            };
+            let mut canons = Vec::new();
+            for name in &names {
+                let p = dir.join(name);
+                let canon = p
+                    .canonicalize()
+                    .map_err(unreadable(path, || format!("record[{k}] file {name:?}")))?;
+                if !canon.starts_with(&root) {
+                    return Err(bad(format!(
+                        "record[{k}] file {name:?} lies outside the campaign folder"
+                    )));
+                }
+                if !seen.insert(canon.clone()) {
+                    return Err(bad(format!("record[{k}] file {name:?} is listed twice")));
+                }
+                canons.push((p, canon));
             }
-            if !seen.insert(canon.clone()) {
-                return Err(bad(format!(
-                    "record[{k}] file {:?} is listed twice",
-                    e.file
-                )));
+            let mut rename = Vec::new();
+            for (old, new) in &e.rename {
+                let new = new.as_str().ok_or_else(|| {
+                    bad(format!(
+                        "record[{k}] rename {old:?}: expected the new name as a string"
+                    ))
+                })?;
+                rename.push((old.clone(), new.to_string()));
             }
             let mut sets = Vec::new();
             for (key, v) in &e.meta {
@@ -186,13 +232,19 @@ impl CampaignInput {
                 // a channel's status (README, docs/REDUCTION.md): the one channel attribute a
                 // manifest sets, checked here and set on the channel when the record is read
                 if let Some(rest) = key.strip_prefix("channel.") {
-                    let status = rest.strip_suffix(".status").filter(|c| !c.is_empty());
-                    if status.is_none() {
+                    let attr = rest
+                        .rsplit_once('.')
+                        .filter(|(c, a)| !c.is_empty() && MANIFEST_CHANNEL_ATTRS.contains(a))
+                        .map(|(_, a)| a);
+                    let Some(attr) = attr else {
                         return Err(bad(format!(
-                            "record[{k}] meta {key}: a manifest sets channel.NAME.status only"
+                            "record[{k}] meta {key}: a manifest sets channel.NAME.ATTR for ATTR one of {}",
+                            MANIFEST_CHANNEL_ATTRS.join(", ")
                         )));
-                    }
-                    if crate::dsp::health::Status::parse(&mv.to_string()).is_none() {
+                    };
+                    if attr == "status"
+                        && crate::dsp::health::Status::parse(&mv.to_string()).is_none()
+                    {
                         return Err(bad(format!(
                             "record[{k}] meta {key} = {mv}: expected one of ok, dead, disconnected, drop, inverted"
                         )));
@@ -225,13 +277,32 @@ impl CampaignInput {
                 Err(other) => return Err(other.into()),
                 Ok(()) => {}
             }
+            // the shot's other files are not records of their own
+            let (p, canon) = canons.remove(0);
+            let others: Vec<&PathBuf> = canons.iter().map(|(_, c)| c).collect();
+            self.files
+                .retain(|(f, _)| !f.canonicalize().is_ok_and(|c| others.contains(&&c)));
             match self
                 .files
                 .iter_mut()
                 .find(|(f, _)| f.canonicalize().ok().as_ref() == Some(&canon))
             {
                 Some(entry) => entry.1 = sets,
-                None => self.files.push((p, sets)),
+                None => self.files.push((p.clone(), sets)),
+            }
+            let first = self
+                .files
+                .iter()
+                .find(|(f, _)| f.canonicalize().ok().as_ref() == Some(&canon))
+                .map_or(p, |(f, _)| f.clone());
+            if !canons.is_empty() || !rename.is_empty() {
+                self.parts.insert(
+                    first,
+                    Parts {
+                        more: canons.into_iter().map(|(p, _)| p).collect(),
+                        rename,
+                    },
+                );
             }
         }
         Ok(())
@@ -248,6 +319,9 @@ pub struct InputFile {
     pub kind: String,
     /// Metadata keys the manifest set.
     pub overridden: Vec<String>,
+    /// The shot's other files, joined to this one by the manifest.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub joined: Vec<String>,
 }
 
 /// A record of the campaign: its identity and header, and its samples once read.
@@ -261,6 +335,11 @@ pub(super) struct Input {
     pub(super) header: Record,
     /// The record as read; None while only its kept header was needed.
     pub(super) record: Option<Record>,
+    /// The manifest's other files and renames for it.
+    pub(super) parts: Option<Parts>,
+    /// A pressure-only shot (pressures, no gauges): reduced for its pressures, never a
+    /// calibration's shot.
+    pub(super) pressure_only: bool,
 }
 
 impl Input {
@@ -269,39 +348,73 @@ impl Input {
         match &self.record {
             Some(r) => Ok(std::borrow::Cow::Borrowed(r)),
             None => Ok(std::borrow::Cow::Owned(
-                read_with(&self.path, &self.sets)?.1,
+                read_with(&self.path, &self.sets, self.parts.as_ref())?.1,
             )),
         }
     }
 }
 
+/// The SHA-256 a campaign knows a record by: its file's, or for a shot a manifest puts
+/// together ([`Parts`]) the digest of its files' digests in order and its renames.
+pub fn shot_sha256(path: &Path, parts: Option<&Parts>) -> std::io::Result<String> {
+    let first = crate::provenance::sha256_file(path)?;
+    let Some(parts) = parts else {
+        return Ok(first);
+    };
+    let mut text = format!("shot of files\n{first}\n");
+    for p in &parts.more {
+        text += &crate::provenance::sha256_file(p)?;
+        text.push('\n');
+    }
+    for (old, new) in &parts.rename {
+        text += &format!("{old:?} -> {new:?}\n");
+    }
+    Ok(crate::provenance::sha256(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect())
+}
+
+/// The record at `path` with the manifest's additions: its other files joined, its channels
+/// renamed, then its metadata and channel attributes set (held to the record model's rules).
 pub(super) fn read_with(
     path: &Path,
     sets: &[(String, MetaValue)],
+    parts: Option<&Parts>,
 ) -> Result<(Layout, Record), CampaignError> {
     let loaded = read_record(path)?;
     let mut record = loaded.record;
+    if let Some(parts) = parts {
+        if !parts.more.is_empty() {
+            let mut all = vec![(path.to_path_buf(), record)];
+            for p in &parts.more {
+                all.push((p.clone(), read_record(p)?.record));
+            }
+            record = crate::record::join::join(all)?.0;
+        }
+        for (old, new) in &parts.rename {
+            record.rename_channel(old, new, path, &format!("the manifest's rename {old:?}"))?;
+        }
+    }
     for (k, v) in sets {
-        // channel.NAME.status (checked where the manifest was read) goes on the channel
-        if let Some(name) = k
-            .strip_prefix("channel.")
-            .and_then(|r| r.strip_suffix(".status"))
-        {
+        // channel.NAME.ATTR (checked where the manifest was read) goes on the channel
+        if let Some((name, attr)) = k.strip_prefix("channel.").and_then(|r| r.rsplit_once('.')) {
+            let place = format!("the manifest's {k}");
             let c = record.channel_mut(name).ok_or_else(|| {
-                RecordError::invalid(
-                    path,
-                    format!("the manifest's {k}"),
-                    format!("the record has no channel {name:?}"),
-                )
+                RecordError::invalid(path, &place, format!("the record has no channel {name:?}"))
             })?;
-            c.extra.set("status", v.clone());
+            if attr == "status" {
+                c.extra.set("status", v.clone());
+            } else {
+                c.set_attr(attr, v.clone(), path, &place)?;
+            }
             continue;
         }
         record.meta.set(k.clone(), v.clone());
     }
     // a manifest's overrides are held to the rules of the record's own metadata
-    if !sets.is_empty() {
-        record.validate_meta(path)?;
+    if !sets.is_empty() || parts.is_some() {
+        record.validate(path)?;
     }
     Ok((loaded.layout, record))
 }
@@ -311,10 +424,11 @@ pub(super) fn read_with(
 pub(super) fn load_input(
     path: &Path,
     sets: &[(String, MetaValue)],
+    parts: Option<&Parts>,
     kept: &crate::compare::RunCacheRef,
 ) -> Result<Input, CampaignError> {
     use crate::reduce::stored;
-    let sha256 = crate::provenance::sha256_file(path).map_err(|source| CampaignError::Hash {
+    let sha256 = shot_sha256(path, parts).map_err(|source| CampaignError::Hash {
         path: path.to_path_buf(),
         source,
     })?;
@@ -327,7 +441,7 @@ pub(super) fn load_input(
         .and_then(|b| stored::decode_header(&b))
         // a kept header is evidence, not authority: one a fresh read would refuse is not
         // used (the record is read, and refused or kept anew)
-        .filter(|(_, meta)| {
+        .filter(|(_, meta, _)| {
             Record {
                 meta: meta.clone(),
                 channels: Vec::new(),
@@ -335,14 +449,18 @@ pub(super) fn load_input(
             .validate_meta(path)
             .is_ok()
         });
-    let (layout, meta, record) = match header {
-        Some((layout, meta)) => (layout, meta, None),
+    let (layout, meta, pressure_only, record) = match header {
+        Some((layout, meta, pressure_only)) => (layout, meta, pressure_only, None),
         None => {
-            let (layout, record) = read_with(path, sets)?;
+            let (layout, record) = read_with(path, sets, parts)?;
+            let pressure_only = crate::reduce::pressure::is_pressure_only(&record);
             if let Some(k) = &kept.0 {
-                k.put(&record_key, &stored::encode_header(layout, &record.meta));
+                k.put(
+                    &record_key,
+                    &stored::encode_header(layout, &record.meta, pressure_only),
+                );
             }
-            (layout, record.meta.clone(), Some(record))
+            (layout, record.meta.clone(), pressure_only, Some(record))
         }
     };
     let header = Record {
@@ -364,6 +482,9 @@ pub(super) fn load_input(
         shot_id: header.shot_id(),
         kind: header.kind(),
         overridden: sets.iter().map(|s| s.0.clone()).collect(),
+        joined: parts
+            .map(|p| p.more.iter().map(|f| f.display().to_string()).collect())
+            .unwrap_or_default(),
     };
     Ok(Input {
         path: path.to_path_buf(),
@@ -372,6 +493,8 @@ pub(super) fn load_input(
         record_key,
         header,
         record,
+        parts: parts.cloned(),
+        pressure_only,
     })
 }
 

@@ -36,11 +36,12 @@
 pub mod bars;
 pub mod groups;
 pub mod input;
+pub mod pressures;
 pub mod rods;
 pub mod truth;
 
 pub use groups::{Group, ModelLcr, LCR_MAX_CELLS, LCR_TOLERANCE};
-pub use input::{CampaignInput, InputFile, MANIFEST, NOT_RECORDS};
+pub use input::{shot_sha256, CampaignInput, InputFile, Parts, MANIFEST, NOT_RECORDS};
 pub use rods::RodCalibration;
 pub use truth::{TruthCheck, TruthShot};
 
@@ -200,6 +201,9 @@ pub struct CampaignReport {
     /// The split-Hopkinson bar shots of the folder ([`bars`]), with their fitted laws.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub bar_shots: Vec<bars::BarShotRow>,
+    /// The pressure-only shots ([`pressures`]): their applied figures, no transmitted part.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pressure_shots: Vec<crate::reduce::pressure::PressureShot>,
     /// The twin's truth beside the recovered figures, for records that carry a truth file.
     pub truth: Vec<TruthShot>,
     pub warnings: Vec<String>,
@@ -273,7 +277,7 @@ pub fn run(
         .files
         .par_iter()
         .map(|(p, sets)| {
-            let r = input::load_input(p, sets, &settings.records);
+            let r = input::load_input(p, sets, input.parts.get(p), &settings.records);
             progress.advance("load");
             r
         })
@@ -329,6 +333,16 @@ pub fn run(
     };
     progress.end("calibrate");
     let shots = reduce_shots(&loaded, &rods, settings)?;
+    let pressure_shots = if settings.calibration_only {
+        Vec::new()
+    } else {
+        pressures::reduce(&loaded)?
+    };
+    for s in &pressure_shots {
+        for w in &s.warnings {
+            warnings.push(format!("{}: {w}", s.shot_id));
+        }
+    }
     let groups = groups::group(&shots, settings)?;
     let mut shots = shots;
     if !settings.keep_traces {
@@ -356,6 +370,7 @@ pub fn run(
         shots,
         groups,
         bar_shots,
+        pressure_shots,
         warnings,
     })
 }
@@ -400,14 +415,15 @@ fn reduce_settings(
     }
 }
 
-/// The inputs the campaign reduces: every blast shot, unless it only calibrates.
+/// The inputs the campaign reduces as rod shots: every blast shot with gauges, unless it only
+/// calibrates (the pressure-only ones are [`pressures`]'s).
 fn reduced<'a>(
     loaded: &'a [Input],
     settings: &'a CampaignSettings,
 ) -> impl Iterator<Item = &'a Input> + 'a {
-    loaded
-        .iter()
-        .filter(|i| i.header.shot_kind().is_blast() && !settings.calibration_only)
+    loaded.iter().filter(|i| {
+        i.header.shot_kind().is_blast() && !i.pressure_only && !settings.calibration_only
+    })
 }
 
 /// Every blast shot reduced, in parallel, in input order.

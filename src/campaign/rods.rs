@@ -46,13 +46,18 @@ pub(super) fn calibrate(
 ) -> Result<Vec<RodCalibration>, CampaignError> {
     loaded
         .par_iter_mut()
-        .filter(|i| i.record.is_none() && i.header.shot_kind() == ShotKind::Direct)
+        .filter(|i| {
+            i.record.is_none() && i.header.shot_kind() == ShotKind::Direct && !i.pressure_only
+        })
         .try_for_each(|i| -> Result<(), CampaignError> {
-            i.record = Some(read_with(&i.path, &i.sets)?.1);
+            i.record = Some(read_with(&i.path, &i.sets, i.parts.as_ref())?.1);
             Ok(())
         })?;
+    // a pressure-only shot has no gauges to calibrate: the campaign reduces it for its
+    // pressures ([`super::pressures`])
     let direct: Vec<(&Record, &InputFile)> = loaded
         .iter()
+        .filter(|i| !i.pressure_only)
         .filter_map(|i| Some((i.record.as_ref()?, &i.info)))
         .filter(|(r, _)| r.shot_kind() == ShotKind::Direct)
         .collect();

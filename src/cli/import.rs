@@ -1,7 +1,7 @@
 //! `blastlab import FILE... OUT [--rename A1=SG1,...] [--set key=value ...] [--json]`
 
 use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
-use crate::record::{read_record_with, write_record, ChannelKind, ImportHints, Layout, MetaValue};
+use crate::record::{read_record_with, write_record, ImportHints, Layout, MetaValue};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -122,40 +122,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let loaded = &loaded_all[0];
     let input = &inputs[0];
     for (old, new) in &renames {
-        if record.channel(new).is_some() && old != new {
-            return Err(BadInput(format!(
-                "--rename {old}={new}: a channel {new:?} exists already"
-            ))
-            .into());
-        }
-        // by its name, or by the label the export gave it (a name made safe keeps it)
-        let by_label = record
-            .channels
-            .iter()
-            .position(|c| c.extra.get("label").is_some_and(|l| l.to_string() == *old));
-        let names = record
-            .channels
-            .iter()
-            .map(|c| c.name.clone())
-            .collect::<Vec<_>>()
-            .join(", ");
-        let idx = record
-            .channels
-            .iter()
-            .position(|c| c.name == *old)
-            .or(by_label)
-            .ok_or_else(|| {
-                BadInput(format!(
-                    "--rename {old}={new}: {}: no channel {old:?} (channels: {names})",
-                    input.display()
-                ))
-            })?;
-        let ch = &mut record.channels[idx];
-        ch.name = new.clone();
-        let implied = ChannelKind::from_name(new);
-        if implied != ChannelKind::Other {
-            ch.kind = implied;
-        }
+        record.rename_channel(old, new, input, &format!("--rename {old}={new}"))?;
     }
     for (k, v) in &sets {
         let value = MetaValue::from_text(v);

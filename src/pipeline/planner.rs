@@ -7,9 +7,8 @@ use super::spec::{Output, Pipeline, Stage, STAGES};
 use super::{cache, PipelineError};
 use crate::campaign::CampaignInput;
 use crate::provenance::ContentKey;
-use crate::record::MetaValue;
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One stage in the plan.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -228,16 +227,14 @@ fn records_wanted(p: &Pipeline, wanted: &[Output]) -> Result<CampaignInput, Pipe
 /// whose header the cache does not hold (new or changed records), sorted.
 type Hashed = (Vec<(String, String)>, Vec<String>);
 
-fn hash_records(
-    files: &[(PathBuf, Vec<(String, MetaValue)>)],
-    cache_dir: &Path,
-) -> Result<Hashed, PipelineError> {
+fn hash_records(input: &CampaignInput, cache_dir: &Path) -> Result<Hashed, PipelineError> {
     let records = cache::DirCache::of(cache_dir, "records");
     let mut unseen = Vec::new();
-    let mut hashes: Vec<(String, String)> = files
+    let mut hashes: Vec<(String, String)> = input
+        .files
         .iter()
         .map(|(f, sets)| {
-            let sha = crate::provenance::sha256_file(f).map_err(|source| {
+            let sha = crate::campaign::shot_sha256(f, input.parts.get(f)).map_err(|source| {
                 crate::campaign::CampaignError::Hash {
                     path: f.clone(),
                     source,
@@ -430,8 +427,8 @@ fn stage_lines(
 /// input records (the outputs' keys are made of their contents); loads nothing else.
 pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, PipelineError> {
     let wanted = wanted(p, only);
-    let files = records_wanted(p, &wanted)?.files;
-    let (hashes, unseen) = hash_records(&files, cache_dir)?;
+    let records = records_wanted(p, &wanted)?;
+    let (hashes, unseen) = hash_records(&records, cache_dir)?;
     let inputs_key = {
         let mut k = ContentKey::new("inputs");
         for (f, h) in &hashes {
@@ -471,7 +468,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         String::new()
     };
     let load_note = if running.contains(&Stage::Load) {
-        shot_note(cache_dir, &unseen, files.len())
+        shot_note(cache_dir, &unseen, records.files.len())
     } else {
         String::new()
     };

@@ -466,6 +466,44 @@ impl Record {
         self.channels.iter_mut().find(|c| c.name == name)
     }
 
+    /// Rename channel `old` (its name, or the label an export gave it: a name made safe
+    /// keeps the original as its `label`) to `new`; a name such as `P1` or `SG3` also gives
+    /// the channel its kind. Refused when `new` names another channel, or no channel is
+    /// `old` (the message lists the channels); `path` and `place` are named in the error.
+    pub fn rename_channel(&mut self, old: &str, new: &str, path: &Path, place: &str) -> Result<()> {
+        if self.channel(new).is_some() && old != new {
+            return Err(RecordError::invalid(
+                path,
+                place,
+                format!("a channel {new:?} exists already"),
+            ));
+        }
+        let by_label = self
+            .channels
+            .iter()
+            .position(|c| c.extra.get("label").is_some_and(|l| l.to_string() == old));
+        let idx = self
+            .channels
+            .iter()
+            .position(|c| c.name == old)
+            .or(by_label)
+            .ok_or_else(|| {
+                let names: Vec<&str> = self.channels.iter().map(|c| c.name.as_str()).collect();
+                RecordError::invalid(
+                    path,
+                    place,
+                    format!("no channel {old:?} (channels: {})", names.join(", ")),
+                )
+            })?;
+        let ch = &mut self.channels[idx];
+        ch.name = new.to_string();
+        let implied = ChannelKind::from_name(new);
+        if implied != ChannelKind::Other {
+            ch.kind = implied;
+        }
+        Ok(())
+    }
+
     /// Check the record against the model; `path` is named in the error.
     ///
     /// Required: `shot_id`, `kind` (one of [`SHOT_KINDS`]), a finite positive

@@ -173,13 +173,20 @@ pub fn shot_file(
     path: &std::path::Path,
     read: Option<&Record>,
 ) -> Result<PressureShot, ReduceError> {
-    let (mut r, file, sha256) = super::of_file(path, read, shot)?;
-    r.source = Some(Source {
-        file,
-        sha256,
-        blastlab_version: Cow::Borrowed(crate::VERSION),
-    });
-    Ok(r)
+    let (r, file, sha256) = super::of_file(path, read, shot)?;
+    Ok(r.with_source(&file, &sha256))
+}
+
+impl PressureShot {
+    /// The reduction with the record it was made from (its file and SHA-256).
+    pub fn with_source(mut self, file: &str, sha256: &str) -> PressureShot {
+        self.source = Some(Source {
+            file: file.to_string(),
+            sha256: sha256.to_string(),
+            blastlab_version: Cow::Borrowed(crate::VERSION),
+        });
+        self
+    }
 }
 
 impl std::fmt::Display for PressureShot {

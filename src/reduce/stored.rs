@@ -49,15 +49,20 @@ pub fn key(record_key: &str, resolved: &Resolved, settings: &ReduceSettings) -> 
     k.finish()
 }
 
-/// A record's layout and metadata.
-pub fn encode_header(layout: Layout, meta: &Meta) -> Vec<u8> {
+/// A record's layout, metadata and whether it is a pressure-only shot
+/// ([`crate::reduce::pressure::is_pressure_only`]: its channels' kinds, which the metadata
+/// alone do not give for every layout).
+pub fn encode_header(layout: Layout, meta: &Meta, pressure_only: bool) -> Vec<u8> {
     let mut w = Writer::default();
     w.text(layout.as_str());
     write_meta(&mut w, meta);
+    w.u64(u64::from(pressure_only));
     w.0
 }
 
-pub fn decode_header(b: &[u8]) -> Option<(Layout, Meta)> {
+/// [`encode_header`] read back (None for anything else, a header kept by an earlier version
+/// among them: the record is then read again).
+pub fn decode_header(b: &[u8]) -> Option<(Layout, Meta, bool)> {
     let mut r = Reader(b);
     let layout = match r.text()?.as_str() {
         "csv" => Layout::Csv,
@@ -70,7 +75,12 @@ pub fn decode_header(b: &[u8]) -> Option<(Layout, Meta)> {
         _ => return None,
     };
     let meta = read_meta(&mut r)?;
-    r.done().then_some((layout, meta))
+    let pressure_only = match r.u64()? {
+        0 => false,
+        1 => true,
+        _ => return None,
+    };
+    r.done().then_some((layout, meta, pressure_only))
 }
 
 fn write_meta(w: &mut Writer, m: &Meta) {
@@ -397,9 +407,9 @@ mod tests {
         m.set("sample_rate_hz", 625000_i64);
         m.set("x", -0.0_f64);
         m.set("neg", -4340_i64);
-        let b = encode_header(Layout::Mcap, &m);
-        let (l, back) = decode_header(&b).unwrap();
-        assert_eq!((l, &back), (Layout::Mcap, &m));
+        let b = encode_header(Layout::Mcap, &m, true);
+        let (l, back, po) = decode_header(&b).unwrap();
+        assert_eq!((l, &back, po), (Layout::Mcap, &m, true));
         assert!(back.get("x").is_some_and(
             |v| matches!(v, MetaValue::Float(f) if f.to_bits() == (-0.0f64).to_bits())
         ));

@@ -74,6 +74,7 @@ pub fn markdown(r: &CampaignReport) -> String {
     md_groups(&mut m, r);
     md_truth(&mut m, r);
     md_bars(&mut m, r);
+    md_pressures(&mut m, r);
     md_notes(&mut m, r);
     m
 }
@@ -293,6 +294,73 @@ fn md_bars(m: &mut String, r: &CampaignReport) {
             super::bar_page::law_text(b.library),
             100.0 * b.balance_share
         );
+    }
+}
+
+/// A table as text: its title, its columns' heads, its rows.
+pub(super) type TextTable<const N: usize> = (&'static str, [&'static str; N], Vec<[String; N]>);
+
+/// The pressure-only shots' table: its title, columns and rows as text (one table for the
+/// summary and the page); None when the campaign has none.
+pub(super) fn pressure_table(r: &CampaignReport) -> Option<TextTable<7>> {
+    if r.pressure_shots.is_empty() {
+        return None;
+    }
+    let rows = r
+        .pressure_shots
+        .iter()
+        .map(|s| {
+            let a = s.applied.as_ref();
+            let i = s.incident.as_ref();
+            let lower = if s.positive_phase_to_end {
+                " (to end)"
+            } else {
+                ""
+            };
+            [
+                s.shot_id.clone(),
+                a.map_or("-".into(), |a| format!("{:.4}", a.peak_pa / 1e6)),
+                a.map_or("-".into(), |a| format!("{:.1}{lower}", a.impulse_pa_s)),
+                a.map_or("-".into(), |a| {
+                    format!("{:.3}{lower}", a.positive_duration_s * 1e3)
+                }),
+                i.and_then(|i| i.speed_m_s)
+                    .map_or("-".into(), |u| format!("{u:.0}")),
+                i.map_or("-".into(), |i| format!("{:.0}", i.ideal_speed_m_s)),
+                i.map_or("-".into(), |i| {
+                    format!(
+                        "{} ({:.2})",
+                        i.reflected_ratio.map_or("-".into(), |v| format!("{v:.2}")),
+                        i.ideal_reflected_ratio
+                    )
+                }),
+            ]
+        })
+        .collect();
+    Some((
+        "Pressure-only shots (no gauges: no transmitted stress), their applied pressure at P1 and the incident shock from P2 to P1, beside ideal air:",
+        [
+            "shot",
+            "P1 peak (MPa)",
+            "impulse (Pa.s)",
+            "positive phase (ms)",
+            "incident U (m/s)",
+            "ideal U (m/s)",
+            "reflected / incident (ideal)",
+        ],
+        rows,
+    ))
+}
+
+fn md_pressures(m: &mut String, r: &CampaignReport) {
+    let Some((title, head, rows)) = pressure_table(r) else {
+        return;
+    };
+    let _ = writeln!(m, "\n{title}\n");
+    let _ = writeln!(m, "| {} |", head.join(" | "));
+    let _ = writeln!(m, "|{}", "---|".repeat(head.len()));
+    for row in rows {
+        let _ = writeln!(m, "| {} |", row.join(" | "));
     }
 }
 

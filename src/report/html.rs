@@ -603,6 +603,25 @@ pub fn campaign_page(r: &CampaignReport) -> String {
         );
     }
     b += &super::bar_page::campaign_table(&r.bar_shots);
+    if let Some((title, head, rows)) = super::campaign::pressure_table(r) {
+        let _ = write!(
+            b,
+            "<h2>Pressure-only shots</h2>\n<p>{}</p>\n<table>\n<tr>",
+            esc(title)
+        );
+        for h in head {
+            let _ = write!(b, "<th>{}</th>", esc(h));
+        }
+        b += "</tr>\n";
+        for row in rows {
+            b += "<tr>";
+            for c in row {
+                let _ = write!(b, "<td>{}</td>", esc(&c));
+            }
+            b += "</tr>\n";
+        }
+        b += "</table>\n";
+    }
     page(
         &format!(
             "blastlab: campaign {}",
