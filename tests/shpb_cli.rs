@@ -216,6 +216,21 @@ fn bad_bar_shots_are_refused() {
         "do not time like an incident and a transmitted bar",
     );
     assert_refused(&["shpb", s, "--bar", "AL20"], "give --specimen");
+    // an alignment bound past the pulses' curve (1e30 s searched over 1e37 shifts and
+    // overflowed the search's allocation: issue 49's probe of the Python package)
+    assert_refused(
+        &[
+            "shpb",
+            s,
+            "--bar",
+            "AL20",
+            "--specimen",
+            "10mm:15mm",
+            "--align-bound",
+            "1e30s",
+        ],
+        "a time within the pulses' curve",
+    );
     assert_refused(
         &["shpb", s, "--bar", "no-such-bar", "--specimen", "1cm:1cm"],
         "no bar \"no-such-bar\"",

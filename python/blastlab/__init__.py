@@ -10,7 +10,8 @@ The same library as the ``blastlab`` command, in the notebook::
 Every figure equals the command line's ``--json`` answer for the same input. Errors:
 ``blastlab.BadInput`` (a ``ValueError``: the record, its metadata or an argument, with the
 message the command prints) and ``blastlab.Error`` (a ``RuntimeError``: a failure on sound
-input). Reading, reducing and the models release the interpreter lock, so threads run
+input; an argument of the wrong type is ``BadInput`` too, naming it). Reading, reducing and
+the models release the interpreter lock, so threads run
 them in parallel; Ctrl-C stops a long run.
 """
 
@@ -22,14 +23,18 @@ from ._blastlab import (
     Record,
     Reduction,
     __version__,
-    calibrate,
-    campaign,
-    read,
-    reduce,
-    shpb,
-    verify,
 )
+from . import _blastlab
+from ._guard import guarded
 from . import models
+
+# an argument of the wrong type is bad input, said as such (blastlab._guard)
+calibrate = guarded(_blastlab.calibrate, "blastlab.calibrate")
+campaign = guarded(_blastlab.campaign, "blastlab.campaign")
+read = guarded(_blastlab.read, "blastlab.read")
+reduce = guarded(_blastlab.reduce, "blastlab.reduce")
+shpb = guarded(_blastlab.shpb, "blastlab.shpb")
+verify = guarded(_blastlab.verify, "blastlab.verify")
 
 __all__ = [
     "BadInput",

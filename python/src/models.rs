@@ -100,11 +100,19 @@ pub fn fv<'py>(
     max_memory: f64,
     tensile_strength: Option<Bound<'py, PyAny>>,
     bond: Option<Bound<'py, PyAny>>,
-    crushed_strain: Option<f64>,
+    crushed_strain: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if !(max_work > 0.0 && max_memory > 0.0) {
-        return Err(crate::bad("max_work and max_memory must be positive"));
+    // as the command line's --max-work and --max-memory: finite and positive
+    if !(max_work > 0.0 && max_memory > 0.0 && max_work.is_finite() && max_memory.is_finite()) {
+        return Err(crate::bad(
+            "max_work and max_memory must be positive finite numbers",
+        ));
     }
+    // as --crushed-strain: a strain in 1e-6..1
+    let crushed_strain = crushed_strain
+        .as_ref()
+        .map(|e| quantity(e, "crushed_strain", DIMENSIONLESS, (1e-6, 1.0)))
+        .transpose()?;
     let bad = |e: &dyn std::fmt::Display| crate::bad(e.to_string());
     let (_, foam) = blastlab::bench::materials::fv_foam(&material).map_err(|e| bad(&e))?;
     let unlimited = |v: &Bound<'py, PyAny>| {

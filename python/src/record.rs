@@ -91,10 +91,28 @@ impl Record {
     #[new]
     #[pyo3(signature = (meta, channels, attrs=None))]
     fn new(
-        meta: &Bound<'_, PyDict>,
-        channels: &Bound<'_, PyDict>,
-        attrs: Option<&Bound<'_, PyDict>>,
+        meta: &Bound<'_, PyAny>,
+        channels: &Bound<'_, PyAny>,
+        attrs: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        // a wrong type is bad input, naming the argument (as every function's, blastlab._guard)
+        fn dict<'py>(arg: &str, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+            v.downcast::<PyDict>().cloned().map_err(|_| {
+                crate::bad(format!(
+                    "blastlab.Record: argument '{arg}': expected a dict, not {}",
+                    v.get_type()
+                        .name()
+                        .map_or_else(|_| "another type".to_string(), |n| n.to_string())
+                ))
+            })
+        }
+        let meta = &dict("meta", meta)?;
+        let channels = &dict("channels", channels)?;
+        let attrs = match attrs {
+            Some(a) if !a.is_none() => Some(dict("attrs", a)?),
+            _ => None,
+        };
+        let attrs = attrs.as_ref();
         let mut rec = blastlab::record::model::Record::default();
         for (k, v) in meta.iter() {
             let key: String = k

@@ -560,6 +560,16 @@ pub fn reduce(record: &Record, src: &str, req: &Request) -> Result<BarShot, Shpb
             }
             .into())
         }
+        // a lag longer than the pulses' curve lines nothing up (and would be a search
+        // over more shifts than the record has samples)
+        Align::Within(b) if b > m as f64 * dt => {
+            return Err(crate::physics::Setting {
+                what: "the alignment's bound",
+                expected: "a time within the pulses' curve",
+                got: format!("{b} s, where the curve spans {:.4e} s", m as f64 * dt),
+            }
+            .into())
+        }
         Align::Within(b) => b,
         Align::Auto => 2.0 * (0.002 + 0.01 * xi) / ci,
         Align::None => 0.0,
