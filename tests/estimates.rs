@@ -118,3 +118,49 @@ fn the_tube_search_is_admitted_as_a_whole() {
         "estimate {estimate:e} against {done:e}"
     );
 }
+
+/// A reduction's finite volumes are admitted as a whole (the nominal run, the sweep, and
+/// with `--cells auto` every rung of the ladder), not run by run: `--cells 5000` under
+/// `--max-work 1e9` was five runs of ~3e8 each, each admitted alone (about 75 s in all); now
+/// it is refused up front with the whole estimate. At fixed cells a foam run's work goes as
+/// its steps, as 1 / L (the cell, and with it the step, grows with the length), the rod's
+/// part not at all, so the sweep at 0.8, 0.9, 1.1 and 1.2 times the length adds between 4
+/// and 1/0.8 + 1/0.9 + 1/1.1 + 1/1.2 = 4.10 nominal runs to the estimate.
+#[test]
+fn a_reduction_s_finite_volumes_are_admitted_as_a_whole() {
+    let shot = fixture("twin/F384-L102.csv");
+    let s = shot.to_str().unwrap();
+    let refused = |extra: &[&str]| {
+        let mut a = vec!["reduce", s, "--factor", "6.1e5", "--max-work", "1e3"];
+        a.extend_from_slice(extra);
+        let (code, _, err) = blastlab(&a);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("the finite volumes of one shot"), "{err}");
+        stated_updates(&err)
+    };
+    let one = refused(&["--cells", "400", "--no-sweep"]);
+    let five = refused(&["--cells", "400"]);
+    let sweep: f64 = [0.8, 0.9, 1.1, 1.2].iter().map(|k: &f64| 1.0 / k).sum();
+    // the estimates are printed to two digits: each within 5% of itself
+    let r = five / one;
+    assert!(
+        (5.0 / 1.05 / 1.05..(1.0 + sweep) * 1.05 * 1.05).contains(&r),
+        "{five:e} / {one:e} = {r}, against 5 to {}",
+        1.0 + sweep
+    );
+    // --cells auto: every rung from 25 to 3200, and the sweep at 3200
+    let auto = refused(&["--cells", "auto:1e-9"]);
+    assert!(auto > five * 20.0, "{auto:e} against {five:e} at 400 cells");
+    let (code, _, err) = blastlab(&[
+        "reduce",
+        s,
+        "--factor",
+        "6.1e5",
+        "--cells",
+        "5000",
+        "--max-work",
+        "1e9",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("past the limit of 1.0e9"), "{err}");
+}

@@ -337,6 +337,9 @@ fn a_target_out_of_reach_says_why_and_the_nearest() {
         ("1.3MPa", "expected threat:CHARGE@STANDOFF or P:I[:W]"),
         ("-1MPa:2kPa.s", "positive"),
         ("1MPa:2kPa.s:1ms", "cannot come from a peak"),
+        // 100 MPa with 1 Pa s lasts 20 ns, under a sample at 625 kHz: out of reach was said
+        // after 11 s with a "nearest setting" of 0 MPa whose --t-end ended before the shock
+        ("100MPa:1Pa.s", "shorter than two samples"),
     ] {
         let (code, out, err) = blastlab(&[
             "tube",

@@ -210,6 +210,7 @@ fn fv_enhanced(
         cells: Some(cells),
         xt_rows: 0,
         scheme: models.scheme,
+        limits: models.limits,
     };
     let key = || {
         let mut k = crate::provenance::ContentKey::new("fv_enhanced");

@@ -42,6 +42,10 @@ pub struct ReductionFlags {
     /// auto), `auto` (this shot's ring period) or a duration such as `64us`.
     #[arg(long, default_value = "calibration")]
     pub window: String,
+    /// The limits of one shot's finite volumes as a whole (the ladder of `--cells auto` to
+    /// its last rung and the sweep, estimated before the first run).
+    #[command(flatten)]
+    pub work: super::WorkFlags,
 }
 
 /// The report flags `reduce` and `campaign` share.
@@ -97,6 +101,7 @@ pub fn model_settings(f: &ReductionFlags) -> anyhow::Result<ModelSettings> {
         },
     )?;
     super::cells_flag(&f.cells)?.apply(&mut m);
+    m.limits = f.work.limits();
     Ok(m)
 }
 

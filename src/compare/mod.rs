@@ -126,7 +126,7 @@ pub const AUTO_MAX: usize = 3200;
 pub enum CompareError {
     #[error("the RPPL model: {0}")]
     Rppl(#[from] RpplError),
-    #[error("the finite-volume model at L = {length_m} m: {source}")]
+    #[error("the finite-volume model at L = {:.1} mm: {source}", length_m * 1e3)]
     Fv {
         length_m: f64,
         #[source]
@@ -175,6 +175,10 @@ pub struct ModelSettings {
     /// Where finite-volume runs are kept between invocations (none: every run is made).
     #[serde(skip)]
     pub cache: RunCacheRef,
+    /// The most work and memory one shot's finite volumes may take, as a whole
+    /// (`--max-work`, `--max-memory`; estimated and admitted before the first run).
+    #[serde(skip)]
+    pub limits: crate::physics::work::Limits,
 }
 
 impl Default for ModelSettings {
@@ -187,6 +191,7 @@ impl Default for ModelSettings {
             sweep: SWEEP.to_vec(),
             xt_rows: 0,
             cache: RunCacheRef::default(),
+            limits: crate::physics::work::Limits::default(),
         }
     }
 }
@@ -201,6 +206,7 @@ impl ModelSettings {
             sweep: Vec::new(),
             xt_rows: 0,
             cache: RunCacheRef::default(),
+            limits: crate::physics::work::Limits::default(),
         }
     }
     pub fn any(&self) -> bool {
@@ -540,6 +546,8 @@ pub struct FvSpecimen {
     pub cells: Option<usize>,
     pub xt_rows: usize,
     pub scheme: Scheme,
+    /// The most work and memory the run may take.
+    pub limits: crate::physics::work::Limits,
 }
 
 /// The finite-volume run of `spec` under `load` on a record's samples: the load starts at
@@ -565,9 +573,11 @@ pub fn fv_on_record(
     problem.xt_rows = spec.xt_rows;
     problem.scheme = spec.scheme;
     let cells = problem.cells;
-    let sol = crate::physics::fv::run(&problem).map_err(|source| CompareError::Fv {
-        length_m: spec.length_m,
-        source,
+    let sol = crate::physics::fv::run_within(&problem, &spec.limits).map_err(|source| {
+        CompareError::Fv {
+            length_m: spec.length_m,
+            source,
+        }
     })?;
     let mut out = vec![0.0; start];
     out.extend(sol.transmitted_at(0.0, dt, steps.max(1)));
@@ -652,6 +662,69 @@ pub fn fv_history_cached(
     )
 }
 
+/// The finite volumes' whole work for one comparison, estimated and admitted before the
+/// first run (issue 49: `--cells auto:1e-9` ran 54 s with no estimate): with `--cells auto`
+/// every rung of the ladder from [`AUTO_START`] to [`AUTO_MAX`] cells and the sweep's runs at
+/// the most cells, with fixed cells the nominal run and the sweep's at them; against the
+/// settings' limits (`--max-work`, `--max-memory`), refused with the estimate past them.
+fn admit_fv(
+    m: &Measured,
+    a: usize,
+    load: &Load,
+    foam: Foam,
+    length_m: f64,
+    rod: &Rod,
+    settings: &ModelSettings,
+) -> Result<(), CompareError> {
+    let n = m.transmitted_pa.len();
+    let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
+    let t_end = end.saturating_sub(a).max(1) as f64 * m.dt;
+    let work = |cells: usize, length: f64| {
+        let mut p = specimen_on_rod(foam, length, Some(cells), load.clone(), rod, t_end);
+        p.xt_rows = settings.xt_rows;
+        p.scheme = settings.scheme;
+        crate::physics::fv::estimate(&p)
+    };
+    let (nominal, top) = match settings.cells {
+        FvCells::Fixed(c) => (work(c, length_m), c),
+        FvCells::Auto(_) => (
+            crate::physics::fv::refine::ladder_estimate(AUTO_START, AUTO_MAX, |c| {
+                work(c, length_m)
+            }),
+            *crate::physics::fv::refine::rungs(AUTO_START, AUTO_MAX)
+                .last()
+                .unwrap_or(&AUTO_START),
+        ),
+    };
+    let (updates, bytes) = settings
+        .sweep
+        .iter()
+        .map(|k| work(top, k * length_m))
+        .fold(nominal, |(u, b), (ur, br)| (u + ur, b.max(br)));
+    let what = match settings.cells {
+        FvCells::Fixed(c) => format!(
+            "the finite volumes of one shot ({c} cells, the nominal run and {} of the sweep)",
+            settings.sweep.len()
+        ),
+        FvCells::Auto(tol) => format!(
+            "the finite volumes of one shot (cells auto to {:.2e}: every rung from {AUTO_START} to {top} cells, and {} runs of the sweep at {top})",
+            tol,
+            settings.sweep.len()
+        ),
+    };
+    crate::physics::work::admit(
+        &what,
+        updates,
+        bytes,
+        &settings.limits,
+        "use a looser --cells tolerance (auto:0.01), fixed --cells or --no-sweep",
+    )
+    .map_err(|e| CompareError::Fv {
+        length_m,
+        source: e.into(),
+    })
+}
+
 /// Compare the shot with the models `settings` asks for; `material` and `length_m` are the
 /// specimen's, `rod` the rod it sat on.
 ///
@@ -730,7 +803,9 @@ pub fn compare(
             cells: Some(n),
             xt_rows: settings.xt_rows,
             scheme: settings.scheme,
+            limits: settings.limits,
         };
+        admit_fv(m, a, &load, foam, length_m, rod, settings)?;
         let mut refinement = None;
         let mut chosen = match settings.cells {
             FvCells::Fixed(n) => n,
@@ -767,6 +842,7 @@ pub fn compare(
                         cells: Some(chosen),
                         xt_rows: 0,
                         scheme: settings.scheme,
+                        limits: settings.limits,
                     }
                 };
                 fv_history_cached(m, a, &load, spec, rod, &settings.cache)

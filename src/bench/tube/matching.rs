@@ -318,6 +318,20 @@ pub fn find(
     rate: f64,
     limits: &Limits,
 ) -> Result<Match, MatchError> {
+    // a pulse shorter than two samples cannot be measured, so no run can match it (a
+    // 100 MPa peak with 1 Pa s lasts 20 ns: the nearest setting's figures were 0 "within
+    // 0.000 ms", and its printed --t-end ended before the shock came)
+    let samples = target.window_s * rate;
+    if samples.is_nan() || samples < 2.0 {
+        return Err(MatchError::Spec(TubeSpecError::Invalid {
+            flag: "match",
+            text: target.what.clone(),
+            problem: format!(
+                "a positive phase of {:.3e} s (twice the impulse over the peak, or the window given) is shorter than two samples at {rate} Hz: no shot's pulse can be measured against it (check the impulse's unit: Pa s, kPa s)",
+                target.window_s
+            ),
+        }));
+    }
     let lab = lab_of(spec)?;
     // 1. ideal theory
     let (first, mut reason) = ideal_first(&lab, target);
