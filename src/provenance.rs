@@ -268,7 +268,8 @@ impl PendingSha256 {
     }
 }
 
-fn hex(b: &[u8]) -> String {
+/// Bytes as lower-case hexadecimal (a digest as it is printed).
+pub fn hex(b: &[u8]) -> String {
     use std::fmt::Write;
     b.iter()
         .fold(String::with_capacity(2 * b.len()), |mut s, x| {

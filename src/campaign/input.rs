@@ -282,19 +282,20 @@ impl CampaignInput {
             let others: Vec<&PathBuf> = canons.iter().map(|(_, c)| c).collect();
             self.files
                 .retain(|(f, _)| !f.canonicalize().is_ok_and(|c| others.contains(&&c)));
-            match self
+            let first = match self
                 .files
                 .iter_mut()
                 .find(|(f, _)| f.canonicalize().ok().as_ref() == Some(&canon))
             {
-                Some(entry) => entry.1 = sets,
-                None => self.files.push((p.clone(), sets)),
-            }
-            let first = self
-                .files
-                .iter()
-                .find(|(f, _)| f.canonicalize().ok().as_ref() == Some(&canon))
-                .map_or(p, |(f, _)| f.clone());
+                Some(entry) => {
+                    entry.1 = sets;
+                    entry.0.clone()
+                }
+                None => {
+                    self.files.push((p.clone(), sets));
+                    p
+                }
+            };
             if !canons.is_empty() || !rename.is_empty() {
                 self.parts.insert(
                     first,
@@ -369,10 +370,9 @@ pub fn shot_sha256(path: &Path, parts: Option<&Parts>) -> std::io::Result<String
     for (old, new) in &parts.rename {
         text += &format!("{old:?} -> {new:?}\n");
     }
-    Ok(crate::provenance::sha256(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect())
+    Ok(crate::provenance::hex(&crate::provenance::sha256(
+        text.as_bytes(),
+    )))
 }
 
 /// The record at `path` with the manifest's additions: its other files joined, its channels

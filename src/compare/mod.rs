@@ -596,8 +596,7 @@ pub fn fv_history(
     rod: &Rod,
 ) -> Result<(Vec<f64>, usize, Option<FvField>), CompareError> {
     let n = m.transmitted_pa.len();
-    let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
-    let steps = end.saturating_sub(a);
+    let steps = run_end(m).saturating_sub(a);
     let (x, cells, sol) = fv_on_record(load, (a, steps, n), m.dt, m.window_samples, spec, rod)?;
     let t0 = time(m, a);
     let field = sol.xt.as_ref().map(|xt| {
@@ -626,6 +625,12 @@ pub fn fv_history(
     Ok((x, cells, field))
 }
 
+/// The sample a shot's finite-volume run ends at: the measured pulse's end plus two ring
+/// periods, within the record.
+fn run_end(m: &Measured) -> usize {
+    (m.transmitted.phase.end + 2 * m.ring_samples).min(m.transmitted_pa.len())
+}
+
 /// [`fv_history`], taken from `cache` when a run with the same inputs (to the bit) is kept
 /// there.
 pub fn fv_history_cached(
@@ -642,7 +647,7 @@ pub fn fv_history_cached(
         run_cache::key_foam_rod(&mut k, &spec.foam, rod);
         run_cache::key_scheme(&mut k, spec.scheme);
         let n = m.transmitted_pa.len();
-        let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
+        let end = run_end(m);
         k.u64(a as u64)
             .u64(n as u64)
             .u64(end as u64)
@@ -676,9 +681,7 @@ fn admit_fv(
     rod: &Rod,
     settings: &ModelSettings,
 ) -> Result<(), CompareError> {
-    let n = m.transmitted_pa.len();
-    let end = (m.transmitted.phase.end + 2 * m.ring_samples).min(n);
-    let t_end = end.saturating_sub(a).max(1) as f64 * m.dt;
+    let t_end = run_end(m).saturating_sub(a).max(1) as f64 * m.dt;
     let work = |cells: usize, length: f64| {
         let mut p = specimen_on_rod(foam, length, Some(cells), load.clone(), rod, t_end);
         p.xt_rows = settings.xt_rows;
