@@ -164,3 +164,84 @@ fn a_reduction_s_finite_volumes_are_admitted_as_a_whole() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("past the limit of 1.0e9"), "{err}");
 }
+
+/// Issue 49: a campaign's shots and searches each pass the limit alone and together ran for
+/// minutes. Every run the campaign makes is charged to one total before it starts: at fixed
+/// 100 cells the bundled campaign's ten foam shots (five runs each) fit in 2e7 cell updates
+/// without the L_cr searches, and with them they do not (each search's runs fit alone); the
+/// refusal names the total and writes nothing. Runs taken from the cache are not made and
+/// charge nothing: with the runs kept, the same limit passes.
+#[test]
+fn a_campaign_s_models_are_held_to_the_limit_together() {
+    let dir = tempfile::tempdir().unwrap();
+    let twin = fixture("twin");
+    let run = |out: &str, extra: &[&str]| {
+        let out = dir.path().join(out);
+        let mut a = vec![
+            "campaign",
+            twin.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--cells",
+            "100",
+            "--max-work",
+            "2e7",
+        ];
+        a.extend_from_slice(extra);
+        let (code, _, err) = blastlab(&a);
+        (code, err, out.exists())
+    };
+    let (code, err, wrote) = run("shots", &["--no-bisection"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(wrote);
+    let (code, err, wrote) = run("whole", &[]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("runs admitted before it in this command") && err.contains("as a whole"),
+        "{err}"
+    );
+    assert!(err.contains("past the limit of 2.0e7"), "{err}");
+    assert!(!wrote, "a refused campaign writes nothing");
+    // each refused run's total is the runs before it and its own: within the limit before
+    let before: f64 = {
+        let at = err.find("in this command (").expect(&err) + "in this command (".len();
+        err[at..].split(' ').next().unwrap().parse().expect(&err)
+    };
+    assert!(before <= 2e7 && before > 1e7, "{before:e}: {err}");
+
+    // the library with a cache of runs: filled under a wide limit, then the same campaign
+    // within 2e7 makes no run, and passes
+    use blastlab::campaign::{self, CampaignInput, CampaignSettings};
+    use blastlab::compare::{FvCells, ModelSettings, RunCacheRef};
+    let input = CampaignInput::discover(&twin).unwrap();
+    let mut models = ModelSettings::default();
+    FvCells::Fixed(100).apply(&mut models);
+    models.cache = RunCacheRef::new(std::sync::Arc::new(
+        blastlab::pipeline::cache::DirCache::new(dir.path()),
+    ));
+    let settings = |max: f64| CampaignSettings {
+        models: ModelSettings {
+            limits: blastlab::physics::work::Limits {
+                max_cell_updates: max,
+                ..Default::default()
+            },
+            ..models.clone()
+        },
+        ..CampaignSettings::default()
+    };
+    let tight = campaign::run(&input, &settings(2e7));
+    assert!(
+        tight
+            .as_ref()
+            .is_err_and(|e| e.to_string().contains("as a whole")),
+        "{:?}",
+        tight.map(|_| ())
+    );
+    let wide = campaign::run(&input, &settings(1e9)).unwrap();
+    let cached = campaign::run(&input, &settings(2e7)).unwrap();
+    let l_cr = |r: &campaign::CampaignReport| -> Vec<Option<f64>> {
+        r.groups.iter().map(|g| g.model_l_cr_m.fv).collect()
+    };
+    assert_eq!(l_cr(&wide), l_cr(&cached));
+    assert!(l_cr(&wide).iter().any(Option::is_some));
+}

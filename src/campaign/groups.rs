@@ -216,6 +216,7 @@ fn fv_enhanced(
         xt_rows: 0,
         scheme: models.scheme,
         limits: models.limits,
+        tally: &models.tally,
     };
     let key = || {
         let mut k = crate::provenance::ContentKey::new("fv_enhanced");

@@ -123,7 +123,10 @@ impl crate::error::Blame for CampaignError {
         match self {
             CampaignError::Record(r) => r.is_bad_input(),
             CampaignError::Shot { source, .. } => source.is_bad_input(),
-            CampaignError::Model { .. } => false,
+            // a model's run refused for its size is the request's; a solver's failure is not
+            CampaignError::Model { source, .. } => source
+                .downcast_ref::<crate::compare::CompareError>()
+                .is_some_and(|c| c.is_bad_input()),
             _ => true,
         }
     }
@@ -273,6 +276,10 @@ pub fn run(
     input: &CampaignInput,
     settings: &CampaignSettings,
 ) -> Result<CampaignReport, CampaignError> {
+    // the models' runs of the whole campaign, shots and searches, within the one limit
+    let mut whole = settings.clone();
+    whole.models.tally = crate::physics::work::Tally::new();
+    let settings = &whole;
     let progress = &settings.progress;
     progress.begin("load", input.files.len() as u64);
     let results: Vec<Result<Input, CampaignError>> = input

@@ -43,7 +43,8 @@ pub struct ReductionFlags {
     #[arg(long, default_value = "calibration")]
     pub window: String,
     /// The limits of one shot's finite volumes as a whole (the ladder of `--cells auto` to
-    /// its last rung and the sweep, estimated before the first run).
+    /// its last rung and the sweep, estimated before the first run); in a campaign also of
+    /// every run of its shots and L_cr searches together (each charged before it starts).
     #[command(flatten)]
     pub work: super::WorkFlags,
 }

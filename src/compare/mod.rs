@@ -179,6 +179,11 @@ pub struct ModelSettings {
     /// (`--max-work`, `--max-memory`; estimated and admitted before the first run).
     #[serde(skip)]
     pub limits: crate::physics::work::Limits,
+    /// The work of every run made with these settings so far, when a total is kept (a
+    /// campaign keeps one: its shots and searches together within `limits`); each run
+    /// charges its estimate before it starts, a run from the cache nothing.
+    #[serde(skip)]
+    pub tally: crate::physics::work::Tally,
 }
 
 impl Default for ModelSettings {
@@ -192,6 +197,7 @@ impl Default for ModelSettings {
             xt_rows: 0,
             cache: RunCacheRef::default(),
             limits: crate::physics::work::Limits::default(),
+            tally: crate::physics::work::Tally::default(),
         }
     }
 }
@@ -207,6 +213,7 @@ impl ModelSettings {
             xt_rows: 0,
             cache: RunCacheRef::default(),
             limits: crate::physics::work::Limits::default(),
+            tally: crate::physics::work::Tally::default(),
         }
     }
     pub fn any(&self) -> bool {
@@ -540,7 +547,7 @@ fn rppl(
 
 /// One finite-volume specimen: the foam, its length, its cells and the x-t rows to keep.
 #[derive(Debug, Clone, Copy)]
-pub struct FvSpecimen {
+pub struct FvSpecimen<'a> {
     pub foam: Foam,
     pub length_m: f64,
     pub cells: Option<usize>,
@@ -548,6 +555,8 @@ pub struct FvSpecimen {
     pub scheme: Scheme,
     /// The most work and memory the run may take.
     pub limits: crate::physics::work::Limits,
+    /// The total the run is charged to ([`ModelSettings::tally`]).
+    pub tally: &'a crate::physics::work::Tally,
 }
 
 /// The finite-volume run of `spec` under `load` on a record's samples: the load starts at
@@ -573,12 +582,24 @@ pub fn fv_on_record(
     problem.xt_rows = spec.xt_rows;
     problem.scheme = spec.scheme;
     let cells = problem.cells;
-    let sol = crate::physics::fv::run_within(&problem, &spec.limits).map_err(|source| {
-        CompareError::Fv {
-            length_m: spec.length_m,
-            source,
-        }
-    })?;
+    let fv_err = |source| CompareError::Fv {
+        length_m: spec.length_m,
+        source,
+    };
+    let (updates, bytes) = crate::physics::fv::estimate(&problem);
+    spec.tally
+        .charge(
+            &format!(
+                "a finite-volume run of {:.1} mm at {cells} cells",
+                spec.length_m * 1e3
+            ),
+            updates,
+            bytes,
+            &spec.limits,
+            "use a looser --cells tolerance (auto:0.01), fixed --cells, --no-sweep, or in a campaign --no-bisection or fewer shots",
+        )
+        .map_err(|e| fv_err(e.into()))?;
+    let sol = crate::physics::fv::run_within(&problem, &spec.limits).map_err(fv_err)?;
     let mut out = vec![0.0; start];
     out.extend(sol.transmitted_at(0.0, dt, steps.max(1)));
     out.resize(n.max(out.len()), 0.0);
@@ -807,6 +828,7 @@ pub fn compare(
             xt_rows: settings.xt_rows,
             scheme: settings.scheme,
             limits: settings.limits,
+            tally: &settings.tally,
         };
         admit_fv(m, a, &load, foam, length_m, rod, settings)?;
         let mut refinement = None;
@@ -846,6 +868,7 @@ pub fn compare(
                         xt_rows: 0,
                         scheme: settings.scheme,
                         limits: settings.limits,
+                        tally: &settings.tally,
                     }
                 };
                 fv_history_cached(m, a, &load, spec, rod, &settings.cache)

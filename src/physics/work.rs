@@ -126,6 +126,92 @@ pub fn admit(
     })
 }
 
+/// The work admitted so far to the runs of one command, shared by them all: a campaign's
+/// shots and searches each pass the limit alone, and together run for minutes (issue 49:
+/// `campaign --cells auto:1e-9`, 93 s). Each run made charges its estimate before it starts
+/// ([`Tally::charge`]); a run that would carry the total past the limit is refused with the
+/// total in the message. Runs taken from a cache are not made and charge nothing. Clones
+/// share one total; [`Tally::new`] starts one (a campaign, each round of `--watch`), and
+/// [`Tally::default`] keeps none (each run admitted alone: settings reused over many calls,
+/// a benchmark's loop, do not add up).
+#[derive(Clone, Default)]
+pub struct Tally(Option<std::sync::Arc<std::sync::Mutex<Spent>>>);
+
+impl std::fmt::Debug for Tally {
+    /// Always the same words: settings are printed into content keys (a kept reduction's,
+    /// `reduce::stored`), and a running total is not a setting.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Tally")
+    }
+}
+
+/// What a [`Tally`] holds: the cell updates admitted and how many runs they were.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Spent {
+    pub updates: f64,
+    pub runs: usize,
+}
+
+impl PartialEq for Tally {
+    /// A tally is a running total, not a setting: settings that differ only in it are equal.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl Tally {
+    /// A total from nothing, shared by the clones.
+    pub fn new() -> Self {
+        Tally(Some(Default::default()))
+    }
+
+    /// What has been admitted so far (nothing when no total is kept).
+    pub fn spent(&self) -> Spent {
+        self.0
+            .as_ref()
+            .and_then(|m| m.lock().ok().map(|s| *s))
+            .unwrap_or_default()
+    }
+
+    /// Admit a run of `updates` holding `bytes` against `limits` for the command as a whole:
+    /// the memory for the run alone (runs do not hold each other's), the updates summed with
+    /// every run admitted before it. Refused, the total is not changed.
+    pub fn charge(
+        &self,
+        what: &str,
+        updates: f64,
+        bytes: f64,
+        limits: &Limits,
+        hint: &str,
+    ) -> Result<(), TooMuchWork> {
+        let Some(m) = &self.0 else {
+            return admit(what, updates, bytes, limits, hint);
+        };
+        let mut s = match m.lock() {
+            Ok(s) => s,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        let total = s.updates + updates;
+        if s.runs > 0 && total > limits.max_cell_updates && updates <= limits.max_cell_updates {
+            return Err(TooMuchWork {
+                what: format!(
+                    "{what}, with the {} runs admitted before it in this command ({:.1e} updates): as a whole, it",
+                    s.runs, s.updates
+                ),
+                updates: total,
+                mib: bytes / (1024.0 * 1024.0),
+                max_updates: limits.max_cell_updates,
+                max_mib: limits.max_bytes / (1024.0 * 1024.0),
+                hint: hint.to_string(),
+            });
+        }
+        admit(what, updates, bytes, limits, hint)?;
+        s.updates = total;
+        s.runs += 1;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -150,5 +236,52 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("forever"));
+    }
+
+    #[test]
+    fn a_tally_sums_the_runs_of_a_command_and_refuses_past_the_limit() {
+        let l = Limits {
+            max_cell_updates: 1e9,
+            ..Limits::default()
+        };
+        let t = Tally::new();
+        let shared = t.clone();
+        assert!(t.charge("run a", 4e8, 1e6, &l, "h").is_ok());
+        assert!(shared.charge("run b", 4e8, 1e6, &l, "h").is_ok());
+        // the third passes alone, not with the two before it
+        let e = t.charge("run c", 4e8, 1e6, &l, "fewer cells").unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains("the 2 runs admitted before it") && m.contains("8.0e8"),
+            "{m}"
+        );
+        assert!(
+            m.contains("1.2e9 cell updates") && m.contains("fewer cells"),
+            "{m}"
+        );
+        // refused, it was not counted; a smaller one still fits
+        assert_eq!(
+            t.spent(),
+            Spent {
+                updates: 8e8,
+                runs: 2
+            }
+        );
+        assert!(t.charge("run d", 2e8, 1e6, &l, "h").is_ok());
+        assert_eq!(shared.spent().runs, 3);
+        // a new tally starts from nothing; memory is the run's own
+        assert!(Tally::new().charge("run e", 9e8, 1e6, &l, "h").is_ok());
+        assert!(Tally::new().charge("run f", 1.0, 3e9, &l, "h").is_err());
+        assert!(Tally::new()
+            .charge("run g", f64::NAN, 0.0, &l, "h")
+            .is_err());
+        // none kept: each run alone, nothing summed
+        let none = Tally::default();
+        for _ in 0..5 {
+            assert!(none.charge("run h", 9e8, 1e6, &l, "h").is_ok());
+        }
+        assert_eq!(none.spent(), Spent::default());
+        // what it has spent is not in its print (settings are keyed by their print)
+        assert_eq!(format!("{t:?}"), format!("{none:?}"));
     }
 }
