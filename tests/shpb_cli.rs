@@ -11,7 +11,11 @@ const SHOT: &str = "shpb/al-foam-351.csv";
 /// Eq 4.1 with the seed's Fig 4.1 constants (E 90 MPa, A 0.0294, alpha 1.5, eps_p0 0.024),
 /// written here from the seed.
 fn fig_4_1(eps: f64) -> f64 {
-    let (e, a, alpha, p0) = (9e7, 0.0294, 1.5, 0.024);
+    eq_4_1([9e7, 0.0294, 1.5, 0.024], eps)
+}
+
+/// Eq 4.1 of constants `[E, A, alpha, eps_p0]`.
+fn eq_4_1([e, a, alpha, p0]: [f64; 4], eps: f64) -> f64 {
     if eps <= p0 {
         e * eps
     } else {
@@ -381,4 +385,89 @@ fn a_campaign_reduces_its_bar_shots() {
         skipped.contains("a bar shot on bar NOPE") && skipped.contains("no bar"),
         "{skipped}"
     );
+}
+
+/// A twin scenario's `[[bar_shot]]` (issue 50): `blastlab twin` writes the record and its
+/// truth; `shpb` reads the specimen from the record's metadata and its one-wave curve (a
+/// 4 mm specimen at 10 m/s, in equilibrium) lies within 3% of the law the truth names over
+/// the plateau, its peak within 2% of the truth's back face (the finite volumes' own, which
+/// share nothing with shpb's wave relations); a campaign of the folder gives the shot its
+/// own page (waves, balance, curves), linked from the campaign's table of bar shots, and no
+/// empty rod tables. A bad quantity is refused naming the table and the key.
+#[test]
+fn a_scenario_s_bar_shot_reduces_to_its_law_and_has_its_page_in_a_campaign() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let table = |speed: &str| {
+        format!(
+            "[[bar_shot]]\nid = \"TB4\"\nbar = \"AL20\"\nmaterial = \"al-foam-351\"\nlength = \"4mm\"\ndiameter = \"15mm\"\nstriker_speed = \"{speed}\"\nnoise_v = 2e-6\nseed = 7\n"
+        )
+    };
+    std::fs::write(p("bars.toml"), table("10m/s")).unwrap();
+    let (code, _, err) = blastlab(&["twin", &p("bars.toml"), &p("shots")]);
+    assert_eq!(code, 0, "{err}");
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p("shots/TB4.truth.json")).unwrap()).unwrap();
+    let env = &truth["envelope"];
+    let c = ["e_pa", "a", "alpha", "eps_p0"].map(|k| env[k].as_f64().unwrap());
+    let j = blastlab_json(&["shpb", &p("shots/TB4.h5"), "--bar", "AL20", "--json"]);
+    let (strain, stress) = (floats(&j["strain"]), floats(&j["stress_pa"]));
+    let peak_strain = j["peak_strain"].as_f64().unwrap();
+    let (mut worst, mut n, mut last) = (0.0f64, 0, 0.0);
+    for (e, s) in strain.iter().zip(&stress) {
+        if *e > 0.05 && *e > last && *e < 0.98 * peak_strain {
+            worst = worst.max((s / eq_4_1(c, *e) - 1.0).abs());
+            n += 1;
+        }
+        last = last.max(*e);
+    }
+    assert!(n > 100 && worst < 0.03, "{n} points, worst {worst}");
+    let back = floats(&truth["faces"]["back_pa"])
+        .into_iter()
+        .fold(0.0, f64::max);
+    let peak = j["peak_stress_pa"].as_f64().unwrap();
+    assert!((peak / back - 1.0).abs() < 0.02, "{peak} against {back}");
+
+    let (code, _, err) = blastlab(&[
+        "campaign",
+        &p("shots"),
+        "--out",
+        &p("c"),
+        "--report",
+        &p("r"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let page = std::fs::read_to_string(p("r/TB4.html")).unwrap();
+    assert!(page.contains("Bar shot TB4") && page.contains("href=\"index.html\""));
+    assert_eq!(
+        page.matches("<svg").count(),
+        5,
+        "the three waves, balance, curve, rate"
+    );
+    let index = std::fs::read_to_string(p("r/index.html")).unwrap();
+    assert!(index.contains("href=\"TB4.html\""));
+    assert!(!index.contains("Rod calibration") && !index.contains("<h2>Shots"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p("c/summary.json")).unwrap()).unwrap();
+    let row = &summary["bar_shots"][0];
+    assert_eq!(row["shot_id"], "TB4");
+    assert_eq!(row["material"], "al-foam-351");
+    assert!(
+        row["fitted"].is_object() && row.get("reduced").is_none(),
+        "{row}"
+    );
+    let md = std::fs::read_to_string(p("c/summary.md")).unwrap();
+    assert!(
+        !md.contains("Calibration:") && md.contains("| TB4 |"),
+        "{md}"
+    );
+
+    std::fs::write(p("bad.toml"), table("10bar")).unwrap();
+    let (code, _, err) = blastlab(&["twin", &p("bad.toml"), &p("bad")]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("[[bar_shot]] TB4") && err.contains("striker_speed"),
+        "{err}"
+    );
+    assert!(!dir.path().join("bad").exists());
 }

@@ -31,6 +31,10 @@ pub struct BarShotRow {
     /// Share of the loaded time the faces balanced within 5%.
     pub balance_share: f64,
     pub warnings: Vec<String>,
+    /// The whole reduction (its waves, balance and curves), for the shot's page in the
+    /// campaign's report; not in the summary's JSON, which holds the figures above.
+    #[serde(skip)]
+    pub reduced: Box<crate::shpb::BarShot>,
 }
 
 /// Reduce the loaded records that are bar shots: each one reduced leaves `skipped`, each one
@@ -102,5 +106,6 @@ fn one(i: &Input, bar: &str) -> Result<BarShotRow, String> {
         library,
         balance_share: s.balance.share_within,
         warnings: s.warnings.clone(),
+        reduced: Box::new(s),
     })
 }

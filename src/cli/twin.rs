@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The scenario (TOML): [blasts.NAME], [[shot]], [[quasistatic]], [instruments].
+    /// The scenario (TOML): [blasts.NAME], [[shot]], [[quasistatic]], [[bar_shot]],
+    /// [instruments].
     scenario: PathBuf,
     /// Where the records and truth files go (created if missing); or give it with --out.
     #[arg(value_name = "OUT_DIR")]

@@ -102,12 +102,18 @@ pub fn bar_charts(s: &BarShot) -> Vec<(String, String)> {
     ]
 }
 
-/// The bar shot's page.
+/// The bar shot's page (`shpb --report`).
 pub fn bar_page(s: &BarShot) -> String {
+    bar_page_in(s, None)
+}
+
+/// The bar shot's page, linking back to the campaign's page `campaign` when it is one of a
+/// campaign's shots.
+pub fn bar_page_in(s: &BarShot, campaign: Option<&str>) -> String {
     let mut b = String::new();
     let _ = writeln!(
         b,
-        "<h1>Bar shot {}</h1>\n<p>bar {}, specimen {:.2} mm long, {:.2} mm across; {} analysis{}; incident {}, transmitted {}</p>",
+        "<h1>Bar shot {}</h1>\n<p>bar {}, specimen {:.2} mm long, {:.2} mm across; {} analysis{}; incident {}, transmitted {}{}</p>",
         esc(&s.shot_id),
         esc(&s.bar),
         s.specimen.length_m * 1e3,
@@ -116,6 +122,10 @@ pub fn bar_page(s: &BarShot) -> String {
         s.dispersion.map(|d| format!(", {d} dispersion")).unwrap_or_default(),
         esc(&s.incident_channels.join("+")),
         esc(&s.transmitted_channels.join("+")),
+        campaign.map_or(String::new(), |c| format!(
+            ". <a href=\"{}\">the campaign</a>",
+            esc(c)
+        )),
     );
     b += &warnings(&s.warnings);
     let row = |k: &str, v: String| format!("<tr><th>{}</th><td>{}</td></tr>\n", esc(k), esc(&v));
@@ -215,7 +225,8 @@ pub fn campaign_table(rows: &[crate::campaign::bars::BarShotRow]) -> String {
     for r in rows {
         let _ = writeln!(
             b,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0}%</td></tr>",
+            "<tr><td><a href=\"{}\">{}</a></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0}%</td></tr>",
+            esc(&super::html::shot_file(&r.shot_id)),
             esc(&r.shot_id),
             esc(r.material.as_deref().unwrap_or("-")),
             esc(&r.bar),

@@ -125,11 +125,14 @@ pub fn markdown(r: &CampaignReport) -> String {
         "# blastlab campaign: {}\n",
         r.folder.as_deref().unwrap_or("(files)")
     );
-    md_rods(&mut m, r);
-    md_shots(&mut m, r);
-    md_instruments(&mut m, r);
-    md_direct(&mut m, r);
-    md_groups(&mut m, r);
+    // a folder of bar shots (or pressure-only ones) has no rod shot: no empty tables
+    if !r.shots.is_empty() || !r.rods.is_empty() {
+        md_rods(&mut m, r);
+        md_shots(&mut m, r);
+        md_instruments(&mut m, r);
+        md_direct(&mut m, r);
+        md_groups(&mut m, r);
+    }
     md_truth(&mut m, r);
     md_bars(&mut m, r);
     md_pressures(&mut m, r);

@@ -495,18 +495,9 @@ fn length_chart(r: &CampaignReport) -> Option<Chart> {
     (!c.series.is_empty()).then_some(c)
 }
 
-/// A campaign's page, linking the shot pages named by [`shot_file`].
-pub fn campaign_page(r: &CampaignReport) -> String {
+/// The campaign page's rod calibration, its shots and its critical lengths.
+fn rod_shot_sections(r: &CampaignReport) -> String {
     let mut b = String::new();
-    let _ = writeln!(
-        b,
-        "<h1>Campaign {}</h1>\n<p>{} records, {} reduced; blastlab {}.</p>",
-        esc(r.folder.as_deref().unwrap_or("(files)")),
-        r.inputs.len(),
-        r.shots.len(),
-        crate::VERSION
-    );
-    b += &warnings(&r.warnings);
     b += "<h2>Rod calibration</h2>\n";
     for rod in &r.rods {
         let f = &rod.fit;
@@ -601,6 +592,25 @@ pub fn campaign_page(r: &CampaignReport) -> String {
             &render(&[c]),
             "Each group's transmitted peak and plateau against the specimen's length; the shaded span is the group's L_cr bracket.",
         );
+    }
+    b
+}
+
+/// A campaign's page, linking the shot pages named by [`shot_file`].
+pub fn campaign_page(r: &CampaignReport) -> String {
+    let mut b = String::new();
+    let _ = writeln!(
+        b,
+        "<h1>Campaign {}</h1>\n<p>{} records, {} reduced; blastlab {}.</p>",
+        esc(r.folder.as_deref().unwrap_or("(files)")),
+        r.inputs.len(),
+        r.shots.len(),
+        crate::VERSION
+    );
+    b += &warnings(&r.warnings);
+    // a folder of bar shots (or pressure-only ones) has no rod shot: no empty tables
+    if !r.shots.is_empty() || !r.rods.is_empty() {
+        b += &rod_shot_sections(r);
     }
     b += &super::bar_page::campaign_table(&r.bar_shots);
     if let Some((title, head, rows)) = super::campaign::pressure_table(r) {
@@ -747,6 +757,18 @@ pub fn write_campaign(
     for s in &r.shots {
         stage.write(&shot_file(&s.shot_id), &shot_page(s, Some("index.html")))?;
         figs.extend(shot_figures(s));
+    }
+    // each bar shot's page: its waves, balance and curves (as `shpb --report` writes it)
+    for b in &r.bar_shots {
+        stage.write(
+            &shot_file(&b.shot_id),
+            &super::bar_page::bar_page_in(&b.reduced, Some("index.html")),
+        )?;
+        figs.extend(
+            super::bar_page::bar_charts(&b.reduced)
+                .into_iter()
+                .map(|(stem, svg)| (format!("{}-{stem}", b.shot_id), svg)),
+        );
     }
     write_figures(&stage, &figs, formats)?;
     stage.commit()

@@ -108,8 +108,16 @@ fn sample(ts: &[f64], x: &[f64], t: f64) -> f64 {
     x[i - 1] + (x[i] - x[i - 1]) * (t - t0) / (t1 - t0)
 }
 
-/// Make the shot: its record and its truth.
+/// Make the shot: its record and its truth ([`bar_shot_within`] the default limits).
 pub fn bar_shot(s: &BarShotScenario) -> Result<(Record, BarShotTruth), BarShotError> {
+    bar_shot_within(s, &crate::physics::work::Limits::default())
+}
+
+/// [`bar_shot`], the specimen's run admitted within `limits` before it starts.
+pub fn bar_shot_within(
+    s: &BarShotScenario,
+    limits: &crate::physics::work::Limits,
+) -> Result<(Record, BarShotTruth), BarShotError> {
     let positive = |what: &'static str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -161,7 +169,7 @@ pub fn bar_shot(s: &BarShotScenario) -> Result<(Record, BarShotTruth), BarShotEr
         profile_times: Vec::new(),
         xt_rows: 0,
     };
-    let sol = crate::physics::fv::run(&problem)?;
+    let sol = crate::physics::fv::run_within(&problem, limits)?;
     let back_v: Vec<f64> = sol
         .transmitted_pa
         .iter()
@@ -245,4 +253,115 @@ pub fn bar_shot(s: &BarShotScenario) -> Result<(Record, BarShotTruth), BarShotEr
         },
         truth,
     ))
+}
+
+/// A `[[bar_shot]]` of a twin scenario made: the shot ([`bar_shot_within`]) of the library's
+/// material and bar, its record carrying the specimen's material and density (what `shpb`
+/// and a campaign's bar table read), its truth the faces' histories with the law the twin
+/// used and what made the shot.
+pub(super) fn make_bar_shot(
+    b: &super::BarShotSpec,
+    file: &str,
+    scenario_name: &str,
+    limits: &crate::physics::work::Limits,
+) -> Result<super::shot::Made, super::ScenarioError> {
+    use super::{input, quantity, ScenarioError};
+    use crate::units::{FREQUENCY, LENGTH, TIME, VELOCITY};
+    let place = format!("{file}: [[bar_shot]] {}", b.id);
+    super::shot::check_name(&b.id, &b.layout, &place)?;
+    let bar = crate::bench::bars::resolve(&b.bar)
+        .map_err(|e| input(&place, format!("bar {}: {e}", b.bar)))?;
+    let (m, foam) = crate::bench::materials::fv_foam(&b.material).map_err(|source| {
+        ScenarioError::Material {
+            place: place.clone(),
+            source,
+        }
+    })?;
+    let q = |text: &Option<String>, default: f64, dim, key: &str| {
+        quantity(text, default, dim, &place, key)
+    };
+    let length = q(&Some(b.length.clone()), 0.0, LENGTH, "length")?;
+    let diameter = q(&Some(b.diameter.clone()), 0.0, LENGTH, "diameter")?;
+    let speed = q(
+        &Some(b.striker_speed.clone()),
+        0.0,
+        VELOCITY,
+        "striker_speed",
+    )?;
+    let striker = q(&b.striker_length, 0.5, LENGTH, "striker_length")?;
+    let rise = q(&b.rise, 20e-6, TIME, "rise")?;
+    let rate = q(&b.rate, 1e6, FREQUENCY, "rate")?;
+    let noise = b.noise_v.unwrap_or(5e-6);
+    let cells = b.cells.unwrap_or(100);
+    if !(noise.is_finite() && noise >= 0.0) {
+        return Err(input(
+            &place,
+            format!("noise_v {noise}: expected 0 or more"),
+        ));
+    }
+    if !(4..=20_000).contains(&cells) {
+        return Err(input(&place, format!("cells {cells}: expected 4 to 20000")));
+    }
+    if !(0.0..1e-3).contains(&rise) {
+        return Err(input(&place, format!("rise {rise} s: expected 0 to 1 ms")));
+    }
+    // the record's span: about the striker's pulse twice over, at the rate given
+    let span = 2.0 * striker / bar.incident.bar.wave_speed() * 3.0 + 1e-3;
+    if !(rate * span).is_finite() || rate * span > 1e7 {
+        return Err(input(
+            &place,
+            format!(
+                "{:.1e} samples at {rate:.3e} Hz over {span:.1e} s is too many (at most 1e7)",
+                rate * span
+            ),
+        ));
+    }
+    let scenario = BarShotScenario {
+        shot_id: b.id.clone(),
+        bar,
+        specimen: Specimen {
+            length_m: length,
+            diameter_m: diameter,
+        },
+        foam,
+        striker_speed_m_s: speed,
+        striker_length_m: striker,
+        rise_s: rise,
+        noise_v: noise,
+        rate_hz: rate,
+        cells,
+        seed: b.seed,
+    };
+    let (mut record, truth) = bar_shot_within(&scenario, limits).map_err(|e| match e {
+        BarShotError::Fv(source) => ScenarioError::Fv {
+            place: place.clone(),
+            source,
+        },
+        e @ BarShotError::Setting { .. } => input(&place, e.to_string()),
+    })?;
+    let meta = &mut record.meta;
+    meta.set(crate::record::specimen_keys::MATERIAL, m.name.as_str());
+    meta.set(crate::record::specimen_keys::DENSITY_KG_M3, m.rho_kg_m3);
+    meta.set(
+        "date",
+        b.date.as_deref().unwrap_or("2026-11-18T15:00:00+00:00"),
+    );
+    meta.set("twin.seed", b.seed as i64);
+    meta.set("twin.scenario", scenario_name);
+    meta.set(
+        "note",
+        "computed by blastlab twin (digital twin of the lab), not a measurement",
+    );
+    let env = foam.env;
+    let truth = serde_json::json!({
+        "shot_id": b.id, "kind": "bar_shot",
+        "generator": {"blastlab_version": crate::VERSION, "scenario": scenario_name, "seed": b.seed},
+        "bar": scenario.bar.name,
+        "specimen": {"material": m.name, "length_m": length, "diameter_m": diameter, "density_kg_m3": m.rho_kg_m3},
+        "envelope": {"e_pa": env.e_pa, "a": env.a, "alpha": env.alpha, "eps_p0": env.eps_p0, "sigma_p0_pa": env.sigma_p0()},
+        "striker": {"speed_m_s": speed, "length_m": striker, "rise_s": rise},
+        "cells": cells, "noise": noise, "sample_rate_hz": rate,
+        "faces": truth,
+    });
+    Ok(super::shot::Made::new(record, truth, &b.id, &b.layout))
 }

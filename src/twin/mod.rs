@@ -36,6 +36,7 @@ use crate::bench::tube::TubeSpec;
 use crate::twin::chain::Resonator;
 use crate::twin::instruments::Instruments;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
+use bar_shot::make_bar_shot;
 use blast::{run_blast, Blast};
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -145,7 +146,9 @@ impl crate::error::Blame for ScenarioError {
     /// Bad input (exit 2) unless the machine failed to write or a run failed.
     fn is_bad_input(&self) -> bool {
         match self {
-            ScenarioError::Write { .. } | ScenarioError::Fv { .. } => false,
+            ScenarioError::Write { .. } => false,
+            // a run refused for its size is the request's; one that failed is not
+            ScenarioError::Fv { source, .. } => source.is_bad_input(),
             ScenarioError::Record(r) => r.is_bad_input(),
             ScenarioError::Output(o) => o.is_bad_input(),
             ScenarioError::Foam { source, .. } => source.is_bad_input(),
@@ -173,6 +176,8 @@ struct Scenario {
     shot: Vec<ShotSpec>,
     #[serde(default)]
     quasistatic: Vec<QsSpec>,
+    #[serde(default)]
+    bar_shot: Vec<BarShotSpec>,
 }
 
 /// Changes to [`Instruments::seed`].
@@ -241,6 +246,36 @@ struct QsSpec {
     max_strain: Option<f64>,
     duration: Option<String>,
     rate: Option<String>,
+}
+
+/// A split-Hopkinson bar shot ([`bar_shot`]): a striker on the incident bar, the foam
+/// between the bars by the finite volumes.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BarShotSpec {
+    id: String,
+    /// The bar pair: a name of `data/bars` (or `$BLASTLAB_BARS_DIR`) or a path.
+    bar: String,
+    /// A material of the library with a load envelope (the foam the finite volumes crush).
+    material: String,
+    length: String,
+    diameter: String,
+    striker_speed: String,
+    /// Default 0.5 m.
+    striker_length: Option<String>,
+    /// The raised-cosine ends of the incident wave; default 20 us.
+    rise: Option<String>,
+    /// Gaussian noise on each gauge, in its channel's unit (volts through a bridge, else
+    /// strain); default 5e-6.
+    noise_v: Option<f64>,
+    /// Default 1 MHz.
+    rate: Option<String>,
+    /// The specimen's cells; default 100.
+    cells: Option<usize>,
+    seed: u64,
+    #[serde(default = "default_layout")]
+    layout: String,
+    date: Option<String>,
 }
 
 fn default_layout() -> String {
@@ -436,6 +471,7 @@ pub fn run_within(
             .iter()
             .map(|s| (&s.id, &s.layout))
             .chain(sc.quasistatic.iter().map(|q| (&q.id, &q.layout)))
+            .chain(sc.bar_shot.iter().map(|b| (&b.id, &b.layout)))
             .flat_map(|(id, layout)| [format!("{id}.{layout}"), format!("{id}.truth.json")]),
     )?;
     let inst = instruments(&sc.instruments, file)?;
@@ -462,7 +498,10 @@ pub fn run_within(
         .collect::<Result<_, ScenarioError>>()?;
     progress.end("blasts");
     // everything is made before anything is written: a bad shot leaves no partial campaign
-    progress.begin("shots", (sc.shot.len() + sc.quasistatic.len()) as u64);
+    progress.begin(
+        "shots",
+        (sc.shot.len() + sc.quasistatic.len() + sc.bar_shot.len()) as u64,
+    );
     let made: Vec<Made> = sc
         .shot
         .par_iter()
@@ -480,6 +519,11 @@ pub fn run_within(
         })
         .chain(sc.quasistatic.par_iter().map(|q| {
             let m = make_quasistatic(q, file, &scenario_name);
+            progress.advance("shots");
+            m
+        }))
+        .chain(sc.bar_shot.par_iter().map(|b| {
+            let m = make_bar_shot(b, file, &scenario_name, limits);
             progress.advance("shots");
             m
         }))
@@ -521,10 +565,10 @@ fn read_scenario(scenario: &Path, file: &str) -> Result<Scenario, ScenarioError>
         place: file.to_string(),
         source,
     })?;
-    if sc.shot.is_empty() && sc.quasistatic.is_empty() {
+    if sc.shot.is_empty() && sc.quasistatic.is_empty() && sc.bar_shot.is_empty() {
         return Err(input(
             file,
-            "no [[shot]] or [[quasistatic]] tables: nothing to make",
+            "no [[shot]], [[quasistatic]] or [[bar_shot]] tables: nothing to make",
         ));
     }
     let mut ids = std::collections::BTreeSet::new();
@@ -533,6 +577,7 @@ fn read_scenario(scenario: &Path, file: &str) -> Result<Scenario, ScenarioError>
         .iter()
         .map(|s| &s.id)
         .chain(sc.quasistatic.iter().map(|q| &q.id))
+        .chain(sc.bar_shot.iter().map(|b| &b.id))
     {
         if !ids.insert(id) {
             return Err(input(file, format!("id {id:?} is used twice")));

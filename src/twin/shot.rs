@@ -490,7 +490,7 @@ fn specimen(s: &ShotSpec, place: &str) -> Result<Specimen, ScenarioError> {
     })
 }
 
-fn check_name(id: &str, layout: &str, place: &str) -> Result<(), ScenarioError> {
+pub(super) fn check_name(id: &str, layout: &str, place: &str) -> Result<(), ScenarioError> {
     if !["csv", "h5", "mcap"].contains(&layout) {
         return Err(input(
             place,
@@ -504,6 +504,15 @@ fn check_name(id: &str, layout: &str, place: &str) -> Result<(), ScenarioError> 
 }
 
 impl Made {
+    pub(super) fn new(record: Record, truth: serde_json::Value, id: &str, layout: &str) -> Made {
+        Made {
+            record,
+            truth,
+            id: id.to_string(),
+            layout: layout.to_string(),
+        }
+    }
+
     /// Write the record and its truth (each to a temporary, then renamed); the index entry.
     pub(super) fn write(&self, out_dir: &Path) -> Result<serde_json::Value, ScenarioError> {
         let (id, layout) = (&self.id, &self.layout);
