@@ -217,3 +217,145 @@ fn watch_takes_one_folder() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("not a folder"), "{err}");
 }
+
+/// Send Ctrl-C to `child` and wait for it: its exit status, stdout and stderr.
+fn interrupt(child: &mut std::process::Child) -> (Option<i32>, String, String) {
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "no exit after Ctrl-C"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    use std::io::Read;
+    let (mut stdout, mut stderr) = (String::new(), String::new());
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut stdout)
+        .unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut stderr)
+        .unwrap();
+    (status.code(), stdout, stderr)
+}
+
+/// `run PIPELINE --watch`: the pipeline's folder (empty at the start) filled by a slow
+/// writer, the second file stalling 1 s mid-file; the pipeline's summary follows each file,
+/// the stalled one is not kept half-read, the models come after, the figures are the
+/// pipeline's own on the finished folder, and Ctrl-C exits 130 with the outputs whole.
+#[test]
+fn a_pipeline_follows_the_daq_file_by_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let watched = dir.path().join("shots");
+    let out = dir.path().join("out");
+    std::fs::create_dir(&watched).unwrap();
+    let pipeline = dir.path().join("watch.toml");
+    std::fs::write(
+        &pipeline,
+        "[inputs]\nfolder = \"shots\"\n[compare]\nrppl = true\nfv = false\n[outputs]\ndir = \"out\"\nwant = [\"summary\", \"shots\"]\n",
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_blastlab"))
+        .args(["run", pipeline.to_str().unwrap(), "--watch"])
+        .env("XDG_CACHE_HOME", dir.path().join("cache"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let files = [
+        ("D01.csv", "D01", Duration::ZERO),
+        ("F480-L76.h5", "F480-L76", Duration::from_millis(1000)),
+    ];
+    for (name, id, stall) in files {
+        write_slowly(
+            &fixture(&format!("twin/{name}")),
+            &watched.join(name),
+            16 * 1024,
+            Duration::from_millis(30),
+            stall,
+        );
+        wait_for(&out, id, Duration::from_secs(30));
+    }
+    let t0 = Instant::now();
+    let last = loop {
+        if let Some((_, v)) = summary_shots(&out) {
+            let foam = v["shots"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|s| s["shot_id"] == "F480-L76")
+                .cloned();
+            if foam.is_some_and(|f| f["models"]["rppl"].is_object())
+                && v["skipped"].as_array().unwrap().is_empty()
+            {
+                break v;
+            }
+        }
+        assert!(t0.elapsed() < Duration::from_secs(30), "no models");
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let (code, stdout, stderr) = interrupt(&mut child);
+    assert_eq!(code, Some(130), "{stdout}\n{stderr}");
+    // the same pipeline run once on the finished folder, into another folder
+    let again = dir.path().join("again.toml");
+    std::fs::write(
+        &again,
+        std::fs::read_to_string(&pipeline)
+            .unwrap()
+            .replace("dir = \"out\"", "dir = \"out2\""),
+    )
+    .unwrap();
+    let (code, _, err) = common::blastlab(&["run", again.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (_, whole) = summary_shots(&dir.path().join("out2")).unwrap();
+    let (ids, v) = summary_shots(&out).expect("the summary whole after Ctrl-C");
+    assert_eq!(ids, vec!["D01", "F480-L76"]);
+    for (s, w) in v["shots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(whole["shots"].as_array().unwrap())
+    {
+        assert_eq!(s["applied"], w["applied"], "{}", s["shot_id"]);
+        assert_eq!(s["transmitted"], w["transmitted"], "{}", s["shot_id"]);
+        assert_eq!(s["models"], w["models"], "{}", s["shot_id"]);
+    }
+    assert_eq!(last["shots"], v["shots"]);
+    for id in ["D01", "F480-L76"] {
+        assert!(stdout.lines().any(|l| l.starts_with(id)), "{id}: {stdout}");
+    }
+    assert!(stdout.contains("stopped after"), "{stdout}");
+}
+
+#[test]
+fn a_watched_pipeline_takes_one_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let pipeline = dir.path().join("files.toml");
+    let d01 = fixture("twin/D01.csv");
+    std::fs::write(
+        &pipeline,
+        format!(
+            "[inputs]\nfiles = [{:?}]\n[outputs]\ndir = \"out\"\nwant = [\"summary\"]\n",
+            d01.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = common::blastlab(&["run", pipeline.to_str().unwrap(), "--watch"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not a folder"), "{err}");
+}

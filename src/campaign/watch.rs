@@ -32,6 +32,26 @@ struct Seen {
     taken: bool,
 }
 
+/// The settled files of a watched folder at one instant ([`Watcher::snapshot`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settled {
+    /// The folder, canonical.
+    root: PathBuf,
+    names: std::collections::BTreeSet<std::ffi::OsString>,
+}
+
+impl Settled {
+    /// Whether a record at `path` may be read: a file of the folder once it has settled; a
+    /// file elsewhere (which a manifest may name) as it is.
+    pub fn keeps(&self, path: &Path) -> bool {
+        let parent = path.parent().and_then(|d| d.canonicalize().ok());
+        match (parent, path.file_name()) {
+            (Some(d), Some(name)) if d == self.root => self.names.contains(name),
+            _ => true,
+        }
+    }
+}
+
 /// The files of a folder and when each settled.
 #[derive(Debug)]
 pub struct Watcher {
@@ -120,15 +140,23 @@ impl Watcher {
     /// only (a file outside the folder, which a manifest may name, is taken as it is).
     pub fn settled_input(&self) -> Result<CampaignInput, CampaignError> {
         let mut input = CampaignInput::discover(&self.dir)?;
-        let root = self.dir.canonicalize().unwrap_or_else(|_| self.dir.clone());
-        input.retain_files(|p| {
-            let parent = p.parent().and_then(|d| d.canonicalize().ok());
-            match (parent, p.file_name()) {
-                (Some(d), Some(name)) if d == root => self.settled(&self.dir.join(name)),
-                _ => true,
-            }
-        });
+        let settled = self.snapshot();
+        input.retain_files(|p| settled.keeps(p));
         Ok(input)
+    }
+
+    /// Which of the folder's files have settled, now: what a pipeline watching the folder
+    /// reads ([`crate::pipeline::Pipeline::settled`]).
+    pub fn snapshot(&self) -> Settled {
+        Settled {
+            root: self.dir.canonicalize().unwrap_or_else(|_| self.dir.clone()),
+            names: self
+                .seen
+                .iter()
+                .filter(|(_, s)| s.taken)
+                .filter_map(|(p, _)| p.file_name().map(|n| n.to_os_string()))
+                .collect(),
+        }
     }
 
     /// Files seen but not yet settled (still being written, or just arrived).

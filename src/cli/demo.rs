@@ -54,6 +54,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             out_dir: out_dir.clone(),
             store: None,
             rods: None,
+            settled: None,
         })
     })?;
     if !a.fixtures.is_dir() {

@@ -1,6 +1,7 @@
 //! `blastlab run PIPELINE [--only OUTPUT]... [--explain] [--set stage.key=value]...
-//! [--cache DIR] [--json]`: one call of [`crate::pipeline::run`] (or
-//! [`crate::pipeline::plan`] with `--explain`).
+//! [--cache DIR] [--json] [--watch]`: one call of [`crate::pipeline::run`] (or
+//! [`crate::pipeline::plan`] with `--explain`; with `--watch` one a round, as the DAQ writes
+//! into the pipeline's folder: [`super::watch`]).
 
 use super::{print_json, BadInput};
 use crate::pipeline::{self, Output, Pipeline};
@@ -27,6 +28,12 @@ pub struct Args {
     /// Answer in JSON (the plan, and what ran).
     #[arg(long)]
     json: bool,
+    /// Keep watching the pipeline's folder of shots (its inputs must be one folder): each
+    /// record the DAQ finishes writing is reduced as it settles, the outputs written again
+    /// without the models first, then with them; a file still being written is not read.
+    /// Ctrl-C stops (exit 130), the outputs whole.
+    #[arg(long, conflicts_with_all = ["json", "explain"])]
+    watch: bool,
 }
 
 fn output_name(s: &str) -> Result<Output, String> {
@@ -119,5 +126,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .cache
         .clone()
         .unwrap_or_else(|| default_cache(&a.pipeline));
+    if a.watch {
+        return super::watch::watch_pipeline(&p, &a.only, &cache);
+    }
     execute(&p, &a.only, &cache, a.explain, a.json, false)
 }

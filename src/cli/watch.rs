@@ -1,5 +1,6 @@
-//! `blastlab campaign DIR --out OUT --watch`: the campaign kept current as the DAQ writes
-//! its records into DIR (issue 51).
+//! `blastlab campaign DIR --out OUT --watch` and `blastlab run PIPELINE --watch`: the
+//! campaign (or the pipeline, whose inputs are one folder) kept current as the DAQ writes its
+//! records into the folder (issue 51).
 //!
 //! Each time files settle ([`crate::campaign::watch`]: size and time still for 300 ms over
 //! two polls, 100 ms apart), or a shot's file goes, the campaign of every settled file is
@@ -13,6 +14,10 @@
 //! when it changes. Ctrl-C stops the models the same way; outputs are written whole (staged
 //! and swapped in: [`crate::io::Staged`]) or not at all, so each is the last round's.
 //! It exits 130, as a shell reports a command stopped by Ctrl-C.
+//!
+//! A pipeline's rounds are [`crate::pipeline::run`] of its settled files
+//! ([`crate::pipeline::Pipeline::settled`]), the first with its compare stage off; its
+//! caches make the shots seen before free.
 
 use super::campaign::Outputs;
 use crate::campaign::watch::{Watcher, POLL, SETTLE};
@@ -49,17 +54,132 @@ struct Shared {
     done: AtomicBool,
 }
 
-/// Watch `dir` until Ctrl-C.
+/// What a watched folder's rounds run: a campaign or a pipeline.
+trait Rounds {
+    /// What one round reads, taken from the watcher at its start.
+    type Input;
+    fn input(&self, w: &Watcher) -> anyhow::Result<Self::Input>;
+    /// Whether models are asked for (a second pass, with them).
+    fn models_asked(&self) -> bool;
+    /// One pass, its outputs written: the campaign's report (None when nothing needed it).
+    fn pass(&self, input: &Self::Input, models: bool) -> anyhow::Result<Option<CampaignReport>>;
+}
+
+/// `campaign DIR --watch`.
+struct CampaignRounds<'a> {
+    settings: &'a CampaignSettings,
+    without_models: CampaignSettings,
+    outs: Outputs<'a>,
+}
+
+impl Rounds for CampaignRounds<'_> {
+    type Input = CampaignInput;
+    fn input(&self, w: &Watcher) -> anyhow::Result<CampaignInput> {
+        Ok(w.settled_input()?)
+    }
+    fn models_asked(&self) -> bool {
+        self.settings.models.rppl || self.settings.models.fv
+    }
+    fn pass(&self, input: &CampaignInput, models: bool) -> anyhow::Result<Option<CampaignReport>> {
+        let s = if models {
+            self.settings
+        } else {
+            &self.without_models
+        };
+        let r = crate::campaign::run(input, s)?;
+        write(&r, &self.outs)?;
+        Ok(Some(r))
+    }
+}
+
+/// `run PIPELINE --watch`.
+struct PipelineRounds<'a> {
+    pipeline: &'a crate::pipeline::Pipeline,
+    without_models: crate::pipeline::Pipeline,
+    only: &'a [crate::pipeline::Output],
+    cache: &'a Path,
+}
+
+impl Rounds for PipelineRounds<'_> {
+    type Input = crate::campaign::watch::Settled;
+    fn input(&self, w: &Watcher) -> anyhow::Result<Self::Input> {
+        Ok(w.snapshot())
+    }
+    fn models_asked(&self) -> bool {
+        let c = &self.pipeline.spec.compare;
+        c.rppl || c.fv
+    }
+    fn pass(&self, input: &Self::Input, models: bool) -> anyhow::Result<Option<CampaignReport>> {
+        let mut p = if models {
+            self.pipeline.clone()
+        } else {
+            self.without_models.clone()
+        };
+        p.settled = Some(input.clone());
+        let s = crate::pipeline::run(&p, self.only, self.cache, Default::default())?;
+        Ok(s.report)
+    }
+}
+
+/// Watch `dir` with the campaign's `settings` until Ctrl-C, writing `outs`.
 pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> anyhow::Result<()> {
+    if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
+        crate::io::check_apart(("--out", o), ("--report", r))?;
+    }
+    let without_models = {
+        let mut s = settings.clone();
+        s.models.rppl = false;
+        s.models.fv = false;
+        s.fv_bisection = false;
+        s
+    };
+    watch_with(
+        dir,
+        &CampaignRounds {
+            settings,
+            without_models,
+            outs,
+        },
+    )
+}
+
+/// Watch the one folder of a pipeline's inputs until Ctrl-C, running the pipeline (its
+/// outputs `only`, its runs kept in `cache`) each round.
+pub fn watch_pipeline(
+    p: &crate::pipeline::Pipeline,
+    only: &[crate::pipeline::Output],
+    cache: &Path,
+) -> anyhow::Result<()> {
+    let [dir] = p.inputs.as_slice() else {
+        return Err(super::BadInput(format!(
+            "{}: --watch watches one folder of shots; the pipeline's inputs are {} paths",
+            p.path.display(),
+            p.inputs.len()
+        ))
+        .into());
+    };
+    let mut without_models = p.clone();
+    without_models.spec.compare.rppl = false;
+    without_models.spec.compare.fv = false;
+    without_models.spec.compare.bisection = false;
+    watch_with(
+        dir,
+        &PipelineRounds {
+            pipeline: p,
+            without_models,
+            only,
+            cache,
+        },
+    )
+}
+
+fn watch_with<R: Rounds>(dir: &Path, rounds: &R) -> anyhow::Result<()> {
     if !dir.is_dir() {
         return Err(super::BadInput(format!(
             "--watch: {} is not a folder (it watches one folder of shots)",
             dir.display()
         ))
         .into());
-    }
-    if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
-        crate::io::check_apart(("--out", o), ("--report", r))?;
     }
     on_interrupt();
     let shared = Arc::new(Shared {
@@ -78,37 +198,35 @@ pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> anyhow::
         dir.display(),
         SETTLE.as_millis()
     );
-    let without_models = {
-        let mut s = settings.clone();
-        s.models.rppl = false;
-        s.models.fv = false;
-        s.fv_bisection = false;
-        s
-    };
-    let models_asked = settings.models.rppl || settings.models.fv;
-    let mut rounds = 0u64;
+    let models_asked = rounds.models_asked();
+    let mut count = 0u64;
     while !STOP.load(Ordering::SeqCst) {
         let new: Vec<PathBuf> = std::mem::take(&mut *lock(&shared.pending));
         if new.is_empty() {
             std::thread::sleep(POLL / 2);
             continue;
         }
-        rounds += 1;
+        count += 1;
         lock(&shared.stop_models).take();
         let input = {
             let w = lock(&shared.watcher);
-            w.settled_input()
+            rounds.input(&w)
         };
         let input = match input {
             Ok(i) => i,
             Err(e) => {
-                eprintln!("error: {}", super::message(&e.into()));
+                eprintln!("error: {}", super::message(&e));
                 continue;
             }
         };
         // 1. the shots without their models: current within a second of the file closing
-        let Some(report) = round(&input, &without_models, &outs) else {
-            continue;
+        let report = match rounds.pass(&input, false) {
+            Ok(Some(r)) => r,
+            Ok(None) => continue,
+            Err(e) => {
+                eprintln!("error: {}", super::message(&e));
+                continue;
+            }
         };
         for s in crate::campaign::watch::shots_from(&report, &new) {
             println!("{}", crate::report::campaign::shot_line(s));
@@ -127,29 +245,28 @@ pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> anyhow::
             continue;
         }
         shared.models.store(true, Ordering::SeqCst);
-        let result = crate::campaign::run(&input, settings);
+        let result = rounds.pass(&input, true);
         shared.models.store(false, Ordering::SeqCst);
         let interrupted = STOP.load(Ordering::SeqCst) || !lock(&shared.pending).is_empty();
         match result {
-            Ok(report) => {
-                if write(&report, &outs).is_some() {
-                    for s in crate::campaign::watch::shots_from(&report, &new)
-                        .filter(|s| s.models.rppl.is_some() || s.models.fv.is_some())
-                    {
-                        println!("  models: {}", crate::report::campaign::shot_line(s));
-                    }
-                    for g in &report.groups {
-                        println!("  {}", crate::report::campaign::group_line(g));
-                    }
+            Ok(Some(report)) => {
+                for s in crate::campaign::watch::shots_from(&report, &new)
+                    .filter(|s| s.models.rppl.is_some() || s.models.fv.is_some())
+                {
+                    println!("  models: {}", crate::report::campaign::shot_line(s));
+                }
+                for g in &report.groups {
+                    println!("  {}", crate::report::campaign::group_line(g));
                 }
             }
+            Ok(None) => {}
             Err(_) if interrupted => println!("  (models stopped: a new file, or Ctrl-C)"),
-            Err(e) => eprintln!("error: {}", super::message(&e.into())),
+            Err(e) => eprintln!("error: {}", super::message(&e)),
         }
     }
     shared.done.store(true, Ordering::SeqCst);
     let _ = poller.join();
-    println!("stopped after {rounds} round(s); the outputs are the last round's");
+    println!("stopped after {count} round(s); the outputs are the last round's");
     std::process::exit(130);
 }
 
@@ -177,37 +294,13 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// One run of the campaign and its files; an error is printed and the round given up.
-fn round(
-    input: &CampaignInput,
-    settings: &CampaignSettings,
-    outs: &Outputs,
-) -> Option<CampaignReport> {
-    match crate::campaign::run(input, settings) {
-        Ok(r) => write(&r, outs).map(|_| r),
-        Err(e) => {
-            eprintln!("error: {}", super::message(&e.into()));
-            None
-        }
-    }
-}
-
 /// The summary and the report pages, each written whole.
-fn write(r: &CampaignReport, outs: &Outputs) -> Option<()> {
-    let done = (|| -> anyhow::Result<()> {
-        if let Some(o) = outs.out {
-            crate::report::campaign::write(r, o)?;
-        }
-        if let Some((dir, formats)) = outs.report {
-            crate::report::html::write_campaign(r, dir, formats)?;
-        }
-        Ok(())
-    })();
-    match done {
-        Ok(()) => Some(()),
-        Err(e) => {
-            eprintln!("error: {}", super::message(&e));
-            None
-        }
+fn write(r: &CampaignReport, outs: &Outputs) -> anyhow::Result<()> {
+    if let Some(o) = outs.out {
+        crate::report::campaign::write(r, o)?;
     }
+    if let Some((dir, formats)) = outs.report {
+        crate::report::html::write_campaign(r, dir, formats)?;
+    }
+    Ok(())
 }

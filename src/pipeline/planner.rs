@@ -220,7 +220,7 @@ fn records_wanted(p: &Pipeline, wanted: &[Output]) -> Result<CampaignInput, Pipe
             message: "inputs: give a folder or files for the outputs asked for".into(),
         });
     }
-    Ok(CampaignInput::from_paths(&p.inputs)?)
+    Ok(p.records()?)
 }
 
 /// The records' hashes, each as (path and sets, SHA-256), sorted, and the names of those

@@ -7,7 +7,7 @@ use super::planner::{
 };
 use super::spec::{formats, CalibrationFrom, Output, Pipeline, Spec, Stage};
 use super::{cache, PipelineError};
-use crate::campaign::{CampaignCalibration, CampaignInput, CampaignReport, CampaignSettings};
+use crate::campaign::{CampaignCalibration, CampaignReport, CampaignSettings};
 use crate::compare::{ModelSettings, RunCacheRef};
 use crate::reduce::Window;
 use std::collections::BTreeSet;
@@ -153,7 +153,7 @@ pub fn run(
     let report = if run_stages.contains(&Stage::Load) {
         let mut settings = settings(p, &run_stages, &stores);
         settings.progress = progress.clone();
-        let input = CampaignInput::from_paths(&p.inputs)?;
+        let input = p.records()?;
         Some(crate::campaign::run(&input, &settings)?)
     } else {
         None

@@ -331,6 +331,23 @@ pub struct Pipeline {
     pub out_dir: PathBuf,
     pub store: Option<PathBuf>,
     pub rods: Option<PathBuf>,
+    /// With `run --watch`: the files of the watched folder written to their end; a file of
+    /// it not among them (still being written) is not read. None: every file.
+    pub settled: Option<crate::campaign::watch::Settled>,
+}
+
+impl Pipeline {
+    /// The records of the inputs ([`crate::campaign::CampaignInput::from_paths`]), of the settled files only
+    /// when a folder is watched.
+    pub fn records(
+        &self,
+    ) -> Result<crate::campaign::CampaignInput, crate::campaign::CampaignError> {
+        let mut input = crate::campaign::CampaignInput::from_paths(&self.inputs)?;
+        if let Some(s) = &self.settled {
+            input.retain_files(|p| s.keeps(p));
+        }
+        Ok(input)
+    }
 }
 
 /// `base/rel` without `.` and `..` components where they can be dropped, so the paths that
@@ -514,6 +531,7 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
         path: path.to_path_buf(),
         inputs,
         spec,
+        settled: None,
     })
 }
 
