@@ -5,7 +5,9 @@
 //! one by one (each written and closed at once, then 2 s for its round), and times from the
 //! file's close to the summary.json that lists the shot (without its models), and to the one
 //! that has its models. The settle time (300 ms) and the poll (100 ms) are part of what is
-//! timed: they are what the user waits for.
+//! timed: they are what the user waits for. With `BLASTLAB_WATCH_PIPELINE=1` the same for
+//! `run PIPELINE --watch`: a pipeline beside the folder (its compare stage as the models
+//! given, outputs summary, shots and report).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -21,6 +23,7 @@ fn main() {
         .and_then(|r| r.parse().ok())
         .unwrap_or(3);
     let models = std::env::var("BLASTLAB_WATCH_MODELS").unwrap_or_else(|_| "rppl,fv".into());
+    let pipeline = std::env::var("BLASTLAB_WATCH_PIPELINE").is_ok_and(|v| v == "1");
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let shots = [
         "D01.csv",
@@ -38,10 +41,25 @@ fn main() {
         let watched = dir.path().join("shots");
         let out = dir.path().join("out");
         std::fs::create_dir(&watched).expect("folder");
-        let mut child = Command::new(env!("CARGO_BIN_EXE_blastlab"))
-            .args(["campaign", watched.to_str().unwrap(), "--out"])
-            .arg(&out)
-            .args(["--watch", "--models", &models])
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_blastlab"));
+        if pipeline {
+            let p = dir.path().join("watch.toml");
+            std::fs::write(
+                &p,
+                format!(
+                    "[inputs]\nfolder = \"shots\"\n[compare]\nrppl = {}\nfv = {}\n[outputs]\ndir = \"out\"\nwant = [\"summary\", \"shots\", \"report\"]\n",
+                    models.contains("rppl"),
+                    models.contains("fv")
+                ),
+            )
+            .expect("pipeline");
+            cmd.args(["run", p.to_str().unwrap(), "--watch"]);
+        } else {
+            cmd.args(["campaign", watched.to_str().unwrap(), "--out"])
+                .arg(&out)
+                .args(["--watch", "--models", &models]);
+        }
+        let mut child = cmd
             .env("XDG_CACHE_HOME", dir.path().join("cache"))
             .stdout(Stdio::null())
             .stderr(Stdio::null())

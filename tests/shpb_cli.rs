@@ -437,6 +437,11 @@ fn a_scenario_s_bar_shot_reduces_to_its_law_and_has_its_page_in_a_campaign() {
         &p("r"),
     ]);
     assert_eq!(code, 0, "{err}");
+    // the --out folder's report holds the page too (its table links to it)
+    assert_eq!(
+        std::fs::read_to_string(p("c/report/TB4.html")).unwrap(),
+        std::fs::read_to_string(p("r/TB4.html")).unwrap()
+    );
     let page = std::fs::read_to_string(p("r/TB4.html")).unwrap();
     assert!(page.contains("Bar shot TB4") && page.contains("href=\"index.html\""));
     assert_eq!(

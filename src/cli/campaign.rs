@@ -112,10 +112,18 @@ pub fn run_with(
     }
     print!("{}", crate::report::campaign::markdown(&report));
     if let Some(w) = written {
-        println!(
-            "\nresults in {}/: summary.md, summary.json, calibration/ (rods calibrated here), one folder per shot (filtered.h5, trace.csv, plot.svg, reduction.json), report/index.html (the HTML report)",
-            w.display()
-        );
+        // what was written, as a lab engineer looks for it
+        let mut parts = vec!["summary.md, summary.json".to_string()];
+        if !report.rods.is_empty() {
+            parts.push("calibration/ (rods calibrated here)".into());
+        }
+        if !report.shots.is_empty() {
+            parts.push(
+                "one folder per shot (filtered.h5, trace.csv, plot.svg, reduction.json)".into(),
+            );
+        }
+        parts.push("report/index.html (the HTML report)".into());
+        println!("\nresults in {}/: {}", w.display(), parts.join(", "));
     }
     Ok(())
 }

@@ -456,15 +456,12 @@ fn links(r: &CampaignReport) -> String {
 }
 
 /// Write the campaign's files into `out`, whole or not at all, the HTML report with them
-/// (`out/report/index.html` and a page per shot).
+/// (`out/report/index.html` and a page per shot and bar shot).
 pub fn write(r: &CampaignReport, out: &Path) -> Result<PathBuf, OutputError> {
     let stage = Staged::new(out)?;
     stage.write("report/index.html", &super::html::campaign_page(r))?;
-    for s in &r.shots {
-        stage.write(
-            &format!("report/{}", super::html::shot_file(&s.shot_id)),
-            &super::html::shot_page(s, Some("index.html")),
-        )?;
+    for (file, html) in super::html::campaign_pages(r) {
+        stage.write(&format!("report/{file}"), &html)?;
     }
     write_summary(&stage, r)?;
     write_calibrations(&stage, r)?;

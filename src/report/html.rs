@@ -742,6 +742,23 @@ pub fn write_shots(
     stage.commit()
 }
 
+/// The pages of a campaign's report beside its index, each linking back to it: every shot's
+/// and every bar shot's (its waves, balance and curves, as `shpb --report` writes it), by
+/// file name ([`shot_file`]).
+pub fn campaign_pages(r: &CampaignReport) -> Vec<(String, String)> {
+    let shots = r
+        .shots
+        .iter()
+        .map(|s| (shot_file(&s.shot_id), shot_page(s, Some("index.html"))));
+    let bars = r.bar_shots.iter().map(|b| {
+        (
+            shot_file(&b.shot_id),
+            super::bar_page::bar_page_in(&b.reduced, Some("index.html")),
+        )
+    });
+    shots.chain(bars).collect()
+}
+
 /// A campaign's report: `index.html` and a page per shot.
 pub fn write_campaign(
     r: &CampaignReport,
@@ -754,16 +771,13 @@ pub fn write_campaign(
     if let Some(c) = length_chart(r) {
         figs.push(("campaign-lengths".to_string(), render(&[c])));
     }
+    for (file, html) in campaign_pages(r) {
+        stage.write(&file, &html)?;
+    }
     for s in &r.shots {
-        stage.write(&shot_file(&s.shot_id), &shot_page(s, Some("index.html")))?;
         figs.extend(shot_figures(s));
     }
-    // each bar shot's page: its waves, balance and curves (as `shpb --report` writes it)
     for b in &r.bar_shots {
-        stage.write(
-            &shot_file(&b.shot_id),
-            &super::bar_page::bar_page_in(&b.reduced, Some("index.html")),
-        )?;
         figs.extend(
             super::bar_page::bar_charts(&b.reduced)
                 .into_iter()
