@@ -85,16 +85,18 @@ impl BarShot {
 }
 
 /// Reduce a bar shot (a `Record`, or a record file in any layout) as `blastlab shpb` does.
-/// `specimen` is (length, diameter) in metres; `align_bound` None (not aligned), "auto" or
-/// seconds; `density` in kg/m^3 and `eps_d` for the material file.
+/// `specimen` is (length, diameter) in metres (None: the record's `specimen.length_mm` and
+/// `specimen.diameter_mm`); `align_bound` None (not aligned), "auto", seconds or a time
+/// with its unit ("5us"); `density` in kg/m^3 (None: the record's) and `eps_d` for the
+/// material file.
 #[pyfunction]
-#[pyo3(signature = (record, *, bar, specimen, incident=None, transmitted=None, mode="compression".to_string(), method="one-wave".to_string(), dispersion=None, align_bound=None, density=None, eps_d=None))]
+#[pyo3(signature = (record, *, bar, specimen=None, incident=None, transmitted=None, mode="compression".to_string(), method="one-wave".to_string(), dispersion=None, align_bound=None, density=None, eps_d=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn shpb(
     py: Python<'_>,
     record: &Bound<'_, PyAny>,
     bar: String,
-    specimen: (f64, f64),
+    specimen: Option<(f64, f64)>,
     incident: Option<Vec<String>>,
     transmitted: Option<Vec<String>>,
     mode: String,
@@ -114,36 +116,32 @@ pub fn shpb(
             "method {method:?}: expected \"one-wave\", \"two-wave\" or \"three-wave\""
         ))
     })?;
-    let dispersion = match dispersion.as_deref() {
-        None | Some("none") => false,
-        Some("pochhammer-chree") => true,
-        Some(o) => {
-            return Err(crate::bad(format!(
-                "dispersion {o:?}: expected \"pochhammer-chree\" or None"
-            )))
-        }
-    };
-    let align =
-        match &align_bound {
-            None => Align::None,
-            Some(a) => match a.extract::<String>() {
-                Ok(t) if t == "auto" => Align::Auto,
-                Ok(t) if t == "none" => Align::None,
-                Ok(t) => {
-                    return Err(crate::bad(format!(
-                        "align_bound {t:?}: expected None, \"auto\" or a time in seconds"
-                    )))
+    let dispersion = blastlab::shpb::parse_dispersion(dispersion.as_deref()).ok_or_else(|| {
+        crate::bad(format!(
+            "dispersion {:?}: expected \"pochhammer-chree\" or None",
+            dispersion.as_deref().unwrap_or_default()
+        ))
+    })?;
+    let align = match &align_bound {
+        None => Align::None,
+        Some(a) => match a.extract::<String>() {
+            Ok(t) => Align::parse(&t).ok_or_else(|| {
+                crate::bad(format!(
+                    "align_bound {t:?}: expected None, \"auto\", \"none\" or a time of 0 or more (seconds, or with its unit: \"5us\")"
+                ))
+            })?,
+            Err(_) => match a.extract::<f64>() {
+                Ok(b) if b.is_finite() && b >= 0.0 && a.extract::<bool>().is_err() => {
+                    Align::Within(b)
                 }
-                Err(_) => match a.extract::<f64>() {
-                    Ok(b) if b.is_finite() && b >= 0.0 && a.extract::<bool>().is_err() => {
-                        Align::Within(b)
-                    }
-                    _ => return Err(crate::bad(
+                _ => {
+                    return Err(crate::bad(
                         "align_bound: expected None, \"auto\" or a time of 0 or more in seconds",
-                    )),
-                },
+                    ))
+                }
             },
-        };
+        },
+    };
     for (what, v) in [("density", density), ("eps_d", eps_d)] {
         if let Some(v) = v {
             let ok = v.is_finite() && v > 0.0 && (what != "eps_d" || v <= 1.0);
@@ -178,12 +176,21 @@ pub fn shpb(
             Some(r) => r,
             None => blastlab::record::read_record(std::path::Path::new(&source))?.record,
         };
+        let specimen = match specimen {
+            Some((length_m, diameter_m)) => Specimen {
+                length_m,
+                diameter_m,
+            },
+            None => blastlab::shpb::specimen_of(&rec).ok_or_else(|| {
+                blastlab::cli::BadInput(format!(
+                    "{source}: the record gives no specimen.length_mm and specimen.diameter_mm: give specimen=(length, diameter) in metres"
+                ))
+            })?,
+        };
+        let density = density.or_else(|| blastlab::shpb::density_of(&rec));
         let req = Request {
             bar: blastlab::bench::bars::resolve(&bar)?,
-            specimen: Specimen {
-                length_m: specimen.0,
-                diameter_m: specimen.1,
-            },
+            specimen,
             incident: incident.unwrap_or_default(),
             transmitted: transmitted.unwrap_or_default(),
             mode,

@@ -537,6 +537,29 @@ def test_shpb_equals_the_command(monkeypatch):
     assert abs(s.foam["fit"]["envelope"]["alpha"] / 1.5 - 1) < 0.02
 
 
+def test_shpb_takes_the_specimen_from_the_record(tmp_path, monkeypatch):
+    """A record that names its specimen (the twin's bar shot) needs no specimen=, as the
+    command needs no --specimen; its density names the material file's; align_bound takes a
+    time with its unit as --align-bound does."""
+    monkeypatch.chdir(ROOT)
+    sc = tmp_path / "bars.toml"
+    sc.write_text('[[bar_shot]]\nid = "TB4"\nbar = "AL20"\nmaterial = "al-foam-351"\n'
+                  'length = "4mm"\ndiameter = "15mm"\nstriker_speed = "10m/s"\nseed = 7\n')
+    code, err = cli("twin", sc, tmp_path / "shots", ok=False)
+    assert code == 0, err
+    f = tmp_path / "shots" / "TB4.h5"
+    want = cli("shpb", f, "--bar", "AL20", "--align-bound", "5us", "--eps-d", "0.6", "--json")
+    s = blastlab.shpb(str(f), bar="AL20", align_bound="5us", eps_d=0.6)
+    assert plain(s.to_dict()) == want
+    assert want["specimen"]["length_m"] == pytest.approx(0.004)
+    assert "351" in s.material_toml  # the record's density
+    # seconds as a number: "5us" is 5 x 1e-6 (not the literal 5e-6, a bit away)
+    again = blastlab.shpb(str(f), bar="AL20", align_bound=5 * 1e-6, eps_d=0.6)
+    assert plain(again.to_dict()) == want
+    with pytest.raises(blastlab.BadInput, match="specimen"):
+        blastlab.shpb(BAR_SHOT, bar="AL20")
+
+
 def test_shpb_refuses_what_the_command_refuses(monkeypatch):
     monkeypatch.chdir(ROOT)
     code, err = cli("shpb", BAR_SHOT, "--bar", "AL20", "--specimen", "1cm:1cm",

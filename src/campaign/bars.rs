@@ -5,7 +5,7 @@
 //! beside the library's law of the material it names (`specimen.material`).
 
 use super::input::Input;
-use crate::physics::bar::kolsky::{Method, Specimen};
+use crate::physics::bar::kolsky::Method;
 use crate::physics::material::Envelope;
 use crate::shpb::{Align, Mode, Request};
 
@@ -66,17 +66,13 @@ pub(super) fn reduce(loaded: &[Input], skipped: &mut Vec<(String, String)>) -> V
 }
 
 fn one(i: &Input, bar: &str) -> Result<BarShotRow, String> {
-    let sp = i.header.meta.specimen();
-    let (Some(l), Some(d)) = (sp.length_mm(), sp.diameter_mm()) else {
+    let Some(specimen) = crate::shpb::specimen_of(&i.header) else {
         return Err("the record gives no specimen.length_mm and specimen.diameter_mm".into());
     };
-    let material = sp.material();
+    let material = i.header.meta.specimen().material();
     let req = Request {
         bar: crate::bench::bars::resolve(bar).map_err(|e| e.to_string())?,
-        specimen: Specimen {
-            length_m: l * 1e-3,
-            diameter_m: d * 1e-3,
-        },
+        specimen,
         incident: vec![],
         transmitted: vec![],
         mode: Mode::Compression,

@@ -77,7 +77,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let path = a.input.display().to_string();
     let loaded = crate::record::read_record(&a.input)?;
     let record = loaded.record;
-    let meta = record.meta.specimen();
     let specimen = match &a.specimen {
         Some(s) => {
             let (l, d) = s.split_once(':').ok_or_else(|| {
@@ -88,26 +87,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 diameter_m: quantity(d, "--specimen diameter", crate::units::LENGTH)?,
             }
         }
-        None => match (meta.length_mm(), meta.diameter_mm()) {
-            (Some(l), Some(d)) => Specimen {
-                length_m: l * 1e-3,
-                diameter_m: d * 1e-3,
-            },
-            _ => {
-                return Err(BadInput(format!(
-                    "{path}: the record gives no specimen.length_mm and specimen.diameter_mm: give --specimen LENGTH:DIAMETER"
-                ))
-                .into())
-            }
-        },
+        None => crate::shpb::specimen_of(&record).ok_or_else(|| {
+            BadInput(format!(
+                "{path}: the record gives no specimen.length_mm and specimen.diameter_mm: give --specimen LENGTH:DIAMETER"
+            ))
+        })?,
     };
     let density = match &a.density {
         Some(d) => Some(quantity(d, "--density", crate::units::DENSITY)?),
-        None => record
-            .meta
-            .get(crate::record::specimen_keys::DENSITY_KG_M3)
-            .and_then(|v| v.as_f64())
-            .filter(|v| v.is_finite() && *v > 0.0),
+        None => crate::shpb::density_of(&record),
     };
     let mode = Mode::parse(&a.mode).ok_or_else(|| {
         BadInput(format!(
@@ -121,29 +109,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.method
         ))
     })?;
-    let dispersion = match a.dispersion.as_deref() {
-        None | Some("none") => false,
-        Some("pochhammer-chree") => true,
-        Some(o) => {
-            return Err(BadInput(format!(
-                "--dispersion {o:?}: expected pochhammer-chree (or none)"
-            ))
-            .into())
-        }
-    };
+    let dispersion = crate::shpb::parse_dispersion(a.dispersion.as_deref()).ok_or_else(|| {
+        BadInput(format!(
+            "--dispersion {:?}: expected pochhammer-chree (or none)",
+            a.dispersion.as_deref().unwrap_or_default()
+        ))
+    })?;
     let align = match a.align_bound.as_deref() {
-        None | Some("none") => Align::None,
-        Some("auto") => Align::Auto,
-        Some(t) => Align::Within(
-            crate::units::parse_quantity(t, crate::units::TIME)
-                .ok()
-                .filter(|v| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| {
-                    BadInput(format!(
-                        "--align-bound {t:?}: expected auto, none or a time of 0 or more, such as 5us"
-                    ))
-                })?,
-        ),
+        None => Align::None,
+        Some(t) => Align::parse(t).ok_or_else(|| {
+            BadInput(format!(
+                "--align-bound {t:?}: expected auto, none or a time of 0 or more, such as 5us"
+            ))
+        })?,
     };
     let request = Request {
         bar: crate::bench::bars::resolve(&a.bar)?,

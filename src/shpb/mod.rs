@@ -80,6 +80,54 @@ pub enum Align {
     Within(f64),
 }
 
+impl Align {
+    /// The words of `--align-bound` (and the Python call's string): `none`, `auto`, or a
+    /// time of 0 or more with its unit, such as `5us`.
+    pub fn parse(text: &str) -> Option<Align> {
+        match text.trim() {
+            "none" => Some(Align::None),
+            "auto" => Some(Align::Auto),
+            t => crate::units::parse_quantity(t, crate::units::TIME)
+                .ok()
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .map(Align::Within),
+        }
+    }
+}
+
+/// The words of `--dispersion`: none (or nothing) and `pochhammer-chree` (the first mode's
+/// correction, [`crate::physics::bar::dispersion`]); None for anything else.
+pub fn parse_dispersion(text: Option<&str>) -> Option<bool> {
+    match text.map(str::trim) {
+        None | Some("none") => Some(false),
+        Some("pochhammer-chree") => Some(true),
+        Some(_) => None,
+    }
+}
+
+/// The specimen a record's metadata gives (`specimen.length_mm`, `specimen.diameter_mm`),
+/// when it gives both: what `shpb` takes when no specimen is given, as a campaign does.
+pub fn specimen_of(record: &Record) -> Option<Specimen> {
+    let sp = record.meta.specimen();
+    match (sp.length_mm(), sp.diameter_mm()) {
+        (Some(l), Some(d)) => Some(Specimen {
+            length_m: l * 1e-3,
+            diameter_m: d * 1e-3,
+        }),
+        _ => None,
+    }
+}
+
+/// The specimen's density a record's metadata gives (`specimen.density_kg_m3`), when
+/// positive: the material file's density when none is given.
+pub fn density_of(record: &Record) -> Option<f64> {
+    record
+        .meta
+        .get(crate::record::specimen_keys::DENSITY_KG_M3)
+        .and_then(|v| v.as_f64())
+        .filter(|v| v.is_finite() && *v > 0.0)
+}
+
 /// What to reduce and how.
 #[derive(Debug, Clone)]
 pub struct Request {
