@@ -81,7 +81,8 @@ fn profiles_count_in_the_memory_estimate() {
 }
 
 /// `tube --match` is admitted for its whole search before the first run: a limit below it
-/// refuses at once, naming the search; the stated work bounds the work the search does.
+/// refuses at once, naming the search; the stated work bounds the work the search does, and
+/// within a factor of 3 (issue 49: it was 10 runs' worth, 3.7 times a 6-run search's).
 #[test]
 fn the_tube_search_is_admitted_as_a_whole() {
     let args = |extra: &[&'static str]| {
@@ -101,10 +102,7 @@ fn the_tube_search_is_admitted_as_a_whole() {
     };
     let (code, out, err) = blastlab(&args(&["--max-work", "1e3"]));
     assert_eq!(code, 2, "{out}{err}");
-    assert!(
-        err.contains("a search of up to 10 shock-tube runs"),
-        "{err}"
-    );
+    assert!(err.contains("a search of about 6 shock-tube runs"), "{err}");
     let estimate = stated_updates(&err);
     let m = blastlab_json(&args(&["--json"]));
     let done = m["match"]["updates"].as_f64().unwrap();
@@ -112,9 +110,9 @@ fn the_tube_search_is_admitted_as_a_whole() {
         estimate >= done,
         "estimate {estimate:e} below the {done:e} done"
     );
-    // worst case 10 runs, each estimated ~2x high: the search ran at least 4
+    // six runs estimated, each ~2x high: a search of 6 runs within 3x, one of 10 still below
     assert!(
-        estimate / done < 6.0,
+        estimate / done < 3.0,
         "estimate {estimate:e} against {done:e}"
     );
 }

@@ -34,6 +34,23 @@ fn summary_shots(out: &Path) -> Option<(Vec<String>, serde_json::Value)> {
     Some((ids, v))
 }
 
+/// The DAQ writes each fixture `(name, id, stall)` into `watched` slowly (16 kB pieces 30 ms
+/// apart, one stall after the first piece), and the summary in `out` lists the shot before
+/// the next file is begun.
+fn daq_writes(watched: &Path, out: &Path, files: &[(&str, &str, Duration)]) {
+    for &(name, id, stall) in files {
+        write_slowly(
+            &fixture(&format!("twin/{name}")),
+            &watched.join(name),
+            16 * 1024,
+            Duration::from_millis(30),
+            stall,
+        );
+        // the CI machine may be loaded: the figure of merit (within 1 s) is the bench's
+        wait_for(out, id, Duration::from_secs(30));
+    }
+}
+
 fn wait_for(out: &Path, id: &str, limit: Duration) -> serde_json::Value {
     let t0 = Instant::now();
     loop {
@@ -80,17 +97,7 @@ fn the_campaign_follows_the_daq_file_by_file() {
         ("F480-L76.h5", "F480-L76", Duration::from_millis(1000)),
         ("F480-L115.mcap", "F480-L115", Duration::ZERO),
     ];
-    for (name, id, stall) in files {
-        write_slowly(
-            &fixture(&format!("twin/{name}")),
-            &watched.join(name),
-            16 * 1024,
-            Duration::from_millis(30),
-            stall,
-        );
-        // the CI machine may be loaded: the figure of merit (within 1 s) is the bench's
-        wait_for(&out, id, Duration::from_secs(30));
-    }
+    daq_writes(&watched, &out, &files);
     // every file read whole: nothing left skipped, the three shots reduced with the RPPL
     // once its round's models ran
     let t0 = Instant::now();
@@ -151,39 +158,8 @@ fn the_campaign_follows_the_daq_file_by_file() {
     };
     assert_eq!(ids, vec!["D01", "F480-L76"]);
     // Ctrl-C: exit 130, the outputs whole (the staged folder's marker, the summary parses)
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
-    let t0 = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(20),
-            "no exit after Ctrl-C"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    let mut stdout = String::new();
-    let mut stderr = String::new();
-    use std::io::Read;
-    child
-        .stdout
-        .take()
-        .unwrap()
-        .read_to_string(&mut stdout)
-        .unwrap();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut stderr)
-        .unwrap();
-    assert_eq!(status.code(), Some(130), "{stdout}\n{stderr}");
+    let (code, stdout, stderr) = interrupt(&mut child);
+    assert_eq!(code, Some(130), "{stdout}\n{stderr}");
     assert!(out.join(".blastlab").is_file() || out.join("summary.md").is_file());
     assert!(summary_shots(&out).is_some());
     // each shot printed as it came in, with its figures and verdicts
@@ -281,16 +257,7 @@ fn a_pipeline_follows_the_daq_file_by_file() {
         ("D01.csv", "D01", Duration::ZERO),
         ("F480-L76.h5", "F480-L76", Duration::from_millis(1000)),
     ];
-    for (name, id, stall) in files {
-        write_slowly(
-            &fixture(&format!("twin/{name}")),
-            &watched.join(name),
-            16 * 1024,
-            Duration::from_millis(30),
-            stall,
-        );
-        wait_for(&out, id, Duration::from_secs(30));
-    }
+    daq_writes(&watched, &out, &files);
     let t0 = Instant::now();
     let last = loop {
         if let Some((_, v)) = summary_shots(&out) {

@@ -50,6 +50,12 @@ pub const CLOSE: f64 = 0.02;
 /// Within this on both figures the target is reached (the 5%).
 pub const REACHED: f64 = 0.05;
 const RUNS: usize = 10;
+/// The runs a search usually takes, and what it is admitted for before the first (each run
+/// is admitted after that within what the ones before it left): the first, two for the
+/// Jacobian, three Newton steps; 6 on the seed's tube with and without its nozzle. Each run
+/// is estimated about twice high (the fastest waves of its initial state all the way), so
+/// the estimate holds a search of all [`RUNS`] too, and one of 6 within a factor of 3.
+const USUAL_RUNS: usize = 6;
 
 impl Target {
     /// `threat:CHARGE@STANDOFF[:BURST]` (the threat's reflected peak and impulse over its
@@ -522,8 +528,8 @@ fn search(
     Ok(trials)
 }
 
-/// The search's work before it starts: [`RUNS`] runs of the tube at the first setting (its
-/// window as [`trial`] takes it), refused past `limits` with the estimate in the message.
+/// The search's work before it starts: [`USUAL_RUNS`] runs of the tube at the first setting
+/// (its window as [`trial`] takes it), refused past `limits` with the estimate in the message.
 fn admit_search(
     spec: &TubeSpec,
     target: &Target,
@@ -540,10 +546,10 @@ fn admit_search(
     let (updates, bytes) = estimate(&problem);
     crate::physics::work::admit(
         &format!(
-            "a search of up to {RUNS} shock-tube runs of {} cells",
+            "a search of about {USUAL_RUNS} shock-tube runs of {} cells (at most {RUNS}, each within what the runs before it left)",
             problem.tube.column.cells.len()
         ),
-        updates * RUNS as f64,
+        updates * USUAL_RUNS as f64,
         bytes,
         limits,
         "use fewer --cells",
