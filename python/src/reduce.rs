@@ -199,7 +199,7 @@ pub fn reduce(
             window: self::window(&window)?,
             models,
             rods_dir,
-            reference: "P2".into(),
+            reference: blastlab::dsp::condition::UPSTREAM_CHANNEL.into(),
             keep_traces: true,
         }
     };

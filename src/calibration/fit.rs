@@ -22,7 +22,7 @@
 //! the least-squares fit through the origin, `F = sum(p g) / sum(g^2)`, over the loading
 //! window after the filtered rise, with the reference interpolated at the fitted lag.
 
-use crate::dsp::condition::{Conditioned, FACE_CHANNEL};
+use crate::dsp::condition::{Conditioned, FACE_CHANNEL, UPSTREAM_CHANNEL};
 use crate::dsp::moving_average::moving_average;
 
 /// Why a shot cannot calibrate the rod.
@@ -710,7 +710,7 @@ fn fit_each(
                 source: Box::new(e),
             })?;
             // the other pressure channel beside (P1 for P2, P2 for P1), when the shot has it
-            let other = [FACE_CHANNEL, "P2"]
+            let other = [FACE_CHANNEL, UPSTREAM_CHANNEL]
                 .into_iter()
                 .find(|o| *o != reference && c.pressure(o).is_some())
                 .and_then(|o| {

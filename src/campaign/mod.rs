@@ -175,7 +175,7 @@ impl Default for CampaignSettings {
             calibration: CampaignCalibration::Auto {
                 store: crate::calibration::choose::store_dir(None),
             },
-            reference: "P2".into(),
+            reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
             window: Window::Calibration,
             models: ModelSettings::default(),
             blast_tolerance: 0.15,

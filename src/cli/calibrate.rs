@@ -15,7 +15,7 @@ pub struct Args {
     #[arg(long)]
     rod: String,
     /// The reference pressure channel.
-    #[arg(long, default_value = "P2")]
+    #[arg(long, default_value = crate::dsp::condition::UPSTREAM_CHANNEL)]
     reference: String,
     /// Moving-average window: `auto` (each shot's ring period) or a duration.
     #[arg(long, default_value = "auto")]

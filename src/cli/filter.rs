@@ -70,8 +70,10 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
 /// The JSON summary of a conditioning.
 pub fn summary(c: &Conditioned) -> serde_json::Value {
     let t = |f: Option<crate::dsp::arrival::Front>| f.map(|f| c.time(f.index));
-    let p1 = c.pressure("P1").and_then(|p| p.arrival);
-    let p2 = c.pressure("P2");
+    let p1 = c
+        .pressure(crate::dsp::condition::FACE_CHANNEL)
+        .and_then(|p| p.arrival);
+    let p2 = c.pressure(crate::dsp::condition::UPSTREAM_CHANNEL);
     json!({
         "window_s": c.window_s,
         "window_source": c.window_source,

@@ -343,7 +343,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         window: super::window_flag(&f.window)?,
         models: model_settings(f)?,
         rods_dir: f.rods_dir.clone(),
-        reference: "P2".into(),
+        reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
         keep_traces: a.out.is_some() || a.report.report.is_some(),
     };
     let mut settings = settings;

@@ -194,7 +194,8 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
 /// length `l1`), P1 at the wall and P2 45 mm upstream when none is given.
 fn gauges_of(given: &[String], l1: f64) -> anyhow::Result<Vec<(String, f64)>> {
     Ok(if given.is_empty() {
-        vec![("P1".into(), 0.0), ("P2".into(), 0.045)]
+        use crate::dsp::condition::{FACE_CHANNEL, UPSTREAM_CHANNEL};
+        vec![(FACE_CHANNEL.into(), 0.0), (UPSTREAM_CHANNEL.into(), 0.045)]
     } else {
         given
             .iter()

@@ -89,7 +89,7 @@ pub struct CalibrateStage {
 }
 
 fn default_reference() -> String {
-    "P2".into()
+    crate::dsp::condition::UPSTREAM_CHANNEL.into()
 }
 
 impl Default for CalibrateStage {

@@ -144,7 +144,7 @@ impl Default for ReduceSettings {
             window: Window::Calibration,
             models: ModelSettings::default(),
             rods_dir: None,
-            reference: "P2".into(),
+            reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
             keep_traces: false,
         }
     }
