@@ -601,10 +601,15 @@ pub fn campaign_page(r: &CampaignReport) -> String {
     let mut b = String::new();
     let _ = writeln!(
         b,
-        "<h1>Campaign {}</h1>\n<p>{} records, {} reduced; blastlab {}.</p>",
+        "<h1>Campaign {}</h1>\n<p>{} records, {} rod shots reduced{}; blastlab {}.</p>",
         esc(r.folder.as_deref().unwrap_or("(files)")),
         r.inputs.len(),
         r.shots.len(),
+        if r.bar_shots.is_empty() {
+            String::new()
+        } else {
+            format!(", {} bar shots", r.bar_shots.len())
+        },
         crate::VERSION
     );
     b += &warnings(&r.warnings);
