@@ -191,6 +191,18 @@ impl Default for CampaignSettings {
     }
 }
 
+impl CampaignSettings {
+    /// These settings without the models and the L_cr searches: the shots' reduction alone
+    /// (the first pass of a watched folder's round).
+    pub fn without_models(&self) -> CampaignSettings {
+        let mut s = self.clone();
+        s.models.rppl = false;
+        s.models.fv = false;
+        s.fv_bisection = false;
+        s
+    }
+}
+
 /// What a campaign found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignReport {

@@ -126,18 +126,11 @@ pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> anyhow::
     if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
         crate::io::check_apart(("--out", o), ("--report", r))?;
     }
-    let without_models = {
-        let mut s = settings.clone();
-        s.models.rppl = false;
-        s.models.fv = false;
-        s.fv_bisection = false;
-        s
-    };
     watch_with(
         dir,
         &CampaignRounds {
             settings,
-            without_models,
+            without_models: settings.without_models(),
             outs,
         },
     )
@@ -158,15 +151,11 @@ pub fn watch_pipeline(
         ))
         .into());
     };
-    let mut without_models = p.clone();
-    without_models.spec.compare.rppl = false;
-    without_models.spec.compare.fv = false;
-    without_models.spec.compare.bisection = false;
     watch_with(
         dir,
         &PipelineRounds {
             pipeline: p,
-            without_models,
+            without_models: p.without_models(),
             only,
             cache,
         },

@@ -337,6 +337,16 @@ pub struct Pipeline {
 }
 
 impl Pipeline {
+    /// The pipeline with its compare stage off (no model, no L_cr search): the first pass of
+    /// a watched folder's round.
+    pub fn without_models(&self) -> Pipeline {
+        let mut p = self.clone();
+        p.spec.compare.rppl = false;
+        p.spec.compare.fv = false;
+        p.spec.compare.bisection = false;
+        p
+    }
+
     /// The records of the inputs ([`crate::campaign::CampaignInput::from_paths`]), of the settled files only
     /// when a folder is watched.
     pub fn records(

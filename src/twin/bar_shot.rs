@@ -108,6 +108,9 @@ fn sample(ts: &[f64], x: &[f64], t: f64) -> f64 {
     x[i - 1] + (x[i] - x[i - 1]) * (t - t0) / (t1 - t0)
 }
 
+/// The most samples a bar shot's record may hold a channel.
+const MAX_SAMPLES: f64 = 1e7;
+
 /// Make the shot: its record and its truth ([`bar_shot_within`] the default limits).
 pub fn bar_shot(s: &BarShotScenario) -> Result<(Record, BarShotTruth), BarShotError> {
     bar_shot_within(s, &crate::physics::work::Limits::default())
@@ -141,6 +144,19 @@ pub fn bar_shot_within(
     let amp = s.striker_speed_m_s / (2.0 * ci);
     let duration = 2.0 * s.striker_length_m / ci;
     let rise = s.rise_s.max(0.0);
+    // the record: from 200 us before the incident foot to past the reflection's end,
+    // bounded before the specimen's run is made
+    let pre = 200e-6;
+    let span = pre + 2.0 * bi.gauge_to_specimen_m / ci + 1.4 * (duration + rise) + 50e-6;
+    let samples = span * s.rate_hz;
+    if !samples.is_finite() || samples > MAX_SAMPLES {
+        return Err(BarShotError::Setting {
+            what: "the record's samples (its span times the sample rate)",
+            expected: "at most 1e7",
+            got: format!("{samples:.2e} over {span:.2e} s at {:.3e} Hz", s.rate_hz),
+        });
+    }
+    let n = samples.ceil() as usize;
     // the specimen's run: the incident wave's stress in the bar, finely sampled
     let t_end = duration + rise + 0.3 * duration;
     let m = 4000;
@@ -183,9 +199,6 @@ pub fn bar_shot_within(
     // the gauges
     let (xi, xt) = (bi.gauge_to_specimen_m, bt.gauge_to_specimen_m);
     let xf = bt.gauge_to_free_end_m.unwrap_or(f64::INFINITY);
-    let pre = 200e-6;
-    let span = pre + 2.0 * xi / ci + 1.4 * (duration + rise) + 50e-6;
-    let n = (span * s.rate_hz).ceil() as usize;
     let dt = 1.0 / s.rate_hz;
     let eps_i = |tau: f64| incident(tau, amp, duration, rise);
     let eps_r = |tau: f64| {
@@ -304,17 +317,6 @@ pub(super) fn make_bar_shot(
     }
     if !(0.0..1e-3).contains(&rise) {
         return Err(input(&place, format!("rise {rise} s: expected 0 to 1 ms")));
-    }
-    // the record's span: about the striker's pulse twice over, at the rate given
-    let span = 2.0 * striker / bar.incident.bar.wave_speed() * 3.0 + 1e-3;
-    if !(rate * span).is_finite() || rate * span > 1e7 {
-        return Err(input(
-            &place,
-            format!(
-                "{:.1e} samples at {rate:.3e} Hz over {span:.1e} s is too many (at most 1e7)",
-                rate * span
-            ),
-        ));
     }
     let scenario = BarShotScenario {
         shot_id: b.id.clone(),
