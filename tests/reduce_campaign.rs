@@ -411,7 +411,7 @@ fn stored_calibration_and_factor_agree_and_a_campaign_without_direct_shots_uses_
         let mut t = serde_json::to_value(r.transmitted.as_ref().unwrap()).unwrap();
         t.as_object_mut()
             .unwrap()
-            .retain(|k, _| !k.contains("uncertainty"));
+            .retain(|k, _| !k.contains("uncertainty") && k != "verdicts");
         (t, serde_json::to_value(&r.applied).unwrap())
     };
     assert_eq!(strip(&a), strip(&b));

@@ -173,7 +173,7 @@ enum Given<'a> {
 
 /// Reduce a shot (a `Record`, or a record file in any layout) as `blastlab reduce` does.
 #[pyfunction]
-#[pyo3(signature = (record, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), threat=None, cells=None))]
+#[pyo3(signature = (record, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), threat=None, cells=None, uncertainty="linear".to_string()))]
 #[allow(clippy::too_many_arguments)]
 pub fn reduce(
     py: Python<'_>,
@@ -187,6 +187,7 @@ pub fn reduce(
     window: String,
     threat: Option<String>,
     cells: Option<Bound<'_, PyAny>>,
+    uncertainty: String,
 ) -> PyResult<Reduction> {
     // no x-t rows: stepping onto their times moves the finite volumes' figures (by ~1e-4),
     // and to_dict() is `reduce --json`'s answer, which keeps none
@@ -201,6 +202,8 @@ pub fn reduce(
             rods_dir,
             reference: blastlab::dsp::condition::UPSTREAM_CHANNEL.into(),
             keep_traces: true,
+            uncertainty: blastlab::reduce::uncertainty::Method::parse(&uncertainty)
+                .map_err(|e| crate::bad(format!("uncertainty: {e}")))?,
         }
     };
     let held = record.downcast::<Record>().ok();

@@ -187,6 +187,22 @@ def test_reduce_equals_cli_without_models(name):
     assert r.warnings == want["warnings"] and r.instruments == want["instruments"]
 
 
+def test_reduce_monte_carlo_equals_cli():
+    # the uncertainty's Monte Carlo, seeded: the same U in Python as on the command line,
+    # near the linear budget's where the figure is linear in its sources
+    name = FIX / "F384-L200.mcap"
+    r = blastlab.reduce(name, factor=FACTOR, models=(), uncertainty="mc:400")
+    want = cli("reduce", name, "--factor", FACTOR, "--models", "none",
+               "--uncertainty", "mc:400", "--json")
+    assert r.to_dict() == want
+    lin = blastlab.reduce(name, factor=FACTOR, models=()).to_dict()
+    u_mc = want["transmitted"]["plateau_uncertainty_pa"]
+    u_lin = lin["transmitted"]["plateau_uncertainty_pa"]
+    assert want["uncertainty"]["k"] == 2 and abs(u_mc / u_lin - 1) < 0.25
+    with pytest.raises(blastlab.BadInput):
+        blastlab.reduce(name, factor=FACTOR, models=(), uncertainty="mc:5")
+
+
 def test_reduce_equals_cli_with_models():
     name = FIX / "F384-L200.mcap"
     r = blastlab.reduce(name, factor=FACTOR)

@@ -25,6 +25,11 @@ pub struct RodDescription {
     /// Damping ratio of the fundamental (only the twin uses it).
     #[serde(default = "default_damping")]
     pub damping_ratio: f64,
+    /// How far each gauge's sensitivity may have moved since the rod's calibration shots
+    /// (relative standard uncertainty; a record's `channel.SGk.sensitivity_u_rel` wins):
+    /// a source of the transmitted figures' uncertainty ([`crate::reduce::uncertainty`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gauge_sensitivity_u_rel: Option<f64>,
     /// Sections of constant diameter, loaded face first.
     pub segments: Vec<SegmentSpec>,
     /// Where the description was read from (not in the file).
@@ -121,6 +126,15 @@ impl RodDescription {
             place: place.to_string(),
             source: e.into(),
         })?;
+        if let Some(u) = d.gauge_sensitivity_u_rel {
+            if !(u.is_finite() && (0.0..=0.5).contains(&u)) {
+                return Err(RodError::Invalid {
+                    place: format!("{place}: gauge_sensitivity_u_rel"),
+                    source: format!("{u}: expected a relative standard uncertainty from 0 to 0.5")
+                        .into(),
+                });
+            }
+        }
         d.source = place.to_string();
         Ok(d)
     }

@@ -49,6 +49,15 @@ pub struct Group {
     pub l_th_bracket_m: Option<[f64; 2]>,
     pub l_cr: Bracket,
     pub l_th: Bracket,
+    /// Each shot's probability of being enhanced and of being above the applied peak, given
+    /// its figures' uncertainties ([`crate::reduce::uncertainty::verdicts`]).
+    pub enhanced_probability: Vec<Option<f64>>,
+    pub above_applied_probability: Vec<Option<f64>>,
+    /// The probability that the bracket holds: that its longer end's shot shows the effect
+    /// and its shorter end's does not (the effect taken to stop at one length), from the
+    /// two shots' verdicts; None without a bracket or their uncertainties.
+    pub l_cr_probability: Option<f64>,
+    pub l_th_probability: Option<f64>,
     pub model_l_cr_m: ModelLcr,
     /// Shots of the group whose instruments were degraded (a gauge left out, a channel
     /// corrected: [`crate::dsp::health`]), each with what was found: the brackets rest on
@@ -116,6 +125,20 @@ pub(super) fn group(
             };
             let l_cr = bracket(&series(&enhanced));
             let l_th = bracket(&series(&above));
+            let odds = |f: fn(&crate::reduce::uncertainty::Verdicts) -> f64| -> Vec<Option<f64>> {
+                g.iter()
+                    .map(|s| s.transmitted.as_ref()?.verdicts.as_ref().map(f))
+                    .collect()
+            };
+            let p_enh = odds(|v| v.enhanced);
+            let p_above = odds(|v| v.above_applied);
+            let holds = |b: &Bracket, p: &[Option<f64>]| -> Option<f64> {
+                let [lo, hi] = b.pair()?;
+                let at = |l: f64| lengths.iter().position(|x| *x == l).and_then(|i| p[i]);
+                Some(at(lo)? * (1.0 - at(hi)?))
+            };
+            let l_cr_probability = holds(&l_cr, &p_enh);
+            let l_th_probability = holds(&l_th, &p_above);
             let peaks: Vec<f64> = g
                 .iter()
                 .map(|s| s.applied.as_ref().map_or(0.0, |a| a.peak_pa))
@@ -136,6 +159,10 @@ pub(super) fn group(
                 l_th_bracket_m: l_th.pair(),
                 l_cr,
                 l_th,
+                enhanced_probability: p_enh,
+                above_applied_probability: p_above,
+                l_cr_probability,
+                l_th_probability,
                 model_l_cr_m: model,
                 degraded_shots: g
                     .iter()

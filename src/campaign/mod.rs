@@ -167,6 +167,8 @@ pub struct CampaignSettings {
     /// instead of a line under `skipped` (`campaign --strict`). Records of shots that are not
     /// blast shots (quasi-static curves) are passed over either way.
     pub strict: bool,
+    /// How the shots' figures' uncertainties are propagated.
+    pub uncertainty: crate::reduce::uncertainty::Method,
 }
 
 impl Default for CampaignSettings {
@@ -187,6 +189,7 @@ impl Default for CampaignSettings {
             reductions: crate::compare::RunCacheRef::none(),
             records: crate::compare::RunCacheRef::none(),
             strict: false,
+            uncertainty: crate::reduce::uncertainty::Method::Linear,
         }
     }
 }
@@ -433,6 +436,7 @@ fn reduce_settings(
         rods_dir: settings.rods_dir.clone(),
         reference: settings.reference.clone(),
         keep_traces: true,
+        uncertainty: settings.uncertainty,
     }
 }
 

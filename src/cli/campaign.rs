@@ -60,6 +60,7 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
     Ok(CampaignSettings {
         calibration,
         window: super::window_flag(&f.window)?,
+        uncertainty: super::uncertainty_flag(&f.uncertainty)?,
         models: {
             let mut m = model_settings(f)?;
             if a.out.is_some() || a.report.report.is_some() {

@@ -534,6 +534,12 @@ pub fn window_flag(text: &str) -> anyhow::Result<crate::dsp::window::Window> {
     crate::dsp::window::Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
 }
 
+/// Parse `--uncertainty linear|mc[:DRAWS]` ([`crate::reduce::uncertainty::Method::parse`]).
+pub fn uncertainty_flag(text: &str) -> anyhow::Result<crate::reduce::uncertainty::Method> {
+    crate::reduce::uncertainty::Method::parse(text)
+        .map_err(|e| BadInput(format!("--uncertainty {e}")).into())
+}
+
 /// Parse `--cells N|auto[:TOL]` ([`crate::compare::FvCells::parse`]).
 pub fn cells_flag(text: &str) -> anyhow::Result<crate::compare::FvCells> {
     crate::compare::FvCells::parse(text).map_err(|e| BadInput(format!("--{e}")).into())

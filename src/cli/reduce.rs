@@ -42,6 +42,10 @@ pub struct ReductionFlags {
     /// auto), `auto` (this shot's ring period) or a duration such as `64us`.
     #[arg(long, default_value = "calibration")]
     pub window: String,
+    /// How each figure's uncertainty (k = 2) is propagated from its sources: `linear`, or
+    /// `mc[:DRAWS]` (a Monte Carlo over the shot's own reduction, 1000 draws by default).
+    #[arg(long, default_value = "linear")]
+    pub uncertainty: String,
     /// The limits of one shot's finite volumes as a whole (the ladder of `--cells auto` to
     /// its last rung and the sweep, estimated before the first run); in a campaign also of
     /// every run of its shots and L_cr searches together (each charged before it starts).
@@ -128,6 +132,9 @@ pub fn print_text(r: &ShotReduction) {
     print_setup(r);
     print_applied(r);
     print_transmitted(r);
+    if let Some(b) = &r.uncertainty {
+        print!("{}", crate::reduce::uncertainty::text(b));
+    }
     print_models(r);
     print_direct(r);
     print_instruments(r);
@@ -213,6 +220,12 @@ fn print_transmitted(r: &ShotReduction) {
             if t.enhanced { "enhanced" } else { "not enhanced" },
             t.regime
         );
+        if let Some(v) = &t.verdicts {
+            println!(
+                "               given the figures' uncertainties: enhanced with P = {:.3}, above the applied peak with P = {:.3}; {} holds with P = {:.3}",
+                v.enhanced, v.above_applied, t.regime, v.regime
+            );
+        }
     }
     if let Some(i) = r.impulse_ratio {
         println!("  impulse ratio {i:.3} (transmitted / applied)");
@@ -345,6 +358,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         rods_dir: f.rods_dir.clone(),
         reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
         keep_traces: a.out.is_some() || a.report.report.is_some(),
+        uncertainty: super::uncertainty_flag(&f.uncertainty)?,
     };
     let mut settings = settings;
     if a.report.report.is_some() {

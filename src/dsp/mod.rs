@@ -11,6 +11,7 @@ pub mod friedlander;
 pub mod gauges;
 pub mod health;
 pub mod moving_average;
+pub mod noise;
 pub mod quiet;
 pub mod ring_period;
 pub mod spikes;

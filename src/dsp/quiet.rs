@@ -283,7 +283,7 @@ impl Level {
 
 /// Least-squares line through `x` over its indices: (intercept, slope, residual std, the
 /// slope's standard error).
-fn line(x: &[f64]) -> (f64, f64, f64, f64) {
+pub(crate) fn line(x: &[f64]) -> (f64, f64, f64, f64) {
     let n = x.len() as f64;
     let im = 0.5 * (n - 1.0);
     let xm = x.iter().sum::<f64>() / n;

@@ -95,6 +95,9 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
         reductions: RunCacheRef::new(stores.shots.clone()),
         records: RunCacheRef::new(stores.records.clone()),
         strict: false,
+        // a pipeline's figures carry the linear budget (`reduce --uncertainty mc` for a
+        // Monte Carlo of one shot)
+        uncertainty: crate::reduce::uncertainty::Method::Linear,
     }
 }
 

@@ -37,6 +37,7 @@ pub mod direct;
 pub mod pressure;
 pub mod stored;
 pub mod threat;
+pub mod uncertainty;
 
 /// The applied peak is read under a moving average this long (module doc).
 pub const TRANSDUCER_SMOOTH_S: f64 = 4.8e-6;
@@ -90,6 +91,20 @@ pub fn peak_past_the_ring(seg: &[f64], front: f64, fs: f64) -> f64 {
     at_front.max(later)
 }
 
+/// The applied peak of `seg` (P1 over its positive phase, the front `front` samples in) at
+/// the rate `fs`: the largest value under the [`TRANSDUCER_SMOOTH_S`] average where the
+/// record resolves the transducer's ring, else read past the ring ([`peak_past_the_ring`]).
+pub fn read_peak(seg: &[f64], front: f64, fs: f64) -> f64 {
+    if fs >= RING_RESOLVED_HZ {
+        let smooth_len = (TRANSDUCER_SMOOTH_S * fs).round().max(1.0);
+        moving_average(seg, smooth_len)
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max)
+    } else {
+        peak_past_the_ring(seg, front, fs)
+    }
+}
+
 /// `m x = r` for a 3x3 system by Cramer's rule (None when singular).
 fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
     let det = |a: [[f64; 3]; 3]| {
@@ -135,6 +150,8 @@ pub struct ReduceSettings {
     pub reference: String,
     /// Keep the filtered record and the traces in the result (for `--out`).
     pub keep_traces: bool,
+    /// How the figures' uncertainties are propagated ([`uncertainty`]).
+    pub uncertainty: uncertainty::Method,
 }
 
 impl Default for ReduceSettings {
@@ -146,6 +163,7 @@ impl Default for ReduceSettings {
             rods_dir: None,
             reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
             keep_traces: false,
+            uncertainty: uncertainty::Method::Linear,
         }
     }
 }
@@ -257,6 +275,14 @@ pub struct Applied {
     pub impulse_pa_s: f64,
     pub positive_duration_s: f64,
     pub friedlander: Option<FriedlanderFit>,
+    /// The expanded uncertainties (k = 2) of the peak, the impulse and the duration
+    /// ([`uncertainty`]).
+    #[serde(default)]
+    pub peak_uncertainty_pa: Option<f64>,
+    #[serde(default)]
+    pub impulse_uncertainty_pa_s: Option<f64>,
+    #[serde(default)]
+    pub positive_duration_uncertainty_s: Option<f64>,
 }
 
 /// The transmitted stress's figures ([`crate::analysis::pulse`]).
@@ -274,10 +300,21 @@ pub struct Transmitted {
     pub enhanced: bool,
     pub enhancement_ratio: Option<f64>,
     pub regime: Regime,
-    /// The calibration's relative uncertainty, carried by every stress and impulse here.
+    /// The calibration's relative standard uncertainty (with the gauges left out), one of
+    /// the sources of the figures' uncertainties below.
     pub uncertainty_rel: Option<f64>,
+    /// The expanded uncertainties (k = 2) of the figures, from every source
+    /// ([`uncertainty`]).
     pub plateau_uncertainty_pa: Option<f64>,
     pub peak_uncertainty_pa: Option<f64>,
+    #[serde(default)]
+    pub impulse_uncertainty_pa_s: Option<f64>,
+    #[serde(default)]
+    pub enhancement_ratio_uncertainty: Option<f64>,
+    /// How sure the verdicts are, given the figures' uncertainties
+    /// ([`uncertainty::verdicts`]).
+    #[serde(default)]
+    pub verdicts: Option<uncertainty::Verdicts>,
 }
 
 /// The specimen as the metadata describes it.
@@ -355,6 +392,13 @@ pub struct ShotReduction {
     pub applied: Option<Applied>,
     pub transmitted: Option<Transmitted>,
     pub impulse_ratio: Option<f64>,
+    /// The impulse ratio's expanded uncertainty (k = 2).
+    #[serde(default)]
+    pub impulse_ratio_uncertainty: Option<f64>,
+    /// Every figure's budget: its sources, their shares, what was not stated
+    /// ([`uncertainty`]).
+    #[serde(default)]
+    pub uncertainty: Option<uncertainty::Budget>,
     pub models: Comparison,
     pub direct: Option<direct::DirectCheck>,
     /// Every checked channel's verdict, its evidence and the action taken
@@ -427,15 +471,8 @@ pub fn applied<'c>(
     // from the sample at the front's halfway crossing on: the phase's impulse counts the
     // rise from there (the half sample before it is the integration's first-order error)
     let phase = positive_phase_from(&p1.pa, a, dt)?;
-    let smooth_len = (TRANSDUCER_SMOOTH_S * c.fs).round().max(1.0);
     let seg = &p1.pa[a..phase.end];
-    let peak = if c.fs >= RING_RESOLVED_HZ {
-        moving_average(seg, smooth_len)
-            .into_iter()
-            .fold(f64::NEG_INFINITY, f64::max)
-    } else {
-        peak_past_the_ring(seg, face.index - a as f64, c.fs)
-    };
+    let peak = read_peak(seg, face.index - a as f64, c.fs);
     // Friedlander over the phase, Td in [0.8, 1] of its duration, the first two samples
     // after the front (the amplifier's rise) skipped
     let a0 = (face.index.ceil() as usize + 2).min(phase.end);
@@ -472,6 +509,9 @@ pub fn applied<'c>(
             impulse_pa_s: phase.impulse,
             positive_duration_s: phase.duration,
             friedlander: fit,
+            peak_uncertainty_pa: None,
+            impulse_uncertainty_pa_s: None,
+            positive_duration_uncertainty_s: None,
         },
         a,
         p1.pa.as_slice(),
@@ -481,7 +521,6 @@ pub fn applied<'c>(
 fn transmitted(c: &Conditioned, t: &TransmittedPulse, unc: Option<f64>) -> Transmitted {
     let dt = 1.0 / c.fs;
     let plat = t.plateau.ok();
-    let u = |v: f64| unc.map(|r| r * v);
     Transmitted {
         arrival_s: c.time(t.phase.arrival as f64),
         plateau_pa: plat.map(|p| p.level),
@@ -495,8 +534,11 @@ fn transmitted(c: &Conditioned, t: &TransmittedPulse, unc: Option<f64>) -> Trans
         enhancement_ratio: t.enhancement_ratio,
         regime: t.regime,
         uncertainty_rel: unc,
-        plateau_uncertainty_pa: plat.and_then(|p| u(p.level)),
-        peak_uncertainty_pa: u(t.phase.peak),
+        plateau_uncertainty_pa: None,
+        peak_uncertainty_pa: None,
+        impulse_uncertainty_pa_s: None,
+        enhancement_ratio_uncertainty: None,
+        verdicts: None,
     }
 }
 
@@ -859,16 +901,34 @@ pub fn shot_with(
         })?;
     let mut out = skeleton(record, &c, cal, settings);
     let applied_fig = applied(&c, &mut warnings);
-    if kind == ShotKind::Direct {
+    let rod = resolved
+        .foam
+        .as_ref()
+        .map(|f| &f.rod)
+        .or(resolved.direct_rod.as_ref());
+    let stated = uncertainty::Instruments::of(
+        record,
+        &c.gauge_names,
+        rod.and_then(|r| r.gauge_sensitivity_u_rel.map(|u| (u, r.source.as_str()))),
+        c.quiet_end,
+    );
+    let budget_in = applied_fig.as_ref().map(|(a, start, p1)| BudgetIn {
+        stated: &stated,
+        start: *start,
+        front: a.arrival_s * c.fs + c.trigger as f64,
+        p1,
+    });
+    let budget = if kind == ShotKind::Direct {
         finish_direct(
             &mut out,
             &c,
             gauges,
             resolved,
             settings,
-            applied_fig,
+            applied_fig.clone(),
             &mut warnings,
         );
+        budget_in.map(|b| b.budget(&c, cal, &[], settings.uncertainty))
     } else {
         finish_foam(
             &mut out,
@@ -876,12 +936,76 @@ pub fn shot_with(
             gauges,
             resolved,
             settings,
-            applied_fig,
+            applied_fig.clone(),
             &mut warnings,
         )?;
+        budget_in.map(|b| b.budget(&c, cal, &c.gauge_mean_v, settings.uncertainty))
+    };
+    if let Some(b) = budget.flatten() {
+        out.set_uncertainty(b);
     }
     out.warnings = warnings;
     Ok(out)
+}
+
+/// What a shot's uncertainty budget is read from besides the conditioned record.
+struct BudgetIn<'a> {
+    stated: &'a uncertainty::Instruments,
+    start: usize,
+    front: f64,
+    p1: &'a [f64],
+}
+
+impl BudgetIn<'_> {
+    fn budget(
+        &self,
+        c: &Conditioned,
+        cal: &UsedCalibration,
+        gauges_v: &[f64],
+        method: uncertainty::Method,
+    ) -> Option<uncertainty::Budget> {
+        let setup = uncertainty::Setup {
+            fs: c.fs,
+            p1: self.p1,
+            start: self.start,
+            front: self.front,
+            gauges_v,
+            factor: cal.factor_pa_per_v,
+            window: c.window_s * c.fs,
+            quiet_end: c.quiet_end.min(c.n),
+        };
+        let ctx = uncertainty::Context {
+            instruments: self.stated,
+            factor_u_rel: cal.uncertainty_rel,
+            factor_source: &cal.source,
+            dropped_gauges_rel: c.gauge_uncertainty_rel,
+            ring_u_s: c.ring.map(|r| r.uncertainty_s),
+        };
+        uncertainty::budget(&setup, &ctx, method)
+    }
+}
+
+impl ShotReduction {
+    /// Put each figure's expanded uncertainty beside it and keep the budget.
+    fn set_uncertainty(&mut self, b: uncertainty::Budget) {
+        use uncertainty::keys as k;
+        if let Some(a) = &mut self.applied {
+            a.peak_uncertainty_pa = b.expanded(k::APPLIED_PEAK);
+            a.impulse_uncertainty_pa_s = b.expanded(k::APPLIED_IMPULSE);
+            a.positive_duration_uncertainty_s = b.expanded(k::APPLIED_DURATION);
+        }
+        if let Some(t) = &mut self.transmitted {
+            t.plateau_uncertainty_pa = b.expanded(k::PLATEAU);
+            t.peak_uncertainty_pa = b.expanded(k::TRANSMITTED_PEAK);
+            t.impulse_uncertainty_pa_s = b.expanded(k::TRANSMITTED_IMPULSE);
+            t.enhancement_ratio_uncertainty = b.expanded(k::ENHANCEMENT);
+            if let Some(a) = &self.applied {
+                t.verdicts = uncertainty::verdicts(t, (a.peak_pa, a.peak_uncertainty_pa));
+            }
+        }
+        self.impulse_ratio_uncertainty = b.expanded(k::IMPULSE_RATIO);
+        self.uncertainty = Some(b);
+    }
 }
 
 /// A warning when the shot rings at a period 5% or more from the calibration's window (the
@@ -938,6 +1062,8 @@ fn skeleton(
         applied: None,
         transmitted: None,
         impulse_ratio: None,
+        impulse_ratio_uncertainty: None,
+        uncertainty: None,
         threat: None,
         models: Comparison::default(),
         direct: None,

@@ -16,6 +16,14 @@ fn mm(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:.0}", x * 1e3))
 }
 
+/// A bracket with the probability that it holds, when known.
+fn with_p(text: String, p: Option<f64>) -> String {
+    match p {
+        Some(p) => format!("{text} (P = {p:.3})"),
+        None => text,
+    }
+}
+
 /// A bracket as a person reads it: `200 mm < L_cr < 300 mm`, or the one side known.
 fn bracket_text(b: &crate::analysis::pulse::Bracket, name: &str) -> String {
     let side = |v: f64| format!("{:.0} mm", v * 1e3);
@@ -32,7 +40,15 @@ fn bracket_text(b: &crate::analysis::pulse::Bracket, name: &str) -> String {
     }
 }
 
-/// One line of the shot table.
+/// A figure and its expanded uncertainty, `value +- U`.
+fn pm(value: String, u: Option<String>) -> String {
+    match u {
+        Some(u) => format!("{value} +- {u}"),
+        None => value,
+    }
+}
+
+/// One line of the shot table (each measured figure `+- U`, k = 2).
 fn shot_row(s: &ShotReduction) -> Option<String> {
     let a = s.applied.as_ref()?;
     let t = s.transmitted.as_ref()?;
@@ -40,15 +56,30 @@ fn shot_row(s: &ShotReduction) -> Option<String> {
     let m = &s.models;
     let fv = m.fv.as_ref().map(|f| &f.nominal.figures);
     Some(format!(
-        "| {} | {} | {:.0} | {} | {:.0} | {} | {} | {:.0} | {} | {} | {} / {} | {} / {} |",
+        "| {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} / {} |",
         s.shot_id,
         sp.material,
         sp.length_m * 1e3,
-        mpa(Some(a.peak_pa)),
-        a.impulse_pa_s,
-        mpa(t.plateau_pa),
-        mpa(Some(t.peak_pa)),
-        t.impulse_pa_s,
+        pm(
+            mpa(Some(a.peak_pa)),
+            a.peak_uncertainty_pa.map(|u| mpa(Some(u)))
+        ),
+        pm(
+            format!("{:.0}", a.impulse_pa_s),
+            a.impulse_uncertainty_pa_s.map(|u| format!("{u:.0}"))
+        ),
+        pm(
+            mpa(t.plateau_pa),
+            t.plateau_uncertainty_pa.map(|u| mpa(Some(u)))
+        ),
+        pm(
+            mpa(Some(t.peak_pa)),
+            t.peak_uncertainty_pa.map(|u| mpa(Some(u)))
+        ),
+        pm(
+            format!("{:.0}", t.impulse_pa_s),
+            t.impulse_uncertainty_pa_s.map(|u| format!("{u:.0}"))
+        ),
         t.enhancement_ratio
             .map_or("-".into(), |r| format!("{r:.2}")),
         t.regime,
@@ -273,8 +304,8 @@ pub fn group_line(g: &crate::campaign::groups::Group) -> String {
         mpa(Some(g.applied_peak_pa)),
         g.shots.len(),
         g.shots.join(", "),
-        bracket_text(&g.l_cr, "L_cr"),
-        bracket_text(&g.l_th, "L_th"),
+        with_p(bracket_text(&g.l_cr, "L_cr"), g.l_cr_probability),
+        with_p(bracket_text(&g.l_th, "L_th"), g.l_th_probability),
         mm(g.model_l_cr_m.rppl),
         mm(g.model_l_cr_m.fv),
         match (

@@ -103,6 +103,41 @@ fn threat_row(r: &ShotReduction) -> String {
 }
 
 /// The figures table of a foam shot, with the models' errors.
+/// Each figure with its expanded uncertainty and the sources that make it (the shares of
+/// its variance), and the sources the records did not state.
+fn budget_table(b: &crate::reduce::uncertainty::Budget) -> String {
+    let mut s = format!(
+        "<h2>Uncertainty (k = {})</h2>\n<p class=\"small\">{}.</p>\n<table><tr><th class=\"l\">figure</th><th>value</th><th>U</th><th>U / value</th><th class=\"l\">sources (share of the variance)</th><th class=\"l\">not stated</th></tr>\n",
+        b.k,
+        esc(&b.method)
+    );
+    for f in &b.figures {
+        let mut terms: Vec<_> = f.terms.iter().filter(|t| t.share >= 0.005).collect();
+        terms.sort_by(|a, b| b.share.total_cmp(&a.share));
+        let sources = terms
+            .iter()
+            .map(|t| format!("{} {:.0}%", esc(&t.source), 100.0 * t.share))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(
+            s,
+            "<tr><td class=\"l\">{}</td><td>{:.5e}</td><td>{:.3e}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>",
+            esc(&f.figure),
+            f.value,
+            f.expanded,
+            if f.value != 0.0 {
+                format!("{:.2}%", 100.0 * f.expanded / f.value.abs())
+            } else {
+                "-".into()
+            },
+            if sources.is_empty() { "-".into() } else { sources },
+            esc(&f.missing.join("; "))
+        );
+    }
+    s += "</table>\n";
+    s
+}
+
 fn figures_table(r: &ShotReduction) -> String {
     let mut s = String::new();
     if let Some(a) = &r.applied {
@@ -133,8 +168,8 @@ fn figures_table(r: &ShotReduction) -> String {
             s,
             "<tr><td class=\"l\">measured</td><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td><td colspan=\"5\" class=\"l\">impulse {:.1} Pa s (ratio to applied {}), peak after plateau / plateau {}{}</td></tr>",
             mpa(t.plateau_pa),
-            t.uncertainty_rel
-                .map_or(String::new(), |u| format!(" (&plusmn;{:.2}%)", 100.0 * u)),
+            t.plateau_uncertainty_pa
+                .map_or(String::new(), |u| format!(" &plusmn; {}", mpa(Some(u)))),
             ms(t.plateau_duration_s),
             mpa(Some(t.peak_pa)),
             ms(Some(t.arrival_s)),
@@ -361,6 +396,9 @@ pub fn shot_page(r: &ShotReduction, campaign: Option<&str>) -> String {
     b += &warnings(&r.warnings);
     b += "<h2>Figures</h2>\n";
     b += &figures_table(r);
+    if let Some(u) = &r.uncertainty {
+        b += &budget_table(u);
+    }
     if let Some(d) = &r.direct {
         let _ = writeln!(
             b,
@@ -562,6 +600,10 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
         );
     }
     b += "</table>\n<h2>Critical and threshold lengths</h2>\n<table><tr><th class=\"l\">group</th><th class=\"l\">shots</th><th>L_cr bracket (mm)</th><th>L_th bracket (mm)</th><th>RPPL L_cr (mm)</th><th>FV L_cr (mm)</th></tr>\n";
+    let with_p = |text: String, p: Option<f64>| match p {
+        Some(p) => format!("{text} (P = {p:.3})"),
+        None => text,
+    };
     let pair = |p: Option<[f64; 2]>| {
         p.map_or("-".into(), |[a, z]| {
             format!("{:.0} - {:.0}", a * 1e3, z * 1e3)
@@ -574,8 +616,8 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
             esc(&g.material),
             mpa(Some(g.applied_peak_pa)),
             esc(&g.shots.join(", ")),
-            pair(g.l_cr_bracket_m),
-            pair(g.l_th_bracket_m),
+            with_p(pair(g.l_cr_bracket_m), g.l_cr_probability),
+            with_p(pair(g.l_th_bracket_m), g.l_th_probability),
             g.model_l_cr_m.rppl.map_or("-".into(), |l| format!("{:.0}", l * 1e3)),
             g.model_l_cr_m.fv.map_or(
                 g.model_l_cr_m.fv_note.clone().map_or("-".into(), |n| esc(&n)),

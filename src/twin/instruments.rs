@@ -59,9 +59,47 @@ pub struct Instruments {
     pub adc_range_v: f64,
     pub sample_rate_hz: f64,
     pub oversample: usize,
+    /// The sensitivities' stated uncertainties: what the records say, and what each shot's
+    /// instruments are drawn from ([`Instruments::drawn`]).
+    pub stated: Tolerances,
+}
+
+/// The relative standard uncertainties a lab states for its instruments' sensitivities:
+/// the transducers' (`channel.P1.sensitivity_u_rel`) and the gauges' since the rod's
+/// calibration (`channel.SGk.sensitivity_u_rel`). None: not stated, and not drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Tolerances {
+    pub sensitivity_u_rel: Option<f64>,
+    pub gauge_u_rel: Option<f64>,
 }
 
 impl Instruments {
+    /// One shot's instruments as they were: each transducer's sensitivity and each gauge's
+    /// factor drawn from a normal of the stated relative uncertainty about the nominal
+    /// (seeded by the shot), with each channel's actual over nominal sensitivity. The record
+    /// states the nominal ones: the draws are the instrument errors a reduction's
+    /// uncertainty must cover.
+    pub fn drawn(&self, seed: u64) -> (Instruments, Vec<(String, f64)>) {
+        let mut out = self.clone();
+        let mut errors = Vec::new();
+        let mut rng = SplitMix64::new(seed ^ 0x005E_ED0F_u64.wrapping_mul(0x2545_F491_4F6C_DD1D));
+        if let Some(u) = self.stated.sensitivity_u_rel {
+            for k in 0..2 {
+                let r = (1.0 + u * rng.normal()).max(0.1);
+                out.transducers.sensitivity_pa_per_v[k] *= r;
+                errors.push((format!("P{}", k + 1), r));
+            }
+        }
+        if let Some(u) = self.stated.gauge_u_rel {
+            for k in 0..4 {
+                let r = (1.0 + u * rng.normal()).max(0.1);
+                out.gauges.spread[k] *= r;
+                errors.push((format!("SG{}", k + 1), r));
+            }
+        }
+        (out, errors)
+    }
+
     /// The seed's lab: the rod of [`Rod::seed`], 500-ohm gauges of factor 140 at 0.6 mA
     /// amplified 500 times (about 1.6 V per MPa on the face), transducers at 0.4 MPa/V,
     /// 100 kHz roll-off, 10 s AC coupling, +-10 V, 625 kHz.
@@ -90,6 +128,7 @@ impl Instruments {
             adc_range_v: 10.0,
             sample_rate_hz: 625e3,
             oversample: 16,
+            stated: Tolerances::default(),
         }
     }
 

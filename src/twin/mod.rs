@@ -194,6 +194,12 @@ struct InstrumentSpec {
     bending_ratio: Option<f64>,
     gauge_gain: Option<f64>,
     sensitivity_pa_per_v: Option<f64>,
+    /// The transducers' stated sensitivity uncertainty (relative, standard): written on the
+    /// records' P1 and P2, and each shot's sensitivities drawn from it.
+    sensitivity_u_rel: Option<f64>,
+    /// The gauges' stated sensitivity uncertainty since the rod's calibration: written on
+    /// the records' gauges, and each shot's gauge factors drawn from it.
+    gauge_u_rel: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -341,6 +347,25 @@ fn instruments(spec: &InstrumentSpec, file: &str) -> Result<Instruments, Scenari
     if let Some(s) = spec.sensitivity_pa_per_v {
         inst.transducers.sensitivity_pa_per_v = [s, s];
     }
+    for (name, u) in [
+        ("sensitivity_u_rel", spec.sensitivity_u_rel),
+        ("gauge_u_rel", spec.gauge_u_rel),
+    ] {
+        if let Some(u) = u {
+            if !(u.is_finite() && (0.0..=0.2).contains(&u)) {
+                return Err(input(
+                    file,
+                    format!(
+                        "[instruments] {name} must be a relative uncertainty in [0, 0.2], got {u}"
+                    ),
+                ));
+            }
+        }
+    }
+    inst.stated = crate::twin::instruments::Tolerances {
+        sensitivity_u_rel: spec.sensitivity_u_rel,
+        gauge_u_rel: spec.gauge_u_rel,
+    };
     let positive = [
         ("cutoff", inst.cutoff_hz),
         ("resonance", inst.transducers.resonator.natural_hz),
@@ -502,6 +527,7 @@ pub fn run_within(
         "shots",
         (sc.shot.len() + sc.quasistatic.len() + sc.bar_shot.len()) as u64,
     );
+    let runs = shot::SpecimenRuns::default();
     let made: Vec<Made> = sc
         .shot
         .par_iter()
@@ -512,7 +538,7 @@ pub fn run_within(
                 &inst,
                 file,
                 &scenario_name,
-                limits,
+                (limits, &runs),
             );
             progress.advance("shots");
             m

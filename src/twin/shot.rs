@@ -11,12 +11,13 @@ use crate::numerics::rng::SplitMix64;
 use crate::physics::load::Load;
 use crate::physics::rod::{specimen_cells, specimen_on_rod};
 use crate::record::specimen_keys as key;
-use crate::record::{write_record, Channel, ChannelKind, Meta, Record};
+use crate::record::{write_record, Channel, ChannelKind, Meta, MetaValue, Record};
 use crate::twin::chain::Adc;
 use crate::twin::faults::Fault;
 use crate::twin::instruments::{acquire, Histories, Instruments};
 use crate::units::{FREQUENCY, LENGTH, PRESSURE, TIME};
 use serde_json::json;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 fn round_to(v: f64, step: f64) -> f64 {
@@ -31,13 +32,60 @@ pub(super) struct Made {
     layout: String,
 }
 
+/// The specimens' runs of a scenario, shared by its shots: shots that differ only in their
+/// seed, date, id and layout (the same blast, specimen, record span and faults) put the same
+/// stress on the rod, so their finite-volume run is made once (the first shot to need it
+/// runs it while the others wait). The run holds its specimen's lock: it must not hand work
+/// to rayon (a stolen shot of the same specimen would wait on it); the finite volumes are
+/// serial.
+#[derive(Default)]
+pub(super) struct SpecimenRuns(
+    std::sync::Mutex<BTreeMap<String, std::sync::Arc<std::sync::Mutex<Option<FoamShot>>>>>,
+);
+
+impl SpecimenRuns {
+    /// What decides a shot's specimen run.
+    fn key(s: &ShotSpec) -> String {
+        format!(
+            "{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            s.blast,
+            s.material,
+            s.length,
+            s.diameter,
+            s.cells,
+            s.duration,
+            s.pretrigger,
+            s.trigger_level,
+            s.faults
+        )
+    }
+
+    fn get_or_run(
+        &self,
+        s: &ShotSpec,
+        run: impl FnOnce() -> Result<FoamShot, ScenarioError>,
+    ) -> Result<FoamShot, ScenarioError> {
+        let cell = {
+            let mut map = self.0.lock().unwrap_or_else(|e| e.into_inner());
+            map.entry(Self::key(s)).or_default().clone()
+        };
+        let mut slot = cell.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(f) = slot.as_ref() {
+            return Ok(f.clone());
+        }
+        let f = run()?;
+        *slot = Some(f.clone());
+        Ok(f)
+    }
+}
+
 pub(super) fn make_shot(
     s: &ShotSpec,
     blast: &Blast,
     inst: &Instruments,
     file: &str,
     scenario_name: &str,
-    limits: &crate::physics::work::Limits,
+    (limits, runs): (&crate::physics::work::Limits, &SpecimenRuns),
 ) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[shot]] {}", s.id);
     check_name(&s.id, &s.layout, &place)?;
@@ -103,7 +151,9 @@ pub(super) fn make_shot(
     let face_stress: Vec<f64> = match s.kind.as_str() {
         "direct" => face,
         "foam" => {
-            let foam = foam_shot(s, &place, inst, &clock, &face_daq, &applied, limits)?;
+            let foam = runs.get_or_run(s, || {
+                foam_shot(s, &place, inst, &clock, &face_daq, &applied, limits)
+            })?;
             meta.set(key::MATERIAL, foam.specimen.material.as_str());
             meta.set(key::DENSITY_KG_M3, foam.specimen.density_kg_m3);
             meta.set(key::LENGTH_MM, round_to(foam.specimen.length_m * 1e3, 1e-6));
@@ -138,7 +188,11 @@ pub(super) fn make_shot(
         face_pa: face_stress,
     };
     truth.faults = s.faults.clone();
-    let (channels, clipped) = digitise(inst, &hist, &faults, (fs, pre_n), s.seed, &place)?;
+    // the instruments as they were on this shot (the record states the nominal ones)
+    let (actual, errors) = inst.drawn(s.seed);
+    truth.instrument_errors = errors.into_iter().collect();
+    let (channels, clipped) =
+        digitise((inst, &actual), &hist, &faults, (fs, pre_n), s.seed, &place)?;
     truth.clipped_samples = clipped;
     let truth = serde_json::to_value(&truth).map_err(|e| input(&place, e.to_string()))?;
     Ok(Made {
@@ -196,6 +250,7 @@ fn shot_truth(
         clipped_samples: serde_json::Map::new(),
         file: None,
         faults: Vec::new(),
+        instrument_errors: Default::default(),
     }
 }
 
@@ -264,17 +319,18 @@ struct Timing {
     t0: f64,
 }
 
-/// The histories through the instruments and the DAQ (their noise, the ADC's range), the
-/// scenario's channel faults applied; the channels and each one's clipped samples.
+/// The histories through the instruments as they were (`actual`) and the DAQ (their noise,
+/// the ADC's range), the scenario's channel faults applied; the channels, stating the
+/// nominal instruments' sensitivities and uncertainties, and each one's clipped samples.
 fn digitise(
-    inst: &Instruments,
+    (inst, actual): (&Instruments, &Instruments),
     hist: &Histories,
     faults: &[Fault],
     (fs, pre_n): (f64, usize),
     seed: u64,
     place: &str,
 ) -> Result<(Vec<Channel>, serde_json::Map<String, serde_json::Value>), ScenarioError> {
-    let acq = acquire(inst, hist, seed).map_err(|source| ScenarioError::Instruments {
+    let acq = acquire(actual, hist, seed).map_err(|source| ScenarioError::Instruments {
         place: place.to_string(),
         source,
     })?;
@@ -301,6 +357,17 @@ fn digitise(
         let mut ch = Channel::new(name.as_str(), samples);
         if let Some(k) = ["P1", "P2"].iter().position(|p| *p == name) {
             ch.sensitivity_pa_per_v = Some(inst.transducers.sensitivity_pa_per_v[k]);
+            if let Some(u) = inst.stated.sensitivity_u_rel {
+                ch.extra.set(
+                    crate::reduce::uncertainty::SENSITIVITY_U,
+                    MetaValue::Float(u),
+                );
+            }
+        } else if let Some(u) = inst.stated.gauge_u_rel {
+            ch.extra.set(
+                crate::reduce::uncertainty::SENSITIVITY_U,
+                MetaValue::Float(u),
+            );
         }
         channels.push(ch);
     }
@@ -326,6 +393,7 @@ impl Clock {
 
 /// A foam shot's specimen run: the stress it puts on the rod face (on the analog grid) and
 /// the truth of its specimen, its transmitted pulse and the RPPL's critical length.
+#[derive(Clone)]
 struct FoamShot {
     stress: Vec<f64>,
     specimen: SpecimenTruth,

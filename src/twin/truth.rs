@@ -30,6 +30,11 @@ pub struct Truth {
     /// those of sound instruments.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<String>,
+    /// Each channel's actual sensitivity over the one its record states, where the scenario
+    /// states their uncertainty ([`super::instruments::Instruments::drawn`]); the figures
+    /// above are the physics', so a reduction's figures differ from them by these.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub instrument_errors: std::collections::BTreeMap<String, f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
