@@ -1073,6 +1073,18 @@ pub fn verdicts(t: &super::Transmitted, applied_peak: (f64, Option<f64>)) -> Opt
     })
 }
 
+/// An uncertainty `u` in the unit of which `unit` is one (1e6 for MPa) to two significant
+/// digits (`0.044`, `55`, `0.000055`): a plateau known to 55 Pa reads `0.426 +- 0.000055`
+/// MPa, not `+- 0.000`.
+pub fn two_significant(u: f64, unit: f64) -> String {
+    let x = u / unit;
+    if !(x.is_finite() && x > 0.0) {
+        return "0".into();
+    }
+    let decimals = (1 - x.log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
 /// The budget as text: each figure `value +- U (k = 2)`, then its sources with their shares,
 /// and what is missing.
 pub fn text(b: &Budget) -> String {
@@ -1151,6 +1163,15 @@ mod tests {
         assert!(verdicts(&t, (1e6, None)).is_none());
         assert_eq!(above(1.0, 0.0, 0.5), 1.0);
         assert_eq!(above(0.4, 0.0, 0.5), 0.0);
+    }
+
+    #[test]
+    fn uncertainties_print_to_two_significant_digits() {
+        assert_eq!(two_significant(5.487e1, 1e6), "0.000055");
+        assert_eq!(two_significant(4.436e4, 1e6), "0.044");
+        assert_eq!(two_significant(563.7e-3, 1.0), "0.56");
+        assert_eq!(two_significant(1234.0, 1.0), "1234");
+        assert_eq!(two_significant(0.0, 1.0), "0");
     }
 
     #[test]

@@ -5,6 +5,7 @@
 
 use crate::campaign::CampaignReport;
 use crate::io::{OutputError, Staged};
+use crate::reduce::uncertainty::two_significant as sig;
 use crate::reduce::ShotReduction;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -62,23 +63,23 @@ fn shot_row(s: &ShotReduction) -> Option<String> {
         sp.length_m * 1e3,
         pm(
             mpa(Some(a.peak_pa)),
-            a.peak_uncertainty_pa.map(|u| mpa(Some(u)))
+            a.peak_uncertainty_pa.map(|u| sig(u, 1e6))
         ),
         pm(
             format!("{:.0}", a.impulse_pa_s),
-            a.impulse_uncertainty_pa_s.map(|u| format!("{u:.0}"))
+            a.impulse_uncertainty_pa_s.map(|u| sig(u, 1.0))
         ),
         pm(
             mpa(t.plateau_pa),
-            t.plateau_uncertainty_pa.map(|u| mpa(Some(u)))
+            t.plateau_uncertainty_pa.map(|u| sig(u, 1e6))
         ),
         pm(
             mpa(Some(t.peak_pa)),
-            t.peak_uncertainty_pa.map(|u| mpa(Some(u)))
+            t.peak_uncertainty_pa.map(|u| sig(u, 1e6))
         ),
         pm(
             format!("{:.0}", t.impulse_pa_s),
-            t.impulse_uncertainty_pa_s.map(|u| format!("{u:.0}"))
+            t.impulse_uncertainty_pa_s.map(|u| sig(u, 1.0))
         ),
         t.enhancement_ratio
             .map_or("-".into(), |r| format!("{r:.2}")),

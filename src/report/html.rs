@@ -168,8 +168,10 @@ fn figures_table(r: &ShotReduction) -> String {
             s,
             "<tr><td class=\"l\">measured</td><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td><td colspan=\"5\" class=\"l\">impulse {:.1} Pa s (ratio to applied {}), peak after plateau / plateau {}{}</td></tr>",
             mpa(t.plateau_pa),
-            t.plateau_uncertainty_pa
-                .map_or(String::new(), |u| format!(" &plusmn; {}", mpa(Some(u)))),
+            t.plateau_uncertainty_pa.map_or(String::new(), |u| format!(
+                " &plusmn; {}",
+                crate::reduce::uncertainty::two_significant(u, 1e6)
+            )),
             ms(t.plateau_duration_s),
             mpa(Some(t.peak_pa)),
             ms(Some(t.arrival_s)),
