@@ -40,47 +40,73 @@ pub fn autocovariance(x: &[f64], k: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The standard deviation of the sum of `n` consecutive samples of the noise whose quiet
-/// samples are `quiet`: `sqrt(n C0 + 2 sum_k (n - k) C_k)` over lags up to [`max_lag`], each
-/// covariance corrected for the quiet mean's removal (module doc). Where the estimated
-/// covariances sum below zero (a short, unlucky quiet part) the uncorrelated `sqrt(n C0)` is
-/// taken: a sum's noise is never read as nothing.
-pub fn sum_std(quiet: &[f64], n: usize) -> f64 {
-    let q = quiet.len();
-    if n == 0 || q < 2 {
-        return 0.0;
+/// A quiet part's noise, read once: its autocovariance up to [`max_lag`] and the mean's
+/// variance each covariance lacks (module doc), for the noise of any sum over it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Noise {
+    cov: Vec<f64>,
+    bias: f64,
+}
+
+impl Noise {
+    /// The noise of the quiet samples `quiet`.
+    pub fn of(quiet: &[f64]) -> Noise {
+        let q = quiet.len();
+        if q < 2 {
+            return Noise {
+                cov: vec![0.0],
+                bias: 0.0,
+            };
+        }
+        let kmax = max_lag(q).min(q - 1);
+        let cov = autocovariance(quiet, kmax);
+        // the mean's variance, which each covariance lacks: S0 / q, with S0 the whole sum
+        let span = (2 * kmax + 1) as f64;
+        let read: f64 = cov[0] + 2.0 * cov[1..].iter().sum::<f64>();
+        let frac = span / q as f64;
+        let bias = if frac < 0.5 && read > 0.0 {
+            read / (1.0 - frac) / q as f64
+        } else {
+            0.0
+        };
+        Noise { cov, bias }
     }
-    let kmax = max_lag(q).min(q - 1);
-    let c = autocovariance(quiet, kmax);
-    // the mean's variance, which each covariance lacks: S0 / q, with S0 the whole sum
-    let span = (2 * kmax + 1) as f64;
-    let read: f64 = c[0] + 2.0 * c[1..].iter().sum::<f64>();
-    let frac = span / q as f64;
-    let bias = if frac < 0.5 && read > 0.0 {
-        read / (1.0 - frac) / q as f64
-    } else {
-        0.0
-    };
-    let k = kmax.min(n - 1);
-    let nf = n as f64;
-    let mut var = nf * (c[0] + bias);
-    for (lag, ck) in c.iter().enumerate().take(k + 1).skip(1) {
-        var += 2.0 * (nf - lag as f64) * (ck + bias);
+
+    /// The standard deviation of the sum of `n` consecutive samples: `sqrt(n C0 + 2 sum_k
+    /// (n - k) C_k)` over lags up to [`max_lag`], each covariance corrected for the quiet
+    /// mean's removal. Where the estimated covariances sum below zero (a short, unlucky
+    /// quiet part) the uncorrelated `sqrt(n C0)` is taken: a sum's noise is never read as
+    /// nothing.
+    pub fn sum_std(&self, n: usize) -> f64 {
+        if n == 0 {
+            return 0.0;
+        }
+        let k = (self.cov.len() - 1).min(n - 1);
+        let nf = n as f64;
+        let mut var = nf * (self.cov[0] + self.bias);
+        for (lag, ck) in self.cov.iter().enumerate().take(k + 1).skip(1) {
+            var += 2.0 * (nf - lag as f64) * (ck + self.bias);
+        }
+        if var > 0.0 {
+            var.sqrt()
+        } else {
+            (nf * self.cov[0]).max(0.0).sqrt()
+        }
     }
-    if var > 0.0 {
-        var.sqrt()
-    } else {
-        (nf * c[0]).max(0.0).sqrt()
+
+    /// The standard deviation of the mean of `n` consecutive samples.
+    pub fn mean_std(&self, n: usize) -> f64 {
+        if n == 0 {
+            0.0
+        } else {
+            self.sum_std(n) / n as f64
+        }
     }
 }
 
-/// The standard deviation of the mean of `n` consecutive samples ([`sum_std`] / n).
-pub fn mean_std(quiet: &[f64], n: usize) -> f64 {
-    if n == 0 {
-        0.0
-    } else {
-        sum_std(quiet, n) / n as f64
-    }
+/// [`Noise::sum_std`] of the quiet samples `quiet`.
+pub fn sum_std(quiet: &[f64], n: usize) -> f64 {
+    Noise::of(quiet).sum_std(n)
 }
 
 /// How early a falling history first reaches zero under noise: the history falls by `d`

@@ -970,6 +970,11 @@ impl BudgetIn<'_> {
             start: self.start,
             front: self.front,
             gauges_v,
+            filtered_pa: if gauges_v.is_empty() {
+                &[]
+            } else {
+                c.transmitted_pa.as_deref().unwrap_or(&[])
+            },
             factor: cal.factor_pa_per_v,
             window: c.window_s * c.fs,
             quiet_end: c.quiet_end.min(c.n),

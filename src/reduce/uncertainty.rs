@@ -87,12 +87,12 @@ pub enum Method {
 /// The Monte Carlo's draws when none are asked for: `U` to about 2% (its relative standard
 /// error is 1 / sqrt(2 draws)).
 pub const DEFAULT_DRAWS: usize = 1000;
-/// The most draws a reduction takes (each reads the figures again: about 0.1 ms a draw on a
-/// 10 000-sample record).
-pub const MAX_DRAWS: usize = 100_000;
+/// The most draws a reduction takes: each reads the figures again, about 0.75 ms a draw on
+/// a 10 000-sample record (1000 draws: 0.8 s whole process), so 20 000 draws are about 15 s.
+pub const MAX_DRAWS: usize = 20_000;
 
 impl Method {
-    /// `linear`, `mc` or `mc:N` (N draws, 100 to 100 000).
+    /// `linear`, `mc` or `mc:N` (N draws, 100 to [`MAX_DRAWS`]).
     pub fn parse(text: &str) -> Result<Method, String> {
         let t = text.trim();
         match t {
@@ -110,7 +110,7 @@ impl Method {
                     .map_err(|_| format!("{t:?}: the draws {n:?} are not a whole number"))?;
                 if !(100..=MAX_DRAWS).contains(&draws) {
                     return Err(format!(
-                        "{t:?}: {draws} draws; expected 100 to {MAX_DRAWS} (U to 7% at 100, 0.2% at 100 000)"
+                        "{t:?}: {draws} draws; expected 100 to {MAX_DRAWS} (U to 7% at 100, 0.5% at 20 000)"
                     ));
                 }
                 Ok(Method::MonteCarlo { draws, seed: 52 })
@@ -312,6 +312,10 @@ pub struct Setup<'a> {
     pub front: f64,
     /// The unfiltered gauge mean in volts (empty for none) and the factor.
     pub gauges_v: &'a [f64],
+    /// The reduction's own filtered, calibrated gauge mean (the moving average of
+    /// `gauges_v` over `window`, times `factor`; empty when it has none): read as it is
+    /// where the figures are the reduction's, not filtered again.
+    pub filtered_pa: &'a [f64],
     pub factor: f64,
     /// The moving average's length in samples.
     pub window: f64,
@@ -379,9 +383,18 @@ impl Setup<'_> {
             .into_iter()
             .map(|v| v * factor)
             .collect();
-        let ring = window.round().max(1.0) as usize;
+        Setup {
+            window,
+            ..self.clone()
+        }
+        .read_transmitted(&filtered, applied_peak)
+    }
+
+    /// The transmitted figures of the filtered, calibrated history `filtered` (Pa).
+    fn read_transmitted(&self, filtered: &[f64], applied_peak: f64) -> Option<TransmittedFigures> {
+        let ring = self.window.round().max(1.0) as usize;
         let tp = transmitted_pulse(
-            &filtered,
+            filtered,
             self.quiet_end.min(filtered.len()),
             1.0 / self.fs,
             ring,
@@ -427,6 +440,7 @@ impl Setup<'_> {
         Setup {
             p1: &self.p1[..p1_end],
             gauges_v: &self.gauges_v[..g_end],
+            filtered_pa: &self.filtered_pa[..g_end.min(self.filtered_pa.len())],
             ..self.clone()
         }
     }
@@ -438,7 +452,13 @@ impl Setup<'_> {
             applied_peak: peak,
             applied_impulse: impulse,
             applied_duration: duration,
-            transmitted: self.transmitted(self.gauges_v, self.window, self.factor, peak),
+            transmitted: if self.filtered_pa.len() == self.gauges_v.len()
+                && !self.filtered_pa.is_empty()
+            {
+                self.read_transmitted(self.filtered_pa, peak)
+            } else {
+                self.transmitted(self.gauges_v, self.window, self.factor, peak)
+            },
         })
     }
 }
@@ -548,7 +568,8 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
 
     // the sources' sizes
     let smooth = (super::TRANSDUCER_SMOOTH_S * fs).round().max(1.0) as usize;
-    let p1_sigma = noise::sum_std(p1q, 1);
+    let p1n = noise::Noise::of(p1q);
+    let p1_sigma = p1n.sum_std(1);
     let p1_lsb_pa = match (&inst.p1_lsb_v, inst.p1_pa_per_v) {
         (Some(l), Some(s)) => Some(l.value * s.abs()),
         _ => None,
@@ -562,7 +583,8 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
         .take(q_end)
         .map(|v| v * setup.factor)
         .collect();
-    let g_sigma = noise::sum_std(&gq, 1);
+    let gn = noise::Noise::of(&gq);
+    let g_sigma = gn.sum_std(1);
     let n_g = inst.gauge_sensitivity.len().max(1) as f64;
     let g_quant_pa = inst.gauge_lsb_v.as_ref().map_or(0.0, |l| {
         unseen(l.value * setup.factor.abs() / n_g.sqrt(), g_sigma)
@@ -584,9 +606,9 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
         dropped: ctx.dropped_gauges_rel,
         p1_noise: p1_sigma,
         p1_quant,
-        p1_base: noise::mean_std(p1q, q_end),
+        p1_base: p1n.mean_std(q_end),
         g_quant_pa,
-        g_base_pa: noise::mean_std(&gq, q_end),
+        g_base_pa: gn.mean_std(q_end),
         window: window_u,
         reading,
         filter: [0.0; 3],
@@ -622,10 +644,10 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             );
             peak.add(
                 "P1 noise",
-                noise::mean_std(p1q, smooth.min(seg.len().max(1))),
+                p1n.mean_std(smooth.min(seg.len().max(1))),
                 basis.clone(),
             );
-            imp.add("P1 noise", dt * noise::sum_std(p1q, n_phase), basis.clone());
+            imp.add("P1 noise", dt * p1n.sum_std(n_phase), basis.clone());
             // the phase ends at the first sample at or below zero: under noise that comes
             // early, a bias of the rule (dsp::noise::first_passage) as well as a spread
             let (early, spread) =
@@ -724,12 +746,16 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
                 );
             }
         };
-        let fq: Vec<f64> = moving_average(setup.gauges_v, setup.window)
-            .into_iter()
-            .take(q_end)
-            .map(|v| v * setup.factor)
-            .collect();
-        let f_sigma = noise::sum_std(&fq, 1);
+        let fq: Vec<f64> = if setup.filtered_pa.len() >= q_end {
+            setup.filtered_pa[..q_end].to_vec()
+        } else {
+            moving_average(setup.gauges_v, setup.window)
+                .into_iter()
+                .take(q_end)
+                .map(|v| v * setup.factor)
+                .collect()
+        };
+        let f_sigma = noise::Noise::of(&fq).sum_std(1);
         let nb = format!(
             "{:.0} Pa rms a filtered sample over {q_end} quiet samples",
             f_sigma
@@ -755,7 +781,11 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
         );
         // the filter's own reading: the figures of the history filtered once more (the
         // moving average's smoothing and the ring it leaves, taken again) against once
-        let twice: Vec<f64> = moving_average(setup.gauges_v, setup.window);
+        let twice: Vec<f64> = if setup.filtered_pa.len() == setup.gauges_v.len() {
+            setup.filtered_pa.iter().map(|v| v / setup.factor).collect()
+        } else {
+            moving_average(setup.gauges_v, setup.window)
+        };
         let again = setup.transmitted(&twice, setup.window, setup.factor, nominal.applied_peak);
         let reading = |f: fn(&TransmittedFigures) -> Option<f64>, v: f64| -> f64 {
             again.as_ref().and_then(f).map_or(0.0, |a| (a - v).abs())
@@ -784,8 +814,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             if quiet_known {
                 tm.add(
                     "gauges' noise",
-                    (std::f64::consts::FRAC_PI_2).sqrt()
-                        * noise::mean_std(&gq, t.plateau_samples.max(1)),
+                    (std::f64::consts::FRAC_PI_2).sqrt() * gn.mean_std(t.plateau_samples.max(1)),
                     nb.clone(),
                 );
                 tm.add("gauges' baseline", src.g_base_pa, bb.clone());
@@ -809,7 +838,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             pk.add("gauges' baseline", src.g_base_pa, bb.clone());
             ti.add(
                 "gauges' noise",
-                dt * noise::sum_std(&gq, t.phase_samples.max(1)),
+                dt * gn.sum_std(t.phase_samples.max(1)),
                 nb.clone(),
             );
             ti.add(
@@ -839,7 +868,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
                 let after = f_sigma / p;
                 let plat = r
                     * (std::f64::consts::FRAC_PI_2).sqrt()
-                    * noise::mean_std(&gq, t.plateau_samples.max(1))
+                    * gn.mean_std(t.plateau_samples.max(1))
                     / p;
                 tm.add("gauges' noise", after.hypot(plat), nb.clone());
                 tm.add(
