@@ -542,8 +542,8 @@ struct Sources {
     window: f64,
     /// The peak's reading: the rectangle's half-width (Pa).
     reading: f64,
-    /// The filter's reading of the plateau, the transmitted peak and the enhancement: the
-    /// rectangles' half-widths.
+    /// The filter's reading of the plateau, the transmitted peak and the enhancement: each
+    /// taken as one standard uncertainty (module doc).
     filter: [f64; 3],
 }
 
@@ -760,6 +760,12 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             "{:.0} Pa rms a filtered sample over {q_end} quiet samples",
             f_sigma
         );
+        // a long mean or sum of the filtered history is read from the raw one's noise
+        // (dsp::noise: the moving average keeps a long sum)
+        let nb_raw = format!(
+            "{:.0} Pa rms a raw sample over {q_end} quiet samples",
+            g_sigma
+        );
         let bb = format!(
             "{:.1} Pa (the mean of {q_end} quiet samples)",
             src.g_base_pa
@@ -815,7 +821,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
                 tm.add(
                     "gauges' noise",
                     (std::f64::consts::FRAC_PI_2).sqrt() * gn.mean_std(t.plateau_samples.max(1)),
-                    nb.clone(),
+                    nb_raw.clone(),
                 );
                 tm.add("gauges' baseline", src.g_base_pa, bb.clone());
             }
@@ -839,7 +845,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             ti.add(
                 "gauges' noise",
                 dt * gn.sum_std(t.phase_samples.max(1)),
-                nb.clone(),
+                nb_raw.clone(),
             );
             ti.add(
                 "gauges' baseline",
