@@ -35,7 +35,7 @@ if ! command -v cargo >/dev/null 2>&1; then
 fi
 
 if [ "$want_python" = 1 ]; then
-  if [ ! -x .venv-xtest/bin/python ] || ! .venv-xtest/bin/python -c "import h5py, mcap, zstandard, lz4, pandas, pytest, maturin, nptdms, scipy, openpyxl, odf" 2>/dev/null; then
+  if [ ! -x .venv-xtest/bin/python ] || ! .venv-xtest/bin/python -c "import h5py, mcap, zstandard, lz4, pandas, pytest, maturin, nptdms, scipy, openpyxl, odf, dask, distributed" 2>/dev/null; then
     echo "setup: creating .venv-xtest for the cross-reader and Python package tests"
     python3 -m venv .venv-xtest
     .venv-xtest/bin/pip install -q --disable-pip-version-check -r tests/python/requirements.txt

@@ -26,6 +26,7 @@ pub mod record;
 pub mod reduce;
 pub mod report;
 pub mod shpb;
+pub mod study;
 pub mod twin;
 pub mod units;
 pub mod verify;

@@ -43,7 +43,7 @@ const LAYERS: &[&[&str]] = &[
     &["verify"],
     &["report"],
     // pipelines run the campaign and write its report's outputs
-    &["pipeline"],
+    &["pipeline", "study"],
     &["cli"],
 ];
 

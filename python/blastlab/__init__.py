@@ -27,6 +27,7 @@ from ._blastlab import (
 from . import _blastlab
 from ._guard import guarded
 from . import models
+from . import _study
 
 # an argument of the wrong type is bad input, said as such (blastlab._guard)
 calibrate = guarded(_blastlab.calibrate, "blastlab.calibrate")
@@ -35,6 +36,7 @@ read = guarded(_blastlab.read, "blastlab.read")
 reduce = guarded(_blastlab.reduce, "blastlab.reduce")
 shpb = guarded(_blastlab.shpb, "blastlab.shpb")
 verify = guarded(_blastlab.verify, "blastlab.verify")
+study = guarded(_study.study, "blastlab.study")
 
 __all__ = [
     "BadInput",
@@ -50,5 +52,6 @@ __all__ = [
     "read",
     "reduce",
     "shpb",
+    "study",
     "verify",
 ]

@@ -11,7 +11,7 @@ import inspect
 from ._blastlab import BadInput
 
 #: The arguments that are switches (a bool is their value).
-SWITCHES = frozenset({"sweep", "bisection", "save"})
+SWITCHES = frozenset({"sweep", "bisection", "save", "cache"})
 
 
 def _bools_in(value):

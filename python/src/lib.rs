@@ -17,6 +17,7 @@ mod models;
 mod record;
 mod reduce;
 mod shpb;
+mod study;
 
 /// The library's allocator for the extension's own memory (`blastlab::huge_pages`): the
 /// records and traces it makes advised for huge pages, placed where the interpreter's malloc
@@ -148,5 +149,7 @@ fn _blastlab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(models::rppl, m)?)?;
     m.add_function(wrap_pyfunction!(models::fv, m)?)?;
     m.add_function(wrap_pyfunction!(models::verify, m)?)?;
+    m.add_class::<study::StudyPlan>()?;
+    m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
     Ok(())
 }

@@ -2,7 +2,8 @@
 //! given as TOML files (one table of the same keys at the top level).
 
 use crate::physics::material::{
-    ashby_gibson_eps_d, cement_paste_density, DensificationSource, Envelope, Material, Tension,
+    ashby_gibson_eps_d, cement_paste_density, DensificationSource, Envelope, Material, Spread,
+    Tension,
 };
 use crate::physics::rppl::Rppl;
 use serde::Deserialize;
@@ -31,6 +32,8 @@ struct Entry {
     /// the law it fitted; for the reader, not used by the models.
     #[allow(dead_code)]
     strain_rate_per_s: Option<f64>,
+    /// The parameters' relative standard uncertainties ([`Spread`]).
+    uncertainty: Option<Spread>,
 }
 
 /// Why a material cannot be had.
@@ -116,7 +119,16 @@ fn build(name: &str, e: Entry) -> Result<Material, MaterialError> {
         },
     };
     tension.check().map_err(|err| bad(&err.to_string()))?;
+    let spread = e.uncertainty.unwrap_or_default();
+    spread.check(e.envelope.is_some()).map_err(|m| bad(&m))?;
+    if spread.sigma0_pa.is_some() && e.sigma0_pa.is_none() {
+        return Err(bad(
+            "uncertainty.sigma0_pa needs sigma0_pa; an envelope's sigma_p0 follows its e_pa and eps_p0",
+        ));
+    }
     Ok(Material {
+        spread,
+        sigma0_from_envelope: e.sigma0_pa.is_none(),
         name: name.to_string(),
         rho_kg_m3: e.rho_kg_m3,
         envelope: e.envelope,

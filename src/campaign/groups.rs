@@ -18,6 +18,11 @@ use serde::Serialize;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelLcr {
     pub rppl: Option<f64>,
+    /// The RPPL's L_cr over the material's stated scatter (`uncertainty` in its material
+    /// entry): its band, its ensemble and which parameter moves it most
+    /// ([`crate::physics::ensemble`]); absent when the material states none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rppl_spread: Option<crate::physics::ensemble::Band>,
     pub fv: Option<f64>,
     /// Why the finite volumes' L_cr is missing, when it is.
     pub fv_note: Option<String>,
@@ -301,6 +306,7 @@ fn model_l_cr(
         .expect("grouped shots have a specimen");
     let mut out = ModelLcr {
         rppl: None,
+        rppl_spread: None,
         fv: None,
         fv_note: None,
         fv_cells: None,
@@ -316,6 +322,11 @@ fn model_l_cr(
         return Ok(out);
     };
     out.rppl = m.rppl.compaction(&b.load).ok().map(|c| c.l_cr_m);
+    out.rppl_spread = crate::physics::ensemble::over_material(&m, settings.spread, |d| {
+        Ok::<_, std::convert::Infallible>(vec![d.rppl.compaction(&b.load).ok().map(|c| c.l_cr_m)])
+    })
+    .unwrap_or_else(|e| match e {})
+    .and_then(|e| e.bands().swap_remove(0));
     if !settings.fv_bisection || !settings.models.fv {
         out.fv_note = Some("not asked for".into());
         return Ok(out);

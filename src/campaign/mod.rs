@@ -169,6 +169,8 @@ pub struct CampaignSettings {
     pub strict: bool,
     /// How the shots' figures' uncertainties are propagated.
     pub uncertainty: crate::reduce::uncertainty::Method,
+    /// How the models' ensembles over a material's scatter are seeded and sized.
+    pub spread: crate::physics::ensemble::Settings,
 }
 
 impl Default for CampaignSettings {
@@ -190,6 +192,7 @@ impl Default for CampaignSettings {
             records: crate::compare::RunCacheRef::none(),
             strict: false,
             uncertainty: crate::reduce::uncertainty::Method::Linear,
+            spread: crate::physics::ensemble::Settings::default(),
         }
     }
 }

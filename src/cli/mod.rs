@@ -19,6 +19,7 @@ mod progress;
 mod reduce;
 mod run;
 mod shpb;
+mod study;
 mod threat;
 mod tube;
 mod twin;
@@ -93,6 +94,10 @@ enum Command {
         after_help = "Examples:\n  blastlab design --foam sigma0=3.27MPa,eps_d=0.5,rho=60 --structure k=5.38e8,m=193.53,yc=10mm --blast 6MPa:3.3kPa.s --blast 7.7MPa:3kPa.s\n  blastlab design pi --pulse rectangular --tau 0.5,1,2,4 --json"
     )]
     Design(design::Args),
+    /// A design study: the foam length each threat needs, with the band of the foams'
+    /// scatter, the p-i diagram and the runs behind it; here on every core, or on a Dask
+    /// cluster.
+    Study(study::Args),
     /// A threat: the Kingery-Bulmash blast of a charge at a standoff (arrival, incident and
     /// reflected overpressure and impulse, duration) and the reflected pulse at the face.
     #[command(
@@ -169,6 +174,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Model(c) => model::run(c),
         Command::Material(c) => material::run(c),
         Command::Design(a) => design::run(a),
+        Command::Study(a) => study::run(a),
         Command::Threat(a) => threat::run(a),
         Command::Tube(a) => tube::run_cli(a),
         Command::Fsi(a) => fsi::run(a),
@@ -286,6 +292,7 @@ fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
         crate::report::png::PngError,
         crate::pipeline::PipelineError,
         crate::pipeline::design::DesignInputError,
+        crate::study::StudyError,
     );
     None
 }

@@ -431,18 +431,6 @@ pub fn errors(m: &Measured, x: &[f64], f: &ModelFigures) -> ModelErrors {
     }
 }
 
-/// The time the RPPL's compaction front reaches `length` (None if it stops short).
-fn full_compaction(f: &Rppl, load: &Load, t_c: f64, length: f64) -> Option<f64> {
-    if f.front_position(load, t_c, t_c) < length {
-        return None;
-    }
-    Some(crate::numerics::optimize::bisect(
-        |t| length - f.front_position(load, t, t_c),
-        0.0,
-        t_c,
-    ))
-}
-
 /// The RPPL parameters the measured plateau and its duration imply (module doc).
 fn implied(
     m: &Measured,
@@ -511,7 +499,7 @@ fn rppl(
         .map_or(f64::INFINITY, |e| (e.e_pa / material.rho_kg_m3).sqrt());
     let shift = length_m / c0;
     let t_full = if comp.l_cr_m > length_m {
-        full_compaction(&f, load, comp.t_c_s, length_m)
+        f.full_compaction(load, comp.t_c_s, length_m)
     } else {
         None
     };

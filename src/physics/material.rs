@@ -475,6 +475,75 @@ impl Foam {
     }
 }
 
+/// The relative standard uncertainties of a material's parameters (issue 52): what the lab
+/// knows of its specimens' scatter, each as a fraction of the nominal value (`0.05` is 5%).
+/// A parameter not stated does not vary. Each draw of [`Material::drawn`] takes a stated
+/// parameter as `nominal (1 + u_rel z)` with `z` standard normal (a draw that leaves the
+/// parameter's range is redrawn: [`crate::physics::ensemble::deviates`]), the parameters
+/// independent (no covariance is stated by the seed's Table 5.1).
+///
+/// The parameters derived from others follow their draws: `sigma0` from a drawn envelope
+/// (sigma_p0 = E eps_p0) and `eps_d` from a drawn density (Ashby-Gibson, Eq 3.37), unless
+/// they carry their own uncertainty.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spread {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rho_kg_m3: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sigma0_pa: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eps_d: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub e_pa: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub a: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eps_p0: Option<f64>,
+}
+
+impl Spread {
+    /// The stated parameters (a zero uncertainty is not one), in a fixed order: the order of
+    /// the deviates [`Material::drawn`] takes.
+    pub fn parameters(&self) -> Vec<(&'static str, f64)> {
+        [
+            ("rho_kg_m3", self.rho_kg_m3),
+            ("sigma0_pa", self.sigma0_pa),
+            ("eps_d", self.eps_d),
+            ("e_pa", self.e_pa),
+            ("a", self.a),
+            ("alpha", self.alpha),
+            ("eps_p0", self.eps_p0),
+        ]
+        .into_iter()
+        .filter_map(|(k, u)| u.filter(|u| *u != 0.0).map(|u| (k, u)))
+        .collect()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parameters().is_empty()
+    }
+
+    /// Why the spread cannot be used, if it cannot: each uncertainty finite, in [0, 0.5)
+    /// (past half the nominal value a normal draw is no model of a scatter), and
+    /// the envelope's only with an envelope.
+    pub fn check(&self, has_envelope: bool) -> Result<(), String> {
+        for (k, u) in self.parameters() {
+            if !(u.is_finite() && (0.0..0.5).contains(&u)) {
+                return Err(format!(
+                    "uncertainty.{k} = {u}: expected a relative standard uncertainty in [0, 0.5)"
+                ));
+            }
+            if !has_envelope && matches!(k, "e_pa" | "a" | "alpha" | "eps_p0") {
+                return Err(format!("uncertainty.{k}: the material has no envelope"));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A foam: density, envelope (when measured), RPPL idealisation.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Material {
@@ -487,9 +556,65 @@ pub struct Material {
     /// where they come from are in `pipelines/materials.toml`); [`Tension::UNLIMITED`] when
     /// the material does not say (the seed's model).
     pub tension: Tension,
+    /// Its parameters' scatter ([`Spread`]); empty when the material does not state one.
+    #[serde(skip_serializing_if = "Spread::is_empty")]
+    pub spread: Spread,
+    /// Whether the RPPL's sigma0 is the envelope's sigma_p0 (it follows a drawn envelope)
+    /// rather than given.
+    #[serde(skip)]
+    pub sigma0_from_envelope: bool,
 }
 
 impl Material {
+    /// The material drawn at the deviates `z` (one per [`Spread::parameters`], in order):
+    /// each stated parameter at `nominal (1 + u_rel z)`, the derived ones following; None
+    /// where the draw leaves a parameter's range (a density or modulus not positive, a
+    /// strain not between 0 and 1), for the ensemble to draw again.
+    pub fn drawn(&self, z: &[f64]) -> Option<Material> {
+        let mut m = self.clone();
+        let mut env = self.envelope;
+        let mut sigma0 = None;
+        let mut eps_d = None;
+        for ((k, u), z) in self.spread.parameters().into_iter().zip(z) {
+            let f = 1.0 + u * z;
+            match (k, env.as_mut()) {
+                ("rho_kg_m3", _) => m.rho_kg_m3 *= f,
+                ("sigma0_pa", _) => sigma0 = Some(self.rppl.sigma0 * f),
+                ("eps_d", _) => eps_d = Some(self.rppl.eps_d * f),
+                ("e_pa", Some(e)) => e.e_pa *= f,
+                ("a", Some(e)) => e.a *= f,
+                ("alpha", Some(e)) => e.alpha *= f,
+                ("eps_p0", Some(e)) => e.eps_p0 *= f,
+                _ => {}
+            }
+        }
+        if let Some(e) = env {
+            let ok = e.e_pa > 0.0 && e.a > 0.0 && e.alpha > 0.0 && e.eps_p0 > 0.0 && e.eps_p0 < 1.0;
+            if !ok {
+                return None;
+            }
+        }
+        m.envelope = env;
+        m.rppl.rho = m.rho_kg_m3;
+        m.rppl.sigma0 = match (sigma0, env) {
+            (Some(s), _) => s,
+            (None, Some(e)) if self.sigma0_from_envelope => e.sigma_p0(),
+            _ => self.rppl.sigma0,
+        };
+        m.rppl.eps_d = match (eps_d, self.eps_d_source) {
+            (Some(d), _) => d,
+            (
+                None,
+                DensificationSource::AshbyGibson {
+                    solid_density_kg_m3,
+                },
+            ) => ashby_gibson_eps_d(m.rho_kg_m3, solid_density_kg_m3),
+            (None, DensificationSource::Given) => self.rppl.eps_d,
+        };
+        m.rppl.check().ok()?;
+        Some(m)
+    }
+
     /// The foam the finite volumes run: its envelope and density, breaking in tension as the
     /// material says.
     pub fn fv_foam(&self) -> Result<Foam, FoamError> {

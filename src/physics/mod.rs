@@ -3,6 +3,7 @@
 pub mod bar;
 pub mod blast;
 pub mod design;
+pub mod ensemble;
 pub mod exact;
 pub mod fsi;
 pub mod fsi_study;

@@ -187,6 +187,32 @@ impl Rppl {
         })
     }
 
+    /// When the compaction front of a foam of `length` (shorter than L_cr) reaches the
+    /// support: the time the front position (Eq 3.9) reaches `length`, None when it does not
+    /// by the critical time `t_c` (the foam is longer than L_cr).
+    pub fn full_compaction(&self, load: &Load, t_c: f64, length: f64) -> Option<f64> {
+        if self.front_position(load, t_c, t_c) < length {
+            return None;
+        }
+        Some(bisect(
+            |t| length - self.front_position(load, t, t_c),
+            0.0,
+            t_c,
+        ))
+    }
+
+    /// The largest stress the support sees under a foam of `length` (the RPPL's
+    /// transmitted history, Figs 3.8, 5.26): sigma_0 when the foam is at least L_cr long
+    /// (or the blast does not exceed it), else the load when the front reaches the support
+    /// (the compacted foam then passes the load on as a rigid body).
+    pub fn transmitted_peak(&self, load: &Load, length: f64) -> Result<f64, RpplError> {
+        let c = self.compaction(load)?;
+        Ok(match self.full_compaction(load, c.t_c_s, length) {
+            Some(t) if c.l_cr_m > length => load.at(t).max(self.sigma0),
+            _ => self.sigma0.min(load.peak()),
+        })
+    }
+
     /// Stress transmitted to the support by a foam longer than L_cr: sigma_0 while it
     /// compacts, then the load itself through the now rigid foam (Figs 3.8, 5.26).
     pub fn transmitted(&self, load: &Load, t: f64, t_c: f64) -> f64 {

@@ -98,6 +98,7 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
         // a pipeline's figures carry the linear budget (`reduce --uncertainty mc` for a
         // Monte Carlo of one shot)
         uncertainty: crate::reduce::uncertainty::Method::Linear,
+        spread: crate::physics::ensemble::Settings::default(),
     }
 }
 

@@ -297,10 +297,34 @@ fn md_groups(m: &mut String, r: &CampaignReport) {
     }
 }
 
+/// A length's band over its material's scatter in words: "95%: 131-162 mm, 256 draws;
+/// most from eps_p0 (61%)" (the parameters that stand out of the draws' scatter).
+pub fn spread_text(b: &crate::physics::ensemble::Band) -> String {
+    let movers: Vec<String> = b
+        .ranking
+        .iter()
+        .filter(|r| r.significant)
+        .take(2)
+        .map(|r| format!("{} {:.0}%", r.parameter, 100.0 * r.share))
+        .collect();
+    format!(
+        "95%: {:.0}-{:.0} mm over {} draws{}{}",
+        b.band[0] * 1e3,
+        b.band[1] * 1e3,
+        b.draws,
+        if b.converged { "" } else { ", not settled" },
+        if movers.is_empty() {
+            String::new()
+        } else {
+            format!("; moved most by {}", movers.join(", "))
+        }
+    )
+}
+
 /// A group in one line: its blast and shots, its brackets, the models' L_cr.
 pub fn group_line(g: &crate::campaign::groups::Group) -> String {
     format!(
-        "{} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm, FV L_cr {} mm{}{}",
+        "{} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm{}, FV L_cr {} mm{}{}",
         g.material,
         mpa(Some(g.applied_peak_pa)),
         g.shots.len(),
@@ -308,6 +332,10 @@ pub fn group_line(g: &crate::campaign::groups::Group) -> String {
         with_p(bracket_text(&g.l_cr, "L_cr"), g.l_cr_probability),
         with_p(bracket_text(&g.l_th, "L_th"), g.l_th_probability),
         mm(g.model_l_cr_m.rppl),
+        g.model_l_cr_m
+            .rppl_spread
+            .as_ref()
+            .map_or(String::new(), |b| format!(" ({})", spread_text(b))),
         mm(g.model_l_cr_m.fv),
         match (
             g.model_l_cr_m.fv,

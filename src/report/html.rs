@@ -620,7 +620,14 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
             esc(&g.shots.join(", ")),
             with_p(pair(g.l_cr_bracket_m), g.l_cr_probability),
             with_p(pair(g.l_th_bracket_m), g.l_th_probability),
-            g.model_l_cr_m.rppl.map_or("-".into(), |l| format!("{:.0}", l * 1e3)),
+            g.model_l_cr_m.rppl.map_or("-".into(), |l| match &g.model_l_cr_m.rppl_spread {
+                Some(b) => format!(
+                    "{:.0} ({})",
+                    l * 1e3,
+                    esc(&super::campaign::spread_text(b))
+                ),
+                None => format!("{:.0}", l * 1e3),
+            }),
             g.model_l_cr_m.fv.map_or(
                 g.model_l_cr_m.fv_note.clone().map_or("-".into(), |n| esc(&n)),
                 |l| match g.model_l_cr_m.fv_cells {

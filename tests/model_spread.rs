@@ -1,0 +1,111 @@
+//! The models' spread (issue 52): an ensemble over a material's stated scatter, checked
+//! against closed forms that share no code with it.
+
+use blastlab::physics::ensemble::{over_material, Settings};
+use blastlab::physics::load::Load;
+
+/// Eq 6.6 for a triangular blast (p_sigma >= 2), written out here from the seed:
+/// L_cr = i0 / sqrt(rho eps_D sigma0) * sqrt(1 - 4 sigma0 / (3 P0)).
+fn l_cr(p0: f64, i0: f64, rho: f64, eps_d: f64, sigma0: f64) -> f64 {
+    i0 / (rho * eps_d * sigma0).sqrt() * (1.0 - 4.0 * sigma0 / (3.0 * p0)).sqrt()
+}
+
+#[test]
+fn the_rppl_l_cr_spread_of_one_parameter_is_its_formulas_derivative_times_its_uncertainty() {
+    // cement-480's sigma0 alone varied by 2% (the material given as a file: sigma0 stated)
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("one.toml");
+    std::fs::write(
+        &p,
+        "rho_kg_m3 = 480.0\nsigma0_pa = 0.63e6\neps_d = 0.63\nuncertainty = { sigma0_pa = 0.02 }\n",
+    )
+    .unwrap();
+    let m = blastlab::bench::materials::resolve(p.to_str().unwrap()).unwrap();
+    // a triangular blast of 2.5 MPa and 1.5 ms (i0 = 1875 Pa s): p_sigma ~ 4
+    let (p0, t0) = (2.5e6, 1.5e-3);
+    let i0 = 0.5 * p0 * t0;
+    let load = Load::Triangle { p0, t0 };
+    let e = over_material(&m, Settings::default(), |d| {
+        Ok::<_, ()>(vec![d.rppl.compaction(&load).ok().map(|c| c.l_cr_m)])
+    })
+    .unwrap()
+    .unwrap();
+    let b = e.bands()[0].clone().unwrap();
+    let s0 = 0.63e6;
+    let nominal = l_cr(p0, i0, 480.0, 0.63, s0);
+    assert!(
+        (b.nominal / nominal - 1.0).abs() < 1e-9,
+        "{} vs {nominal}",
+        b.nominal
+    );
+    // the derivative of the closed form, by hand: dL/dsigma0 = L (-1/(2 s0) - (2/(3 P0)) / (1 - 4 s0/(3 P0)))
+    let d = nominal * (-0.5 / s0 - (2.0 / (3.0 * p0)) / (1.0 - 4.0 * s0 / (3.0 * p0)));
+    let sd = (d * 0.02 * s0).abs();
+    // the sd of N draws scatters by 1/sqrt(2N) (3 of them allowed), the curvature over 2%
+    // adds well under 1%
+    let tol = 3.0 / (2.0 * b.draws as f64).sqrt() + 0.01;
+    assert!(
+        (b.sd / sd - 1.0).abs() < tol,
+        "sd {} vs {sd} (tol {tol}, {} draws)",
+        b.sd,
+        b.draws
+    );
+    // linear: the band is nominal -+ 1.96 sd, its ends to their order statistics' error
+    for (got, want) in b
+        .band
+        .iter()
+        .zip([nominal - 1.96 * sd, nominal + 1.96 * sd])
+    {
+        assert!(
+            (got - want).abs() < 4.0 * 2.67 * sd / (b.draws as f64).sqrt(),
+            "{b:?}"
+        );
+    }
+    assert!(b.converged && b.draws >= 128, "{b:?}");
+    assert_eq!(b.ranking.len(), 1);
+    assert_eq!(b.ranking[0].parameter, "sigma0_pa");
+    // a stronger foam compacts less: L_cr falls as sigma0 rises
+    assert!(b.ranking[0].correlation < -0.99, "{b:?}");
+}
+
+#[test]
+fn table_5_1s_scatter_ranks_the_density_and_the_strain_of_cement_384() {
+    // cement-384 with Table 5.1's scatter: sigma0 = E eps_p0 spreads by
+    // sqrt(u_E^2 + u_eps^2), and L_cr ~ 1 / sqrt(sigma0) at p_sigma >> 1
+    let m = blastlab::bench::materials::resolve("cement-384").unwrap();
+    assert_eq!(m.spread.parameters().len(), 5);
+    let (p0, t0) = (20e6, 1.0e-3);
+    let load = Load::Triangle { p0, t0 };
+    let e = over_material(&m, Settings::default(), |d| {
+        Ok::<_, ()>(vec![
+            d.rppl.compaction(&load).ok().map(|c| c.l_cr_m),
+            Some(d.rppl.sigma0),
+        ])
+    })
+    .unwrap()
+    .unwrap();
+    let bands = e.bands();
+    let (l, s) = (bands[0].clone().unwrap(), bands[1].clone().unwrap());
+    let u_sigma = (0.052f64.powi(2) + 0.0693f64.powi(2)).sqrt();
+    let tol = 3.0 / (2.0 * s.draws as f64).sqrt() + 0.01;
+    assert!((s.sd / (0.384e6 * u_sigma) - 1.0).abs() < tol, "{s:?}");
+    // the parameters that do not enter the RPPL explain nothing of its L_cr
+    let rank = |name: &str| l.ranking.iter().find(|r| r.parameter == name).unwrap();
+    assert!(
+        !rank("a").significant && !rank("alpha").significant,
+        "{l:?}"
+    );
+    // eps_p0 (u 6.9%) before E (5.2%), both lowering L_cr through sigma0
+    assert!(rank("eps_p0").share > rank("e_pa").share, "{l:?}");
+    assert!(
+        rank("eps_p0").significant && rank("e_pa").significant,
+        "{l:?}"
+    );
+    assert_eq!(l.ranking[0].parameter, "eps_p0");
+    // the L_cr's spread: half sigma0's (L ~ sigma0^-1/2 at p_sigma 52), the density's part small
+    assert!(
+        (l.sd / l.nominal / (0.5 * u_sigma) - 1.0).abs() < tol + 0.05,
+        "{l:?}"
+    );
+    assert!(l.converged, "{l:?}");
+}
