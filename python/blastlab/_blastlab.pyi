@@ -128,6 +128,7 @@ def campaign(
     bisection: bool = True,
     blast_tolerance: float = 0.15,
     cells: Union[int, str, None] = None,
+    uncertainty: str = "linear",
 ) -> Campaign: ...
 def calibrate(
     files: Sequence[Path],

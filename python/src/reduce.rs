@@ -307,7 +307,7 @@ impl Campaign {
 /// Reduce a series as `blastlab campaign` does: a folder (its records found by their
 /// content) or a list of record files.
 #[pyfunction]
-#[pyo3(signature = (inputs, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), bisection=true, blast_tolerance=0.15, cells=None))]
+#[pyo3(signature = (inputs, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), bisection=true, blast_tolerance=0.15, cells=None, uncertainty="linear".to_string()))]
 #[allow(clippy::too_many_arguments)]
 pub fn campaign(
     py: Python<'_>,
@@ -322,6 +322,7 @@ pub fn campaign(
     bisection: bool,
     blast_tolerance: f64,
     cells: Option<Bound<'_, PyAny>>,
+    uncertainty: String,
 ) -> PyResult<Campaign> {
     use blastlab::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
     let paths: Vec<PathBuf> = if let Ok(p) = inputs.extract::<PathBuf>() {
@@ -351,6 +352,8 @@ pub fn campaign(
         fv_bisection: bisection,
         rods_dir,
         keep_traces: true,
+        uncertainty: blastlab::reduce::uncertainty::Method::parse(&uncertainty)
+            .map_err(|e| crate::bad(format!("uncertainty: {e}")))?,
         ..CampaignSettings::default()
     };
     let (report, html) = crate::interruptible(py, move || {

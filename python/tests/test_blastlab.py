@@ -277,6 +277,19 @@ def test_campaign_equals_cli():
     assert df.loc[first["shot_id"], "calibration.factor_pa_per_v"] == first["calibration"]["factor_pa_per_v"]
 
 
+def test_campaign_monte_carlo_equals_cli():
+    # the shots' budgets by the seeded Monte Carlo: the same in Python as on the command line
+    files = [FIX / "D01.csv", FIX / "F384-L200.mcap", FIX / "F384-L300.h5"]
+    c = blastlab.campaign(files, factor=FACTOR, models=(), uncertainty="mc:200")
+    want = cli("campaign", *files, "--factor", FACTOR, "--models", "none",
+               "--uncertainty", "mc:200", "--json")
+    assert c.to_dict() == want
+    methods = [s["uncertainty"]["method"] for s in want["shots"] if s.get("uncertainty")]
+    assert methods and all(m.startswith("Monte Carlo") and "200 draws" in m for m in methods)
+    with pytest.raises(blastlab.BadInput, match="uncertainty"):
+        blastlab.campaign(files, factor=FACTOR, models=(), uncertainty="gauss")
+
+
 def test_calibrate_equals_cli(tmp_path):
     files = [FIX / "D01.csv", FIX / "D02.h5", FIX / "D03.mcap"]
     got = blastlab.calibrate(files, rod="R1")
