@@ -50,14 +50,31 @@ pub fn charts(a: &Answer) -> Vec<(String, String)> {
     out.push(("required_length.svg".to_string(), render(&[c])));
     if let Some(st) = &a.substrate {
         let rect: Vec<(f64, f64)> = (0..300)
-            .map(|k| 0.02 * (1e4f64).powf(k as f64 / 299.0))
+            .map(|k| 1e-3 * (1e6f64).powf(k as f64 / 299.0))
             .map(|t| iso_damage(Pulse::Rectangular, t))
             .map(|q| (q.i, q.p))
             .collect();
+        // the axes hold every pulse (a cement foam's p is a few hundredths on a wall
+        // panel) and the iso-damage curve's knee
+        let (mut i_lo, mut i_hi, mut p_lo, mut p_hi) = (0.3f64, 30.0f64, 0.3f64, 30.0f64);
+        for f in &a.foams {
+            for s in [f.sigma0_pa.nominal]
+                .into_iter()
+                .chain(f.sigma0_pa.spread.iter().flat_map(|b| b.band.map(Some)))
+                .flatten()
+            {
+                p_lo = p_lo.min(st.p(s));
+                p_hi = p_hi.max(st.p(s));
+            }
+        }
+        for c in &a.threats {
+            i_lo = i_lo.min(st.i(c.impulse_pa_s));
+            i_hi = i_hi.max(st.i(c.impulse_pa_s));
+        }
         let mut c = Chart::new(
             "p-i diagram: the transmitted rectangular pulses and their 95% band (Fig 6.8)",
-            Axis::log("i = i0 / (y_c sqrt(m k)) (-)").with_range(0.1, 100.0),
-            Axis::log("p = sigma0 / (y_c k) (-)").with_range(0.1, 100.0),
+            Axis::log("i = i0 / (y_c sqrt(m k)) (-)").with_range(i_lo / 3.0, i_hi * 3.0),
+            Axis::log("p = sigma0 / (y_c k) (-)").with_range(p_lo / 3.0, p_hi * 3.0),
         );
         let mut iso = Style::nth(0);
         iso.width = 2.0;
