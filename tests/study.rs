@@ -154,3 +154,25 @@ fn bad_studies_are_refused_naming_the_file_and_the_place() {
         assert!(out.is_empty() && !err.contains("panicked"), "{k}");
     }
 }
+
+#[test]
+fn dask_without_a_python_to_drive_it_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.toml"),
+        "[study]\n[threats]\nloads = [\"1MPa:1kPa.s\"]\n[[foams]]\nmaterial = \"cement-384\"\n",
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_blastlab"))
+        .args(["study", "s.toml", "--dask", "tcp://127.0.0.1:9"])
+        .env("BLASTLAB_PYTHON", dir.path().join("no-python"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("BLASTLAB_PYTHON") && err.contains("no-python"),
+        "{err}"
+    );
+}

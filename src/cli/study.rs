@@ -68,11 +68,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `python -m blastlab._study`, exiting 3 (not 1 with a traceback) when the package is not
+/// there.
+const DRIVER: &str = "import sys\ntry:\n    import blastlab._study as s\nexcept ImportError as e:\n    print(f'--dask: {e}', file=sys.stderr)\n    sys.exit(3)\nsys.exit(s.main(sys.argv[1:]))\n";
+
 /// The study on a Dask cluster: the Python package's driver, with this command's flags.
 fn on_dask(a: &Args, address: &str, cache: Option<&std::path::Path>) -> anyhow::Result<()> {
     let python = std::env::var("BLASTLAB_PYTHON").unwrap_or_else(|_| "python3".into());
     let mut cmd = std::process::Command::new(&python);
-    cmd.args(["-m", "blastlab._study"])
+    // the driver, or exit 3 when that Python has no blastlab package to drive
+    cmd.args(["-c", DRIVER])
         .arg(&a.study)
         .args(["--dask", address]);
     if let Some(out) = &a.out {
