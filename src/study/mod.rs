@@ -617,7 +617,6 @@ impl Plan {
     /// material's stated parameters and the run's answers, one row each.
     pub fn runs_csv(&self) -> String {
         use std::fmt::Write;
-        let lay = Layout::of(&self.study);
         let mut out = String::from("foam,draw,deviates,answers\n");
         let num = |v: &Option<f64>| v.map_or(String::new(), |x| format!("{x:e}"));
         for (f, m) in self.study.foams.iter().enumerate() {
@@ -644,7 +643,6 @@ impl Plan {
                 }
             }
         }
-        let _ = lay;
         out
     }
 }

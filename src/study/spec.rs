@@ -354,9 +354,8 @@ pub fn read(path: &Path) -> Result<Study, StudyError> {
         .enumerate()
         .map(|(k, s)| {
             // a material file is relative to the study file
-            let name = if crate::bench::materials::file_named(&s.material).is_some()
-                || s.material.ends_with(".toml")
-            {
+            // (a file beside the study, not one beside wherever the command runs)
+            let name = if s.material.ends_with(".toml") || base.join(&s.material).is_file() {
                 base.join(&s.material).to_string_lossy().into_owned()
             } else {
                 s.material.clone()
