@@ -16,10 +16,14 @@ use blastlab::reduce::{self, ReduceSettings, ShotReduction, Window};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-/// 40 specimens (both foams, 80 to 320 mm, under the nozzle's three blasts: rectangular,
-/// rising, enhanced and above-applied pulses), 5 shots of each whose instruments differ.
-const SPECIMENS: usize = 40;
-const SEEDS: usize = 5;
+/// 200 specimens (both foams, 80 to 320 mm, under the nozzle's three blasts: rectangular,
+/// rising, enhanced and above-applied pulses), one shot of each, each with its own
+/// instruments. One shot a specimen: the method's own biases (the peak's and the filter's
+/// readings) are the same on every shot of one specimen, so five shots of 40 specimens
+/// (as this test first had it) are 40 draws of them, not 200, and a 95% +- 3% coverage
+/// cannot be told from 100% on 40 (0.95^40 = 13%).
+const SPECIMENS: usize = 200;
+const SEEDS: usize = 1;
 /// The stated relative standard uncertainties of the transducers' and the gauges'
 /// sensitivities (each shot's drawn from them), and of the rod factor (each shot reduced
 /// with a factor drawn from it about the true one).
@@ -106,14 +110,12 @@ fn reduced(i: usize, method: Method) -> ShotReduction {
 /// The stated k = 2 intervals against the twin's truth over 200 shots whose sensitivities
 /// and rod factor were drawn from the uncertainties stated for them (and whose noise is the
 /// twin's own): for the applied peak, impulse and duration, the plateau and the
-/// transmitted peak and impulse the interval covers the truth 95% +- 3% of the time (a
-/// budget too small fails, and one too large). Found when written: 190, 186, 193, 192, 196
-/// and 193 of 200.
-///
-/// Held to the lower side only, for now (issue 52 stays open on it): the enhancement ratio
-/// covers 200 of 200. Its budget is dominated by the filter's reading (the history filtered
-/// twice against once), which on a spike sums the ring the first filter leaves and the
-/// smoothing it makes, where the single reading has them cancel in part.
+/// transmitted peak and impulse and the enhancement ratio the interval covers the truth
+/// 95% +- 3% of the time (a budget too small fails, and one too large). Found when written:
+/// 188, 188, 195, 192, 192, 191 and 196 of 200. With five shots of each of 40 specimens
+/// and the filter's reading of a maximum taken as a standard uncertainty (as this test and
+/// the budget first had them) the ratio covered 200 of 200. The shots' verdicts against
+/// the truth's: 0 of 395 near certain ones wrong; 5 open ones (1 enhanced, 2.7 expected).
 #[test]
 fn the_stated_intervals_cover_the_truth_95_percent_of_the_time() {
     let (_, files) = shots();
@@ -127,38 +129,26 @@ fn the_stated_intervals_cover_the_truth_95_percent_of_the_time() {
         })
         .collect();
     type Pick = fn(&blastlab::twin::truth::Truth) -> Option<f64>;
-    let figures: [(&str, Pick, bool); 7] = [
-        (keys::APPLIED_PEAK, |t| Some(t.applied.peak_pa), true),
-        (
-            keys::APPLIED_IMPULSE,
-            |t| Some(t.applied.impulse_pa_s),
-            true,
-        ),
-        (
-            keys::APPLIED_DURATION,
-            |t| Some(t.applied.positive_duration_s),
-            true,
-        ),
-        (keys::PLATEAU, |t| t.transmitted.as_ref()?.plateau_pa, true),
-        (
-            keys::TRANSMITTED_PEAK,
-            |t| Some(t.transmitted.as_ref()?.peak_pa),
-            true,
-        ),
-        (
-            keys::TRANSMITTED_IMPULSE,
-            |t| Some(t.transmitted.as_ref()?.positive_impulse_pa_s),
-            true,
-        ),
-        (
-            keys::ENHANCEMENT,
-            |t| t.transmitted.as_ref()?.enhancement_ratio,
-            false,
-        ),
+    let figures: [(&str, Pick); 7] = [
+        (keys::APPLIED_PEAK, |t| Some(t.applied.peak_pa)),
+        (keys::APPLIED_IMPULSE, |t| Some(t.applied.impulse_pa_s)),
+        (keys::APPLIED_DURATION, |t| {
+            Some(t.applied.positive_duration_s)
+        }),
+        (keys::PLATEAU, |t| t.transmitted.as_ref()?.plateau_pa),
+        (keys::TRANSMITTED_PEAK, |t| {
+            Some(t.transmitted.as_ref()?.peak_pa)
+        }),
+        (keys::TRANSMITTED_IMPULSE, |t| {
+            Some(t.transmitted.as_ref()?.positive_impulse_pa_s)
+        }),
+        (keys::ENHANCEMENT, |t| {
+            t.transmitted.as_ref()?.enhancement_ratio
+        }),
     ];
     let mut table = String::new();
     let mut failures = Vec::new();
-    for (key, truth, held) in figures {
+    for (key, truth) in figures {
         let (mut inside, mut n) = (0usize, 0usize);
         for (r, t) in &reductions {
             let b = r.uncertainty.as_ref().unwrap();
@@ -173,13 +163,77 @@ fn the_stated_intervals_cover_the_truth_95_percent_of_the_time() {
             }
         }
         table += &format!("{key}: {inside}/{n}\n");
-        // 95% +- 3% of the shots that have the figure (at least 92% for those held to the
-        // lower side); 150 shots at least have each figure
+        // 95% +- 3% of the shots that have the figure; 150 shots at least have each
         let too_small = 100 * inside < 92 * n;
-        let too_large = held && 100 * inside > 98 * n;
+        let too_large = 100 * inside > 98 * n;
         if n < 150 || too_small || too_large {
             failures.push(format!("{key}: {inside}/{n}"));
         }
+    }
+    // the filter's reading of a maximum is a bound (reduce::uncertainty's module doc): the
+    // ratio's error (its scales cancel) within the rectangle's half-width on most shots
+    let (mut within, mut n) = (0usize, 0usize);
+    for (r, t) in &reductions {
+        let (Some(f), Some(want)) = (
+            r.uncertainty.as_ref().unwrap().figure(keys::ENHANCEMENT),
+            t.transmitted.as_ref().and_then(|x| x.enhancement_ratio),
+        ) else {
+            continue;
+        };
+        let h = f
+            .terms
+            .iter()
+            .find(|t| t.source == "the filter's reading")
+            .map_or(0.0, |t| t.value * 3f64.sqrt());
+        let rest = f
+            .terms
+            .iter()
+            .filter(|t| t.source != "the filter's reading")
+            .map(|t| t.value * t.value)
+            .sum::<f64>()
+            .sqrt();
+        n += 1;
+        if (f.value - want).abs() <= h + 2.0 * rest {
+            within += 1;
+        }
+    }
+    table += &format!("enhancement within the filter's bound (+ 2 u of the rest): {within}/{n}\n");
+    if 100 * within < 95 * n {
+        failures.push(format!("the filter's bound: {within}/{n}"));
+    }
+    // each shot's verdicts against the truth's: a verdict stated as near certain (its
+    // probability beyond 2.5% or 97.5%) is wrong on at most 5% of the shots, and of the
+    // shots in between the expected number that are enhanced is the number that are
+    let (mut sure, mut wrong, mut open, mut expect, mut var, mut are) = (0, 0, 0, 0.0, 0.0, 0);
+    for (r, t) in &reductions {
+        let (Some(v), Some(tt)) = (
+            r.transmitted.as_ref().and_then(|x| x.verdicts),
+            t.transmitted.as_ref(),
+        ) else {
+            continue;
+        };
+        for (p, truth) in [
+            (v.enhanced, tt.enhanced),
+            (v.above_applied, tt.above_applied),
+        ] {
+            if !(0.025..=0.975).contains(&p) {
+                sure += 1;
+                if (p > 0.5) != truth {
+                    wrong += 1;
+                }
+            } else {
+                open += 1;
+                expect += p;
+                var += p * (1.0 - p);
+                are += usize::from(truth);
+            }
+        }
+    }
+    table += &format!(
+        "verdicts: {wrong} of {sure} near certain wrong; {are} of {open} open ones true, {expect:.1} expected\n"
+    );
+    if 100 * wrong > 5 * sure || (are as f64 - expect).abs() > 3.0 * var.sqrt() + 1.0 {
+        failures.push("verdicts".into());
     }
     println!("{table}");
     assert!(failures.is_empty(), "{failures:?}\n{table}");
@@ -191,7 +245,7 @@ fn the_stated_intervals_cover_the_truth_95_percent_of_the_time() {
 /// under noise is not linear, is left out.
 #[test]
 fn the_linear_budget_agrees_with_a_monte_carlo_of_the_reduction() {
-    for i in [0, 3 * SEEDS + 1] {
+    for i in [0, 16] {
         let file = &shots().1[i];
         let lin = reduced(i, Method::Linear);
         let mc = reduced(

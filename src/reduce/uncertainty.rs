@@ -40,9 +40,18 @@
 //!   the gauge mean averaged over the ring period, which smooths the face's stress and, on
 //!   a rod of more than one mode, leaves part of its ring (a rectangular pulse reads about
 //!   1% over its true peak on the twin's rod). The same figures read on the history averaged
-//!   twice differ from once by about what once did to the truth: that difference `h` is an
-//!   estimate of the effect, not a bound of it, and is taken as one standard uncertainty
-//!   (where the peak's reading above is a bound: its readings bracket the truth).
+//!   twice differ from once by `h`. For the **plateau** (a mean over its band, where the ring
+//!   averages out) `h` is the second smoothing's estimate of what the first did, not a
+//!   bound of it, and is taken as one standard uncertainty. For the **transmitted peak** and
+//!   the **enhancement ratio** (whose numerator is the largest stress after the plateau) `h`
+//!   is a bound, taken as a rectangle of half-width `h` (`h / sqrt 3`, as the peak's reading
+//!   above): at a maximum the two effects of the filter have opposite signs (the smoothing
+//!   lowers it, the residual ring the maximum picks out raises it), so once reads the truth
+//!   to within the larger of the two, while the second pass takes the smoothing again and
+//!   removes the ring, the two adding to `h`. On the twin's 200 coverage shots
+//!   (`tests/uncertainty.rs`) the ratio's error (its scales cancel) lay within `h` and
+//!   twice its other terms on 196; with `h` as a standard uncertainty the ratio's k = 2
+//!   interval had covered every shot.
 //! - **the plateau's end**: for a pulse that falls after its plateau, the largest stress
 //!   after it (the enhancement ratio's numerator) is the plateau band's edge read on the
 //!   first sample out of it, anywhere within that sample's fall (rectangular).
@@ -542,8 +551,8 @@ struct Sources {
     window: f64,
     /// The peak's reading: the rectangle's half-width (Pa).
     reading: f64,
-    /// The filter's reading of the plateau, the transmitted peak and the enhancement: each
-    /// taken as one standard uncertainty (module doc).
+    /// The filter's reading of the plateau (one standard uncertainty), the transmitted
+    /// peak and the enhancement (each a rectangle's half-width): module doc.
     filter: [f64; 3],
 }
 
@@ -804,6 +813,10 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
         let fb = |h: f64| {
             format!("{h:.4e}: the history filtered twice against once (an estimate of the filter's effect: one standard uncertainty)")
         };
+        // at a maximum, a bound (module doc)
+        let fb_max = |h: f64| {
+            format!("{h:.4e}: the history filtered twice against once (at a maximum a bound of the filter's effect: rectangular)")
+        };
         let wb = match ctx.ring_u_s {
             Some(u) => format!("{:.3} us (the ring period's)", u * 1e6),
             None => "0: no ring found on the shot (the window as chosen)".into(),
@@ -859,7 +872,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             wb.clone(),
         );
         let h = reading(|x| Some(x.peak), t.peak);
-        pk.add("the filter's reading", h, fb(h));
+        pk.add("the filter's reading", h / 3f64.sqrt(), fb_max(h));
         ti.add(
             "ring window",
             slope(|x| Some(x.impulse)) * src.window,
@@ -885,7 +898,7 @@ pub fn budget(setup: &Setup, ctx: &Context, method: Method) -> Option<Budget> {
             }
             tm.add("ring window", slope(|x| x.enhancement) * src.window, wb);
             let h = reading(|x| x.enhancement, r);
-            tm.add("the filter's reading", h, fb(h));
+            tm.add("the filter's reading", h / 3f64.sqrt(), fb_max(h));
             if t.exit_step > 0.0 {
                 tm.add(
                     "the plateau's end",
@@ -1034,11 +1047,15 @@ fn monte_carlo(setup: &Setup, src: &Sources, draws: usize, seed: u64) -> Draws {
                 if let Some(p) = t.plateau {
                     out.push((keys::PLATEAU, p + hp * rng.normal()));
                 }
-                out.push((keys::TRANSMITTED_PEAK, t.peak + hk * rng.normal()));
+                out.push((
+                    keys::TRANSMITTED_PEAK,
+                    t.peak + hk * (2.0 * rng.next_f64() - 1.0),
+                ));
                 out.push((keys::TRANSMITTED_IMPULSE, t.impulse));
                 if let (Some(e), Some(p)) = (t.enhancement, t.plateau) {
                     let edge = t.exit_step / p * (2.0 * rng.next_f64() - 1.0);
-                    out.push((keys::ENHANCEMENT, e + he * rng.normal() + edge));
+                    let filter = he * (2.0 * rng.next_f64() - 1.0);
+                    out.push((keys::ENHANCEMENT, e + filter + edge));
                 }
                 out.push((keys::IMPULSE_RATIO, t.impulse / imp));
             }
