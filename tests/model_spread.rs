@@ -1,6 +1,8 @@
 //! The models' spread (issue 52): an ensemble over a material's stated scatter, checked
-//! against closed forms that share no code with it.
+//! against closed forms that share no code with it (the RPPL's), and the finite volumes'
+//! band drawn at coarse cells against itself at other cells (what its carrying rests on).
 
+mod common;
 use blastlab::physics::ensemble::{over_material, Settings};
 use blastlab::physics::load::Load;
 
@@ -108,4 +110,93 @@ fn table_5_1s_scatter_ranks_the_density_and_the_strain_of_cement_384() {
         "{l:?}"
     );
     assert!(l.converged, "{l:?}");
+}
+
+/// `blastlab campaign` of the bundled campaign's cement-384 shots under its high blast (and
+/// the direct shots that calibrate the rod), its L_cr at 100 cells without the sweep, with
+/// `extra` flags: (exit code, stdout, stderr).
+fn f384_high(extra: &[&str]) -> (i32, String, String) {
+    let mut args: Vec<String> = vec!["campaign".into()];
+    for f in [
+        "D01.csv",
+        "D02.h5",
+        "D03.mcap",
+        "F384-L102.csv",
+        "F384-L200.mcap",
+        "F384-L300.h5",
+    ] {
+        args.push(
+            common::fixture(&format!("twin/{f}"))
+                .to_string_lossy()
+                .into_owned(),
+        );
+    }
+    args.extend(["--cells", "100", "--no-sweep"].map(String::from));
+    args.extend(extra.iter().map(|e| e.to_string()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    common::blastlab(&args)
+}
+
+/// `campaign --fv-spread=CELLS --json` of [`f384_high`]: its one group's models.
+fn fv_spread_group(cells: usize) -> serde_json::Value {
+    let (code, out, err) = f384_high(&[&format!("--fv-spread={cells}"), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let groups = v["groups"].as_array().unwrap();
+    assert_eq!(groups.len(), 1, "{:?}", v["groups"]);
+    groups[0]["model_l_cr_m"].clone()
+}
+
+/// The finite volumes' L_cr band (`campaign --fv-spread`): drawn at coarse cells and
+/// carried to the L_cr as ratios (campaign::fv_spread), which holds where the
+/// discretisation's error is the same fraction of every draw's L_cr. Checked by the band's
+/// relative width and ranking at 50 and at 100 cells: the same draws (the ensemble is
+/// seeded), the same band's relative width within 8% (a front captured at first order moves
+/// the L_cr by a few per cent from 50 to 100 cells; what it does to the spread is that
+/// change's difference between draws: 3.4% when written). The band holds the L_cr, and the parameter that
+/// moves it most is one that enters the compaction front's momentum balance (the RPPL's
+/// Eq 6.3: density, sigma0 = E eps_p0, eps_D; not the envelope's shape alone).
+#[test]
+fn the_finite_volumes_band_is_the_same_drawn_at_50_and_at_100_cells() {
+    let (a, b) = (fv_spread_group(50), fv_spread_group(100));
+    let width = |m: &serde_json::Value| {
+        let s = &m["fv_spread"];
+        let (lo, hi) = (
+            s["band"][0].as_f64().unwrap(),
+            s["band"][1].as_f64().unwrap(),
+        );
+        let l = m["fv"].as_f64().unwrap();
+        assert!(lo < l && l < hi, "{s}");
+        assert_eq!(s["nominal"].as_f64().unwrap(), l);
+        (hi - lo) / l
+    };
+    let (wa, wb) = (width(&a), width(&b));
+    assert!(
+        (wa / wb - 1.0).abs() < 0.08,
+        "50 cells {wa}, 100 cells {wb}"
+    );
+    assert_eq!(a["fv_spread_cells"], 50);
+    assert_eq!(b["fv_spread_cells"], 100);
+    let top = |m: &serde_json::Value| m["fv_spread"]["ranking"][0]["parameter"].clone();
+    assert_eq!(top(&a), top(&b));
+    let t = top(&b);
+    let t = t.as_str().unwrap();
+    assert!(
+        ["rho_kg_m3", "e_pa", "eps_p0", "eps_d", "sigma0_pa"].contains(&t),
+        "{t}"
+    );
+    // as wide as the RPPL's within a factor of two: both are the front's momentum balance
+    let r = &b["rppl_spread"];
+    let wr = (r["band"][1].as_f64().unwrap() - r["band"][0].as_f64().unwrap())
+        / r["nominal"].as_f64().unwrap();
+    assert!(wb / wr > 0.5 && wb / wr < 2.0, "FV {wb}, RPPL {wr}");
+}
+
+/// Work past `--max-work` is refused before the band's first run, naming the band.
+#[test]
+fn the_finite_volumes_band_is_refused_up_front_past_max_work() {
+    let (code, out, err) = f384_high(&["--fv-spread", "--max-work", "2e7"]);
+    assert_eq!(code, 2, "{out}\n{err}");
+    assert!(err.contains("L_cr bands"), "{err}");
+    assert!(err.contains("--fv-spread"), "{err}");
 }

@@ -129,6 +129,7 @@ def campaign(
     blast_tolerance: float = 0.15,
     cells: Union[int, str, None] = None,
     uncertainty: str = "linear",
+    fv_spread: Optional[int] = None,
 ) -> Campaign: ...
 def calibrate(
     files: Sequence[Path],

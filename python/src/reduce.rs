@@ -307,7 +307,7 @@ impl Campaign {
 /// Reduce a series as `blastlab campaign` does: a folder (its records found by their
 /// content) or a list of record files.
 #[pyfunction]
-#[pyo3(signature = (inputs, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), bisection=true, blast_tolerance=0.15, cells=None, uncertainty="linear".to_string()))]
+#[pyo3(signature = (inputs, *, factor=None, calibration=None, calibration_dir=None, rods_dir=None, models=vec!["rppl".to_string(), "fv".to_string()], sweep=true, window="calibration".to_string(), bisection=true, blast_tolerance=0.15, cells=None, uncertainty="linear".to_string(), fv_spread=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn campaign(
     py: Python<'_>,
@@ -323,6 +323,7 @@ pub fn campaign(
     blast_tolerance: f64,
     cells: Option<Bound<'_, PyAny>>,
     uncertainty: String,
+    fv_spread: Option<usize>,
 ) -> PyResult<Campaign> {
     use blastlab::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
     let paths: Vec<PathBuf> = if let Ok(p) = inputs.extract::<PathBuf>() {
@@ -344,12 +345,18 @@ pub fn campaign(
         },
     };
     let models = model_settings(models, sweep, cells.as_ref())?;
+    if let Some(c) = fv_spread.filter(|c| !(25..=800).contains(c)) {
+        return Err(crate::bad(format!(
+            "fv_spread {c}: expected the cells of the band's runs, 25 to 800 (50: campaign --fv-spread)"
+        )));
+    }
     let settings = CampaignSettings {
         calibration,
         window: self::window(&window)?,
         models,
         blast_tolerance,
         fv_bisection: bisection,
+        fv_spread,
         rods_dir,
         keep_traces: true,
         uncertainty: blastlab::reduce::uncertainty::Method::parse(&uncertainty)

@@ -290,6 +290,21 @@ def test_campaign_monte_carlo_equals_cli():
         blastlab.campaign(files, factor=FACTOR, models=(), uncertainty="gauss")
 
 
+def test_campaign_fv_spread_equals_cli():
+    # the finite volumes' L_cr band (campaign --fv-spread): the same seeded ensemble in
+    # Python as on the command line; a band drawn at too few cells is refused
+    files = [FIX / f for f in ("F384-L102.csv", "F384-L200.mcap", "F384-L300.h5")]
+    c = blastlab.campaign(files, factor=FACTOR, cells=100, sweep=False, fv_spread=50)
+    want = cli("campaign", *files, "--factor", FACTOR, "--cells", "100", "--no-sweep",
+               "--fv-spread=50", "--json")
+    assert c.groups == want["groups"]
+    m = c.groups[0]["model_l_cr_m"]
+    assert m["fv_spread_cells"] == 50
+    assert m["fv_spread"]["band"][0] < m["fv"] < m["fv_spread"]["band"][1]
+    with pytest.raises(blastlab.BadInput, match="fv_spread"):
+        blastlab.campaign(files, factor=FACTOR, fv_spread=5)
+
+
 def test_calibrate_equals_cli(tmp_path):
     files = [FIX / "D01.csv", FIX / "D02.h5", FIX / "D03.mcap"]
     got = blastlab.calibrate(files, rod="R1")

@@ -37,6 +37,16 @@ pub struct ModelLcr {
     /// rung (`--cells auto`; docs/REDUCTION.md); they take no part in its convergence.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub fv_scout_cells: Vec<usize>,
+    /// The finite volumes' L_cr over the material's stated scatter (`campaign --fv-spread`:
+    /// [`super::fv_spread`]), its band carried to [`ModelLcr::fv`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fv_spread: Option<crate::physics::ensemble::Band>,
+    /// The cells of the band's draws.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fv_spread_cells: Option<usize>,
+    /// Why the band is missing, when it was asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fv_spread_note: Option<String>,
     /// The shot whose blast the models were run on.
     pub blast_shot: String,
 }
@@ -199,8 +209,8 @@ pub(super) fn group(
 
 /// The blast of a reduced shot as the models' load, on the shot's samples: the load from the
 /// top of the applied shock's rise, where it starts, and the windows the figures need.
-struct Blast {
-    load: Load,
+pub(super) struct Blast {
+    pub(super) load: Load,
     start: usize,
     dt: f64,
     trigger: usize,
@@ -211,7 +221,7 @@ struct Blast {
     phase_end: usize,
 }
 
-fn blast_of(s: &ShotReduction) -> Option<Blast> {
+pub(super) fn blast_of(s: &ShotReduction) -> Option<Blast> {
     let tr = s.traces.as_ref()?;
     let a = s.applied.as_ref()?;
     let (dt, arrival) = (tr.dt_s, tr.applied_arrival?);
@@ -229,9 +239,36 @@ fn blast_of(s: &ShotReduction) -> Option<Blast> {
     })
 }
 
+/// The samples a run of [`fv_enhanced`] spans: the applied phase and 2 ms more (within
+/// the record), from the load's start.
+fn run_end(b: &Blast) -> usize {
+    (b.phase_end + (2e-3 / b.dt) as usize).min(b.n)
+}
+
+/// The cell updates of [`fv_enhanced`]'s run of `length` at `cells` (its estimate, as it
+/// is charged).
+pub(super) fn fv_updates(
+    b: &Blast,
+    foam: Foam,
+    length: f64,
+    cells: usize,
+    rod: &crate::physics::rod::Rod,
+) -> f64 {
+    let steps = run_end(b).saturating_sub(b.start).max(1);
+    let problem = crate::physics::rod::specimen_on_rod(
+        foam,
+        length,
+        Some(cells),
+        b.load.clone(),
+        rod,
+        steps as f64 * b.dt,
+    );
+    crate::physics::fv::estimate(&problem).0
+}
+
 /// Whether the finite-volume model of `length` under `b` shows a stress enhancement, over
 /// the applied phase and 2 ms more (within the record).
-fn fv_enhanced(
+pub(super) fn fv_enhanced(
     b: &Blast,
     foam: Foam,
     length: f64,
@@ -240,7 +277,7 @@ fn fv_enhanced(
     models: &ModelSettings,
 ) -> Result<bool, crate::compare::CompareError> {
     use crate::compare::run_cache::{key_foam_rod, key_load, Reader, Writer};
-    let end = (b.phase_end + (2e-3 / b.dt) as usize).min(b.n);
+    let end = run_end(b);
     let spec = crate::compare::FvSpecimen {
         foam,
         length_m: length,
@@ -312,6 +349,9 @@ fn model_l_cr(
         fv_cells: None,
         fv_refinement: None,
         fv_scout_cells: Vec::new(),
+        fv_spread: None,
+        fv_spread_cells: None,
+        fv_spread_note: None,
         blast_shot: rep.shot_id.clone(),
     };
     let Some(b) = blast_of(rep) else {

@@ -34,6 +34,7 @@
 //! brackets and the models' L_cr), [`truth`] (the twin's truth beside the recovered figures).
 
 pub mod bars;
+pub mod fv_spread;
 pub mod groups;
 pub mod input;
 mod lcr_search;
@@ -116,6 +117,9 @@ pub enum CampaignError {
         #[source]
         source: crate::error::Cause,
     },
+    /// Work refused before it began (`--fv-spread`'s ensembles, estimated as a whole).
+    #[error(transparent)]
+    Work(#[from] crate::physics::work::TooMuchWork),
 }
 
 impl crate::error::Blame for CampaignError {
@@ -171,6 +175,11 @@ pub struct CampaignSettings {
     pub uncertainty: crate::reduce::uncertainty::Method,
     /// How the models' ensembles over a material's scatter are seeded and sized.
     pub spread: crate::physics::ensemble::Settings,
+    /// The finite volumes' L_cr with its band over the material's scatter too, its draws
+    /// at these cells (`--fv-spread[=CELLS]`, [`fv_spread::SPREAD_CELLS`] by default:
+    /// [`fv_spread`], hundreds of coarse runs a group; off (None) by default, the RPPL's
+    /// band is given either way).
+    pub fv_spread: Option<usize>,
 }
 
 impl Default for CampaignSettings {
@@ -193,6 +202,7 @@ impl Default for CampaignSettings {
             strict: false,
             uncertainty: crate::reduce::uncertainty::Method::Linear,
             spread: crate::physics::ensemble::Settings::default(),
+            fv_spread: None,
         }
     }
 }
@@ -370,7 +380,14 @@ pub fn run(
             warnings.push(format!("{}: {w}", s.shot_id));
         }
     }
-    let groups = groups::group(&shots, settings)?;
+    let mut groups = groups::group(&shots, settings)?;
+    if let (Some(cells), true, true) = (
+        settings.fv_spread,
+        settings.fv_bisection,
+        settings.models.fv,
+    ) {
+        fv_spread::spread(&mut groups, &shots, cells, settings)?;
+    }
     let mut shots = shots;
     if !settings.keep_traces {
         for s in &mut shots {

@@ -17,6 +17,12 @@ pub struct Args {
     /// Skip the finite volumes' L_cr by bisection on length.
     #[arg(long)]
     no_bisection: bool,
+    /// The finite volumes' L_cr with its 95% band over the material's stated scatter and
+    /// the parameter that moves it most: a seeded ensemble of 128-512 drawn materials a
+    /// group, each a search of coarse runs (at CELLS, 50 by default), estimated before it
+    /// starts (docs/REDUCTION.md). The RPPL's band is given without it.
+    #[arg(long, value_name = "CELLS", num_args = 0..=1, require_equals = true, default_missing_value = "50", value_parser = clap::value_parser!(u64).range(25..=800), conflicts_with = "no_bisection")]
+    fv_spread: Option<u64>,
     /// Applied peaks within this fraction of a group's lowest are one blast.
     #[arg(long, default_value_t = 0.15, value_parser = super::unit_fraction)]
     blast_tolerance: f64,
@@ -70,6 +76,7 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
         },
         blast_tolerance: a.blast_tolerance,
         fv_bisection: !a.no_bisection,
+        fv_spread: a.fv_spread.map(|c| c as usize),
         rods_dir: f.rods_dir.clone(),
         keep_traces: a.out.is_some() || a.report.report.is_some(),
         // watching, each round's shots are printed as they come: no progress lines

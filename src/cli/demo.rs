@@ -4,7 +4,8 @@
 //! against P2 (P1 beside), every foam shot reduced and compared with the RPPL and
 //! finite-volume models, the critical lengths bracketed beside the models'; the HTML report
 //! in `OUT_DIR/report/index.html`. The finite-volume runs are kept in the pipeline's cache
-//! (`pipelines/.blastlab-cache`, or `--cache DIR`), so a second demo makes none.
+//! (the `.blastlab-cache` folder beside the pipeline file, made by the first demo, or
+//! `--cache DIR`), so a second demo makes none.
 
 use std::path::{Path, PathBuf};
 

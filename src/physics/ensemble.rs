@@ -342,6 +342,21 @@ pub fn over_material<E: Send>(
     settings: Settings,
     answer: impl Fn(&crate::physics::material::Material) -> Result<Vec<Option<f64>>, E> + Sync,
 ) -> Result<Option<Ensemble>, E> {
+    if m.spread.parameters().is_empty() {
+        return Ok(None);
+    }
+    let nominal = answer(m)?;
+    over_material_from(m, settings, nominal, answer)
+}
+
+/// [`over_material`] with the nominal answers already known (a search whose nominal was
+/// found otherwise, and whose draws start from it).
+pub fn over_material_from<E: Send>(
+    m: &crate::physics::material::Material,
+    settings: Settings,
+    nominal: Vec<Option<f64>>,
+    answer: impl Fn(&crate::physics::material::Material) -> Result<Vec<Option<f64>>, E> + Sync,
+) -> Result<Option<Ensemble>, E> {
     let parameters: Vec<String> = m
         .spread
         .parameters()
@@ -351,7 +366,6 @@ pub fn over_material<E: Send>(
     if parameters.is_empty() {
         return Ok(None);
     }
-    let nominal = answer(m)?;
     let k = nominal.len();
     run(
         parameters,

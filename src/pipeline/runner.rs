@@ -99,6 +99,9 @@ pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> Campaig
         // Monte Carlo of one shot)
         uncertainty: crate::reduce::uncertainty::Method::Linear,
         spread: crate::physics::ensemble::Settings::default(),
+        // a pipeline's groups carry the RPPL's band; the finite volumes' (hundreds of runs
+        // a group) is `campaign --fv-spread`
+        fv_spread: None,
     }
 }
 

@@ -324,7 +324,7 @@ pub fn spread_text(b: &crate::physics::ensemble::Band) -> String {
 /// A group in one line: its blast and shots, its brackets, the models' L_cr.
 pub fn group_line(g: &crate::campaign::groups::Group) -> String {
     format!(
-        "{} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm{}, FV L_cr {} mm{}{}",
+        "{} at {} MPa ({} shot(s): {}): {}; {}; models: RPPL L_cr {} mm{}, FV L_cr {} mm{}{}{}",
         g.material,
         mpa(Some(g.applied_peak_pa)),
         g.shots.len(),
@@ -349,8 +349,23 @@ pub fn group_line(g: &crate::campaign::groups::Group) -> String {
         g.model_l_cr_m
             .fv_note
             .as_ref()
-            .map_or(String::new(), |n| format!(" ({n})"))
+            .map_or(String::new(), |n| format!(" ({n})")),
+        fv_spread_text(&g.model_l_cr_m),
     )
+}
+
+/// The finite volumes' band in the group's line, when it was asked for: " (95%: ... at 100
+/// cells, carried to the L_cr)", or why it is missing.
+fn fv_spread_text(m: &crate::campaign::groups::ModelLcr) -> String {
+    match (&m.fv_spread, &m.fv_spread_note) {
+        (Some(b), _) => format!(
+            " ({}; drawn at {} cells, carried to the L_cr)",
+            spread_text(b),
+            m.fv_spread_cells.unwrap_or(0)
+        ),
+        (None, Some(n)) => format!(" (no band: {n})"),
+        (None, None) => String::new(),
+    }
 }
 
 /// The figures against the twin's truth, when the campaign was computed.

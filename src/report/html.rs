@@ -630,9 +630,21 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
             }),
             g.model_l_cr_m.fv.map_or(
                 g.model_l_cr_m.fv_note.clone().map_or("-".into(), |n| esc(&n)),
-                |l| match g.model_l_cr_m.fv_cells {
-                    Some(c) => format!("{:.0} ({c} cells)", l * 1e3),
-                    None => format!("{:.0}", l * 1e3),
+                |l| {
+                    let cells = g
+                        .model_l_cr_m
+                        .fv_cells
+                        .map_or(String::new(), |c| format!("{c} cells"));
+                    match &g.model_l_cr_m.fv_spread {
+                        Some(b) => format!(
+                            "{:.0} ({cells}; {}, drawn at {} cells)",
+                            l * 1e3,
+                            esc(&super::campaign::spread_text(b)),
+                            g.model_l_cr_m.fv_spread_cells.unwrap_or(0)
+                        ),
+                        None if cells.is_empty() => format!("{:.0}", l * 1e3),
+                        None => format!("{:.0} ({cells})", l * 1e3),
+                    }
                 }
             )
         );
