@@ -200,3 +200,51 @@ fn the_finite_volumes_band_is_refused_up_front_past_max_work() {
     assert!(err.contains("L_cr bands"), "{err}");
     assert!(err.contains("--fv-spread"), "{err}");
 }
+
+/// A shot's RPPL answers over its material's scatter (`models.rppl.spread` in `reduce
+/// --json`): on a specimen longer than L_cr the model transmits sigma_0 = E eps_p0, so its
+/// plateau's band is sigma_0 -+ 1.96 sqrt(u_E^2 + u_eps^2) sigma_0 (Table 5.1's scatter of
+/// cement-384, the material's entry), and its peak's band is the plateau's carried in
+/// ratio to the peak of the model's filtered history.
+#[test]
+fn a_shots_rppl_band_is_sigma0s_on_a_specimen_longer_than_l_cr() {
+    let f = common::fixture("twin/F384-L300.h5");
+    let v = common::blastlab_json(&[
+        "reduce",
+        f.to_str().unwrap(),
+        "--factor",
+        "6.13e5",
+        "--models",
+        "rppl",
+        "--json",
+    ]);
+    let r = &v["models"]["rppl"];
+    assert!(r["l_cr_m"].as_f64().unwrap() < 0.3, "{r}");
+    let s = &r["spread"];
+    let band = |b: &serde_json::Value| {
+        [
+            b["band"][0].as_f64().unwrap(),
+            b["band"][1].as_f64().unwrap(),
+        ]
+    };
+    let (p, n) = (&s["plateau_pa"], s["plateau_pa"]["draws"].as_f64().unwrap());
+    let s0 = r["sigma0_pa"].as_f64().unwrap();
+    assert_eq!(p["nominal"].as_f64().unwrap(), s0);
+    let sd = s0 * (0.052f64.powi(2) + 0.0693f64.powi(2)).sqrt();
+    for (got, want) in band(p).iter().zip([s0 - 1.96 * sd, s0 + 1.96 * sd]) {
+        // the order statistics' error (4 of them), and the product's curvature (1%)
+        assert!(
+            (got - want).abs() < 4.0 * 2.67 * sd / n.sqrt() + 0.01 * s0,
+            "{got} vs {want}: {p}"
+        );
+    }
+    let k = r["figures"]["peak_pa"].as_f64().unwrap() / s0;
+    for (a, b) in band(&s["peak_pa"]).iter().zip(band(p)) {
+        assert!((a / (k * b) - 1.0).abs() < 1e-9, "{a} vs {k} x {b}");
+    }
+    // the L_cr's band holds the nominal, and eps_p0 moves it most (as the campaign's)
+    let l = &s["l_cr_m"];
+    let [lo, hi] = band(l);
+    assert!(lo < r["l_cr_m"].as_f64().unwrap() && r["l_cr_m"].as_f64().unwrap() < hi);
+    assert_eq!(l["ranking"][0]["parameter"], "eps_p0");
+}

@@ -224,13 +224,8 @@ fn one(
             Ok(vec![search(foam, guess)?.length()])
         },
     )?;
-    let Some(mut band) = e.and_then(|e| e.bands().swap_remove(0)) else {
+    let Some(band) = e.and_then(|e| e.bands().swap_remove(0)) else {
         return Ok((None, Some("no draw found an L_cr".into())));
     };
-    let scale = j.l_cr / coarse;
-    band.nominal = j.l_cr;
-    band.mean *= scale;
-    band.sd *= scale;
-    band.band = [band.band[0] * scale, band.band[1] * scale];
-    Ok((Some(band), None))
+    Ok((Some(band.scaled(j.l_cr / coarse)), None))
 }

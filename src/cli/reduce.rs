@@ -257,6 +257,12 @@ fn print_models(r: &ShotReduction) {
             pct(m.errors.plateau_duration_rel),
             m.errors.nrmse
         );
+        if let Some(s) = &m.spread {
+            println!(
+                "  RPPL band    {}",
+                crate::report::campaign::rppl_spread_text(s)
+            );
+        }
         if let Some(i) = &m.implied {
             println!(
                 "  implied RPPL sigma0 {}{}, eps_D {} ({})",

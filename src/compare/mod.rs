@@ -323,6 +323,58 @@ pub struct RpplComparison {
     pub figures: ModelFigures,
     pub errors: ModelErrors,
     pub implied: Option<ImpliedRppl>,
+    /// The model's answers over the material's stated scatter, when it states one
+    /// ([`RpplSpread`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread: Option<RpplSpread>,
+}
+
+/// The RPPL's answers for the shot over its material's stated scatter (`uncertainty` in the
+/// material's entry; [`crate::physics::ensemble`]): each a 95% band, the ensemble's size by
+/// its own convergence, the parameters ranked. The transmitted peak is the model's own
+/// (`Rppl::transmitted_peak`: sigma_0, or the load when the front reaches the rod) carried
+/// in ratio to the peak of its filtered history ([`ModelFigures::peak_pa`]); the plateau is
+/// sigma_0's spread.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RpplSpread {
+    pub l_cr_m: crate::physics::ensemble::Band,
+    pub peak_pa: Option<crate::physics::ensemble::Band>,
+    pub plateau_pa: crate::physics::ensemble::Band,
+}
+
+/// [`RpplSpread`] of a specimen of `length_m` under `load`, the peak carried to `peak_pa`.
+fn rppl_spread(
+    material: &Material,
+    load: &Load,
+    length_m: f64,
+    peak_pa: Option<f64>,
+) -> Option<RpplSpread> {
+    let e = crate::physics::ensemble::over_material(
+        material,
+        crate::physics::ensemble::Settings::default(),
+        |d| {
+            Ok::<_, std::convert::Infallible>(vec![
+                d.rppl.compaction(load).ok().map(|c| c.l_cr_m),
+                d.rppl.transmitted_peak(load, length_m).ok(),
+                Some(d.rppl.sigma0),
+            ])
+        },
+    )
+    .unwrap_or_else(|e| match e {})?;
+    let mut b = e.bands().into_iter();
+    let (l_cr, peak, plateau) = (b.next()??, b.next()?, b.next()??);
+    let peak = match (peak, peak_pa) {
+        (Some(p), Some(f)) if p.nominal > 0.0 => {
+            let k = f / p.nominal;
+            Some(p.scaled(k))
+        }
+        _ => None,
+    };
+    Some(RpplSpread {
+        l_cr_m: l_cr,
+        peak_pa: peak,
+        plateau_pa: plateau,
+    })
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -518,6 +570,7 @@ fn rppl(
     fig.plateau_duration_s = Some(t_full.unwrap_or(comp.t_c_s));
     fig.no_plateau = None;
     let err = errors(m, &x, &fig);
+    let spread = rppl_spread(material, load, length_m, fig.peak_pa);
     Ok((
         RpplComparison {
             sigma0_pa: f.sigma0,
@@ -528,6 +581,7 @@ fn rppl(
             figures: fig,
             errors: err,
             implied: implied(m, a, load, material, length_m),
+            spread,
         },
         x,
     ))

@@ -58,7 +58,7 @@ impl Default for Settings {
 }
 
 /// One parameter's part in an answer's spread.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sensitivity {
     pub parameter: String,
     /// Its share of the answer's variance (the shares sum to 1).
@@ -71,7 +71,7 @@ pub struct Sensitivity {
 }
 
 /// An answer's spread over the ensemble.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Band {
     /// The answer at the nominal parameters.
     pub nominal: f64,
@@ -92,6 +92,19 @@ pub struct Band {
     /// The sum of the squared correlations before they were normalised: near 1 where the
     /// answer is linear in its parameters, lower where the ranking is only first order.
     pub linear: f64,
+}
+
+impl Band {
+    /// The band of `k` times the answer (`k > 0`): an answer carried to another of the same
+    /// spread in ratio (a coarse model's band to its refined value, a model's own answer to
+    /// the figure read from its filtered history). The ranking is unchanged.
+    pub fn scaled(mut self, k: f64) -> Band {
+        self.nominal *= k;
+        self.mean *= k;
+        self.sd *= k.abs();
+        self.band = [self.band[0] * k, self.band[1] * k];
+        self
+    }
 }
 
 /// The deviates of draw `i`: `n` standard normals from the draw's own stream, redrawn

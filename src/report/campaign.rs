@@ -297,9 +297,22 @@ fn md_groups(m: &mut String, r: &CampaignReport) {
     }
 }
 
-/// A length's band over its material's scatter in words: "95%: 131-162 mm, 256 draws;
-/// most from eps_p0 (61%)" (the parameters that stand out of the draws' scatter).
+/// A length's band over its material's scatter in words: "95%: 131-162 mm over 256 draws;
+/// moved most by eps_p0 61%" (the parameters that stand out of the draws' scatter).
 pub fn spread_text(b: &crate::physics::ensemble::Band) -> String {
+    format!(
+        "95%: {:.0}-{:.0} mm over {} draws{}{}",
+        b.band[0] * 1e3,
+        b.band[1] * 1e3,
+        b.draws,
+        if b.converged { "" } else { ", not settled" },
+        movers_text(b)
+    )
+}
+
+/// "; moved most by eps_p0 61%, e_pa 29%": the two parameters that move a band most, of
+/// those that stand out of the draws' scatter (empty when none does).
+fn movers_text(b: &crate::physics::ensemble::Band) -> String {
     let movers: Vec<String> = b
         .ranking
         .iter()
@@ -307,17 +320,37 @@ pub fn spread_text(b: &crate::physics::ensemble::Band) -> String {
         .take(2)
         .map(|r| format!("{} {:.0}%", r.parameter, 100.0 * r.share))
         .collect();
+    if movers.is_empty() {
+        String::new()
+    } else {
+        format!("; moved most by {}", movers.join(", "))
+    }
+}
+
+/// A shot's RPPL answers over its material's scatter in one line: "L_cr 119-186 mm, peak
+/// 0.40-0.47 MPa, plateau 0.38-0.45 MPa (95% over the material's scatter, 128 draws; L_cr
+/// moved most by eps_p0 67%, e_pa 29%)".
+pub fn rppl_spread_text(s: &crate::compare::RpplSpread) -> String {
+    let mpa = |b: &crate::physics::ensemble::Band| {
+        format!("{:.3}-{:.3} MPa", b.band[0] / 1e6, b.band[1] / 1e6)
+    };
     format!(
-        "95%: {:.0}-{:.0} mm over {} draws{}{}",
-        b.band[0] * 1e3,
-        b.band[1] * 1e3,
-        b.draws,
-        if b.converged { "" } else { ", not settled" },
-        if movers.is_empty() {
-            String::new()
+        "L_cr {:.0}-{:.0} mm{}, plateau {} (95% over the material's scatter, {} draws{}; L_cr{})",
+        s.l_cr_m.band[0] * 1e3,
+        s.l_cr_m.band[1] * 1e3,
+        s.peak_pa
+            .as_ref()
+            .map_or(String::new(), |p| format!(", peak {}", mpa(p))),
+        mpa(&s.plateau_pa),
+        s.l_cr_m.draws,
+        if s.l_cr_m.converged {
+            ""
         } else {
-            format!("; moved most by {}", movers.join(", "))
-        }
+            ", not settled"
+        },
+        movers_text(&s.l_cr_m)
+            .strip_prefix(';')
+            .unwrap_or(" moved by no parameter that stands out")
     )
 }
 

@@ -214,6 +214,13 @@ fn figures_table(r: &ShotReduction) -> String {
             }
         }
         s += "</table>\n";
+        if let Some(b) = r.models.rppl.as_ref().and_then(|m| m.spread.as_ref()) {
+            let _ = writeln!(
+                s,
+                "<p class=\"small\">The RPPL's answers over the material's stated scatter: {}.</p>",
+                esc(&super::campaign::rppl_spread_text(b))
+            );
+        }
         if let Some(i) = r.models.rppl.as_ref().and_then(|m| m.implied.as_ref()) {
             let _ = writeln!(
                 s,
