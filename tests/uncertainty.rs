@@ -343,3 +343,55 @@ fn the_json_carries_each_u_and_says_what_is_missing() {
     assert_eq!(code, 2);
     assert!(err.contains("--uncertainty"), "{err}");
 }
+
+/// The rod factor's stated uncertainty (the calibration's: its shots' spread and the fit's
+/// systematic share) against the twin's factor, over 200 calibrations of three direct shots
+/// each (as the bundled campaign's), under Friedlander blasts of 0.6 to 2 MPa and 2 to 6 ms
+/// whose transducers were drawn from their stated 1% (the reference P2's error enters the
+/// factor whole). Each calibration's k = 2 interval covers the truth 95% +- 3% of the time.
+/// Found when written: 193 of 200 (196 under 3 to 9 ms blasts, where the misses were three
+/// shots that agreed by chance: a spread of 0.14% against a common error of 0.86%, three
+/// shots' spread being itself uncertain); the factors read 0.33% high on average (sd
+/// 0.54%), inside the U of almost every calibration.
+#[test]
+fn the_rod_factors_stated_uncertainty_covers_the_twins_factor() {
+    const CALIBRATIONS: usize = 200;
+    let dir = tempfile::tempdir().unwrap();
+    let mut toml = format!("[instruments]\nsensitivity_u_rel = {SENSITIVITY_U}\n\n");
+    for c in 0..CALIBRATIONS {
+        for k in 0..3 {
+            let (p, t) = (0.6 + 0.07 * ((c * 3 + k) % 21) as f64, 2 + (c + 2 * k) % 5);
+            toml += &format!(
+                "[blasts.b{c}_{k}]\npulse = \"friedlander:{p:.2}MPa:{t}ms:1.0\"\n\
+                 [[shot]]\nid = \"C{c:03}-{k}\"\nkind = \"direct\"\nblast = \"b{c}_{k}\"\nduration = \"{}ms\"\nseed = {}\nlayout = \"csv\"\n\n",
+                t + 2,
+                50_000 + 10 * c + k
+            );
+        }
+    }
+    let scenario = dir.path().join("calibrations.toml");
+    std::fs::write(&scenario, toml).unwrap();
+    let out = dir.path().join("out");
+    blastlab::twin::run(&scenario, &out).unwrap();
+    let (mut inside, mut n, mut worst) = (0usize, 0usize, 0.0f64);
+    for c in 0..CALIBRATIONS {
+        let files: Vec<PathBuf> = (0..3)
+            .map(|k| out.join(format!("C{c:03}-{k}.csv")))
+            .collect();
+        let truth = blastlab::twin::truth::Truth::beside(&files[0]).unwrap();
+        let fit = blastlab::calibration::fit::fit_named_rod(&files, "R1", "P2", Window::Auto, None)
+            .unwrap();
+        let f = &fit.combined;
+        let z = (f.factor_pa_per_v / truth.rod.factor_pa_per_v - 1.0) / f.uncertainty_rel;
+        worst = worst.max(z.abs());
+        n += 1;
+        if z.abs() <= 2.0 {
+            inside += 1;
+        }
+    }
+    println!("rod factor: {inside}/{n} (largest |error| / u: {worst:.2})");
+    assert!(
+        100 * inside >= 92 * n && 100 * inside <= 98 * n,
+        "rod factor: {inside}/{n}"
+    );
+}

@@ -297,6 +297,42 @@ pub fn decode(b: &[u8]) -> Option<Vec<Option<f64>>> {
 mod tests {
     use super::*;
 
+    /// The support's peak under a specimen far longer than its L_cr: the front stops inside,
+    /// so the support sees only the elastic precursor, capped at sigma_p0 (where Eq 4.1's
+    /// envelope leaves the elastic line) and moving at v0 = sigma_p0 / (rho c_e), brought to
+    /// rest by the rigid support through a reflected shock on the envelope. Its jump
+    /// conditions, [sigma] = rho U [v] and [eps] = [v] / U, give
+    /// (sigma(eps1) - sigma_p0) (eps1 - eps_p0) = rho v0^2 = E eps_p0^2, solved here by
+    /// bisection: a check of the study's finite-volume peak that shares no code with the
+    /// solver (the envelope's stress alone is the material's).
+    #[test]
+    fn a_long_specimens_support_sees_the_precursor_stopped_by_the_support() {
+        let m = crate::bench::materials::resolve("cement-384").unwrap();
+        let foam = m.fv_foam().unwrap();
+        let env = foam.env;
+        let (e, ep) = (env.e_pa, env.eps_p0);
+        let jump = |eps: f64| (env.stress(eps) - env.sigma_p0()) * (eps - ep) - e * ep * ep;
+        let (mut lo, mut hi) = (ep, 0.999);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if jump(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let want = env.stress(0.5 * (lo + hi));
+        let limits = crate::physics::work::Limits::default();
+        for (p0, t0) in [(1.1e6, 4.9e-3), (2.5e6, 2e-3)] {
+            let load = Load::Triangle { p0, t0 };
+            let l = 5.0 * m.rppl.compaction(&load).unwrap().l_cr_m;
+            let peak = fv_peak(foam, &load, l, 400, &limits).unwrap().unwrap();
+            // the captured shock's level under the ring average: found within 0.05% (426.5
+            // against 426.3 kPa, 11% over sigma_p0), held to 1%
+            assert!((peak / want - 1.0).abs() < 0.01, "{p0}: {peak} vs {want}");
+        }
+    }
+
     /// The front's extent in the finite volumes against the RPPL's closed form with the
     /// finite volumes' own strain behind the front: the momentum balance of Eqs 3.8-3.11
     /// (L_cr = u_fc / eps, u_fc^2 = 2 eps I / rho) holds for any locking strain, so the two
