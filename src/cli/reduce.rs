@@ -221,10 +221,7 @@ fn print_transmitted(r: &ShotReduction) {
             t.regime
         );
         if let Some(v) = &t.verdicts {
-            println!(
-                "               given the figures' uncertainties: enhanced with P = {:.3}, above the applied peak with P = {:.3}; {} holds with P = {:.3}",
-                v.enhanced, v.above_applied, t.regime, v.regime
-            );
+            println!("               {}", v.text(t.regime));
         }
     }
     if let Some(i) = r.impulse_ratio {

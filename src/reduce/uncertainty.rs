@@ -1089,6 +1089,18 @@ pub struct Verdicts {
     pub regime: f64,
 }
 
+impl Verdicts {
+    /// The verdicts in words, for the pulse given `regime`: "given the figures'
+    /// uncertainties: enhanced with P = 0.998, above the applied peak with P = 0.000;
+    /// enhanced holds with P = 0.998" (the reduction's text).
+    pub fn text(&self, regime: crate::analysis::pulse::Regime) -> String {
+        format!(
+            "given the figures' uncertainties: enhanced with P = {:.3}, above the applied peak with P = {:.3}; {} holds with P = {:.3}",
+            self.enhanced, self.above_applied, regime, self.regime
+        )
+    }
+}
+
 /// The probability that `x` (standard uncertainty `u`) is above `limit`: 1 or 0 when `u` is
 /// zero.
 pub fn above(x: f64, u: f64, limit: f64) -> f64 {
