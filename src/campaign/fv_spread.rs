@@ -87,6 +87,7 @@ pub(super) fn spread(
             continue;
         };
         let Some(shot) = shots.iter().find(|s| s.shot_id == m.blast_shot) else {
+            note(m, "the blast's shot is not among the reduced ones");
             continue;
         };
         let Some(material) = shot
@@ -94,6 +95,7 @@ pub(super) fn spread(
             .as_ref()
             .and_then(|s| crate::bench::materials::resolve(&s.material).ok())
         else {
+            note(m, "its material is not in the library");
             continue;
         };
         if material.spread.parameters().is_empty() {
@@ -105,6 +107,10 @@ pub(super) fn spread(
             shot.rod.as_ref().map(|d| d.rod()),
             material.fv_foam(),
         ) else {
+            note(
+                m,
+                "the blast's traces, its rod or the material's envelope are not known",
+            );
             continue;
         };
         let cells = cells.min(m.fv_cells.unwrap_or(cells));
@@ -159,7 +165,10 @@ pub(super) fn spread(
         .par_iter()
         .map(|j| {
             let sizes = ensemble::Settings {
-                max_draws: most.clamp(least, SPREAD_MAX_DRAWS.min(settings.spread.max_draws)),
+                // never below the least ensemble (clamp would panic on a cap under it)
+                max_draws: most
+                    .min(SPREAD_MAX_DRAWS.min(settings.spread.max_draws))
+                    .max(least),
                 ..settings.spread
             };
             let r = one(j, sizes, settings);
