@@ -8,7 +8,6 @@ pub mod analysis;
 pub mod bench;
 pub mod calibration;
 pub mod campaign;
-pub mod cli;
 pub mod compare;
 pub mod dsp;
 pub mod error;

@@ -1,6 +1,8 @@
 //! The `blastlab` binary: the library's command line. Errors are printed with their causes;
 //! the exit code is 2 for bad input, 1 for other failures.
 
+mod cli;
+
 use std::process::ExitCode;
 
 /// The library's allocator (`blastlab::huge_pages`: blocks of 2 MiB and more on huge pages),
@@ -50,13 +52,13 @@ fn main() -> ExitCode {
     }));
     install_hdf5_guard();
     blastlab::huge_pages::keep_freed_memory();
-    let result = blastlab::cli::run();
+    let result = cli::run();
     report_peak_memory();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", blastlab::cli::message(&e));
-            ExitCode::from(blastlab::cli::exit_code(&e))
+            eprintln!("error: {}", e.message());
+            ExitCode::from(e.exit_code())
         }
     }
 }

@@ -1,9 +1,10 @@
 //! One error trait (docs/ARCHITECTURE.md, "a typed error per layer"): every error type of the
-//! library says whether it is bad input (`blastlab::error::Blame`), and the command line's
-//! exit code asks every one of them. This test reads the sources: an error type without the
-//! trait, or missing from `cli::exit_code`'s list, would be a cause the exit code cannot
-//! see (it would exit 1 on a user's mistake, or 2 on a failure); and a command that turns a
-//! typed error into a string loses what it says about itself.
+//! library says whether it is bad input (`blastlab::error::Blame`), and the front ends ask
+//! the error itself as it leaves the library (`blastlab::error::Failure`: `From` every
+//! `Blame` error), never a list of types. This test reads the sources: an error type without
+//! the trait would be an error no front end could take with `?`; a list of types to
+//! downcast to would be a second answer to keep in step with the first; and a command that
+//! turns a typed error into a string loses what it says about itself.
 
 mod common;
 use common::{root, rust_files};
@@ -50,28 +51,39 @@ fn implements_blame(text: &str, name: &str) -> bool {
 }
 
 #[test]
-fn every_error_type_answers_for_itself_and_the_exit_code_asks_it() {
+fn every_error_type_answers_for_itself_and_no_front_end_keeps_a_list() {
     let mut files = Vec::new();
     rust_files(&root().join("src"), &mut files);
-    let cli = std::fs::read_to_string(root().join("src/cli/mod.rs")).unwrap();
-    let list_start = cli.find("every!(").expect("cli::blame's list");
-    let list = &cli[list_start..list_start + cli[list_start..].find(");").unwrap()];
+    rust_files(&root().join("python/src"), &mut files);
     let mut seen = 0;
     let mut faults = Vec::new();
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
+        let rel = f.strip_prefix(root()).unwrap().display().to_string();
         for name in error_types(&text) {
             seen += 1;
-            let rel = f.strip_prefix(root()).unwrap().display().to_string();
             if !implements_blame(&text, &name) {
                 faults.push(format!("{rel}: {name} does not implement error::Blame"));
             }
-            let listed = list
-                .split(|c: char| !c.is_alphanumeric() && c != '_')
-                .any(|w| w == name);
-            if !listed {
-                faults.push(format!("{rel}: {name} is not in cli::blame's list"));
-            }
+        }
+        // the exit code asked of a list of error types (what the command line did before
+        // issue 53): a type left out of such a list exits 1 on a user's mistake
+        let lines: Vec<&str> = text.lines().collect();
+        // (one wrapper asking the one cause type it keeps, as `CampaignError::Model` asks
+        // its `CompareError`, is not a list)
+        let asked = lines
+            .iter()
+            .enumerate()
+            .filter(|(i, l)| {
+                l.contains("downcast_ref")
+                    && lines[*i..(i + 4).min(lines.len())]
+                        .iter()
+                        .any(|l| l.contains("is_bad_input()"))
+            })
+            .count();
+        let downcasts_to_blame = text.contains("downcast_ref::<$t>") || asked > 2;
+        if downcasts_to_blame {
+            faults.push(format!("{rel}: asks a list of error types for their blame"));
         }
     }
     // the library's error types as of issue 32 (the parser must find them all)

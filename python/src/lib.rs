@@ -7,7 +7,7 @@
 //! - the long ones (reduce, campaign, the finite volumes) run on a worker thread while the
 //!   calling thread watches for Ctrl-C, which sets the run's stop flag
 //!   (`blastlab::physics::work::Limits::stop`) and raises `KeyboardInterrupt`;
-//! - errors split as the command line's exit code does (`blastlab::cli::exit_code`): bad
+//! - errors split as the command line's exit code does (`blastlab::error::Failure`): bad
 //!   input is `blastlab.BadInput` (a `ValueError`) with the message the command prints, the
 //!   rest `blastlab.Error` (a `RuntimeError`); a panic becomes `blastlab.Error`, never a
 //!   `PanicException`.
@@ -41,8 +41,8 @@ pyo3::create_exception!(
 );
 
 /// A library error as a Python exception, split as the command line splits its exit code.
-pub(crate) fn py_err(e: anyhow::Error) -> PyErr {
-    let msg = blastlab::cli::message(&e);
+pub(crate) fn py_err(e: blastlab::error::Failure) -> PyErr {
+    let msg = e.message();
     // a run stopped by Ctrl-C is Python's own interrupt
     let interrupted = e.chain().any(|c| {
         matches!(
@@ -53,7 +53,7 @@ pub(crate) fn py_err(e: anyhow::Error) -> PyErr {
     if interrupted {
         return pyo3::exceptions::PyKeyboardInterrupt::new_err(msg);
     }
-    if blastlab::cli::exit_code(&e) == 2 {
+    if e.is_bad_input() {
         BadInput::new_err(msg)
     } else {
         Error::new_err(msg)
@@ -78,7 +78,7 @@ fn internal(p: Box<dyn std::any::Any + Send>) -> PyErr {
 /// `f` without the interpreter lock, a panic turned into `blastlab.Error`.
 pub(crate) fn detached<T: Send>(
     py: Python<'_>,
-    f: impl FnOnce() -> anyhow::Result<T> + Send,
+    f: impl FnOnce() -> blastlab::error::Result<T> + Send,
 ) -> PyResult<T> {
     let out = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
     match out {
@@ -93,9 +93,9 @@ pub(crate) fn detached<T: Send>(
 /// `KeyboardInterrupt` is raised once `f` has ended.
 pub(crate) fn interruptible<T: Send>(
     py: Python<'_>,
-    f: impl FnOnce() -> anyhow::Result<T> + Send,
+    f: impl FnOnce() -> blastlab::error::Result<T> + Send,
 ) -> PyResult<T> {
-    type Answer<T> = std::thread::Result<anyhow::Result<T>>;
+    type Answer<T> = std::thread::Result<blastlab::error::Result<T>>;
     let (out, interrupted): (Answer<T>, Option<PyErr>) = py.detach(|| {
         std::thread::scope(|s| {
             let (tx, rx) = std::sync::mpsc::channel();

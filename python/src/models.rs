@@ -53,7 +53,7 @@ pub fn rppl<'py>(
     };
     let answer = crate::detached(py, || {
         let l = blastlab::bench::load::parse(&load)
-            .map_err(|e| blastlab::cli::BadInput(e.to_string()))?;
+            .map_err(|e| blastlab::error::BadInput(e.to_string()))?;
         Ok(blastlab::compare::answers::rppl(
             &foam,
             mat.as_ref().and_then(|m| m.envelope.as_ref()),

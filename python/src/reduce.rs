@@ -223,7 +223,7 @@ pub fn reduce(
         };
         if let Some(spec) = &threat {
             blastlab::reduce::threat::compare(&mut r, spec)
-                .map_err(|e| blastlab::cli::BadInput(format!("threat {e}")))?;
+                .map_err(|e| blastlab::error::BadInput(format!("threat {e}")))?;
         }
         Ok(r)
     })?;

@@ -182,7 +182,7 @@ pub fn shpb(
                 diameter_m,
             },
             None => blastlab::shpb::specimen_of(&rec).ok_or_else(|| {
-                blastlab::cli::BadInput(format!(
+                blastlab::error::BadInput(format!(
                     "{source}: the record gives no specimen.length_mm and specimen.diameter_mm: give specimen=(length, diameter) in metres"
                 ))
             })?,

@@ -2,7 +2,8 @@
 //! `blastlab calibration list|show`.
 
 use super::{print_json, BadInput, PathArg};
-use crate::calibration::store;
+use blastlab::calibration::store;
+use blastlab::error::Result;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -15,7 +16,7 @@ pub struct Args {
     #[arg(long)]
     rod: String,
     /// The reference pressure channel.
-    #[arg(long, default_value = crate::dsp::condition::UPSTREAM_CHANNEL)]
+    #[arg(long, default_value = blastlab::dsp::condition::UPSTREAM_CHANNEL)]
     reference: String,
     /// Moving-average window: `auto` (each shot's ring period) or a duration.
     #[arg(long, default_value = "auto")]
@@ -40,9 +41,9 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let window = super::window_flag(&a.window)?;
-    let fitted = crate::calibration::fit::fit_named_rod(
+    let fitted = blastlab::calibration::fit::fit_named_rod(
         &a.files,
         &a.rod,
         &a.reference,
@@ -58,7 +59,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     );
     let mut out = fitted.to_json();
     if a.save {
-        let dir = crate::calibration::choose::store_dir(a.calibration_dir.as_deref());
+        let dir = blastlab::calibration::choose::store_dir(a.calibration_dir.as_deref());
         let path = fitted.save(&dir, a.date.as_deref())?;
         out["saved"] = json!(path);
     }
@@ -137,7 +138,7 @@ pub enum CalibrationCommand {
     },
 }
 
-pub fn run_store(cmd: CalibrationCommand) -> anyhow::Result<()> {
+pub fn run_store(cmd: CalibrationCommand) -> Result<()> {
     match cmd {
         CalibrationCommand::List {
             rod,

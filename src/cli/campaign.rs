@@ -1,10 +1,11 @@
 //! `blastlab campaign DIR|FILES... [--calibration C | --factor F] [--out DIR] [--json]`: one
-//! call of [`crate::campaign::run`], then its files ([`crate::report::campaign::write`]).
+//! call of [`blastlab::campaign::run`], then its files ([`blastlab::report::campaign::write`]).
 
 use super::reduce::{calibration_choice, model_settings, ReductionFlags, ReportFlags};
 use super::{print_json, PathArg};
-use crate::calibration::choose::store_dir;
-use crate::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
+use blastlab::calibration::choose::store_dir;
+use blastlab::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
+use blastlab::error::Result;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -48,7 +49,7 @@ pub struct Args {
 }
 
 /// The settings the flags give (shared with `demo`).
-pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
+pub fn settings(a: &Args) -> Result<CampaignSettings> {
     if !(a.blast_tolerance.is_finite() && a.blast_tolerance >= 0.0 && a.blast_tolerance < 1.0) {
         return Err(super::BadInput(format!(
             "--blast-tolerance {}: expected a fraction in [0, 1)",
@@ -89,7 +90,7 @@ pub fn settings(a: &Args) -> anyhow::Result<CampaignSettings> {
 /// Where a campaign's results go.
 pub struct Outputs<'a> {
     pub out: Option<&'a PathBuf>,
-    pub report: Option<(&'a PathBuf, crate::report::html::Formats)>,
+    pub report: Option<(&'a PathBuf, blastlab::report::html::Formats)>,
 }
 
 /// Run, write and print.
@@ -98,18 +99,20 @@ pub fn run_with(
     settings: &CampaignSettings,
     outs: Outputs,
     json: bool,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
-        crate::io::check_apart(("--out", o), ("--report", r))?;
+        blastlab::io::check_apart(("--out", o), ("--report", r))?;
     }
     let input = CampaignInput::from_paths(inputs)?;
-    let report = crate::campaign::run(&input, settings)?;
+    let report = blastlab::campaign::run(&input, settings)?;
     let written = match outs.out {
-        Some(o) => Some(crate::report::campaign::write(&report, o)?),
+        Some(o) => Some(blastlab::report::campaign::write(&report, o)?),
         None => None,
     };
     let reported = match outs.report {
-        Some((dir, formats)) => Some(crate::report::html::write_campaign(&report, dir, formats)?),
+        Some((dir, formats)) => Some(blastlab::report::html::write_campaign(
+            &report, dir, formats,
+        )?),
         None => None,
     };
     if json {
@@ -118,7 +121,7 @@ pub fn run_with(
     if let Some(w) = reported {
         println!("report: {}/index.html", w.display());
     }
-    print!("{}", crate::report::campaign::markdown(&report));
+    print!("{}", blastlab::report::campaign::markdown(&report));
     if let Some(w) = written {
         // what was written, as a lab engineer looks for it
         let mut parts = vec!["summary.md, summary.json".to_string()];
@@ -136,7 +139,7 @@ pub fn run_with(
     Ok(())
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let s = settings(&a)?;
     let formats = super::reduce::formats(&a.report.format)?;
     let outs = Outputs {

@@ -1,7 +1,8 @@
 //! `blastlab convert IN OUT [--json]`
 
 use super::{print_json, refuse_overwrite, stamp_provenance, PathArg};
-use crate::record::{read_record, write_record, Layout};
+use blastlab::error::Result;
+use blastlab::record::{read_record, write_record, Layout};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -15,11 +16,11 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let out_layout = Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
     // (`--force`, the global flag, replaces it)
-    if a.output.exists() && !crate::io::force() {
+    if a.output.exists() && !blastlab::io::force() {
         return Err(super::BadInput(format!(
             "{}: exists; give --force to replace it",
             a.output.display()

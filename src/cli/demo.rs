@@ -7,6 +7,7 @@
 //! (the `.blastlab-cache` folder beside the pipeline file, made by the first demo, or
 //! `--cache DIR`), so a second demo makes none.
 
+use blastlab::error::{Failure, Result};
 use std::path::{Path, PathBuf};
 
 /// The shipped pipeline, for a demo run where `pipelines/` is not at hand.
@@ -37,18 +38,18 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let out_dir = super::out_dir(
         a.out_positional.as_deref(),
         a.out_flag.as_deref(),
         Some(Path::new("demo-out")),
     )?;
     let text = std::fs::read_to_string(&a.pipeline).unwrap_or_else(|_| CAMPAIGN_PIPELINE.into());
-    let mut p = crate::pipeline::load_text(&a.pipeline, &text, &[]).or_else(|_| {
+    let mut p = blastlab::pipeline::load_text(&a.pipeline, &text, &[]).or_else(|_| {
         // the shipped pipeline's own folder may be missing where the binary runs
-        let mut spec: crate::pipeline::Spec = toml::from_str(CAMPAIGN_PIPELINE)?;
+        let mut spec: blastlab::pipeline::Spec = toml::from_str(CAMPAIGN_PIPELINE)?;
         spec.inputs.folder = None;
-        Ok::<_, anyhow::Error>(crate::pipeline::Pipeline {
+        Ok::<_, Failure>(blastlab::pipeline::Pipeline {
             path: a.pipeline.clone(),
             spec,
             inputs: vec![a.fixtures.clone()],

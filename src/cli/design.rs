@@ -2,8 +2,9 @@
 //! `blastlab design pi --pulse SHAPE --tau LIST`.
 
 use super::{print_json, BadInput};
-use crate::physics::design::{iso_damage, Pulse};
-use crate::pipeline::design;
+use blastlab::error::{Failure, Result};
+use blastlab::physics::design::{iso_damage, Pulse};
+use blastlab::pipeline::design;
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -59,7 +60,7 @@ enum DesignSub {
 }
 
 /// `k=v,k=v` as (key, text) pairs.
-fn pairs(text: &str, flag: &str) -> anyhow::Result<Vec<(String, String)>> {
+fn pairs(text: &str, flag: &str) -> Result<Vec<(String, String)>> {
     text.split(',')
         .map(|item| {
             let (k, v) = item
@@ -70,7 +71,7 @@ fn pairs(text: &str, flag: &str) -> anyhow::Result<Vec<(String, String)>> {
         .collect()
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     if let Some(DesignSub::Pi {
         pulse,
         tau,
@@ -86,7 +87,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let st_text = a
         .structure
         .ok_or_else(|| BadInput("--structure k=...,m=...,yc=... is required".into()))?;
-    let bad = |m: String| anyhow::Error::from(BadInput(m));
+    let bad = |m: String| Failure::from(BadInput(m));
     let foam = design::foam_from(&pairs(&foam_text, "foam")?).map_err(|m| bad(format!("--{m}")))?;
     let structure = design::structure_from(&pairs(&st_text, "structure")?)
         .map_err(|m| bad(format!("--{m}")))?;
@@ -118,7 +119,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 }
 
 /// `design pi`: the iso-damage points of a pulse shape (Sec 6.2).
-fn run_pi(pulse: &str, tau: &[f64], decay: f64, json: bool) -> anyhow::Result<()> {
+fn run_pi(pulse: &str, tau: &[f64], decay: f64, json: bool) -> Result<()> {
     let shape = match pulse {
         "rectangular" => Pulse::Rectangular,
         "triangular" => Pulse::Triangular,
@@ -134,19 +135,25 @@ fn run_pi(pulse: &str, tau: &[f64], decay: f64, json: bool) -> anyhow::Result<()
     if let Some(bad) = tau.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
         return Err(BadInput(format!("--tau {bad}: tau must be positive")).into());
     }
-    if let Some(bad) = tau.iter().find(|t| **t < crate::physics::design::MIN_TAU) {
+    if let Some(bad) = tau
+        .iter()
+        .find(|t| **t < blastlab::physics::design::MIN_TAU)
+    {
         return Err(BadInput(format!(
             "--tau {bad:e}: below {:e} the p-i point sits on its impulse asymptote (i = 1) and the closed forms lose their digits; use tau >= {:e}",
-            crate::physics::design::MIN_TAU,
-            crate::physics::design::MIN_TAU
+            blastlab::physics::design::MIN_TAU,
+            blastlab::physics::design::MIN_TAU
         ))
         .into());
     }
-    if let Some(bad) = tau.iter().find(|t| **t > crate::physics::design::MAX_TAU) {
+    if let Some(bad) = tau
+        .iter()
+        .find(|t| **t > blastlab::physics::design::MAX_TAU)
+    {
         return Err(BadInput(format!(
             "--tau {bad:e}: past {:e} the p-i point sits on its pressure asymptote (the scan's work grows with tau); use tau <= {:e}",
-            crate::physics::design::MAX_TAU,
-            crate::physics::design::MAX_TAU
+            blastlab::physics::design::MAX_TAU,
+            blastlab::physics::design::MAX_TAU
         ))
         .into());
     }
@@ -169,15 +176,15 @@ type Threat = (f64, f64);
 fn threats_of(
     blasts: &[String],
     specs: &[String],
-) -> anyhow::Result<(Vec<Threat>, Vec<serde_json::Value>)> {
-    let bad = |m: String| anyhow::Error::from(BadInput(m));
+) -> Result<(Vec<Threat>, Vec<serde_json::Value>)> {
+    let bad = |m: String| Failure::from(BadInput(m));
     let mut threats = blasts
         .iter()
         .map(|b| design::threat(b).map_err(|m| bad(format!("--blast {m}"))))
-        .collect::<anyhow::Result<Vec<_>>>()?;
+        .collect::<Result<Vec<_>>>()?;
     let mut named = Vec::new();
     for spec in specs {
-        let t = crate::physics::blast::Threat::parse_spec(spec)
+        let t = blastlab::physics::blast::Threat::parse_spec(spec)
             .map_err(|e| bad(format!("--threat {e}")))?;
         let (p0, i0) = design::reflected(&t).map_err(|m| bad(format!("--threat {m}")))?;
         threats.push((p0, i0));
@@ -195,21 +202,21 @@ fn threats_of(
 /// `--svg DIR`: the design charts (Figs 6.7-6.9); the paths written.
 fn write_charts(
     dir: &std::path::Path,
-    foam: &crate::physics::rppl::Rppl,
-    structure: &crate::physics::design::Structure,
+    foam: &blastlab::physics::rppl::Rppl,
+    structure: &blastlab::physics::design::Structure,
     threats: &[(f64, f64)],
-    rows: &[crate::physics::design::Assessment],
+    rows: &[blastlab::physics::design::Assessment],
     required: f64,
-) -> anyhow::Result<Vec<std::path::PathBuf>> {
+) -> Result<Vec<std::path::PathBuf>> {
     let mut written = Vec::new();
     std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", dir.display()))?;
+        .map_err(|e| Failure::failed(format!("{}: cannot create: {e}", dir.display())))?;
     for (name, text) in
-        crate::report::design_charts::design_charts(foam, structure, threats, rows, required)
+        blastlab::report::design_charts::design_charts(foam, structure, threats, rows, required)
     {
         let path = dir.join(name);
-        crate::io::write_atomic(&path, &text)
-            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+        blastlab::io::write_atomic(&path, &text)
+            .map_err(|e| Failure::failed(format!("{}: cannot write: {e}", path.display())))?;
         written.push(path);
     }
     Ok(written)
@@ -218,7 +225,7 @@ fn write_charts(
 /// The design as a table a person reads.
 fn print_design(
     named: &[serde_json::Value],
-    rows: &[crate::physics::design::Assessment],
+    rows: &[blastlab::physics::design::Assessment],
     required: f64,
     written: &[std::path::PathBuf],
 ) {

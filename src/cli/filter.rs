@@ -1,9 +1,10 @@
 //! `blastlab filter FILE OUT [--window auto|64us] [--calibration C | --factor F] [--json]`
 
 use super::{print_json, refuse_overwrite, BadInput, PathArg};
-use crate::dsp::condition::{condition, ConditionOptions, Conditioned};
-use crate::dsp::window::Window;
-use crate::record::{read_record, Layout, Record};
+use blastlab::dsp::condition::{condition, ConditionOptions, Conditioned};
+use blastlab::dsp::window::Window;
+use blastlab::error::Result;
+use blastlab::record::{read_record, Layout, Record};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -42,12 +43,12 @@ pub struct Args {
 /// The calibration to apply: (factor, where it came from, its filter window if stored).
 type Resolved = (f64, String, Option<f64>);
 
-fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
-    use crate::calibration::choose::{choose_if_any, CalibrationChoice};
+fn resolve(a: &Args, record: &Record) -> Result<Option<Resolved>> {
+    use blastlab::calibration::choose::{choose_if_any, CalibrationChoice};
     if let Some(f) = a.factor {
         // the store's plausibility range, as reduce's factor gets
-        if !crate::calibration::choose::plausible(f) {
-            let (lo, hi) = crate::calibration::store::FACTOR_RANGE;
+        if !blastlab::calibration::choose::plausible(f) {
+            let (lo, hi) = blastlab::calibration::store::FACTOR_RANGE;
             return Err(BadInput(format!(
                 "--factor {f:e}: expected a factor of {lo:e} to {hi:e} Pa per volt (a rod's plausible range)"
             ))
@@ -69,11 +70,11 @@ fn resolve(a: &Args, record: &Record) -> anyhow::Result<Option<Resolved>> {
 
 /// The JSON summary of a conditioning.
 pub fn summary(c: &Conditioned) -> serde_json::Value {
-    let t = |f: Option<crate::dsp::arrival::Front>| f.map(|f| c.time(f.index));
+    let t = |f: Option<blastlab::dsp::arrival::Front>| f.map(|f| c.time(f.index));
     let p1 = c
-        .pressure(crate::dsp::condition::FACE_CHANNEL)
+        .pressure(blastlab::dsp::condition::FACE_CHANNEL)
         .and_then(|p| p.arrival);
-    let p2 = c.pressure(crate::dsp::condition::UPSTREAM_CHANNEL);
+    let p2 = c.pressure(blastlab::dsp::condition::UPSTREAM_CHANNEL);
     json!({
         "window_s": c.window_s,
         "window_source": c.window_source,
@@ -82,7 +83,7 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
         "ring_prominence": c.ring.map(|r| r.prominence),
         "ring_uncertainty_s": c.ring.map(|r| r.uncertainty_s),
         "ring_strongest_hz": c.ring.map(|r| r.strongest_hz),
-        "ring_confidence": c.ring.map(|r| r.confidence(crate::dsp::condition::MIN_PROMINENCE)),
+        "ring_confidence": c.ring.map(|r| r.confidence(blastlab::dsp::condition::MIN_PROMINENCE)),
         "bending_ratio": c.bending_measured.then_some(c.bending_ratio),
         "bending_flagged": c.bending_flagged,
         "arrivals_s": {
@@ -98,17 +99,17 @@ pub fn summary(c: &Conditioned) -> serde_json::Value {
             "decay": a.params.decay,
             "impulse_pa_s": a.impulse_pa_s,
             "residual_rel": a.residual_rel,
-            "poor_fit": a.residual_rel.is_nan() || a.residual_rel > crate::reduce::FIT_WARNING,
+            "poor_fit": a.residual_rel.is_nan() || a.residual_rel > blastlab::reduce::FIT_WARNING,
         })),
         "clipped": c.clipped.iter().map(|(n, k)| json!({"channel": n, "high": k.high, "low": k.low})).collect::<Vec<_>>(),
         "notes": c.notes,
     })
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     Layout::for_output(&a.output)?;
     refuse_overwrite(&a.input, &a.output)?;
-    let hash = crate::provenance::PendingSha256::start(&a.input);
+    let hash = blastlab::provenance::PendingSha256::start(&a.input);
     let loaded = read_record(&a.input)?;
     let record = loaded.record;
     let resolved = resolve(&a, &record)?;
@@ -137,7 +138,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let c =
         condition(&record, &opts).map_err(|e| BadInput(format!("{}: {e}", a.input.display())))?;
     let mut out =
-        crate::reduce::filtered_record(&record, &c, cal.as_ref().map(|(f, s)| (*f, s.as_str())));
+        blastlab::reduce::filtered_record(&record, &c, cal.as_ref().map(|(f, s)| (*f, s.as_str())));
     if out.channels.is_empty() {
         return Err(BadInput(format!(
             "{}: no pressure or strain channels to condition",
@@ -146,7 +147,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .into());
     }
     super::stamp_provenance_with(&mut out, &a.input, "filter", hash)?;
-    crate::record::write_record_packed(&out, &a.output, crate::record::Packing::Derived)?;
+    blastlab::record::write_record_packed(&out, &a.output, blastlab::record::Packing::Derived)?;
     let mut s = summary(&c);
     s["input"] = json!(a.input);
     s["output"] = json!(a.output);
@@ -168,8 +169,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             r.uncertainty_s * 1e6,
             r.frequency_hz / 1e3,
             r.prominence,
-            r.confidence(crate::dsp::condition::MIN_PROMINENCE),
-            if r.prominence < crate::dsp::condition::MIN_PROMINENCE {
+            r.confidence(blastlab::dsp::condition::MIN_PROMINENCE),
+            if r.prominence < blastlab::dsp::condition::MIN_PROMINENCE {
                 ", too weak to set the window"
             } else {
                 ""
@@ -189,7 +190,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             ap.impulse_pa_s / 1e3,
             100.0 * ap.residual_rel
         );
-        if ap.residual_rel.is_nan() || ap.residual_rel > crate::reduce::FIT_WARNING {
+        if ap.residual_rel.is_nan() || ap.residual_rel > blastlab::reduce::FIT_WARNING {
             println!(
                 "  warning: the applied pressure is not Friedlander-shaped (the fit misses it by {:.0}%): use the measured peak and impulse",
                 100.0 * ap.residual_rel

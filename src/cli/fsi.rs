@@ -5,12 +5,13 @@
 
 use super::tube::TubeSpec;
 use super::{print_json, BadInput};
-use crate::io::write_atomic;
-use crate::physics::fsi::{FoamModel, Fsi};
-use crate::physics::fv::{Distal, Drive, Limiter, Problem, Scheme};
-use crate::physics::gas::seed_blast;
-use crate::physics::load::Load;
-use crate::units::{LENGTH, TIME};
+use blastlab::error::{Failure, Result};
+use blastlab::io::write_atomic;
+use blastlab::physics::fsi::{FoamModel, Fsi};
+use blastlab::physics::fv::{Distal, Drive, Limiter, Problem, Scheme};
+use blastlab::physics::gas::seed_blast;
+use blastlab::physics::load::Load;
+use blastlab::units::{LENGTH, TIME};
 use clap::Parser;
 use serde_json::json;
 
@@ -58,13 +59,13 @@ struct TubeLine {
     spec: TubeSpec,
 }
 
-fn bad(m: impl Into<String>) -> anyhow::Error {
+fn bad(m: impl Into<String>) -> Failure {
     BadInput(m.into()).into()
 }
 
-pub fn run(a: FsiArgs) -> anyhow::Result<()> {
+pub fn run(a: FsiArgs) -> Result<()> {
     let (tube, pa) = tube_of(&a.tube)?;
-    let m = crate::bench::materials::resolve(&a.material)?;
+    let m = blastlab::bench::materials::resolve(&a.material)?;
     let mut given = super::Given::default();
     let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
     let t_end = given.quantity("t-end", &a.t_end, TIME, (1e-6, 1.0))?;
@@ -75,7 +76,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
     }
     let foam = foam_model(&a, &m, length, t_end)?;
     let progress = super::progress::listener(a.json);
-    let st = crate::physics::fsi_study::study(
+    let st = blastlab::physics::fsi_study::study(
         &Fsi {
             tube: tube.clone(),
             p_ambient: pa,
@@ -153,7 +154,7 @@ pub fn run(a: FsiArgs) -> anyhow::Result<()> {
 
 /// The tube of `--tube`: the seed's Sec 3.6 blast, or `blastlab tube`'s flags in one
 /// argument; with its ambient pressure (Pa).
-fn tube_of(arg: &str) -> anyhow::Result<(crate::physics::gas::lagrangian::Tube, f64)> {
+fn tube_of(arg: &str) -> Result<(blastlab::physics::gas::lagrangian::Tube, f64)> {
     Ok(match arg.trim().strip_prefix("sec3.6") {
         Some(rest) => {
             let cells = match rest.strip_prefix(':') {
@@ -190,10 +191,10 @@ fn tube_of(arg: &str) -> anyhow::Result<(crate::physics::gas::lagrangian::Tube, 
 /// The foam of `--foam-model`: the seed's RPPL, or the finite volumes (a load envelope needed).
 fn foam_model(
     a: &FsiArgs,
-    m: &crate::physics::material::Material,
+    m: &blastlab::physics::material::Material,
     length: f64,
     t_end: f64,
-) -> anyhow::Result<FoamModel> {
+) -> Result<FoamModel> {
     Ok(match a.foam_model.as_str() {
         "rppl" => FoamModel::Rppl {
             foam: m.rppl,
@@ -228,10 +229,10 @@ fn foam_model(
 fn write_plots(
     dir: &std::path::Path,
     material: &str,
-    st: &crate::physics::fsi_study::Study,
-) -> anyhow::Result<()> {
+    st: &blastlab::physics::fsi_study::Study,
+) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| bad(format!("--out {}: {e}", dir.display())))?;
-    let (face, energy) = crate::report::fsi_charts::fsi_charts(material, st);
+    let (face, energy) = blastlab::report::fsi_charts::fsi_charts(material, st);
     for (name, svg) in [("fsi_face.svg", face), ("fsi_energy.svg", energy)] {
         let path = dir.join(name);
         write_atomic(&path, &svg).map_err(|e| bad(format!("{}: {e}", path.display())))?;

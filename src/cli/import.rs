@@ -1,7 +1,8 @@
 //! `blastlab import FILE... OUT [--rename A1=SG1,...] [--set key=value ...] [--json]`
 
 use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
-use crate::record::{read_record_with, write_record, ImportHints, Layout, MetaValue};
+use blastlab::error::Result;
+use blastlab::record::{read_record_with, write_record, ImportHints, Layout, MetaValue};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -32,7 +33,7 @@ pub struct Args {
     json: bool,
 }
 
-fn split_pair<'a>(arg: &'a str, flag: &str) -> anyhow::Result<(&'a str, &'a str)> {
+fn split_pair<'a>(arg: &'a str, flag: &str) -> Result<(&'a str, &'a str)> {
     arg.split_once('=')
         .map(|(k, v)| (k.trim(), v.trim()))
         .filter(|(k, _)| !k.is_empty())
@@ -59,7 +60,7 @@ fn rename_pairs(arg: &str) -> Vec<String> {
     out
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let (output, inputs) = a
         .paths
         .split_last()
@@ -75,8 +76,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         let (k, v) = split_pair(s, "set")?;
         match k {
             "sample_rate_hz" => {
-                hints.sample_rate_hz =
-                    Some(crate::units::parse_quantity(v, crate::units::FREQUENCY)?)
+                hints.sample_rate_hz = Some(blastlab::units::parse_quantity(
+                    v,
+                    blastlab::units::FREQUENCY,
+                )?)
             }
             "trigger_sample" => {
                 hints.trigger_sample = Some(v.parse().map_err(|_| {
@@ -98,7 +101,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         sets.push((k.to_string(), v.to_string()));
     }
     if let Some(r) = &a.resample {
-        hints.resample_hz = Some(crate::units::parse_quantity(r, crate::units::FREQUENCY)?);
+        hints.resample_hz = Some(blastlab::units::parse_quantity(
+            r,
+            blastlab::units::FREQUENCY,
+        )?);
     }
     let mut renames = Vec::new();
     for r in a.rename.iter().flat_map(|r| rename_pairs(r)) {
@@ -117,7 +123,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let (mut record, join_notes) = if parts.len() == 1 {
         (parts.remove(0).1, Vec::new())
     } else {
-        crate::record::join::join(parts)?
+        blastlab::record::join::join(parts)?
     };
     let loaded = &loaded_all[0];
     let input = &inputs[0];

@@ -1,11 +1,12 @@
 //! `blastlab info FILE [--json]`
 
 use super::{print_json, PathArg};
-use crate::dsp::clipping::{clipping_given, Clipping};
-use crate::record::stats::survey_with_mean;
-use crate::record::text::Shortest;
-use crate::record::ChannelStats;
-use crate::record::{read_record, Loaded};
+use blastlab::dsp::clipping::{clipping_given, Clipping};
+use blastlab::error::Result;
+use blastlab::record::stats::survey_with_mean;
+use blastlab::record::text::Shortest;
+use blastlab::record::ChannelStats;
+use blastlab::record::{read_record, Loaded};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -19,7 +20,7 @@ pub struct Args {
 
 /// Each channel's statistics and clipping from one pass over its samples, the channels on
 /// every core.
-fn surveys(r: &crate::record::Record) -> Vec<(ChannelStats, Clipping)> {
+fn surveys(r: &blastlab::record::Record) -> Vec<(ChannelStats, Clipping)> {
     use rayon::prelude::*;
     r.channels
         .par_iter()
@@ -67,7 +68,7 @@ pub fn describe(loaded: &Loaded) -> serde_json::Value {
     v
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let loaded = read_record(&a.file)?;
     if a.json {
         return print_json(&describe(&loaded));
@@ -85,11 +86,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     );
     if fs > 10e6 {
         // a split-Hopkinson bar's scope: every span of the conditioning is a time
-        let level = crate::dsp::arrival::FrontScale::at(fs).level;
+        let level = blastlab::dsp::arrival::FrontScale::at(fs).level;
         println!(
             "rate      {} MHz, past the 10 MHz of a DAQ: the conditioning's spans are times, not samples (a level {} us = {level} samples), so its figures do not hang on the rate; nothing is decimated",
             Shortest(fs / 1e6),
-            Shortest((crate::dsp::arrival::LEVEL_S * 1e7).round() / 10.0)
+            Shortest((blastlab::dsp::arrival::LEVEL_S * 1e7).round() / 10.0)
         );
     }
     if let Some(rep) = &loaded.import {
@@ -104,8 +105,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
         for c in &rep.columns {
             // a physical unit says how it reaches SI before any figure
-            let si = crate::units::signal_unit(&c.unit)
-                .filter(|u| u.to_si != 1.0 && u.quantity != crate::units::SignalQuantity::Voltage)
+            let si = blastlab::units::signal_unit(&c.unit)
+                .filter(|u| {
+                    u.to_si != 1.0 && u.quantity != blastlab::units::SignalQuantity::Voltage
+                })
                 .map(|u| format!(", x{} to {} before any figure", Shortest(u.to_si), u.si))
                 .unwrap_or_default();
             println!(

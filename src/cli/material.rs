@@ -1,7 +1,8 @@
 //! `blastlab material fit CURVE.csv [--json]` and `blastlab material list`.
 
 use super::{print_json, BadInput, PathArg};
-use crate::physics::material::fit_envelope;
+use blastlab::error::Result;
+use blastlab::physics::material::fit_envelope;
 use serde_json::json;
 
 #[derive(clap::Subcommand)]
@@ -23,13 +24,13 @@ pub enum MaterialCommand {
     },
 }
 
-pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
+pub fn run(cmd: MaterialCommand) -> Result<()> {
     match cmd {
         MaterialCommand::Fit { curve, json } => {
             let path = curve.display().to_string();
             let (strain, stress) = match quasistatic_curve(&curve)? {
                 Some(c) => c,
-                None => crate::bench::load::two_columns(&path, true)?,
+                None => blastlab::bench::load::two_columns(&path, true)?,
             };
             if let Some(e) = strain.iter().find(|e| !(0.0..1.0).contains(*e)) {
                 return Err(BadInput(format!("{path}: strain {e} is outside [0, 1)")).into());
@@ -68,7 +69,7 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
             Ok(())
         }
         MaterialCommand::List { json } => {
-            let lib = crate::bench::materials::library()?;
+            let lib = blastlab::bench::materials::library()?;
             if json {
                 return print_json(&serde_json::to_value(lib.values().collect::<Vec<_>>())?);
             }
@@ -107,16 +108,16 @@ pub fn run(cmd: MaterialCommand) -> anyhow::Result<()> {
 /// channel's `sensitivity_n_per_v`) over the specimen's area, `DISP` (`sensitivity_m_per_v`)
 /// over its length, both from their first sample (the test starts unloaded), up to the
 /// largest strain. None when the file is not such a record.
-fn quasistatic_curve(path: &std::path::Path) -> anyhow::Result<Option<(Vec<f64>, Vec<f64>)>> {
-    let Ok(loaded) = crate::record::read_record(path) else {
+fn quasistatic_curve(path: &std::path::Path) -> Result<Option<(Vec<f64>, Vec<f64>)>> {
+    let Ok(loaded) = blastlab::record::read_record(path) else {
         return Ok(None);
     };
     let r = loaded.record;
-    if r.shot_kind() != crate::record::ShotKind::Quasistatic {
+    if r.shot_kind() != blastlab::record::ShotKind::Quasistatic {
         return Ok(None);
     }
     let name = path.display();
-    use crate::record::specimen_keys as key;
+    use blastlab::record::specimen_keys as key;
     let sp = r.meta.specimen();
     let num = |v: Option<f64>, key: &str| {
         v.filter(|v| *v > 0.0).ok_or_else(|| {
@@ -128,7 +129,7 @@ fn quasistatic_curve(path: &std::path::Path) -> anyhow::Result<Option<(Vec<f64>,
     let length = num(sp.length_mm(), key::LENGTH_MM)? * 1e-3;
     let diameter = num(sp.diameter_mm(), key::DIAMETER_MM)? * 1e-3;
     let area = 0.25 * std::f64::consts::PI * diameter * diameter;
-    let channel = |ch: &str, key: &str| -> anyhow::Result<Vec<f64>> {
+    let channel = |ch: &str, key: &str| -> Result<Vec<f64>> {
         let c = r.channels.iter().find(|c| c.name == ch).ok_or_else(|| {
             BadInput(format!("{name}: a quasistatic record needs a {ch} channel"))
         })?;

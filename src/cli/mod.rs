@@ -29,12 +29,7 @@ mod watch;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
-/// An error in what the user asked for (exit code 2), raised by the command line itself.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct BadInput(pub String);
-
-crate::error::always_bad_input!(BadInput);
+use blastlab::error::{BadInput, Result};
 
 #[derive(Parser)]
 #[command(
@@ -158,11 +153,11 @@ enum Command {
 }
 
 /// Parse the arguments and run the command.
-pub fn run() -> anyhow::Result<()> {
+pub fn run() -> Result<()> {
     use clap::{CommandFactory, FromArgMatches};
     let cli = Cli::from_arg_matches(&negatives_are_values(Cli::command()).get_matches())
         .unwrap_or_else(|e| e.exit());
-    crate::io::set_force(cli.force);
+    blastlab::io::set_force(cli.force);
     match cli.command {
         Command::Info(a) => info::run(a),
         Command::Convert(a) => convert::run(a),
@@ -203,101 +198,7 @@ fn negatives_are_values(c: clap::Command) -> clap::Command {
     c
 }
 
-/// The error with its causes, each once: a cause whose text the message already ends with
-/// (an error that names its source in its own text) is not repeated. What `blastlab` prints
-/// after `error: ` (and the Python package's exceptions carry).
-pub fn message(e: &anyhow::Error) -> String {
-    let mut m = String::new();
-    for cause in e.chain() {
-        let c = cause.to_string();
-        if m.is_empty() {
-            m = c;
-        } else if !m.ends_with(&c) {
-            m = format!("{m}: {c}");
-        }
-    }
-    m
-}
-
-/// Exit code for an error: 2 for bad input (the user's files or arguments), 1 otherwise.
-/// Each layer's error says whether it is bad input ([`crate::error::Blame`]); the first
-/// error of blastlab's in the chain of causes decides (an outer error answers for what it
-/// wraps). An error of no blastlab type (an I/O error with no context) is a failure: 1.
-pub fn exit_code(err: &anyhow::Error) -> u8 {
-    if err.chain().find_map(blame).unwrap_or(false) {
-        2
-    } else {
-        1
-    }
-}
-
-/// Whether `cause` is bad input, when it is one of blastlab's errors. Every error type of
-/// the library is listed here (`tests/errors.rs` fails on one left out): `anyhow` finds a
-/// cause only by its type, and a trait object cannot be asked for its other traits.
-fn blame(cause: &(dyn std::error::Error + 'static)) -> Option<bool> {
-    use crate::error::Blame;
-    macro_rules! every {
-        ($($t:ty),* $(,)?) => {
-            $(if let Some(e) = cause.downcast_ref::<$t>() {
-                return Some(e.is_bad_input());
-            })*
-        };
-    }
-    every!(
-        BadInput,
-        crate::units::UnitError,
-        crate::names::BadName,
-        crate::io::OutputError,
-        crate::physics::Setting,
-        crate::physics::Stalled,
-        crate::physics::work::TooMuchWork,
-        crate::physics::work::Interrupted,
-        crate::physics::rod::GeometryError,
-        crate::physics::material::FoamError,
-        crate::physics::rppl::RpplError,
-        crate::physics::blast::BlastError,
-        crate::physics::exact::gas_riemann::GasError,
-        crate::physics::gas::euler::EulerError,
-        crate::physics::fv::FvError,
-        crate::physics::fsi::FsiError,
-        crate::bench::materials::MaterialError,
-        crate::bench::rods::RodError,
-        crate::bench::bars::BarError,
-        crate::shpb::ShpbError,
-        crate::shpb::outputs::NoMaterial,
-        crate::bench::tube::TubeSpecError,
-        crate::bench::tube::matching::MatchError,
-        crate::record::RecordError,
-        crate::record::mcap::ChunkError,
-        crate::record::model::NotStrains,
-        crate::dsp::condition::DspError,
-        crate::dsp::window::WindowError,
-        crate::calibration::fit::CalibrationError,
-        crate::calibration::store::StoreError,
-        crate::calibration::store::Implausible,
-        crate::calibration::choose::ChooseError,
-        crate::compare::CompareError,
-        crate::compare::FvCellsError,
-        crate::compare::UnknownModel,
-        crate::compare::answers::RpplAnswerError,
-        crate::bench::load::LoadSpecError,
-        crate::bench::load::ColumnsError,
-        crate::reduce::ReduceError,
-        crate::twin::ScenarioError,
-        crate::twin::instruments::TwinError,
-        crate::twin::bar_shot::BarShotError,
-        crate::twin::faults::FaultSpecError,
-        crate::twin::faults::FaultProblem,
-        crate::campaign::CampaignError,
-        crate::report::png::PngError,
-        crate::pipeline::PipelineError,
-        crate::pipeline::design::DesignInputError,
-        crate::study::StudyError,
-    );
-    None
-}
-
-/// The limits of a solver's work (`crate::physics::work`), shared by the commands that run
+/// The limits of a solver's work (`blastlab::physics::work`), shared by the commands that run
 /// one.
 #[derive(clap::Args, Debug, Clone)]
 pub struct WorkFlags {
@@ -311,8 +212,8 @@ pub struct WorkFlags {
 }
 
 impl WorkFlags {
-    pub fn limits(&self) -> crate::physics::work::Limits {
-        crate::physics::work::Limits {
+    pub fn limits(&self) -> blastlab::physics::work::Limits {
+        blastlab::physics::work::Limits {
             max_cell_updates: self.max_work,
             max_bytes: self.max_memory,
         }
@@ -392,9 +293,9 @@ impl Given {
         &mut self,
         flag: &str,
         text: &str,
-        dim: crate::units::Dim,
+        dim: blastlab::units::Dim,
         (lo, hi): (f64, f64),
-    ) -> anyhow::Result<f64> {
+    ) -> Result<f64> {
         let v = quantity_flag(text, flag, dim, (lo, hi))?;
         let unit = dim.si_unit();
         self.0
@@ -421,10 +322,10 @@ impl Given {
 fn quantity_flag(
     text: &str,
     flag: &str,
-    dim: crate::units::Dim,
+    dim: blastlab::units::Dim,
     (lo, hi): (f64, f64),
-) -> anyhow::Result<f64> {
-    let v = crate::units::parse_quantity(text, dim)?;
+) -> Result<f64> {
+    let v = blastlab::units::parse_quantity(text, dim)?;
     if v >= lo && v <= hi {
         return Ok(v);
     }
@@ -457,9 +358,9 @@ fn quantity_flag(
 
 /// Refuse to write over an input (raw records are never modified), into a folder, or to a
 /// path no file system takes.
-fn refuse_overwrite(input: &Path, output: &Path) -> anyhow::Result<()> {
+fn refuse_overwrite(input: &Path, output: &Path) -> Result<()> {
     // a path no file system takes (a NUL, a name past 255 bytes) is the user's input
-    crate::io::check_output_path(output)?;
+    blastlab::io::check_output_path(output)?;
     if output.is_dir() {
         return Err(BadInput(format!(
             "{}: is a folder; name the record file to write",
@@ -480,33 +381,33 @@ fn refuse_overwrite(input: &Path, output: &Path) -> anyhow::Result<()> {
 }
 
 /// Print JSON (pretty, with a final newline) to stdout.
-fn print_json(v: &serde_json::Value) -> anyhow::Result<()> {
+fn print_json(v: &serde_json::Value) -> Result<()> {
     println!("{}", serde_json::to_string_pretty(v)?);
     Ok(())
 }
 
-/// Set the provenance keys of a derived record ([`crate::record::Record::stamp_provenance`]).
+/// Set the provenance keys of a derived record ([`blastlab::record::Record::stamp_provenance`]).
 fn stamp_provenance(
-    record: &mut crate::record::Record,
+    record: &mut blastlab::record::Record,
     input: &Path,
     action: &str,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     stamp_provenance_with(
         record,
         input,
         action,
-        crate::provenance::PendingSha256::start(input),
+        blastlab::provenance::PendingSha256::start(input),
     )
 }
 
 /// [`stamp_provenance`] with the hash started earlier.
 fn stamp_provenance_with(
-    record: &mut crate::record::Record,
+    record: &mut blastlab::record::Record,
     input: &Path,
     action: &str,
-    hash: crate::provenance::PendingSha256,
-) -> anyhow::Result<()> {
-    let hash = crate::record::wait_digest(hash, input)?;
+    hash: blastlab::provenance::PendingSha256,
+) -> Result<()> {
+    let hash = blastlab::record::wait_digest(hash, input)?;
     record.stamp_provenance(action, &input.to_string_lossy(), &hash);
     Ok(())
 }
@@ -520,7 +421,7 @@ fn out_dir(
     positional: Option<&Path>,
     flag: Option<&Path>,
     default: Option<&Path>,
-) -> anyhow::Result<PathBuf> {
+) -> Result<PathBuf> {
     match (positional, flag, default) {
         (Some(p), Some(f), _) if p != f => Err(BadInput(format!(
             "two output folders: {} and --out {}; give one",
@@ -535,50 +436,19 @@ fn out_dir(
     }
 }
 
-/// Parse `--window calibration|auto|DURATION` ([`crate::dsp::window::Window::parse`]: one
+/// Parse `--window calibration|auto|DURATION` ([`blastlab::dsp::window::Window::parse`]: one
 /// rule for every command that filters).
-pub fn window_flag(text: &str) -> anyhow::Result<crate::dsp::window::Window> {
-    crate::dsp::window::Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
+pub fn window_flag(text: &str) -> Result<blastlab::dsp::window::Window> {
+    blastlab::dsp::window::Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
 }
 
-/// Parse `--uncertainty linear|mc[:DRAWS]` ([`crate::reduce::uncertainty::Method::parse`]).
-pub fn uncertainty_flag(text: &str) -> anyhow::Result<crate::reduce::uncertainty::Method> {
-    crate::reduce::uncertainty::Method::parse(text)
+/// Parse `--uncertainty linear|mc[:DRAWS]` ([`blastlab::reduce::uncertainty::Method::parse`]).
+pub fn uncertainty_flag(text: &str) -> Result<blastlab::reduce::uncertainty::Method> {
+    blastlab::reduce::uncertainty::Method::parse(text)
         .map_err(|e| BadInput(format!("--uncertainty {e}")).into())
 }
 
-/// Parse `--cells N|auto[:TOL]` ([`crate::compare::FvCells::parse`]).
-pub fn cells_flag(text: &str) -> anyhow::Result<crate::compare::FvCells> {
-    crate::compare::FvCells::parse(text).map_err(|e| BadInput(format!("--{e}")).into())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::exit_code;
-    use crate::physics::fv::FvError;
-
-    #[test]
-    fn a_models_errors_split_as_the_request_or_the_run() {
-        let setting = FvError::Setting(crate::physics::Setting {
-            what: "the CFL number",
-            expected: "in (0, 1]",
-            got: "1.5".into(),
-        });
-        let stalled = FvError::Stalled(crate::physics::Stalled {
-            t_s: 1e-3,
-            why: "the time step fell to zero".into(),
-        });
-        // as the command line and the Python package meet them: wrapped in context
-        let wrapped = |e: FvError| anyhow::Error::new(e).context("model fv");
-        assert_eq!(exit_code(&wrapped(setting)), 2);
-        assert_eq!(exit_code(&wrapped(stalled)), 1);
-        let no_load = crate::compare::answers::RpplAnswerError::NoLoad {
-            load: "step:-1MPa".into(),
-        };
-        assert_eq!(exit_code(&anyhow::Error::new(no_load)), 2);
-        assert_eq!(
-            exit_code(&anyhow::anyhow!("a disk that will not take a file")),
-            1
-        );
-    }
+/// Parse `--cells N|auto[:TOL]` ([`blastlab::compare::FvCells::parse`]).
+pub fn cells_flag(text: &str) -> Result<blastlab::compare::FvCells> {
+    blastlab::compare::FvCells::parse(text).map_err(|e| BadInput(format!("--{e}")).into())
 }

@@ -1,9 +1,10 @@
 //! `blastlab model rppl (--rho R --sigma0 S --eps-d E) [--length L] --load SPEC [--json]`
 
 use super::{print_json, BadInput};
-use crate::compare::answers::RpplAnswer;
-use crate::physics::rppl::Rppl;
-use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, PRESSURE};
+use blastlab::compare::answers::RpplAnswer;
+use blastlab::error::Result;
+use blastlab::physics::rppl::Rppl;
+use blastlab::units::{parse_quantity, DENSITY, DIMENSIONLESS, PRESSURE};
 
 #[derive(clap::Subcommand)]
 pub enum ModelCommand {
@@ -54,7 +55,7 @@ pub struct RpplArgs {
     json: bool,
 }
 
-pub fn run(cmd: ModelCommand) -> anyhow::Result<()> {
+pub fn run(cmd: ModelCommand) -> Result<()> {
     match cmd {
         ModelCommand::Rppl(a) => rppl(a),
         ModelCommand::Fv(a) => super::model_fv::run(a),
@@ -75,7 +76,7 @@ fn print_head(given: &super::Given, foam: &Rppl) {
     );
 }
 
-fn rppl(a: RpplArgs) -> anyhow::Result<()> {
+fn rppl(a: RpplArgs) -> Result<()> {
     let need = |v: &Option<String>, flag: &str| {
         v.clone()
             .ok_or_else(|| BadInput(format!("--{flag} is required (or --material)")))
@@ -83,7 +84,7 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
     let material = a
         .material
         .as_deref()
-        .map(crate::bench::materials::resolve)
+        .map(blastlab::bench::materials::resolve)
         .transpose()?;
     let mut given = super::Given::default();
     let foam = match &material {
@@ -94,13 +95,13 @@ fn rppl(a: RpplArgs) -> anyhow::Result<()> {
             eps_d: parse_quantity(&need(&a.eps_d, "eps-d")?, DIMENSIONLESS)?,
         },
     };
-    let load = crate::bench::load::parse(&a.load)?;
+    let load = blastlab::bench::load::parse(&a.load)?;
     let length = a
         .length
         .as_deref()
-        .map(|l| given.quantity("length", l, crate::units::LENGTH, (1e-4, 10.0)))
+        .map(|l| given.quantity("length", l, blastlab::units::LENGTH, (1e-4, 10.0)))
         .transpose()?;
-    let answer = crate::compare::answers::rppl(
+    let answer = blastlab::compare::answers::rppl(
         &foam,
         material.as_ref().and_then(|m| m.envelope.as_ref()),
         material.as_ref().map(|m| m.name.as_str()),

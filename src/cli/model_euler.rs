@@ -2,9 +2,10 @@
 //! solution (seed Sec 3.5; Toro's tests).
 
 use super::{print_json, BadInput};
-use crate::physics::exact::gas_riemann::{star, Prim};
-use crate::physics::gas::euler::{self, GasScheme, Shock1d};
-use crate::units::{parse_quantity, DENSITY, DIMENSIONLESS, LENGTH, PRESSURE, TIME, VELOCITY};
+use blastlab::error::{Failure, Result};
+use blastlab::physics::exact::gas_riemann::{star, Prim};
+use blastlab::physics::gas::euler::{self, GasScheme, Shock1d};
+use blastlab::units::{parse_quantity, DENSITY, DIMENSIONLESS, LENGTH, PRESSURE, TIME, VELOCITY};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -43,7 +44,7 @@ pub struct EulerArgs {
     work: super::WorkFlags,
 }
 
-fn state(text: &str, gamma: f64, flag: &str) -> anyhow::Result<Prim> {
+fn state(text: &str, gamma: f64, flag: &str) -> Result<Prim> {
     let parts: Vec<&str> = text.split(',').collect();
     if parts.len() != 3 {
         return Err(BadInput(format!("--{flag} {text:?}: expected RHO,U,P")).into());
@@ -56,8 +57,8 @@ fn state(text: &str, gamma: f64, flag: &str) -> anyhow::Result<Prim> {
     })
 }
 
-pub fn run(a: EulerArgs) -> anyhow::Result<()> {
-    let bad = |m: String| anyhow::Error::new(BadInput(m));
+pub fn run(a: EulerArgs) -> Result<()> {
+    let bad = |m: String| Failure::from(BadInput(m));
     let gamma = parse_quantity(&a.gamma.to_string(), DIMENSIONLESS)?;
     let left = state(&a.left, gamma, "left")?;
     let right = state(&a.right, gamma, "right")?;

@@ -1,9 +1,10 @@
 //! `blastlab model fv`: the finite-volume foam bar (seed Ch. 4).
 
 use super::{print_json, BadInput};
-use crate::physics::fv::{self, Distal, Drive, Problem, Scheme};
-use crate::physics::material::TensionOverride;
-use crate::units::{
+use blastlab::error::{Failure, Result};
+use blastlab::physics::fv::{self, Distal, Drive, Problem, Scheme};
+use blastlab::physics::material::TensionOverride;
+use blastlab::units::{
     parse_quantity, DIMENSIONLESS, LENGTH, MASS_PER_AREA, PRESSURE, TIME, VELOCITY,
 };
 
@@ -75,17 +76,17 @@ pub struct FvArgs {
     work: super::WorkFlags,
 }
 
-fn bad(m: impl Into<String>) -> anyhow::Error {
+fn bad(m: impl Into<String>) -> Failure {
     BadInput(m.into()).into()
 }
 
-fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
-    let (_, foam) = crate::bench::materials::fv_foam(&a.material)?;
+fn problem(a: &FvArgs, given: &mut super::Given) -> Result<Problem> {
+    let (_, foam) = blastlab::bench::materials::fv_foam(&a.material)?;
     let scheme = Scheme::parse(&a.scheme, &a.limiter)?;
     let drive = match (&a.load, &a.impactor) {
         (Some(_), Some(_)) => return Err(bad("give --load or --impactor, not both")),
         (None, None) => return Err(bad("--load (or --impactor) is required")),
-        (Some(l), None) => Drive::Pressure(crate::bench::load::parse(l)?),
+        (Some(l), None) => Drive::Pressure(blastlab::bench::load::parse(l)?),
         (None, Some(i)) => {
             let (m, v) = i
                 .split_once(':')
@@ -131,8 +132,8 @@ fn problem(a: &FvArgs, given: &mut super::Given) -> anyhow::Result<Problem> {
         foam,
         length_m: given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?,
         cells: match super::cells_flag(&a.cells)? {
-            crate::compare::FvCells::Fixed(n) => n,
-            crate::compare::FvCells::Auto(_) => crate::compare::AUTO_START,
+            blastlab::compare::FvCells::Fixed(n) => n,
+            blastlab::compare::FvCells::Auto(_) => blastlab::compare::AUTO_START,
         },
         cfl: a.cfl,
         scheme,
@@ -178,25 +179,27 @@ fn print_separations(seps: &[fv::solver::Separation], dropped: u64, length: f64)
     }
 }
 
-pub fn run(a: FvArgs) -> anyhow::Result<()> {
+pub fn run(a: FvArgs) -> Result<()> {
     let mut given = super::Given::default();
     let p = problem(&a, &mut given)?;
     // both kinds are the request's: outside the model, or beyond what a run may spend
     // the answer as JSON values is admitted with the run (its profiles and histories)
     if a.json {
         let last = match super::cells_flag(&a.cells)? {
-            crate::compare::FvCells::Fixed(_) => p.clone(),
-            crate::compare::FvCells::Auto(_) => fv::refine::last_rung(&p, crate::compare::AUTO_MAX),
+            blastlab::compare::FvCells::Fixed(_) => p.clone(),
+            blastlab::compare::FvCells::Auto(_) => {
+                fv::refine::last_rung(&p, blastlab::compare::AUTO_MAX)
+            }
         };
         fv::solver::admit_answer(&last, &a.work.limits())?;
     }
     let (sol, refined) = match super::cells_flag(&a.cells)? {
-        crate::compare::FvCells::Fixed(_) => (fv::run_within(&p, &a.work.limits())?, None),
-        crate::compare::FvCells::Auto(tol) => {
+        blastlab::compare::FvCells::Fixed(_) => (fv::run_within(&p, &a.work.limits())?, None),
+        blastlab::compare::FvCells::Auto(tol) => {
             let r = fv::refine::refine(
                 &p,
                 tol,
-                crate::compare::AUTO_MAX,
+                blastlab::compare::AUTO_MAX,
                 &a.work.limits(),
                 fv::refine::distal_figures,
             )?;
@@ -206,7 +209,7 @@ pub fn run(a: FvArgs) -> anyhow::Result<()> {
     let cells = refined.as_ref().map_or(p.cells, |d| d.cells);
     let e = sol.energy;
     let i = sol.impulse;
-    let peak = crate::compare::answers::fv_peak(&sol);
+    let peak = blastlab::compare::answers::fv_peak(&sol);
     if !a.json {
         if let Some(g) = given.line() {
             println!("{g}");
@@ -253,7 +256,7 @@ pub fn run(a: FvArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let mut out = crate::compare::answers::fv_json(&a.material, &sol);
+    let mut out = blastlab::compare::answers::fv_json(&a.material, &sol);
     if let Some(d) = &refined {
         out["refinement"] = serde_json::to_value(d)?;
     }

@@ -2,7 +2,7 @@
 //! otherwise (logs, CI), nothing with `--json` (stdout is then the answer and stderr stays
 //! for errors).
 
-use crate::progress::{Progress, ProgressRef};
+use blastlab::progress::{Progress, ProgressRef};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::HashMap;
 use std::io::IsTerminal;

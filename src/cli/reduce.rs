@@ -1,10 +1,11 @@
 //! `blastlab reduce FILE... [--calibration C | --factor F] [--models rppl,fv|none] [--out DIR]
-//! [--json]`: one call of [`crate::reduce::shot`] per file.
+//! [--json]`: one call of [`blastlab::reduce::shot`] per file.
 
 use super::{print_json, BadInput, PathArg};
-use crate::calibration::choose::{store_dir, CalibrationChoice};
-use crate::compare::ModelSettings;
-use crate::reduce::{ReduceSettings, ShotReduction};
+use blastlab::calibration::choose::{store_dir, CalibrationChoice};
+use blastlab::compare::ModelSettings;
+use blastlab::error::{Failure, Result};
+use blastlab::reduce::{ReduceSettings, ShotReduction};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -86,19 +87,19 @@ pub struct Args {
     json: bool,
 }
 
-pub use crate::report::XT_ROWS;
+pub use blastlab::report::XT_ROWS;
 
 /// Parse `--format`.
-pub fn formats(text: &str) -> anyhow::Result<crate::report::html::Formats> {
-    crate::report::html::Formats::parse(text)
+pub fn formats(text: &str) -> Result<blastlab::report::html::Formats> {
+    blastlab::report::html::Formats::parse(text)
         .ok_or_else(|| BadInput(format!("--format {text}: expected svg, png or svg,png")).into())
 }
 
 /// Parse `--models` ([`ModelSettings::named`]) and `--cells`.
-pub fn model_settings(f: &ReductionFlags) -> anyhow::Result<ModelSettings> {
+pub fn model_settings(f: &ReductionFlags) -> Result<ModelSettings> {
     let text = &f.models;
     let mut m = ModelSettings::named(text.split(',').map(str::trim), !f.no_sweep).map_err(
-        |e| -> anyhow::Error {
+        |e| -> Failure {
             BadInput(format!(
                 "--models {text}: {e}; expected rppl, fv, rppl,fv or none"
             ))
@@ -115,7 +116,7 @@ pub fn calibration_choice(
     calibration: &Option<String>,
     factor: Option<f64>,
     dir: &Option<PathBuf>,
-) -> anyhow::Result<Option<CalibrationChoice>> {
+) -> Result<Option<CalibrationChoice>> {
     Ok(CalibrationChoice::given(
         factor,
         calibration.clone(),
@@ -133,7 +134,7 @@ pub fn print_text(r: &ShotReduction) {
     print_applied(r);
     print_transmitted(r);
     if let Some(b) = &r.uncertainty {
-        print!("{}", crate::reduce::uncertainty::text(b));
+        print!("{}", blastlab::reduce::uncertainty::text(b));
     }
     print_models(r);
     print_direct(r);
@@ -257,7 +258,7 @@ fn print_models(r: &ShotReduction) {
         if let Some(s) = &m.spread {
             println!(
                 "  RPPL band    {}",
-                crate::report::campaign::rppl_spread_text(s)
+                blastlab::report::campaign::rppl_spread_text(s)
             );
         }
         if let Some(i) = &m.implied {
@@ -325,10 +326,10 @@ fn print_direct(r: &ShotReduction) {
 
 /// The channels' verdicts and the warnings.
 fn print_instruments(r: &ShotReduction) {
-    let faults: Vec<&crate::dsp::health::Finding> = r
+    let faults: Vec<&blastlab::dsp::health::Finding> = r
         .instruments
         .iter()
-        .filter(|f| f.is_fault() || f.action != crate::dsp::health::Action::None)
+        .filter(|f| f.is_fault() || f.action != blastlab::dsp::health::Action::None)
         .collect();
     if faults.is_empty() {
         println!("  instruments  all {} channels ok", r.instruments.len());
@@ -351,7 +352,7 @@ fn pct(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:+.1}%", 100.0 * x))
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let f = &a.flags;
     let settings = ReduceSettings {
         calibration: calibration_choice(&f.calibration, f.factor, &f.calibration_dir)?
@@ -359,7 +360,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         window: super::window_flag(&f.window)?,
         models: model_settings(f)?,
         rods_dir: f.rods_dir.clone(),
-        reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
+        reference: blastlab::dsp::condition::UPSTREAM_CHANNEL.into(),
         keep_traces: a.out.is_some() || a.report.report.is_some(),
         uncertainty: super::uncertainty_flag(&f.uncertainty)?,
     };
@@ -369,25 +370,25 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let formats = formats(&a.report.format)?;
     if let (Some(o), Some(r)) = (&a.out, &a.report.report) {
-        crate::io::check_apart(("--out", o), ("--report", r))?;
+        blastlab::io::check_apart(("--out", o), ("--report", r))?;
     }
     let stage = match &a.out {
-        Some(out) => Some(crate::io::Staged::new(out)?),
+        Some(out) => Some(blastlab::io::Staged::new(out)?),
         None => None,
     };
     let mut all = Vec::new();
-    let mut pressure_only: Vec<crate::reduce::pressure::PressureShot> = Vec::new();
+    let mut pressure_only: Vec<blastlab::reduce::pressure::PressureShot> = Vec::new();
     for f in &a.files {
         // a record with pressures and no gauges is reduced for what its pressures hold,
-        // with no rod and no calibration (crate::reduce::pressure)
-        let rec = crate::record::read_record(f)
-            .map_err(crate::reduce::ReduceError::from)?
+        // with no rod and no calibration (blastlab::reduce::pressure)
+        let rec = blastlab::record::read_record(f)
+            .map_err(blastlab::reduce::ReduceError::from)?
             .record;
-        if crate::reduce::pressure::is_pressure_only(&rec) {
-            let r = crate::reduce::pressure::shot_file(f, Some(&rec))?;
+        if blastlab::reduce::pressure::is_pressure_only(&rec) {
+            let r = blastlab::reduce::pressure::shot_file(f, Some(&rec))?;
             let taken = all
                 .iter()
-                .map(|o: &crate::reduce::ShotReduction| {
+                .map(|o: &blastlab::reduce::ShotReduction| {
                     (&o.shot_id, o.source.as_ref().map(|s| s.file.clone()))
                 })
                 .chain(
@@ -412,16 +413,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             pressure_only.push(r);
             continue;
         }
-        let mut r = crate::reduce::shot_file(f, Some(&rec), &settings)?;
+        let mut r = blastlab::reduce::shot_file(f, Some(&rec), &settings)?;
         let file = f.display().to_string();
         if let Some(spec) = &a.threat {
-            crate::reduce::threat::compare(&mut r, spec)
+            blastlab::reduce::threat::compare(&mut r, spec)
                 .map_err(|e| super::BadInput(format!("--threat {e}")))?;
         }
         // one shot id, one folder and one page: a second record of it would replace the first
         if let Some(first) = all
             .iter()
-            .find(|o: &&crate::reduce::ShotReduction| o.shot_id == r.shot_id)
+            .find(|o: &&blastlab::reduce::ShotReduction| o.shot_id == r.shot_id)
         {
             return Err(super::BadInput(format!(
                 "the same shot {} is in {} and {file}: give each record once, or set one's shot_id (blastlab import --set shot_id=...)",
@@ -431,7 +432,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .into());
         }
         if let Some(s) = &stage {
-            crate::report::shot::write_into(s, &format!("{}/", r.shot_id), &r)?;
+            blastlab::report::shot::write_into(s, &format!("{}/", r.shot_id), &r)?;
         }
         all.push(r);
     }
@@ -440,7 +441,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         None => None,
     };
     let reported = match &a.report.report {
-        Some(dir) if !all.is_empty() => Some(crate::report::html::write_shots(&all, dir, formats)?),
+        Some(dir) if !all.is_empty() => {
+            Some(blastlab::report::html::write_shots(&all, dir, formats)?)
+        }
         _ => None,
     };
     if a.json {

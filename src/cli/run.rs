@@ -1,10 +1,11 @@
 //! `blastlab run PIPELINE [--only OUTPUT]... [--explain] [--set stage.key=value]...
-//! [--cache DIR] [--json] [--watch]`: one call of [`crate::pipeline::run`] (or
-//! [`crate::pipeline::plan`] with `--explain`; with `--watch` one a round, as the DAQ writes
+//! [--cache DIR] [--json] [--watch]`: one call of [`blastlab::pipeline::run`] (or
+//! [`blastlab::pipeline::plan`] with `--explain`; with `--watch` one a round, as the DAQ writes
 //! into the pipeline's folder: [`super::watch`]).
 
 use super::{print_json, BadInput};
-use crate::pipeline::{self, Output, Pipeline};
+use blastlab::error::Result;
+use blastlab::pipeline::{self, Output, Pipeline};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -62,7 +63,7 @@ pub fn execute(
     explain: bool,
     json: bool,
     summary_json: bool,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     if explain {
         let plan = pipeline::plan(p, only, cache)?;
         if json {
@@ -120,7 +121,7 @@ pub fn execute(
     Ok(())
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let p = pipeline::load(&a.pipeline, &a.sets)?;
     let cache = a
         .cache

@@ -1,11 +1,12 @@
 //! `blastlab shpb FILE --bar NAME|PATH [--specimen LENGTH:DIAMETER] [--incident CH]
 //! [--transmitted CH] [--mode compression|tension] [--method one-wave|two-wave|three-wave]
 //! [--dispersion pochhammer-chree] [--align-bound TIME] [--density RHO] [--json] [--out DIR]`:
-//! one call of [`crate::shpb::reduce`].
+//! one call of [`blastlab::shpb::reduce`].
 
 use super::{print_json, BadInput, PathArg};
-use crate::physics::bar::kolsky::{Method, Specimen};
-use crate::shpb::{outputs, Align, BarShot, Mode, Request};
+use blastlab::error::Result;
+use blastlab::physics::bar::kolsky::{Method, Specimen};
+use blastlab::shpb::{outputs, Align, BarShot, Mode, Request};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -64,8 +65,8 @@ pub struct Args {
     json: bool,
 }
 
-fn quantity(text: &str, what: &str, dim: crate::units::Dim) -> anyhow::Result<f64> {
-    let v = crate::units::parse_quantity(text, dim)
+fn quantity(text: &str, what: &str, dim: blastlab::units::Dim) -> Result<f64> {
+    let v = blastlab::units::parse_quantity(text, dim)
         .map_err(|e| BadInput(format!("{what} {text:?}: {e}")))?;
     if !(v.is_finite() && v > 0.0) {
         return Err(BadInput(format!("{what} {text:?}: must be above zero")).into());
@@ -73,9 +74,9 @@ fn quantity(text: &str, what: &str, dim: crate::units::Dim) -> anyhow::Result<f6
     Ok(v)
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let path = a.input.display().to_string();
-    let loaded = crate::record::read_record(&a.input)?;
+    let loaded = blastlab::record::read_record(&a.input)?;
     let record = loaded.record;
     let specimen = match &a.specimen {
         Some(s) => {
@@ -83,19 +84,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 BadInput(format!("--specimen {s:?}: expected LENGTH:DIAMETER, such as 10mm:20mm"))
             })?;
             Specimen {
-                length_m: quantity(l, "--specimen length", crate::units::LENGTH)?,
-                diameter_m: quantity(d, "--specimen diameter", crate::units::LENGTH)?,
+                length_m: quantity(l, "--specimen length", blastlab::units::LENGTH)?,
+                diameter_m: quantity(d, "--specimen diameter", blastlab::units::LENGTH)?,
             }
         }
-        None => crate::shpb::specimen_of(&record).ok_or_else(|| {
+        None => blastlab::shpb::specimen_of(&record).ok_or_else(|| {
             BadInput(format!(
                 "{path}: the record gives no specimen.length_mm and specimen.diameter_mm: give --specimen LENGTH:DIAMETER"
             ))
         })?,
     };
     let density = match &a.density {
-        Some(d) => Some(quantity(d, "--density", crate::units::DENSITY)?),
-        None => crate::shpb::density_of(&record),
+        Some(d) => Some(quantity(d, "--density", blastlab::units::DENSITY)?),
+        None => blastlab::shpb::density_of(&record),
     };
     let mode = Mode::parse(&a.mode).ok_or_else(|| {
         BadInput(format!(
@@ -109,12 +110,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.method
         ))
     })?;
-    let dispersion = crate::shpb::parse_dispersion(a.dispersion.as_deref()).ok_or_else(|| {
-        BadInput(format!(
-            "--dispersion {:?}: expected pochhammer-chree (or none)",
-            a.dispersion.as_deref().unwrap_or_default()
-        ))
-    })?;
+    let dispersion =
+        blastlab::shpb::parse_dispersion(a.dispersion.as_deref()).ok_or_else(|| {
+            BadInput(format!(
+                "--dispersion {:?}: expected pochhammer-chree (or none)",
+                a.dispersion.as_deref().unwrap_or_default()
+            ))
+        })?;
     let align = match a.align_bound.as_deref() {
         None => Align::None,
         Some(t) => Align::parse(t).ok_or_else(|| {
@@ -124,7 +126,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         })?,
     };
     let request = Request {
-        bar: crate::bench::bars::resolve(&a.bar)?,
+        bar: blastlab::bench::bars::resolve(&a.bar)?,
         specimen,
         incident: a.incident.clone(),
         transmitted: a.transmitted.clone(),
@@ -133,10 +135,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         dispersion,
         align,
     };
-    let shot = crate::shpb::reduce(&record, &path, &request)?;
+    let shot = blastlab::shpb::reduce(&record, &path, &request)?;
     let material = outputs::material_toml(&shot, density, a.eps_d, &path);
     if let Some(dir) = &a.out {
-        let staged = crate::io::Staged::new(dir)?;
+        let staged = blastlab::io::Staged::new(dir)?;
         staged.write("bar-shot.json", &serde_json::to_string_pretty(&shot)?)?;
         staged.write("curve.csv", &outputs::curve_csv(&shot))?;
         if let Ok(m) = &material {
@@ -145,10 +147,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         staged.commit()?;
     }
     if let Some(dir) = &a.report {
-        let staged = crate::io::Staged::new(dir)?;
+        let staged = blastlab::io::Staged::new(dir)?;
         staged.write(
-            &crate::report::html::shot_file(&shot.shot_id),
-            &crate::report::bar_page::bar_page(&shot),
+            &blastlab::report::html::shot_file(&shot.shot_id),
+            &blastlab::report::bar_page::bar_page(&shot),
         )?;
         staged.commit()?;
     }

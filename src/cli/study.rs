@@ -1,8 +1,9 @@
 //! `blastlab study STUDY.toml [--out DIR] [--json] [--cache DIR | --no-cache] [--dask
-//! ADDRESS]`: one call of [`crate::study::run_here`] (or, with `--dask`, the Python
+//! ADDRESS]`: one call of [`blastlab::study::run_here`] (or, with `--dask`, the Python
 //! package's `blastlab.study` on that cluster), its answer printed.
 
 use super::BadInput;
+use blastlab::error::{Failure, Result};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -31,7 +32,7 @@ pub struct Args {
     dask: Option<String>,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let cache = (!a.no_cache).then(|| {
         a.cache
             .clone()
@@ -40,18 +41,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(address) = &a.dask {
         return on_dask(&a, address, cache.as_deref());
     }
-    let study = crate::study::spec::read(&a.study)?;
+    let study = blastlab::study::spec::read(&a.study)?;
     let started = std::time::Instant::now();
-    let mut plan = crate::study::Plan::new(study, cache.as_deref())?;
-    let answer = crate::study::run_here(&mut plan)?;
+    let mut plan = blastlab::study::Plan::new(study, cache.as_deref())?;
+    let answer = blastlab::study::run_here(&mut plan)?;
     let written = match &a.out {
-        Some(out) => Some(crate::study::write(&plan, &answer, out)?),
+        Some(out) => Some(blastlab::study::write(&plan, &answer, out)?),
         None => None,
     };
     if a.json {
         super::print_json(&serde_json::to_value(&answer)?)?;
     } else {
-        print!("{}", crate::study::text(&answer));
+        print!("{}", blastlab::study::text(&answer));
         if let Some(w) = &written {
             println!(
                 "\nwritten to {}/: study.json, study.txt, runs.csv, charts (SVG)",
@@ -73,7 +74,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 const DRIVER: &str = "import sys\ntry:\n    import blastlab._study as s\nexcept ImportError as e:\n    print(f'--dask: {e}', file=sys.stderr)\n    sys.exit(3)\nsys.exit(s.main(sys.argv[1:]))\n";
 
 /// The study on a Dask cluster: the Python package's driver, with this command's flags.
-fn on_dask(a: &Args, address: &str, cache: Option<&std::path::Path>) -> anyhow::Result<()> {
+fn on_dask(a: &Args, address: &str, cache: Option<&std::path::Path>) -> Result<()> {
     let python = std::env::var("BLASTLAB_PYTHON").unwrap_or_else(|_| "python3".into());
     let mut cmd = std::process::Command::new(&python);
     // the driver, or exit 3 when that Python has no blastlab package to drive
@@ -106,6 +107,6 @@ fn on_dask(a: &Args, address: &str, cache: Option<&std::path::Path>) -> anyhow::
             "--dask: {python} has no blastlab package or no dask.distributed; install both (pip install ./python dask[distributed]) or set BLASTLAB_PYTHON"
         ))
         .into()),
-        _ => Err(anyhow::anyhow!("--dask {address}: the study did not finish (above)")),
+        _ => Err(Failure::failed(format!("--dask {address}: the study did not finish (above)"))),
     }
 }

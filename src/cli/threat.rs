@@ -2,7 +2,8 @@
 //! reflected pulse that stands for it (`physics::blast`).
 
 use super::{print_json, BadInput};
-use crate::physics::blast::{Burst, Threat};
+use blastlab::error::Result;
+use blastlab::physics::blast::{Burst, Threat};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -30,7 +31,7 @@ pub fn burst(text: &str) -> Result<Burst, BadInput> {
         .ok_or_else(|| BadInput(format!("--burst {text:?}: expected surface or free-air")))
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let t = Threat::parse_naming(&a.spec, burst(&a.burst)?, a.explosive.as_deref())?;
     let b = t.parameters()?;
     let pulse = t.reflected_pulse()?;

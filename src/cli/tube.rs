@@ -4,14 +4,15 @@
 //! target end.
 
 use super::{print_json, BadInput};
+use blastlab::error::{Failure, Result};
 
-fn bad(m: String) -> anyhow::Error {
+fn bad(m: String) -> Failure {
     BadInput(m).into()
 }
-use crate::bench::tube::end_wall::{reflected_phase, trust_warnings};
-pub use crate::bench::tube::TubeSpec;
-use crate::physics::gas::lagrangian::{run_within, sampled, TubeProblem};
-use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
+use blastlab::bench::tube::end_wall::{reflected_phase, trust_warnings};
+pub use blastlab::bench::tube::TubeSpec;
+use blastlab::physics::gas::lagrangian::{run_within, sampled, TubeProblem};
+use blastlab::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -43,8 +44,8 @@ pub struct TubeArgs {
 }
 
 /// `tube --match`: the setting, its errors, or "out of reach" with the nearest (exit 2).
-fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
-    use crate::bench::tube::matching::{find, Target};
+fn run_match(a: &TubeArgs, target: &str) -> Result<()> {
+    use blastlab::bench::tube::matching::{find, Target};
     let target = Target::parse(target)?;
     let mut given = super::Given::default();
     let rate = given.quantity("rate", &a.rate, FREQUENCY, (1e3, 1e9))?;
@@ -53,7 +54,7 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
     })?;
     // the shot as `blastlab tube` takes it, run over the target's window from the pulse's
     // arrival, so that it prints the figures of the match
-    let setting = |t: &crate::bench::tube::matching::Trial| -> anyhow::Result<String> {
+    let setting = |t: &blastlab::bench::tube::matching::Trial| -> Result<String> {
         Ok(format!(
             "{} --t-end {:.4}ms",
             a.tube
@@ -122,7 +123,7 @@ fn run_match(a: &TubeArgs, target: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
+pub fn run_cli(a: TubeArgs) -> Result<()> {
     if let Some(target) = a.target.clone() {
         if a.t_end.is_some() || !a.gauge.is_empty() {
             return Err(bad(
@@ -192,9 +193,9 @@ pub fn run_cli(a: TubeArgs) -> anyhow::Result<()> {
 
 /// The gauges of `--gauge NAME:DIST` (distance from the end wall, in the driven section of
 /// length `l1`), P1 at the wall and P2 45 mm upstream when none is given.
-fn gauges_of(given: &[String], l1: f64) -> anyhow::Result<Vec<(String, f64)>> {
+fn gauges_of(given: &[String], l1: f64) -> Result<Vec<(String, f64)>> {
     Ok(if given.is_empty() {
-        use crate::dsp::condition::{FACE_CHANNEL, UPSTREAM_CHANNEL};
+        use blastlab::dsp::condition::{FACE_CHANNEL, UPSTREAM_CHANNEL};
         vec![(FACE_CHANNEL.into(), 0.0), (UPSTREAM_CHANNEL.into(), 0.045)]
     } else {
         given
@@ -212,7 +213,7 @@ fn gauges_of(given: &[String], l1: f64) -> anyhow::Result<Vec<(String, f64)>> {
                 }
                 Ok((name.to_string(), d))
             })
-            .collect::<anyhow::Result<_>>()?
+            .collect::<Result<_>>()?
     })
 }
 
@@ -221,8 +222,8 @@ fn admit_sampling(
     samples: f64,
     gauges: usize,
     json: bool,
-    limits: &crate::physics::work::Limits,
-) -> anyhow::Result<()> {
+    limits: &blastlab::physics::work::Limits,
+) -> Result<()> {
     // the sampled histories are held too (issue 31 case 9: `--rate 1e9` took 5.6 GB past
     // the 2 GB limit): 16 bytes a sample and series as numbers, and ~200 with --json (a
     // JSON value of 32 bytes, its text, the growth of both; measured 180 at 1e6 samples)
@@ -231,7 +232,7 @@ fn admit_sampling(
     } else {
         (2.0 + gauges as f64) * 16.0
     };
-    crate::physics::work::admit(
+    blastlab::physics::work::admit(
         &format!("{samples:.0} samples of {} gauges", gauges),
         0.0,
         samples * series,
@@ -243,9 +244,9 @@ fn admit_sampling(
 
 /// The tube's figures as a person reads them.
 fn print_text(
-    b: &crate::bench::tube::BuiltTube,
-    r: &crate::physics::gas::lagrangian::TubeRun,
-    ph: &crate::bench::tube::end_wall::ReflectedPhase,
+    b: &blastlab::bench::tube::BuiltTube,
+    r: &blastlab::physics::gas::lagrangian::TubeRun,
+    ph: &blastlab::bench::tube::end_wall::ReflectedPhase,
     t_end: f64,
     warnings: &[String],
 ) {

@@ -1,5 +1,6 @@
-//! `blastlab twin SCENARIO.toml OUT_DIR`: one call of [`crate::twin::run`].
+//! `blastlab twin SCENARIO.toml OUT_DIR`: one call of [`blastlab::twin::run`].
 
+use blastlab::error::Result;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -20,9 +21,9 @@ pub struct Args {
     work: super::WorkFlags,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     let out_dir = super::out_dir(a.out_positional.as_deref(), a.out_flag.as_deref(), None)?;
-    let index = crate::twin::run_within(
+    let index = blastlab::twin::run_within(
         &a.scenario,
         &out_dir,
         &a.work.limits(),

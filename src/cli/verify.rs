@@ -1,6 +1,7 @@
-//! `blastlab verify`: one call of [`crate::verify::run`], printed as one table a group.
+//! `blastlab verify`: one call of [`blastlab::verify::run`], printed as one table a group.
 
-use crate::verify::{self, Status, Tolerance, GROUPS, SLIPS};
+use blastlab::error::{Failure, Result};
+use blastlab::verify::{self, Status, Tolerance, GROUPS, SLIPS};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -18,7 +19,7 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+pub fn run(a: Args) -> Result<()> {
     if let Some(g) = &a.only {
         if !GROUPS.contains(&g.as_str()) {
             return Err(super::BadInput(format!(
@@ -30,19 +31,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let cases = verify::run(a.only.as_deref());
     if let Some(dir) = &a.out {
-        let staged = crate::io::Staged::new(dir)?;
+        let staged = blastlab::io::Staged::new(dir)?;
         // the work-precision study beside foam-fv's cases (a measurement of this machine)
         let study = if a.only.as_deref().is_none_or(|g| g == "foam-fv") {
             verify::work_precision::study()
         } else {
             Vec::new()
         };
-        let svg = (!study.is_empty()).then(|| crate::report::verify_charts::work_precision(&study));
-        crate::io::write_atomic(
+        let svg =
+            (!study.is_empty()).then(|| blastlab::report::verify_charts::work_precision(&study));
+        blastlab::io::write_atomic(
             &staged.path().join("verify.md"),
             &verify::markdown(&cases, &study),
         )?;
-        crate::io::write_atomic(
+        blastlab::io::write_atomic(
             &staged.path().join("verify.html"),
             &verify::html(&cases, svg.as_deref()),
         )?;
@@ -76,7 +78,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                         c.quantity,
                         if c.unit.is_empty() { "-" } else { c.unit }
                     ),
-                    crate::record::text::Brief(c.reference).to_string(),
+                    blastlab::record::text::Brief(c.reference).to_string(),
                     c.value,
                     c.difference(),
                     tol,
@@ -99,7 +101,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         println!("{}", verify::summary(&cases));
     }
     if failed > 0 {
-        anyhow::bail!("{failed} case(s) outside their tolerance");
+        return Err(Failure::failed(format!(
+            "{failed} case(s) outside their tolerance"
+        )));
     }
     Ok(())
 }

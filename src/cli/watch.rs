@@ -2,7 +2,7 @@
 //! campaign (or the pipeline, whose inputs are one folder) kept current as the DAQ writes its
 //! records into the folder (issue 51).
 //!
-//! Each time files settle ([`crate::campaign::watch`]: size and time still for 300 ms over
+//! Each time files settle ([`blastlab::campaign::watch`]: size and time still for 300 ms over
 //! two polls, 100 ms apart), or a shot's file goes, the campaign of every settled file is
 //! run twice: first without
 //! its models (a reduction of the shots, from the kept reductions of the ones seen before),
@@ -12,16 +12,17 @@
 //! (between two steps of a finite-volume run) and the round starts again with it. A file
 //! still growing is not read; one that fails to read is listed as skipped, and read again
 //! when it changes. Ctrl-C stops the models the same way; outputs are written whole (staged
-//! and swapped in: [`crate::io::Staged`]) or not at all, so each is the last round's.
+//! and swapped in: [`blastlab::io::Staged`]) or not at all, so each is the last round's.
 //! It exits 130, as a shell reports a command stopped by Ctrl-C.
 //!
-//! A pipeline's rounds are [`crate::pipeline::run`] of its settled files
-//! ([`crate::pipeline::Pipeline::settled`]), the first with its compare stage off; its
+//! A pipeline's rounds are [`blastlab::pipeline::run`] of its settled files
+//! ([`blastlab::pipeline::Pipeline::settled`]), the first with its compare stage off; its
 //! caches make the shots seen before free.
 
 use super::campaign::Outputs;
-use crate::campaign::watch::{Watcher, POLL, SETTLE};
-use crate::campaign::{CampaignInput, CampaignReport, CampaignSettings};
+use blastlab::campaign::watch::{Watcher, POLL, SETTLE};
+use blastlab::campaign::{CampaignInput, CampaignReport, CampaignSettings};
+use blastlab::error::Result;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -50,7 +51,7 @@ struct Shared {
     pending: Mutex<Vec<PathBuf>>,
     /// A round's models are running (a settled file or Ctrl-C then stops them).
     models: AtomicBool,
-    stop_models: Mutex<Option<crate::physics::work::InterruptGuard>>,
+    stop_models: Mutex<Option<blastlab::physics::work::InterruptGuard>>,
     done: AtomicBool,
 }
 
@@ -58,11 +59,11 @@ struct Shared {
 trait Rounds {
     /// What one round reads, taken from the watcher at its start.
     type Input;
-    fn input(&self, w: &Watcher) -> anyhow::Result<Self::Input>;
+    fn input(&self, w: &Watcher) -> Result<Self::Input>;
     /// Whether models are asked for (a second pass, with them).
     fn models_asked(&self) -> bool;
     /// One pass, its outputs written: the campaign's report (None when nothing needed it).
-    fn pass(&self, input: &Self::Input, models: bool) -> anyhow::Result<Option<CampaignReport>>;
+    fn pass(&self, input: &Self::Input, models: bool) -> Result<Option<CampaignReport>>;
 }
 
 /// `campaign DIR --watch`.
@@ -74,19 +75,19 @@ struct CampaignRounds<'a> {
 
 impl Rounds for CampaignRounds<'_> {
     type Input = CampaignInput;
-    fn input(&self, w: &Watcher) -> anyhow::Result<CampaignInput> {
+    fn input(&self, w: &Watcher) -> Result<CampaignInput> {
         Ok(w.settled_input()?)
     }
     fn models_asked(&self) -> bool {
         self.settings.models.rppl || self.settings.models.fv
     }
-    fn pass(&self, input: &CampaignInput, models: bool) -> anyhow::Result<Option<CampaignReport>> {
+    fn pass(&self, input: &CampaignInput, models: bool) -> Result<Option<CampaignReport>> {
         let s = if models {
             self.settings
         } else {
             &self.without_models
         };
-        let r = crate::campaign::run(input, s)?;
+        let r = blastlab::campaign::run(input, s)?;
         write(&r, &self.outs)?;
         Ok(Some(r))
     }
@@ -94,37 +95,37 @@ impl Rounds for CampaignRounds<'_> {
 
 /// `run PIPELINE --watch`.
 struct PipelineRounds<'a> {
-    pipeline: &'a crate::pipeline::Pipeline,
-    without_models: crate::pipeline::Pipeline,
-    only: &'a [crate::pipeline::Output],
+    pipeline: &'a blastlab::pipeline::Pipeline,
+    without_models: blastlab::pipeline::Pipeline,
+    only: &'a [blastlab::pipeline::Output],
     cache: &'a Path,
 }
 
 impl Rounds for PipelineRounds<'_> {
-    type Input = crate::campaign::watch::Settled;
-    fn input(&self, w: &Watcher) -> anyhow::Result<Self::Input> {
+    type Input = blastlab::campaign::watch::Settled;
+    fn input(&self, w: &Watcher) -> Result<Self::Input> {
         Ok(w.snapshot())
     }
     fn models_asked(&self) -> bool {
         let c = &self.pipeline.spec.compare;
         c.rppl || c.fv
     }
-    fn pass(&self, input: &Self::Input, models: bool) -> anyhow::Result<Option<CampaignReport>> {
+    fn pass(&self, input: &Self::Input, models: bool) -> Result<Option<CampaignReport>> {
         let mut p = if models {
             self.pipeline.clone()
         } else {
             self.without_models.clone()
         };
         p.settled = Some(input.clone());
-        let s = crate::pipeline::run(&p, self.only, self.cache, Default::default())?;
+        let s = blastlab::pipeline::run(&p, self.only, self.cache, Default::default())?;
         Ok(s.report)
     }
 }
 
 /// Watch `dir` with the campaign's `settings` until Ctrl-C, writing `outs`.
-pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> anyhow::Result<()> {
+pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> Result<()> {
     if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
-        crate::io::check_apart(("--out", o), ("--report", r))?;
+        blastlab::io::check_apart(("--out", o), ("--report", r))?;
     }
     watch_with(
         dir,
@@ -139,10 +140,10 @@ pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> anyhow::
 /// Watch the one folder of a pipeline's inputs until Ctrl-C, running the pipeline (its
 /// outputs `only`, its runs kept in `cache`) each round.
 pub fn watch_pipeline(
-    p: &crate::pipeline::Pipeline,
-    only: &[crate::pipeline::Output],
+    p: &blastlab::pipeline::Pipeline,
+    only: &[blastlab::pipeline::Output],
     cache: &Path,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     let [dir] = p.inputs.as_slice() else {
         return Err(super::BadInput(format!(
             "{}: --watch watches one folder of shots; the pipeline's inputs are {} paths",
@@ -162,7 +163,7 @@ pub fn watch_pipeline(
     )
 }
 
-fn watch_with<R: Rounds>(dir: &Path, rounds: &R) -> anyhow::Result<()> {
+fn watch_with<R: Rounds>(dir: &Path, rounds: &R) -> Result<()> {
     if !dir.is_dir() {
         return Err(super::BadInput(format!(
             "--watch: {} is not a folder (it watches one folder of shots)",
@@ -204,7 +205,7 @@ fn watch_with<R: Rounds>(dir: &Path, rounds: &R) -> anyhow::Result<()> {
         let input = match input {
             Ok(i) => i,
             Err(e) => {
-                eprintln!("error: {}", super::message(&e));
+                eprintln!("error: {}", e.message());
                 continue;
             }
         };
@@ -213,12 +214,12 @@ fn watch_with<R: Rounds>(dir: &Path, rounds: &R) -> anyhow::Result<()> {
             Ok(Some(r)) => r,
             Ok(None) => continue,
             Err(e) => {
-                eprintln!("error: {}", super::message(&e));
+                eprintln!("error: {}", e.message());
                 continue;
             }
         };
-        for s in crate::campaign::watch::shots_from(&report, &new) {
-            println!("{}", crate::report::campaign::shot_line(s));
+        for s in blastlab::campaign::watch::shots_from(&report, &new) {
+            println!("{}", blastlab::report::campaign::shot_line(s));
         }
         for (file, why) in report.skipped.iter().filter(|(f, _)| {
             new.iter()
@@ -239,18 +240,18 @@ fn watch_with<R: Rounds>(dir: &Path, rounds: &R) -> anyhow::Result<()> {
         let interrupted = STOP.load(Ordering::SeqCst) || !lock(&shared.pending).is_empty();
         match result {
             Ok(Some(report)) => {
-                for s in crate::campaign::watch::shots_from(&report, &new)
+                for s in blastlab::campaign::watch::shots_from(&report, &new)
                     .filter(|s| s.models.rppl.is_some() || s.models.fv.is_some())
                 {
-                    println!("  models: {}", crate::report::campaign::shot_line(s));
+                    println!("  models: {}", blastlab::report::campaign::shot_line(s));
                 }
                 for g in &report.groups {
-                    println!("  {}", crate::report::campaign::group_line(g));
+                    println!("  {}", blastlab::report::campaign::group_line(g));
                 }
             }
             Ok(None) => {}
             Err(_) if interrupted => println!("  (models stopped: a new file, or Ctrl-C)"),
-            Err(e) => eprintln!("error: {}", super::message(&e)),
+            Err(e) => eprintln!("error: {}", e.message()),
         }
     }
     shared.done.store(true, Ordering::SeqCst);
@@ -273,7 +274,7 @@ fn poll(s: &Shared) {
         if (stop || any) && s.models.load(Ordering::SeqCst) {
             let mut g = lock(&s.stop_models);
             if g.is_none() {
-                *g = Some(crate::physics::work::interrupt());
+                *g = Some(blastlab::physics::work::interrupt());
             }
         }
     }
@@ -284,12 +285,12 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 }
 
 /// The summary and the report pages, each written whole.
-fn write(r: &CampaignReport, outs: &Outputs) -> anyhow::Result<()> {
+fn write(r: &CampaignReport, outs: &Outputs) -> Result<()> {
     if let Some(o) = outs.out {
-        crate::report::campaign::write(r, o)?;
+        blastlab::report::campaign::write(r, o)?;
     }
     if let Some((dir, formats)) = outs.report {
-        crate::report::html::write_campaign(r, dir, formats)?;
+        blastlab::report::html::write_campaign(r, dir, formats)?;
     }
     Ok(())
 }

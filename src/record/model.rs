@@ -295,7 +295,7 @@ impl Channel {
 
     /// Set an attribute by its name in the layouts (`kind`, `unit`, `sensitivity_pa_per_v`,
     /// anything else goes to `extra`). `place` names where the value came from, for errors.
-    pub(crate) fn set_attr(
+    pub fn set_attr(
         &mut self,
         attr: &str,
         value: MetaValue,

@@ -1,0 +1,127 @@
+#!/bin/bash
+# Every output a user sees, for comparing two builds byte for byte: stdout, stderr, the exit
+# code and every file written, of ~60 commands over the bundled fixtures (good input and
+# bad). A change that should not move any output (a refactor) is checked by
+#
+#   bash scripts/snapshot.sh OLD_BINARY /tmp/snap-old
+#   bash scripts/snapshot.sh target/release/blastlab /tmp/snap-new
+#   diff -r /tmp/snap-old /tmp/snap-new && echo identical
+#
+# Each command runs from a copy of the fixtures in a fresh folder, with its own empty
+# calibration store and caches (HOME and XDG_* point inside OUT), so two runs see the same
+# inputs. What differs between builds by design is written over in every output: the
+# build's source hash (the "+..." of `blastlab_version`), the cache keys made with it (each
+# `"key"` and the `.blastlab-outputs.json` ledger of a pipeline's folder) and the timings of
+# the progress lines (`done in 0.42 s`); the caches themselves are kept out of the snapshot.
+set -uo pipefail
+bin=$(realpath "$1")
+out=$(realpath -m "$2")
+root=$(cd "$(dirname "$0")/.." && pwd)
+rm -rf "$out"
+mkdir -p "$out"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$root/fixtures" "$root/pipelines" "$root/studies" "$work/"
+mkdir -p "$work/home"
+export HOME="$work/home" XDG_CACHE_HOME="$work/home/cache" XDG_DATA_HOME="$work/home/data"
+export XDG_CONFIG_HOME="$work/home/config" NO_COLOR=1
+n=0
+
+# run NAME ARGS...: the command's stdout, stderr and exit code, and the files it wrote under
+# o/ (each one's bytes).
+run() {
+  local name=$1
+  shift
+  n=$((n + 1))
+  local dir="$out/$(printf '%02d' $n)-$name"
+  mkdir -p "$dir"
+  rm -rf "$work/o"
+  mkdir -p "$work/o"
+  (cd "$work" && timeout 300 "$bin" "$@" >"$dir/stdout" 2>"$dir/stderr")
+  echo $? >"$dir/exit"
+  echo "$*" >"$dir/command"
+  if [ -n "$(ls -A "$work/o")" ]; then
+    cp -r "$work/o" "$dir/files"
+  fi
+  find "$dir" -name .blastlab-outputs.json -delete
+  grep -rlI '' "$dir" 2>/dev/null |
+    xargs -r sed -i -E 's/([0-9])\+[0-9a-f]{16}/\1+BUILD/g; s/"key": "[0-9a-f]{64}"/"key": "KEY"/g;
+      s/ [0-9]+\.[0-9]+ s$/ T s/; s/ updates \([0-9.]+ s\)/ updates (T s)/'
+}
+
+F=fixtures/twin
+# reading and converting
+run info-csv info fixtures/foundation/S001.csv
+run info-h5-json info fixtures/foundation/S001.h5 --json
+run info-mcap info fixtures/foundation/S001.mcap --json
+run info-external info fixtures/external-daq/SeeSst_SHPB_001_Ti25_30b_Al12b_0_001.txt --json
+run info-kpa info fixtures/foreign/pandas-kpa.csv --json
+run info-tdms info fixtures/foreign/nptdms-two-segments.tdms --json
+run info-xlsx info fixtures/foreign/openpyxl-head.xlsx
+run convert-csv-h5 convert fixtures/foundation/S001.csv o/S001.h5 --json
+run convert-h5-mcap convert fixtures/foundation/S001.h5 o/S001.mcap
+run convert-mcap-csv convert $F/F384-L200.mcap o/F384-L200.csv
+run import-cama import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/cama.h5 \
+  --rename A1=SG1,A2=SG2 --set kind=other --set rod_id=SHPB-incident --json
+run filter filter $F/F384-L200.mcap o/filtered.h5 --window auto --factor 6.13e5 --json
+# calibration, reduction, campaign
+run calibrate calibrate $F/D01.csv $F/D02.h5 $F/D03.mcap --rod R1 --json
+run calibrate-save calibrate $F/D01.csv $F/D02.h5 $F/D03.mcap --rod R1 --save
+run calibration-list calibration list --json
+run reduce-text reduce $F/F384-L200.mcap --factor 6.13e5 --models none
+run reduce-json reduce $F/F480-L152-mid.h5 --factor 6.13e5 --models none --json
+run reduce-models reduce $F/F384-L102.csv --factor 6.13e5 --json
+run reduce-models-text reduce $F/F480-L76.h5 --factor 6.13e5
+run reduce-direct reduce $F/D02.h5 --factor 6.13e5 --json
+run reduce-out reduce $F/F384-L300.h5 --factor 6.13e5 --models rppl --out o/reduced
+run campaign-none campaign $F --models none --json
+run campaign-rppl campaign $F --models rppl --out o/c
+run campaign-full campaign $F --out o/full
+run demo demo o/demo --cache cache-demo
+run run-shot run pipelines/shot.toml --explain
+run run-design run pipelines/design.toml --cache cache-design --json
+# materials and models
+run material-list material list --json
+run material-fit material fit $F/QS384.csv --json
+run rppl model rppl --material cement-384 --length 150mm --load friedlander:1.1MPa:5ms:1.2 --json
+run fv model fv --material cement-384 --length 100mm --cells 100 --load friedlander:2MPa:6ms:1.5 --t-end 8ms --json
+run fv-text model fv --material cement-480 --length 80mm --cells 60 --load friedlander:1MPa:4ms:1 --t-end 6ms
+run euler model euler --left 1,0,1 --right 0.125,0,0.1 --t-end 0.2 --cells 200 --json
+run tube tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --nozzle 8.9cm:4.5cm:20cm --t-end 10ms --json
+run fsi fsi --material al-foam-350 --length 0.1m --tube sec3.6 --json
+run threat threat 100kg@20m --json
+run design design --foam sigma0=0.384MPa,eps_d=0.70,rho=384 --structure k=5.38e8,m=193.53,yc=10mm \
+  --threat 5kg-C4@3m --json
+run design-pi design pi --pulse friedlander --tau 0.1,1,10 --json
+run study study studies/cladding.toml --no-cache --json
+run twin twin $F/campaign.toml o/twin --json
+run shpb shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --json
+run verify verify --json
+# bad input: each names what was wrong, exit 2
+run bad-missing info no-such-file.h5
+run bad-not-record info fixtures/README.md
+run bad-unit model rppl --material cement-384 --length 150furlong --load friedlander:1.1MPa:5ms:1.2
+run bad-material model rppl --material cheese --length 150mm --load friedlander:1.1MPa:5ms:1.2
+run bad-load model fv --material cement-384 --length 100mm --cells 100 --load friedlander:-2MPa:6ms --t-end 8ms
+run bad-cells model fv --material cement-384 --length 100mm --cells 1 --load friedlander:2MPa:6ms:1.5 --t-end 8ms
+run bad-work model fv --material cement-384 --length 100mm --cells 20000 --load friedlander:2MPa:6ms:1.5 --t-end 2s
+run bad-window reduce $F/F384-L200.mcap --factor 6.13e5 --window 3furlong
+run bad-factor reduce $F/F384-L200.mcap --factor -1
+run bad-calibration reduce $F/F384-L200.mcap --calibration nope
+run bad-campaign campaign no-such-dir
+run bad-tube tube --driver helium:-10bar:1.3m --driven air:1bar:3.3m
+run bad-match tube --match 1.1MPa --driver helium:60bar:1m --driven air:1bar:3.3m
+run bad-threat threat 100kg@-20m
+run bad-design design --foam sigma0=0.384MPa --structure k=5.38e8,m=193.53,yc=10mm --blast 1MPa:1kPa.s
+run bad-convert convert fixtures/foundation/S001.csv o/S001.xyz
+run bad-import import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --rename A9=SG1
+run bad-pipeline run pipelines/README.md
+run bad-study study fixtures/README.md
+run bad-shpb shpb fixtures/shpb/al-foam-351.csv --bar NOBAR
+run bad-twin twin fixtures/README.md o/t
+run bad-flag reduce --no-such-flag
+# failures of the run or the machine, exit 1
+run fail-out-under-file reduce $F/F384-L300.h5 --factor 6.13e5 --models none --out fixtures/README.md/x
+run fail-full convert fixtures/foundation/S001.csv /dev/full
+run fail-verify-none verify --only no-such-case
+echo "$n commands into $out"
