@@ -73,6 +73,7 @@ run reduce-json reduce $F/F480-L152-mid.h5 --factor 6.13e5 --models none --json
 run reduce-models reduce $F/F384-L102.csv --factor 6.13e5 --json
 run reduce-models-text reduce $F/F480-L76.h5 --factor 6.13e5
 run reduce-direct reduce $F/D02.h5 --factor 6.13e5 --json
+run reduce-direct-text reduce $F/D01.csv $F/F480-L115-low.mcap --factor 6.13e5 --models rppl --uncertainty mc:200
 run reduce-out reduce $F/F384-L300.h5 --factor 6.13e5 --models rppl --out o/reduced
 run campaign-none campaign $F --models none --json
 run campaign-rppl campaign $F --models rppl --out o/c

@@ -161,33 +161,20 @@ impl std::fmt::Display for Failure {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::fv::FvError;
 
     #[test]
-    fn a_models_errors_split_as_the_request_or_the_run() {
-        let setting = FvError::Setting(crate::physics::Setting {
-            what: "the CFL number",
-            expected: "in (0, 1]",
-            got: "1.5".into(),
-        });
-        let stalled = FvError::Stalled(crate::physics::Stalled {
-            t_s: 1e-3,
-            why: "the time step fell to zero".into(),
-        });
-        // as the command line and the Python package meet them: wrapped in context
-        assert_eq!(Failure::from(setting).context("model fv").exit_code(), 2);
-        assert_eq!(Failure::from(stalled).context("model fv").exit_code(), 1);
-        let no_load = crate::compare::answers::RpplAnswerError::NoLoad {
-            load: "step:-1MPa".into(),
-        };
-        assert_eq!(Failure::from(no_load).exit_code(), 2);
+    fn io_errors_are_failures_and_bad_input_is_the_users() {
+        let io = std::io::Error::new(std::io::ErrorKind::StorageFull, "no space");
+        assert_eq!(Failure::from(io).exit_code(), 1);
         assert_eq!(
             Failure::failed("a disk that will not take a file").exit_code(),
             1
         );
-        let io = std::io::Error::new(std::io::ErrorKind::StorageFull, "no space");
-        assert_eq!(Failure::from(io).exit_code(), 1);
         assert_eq!(Failure::bad_input("--x: no").exit_code(), 2);
+        assert_eq!(
+            Failure::bad_input("--x: no").context("reduce").exit_code(),
+            2
+        );
     }
 
     #[test]

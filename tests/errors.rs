@@ -110,3 +110,45 @@ fn the_command_line_passes_typed_errors_on() {
         faults.join("\n")
     );
 }
+
+/// What the front ends take from a model: a refused setting is bad input, a stalled solver
+/// a failure, both through context.
+#[test]
+fn a_models_errors_split_as_the_request_or_the_run() {
+    let setting = blastlab::physics::fv::FvError::Setting(blastlab::physics::Setting {
+        what: "the CFL number",
+        expected: "in (0, 1]",
+        got: "1.5".into(),
+    });
+    let stalled = blastlab::physics::fv::FvError::Stalled(blastlab::physics::Stalled {
+        t_s: 1e-3,
+        why: "the time step fell to zero".into(),
+    });
+    // as the command line and the Python package meet them: wrapped in context
+    assert_eq!(
+        blastlab::error::Failure::from(setting)
+            .context("model fv")
+            .exit_code(),
+        2
+    );
+    assert_eq!(
+        blastlab::error::Failure::from(stalled)
+            .context("model fv")
+            .exit_code(),
+        1
+    );
+    let no_load = blastlab::compare::answers::RpplAnswerError::NoLoad {
+        load: "step:-1MPa".into(),
+    };
+    assert_eq!(blastlab::error::Failure::from(no_load).exit_code(), 2);
+    assert_eq!(
+        blastlab::error::Failure::failed("a disk that will not take a file").exit_code(),
+        1
+    );
+    let io = std::io::Error::new(std::io::ErrorKind::StorageFull, "no space");
+    assert_eq!(blastlab::error::Failure::from(io).exit_code(), 1);
+    assert_eq!(
+        blastlab::error::Failure::bad_input("--x: no").exit_code(),
+        2
+    );
+}

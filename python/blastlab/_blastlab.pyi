@@ -84,6 +84,8 @@ class Reduction:
     def traces(self) -> Dict[str, npt.NDArray[np.float64]]:
         """t_s, applied_pa, transmitted_pa, raw_gauges_pa, the running impulses, rppl_pa, fv_pa."""
     def _repr_html_(self) -> str: ...
+    def __str__(self) -> str:
+        """The text `blastlab reduce` prints for this shot."""
     def __getattr__(self, name: str) -> Any: ...
 
 class Campaign:

@@ -146,6 +146,11 @@ impl Reduction {
         blastlab::report::html::shot_page(&self.r, None)
     }
 
+    /// The text `blastlab reduce` prints for this shot (`print(r)`).
+    fn __str__(&self) -> String {
+        blastlab::report::shot_text::text(&self.r)
+    }
+
     fn __repr__(&self) -> String {
         let plateau = self
             .r

@@ -187,6 +187,16 @@ def test_reduce_equals_cli_without_models(name):
     assert r.warnings == want["warnings"] and r.instruments == want["instruments"]
 
 
+def test_reduce_prints_the_clis_text():
+    # str() of a reduction is the text the command prints, from the same library function
+    name = FIX / "F480-L115.mcap"
+    r = blastlab.reduce(name, factor=FACTOR, models=("rppl",))
+    p = subprocess.run([BIN, "reduce", str(name), "--factor", str(FACTOR), "--models", "rppl"],
+                       capture_output=True, text=True, cwd=ROOT, check=True)
+    assert str(r) == p.stdout
+    assert str(r).startswith("F480-L115 (foam)\n") and "  RPPL " in str(r)
+
+
 def test_reduce_monte_carlo_equals_cli():
     # the uncertainty's Monte Carlo, seeded: the same U in Python as on the command line,
     # near the linear budget's where the figure is linear in its sources

@@ -1,6 +1,7 @@
 //! The ground floor: numerical methods with no domain words (optimisation, root finding,
 //! quadrature), used by `physics` and `dsp` alike so neither imports the other.
 
+pub mod linear;
 pub mod normal;
 pub mod optimize;
 pub mod quadrature;

@@ -37,7 +37,7 @@ fn mpa(v: Option<f64>) -> String {
 fn ms(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:.3}", x * 1e3))
 }
-fn pct(v: Option<f64>) -> String {
+pub(super) fn pct(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:+.1}%", 100.0 * x))
 }
 

@@ -21,4 +21,5 @@ pub mod fsi_charts;
 pub mod html;
 pub mod png;
 pub mod shot;
+pub mod shot_text;
 pub mod verify_charts;
