@@ -116,6 +116,12 @@ run bad-threat threat 100kg@-20m
 run bad-design design --foam sigma0=0.384MPa --structure k=5.38e8,m=193.53,yc=10mm --blast 1MPa:1kPa.s
 run bad-convert convert fixtures/foundation/S001.csv o/S001.xyz
 run bad-import import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --rename A9=SG1
+run bad-import-pair import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --rename A1
+run bad-import-trigger import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --set trigger_sample=1.5
+run bad-import-key import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --set channel.A1=1
+run bad-import-channel import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --rename A1=SG1 --set channel.A1.kind=strain
+run bad-import-rate import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --resample 3furlong
+run import-kpa import fixtures/foreign/pandas-kpa.csv o/kpa.mcap --set channel.P1.sensitivity_pa_per_v=1 --set rod_id=R1 --json
 run bad-pipeline run pipelines/README.md
 run bad-study study fixtures/README.md
 run bad-shpb shpb fixtures/shpb/al-foam-351.csv --bar NOBAR

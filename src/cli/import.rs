@@ -2,7 +2,8 @@
 
 use super::{print_json, refuse_overwrite, stamp_provenance, BadInput, PathArg};
 use blastlab::error::Result;
-use blastlab::record::{read_record_with, write_record, ImportHints, Layout, MetaValue};
+use blastlab::record::edit::Edits;
+use blastlab::record::{read_record_with, write_record, Layout};
 use serde_json::json;
 
 #[derive(clap::Args)]
@@ -33,33 +34,6 @@ pub struct Args {
     json: bool,
 }
 
-fn split_pair<'a>(arg: &'a str, flag: &str) -> Result<(&'a str, &'a str)> {
-    arg.split_once('=')
-        .map(|(k, v)| (k.trim(), v.trim()))
-        .filter(|(k, _)| !k.is_empty())
-        .ok_or_else(|| BadInput(format!("--{flag} {arg:?}: expected KEY=VALUE")).into())
-}
-
-/// `A1=P1,A2=P2` as its pairs; a comma inside an old name (a label such as `P1, face`) stays
-/// in it: a piece without `=` belongs to the next.
-fn rename_pairs(arg: &str) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    let mut pending = String::new();
-    for piece in arg.split(',') {
-        if !pending.is_empty() {
-            pending.push(',');
-        }
-        pending.push_str(piece);
-        if piece.contains('=') {
-            out.push(std::mem::take(&mut pending));
-        }
-    }
-    if !pending.is_empty() {
-        out.push(pending);
-    }
-    out
-}
-
 pub fn run(a: Args) -> Result<()> {
     let (output, inputs) = a
         .paths
@@ -70,53 +44,13 @@ pub fn run(a: Args) -> Result<()> {
     for input in inputs {
         refuse_overwrite(input, &output)?;
     }
-    let mut sets = Vec::new();
-    let mut hints = ImportHints::default();
-    for s in &a.set {
-        let (k, v) = split_pair(s, "set")?;
-        match k {
-            "sample_rate_hz" => {
-                hints.sample_rate_hz = Some(blastlab::units::parse_quantity(
-                    v,
-                    blastlab::units::FREQUENCY,
-                )?)
-            }
-            "trigger_sample" => {
-                hints.trigger_sample = Some(v.parse().map_err(|_| {
-                    BadInput(format!(
-                        "--set {s:?}: trigger_sample must be an integer sample index"
-                    ))
-                })?)
-            }
-            _ => {
-                // a column's unit is the reader's to know before it checks the unit
-                if let Some(name) = k
-                    .strip_prefix("channel.")
-                    .and_then(|r| r.strip_suffix(".unit"))
-                {
-                    hints.units.push((name.to_string(), v.to_string()));
-                }
-            }
-        }
-        sets.push((k.to_string(), v.to_string()));
-    }
-    if let Some(r) = &a.resample {
-        hints.resample_hz = Some(blastlab::units::parse_quantity(
-            r,
-            blastlab::units::FREQUENCY,
-        )?);
-    }
-    let mut renames = Vec::new();
-    for r in a.rename.iter().flat_map(|r| rename_pairs(r)) {
-        let r = &r;
-        let (old, new) = split_pair(r, "rename")?;
-        renames.push((old.to_string(), new.to_string()));
-    }
+    let edits = Edits::parse(&a.rename, &a.set, a.resample.as_deref())?;
+    let hints = &edits.hints;
 
     let mut parts = Vec::new();
     let mut loaded_all = Vec::new();
     for input in inputs {
-        let l = read_record_with(input, &hints)?;
+        let l = read_record_with(input, hints)?;
         parts.push((input.to_path_buf(), l.record.clone()));
         loaded_all.push(l);
     }
@@ -127,26 +61,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let loaded = &loaded_all[0];
     let input = &inputs[0];
-    for (old, new) in &renames {
-        record.rename_channel(old, new, input, &format!("--rename {old}={new}"))?;
-    }
-    for (k, v) in &sets {
-        let value = MetaValue::from_text(v);
-        if let Some(rest) = k.strip_prefix("channel.") {
-            let (name, attr) = rest
-                .rsplit_once('.')
-                .ok_or_else(|| BadInput(format!("--set {k}: expected channel.NAME.ATTR=value")))?;
-            let place = format!("--set {k}");
-            let ch = record.channel_mut(name).ok_or_else(|| {
-                BadInput(format!("--set {k}: no channel {name:?} (after renames)"))
-            })?;
-            ch.set_attr(attr, value, input, &place)?;
-        } else if k == "sample_rate_hz" {
-            // already applied as a hint, in SI
-        } else {
-            record.meta.set(k.clone(), value);
-        }
-    }
+    edits.apply(&mut record, input)?;
     stamp_provenance(&mut record, input, "import")?;
     write_record(&record, &output)?;
     if a.json {

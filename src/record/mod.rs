@@ -9,6 +9,7 @@
 
 pub mod csv;
 pub mod csv_body;
+pub mod edit;
 pub mod error;
 pub mod foreign;
 pub mod hdf5;
