@@ -81,6 +81,26 @@ run campaign-full campaign $F --out o/full
 run demo demo o/demo --cache cache-demo
 run run-shot run pipelines/shot.toml --explain
 run run-design run pipelines/design.toml --cache cache-design --json
+# a campaign of faulted instruments (the twin's faults: every verdict and action)
+faults=("dead:SG3" "disconnected:SG4" "inverted:SG2" "gain:SG1:3" "gain:SG3:0.2" "spike:SG2:1V"
+  "spike:P1:2V" "step:SG3:50mV" "drift:SG1:0.3V" "drift:P1:0.2V" "trigger:P1" "pretrigger:0.3ms"
+  "dead:SG1\", \"dead:SG2" "swap:SG1:P2" "swap:P1:P2" "swap:P1:SG2" "dead:P1")
+{
+  printf '[blasts.p]\npulse = "friedlander:1.2MPa:6ms:1.0"\n'
+  for k in "${!faults[@]}"; do
+    printf '[[shot]]\nid = "F%02d"\nseed = %d\nlayout = "h5"\nkind = "foam"\nblast = "p"\n' $k $((300 + k))
+    printf 'material = "cement-384"\nlength = "200mm"\nduration = "12ms"\nfaults = ["%s"]\n' "${faults[$k]}"
+    printf '[[shot]]\nid = "D%02d"\nseed = %d\nlayout = "h5"\nkind = "direct"\nblast = "p"\n' $k $((400 + k))
+    printf 'duration = "10ms"\nfaults = ["%s"]\n' "${faults[$k]}"
+  done
+} >"$work/faults.toml"
+run twin-faulted twin faults.toml faulted --json
+run campaign-faulted campaign faulted --factor 6.13e5 --models none --json
+for k in "${!faults[@]}"; do
+  id=$(printf '%02d' $k)
+  run "reduce-faulted-F$id" reduce faulted/F$id.h5 --factor 6.13e5 --models none
+  run "reduce-faulted-D$id" reduce faulted/D$id.h5 --factor 6.13e5 --models none --json
+done
 # materials and models
 run material-list material list --json
 run material-fit material fit $F/QS384.csv --json

@@ -471,7 +471,8 @@ fn reduced<'a>(
     })
 }
 
-/// Every blast shot reduced, in parallel, in input order.
+/// Every blast shot reduced, in parallel, in input order; of several refusals, the first
+/// in input order is the one reported (the same on every run, whichever finished first).
 fn reduce_shots(
     loaded: &[Input],
     rods: &[RodCalibration],
@@ -491,6 +492,8 @@ fn reduce_shots(
             progress.advance("reduce");
             out
         })
+        .collect::<Vec<_>>()
+        .into_iter()
         .collect::<Result<_, _>>()?;
     progress.end("reduce");
     Ok(shots)

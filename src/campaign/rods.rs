@@ -49,10 +49,14 @@ pub(super) fn calibrate(
         .filter(|i| {
             i.record.is_none() && i.header.shot_kind() == ShotKind::Direct && !i.pressure_only
         })
-        .try_for_each(|i| -> Result<(), CampaignError> {
+        .map(|i| -> Result<(), CampaignError> {
             i.record = Some(read_with(&i.path, &i.sets, i.parts.as_ref())?.1);
             Ok(())
-        })?;
+        })
+        // the first refusal in input order, whichever finished first
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<(), _>>()?;
     // a pressure-only shot has no gauges to calibrate: the campaign reduces it for its
     // pressures ([`super::pressures`])
     let direct: Vec<(&Record, &InputFile)> = loaded
