@@ -1,6 +1,8 @@
-//! The house (docs/ARCHITECTURE.md): arrows point down. This test reads every `crate::` path in
-//! `src/` (outside `#[cfg(test)]` modules), maps each module to its layer, and checks that
-//! no module uses one of a higher layer. Arrows that still point up are listed in
+//! The house (docs/ARCHITECTURE.md) held to its plan (docs/house.toml): arrows point down.
+//! This test reads every `crate::` path in the library's `src/` (its test modules and doc
+//! examples included), maps each module to its floor, and checks that no module uses one of
+//! a higher floor or a room the plan says it must never use; and that the front ends (the
+//! binary's `src/cli/`, the Python package) stand apart. Arrows that still point up are listed in
 //! [`KNOWN_UPWARD`] (issue 17's remaining work); the test fails when a new one appears, and
 //! when a listed one is gone (so the list only shrinks).
 
@@ -10,65 +12,85 @@ use common::rust_files;
 use std::collections::BTreeSet;
 use std::path::Path;
 
-/// The layers, bottom first (docs/ARCHITECTURE.md's picture). A module may use its own layer and
-/// any below it.
-const LAYERS: &[&[&str]] = &[
-    &[
-        "units",
-        "error",
-        "names",
-        "io",
-        "hook",
-        "huge_pages",
-        "progress",
-        "provenance",
-        "numerics",
-        "lab",
-        "VERSION",
-        "BUILD",
-    ],
-    // the lab's bench as it writes it down (src/bench/): rods, foams and tubes with the
-    // physics they describe
-    &["physics", "bench"],
-    &["record"],
-    &["dsp"],
-    &["calibration"],
-    &["analysis"],
-    // the bench's load specs read a record's pressure channel (record:FILE:CHANNEL) and start
-    // it at the shock's arrival: `bench::load` sits with the consumers of analysed records
-    &["compare", "bench::load"],
-    &["reduce", "shpb"],
-    &["twin"],
-    &["campaign"],
-    &["verify"],
-    &["report"],
-    // pipelines run the campaign and write its report's outputs
-    &["pipeline", "study"],
-    &["cli"],
-];
+/// The plan the code is held to (docs/house.toml): floors bottom first, the rooms split
+/// over floors, the front ends, and the pairs that must never meet.
+struct Plan {
+    floors: Vec<Vec<String>>,
+    split: Vec<(String, Vec<String>)>,
+    fronts: Vec<Front>,
+    never: Vec<(String, String)>,
+}
+
+/// A front end over the library: the files it is made of, and names it must not use (the
+/// other front end's).
+struct Front {
+    name: String,
+    paths: Vec<String>,
+    not_naming: Vec<String>,
+}
+
+fn plan() -> &'static Plan {
+    static PLAN: std::sync::OnceLock<Plan> = std::sync::OnceLock::new();
+    PLAN.get_or_init(|| {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(root.join("docs/house.toml")).unwrap();
+        let v: toml::Value = toml::from_str(&text).expect("docs/house.toml");
+        let strings = |v: &toml::Value| -> Vec<String> {
+            v.as_array()
+                .expect("a list")
+                .iter()
+                .map(|s| s.as_str().expect("a string").to_string())
+                .collect()
+        };
+        let table = |k: &str| {
+            v.get(k)
+                .and_then(|t| t.as_array())
+                .cloned()
+                .unwrap_or_default()
+        };
+        Plan {
+            floors: table("floor")
+                .iter()
+                .map(|f| strings(&f["rooms"]))
+                .collect(),
+            split: v
+                .get("split")
+                .and_then(|t| t.as_table())
+                .map(|t| t.iter().map(|(k, p)| (k.clone(), strings(p))).collect())
+                .unwrap_or_default(),
+            fronts: table("front")
+                .iter()
+                .map(|f| Front {
+                    name: f["name"].as_str().unwrap().to_string(),
+                    paths: strings(&f["paths"]),
+                    not_naming: strings(&f["not_naming"]),
+                })
+                .collect(),
+            never: table("never")
+                .iter()
+                .map(|n| {
+                    let s = |k: &str| n[k].as_str().unwrap().to_string();
+                    (s("from"), s("to"))
+                })
+                .collect(),
+        }
+    })
+}
 
 /// Upward arrows not yet removed: (from module file, to top-level module).
 const KNOWN_UPWARD: &[(&str, &str)] = &[];
 
-/// Layers side by side that must not use each other (docs/ARCHITECTURE.md: `record` never imports
-/// `physics`, `physics` never imports `record`).
-const SIBLINGS: &[(&str, &str)] = &[("record", "physics"), ("physics", "record")];
-
-/// The rooms whose parts sit on different floors: a path into them is placed by its
-/// second segment (`bench::load`), the rest of the room by its name (`bench`).
-const SPLIT_ROOMS: &[(&str, &[&str])] = &[("bench", &["load"])];
-
 /// The module a path names for the layers: its top-level module, or `top::part` for a part
 /// of a split room. `rest` is the path after `crate::`.
 fn room(top: &str, rest: &str) -> String {
-    for (name, parts) in SPLIT_ROOMS {
-        if top == *name {
+    for (name, parts) in &plan().split {
+        if top == name {
             let part: String = rest[top.len()..]
                 .trim_start_matches("::")
                 .chars()
                 .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
                 .collect();
-            if parts.contains(&part.as_str()) {
+            if parts.contains(&part) {
                 return format!("{top}::{part}");
             }
         }
@@ -88,7 +110,10 @@ fn module_of(rel: &str) -> String {
 }
 
 fn layer_of(top: &str) -> Option<usize> {
-    LAYERS.iter().position(|l| l.contains(&top))
+    plan()
+        .floors
+        .iter()
+        .position(|l| l.iter().any(|r| r == top))
 }
 
 /// The top-level modules a source text uses through `crate::` (and its doc examples through
@@ -148,7 +173,11 @@ fn arrows_point_down() {
             .unwrap()
             .to_string_lossy()
             .replace('\\', "/");
-        if rel == "src/main.rs" || rel == "src/lib.rs" {
+        let front = plan()
+            .fronts
+            .iter()
+            .any(|f| f.paths.iter().any(|p| rel.starts_with(p.as_str())));
+        if front || rel == "src/lib.rs" {
             continue;
         }
         let top = module_of(&rel);
@@ -158,7 +187,7 @@ fn arrows_point_down() {
         };
         let text = std::fs::read_to_string(f).unwrap();
         for used in uses(&text) {
-            let sibling = SIBLINGS.iter().any(|(a, b)| *a == top && *b == used);
+            let sibling = plan().never.iter().any(|(a, b)| *a == top && *b == used);
             match layer_of(&used) {
                 Some(l) if l > mine || sibling => {
                     upward.insert((rel.clone(), used));
@@ -183,4 +212,53 @@ fn arrows_point_down() {
         gone.is_empty(),
         "removed upward arrows still listed in KNOWN_UPWARD: {gone:?}"
     );
+}
+
+/// The front ends stand side by side (docs/house.toml): neither names the other, and the
+/// library names neither (its files are on floors; a front end's are not).
+#[test]
+fn the_front_ends_stand_apart() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let fronts = &plan().fronts;
+    assert!(fronts.len() >= 2, "the plan names its front ends");
+    let mut faults = Vec::new();
+    for f in fronts {
+        let mut files = Vec::new();
+        for p in &f.paths {
+            let path = root.join(p);
+            if path.is_dir() {
+                rust_files(&path, &mut files);
+            } else {
+                files.push(path);
+            }
+        }
+        assert!(!files.is_empty(), "{}: no files at {:?}", f.name, f.paths);
+        for file in &files {
+            let text = std::fs::read_to_string(file).unwrap();
+            for word in &f.not_naming {
+                if text
+                    .lines()
+                    .any(|l| !l.trim_start().starts_with("//") && l.contains(word.as_str()))
+                {
+                    faults.push(format!("{} ({}) names {word:?}", file.display(), f.name));
+                }
+            }
+        }
+    }
+    // the library's own files: no front end's module
+    let mut lib = Vec::new();
+    rust_files(&root.join("src"), &mut lib);
+    for file in lib
+        .iter()
+        .filter(|f| !f.starts_with(root.join("src/cli")) && !f.ends_with("main.rs"))
+    {
+        let text = std::fs::read_to_string(file).unwrap();
+        if text.contains("crate::cli") || text.contains("pyo3") {
+            faults.push(format!(
+                "{} (the library) names a front end",
+                file.display()
+            ));
+        }
+    }
+    assert!(faults.is_empty(), "{}", faults.join("\n"));
 }

@@ -72,8 +72,9 @@ fn architecture_names_every_room() {
         missing.is_empty(),
         "docs/ARCHITECTURE.md's rooms do not name: {missing:?}"
     );
-    // and the layers it draws are tests/layers.rs's
-    let layers = std::fs::read_to_string(root().join("tests/layers.rs")).unwrap();
+    // and the layers it draws are the plan's (docs/house.toml, which tests/layers.rs holds
+    // the code to)
+    let layers = std::fs::read_to_string(root().join("docs/house.toml")).unwrap();
     for layer in [
         "physics",
         "bench",
