@@ -5,7 +5,7 @@
 //!   (`P1, face=P1`: a piece without `=` belongs to the next);
 //! - `sample_rate_hz` and `trigger_sample` are the reader's (hints it reads the export with,
 //!   over what the export says), as is a column's unit (`channel.NAME.unit`: the reader
-//!   converts it to SI before it checks it);
+//!   converts it to SI before it checks it); all but the rate are also set as written;
 //! - `channel.NAME.ATTR=value` sets a channel's attribute after the renames (so NAME is the
 //!   new name); any other key is the record's metadata, its value typed from its text.
 
@@ -97,7 +97,8 @@ impl Edits {
     }
 
     /// Apply the renames, then the settings, to `record` (read from `input`, which errors
-    /// name). The rate and trigger were the reader's hints and are not set again.
+    /// name). The rate was the reader's hint (in SI) and is not set again; every other key,
+    /// `trigger_sample` included, is also written to the record's metadata as given.
     pub fn apply(&self, record: &mut Record, input: &Path) -> Result<(), EditError> {
         for (old, new) in &self.renames {
             record.rename_channel(old, new, input, &format!("--rename {old}={new}"))?;
