@@ -130,6 +130,21 @@ run bad-window reduce $F/F384-L200.mcap --factor 6.13e5 --window 3furlong
 run bad-factor reduce $F/F384-L200.mcap --factor -1
 run bad-calibration reduce $F/F384-L200.mcap --calibration nope
 run bad-campaign campaign no-such-dir
+# the resolver's refusals, each front end's input as it spells it (and the order of checks)
+run bad-models reduce $F/F384-L200.mcap --factor 6.13e5 --models rppl,fvx
+run bad-reduce-cells reduce $F/F384-L200.mcap --factor 6.13e5 --models fv --cells 7
+run bad-uncertainty reduce $F/F384-L200.mcap --factor 6.13e5 --models none --uncertainty mc:5
+run bad-format reduce $F/F384-L200.mcap --factor 6.13e5 --models none --report o/bad-r --format gif
+run bad-reduce-threat reduce $F/F384-L200.mcap --factor 6.13e5 --models none --threat 100kg@-20m
+run bad-both-calibrations reduce $F/F384-L200.mcap --factor 6.13e5 --calibration R1/2026-11-16
+run bad-two-wrong reduce $F/F384-L200.mcap --factor 6.13e5 --window 3furlong --models fvx
+run bad-same-shot reduce $F/F384-L200.mcap $F/F384-L200.mcap --factor 6.13e5 --models none
+run bad-apart reduce $F/F384-L200.mcap --factor 6.13e5 --models none --out o/same --report o/same/r
+run bad-campaign-tolerance campaign $F --factor 6.13e5 --models none --blast-tolerance 1
+run bad-campaign-models campaign $F --factor 6.13e5 --models fvx
+run bad-campaign-window campaign $F --factor 6.13e5 --models none --window -1us
+run bad-pipeline-window run pipelines/campaign.toml --set condition.window=nonsense --explain
+run bad-pipeline-tolerance run pipelines/campaign.toml --set analyse.blast_tolerance=1 --explain
 run bad-tube tube --driver helium:-10bar:1.3m --driven air:1bar:3.3m
 run bad-match tube --match 1.1MPa --driver helium:60bar:1m --driven air:1bar:3.3m
 run bad-threat threat 100kg@-20m

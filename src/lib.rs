@@ -24,6 +24,7 @@ pub mod provenance;
 pub mod record;
 pub mod reduce;
 pub mod report;
+pub mod request;
 pub mod shpb;
 pub mod study;
 pub mod twin;

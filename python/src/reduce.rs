@@ -3,48 +3,52 @@
 
 use crate::convert::to_py;
 use crate::record::Record;
-use blastlab::calibration::choose::{store_dir, CalibrationChoice};
-use blastlab::compare::ModelSettings;
-use blastlab::reduce::{ReduceSettings, ShotReduction, Window};
+use blastlab::reduce::ShotReduction;
+use blastlab::request::{Asked, CampaignAsked, Spelling};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
 
-/// The models asked for: any of "rppl" and "fv" (an empty tuple: none); `cells` a number or
-/// `"auto[:TOL]"` as `--cells` (None: `auto`, the comparison's default; 100 the seed's setup).
-fn model_settings(
+/// `cells` as `--cells` takes it: a number or `"auto[:TOL]"` (None: the comparison's
+/// default, `auto`).
+fn cells_text(cells: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
+    cells
+        .map(|c| match c.extract::<usize>() {
+            Ok(n) => Ok(n.to_string()),
+            Err(_) => c
+                .extract::<String>()
+                .map_err(|_| crate::bad("cells: expected a number or \"auto[:TOL]\"")),
+        })
+        .transpose()
+}
+
+/// The keywords `reduce` and `campaign` share, as the resolver takes them (the traces kept:
+/// a `Reduction` holds them).
+#[allow(clippy::too_many_arguments)]
+fn asked(
+    factor: Option<f64>,
+    calibration: Option<String>,
+    calibration_dir: Option<PathBuf>,
+    rods_dir: Option<PathBuf>,
     models: Vec<String>,
     sweep: bool,
     cells: Option<&Bound<'_, PyAny>>,
-) -> PyResult<ModelSettings> {
-    let mut m = ModelSettings::named(models.iter().map(String::as_str), sweep)
-        .map_err(|e| crate::bad(format!("models: {e}; expected any of \"rppl\", \"fv\"")))?;
-    if let Some(c) = cells {
-        let text = match c.extract::<usize>() {
-            Ok(n) => n.to_string(),
-            Err(_) => c
-                .extract::<String>()
-                .map_err(|_| crate::bad("cells: expected a number or \"auto[:TOL]\""))?,
-        };
-        blastlab::compare::FvCells::parse(&text)
-            .map_err(|e| crate::bad(e.to_string()))?
-            .apply(&mut m);
-    }
-    Ok(m)
-}
-
-fn window(text: &str) -> PyResult<Window> {
-    Window::parse(text).map_err(|e| crate::bad(format!("window {e}")))
-}
-
-/// `factor` / `calibration` as the command line's `--factor` / `--calibration`.
-fn calibration_choice(
-    factor: Option<f64>,
-    calibration: Option<String>,
-    dir: &Option<PathBuf>,
-) -> PyResult<Option<CalibrationChoice>> {
-    CalibrationChoice::given(factor, calibration, store_dir(dir.as_deref()))
-        .map_err(|e| crate::py_err(e.into()))
+    window: String,
+    uncertainty: String,
+) -> PyResult<Asked> {
+    Ok(Asked {
+        factor,
+        calibration,
+        calibration_dir,
+        rods_dir,
+        models,
+        sweep,
+        cells: cells_text(cells)?,
+        window,
+        uncertainty,
+        keep_traces: true,
+        ..Asked::new(Spelling::Keywords)
+    })
 }
 
 /// A shot reduced: the figures (attributes named as the keys of `to_dict()`, which equals
@@ -196,21 +200,19 @@ pub fn reduce(
 ) -> PyResult<Reduction> {
     // no x-t rows: stepping onto their times moves the finite volumes' figures (by ~1e-4),
     // and to_dict() is `reduce --json`'s answer, which keeps none
-    let models = model_settings(models, sweep, cells.as_ref())?;
-    let settings = {
-        let choice = calibration_choice(factor, calibration, &calibration_dir)?;
-        ReduceSettings {
-            calibration: choice
-                .unwrap_or_else(|| CalibrationChoice::Store(store_dir(calibration_dir.as_deref()))),
-            window: self::window(&window)?,
-            models,
-            rods_dir,
-            reference: blastlab::dsp::condition::UPSTREAM_CHANNEL.into(),
-            keep_traces: true,
-            uncertainty: blastlab::reduce::uncertainty::Method::parse(&uncertainty)
-                .map_err(|e| crate::bad(format!("uncertainty: {e}")))?,
-        }
-    };
+    let settings = asked(
+        factor,
+        calibration,
+        calibration_dir,
+        rods_dir,
+        models,
+        sweep,
+        cells.as_ref(),
+        window,
+        uncertainty,
+    )?
+    .reduction()
+    .map_err(|e| crate::py_err(e.into()))?;
     let held = record.downcast::<Record>().ok();
     let given = match &held {
         Some(h) => Given::Held(h.get()),
@@ -227,8 +229,7 @@ pub fn reduce(
             Given::File(f) => blastlab::reduce::shot_file(f, None, &settings)?,
         };
         if let Some(spec) = &threat {
-            blastlab::reduce::threat::compare(&mut r, spec)
-                .map_err(|e| blastlab::error::BadInput(format!("threat {e}")))?;
+            blastlab::request::threat(&mut r, spec, Spelling::Keywords)?;
         }
         Ok(r)
     })?;
@@ -330,7 +331,7 @@ pub fn campaign(
     uncertainty: String,
     fv_spread: Option<usize>,
 ) -> PyResult<Campaign> {
-    use blastlab::campaign::{CampaignCalibration, CampaignInput, CampaignSettings};
+    use blastlab::campaign::CampaignInput;
     let paths: Vec<PathBuf> = if let Ok(p) = inputs.extract::<PathBuf>() {
         vec![p]
     } else {
@@ -338,36 +339,25 @@ pub fn campaign(
             crate::bad("inputs: expected a folder, a record file or a list of record files")
         })?
     };
-    if !(blast_tolerance.is_finite() && (0.0..1.0).contains(&blast_tolerance)) {
-        return Err(crate::bad(format!(
-            "blast_tolerance {blast_tolerance}: expected a fraction in [0, 1)"
-        )));
-    }
-    let calibration = match calibration_choice(factor, calibration, &calibration_dir)? {
-        Some(c) => CampaignCalibration::Given(c),
-        None => CampaignCalibration::Auto {
-            store: store_dir(calibration_dir.as_deref()),
-        },
-    };
-    let models = model_settings(models, sweep, cells.as_ref())?;
-    if let Some(c) = fv_spread.filter(|c| !(25..=800).contains(c)) {
-        return Err(crate::bad(format!(
-            "fv_spread {c}: expected the cells of the band's runs, 25 to 800 (50: campaign --fv-spread)"
-        )));
-    }
-    let settings = CampaignSettings {
-        calibration,
-        window: self::window(&window)?,
-        models,
+    let settings = CampaignAsked {
+        shots: asked(
+            factor,
+            calibration,
+            calibration_dir,
+            rods_dir,
+            models,
+            sweep,
+            cells.as_ref(),
+            window,
+            uncertainty,
+        )?,
         blast_tolerance,
-        fv_bisection: bisection,
+        bisection,
         fv_spread,
-        rods_dir,
-        keep_traces: true,
-        uncertainty: blastlab::reduce::uncertainty::Method::parse(&uncertainty)
-            .map_err(|e| crate::bad(format!("uncertainty: {e}")))?,
-        ..CampaignSettings::default()
-    };
+        strict: false,
+    }
+    .campaign()
+    .map_err(|e| crate::py_err(e.into()))?;
     let (report, html) = crate::interruptible(py, move || {
         let input = CampaignInput::from_paths(&paths)?;
         let report = blastlab::campaign::run(&input, &settings)?;
@@ -400,7 +390,9 @@ pub fn calibrate<'py>(
     calibration_dir: Option<PathBuf>,
     rods_dir: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let window = self::window(&window)?;
+    let window = Spelling::Keywords
+        .window(&window)
+        .map_err(|e| crate::py_err(e.into()))?;
     if files.is_empty() {
         return Err(crate::bad("files: give at least one direct shot"));
     }
@@ -414,7 +406,7 @@ pub fn calibrate<'py>(
         )?;
         let mut out = fitted.to_json();
         if save {
-            let dir = store_dir(calibration_dir.as_deref());
+            let dir = blastlab::calibration::choose::store_dir(calibration_dir.as_deref());
             let path = fitted.save(&dir, date.as_deref())?;
             out["saved"] = serde_json::json!(path);
         }

@@ -436,16 +436,10 @@ fn out_dir(
     }
 }
 
-/// Parse `--window calibration|auto|DURATION` ([`blastlab::dsp::window::Window::parse`]: one
+/// Parse `--window calibration|auto|DURATION` ([`blastlab::request::Spelling::window`]: one
 /// rule for every command that filters).
 pub fn window_flag(text: &str) -> Result<blastlab::dsp::window::Window> {
-    blastlab::dsp::window::Window::parse(text).map_err(|e| BadInput(format!("--window {e}")).into())
-}
-
-/// Parse `--uncertainty linear|mc[:DRAWS]` ([`blastlab::reduce::uncertainty::Method::parse`]).
-pub fn uncertainty_flag(text: &str) -> Result<blastlab::reduce::uncertainty::Method> {
-    blastlab::reduce::uncertainty::Method::parse(text)
-        .map_err(|e| BadInput(format!("--uncertainty {e}")).into())
+    Ok(blastlab::request::Spelling::Flags.window(text)?)
 }
 
 /// Parse `--cells N|auto[:TOL]` ([`blastlab::compare::FvCells::parse`]).

@@ -1,12 +1,9 @@
 //! `blastlab reduce FILE... [--calibration C | --factor F] [--models rppl,fv|none] [--out DIR]
-//! [--json]`: one call of [`blastlab::reduce::shot`] per file.
+//! [--json]`: the flags as a [`blastlab::request::ReductionJob`], run, printed.
 
-use super::{print_json, BadInput, PathArg};
-use blastlab::calibration::choose::{store_dir, CalibrationChoice};
-use blastlab::compare::ModelSettings;
-use blastlab::error::{Failure, Result};
-use blastlab::reduce::ReduceSettings;
-use serde_json::json;
+use super::{print_json, PathArg};
+use blastlab::error::Result;
+use blastlab::request::{Asked, ReductionJob, Spelling};
 use std::path::PathBuf;
 
 /// The flags `reduce` and `campaign` share: the calibration, the rods, the models, the
@@ -87,163 +84,37 @@ pub struct Args {
     json: bool,
 }
 
-pub use blastlab::report::XT_ROWS;
-
-/// Parse `--format`.
-pub fn formats(text: &str) -> Result<blastlab::report::html::Formats> {
-    blastlab::report::html::Formats::parse(text)
-        .ok_or_else(|| BadInput(format!("--format {text}: expected svg, png or svg,png")).into())
-}
-
-/// Parse `--models` ([`ModelSettings::named`]) and `--cells`.
-pub fn model_settings(f: &ReductionFlags) -> Result<ModelSettings> {
-    let text = &f.models;
-    let mut m = ModelSettings::named(text.split(',').map(str::trim), !f.no_sweep).map_err(
-        |e| -> Failure {
-            BadInput(format!(
-                "--models {text}: {e}; expected rppl, fv, rppl,fv or none"
-            ))
-            .into()
-        },
-    )?;
-    super::cells_flag(&f.cells)?.apply(&mut m);
-    m.limits = f.work.limits();
-    Ok(m)
-}
-
-/// Parse `--calibration`/`--factor` into a choice ([`CalibrationChoice::given`]).
-pub fn calibration_choice(
-    calibration: &Option<String>,
-    factor: Option<f64>,
-    dir: &Option<PathBuf>,
-) -> Result<Option<CalibrationChoice>> {
-    Ok(CalibrationChoice::given(
-        factor,
-        calibration.clone(),
-        store_dir(dir.as_deref()),
-    )?)
+/// What the shared flags ask, in the library's words ([`blastlab::request::Asked`]): the
+/// comma list of `--models` split, nothing checked here.
+pub fn asked(f: &ReductionFlags) -> Asked {
+    Asked {
+        factor: f.factor,
+        calibration: f.calibration.clone(),
+        calibration_dir: f.calibration_dir.clone(),
+        rods_dir: f.rods_dir.clone(),
+        models: f.models.split(',').map(|m| m.trim().to_string()).collect(),
+        sweep: !f.no_sweep,
+        cells: Some(f.cells.clone()),
+        limits: f.work.limits(),
+        window: f.window.clone(),
+        uncertainty: f.uncertainty.clone(),
+        ..Asked::new(Spelling::Flags)
+    }
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let f = &a.flags;
-    let settings = ReduceSettings {
-        calibration: calibration_choice(&f.calibration, f.factor, &f.calibration_dir)?
-            .unwrap_or_else(|| CalibrationChoice::Store(store_dir(f.calibration_dir.as_deref()))),
-        window: super::window_flag(&f.window)?,
-        models: model_settings(f)?,
-        rods_dir: f.rods_dir.clone(),
-        reference: blastlab::dsp::condition::UPSTREAM_CHANNEL.into(),
-        keep_traces: a.out.is_some() || a.report.report.is_some(),
-        uncertainty: super::uncertainty_flag(&f.uncertainty)?,
-    };
-    let mut settings = settings;
-    if a.report.report.is_some() {
-        settings.models.xt_rows = XT_ROWS;
-    }
-    let formats = formats(&a.report.format)?;
-    if let (Some(o), Some(r)) = (&a.out, &a.report.report) {
-        blastlab::io::check_apart(("--out", o), ("--report", r))?;
-    }
-    let stage = match &a.out {
-        Some(out) => Some(blastlab::io::Staged::new(out)?),
-        None => None,
-    };
-    let mut all = Vec::new();
-    let mut pressure_only: Vec<blastlab::reduce::pressure::PressureShot> = Vec::new();
-    for f in &a.files {
-        // a record with pressures and no gauges is reduced for what its pressures hold,
-        // with no rod and no calibration (blastlab::reduce::pressure)
-        let rec = blastlab::record::read_record(f)
-            .map_err(blastlab::reduce::ReduceError::from)?
-            .record;
-        if blastlab::reduce::pressure::is_pressure_only(&rec) {
-            let r = blastlab::reduce::pressure::shot_file(f, Some(&rec))?;
-            let taken = all
-                .iter()
-                .map(|o: &blastlab::reduce::ShotReduction| {
-                    (&o.shot_id, o.source.as_ref().map(|s| s.file.clone()))
-                })
-                .chain(
-                    pressure_only
-                        .iter()
-                        .map(|o| (&o.shot_id, o.source.as_ref().map(|s| s.file.clone()))),
-                )
-                .find(|(id, _)| **id == r.shot_id)
-                .map(|(_, file)| file.unwrap_or_else(|| "an earlier record".into()));
-            if let Some(first) = taken {
-                return Err(super::BadInput(format!(
-                    "the same shot {} is in {first} and {}: give each record once, or set one's shot_id (blastlab import --set shot_id=...)",
-                    r.shot_id,
-                    f.display()
-                ))
-                .into());
-            }
-            if let Some(s) = &stage {
-                let json = serde_json::to_string_pretty(&r)?;
-                s.write(&format!("{}/reduction.json", r.shot_id), &json)?;
-            }
-            pressure_only.push(r);
-            continue;
-        }
-        let mut r = blastlab::reduce::shot_file(f, Some(&rec), &settings)?;
-        let file = f.display().to_string();
-        if let Some(spec) = &a.threat {
-            blastlab::reduce::threat::compare(&mut r, spec)
-                .map_err(|e| super::BadInput(format!("--threat {e}")))?;
-        }
-        // one shot id, one folder and one page: a second record of it would replace the first
-        if let Some(first) = all
-            .iter()
-            .find(|o: &&blastlab::reduce::ShotReduction| o.shot_id == r.shot_id)
-        {
-            return Err(super::BadInput(format!(
-                "the same shot {} is in {} and {file}: give each record once, or set one's shot_id (blastlab import --set shot_id=...)",
-                r.shot_id,
-                first.source.as_ref().map_or("an earlier record", |s| s.file.as_str())
-            ))
-            .into());
-        }
-        if let Some(s) = &stage {
-            blastlab::report::shot::write_into(s, &format!("{}/", r.shot_id), &r)?;
-        }
-        all.push(r);
-    }
-    let written = match stage {
-        Some(s) => Some(s.commit()?),
-        None => None,
-    };
-    let reported = match &a.report.report {
-        Some(dir) if !all.is_empty() => {
-            Some(blastlab::report::html::write_shots(&all, dir, formats)?)
-        }
-        _ => None,
-    };
+    let job = ReductionJob::new(
+        &asked(&a.flags),
+        a.files,
+        a.out,
+        a.report.report,
+        &a.report.format,
+        a.threat,
+    )?;
+    let done = job.run()?;
     if a.json {
-        let v = match (all.len(), pressure_only.len()) {
-            (1, 0) => serde_json::to_value(&all[0])?,
-            (0, 1) => serde_json::to_value(&pressure_only[0])?,
-            (_, 0) => json!({ "shots": all }),
-            _ => json!({ "shots": all, "pressure_only": pressure_only }),
-        };
-        return print_json(&v);
+        return print_json(&done.json()?);
     }
-    for r in &all {
-        print!("{}", blastlab::report::shot_text::text(r));
-    }
-    for r in &pressure_only {
-        print!("{r}");
-    }
-    if a.report.report.is_some() && !pressure_only.is_empty() {
-        println!(
-            "note: the report has no page for a pressure-only shot ({}); its figures are above and in --json",
-            pressure_only.iter().map(|r| r.shot_id.as_str()).collect::<Vec<_>>().join(", ")
-        );
-    }
-    if let Some(w) = written {
-        println!("written to {}/ (one folder per shot)", w.display());
-    }
-    if let Some(w) = reported {
-        println!("report: {}/index.html", w.display());
-    }
+    print!("{done}");
     Ok(())
 }

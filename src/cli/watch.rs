@@ -19,10 +19,10 @@
 //! ([`blastlab::pipeline::Pipeline::settled`]), the first with its compare stage off; its
 //! caches make the shots seen before free.
 
-use super::campaign::Outputs;
 use blastlab::campaign::watch::{Watcher, POLL, SETTLE};
 use blastlab::campaign::{CampaignInput, CampaignReport, CampaignSettings};
 use blastlab::error::Result;
+use blastlab::request::CampaignJob;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -68,9 +68,8 @@ trait Rounds {
 
 /// `campaign DIR --watch`.
 struct CampaignRounds<'a> {
-    settings: &'a CampaignSettings,
+    job: &'a CampaignJob,
     without_models: CampaignSettings,
-    outs: Outputs<'a>,
 }
 
 impl Rounds for CampaignRounds<'_> {
@@ -79,16 +78,16 @@ impl Rounds for CampaignRounds<'_> {
         Ok(w.settled_input()?)
     }
     fn models_asked(&self) -> bool {
-        self.settings.models.rppl || self.settings.models.fv
+        self.job.settings.models.rppl || self.job.settings.models.fv
     }
     fn pass(&self, input: &CampaignInput, models: bool) -> Result<Option<CampaignReport>> {
         let s = if models {
-            self.settings
+            &self.job.settings
         } else {
             &self.without_models
         };
         let r = blastlab::campaign::run(input, s)?;
-        write(&r, &self.outs)?;
+        self.job.write(&r)?;
         Ok(Some(r))
     }
 }
@@ -122,17 +121,14 @@ impl Rounds for PipelineRounds<'_> {
     }
 }
 
-/// Watch `dir` with the campaign's `settings` until Ctrl-C, writing `outs`.
-pub fn watch(dir: &Path, settings: &CampaignSettings, outs: Outputs) -> Result<()> {
-    if let (Some(o), Some((r, _))) = (outs.out, &outs.report) {
-        blastlab::io::check_apart(("--out", o), ("--report", r))?;
-    }
+/// Watch `dir` with the campaign `job` until Ctrl-C, writing its outputs each round.
+pub fn watch(dir: &Path, job: &CampaignJob) -> Result<()> {
+    job.check_outputs()?;
     watch_with(
         dir,
         &CampaignRounds {
-            settings,
-            without_models: settings.without_models(),
-            outs,
+            job,
+            without_models: job.settings.without_models(),
         },
     )
 }
@@ -282,15 +278,4 @@ fn poll(s: &Shared) {
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// The summary and the report pages, each written whole.
-fn write(r: &CampaignReport, outs: &Outputs) -> Result<()> {
-    if let Some(o) = outs.out {
-        blastlab::report::campaign::write(r, o)?;
-    }
-    if let Some((dir, formats)) = outs.report {
-        blastlab::report::html::write_campaign(r, dir, formats)?;
-    }
-    Ok(())
 }

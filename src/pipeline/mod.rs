@@ -66,6 +66,8 @@ pub enum PipelineError {
     Campaign(#[from] crate::campaign::CampaignError),
     #[error(transparent)]
     Output(#[from] crate::io::OutputError),
+    #[error(transparent)]
+    Request(#[from] crate::request::RequestError),
 }
 
 impl crate::error::Blame for PipelineError {
@@ -74,6 +76,7 @@ impl crate::error::Blame for PipelineError {
         match self {
             PipelineError::Output(e) => e.is_bad_input(),
             PipelineError::Campaign(e) => e.is_bad_input(),
+            PipelineError::Request(e) => e.is_bad_input(),
             _ => true,
         }
     }

@@ -5,11 +5,10 @@ use super::planner::{
     files_under, output_key, plan, read_states, reads_key, OutputsRecord, Plan, RecordedOutput,
     OUTPUTS_RECORD,
 };
-use super::spec::{formats, CalibrationFrom, Output, Pipeline, Spec, Stage};
+use super::spec::{formats, Output, Pipeline, Spec, Stage};
 use super::{cache, PipelineError};
-use crate::campaign::{CampaignCalibration, CampaignReport, CampaignSettings};
-use crate::compare::{ModelSettings, RunCacheRef};
-use crate::reduce::Window;
+use crate::campaign::{CampaignReport, CampaignSettings};
+use crate::compare::RunCacheRef;
 use std::collections::BTreeSet;
 use std::path::Path;
 use std::sync::Arc;
@@ -49,60 +48,22 @@ impl Stores {
     }
 }
 
-/// The campaign settings the pipeline's stages give for the stages in `run`, with the
-/// cache's stores.
-pub fn settings(p: &Pipeline, run: &BTreeSet<Stage>, stores: &Stores) -> CampaignSettings {
-    let sp = &p.spec;
-    let calibration = match sp.calibrate.from {
-        CalibrationFrom::Factor => {
-            CampaignCalibration::Given(crate::calibration::choose::CalibrationChoice::Factor(
-                sp.calibrate.factor.unwrap_or(0.0),
-            ))
-        }
-        CalibrationFrom::Store => {
-            CampaignCalibration::Given(crate::calibration::choose::CalibrationChoice::Store(
-                crate::calibration::choose::store_dir(p.store.as_deref()),
-            ))
-        }
-        CalibrationFrom::Campaign => CampaignCalibration::Auto {
-            store: crate::calibration::choose::store_dir(p.store.as_deref()),
-        },
-    };
-    let mut models = ModelSettings::none();
-    models.rppl = sp.compare.rppl && run.contains(&Stage::Rppl);
-    models.fv = sp.compare.fv && run.contains(&Stage::Fv);
-    sp.compare.fv_cells().apply(&mut models);
-    if models.fv && sp.compare.sweep {
-        models.sweep = crate::compare::SWEEP.to_vec();
-    }
-    if run.contains(&Stage::Report) {
-        models.xt_rows = crate::report::XT_ROWS;
-    }
-    models.cache = RunCacheRef::new(stores.runs.clone());
-    CampaignSettings {
-        calibration,
-        reference: sp.calibrate.reference.clone(),
-        window: Window::parse(&sp.condition.window).unwrap_or(Window::Calibration),
-        models,
-        blast_tolerance: sp.analyse.blast_tolerance,
-        fv_bisection: sp.compare.bisection
-            && run.contains(&Stage::Bracket)
-            && run.contains(&Stage::Fv),
-        rods_dir: p.rods.clone(),
-        keep_traces: true,
-        calibration_only: !run.contains(&Stage::Analyse),
-        progress: crate::progress::ProgressRef::default(),
-        reductions: RunCacheRef::new(stores.shots.clone()),
-        records: RunCacheRef::new(stores.records.clone()),
-        strict: false,
-        // a pipeline's figures carry the linear budget (`reduce --uncertainty mc` for a
-        // Monte Carlo of one shot)
-        uncertainty: crate::reduce::uncertainty::Method::Linear,
-        spread: crate::physics::ensemble::Settings::default(),
-        // a pipeline's groups carry the RPPL's band; the finite volumes' (hundreds of runs
-        // a group) is `campaign --fv-spread`
-        fv_spread: None,
-    }
+/// The campaign settings the pipeline's stages give for the stages in `run`
+/// ([`Spec::asked`], resolved), with the cache's stores.
+pub fn settings(
+    p: &Pipeline,
+    run: &BTreeSet<Stage>,
+    stores: &Stores,
+) -> Result<CampaignSettings, crate::request::RequestError> {
+    let mut asked = p.spec.asked(|s| run.contains(&s));
+    asked.shots.calibration_dir = p.store.clone();
+    asked.shots.rods_dir = p.rods.clone();
+    let mut s = asked.campaign()?;
+    s.models.cache = RunCacheRef::new(stores.runs.clone());
+    s.calibration_only = !run.contains(&Stage::Analyse);
+    s.reductions = RunCacheRef::new(stores.shots.clone());
+    s.records = RunCacheRef::new(stores.records.clone());
+    Ok(s)
 }
 
 /// Run the pipeline for `only` (all its outputs when empty), with the cache in `cache_dir`;
@@ -158,7 +119,7 @@ pub fn run(
         .collect();
     let stores = Stores::new(cache_dir);
     let report = if run_stages.contains(&Stage::Load) {
-        let mut settings = settings(p, &run_stages, &stores);
+        let mut settings = settings(p, &run_stages, &stores)?;
         settings.progress = progress.clone();
         let input = p.records()?;
         Some(crate::campaign::run(&input, &settings)?)

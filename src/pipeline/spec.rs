@@ -452,6 +452,47 @@ pub fn load_text(path: &Path, text: &str, sets: &[String]) -> Result<Pipeline, P
     from_spec(path, &text, spec)
 }
 
+impl Spec {
+    /// What the pipeline asks of its campaign, in the resolver's words
+    /// ([`crate::request::CampaignAsked`], spelled as the file's keys): the stages for which
+    /// `runs` is true run (a model whose stage does not run is not asked for); the store
+    /// and the rods' folders are the [`Pipeline`]'s, set by the caller.
+    pub fn asked(&self, runs: impl Fn(Stage) -> bool) -> crate::request::CampaignAsked {
+        use crate::request::{Asked, CampaignAsked, Spelling};
+        let c = &self.compare;
+        let models = [("rppl", c.rppl, Stage::Rppl), ("fv", c.fv, Stage::Fv)]
+            .into_iter()
+            .filter(|&(_, on, stage)| on && runs(stage))
+            .map(|(name, ..)| name.to_string())
+            .collect();
+        CampaignAsked {
+            shots: Asked {
+                factor: (self.calibrate.from == CalibrationFrom::Factor)
+                    .then_some(self.calibrate.factor)
+                    .flatten(),
+                calibrate_here: self.calibrate.from == CalibrationFrom::Campaign,
+                reference: self.calibrate.reference.clone(),
+                models,
+                sweep: c.sweep,
+                cells: c.cells.map(|n| n.to_string()),
+                window: self.condition.window.clone(),
+                // a pipeline's figures carry the linear budget (`reduce --uncertainty mc`
+                // for a Monte Carlo of one shot)
+                uncertainty: "linear".into(),
+                keep_traces: true,
+                xt_rows: runs(Stage::Report),
+                ..Asked::new(Spelling::PipelineKeys)
+            },
+            blast_tolerance: self.analyse.blast_tolerance,
+            bisection: c.bisection && runs(Stage::Bracket) && runs(Stage::Fv),
+            // a pipeline's groups carry the RPPL's band; the finite volumes' (hundreds of
+            // runs a group) is `campaign --fv-spread`
+            fv_spread: None,
+            strict: false,
+        }
+    }
+}
+
 /// Check and resolve a parsed pipeline (`text` for the lines of errors).
 fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineError> {
     let base = path.parent().unwrap_or(Path::new("."));
@@ -521,6 +562,10 @@ fn from_spec(path: &Path, text: &str, spec: Spec) -> Result<Pipeline, PipelineEr
     // a pipeline file's window is checked before anything runs
     Window::parse(&spec.condition.window)
         .map_err(|m| err(0..0, format!("condition.window: {m}")))?;
+    // and everything else the campaign takes, by the rule every front end's input meets
+    spec.asked(|_| true)
+        .campaign()
+        .map_err(|e| err(0..0, e.to_string()))?;
     let list = &spec.report.formats;
     formats(list).ok_or_else(|| {
         err(
@@ -582,5 +627,39 @@ mod tests {
         assert!(Output::Report.stages(&c).contains(&Stage::Report));
         let no_fv = CompareStage { fv: false, ..c };
         assert!(!Output::Summary.stages(&no_fv).contains(&Stage::Fv));
+    }
+
+    /// A pipeline's settings meet the rule the flags and the keywords meet (the resolver's):
+    /// five cells, which `--cells 5` refuses, are refused at load (they ran before), and an
+    /// implausible factor as `--factor 1e300` is; a model whose stage does not run is not
+    /// asked for.
+    #[test]
+    fn a_pipeline_meets_the_resolvers_rule() {
+        let text = std::fs::read_to_string("pipelines/campaign.toml").unwrap();
+        let path = Path::new("pipelines/campaign.toml");
+        let five = load_text(path, &text, &["compare.cells=5".into()]).unwrap_err();
+        assert!(
+            five.to_string().ends_with(
+                "compare.cells \"5\": expected 10 to 20000 cells, or auto[:TOL] (e.g. auto:0.5%)"
+            ),
+            "{five}"
+        );
+        let huge = load_text(
+            path,
+            &text,
+            &[
+                "calibrate.from=\"factor\"".into(),
+                "calibrate.factor=1e300".into(),
+            ],
+        )
+        .unwrap_err();
+        assert!(huge.to_string().contains("1e300"), "{huge}");
+        let p = load_text(path, &text, &["compare.cells=100".into()]).unwrap();
+        let asked = p.spec.asked(|s| s != Stage::Fv);
+        assert_eq!(asked.shots.models, ["rppl"]);
+        assert!(!asked.bisection);
+        let s = asked.campaign().unwrap();
+        assert_eq!(s.models.cells, crate::compare::FvCells::Fixed(100));
+        assert!(s.models.rppl && !s.models.fv);
     }
 }

@@ -177,6 +177,30 @@ pub fn shot_file(
     Ok(r.with_source(&file, &sha256))
 }
 
+/// A shot reduced for what its record holds: a rod's shot (gauges), or a pressure-only one.
+#[derive(Debug, Clone)]
+pub enum AnyShot {
+    /// A shot with the rod's gauges ([`super::shot`]).
+    Rod(Box<super::ShotReduction>),
+    /// A shot with pressures and no gauges ([`shot`]).
+    PressureOnly(Box<PressureShot>),
+}
+
+/// Read the record file `path` and reduce it for what it holds: a record with pressures and
+/// no gauges for its pressures alone, with no rod and no calibration ([`shot_file`]); any
+/// other with `settings` ([`super::shot_file`]). The source (file, SHA-256) is set either way.
+pub fn any_shot_file(
+    path: &std::path::Path,
+    settings: &super::ReduceSettings,
+) -> Result<AnyShot, ReduceError> {
+    let rec = crate::record::read_record(path)?.record;
+    Ok(if is_pressure_only(&rec) {
+        AnyShot::PressureOnly(Box::new(shot_file(path, Some(&rec))?))
+    } else {
+        AnyShot::Rod(Box::new(super::shot_file(path, Some(&rec), settings)?))
+    })
+}
+
 impl PressureShot {
     /// The reduction with the record it was made from (its file and SHA-256).
     pub fn with_source(mut self, file: &str, sha256: &str) -> PressureShot {

@@ -1,0 +1,451 @@
+//! What a user asked for, resolved once into what runs.
+//!
+//! The front ends (the command line's flags, the Python package's keywords, a pipeline
+//! file's keys) each translate their own syntax into an [`Asked`] (a shot's reduction) or a
+//! [`CampaignAsked`] (a folder of shots), with the words as the user gave them; this room
+//! checks them, in one place and one order, and turns them into the settings the library
+//! runs with ([`ReduceSettings`], [`CampaignSettings`]). A refusal names the input in the
+//! front end's own spelling ([`Spelling`]: `--window`, `window`, `condition.window`), so a
+//! user reads back what they typed.
+//!
+//! The model is ripgrep's: raw arguments resolved once into what the search runs with, and
+//! nothing downstream parsing words again.
+//!
+//! The order of the checks is the calibration, the window, the models and their cells, the
+//! uncertainty, then what is the campaign's own (the blast tolerance first of all, as it
+//! always was): with several mistakes at once the first in that order is named.
+
+mod campaign;
+mod reduction;
+
+pub use campaign::{CampaignJob, Campaigned};
+pub use reduction::{threat, Reduced, ReductionJob};
+
+use crate::calibration::choose::{store_dir, CalibrationChoice, ChooseError};
+use crate::campaign::{CampaignCalibration, CampaignSettings};
+use crate::compare::{FvCells, FvCellsError, ModelSettings, UnknownModel};
+use crate::dsp::window::{Window, WindowError};
+use crate::physics::work::Limits;
+use crate::reduce::uncertainty::Method;
+use crate::reduce::ReduceSettings;
+use crate::report::html::Formats;
+use std::path::PathBuf;
+
+/// How a front end spells its inputs, for the refusals' words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spelling {
+    /// The command line: `--blast-tolerance`.
+    Flags,
+    /// The Python package: `blast_tolerance`.
+    Keywords,
+    /// A pipeline file: `analyse.blast_tolerance`.
+    PipelineKeys,
+}
+
+/// An input the resolver checks, named by [`Spelling::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Key {
+    Window,
+    Models,
+    Cells,
+    Uncertainty,
+    BlastTolerance,
+    FvSpread,
+    Format,
+    Threat,
+}
+
+impl Spelling {
+    /// `key` as this front end spells it.
+    pub fn name(self, key: Key) -> &'static str {
+        use Key::*;
+        match (self, key) {
+            (Spelling::Flags, Window) => "--window",
+            (Spelling::Flags, Models) => "--models",
+            (Spelling::Flags, Cells) => "--cells",
+            (Spelling::Flags, Uncertainty) => "--uncertainty",
+            (Spelling::Flags, BlastTolerance) => "--blast-tolerance",
+            (Spelling::Flags, FvSpread) => "--fv-spread",
+            (Spelling::Flags, Format) => "--format",
+            (Spelling::Flags, Threat) => "--threat",
+            (Spelling::Keywords, Window) => "window",
+            (Spelling::Keywords, Models) => "models",
+            (Spelling::Keywords, Cells) => "cells",
+            (Spelling::Keywords, Uncertainty) => "uncertainty",
+            (Spelling::Keywords, BlastTolerance) => "blast_tolerance",
+            (Spelling::Keywords, FvSpread) => "fv_spread",
+            (Spelling::Keywords, Format) => "format",
+            (Spelling::Keywords, Threat) => "threat",
+            (Spelling::PipelineKeys, Window) => "condition.window",
+            (Spelling::PipelineKeys, Models) => "compare",
+            (Spelling::PipelineKeys, Cells) => "compare.cells",
+            (Spelling::PipelineKeys, Uncertainty) => "uncertainty",
+            (Spelling::PipelineKeys, BlastTolerance) => "analyse.blast_tolerance",
+            (Spelling::PipelineKeys, FvSpread) => "fv_spread",
+            (Spelling::PipelineKeys, Format) => "format",
+            (Spelling::PipelineKeys, Threat) => "threat",
+        }
+    }
+
+    /// A window as this front end's `window` gave it: `calibration`, `auto` or a duration
+    /// ([`Window::parse`]; also what `calibrate` and `filter` take alone).
+    pub fn window(self, text: &str) -> Result<Window, RequestError> {
+        Window::parse(text).map_err(|source| RequestError::Window {
+            key: self.name(Key::Window),
+            source,
+        })
+    }
+
+    /// The models as the user gave them, in this front end's syntax.
+    fn models_given(self, names: &[String]) -> String {
+        match self {
+            Spelling::Flags => names.join(","),
+            _ => format!("{names:?}"),
+        }
+    }
+
+    /// The model names this front end takes, in its syntax.
+    fn models_expected(self) -> &'static str {
+        match self {
+            Spelling::Flags => "rppl, fv, rppl,fv or none",
+            _ => "any of \"rppl\", \"fv\"",
+        }
+    }
+}
+
+/// Why what a user asked for cannot run: the input named as the front end spells it, what
+/// was given and what is taken. Always the user's input (exit code 2).
+#[derive(Debug, thiserror::Error)]
+pub enum RequestError {
+    #[error("{key} {source}")]
+    Window {
+        key: &'static str,
+        source: WindowError,
+    },
+    #[error("{key} {given}: {unknown}; expected {expected}")]
+    Models {
+        key: &'static str,
+        given: String,
+        unknown: UnknownModel,
+        expected: &'static str,
+    },
+    #[error("{key} {:?}: expected {}", source.got, source.expected)]
+    Cells {
+        key: &'static str,
+        source: FvCellsError,
+    },
+    /// The uncertainty method's own words ([`Method::parse`] answers in them).
+    #[error("{key} {why}")]
+    Uncertainty { key: &'static str, why: String },
+    #[error("{key} {value}: expected a fraction in [0, 1)")]
+    BlastTolerance { key: &'static str, value: f64 },
+    #[error(
+        "{key} {value}: expected the cells of the band's runs, 25 to 800 (50: campaign --fv-spread)"
+    )]
+    FvSpread { key: &'static str, value: usize },
+    #[error("{key} {given}: expected svg, png or svg,png")]
+    Format { key: &'static str, given: String },
+    #[error("{key} {source}")]
+    Threat {
+        key: &'static str,
+        source: crate::physics::blast::BlastError,
+    },
+    #[error(transparent)]
+    Calibration(#[from] ChooseError),
+}
+
+impl crate::error::Blame for RequestError {
+    fn is_bad_input(&self) -> bool {
+        match self {
+            RequestError::Calibration(e) => e.is_bad_input(),
+            _ => true,
+        }
+    }
+}
+
+/// What a user asked of a shot's reduction, in their words (a campaign's shots take the
+/// same). Each field is what the front end's flag or keyword of the same name gave; the
+/// defaults ([`Asked::new`]) are the command line's.
+#[derive(Debug, Clone)]
+pub struct Asked {
+    /// How the front end spells its inputs (for the refusals).
+    pub spelling: Spelling,
+    /// A factor in Pa per volt of the filtered gauge mean, for every shot.
+    pub factor: Option<f64>,
+    /// A calibration file, or `ROD/DATE` under the calibration folder, for every shot.
+    pub calibration: Option<String>,
+    /// The folder of calibrations (None: `$BLASTLAB_CALIBRATION_DIR`, else `./calibration`).
+    pub calibration_dir: Option<PathBuf>,
+    /// In a campaign given neither a factor nor a calibration: calibrate the rod on the
+    /// campaign's own direct shots (true), or take the store's calibrations as they are.
+    pub calibrate_here: bool,
+    /// The folder of rod descriptions (None: `$BLASTLAB_RODS_DIR`, else `./data/rods`).
+    pub rods_dir: Option<PathBuf>,
+    /// The reference pressure of a direct shot's drift check and of the rod's fit.
+    pub reference: String,
+    /// The models by name: `rppl`, `fv`, `none` (none of them: no models).
+    pub models: Vec<String>,
+    /// The finite-volume runs at 0.8 to 1.2 times the length beside the nominal one.
+    pub sweep: bool,
+    /// The finite volumes' cells, `N` or `auto[:TOL]` (None: the comparison's default).
+    pub cells: Option<String>,
+    /// The limits of the finite volumes' work.
+    pub limits: Limits,
+    /// The moving-average window: `calibration`, `auto` or a duration.
+    pub window: String,
+    /// How the figures' uncertainties are propagated: `linear` or `mc[:DRAWS]`.
+    pub uncertainty: String,
+    /// Keep the filtered record and the traces in the results (for files and pages).
+    pub keep_traces: bool,
+    /// Keep the finite volumes' x-t rows (for the report's x-t figure).
+    pub xt_rows: bool,
+}
+
+impl Asked {
+    /// The command line's defaults, spelled as `spelling`.
+    pub fn new(spelling: Spelling) -> Asked {
+        Asked {
+            spelling,
+            factor: None,
+            calibration: None,
+            calibration_dir: None,
+            calibrate_here: true,
+            rods_dir: None,
+            reference: crate::dsp::condition::UPSTREAM_CHANNEL.into(),
+            models: vec!["rppl".into(), "fv".into()],
+            sweep: true,
+            cells: None,
+            limits: Limits::default(),
+            window: "calibration".into(),
+            uncertainty: "linear".into(),
+            keep_traces: false,
+            xt_rows: false,
+        }
+    }
+
+    /// The settings of one shot's reduction (the store's newest calibration of its rod
+    /// unless a factor or a calibration is given).
+    pub fn reduction(&self) -> Result<ReduceSettings, RequestError> {
+        let given = self.calibration_given()?;
+        let (window, models, uncertainty) = self.resolve_rest()?;
+        Ok(ReduceSettings {
+            calibration: given.unwrap_or_else(|| CalibrationChoice::Store(self.store())),
+            window,
+            models,
+            rods_dir: self.rods_dir.clone(),
+            reference: self.reference.clone(),
+            keep_traces: self.keep_traces,
+            uncertainty,
+        })
+    }
+
+    fn store(&self) -> PathBuf {
+        store_dir(self.calibration_dir.as_deref())
+    }
+
+    fn calibration_given(&self) -> Result<Option<CalibrationChoice>, RequestError> {
+        Ok(CalibrationChoice::given(
+            self.factor,
+            self.calibration.clone(),
+            self.store(),
+        )?)
+    }
+
+    /// The window, the models with their cells, the uncertainty: in that order.
+    fn resolve_rest(&self) -> Result<(Window, ModelSettings, Method), RequestError> {
+        let s = self.spelling;
+        let window = s.window(&self.window)?;
+        let mut models = ModelSettings::named(self.models.iter().map(String::as_str), self.sweep)
+            .map_err(|unknown| RequestError::Models {
+            key: s.name(Key::Models),
+            given: s.models_given(&self.models),
+            unknown,
+            expected: s.models_expected(),
+        })?;
+        if let Some(text) = &self.cells {
+            FvCells::parse(text)
+                .map_err(|source| RequestError::Cells {
+                    key: s.name(Key::Cells),
+                    source,
+                })?
+                .apply(&mut models);
+        }
+        models.limits = self.limits;
+        if self.xt_rows {
+            models.xt_rows = crate::report::XT_ROWS;
+        }
+        let uncertainty =
+            Method::parse(&self.uncertainty).map_err(|why| RequestError::Uncertainty {
+                key: s.name(Key::Uncertainty),
+                why,
+            })?;
+        Ok((window, models, uncertainty))
+    }
+
+    /// `--format`'s figure files (empty: none).
+    pub fn formats(&self, text: &str) -> Result<Formats, RequestError> {
+        Formats::parse(text).ok_or_else(|| RequestError::Format {
+            key: self.spelling.name(Key::Format),
+            given: text.to_string(),
+        })
+    }
+}
+
+/// What a user asked of a campaign: its shots' reduction ([`Asked`]) and what is the
+/// campaign's own.
+#[derive(Debug, Clone)]
+pub struct CampaignAsked {
+    /// How every shot is reduced.
+    pub shots: Asked,
+    /// Applied peaks within this fraction of a group's lowest are one blast, in [0, 1).
+    pub blast_tolerance: f64,
+    /// The finite volumes' L_cr by bisection on length.
+    pub bisection: bool,
+    /// The cells of the finite volumes' L_cr band (None: no band), 25 to 800.
+    pub fv_spread: Option<usize>,
+    /// An unreadable file of the folder is an error (else listed under skipped).
+    pub strict: bool,
+}
+
+impl CampaignAsked {
+    /// The command line's defaults, spelled as `spelling`.
+    pub fn new(spelling: Spelling) -> CampaignAsked {
+        CampaignAsked {
+            shots: Asked::new(spelling),
+            blast_tolerance: 0.15,
+            bisection: true,
+            fv_spread: None,
+            strict: false,
+        }
+    }
+
+    /// The campaign's settings. The progress listener, the caches and what a pipeline
+    /// leaves out are the caller's own (their defaults here).
+    pub fn campaign(&self) -> Result<CampaignSettings, RequestError> {
+        let a = &self.shots;
+        let s = a.spelling;
+        if !(self.blast_tolerance.is_finite() && (0.0..1.0).contains(&self.blast_tolerance)) {
+            return Err(RequestError::BlastTolerance {
+                key: s.name(Key::BlastTolerance),
+                value: self.blast_tolerance,
+            });
+        }
+        let calibration = match a.calibration_given()? {
+            Some(c) => CampaignCalibration::Given(c),
+            None if a.calibrate_here => CampaignCalibration::Auto { store: a.store() },
+            None => CampaignCalibration::Given(CalibrationChoice::Store(a.store())),
+        };
+        let (window, models, uncertainty) = a.resolve_rest()?;
+        if let Some(c) = self.fv_spread.filter(|c| !(25..=800).contains(c)) {
+            return Err(RequestError::FvSpread {
+                key: s.name(Key::FvSpread),
+                value: c,
+            });
+        }
+        Ok(CampaignSettings {
+            calibration,
+            reference: a.reference.clone(),
+            window,
+            models,
+            blast_tolerance: self.blast_tolerance,
+            fv_bisection: self.bisection,
+            fv_spread: self.fv_spread,
+            rods_dir: a.rods_dir.clone(),
+            keep_traces: a.keep_traces,
+            strict: self.strict,
+            uncertainty,
+            ..CampaignSettings::default()
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_front_end_reads_its_own_spelling_back() {
+        let mut a = Asked::new(Spelling::Flags);
+        a.window = "-3us".into();
+        let flags = a.reduction().unwrap_err().to_string();
+        assert_eq!(
+            flags,
+            "--window -3us: the window must be a positive duration"
+        );
+        a.spelling = Spelling::Keywords;
+        let kw = a.reduction().unwrap_err().to_string();
+        assert_eq!(kw, "window -3us: the window must be a positive duration");
+        a.window = "auto".into();
+        a.models = vec!["rppl".into(), "fvx".into()];
+        assert_eq!(
+            a.reduction().unwrap_err().to_string(),
+            "models [\"rppl\", \"fvx\"]: unknown model \"fvx\"; expected any of \"rppl\", \"fv\""
+        );
+        a.spelling = Spelling::Flags;
+        assert_eq!(
+            a.reduction().unwrap_err().to_string(),
+            "--models rppl,fvx: unknown model \"fvx\"; expected rppl, fv, rppl,fv or none"
+        );
+        a.models = vec!["none".into()];
+        a.cells = Some("7".into());
+        // the cells' own words, behind the flag's name as typed
+        let cells = a.reduction().unwrap_err().to_string();
+        assert_eq!(
+            cells,
+            "--cells \"7\": expected 10 to 20000 cells, or auto[:TOL] (e.g. auto:0.5%)"
+        );
+    }
+
+    #[test]
+    fn a_campaign_checks_its_tolerance_first_and_its_band_last() {
+        let mut c = CampaignAsked::new(Spelling::PipelineKeys);
+        c.blast_tolerance = 1.0;
+        c.shots.window = "nonsense".into();
+        let e = c.campaign().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "analyse.blast_tolerance 1: expected a fraction in [0, 1)"
+        );
+        c.blast_tolerance = 0.2;
+        assert!(matches!(c.campaign(), Err(RequestError::Window { .. })));
+        c.shots.window = "64us".into();
+        c.fv_spread = Some(24);
+        assert!(matches!(
+            c.campaign(),
+            Err(RequestError::FvSpread { value: 24, .. })
+        ));
+        c.fv_spread = Some(25);
+        let s = c.campaign().unwrap();
+        assert_eq!(s.window, Window::Seconds(64e-6));
+        assert_eq!(s.blast_tolerance, 0.2);
+        assert!(matches!(s.calibration, CampaignCalibration::Auto { .. }));
+        c.shots.calibrate_here = false;
+        assert!(matches!(
+            c.campaign().unwrap().calibration,
+            CampaignCalibration::Given(CalibrationChoice::Store(_))
+        ));
+        c.shots.factor = Some(6.13e5);
+        assert!(matches!(
+            c.campaign().unwrap().calibration,
+            CampaignCalibration::Given(CalibrationChoice::Factor(f)) if f == 6.13e5
+        ));
+    }
+
+    #[test]
+    fn the_models_and_their_cells_are_what_was_named() {
+        let mut a = Asked::new(Spelling::Keywords);
+        a.models = vec!["fv".into()];
+        a.sweep = false;
+        a.cells = Some("100".into());
+        a.xt_rows = true;
+        let m = a.reduction().unwrap().models;
+        assert!(m.fv && !m.rppl && m.sweep.is_empty());
+        assert_eq!(m.cells, FvCells::Fixed(100));
+        assert_eq!(m.xt_rows, crate::report::XT_ROWS);
+        a.sweep = true;
+        assert_eq!(
+            a.reduction().unwrap().models.sweep,
+            crate::compare::SWEEP.to_vec()
+        );
+    }
+}
