@@ -117,6 +117,8 @@ run design-pi design pi --pulse friedlander --tau 0.1,1,10 --json
 run study study studies/cladding.toml --no-cache --json
 run twin twin $F/campaign.toml o/twin --json
 run shpb shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --json
+run shpb-text shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --density 351kg/m3 --out o/bar --report o/bar-page
+run shpb-record-specimen shpb fixtures/shpb/al-foam-351.csv --bar AL20 --align-bound auto --method three-wave
 run verify verify --json
 # bad input: each names what was wrong, exit 2
 run bad-missing info no-such-file.h5
@@ -160,6 +162,15 @@ run import-kpa import fixtures/foreign/pandas-kpa.csv o/kpa.mcap --set channel.P
 run bad-pipeline run pipelines/README.md
 run bad-study study fixtures/README.md
 run bad-shpb shpb fixtures/shpb/al-foam-351.csv --bar NOBAR
+run bad-shpb-mode shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --mode twist
+run bad-shpb-method shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --method four-wave
+run bad-shpb-dispersion shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --dispersion rayleigh
+run bad-shpb-align shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --align-bound soon
+run bad-shpb-specimen shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm
+run bad-shpb-length shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 0mm:15mm
+run bad-shpb-unit shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10furlong:15mm
+run bad-shpb-density shpb fixtures/shpb/al-foam-351.csv --bar AL20 --specimen 10mm:15mm --density 3furlong
+run bad-shpb-no-specimen shpb fixtures/foundation/S001.csv --bar AL20
 run bad-twin twin fixtures/README.md o/t
 run bad-flag reduce --no-such-flag
 # failures of the run or the machine, exit 1

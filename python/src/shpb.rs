@@ -2,8 +2,8 @@
 
 use crate::convert::to_py;
 use crate::record::Record;
-use blastlab::physics::bar::kolsky::{Method, Specimen};
-use blastlab::shpb::{outputs, Align, BarShot as Shot, Mode, Request};
+use blastlab::request::{BarAsked, BarJob, Spelling};
+use blastlab::shpb::BarShot as Shot;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -106,53 +106,37 @@ pub fn shpb(
     density: Option<f64>,
     eps_d: Option<f64>,
 ) -> PyResult<BarShot> {
-    let mode = Mode::parse(&mode).ok_or_else(|| {
-        crate::bad(format!(
-            "mode {mode:?}: expected \"compression\" or \"tension\""
-        ))
-    })?;
-    let method = Method::parse(&method).ok_or_else(|| {
-        crate::bad(format!(
-            "method {method:?}: expected \"one-wave\", \"two-wave\" or \"three-wave\""
-        ))
-    })?;
-    let dispersion = blastlab::shpb::parse_dispersion(dispersion.as_deref()).ok_or_else(|| {
-        crate::bad(format!(
-            "dispersion {:?}: expected \"pochhammer-chree\" or None",
-            dispersion.as_deref().unwrap_or_default()
-        ))
-    })?;
-    let align = match &align_bound {
-        None => Align::None,
-        Some(a) => match a.extract::<String>() {
-            Ok(t) => Align::parse(&t).ok_or_else(|| {
-                crate::bad(format!(
-                    "align_bound {t:?}: expected None, \"auto\", \"none\" or a time of 0 or more (seconds, or with its unit: \"5us\")"
-                ))
-            })?,
-            Err(_) => match a.extract::<f64>() {
-                Ok(b) if b.is_finite() && b >= 0.0 && a.extract::<bool>().is_err() => {
-                    Align::Within(b)
-                }
-                _ => {
-                    return Err(crate::bad(
+    // the keywords as the resolver takes them: numbers in SI as their words
+    let align_bound =
+        match &align_bound {
+            None => None,
+            Some(a) => match a.extract::<String>() {
+                Ok(t) => Some(t),
+                Err(_) => match a.extract::<f64>() {
+                    Ok(b) if a.extract::<bool>().is_err() => Some(b.to_string()),
+                    _ => return Err(crate::bad(
                         "align_bound: expected None, \"auto\" or a time of 0 or more in seconds",
-                    ))
-                }
+                    )),
+                },
             },
-        },
+        };
+    let asked = BarAsked {
+        specimen: specimen.map(|(l, d)| format!("{l}:{d}")),
+        incident: incident.unwrap_or_default(),
+        transmitted: transmitted.unwrap_or_default(),
+        mode,
+        method,
+        dispersion,
+        align_bound,
+        density: density.map(|d| d.to_string()),
+        eps_d,
+        ..BarAsked::new(Spelling::Keywords, &bar)
     };
-    for (what, v) in [("density", density), ("eps_d", eps_d)] {
-        if let Some(v) = v {
-            let ok = v.is_finite() && v > 0.0 && (what != "eps_d" || v <= 1.0);
-            if !ok {
-                return Err(crate::bad(format!(
-                    "{what} {v}: expected a positive number{}",
-                    if what == "eps_d" { " up to 1" } else { "" }
-                )));
-            }
-        }
-    }
+    let job = BarJob {
+        asked,
+        out: None,
+        report: None,
+    };
     let held = record.downcast::<Record>().ok();
     let (rec, source) = match &held {
         Some(h) => {
@@ -172,36 +156,12 @@ pub fn shpb(
         }
     };
     let (s, json, material) = crate::detached(py, move || {
-        let rec = match rec {
-            Some(r) => r,
-            None => blastlab::record::read_record(std::path::Path::new(&source))?.record,
+        let done = match rec {
+            Some(r) => job.run_record(&r, &source)?,
+            None => job.run_file(std::path::Path::new(&source))?,
         };
-        let specimen = match specimen {
-            Some((length_m, diameter_m)) => Specimen {
-                length_m,
-                diameter_m,
-            },
-            None => blastlab::shpb::specimen_of(&rec).ok_or_else(|| {
-                blastlab::error::BadInput(format!(
-                    "{source}: the record gives no specimen.length_mm and specimen.diameter_mm: give specimen=(length, diameter) in metres"
-                ))
-            })?,
-        };
-        let density = density.or_else(|| blastlab::shpb::density_of(&rec));
-        let req = Request {
-            bar: blastlab::bench::bars::resolve(&bar)?,
-            specimen,
-            incident: incident.unwrap_or_default(),
-            transmitted: transmitted.unwrap_or_default(),
-            mode,
-            method,
-            dispersion,
-            align,
-        };
-        let s = blastlab::shpb::reduce(&rec, &source, &req)?;
-        let material = outputs::material_toml(&s, density, eps_d, &source);
-        let json = outputs::answer(&s, &material)?;
-        Ok((s, json, material.ok()))
+        let json = done.json()?;
+        Ok((done.shot, json, done.material.ok()))
     })?;
     Ok(BarShot { s, json, material })
 }

@@ -1,12 +1,11 @@
 //! `blastlab shpb FILE --bar NAME|PATH [--specimen LENGTH:DIAMETER] [--incident CH]
 //! [--transmitted CH] [--mode compression|tension] [--method one-wave|two-wave|three-wave]
 //! [--dispersion pochhammer-chree] [--align-bound TIME] [--density RHO] [--json] [--out DIR]`:
-//! one call of [`blastlab::shpb::reduce`].
+//! the flags as a [`blastlab::request::BarJob`], run, printed.
 
-use super::{print_json, BadInput, PathArg};
+use super::{print_json, PathArg};
 use blastlab::error::Result;
-use blastlab::physics::bar::kolsky::{Method, Specimen};
-use blastlab::shpb::{outputs, Align, BarShot, Mode, Request};
+use blastlab::request::{BarAsked, BarJob, Spelling};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -65,193 +64,28 @@ pub struct Args {
     json: bool,
 }
 
-fn quantity(text: &str, what: &str, dim: blastlab::units::Dim) -> Result<f64> {
-    let v = blastlab::units::parse_quantity(text, dim)
-        .map_err(|e| BadInput(format!("{what} {text:?}: {e}")))?;
-    if !(v.is_finite() && v > 0.0) {
-        return Err(BadInput(format!("{what} {text:?}: must be above zero")).into());
-    }
-    Ok(v)
-}
-
 pub fn run(a: Args) -> Result<()> {
-    let path = a.input.display().to_string();
-    let loaded = blastlab::record::read_record(&a.input)?;
-    let record = loaded.record;
-    let specimen = match &a.specimen {
-        Some(s) => {
-            let (l, d) = s.split_once(':').ok_or_else(|| {
-                BadInput(format!("--specimen {s:?}: expected LENGTH:DIAMETER, such as 10mm:20mm"))
-            })?;
-            Specimen {
-                length_m: quantity(l, "--specimen length", blastlab::units::LENGTH)?,
-                diameter_m: quantity(d, "--specimen diameter", blastlab::units::LENGTH)?,
-            }
-        }
-        None => blastlab::shpb::specimen_of(&record).ok_or_else(|| {
-            BadInput(format!(
-                "{path}: the record gives no specimen.length_mm and specimen.diameter_mm: give --specimen LENGTH:DIAMETER"
-            ))
-        })?,
+    let asked = BarAsked {
+        specimen: a.specimen,
+        incident: a.incident,
+        transmitted: a.transmitted,
+        mode: a.mode,
+        method: a.method,
+        dispersion: a.dispersion,
+        align_bound: a.align_bound,
+        density: a.density,
+        eps_d: a.eps_d,
+        ..BarAsked::new(Spelling::Flags, &a.bar)
     };
-    let density = match &a.density {
-        Some(d) => Some(quantity(d, "--density", blastlab::units::DENSITY)?),
-        None => blastlab::shpb::density_of(&record),
+    let job = BarJob {
+        asked,
+        out: a.out,
+        report: a.report,
     };
-    let mode = Mode::parse(&a.mode).ok_or_else(|| {
-        BadInput(format!(
-            "--mode {:?}: expected compression or tension",
-            a.mode
-        ))
-    })?;
-    let method = Method::parse(&a.method).ok_or_else(|| {
-        BadInput(format!(
-            "--method {:?}: expected one-wave, two-wave or three-wave",
-            a.method
-        ))
-    })?;
-    let dispersion =
-        blastlab::shpb::parse_dispersion(a.dispersion.as_deref()).ok_or_else(|| {
-            BadInput(format!(
-                "--dispersion {:?}: expected pochhammer-chree (or none)",
-                a.dispersion.as_deref().unwrap_or_default()
-            ))
-        })?;
-    let align = match a.align_bound.as_deref() {
-        None => Align::None,
-        Some(t) => Align::parse(t).ok_or_else(|| {
-            BadInput(format!(
-                "--align-bound {t:?}: expected auto, none or a time of 0 or more, such as 5us"
-            ))
-        })?,
-    };
-    let request = Request {
-        bar: blastlab::bench::bars::resolve(&a.bar)?,
-        specimen,
-        incident: a.incident.clone(),
-        transmitted: a.transmitted.clone(),
-        mode,
-        method,
-        dispersion,
-        align,
-    };
-    let shot = blastlab::shpb::reduce(&record, &path, &request)?;
-    let material = outputs::material_toml(&shot, density, a.eps_d, &path);
-    if let Some(dir) = &a.out {
-        let staged = blastlab::io::Staged::new(dir)?;
-        staged.write("bar-shot.json", &serde_json::to_string_pretty(&shot)?)?;
-        staged.write("curve.csv", &outputs::curve_csv(&shot))?;
-        if let Ok(m) = &material {
-            staged.write("material.toml", m)?;
-        }
-        staged.commit()?;
-    }
-    if let Some(dir) = &a.report {
-        let staged = blastlab::io::Staged::new(dir)?;
-        staged.write(
-            &blastlab::report::html::shot_file(&shot.shot_id),
-            &blastlab::report::bar_page::bar_page(&shot),
-        )?;
-        staged.commit()?;
-    }
+    let done = job.run_file(&a.input)?;
     if a.json {
-        return print_json(&outputs::answer(&shot, &material)?);
+        return print_json(&done.json()?);
     }
-    print_text(&shot, &path, &material, a.out.as_deref());
+    print!("{done}");
     Ok(())
-}
-
-fn print_text(
-    s: &BarShot,
-    path: &str,
-    material: &Result<String, outputs::NoMaterial>,
-    out: Option<&std::path::Path>,
-) {
-    let us = |t: f64| t * 1e6;
-    println!(
-        "{path}: bar shot {} on bar {}, specimen {:.2} mm x {:.2} mm, {} ({}{})",
-        s.shot_id,
-        s.bar,
-        s.specimen.length_m * 1e3,
-        s.specimen.diameter_m * 1e3,
-        match s.mode {
-            Mode::Compression => "compression",
-            Mode::Tension => "tension",
-        },
-        s.method.as_str(),
-        s.dispersion
-            .map(|d| format!(", {d} dispersion"))
-            .unwrap_or_default()
-    );
-    println!(
-        "  incident {} (pulse {:.1} us), transmitted {} (its foot {:.1} us past the bars' travel: the specimen's transit); {}",
-        s.incident_channels.join("+"),
-        us(s.timing.incident_duration_s),
-        s.transmitted_channels.join("+"),
-        us(s.timing.specimen_transit_s),
-        if s.timing.alignment_bound_s > 0.0 {
-            format!(
-                "reflected aligned by {:+.2} us within +-{:.2} us",
-                us(s.timing.alignment_s),
-                us(s.timing.alignment_bound_s)
-            )
-        } else {
-            "waves timed by the bar's gauge distances and wave speed".into()
-        }
-    );
-    println!(
-        "  peak stress {:.3} MPa, peak strain {:.4}, peak strain rate {:.0} /s (engineering, compression positive)",
-        s.peak_stress_pa / 1e6,
-        s.peak_strain,
-        s.peak_strain_rate_per_s
-    );
-    match (s.balance.from_s, s.balance.to_s) {
-        (Some(a), Some(b)) => println!(
-            "  balance |2 (F1 - F2) / (F1 + F2)| <= {:.0}% from {:.1} us to {:.1} us ({:.0}% of the loaded time)",
-            100.0 * s.balance.tolerance,
-            us(a),
-            us(b),
-            100.0 * s.balance.share_within
-        ),
-        _ => println!("  balance: never within {:.0}%", 100.0 * s.balance.tolerance),
-    }
-    if let Some(f) = &s.foam {
-        let reached = format!("not reached by {:.3}", s.peak_strain);
-        let opt = |v: Option<f64>, k: f64, d: usize| {
-            v.map(|v| format!("{:.*}", d, v * k))
-                .unwrap_or_else(|| reached.clone())
-        };
-        println!(
-            "  foam: plateau {} MPa, densification strain {}, energy absorbed {:.3} MJ/m3, at {:.0} /s",
-            opt(f.plateau_stress_pa, 1e-6, 3),
-            opt(f.densification_strain, 1.0, 3),
-            f.energy_per_volume_j_m3 / 1e6,
-            f.strain_rate_per_s
-        );
-        match &f.fit {
-            Some(fit) => println!(
-                "  Eq 4.1: E {:.4e} Pa, A {:.5}, alpha {:.4}, eps_p0 {:.5} (sigma_p0 {:.3} MPa), residual {:.2}%",
-                fit.envelope.e_pa,
-                fit.envelope.a,
-                fit.envelope.alpha,
-                fit.envelope.eps_p0,
-                fit.envelope.sigma_p0() / 1e6,
-                100.0 * fit.residual_rel
-            ),
-            None => println!("  Eq 4.1: not fitted (no concave part beyond the elastic line)"),
-        }
-    }
-    match (material, out) {
-        (Ok(_), Some(dir)) => println!(
-            "  material: {}/material.toml (use it as --material {}/material.toml)",
-            dir.display(),
-            dir.display()
-        ),
-        (Ok(_), None) => println!("  material: written with --out DIR (DIR/material.toml)"),
-        (Err(why), _) if s.foam.is_some() => println!("  material: none: {why}"),
-        _ => {}
-    }
-    for w in &s.warnings {
-        println!("warning: {w}");
-    }
 }

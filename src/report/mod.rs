@@ -14,6 +14,7 @@
 pub const XT_ROWS: usize = 80;
 
 pub mod bar_page;
+pub mod bar_text;
 pub mod campaign;
 pub mod design_charts;
 pub mod figure;

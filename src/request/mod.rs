@@ -15,9 +15,11 @@
 //! uncertainty, then what is the campaign's own (the blast tolerance first of all, as it
 //! always was): with several mistakes at once the first in that order is named.
 
+mod bar;
 mod campaign;
 mod reduction;
 
+pub use bar::{BarAsked, BarDone, BarJob};
 pub use campaign::{CampaignJob, Campaigned};
 pub use reduction::{threat, Reduced, ReductionJob};
 
@@ -53,6 +55,15 @@ pub enum Key {
     FvSpread,
     Format,
     Threat,
+    Specimen,
+    SpecimenLength,
+    SpecimenDiameter,
+    Density,
+    Mode,
+    BarMethod,
+    Dispersion,
+    AlignBound,
+    EpsD,
 }
 
 impl Spelling {
@@ -60,6 +71,24 @@ impl Spelling {
     pub fn name(self, key: Key) -> &'static str {
         use Key::*;
         match (self, key) {
+            (Spelling::Flags, Specimen) => "--specimen",
+            (Spelling::Flags, SpecimenLength) => "--specimen length",
+            (Spelling::Flags, SpecimenDiameter) => "--specimen diameter",
+            (Spelling::Flags, Density) => "--density",
+            (Spelling::Flags, Mode) => "--mode",
+            (Spelling::Flags, BarMethod) => "--method",
+            (Spelling::Flags, Dispersion) => "--dispersion",
+            (Spelling::Flags, AlignBound) => "--align-bound",
+            (Spelling::Flags, EpsD) => "--eps-d",
+            (_, Specimen) => "specimen",
+            (_, SpecimenLength) => "specimen length",
+            (_, SpecimenDiameter) => "specimen diameter",
+            (_, Density) => "density",
+            (_, Mode) => "mode",
+            (_, BarMethod) => "method",
+            (_, Dispersion) => "dispersion",
+            (_, AlignBound) => "align_bound",
+            (_, EpsD) => "eps_d",
             (Spelling::Flags, Window) => "--window",
             (Spelling::Flags, Models) => "--models",
             (Spelling::Flags, Cells) => "--cells",
@@ -149,6 +178,32 @@ pub enum RequestError {
     Threat {
         key: &'static str,
         source: crate::physics::blast::BlastError,
+    },
+    /// A word out of a short list (a bar shot's mode, method, dispersion, alignment).
+    #[error("{key} {given:?}: expected {expected}")]
+    Choice {
+        key: &'static str,
+        given: String,
+        expected: &'static str,
+    },
+    #[error("{key} {given:?}: expected LENGTH:DIAMETER, such as 10mm:20mm")]
+    SpecimenForm { key: &'static str, given: String },
+    #[error("{key} {given:?}: {source}")]
+    Unit {
+        key: &'static str,
+        given: String,
+        source: crate::units::UnitError,
+    },
+    #[error("{key} {given:?}: must be above zero")]
+    NotPositive { key: &'static str, given: String },
+    #[error("{key} {value}: expected a positive number up to 1")]
+    EpsD { key: &'static str, value: f64 },
+    #[error(
+        "{source_name}: the record gives no specimen.length_mm and specimen.diameter_mm: {hint}"
+    )]
+    NoSpecimen {
+        source_name: String,
+        hint: &'static str,
     },
     #[error(transparent)]
     Calibration(#[from] ChooseError),
