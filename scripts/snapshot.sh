@@ -68,6 +68,13 @@ run filter filter $F/F384-L200.mcap o/filtered.h5 --window auto --factor 6.13e5 
 run calibrate calibrate $F/D01.csv $F/D02.h5 $F/D03.mcap --rod R1 --json
 run calibrate-save calibrate $F/D01.csv $F/D02.h5 $F/D03.mcap --rod R1 --save
 run calibration-list calibration list --json
+run calibration-list-text calibration list
+run calibration-show calibration show R1
+run calibration-show-json calibration show R1 --json
+run bad-calibration-show calibration show R1 1999-01-01
+run calibrate-window calibrate $F/D01.csv --rod R1 --window 80us
+run bad-calibrate-window calibrate $F/D01.csv --rod R1 --window 3furlong
+run bad-calibrate-rod calibrate $F/D01.csv --rod R9
 run reduce-text reduce $F/F384-L200.mcap --factor 6.13e5 --models none
 run reduce-json reduce $F/F480-L152-mid.h5 --factor 6.13e5 --models none --json
 run reduce-models reduce $F/F384-L102.csv --factor 6.13e5 --json

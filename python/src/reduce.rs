@@ -4,7 +4,7 @@
 use crate::convert::to_py;
 use crate::record::Record;
 use blastlab::reduce::ShotReduction;
-use blastlab::request::{Asked, CampaignAsked, Spelling};
+use blastlab::request::{Asked, CalibrationAsked, CampaignAsked, Spelling};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
@@ -390,27 +390,15 @@ pub fn calibrate<'py>(
     calibration_dir: Option<PathBuf>,
     rods_dir: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let window = Spelling::Keywords
-        .window(&window)
-        .map_err(|e| crate::py_err(e.into()))?;
-    if files.is_empty() {
-        return Err(crate::bad("files: give at least one direct shot"));
-    }
-    let out = crate::interruptible(py, move || {
-        let fitted = blastlab::calibration::fit::fit_named_rod(
-            &files,
-            &rod,
-            &reference,
-            window,
-            rods_dir.as_deref(),
-        )?;
-        let mut out = fitted.to_json();
-        if save {
-            let dir = blastlab::calibration::choose::store_dir(calibration_dir.as_deref());
-            let path = fitted.save(&dir, date.as_deref())?;
-            out["saved"] = serde_json::json!(path);
-        }
-        Ok(out)
-    })?;
+    let asked = CalibrationAsked {
+        reference,
+        window,
+        save,
+        date,
+        calibration_dir,
+        rods_dir,
+        ..CalibrationAsked::new(Spelling::Keywords, files, &rod)
+    };
+    let out = crate::interruptible(py, move || Ok(asked.run()?.json()))?;
     to_py(py, &out, false)
 }

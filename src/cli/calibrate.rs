@@ -4,7 +4,8 @@
 use super::{print_json, BadInput, PathArg};
 use blastlab::calibration::store;
 use blastlab::error::Result;
-use serde_json::json;
+use blastlab::report::calibration_text;
+use blastlab::request::{CalibrationAsked, Spelling};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -42,77 +43,20 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let window = super::window_flag(&a.window)?;
-    let fitted = blastlab::calibration::fit::fit_named_rod(
-        &a.files,
-        &a.rod,
-        &a.reference,
-        window,
-        a.rods_dir.as_deref(),
-    )?;
-    let (all, shots, ring, win, consistent) = (
-        &fitted.combined,
-        &fitted.shots,
-        fitted.ring_period_s,
-        fitted.filter_window_s,
-        fitted.consistent,
-    );
-    let mut out = fitted.to_json();
-    if a.save {
-        let dir = blastlab::calibration::choose::store_dir(a.calibration_dir.as_deref());
-        let path = fitted.save(&dir, a.date.as_deref())?;
-        out["saved"] = json!(path);
+    let done = CalibrationAsked {
+        reference: a.reference,
+        window: a.window,
+        save: a.save,
+        date: a.date,
+        calibration_dir: a.calibration_dir,
+        rods_dir: a.rods_dir,
+        ..CalibrationAsked::new(Spelling::Flags, a.files, &a.rod)
     }
+    .run()?;
     if a.json {
-        return print_json(&out);
+        return print_json(&done.json());
     }
-    println!(
-        "rod {}: {:.5e} Pa/V +- {:.2}% from {} shot(s){}",
-        a.rod,
-        all.factor_pa_per_v,
-        100.0 * all.uncertainty_rel,
-        shots.len(),
-        if consistent { "" } else { "  INCONSISTENT" }
-    );
-    println!(
-        "  uncertainty: shots' spread {:.2}%, the fit's choices {:.2}%, the references {:.2}%",
-        100.0 * all.spread_rel,
-        100.0 * all.systematic_rel,
-        100.0 * all.references_rel
-    );
-    if let Some((n, f)) = &all.other_reference {
-        println!(
-            "  against {n}: {f:.5e} Pa/V ({:+.2}%)",
-            100.0 * (f / all.factor_pa_per_v - 1.0)
-        );
-    }
-    if let Some(r) = ring {
-        println!(
-            "ring period {:.2} us, filter window {:.2} us",
-            r * 1e6,
-            win * 1e6
-        );
-    }
-    println!(
-        "  {:<16} {:>14} {:>10} {:>10}  agrees",
-        "shot", "Pa/V", "lag (us)", "residual"
-    );
-    for sh in shots {
-        println!(
-            "  {:<16} {:>14.5e} {:>10.2} {:>9.2}%  {}",
-            sh.shot_id,
-            sh.factor_pa_per_v,
-            sh.lag_s * 1e6,
-            100.0 * sh.residual_rel,
-            if sh.agrees { "yes" } else { "NO" }
-        );
-    }
-    for w in &fitted.warnings {
-        println!("warning: {w}");
-    }
-    if let Some(p) = out.get("saved") {
-        println!("saved {}", p.as_str().unwrap_or_default());
-    }
+    print!("{done}");
     Ok(())
 }
 
@@ -147,25 +91,9 @@ pub fn run_store(cmd: CalibrationCommand) -> Result<()> {
         } => {
             let entries = store::list(&calibration_dir, rod.as_deref())?;
             if json {
-                let v: Vec<_> = entries
-                    .iter()
-                    .map(|e| json!({"rod_id": e.calibration.rod_id, "date": e.calibration.date, "file": e.path, "factor_pa_per_v": e.calibration.factor_pa_per_v, "uncertainty_rel": e.calibration.uncertainty_rel, "consistent": e.calibration.consistent}))
-                    .collect();
-                return print_json(&json!({ "calibrations": v }));
+                return print_json(&calibration_text::list_json(&entries));
             }
-            if entries.is_empty() {
-                println!("no calibrations in {}", calibration_dir.display());
-            }
-            for e in entries {
-                println!(
-                    "{:<10} {:<14} {:>13.5e} Pa/V +- {:.2}%  {}",
-                    e.calibration.rod_id,
-                    e.stem,
-                    e.calibration.factor_pa_per_v,
-                    100.0 * e.calibration.uncertainty_rel,
-                    e.path.display()
-                );
-            }
+            print!("{}", calibration_text::list(&entries, &calibration_dir));
             Ok(())
         }
         CalibrationCommand::Show {
@@ -189,8 +117,7 @@ pub fn run_store(cmd: CalibrationCommand) -> Result<()> {
             if json {
                 return print_json(&serde_json::to_value(&e.calibration)?);
             }
-            println!("# {}", e.path.display());
-            print!("{}", toml::to_string_pretty(&e.calibration)?);
+            print!("{}", calibration_text::show(&e)?);
             Ok(())
         }
     }

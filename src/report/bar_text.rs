@@ -5,14 +5,6 @@ use crate::shpb::outputs::NoMaterial;
 use crate::shpb::{BarShot, Mode};
 use std::path::Path;
 
-/// One line of the text (`writeln!` into a `String` cannot fail).
-macro_rules! say {
-    ($out:expr, $($arg:tt)*) => {{
-        use std::fmt::Write as _;
-        let _ = writeln!($out, $($arg)*);
-    }};
-}
-
 /// The bar shot `s` of the record `path` as a person reads it: the setup, the waves' timing,
 /// the peaks, the faces' balance, a foam's figures and its Eq 4.1 fit, where its material
 /// file went (`out`: the folder of `--out`), the warnings.

@@ -13,8 +13,18 @@
 /// Rows of the finite volumes' x-t maps in a report.
 pub const XT_ROWS: usize = 80;
 
+/// One line of a text (`writeln!` into a `String` cannot fail): the texts' one way of
+/// writing (`shot_text`, `bar_text`, `calibration_text`), seen by the modules below.
+macro_rules! say {
+    ($out:expr, $($arg:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($out, $($arg)*);
+    }};
+}
+
 pub mod bar_page;
 pub mod bar_text;
+pub mod calibration_text;
 pub mod campaign;
 pub mod design_charts;
 pub mod figure;

@@ -4,14 +4,6 @@
 use super::html::pct;
 use crate::reduce::ShotReduction;
 
-/// One line of the text (`writeln!` into a `String` cannot fail).
-macro_rules! say {
-    ($out:expr, $($arg:tt)*) => {{
-        use std::fmt::Write as _;
-        let _ = writeln!($out, $($arg)*);
-    }};
-}
-
 /// Megapascals to four digits with the unit, or "-".
 fn mpa(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:.4} MPa", x / 1e6))

@@ -16,10 +16,12 @@
 //! always was): with several mistakes at once the first in that order is named.
 
 mod bar;
+mod calibration;
 mod campaign;
 mod reduction;
 
 pub use bar::{BarAsked, BarDone, BarJob};
+pub use calibration::{Calibrated, CalibrationAsked};
 pub use campaign::{CampaignJob, Campaigned};
 pub use reduction::{threat, Reduced, ReductionJob};
 
@@ -64,6 +66,7 @@ pub enum Key {
     Dispersion,
     AlignBound,
     EpsD,
+    Files,
 }
 
 impl Spelling {
@@ -80,6 +83,7 @@ impl Spelling {
             (Spelling::Flags, Dispersion) => "--dispersion",
             (Spelling::Flags, AlignBound) => "--align-bound",
             (Spelling::Flags, EpsD) => "--eps-d",
+            (Spelling::Flags, Files) => "FILES",
             (_, Specimen) => "specimen",
             (_, SpecimenLength) => "specimen length",
             (_, SpecimenDiameter) => "specimen diameter",
@@ -89,6 +93,7 @@ impl Spelling {
             (_, Dispersion) => "dispersion",
             (_, AlignBound) => "align_bound",
             (_, EpsD) => "eps_d",
+            (_, Files) => "files",
             (Spelling::Flags, Window) => "--window",
             (Spelling::Flags, Models) => "--models",
             (Spelling::Flags, Cells) => "--cells",
@@ -204,6 +209,11 @@ pub enum RequestError {
     NoSpecimen {
         source_name: String,
         hint: &'static str,
+    },
+    #[error("{key}: give at least one {what}")]
+    NoFiles {
+        key: &'static str,
+        what: &'static str,
     },
     #[error(transparent)]
     Calibration(#[from] ChooseError),
