@@ -207,13 +207,7 @@ impl Prepared {
 
 /// The range of `x[from..]`, a channel's samples in f64 over its span: from the survey of
 /// its f32 samples `all` unless a spike was replaced inside the span.
-fn x_range(
-    x: &[f64],
-    all: &[f32],
-    survey: &Survey,
-    spikes: &[usize],
-    from: usize,
-) -> Range {
+fn x_range(x: &[f64], all: &[f32], survey: &Survey, spikes: &[usize], from: usize) -> Range {
     let from = from.min(x.len());
     if spikes.iter().any(|&i| i >= from && i < x.len()) {
         return Range::of(&x[from..]);
