@@ -9,6 +9,8 @@
 //! Python package's exception (`blastlab.BadInput` or `blastlab.Error`) are asked of the
 //! error itself, never of a list of types.
 
+#![warn(missing_docs)]
+
 /// Whether an error is in what the user gave (exit code 2) or a failure of the run or the
 /// machine (exit code 1).
 pub trait Blame: std::error::Error {

@@ -1,5 +1,7 @@
 //! Small dense linear systems.
 
+#![warn(missing_docs)]
+
 /// `m x = r` for a 3x3 system by Cramer's rule (None when singular).
 pub fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
     let det = |a: [[f64; 3]; 3]| {

@@ -9,6 +9,8 @@
 //! - `channel.NAME.ATTR=value` sets a channel's attribute after the renames (so NAME is the
 //!   new name); any other key is the record's metadata, its value typed from its text.
 
+#![warn(missing_docs)]
+
 use super::{ImportHints, MetaValue, Record, RecordError};
 use std::path::Path;
 
@@ -16,16 +18,38 @@ use std::path::Path;
 /// record's own refusal, which answers for itself.
 #[derive(Debug, thiserror::Error)]
 pub enum EditError {
+    /// A `--rename` or `--set` that is not `KEY=VALUE`.
     #[error("--{flag} {arg:?}: expected KEY=VALUE")]
-    NotPair { flag: &'static str, arg: String },
+    NotPair {
+        /// The flag, `rename` or `set`.
+        flag: &'static str,
+        /// The argument as given.
+        arg: String,
+    },
+    /// A `trigger_sample` that is not a sample index.
     #[error("--set {arg:?}: trigger_sample must be an integer sample index")]
-    TriggerSample { arg: String },
+    TriggerSample {
+        /// The argument as given.
+        arg: String,
+    },
+    /// A `channel.` key that is not `channel.NAME.ATTR`.
     #[error("--set {key}: expected channel.NAME.ATTR=value")]
-    ChannelKey { key: String },
+    ChannelKey {
+        /// The key as given.
+        key: String,
+    },
+    /// A channel attribute set on a channel the record does not have.
     #[error("--set {key}: no channel {name:?} (after renames)")]
-    NoChannel { key: String, name: String },
+    NoChannel {
+        /// The key as given.
+        key: String,
+        /// The channel it names.
+        name: String,
+    },
+    /// A `--resample` rate or a `sample_rate_hz` that is not a frequency.
     #[error(transparent)]
     Quantity(#[from] crate::units::UnitError),
+    /// The record's own refusal of an edit.
     #[error(transparent)]
     Record(#[from] RecordError),
 }

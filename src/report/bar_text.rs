@@ -1,6 +1,8 @@
 //! A bar shot as text: what `blastlab shpb` prints (the CLI prints this and nothing of its
 //! own), the same values as its `--json` and its page ([`super::bar_page`]).
 
+#![warn(missing_docs)]
+
 use crate::shpb::outputs::NoMaterial;
 use crate::shpb::{BarShot, Mode};
 use std::path::Path;

@@ -1,6 +1,8 @@
 //! A rod's calibration as text: what `blastlab calibrate` and `blastlab calibration list`
 //! print (the CLI prints these and nothing of its own), the same values as their `--json`.
 
+#![warn(missing_docs)]
+
 use crate::calibration::fit::RodFit;
 use crate::calibration::store::Entry;
 use std::path::Path;

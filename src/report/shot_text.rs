@@ -1,6 +1,8 @@
 //! A reduced shot as text: what `blastlab reduce` prints (the CLI prints this and nothing of
 //! its own), the same values as the JSON and the shot's report page.
 
+#![warn(missing_docs)]
+
 use super::html::pct;
 use crate::reduce::ShotReduction;
 

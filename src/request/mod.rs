@@ -15,6 +15,8 @@
 //! uncertainty, then what is the campaign's own (the blast tolerance first of all, as it
 //! always was): with several mistakes at once the first in that order is named.
 
+#![warn(missing_docs)]
+
 mod bar;
 mod calibration;
 mod campaign;
@@ -49,23 +51,41 @@ pub enum Spelling {
 /// An input the resolver checks, named by [`Spelling::name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Key {
+    /// The moving-average window.
     Window,
+    /// The models to compare with.
     Models,
+    /// The finite volumes' cells.
     Cells,
+    /// How the uncertainties are propagated.
     Uncertainty,
+    /// A campaign's blast tolerance.
     BlastTolerance,
+    /// The cells of a campaign's finite-volume band.
     FvSpread,
+    /// The report's figure files.
     Format,
+    /// A threat to compare the applied pressure with.
     Threat,
+    /// A bar shot's specimen, `LENGTH:DIAMETER`.
     Specimen,
+    /// The specimen's length.
     SpecimenLength,
+    /// The specimen's diameter.
     SpecimenDiameter,
+    /// The specimen's density.
     Density,
+    /// A bar shot's mode.
     Mode,
+    /// A bar shot's stress method.
     BarMethod,
+    /// A bar shot's dispersion correction.
     Dispersion,
+    /// A bar shot's alignment bound.
     AlignBound,
+    /// A foam's densification strain for its material file.
     EpsD,
+    /// The input files.
     Files,
 }
 
@@ -151,70 +171,139 @@ impl Spelling {
 /// was given and what is taken. Always the user's input (exit code 2).
 #[derive(Debug, thiserror::Error)]
 pub enum RequestError {
+    /// The moving-average window is none the rule takes.
     #[error("{key} {source}")]
     Window {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// The parser's own error.
         source: WindowError,
     },
+    /// A model name no model has.
     #[error("{key} {given}: {unknown}; expected {expected}")]
     Models {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// What was given, as given.
         given: String,
+        /// The first name no model has.
         unknown: UnknownModel,
+        /// What is taken, in the front end's syntax.
         expected: &'static str,
     },
+    /// The finite volumes' cells are neither a number in range nor `auto[:TOL]`.
     #[error("{key} {:?}: expected {}", source.got, source.expected)]
     Cells {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// The parser's own error.
         source: FvCellsError,
     },
     /// The uncertainty method's own words ([`Method::parse`] answers in them).
     #[error("{key} {why}")]
-    Uncertainty { key: &'static str, why: String },
+    Uncertainty {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// The method parser's words.
+        why: String,
+    },
+    /// The blast tolerance is not a fraction in [0, 1).
     #[error("{key} {value}: expected a fraction in [0, 1)")]
-    BlastTolerance { key: &'static str, value: f64 },
+    BlastTolerance {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The cells of the finite volumes' band lie outside 25 to 800.
     #[error(
         "{key} {value}: expected the cells of the band's runs, 25 to 800 (50: campaign --fv-spread)"
     )]
-    FvSpread { key: &'static str, value: usize },
+    FvSpread {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// The value given.
+        value: usize,
+    },
+    /// The report's figure files are not svg, png or both.
     #[error("{key} {given}: expected svg, png or svg,png")]
-    Format { key: &'static str, given: String },
+    Format {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// The threat is not a charge at a standoff the fits take.
     #[error("{key} {source}")]
     Threat {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// The parser's own error.
         source: crate::physics::blast::BlastError,
     },
     /// A word out of a short list (a bar shot's mode, method, dispersion, alignment).
     #[error("{key} {given:?}: expected {expected}")]
     Choice {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// What was given, as given.
         given: String,
+        /// What is taken, in the front end's syntax.
         expected: &'static str,
     },
+    /// The specimen is not `LENGTH:DIAMETER`.
     #[error("{key} {given:?}: expected LENGTH:DIAMETER, such as 10mm:20mm")]
-    SpecimenForm { key: &'static str, given: String },
+    SpecimenForm {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// A quantity whose number or unit cannot be read.
     #[error("{key} {given:?}: {source}")]
     Unit {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// What was given, as given.
         given: String,
+        /// The parser's own error.
         source: crate::units::UnitError,
     },
+    /// A quantity that must be above zero is not.
     #[error("{key} {given:?}: must be above zero")]
-    NotPositive { key: &'static str, given: String },
+    NotPositive {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// The densification strain is not in (0, 1].
     #[error("{key} {value}: expected a positive number up to 1")]
-    EpsD { key: &'static str, value: f64 },
+    EpsD {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+    },
     #[error(
         "{source_name}: the record gives no specimen.length_mm and specimen.diameter_mm: {hint}"
     )]
+    /// No specimen was given and the record gives none.
     NoSpecimen {
+        /// The record's name.
         source_name: String,
+        /// How to give one, in the front end's syntax.
         hint: &'static str,
     },
+    /// No input file was given.
     #[error("{key}: give at least one {what}")]
     NoFiles {
+        /// The input as the front end spells it.
         key: &'static str,
+        /// What the files are.
         what: &'static str,
     },
+    /// The calibration asked for cannot be had (both a factor and a file, a factor out of range).
     #[error(transparent)]
     Calibration(#[from] ChooseError),
 }
