@@ -160,6 +160,14 @@ run bad-threat threat 100kg@-20m
 run bad-design design --foam sigma0=0.384MPa --structure k=5.38e8,m=193.53,yc=10mm --blast 1MPa:1kPa.s
 run bad-convert convert fixtures/foundation/S001.csv o/S001.xyz
 run bad-import import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --rename A9=SG1
+run import-german import fixtures/foreign/daq-german-head.txt o/german.mcap
+run import-joined import fixtures/foreign/tek-CH1.csv fixtures/foreign/tek-CH2.csv fixtures/foreign/tek-CH3.csv fixtures/foreign/tek-CH4.csv o/tek.h5
+run import-german-json import fixtures/foreign/daq-german-head.txt o/german.h5 --json
+run bad-import-over import fixtures/foundation/S001.csv fixtures/foundation/S001.csv
+run bad-import-folder import fixtures/foundation/S001.csv o
+run bad-import-layout-first import fixtures/foundation/S001.csv o/x.xyz --rename A1
+run bad-convert-over convert fixtures/foundation/S001.csv fixtures/foundation/S001.csv
+run bad-filter-over filter fixtures/foundation/S001.h5 fixtures/foundation/S001.h5 --factor 6.13e5
 run bad-import-pair import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --rename A1
 run bad-import-trigger import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --set trigger_sample=1.5
 run bad-import-key import fixtures/external-daq/CaMa_SHPB_003_Ti25_40b_Al12b_0_001.txt o/x.h5 --set channel.A1=1

@@ -58,6 +58,12 @@ pub enum OutputError {
         b_flag: &'static str,
         b: PathBuf,
     },
+    /// A record file to write named as a folder.
+    #[error("{path}: is a folder; name the record file to write")]
+    IsFolder { path: PathBuf },
+    /// A derived record to write over the record it is made from.
+    #[error("{path}: the output is the input; raw records are never modified, write elsewhere")]
+    IsInput { path: PathBuf },
 }
 
 impl crate::error::Blame for OutputError {
@@ -69,6 +75,8 @@ impl crate::error::Blame for OutputError {
                 | OutputError::Overlap { .. }
                 | OutputError::BadPath { .. }
                 | OutputError::UserFiles { .. }
+                | OutputError::IsFolder { .. }
+                | OutputError::IsInput { .. }
         )
     }
 }
@@ -84,6 +92,25 @@ fn list(files: &[String]) -> String {
 
 /// Refuse an output path no file system takes: a NUL, or a name longer than 255 bytes
 /// (each would fail deep in the writing as an I/O error, exit 1; issue 31 case 15).
+/// Refuse to write a record derived from `input` over it (raw records are never modified),
+/// into a folder, or to a path no file system takes ([`check_output_path`]).
+pub fn refuse_overwrite(input: &Path, output: &Path) -> Result<(), OutputError> {
+    check_output_path(output)?;
+    if output.is_dir() {
+        return Err(OutputError::IsFolder {
+            path: output.to_path_buf(),
+        });
+    }
+    if let (Ok(a), Ok(b)) = (input.canonicalize(), output.canonicalize()) {
+        if a == b {
+            return Err(OutputError::IsInput {
+                path: output.to_path_buf(),
+            });
+        }
+    }
+    Ok(())
+}
+
 pub fn check_output_path(path: &Path) -> Result<(), OutputError> {
     let bad = |problem: String| OutputError::BadPath {
         path: PathBuf::from(path.to_string_lossy().replace('\0', "\\0")),

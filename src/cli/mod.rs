@@ -356,28 +356,10 @@ fn quantity_flag(
     .into())
 }
 
-/// Refuse to write over an input (raw records are never modified), into a folder, or to a
-/// path no file system takes.
+/// Refuse to write over an input, into a folder, or to a path no file system takes
+/// ([`blastlab::io::refuse_overwrite`]).
 fn refuse_overwrite(input: &Path, output: &Path) -> Result<()> {
-    // a path no file system takes (a NUL, a name past 255 bytes) is the user's input
-    blastlab::io::check_output_path(output)?;
-    if output.is_dir() {
-        return Err(BadInput(format!(
-            "{}: is a folder; name the record file to write",
-            output.display()
-        ))
-        .into());
-    }
-    if let (Ok(a), Ok(b)) = (input.canonicalize(), output.canonicalize()) {
-        if a == b {
-            return Err(BadInput(format!(
-                "{}: the output is the input; raw records are never modified, write elsewhere",
-                output.display()
-            ))
-            .into());
-        }
-    }
-    Ok(())
+    Ok(blastlab::io::refuse_overwrite(input, output)?)
 }
 
 /// Print JSON (pretty, with a final newline) to stdout.
@@ -386,7 +368,7 @@ fn print_json(v: &serde_json::Value) -> Result<()> {
     Ok(())
 }
 
-/// Set the provenance keys of a derived record ([`blastlab::record::Record::stamp_provenance`]).
+/// Set the provenance keys of a derived record ([`blastlab::record::stamp_derived`]).
 fn stamp_provenance(
     record: &mut blastlab::record::Record,
     input: &Path,
@@ -407,9 +389,9 @@ fn stamp_provenance_with(
     action: &str,
     hash: blastlab::provenance::PendingSha256,
 ) -> Result<()> {
-    let hash = blastlab::record::wait_digest(hash, input)?;
-    record.stamp_provenance(action, &input.to_string_lossy(), &hash);
-    Ok(())
+    Ok(blastlab::record::stamp_derived(
+        record, input, action, hash,
+    )?)
 }
 
 type PathArg = PathBuf;

@@ -13,6 +13,7 @@ pub mod edit;
 pub mod error;
 pub mod foreign;
 pub mod hdf5;
+pub mod import;
 pub mod join;
 pub mod mat;
 pub mod mcap;
@@ -220,6 +221,20 @@ pub fn wait_digest(pending: crate::provenance::PendingSha256, path: &Path) -> Re
         path: path.to_path_buf(),
         source,
     })
+}
+
+/// Stamp the provenance of a record derived from the file `input` by `action`
+/// ([`Record::stamp_provenance`]), with the input's SHA-256 from `hash` (started when the
+/// input was opened, taken on another core while it was read).
+pub fn stamp_derived(
+    record: &mut Record,
+    input: &Path,
+    action: &str,
+    hash: crate::provenance::PendingSha256,
+) -> Result<()> {
+    let sha = wait_digest(hash, input)?;
+    record.stamp_provenance(action, &input.to_string_lossy(), &sha);
+    Ok(())
 }
 
 /// As [`read_record`], with hints that take precedence over what a foreign export says.
