@@ -12,8 +12,16 @@
 //! nothing downstream parsing words again.
 //!
 //! The order of the checks is the calibration, the window, the models and their cells, the
-//! uncertainty, then what is the campaign's own (the blast tolerance first of all, as it
-//! always was): with several mistakes at once the first in that order is named.
+//! uncertainty; a campaign checks its blast tolerance before them (as it always did) and
+//! the cells of its finite-volume band after: with several mistakes at once the first in
+//! that order is named. A bar shot's words ([`BarAsked`]) are checked against its record in
+//! the order `shpb` always checked them, and a rod's calibration ([`CalibrationAsked`])
+//! checks its window before its files.
+//!
+//! Beside the resolution, the commands' whole jobs, each with its JSON and its text as
+//! `Display`: [`ReductionJob`] (`reduce FILE...`), [`CampaignJob`] (`campaign`, and the
+//! rounds of a watched folder), [`BarJob`] (`shpb`), [`CalibrationAsked::run`]
+//! (`calibrate`).
 
 #![warn(missing_docs)]
 
