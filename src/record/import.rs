@@ -68,8 +68,8 @@ pub fn import(
     let mut first = None;
     for input in inputs {
         let l = read_record_with(input, &edits.hints)?;
-        parts.push((input.to_path_buf(), l.record.clone()));
         first.get_or_insert((l.layout, l.import));
+        parts.push((input.to_path_buf(), l.record));
     }
     let Some((layout, report)) = first else {
         return Err(RecordError::Request {

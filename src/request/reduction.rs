@@ -146,11 +146,10 @@ pub fn threat(r: &mut ShotReduction, spec: &str, spelling: Spelling) -> Result<(
 /// One shot id, one folder and one page: a second record of a shot already reduced is
 /// refused, naming both files.
 fn once<'a>(
-    earlier: impl Iterator<Item = (&'a String, Option<&'a crate::reduce::Source>)>,
+    mut earlier: impl Iterator<Item = (&'a String, Option<&'a crate::reduce::Source>)>,
     id: &str,
     file: &str,
 ) -> Result<(), BadInput> {
-    let mut earlier = earlier;
     match earlier.find(|(e, _)| e.as_str() == id) {
         Some((_, first)) => Err(BadInput(format!(
             "the same shot {id} is in {} and {file}: give each record once, or set one's shot_id (blastlab import --set shot_id=...)",
