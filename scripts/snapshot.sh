@@ -135,6 +135,26 @@ run bad-material model rppl --material cheese --length 150mm --load friedlander:
 run bad-load model fv --material cement-384 --length 100mm --cells 100 --load friedlander:-2MPa:6ms --t-end 8ms
 run bad-cells model fv --material cement-384 --length 100mm --cells 1 --load friedlander:2MPa:6ms:1.5 --t-end 8ms
 run bad-work model fv --material cement-384 --length 100mm --cells 20000 --load friedlander:2MPa:6ms:1.5 --t-end 2s
+# the models' words, read by the resolver (issue 53): each refusal as the command gave it
+run model-rppl-own model rppl --rho 60 --sigma0 3.27MPa --eps-d 0.5 --length 0.25m --load triangle:6MPa:1.1ms
+run model-rppl-text model rppl --material cement-384 --length 100mm --load friedlander:1.1MPa:5ms:1.2
+run model-rppl-rigid model rppl --material cement-384 --load friedlander:0.1MPa:5ms:1.2
+run bad-rppl-sigma0 model rppl --rho 60 --eps-d 0.5 --load triangle:6MPa:1.1ms
+run bad-rppl-rho model rppl --rho 6e5 --load triangle:6MPa:1.1ms
+run bad-fv-both model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --impactor 320kg/m2:52.6m/s --t-end 1ms
+run bad-fv-neither model fv --material cement-384 --length 100mm --cells 50 --t-end 1ms
+run bad-fv-impactor model fv --material cement-384 --length 100mm --cells 50 --impactor 320kg/m2 --t-end 1ms
+run bad-fv-impactor-unit model fv --material cement-384 --length 100mm --cells 50 --impactor 3kg:5m/s --t-end 1ms
+run bad-fv-crushed model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --tensile-strength none --crushed-strain 0.1 --t-end 1ms
+run bad-fv-length model fv --material cement-384 --length 100 --cells 50 --load step:1MPa --t-end 1ms
+run bad-fv-tend model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --t-end 20
+run bad-fv-profile model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --t-end 1ms --profiles 0.5ms,2parsec
+run bad-fv-scheme model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --t-end 1ms --scheme muscl
+run bad-fv-boundary model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --t-end 1ms --boundary spring
+run bad-fv-bond model fv --material cement-384 --length 100mm --cells 50 --load step:1MPa --t-end 1ms --bond 5GPa
+run fv-impactor-text model fv --material al-foam-351 --length 0.2m --cells 100 --impactor 320kg/m2:52.6m/s --t-end 1ms
+run fv-tension-text model fv --material cement-384 --length 100mm --cells 100 --load friedlander:2MPa:6ms:1.5 --boundary elastic:2700kg/m3:5100m/s --t-end 20ms --tensile-strength 80kPa --bond 50kPa
+run fv-auto-text model fv --material cement-384 --length 100mm --cells auto:5% --load friedlander:2MPa:6ms:1.5 --t-end 8ms --initial-stress 0.1MPa
 run bad-window reduce $F/F384-L200.mcap --factor 6.13e5 --window 3furlong
 run bad-factor reduce $F/F384-L200.mcap --factor -1
 run bad-calibration reduce $F/F384-L200.mcap --calibration nope

@@ -84,32 +84,18 @@ pub fn to_py<'py>(py: Python<'py>, v: &Value, arrays: bool) -> PyResult<Bound<'p
     })
 }
 
-/// A quantity argument: a number (SI) or a text with its unit (`"100mm"`), refused outside
-/// `[lo, hi]` (SI) like the command line's flag of the same name.
-pub fn quantity(
-    v: &Bound<'_, PyAny>,
-    name: &str,
-    dim: blastlab::units::Dim,
-    (lo, hi): (f64, f64),
-) -> PyResult<f64> {
-    let x = if let Ok(s) = v.extract::<String>() {
-        blastlab::units::parse_quantity(&s, dim).map_err(|e| crate::bad(format!("{name}: {e}")))?
-    } else {
-        v.extract::<f64>().map_err(|_| {
-            crate::bad(format!(
-                "{name}: expected a number in {} or a text with its unit",
-                dim.si_unit()
-            ))
-        })?
-    };
-    if !(x >= lo && x <= hi) {
-        return Err(crate::bad(format!(
-            "{name} = {x} {}: expected {lo:e} to {hi:e} {}",
-            dim.si_unit(),
-            dim.si_unit()
-        )));
+/// A quantity argument as the resolver takes it (`blastlab::request::Given`): a text with
+/// its unit (`"100mm"`) as it is, a number (SI) as its words; anything else refused naming
+/// the keyword and its SI `unit`.
+pub fn word(v: &Bound<'_, PyAny>, name: &str, unit: &str) -> PyResult<String> {
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(s);
     }
-    Ok(x)
+    v.extract::<f64>().map(|x| x.to_string()).map_err(|_| {
+        crate::bad(format!(
+            "{name}: expected a number in {unit} or a text with its unit"
+        ))
+    })
 }
 
 /// A top-level figure of a result's JSON as a Python attribute (`class` names the result in

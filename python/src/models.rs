@@ -1,10 +1,8 @@
 //! `blastlab.models.rppl`, `blastlab.models.fv`, `blastlab.verify`: the models one at a time
 //! and the verification against closed forms, as the command line gives them.
 
-use crate::convert::{quantity, to_py};
-use blastlab::physics::fv::{Distal, Drive, Problem, Scheme};
-use blastlab::physics::material::TensionOverride;
-use blastlab::units::{DENSITY, DIMENSIONLESS, LENGTH, MASS_PER_AREA, PRESSURE, TIME, VELOCITY};
+use crate::convert::{to_py, word};
+use blastlab::request::{FvAsked, RpplAsked, Spelling};
 use pyo3::prelude::*;
 
 /// The RPPL shock model (seed Sec 3.2) under `load` (a load spec, as `--load`): critical
@@ -21,49 +19,18 @@ pub fn rppl<'py>(
     eps_d: Option<Bound<'py, PyAny>>,
     length: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let length = length
-        .map(|l| quantity(&l, "length", LENGTH, (1e-4, 10.0)))
-        .transpose()?;
-    let given = [&rho, &sigma0, &eps_d].iter().any(|x| x.is_some());
-    let (foam, mat) = match (&material, given) {
-        (Some(_), true) => {
-            return Err(crate::bad(
-                "give a material or rho, sigma0 and eps_d, not both",
-            ))
-        }
-        (Some(name), false) => {
-            let m =
-                blastlab::bench::materials::resolve(name).map_err(|e| crate::bad(e.to_string()))?;
-            (m.rppl, Some(m))
-        }
-        (None, _) => {
-            let need = |v: &Option<Bound<'py, PyAny>>, name: &str| {
-                v.clone()
-                    .ok_or_else(|| crate::bad(format!("{name} is required (or a material)")))
-            };
-            (
-                blastlab::physics::rppl::Rppl {
-                    rho: quantity(&need(&rho, "rho")?, "rho", DENSITY, (1.0, 2e4))?,
-                    sigma0: quantity(&need(&sigma0, "sigma0")?, "sigma0", PRESSURE, (1e3, 1e9))?,
-                    eps_d: quantity(&need(&eps_d, "eps_d")?, "eps_d", DIMENSIONLESS, (0.0, 1.0))?,
-                },
-                None,
-            )
-        }
+    let w = |v: &Option<Bound<'py, PyAny>>, name: &str, unit: &str| {
+        v.as_ref().map(|v| word(v, name, unit)).transpose()
     };
-    let answer = crate::detached(py, || {
-        let l = blastlab::bench::load::parse(&load)
-            .map_err(|e| blastlab::error::BadInput(e.to_string()))?;
-        Ok(blastlab::compare::answers::rppl(
-            &foam,
-            mat.as_ref().and_then(|m| m.envelope.as_ref()),
-            mat.as_ref().map(|m| m.name.as_str()),
-            &l,
-            &load,
-            length,
-        )?
-        .to_json())
-    })?;
+    let asked = RpplAsked {
+        material,
+        rho: w(&rho, "rho", "kg/m^3")?,
+        sigma0: w(&sigma0, "sigma0", "Pa")?,
+        eps_d: w(&eps_d, "eps_d", "")?,
+        length: w(&length, "length", "m")?,
+        ..RpplAsked::new(Spelling::Keywords, &load)
+    };
+    let answer = crate::detached(py, || Ok(asked.run()?.json()))?;
     to_py(py, &answer, true)
 }
 
@@ -77,7 +44,8 @@ pub fn rppl<'py>(
 /// the material's, `tensile_strength="none"` (or `math.inf`) carries any tension (the seed's
 /// model; `model fv --tensile-strength`). `cells` is a number or `"auto[:TOL]"`, as
 /// `model fv --cells` (the dict then carries `refinement`). Ctrl-C stops the run between two
-/// steps.
+/// steps. The keywords are checked as the command checks its flags
+/// (`blastlab::request::FvAsked`).
 #[pyfunction]
 #[pyo3(signature = (material, length, cells, load=None, *, t_end, impactor=None, boundary="fixed".to_string(), cfl=0.6, scheme="waf".to_string(), limiter="vanleer".to_string(), initial_stress=None, profiles=Vec::new(), xt=0, max_work=2e9, max_memory=2147483648.0, tensile_strength=None, bond=None, crushed_strain=None))]
 #[allow(clippy::too_many_arguments)]
@@ -102,111 +70,66 @@ pub fn fv<'py>(
     bond: Option<Bound<'py, PyAny>>,
     crushed_strain: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    // as the command line's --max-work and --max-memory: finite and positive
-    if !(max_work > 0.0 && max_memory > 0.0 && max_work.is_finite() && max_memory.is_finite()) {
-        return Err(crate::bad(
-            "max_work and max_memory must be positive finite numbers",
-        ));
-    }
-    // as --crushed-strain: a strain in 1e-6..1
-    let crushed_strain = crushed_strain
-        .as_ref()
-        .map(|e| quantity(e, "crushed_strain", DIMENSIONLESS, (1e-6, 1.0)))
-        .transpose()?;
-    let bad = |e: &dyn std::fmt::Display| crate::bad(e.to_string());
-    let (_, foam) = blastlab::bench::materials::fv_foam(&material).map_err(|e| bad(&e))?;
+    let w = |v: &Option<Bound<'py, PyAny>>, name: &str, unit: &str| {
+        v.as_ref().map(|v| word(v, name, unit)).transpose()
+    };
+    // "none" or math.inf: the seed's foam, which carries any tension
     let unlimited = |v: &Bound<'py, PyAny>| {
         v.extract::<String>().is_ok_and(|t| t == "none")
             || v.extract::<f64>().is_ok_and(|x| x == f64::INFINITY)
     };
-    let wish = TensionOverride {
-        strength_pa: match &tensile_strength {
-            None => None,
-            Some(t) if unlimited(t) => Some(f64::INFINITY),
-            Some(t) => Some(quantity(t, "tensile_strength", PRESSURE, (1.0, 1e9))?),
-        },
-        crushed_strain,
-        bond_pa: bond
-            .as_ref()
-            .map(|b| quantity(b, "bond", PRESSURE, (1.0, 1e9)))
-            .transpose()?,
-    };
-    let tension = foam.tension.with(&wish).map_err(|e| bad(&e))?;
-    if crushed_strain.is_some() && !tension.strength_pa.is_finite() {
-        return Err(crate::bad(
-            "crushed_strain: this foam carries any tension (give tensile_strength)",
-        ));
-    }
-    let foam = foam.with_tension(tension);
-    let drive = match (&load, &impactor) {
-        (Some(_), Some(_)) => return Err(crate::bad("give load or impactor, not both")),
-        (None, None) => return Err(crate::bad("load (or impactor) is required")),
-        (Some(l), None) => Drive::Pressure(blastlab::bench::load::parse(l).map_err(|e| bad(&e))?),
-        (None, Some((m, v))) => Drive::Impactor {
-            mass_per_area: quantity(m, "impactor mass per area", MASS_PER_AREA, (1e-6, 1e7))?,
-            speed: quantity(v, "impactor speed", VELOCITY, (-1e4, 1e4))?,
-        },
-    };
-    let profile_times = profiles
-        .iter()
-        .map(|t| quantity(t, "profile time", TIME, (0.0, 10.0)))
-        .collect::<PyResult<Vec<f64>>>()?;
     // a number of cells or "auto[:TOL]", as `model fv --cells` (a bool is no number here)
     let cells = {
         use pyo3::types::PyBool;
-        let text = match cells.extract::<usize>() {
+        match cells.extract::<usize>() {
             Ok(n) if !cells.is_instance_of::<PyBool>() => n.to_string(),
             _ => cells
                 .extract::<String>()
                 .map_err(|_| crate::bad("cells: expected a number or \"auto[:TOL]\""))?,
-        };
-        blastlab::compare::FvCells::parse(&text).map_err(|e| crate::bad(e.to_string()))?
+        }
     };
-    let problem = Problem {
-        foam,
-        length_m: quantity(&length, "length", LENGTH, (1e-4, 10.0))?,
-        cells: match cells {
-            blastlab::compare::FvCells::Fixed(n) => n,
-            blastlab::compare::FvCells::Auto(_) => blastlab::compare::AUTO_START,
+    let asked = FvAsked {
+        load,
+        impactor: match &impactor {
+            Some((m, v)) => Some(format!(
+                "{}:{}",
+                word(m, "impactor mass per area", "kg/m^2")?,
+                word(v, "impactor speed", "m/s")?
+            )),
+            None => None,
         },
         cfl,
-        scheme: Scheme::parse(&scheme, &limiter).map_err(|e| bad(&e))?,
-        drive,
-        distal: Distal::parse(&boundary).map_err(|e| bad(&e))?,
-        initial_stress: match &initial_stress {
-            Some(s) => quantity(s, "initial_stress", PRESSURE, (-1e9, 1e9))?,
-            None => 0.0,
+        scheme,
+        limiter,
+        boundary,
+        initial_stress: w(&initial_stress, "initial_stress", "Pa")?,
+        t_end: word(&t_end, "t_end", "s")?,
+        profiles: profiles
+            .iter()
+            .map(|t| word(t, "profile time", "s"))
+            .collect::<PyResult<_>>()?,
+        xt,
+        tensile_strength: match &tensile_strength {
+            Some(t) if unlimited(t) => Some("none".into()),
+            t => w(t, "tensile_strength", "Pa")?,
         },
-        t_end: quantity(&t_end, "t_end", TIME, (1e-9, 10.0))?,
-        profile_times,
-        xt_rows: xt,
-    };
-    let limits = blastlab::physics::work::Limits {
-        max_cell_updates: max_work,
-        max_bytes: max_memory,
-    };
-    let answer = crate::interruptible(py, move || {
+        bond: w(&bond, "bond", "Pa")?,
+        crushed_strain: w(&crushed_strain, "crushed_strain", "")?,
+        limits: blastlab::physics::work::Limits {
+            max_cell_updates: max_work,
+            max_bytes: max_memory,
+        },
         // the dict's numbers are admitted with the run (issue 49: 9999 profiles of 3000
         // cells passed the check on the run alone, and the interpreter grew to 18 GB)
-        use blastlab::physics::fv::{refine, solver};
-        match cells {
-            blastlab::compare::FvCells::Fixed(_) => {
-                solver::admit_answer(&problem, &limits)?;
-                let sol = blastlab::physics::fv::run_within(&problem, &limits)?;
-                Ok(blastlab::compare::answers::fv_json(&material, &sol))
-            }
-            // the refinement ladder of `model fv --cells auto`, its answer with `refinement`
-            blastlab::compare::FvCells::Auto(tol) => {
-                let max = blastlab::compare::AUTO_MAX;
-                let last = refine::last_rung(&problem, max);
-                solver::admit_answer(&last, &limits)?;
-                let r = refine::refine(&problem, tol, max, &limits, refine::distal_figures)?;
-                let mut out = blastlab::compare::answers::fv_json(&material, &r.solution);
-                out["refinement"] = serde_json::to_value(&r.doubling)?;
-                Ok(out)
-            }
-        }
-    })?;
+        answer: true,
+        ..FvAsked::new(
+            Spelling::Keywords,
+            &material,
+            &word(&length, "length", "m")?,
+            &cells,
+        )
+    };
+    let answer = crate::interruptible(py, move || Ok(asked.job()?.run()?.json()?))?;
     to_py(py, &answer, true)
 }
 

@@ -66,9 +66,14 @@ fn bad(m: impl Into<String>) -> Failure {
 pub fn run(a: FsiArgs) -> Result<()> {
     let (tube, pa) = tube_of(&a.tube)?;
     let m = blastlab::bench::materials::resolve(&a.material)?;
-    let mut given = super::Given::default();
-    let length = given.quantity("length", &a.length, LENGTH, (1e-4, 10.0))?;
-    let t_end = given.quantity("t-end", &a.t_end, TIME, (1e-6, 1.0))?;
+    let mut given = blastlab::request::Given::new(blastlab::request::Spelling::Flags);
+    let length = given.quantity(
+        blastlab::request::Key::Length,
+        &a.length,
+        LENGTH,
+        (1e-4, 10.0),
+    )?;
+    let t_end = given.quantity(blastlab::request::Key::TEnd, &a.t_end, TIME, (1e-6, 1.0))?;
     if !(length > 0.0 && length.is_finite() && t_end > 0.0 && t_end <= 1.0) {
         return Err(bad(
             "--length must be positive and --t-end in (0, 1 s]".to_string()

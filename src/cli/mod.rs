@@ -280,82 +280,6 @@ pub fn byte_size(text: &str) -> Result<f64, String> {
         .map_err(|e| format!("{text:?}: {e}; expected e.g. 2GB"))
 }
 
-/// The quantities a command parsed from its flags, echoed in its text output so a bare
-/// number read as SI is seen for what it is (`--length 200` is 200 m).
-#[derive(Debug, Default)]
-pub struct Given(Vec<String>);
-
-impl Given {
-    /// Parse `text` for `--flag` as a quantity of `dim`, refused outside `[lo, hi]` (SI) with a
-    /// hint when a bare number would be plausible in a prefixed unit; remembered for
-    /// [`Given::line`].
-    pub fn quantity(
-        &mut self,
-        flag: &str,
-        text: &str,
-        dim: blastlab::units::Dim,
-        (lo, hi): (f64, f64),
-    ) -> Result<f64> {
-        let v = quantity_flag(text, flag, dim, (lo, hi))?;
-        let unit = dim.si_unit();
-        self.0
-            .push(if text.trim().parse::<f64>().is_ok_and(|x| x != 0.0) {
-                format!(
-                    "--{flag} {} = {v} {unit} (a bare number is SI)",
-                    text.trim()
-                )
-            } else {
-                format!("--{flag} {} = {v} {unit}", text.trim())
-            });
-        Ok(v)
-    }
-
-    /// "given   --length 200mm = 0.2 m; --t-end 10ms = 0.01 s" (None when nothing was given).
-    pub fn line(&self) -> Option<String> {
-        (!self.0.is_empty()).then(|| format!("given   {}", self.0.join("; ")))
-    }
-}
-
-/// A quantity flag in SI, refused outside `[lo, hi]`; when the number was given without a
-/// unit and a prefixed unit would put it inside the range, the message suggests it (`200 m:
-/// did you mean 200mm?`).
-fn quantity_flag(
-    text: &str,
-    flag: &str,
-    dim: blastlab::units::Dim,
-    (lo, hi): (f64, f64),
-) -> Result<f64> {
-    let v = blastlab::units::parse_quantity(text, dim)?;
-    if v >= lo && v <= hi {
-        return Ok(v);
-    }
-    let unit = dim.si_unit();
-    let bare = text.trim().parse::<f64>().is_ok();
-    let prefixes: &[(&str, f64)] = match unit {
-        "m" => &[("mm", 1e-3), ("cm", 1e-2), ("um", 1e-6)],
-        "s" => &[("ms", 1e-3), ("us", 1e-6)],
-        "Pa" => &[("MPa", 1e6), ("kPa", 1e3), ("bar", 1e5)],
-        "Hz" => &[("kHz", 1e3), ("MHz", 1e6)],
-        _ => &[],
-    };
-    let hint = prefixes
-        .iter()
-        .find(|(_, k)| bare && v * k >= lo && v * k <= hi)
-        .map_or(String::new(), |(u, _)| {
-            format!("; did you mean {}{u}?", text.trim())
-        });
-    let shown = if v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        v.to_string()
-    };
-    Err(BadInput(format!(
-        "--{flag} {text}: {shown} {unit} lies outside the plausible {lo:e} to {hi:e} {unit}{hint}{}",
-        if bare { " (bare numbers are SI)" } else { "" }
-    ))
-    .into())
-}
-
 /// Refuse to write over an input, into a folder, or to a path no file system takes
 /// ([`blastlab::io::refuse_overwrite`]).
 fn refuse_overwrite(input: &Path, output: &Path) -> Result<()> {
@@ -422,9 +346,4 @@ fn out_dir(
 /// rule for every command that filters).
 pub fn window_flag(text: &str) -> Result<blastlab::dsp::window::Window> {
     Ok(blastlab::request::Spelling::Flags.window(text)?)
-}
-
-/// Parse `--cells N|auto[:TOL]` ([`blastlab::compare::FvCells::parse`]).
-pub fn cells_flag(text: &str) -> Result<blastlab::compare::FvCells> {
-    blastlab::compare::FvCells::parse(text).map_err(|e| BadInput(format!("--{e}")).into())
 }

@@ -62,8 +62,13 @@ pub fn run(a: EulerArgs) -> Result<()> {
     let gamma = parse_quantity(&a.gamma.to_string(), DIMENSIONLESS)?;
     let left = state(&a.left, gamma, "left")?;
     let right = state(&a.right, gamma, "right")?;
-    let mut given = super::Given::default();
-    let length = given.quantity("length", &a.length, LENGTH, (1e-6, 1e4))?;
+    let mut given = blastlab::request::Given::new(blastlab::request::Spelling::Flags);
+    let length = given.quantity(
+        blastlab::request::Key::Length,
+        &a.length,
+        LENGTH,
+        (1e-6, 1e4),
+    )?;
     let x0 = match &a.x0 {
         Some(x) => parse_quantity(x, LENGTH)?,
         None => 0.5 * length,
@@ -81,7 +86,7 @@ pub fn run(a: EulerArgs) -> Result<()> {
         length,
         cells: a.cells,
         cfl: a.cfl,
-        t_end: given.quantity("t-end", &a.t_end, TIME, (1e-12, 1e3))?,
+        t_end: given.quantity(blastlab::request::Key::TEnd, &a.t_end, TIME, (1e-12, 1e3))?,
         scheme,
     };
     let st = star(&left, &right)?;

@@ -47,8 +47,8 @@ pub struct TubeArgs {
 fn run_match(a: &TubeArgs, target: &str) -> Result<()> {
     use blastlab::bench::tube::matching::{find, Target};
     let target = Target::parse(target)?;
-    let mut given = super::Given::default();
-    let rate = given.quantity("rate", &a.rate, FREQUENCY, (1e3, 1e9))?;
+    let mut given = blastlab::request::Given::new(blastlab::request::Spelling::Flags);
+    let rate = given.quantity(blastlab::request::Key::Rate, &a.rate, FREQUENCY, (1e3, 1e9))?;
     let m = super::progress::listener(a.json).phase("tube match", || {
         find(&a.tube, &target, rate, &a.work.limits())
     })?;
@@ -135,16 +135,16 @@ pub fn run_cli(a: TubeArgs) -> Result<()> {
     let b = a.tube.build()?;
     let id = b.ideal;
     let gauges = gauges_of(&a.gauge, b.l1)?;
-    let mut given = super::Given::default();
+    let mut given = blastlab::request::Given::new(blastlab::request::Spelling::Flags);
     let t_end = match &a.t_end {
-        Some(t) => given.quantity("t-end", t, TIME, (1e-7, 10.0))?,
+        Some(t) => given.quantity(blastlab::request::Key::TEnd, t, TIME, (1e-7, 10.0))?,
         None => 1.5 * b.arrival_s(),
     };
     if !(t_end > 0.0 && t_end.is_finite()) {
         return Err(bad("--t-end must be positive".to_string()));
     }
     let positions: Vec<f64> = gauges.iter().map(|(_, d)| b.end_m() - d).collect();
-    let rate = given.quantity("rate", &a.rate, FREQUENCY, (1e3, 1e9))?;
+    let rate = given.quantity(blastlab::request::Key::Rate, &a.rate, FREQUENCY, (1e3, 1e9))?;
     if !(rate > 0.0 && rate.is_finite() && t_end * rate >= 10.0 && t_end * rate <= 1e8) {
         return Err(bad(format!(
             "--rate {}: the window must hold 10 to 1e8 samples",

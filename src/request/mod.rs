@@ -28,11 +28,15 @@
 mod bar;
 mod calibration;
 mod campaign;
+mod model;
+mod quantity;
 mod reduction;
 
 pub use bar::{BarAsked, BarDone, BarJob};
 pub use calibration::{Calibrated, CalibrationAsked};
 pub use campaign::{CampaignJob, Campaigned};
+pub use model::{FvAsked, FvDone, FvJob, RpplAsked, RpplDone};
+pub use quantity::Given;
 pub use reduction::{threat, Reduced, ReductionJob};
 
 use crate::calibration::choose::{store_dir, CalibrationChoice, ChooseError};
@@ -95,6 +99,36 @@ pub enum Key {
     EpsD,
     /// The input files.
     Files,
+    /// A material: a library name or a material file.
+    Material,
+    /// A specimen's length (a model's bar, a coupled bar, a gas column).
+    Length,
+    /// The end of a model's window.
+    TEnd,
+    /// A model's load at its loaded face.
+    Load,
+    /// A rigid impactor at the loaded face instead of a load.
+    Impactor,
+    /// The distal end of a finite-volume bar.
+    Boundary,
+    /// The stress a bar starts at.
+    InitialStress,
+    /// The times of a run's profiles.
+    Profiles,
+    /// A foam's tensile strength, in place of the material's.
+    TensileStrength,
+    /// The distal end's bond, in place of the material's.
+    Bond,
+    /// The permanent strain past which a cell is crushed, in place of the material's.
+    CrushedStrain,
+    /// A foam's density for the RPPL model.
+    Rho,
+    /// A foam's plateau stress for the RPPL model.
+    Sigma0,
+    /// A run's work and memory limits.
+    Work,
+    /// The sample rate of a model's answer.
+    Rate,
 }
 
 impl Spelling {
@@ -112,6 +146,36 @@ impl Spelling {
             (Spelling::Flags, AlignBound) => "--align-bound",
             (Spelling::Flags, EpsD) => "--eps-d",
             (Spelling::Flags, Files) => "FILES",
+            (Spelling::Flags, Material) => "--material",
+            (Spelling::Flags, Length) => "--length",
+            (Spelling::Flags, TEnd) => "--t-end",
+            (Spelling::Flags, Load) => "--load",
+            (Spelling::Flags, Impactor) => "--impactor",
+            (Spelling::Flags, Boundary) => "--boundary",
+            (Spelling::Flags, InitialStress) => "--initial-stress",
+            (Spelling::Flags, Profiles) => "--profiles",
+            (Spelling::Flags, TensileStrength) => "--tensile-strength",
+            (Spelling::Flags, Bond) => "--bond",
+            (Spelling::Flags, CrushedStrain) => "--crushed-strain",
+            (Spelling::Flags, Rho) => "--rho",
+            (Spelling::Flags, Sigma0) => "--sigma0",
+            (Spelling::Flags, Work) => "--max-work and --max-memory",
+            (Spelling::Flags, Rate) => "--rate",
+            (_, Material) => "material",
+            (_, Length) => "length",
+            (_, TEnd) => "t_end",
+            (_, Load) => "load",
+            (_, Impactor) => "impactor",
+            (_, Boundary) => "boundary",
+            (_, InitialStress) => "initial_stress",
+            (_, Profiles) => "profiles",
+            (_, TensileStrength) => "tensile_strength",
+            (_, Bond) => "bond",
+            (_, CrushedStrain) => "crushed_strain",
+            (_, Rho) => "rho",
+            (_, Sigma0) => "sigma0",
+            (_, Work) => "max_work and max_memory",
+            (_, Rate) => "rate",
             (_, Specimen) => "specimen",
             (_, SpecimenLength) => "specimen length",
             (_, SpecimenDiameter) => "specimen diameter",
@@ -314,6 +378,81 @@ pub enum RequestError {
     /// The calibration asked for cannot be had (both a factor and a file, a factor out of range).
     #[error(transparent)]
     Calibration(#[from] ChooseError),
+    /// A quantity whose number or unit cannot be read, as the unit parser says it (its words
+    /// name what was given and the dimension expected; the command line's model, tube and
+    /// coupled-bar commands always answered so).
+    #[error(transparent)]
+    Quantity(#[from] crate::units::UnitError),
+    /// A quantity outside what is plausible for its input ([`Given::quantity`]), in the
+    /// command line's words (`--length 200: 200 m lies outside the plausible 1e-4 to 1e1 m;
+    /// did you mean 200mm? (bare numbers are SI)`) or the Python package's (`length = 200 m:
+    /// expected 1e-4 to 1e1 m`).
+    #[error("{}", quantity::implausible(self))]
+    Implausible {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// How the front end spells its inputs.
+        spelling: Spelling,
+        /// What was given, as given.
+        given: String,
+        /// What it reads as, in SI.
+        value: f64,
+        /// The SI unit.
+        unit: &'static str,
+        /// The plausible range, in SI.
+        range: (f64, f64),
+        /// The number with a prefixed unit that would be plausible, when a bare number was
+        /// given.
+        hint: Option<String>,
+        /// Whether a bare number (SI) was given.
+        bare: bool,
+    },
+    /// Both of two inputs of which one is taken.
+    #[error("give {one} or {other}, not both")]
+    Both {
+        /// The one, as the front end spells it.
+        one: &'static str,
+        /// The other.
+        other: &'static str,
+    },
+    /// Neither of two inputs of which one is needed.
+    #[error("{key} (or {or}) is required")]
+    Neither {
+        /// The input asked for first, as the front end spells it.
+        key: &'static str,
+        /// The one that may stand in for it.
+        or: &'static str,
+    },
+    /// An input needed unless another is given.
+    #[error("{key} is required (or {or})")]
+    Required {
+        /// The input, as the front end spells it.
+        key: &'static str,
+        /// What may be given instead.
+        or: &'static str,
+    },
+    /// An impactor not given as `M_PER_AREA:V`.
+    #[error("{key} {given:?}: expected M_PER_AREA:V")]
+    ImpactorForm {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// A crushed strain for a foam that carries any tension (it has no strength to lose).
+    #[error("{key}: this foam carries any tension (give {strength})")]
+    NoTensionToCrush {
+        /// The crushed strain's input, as the front end spells it.
+        key: &'static str,
+        /// The tensile strength's.
+        strength: &'static str,
+    },
+    /// Work or memory limits that are not positive finite numbers.
+    #[error("{key} must be positive finite numbers")]
+    Limits {
+        /// The inputs as the front end spells them.
+        key: &'static str,
+    },
 }
 
 impl crate::error::Blame for RequestError {
