@@ -176,6 +176,17 @@ run bad-pipeline-window run pipelines/campaign.toml --set condition.window=nonse
 run bad-pipeline-tolerance run pipelines/campaign.toml --set analyse.blast_tolerance=1 --explain
 run bad-tube tube --driver helium:-10bar:1.3m --driven air:1bar:3.3m
 run bad-match tube --match 1.1MPa --driver helium:60bar:1m --driven air:1bar:3.3m
+# the tube's words, read by the resolver (issue 53), its texts from the library
+run tube-text tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --cells 400 --t-end 8ms --gauge P1:0mm --gauge P3:100mm
+run tube-match tube --match 0.5MPa:0.8kPa.s --driver helium:60bar:1m --driven air:1bar:3.3m --cells 200
+run tube-match-json tube --match 0.5MPa:0.8kPa.s --driver helium:60bar:1m --driven air:1bar:3.3m --cells 200 --json
+run bad-match-reach tube --match 20MPa:2.7kPa.s --driver helium:60bar:1m --driven air:1bar:3.3m --cells 200
+run bad-match-window tube --match 0.5MPa:0.8kPa.s --driver helium:60bar:1m --driven air:1bar:3.3m --t-end 5ms
+run bad-gauge-form tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --cells 200 --gauge P1
+run bad-gauge-out tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --cells 200 --gauge P1:5m
+run bad-gauge-unit tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --cells 200 --gauge P1:5parsec
+run bad-tube-rate tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --cells 200 --t-end 1ms --rate 1kHz
+run bad-tube-tend tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --cells 200 --t-end 20
 run bad-threat threat 100kg@-20m
 run bad-design design --foam sigma0=0.384MPa --structure k=5.38e8,m=193.53,yc=10mm --blast 1MPa:1kPa.s
 run bad-convert convert fixtures/foundation/S001.csv o/S001.xyz

@@ -14,7 +14,7 @@
 pub const XT_ROWS: usize = 80;
 
 /// One line of a text (`writeln!` into a `String` cannot fail): the texts' one way of
-/// writing (`shot_text`, `bar_text`, `calibration_text`, `model_text`), seen by the modules below.
+/// writing (`shot_text`, `bar_text`, `calibration_text`, `model_text`, `tube_text`), seen by the modules below.
 macro_rules! say {
     ($out:expr, $($arg:tt)*) => {{
         use std::fmt::Write as _;
@@ -34,4 +34,5 @@ pub mod model_text;
 pub mod png;
 pub mod shot;
 pub mod shot_text;
+pub mod tube_text;
 pub mod verify_charts;

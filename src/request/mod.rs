@@ -31,6 +31,7 @@ mod campaign;
 mod model;
 mod quantity;
 mod reduction;
+mod tube;
 
 pub use bar::{BarAsked, BarDone, BarJob};
 pub use calibration::{Calibrated, CalibrationAsked};
@@ -38,6 +39,7 @@ pub use campaign::{CampaignJob, Campaigned};
 pub use model::{FvAsked, FvDone, FvJob, RpplAsked, RpplDone};
 pub use quantity::Given;
 pub use reduction::{threat, Reduced, ReductionJob};
+pub use tube::{MatchDone, MatchJob, TubeAsked, TubeDone, TubeJob, TubeRunJob};
 
 use crate::calibration::choose::{store_dir, CalibrationChoice, ChooseError};
 use crate::campaign::{CampaignCalibration, CampaignSettings};
@@ -129,6 +131,10 @@ pub enum Key {
     Work,
     /// The sample rate of a model's answer.
     Rate,
+    /// A tube's gauges.
+    Gauge,
+    /// A target for the tube to match.
+    Match,
 }
 
 impl Spelling {
@@ -161,6 +167,8 @@ impl Spelling {
             (Spelling::Flags, Sigma0) => "--sigma0",
             (Spelling::Flags, Work) => "--max-work and --max-memory",
             (Spelling::Flags, Rate) => "--rate",
+            (Spelling::Flags, Gauge) => "--gauge",
+            (Spelling::Flags, Match) => "--match",
             (_, Material) => "material",
             (_, Length) => "length",
             (_, TEnd) => "t_end",
@@ -176,6 +184,8 @@ impl Spelling {
             (_, Sigma0) => "sigma0",
             (_, Work) => "max_work and max_memory",
             (_, Rate) => "rate",
+            (_, Gauge) => "gauges",
+            (_, Match) => "target",
             (_, Specimen) => "specimen",
             (_, SpecimenLength) => "specimen length",
             (_, SpecimenDiameter) => "specimen diameter",
@@ -446,6 +456,77 @@ pub enum RequestError {
         key: &'static str,
         /// The tensile strength's.
         strength: &'static str,
+    },
+    /// A match asked for with a window or gauges of its own.
+    #[error(
+        "{key} runs the tube over the target's window at the end wall: {t_end} and {gauge} do not apply to it"
+    )]
+    MatchWindow {
+        /// The match's input, as the front end spells it.
+        key: &'static str,
+        /// The window's end's.
+        t_end: &'static str,
+        /// The gauges'.
+        gauge: &'static str,
+    },
+    /// A gauge not given as `NAME:DIST`.
+    #[error("{key} {given:?}: expected NAME:DIST")]
+    GaugeForm {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// A gauge outside the driven section.
+    #[error("{key} {given:?}: must lie in the driven section (0 to {driven_m} m from the end)")]
+    GaugeOutside {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+        /// The driven section's length (m).
+        driven_m: f64,
+    },
+    /// A window's end that is not positive.
+    #[error("{key} must be positive")]
+    TEndPositive {
+        /// The input as the front end spells it.
+        key: &'static str,
+    },
+    /// A sample rate that gives the window fewer than 10 or more than 1e8 samples.
+    #[error("{key} {given}: the window must hold 10 to 1e8 samples")]
+    RateWindow {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// A target the tube cannot reach: why, and the nearest setting with its figures.
+    #[error(
+        "{what} is out of reach of this tube: {reason}; the nearest setting, {setting}, gives a peak of {:.4} MPa ({:+.1}%) and {impulse_pa_s:.1} Pa s ({:+.1}%) within {:.3} ms",
+        peak_pa / 1e6,
+        peak_error * 100.0,
+        impulse_error * 100.0,
+        window_s * 1e3
+    )]
+    OutOfReach {
+        /// What the target stands for.
+        what: String,
+        /// Why it is out of reach (the search's words: the tube's largest reflected
+        /// pressure, the longest driver's impulse, or no run within 5%).
+        reason: String,
+        /// The nearest setting as a `blastlab tube` command.
+        setting: String,
+        /// Its reflected overpressure (Pa) and relative error.
+        peak_pa: f64,
+        /// The peak's relative error.
+        peak_error: f64,
+        /// Its impulse over the window (Pa s).
+        impulse_pa_s: f64,
+        /// The impulse's relative error.
+        impulse_error: f64,
+        /// The target's window (s).
+        window_s: f64,
     },
     /// Work or memory limits that are not positive finite numbers.
     #[error("{key} must be positive finite numbers")]
