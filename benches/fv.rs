@@ -7,7 +7,7 @@ use blastlab::physics::load::Load;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn cement_blast(scheme: Scheme) -> Problem {
-    let m = blastlab::bench::materials::resolve("cement-384").expect("library");
+    let m = blastlab::lab::materials::resolve("cement-384").expect("library");
     let env = m.envelope.expect("cement-384 has an envelope");
     Problem {
         foam: Foam::new(env, m.rho_kg_m3).expect("cement-384"),

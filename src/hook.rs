@@ -2,14 +2,19 @@
 //! change how long a job takes, never what it gives, so two settings that differ only in
 //! their hooks are equal and a hook prints as whether it is set.
 
+#![warn(missing_docs)]
+
 use std::sync::Arc;
 
+/// A hook that may be set: the shared object, or none.
 pub struct Hook<T: ?Sized>(pub Option<Arc<T>>);
 
 impl<T: ?Sized> Hook<T> {
+    /// A hook set to `h`.
     pub fn new(h: Arc<T>) -> Self {
         Hook(Some(h))
     }
+    /// No hook.
     pub fn none() -> Self {
         Hook(None)
     }

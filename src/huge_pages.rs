@@ -14,6 +14,8 @@
 //! Python interpreter) keeps its own malloc settings: only the blocks Rust asks for are
 //! advised, and what the allocator does with a failed allocation is the caller's.
 
+#![warn(missing_docs)]
+
 /// A transparent huge page on x86-64 Linux; blocks from this size on are placed on its
 /// boundary and advised for huge pages.
 const HUGE: usize = 2 << 20;

@@ -7,6 +7,8 @@
 //!   a rerun leaves no stale files; a folder blastlab did not write is never replaced, and a
 //!   file the user put into one of blastlab's folders is never removed without `--force`).
 
+#![warn(missing_docs)]
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -34,36 +36,69 @@ pub fn force() -> bool {
 /// Why an output folder cannot be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// The file system refused a write.
     #[error("{path}: cannot write: {source}")]
     Io {
+        /// What was being written.
         path: PathBuf,
+        /// The file system's error.
         source: std::io::Error,
     },
+    /// An output folder that exists and is not one blastlab wrote.
     #[error("{path}: exists and was not written by blastlab (no {MARKER}); choose another --out or remove it")]
-    Foreign { path: PathBuf },
+    Foreign {
+        /// The folder.
+        path: PathBuf,
+    },
+    /// A file's content could not be made (a chart, a PNG, a JSON text).
     #[error("{path}: {source}")]
     Render {
+        /// The file it was for.
         path: PathBuf,
+        /// Why.
         #[source]
         source: crate::error::Cause,
     },
+    /// A path no file system takes (empty, a NUL, a name over 255 bytes).
     #[error("{path}: {problem}")]
-    BadPath { path: PathBuf, problem: String },
+    BadPath {
+        /// The path, a NUL shown as `\\0`.
+        path: PathBuf,
+        /// What is wrong with it, in words ([`check_output_path`]'s three rules).
+        problem: String,
+    },
+    /// An output folder that holds files the user put there since blastlab wrote it.
     #[error("{path}: holds {} the user put there since blastlab wrote it ({}); the folder is replaced whole, so move {} out or give --force", if files.len() == 1 { "a file" } else { "files" }, list(files), if files.len() == 1 { "it" } else { "them" })]
-    UserFiles { path: PathBuf, files: Vec<String> },
+    UserFiles {
+        /// The folder.
+        path: PathBuf,
+        /// The files the user put there, relative to it.
+        files: Vec<String>,
+    },
+    /// Two output folders that are one, or one inside the other.
     #[error("{a_flag} {a} and {b_flag} {b} are the same folder or one holds the other: each output folder is replaced whole, so one would remove the other's files; give two folders apart")]
     Overlap {
+        /// The first folder's flag.
         a_flag: &'static str,
+        /// The first folder.
         a: PathBuf,
+        /// The second folder's flag.
         b_flag: &'static str,
+        /// The second folder.
         b: PathBuf,
     },
     /// A record file to write named as a folder.
     #[error("{path}: is a folder; name the record file to write")]
-    IsFolder { path: PathBuf },
+    IsFolder {
+        /// The folder named.
+        path: PathBuf,
+    },
     /// A derived record to write over the record it is made from.
     #[error("{path}: the output is the input; raw records are never modified, write elsewhere")]
-    IsInput { path: PathBuf },
+    IsInput {
+        /// The path of both.
+        path: PathBuf,
+    },
 }
 
 impl crate::error::Blame for OutputError {
@@ -111,6 +146,8 @@ pub fn refuse_overwrite(input: &Path, output: &Path) -> Result<(), OutputError> 
     Ok(())
 }
 
+/// Refuse an output path no file system takes, before anything is run or written: empty,
+/// holding a NUL, or with a name over 255 bytes ([`OutputError::BadPath`]).
 pub fn check_output_path(path: &Path) -> Result<(), OutputError> {
     let bad = |problem: String| OutputError::BadPath {
         path: PathBuf::from(path.to_string_lossy().replace('\0', "\\0")),

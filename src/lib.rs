@@ -5,7 +5,6 @@
 //! This crate holds the library; the `blastlab` binary is a thin front end over it.
 
 pub mod analysis;
-pub mod bench;
 pub mod calibration;
 pub mod campaign;
 pub mod compare;
@@ -13,6 +12,7 @@ pub mod dsp;
 pub mod error;
 pub mod hook;
 pub mod huge_pages;
+pub mod instruments;
 pub mod io;
 pub mod lab;
 pub mod names;

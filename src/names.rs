@@ -16,6 +16,8 @@
 //! So no separator, no `:` (a `javascript:` link), no space, quote or angle bracket (the
 //! report's HTML) and no control character can reach a path or a link.
 
+#![warn(missing_docs)]
+
 /// The longest name: a path component of 255 bytes leaves room, but a shot's files add
 /// suffixes (`ID.html`, `ID.truth.json`) and a store adds dates; 64 is far past any lab's ids.
 pub const MAX_LEN: usize = 64;
@@ -34,8 +36,12 @@ const DEVICES: &[&str] = &[
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{what} {name:?} {problem}")]
 pub struct BadName {
+    /// The name's role: "shot id", "rod id", "channel name".
     pub what: &'static str,
+    /// The name as given.
     pub name: String,
+    /// What is wrong with it, in words (the rule it breaks: empty, a separator, a name the
+    /// file systems reserve, too long).
     pub problem: String,
 }
 

@@ -6,6 +6,8 @@
 //! managed ~130 (BENCHMARKS.md, "as the user runs it"). A record's digest is taken while it is
 //! read and reduced ([`PendingSha256`]), on the other core.
 
+#![warn(missing_docs)]
+
 use ring::digest::{Context, SHA256};
 use std::io::Read;
 use std::path::Path;
@@ -255,6 +257,7 @@ pub fn sha256(bytes: &[u8]) -> [u8; 32] {
 pub struct PendingSha256(std::thread::JoinHandle<std::io::Result<String>>);
 
 impl PendingSha256 {
+    /// Start taking the digest of the file at `path`.
     pub fn start(path: &Path) -> PendingSha256 {
         let p = path.to_path_buf();
         PendingSha256(std::thread::spawn(move || sha256_file(&p)))
@@ -292,21 +295,25 @@ impl ContentKey {
         k
     }
 
+    /// Bytes, prefixed by their length.
     pub fn bytes(&mut self, b: &[u8]) -> &mut Self {
         self.0.update(&(b.len() as u64).to_le_bytes());
         self.0.update(b);
         self
     }
 
+    /// A text, as its UTF-8 bytes ([`ContentKey::bytes`]).
     pub fn text(&mut self, s: &str) -> &mut Self {
         self.bytes(s.as_bytes())
     }
 
+    /// A number, by its bits.
     pub fn f64(&mut self, x: f64) -> &mut Self {
         self.0.update(&x.to_bits().to_le_bytes());
         self
     }
 
+    /// Numbers, prefixed by their count, each by its bits.
     pub fn f64s(&mut self, x: &[f64]) -> &mut Self {
         self.0.update(&(x.len() as u64).to_le_bytes());
         for v in x {
@@ -315,6 +322,7 @@ impl ContentKey {
         self
     }
 
+    /// A count or an index, little-endian.
     pub fn u64(&mut self, x: u64) -> &mut Self {
         self.0.update(&x.to_le_bytes());
         self

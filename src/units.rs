@@ -10,14 +10,20 @@
 //! Temperatures: `K` is absolute; `degC`/`°C` (offset 273.15) is accepted only alone, as a
 //! temperature.
 
+#![warn(missing_docs)]
+
 use thiserror::Error;
 
 /// Physical dimension as exponents of (mass, length, time, temperature).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dim {
+    /// The exponent of mass (kg).
     pub mass: i8,
+    /// The exponent of length (m).
     pub length: i8,
+    /// The exponent of time (s).
     pub time: i8,
+    /// The exponent of temperature (K).
     pub temperature: i8,
 }
 
@@ -59,16 +65,27 @@ impl Dim {
     }
 }
 
+/// A pure number (a strain, a ratio).
 pub const DIMENSIONLESS: Dim = Dim::new(0, 0, 0, 0);
+/// m.
 pub const LENGTH: Dim = Dim::new(0, 1, 0, 0);
+/// s.
 pub const TIME: Dim = Dim::new(0, 0, 1, 0);
+/// kg.
 pub const MASS: Dim = Dim::new(1, 0, 0, 0);
+/// K.
 pub const TEMPERATURE: Dim = Dim::new(0, 0, 0, 1);
+/// Pa (a stress too).
 pub const PRESSURE: Dim = Dim::new(1, -1, -2, 0);
+/// Pa s (an impulse per area).
 pub const IMPULSE: Dim = Dim::new(1, -1, -1, 0);
+/// Hz.
 pub const FREQUENCY: Dim = Dim::new(0, 0, -1, 0);
+/// kg/m^3.
 pub const DENSITY: Dim = Dim::new(1, -3, 0, 0);
+/// m/s.
 pub const VELOCITY: Dim = Dim::new(0, 1, -1, 0);
+/// kg/m^2 (an impactor's or a cladding's areal mass).
 pub const MASS_PER_AREA: Dim = Dim::new(1, -2, 0, 0);
 
 /// Each named dimension: its description, an example and its SI unit.
@@ -106,22 +123,36 @@ const DIMENSIONS: &[(Dim, &str, &str, &str)] = &[
 pub enum UnitError {
     /// The text does not start with a number.
     #[error("{text:?}: expected a number with an optional unit suffix, e.g. {example}")]
-    NotANumber { text: String, example: &'static str },
+    NotANumber {
+        /// What was given.
+        text: String,
+        /// A quantity of the dimension asked for, as it may be written.
+        example: &'static str,
+    },
     /// The number is NaN or infinite.
     #[error("{text:?}: the number is not finite")]
-    NotFinite { text: String },
+    NotFinite {
+        /// What was given.
+        text: String,
+    },
     /// A factor of the unit is not a known unit.
     #[error("{text:?}: unknown unit {unit:?}; expected {expected}")]
     UnknownUnit {
+        /// What was given.
         text: String,
+        /// The factor no unit has.
         unit: String,
+        /// The dimension asked for, with examples.
         expected: &'static str,
     },
     /// The unit is known but measures something else.
     #[error("{text:?}: the unit {unit:?} is not {expected}")]
     WrongDimension {
+        /// What was given.
         text: String,
+        /// The unit as written.
         unit: String,
+        /// The dimension asked for, with examples.
         expected: &'static str,
     },
 }
@@ -374,10 +405,15 @@ pub fn is_date(d: &str) -> bool {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SignalQuantity {
+    /// The DAQ's volts (V, mV, uV).
     Voltage,
+    /// A pressure or stress already converted (Pa, kPa, MPa, bar, psi).
     Pressure,
+    /// A strain already converted (strain, microstrain, %).
     Strain,
+    /// A time axis (s, ms, us).
     Time,
+    /// Another physical quantity, kept as read.
     Other,
 }
 
@@ -386,7 +422,9 @@ pub enum SignalQuantity {
 /// kept as read).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SignalUnit {
+    /// What the unit measures.
     pub quantity: SignalQuantity,
+    /// The factor from the unit to SI (1 for [`SignalQuantity::Other`]).
     pub to_si: f64,
     /// The SI unit the samples are turned into (`V`, `Pa`, `strain`, `s`), or the unit as
     /// written for another quantity.

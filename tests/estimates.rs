@@ -215,7 +215,7 @@ fn a_campaign_s_models_are_held_to_the_limit_together() {
     let mut models = ModelSettings::default();
     FvCells::Fixed(100).apply(&mut models);
     models.cache = RunCacheRef::new(std::sync::Arc::new(
-        blastlab::pipeline::cache::DirCache::new(dir.path()),
+        blastlab::pipeline::store::DirCache::new(dir.path()),
     ));
     let settings = |max: f64| CampaignSettings {
         models: ModelSettings {

@@ -248,7 +248,7 @@ fn quantity(text: &str) {
 }
 
 fn load_spec(text: &str) {
-    if let Ok(load) = blastlab::bench::load::parse(text) {
+    if let Ok(load) = blastlab::lab::load::parse(text) {
         for t in [0.0, 1e-6, 1e-3, 1.0] {
             let p = load.at(t);
             assert!(!p.is_nan(), "{text:?} at {t}: NaN");

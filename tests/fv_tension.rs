@@ -166,7 +166,7 @@ fn the_first_spall_is_where_and_as_fast_as_hopkinson_says() {
 /// histories and the cells' state (not the solver's sums).
 #[test]
 fn a_glued_bar_lets_go_of_the_rod_with_its_momentum() {
-    let (_, foam) = blastlab::bench::materials::fv_foam("cement-384").unwrap();
+    let (_, foam) = blastlab::lab::materials::fv_foam("cement-384").unwrap();
     let bond = 0.05e6;
     let p = readme_example(foam.with_tension(Tension {
         strength_pa: 0.08e6,
@@ -251,7 +251,7 @@ fn no_tension_no_change_to_the_last_digit() {
 /// transmitted history of its foam shots within its material's strength.
 #[test]
 fn no_run_pulls_past_the_materials_strength() {
-    let (m, foam) = blastlab::bench::materials::fv_foam("cement-384").unwrap();
+    let (m, foam) = blastlab::lab::materials::fv_foam("cement-384").unwrap();
     let s = m.tension.strength_pa;
     assert!(
         (s - 0.15 * 0.384e6).abs() < 1.0,
@@ -292,7 +292,7 @@ fn no_run_pulls_past_the_materials_strength() {
         let truth: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         let material = truth["specimen"]["material"].as_str().unwrap();
-        let strength = blastlab::bench::materials::resolve(material)
+        let strength = blastlab::lab::materials::resolve(material)
             .unwrap()
             .tension
             .strength_pa;

@@ -3,7 +3,7 @@
 //! gas solvers did not check, so `verify()` waited for its tube groups). In a process of its
 //! own: the request is process-wide, and would stop the runs of tests beside it.
 
-use blastlab::bench::tube::TubeSpec;
+use blastlab::lab::tube::TubeSpec;
 use blastlab::physics::exact::gas_riemann::GasError;
 use blastlab::physics::gas::lagrangian::{run, TubeProblem};
 

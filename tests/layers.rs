@@ -98,7 +98,7 @@ fn room(top: &str, rest: &str) -> String {
     top.to_string()
 }
 
-/// The module of a source file (`src/bench/load.rs`: `bench::load`).
+/// The module of a source file (`src/lab/load.rs`: `lab::load`).
 fn module_of(rel: &str) -> String {
     let path = rel.trim_start_matches("src/");
     let top = path.split(['/', '.']).next().unwrap();

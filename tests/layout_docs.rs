@@ -77,13 +77,13 @@ fn architecture_names_every_room() {
     let layers = std::fs::read_to_string(root().join("docs/house.toml")).unwrap();
     for layer in [
         "physics",
-        "bench",
+        "lab",
         "record",
         "dsp",
         "calibration",
         "analysis",
         "compare",
-        "bench::load",
+        "lab::load",
         "reduce",
         "twin",
         "campaign",

@@ -22,7 +22,7 @@ fn the_rppl_l_cr_spread_of_one_parameter_is_its_formulas_derivative_times_its_un
         "rho_kg_m3 = 480.0\nsigma0_pa = 0.63e6\neps_d = 0.63\nuncertainty = { sigma0_pa = 0.02 }\n",
     )
     .unwrap();
-    let m = blastlab::bench::materials::resolve(p.to_str().unwrap()).unwrap();
+    let m = blastlab::lab::materials::resolve(p.to_str().unwrap()).unwrap();
     // a triangular blast of 2.5 MPa and 1.5 ms (i0 = 1875 Pa s): p_sigma ~ 4
     let (p0, t0) = (2.5e6, 1.5e-3);
     let i0 = 0.5 * p0 * t0;
@@ -74,7 +74,7 @@ fn the_rppl_l_cr_spread_of_one_parameter_is_its_formulas_derivative_times_its_un
 fn table_5_1s_scatter_ranks_the_density_and_the_strain_of_cement_384() {
     // cement-384 with Table 5.1's scatter: sigma0 = E eps_p0 spreads by
     // sqrt(u_E^2 + u_eps^2), and L_cr ~ 1 / sqrt(sigma0) at p_sigma >> 1
-    let m = blastlab::bench::materials::resolve("cement-384").unwrap();
+    let m = blastlab::lab::materials::resolve("cement-384").unwrap();
     assert_eq!(m.spread.parameters().len(), 5);
     let (p0, t0) = (20e6, 1.0e-3);
     let load = Load::Triangle { p0, t0 };

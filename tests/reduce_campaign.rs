@@ -31,7 +31,7 @@ fn second() -> &'static (tempfile::TempDir, PathBuf, PathBuf) {
         let rods = dir.path().join("rods");
         std::fs::create_dir_all(&rods).unwrap();
         // the rod the twin was told to use: the seed's with a 3.6 mm head
-        let r2 = blastlab::bench::rods::R1
+        let r2 = blastlab::lab::rods::R1
             .replace("rod_id = \"R1\"", "rod_id = \"R2\"")
             .replace("length_m = 0.003,", "length_m = 0.0036,")
             .replace("length_m = 0.0655,", "length_m = 0.0649,");
@@ -115,7 +115,7 @@ fn the_second_twin_campaign_is_recovered() {
         // and against a closed form that shares no code with the twin's solver: the elastic
         // precursor reflected at a rigid end, Eq 5.4 solved on the envelope (Sec 5.6.1; the
         // rod is ~40 times stiffer than the foam, so its end is nearly rigid)
-        let env = blastlab::bench::materials::resolve(&s.specimen.as_ref().unwrap().material)
+        let env = blastlab::lab::materials::resolve(&s.specimen.as_ref().unwrap().material)
             .unwrap()
             .envelope
             .unwrap();
@@ -461,7 +461,7 @@ fn stored_calibration_and_factor_agree_and_a_campaign_without_direct_shots_uses_
 /// bisection written here.
 #[test]
 fn the_reflected_compaction_front_of_sec_5_6_2() {
-    let m = blastlab::bench::materials::resolve("cement-384").unwrap();
+    let m = blastlab::lab::materials::resolve("cement-384").unwrap();
     let env = m.envelope.unwrap();
     let (s3, e3) =
         blastlab::physics::exact::wall_reflection::reflect_at_wall(&env, 1.0e6, 0.55, 23.5, 384.0);
@@ -845,7 +845,7 @@ fn a_daq_export_to_its_figures() {
 fn the_finite_volumes_reproduce_the_enhancement_of_sec_5_6_2() {
     use blastlab::physics::fv::{run, Distal, Drive, Foam, Limiter, Problem, Scheme};
     use blastlab::physics::load::Load;
-    let m = blastlab::bench::materials::resolve("cement-384").unwrap();
+    let m = blastlab::lab::materials::resolve("cement-384").unwrap();
     let env = m.envelope.unwrap();
     let times: Vec<f64> = (0..120).map(|k| 0.5e-3 + 2e-5 * k as f64).collect();
     let p = Problem {

@@ -10,7 +10,7 @@
 //! - A specimen of the bars' own impedance: nothing is reflected, and the transmitted wave is
 //!   the incident one `L / c0` later.
 
-use blastlab::bench::bars::BarPair;
+use blastlab::lab::bars::BarPair;
 use blastlab::physics::bar::kolsky::{Method, Specimen};
 use blastlab::record::{Channel, Meta, Record};
 use blastlab::shpb::{reduce, Align, BarShot, Mode, Request};
@@ -18,7 +18,7 @@ use blastlab::shpb::{reduce, Align, BarShot, Mode, Request};
 const FS: f64 = 1e6;
 
 fn bar() -> BarPair {
-    blastlab::bench::bars::resolve("AL20").unwrap()
+    blastlab::lab::bars::resolve("AL20").unwrap()
 }
 
 /// The incident pulse (strain): a 20 us rise, a 200 us plateau, a 20 us fall.

@@ -7,10 +7,10 @@ use blastlab::shpb::{reduce, Align, Mode, Request};
 use blastlab::twin::bar_shot::{bar_shot, BarShotScenario};
 
 fn scenario(length_m: f64, speed: f64, noise_v: f64) -> BarShotScenario {
-    let (_, foam) = blastlab::bench::materials::fv_foam("al-foam-351").unwrap();
+    let (_, foam) = blastlab::lab::materials::fv_foam("al-foam-351").unwrap();
     BarShotScenario {
         shot_id: "TB1".into(),
-        bar: blastlab::bench::bars::resolve("AL20").unwrap(),
+        bar: blastlab::lab::bars::resolve("AL20").unwrap(),
         specimen: Specimen {
             length_m,
             diameter_m: 0.015,

@@ -75,7 +75,7 @@ pub struct UsedCalibration {
     pub filter_window_s: Option<f64>,
     pub ring_period_s: Option<f64>,
     #[serde(skip)]
-    pub rod: Option<crate::bench::rods::RodDescription>,
+    pub rod: Option<crate::lab::rods::RodDescription>,
 }
 
 /// Why no calibration could be had.

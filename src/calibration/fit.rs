@@ -85,7 +85,7 @@ pub enum CalibrationError {
     Record(#[from] crate::record::RecordError),
     /// The rod named has no description.
     #[error(transparent)]
-    Rod(#[from] crate::bench::rods::RodError),
+    Rod(#[from] crate::lab::rods::RodError),
 }
 
 impl crate::error::Blame for CalibrationError {
@@ -753,7 +753,7 @@ fn combined_warnings(all: &Combined, reference: &str) -> (Vec<String>, bool) {
 }
 
 /// [`fit_rod_files`] on the rod `rod` as described in `rods_dir` (else the default folder,
-/// [`crate::bench::rods::resolve`]): its gauges' lag behind the face from its description. When the
+/// [`crate::lab::rods::resolve`]): its gauges' lag behind the face from its description. When the
 /// rod is unknown, a shot on another rod is the error said first (it says more).
 pub fn fit_named_rod(
     files: &[std::path::PathBuf],
@@ -762,7 +762,7 @@ pub fn fit_named_rod(
     window: crate::dsp::window::Window,
     rods_dir: Option<&std::path::Path>,
 ) -> Result<RodFit, CalibrationError> {
-    match crate::bench::rods::resolve(rod, rods_dir) {
+    match crate::lab::rods::resolve(rod, rods_dir) {
         Ok(r) => fit_rod_files(files, rod, reference, window, Some(r.rod().gauge_delay_s())),
         Err(e) => {
             fit_rod_files(files, rod, reference, window, None)?;

@@ -24,7 +24,7 @@ pub struct Calibration {
     /// The rod's description, when the calibration carries it (else `data/rods/ROD.toml`
     /// or the built-in one is used).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rod: Option<crate::bench::rods::RodDescription>,
+    pub rod: Option<crate::lab::rods::RodDescription>,
 }
 
 /// A direct shot a calibration was made from.
@@ -186,7 +186,7 @@ pub struct Entry {
 }
 
 fn check_rod(rod: &str) -> Result<(), StoreError> {
-    if crate::bench::rods::is_rod_id(rod) {
+    if crate::lab::rods::is_rod_id(rod) {
         Ok(())
     } else {
         Err(StoreError::BadRod(rod.to_string()))

@@ -71,7 +71,7 @@ fn one(i: &Input, bar: &str) -> Result<BarShotRow, String> {
     };
     let material = i.header.meta.specimen().material();
     let req = Request {
-        bar: crate::bench::bars::resolve(bar).map_err(|e| e.to_string())?,
+        bar: crate::lab::bars::resolve(bar).map_err(|e| e.to_string())?,
         specimen,
         incident: vec![],
         transmitted: vec![],
@@ -84,7 +84,7 @@ fn one(i: &Input, bar: &str) -> Result<BarShotRow, String> {
     let s = crate::shpb::reduce(&record, &i.info.file, &req).map_err(|e| e.to_string())?;
     let library = material
         .as_deref()
-        .and_then(|m| crate::bench::materials::resolve(m).ok())
+        .and_then(|m| crate::lab::materials::resolve(m).ok())
         .and_then(|m| m.envelope);
     let foam = s.foam.as_ref();
     Ok(BarShotRow {

@@ -93,7 +93,7 @@ pub(super) fn spread(
         let Some(material) = shot
             .specimen
             .as_ref()
-            .and_then(|s| crate::bench::materials::resolve(&s.material).ok())
+            .and_then(|s| crate::lab::materials::resolve(&s.material).ok())
         else {
             note(m, "its material is not in the library");
             continue;

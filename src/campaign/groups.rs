@@ -276,7 +276,7 @@ pub(super) fn fv_enhanced(
     rod: &crate::physics::rod::Rod,
     models: &ModelSettings,
 ) -> Result<bool, crate::compare::CompareError> {
-    use crate::compare::run_cache::{key_foam_rod, key_load, Reader, Writer};
+    use crate::compare::store::{key_foam_rod, key_load, Reader, Writer};
     let end = run_end(b);
     let spec = crate::compare::FvSpecimen {
         foam,
@@ -291,7 +291,7 @@ pub(super) fn fv_enhanced(
         let mut k = crate::provenance::ContentKey::new("fv_enhanced");
         key_load(&mut k, &b.load);
         key_foam_rod(&mut k, &foam, rod);
-        crate::compare::run_cache::key_scheme(&mut k, models.scheme);
+        crate::compare::store::key_scheme(&mut k, models.scheme);
         k.u64(b.start as u64)
             .u64(end as u64)
             .u64(b.n as u64)
@@ -358,7 +358,7 @@ fn model_l_cr(
         out.fv_note = Some("the shot's traces were not kept".into());
         return Ok(out);
     };
-    let Ok(m) = crate::bench::materials::resolve(&spec.material) else {
+    let Ok(m) = crate::lab::materials::resolve(&spec.material) else {
         return Ok(out);
     };
     out.rppl = m.rppl.compaction(&b.load).ok().map(|c| c.l_cr_m);

@@ -343,7 +343,7 @@ pub(super) struct Input {
     pub(super) path: PathBuf,
     pub(super) sets: Vec<(String, MetaValue)>,
     pub(super) info: InputFile,
-    /// [`crate::reduce::stored::record_key`].
+    /// [`crate::reduce::store::record_key`].
     pub(super) record_key: String,
     /// The record's metadata (after the manifest's), without samples.
     pub(super) header: Record,
@@ -440,18 +440,18 @@ pub(super) fn load_input(
     parts: Option<&Parts>,
     kept: &crate::compare::RunCacheRef,
 ) -> Result<Input, CampaignError> {
-    use crate::reduce::stored;
+    use crate::reduce::store;
     let sha256 = shot_sha256(path, parts).map_err(|source| CampaignError::Hash {
         path: path.to_path_buf(),
         source,
     })?;
     let file = path.display().to_string();
-    let record_key = stored::record_key_of(path, &sha256, sets);
+    let record_key = store::record_key_of(path, &sha256, sets);
     let header = kept
         .0
         .as_ref()
         .and_then(|k| k.get(&record_key))
-        .and_then(|b| stored::decode_header(&b))
+        .and_then(|b| store::decode_header(&b))
         // a kept header is evidence, not authority: one a fresh read would refuse is not
         // used (the record is read, and refused or kept anew)
         .filter(|(_, meta, _)| {
@@ -470,7 +470,7 @@ pub(super) fn load_input(
             if let Some(k) = &kept.0 {
                 k.put(
                     &record_key,
-                    &stored::encode_header(layout, &record.meta, pressure_only),
+                    &store::encode_header(layout, &record.meta, pressure_only),
                 );
             }
             (layout, record.meta.clone(), pressure_only, Some(record))

@@ -163,7 +163,7 @@ pub struct CampaignSettings {
     pub calibration_only: bool,
     /// Who hears of the phases (load, calibrate, reduce, bracket).
     pub progress: crate::progress::ProgressRef,
-    /// Where shots' reductions are kept between runs ([`crate::reduce::stored`]).
+    /// Where shots' reductions are kept between runs ([`crate::reduce::store`]).
     pub reductions: crate::compare::RunCacheRef,
     /// Where records' headers are kept between runs (so an unchanged record is not read).
     pub records: crate::compare::RunCacheRef,
@@ -248,26 +248,26 @@ pub struct CampaignReport {
 }
 
 /// One shot reduced: taken from `kept` when a reduction of the same record with the same
-/// calibration, specimen, rod and settings is kept there ([`crate::reduce::stored`]), else
+/// calibration, specimen, rod and settings is kept there ([`crate::reduce::store`]), else
 /// made (reading the record if it was not) and kept.
 fn reduce_input(
     input: &Input,
     settings: &ReduceSettings,
     kept: &crate::compare::RunCacheRef,
 ) -> Result<ShotReduction, CampaignError> {
-    use crate::reduce::stored;
+    use crate::reduce::store;
     let info = &input.info;
     let shot_err = |source| CampaignError::Shot {
         file: info.file.clone(),
         source,
     };
     let resolved = crate::reduce::resolve(&input.header, settings).map_err(shot_err)?;
-    let key = stored::key(&input.record_key, &resolved, settings);
+    let key = store::key(&input.record_key, &resolved, settings);
     if let Some(s) = kept
         .0
         .as_ref()
         .and_then(|k| k.get(&key))
-        .and_then(|b| stored::decode(&b))
+        .and_then(|b| store::decode(&b))
         // evidence, not authority: a kept reduction of another shot is not this one's
         .filter(|s| s.shot_id == info.shot_id)
     {
@@ -277,7 +277,7 @@ fn reduce_input(
     let s = crate::reduce::shot_with(&record, &resolved, settings)
         .map(|x| x.with_source(&info.file, &info.sha256))
         .map_err(shot_err)?;
-    if let (Some(k), Some(b)) = (&kept.0, stored::keepable(&s)) {
+    if let (Some(k), Some(b)) = (&kept.0, store::keepable(&s)) {
         k.put(&key, &b);
     }
     Ok(s)
@@ -505,7 +505,7 @@ fn reads(loaded: &[Input], rods: &[RodCalibration], settings: &CampaignSettings)
     let mut reads: Vec<PathBuf> = reduced(loaded, settings)
         .flat_map(|i| crate::reduce::reads(&i.header, &reduce_settings(&i.header, rods, settings)))
         .chain(rods.iter().map(|r| {
-            crate::bench::rods::rods_dir(settings.rods_dir.as_deref())
+            crate::lab::rods::rods_dir(settings.rods_dir.as_deref())
                 .join(format!("{}.toml", r.rod_id))
         }))
         .collect();

@@ -91,7 +91,7 @@ fn calibrate_rod(
 ) -> Result<RodCalibration, CampaignError> {
     let window = crate::dsp::window::Window::Auto;
     // the gauges' lag behind the face from the rod's description
-    let description = crate::bench::rods::resolve(rod, settings.rods_dir.as_deref()).ok();
+    let description = crate::lab::rods::resolve(rod, settings.rods_dir.as_deref()).ok();
     let delay = description.as_ref().map(|d| d.rod().gauge_delay_s());
     let fit = fit_rod(shots, rod, &settings.reference, window, delay).map_err(|source| {
         CampaignError::Calibration {

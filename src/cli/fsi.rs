@@ -65,7 +65,7 @@ fn bad(m: impl Into<String>) -> Failure {
 
 pub fn run(a: FsiArgs) -> Result<()> {
     let (tube, pa) = tube_of(&a.tube)?;
-    let m = blastlab::bench::materials::resolve(&a.material)?;
+    let m = blastlab::lab::materials::resolve(&a.material)?;
     let mut given = blastlab::request::Given::new(blastlab::request::Spelling::Flags);
     let length = given.quantity(
         blastlab::request::Key::Length,

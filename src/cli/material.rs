@@ -30,7 +30,7 @@ pub fn run(cmd: MaterialCommand) -> Result<()> {
             let path = curve.display().to_string();
             let (strain, stress) = match quasistatic_curve(&curve)? {
                 Some(c) => c,
-                None => blastlab::bench::load::two_columns(&path, true)?,
+                None => blastlab::lab::load::two_columns(&path, true)?,
             };
             if let Some(e) = strain.iter().find(|e| !(0.0..1.0).contains(*e)) {
                 return Err(BadInput(format!("{path}: strain {e} is outside [0, 1)")).into());
@@ -69,7 +69,7 @@ pub fn run(cmd: MaterialCommand) -> Result<()> {
             Ok(())
         }
         MaterialCommand::List { json } => {
-            let lib = blastlab::bench::materials::library()?;
+            let lib = blastlab::lab::materials::library()?;
             if json {
                 return print_json(&serde_json::to_value(lib.values().collect::<Vec<_>>())?);
             }

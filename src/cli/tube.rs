@@ -4,8 +4,8 @@
 //! target end.
 
 use super::print_json;
-pub use blastlab::bench::tube::TubeSpec;
 use blastlab::error::Result;
+pub use blastlab::lab::tube::TubeSpec;
 use blastlab::request::{Spelling, TubeAsked, TubeJob};
 
 #[derive(clap::Args)]

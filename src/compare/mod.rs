@@ -48,13 +48,13 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
 pub mod answers;
-pub mod run_cache;
 mod settings;
-pub use run_cache::{RunCache, RunCacheRef};
+pub mod store;
 pub use settings::{
     CompareError, FvCells, FvCellsError, ModelSettings, UnknownModel, AUTO_MAX, AUTO_START,
     DEFAULT_CELLS, DEFAULT_TOLERANCE, SEED_CELLS, SEED_SCHEME, SWEEP,
 };
+pub use store::{RunCache, RunCacheRef};
 
 /// The measurement a model is compared with: histories on the record's samples.
 #[derive(Debug, Clone, Copy)]
@@ -510,12 +510,12 @@ pub fn fv_history_cached(
     spec: FvSpecimen,
     rod: &Rod,
     cache: &RunCacheRef,
-) -> Result<run_cache::History, CompareError> {
+) -> Result<store::History, CompareError> {
     let key = || {
         let mut k = crate::provenance::ContentKey::new("fv_history");
-        run_cache::key_load(&mut k, load);
-        run_cache::key_foam_rod(&mut k, &spec.foam, rod);
-        run_cache::key_scheme(&mut k, spec.scheme);
+        store::key_load(&mut k, load);
+        store::key_foam_rod(&mut k, &spec.foam, rod);
+        store::key_scheme(&mut k, spec.scheme);
         let n = m.transmitted_pa.len();
         let end = run_end(m);
         k.u64(a as u64)
@@ -529,12 +529,9 @@ pub fn fv_history_cached(
             .u64(spec.xt_rows as u64);
         k.finish()
     };
-    cache.get_or(
-        key,
-        run_cache::decode_history,
-        run_cache::encode_history,
-        || fv_history(m, a, load, spec, rod),
-    )
+    cache.get_or(key, store::decode_history, store::encode_history, || {
+        fv_history(m, a, load, spec, rod)
+    })
 }
 
 /// The finite volumes' whole work for one comparison, estimated and admitted before the
@@ -625,8 +622,8 @@ fn admit_fv(
 ///     window_samples: 40.0,
 ///     ring_samples: 40,
 /// };
-/// let foam = blastlab::bench::materials::resolve("cement-384")?;
-/// let rod = blastlab::bench::rods::resolve("R1", None)?.rod();
+/// let foam = blastlab::lab::materials::resolve("cement-384")?;
+/// let rod = blastlab::lab::rods::resolve("R1", None)?.rod();
 /// let settings = ModelSettings { rppl: true, ..ModelSettings::none() };
 /// let model = compare(&m, &foam, 0.3, &rod, &settings)?.rppl.unwrap();
 /// // M(t) = p0 tau (1 - e^(-t/tau)) - sigma0 t is zero at t_c (Eq 3.11), and
@@ -690,7 +687,7 @@ pub fn compare(
             let run =
                 |n: usize| fv_history_cached(m, a, &load, nominal_spec(n), rod, &settings.cache);
             // the plateau, the peak and the arrival from the trigger
-            let settle = |h: &run_cache::History| {
+            let settle = |h: &store::History| {
                 let f = figures(m, &h.0);
                 vec![f.plateau_pa, f.peak_pa, f.arrival_s]
             };

@@ -9,7 +9,7 @@
 /// Samples of pre-trigger record needed for a baseline.
 pub const MIN_PRETRIGGER: usize = 16;
 
-pub use crate::lab::AC_COUPLING_TAU_S;
+pub use crate::instruments::AC_COUPLING_TAU_S;
 
 /// Mean of the samples before the trigger (in f64), if there are at least
 /// [`MIN_PRETRIGGER`].

@@ -154,7 +154,7 @@ impl Rppl {
     /// use blastlab::physics::load::Load;
     /// // Sec 3.6's stated blast, exp(10 MPa, 0.32 ms), on the 150 kg/m3 aluminium foam:
     /// // Eqs 3.11-3.14 give L_cr = 0.243 m (the same from a separate integration)
-    /// let foam = blastlab::bench::materials::resolve("al-foam-150")?.rppl;
+    /// let foam = blastlab::lab::materials::resolve("al-foam-150")?.rppl;
     /// let c = foam.compaction(&Load::Exponential { p0: 10e6, t0: 0.32e-3 })?;
     /// assert!((c.l_cr_m - 0.243).abs() < 5e-4, "{}", c.l_cr_m);
     /// # Ok::<(), Box<dyn std::error::Error>>(())

@@ -139,7 +139,7 @@ pub struct Tally(Option<std::sync::Arc<std::sync::Mutex<Spent>>>);
 
 impl std::fmt::Debug for Tally {
     /// Always the same words: settings are printed into content keys (a kept reduction's,
-    /// `reduce::stored`), and a running total is not a setting.
+    /// `reduce::store`), and a running total is not a setting.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str("Tally")
     }

@@ -15,7 +15,7 @@
 //!   were written, and whose files are still those bytes, is left as it is; when every output
 //!   asked for is so, nothing is loaded;
 //! - every finite-volume run (the costly stage) is kept in the cache folder under the content
-//!   key of its own inputs ([`crate::compare::run_cache`]): changing the report options, or
+//!   key of its own inputs ([`crate::compare::store`]): changing the report options, or
 //!   one shot, makes no run again but those whose inputs changed.
 //!
 //! The outputs are written into a staging folder and renamed into place with the record of
@@ -25,13 +25,13 @@
 //!
 //! The rooms: [`spec`] (the pipeline file, read, checked and resolved), [`planner`] (the
 //! outputs' keys and what is up to date), [`runner`] (the run and the folder it writes);
-//! [`cache`] (the cache folder) and [`design`] (the design stage).
+//! [`store`] (the cache folder) and [`design`] (the design stage).
 
-pub mod cache;
 pub mod design;
 pub mod planner;
 pub mod runner;
 pub mod spec;
+pub mod store;
 
 pub use planner::{plan, wanted, Plan, PlannedOutput, PlannedStage, OUTPUTS_RECORD};
 pub use runner::{run, settings, RunSummary, Stores};

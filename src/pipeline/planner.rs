@@ -4,7 +4,7 @@
 //! others are not.
 
 use super::spec::{Output, Pipeline, Stage, STAGES};
-use super::{cache, PipelineError};
+use super::{store, PipelineError};
 use crate::campaign::CampaignInput;
 use crate::provenance::ContentKey;
 use std::collections::BTreeSet;
@@ -228,7 +228,7 @@ fn records_wanted(p: &Pipeline, wanted: &[Output]) -> Result<CampaignInput, Pipe
 type Hashed = (Vec<(String, String)>, Vec<String>);
 
 fn hash_records(input: &CampaignInput, cache_dir: &Path) -> Result<Hashed, PipelineError> {
-    let records = cache::DirCache::of(cache_dir, "records");
+    let records = store::DirCache::of(cache_dir, "records");
     let mut unseen = Vec::new();
     let mut hashes: Vec<(String, String)> = input
         .files
@@ -241,7 +241,7 @@ fn hash_records(input: &CampaignInput, cache_dir: &Path) -> Result<Hashed, Pipel
                 }
             })?;
             // the campaign's key of the record's header (campaign::load_input)
-            let key = crate::reduce::stored::record_key_of(f, &sha, sets);
+            let key = crate::reduce::store::record_key_of(f, &sha, sets);
             if !records.holds(&key) {
                 unseen.push(
                     f.file_name()
@@ -360,7 +360,7 @@ fn key_parts(p: &Pipeline, o: Output, inputs_key: &str, reads_part: &str) -> Vec
 /// What the load stage's line adds: how many records are new or changed, and that the other
 /// shots' reductions come from the cache.
 fn shot_note(cache_dir: &Path, unseen: &[String], records: usize) -> String {
-    let shots = cache::DirCache::of(cache_dir, "shots").kept();
+    let shots = store::DirCache::of(cache_dir, "shots").kept();
     let kept = |others: &str| {
         format!("{others} reduction is taken from the cache when its calibration, specimen, rod and settings are those of a kept one ({shots} kept)")
     };
@@ -460,7 +460,7 @@ pub fn plan(p: &Pipeline, only: &[Output], cache_dir: &Path) -> Result<Plan, Pip
         parts_of.push((o, parts));
     }
     let fv_note = if running.contains(&Stage::Fv) {
-        let runs = cache::DirCache::new(cache_dir).kept();
+        let runs = store::DirCache::new(cache_dir).kept();
         format!(
             "; each finite-volume run is taken from the cache when its inputs are those of a kept run ({runs} kept)"
         )

@@ -6,7 +6,7 @@ use super::planner::{
     OUTPUTS_RECORD,
 };
 use super::spec::{formats, Output, Pipeline, Spec, Stage};
-use super::{cache, PipelineError};
+use super::{store, PipelineError};
 use crate::campaign::{CampaignReport, CampaignSettings};
 use crate::compare::RunCacheRef;
 use std::collections::BTreeSet;
@@ -33,17 +33,17 @@ pub struct RunSummary {
 /// The cache folder's stores: finite-volume runs, shots' reductions, records' headers.
 #[derive(Debug, Clone)]
 pub struct Stores {
-    pub runs: Arc<cache::DirCache>,
-    pub shots: Arc<cache::DirCache>,
-    pub records: Arc<cache::DirCache>,
+    pub runs: Arc<store::DirCache>,
+    pub shots: Arc<store::DirCache>,
+    pub records: Arc<store::DirCache>,
 }
 
 impl Stores {
     pub fn new(cache_dir: &Path) -> Stores {
         Stores {
-            runs: Arc::new(cache::DirCache::new(cache_dir)),
-            shots: Arc::new(cache::DirCache::of(cache_dir, "shots")),
-            records: Arc::new(cache::DirCache::of(cache_dir, "records")),
+            runs: Arc::new(store::DirCache::new(cache_dir)),
+            shots: Arc::new(store::DirCache::of(cache_dir, "shots")),
+            records: Arc::new(store::DirCache::of(cache_dir, "records")),
         }
     }
 }

@@ -36,7 +36,7 @@ mod peak;
 pub mod pressure;
 mod results;
 mod settings;
-pub mod stored;
+pub mod store;
 pub mod threat;
 pub mod uncertainty;
 
@@ -191,7 +191,7 @@ pub fn specimen(
             source: format!("{length_mm} mm: expected a length between 0 and 5000 mm").into(),
         });
     }
-    let m = crate::bench::materials::resolve(&name).map_err(|source| ReduceError::Material {
+    let m = crate::lab::materials::resolve(&name).map_err(|source| ReduceError::Material {
         shot: shot.clone(),
         source,
     })?;
@@ -294,11 +294,11 @@ pub fn rod_of(
     record: &Record,
     cal: &UsedCalibration,
     rods_dir: Option<&std::path::Path>,
-) -> Result<crate::bench::rods::RodDescription, ReduceError> {
+) -> Result<crate::lab::rods::RodDescription, ReduceError> {
     if let Some(r) = &cal.rod {
         return Ok(r.clone());
     }
-    crate::bench::rods::resolve(&record.rod_id(), rods_dir).map_err(|source| ReduceError::Rod {
+    crate::lab::rods::resolve(&record.rod_id(), rods_dir).map_err(|source| ReduceError::Rod {
         shot: record.shot_id(),
         source,
     })
@@ -409,13 +409,13 @@ pub fn shot(record: &Record, settings: &ReduceSettings) -> Result<ShotReduction,
 /// and, for a foam shot, its specimen, foam and rod, each found from the record's metadata,
 /// the settings and the files they name (the calibration store, a rod description, a
 /// material file). Made from the metadata alone, so a stored reduction can be keyed by it
-/// without reading the samples ([`stored`]).
+/// without reading the samples ([`store`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Resolved {
     pub calibration: UsedCalibration,
     pub foam: Option<FoamParts>,
     /// A direct shot's rod: the gauges' lag behind the face in the drift check's fit.
-    pub direct_rod: Option<crate::bench::rods::RodDescription>,
+    pub direct_rod: Option<crate::lab::rods::RodDescription>,
 }
 
 /// A foam shot's specimen, its foam and the rod that supports it.
@@ -423,7 +423,7 @@ pub struct Resolved {
 pub struct FoamParts {
     pub specimen: Specimen,
     pub material: crate::physics::material::Material,
-    pub rod: crate::bench::rods::RodDescription,
+    pub rod: crate::lab::rods::RodDescription,
 }
 
 /// Find what a reduction of `record` takes besides its samples ([`Resolved`]); only the
@@ -470,9 +470,8 @@ pub fn resolve(record: &Record, settings: &ReduceSettings) -> Result<Resolved, R
 /// names one.
 pub fn reads(record: &Record, settings: &ReduceSettings) -> Vec<PathBuf> {
     let rod = record.rod_id();
-    let mut out = vec![
-        crate::bench::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{rod}.toml"))
-    ];
+    let mut out =
+        vec![crate::lab::rods::rods_dir(settings.rods_dir.as_deref()).join(format!("{rod}.toml"))];
     match &settings.calibration {
         CalibrationChoice::Store(dir) => out.push(dir.join(&rod)),
         CalibrationChoice::Named { name, dir } => {
@@ -482,7 +481,7 @@ pub fn reads(record: &Record, settings: &ReduceSettings) -> Vec<PathBuf> {
         CalibrationChoice::Factor(_) | CalibrationChoice::Made { .. } => {}
     }
     if let Some(m) = record.meta.specimen().material() {
-        if let Some(p) = crate::bench::materials::file_named(&m) {
+        if let Some(p) = crate::lab::materials::file_named(&m) {
             out.push(p.to_path_buf());
         }
     }

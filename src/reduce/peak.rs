@@ -11,7 +11,7 @@ pub const TRANSDUCER_SMOOTH_S: f64 = 4.8e-6;
 /// record has at least 2.5 samples a period of it (600 kHz for the Kulite's 240 kHz); below
 /// that rate it aliases into a slow beat no short average removes, and the peak is read past
 /// it ([`peak_past_the_ring`]).
-pub const RING_RESOLVED_HZ: f64 = 2.5 * crate::lab::TRANSDUCER_RESONANCE_HZ;
+pub const RING_RESOLVED_HZ: f64 = 2.5 * crate::instruments::TRANSDUCER_RESONANCE_HZ;
 
 /// The applied peak of `seg` (P1 from the front's sample on; the halfway crossing
 /// `front` samples in) at a rate that aliases the transducer's ring: the larger of the
@@ -20,9 +20,9 @@ pub const RING_RESOLVED_HZ: f64 = 2.5 * crate::lab::TRANSDUCER_RESONANCE_HZ;
 /// largest sample after that (a pulse that rises after its front).
 pub fn peak_past_the_ring(seg: &[f64], front: f64, fs: f64) -> f64 {
     let tau = 1.0
-        / (crate::lab::TRANSDUCER_DAMPING
+        / (crate::instruments::TRANSDUCER_DAMPING
             * std::f64::consts::TAU
-            * crate::lab::TRANSDUCER_RESONANCE_HZ);
+            * crate::instruments::TRANSDUCER_RESONANCE_HZ);
     let lo = (front + 5.0 * tau * fs).ceil().max(0.0) as usize;
     let hi = (lo + (150e-6 * fs).round() as usize).min(seg.len());
     let later = seg
@@ -82,9 +82,9 @@ mod tests {
     fn the_peak_past_an_aliased_ring() {
         let (fs, p, td) = (250e3, 1.2e6, 6e-3);
         let front = 0.37; // the halfway crossing, samples into the segment
-        let zeta_w = crate::lab::TRANSDUCER_DAMPING
+        let zeta_w = crate::instruments::TRANSDUCER_DAMPING
             * std::f64::consts::TAU
-            * crate::lab::TRANSDUCER_RESONANCE_HZ;
+            * crate::instruments::TRANSDUCER_RESONANCE_HZ;
         // the ring's crest on the first sample after the front
         let t1 = (1.0 - front) / fs;
         let seg: Vec<f64> = (0..3000)
@@ -97,7 +97,9 @@ mod tests {
                 let ring = 0.25
                     * p
                     * (-zeta_w * t).exp()
-                    * (std::f64::consts::TAU * crate::lab::TRANSDUCER_RESONANCE_HZ * (t - t1))
+                    * (std::f64::consts::TAU
+                        * crate::instruments::TRANSDUCER_RESONANCE_HZ
+                        * (t - t1))
                         .cos();
                 decay + ring
             })

@@ -171,7 +171,7 @@ pub struct ShotReduction {
     pub filtered: Option<Record>,
     /// The rod a foam shot's models took as their support (its description's source).
     #[serde(skip)]
-    pub rod: Option<crate::bench::rods::RodDescription>,
+    pub rod: Option<crate::lab::rods::RodDescription>,
 }
 
 impl ShotReduction {

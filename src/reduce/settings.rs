@@ -74,13 +74,13 @@ pub enum ReduceError {
     Material {
         shot: String,
         #[source]
-        source: crate::bench::materials::MaterialError,
+        source: crate::lab::materials::MaterialError,
     },
     #[error("{shot}: {source}")]
     Rod {
         shot: String,
         #[source]
-        source: crate::bench::rods::RodError,
+        source: crate::lab::rods::RodError,
     },
     #[error("{shot}: {source}")]
     Compare {

@@ -3,7 +3,7 @@
 //! and the shot's figures and warnings. It computes nothing the [`BarShot`] does not hold.
 
 use super::figure::{decimate, esc, render, Axis, Band, Chart, Series, Style};
-use super::html::{figure, page, warnings};
+use super::page::{figure, page, shot_file, warnings};
 use crate::shpb::BarShot;
 use std::fmt::Write;
 
@@ -226,7 +226,7 @@ pub fn campaign_table(rows: &[crate::campaign::bars::BarShotRow]) -> String {
         let _ = writeln!(
             b,
             "<tr><td><a href=\"{}\">{}</a></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0}%</td></tr>",
-            esc(&super::html::shot_file(&r.shot_id)),
+            esc(&shot_file(&r.shot_id)),
             esc(&r.shot_id),
             esc(r.material.as_deref().unwrap_or("-")),
             esc(&r.bar),

@@ -14,57 +14,12 @@
 //! models' L_cr, and the transmitted peak and plateau against length per group (Fig 5.18).
 
 use super::figure::{esc, render, render_heat, Axis, Band, Chart, HeatMap, Series, Style};
+pub use super::page::shot_file;
+use super::page::{figure, mpa, ms, page, pct, warnings};
 use crate::campaign::CampaignReport;
 use crate::compare::{FvField, ModelErrors, ModelFigures};
 use crate::reduce::ShotReduction;
 use std::fmt::Write as _;
-
-const CSS: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;margin:24px auto;max-width:900px;color:#222;line-height:1.4}\
-h1{font-size:22px;margin-bottom:4px}h2{font-size:17px;margin-top:28px;border-bottom:1px solid #ccc}\
-table{border-collapse:collapse;font-size:13px;margin:8px 0}td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}\
-th{background:#f1f1f1}td.l,th.l{text-align:left}.warn{background:#fff4e0;border:2px solid #d55e00;padding:8px 14px;margin:12px 0}\
-.ok{background:#eef7f1;border:1px solid #009e73;padding:6px 14px}figure{margin:14px 0}figcaption{font-size:13px;color:#555}\
-.small{font-size:12px;color:#555}code{font-size:12px}";
-
-/// What the files of a report are called: the shot pages beside the campaign's index.
-pub fn shot_file(id: &str) -> String {
-    format!("{id}.html")
-}
-
-fn mpa(v: Option<f64>) -> String {
-    v.map_or("-".into(), |x| format!("{:.3}", x / 1e6))
-}
-fn ms(v: Option<f64>) -> String {
-    v.map_or("-".into(), |x| format!("{:.3}", x * 1e3))
-}
-pub(super) fn pct(v: Option<f64>) -> String {
-    v.map_or("-".into(), |x| format!("{:+.1}%", 100.0 * x))
-}
-
-pub(super) fn page(title: &str, body: &str) -> String {
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width\">\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
-        esc(title)
-    )
-}
-
-pub(super) fn figure(svg: &str, caption: &str) -> String {
-    format!(
-        "<figure>\n{svg}<figcaption>{}</figcaption>\n</figure>\n",
-        esc(caption)
-    )
-}
-
-pub(super) fn warnings(w: &[String]) -> String {
-    if w.is_empty() {
-        return "<div class=\"ok\">No warnings.</div>\n".into();
-    }
-    let mut s = String::from("<div class=\"warn\"><b>Warnings</b><ul>\n");
-    for x in w {
-        let _ = writeln!(s, "<li>{}</li>", esc(x));
-    }
-    s + "</ul></div>\n"
-}
 
 fn model_row(name: &str, f: &ModelFigures, e: &ModelErrors) -> String {
     format!(
@@ -218,7 +173,7 @@ fn figures_table(r: &ShotReduction) -> String {
             let _ = writeln!(
                 s,
                 "<p class=\"small\">The RPPL's answers over the material's stated scatter: {}.</p>",
-                esc(&super::campaign::rppl_spread_text(b))
+                esc(&super::campaign_text::rppl_spread_text(b))
             );
         }
         if let Some(i) = r.models.rppl.as_ref().and_then(|m| m.implied.as_ref()) {
@@ -631,7 +586,7 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
                 Some(b) => format!(
                     "{:.0} ({})",
                     l * 1e3,
-                    esc(&super::campaign::spread_text(b))
+                    esc(&super::campaign_text::spread_text(b))
                 ),
                 None => format!("{:.0}", l * 1e3),
             }),
@@ -646,7 +601,7 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
                         Some(b) => format!(
                             "{:.0} ({cells}; {}, drawn at {} cells)",
                             l * 1e3,
-                            esc(&super::campaign::spread_text(b)),
+                            esc(&super::campaign_text::spread_text(b)),
                             g.model_l_cr_m.fv_spread_cells.unwrap_or(0)
                         ),
                         None if cells.is_empty() => format!("{:.0}", l * 1e3),
@@ -688,7 +643,7 @@ pub fn campaign_page(r: &CampaignReport) -> String {
         b += &rod_shot_sections(r);
     }
     b += &super::bar_page::campaign_table(&r.bar_shots);
-    if let Some((title, head, rows)) = super::campaign::pressure_table(r) {
+    if let Some((title, head, rows)) = super::campaign_text::pressure_table(r) {
         let _ = write!(
             b,
             "<h2>Pressure-only shots</h2>\n<p>{}</p>\n<table>\n<tr>",

@@ -3,7 +3,7 @@
 
 #![warn(missing_docs)]
 
-use super::html::pct;
+use super::page::pct;
 use crate::reduce::ShotReduction;
 
 /// Megapascals to four digits with the unit, or "-".

@@ -3,9 +3,9 @@
 
 #![warn(missing_docs)]
 
-use crate::bench::tube::end_wall::ReflectedPhase;
-use crate::bench::tube::matching::Match;
-use crate::bench::tube::BuiltTube;
+use crate::lab::tube::end_wall::ReflectedPhase;
+use crate::lab::tube::matching::Match;
+use crate::lab::tube::BuiltTube;
 use crate::physics::gas::lagrangian::TubeRun;
 
 /// The tube's figures as a person reads them: the warnings, ideal theory's states and

@@ -217,7 +217,7 @@ impl BarJob {
     ) -> Result<BarDone, crate::error::Failure> {
         let r = self.asked.resolve(record, source)?;
         let request = Request {
-            bar: crate::bench::bars::resolve(&self.asked.bar)?,
+            bar: crate::lab::bars::resolve(&self.asked.bar)?,
             specimen: r.specimen,
             incident: self.asked.incident.clone(),
             transmitted: self.asked.transmitted.clone(),

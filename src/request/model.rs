@@ -43,7 +43,7 @@ pub struct FvAsked {
     pub scheme: String,
     /// WAF's limiter: `vanleer` or `superbee`.
     pub limiter: String,
-    /// The load spec at the loaded face ([`crate::bench::load::parse`]).
+    /// The load spec at the loaded face ([`crate::lab::load::parse`]).
     pub load: Option<String>,
     /// A rigid impactor instead: `M_PER_AREA:V`.
     pub impactor: Option<String>,
@@ -101,7 +101,7 @@ impl FvAsked {
         let sp = self.spelling;
         let name = |k| sp.name(k);
         let mut given = Given::new(sp);
-        let (_, foam) = crate::bench::materials::fv_foam(&self.material)?;
+        let (_, foam) = crate::lab::materials::fv_foam(&self.material)?;
         let scheme = Scheme::parse(&self.scheme, &self.limiter)?;
         let drive = match (&self.load, &self.impactor) {
             (Some(_), Some(_)) => {
@@ -118,7 +118,7 @@ impl FvAsked {
                 }
                 .into())
             }
-            (Some(l), None) => Drive::Pressure(crate::bench::load::parse(l)?),
+            (Some(l), None) => Drive::Pressure(crate::lab::load::parse(l)?),
             (None, Some(i)) => {
                 let (m, v) = i
                     .split_once(':')
@@ -361,7 +361,7 @@ impl RpplAsked {
                 }
                 .into())
             }
-            (Some(m), false) => Some(crate::bench::materials::resolve(m)?),
+            (Some(m), false) => Some(crate::lab::materials::resolve(m)?),
             (None, _) => None,
         };
         let foam = match &material {
@@ -399,7 +399,7 @@ impl RpplAsked {
                 }
             }
         };
-        let load = crate::bench::load::parse(&self.load)?;
+        let load = crate::lab::load::parse(&self.load)?;
         let length = self
             .length
             .as_deref()

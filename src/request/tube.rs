@@ -8,11 +8,11 @@
 //! the memory of the sampled histories; for a match, the target, then the sample rate.
 
 use super::{Given, Key, RequestError, Spelling};
-use crate::bench::tube::end_wall::{reflected_phase, trust_warnings, ReflectedPhase};
-use crate::bench::tube::matching::{find, Match, Target, Trial};
-use crate::bench::tube::{BuiltTube, TubeSpec};
 use crate::dsp::condition::{FACE_CHANNEL, UPSTREAM_CHANNEL};
 use crate::error::Failure;
+use crate::lab::tube::end_wall::{reflected_phase, trust_warnings, ReflectedPhase};
+use crate::lab::tube::matching::{find, Match, Target, Trial};
+use crate::lab::tube::{BuiltTube, TubeSpec};
 use crate::physics::gas::lagrangian::{run_within, sampled, TubeProblem, TubeRun};
 use crate::physics::work::Limits;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};

@@ -37,7 +37,7 @@ pub mod foam;
 pub mod outputs;
 pub mod pulses;
 
-use crate::bench::bars::{BarPair, BarSide};
+use crate::lab::bars::{BarPair, BarSide};
 use crate::physics::bar::dispersion::{propagate, PhaseVelocity};
 use crate::physics::bar::kolsky::{self, FaceWaves, Method, Specimen};
 use crate::record::Record;

@@ -17,7 +17,7 @@
 //!
 //! **Kept between runs.** Every run's answer is kept under its content key ([`runs::key`])
 //! in the cache folder (`.blastlab-cache/` beside the study file, `--cache DIR`), as the
-//! pipelines keep their runs ([`crate::pipeline::cache::DirCache`]): a study run again, or
+//! pipelines keep their runs ([`crate::pipeline::store::DirCache`]): a study run again, or
 //! grown by a threat, makes only the runs it has not made.
 //!
 //! **Refused up front**: a finite-volume study whose runs at the ensemble's expected size
@@ -29,7 +29,7 @@ pub mod runs;
 pub mod spec;
 pub mod wire;
 
-use crate::compare::run_cache::RunCache;
+use crate::compare::store::RunCache;
 use crate::physics::ensemble::{deviates, Band, Ensemble, Settings};
 use crate::physics::material::{Material, Spread};
 use runs::Layout;
@@ -110,7 +110,7 @@ struct Task {
 
 /// A task as the bytes a worker takes: the study (whole) and which run.
 fn task_bytes(study: &[u8], t: &Task) -> Vec<u8> {
-    let mut w = crate::compare::run_cache::Writer::default();
+    let mut w = crate::compare::store::Writer::default();
     w.bytes(study)
         .u64(t.foam as u64)
         .u64(t.draw.map_or(0, |d| d as u64 + 1))
@@ -121,7 +121,7 @@ fn task_bytes(study: &[u8], t: &Task) -> Vec<u8> {
 /// Make one run from its task's bytes ([`Plan::tasks`]): its answers as bytes
 /// ([`runs::encode`]). What a cluster's worker calls.
 pub fn run_task(bytes: &[u8]) -> Result<Vec<u8>, StudyError> {
-    let mut r = crate::compare::run_cache::Reader(bytes);
+    let mut r = crate::compare::store::Reader(bytes);
     let study = r
         .bytes()
         .and_then(wire::decode_study)
@@ -152,7 +152,7 @@ pub struct Plan {
     ensembles: Vec<Option<Ensemble>>,
     /// The round handed out: its tasks and the answers the cache already had.
     round: Vec<(Task, Option<Vec<Option<f64>>>)>,
-    cache: Option<crate::pipeline::cache::DirCache>,
+    cache: Option<crate::pipeline::store::DirCache>,
     /// Runs made (fed back) and runs taken from the cache.
     pub made: usize,
     pub kept: usize,
@@ -196,7 +196,7 @@ impl Plan {
             study,
             settings,
             round: Vec::new(),
-            cache: cache.map(|d| crate::pipeline::cache::DirCache::of(d, "study")),
+            cache: cache.map(|d| crate::pipeline::store::DirCache::of(d, "study")),
             made: 0,
             kept: 0,
         })

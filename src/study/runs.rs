@@ -245,7 +245,7 @@ pub fn key(s: &Study, m: &Material) -> String {
     .u64(s.cells as u64)
     .f64(s.k_sigma);
     for c in &s.threats {
-        crate::compare::run_cache::key_load(&mut k, &c.load);
+        crate::compare::store::key_load(&mut k, &c.load);
         k.f64(c.peak_pa).f64(c.impulse_pa_s);
     }
     for l in &s.lengths_m {
@@ -272,7 +272,7 @@ pub fn key(s: &Study, m: &Material) -> String {
 /// A run's answers as the bytes kept (and sent back from a cluster): each answer as a
 /// flag and its f64 bits.
 pub fn encode(a: &[Option<f64>]) -> Vec<u8> {
-    let mut w = crate::compare::run_cache::Writer::default();
+    let mut w = crate::compare::store::Writer::default();
     w.u64(a.len() as u64);
     for v in a {
         w.u64(u64::from(v.is_some())).f64(v.unwrap_or(0.0));
@@ -282,7 +282,7 @@ pub fn encode(a: &[Option<f64>]) -> Vec<u8> {
 
 /// The answers back from [`encode`]'s bytes (None when they are not whole).
 pub fn decode(b: &[u8]) -> Option<Vec<Option<f64>>> {
-    let mut r = crate::compare::run_cache::Reader(b);
+    let mut r = crate::compare::store::Reader(b);
     let n = r.u64()? as usize;
     let mut out = Vec::with_capacity(n.min(1 << 20));
     for _ in 0..n {
@@ -307,7 +307,7 @@ mod tests {
     /// solver (the envelope's stress alone is the material's).
     #[test]
     fn a_long_specimens_support_sees_the_precursor_stopped_by_the_support() {
-        let m = crate::bench::materials::resolve("cement-384").unwrap();
+        let m = crate::lab::materials::resolve("cement-384").unwrap();
         let foam = m.fv_foam().unwrap();
         let env = foam.env;
         let (e, ep) = (env.e_pa, env.eps_p0);
@@ -339,7 +339,7 @@ mod tests {
     /// models must agree once they lock at the same strain; they share no code.
     #[test]
     fn the_front_extent_is_the_rppl_l_cr_at_the_finite_volumes_strain() {
-        let m = crate::bench::materials::resolve("cement-384").unwrap();
+        let m = crate::lab::materials::resolve("cement-384").unwrap();
         let foam = m.fv_foam().unwrap();
         let limits = crate::physics::work::Limits::default();
         for (p0, t0) in [(1.1e6, 4.9e-3), (2.5e6, 2e-3), (0.8e6, 6e-3)] {

@@ -27,7 +27,7 @@
 //! ```
 
 use super::StudyError;
-use crate::bench::materials::resolve;
+use crate::lab::materials::resolve;
 use crate::physics::blast::{Burst, Threat};
 use crate::physics::design::Structure;
 use crate::physics::load::Load;

@@ -1,10 +1,10 @@
 //! A study and a run as bytes that travel: what a cluster's worker needs to make one run
 //! (the study's threats, lengths, substrate, model and the foam to draw), whole in itself, so
 //! a worker needs neither the study file nor the material files it names. The encoding is
-//! the run cache's ([`crate::compare::run_cache::Writer`]): every number to the bit.
+//! the run cache's ([`crate::compare::store::Writer`]): every number to the bit.
 
 use super::spec::{Case, Model, Study};
-use crate::compare::run_cache::{Reader, Writer};
+use crate::compare::store::{Reader, Writer};
 use crate::physics::design::Structure;
 use crate::physics::load::Load;
 use crate::physics::material::{DensificationSource, Envelope, Material, Spread, Tension};

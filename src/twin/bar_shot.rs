@@ -18,7 +18,7 @@
 //! The truth is the finite volumes' own faces: their stresses and velocities, and the
 //! specimen's mean strain `integral (v1 - v2) / L0`.
 
-use crate::bench::bars::BarPair;
+use crate::lab::bars::BarPair;
 use crate::physics::bar::kolsky::Specimen;
 use crate::physics::fv::{Distal, Drive, Foam, Limiter, Problem, Scheme};
 use crate::physics::load::Load;
@@ -216,7 +216,7 @@ pub fn bar_shot_within(
         }
     };
     let mut rng = crate::numerics::rng::SplitMix64::new(s.seed);
-    let mut chan = |name: &str, side: &crate::bench::bars::BarSide, f: &dyn Fn(f64) -> f64| {
+    let mut chan = |name: &str, side: &crate::lab::bars::BarSide, f: &dyn Fn(f64) -> f64| {
         let (k, unit) = match side.strain_per_volt() {
             Some(per_volt) => (1.0 / per_volt, "V"),
             None => (1.0, "strain"),
@@ -282,14 +282,13 @@ pub(super) fn make_bar_shot(
     use crate::units::{FREQUENCY, LENGTH, TIME, VELOCITY};
     let place = format!("{file}: [[bar_shot]] {}", b.id);
     super::shot::check_name(&b.id, &b.layout, &place)?;
-    let bar = crate::bench::bars::resolve(&b.bar)
+    let bar = crate::lab::bars::resolve(&b.bar)
         .map_err(|e| input(&place, format!("bar {}: {e}", b.bar)))?;
-    let (m, foam) = crate::bench::materials::fv_foam(&b.material).map_err(|source| {
-        ScenarioError::Material {
+    let (m, foam) =
+        crate::lab::materials::fv_foam(&b.material).map_err(|source| ScenarioError::Material {
             place: place.clone(),
             source,
-        }
-    })?;
+        })?;
     let q = |text: &Option<String>, default: f64, dim, key: &str| {
         quantity(text, default, dim, &place, key)
     };

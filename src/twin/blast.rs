@@ -145,7 +145,7 @@ pub(super) fn run_blast(
             })
         }
         (None, Some(p)) => {
-            let load = crate::bench::load::parse(p).map_err(|source| ScenarioError::Pulse {
+            let load = crate::lab::load::parse(p).map_err(|source| ScenarioError::Pulse {
                 place: place.clone(),
                 source: Box::new(source),
             })?;

@@ -20,8 +20,8 @@ pub struct Resonator {
 /// The Kulite XCL-072: 240 kHz (Sec 5.2.3); the damping ratio is not given, 0.05 is typical
 /// of an undamped silicon diaphragm in air.
 pub const KULITE: Resonator = Resonator {
-    natural_hz: crate::lab::TRANSDUCER_RESONANCE_HZ,
-    damping_ratio: crate::lab::TRANSDUCER_DAMPING,
+    natural_hz: crate::instruments::TRANSDUCER_RESONANCE_HZ,
+    damping_ratio: crate::instruments::TRANSDUCER_DAMPING,
 };
 
 impl Resonator {

@@ -124,7 +124,7 @@ impl Instruments {
                 offsets_v: [1.2e-3, -0.8e-3],
             },
             cutoff_hz: 100e3,
-            ac_tau_s: crate::lab::AC_COUPLING_TAU_S,
+            ac_tau_s: crate::instruments::AC_COUPLING_TAU_S,
             adc_range_v: 10.0,
             sample_rate_hz: 625e3,
             oversample: 16,

@@ -32,7 +32,7 @@ mod shot;
 pub mod synthetic;
 pub mod truth;
 
-use crate::bench::tube::TubeSpec;
+use crate::lab::tube::TubeSpec;
 use crate::twin::chain::Resonator;
 use crate::twin::instruments::Instruments;
 use crate::units::{parse_quantity, FREQUENCY, LENGTH, TIME};
@@ -96,7 +96,7 @@ pub enum ScenarioError {
     Pulse {
         place: String,
         #[source]
-        source: Box<crate::bench::load::LoadSpecError>,
+        source: Box<crate::lab::load::LoadSpecError>,
     },
     #[error("{place}: {source}")]
     Unit {
@@ -108,13 +108,13 @@ pub enum ScenarioError {
     Material {
         place: String,
         #[source]
-        source: crate::bench::materials::MaterialError,
+        source: crate::lab::materials::MaterialError,
     },
     #[error("{place}: {source}")]
     Tube {
         place: String,
         #[source]
-        source: crate::bench::tube::TubeSpecError,
+        source: crate::lab::tube::TubeSpecError,
     },
     #[error("{place}: the finite-volume run failed: {source}")]
     Fv {

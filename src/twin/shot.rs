@@ -523,7 +523,7 @@ fn specimen(s: &ShotSpec, place: &str) -> Result<Specimen, ScenarioError> {
         .material
         .as_deref()
         .ok_or_else(|| input(place, "a foam shot needs material"))?;
-    let m = crate::bench::materials::resolve(mname).map_err(|source| ScenarioError::Material {
+    let m = crate::lab::materials::resolve(mname).map_err(|source| ScenarioError::Material {
         place: place.to_string(),
         source,
     })?;
@@ -614,12 +614,11 @@ pub(super) fn make_quasistatic(
 ) -> Result<Made, ScenarioError> {
     let place = format!("{file}: [[quasistatic]] {}", q.id);
     check_name(&q.id, &q.layout, &place)?;
-    let m = crate::bench::materials::resolve(&q.material).map_err(|source| {
-        ScenarioError::Material {
+    let m =
+        crate::lab::materials::resolve(&q.material).map_err(|source| ScenarioError::Material {
             place: place.clone(),
             source,
-        }
-    })?;
+        })?;
     let env = m
         .envelope
         .ok_or_else(|| input(&place, format!("material {} has no load envelope", m.name)))?;

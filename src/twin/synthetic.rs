@@ -301,7 +301,7 @@ fn digitised(
     let amp = Amplifier {
         gain: 1.0,
         cutoff_hz: spec.amp_cutoff_hz,
-        ac_tau_s: crate::lab::AC_COUPLING_TAU_S,
+        ac_tau_s: crate::instruments::AC_COUPLING_TAU_S,
     };
     let adc = Adc {
         range_v: spec.adc_range_v,

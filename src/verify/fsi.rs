@@ -23,7 +23,7 @@ pub(super) fn fsi() -> Vec<Case> {
         ("al-foam-350", 0.0259, 0.0311),
     ]
     .into_iter()
-    .filter_map(|(n, c, u)| crate::bench::materials::resolve(n).ok().map(|m| (m, c, u)))
+    .filter_map(|(n, c, u)| crate::lab::materials::resolve(n).ok().map(|m| (m, c, u)))
     .collect();
     let runs: Vec<_> = [SEED_CELLS, 800]
         .into_par_iter()

@@ -182,7 +182,7 @@ mod tests {
         }
         // an exponential of 8.0 MPa and 0.56 ms gives both of the seed's uncoupled L_cr
         for (name, l) in [("al-foam-150", 0.331), ("al-foam-350", 0.0311)] {
-            let m = crate::bench::materials::resolve(name).unwrap();
+            let m = crate::lab::materials::resolve(name).unwrap();
             let c = m
                 .rppl
                 .compaction(&Load::Exponential {

@@ -10,7 +10,7 @@ pub(super) fn plateau() -> Vec<Case> {
     let g = "plateau";
     let mut out = Vec::new();
     for (name, eq56, fv) in [("cement-384", 0.420, 0.425), ("cement-480", 0.699, 0.71)] {
-        let Some(env) = crate::bench::materials::resolve(name)
+        let Some(env) = crate::lab::materials::resolve(name)
             .ok()
             .and_then(|m| m.envelope)
         else {
@@ -38,7 +38,7 @@ pub(super) fn plateau() -> Vec<Case> {
             "the seed quotes its finite-volume plateau to two or three digits: 1%",
         ));
     }
-    if let Some(env) = crate::bench::materials::resolve("cement-384")
+    if let Some(env) = crate::lab::materials::resolve("cement-384")
         .ok()
         .and_then(|m| m.envelope)
     {

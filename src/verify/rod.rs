@@ -25,7 +25,7 @@ pub(super) fn rod() -> Vec<Case> {
         Tolerance::Abs(0.05),
         PRINTED,
     )];
-    if let Ok(r1) = crate::bench::rods::resolve("R1", None) {
+    if let Ok(r1) = crate::lab::rods::resolve("R1", None) {
         out.push(case(
             g,
             "stepped rod R1: its fundamental mode",

@@ -6,7 +6,7 @@
 //! figure derived from it is computed again by the same code as on a fresh run, so a cached
 //! comparison cannot differ from a computed one.
 //!
-//! The store itself (files under `.blastlab-cache/`) is the pipeline's (its `cache`
+//! The store itself (files under `.blastlab-cache/`) is the pipeline's (its `store`
 //! module, a layer above); here are the trait, the keys and the byte encoding, which
 //! does no I/O. A stored value that does not decode (truncated, another version's layout)
 //! is treated as absent and recomputed, never trusted.
@@ -314,7 +314,7 @@ mod tests {
     /// foam keeps its key.
     #[test]
     fn the_key_tells_a_foam_that_cannot_pull() {
-        let (_, foam) = crate::bench::materials::fv_foam("cement-384").unwrap();
+        let (_, foam) = crate::lab::materials::fv_foam("cement-384").unwrap();
         let rod = crate::physics::rod::Rod::seed();
         let key = |f: &Foam| {
             let mut k = ContentKey::new("t");

@@ -19,8 +19,8 @@
 //! its identity alone, so an unchanged record need not be read to find its key.
 
 use super::{ReduceSettings, Resolved, ShotReduction, Traces};
-use crate::bench::rods::RodDescription;
-use crate::compare::run_cache::{read_field, write_field, Reader, Writer};
+use crate::compare::store::{read_field, write_field, Reader, Writer};
+use crate::lab::rods::RodDescription;
 use crate::provenance::ContentKey;
 use crate::record::{Channel, ChannelKind, Layout, Meta, MetaValue, Record};
 

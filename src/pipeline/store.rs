@@ -1,6 +1,6 @@
 //! The pipeline's cache folder (`.blastlab-cache/` beside the pipeline, or `--cache DIR`):
 //! finite-volume runs, shots' reductions and records' headers under their content keys
-//! ([`crate::compare::RunCache`], [`crate::reduce::stored`]). (What an
+//! ([`crate::compare::RunCache`], [`crate::reduce::store`]). (What an
 //! output folder holds is recorded in the folder itself: [`super::OUTPUTS_RECORD`].)
 //!
 //! An entry is `BLCACHE2`, the build ([`crate::BUILD`]: the version and a hash of the
