@@ -117,6 +117,14 @@ run fv-text model fv --material cement-480 --length 80mm --cells 60 --load fried
 run euler model euler --left 1,0,1 --right 0.125,0,0.1 --t-end 0.2 --cells 200 --json
 run tube tube --driver helium:10bar:1.3m --driven air:1bar:3.3m --nozzle 8.9cm:4.5cm:20cm --t-end 10ms --json
 run fsi fsi --material al-foam-350 --length 0.1m --tube sec3.6 --json
+# the coupled foam's words, read by the resolver (issue 53), its text and charts from the library
+run fsi-text fsi --material al-foam-350 --length 0.1m --tube sec3.6 --out plots
+run fsi-fv-text fsi --material cement-384 --length 0.1m --tube sec3.6:40 --foam-model fv --foam-cells 40
+run bad-fsi-envelope fsi --material al-foam-150 --length 0.1m --tube sec3.6 --foam-model fv
+run bad-fsi-seed fsi --material al-foam-350 --length 0.1m --tube sec3.6:7
+run bad-fsi-tube fsi --material al-foam-350 --length 0.1m --tube "--driver helium"
+run bad-fsi-model fsi --material al-foam-350 --length 0.1m --tube sec3.6 --foam-model x
+run bad-fsi-length fsi --material al-foam-350 --length 100 --tube sec3.6
 run threat threat 100kg@20m --json
 run design design --foam sigma0=0.384MPa,eps_d=0.70,rho=384 --structure k=5.38e8,m=193.53,yc=10mm \
   --threat 5kg-C4@3m --json

@@ -28,6 +28,7 @@
 mod bar;
 mod calibration;
 mod campaign;
+mod fsi;
 mod model;
 mod quantity;
 mod reduction;
@@ -36,6 +37,7 @@ mod tube;
 pub use bar::{BarAsked, BarDone, BarJob};
 pub use calibration::{Calibrated, CalibrationAsked};
 pub use campaign::{CampaignJob, Campaigned};
+pub use fsi::{FsiAsked, FsiDone, FsiJob, FsiTube};
 pub use model::{FvAsked, FvDone, FvJob, RpplAsked, RpplDone};
 pub use quantity::Given;
 pub use reduction::{threat, Reduced, ReductionJob};
@@ -135,6 +137,12 @@ pub enum Key {
     Gauge,
     /// A target for the tube to match.
     Match,
+    /// The tube the foam stands at the end of.
+    Tube,
+    /// The foam model of a coupled run.
+    FoamModel,
+    /// A folder for charts.
+    Out,
 }
 
 impl Spelling {
@@ -169,6 +177,9 @@ impl Spelling {
             (Spelling::Flags, Rate) => "--rate",
             (Spelling::Flags, Gauge) => "--gauge",
             (Spelling::Flags, Match) => "--match",
+            (Spelling::Flags, Tube) => "--tube",
+            (Spelling::Flags, FoamModel) => "--foam-model",
+            (Spelling::Flags, Out) => "--out",
             (_, Material) => "material",
             (_, Length) => "length",
             (_, TEnd) => "t_end",
@@ -186,6 +197,9 @@ impl Spelling {
             (_, Rate) => "rate",
             (_, Gauge) => "gauges",
             (_, Match) => "target",
+            (_, Tube) => "tube",
+            (_, FoamModel) => "foam_model",
+            (_, Out) => "out",
             (_, Specimen) => "specimen",
             (_, SpecimenLength) => "specimen length",
             (_, SpecimenDiameter) => "specimen diameter",
@@ -527,6 +541,36 @@ pub enum RequestError {
         impulse_error: f64,
         /// The target's window (s).
         window_s: f64,
+    },
+    /// The seed's tube with cells it is not built with.
+    #[error(
+        "{key} {given:?}: expected sec3.6 or sec3.6:CELLS with CELLS a multiple of 20 from 20 to 100000"
+    )]
+    SeedTube {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// What was given, as given.
+        given: String,
+    },
+    /// A material without the load envelope the finite-volume foam needs.
+    #[error("material {material}: {lacks} ({rppl} does not)")]
+    NoEnvelope {
+        /// The material's name.
+        material: String,
+        /// What the foam lacks (its words are the message's, not a cause of it).
+        lacks: crate::physics::material::FoamError,
+        /// The model that needs no envelope, in the front end's syntax.
+        rppl: &'static str,
+    },
+    /// A folder for the outputs that cannot be made.
+    #[error("{key} {}: {error}", path.display())]
+    OutFolder {
+        /// The input as the front end spells it.
+        key: &'static str,
+        /// The folder.
+        path: std::path::PathBuf,
+        /// The file system's error (its words are the message's).
+        error: std::io::Error,
     },
     /// Work or memory limits that are not positive finite numbers.
     #[error("{key} must be positive finite numbers")]
