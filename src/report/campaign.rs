@@ -3,7 +3,7 @@
 //! shots, as `blastlab calibrate --save` would store it) and each shot's folder
 //! ([`super::shot`]). Renders what [`crate::campaign`] computed.
 
-use super::campaign_text::pressure_table;
+use super::campaign_text::{pressure_table, with_p};
 pub use super::campaign_text::{rppl_spread_text, spread_text};
 use crate::campaign::CampaignReport;
 use crate::io::{OutputError, Staged};
@@ -17,14 +17,6 @@ fn mpa(v: Option<f64>) -> String {
 }
 fn mm(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{:.0}", x * 1e3))
-}
-
-/// A bracket with the probability that it holds, when known.
-fn with_p(text: String, p: Option<f64>) -> String {
-    match p {
-        Some(p) => format!("{text} (P = {p:.3})"),
-        None => text,
-    }
 }
 
 /// A bracket as a person reads it: `200 mm < L_cr < 300 mm`, or the one side known.

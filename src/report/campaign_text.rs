@@ -5,6 +5,14 @@
 
 use crate::campaign::CampaignReport;
 
+/// A bracket with the probability that it holds, when known.
+pub(super) fn with_p(text: String, p: Option<f64>) -> String {
+    match p {
+        Some(p) => format!("{text} (P = {p:.3})"),
+        None => text,
+    }
+}
+
 /// A length's band over its material's scatter in words: "95%: 131-162 mm over 256 draws;
 /// moved most by eps_p0 61%" (the parameters that stand out of the draws' scatter).
 pub fn spread_text(b: &crate::physics::ensemble::Band) -> String {

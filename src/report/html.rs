@@ -13,6 +13,7 @@
 //! factors, the table of every shot with links to their pages, the brackets beside the
 //! models' L_cr, and the transmitted peak and plateau against length per group (Fig 5.18).
 
+use super::campaign_text::with_p;
 use super::figure::{esc, render, render_heat, Axis, Band, Chart, HeatMap, Series, Style};
 pub use super::page::shot_file;
 use super::page::{figure, mpa, ms, page, pct, warnings};
@@ -564,10 +565,6 @@ fn rod_shot_sections(r: &CampaignReport) -> String {
         );
     }
     b += "</table>\n<h2>Critical and threshold lengths</h2>\n<table><tr><th class=\"l\">group</th><th class=\"l\">shots</th><th>L_cr bracket (mm)</th><th>L_th bracket (mm)</th><th>RPPL L_cr (mm)</th><th>FV L_cr (mm)</th></tr>\n";
-    let with_p = |text: String, p: Option<f64>| match p {
-        Some(p) => format!("{text} (P = {p:.3})"),
-        None => text,
-    };
     let pair = |p: Option<[f64; 2]>| {
         p.map_or("-".into(), |[a, z]| {
             format!("{:.0} - {:.0}", a * 1e3, z * 1e3)

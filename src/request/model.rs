@@ -127,20 +127,17 @@ impl FvAsked {
                         given: i.clone(),
                     })?;
                 // not read back on the given line (the command never did)
-                let mut quiet = Given::new(sp);
                 Drive::Impactor {
-                    mass_per_area: quiet.quantity(Key::Impactor, m, MASS_PER_AREA, (1e-6, 1e7))?,
-                    speed: quiet.quantity(Key::Impactor, v, VELOCITY, (-1e4, 1e4))?,
+                    mass_per_area: given.read(Key::Impactor, m, MASS_PER_AREA, (1e-6, 1e7))?,
+                    speed: given.read(Key::Impactor, v, VELOCITY, (-1e4, 1e4))?,
                 }
             }
         };
-        let profile_times = {
-            let mut quiet = Given::new(sp);
-            self.profiles
-                .iter()
-                .map(|t| quiet.quantity(Key::Profiles, t.trim(), TIME, (0.0, 10.0)))
-                .collect::<Result<Vec<f64>, _>>()?
-        };
+        let profile_times = self
+            .profiles
+            .iter()
+            .map(|t| given.read(Key::Profiles, t.trim(), TIME, (0.0, 10.0)))
+            .collect::<Result<Vec<f64>, _>>()?;
         let wish = TensionOverride {
             strength_pa: match self.tensile_strength.as_deref() {
                 None => None,
@@ -347,13 +344,14 @@ impl RpplAsked {
         let own = [&self.rho, &self.sigma0, &self.eps_d]
             .iter()
             .any(|x| x.is_some());
+        let a_material = match sp {
+            Spelling::Flags => "--material",
+            _ => "a material",
+        };
         let material = match (&self.material, own) {
             (Some(_), true) => {
                 return Err(RequestError::Both {
-                    one: match sp {
-                        Spelling::Flags => "--material",
-                        _ => "a material",
-                    },
+                    one: a_material,
                     other: match sp {
                         Spelling::Flags => "--rho, --sigma0 and --eps-d",
                         _ => "rho, sigma0 and eps_d",
@@ -370,10 +368,7 @@ impl RpplAsked {
                 let need = |v: &Option<String>, key: Key| {
                     v.clone().ok_or(RequestError::Required {
                         key: sp.name(key),
-                        or: match sp {
-                            Spelling::Flags => "--material",
-                            _ => "a material",
-                        },
+                        or: a_material,
                     })
                 };
                 Rppl {
@@ -390,7 +385,7 @@ impl RpplAsked {
                         (1e3, 1e9),
                     )?,
                     // not read back on the given line (the command never did)
-                    eps_d: Given::new(sp).quantity(
+                    eps_d: given.read(
                         Key::EpsD,
                         &need(&self.eps_d, Key::EpsD)?,
                         DIMENSIONLESS,

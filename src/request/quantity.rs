@@ -26,9 +26,30 @@ impl Given {
     }
 
     /// `text` for `key` as a quantity of `dim` in SI, refused outside `[lo, hi]`
-    /// ([`RequestError::Implausible`]); its unit unread is the parser's own error.
+    /// ([`RequestError::Implausible`]; its unit unread is the parser's own error), and
+    /// remembered for [`Given::line`].
     pub fn quantity(
         &mut self,
+        key: Key,
+        text: &str,
+        dim: Dim,
+        range: (f64, f64),
+    ) -> Result<f64, RequestError> {
+        let v = self.read(key, text, dim, range)?;
+        let (name, unit) = (self.spelling.name(key), dim.si_unit());
+        self.read
+            .push(if text.trim().parse::<f64>().is_ok() && v != 0.0 {
+                format!("{name} {} = {v} {unit} (a bare number is SI)", text.trim())
+            } else {
+                format!("{name} {} = {v} {unit}", text.trim())
+            });
+        Ok(v)
+    }
+
+    /// [`Given::quantity`] without remembering it (a quantity the given line has never
+    /// shown: an impactor's, a profile's time, the densification strain).
+    pub fn read(
+        &self,
         key: Key,
         text: &str,
         dim: Dim,
@@ -66,11 +87,6 @@ impl Given {
                 bare,
             });
         }
-        self.read.push(if bare && v != 0.0 {
-            format!("{name} {} = {v} {unit} (a bare number is SI)", text.trim())
-        } else {
-            format!("{name} {} = {v} {unit}", text.trim())
-        });
         Ok(v)
     }
 
