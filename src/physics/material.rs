@@ -256,9 +256,45 @@ pub struct Foam {
     offset: f64,
     ae: f64,
     inv_alpha: f64,
+    /// The elastic line's [`Unloading`] (every critical point's below the envelope's knee,
+    /// and wherever the envelope is no stiffer than E).
+    elastic: Unloading,
     /// What the foam and its bond to the substrate hold in tension ([`Tension`]); none set,
     /// any (the seed's model).
     pub tension: Tension,
+}
+
+/// The unloading line of a critical point (Eq 4.1's unloading branch): its modulus E_u,
+/// impedance Z_u = sqrt(E_u rho0), their reciprocals and its wave speed Z_u / rho0. The
+/// finite volumes' Riemann problems divide by these at every interface of every step; a
+/// cell's line changes only when its critical point moves, so they are computed then, once
+/// (issue 51: the reciprocals move the runs' figures by round-off, ~1e-16 relative).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unloading {
+    /// E_u (Pa).
+    pub e: f64,
+    /// Z_u = sqrt(E_u rho0) (Pa s/m).
+    pub z: f64,
+    /// 1 / E_u.
+    pub inv_e: f64,
+    /// 1 / Z_u.
+    pub inv_z: f64,
+    /// The linear wave's speed Z_u / rho0 (m/s).
+    pub c: f64,
+}
+
+impl Unloading {
+    /// The line of modulus `e` and impedance `z` in a foam of density `rho0`.
+    #[inline]
+    pub fn new(e: f64, z: f64, rho0: f64) -> Unloading {
+        Unloading {
+            e,
+            z,
+            inv_e: 1.0 / e,
+            inv_z: 1.0 / z,
+            c: z / rho0,
+        }
+    }
 }
 
 /// What a foam bar can pull with before it breaks (issue 29; beyond the seed, whose Eq 4.1
@@ -400,11 +436,13 @@ impl Foam {
             return Err(FoamError::Density(rho0));
         }
         let ae = env.a * env.e_pa;
+        let z = (env.e_pa * rho0).sqrt();
         Ok(Foam {
             env,
             rho0,
             e: env.e_pa,
-            z: (env.e_pa * rho0).sqrt(),
+            z,
+            elastic: Unloading::new(env.e_pa, z, rho0),
             a_e: (env.e_pa / rho0).sqrt(),
             offset: env.sigma_p0() - ae * (1.0 - env.eps_p0).powf(-env.alpha),
             ae,
@@ -450,14 +488,23 @@ impl Foam {
     /// without a power).
     #[inline]
     pub fn unloading(&self, cp: CriticalPoint) -> (f64, f64) {
+        let u = self.unloading_line(cp);
+        (u.e, u.z)
+    }
+
+    /// The whole [`Unloading`] line of a critical point ([`Foam::unloading`] with its
+    /// reciprocals and wave speed): the elastic line's, computed once with the foam, unless
+    /// the envelope is stiffer there.
+    #[inline]
+    pub fn unloading_line(&self, cp: CriticalPoint) -> Unloading {
         if cp.eps <= self.env.eps_p0 {
-            return (self.e, self.z);
+            return self.elastic;
         }
         let t = self.envelope_tangent(cp.eps, cp.sigma);
         if t > self.e {
-            (t, (t * self.rho0).sqrt())
+            Unloading::new(t, (t * self.rho0).sqrt(), self.rho0)
         } else {
-            (self.e, self.z)
+            self.elastic
         }
     }
 

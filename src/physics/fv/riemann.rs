@@ -38,6 +38,37 @@ pub struct Side {
     /// ([`Foam::unloading`]).
     pub e_u: f64,
     pub z_u: f64,
+    /// 1 / E_u, 1 / Z_u and the linear wave's speed Z_u / rho0
+    /// ([`crate::physics::material::Unloading`]: what the wave relations divide by, computed
+    /// once with the critical point).
+    pub inv_e_u: f64,
+    pub inv_z_u: f64,
+    pub c_u: f64,
+}
+
+impl Side {
+    /// A side from its velocity, stress, strain, critical point and unloading line.
+    #[inline]
+    pub fn with_line(
+        v: f64,
+        sigma: f64,
+        eps: f64,
+        cp: CriticalPoint,
+        u: crate::physics::material::Unloading,
+    ) -> Side {
+        Side {
+            v,
+            sigma,
+            eps,
+            eps_p: cp.eps,
+            sigma_p: cp.sigma,
+            e_u: u.e,
+            z_u: u.z,
+            inv_e_u: u.inv_e,
+            inv_z_u: u.inv_z,
+            c_u: u.c,
+        }
+    }
 }
 
 /// The solution of a Riemann problem: the star state and the speeds of the single
@@ -58,16 +89,7 @@ impl Foam {
     /// A side from its velocity, strain, stress and critical point.
     #[inline]
     pub fn side(&self, v: f64, sigma: f64, eps: f64, cp: CriticalPoint) -> Side {
-        let (e_u, z_u) = self.unloading(cp);
-        Side {
-            v,
-            sigma,
-            eps,
-            eps_p: cp.eps,
-            sigma_p: cp.sigma,
-            e_u,
-            z_u,
-        }
+        Side::with_line(v, sigma, eps, cp, self.unloading_line(cp))
     }
 
     /// A state at rest stressed to sigma on its elastic line or the envelope.
@@ -87,7 +109,7 @@ impl Foam {
     #[inline]
     fn jump(&self, side: &Side, s: f64, e_env: f64) -> (f64, f64) {
         if s <= side.sigma_p {
-            return ((s - side.sigma) / side.z_u, 1.0 / side.z_u);
+            return ((s - side.sigma) * side.inv_z_u, side.inv_z_u);
         }
         let tangent = self.envelope_tangent(e_env, s);
         // chords of the convex branch are no steeper than its tangent at s: de >= ds / T
@@ -96,7 +118,7 @@ impl Foam {
         let de = (e_env - side.eps_p).max(ds / tangent);
         let (base, ds, de) = if ds <= side.e_u * de {
             // precursor then compaction front (Eqs 4.6-4.8)
-            ((side.sigma_p - side.sigma) / side.z_u, ds, de)
+            ((side.sigma_p - side.sigma) * side.inv_z_u, ds, de)
         } else {
             // one shock from the side state (beyond the seed, see the module notes)
             let ds = s - side.sigma;
@@ -116,14 +138,14 @@ impl Foam {
     #[inline]
     fn behind(&self, side: &Side, s: f64, e_env: f64) -> (f64, f64) {
         if s <= side.sigma_p {
-            (side.eps + (s - side.sigma) / side.e_u, side.z_u / self.rho0)
+            (side.eps + (s - side.sigma) * side.inv_e_u, side.c_u)
         } else {
             let ds = s - side.sigma;
             let de = (e_env - side.eps).max(ds / self.envelope_tangent(e_env, s));
             let speed = if de > 0.0 {
                 (ds / (de * self.rho0)).sqrt()
             } else {
-                side.z_u / self.rho0
+                side.c_u
             };
             (e_env.max(side.eps_p), speed)
         }
@@ -163,8 +185,8 @@ impl Foam {
                 sigma: l.sigma,
                 eps_left: l.eps,
                 eps_right: r.eps,
-                s_left: -l.z_u / self.rho0,
-                s_right: r.z_u / self.rho0,
+                s_left: -l.c_u,
+                s_right: r.c_u,
             };
         }
         let dv = l.v - r.v;
@@ -175,6 +197,8 @@ impl Foam {
         } else {
             (r.z_u * l.sigma + l.z_u * r.sigma + l.z_u * r.z_u * dv) / (l.z_u + r.z_u)
         };
+        // the last point the iteration evaluated: (s, envelope strain, phi_L, phi_R)
+        let last = std::cell::Cell::new((f64::NAN, f64::NAN, 0.0, 0.0));
         let s = if acoustic <= knee {
             acoustic
         } else {
@@ -182,13 +206,18 @@ impl Foam {
                 let e_env = self.envelope_strain_above(knee, s);
                 let (pl, dl) = self.jump(l, s, e_env);
                 let (pr, dr) = self.jump(r, s, e_env);
+                last.set((s, e_env, pl, pr));
                 (pl + pr - dv, dl + dr)
             };
             solve_increasing(g, knee, acoustic, guess, self.sigma_p0())
         };
-        let e_env = self.envelope_strain_above(knee, s);
-        let (pl, _) = self.jump(l, s, e_env);
-        let (pr, _) = self.jump(r, s, e_env);
+        let (e_env, pl, pr) = match last.get() {
+            (at, e_env, pl, pr) if at == s => (e_env, pl, pr),
+            _ => {
+                let e_env = self.envelope_strain_above(knee, s);
+                (e_env, self.jump(l, s, e_env).0, self.jump(r, s, e_env).0)
+            }
+        };
         let (eps_left, sl) = self.behind(l, s, e_env);
         let (eps_right, sr) = self.behind(r, s, e_env);
         Star {
@@ -208,13 +237,15 @@ impl Foam {
     pub fn solve_boundary(&self, side: &Side, k: f64, target: f64, guess: f64) -> (f64, f64, f64) {
         let knee = side.sigma_p;
         // linear: (s - sigma_s)/Z + k s = target
-        let linear = (target + side.sigma / side.z_u) / (1.0 / side.z_u + k);
+        let linear = (target + side.sigma * side.inv_z_u) / (side.inv_z_u + k);
+        let last = std::cell::Cell::new((f64::NAN, f64::NAN));
         let s = if linear <= knee {
             linear
         } else {
             let g = |s: f64| {
                 let e_env = self.envelope_strain_above(knee, s);
                 let (p, d) = self.jump(side, s, e_env);
+                last.set((s, e_env));
                 (p + k * s - target, d + k)
             };
             solve_increasing(
@@ -225,7 +256,11 @@ impl Foam {
                 self.sigma_p0().max(knee.abs()),
             )
         };
-        let (eps, speed) = self.behind(side, s, self.env_strain_if(side, s));
+        let e_env = match last.get() {
+            (at, e_env) if at == s => e_env,
+            _ => self.env_strain_if(side, s),
+        };
+        let (eps, speed) = self.behind(side, s, e_env);
         (s, eps, speed)
     }
 
@@ -239,11 +274,19 @@ impl Foam {
     }
 }
 
-/// The root of an increasing function g (value, derivative) with g(lo) < 0; `hi` is an upper
-/// bracket when g(hi) >= 0 (checked; +inf when none is known). Safeguarded Newton: a Newton
-/// step when it stays inside the bracket, else bisection, or expansion while no upper
-/// bracket is known. Converges for any continuous increasing g, near densification too
-/// (where g flattens in sigma), to a relative step of 1e-13.
+/// The root of an increasing function g (value, derivative) with g(lo) < 0; `hi_hint` is
+/// a likely upper bracket (+inf when none is known), evaluated only when an iterate would go
+/// past it. Safeguarded Newton: a Newton step when it stays inside the bracket, else
+/// bisection, or expansion while no upper bracket is known. Converges for any continuous
+/// increasing g, near densification too (where g flattens in sigma), to a relative step of
+/// 1e-13.
+///
+/// The iteration starts from `guess` when it lies above `lo` and below the hint (the last
+/// step's root at this interface: one Newton step from it is usually the last), and answers
+/// the point it evaluated last when Newton's next step would move it by less than the
+/// tolerance (so the caller can keep what g computed there; issue 51: before, the hint was
+/// always evaluated first and the answer was that last Newton step, both a function
+/// evaluation more, a power each).
 fn solve_increasing(
     g: impl Fn(f64) -> (f64, f64),
     mut lo: f64,
@@ -252,22 +295,15 @@ fn solve_increasing(
     scale: f64,
 ) -> f64 {
     let mut hi = f64::INFINITY;
-    let mut x = if hi_hint.is_finite() && hi_hint > lo {
-        let (gh, _) = g(hi_hint);
-        if gh >= 0.0 {
-            hi = hi_hint;
-        } else {
-            lo = hi_hint;
-        }
-        if guess > lo && guess < hi {
-            guess
-        } else if hi.is_finite() {
-            0.5 * (lo + hi)
-        } else {
-            lo + scale.abs().max(lo.abs()).max(1.0)
-        }
-    } else if guess > lo {
+    let hint = if hi_hint.is_finite() && hi_hint > lo {
+        hi_hint
+    } else {
+        f64::INFINITY
+    };
+    let mut x = if guess > lo && guess < hint {
         guess
+    } else if hint.is_finite() {
+        hint
     } else {
         lo + scale.abs().max(lo.abs()).max(1.0)
     };
@@ -288,11 +324,7 @@ fn solve_increasing(
         // (rounding can put it on that end exactly, which must not be taken for a step out
         // of the bracket: bisecting a wide bracket from there cost ~30 more evaluations)
         if (newton - x).abs() <= tol {
-            return if newton > lo && newton < hi {
-                newton
-            } else {
-                x
-            };
+            return x;
         }
         if (newton - lo).abs() <= tol {
             return lo;
@@ -301,9 +333,16 @@ fn solve_increasing(
             return hi;
         }
         let next = if newton > lo && newton < hi && newton.is_finite() {
-            newton
+            if hi.is_infinite() && x < hint && newton >= hint {
+                // past the likely upper bracket before one is known: try it first
+                hint
+            } else {
+                newton
+            }
         } else if hi.is_finite() {
             0.5 * (lo + hi)
+        } else if x < hint {
+            hint
         } else {
             // no upper bracket yet: move up geometrically
             x + 2.0 * (x - lo).abs().max(scale.abs()).max(1.0)

@@ -36,7 +36,7 @@ use super::{Distal, Drive, FvError, Problem, Scheme, Side};
 use crate::numerics::optimize::interface_root;
 use crate::physics::exact::gas_riemann::{gas_velocity, Prim};
 use crate::physics::load::Load;
-use crate::physics::material::CriticalPoint;
+use crate::physics::material::{CriticalPoint, Unloading};
 use crate::physics::work::{admit, Limits};
 use crate::physics::{Setting, Stalled};
 use std::time::Instant;
@@ -94,9 +94,9 @@ struct Bar {
     eps: Vec<f64>,
     cpe: Vec<f64>,
     cps: Vec<f64>,
-    /// Unloading modulus and impedance of each cell's critical point.
-    eu: Vec<f64>,
-    zu: Vec<f64>,
+    /// The unloading line of each cell's critical point (its modulus, impedance, their
+    /// reciprocals and wave speed).
+    ul: Vec<Unloading>,
     // per interface j (between cells j-1 and j), j = 0..=n
     vst: Vec<f64>,
     sst: Vec<f64>,
@@ -161,17 +161,18 @@ struct Step {
 }
 
 impl Bar {
-    #[inline]
+    #[inline(always)]
     fn side(&self, i: usize) -> Side {
-        Side {
-            v: self.v[i],
-            sigma: self.sig[i],
-            eps: self.eps[i],
-            eps_p: self.cpe[i],
-            sigma_p: self.cps[i],
-            e_u: self.eu[i],
-            z_u: self.zu[i],
-        }
+        Side::with_line(
+            self.v[i],
+            self.sig[i],
+            self.eps[i],
+            CriticalPoint {
+                eps: self.cpe[i],
+                sigma: self.cps[i],
+            },
+            self.ul[i],
+        )
     }
 
     /// The right boundary's star state (sigma, v, fictitious wave speed, strain behind).
@@ -271,12 +272,22 @@ impl Bar {
 
     /// The Riemann problems at the interior interfaces `1..interior_end` (Eqs 4.9-4.13), or an
     /// open crack's two free faces; the fastest wave seen, from `smax`.
+    ///
+    /// (Measured, issue 51: the same loop over slices cut to its length, which needs no
+    /// bounds checks, ran 25% slower whole run: its dozen slices' addresses and lengths do
+    /// not stay in registers.)
     #[inline]
     fn interior_stars(&mut self, interior_end: usize, mut smax: f64) -> f64 {
         let f = self.foam;
+        if interior_end < 2 {
+            return smax;
+        }
+        // the cells do not change in this pass: the right side of one interface is the left
+        // of the next
+        let mut r = self.side(0);
         for j in 1..interior_end {
-            let l = self.side(j - 1);
-            let r = self.side(j);
+            let l = r;
+            r = self.side(j);
             if self.limited && self.gap[j] > 0.0 {
                 smax = smax.max(self.open_interior(j, &l, &r));
                 continue;
@@ -425,7 +436,7 @@ impl Bar {
                     eps: self.cpe[i],
                     sigma: self.cps[i],
                 },
-                self.eu[i],
+                self.ul[i].e,
                 eps,
             );
             self.eps[i] = eps;
@@ -433,7 +444,7 @@ impl Bar {
             if cp.eps != self.cpe[i] {
                 self.cpe[i] = cp.eps;
                 self.cps[i] = cp.sigma;
-                (self.eu[i], self.zu[i]) = f.unloading(cp);
+                self.ul[i] = f.unloading_line(cp);
                 if limited {
                     self.strength[i] = self.cell_strength(i);
                 }
@@ -455,7 +466,11 @@ impl Bar {
         (distal_sigma, distal_v): (f64, f64),
     ) {
         if let Left::Impactor { m, v, gap } = &mut self.left {
-            let v_mean = *v - face_sigma * dt / (2.0 * *m);
+            // the impactor's mean speed over the step, as its face's star state has it
+            // (face_star: v - sigma k): in contact the two are the same number and the gap
+            // stays shut exactly (written as sigma dt / 2m, round-off alone opened it)
+            let k = dt / (2.0 * *m);
+            let v_mean = *v - face_sigma * k;
             *gap += (face_v - v_mean) * dt;
             *v -= face_sigma * dt / *m;
         }
@@ -484,16 +499,23 @@ impl Bar {
         let interior_end = if upd == n { n } else { upd };
         match (godunov, self.scheme) {
             (false, Scheme::Waf(lim)) => {
-                for j in 1..interior_end {
-                    let (vl, vr) = (self.v[j - 1], self.v[j]);
-                    let (sl, sr) = (self.sig[j - 1], self.sig[j]);
-                    let (vs, ss) = (self.vst[j], self.sst[j]);
-                    let r1 = ratio(self.dq1[j + 1], self.dq1[j]);
-                    let r2 = ratio(self.dq2[j - 1], self.dq2[j]);
-                    let p1 = lim.phi(r1, -lam * self.sl[j]);
-                    let p2 = lim.phi(r2, lam * self.sr[j]);
-                    self.fv[j] = 0.5 * ((vl + vr) + p1 * (vs - vl) - p2 * (vr - vs));
-                    self.fs[j] = 0.5 * ((sl + sr) + p1 * (ss - sl) - p2 * (sr - ss));
+                // the slices cut to the interfaces used, so the loop needs no bounds checks
+                let m = interior_end.max(1);
+                let (v, sig) = (&self.v[..m], &self.sig[..m]);
+                let (vst, sst) = (&self.vst[..m], &self.sst[..m]);
+                let (dq1, dq2) = (&self.dq1[..=m], &self.dq2[..m]);
+                let (wl, wr) = (&self.sl[..m], &self.sr[..m]);
+                let (fv, fs) = (&mut self.fv[..m], &mut self.fs[..m]);
+                for j in 1..m {
+                    let (vl, vr) = (v[j - 1], v[j]);
+                    let (sl, sr) = (sig[j - 1], sig[j]);
+                    let (vs, ss) = (vst[j], sst[j]);
+                    let r1 = ratio(dq1[j + 1], dq1[j]);
+                    let r2 = ratio(dq2[j - 1], dq2[j]);
+                    let p1 = lim.phi(r1, -lam * wl[j]);
+                    let p2 = lim.phi(r2, lam * wr[j]);
+                    fv[j] = 0.5 * ((vl + vr) + p1 * (vs - vl) - p2 * (vr - vs));
+                    fs[j] = 0.5 * ((sl + sr) + p1 * (ss - sl) - p2 * (sr - ss));
                 }
             }
             _ => {
@@ -531,24 +553,30 @@ impl Bar {
     /// that fail are left in `offending`.
     fn admissible(&mut self, upd: usize, dt: f64) -> bool {
         let lam = dt / self.dx;
-        self.offending.clear();
+        let mut offending = std::mem::take(&mut self.offending);
+        offending.clear();
+        let gf = self.gap_factor;
+        // the slices cut to the cells updated, so the loop needs no bounds checks
+        let (eps, er) = (&self.eps[..upd], &self.er[..upd]);
+        let (fv, fs, el) = (&self.fv[..=upd], &self.fs[..=upd], &self.el[..=upd]);
+        let v_in = if self.limited {
+            &self.fvr[..upd]
+        } else {
+            &self.fv[..upd]
+        };
         for i in 0..upd {
-            let v_in = if self.limited {
-                self.fvr[i]
-            } else {
-                self.fv[i]
-            };
-            let e = self.eps[i] + lam * (v_in - self.fv[i + 1]);
-            let local = self.eps[i].max(self.er[i]).max(self.el[i + 1]);
+            let e = eps[i] + lam * (v_in[i] - fv[i + 1]);
+            let local = eps[i].max(er[i]).max(el[i + 1]);
+            // every test evaluated (no early exit): the loop has one branch, rarely taken
             let fine = e.is_finite()
-                && self.fs[i].is_finite()
-                && self.fs[i + 1].is_finite()
-                && 1.0 - e >= self.gap_factor * (1.0 - local)
-                && (!self.limited || self.holds_in_tension(i, e));
-            if !fine {
-                self.offending.push(i);
+                & fs[i].is_finite()
+                & fs[i + 1].is_finite()
+                & (1.0 - e >= gf * (1.0 - local));
+            if !fine || (self.limited && !self.holds_in_tension(i, e)) {
+                offending.push(i);
             }
         }
+        self.offending = offending;
         self.offending.is_empty()
     }
 
@@ -611,8 +639,13 @@ fn build(p: &Problem, limits: &Limits) -> Bar {
         eps: filled(init.eps),
         cpe: filled(init.eps_p),
         cps: filled(init.sigma_p),
-        eu: filled(init.e_u),
-        zu: filled(init.z_u),
+        ul: vec![
+            f.unloading_line(CriticalPoint {
+                eps: init.eps_p,
+                sigma: init.sigma_p
+            });
+            n
+        ],
         vst: vec![0.0; n + 1],
         sst: vec![init.sigma; n + 1],
         sl: vec![-f.a_e; n + 1],
@@ -677,7 +710,7 @@ impl Bar {
         let (n, dx, rho0) = (self.n, self.dx, self.foam.rho0);
         let kinetic: f64 = self.v.iter().map(|v| 0.5 * rho0 * v * v * dx).sum();
         let elastic: f64 = (0..n)
-            .map(|i| self.sig[i] * self.sig[i] / (2.0 * self.eu[i]) * dx)
+            .map(|i| self.sig[i] * self.sig[i] / (2.0 * self.ul[i].e) * dx)
             .sum();
         let initial_elastic =
             n as f64 * dx * self.init.sigma * self.init.sigma / (2.0 * self.foam.e);
@@ -715,7 +748,7 @@ impl Bar {
     /// The strain left after unloading to zero stress: eps_p - sigma_p / E_u.
     fn permanent_strain(&self) -> Vec<f64> {
         (0..self.n)
-            .map(|i| (self.cpe[i] - self.cps[i] / self.eu[i]).max(0.0))
+            .map(|i| (self.cpe[i] - self.cps[i] / self.ul[i].e).max(0.0))
             .collect()
     }
 }

@@ -50,7 +50,7 @@ impl Bar {
     /// What cell i holds in tension now (Pa, >= 0), from its critical point.
     #[inline]
     pub(super) fn cell_strength(&self, i: usize) -> f64 {
-        let perm = (self.cpe[i] - self.cps[i] / self.eu[i]).max(0.0);
+        let perm = (self.cpe[i] - self.cps[i] / self.ul[i].e).max(0.0);
         self.foam.tension.cell_strength(perm)
     }
 
@@ -160,7 +160,7 @@ impl Bar {
         if e > self.cpe[i] {
             return true;
         }
-        let s = self.cps[i] + self.eu[i] * (e - self.cpe[i]);
+        let s = self.cps[i] + self.ul[i].e * (e - self.cpe[i]);
         // the loaded face cannot open: its drive pulls the first cell as hard as it pulls
         // (a gas below ambient on a crushed face layer); and a cell the face pulled past its
         // strength may relax from there, not be pulled further
