@@ -39,7 +39,7 @@ pub use calibration::{Calibrated, CalibrationAsked};
 pub use campaign::{CampaignJob, Campaigned};
 pub use fsi::{FsiAsked, FsiDone, FsiJob, FsiTube};
 pub use model::{FvAsked, FvDone, FvJob, RpplAsked, RpplDone};
-pub use quantity::Given;
+pub use quantity::{Given, Implausible};
 pub use reduction::{threat, Reduced, ReductionJob};
 pub use tube::{MatchDone, MatchJob, TubeAsked, TubeDone, TubeJob, TubeRunJob};
 
@@ -411,26 +411,8 @@ pub enum RequestError {
     /// command line's words (`--length 200: 200 m lies outside the plausible 1e-4 to 1e1 m;
     /// did you mean 200mm? (bare numbers are SI)`) or the Python package's (`length = 200 m:
     /// expected 1e-4 to 1e1 m`).
-    #[error("{}", quantity::implausible(self))]
-    Implausible {
-        /// The input as the front end spells it.
-        key: &'static str,
-        /// How the front end spells its inputs.
-        spelling: Spelling,
-        /// What was given, as given.
-        given: String,
-        /// What it reads as, in SI.
-        value: f64,
-        /// The SI unit.
-        unit: &'static str,
-        /// The plausible range, in SI.
-        range: (f64, f64),
-        /// The number with a prefixed unit that would be plausible, when a bare number was
-        /// given.
-        hint: Option<String>,
-        /// Whether a bare number (SI) was given.
-        bare: bool,
-    },
+    #[error("{0}")]
+    Implausible(Box<Implausible>),
     /// Both of two inputs of which one is taken.
     #[error("give {one} or {other}, not both")]
     Both {

@@ -76,7 +76,7 @@ impl Given {
                 .iter()
                 .find(|(_, k)| bare && v * k >= lo && v * k <= hi)
                 .map(|(u, _)| format!("{}{u}", text.trim()));
-            return Err(RequestError::Implausible {
+            return Err(RequestError::Implausible(Box::new(Implausible {
                 key: name,
                 spelling: self.spelling,
                 given: text.to_string(),
@@ -85,7 +85,7 @@ impl Given {
                 range: (lo, hi),
                 hint,
                 bare,
-            });
+            })));
         }
         Ok(v)
     }
@@ -96,37 +96,63 @@ impl Given {
     }
 }
 
-/// The words of [`RequestError::Implausible`]: the command line's (its value in exponent
-/// form outside 1e-3 to 1e6, the hint, whether bare numbers are SI), or the Python
-/// package's shorter form, as each always said it.
-pub(super) fn implausible(e: &RequestError) -> String {
-    let RequestError::Implausible {
-        key,
-        spelling,
-        given,
-        value: v,
-        unit,
-        range: (lo, hi),
-        hint,
-        bare,
-    } = e
-    else {
-        return String::new();
-    };
-    if *spelling == Spelling::Keywords {
-        return format!("{key} = {v} {unit}: expected {lo:e} to {hi:e} {unit}");
+/// A quantity outside what is plausible for its input ([`RequestError::Implausible`]):
+/// what was given, what it reads as and the range it had to lie in. It says so in the command
+/// line's words (its value in exponent form outside 1e-3 to 1e6, the hint, whether bare
+/// numbers are SI) or the Python package's shorter form, as each always said it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Implausible {
+    /// The input as the front end spells it.
+    pub key: &'static str,
+    /// How the front end spells its inputs.
+    pub spelling: Spelling,
+    /// What was given, as given.
+    pub given: String,
+    /// What it reads as, in SI.
+    pub value: f64,
+    /// The SI unit.
+    pub unit: &'static str,
+    /// The plausible range, in SI.
+    pub range: (f64, f64),
+    /// The number with a prefixed unit that would be plausible, when a bare number was
+    /// given.
+    pub hint: Option<String>,
+    /// Whether a bare number (SI) was given.
+    pub bare: bool,
+}
+
+impl std::fmt::Display for Implausible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let Implausible {
+            key,
+            spelling,
+            given,
+            value: v,
+            unit,
+            range: (lo, hi),
+            hint,
+            bare,
+        } = self;
+        if *spelling == Spelling::Keywords {
+            return write!(f, "{key} = {v} {unit}: expected {lo:e} to {hi:e} {unit}");
+        }
+        let shown = if *v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+            format!("{v:e}")
+        } else {
+            v.to_string()
+        };
+        write!(
+            f,
+            "{key} {given}: {shown} {unit} lies outside the plausible {lo:e} to {hi:e} {unit}"
+        )?;
+        if let Some(h) = hint {
+            write!(f, "; did you mean {h}?")?;
+        }
+        if *bare {
+            f.write_str(" (bare numbers are SI)")?;
+        }
+        Ok(())
     }
-    let shown = if *v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        v.to_string()
-    };
-    format!(
-        "{key} {given}: {shown} {unit} lies outside the plausible {lo:e} to {hi:e} {unit}{}{}",
-        hint.as_ref()
-            .map_or(String::new(), |h| format!("; did you mean {h}?")),
-        if *bare { " (bare numbers are SI)" } else { "" }
-    )
 }
 
 #[cfg(test)]
