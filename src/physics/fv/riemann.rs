@@ -282,7 +282,8 @@ impl Foam {
 /// 1e-13.
 ///
 /// The iteration starts from `guess` when it lies above `lo` and below the hint (the last
-/// step's root at this interface: one Newton step from it is usually the last), and answers
+/// step's root at this interface: one Newton step from it is usually the last), else from the
+/// hint (or, without one, a scale above `lo`), and answers
 /// the point it evaluated last when Newton's next step would move it by less than the
 /// tolerance (so the caller can keep what g computed there; issue 51: before, the hint was
 /// always evaluated first and the answer was that last Newton step, both a function
