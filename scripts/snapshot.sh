@@ -126,6 +126,11 @@ run bad-fsi-tube fsi --material al-foam-350 --length 0.1m --tube "--driver heliu
 run bad-fsi-model fsi --material al-foam-350 --length 0.1m --tube sec3.6 --foam-model x
 run bad-fsi-length fsi --material al-foam-350 --length 100 --tube sec3.6
 run threat threat 100kg@20m --json
+# the threat's text, from the library (issue 53): TNT, another explosive in free air, a
+# standoff far enough for the triangle's note
+run threat-text threat 100kg@20m
+run threat-c4-text threat 5kg-C4@3m --burst free-air
+run threat-far-text threat 1kg@200m
 run design design --foam sigma0=0.384MPa,eps_d=0.70,rho=384 --structure k=5.38e8,m=193.53,yc=10mm \
   --threat 5kg-C4@3m --json
 run design-pi design pi --pulse friedlander --tau 0.1,1,10 --json

@@ -14,7 +14,8 @@
 pub const XT_ROWS: usize = 80;
 
 /// One line of a text (`writeln!` into a `String` cannot fail): the texts' one way of
-/// writing (`shot_text`, `bar_text`, `calibration_text`, `model_text`, `tube_text`), seen by the modules below.
+/// writing (`shot_text`, `bar_text`, `calibration_text`, `model_text`, `tube_text`), seen by
+/// the modules below.
 macro_rules! say {
     ($out:expr, $($arg:tt)*) => {{
         use std::fmt::Write as _;
@@ -36,5 +37,6 @@ pub mod page;
 pub mod png;
 pub mod shot;
 pub mod shot_text;
+pub mod threat_text;
 pub mod tube_text;
 pub mod verify_charts;
